@@ -1,0 +1,168 @@
+//! A brute-force f64 ray caster over the snapshot's triangles: for each pixel centre, the nearest
+//! front-facing triangle hit, with the normal interpolated the way the rasteriser does
+//! (perspective-correct barycentrics of the transformed vertex normals).
+
+use glam::{DMat3, DVec3};
+use glint_scene::{CameraView, HdrImage, RenderScene};
+use hecs::Entity;
+
+use crate::shading::{SurfacePoint, shade};
+
+/// What a ray hit.
+#[derive(Clone, Copy, Debug)]
+pub struct Hit {
+    pub entity: Entity,
+    pub draw: usize,
+    pub t: f64,
+    pub position: DVec3,
+    pub normal: DVec3,
+}
+
+fn cofactor_normal_matrix(m: &DMat3) -> DMat3 {
+    let c = DMat3::from_cols(
+        m.y_axis.cross(m.z_axis),
+        m.z_axis.cross(m.x_axis),
+        m.x_axis.cross(m.y_axis),
+    );
+    if m.determinant() < 0.0 { -c } else { c }
+}
+
+struct WorldMesh {
+    positions: Vec<DVec3>,
+    normals: Vec<DVec3>,
+    indices: Vec<u32>,
+    centre: DVec3,
+    radius: f64,
+}
+
+fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
+    scene
+        .draws
+        .iter()
+        .map(|d| {
+            let data = d.mesh.data();
+            let normal_matrix = cofactor_normal_matrix(&DMat3::from_mat4(d.model));
+            let positions: Vec<DVec3> = data
+                .positions
+                .iter()
+                .map(|p| d.model.transform_point3(p.as_dvec3()))
+                .collect();
+            let normals = data.normals.iter().map(|n| normal_matrix * n.as_dvec3()).collect();
+            let (lo, hi) = positions.iter().fold(
+                (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN)),
+                |(lo, hi), &p| (lo.min(p), hi.max(p)),
+            );
+            let centre = (lo + hi) * 0.5;
+            let radius = positions.iter().map(|p| (*p - centre).length()).fold(0.0, f64::max);
+            WorldMesh {
+                positions,
+                normals,
+                indices: data.indices.clone(),
+                centre,
+                radius,
+            }
+        })
+        .collect()
+}
+
+/// Möller–Trumbore; returns (t, u, v) for front faces (counter-clockwise seen from the ray).
+fn intersect(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f64, f64)> {
+    let e1 = b - a;
+    let e2 = c - a;
+    let p = d.cross(e2);
+    let det = e1.dot(p);
+    if det <= 1e-300 {
+        return None; // back-facing or degenerate: culled, as on the GPU
+    }
+    let inv = 1.0 / det;
+    let s = o - a;
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v = d.dot(q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    let t = e2.dot(q) * inv;
+    (t > 0.0).then_some((t, u, v))
+}
+
+fn cast(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3) -> Option<Hit> {
+    let mut best: Option<Hit> = None;
+    for (i, mesh) in meshes.iter().enumerate() {
+        // Skip meshes whose bounding sphere the ray misses.
+        let oc = mesh.centre - o;
+        let along = oc.dot(d);
+        if oc.length_squared() - along * along > mesh.radius * mesh.radius * (1.0 + 1e-9) + 1e-12 {
+            continue;
+        }
+        for tri in mesh.indices.chunks_exact(3) {
+            let [ia, ib, ic] = [tri[0], tri[1], tri[2]].map(|k| k as usize);
+            let mirrored = scene.draws[i].model.determinant() < 0.0;
+            // A mirrored model's triangles wind the other way; the GPU flips its front face.
+            let (b, c) = if mirrored { (ic, ib) } else { (ib, ic) };
+            let Some((t, u, v)) = intersect(o, d, mesh.positions[ia], mesh.positions[b], mesh.positions[c]) else {
+                continue;
+            };
+            if best.is_some_and(|h| h.t <= t) {
+                continue;
+            }
+            let w = 1.0 - u - v;
+            let normal = mesh.normals[ia] * w + mesh.normals[b] * u + mesh.normals[c] * v;
+            best = Some(Hit {
+                entity: scene.draws[i].entity,
+                draw: i,
+                t,
+                position: o + d * t,
+                normal,
+            });
+        }
+    }
+    best
+}
+
+/// The hit through each pixel centre of `camera`, rows top to bottom.
+pub fn raycast(scene: &RenderScene, camera: &CameraView) -> Vec<Option<Hit>> {
+    let meshes = world_meshes(scene);
+    let size = camera.camera.size;
+    let mut hits = Vec::with_capacity((size.x * size.y) as usize);
+    for y in 0..size.y {
+        for x in 0..size.x {
+            let (o, d) = camera.ray(x as f64 + 0.5, y as f64 + 0.5);
+            let hit = cast(scene, &meshes, o, d).filter(|h| {
+                // Only what the camera's depth range keeps.
+                let depth = (h.position - o).dot(camera.rotation * DVec3::NEG_Z);
+                depth >= camera.camera.near as f64 && depth <= camera.camera.far as f64
+            });
+            hits.push(hit);
+        }
+    }
+    hits
+}
+
+/// The scene shaded in f64 through `camera`: linear HDR, clear colour where nothing is hit,
+/// before exposure and output. Also returns the hits, so tests can mask silhouettes.
+pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, Vec<Option<Hit>>) {
+    let hits = raycast(scene, camera);
+    let size = camera.camera.size;
+    let mut image = HdrImage::new(size.x, size.y);
+    let clear = camera.camera.clear_color;
+    for (i, hit) in hits.iter().enumerate() {
+        let c = match hit {
+            Some(h) => {
+                let p = SurfacePoint {
+                    position: h.position,
+                    normal: h.normal,
+                    material: &scene.draws[h.draw].material,
+                };
+                let c = shade(scene, &p, camera.position);
+                [c.x as f32, c.y as f32, c.z as f32, 1.0]
+            }
+            None => [clear.x, clear.y, clear.z, 1.0],
+        };
+        image.pixels[i] = c;
+    }
+    (image, hits)
+}

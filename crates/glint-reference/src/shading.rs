@@ -1,0 +1,133 @@
+//! Blinn-Phong in f64, term for term the lit pass's formula (see `lit.wgsl`).
+
+use glam::DVec3;
+use glint_scene::{Material, PointLight, RenderScene};
+
+/// A shaded point: world position and unit normal, with the material there.
+#[derive(Clone, Debug)]
+pub struct SurfacePoint<'a> {
+    pub position: DVec3,
+    pub normal: DVec3,
+    pub material: &'a Material,
+}
+
+fn safe_pow(x: f64, s: f64) -> f64 {
+    if s <= 0.0 {
+        1.0
+    } else if x <= 0.0 {
+        0.0
+    } else {
+        x.min(1.0).powf(s)
+    }
+}
+
+fn blinn_phong(n: DVec3, v: DVec3, l: DVec3, radiance: DVec3, m: &Material) -> DVec3 {
+    let albedo = m.base_color.as_dvec3().max(DVec3::ZERO);
+    let specular_color = (m.specular_color.as_dvec3() * m.specular_strength as f64).max(DVec3::ZERO);
+    let ambient = (m.ambient as f64).max(0.0);
+    let n_dot_l = n.dot(l).max(0.0);
+    let half_sum = l + v;
+    let specular = if n_dot_l > 0.0 && half_sum.length_squared() > 1e-12 {
+        safe_pow(n.dot(half_sum.normalize()).clamp(0.0, 1.0), (m.shininess as f64).max(0.0))
+    } else {
+        0.0
+    };
+    radiance * (ambient * albedo + n_dot_l * albedo + specular * specular_color)
+}
+
+/// The inverse-square falloff with its 1 cm floor and the smooth window to zero at `range`.
+pub fn point_attenuation(d2: f64, range: f64) -> f64 {
+    let min = PointLight::MIN_DISTANCE as f64;
+    let falloff = 1.0 / d2.max(min * min);
+    let ratio2 = d2 / (range * range);
+    let window = (1.0 - ratio2 * ratio2).clamp(0.0, 1.0);
+    falloff * window * window
+}
+
+/// Linear HDR radiance leaving `p` towards `eye`, under every light of `scene`.
+pub fn shade(scene: &RenderScene, p: &SurfacePoint, eye: DVec3) -> DVec3 {
+    let m = p.material;
+    let to_eye = eye - p.position;
+    let v = if to_eye.length_squared() > 0.0 {
+        to_eye.normalize()
+    } else {
+        DVec3::Z
+    };
+    let n = p.normal.try_normalize().unwrap_or(v);
+    let mut color = scene.ambient.as_dvec3() * (m.ambient as f64).max(0.0) * m.base_color.as_dvec3().max(DVec3::ZERO);
+    for light in &scene.directional_lights {
+        let l = -light.direction.as_dvec3().normalize();
+        let radiance = light.color.as_dvec3() * light.intensity as f64;
+        color += blinn_phong(n, v, l, radiance, m);
+    }
+    for item in &scene.point_lights {
+        let to_light = item.position - p.position;
+        let d2 = to_light.length_squared();
+        let range = item.light.range as f64;
+        if d2 >= range * range {
+            continue;
+        }
+        let l = to_light.try_normalize().unwrap_or(n);
+        let radiance = item.light.color.as_dvec3() * item.light.intensity as f64 * point_attenuation(d2, range);
+        color += blinn_phong(n, v, l, radiance, m);
+    }
+    color.clamp(DVec3::ZERO, DVec3::splat(65504.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glint_scene::DirectionalLight;
+
+    fn scene_with(light: DirectionalLight) -> RenderScene {
+        RenderScene {
+            directional_lights: vec![light],
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn head_on_light_gives_albedo_plus_specular() {
+        let m = Material::default();
+        let scene = scene_with(DirectionalLight {
+            direction: DVec3::NEG_Y.as_vec3(),
+            color: glam::Vec3::ONE,
+            intensity: 1.0,
+        });
+        let p = SurfacePoint {
+            position: DVec3::ZERO,
+            normal: DVec3::Y,
+            material: &m,
+        };
+        let c = shade(&scene, &p, DVec3::new(0.0, 5.0, 0.0));
+        // n·l = 1, n·h = 1: (ambient + 1) × albedo + specular strength.
+        let want = (m.ambient as f64 + 1.0) * m.base_color.x as f64 + m.specular_strength as f64;
+        assert!((c.x - want).abs() < 1e-6, "{c:?} vs {want}");
+    }
+
+    #[test]
+    fn light_behind_surface_gives_only_ambient() {
+        let m = Material::default();
+        let scene = scene_with(DirectionalLight {
+            direction: glam::Vec3::Y,
+            ..Default::default()
+        });
+        let p = SurfacePoint {
+            position: DVec3::ZERO,
+            normal: DVec3::Y,
+            material: &m,
+        };
+        let c = shade(&scene, &p, DVec3::new(0.0, 5.0, 0.0));
+        let want = m.ambient as f64 * m.base_color.x as f64;
+        assert!((c.x - want).abs() < 1e-6);
+    }
+
+    #[test]
+    fn attenuation_is_inverse_square_inside_range_and_zero_past_it() {
+        let a1 = point_attenuation(1.0, f64::INFINITY);
+        let a2 = point_attenuation(4.0, f64::INFINITY);
+        assert!((a1 / a2 - 4.0).abs() < 1e-12);
+        assert_eq!(point_attenuation(100.0, 10.0), 0.0);
+        assert!(point_attenuation(0.0, 10.0).is_finite());
+    }
+}

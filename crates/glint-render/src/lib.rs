@@ -1,0 +1,22 @@
+//! Glint's wgpu renderer. Data path of one frame: [`RenderScene`](glint_scene::RenderScene) →
+//! [`FramePlan`] per camera → passes (lit, output) → [`Frame`].
+
+pub mod context;
+pub mod error;
+mod gpu_buffer;
+pub mod lit;
+mod mesh_cache;
+pub mod output;
+pub mod plan;
+pub mod readback;
+pub mod renderer;
+pub mod timing;
+
+pub use context::GpuContext;
+pub use error::RenderError;
+pub use lit::{LitVariant, normal_matrix};
+pub use plan::{FramePlan, PassDesc, PassKind, PlanKey, TargetDesc, TargetRole};
+pub use renderer::{Frame, Renderer, RendererStats};
+pub use timing::PassTiming;
+
+pub use wgpu;

@@ -1,0 +1,521 @@
+//! The lit pass: the only pass that knows about lights and materials. It draws every draw item
+//! into the HDR scene colour and depth targets with Blinn-Phong shading.
+
+use std::collections::HashMap;
+use std::fmt;
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DMat3, DMat4, DVec3, Mat4, Vec4};
+use glint_scene::{CameraView, DrawItem, Material, RenderScene};
+
+use crate::gpu_buffer::GrowableBuffer;
+use crate::mesh_cache::{GpuMesh, VERTEX_LAYOUT};
+use crate::plan::{DEPTH_FORMAT, HDR_FORMAT};
+
+/// The shader variant a draw needs. Variants are cached pipelines; a scene pays only for those
+/// it uses. The materials work adds normal- and specular-map features here.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct LitVariant {
+    /// Negative determinant: the winding flips, so the front face is clockwise.
+    pub mirrored: bool,
+}
+
+impl LitVariant {
+    pub fn of(draw: &DrawItem) -> Self {
+        Self {
+            mirrored: draw.model.determinant() < 0.0,
+        }
+    }
+}
+
+impl fmt::Display for LitVariant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(if self.mirrored { "mirrored" } else { "plain" })
+    }
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct FrameUniforms {
+    view_proj: Mat4,
+    ambient: Vec4,
+    counts: [u32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct GpuDirectionalLight {
+    to_light: Vec4,
+    radiance: Vec4,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct GpuPointLight {
+    position_range: Vec4,
+    radiance: Vec4,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct GpuObject {
+    model: Mat4,
+    normal: [Vec4; 3],
+    material: [u32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, PartialEq)]
+struct GpuMaterial {
+    base_ambient: Vec4,
+    specular_shininess: Vec4,
+}
+
+impl GpuMaterial {
+    fn of(m: &Material) -> Self {
+        let finite = |v: f32, fallback: f32| if v.is_finite() { v } else { fallback };
+        let base = m.base_color.max(glam::Vec3::ZERO);
+        let specular = (m.specular_color * m.specular_strength).max(glam::Vec3::ZERO);
+        Self {
+            base_ambient: base.extend(finite(m.ambient, 0.0).max(0.0)),
+            specular_shininess: specular.extend(finite(m.shininess, 0.0).max(0.0)),
+        }
+    }
+}
+
+/// The normal matrix of `model`: the cofactor matrix (= det × inverse-transpose), which stays
+/// defined for a singular matrix (a scale of 0 on one axis), sign-corrected so mirrored models
+/// keep outward normals, and scaled so tiny or huge scales do not underflow or overflow f32.
+pub fn normal_matrix(model: &DMat4) -> DMat3 {
+    let m = DMat3::from_mat4(*model);
+    let cofactor = DMat3::from_cols(
+        m.y_axis.cross(m.z_axis),
+        m.z_axis.cross(m.x_axis),
+        m.x_axis.cross(m.y_axis),
+    );
+    let sign = if m.determinant() < 0.0 { -1.0 } else { 1.0 };
+    let largest = [cofactor.x_axis, cofactor.y_axis, cofactor.z_axis]
+        .iter()
+        .map(|c| c.length())
+        .fold(0.0, f64::max);
+    if largest > 0.0 && largest.is_finite() {
+        cofactor * (sign / largest)
+    } else {
+        DMat3::IDENTITY
+    }
+}
+
+/// Material parameters shared by all cameras, deduplicated; rewritten only when they change.
+pub struct MaterialTable {
+    buffer: GrowableBuffer,
+    uploaded: Vec<GpuMaterial>,
+    generation: u64,
+}
+
+impl MaterialTable {
+    pub fn new(device: &wgpu::Device) -> Self {
+        Self {
+            buffer: GrowableBuffer::new(
+                device,
+                "glint materials",
+                wgpu::BufferUsages::STORAGE,
+                std::mem::size_of::<GpuMaterial>() as u64,
+            ),
+            uploaded: Vec::new(),
+            generation: 0,
+        }
+    }
+
+    /// Returns each draw's material index.
+    pub fn sync(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, draws: &[&DrawItem]) -> Vec<u32> {
+        let mut table: Vec<GpuMaterial> = Vec::new();
+        let mut index: HashMap<[u32; 8], u32> = HashMap::new();
+        let indices = draws
+            .iter()
+            .map(|d| {
+                let gpu = GpuMaterial::of(&d.material);
+                let key: [u32; 8] = bytemuck::cast([gpu.base_ambient, gpu.specular_shininess]);
+                *index.entry(key).or_insert_with(|| {
+                    table.push(gpu);
+                    table.len() as u32 - 1
+                })
+            })
+            .collect();
+        if table.is_empty() {
+            table.push(GpuMaterial::of(&Material::default()));
+        }
+        if table != self.uploaded {
+            if self.buffer.write(device, queue, &table) {
+                self.generation += 1;
+            }
+            self.uploaded = table;
+        }
+        indices
+    }
+
+    /// Number of distinct materials on the GPU now.
+    pub fn len(&self) -> usize {
+        self.uploaded.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.uploaded.is_empty()
+    }
+}
+
+/// Pipelines (one per [`LitVariant`], built on first use) and the bind group layout.
+pub struct LitPass {
+    shader: wgpu::ShaderModule,
+    layout: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
+    pipelines: HashMap<LitVariant, wgpu::RenderPipeline>,
+}
+
+impl LitPass {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let shader = device.create_shader_module(wgpu::include_wgsl!("lit.wgsl"));
+        let storage = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Storage { read_only: true },
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("glint lit"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                storage(1),
+                storage(2),
+                storage(3),
+                storage(4),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("glint lit"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        Self {
+            shader,
+            layout,
+            pipeline_layout,
+            pipelines: HashMap::new(),
+        }
+    }
+
+    /// Number of pipelines built so far.
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.len()
+    }
+
+    fn pipeline(&mut self, device: &wgpu::Device, variant: LitVariant) -> &wgpu::RenderPipeline {
+        self.pipelines.entry(variant).or_insert_with(|| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(&format!("glint lit ({variant})")),
+                layout: Some(&self.pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &self.shader,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(VERTEX_LAYOUT)],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    front_face: if variant.mirrored {
+                        wgpu::FrontFace::Cw
+                    } else {
+                        wgpu::FrontFace::Ccw
+                    },
+                    cull_mode: Some(wgpu::Face::Back),
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    // Reverse-Z: nearer is greater.
+                    depth_compare: Some(wgpu::CompareFunction::Greater),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &self.shader,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(HDR_FORMAT.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        })
+    }
+
+    /// Builds every pipeline `variants` need before the pass borrows them.
+    pub fn prepare(&mut self, device: &wgpu::Device, variants: &[LitVariant]) {
+        for &v in variants {
+            self.pipeline(device, v);
+        }
+    }
+}
+
+/// A run of consecutive objects drawn with one instanced draw call.
+pub struct DrawBatch {
+    pub variant: LitVariant,
+    pub mesh: u64,
+    pub first_object: u32,
+    pub count: u32,
+}
+
+/// Orders draws for batching (by variant, then mesh) and groups equal neighbours.
+pub fn batch_draws(scene: &RenderScene) -> (Vec<&DrawItem>, Vec<DrawBatch>) {
+    let mut draws: Vec<&DrawItem> = scene.draws.iter().collect();
+    draws.sort_by_key(|d| (LitVariant::of(d), d.mesh.id(), d.entity.id()));
+    let mut batches: Vec<DrawBatch> = Vec::new();
+    for (i, d) in draws.iter().enumerate() {
+        let variant = LitVariant::of(d);
+        match batches.last_mut() {
+            Some(b) if b.variant == variant && b.mesh == d.mesh.id() => b.count += 1,
+            _ => batches.push(DrawBatch {
+                variant,
+                mesh: d.mesh.id(),
+                first_object: i as u32,
+                count: 1,
+            }),
+        }
+    }
+    (draws, batches)
+}
+
+/// One camera's lit-pass buffers and bind group.
+pub struct LitBindings {
+    frame: wgpu::Buffer,
+    directional: GrowableBuffer,
+    points: GrowableBuffer,
+    objects: GrowableBuffer,
+    bind_group: Option<wgpu::BindGroup>,
+    material_generation: u64,
+}
+
+impl LitBindings {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let storage = |label, size| GrowableBuffer::new(device, label, wgpu::BufferUsages::STORAGE, size);
+        Self {
+            frame: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("glint lit frame"),
+                size: std::mem::size_of::<FrameUniforms>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            directional: storage("glint directional lights", 32),
+            points: storage("glint point lights", 32 * 64),
+            objects: storage("glint objects", 128 * 64),
+            bind_group: None,
+            material_generation: u64::MAX,
+        }
+    }
+
+    /// Writes this frame's uniforms for `camera`: per-frame work writes buffers and nothing else
+    /// (the bind group is rebuilt only when a buffer had to grow).
+    pub fn write(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        lit: &LitPass,
+        materials: &MaterialTable,
+        scene: &RenderScene,
+        camera: &CameraView,
+        draws: &[&DrawItem],
+        material_indices: &[u32],
+    ) {
+        let origin = camera.position;
+        let to_relative = DMat4::from_translation(-origin);
+        let uniforms = FrameUniforms {
+            view_proj: camera.relative_view_projection().as_mat4(),
+            ambient: scene.ambient.extend(0.0),
+            counts: [
+                scene.directional_lights.len() as u32,
+                scene.point_lights.len() as u32,
+                0,
+                0,
+            ],
+        };
+        queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
+
+        let mut directional: Vec<GpuDirectionalLight> = scene
+            .directional_lights
+            .iter()
+            .map(|l| GpuDirectionalLight {
+                to_light: (-l.direction.normalize()).extend(0.0),
+                radiance: (l.color * l.intensity).extend(0.0),
+            })
+            .collect();
+        let mut points: Vec<GpuPointLight> = scene
+            .point_lights
+            .iter()
+            .map(|p| GpuPointLight {
+                position_range: (p.position - origin).as_vec3().extend(p.light.range),
+                radiance: (p.light.color * p.light.intensity).extend(0.0),
+            })
+            .collect();
+        let objects: Vec<GpuObject> = draws
+            .iter()
+            .zip(material_indices)
+            .map(|(d, &material)| {
+                let model = to_relative * d.model;
+                let n = normal_matrix(&model).as_mat3();
+                GpuObject {
+                    model: model.as_mat4(),
+                    normal: [n.x_axis.extend(0.0), n.y_axis.extend(0.0), n.z_axis.extend(0.0)],
+                    material: [material, 0, 0, 0],
+                }
+            })
+            .collect();
+        // Storage bindings may not be empty; a zero count in the uniforms keeps the padding unread.
+        if directional.is_empty() {
+            directional.push(GpuDirectionalLight::zeroed());
+        }
+        if points.is_empty() {
+            points.push(GpuPointLight::zeroed());
+        }
+        let mut rebind = self.bind_group.is_none() || self.material_generation != materials.generation;
+        rebind |= self.directional.write(device, queue, &directional);
+        rebind |= self.points.write(device, queue, &points);
+        if !objects.is_empty() {
+            rebind |= self.objects.write(device, queue, &objects);
+        }
+        if rebind {
+            self.material_generation = materials.generation;
+            self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("glint lit"),
+                layout: &lit.layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: self.frame.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: self.directional.buffer().as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: self.points.buffer().as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: self.objects.buffer().as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 4,
+                        resource: materials.buffer.buffer().as_entire_binding(),
+                    },
+                ],
+            }));
+        }
+    }
+
+    /// Records the lit pass.
+    #[allow(clippy::too_many_arguments)]
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        lit: &LitPass,
+        meshes: &HashMap<u64, GpuMesh>,
+        batches: &[DrawBatch],
+        color: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+        clear: DVec3,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("glint lit"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: color,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: clear.x,
+                        g: clear.y,
+                        b: clear.z,
+                        a: 1.0,
+                    }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        let Some(bind_group) = &self.bind_group else {
+            return;
+        };
+        pass.set_bind_group(0, bind_group, &[]);
+        let mut current: Option<LitVariant> = None;
+        for batch in batches {
+            let Some(mesh) = meshes.get(&batch.mesh) else {
+                continue; // Rejected at upload (logged there).
+            };
+            if current != Some(batch.variant) {
+                let Some(pipeline) = lit.pipelines.get(&batch.variant) else {
+                    continue;
+                };
+                pass.set_pipeline(pipeline);
+                current = Some(batch.variant);
+            }
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(
+                0..mesh.index_count,
+                0,
+                batch.first_object..batch.first_object + batch.count,
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normal_matrix_handles_scale_mirror_and_singularity() {
+        let n = |m: DMat4, v: DVec3| (normal_matrix(&m) * v).normalize();
+        // Non-uniform scale: a 45° face normal tilts towards the squashed axis.
+        let squash = DMat4::from_scale(DVec3::new(1.0, 0.5, 1.0));
+        let got = n(squash, DVec3::new(1.0, 1.0, 0.0).normalize());
+        let want = DVec3::new(0.5, 1.0, 0.0).normalize();
+        assert!((got - want).length() < 1e-12, "{got:?}");
+        // Mirroring X keeps the +X face's normal pointing out (to -X after the mirror).
+        let mirror = DMat4::from_scale(DVec3::new(-1.0, 1.0, 1.0));
+        assert!((n(mirror, DVec3::X) - DVec3::NEG_X).length() < 1e-12);
+        assert!((n(mirror, DVec3::Y) - DVec3::Y).length() < 1e-12);
+        // A zero scale on Y: the top face still has normal +Y, finite.
+        let flat = DMat4::from_scale(DVec3::new(2.0, 0.0, 3.0));
+        assert!((n(flat, DVec3::Y) - DVec3::Y).length() < 1e-12);
+        // Tiny uniform scale does not underflow.
+        let tiny = normal_matrix(&DMat4::from_scale(DVec3::splat(1e-30)));
+        assert!((tiny * DVec3::Z - DVec3::Z).length() < 1e-12);
+    }
+}

@@ -1,0 +1,97 @@
+//! Meshes on the GPU, uploaded once per [`Mesh`] and freed when no draw item uses them.
+
+use std::collections::{HashMap, HashSet};
+
+use bytemuck::{Pod, Zeroable};
+use glint_scene::{Mesh, RenderScene};
+use wgpu::util::DeviceExt;
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct Vertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+    uv: [f32; 2],
+    tangent: [f32; 4],
+}
+
+pub const VERTEX_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: std::mem::size_of::<Vertex>() as u64,
+    step_mode: wgpu::VertexStepMode::Vertex,
+    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4],
+};
+
+pub struct GpuMesh {
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub index_count: u32,
+}
+
+/// GPU copies of meshes keyed by [`Mesh::id`].
+#[derive(Default)]
+pub struct MeshCache {
+    pub(crate) meshes: HashMap<u64, GpuMesh>,
+    rejected: HashSet<u64>,
+}
+
+impl MeshCache {
+    /// Uploads meshes the scene uses for the first time and frees those it no longer uses.
+    pub fn sync(&mut self, device: &wgpu::Device, scene: &RenderScene) {
+        let used: HashSet<u64> = scene.draws.iter().map(|d| d.mesh.id()).collect();
+        self.meshes.retain(|id, _| used.contains(id));
+        self.rejected.retain(|id| used.contains(id));
+        for draw in &scene.draws {
+            let id = draw.mesh.id();
+            if self.meshes.contains_key(&id) || self.rejected.contains(&id) {
+                continue;
+            }
+            match upload(device, &draw.mesh) {
+                Ok(Some(gpu)) => {
+                    self.meshes.insert(id, gpu);
+                }
+                Ok(None) => {
+                    self.rejected.insert(id);
+                }
+                Err(e) => {
+                    log::warn!("glint: mesh {id} (entity {:?}) is skipped: {e}", draw.entity);
+                    self.rejected.insert(id);
+                }
+            }
+        }
+    }
+
+    /// Number of meshes resident on the GPU.
+    pub fn len(&self) -> usize {
+        self.meshes.len()
+    }
+}
+
+fn upload(device: &wgpu::Device, mesh: &Mesh) -> Result<Option<GpuMesh>, glint_scene::MeshError> {
+    let data = mesh.data();
+    data.validate()?;
+    if data.indices.is_empty() {
+        return Ok(None);
+    }
+    let vertices: Vec<Vertex> = (0..data.vertex_count())
+        .map(|i| Vertex {
+            position: data.positions[i].into(),
+            normal: data.normals[i].into(),
+            uv: data.uvs[i].into(),
+            tangent: data.tangents[i].into(),
+        })
+        .collect();
+    let label = format!("glint mesh {}", mesh.id());
+    Ok(Some(GpuMesh {
+        vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&label),
+            contents: bytemuck::cast_slice(&vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&label),
+            contents: bytemuck::cast_slice(&data.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+        index_count: data.indices.len() as u32,
+    }))
+}

@@ -1,0 +1,201 @@
+//! The frame plan: which targets and passes one camera's frame needs, derived from the scene.
+//!
+//! A plan is plain data. The renderer builds it only when its [`PlanKey`] changes and allocates
+//! exactly the targets it lists; tests assert it and it prints as a table.
+
+use std::collections::BTreeSet;
+use std::fmt;
+
+use glam::UVec2;
+use glint_scene::{CameraView, DrawItem, RenderScene};
+
+use crate::lit::LitVariant;
+
+/// Formats of the scene targets.
+pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// What a target holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TargetRole {
+    /// Linear HDR colour written by the lit pass.
+    SceneColor,
+    /// Reverse-Z depth written by the lit pass.
+    SceneDepth,
+    /// The camera's final 8-bit sRGB image.
+    Output,
+}
+
+/// One texture the frame allocates.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TargetDesc {
+    pub role: TargetRole,
+    pub name: &'static str,
+    pub format: wgpu::TextureFormat,
+    pub size: UVec2,
+}
+
+impl TargetDesc {
+    pub fn bytes(&self) -> u64 {
+        let texel = self.format.block_copy_size(None).unwrap_or(4) as u64;
+        self.size.x as u64 * self.size.y as u64 * texel
+    }
+}
+
+/// What a pass does.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PassKind {
+    /// Draws the lit geometry with the listed shader variants.
+    Lit { variants: Vec<LitVariant> },
+    /// Maps HDR to the 8-bit output: exposure, then clamp to [0, 1] (tonemapping arrives with
+    /// the post-process stack), then sRGB encoding by the target format.
+    Output,
+}
+
+/// One pass of the frame, in order; `reads` and `writes` index [`FramePlan::targets`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PassDesc {
+    pub name: &'static str,
+    pub kind: PassKind,
+    pub reads: Vec<usize>,
+    pub writes: Vec<usize>,
+}
+
+/// Everything the plan depends on. The renderer rebuilds the plan only when this changes.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct PlanKey {
+    pub size: UVec2,
+    pub lit_variants: BTreeSet<LitVariant>,
+}
+
+impl PlanKey {
+    pub fn of(camera: &CameraView, scene: &RenderScene) -> Self {
+        Self {
+            size: camera.camera.size,
+            lit_variants: scene.draws.iter().map(LitVariant::of).collect(),
+        }
+    }
+}
+
+/// The passes and targets of one camera's frame.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FramePlan {
+    pub key: PlanKey,
+    pub targets: Vec<TargetDesc>,
+    pub passes: Vec<PassDesc>,
+}
+
+impl FramePlan {
+    pub fn for_camera(camera: &CameraView, scene: &RenderScene) -> Self {
+        Self::build(PlanKey::of(camera, scene))
+    }
+
+    pub fn build(key: PlanKey) -> Self {
+        let size = key.size;
+        let target = |role, name, format| TargetDesc {
+            role,
+            name,
+            format,
+            size,
+        };
+        let targets = vec![
+            target(TargetRole::SceneColor, "scene colour", HDR_FORMAT),
+            target(TargetRole::SceneDepth, "scene depth", DEPTH_FORMAT),
+            target(TargetRole::Output, "output", OUTPUT_FORMAT),
+        ];
+        let passes = vec![
+            PassDesc {
+                name: "lit",
+                kind: PassKind::Lit {
+                    variants: key.lit_variants.iter().copied().collect(),
+                },
+                reads: vec![],
+                writes: vec![0, 1],
+            },
+            PassDesc {
+                name: "output",
+                kind: PassKind::Output,
+                reads: vec![0],
+                writes: vec![2],
+            },
+        ];
+        Self {
+            key,
+            targets,
+            passes,
+        }
+    }
+
+    pub fn size(&self) -> UVec2 {
+        self.key.size
+    }
+
+    pub fn target(&self, role: TargetRole) -> Option<&TargetDesc> {
+        self.targets.iter().find(|t| t.role == role)
+    }
+
+    pub fn total_bytes(&self) -> u64 {
+        self.targets.iter().map(TargetDesc::bytes).sum()
+    }
+
+    /// The lit-pass variant a draw uses (re-exported for tests and the inspector).
+    pub fn variant_of(draw: &DrawItem) -> LitVariant {
+        LitVariant::of(draw)
+    }
+}
+
+fn kib(bytes: u64) -> String {
+    format!("{:.1} KiB", bytes as f64 / 1024.0)
+}
+
+impl fmt::Display for FramePlan {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let size = self.size();
+        writeln!(
+            f,
+            "FramePlan {}×{}: {} passes, {} targets, {}",
+            size.x,
+            size.y,
+            self.passes.len(),
+            self.targets.len(),
+            kib(self.total_bytes())
+        )?;
+        writeln!(f, "  {:<3} {:<14} {:<16} {:>11} {:>12}", "#", "target", "format", "size", "bytes")?;
+        for (i, t) in self.targets.iter().enumerate() {
+            writeln!(
+                f,
+                "  {:<3} {:<14} {:<16} {:>11} {:>12}",
+                i,
+                t.name,
+                format!("{:?}", t.format),
+                format!("{}×{}", t.size.x, t.size.y),
+                kib(t.bytes())
+            )?;
+        }
+        writeln!(f, "  {:<3} {:<14} {:<22} {:<22} detail", "#", "pass", "reads", "writes")?;
+        let names = |ids: &[usize]| {
+            let v: Vec<_> = ids.iter().map(|&i| self.targets[i].name).collect();
+            if v.is_empty() { "-".to_string() } else { v.join(", ") }
+        };
+        for (i, p) in self.passes.iter().enumerate() {
+            let detail = match &p.kind {
+                PassKind::Lit { variants } => {
+                    let v: Vec<_> = variants.iter().map(|v| v.to_string()).collect();
+                    format!("variants: {}", if v.is_empty() { "none".into() } else { v.join(", ") })
+                }
+                PassKind::Output => "exposure, clamp, sRGB".to_string(),
+            };
+            writeln!(
+                f,
+                "  {:<3} {:<14} {:<22} {:<22} {}",
+                i,
+                p.name,
+                names(&p.reads),
+                names(&p.writes),
+                detail
+            )?;
+        }
+        Ok(())
+    }
+}

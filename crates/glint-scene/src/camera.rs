@@ -1,0 +1,65 @@
+use glam::{DMat4, UVec2, Vec3};
+
+use crate::post::PostStack;
+
+/// Size in pixels of the image a camera renders.
+pub type Viewport = UVec2;
+
+/// A perspective camera at its entity's `Transform`, looking along its local -Z.
+///
+/// Each camera renders into its own output target of `size` pixels, then runs its `post` stack.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Camera {
+    /// Vertical field of view in radians.
+    pub fov_y: f32,
+    pub near: f32,
+    pub far: f32,
+    /// Linear RGB the HDR target is cleared to.
+    pub clear_color: Vec3,
+    /// Exposure in stops: the HDR image is scaled by 2^exposure before output.
+    pub exposure: f32,
+    /// Output size in pixels.
+    pub size: Viewport,
+    /// Cameras render in ascending `order`.
+    pub order: i32,
+    /// The post-process stack, applied in order after the lit pass.
+    pub post: PostStack,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Self {
+            fov_y: 60f32.to_radians(),
+            near: 0.1,
+            far: 1000.0,
+            clear_color: Vec3::new(0.02, 0.02, 0.03),
+            exposure: 0.0,
+            size: UVec2::new(256, 256),
+            order: 0,
+            post: PostStack::default(),
+        }
+    }
+}
+
+impl Camera {
+    pub fn with_size(mut self, width: u32, height: u32) -> Self {
+        self.size = UVec2::new(width, height);
+        self
+    }
+
+    pub fn aspect(&self) -> f64 {
+        self.size.x.max(1) as f64 / self.size.y.max(1) as f64
+    }
+
+    /// Reverse-Z perspective projection (near → depth 1, far → depth 0), built in f64.
+    ///
+    /// Reverse-Z with a float depth buffer keeps precision nearly uniform in log-depth, so near
+    /// 1e-4 with far 1e6 still resolves. Degenerate values are clamped to a usable range rather
+    /// than producing an Inf/NaN matrix.
+    pub fn projection(&self) -> DMat4 {
+        let fov = (self.fov_y as f64).clamp(1e-4, std::f64::consts::PI - 1e-4);
+        let near = (self.near as f64).max(1e-7);
+        let far = (self.far as f64).max(near * (1.0 + 1e-6));
+        DMat4::perspective_rh(fov, self.aspect(), far, near)
+    }
+}

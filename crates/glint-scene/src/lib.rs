@@ -1,0 +1,28 @@
+//! Glint's scene model: plain hecs components, fixed-step [`Time`], systems as plain functions
+//! over a `&mut World`, and the per-frame [`RenderScene`] snapshot that the renderer and the CPU
+//! ground truth both consume. Nothing here knows about the GPU.
+
+pub mod camera;
+pub mod image;
+pub mod light;
+pub mod material;
+pub mod mesh;
+pub mod post;
+pub mod snapshot;
+pub mod systems;
+pub mod time;
+pub mod transform;
+
+pub use camera::{Camera, Viewport};
+pub use image::HdrImage;
+pub use light::{AmbientLight, DirectionalLight, PointLight};
+pub use material::{Material, Texture, TextureData};
+pub use mesh::{Mesh, MeshData, MeshError};
+pub use post::{PostEffect, PostStack};
+pub use snapshot::{CameraView, DrawItem, PointLightItem, RenderScene, Skipped, extract};
+pub use systems::{Orbit, Spin, animate, step, sync_previous_transforms};
+pub use time::Time;
+pub use transform::{PreviousTransform, Teleported, Transform};
+
+pub use glam;
+pub use hecs;

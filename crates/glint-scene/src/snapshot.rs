@@ -1,0 +1,289 @@
+//! `extract`: the world → [`RenderScene`] step. The snapshot is plain data; the renderer and the
+//! CPU ground truth both consume it and never query the world themselves.
+
+use glam::{DMat4, DQuat, DVec3, Vec3};
+use hecs::{Entity, World};
+
+use crate::camera::Camera;
+use crate::light::{AmbientLight, DirectionalLight, PointLight};
+use crate::material::Material;
+use crate::mesh::Mesh;
+use crate::time::Time;
+use crate::transform::{PreviousTransform, Teleported, Transform};
+
+/// One mesh to draw with its material and its world matrices (this frame and last).
+#[derive(Clone, Debug)]
+pub struct DrawItem {
+    pub entity: Entity,
+    pub mesh: Mesh,
+    pub material: Material,
+    pub model: DMat4,
+    pub prev_model: DMat4,
+}
+
+/// A point light with its world position.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLightItem {
+    pub entity: Entity,
+    pub position: DVec3,
+    pub light: PointLight,
+}
+
+/// A camera with its rigid world placement (scale is ignored), this frame and last.
+#[derive(Clone, Debug)]
+pub struct CameraView {
+    pub entity: Entity,
+    pub camera: Camera,
+    pub position: DVec3,
+    pub rotation: DQuat,
+    pub prev_position: DVec3,
+    pub prev_rotation: DQuat,
+}
+
+impl CameraView {
+    /// World → view matrix.
+    pub fn view(&self) -> DMat4 {
+        DMat4::from_rotation_translation(self.rotation, self.position).inverse()
+    }
+
+    /// World → clip, reverse-Z.
+    pub fn view_projection(&self) -> DMat4 {
+        self.camera.projection() * self.view()
+    }
+
+    /// Camera-relative world → clip: the view's rotation only. The GPU works in world space
+    /// shifted so the camera sits at the origin, which keeps f32 precise at huge coordinates.
+    pub fn relative_view_projection(&self) -> DMat4 {
+        self.camera.projection() * DMat4::from_quat(self.rotation.inverse())
+    }
+
+    /// Last frame's camera-relative view-projection, relative to *this* frame's camera position,
+    /// so previous clip positions of camera-relative vertices stay consistent.
+    pub fn prev_relative_view_projection(&self) -> DMat4 {
+        let shift = DMat4::from_translation(self.position - self.prev_position);
+        self.camera.projection() * DMat4::from_quat(self.prev_rotation.inverse()) * shift
+    }
+
+    /// World-space ray through pixel `(x, y)` (fractional; 0.5 is a pixel centre), top-left origin.
+    pub fn ray(&self, x: f64, y: f64) -> (DVec3, DVec3) {
+        let size = self.camera.size.as_dvec2().max(glam::DVec2::ONE);
+        let ndc_x = 2.0 * x / size.x - 1.0;
+        let ndc_y = 1.0 - 2.0 * y / size.y;
+        let tan = (self.camera.fov_y as f64 * 0.5).tan();
+        let dir_view = DVec3::new(ndc_x * tan * self.camera.aspect(), ndc_y * tan, -1.0);
+        (self.position, (self.rotation * dir_view).normalize())
+    }
+}
+
+/// Why `extract` left an entity out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Skipped {
+    pub entity: Entity,
+    pub reason: &'static str,
+}
+
+/// Everything one frame renders, as plain data.
+#[derive(Clone, Debug, Default)]
+pub struct RenderScene {
+    pub time: Time,
+    pub draws: Vec<DrawItem>,
+    pub directional_lights: Vec<DirectionalLight>,
+    pub point_lights: Vec<PointLightItem>,
+    /// Sum of all `AmbientLight`s (colour × intensity).
+    pub ambient: Vec3,
+    /// Cameras in ascending `order`.
+    pub cameras: Vec<CameraView>,
+    /// Entities left out of this frame, with the reason; the renderer logs each once.
+    pub skipped: Vec<Skipped>,
+}
+
+fn rigid(transform: &Transform) -> (DVec3, DQuat) {
+    (
+        transform.translation.as_dvec3(),
+        transform.rotation.as_dquat().normalize(),
+    )
+}
+
+/// Takes the per-frame snapshot of `world` at `time`.
+pub fn extract(world: &World, time: &Time) -> RenderScene {
+    let mut scene = RenderScene {
+        time: *time,
+        ..RenderScene::default()
+    };
+
+    let mut draws = world.query::<(
+        Entity,
+        &Transform,
+        &Mesh,
+        &Material,
+        Option<&PreviousTransform>,
+        Option<&Teleported>,
+    )>();
+    for (entity, transform, mesh, material, prev, teleported) in draws.iter() {
+        if !transform.is_finite() {
+            scene.skipped.push(Skipped {
+                entity,
+                reason: "non-finite transform",
+            });
+            continue;
+        }
+        let model = transform.matrix_f64();
+        let prev_model = match (prev, teleported) {
+            (Some(prev), None) if prev.0.is_finite() => prev.0.as_dmat4(),
+            _ => model,
+        };
+        scene.draws.push(DrawItem {
+            entity,
+            mesh: mesh.clone(),
+            material: material.clone(),
+            model,
+            prev_model,
+        });
+    }
+
+    for (entity, light) in world.query::<(Entity, &DirectionalLight)>().iter() {
+        let ok = light.direction.is_finite()
+            && light.direction.length_squared() > 0.0
+            && light.color.is_finite()
+            && light.intensity.is_finite();
+        if ok {
+            scene.directional_lights.push(*light);
+        } else {
+            scene.skipped.push(Skipped {
+                entity,
+                reason: "directional light with a zero or non-finite direction, colour or intensity",
+            });
+        }
+    }
+
+    for (entity, light, transform) in world.query::<(Entity, &PointLight, &Transform)>().iter() {
+        let ok = transform.translation.is_finite()
+            && light.color.is_finite()
+            && light.intensity.is_finite()
+            && !light.range.is_nan()
+            && light.range > 0.0;
+        if ok {
+            scene.point_lights.push(PointLightItem {
+                entity,
+                position: transform.translation.as_dvec3(),
+                light: *light,
+            });
+        } else {
+            scene.skipped.push(Skipped {
+                entity,
+                reason: "point light with a non-finite position, colour or intensity, or a range ≤ 0",
+            });
+        }
+    }
+
+    for ambient in world.query::<&AmbientLight>().iter() {
+        if (ambient.color * ambient.intensity).is_finite() {
+            scene.ambient += ambient.color * ambient.intensity;
+        }
+    }
+
+    let mut cameras = world.query::<(
+        Entity,
+        &Camera,
+        &Transform,
+        Option<&PreviousTransform>,
+        Option<&Teleported>,
+    )>();
+    for (entity, camera, transform, prev, teleported) in cameras.iter() {
+        if !transform.is_finite() || transform.rotation.length_squared() < 1e-12 {
+            scene.skipped.push(Skipped {
+                entity,
+                reason: "camera with a non-finite transform",
+            });
+            continue;
+        }
+        let (position, rotation) = rigid(transform);
+        let (prev_position, prev_rotation) = match (prev, teleported) {
+            (Some(prev), None) if prev.0.is_finite() => {
+                let (_, r, t) = prev.0.to_scale_rotation_translation();
+                (t.as_dvec3(), r.as_dquat().normalize())
+            }
+            _ => (position, rotation),
+        };
+        scene.cameras.push(CameraView {
+            entity,
+            camera: camera.clone(),
+            position,
+            rotation,
+            prev_position,
+            prev_rotation,
+        });
+    }
+    scene.cameras.sort_by_key(|c| (c.camera.order, c.entity.id()));
+    scene
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::MeshData;
+
+    #[test]
+    fn extract_snapshots_and_skips_bad_entities() {
+        let mut world = World::new();
+        let mesh = Mesh::new(MeshData::cube());
+        let good = world.spawn((Transform::default(), mesh.clone(), Material::default()));
+        let bad = world.spawn((
+            Transform::from_translation(Vec3::new(f32::NAN, 0.0, 0.0)),
+            mesh,
+            Material::default(),
+        ));
+        world.spawn((DirectionalLight::default(),));
+        world.spawn((
+            DirectionalLight {
+                direction: Vec3::ZERO,
+                ..Default::default()
+            },
+        ));
+        world.spawn((PointLight::default(), Transform::from_translation(Vec3::Y)));
+        world.spawn((AmbientLight::default(),));
+        world.spawn((AmbientLight::default(),));
+        world.spawn((
+            Camera {
+                order: 1,
+                ..Default::default()
+            },
+            Transform::looking_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y),
+        ));
+        world.spawn((Camera::default(), Transform::default()));
+
+        let scene = extract(&world, &Time::default());
+        assert_eq!(scene.draws.len(), 1);
+        assert_eq!(scene.draws[0].entity, good);
+        assert_eq!(scene.draws[0].prev_model, scene.draws[0].model);
+        assert!(scene.skipped.iter().any(|s| s.entity == bad));
+        assert_eq!(scene.directional_lights.len(), 1);
+        assert_eq!(scene.point_lights.len(), 1);
+        assert_eq!(scene.ambient, Vec3::splat(2.0));
+        assert_eq!(scene.cameras.len(), 2);
+        assert_eq!(scene.cameras[0].camera.order, 0);
+        assert_eq!(scene.skipped.len(), 2);
+    }
+
+    #[test]
+    fn camera_ray_through_centre_looks_forward() {
+        let view = CameraView {
+            entity: World::new().spawn(()),
+            camera: Camera::default().with_size(100, 50),
+            position: DVec3::new(1.0, 2.0, 3.0),
+            rotation: DQuat::IDENTITY,
+            prev_position: DVec3::ZERO,
+            prev_rotation: DQuat::IDENTITY,
+        };
+        let (o, d) = view.ray(50.0, 25.0);
+        assert_eq!(o, view.position);
+        assert!((d - DVec3::NEG_Z).length() < 1e-12);
+        // The ray through a pixel projects back to that pixel.
+        let (_, d) = view.ray(10.0, 40.0);
+        let clip = view.view_projection() * (view.position + d * 7.0).extend(1.0);
+        let ndc = clip.truncate() / clip.w;
+        let px = ((ndc.x + 1.0) * 50.0, (1.0 - ndc.y) * 25.0);
+        assert!((px.0 - 10.0).abs() < 1e-9 && (px.1 - 40.0).abs() < 1e-9);
+        assert!(ndc.z > 0.0 && ndc.z < 1.0);
+    }
+}
