@@ -47,13 +47,20 @@ fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
                 .iter()
                 .map(|p| d.model.transform_point3(p.as_dvec3()))
                 .collect();
-            let normals = data.normals.iter().map(|n| normal_matrix * n.as_dvec3()).collect();
+            let normals = data
+                .normals
+                .iter()
+                .map(|n| normal_matrix * n.as_dvec3())
+                .collect();
             let (lo, hi) = positions.iter().fold(
                 (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN)),
                 |(lo, hi), &p| (lo.min(p), hi.max(p)),
             );
             let centre = (lo + hi) * 0.5;
-            let radius = positions.iter().map(|p| (*p - centre).length()).fold(0.0, f64::max);
+            let radius = positions
+                .iter()
+                .map(|p| (*p - centre).length())
+                .fold(0.0, f64::max);
             WorldMesh {
                 positions,
                 normals,
@@ -103,7 +110,13 @@ fn cast(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3) -> Option
             let mirrored = scene.draws[i].model.determinant() < 0.0;
             // A mirrored model's triangles wind the other way; the GPU flips its front face.
             let (b, c) = if mirrored { (ic, ib) } else { (ib, ic) };
-            let Some((t, u, v)) = intersect(o, d, mesh.positions[ia], mesh.positions[b], mesh.positions[c]) else {
+            let Some((t, u, v)) = intersect(
+                o,
+                d,
+                mesh.positions[ia],
+                mesh.positions[b],
+                mesh.positions[c],
+            ) else {
                 continue;
             };
             if best.is_some_and(|h| h.t <= t) {

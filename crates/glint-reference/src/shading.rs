@@ -23,12 +23,16 @@ fn safe_pow(x: f64, s: f64) -> f64 {
 
 fn blinn_phong(n: DVec3, v: DVec3, l: DVec3, radiance: DVec3, m: &Material) -> DVec3 {
     let albedo = m.base_color.as_dvec3().max(DVec3::ZERO);
-    let specular_color = (m.specular_color.as_dvec3() * m.specular_strength as f64).max(DVec3::ZERO);
+    let specular_color =
+        (m.specular_color.as_dvec3() * m.specular_strength as f64).max(DVec3::ZERO);
     let ambient = (m.ambient as f64).max(0.0);
     let n_dot_l = n.dot(l).max(0.0);
     let half_sum = l + v;
     let specular = if n_dot_l > 0.0 && half_sum.length_squared() > 1e-12 {
-        safe_pow(n.dot(half_sum.normalize()).clamp(0.0, 1.0), (m.shininess as f64).max(0.0))
+        safe_pow(
+            n.dot(half_sum.normalize()).clamp(0.0, 1.0),
+            (m.shininess as f64).max(0.0),
+        )
     } else {
         0.0
     };
@@ -54,7 +58,9 @@ pub fn shade(scene: &RenderScene, p: &SurfacePoint, eye: DVec3) -> DVec3 {
         DVec3::Z
     };
     let n = p.normal.try_normalize().unwrap_or(v);
-    let mut color = scene.ambient.as_dvec3() * (m.ambient as f64).max(0.0) * m.base_color.as_dvec3().max(DVec3::ZERO);
+    let mut color = scene.ambient.as_dvec3()
+        * (m.ambient as f64).max(0.0)
+        * m.base_color.as_dvec3().max(DVec3::ZERO);
     for light in &scene.directional_lights {
         let l = -light.direction.as_dvec3().normalize();
         let radiance = light.color.as_dvec3() * light.intensity as f64;
@@ -68,7 +74,9 @@ pub fn shade(scene: &RenderScene, p: &SurfacePoint, eye: DVec3) -> DVec3 {
             continue;
         }
         let l = to_light.try_normalize().unwrap_or(n);
-        let radiance = item.light.color.as_dvec3() * item.light.intensity as f64 * point_attenuation(d2, range);
+        let radiance = item.light.color.as_dvec3()
+            * item.light.intensity as f64
+            * point_attenuation(d2, range);
         color += blinn_phong(n, v, l, radiance, m);
     }
     color.clamp(DVec3::ZERO, DVec3::splat(65504.0))

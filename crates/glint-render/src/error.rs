@@ -18,10 +18,14 @@ pub enum RenderError {
     },
     #[error("camera output size {width}×{height} is empty: both sides must be at least 1 pixel")]
     ZeroSize { width: u32, height: u32 },
-    #[error("camera output size {width}×{height} exceeds the device limit of {limit} pixels a side")]
+    #[error(
+        "camera output size {width}×{height} exceeds the device limit of {limit} pixels a side"
+    )]
     TooLarge { width: u32, height: u32, limit: u32 },
     #[error("no camera {0:?} was rendered in the last frame")]
     UnknownCamera(hecs::Entity),
+    #[error("the scene has no camera to render")]
+    NoCamera,
     #[error("reading back from the GPU failed: {0}")]
     Readback(String),
 }

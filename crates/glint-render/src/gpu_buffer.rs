@@ -11,7 +11,12 @@ pub struct GrowableBuffer {
 }
 
 impl GrowableBuffer {
-    pub fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages, min_bytes: u64) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        label: &'static str,
+        usage: wgpu::BufferUsages,
+        min_bytes: u64,
+    ) -> Self {
         let capacity_bytes = min_bytes.max(16).next_power_of_two();
         let usage = usage | wgpu::BufferUsages::COPY_DST;
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -34,7 +39,12 @@ impl GrowableBuffer {
 
     /// Writes `data`, reallocating when it does not fit. Returns true when the buffer changed
     /// identity (bind groups that hold it must be rebuilt).
-    pub fn write<T: Pod>(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &[T]) -> bool {
+    pub fn write<T: Pod>(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        data: &[T],
+    ) -> bool {
         let bytes: &[u8] = bytemuck::cast_slice(data);
         let grew = bytes.len() as u64 > self.capacity_bytes;
         if grew {

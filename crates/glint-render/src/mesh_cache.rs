@@ -53,7 +53,10 @@ impl MeshCache {
                     self.rejected.insert(id);
                 }
                 Err(e) => {
-                    log::warn!("glint: mesh {id} (entity {:?}) is skipped: {e}", draw.entity);
+                    log::warn!(
+                        "glint: mesh {id} (entity {:?}) is skipped: {e}",
+                        draw.entity
+                    );
                     self.rejected.insert(id);
                 }
             }

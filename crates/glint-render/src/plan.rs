@@ -161,7 +161,11 @@ impl fmt::Display for FramePlan {
             self.targets.len(),
             kib(self.total_bytes())
         )?;
-        writeln!(f, "  {:<3} {:<14} {:<16} {:>11} {:>12}", "#", "target", "format", "size", "bytes")?;
+        writeln!(
+            f,
+            "  {:<3} {:<14} {:<16} {:>11} {:>12}",
+            "#", "target", "format", "size", "bytes"
+        )?;
         for (i, t) in self.targets.iter().enumerate() {
             writeln!(
                 f,
@@ -173,22 +177,37 @@ impl fmt::Display for FramePlan {
                 kib(t.bytes())
             )?;
         }
-        writeln!(f, "  {:<3} {:<14} {:<22} {:<22} detail", "#", "pass", "reads", "writes")?;
+        writeln!(
+            f,
+            "  {:<3} {:<14} {:<28} {:<28} detail",
+            "#", "pass", "reads", "writes"
+        )?;
         let names = |ids: &[usize]| {
             let v: Vec<_> = ids.iter().map(|&i| self.targets[i].name).collect();
-            if v.is_empty() { "-".to_string() } else { v.join(", ") }
+            if v.is_empty() {
+                "-".to_string()
+            } else {
+                v.join(", ")
+            }
         };
         for (i, p) in self.passes.iter().enumerate() {
             let detail = match &p.kind {
                 PassKind::Lit { variants } => {
                     let v: Vec<_> = variants.iter().map(|v| v.to_string()).collect();
-                    format!("variants: {}", if v.is_empty() { "none".into() } else { v.join(", ") })
+                    format!(
+                        "variants: {}",
+                        if v.is_empty() {
+                            "none".into()
+                        } else {
+                            v.join(", ")
+                        }
+                    )
                 }
                 PassKind::Output => "exposure, clamp, sRGB".to_string(),
             };
             writeln!(
                 f,
-                "  {:<3} {:<14} {:<22} {:<22} {}",
+                "  {:<3} {:<14} {:<28} {:<28} {}",
                 i,
                 p.name,
                 names(&p.reads),

@@ -3,7 +3,11 @@
 use crate::error::RenderError;
 
 /// Maps `buffer` for reading after all submitted work, and copies out its first `len` bytes.
-pub fn map_read(device: &wgpu::Device, buffer: &wgpu::Buffer, len: u64) -> Result<Vec<u8>, RenderError> {
+pub fn map_read(
+    device: &wgpu::Device,
+    buffer: &wgpu::Buffer,
+    len: u64,
+) -> Result<Vec<u8>, RenderError> {
     let (tx, rx) = std::sync::mpsc::channel();
     buffer.map_async(wgpu::MapMode::Read, 0..len, move |r| {
         let _ = tx.send(r);
@@ -36,7 +40,8 @@ pub fn read_texture(
         .block_copy_size(None)
         .ok_or_else(|| RenderError::Readback(format!("{:?} cannot be copied", texture.format())))?;
     let row = width * texel;
-    let padded_row = row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded_row =
+        row.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let size = padded_row as u64 * height as u64;
     let buffer = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("glint readback"),

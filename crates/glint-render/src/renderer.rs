@@ -9,7 +9,7 @@ use hecs::Entity;
 
 use crate::context::GpuContext;
 use crate::error::RenderError;
-use crate::lit::{LitBindings, LitPass, MaterialTable, batch_draws};
+use crate::lit::{DrawList, LitBindings, LitPass, MaterialTable};
 use crate::mesh_cache::MeshCache;
 use crate::output::{OutputBindings, OutputPass};
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
@@ -134,7 +134,8 @@ impl Renderer {
     /// Turns per-pass GPU timing on or off; returns whether it is on (the adapter may lack
     /// timestamp queries). With timing on, `render` waits for the GPU to fill [`Frame::timings`].
     pub fn set_gpu_timing(&mut self, on: bool) -> bool {
-        self.timer = (on && self.ctx.timestamps).then(|| GpuTimer::new(&self.ctx.device, &self.ctx.queue));
+        self.timer =
+            (on && self.ctx.timestamps).then(|| GpuTimer::new(&self.ctx.device, &self.ctx.queue));
         self.timer.is_some()
     }
 
@@ -173,15 +174,18 @@ impl Renderer {
         }
         for skipped in &scene.skipped {
             if self.warned.insert((skipped.entity, skipped.reason)) {
-                log::warn!("glint: entity {:?} is not rendered: {}", skipped.entity, skipped.reason);
+                log::warn!(
+                    "glint: entity {:?} is not rendered: {}",
+                    skipped.entity,
+                    skipped.reason
+                );
             }
         }
 
         let device = &self.ctx.device;
         let queue = &self.ctx.queue;
         self.meshes.sync(device, scene);
-        let (draws, batches) = batch_draws(scene);
-        let material_indices = self.materials.sync(device, queue, &draws);
+        let list = DrawList::new(scene, &mut self.materials, &self.ctx);
 
         // Cameras that left the scene free their targets.
         let live: HashSet<Entity> = scene.cameras.iter().map(|c| c.entity).collect();
@@ -196,7 +200,10 @@ impl Renderer {
         let mut frames = Vec::with_capacity(scene.cameras.len());
         for view in &scene.cameras {
             let key = PlanKey::of(view, scene);
-            let rebuild = self.cameras.get(&view.entity).is_none_or(|s| s.plan.key != key);
+            let rebuild = self
+                .cameras
+                .get(&view.entity)
+                .is_none_or(|s| s.plan.key != key);
             if rebuild {
                 let plan = Arc::new(FramePlan::build(key));
                 self.plans_built += 1;
@@ -216,7 +223,9 @@ impl Renderer {
                             .iter()
                             .map(|t| (t.role, create_target(device, t)))
                             .collect();
-                        let output = self.output.bind(device, &targets[&TargetRole::SceneColor].view);
+                        let output = self
+                            .output
+                            .bind(device, &targets[&TargetRole::SceneColor].view);
                         CameraState {
                             plan,
                             targets,
@@ -233,7 +242,7 @@ impl Renderer {
             let plan = state.plan.clone();
             state
                 .lit
-                .write(device, queue, &self.lit, &self.materials, scene, view, &draws, &material_indices);
+                .write(&self.ctx, &self.lit, &self.materials, scene, view, &list);
 
             for pass in &plan.passes {
                 let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
@@ -245,7 +254,7 @@ impl Renderer {
                             &mut encoder,
                             &self.lit,
                             &self.meshes.meshes,
-                            &batches,
+                            &list.batches,
                             &state.target(TargetRole::SceneColor).view,
                             &state.target(TargetRole::SceneDepth).view,
                             clear,
@@ -289,7 +298,9 @@ impl Renderer {
     }
 
     fn state(&self, camera: Entity) -> Result<&CameraState, RenderError> {
-        self.cameras.get(&camera).ok_or(RenderError::UnknownCamera(camera))
+        self.cameras
+            .get(&camera)
+            .ok_or(RenderError::UnknownCamera(camera))
     }
 
     /// The camera's final output texture (8-bit sRGB), e.g. to present or copy.

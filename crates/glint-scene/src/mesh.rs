@@ -76,7 +76,7 @@ impl MeshData {
                 });
             }
         }
-        if self.indices.len() % 3 != 0 {
+        if !self.indices.len().is_multiple_of(3) {
             return Err(MeshError::IndexCount(self.indices.len()));
         }
         if let Some(&index) = self.indices.iter().find(|&&i| i as usize >= vertices) {
@@ -189,8 +189,13 @@ impl MeshData {
     /// Appends a vertex whose tangent frame comes from the surface derivatives dP/du and dP/dv,
     /// with the MikkTSpace sign convention: w = sign(dot(cross(n, dP/du), dP/dv)).
     fn push_vertex(&mut self, position: Vec3, normal: Vec3, uv: Vec2, dp_du: Vec3, dp_dv: Vec3) {
-        let tangent = (dp_du - normal * normal.dot(dp_du)).normalize_or(normal.any_orthonormal_vector());
-        let w = if normal.cross(tangent).dot(dp_dv) < 0.0 { -1.0 } else { 1.0 };
+        let tangent =
+            (dp_du - normal * normal.dot(dp_du)).normalize_or(normal.any_orthonormal_vector());
+        let w = if normal.cross(tangent).dot(dp_dv) < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
         self.positions.push(position);
         self.normals.push(normal);
         self.uvs.push(uv);
@@ -255,7 +260,10 @@ mod tests {
                 let dpdu = (e1 * d2.y - e2 * d1.y) / det;
                 let dpdv = (e2 * d1.x - e1 * d2.x) / det;
                 let t = mesh.tangents[a];
-                assert!(dpdu.normalize().dot(t.truncate()) > 0.9, "tangent off dP/du");
+                assert!(
+                    dpdu.normalize().dot(t.truncate()) > 0.9,
+                    "tangent off dP/du"
+                );
                 let bitangent = mesh.normals[a].cross(t.truncate()) * t.w;
                 assert!(bitangent.dot(dpdv) > 0.0, "handedness wrong");
             }
@@ -305,7 +313,10 @@ mod tests {
         );
         let mut mesh = MeshData::cube();
         mesh.uvs.pop();
-        assert!(matches!(mesh.validate(), Err(MeshError::AttributeLength { .. })));
+        assert!(matches!(
+            mesh.validate(),
+            Err(MeshError::AttributeLength { .. })
+        ));
         let mut mesh = MeshData::cube();
         mesh.positions[3].x = f32::NAN;
         assert_eq!(mesh.validate(), Err(MeshError::NonFinitePosition(3)));

@@ -214,7 +214,9 @@ pub fn extract(world: &World, time: &Time) -> RenderScene {
             prev_rotation,
         });
     }
-    scene.cameras.sort_by_key(|c| (c.camera.order, c.entity.id()));
+    scene
+        .cameras
+        .sort_by_key(|c| (c.camera.order, c.entity.id()));
     scene
 }
 
@@ -234,12 +236,10 @@ mod tests {
             Material::default(),
         ));
         world.spawn((DirectionalLight::default(),));
-        world.spawn((
-            DirectionalLight {
-                direction: Vec3::ZERO,
-                ..Default::default()
-            },
-        ));
+        world.spawn((DirectionalLight {
+            direction: Vec3::ZERO,
+            ..Default::default()
+        },));
         world.spawn((PointLight::default(), Transform::from_translation(Vec3::Y)));
         world.spawn((AmbientLight::default(),));
         world.spawn((AmbientLight::default(),));

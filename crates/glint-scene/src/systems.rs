@@ -64,9 +64,12 @@ pub fn sync_previous_transforms(world: &mut World) {
         let _ = world.insert_one(entity, prev);
     }
     let mut teleported = Vec::new();
-    for (entity, transform, prev, _) in
-        world.query_mut::<(hecs::Entity, &Transform, &mut PreviousTransform, &Teleported)>()
-    {
+    for (entity, transform, prev, _) in world.query_mut::<(
+        hecs::Entity,
+        &Transform,
+        &mut PreviousTransform,
+        &Teleported,
+    )>() {
         prev.0 = transform.matrix();
         teleported.push(entity);
     }

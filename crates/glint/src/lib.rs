@@ -1,1 +1,26 @@
+//! Glint: a small ECS game engine. `use glint::prelude::*` brings in the scene model, the
+//! renderer and the headless runner.
+//!
+//! One frame: `World` → [`extract`](glint_scene::extract) → `RenderScene` → `FramePlan` per camera
+//! → passes → `Frame`. The CPU ground truth lives in [`reference`].
 
+pub mod headless;
+pub mod scenes;
+
+pub use glint_reference as reference;
+pub use glint_render as render;
+pub use glint_scene as scene;
+
+pub use headless::{Headless, parse_size};
+
+pub mod prelude {
+    pub use crate::headless::Headless;
+    pub use glam::{DVec3, Mat4, Quat, UVec2, Vec2, Vec3, Vec4};
+    pub use glint_render::{Frame, FramePlan, RenderError, Renderer};
+    pub use glint_scene::{
+        AmbientLight, Camera, DirectionalLight, HdrImage, Material, Mesh, MeshData, Orbit,
+        PointLight, PostStack, PreviousTransform, RenderScene, Spin, Teleported, Time, Transform,
+        animate, extract, step,
+    };
+    pub use hecs::{Entity, World};
+}

@@ -8,6 +8,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{DMat3, DMat4, DVec3, Mat4, Vec4};
 use glint_scene::{CameraView, DrawItem, Material, RenderScene};
 
+use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
 use crate::mesh_cache::{GpuMesh, VERTEX_LAYOUT};
 use crate::plan::{DEPTH_FORMAT, HDR_FORMAT};
@@ -127,7 +128,12 @@ impl MaterialTable {
     }
 
     /// Returns each draw's material index.
-    pub fn sync(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, draws: &[&DrawItem]) -> Vec<u32> {
+    pub fn sync(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        draws: &[&DrawItem],
+    ) -> Vec<u32> {
         let mut table: Vec<GpuMaterial> = Vec::new();
         let mut index: HashMap<[u32; 8], u32> = HashMap::new();
         let indices = draws
@@ -279,6 +285,26 @@ pub struct DrawBatch {
     pub count: u32,
 }
 
+/// The frame's draws in submission order, their batches and their material indices: computed
+/// once per frame and shared by every camera.
+pub struct DrawList<'a> {
+    pub draws: Vec<&'a DrawItem>,
+    pub batches: Vec<DrawBatch>,
+    pub material_indices: Vec<u32>,
+}
+
+impl<'a> DrawList<'a> {
+    pub fn new(scene: &'a RenderScene, materials: &mut MaterialTable, ctx: &GpuContext) -> Self {
+        let (draws, batches) = batch_draws(scene);
+        let material_indices = materials.sync(&ctx.device, &ctx.queue, &draws);
+        Self {
+            draws,
+            batches,
+            material_indices,
+        }
+    }
+}
+
 /// Orders draws for batching (by variant, then mesh) and groups equal neighbours.
 pub fn batch_draws(scene: &RenderScene) -> (Vec<&DrawItem>, Vec<DrawBatch>) {
     let mut draws: Vec<&DrawItem> = scene.draws.iter().collect();
@@ -311,7 +337,8 @@ pub struct LitBindings {
 
 impl LitBindings {
     pub fn new(device: &wgpu::Device) -> Self {
-        let storage = |label, size| GrowableBuffer::new(device, label, wgpu::BufferUsages::STORAGE, size);
+        let storage =
+            |label, size| GrowableBuffer::new(device, label, wgpu::BufferUsages::STORAGE, size);
         Self {
             frame: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("glint lit frame"),
@@ -331,15 +358,14 @@ impl LitBindings {
     /// (the bind group is rebuilt only when a buffer had to grow).
     pub fn write(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
+        ctx: &GpuContext,
         lit: &LitPass,
         materials: &MaterialTable,
         scene: &RenderScene,
         camera: &CameraView,
-        draws: &[&DrawItem],
-        material_indices: &[u32],
+        list: &DrawList,
     ) {
+        let (device, queue) = (&ctx.device, &ctx.queue);
         let origin = camera.position;
         let to_relative = DMat4::from_translation(-origin);
         let uniforms = FrameUniforms {
@@ -370,15 +396,20 @@ impl LitBindings {
                 radiance: (p.light.color * p.light.intensity).extend(0.0),
             })
             .collect();
-        let objects: Vec<GpuObject> = draws
+        let objects: Vec<GpuObject> = list
+            .draws
             .iter()
-            .zip(material_indices)
+            .zip(&list.material_indices)
             .map(|(d, &material)| {
                 let model = to_relative * d.model;
                 let n = normal_matrix(&model).as_mat3();
                 GpuObject {
                     model: model.as_mat4(),
-                    normal: [n.x_axis.extend(0.0), n.y_axis.extend(0.0), n.z_axis.extend(0.0)],
+                    normal: [
+                        n.x_axis.extend(0.0),
+                        n.y_axis.extend(0.0),
+                        n.z_axis.extend(0.0),
+                    ],
                     material: [material, 0, 0, 0],
                 }
             })
@@ -390,7 +421,8 @@ impl LitBindings {
         if points.is_empty() {
             points.push(GpuPointLight::zeroed());
         }
-        let mut rebind = self.bind_group.is_none() || self.material_generation != materials.generation;
+        let mut rebind =
+            self.bind_group.is_none() || self.material_generation != materials.generation;
         rebind |= self.directional.write(device, queue, &directional);
         rebind |= self.points.write(device, queue, &points);
         if !objects.is_empty() {

@@ -1,0 +1,93 @@
+//! Stepping a world at the fixed time step and rendering it without a window.
+
+use glint_render::{Frame, RenderError, Renderer};
+use glint_scene::{RenderScene, Time, extract, step, sync_previous_transforms};
+use hecs::World;
+
+/// A world, its clock and a renderer: step, render, read back. Frame N depends only on the
+/// world as built, the update function and N × dt.
+pub struct Headless {
+    pub world: World,
+    pub time: Time,
+    pub renderer: Renderer,
+}
+
+impl Headless {
+    /// Opens a headless renderer (see [`Renderer::headless`]) for `world`.
+    pub fn new(world: World) -> Result<Self, RenderError> {
+        Ok(Self::with_renderer(world, Renderer::headless()?))
+    }
+
+    pub fn with_renderer(mut world: World, renderer: Renderer) -> Self {
+        sync_previous_transforms(&mut world);
+        Self {
+            world,
+            time: Time::default(),
+            renderer,
+        }
+    }
+
+    /// Advances one fixed step, running `update` (e.g. [`glint_scene::animate`]).
+    pub fn step(&mut self, update: impl FnMut(&mut World, &Time)) {
+        step(&mut self.world, &mut self.time, update);
+    }
+
+    /// The snapshot of the current frame.
+    pub fn snapshot(&self) -> RenderScene {
+        extract(&self.world, &self.time)
+    }
+
+    /// Renders the current frame for every camera.
+    pub fn render(&mut self) -> Result<Vec<Frame>, RenderError> {
+        let scene = self.snapshot();
+        self.renderer.render(&scene)
+    }
+
+    /// Steps until the clock reaches `frame` (no-op if it is there already), renders, and
+    /// returns the first camera's image.
+    pub fn render_frame(
+        &mut self,
+        frame: u64,
+        mut update: impl FnMut(&mut World, &Time),
+    ) -> Result<image::RgbaImage, RenderError> {
+        while self.time.frame < frame {
+            self.step(&mut update);
+        }
+        let frames = self.render()?;
+        let first = frames.first().ok_or(RenderError::NoCamera)?;
+        self.renderer.read_output(first.camera)
+    }
+}
+
+/// Parses "WIDTHxHEIGHT" (also with × or X), e.g. "1280x720".
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X', '×'])
+        .ok_or_else(|| format!("size {s:?} is not WIDTHxHEIGHT"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|e| format!("size {s:?}: {v:?} is not a whole number ({e})"))
+    };
+    let (w, h) = (parse(w)?, parse(h)?);
+    if w == 0 || h == 0 {
+        return Err(format!(
+            "size {s:?} is empty: both sides must be at least 1"
+        ));
+    }
+    Ok((w, h))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse() {
+        assert_eq!(parse_size("1280x720"), Ok((1280, 720)));
+        assert_eq!(parse_size("64×32"), Ok((64, 32)));
+        assert!(parse_size("0x10").is_err());
+        assert!(parse_size("12").is_err());
+        assert!(parse_size("ax3").is_err());
+    }
+}

@@ -1,0 +1,175 @@
+//! Scenes shared by the examples, tests and benchmarks.
+
+use std::f32::consts::TAU;
+
+use glam::{Quat, Vec3};
+use glint_scene::{
+    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, Orbit, PointLight, Spin,
+    Transform,
+};
+use hecs::{Entity, World};
+
+/// The showcase: a ground plane, spheres of rising shininess, a spinning cube and an orbiting
+/// one, a directional light and four coloured point lights (two of them orbiting).
+/// Returns the camera entity.
+pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
+    let plane = Mesh::new(MeshData::plane(20.0, 1));
+    let sphere = Mesh::new(MeshData::uv_sphere(0.8, 48, 24));
+    let cube = Mesh::new(MeshData::cube());
+
+    world.spawn((
+        Transform::IDENTITY,
+        plane,
+        Material::color(Vec3::new(0.35, 0.35, 0.4)).with_specular(0.25, 16.0),
+    ));
+    let colors = [
+        Vec3::new(0.8, 0.15, 0.1),
+        Vec3::new(0.9, 0.7, 0.2),
+        Vec3::new(0.2, 0.7, 0.3),
+        Vec3::new(0.2, 0.35, 0.9),
+    ];
+    for (i, (color, shininess)) in colors.iter().zip([4.0, 32.0, 128.0, 1024.0]).enumerate() {
+        world.spawn((
+            Transform::from_translation(Vec3::new(-3.6 + 2.4 * i as f32, 0.8, 0.0)),
+            sphere.clone(),
+            Material::color(*color).with_specular(0.8, shininess),
+        ));
+    }
+    world.spawn((
+        Transform::from_translation(Vec3::new(-2.0, 0.75, 2.6)).with_scale(Vec3::splat(1.5)),
+        cube.clone(),
+        Material::color(Vec3::new(0.85, 0.85, 0.8)).with_specular(0.5, 64.0),
+        Spin {
+            axis: Vec3::new(0.3, 1.0, 0.1).normalize(),
+            speed: 1.2,
+            base: Quat::IDENTITY,
+        },
+    ));
+    world.spawn((
+        Transform::from_translation(Vec3::new(2.5, 0.5, 2.5)),
+        cube,
+        Material::color(Vec3::new(0.6, 0.3, 0.8)).with_specular(0.6, 48.0),
+        Orbit {
+            center: Vec3::new(0.0, 0.5, 1.2),
+            radius: 3.2,
+            speed: 0.8,
+            phase: 0.6,
+        },
+        Spin::new(Vec3::Y, 2.0),
+    ));
+
+    world.spawn((DirectionalLight {
+        direction: Vec3::new(-0.4, -1.0, -0.5),
+        color: Vec3::new(1.0, 0.95, 0.9),
+        intensity: 0.45,
+    },));
+    world.spawn((AmbientLight {
+        color: Vec3::new(0.5, 0.6, 0.8),
+        intensity: 0.5,
+    },));
+    let lights = [
+        (Vec3::new(1.0, 0.3, 0.2), Vec3::new(-4.0, 2.0, 3.0), None),
+        (Vec3::new(0.2, 0.5, 1.0), Vec3::new(4.0, 2.0, 3.0), None),
+        (Vec3::new(0.3, 1.0, 0.4), Vec3::ZERO, Some(0.0)),
+        (Vec3::new(1.0, 0.8, 0.3), Vec3::ZERO, Some(TAU / 2.0)),
+    ];
+    for (color, position, orbit) in lights {
+        let mut entity = hecs::EntityBuilder::new();
+        entity.add(PointLight {
+            color,
+            intensity: 3.0,
+            range: 12.0,
+        });
+        entity.add(Transform::from_translation(position + Vec3::Y * 1.8));
+        if let Some(phase) = orbit {
+            entity.add(Orbit {
+                center: Vec3::new(0.0, 1.8, 0.0),
+                radius: 5.0,
+                speed: 0.5,
+                phase,
+            });
+        }
+        world.spawn(entity.build());
+    }
+
+    world.spawn((
+        Camera::default().with_size(width, height),
+        Transform::looking_at(Vec3::new(0.0, 4.5, 10.0), Vec3::new(0.0, 0.6, 0.5), Vec3::Y),
+    ))
+}
+
+/// Benchmark scene A, exactly as specified for the side-by-side engine comparison: 1280×720,
+/// 60° fov camera at (0, 6, 14) looking at the origin; a 40×40 ground plane; 100 unit cubes in a
+/// 10×10 grid spaced 2 units, centred, at y = 1, each spinning about Y at 1 rad/s; one
+/// directional light along (−0.3, −1, −0.2); 8 point lights on a circle of radius 8 at y = 3; one
+/// plain colour material per cube with some specular. Returns the camera entity.
+pub fn scene_a(world: &mut World, width: u32, height: u32) -> Entity {
+    world.spawn((
+        Transform::IDENTITY,
+        Mesh::new(MeshData::plane(40.0, 1)),
+        Material::color(Vec3::splat(0.5)).with_specular(0.1, 16.0),
+    ));
+    let cube = Mesh::new(MeshData::cube());
+    for i in 0..10 {
+        for j in 0..10 {
+            let x = -9.0 + 2.0 * i as f32;
+            let z = -9.0 + 2.0 * j as f32;
+            // A distinct hue per cube, deterministic.
+            let hue = (i * 10 + j) as f32 / 100.0;
+            let color = hue_to_rgb(hue) * 0.8 + Vec3::splat(0.1);
+            world.spawn((
+                Transform::from_translation(Vec3::new(x, 1.0, z)),
+                cube.clone(),
+                Material::color(color).with_specular(0.5, 32.0),
+                Spin::new(Vec3::Y, 1.0),
+            ));
+        }
+    }
+    world.spawn((DirectionalLight {
+        direction: Vec3::new(-0.3, -1.0, -0.2),
+        color: Vec3::ONE,
+        intensity: 0.8,
+    },));
+    world.spawn((AmbientLight {
+        color: Vec3::ONE,
+        intensity: 0.3,
+    },));
+    for k in 0..8 {
+        let a = k as f32 / 8.0 * TAU;
+        world.spawn((
+            PointLight {
+                color: hue_to_rgb(k as f32 / 8.0),
+                intensity: 8.0,
+                range: 16.0,
+            },
+            Transform::from_translation(Vec3::new(8.0 * a.cos(), 3.0, 8.0 * a.sin())),
+        ));
+    }
+    world.spawn((
+        Camera {
+            fov_y: 60f32.to_radians(),
+            ..Camera::default().with_size(width, height)
+        },
+        Transform::looking_at(Vec3::new(0.0, 6.0, 14.0), Vec3::ZERO, Vec3::Y),
+    ))
+}
+
+/// A fully saturated colour of hue `h` in [0, 1).
+pub fn hue_to_rgb(h: f32) -> Vec3 {
+    let h6 = h.rem_euclid(1.0) * 6.0;
+    let f = |n: f32| {
+        let k = (n + h6) % 6.0;
+        1.0 - (k.min(4.0 - k).clamp(0.0, 1.0))
+    };
+    Vec3::new(f(5.0), f(3.0), f(1.0))
+}
+
+/// Scene A's `full` variant puts bloom, motion blur, depth of field (focus 14) and a tonemap on
+/// the camera; `plain` keeps tonemapping only. Effects are added as they exist.
+pub fn apply_scene_a_variant(world: &mut World, camera: Entity, full: bool) {
+    let Ok(mut cam) = world.get::<&mut glint_scene::Camera>(camera) else {
+        return;
+    };
+    cam.post.effects.clear();
+    let _ = full;
+}

@@ -1,0 +1,206 @@
+//! Shared helpers for the integration tests: a renderer, the golden-image harness, and the
+//! comparison of GPU frames against the f64 reference.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use glint::prelude::*;
+use glint::reference::{Hit, linear_to_srgb, render_reference};
+use image::RgbaImage;
+
+/// A headless renderer, or a failure that says how to get one.
+pub fn renderer() -> Renderer {
+    match Renderer::headless() {
+        Ok(r) => r,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn golden_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+fn failure_dir() -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/golden-failures");
+    std::fs::create_dir_all(&dir).expect("create target/golden-failures");
+    dir
+}
+
+/// How far a render may stray from its golden image.
+#[derive(Clone, Copy, Debug)]
+pub struct Tolerance {
+    /// Mean FLIP error over the image (0 = identical, 1 = maximal).
+    pub flip_mean: f32,
+    /// 99th percentile of the per-pixel FLIP error.
+    pub flip_p99: f32,
+    /// Largest difference of any channel, in 8-bit steps.
+    pub max_abs: u8,
+}
+
+/// What a golden comparison measured.
+#[derive(Clone, Copy, Debug)]
+pub struct GoldenReport {
+    pub flip_mean: f32,
+    pub flip_p99: f32,
+    pub max_abs: u8,
+}
+
+fn rgb8(image: &RgbaImage) -> Vec<u8> {
+    image.pixels().flat_map(|p| [p[0], p[1], p[2]]).collect()
+}
+
+/// FLIP (mean, p99) and max abs channel difference between two images of one size.
+pub fn compare(reference: &RgbaImage, test: &RgbaImage) -> (GoldenReport, nv_flip::FlipImageFloat) {
+    let (w, h) = reference.dimensions();
+    let r = nv_flip::FlipImageRgb8::with_data(w, h, &rgb8(reference));
+    let t = nv_flip::FlipImageRgb8::with_data(w, h, &rgb8(test));
+    let map = nv_flip::flip(r, t, nv_flip::DEFAULT_PIXELS_PER_DEGREE);
+    let mut pool = nv_flip::FlipPool::from_image(&map);
+    let max_abs = reference
+        .pixels()
+        .zip(test.pixels())
+        .flat_map(|(a, b)| (0..3).map(move |c| a[c].abs_diff(b[c])))
+        .max()
+        .unwrap_or(0);
+    (
+        GoldenReport {
+            flip_mean: pool.mean(),
+            flip_p99: pool.get_percentile(0.99, false),
+            max_abs,
+        },
+        map,
+    )
+}
+
+/// Compares `actual` with `tests/golden/NAME.png`. With `GLINT_BLESS=1` it writes the golden
+/// instead. A missing golden fails. On failure the actual image, the FLIP error map and an
+/// amplified difference image are written under `target/golden-failures/`.
+pub fn assert_golden(name: &str, actual: &RgbaImage, tol: Tolerance) -> GoldenReport {
+    let path = golden_dir().join(format!("{name}.png"));
+    if std::env::var("GLINT_BLESS").as_deref() == Ok("1") {
+        std::fs::create_dir_all(golden_dir()).unwrap();
+        actual.save(&path).unwrap();
+        eprintln!("blessed {}", path.display());
+        return GoldenReport {
+            flip_mean: 0.0,
+            flip_p99: 0.0,
+            max_abs: 0,
+        };
+    }
+    let failures = failure_dir();
+    let actual_path = failures.join(format!("{name}.actual.png"));
+    let golden = match image::open(&path) {
+        Ok(g) => g.to_rgba8(),
+        Err(e) => {
+            actual.save(&actual_path).unwrap();
+            panic!(
+                "golden {} is missing or unreadable ({e}); the render is at {}. \
+                 Regenerate goldens with GLINT_BLESS=1 after checking it by eye.",
+                path.display(),
+                actual_path.display()
+            );
+        }
+    };
+    if golden.dimensions() != actual.dimensions() {
+        actual.save(&actual_path).unwrap();
+        panic!(
+            "golden {name} is {:?} but the render is {:?}",
+            golden.dimensions(),
+            actual.dimensions()
+        );
+    }
+    let (report, map) = compare(&golden, actual);
+    println!("golden {name}: {report:?} (tolerance {tol:?})");
+    let ok = report.flip_mean <= tol.flip_mean
+        && report.flip_p99 <= tol.flip_p99
+        && report.max_abs <= tol.max_abs;
+    if !ok {
+        actual.save(&actual_path).unwrap();
+        let flip_png = map.apply_color_lut(&nv_flip::magma_lut());
+        let (w, h) = actual.dimensions();
+        image::RgbImage::from_raw(w, h, flip_png.to_vec())
+            .unwrap()
+            .save(failures.join(format!("{name}.flip.png")))
+            .unwrap();
+        let diff = RgbaImage::from_fn(w, h, |x, y| {
+            let (a, b) = (golden.get_pixel(x, y), actual.get_pixel(x, y));
+            let d = |c: usize| (a[c].abs_diff(b[c]) as u32 * 16).min(255) as u8;
+            image::Rgba([d(0), d(1), d(2), 255])
+        });
+        diff.save(failures.join(format!("{name}.diff.png")))
+            .unwrap();
+        panic!(
+            "{name} differs from its golden: {report:?}, allowed {tol:?}; see {}",
+            failures.display()
+        );
+    }
+    report
+}
+
+/// What a reference comparison measured.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ReferenceReport {
+    /// Pixels compared (interior pixels: the same surface under the pixel and its 8 neighbours).
+    pub compared: usize,
+    /// Largest 8-bit output difference from the reference, in steps of 1/255.
+    pub max_output_error: u8,
+    /// Largest relative HDR difference, |gpu − ref| / max(ref, 1e-3).
+    pub max_hdr_relative: f64,
+}
+
+fn same_surface(hits: &[Option<Hit>], w: u32, h: u32, x: u32, y: u32) -> bool {
+    let id = |x: u32, y: u32| hits[(y * w + x) as usize].map(|h| h.draw);
+    if x == 0 || y == 0 || x + 1 >= w || y + 1 >= h {
+        return false;
+    }
+    let centre = id(x, y);
+    (-1i32..=1).all(|dy| {
+        (-1i32..=1).all(|dx| id((x as i32 + dx) as u32, (y as i32 + dy) as u32) == centre)
+    })
+}
+
+/// Renders `world`'s first camera on the GPU and in f64 and compares every interior pixel.
+pub fn compare_with_reference(renderer: &mut Renderer, world: &World) -> ReferenceReport {
+    let scene = extract(world, &Time::default());
+    let frames = renderer.render(&scene).expect("render");
+    let camera = &scene.cameras[0];
+    let output = renderer.read_output(frames[0].camera).unwrap();
+    let hdr = renderer.read_scene_color(frames[0].camera).unwrap();
+    let (reference, hits) = render_reference(&scene, camera);
+    let exposure = 2f64.powf(camera.camera.exposure as f64);
+    let (w, h) = (hdr.width, hdr.height);
+    let mut report = ReferenceReport::default();
+    for y in 0..h {
+        for x in 0..w {
+            if !same_surface(&hits, w, h, x, y) {
+                continue;
+            }
+            report.compared += 1;
+            let (g, r, o) = (hdr.get(x, y), reference.get(x, y), output.get_pixel(x, y));
+            for c in 0..3 {
+                let (gv, rv) = (g[c] as f64, r[c] as f64);
+                assert!(gv.is_finite(), "non-finite HDR at ({x}, {y})");
+                let rel = (gv - rv).abs() / rv.abs().max(1e-3);
+                report.max_hdr_relative = report.max_hdr_relative.max(rel);
+                let want = (linear_to_srgb(rv * exposure) * 255.0).round() as i32;
+                let err = (o[c] as i32 - want).unsigned_abs() as u8;
+                report.max_output_error = report.max_output_error.max(err);
+            }
+        }
+    }
+    report
+}
+
+/// Every HDR texel finite and within [0, f16 max]; returns the image for further checks.
+pub fn assert_hdr_sane(renderer: &Renderer, camera: Entity) -> HdrImage {
+    let hdr = renderer.read_scene_color(camera).unwrap();
+    for (i, p) in hdr.pixels.iter().enumerate() {
+        for &v in &p[..3] {
+            assert!(
+                v.is_finite() && (0.0..=65504.0).contains(&v),
+                "texel {i} is {p:?}"
+            );
+        }
+    }
+    hdr
+}

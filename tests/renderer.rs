@@ -1,0 +1,195 @@
+//! The renderer's bookkeeping: uploads happen once, despawned things free their GPU resources,
+//! the frame plan is built once for a steady scene and prints as a table, winding flips for
+//! mirrored models, several cameras render to their own targets, and passes can be timed.
+
+mod common;
+
+use common::renderer;
+use glint::prelude::*;
+use glint::render::{PassKind, TargetRole};
+
+fn scene_with_cubes(n: usize) -> (World, Entity, Vec<Entity>) {
+    let mut world = World::new();
+    let cam = world.spawn((
+        Camera::default().with_size(64, 48),
+        Transform::looking_at(Vec3::new(0.0, 3.0, 6.0), Vec3::ZERO, Vec3::Y),
+    ));
+    let cube = Mesh::new(MeshData::cube());
+    let cubes = (0..n)
+        .map(|i| {
+            world.spawn((
+                Transform::from_translation(Vec3::new(i as f32 - n as f32 / 2.0, 0.0, 0.0)),
+                cube.clone(),
+                Material::color(Vec3::new(0.2 * i as f32, 0.5, 0.5)),
+            ))
+        })
+        .collect();
+    world.spawn((DirectionalLight::default(),));
+    (world, cam, cubes)
+}
+
+#[test]
+fn meshes_upload_once_and_free_on_despawn() {
+    let (mut world, _, cubes) = scene_with_cubes(3);
+    let sphere = world.spawn((
+        Transform::from_translation(Vec3::Y * 2.0),
+        Mesh::new(MeshData::uv_sphere(0.5, 12, 6)),
+        Material::default(),
+    ));
+    let mut r = renderer();
+    let time = Time::default();
+    r.render(&extract(&world, &time)).unwrap();
+    // Three cubes share one mesh; the sphere is the second. Four distinct materials.
+    assert_eq!(r.stats().meshes, 2);
+    assert_eq!(r.stats().materials, 4);
+    world.despawn(sphere).unwrap();
+    r.render(&extract(&world, &time)).unwrap();
+    assert_eq!(r.stats().meshes, 1);
+    for e in cubes {
+        world.despawn(e).unwrap();
+    }
+    r.render(&extract(&world, &time)).unwrap();
+    assert_eq!(r.stats().meshes, 0);
+}
+
+#[test]
+fn a_steady_scene_builds_its_plan_once() {
+    let (mut world, cam, _) = scene_with_cubes(4);
+    let mut r = renderer();
+    let mut time = Time::default();
+    for _ in 0..5 {
+        step(&mut world, &mut time, animate);
+        r.render(&extract(&world, &time)).unwrap();
+    }
+    assert_eq!(r.stats().plans_built, 1);
+    assert_eq!(r.stats().lit_pipelines, 1);
+    // Resizing the camera rebuilds the plan and its targets.
+    world.get::<&mut Camera>(cam).unwrap().size = UVec2::new(32, 32);
+    let frames = r.render(&extract(&world, &time)).unwrap();
+    assert_eq!(r.stats().plans_built, 2);
+    assert_eq!(frames[0].plan.size(), UVec2::new(32, 32));
+    assert_eq!(r.read_output(cam).unwrap().dimensions(), (32, 32));
+    // Removing the camera frees its state.
+    world.despawn(cam).unwrap();
+    r.render(&extract(&world, &time)).unwrap();
+    assert_eq!(r.stats().cameras, 0);
+}
+
+#[test]
+fn the_plan_lists_targets_and_passes_and_prints() {
+    let (world, _, _) = scene_with_cubes(2);
+    let mut r = renderer();
+    let frames = r.render(&extract(&world, &Time::default())).unwrap();
+    let plan = &frames[0].plan;
+    let roles: Vec<_> = plan.targets.iter().map(|t| t.role).collect();
+    assert_eq!(
+        roles,
+        [
+            TargetRole::SceneColor,
+            TargetRole::SceneDepth,
+            TargetRole::Output
+        ]
+    );
+    assert_eq!(plan.passes.len(), 2);
+    assert!(matches!(plan.passes[0].kind, PassKind::Lit { .. }));
+    assert!(matches!(plan.passes[1].kind, PassKind::Output));
+    // 64×48 × (8 + 4 + 4) bytes.
+    assert_eq!(plan.total_bytes(), 64 * 48 * 16);
+    let table = plan.to_string();
+    println!("{table}");
+    for needle in [
+        "FramePlan 64×48",
+        "scene colour",
+        "Rgba16Float",
+        "Depth32Float",
+        "lit",
+        "output",
+        "48.0 KiB",
+    ] {
+        assert!(table.contains(needle), "{needle:?} missing from\n{table}");
+    }
+}
+
+#[test]
+fn mirrored_models_keep_outward_normals_and_winding() {
+    // A cube mirrored in X is the same cube: same picture, drawn through the mirrored variant.
+    let render = |scale: Vec3| {
+        let mut world = World::new();
+        let cam = world.spawn((
+            Camera::default().with_size(64, 64),
+            Transform::looking_at(Vec3::new(2.0, 2.0, 3.0), Vec3::ZERO, Vec3::Y),
+        ));
+        world.spawn((
+            Transform::IDENTITY.with_scale(scale),
+            Mesh::new(MeshData::cube()),
+            Material::default(),
+        ));
+        world.spawn((DirectionalLight {
+            direction: Vec3::new(-1.0, -2.0, -0.5),
+            ..Default::default()
+        },));
+        let mut r = renderer();
+        let frames = r.render(&extract(&world, &Time::default())).unwrap();
+        let variants = match &frames[0].plan.passes[0].kind {
+            PassKind::Lit { variants } => variants.iter().map(|v| v.mirrored).collect::<Vec<_>>(),
+            _ => unreachable!(),
+        };
+        (r.read_output(cam).unwrap(), variants)
+    };
+    let (plain, v1) = render(Vec3::ONE);
+    let (mirrored, v2) = render(Vec3::new(-1.0, 1.0, 1.0));
+    assert_eq!((v1, v2), (vec![false], vec![true]));
+    let (report, _) = common::compare(&plain, &mirrored);
+    assert!(report.max_abs <= 1, "mirrored cube differs: {report:?}");
+    // Both show the cube, not only the clear colour (the corner pixel is clear).
+    let clear = *plain.get_pixel(0, 0);
+    let covered = plain.pixels().filter(|p| **p != clear).count();
+    assert!(covered > 300, "only {covered} pixels show the cube");
+}
+
+#[test]
+fn each_camera_renders_to_its_own_target() {
+    let (mut world, cam_a, _) = scene_with_cubes(3);
+    let cam_b = world.spawn((
+        Camera {
+            order: 1,
+            clear_color: Vec3::new(0.5, 0.0, 0.0),
+            ..Camera::default().with_size(20, 10)
+        },
+        Transform::looking_at(Vec3::new(0.0, 8.0, 0.1), Vec3::ZERO, Vec3::Y),
+    ));
+    let mut r = renderer();
+    let frames = r.render(&extract(&world, &Time::default())).unwrap();
+    assert_eq!(
+        frames.iter().map(|f| f.camera).collect::<Vec<_>>(),
+        vec![cam_a, cam_b]
+    );
+    let a = r.read_output(cam_a).unwrap();
+    let b = r.read_output(cam_b).unwrap();
+    assert_eq!((a.dimensions(), b.dimensions()), ((64, 48), (20, 10)));
+    // Camera B's red clear shows in its corner; A's corner is its own clear colour.
+    assert!(b.get_pixel(0, 0)[0] > 150 && a.get_pixel(0, 0)[0] < 60);
+}
+
+#[test]
+fn passes_are_timed_on_the_gpu_where_offered() {
+    let (world, _, _) = scene_with_cubes(3);
+    let mut r = renderer();
+    if !r.set_gpu_timing(true) {
+        eprintln!(
+            "adapter {} has no timestamp queries; nothing to time",
+            r.adapter_name()
+        );
+        return;
+    }
+    let frames = r.render(&extract(&world, &Time::default())).unwrap();
+    let names: Vec<_> = frames[0].timings.iter().map(|t| t.pass).collect();
+    assert_eq!(names, ["lit", "output"]);
+    assert!(
+        frames[0]
+            .timings
+            .iter()
+            .all(|t| t.gpu_ms >= 0.0 && t.gpu_ms.is_finite())
+    );
+    assert!(frames[0].gpu_ms() > 0.0);
+}
