@@ -92,7 +92,7 @@ fn the_plan_lists_targets_and_passes_and_prints() {
     );
     assert_eq!(plan.passes.len(), 2);
     assert!(matches!(plan.passes[0].kind, PassKind::Lit { .. }));
-    assert!(matches!(plan.passes[1].kind, PassKind::Output));
+    assert!(matches!(plan.passes[1].kind, PassKind::Post(_)));
     // 64×48 × (8 + 4 + 4) bytes.
     assert_eq!(plan.total_bytes(), 64 * 48 * 16);
     let table = plan.to_string();
@@ -184,7 +184,7 @@ fn passes_are_timed_on_the_gpu_where_offered() {
     }
     let frames = r.render(&extract(&world, &Time::default())).unwrap();
     let names: Vec<_> = frames[0].timings.iter().map(|t| t.pass).collect();
-    assert_eq!(names, ["lit", "output"]);
+    assert_eq!(names, ["lit", "fused"]);
     assert!(
         frames[0]
             .timings

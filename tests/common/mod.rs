@@ -178,11 +178,12 @@ pub fn compare_with_reference(renderer: &mut Renderer, world: &World) -> Referen
             report.compared += 1;
             let (g, r, o) = (hdr.get(x, y), reference.get(x, y), output.get_pixel(x, y));
             for c in 0..3 {
-                let (gv, rv) = (g[c] as f64, r[c] as f64);
+                // The scene colour target holds radiance × 2^exposure.
+                let (gv, rv) = (g[c] as f64, (r[c] as f64 * exposure).min(65504.0));
                 assert!(gv.is_finite(), "non-finite HDR at ({x}, {y})");
                 let rel = (gv - rv).abs() / rv.abs().max(1e-3);
                 report.max_hdr_relative = report.max_hdr_relative.max(rel);
-                let want = (linear_to_srgb(rv * exposure) * 255.0).round() as i32;
+                let want = (linear_to_srgb(rv) * 255.0).round() as i32;
                 let err = (o[c] as i32 - want).unsigned_abs() as u8;
                 report.max_output_error = report.max_output_error.max(err);
             }

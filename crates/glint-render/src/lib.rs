@@ -1,13 +1,13 @@
 //! Glint's wgpu renderer. Data path of one frame: [`RenderScene`](glint_scene::RenderScene) →
-//! [`FramePlan`] per camera → passes (lit, output) → [`Frame`].
+//! [`FramePlan`] per camera → passes (lit, post stack) → [`Frame`].
 
 pub mod context;
 pub mod error;
 mod gpu_buffer;
 pub mod lit;
 mod mesh_cache;
-pub mod output;
 pub mod plan;
+pub mod post;
 pub mod readback;
 pub mod renderer;
 pub mod timing;

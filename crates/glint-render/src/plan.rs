@@ -7,9 +7,10 @@ use std::collections::BTreeSet;
 use std::fmt;
 
 use glam::UVec2;
-use glint_scene::{CameraView, DrawItem, RenderScene};
+use glint_scene::{CameraView, DrawItem, PostStack, RenderScene};
 
 use crate::lit::LitVariant;
+use crate::post::{self, Composer, PostPass, Program, Structure};
 
 /// Formats of the scene targets.
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
@@ -25,6 +26,13 @@ pub enum TargetRole {
     SceneDepth,
     /// The camera's final 8-bit sRGB image.
     Output,
+    /// The composer's ping-pong targets (HDR, full size).
+    Ping(u8),
+    /// Bloom's mip chain and its scratch textures, level 0 at ½ size.
+    BloomDown(u8),
+    BloomTemp(u8),
+    /// Depth of field's colour + circle of confusion.
+    Coc,
 }
 
 /// One texture the frame allocates.
@@ -34,6 +42,8 @@ pub struct TargetDesc {
     pub name: &'static str,
     pub format: wgpu::TextureFormat,
     pub size: UVec2,
+    /// Read by a later pass as a texture (the depth target only when an effect reads depth).
+    pub sampled: bool,
 }
 
 impl TargetDesc {
@@ -48,9 +58,9 @@ impl TargetDesc {
 pub enum PassKind {
     /// Draws the lit geometry with the listed shader variants.
     Lit { variants: Vec<LitVariant> },
-    /// Maps HDR to the 8-bit output: exposure, then clamp to [0, 1] (tonemapping arrives with
-    /// the post-process stack), then sRGB encoding by the target format.
-    Output,
+    /// A post-process pass: a fused run of per-pixel effects, or one step of a neighbourhood
+    /// effect. The last one writes the output.
+    Post(PostPass),
 }
 
 /// One pass of the frame, in order; `reads` and `writes` index [`FramePlan::targets`].
@@ -67,6 +77,8 @@ pub struct PassDesc {
 pub struct PlanKey {
     pub size: UVec2,
     pub lit_variants: BTreeSet<LitVariant>,
+    /// The enabled effects' positions and structure (parameters are uniforms, not structure).
+    pub post: Vec<(usize, Structure)>,
 }
 
 impl PlanKey {
@@ -74,6 +86,7 @@ impl PlanKey {
         Self {
             size: camera.camera.size,
             lit_variants: scene.draws.iter().map(LitVariant::of).collect(),
+            post: post::structure(&camera.camera.post),
         }
     }
 }
@@ -88,38 +101,45 @@ pub struct FramePlan {
 
 impl FramePlan {
     pub fn for_camera(camera: &CameraView, scene: &RenderScene) -> Self {
-        Self::build(PlanKey::of(camera, scene))
+        Self::build(PlanKey::of(camera, scene), &camera.camera.post)
     }
 
-    pub fn build(key: PlanKey) -> Self {
+    /// The plan for `key`; `stack` is the stack the key was taken from.
+    pub fn build(key: PlanKey, stack: &PostStack) -> Self {
         let size = key.size;
-        let target = |role, name, format| TargetDesc {
-            role,
-            name,
-            format,
-            size,
-        };
-        let targets = vec![
-            target(TargetRole::SceneColor, "scene colour", HDR_FORMAT),
-            target(TargetRole::SceneDepth, "scene depth", DEPTH_FORMAT),
-            target(TargetRole::Output, "output", OUTPUT_FORMAT),
-        ];
-        let passes = vec![
-            PassDesc {
-                name: "lit",
-                kind: PassKind::Lit {
-                    variants: key.lit_variants.iter().copied().collect(),
-                },
-                reads: vec![],
-                writes: vec![0, 1],
+        let mut targets = vec![
+            TargetDesc {
+                role: TargetRole::SceneColor,
+                name: "scene colour",
+                format: HDR_FORMAT,
+                size,
+                sampled: true,
             },
-            PassDesc {
-                name: "output",
-                kind: PassKind::Output,
-                reads: vec![0],
-                writes: vec![2],
+            TargetDesc {
+                role: TargetRole::SceneDepth,
+                name: "scene depth",
+                format: DEPTH_FORMAT,
+                size,
+                sampled: false,
             },
         ];
+        let mut passes = vec![PassDesc {
+            name: "lit",
+            kind: PassKind::Lit {
+                variants: key.lit_variants.iter().copied().collect(),
+            },
+            reads: vec![],
+            writes: vec![0, 1],
+        }];
+        post::compose(
+            stack,
+            &mut Composer {
+                targets: &mut targets,
+                passes: &mut passes,
+                size,
+                current: 0,
+            },
+        );
         Self {
             key,
             targets,
@@ -171,7 +191,7 @@ impl fmt::Display for FramePlan {
                 f,
                 "  {:<3} {:<14} {:<16} {:>11} {:>12}",
                 i,
-                t.name,
+                if t.role == TargetRole::SceneDepth && t.sampled { "scene depth*" } else { t.name },
                 format!("{:?}", t.format),
                 format!("{}×{}", t.size.x, t.size.y),
                 kib(t.bytes())
@@ -203,7 +223,10 @@ impl fmt::Display for FramePlan {
                         }
                     )
                 }
-                PassKind::Output => "exposure, clamp, sRGB".to_string(),
+                PassKind::Post(p) => match &p.program {
+                    Program::Fused(f) => f.to_string(),
+                    Program::Static { entry, .. } => entry.trim_start_matches("fs_").to_string(),
+                },
             };
             writeln!(
                 f,

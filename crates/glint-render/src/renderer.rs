@@ -11,8 +11,9 @@ use crate::context::GpuContext;
 use crate::error::RenderError;
 use crate::lit::{DrawList, LitBindings, LitPass, MaterialTable};
 use crate::mesh_cache::MeshCache;
-use crate::output::{OutputBindings, OutputPass};
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
+use crate::post::runner::{PassBinding, PostRunner};
+use crate::post::{ParamContext, uniforms};
 use crate::readback::read_texture;
 use crate::timing::{GpuTimer, PassTiming};
 
@@ -39,6 +40,8 @@ pub struct RendererStats {
     pub materials: usize,
     pub lit_pipelines: usize,
     pub cameras: usize,
+    /// Post-process pipelines built (fused variants and neighbourhood passes).
+    pub post_pipelines: usize,
     /// Plans built since the renderer was created (a steady scene builds each camera's once).
     pub plans_built: u64,
 }
@@ -50,6 +53,9 @@ struct Target {
 
 fn create_target(device: &wgpu::Device, desc: &TargetDesc) -> Target {
     let usage = match desc.role {
+        TargetRole::SceneDepth if desc.sampled => {
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING
+        }
         TargetRole::SceneDepth => wgpu::TextureUsages::RENDER_ATTACHMENT,
         _ => {
             wgpu::TextureUsages::RENDER_ATTACHMENT
@@ -78,15 +84,21 @@ fn create_target(device: &wgpu::Device, desc: &TargetDesc) -> Target {
 /// One camera's GPU state, kept across frames and rebuilt only when its plan changes.
 struct CameraState {
     plan: Arc<FramePlan>,
-    targets: HashMap<TargetRole, Target>,
+    /// Textures by role, with the description they were made from (reused across plans when
+    /// the description is unchanged).
+    targets: HashMap<TargetRole, (TargetDesc, Target)>,
     lit: LitBindings,
-    output: OutputBindings,
-    frame_index: u64,
+    /// One per post pass of the plan, in order.
+    post: Vec<PassBinding>,
 }
 
 impl CameraState {
     fn target(&self, role: TargetRole) -> &Target {
-        &self.targets[&role]
+        &self.targets[&role].1
+    }
+
+    fn view(&self, index: usize) -> &wgpu::TextureView {
+        &self.target(self.plan.targets[index].role).view
     }
 }
 
@@ -95,7 +107,7 @@ pub struct Renderer {
     meshes: MeshCache,
     materials: MaterialTable,
     lit: LitPass,
-    output: OutputPass,
+    post: PostRunner,
     cameras: HashMap<Entity, CameraState>,
     warned: HashSet<(Entity, &'static str)>,
     timer: Option<GpuTimer>,
@@ -114,7 +126,7 @@ impl Renderer {
             meshes: MeshCache::default(),
             materials: MaterialTable::new(device),
             lit: LitPass::new(device),
-            output: OutputPass::new(device),
+            post: PostRunner::new(device),
             cameras: HashMap::new(),
             warned: HashSet::new(),
             timer: None,
@@ -145,6 +157,7 @@ impl Renderer {
             materials: self.materials.len(),
             lit_pipelines: self.lit.pipeline_count(),
             cameras: self.cameras.len(),
+            post_pipelines: self.post.pipeline_count(),
             plans_built: self.plans_built,
         }
     }
@@ -200,56 +213,54 @@ impl Renderer {
         let mut frames = Vec::with_capacity(scene.cameras.len());
         for view in &scene.cameras {
             let key = PlanKey::of(view, scene);
-            let rebuild = self
-                .cameras
-                .get(&view.entity)
-                .is_none_or(|s| s.plan.key != key);
+            let rebuild = self.cameras.get(&view.entity).is_none_or(|s| s.plan.key != key);
             if rebuild {
-                let plan = Arc::new(FramePlan::build(key));
+                let plan = Arc::new(FramePlan::build(key, &view.camera.post));
                 self.plans_built += 1;
-                let reuse = self
-                    .cameras
-                    .remove(&view.entity)
-                    .filter(|s| s.plan.targets == plan.targets);
-                let state = match reuse {
-                    // Same targets (only the variants changed): keep textures and bindings.
-                    Some(mut s) => {
-                        s.plan = plan;
-                        s
-                    }
-                    None => {
-                        let targets: HashMap<_, _> = plan
-                            .targets
-                            .iter()
-                            .map(|t| (t.role, create_target(device, t)))
-                            .collect();
-                        let output = self
-                            .output
-                            .bind(device, &targets[&TargetRole::SceneColor].view);
-                        CameraState {
-                            plan,
-                            targets,
-                            lit: LitBindings::new(device),
-                            output,
-                            frame_index: 0,
-                        }
-                    }
+                let old = self.cameras.remove(&view.entity);
+                let (mut old_targets, lit) = match old {
+                    Some(s) => (s.targets, s.lit),
+                    None => (HashMap::new(), LitBindings::new(device)),
                 };
+                // Keep every texture whose description did not change; make the rest.
+                let targets: HashMap<_, _> = plan
+                    .targets
+                    .iter()
+                    .map(|desc| {
+                        let reused = old_targets.remove(&desc.role).filter(|(d, _)| d == desc);
+                        let entry = reused.unwrap_or_else(|| (desc.clone(), create_target(device, desc)));
+                        (desc.role, entry)
+                    })
+                    .collect();
+                let mut state = CameraState {
+                    plan: plan.clone(),
+                    targets,
+                    lit,
+                    post: Vec::new(),
+                };
+                for pass in &plan.passes {
+                    if let PassKind::Post(p) = &pass.kind {
+                        let inputs: Vec<&wgpu::TextureView> = p.inputs.iter().map(|&i| state.view(i)).collect();
+                        let format = plan.targets[p.output].format;
+                        let binding = self.post.bind(device, queue, p, &view.camera.post, &inputs, format);
+                        state.post.push(binding);
+                    }
+                }
                 self.cameras.insert(view.entity, state);
             }
             let state = self.cameras.get_mut(&view.entity).expect("inserted above");
-            state.frame_index = scene.time.frame;
             let plan = state.plan.clone();
             state
                 .lit
                 .write(&self.ctx, &self.lit, &self.materials, scene, view, &list);
 
+            let mut post_index = 0;
             for pass in &plan.passes {
                 let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
                 match &pass.kind {
                     PassKind::Lit { variants } => {
                         self.lit.prepare(device, variants);
-                        let clear = view.camera.clear_color.as_dvec3();
+                        let clear = view.camera.clear_color.as_dvec3() * exposure_scale(view.camera.exposure);
                         state.lit.encode(
                             &mut encoder,
                             &self.lit,
@@ -261,14 +272,24 @@ impl Renderer {
                             timestamps,
                         );
                     }
-                    PassKind::Output => self.output.encode(
-                        queue,
-                        &mut encoder,
-                        &state.output,
-                        &state.target(TargetRole::Output).view,
-                        view.camera.exposure,
-                        timestamps,
-                    ),
+                    PassKind::Post(p) => {
+                        let cx = ParamContext {
+                            stack: &view.camera.post,
+                            camera: &view.camera,
+                            frame: scene.time.frame,
+                            out_size: plan.targets[p.output].size,
+                            in_size: plan.targets[p.inputs[0]].size,
+                        };
+                        self.post.encode(
+                            queue,
+                            &mut encoder,
+                            &state.post[post_index],
+                            &uniforms(p, &cx),
+                            state.view(p.output),
+                            timestamps,
+                        );
+                        post_index += 1;
+                    }
                 }
             }
             frames.push(Frame {
@@ -281,6 +302,17 @@ impl Renderer {
         if let Some(timer) = &self.timer {
             timer.resolve(&mut encoder);
         }
+        let used_luts: HashSet<u64> = self
+            .cameras
+            .values()
+            .flat_map(|s| s.plan.passes.iter())
+            .filter_map(|p| match &p.kind {
+                PassKind::Post(p) => Some(p.luts.iter().map(|l| l.id())),
+                _ => None,
+            })
+            .flatten()
+            .collect();
+        self.post.retain_luts(&used_luts);
         queue.submit([encoder.finish()]);
 
         if let Some(timer) = &self.timer {
@@ -316,7 +348,7 @@ impl Renderer {
             .ok_or_else(|| RenderError::Readback("output size mismatch".into()))
     }
 
-    /// Reads the camera's last HDR scene colour (linear, before the output pass) as f32.
+    /// Reads the camera's last HDR scene colour (linear, × 2^exposure, before the post stack).
     pub fn read_scene_color(&self, camera: Entity) -> Result<HdrImage, RenderError> {
         let texture = &self.state(camera)?.target(TargetRole::SceneColor).texture;
         let bytes = read_texture(&self.ctx.device, &self.ctx.queue, texture)?;
@@ -330,5 +362,14 @@ impl Renderer {
             height: texture.height(),
             pixels,
         })
+    }
+}
+
+/// 2^stops, with non-finite exposure treated as 0 stops.
+pub fn exposure_scale(stops: f32) -> f64 {
+    if stops.is_finite() {
+        (stops as f64).clamp(-64.0, 64.0).exp2()
+    } else {
+        1.0
     }
 }

@@ -5,6 +5,7 @@
 pub mod camera;
 pub mod image;
 pub mod light;
+pub mod lut;
 pub mod material;
 pub mod mesh;
 pub mod post;
@@ -16,6 +17,7 @@ pub mod transform;
 pub use camera::{Camera, Viewport};
 pub use image::HdrImage;
 pub use light::{AmbientLight, DirectionalLight, PointLight};
+pub use lut::{Lut3d, LutError};
 pub use material::{Material, Texture, TextureData};
 pub use mesh::{Mesh, MeshData, MeshError};
 pub use post::{PostEffect, PostStack};

@@ -5,6 +5,7 @@
 //! → passes → `Frame`. The CPU ground truth lives in [`reference`].
 
 pub mod headless;
+pub mod label;
 pub mod scenes;
 
 pub use glint_reference as reference;

@@ -12,6 +12,7 @@
 
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
+    // rgb: ambient light, a: the camera's exposure scale 2^stops.
     ambient: vec4<f32>,
     // x: directional light count, y: point light count.
     counts: vec4<u32>,
@@ -155,7 +156,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         color += blinn_phong(n, v, l, light.radiance.rgb * point_attenuation(d2, range), m);
     }
 
-    var out = clamp(color, vec3<f32>(0.0), vec3<f32>(F16_MAX));
+    var out = clamp(color * frame.ambient.a, vec3<f32>(0.0), vec3<f32>(F16_MAX));
     if is_nan_or_inf(out.r) || is_nan_or_inf(out.g) || is_nan_or_inf(out.b) {
         out = vec3<f32>(0.0);
     }

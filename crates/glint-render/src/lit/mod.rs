@@ -370,7 +370,9 @@ impl LitBindings {
         let to_relative = DMat4::from_translation(-origin);
         let uniforms = FrameUniforms {
             view_proj: camera.relative_view_projection().as_mat4(),
-            ambient: scene.ambient.extend(0.0),
+            ambient: scene
+                .ambient
+                .extend(crate::renderer::exposure_scale(camera.camera.exposure) as f32),
             counts: [
                 scene.directional_lights.len() as u32,
                 scene.point_lights.len() as u32,

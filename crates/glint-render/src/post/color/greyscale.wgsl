@@ -1,0 +1,4 @@
+// p0.x: amount.
+fn fx_greyscale(c: vec4<f32>, uv: vec2<f32>, px: vec2<u32>, p0: vec4<f32>) -> vec4<f32> {
+    return vec4<f32>(mix(c.rgb, vec3<f32>(luminance(c.rgb)), p0.x), c.a);
+}

@@ -1,0 +1,47 @@
+// Depth of field. fs_coc: colour + signed circle-of-confusion radius in pixels (negative in front
+// of the focus plane) from the thin-lens model. fs_gather: scatter-as-gather over a disc of
+// samples: a sample nearer than the pixel spreads by its own CoC (a blurred foreground covers what
+// is behind it), a sample farther spreads by the pixel's CoC (a sharp object does not smear a
+// halo onto the blurred background, and background cannot bleed over a sharp foreground).
+
+fn linear_depth(d: f32, near: f32, far: f32) -> f32 {
+    return near * far / (d * (far - near) + near);
+}
+
+// p0: near, far, focus distance, CoC radius scale (px); p1.x: max radius (px).
+@fragment
+fn fs_coc(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(pos.xy);
+    let c = sanitize(load0(p));
+    let d = linear_depth(load1(p).x, u.p[0].x, u.p[0].y);
+    let coc = clamp(u.p[0].w * (d - u.p[0].z) / d, -u.p[1].x, u.p[1].x);
+    return vec4<f32>(c.rgb, coc);
+}
+
+fn cover(coc: f32, r: f32) -> f32 {
+    let c = abs(coc);
+    return clamp(c - r + 0.5, 0.0, 1.0) / max(c * c, 0.25);
+}
+
+// p0: max radius (px), sample count.
+@fragment
+fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(pos.xy);
+    let centre = load0(p);
+    let radius = u.p[0].x;
+    let n = u32(u.p[0].y);
+    var w = cover(centre.a, 0.0);
+    var acc = centre.rgb * w;
+    let rotation = f32(hash3(u32(p.x), u32(p.y), 7u) >> 8u) / 16777216.0 * 6.2831853;
+    for (var i = 0u; i < n; i = i + 1u) {
+        let r = radius * sqrt((f32(i) + 0.5) / f32(n));
+        let a = f32(i) * 2.39996323 + rotation;
+        let o = vec2<i32>(round(vec2<f32>(cos(a), sin(a)) * r));
+        let s = load0(p + o);
+        let dist = length(vec2<f32>(o));
+        let cw = select(cover(centre.a, dist), cover(s.a, dist), s.a < centre.a);
+        acc += s.rgb * cw;
+        w += cw;
+    }
+    return vec4<f32>(acc / w, 1.0);
+}

@@ -1,0 +1,38 @@
+// Sobel edges on luminance, and optionally on linear depth (t1). p0: threshold, use depth,
+// depth threshold; p1.rgb: edge colour; p2: near, far. An edge blends in over the quarter above
+// its threshold, so a tiny change of input never flips a pixel outright.
+
+fn linear_depth(d: f32, near: f32, far: f32) -> f32 {
+    // Reverse-Z: depth 1 at near, 0 at far.
+    return near * far / (d * (far - near) + near);
+}
+
+fn sobel_magnitude(s: array<f32, 9>) -> f32 {
+    let gx = (s[2] + 2.0 * s[5] + s[8]) - (s[0] + 2.0 * s[3] + s[6]);
+    let gy = (s[6] + 2.0 * s[7] + s[8]) - (s[0] + 2.0 * s[1] + s[2]);
+    return sqrt(gx * gx + gy * gy);
+}
+
+fn ramp(threshold: f32, g: f32) -> f32 {
+    return smoothstep(threshold, threshold * 1.25 + 1e-6, g);
+}
+
+@fragment
+fn fs_edge(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(pos.xy);
+    var lum: array<f32, 9>;
+    var dep: array<f32, 9>;
+    for (var i = 0; i < 9; i = i + 1) {
+        let q = p + vec2<i32>(i % 3 - 1, i / 3 - 1);
+        lum[i] = luminance(sanitize(load0(q)).rgb);
+        if u.p[0].y > 0.5 {
+            dep[i] = linear_depth(load1(q).x, u.p[2].x, u.p[2].y);
+        }
+    }
+    var w = ramp(u.p[0].x, sobel_magnitude(lum));
+    if u.p[0].y > 0.5 {
+        w = max(w, ramp(u.p[0].z, sobel_magnitude(dep) / max(dep[4], 1e-6)));
+    }
+    let c = sanitize(load0(p));
+    return vec4<f32>(mix(c.rgb, u.p[1].rgb, w), c.a);
+}

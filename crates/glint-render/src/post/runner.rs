@@ -1,0 +1,300 @@
+//! The one executor behind every post pass: a full-screen triangle, up to three input textures
+//! (t0..t2), a uniform block and, for fused colour grades, 3D LUTs. Shader modules and pipelines
+//! are cached by source and entry point; bind groups are built when a plan is, and a frame only
+//! writes each pass's uniforms.
+
+use std::collections::{HashMap, HashSet};
+
+use glam::Vec4;
+use glint_scene::PostStack;
+use glint_scene::lut::Lut3d;
+
+use super::{PostPass, Program};
+
+/// Uniform block size in `vec4`s: out size, in size, frame, then 60 parameters.
+const UNIFORM_VEC4S: usize = 63;
+
+/// A pass's GPU objects for one camera.
+pub struct PassBinding {
+    uniforms: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    pipeline: PipelineKey,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+struct PipelineKey {
+    source: String,
+    entry: &'static str,
+    format: wgpu::TextureFormat,
+    luts: usize,
+}
+
+struct GpuLut {
+    _texture: wgpu::Texture,
+    view: wgpu::TextureView,
+}
+
+pub struct PostRunner {
+    layouts: HashMap<usize, wgpu::BindGroupLayout>,
+    modules: HashMap<String, wgpu::ShaderModule>,
+    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    dummy: wgpu::TextureView,
+    luts: HashMap<u64, GpuLut>,
+}
+
+fn texture_entry(binding: u32, dimension: wgpu::TextureViewDimension) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: dimension,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
+impl PostRunner {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let dummy = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("glint post dummy"),
+                size: wgpu::Extent3d {
+                    width: 1,
+                    height: 1,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba16Float,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+            .create_view(&Default::default());
+        Self {
+            layouts: HashMap::new(),
+            modules: HashMap::new(),
+            pipelines: HashMap::new(),
+            dummy,
+            luts: HashMap::new(),
+        }
+    }
+
+    /// Shader modules and pipelines built so far.
+    pub fn pipeline_count(&self) -> usize {
+        self.pipelines.len()
+    }
+
+    fn layout(&mut self, device: &wgpu::Device, luts: usize) -> &wgpu::BindGroupLayout {
+        self.layouts.entry(luts).or_insert_with(|| {
+            let mut entries = vec![
+                texture_entry(0, wgpu::TextureViewDimension::D2),
+                texture_entry(1, wgpu::TextureViewDimension::D2),
+                texture_entry(2, wgpu::TextureViewDimension::D2),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+            ];
+            for i in 0..luts {
+                entries.push(texture_entry(4 + i as u32, wgpu::TextureViewDimension::D3));
+            }
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("glint post"),
+                entries: &entries,
+            })
+        })
+    }
+
+    fn lut_view(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lut: &Lut3d) -> &wgpu::TextureView {
+        &self
+            .luts
+            .entry(lut.id())
+            .or_insert_with(|| {
+                let n = lut.size();
+                let size = wgpu::Extent3d {
+                    width: n,
+                    height: n,
+                    depth_or_array_layers: n,
+                };
+                let texture = device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some("glint lut"),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D3,
+                    format: wgpu::TextureFormat::Rgba32Float,
+                    usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                    view_formats: &[],
+                });
+                let texels: Vec<[f32; 4]> = lut.data().iter().map(|c| [c[0], c[1], c[2], 1.0]).collect();
+                queue.write_texture(
+                    wgpu::TexelCopyTextureInfo {
+                        texture: &texture,
+                        mip_level: 0,
+                        origin: wgpu::Origin3d::ZERO,
+                        aspect: wgpu::TextureAspect::All,
+                    },
+                    bytemuck::cast_slice(&texels),
+                    wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(n * 16),
+                        rows_per_image: Some(n),
+                    },
+                    size,
+                );
+                let view = texture.create_view(&Default::default());
+                GpuLut {
+                    _texture: texture,
+                    view,
+                }
+            })
+            .view
+    }
+
+    /// Frees LUT textures no plan uses any more.
+    pub fn retain_luts(&mut self, used: &HashSet<u64>) {
+        self.luts.retain(|id, _| used.contains(id));
+    }
+
+    /// Builds (or finds) the pipeline and creates the bind group and uniform buffer of `pass`.
+    pub fn bind(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        pass: &PostPass,
+        stack: &PostStack,
+        inputs: &[&wgpu::TextureView],
+        format: wgpu::TextureFormat,
+    ) -> PassBinding {
+        let (source, entry) = match &pass.program {
+            Program::Fused(f) => (f.source(stack), "fs_main"),
+            Program::Static { module, entry } => (format!("{}\n{}", include_str!("common.wgsl"), module.source()), *entry),
+        };
+        let key = PipelineKey {
+            source,
+            entry,
+            format,
+            luts: pass.luts.len(),
+        };
+        self.layout(device, key.luts);
+        if !self.pipelines.contains_key(&key) {
+            let module = self.modules.entry(key.source.clone()).or_insert_with(|| {
+                device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("glint post"),
+                    source: wgpu::ShaderSource::Wgsl(key.source.clone().into()),
+                })
+            });
+            let layout = &self.layouts[&key.luts];
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("glint post"),
+                bind_group_layouts: &[Some(layout)],
+                immediate_size: 0,
+            });
+            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(entry),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("vs_fullscreen"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    targets: &[Some(format.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+            self.pipelines.insert(key.clone(), pipeline);
+        }
+
+        let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("glint post uniforms"),
+            size: (UNIFORM_VEC4S * 16) as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let lut_views: Vec<wgpu::TextureView> = pass
+            .luts
+            .iter()
+            .map(|l| self.lut_view(device, queue, l).clone())
+            .collect();
+        let mut entries: Vec<wgpu::BindGroupEntry> = (0..3)
+            .map(|i| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource: wgpu::BindingResource::TextureView(inputs.get(i).copied().unwrap_or(&self.dummy)),
+            })
+            .collect();
+        entries.push(wgpu::BindGroupEntry {
+            binding: 3,
+            resource: uniforms.as_entire_binding(),
+        });
+        for (i, view) in lut_views.iter().enumerate() {
+            entries.push(wgpu::BindGroupEntry {
+                binding: 4 + i as u32,
+                resource: wgpu::BindingResource::TextureView(view),
+            });
+        }
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("glint post"),
+            layout: &self.layouts[&key.luts],
+            entries: &entries,
+        });
+        PassBinding {
+            uniforms,
+            bind_group,
+            pipeline: key,
+        }
+    }
+
+    /// Writes this frame's uniforms and records the pass.
+    pub fn encode(
+        &self,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        binding: &PassBinding,
+        uniforms: &[Vec4],
+        output: &wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let mut block = [Vec4::ZERO; UNIFORM_VEC4S];
+        for (dst, src) in block.iter_mut().zip(uniforms) {
+            *dst = *src;
+        }
+        queue.write_buffer(&binding.uniforms, 0, bytemuck::cast_slice(&block));
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(binding.pipeline.entry),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: output,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipelines[&binding.pipeline]);
+        pass.set_bind_group(0, &binding.bind_group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
