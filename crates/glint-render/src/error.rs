@@ -24,6 +24,8 @@ pub enum RenderError {
     TooLarge { width: u32, height: u32, limit: u32 },
     #[error("no camera {0:?} was rendered in the last frame")]
     UnknownCamera(hecs::Entity),
+    #[error("bad input: {0}")]
+    BadInput(String),
     #[error("the scene has no camera to render")]
     NoCamera,
     #[error("reading back from the GPU failed: {0}")]

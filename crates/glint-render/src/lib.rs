@@ -2,6 +2,7 @@
 //! [`FramePlan`] per camera → passes (lit, post stack) → [`Frame`].
 
 pub mod context;
+mod depth_writer;
 pub mod error;
 mod gpu_buffer;
 pub mod lit;

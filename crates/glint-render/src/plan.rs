@@ -79,6 +79,8 @@ pub struct PlanKey {
     pub lit_variants: BTreeSet<LitVariant>,
     /// The enabled effects' positions and structure (parameters are uniforms, not structure).
     pub post: Vec<(usize, Structure)>,
+    /// Fuse consecutive per-pixel effects (on unless switched off for measurement).
+    pub fuse: bool,
 }
 
 impl PlanKey {
@@ -87,6 +89,7 @@ impl PlanKey {
             size: camera.camera.size,
             lit_variants: scene.draws.iter().map(LitVariant::of).collect(),
             post: post::structure(&camera.camera.post),
+            fuse: true,
         }
     }
 }
@@ -133,6 +136,7 @@ impl FramePlan {
         }];
         post::compose(
             stack,
+            key.fuse,
             &mut Composer {
                 targets: &mut targets,
                 passes: &mut passes,

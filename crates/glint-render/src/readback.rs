@@ -35,9 +35,14 @@ pub fn read_texture(
     texture: &wgpu::Texture,
 ) -> Result<Vec<u8>, RenderError> {
     let (width, height) = (texture.width(), texture.height());
+    let aspect = if texture.format().has_depth_aspect() {
+        wgpu::TextureAspect::DepthOnly
+    } else {
+        wgpu::TextureAspect::All
+    };
     let texel = texture
         .format()
-        .block_copy_size(None)
+        .block_copy_size(Some(aspect))
         .ok_or_else(|| RenderError::Readback(format!("{:?} cannot be copied", texture.format())))?;
     let row = width * texel;
     let padded_row =
@@ -55,7 +60,7 @@ pub fn read_texture(
             texture,
             mip_level: 0,
             origin: wgpu::Origin3d::ZERO,
-            aspect: wgpu::TextureAspect::All,
+            aspect,
         },
         wgpu::TexelCopyBufferInfo {
             buffer: &buffer,
@@ -75,4 +80,23 @@ pub fn read_texture(
         out.extend_from_slice(&padded[start..start + row as usize]);
     }
     Ok(out)
+}
+
+/// Writes tightly packed rows (`texel` bytes each) into mip 0 of a 2D texture.
+pub fn upload_2d(queue: &wgpu::Queue, texture: &wgpu::Texture, bytes: &[u8], texel: u32) {
+    queue.write_texture(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        bytes,
+        wgpu::TexelCopyBufferLayout {
+            offset: 0,
+            bytes_per_row: Some(texture.width() * texel),
+            rows_per_image: Some(texture.height()),
+        },
+        texture.size(),
+    );
 }

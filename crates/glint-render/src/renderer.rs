@@ -14,7 +14,8 @@ use crate::mesh_cache::MeshCache;
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, uniforms};
-use crate::readback::read_texture;
+use crate::depth_writer::DepthWriter;
+use crate::readback::{read_texture, upload_2d};
 use crate::timing::{GpuTimer, PassTiming};
 
 /// One camera's rendered frame: its plan and, when GPU timing is on, each pass's GPU time.
@@ -44,6 +45,8 @@ pub struct RendererStats {
     pub post_pipelines: usize,
     /// Plans built since the renderer was created (a steady scene builds each camera's once).
     pub plans_built: u64,
+    /// Camera targets allocated since the renderer was created.
+    pub textures_created: u64,
 }
 
 struct Target {
@@ -53,14 +56,21 @@ struct Target {
 
 fn create_target(device: &wgpu::Device, desc: &TargetDesc) -> Target {
     let usage = match desc.role {
+        // Depth is a texture binding only when an effect reads it; copies serve readback.
         TargetRole::SceneDepth if desc.sampled => {
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC
         }
-        TargetRole::SceneDepth => wgpu::TextureUsages::RENDER_ATTACHMENT,
+        TargetRole::SceneDepth => {
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC
+        }
+        // COPY_DST lets `render_image` feed the stack a given image.
         _ => {
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST
         }
     };
     let texture = device.create_texture(&wgpu::TextureDescriptor {
@@ -111,6 +121,9 @@ pub struct Renderer {
     cameras: HashMap<Entity, CameraState>,
     warned: HashSet<(Entity, &'static str)>,
     timer: Option<GpuTimer>,
+    depth_writer: Option<DepthWriter>,
+    fuse_post: bool,
+    textures_created: u64,
     plans_built: u64,
 }
 
@@ -130,6 +143,9 @@ impl Renderer {
             cameras: HashMap::new(),
             warned: HashSet::new(),
             timer: None,
+            depth_writer: None,
+            fuse_post: true,
+            textures_created: 0,
             plans_built: 0,
             ctx,
         }
@@ -151,6 +167,12 @@ impl Renderer {
         self.timer.is_some()
     }
 
+    /// Fusion of consecutive per-pixel effects (on by default). Off, each effect runs as its own
+    /// pass: for benchmarks and for checking that fusion changes nothing.
+    pub fn set_post_fusion(&mut self, on: bool) {
+        self.fuse_post = on;
+    }
+
     pub fn stats(&self) -> RendererStats {
         RendererStats {
             meshes: self.meshes.len(),
@@ -159,6 +181,7 @@ impl Renderer {
             cameras: self.cameras.len(),
             post_pipelines: self.post.pipeline_count(),
             plans_built: self.plans_built,
+            textures_created: self.textures_created,
         }
     }
 
@@ -196,7 +219,6 @@ impl Renderer {
         }
 
         let device = &self.ctx.device;
-        let queue = &self.ctx.queue;
         self.meshes.sync(device, scene);
         let list = DrawList::new(scene, &mut self.materials, &self.ctx);
 
@@ -211,87 +233,16 @@ impl Renderer {
             timer.begin_frame();
         }
         let mut frames = Vec::with_capacity(scene.cameras.len());
+        let mut timed = Vec::with_capacity(scene.cameras.len());
         for view in &scene.cameras {
-            let key = PlanKey::of(view, scene);
-            let rebuild = self.cameras.get(&view.entity).is_none_or(|s| s.plan.key != key);
-            if rebuild {
-                let plan = Arc::new(FramePlan::build(key, &view.camera.post));
-                self.plans_built += 1;
-                let old = self.cameras.remove(&view.entity);
-                let (mut old_targets, lit) = match old {
-                    Some(s) => (s.targets, s.lit),
-                    None => (HashMap::new(), LitBindings::new(device)),
-                };
-                // Keep every texture whose description did not change; make the rest.
-                let targets: HashMap<_, _> = plan
-                    .targets
-                    .iter()
-                    .map(|desc| {
-                        let reused = old_targets.remove(&desc.role).filter(|(d, _)| d == desc);
-                        let entry = reused.unwrap_or_else(|| (desc.clone(), create_target(device, desc)));
-                        (desc.role, entry)
-                    })
-                    .collect();
-                let mut state = CameraState {
-                    plan: plan.clone(),
-                    targets,
-                    lit,
-                    post: Vec::new(),
-                };
-                for pass in &plan.passes {
-                    if let PassKind::Post(p) = &pass.kind {
-                        let inputs: Vec<&wgpu::TextureView> = p.inputs.iter().map(|&i| state.view(i)).collect();
-                        let format = plan.targets[p.output].format;
-                        let binding = self.post.bind(device, queue, p, &view.camera.post, &inputs, format);
-                        state.post.push(binding);
-                    }
-                }
-                self.cameras.insert(view.entity, state);
-            }
-            let state = self.cameras.get_mut(&view.entity).expect("inserted above");
-            let plan = state.plan.clone();
+            let mut key = PlanKey::of(view, scene);
+            key.fuse = self.fuse_post;
+            let plan = self.prepare_camera(view.entity, key, &view.camera.post);
+            let state = self.cameras.get_mut(&view.entity).expect("prepared above");
             state
                 .lit
                 .write(&self.ctx, &self.lit, &self.materials, scene, view, &list);
-
-            let mut post_index = 0;
-            for pass in &plan.passes {
-                let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
-                match &pass.kind {
-                    PassKind::Lit { variants } => {
-                        self.lit.prepare(device, variants);
-                        let clear = view.camera.clear_color.as_dvec3() * exposure_scale(view.camera.exposure);
-                        state.lit.encode(
-                            &mut encoder,
-                            &self.lit,
-                            &self.meshes.meshes,
-                            &list.batches,
-                            &state.target(TargetRole::SceneColor).view,
-                            &state.target(TargetRole::SceneDepth).view,
-                            clear,
-                            timestamps,
-                        );
-                    }
-                    PassKind::Post(p) => {
-                        let cx = ParamContext {
-                            stack: &view.camera.post,
-                            camera: &view.camera,
-                            frame: scene.time.frame,
-                            out_size: plan.targets[p.output].size,
-                            in_size: plan.targets[p.inputs[0]].size,
-                        };
-                        self.post.encode(
-                            queue,
-                            &mut encoder,
-                            &state.post[post_index],
-                            &uniforms(p, &cx),
-                            state.view(p.output),
-                            timestamps,
-                        );
-                        post_index += 1;
-                    }
-                }
-            }
+            timed.push(self.encode_camera(&mut encoder, view.entity, &view.camera, scene.time.frame, Some(&list)));
             frames.push(Frame {
                 camera: view.entity,
                 frame_index: scene.time.frame,
@@ -299,6 +250,117 @@ impl Renderer {
                 timings: Vec::new(),
             });
         }
+        self.finish(encoder, &mut frames, &timed);
+        Ok(frames)
+    }
+
+    /// Builds the camera's plan and GPU state when its key changed (reusing every target whose
+    /// description is unchanged) and returns the plan.
+    fn prepare_camera(&mut self, entity: Entity, key: PlanKey, stack: &glint_scene::PostStack) -> Arc<FramePlan> {
+        let device = &self.ctx.device;
+        let queue = &self.ctx.queue;
+        if let Some(state) = self.cameras.get(&entity).filter(|s| s.plan.key == key) {
+            return state.plan.clone();
+        }
+        let plan = Arc::new(FramePlan::build(key, stack));
+        self.plans_built += 1;
+        let (mut old_targets, lit) = match self.cameras.remove(&entity) {
+            Some(s) => (s.targets, s.lit),
+            None => (HashMap::new(), LitBindings::new(device)),
+        };
+        let targets: HashMap<_, _> = plan
+            .targets
+            .iter()
+            .map(|desc| {
+                let reused = old_targets.remove(&desc.role).filter(|(d, _)| d == desc);
+                let entry = reused.unwrap_or_else(|| {
+                    self.textures_created += 1;
+                    (desc.clone(), create_target(device, desc))
+                });
+                (desc.role, entry)
+            })
+            .collect();
+        let mut state = CameraState {
+            plan: plan.clone(),
+            targets,
+            lit,
+            post: Vec::new(),
+        };
+        for pass in &plan.passes {
+            if let PassKind::Post(p) = &pass.kind {
+                let inputs: Vec<&wgpu::TextureView> = p.inputs.iter().map(|&i| state.view(i)).collect();
+                let format = plan.targets[p.output].format;
+                let binding = self.post.bind(device, queue, p, stack, &inputs, format);
+                state.post.push(binding);
+            }
+        }
+        self.cameras.insert(entity, state);
+        plan
+    }
+
+    /// Records the camera's passes and returns how many were timed. Without a draw list the lit
+    /// pass is skipped (the scene targets were filled by [`Renderer::render_image`]).
+    fn encode_camera(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        entity: Entity,
+        camera: &glint_scene::Camera,
+        frame: u64,
+        list: Option<&DrawList>,
+    ) -> usize {
+        let device = &self.ctx.device;
+        let queue = &self.ctx.queue;
+        let state = &self.cameras[&entity];
+        let plan = state.plan.clone();
+        let mut post_index = 0;
+        let mut timed = 0;
+        for pass in &plan.passes {
+            match &pass.kind {
+                PassKind::Lit { variants } => {
+                    let Some(list) = list else { continue };
+                    let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
+                    timed += timestamps.is_some() as usize;
+                    self.lit.prepare(device, variants);
+                    let clear = camera.clear_color.as_dvec3() * exposure_scale(camera.exposure);
+                    state.lit.encode(
+                        encoder,
+                        &self.lit,
+                        &self.meshes.meshes,
+                        &list.batches,
+                        &state.target(TargetRole::SceneColor).view,
+                        &state.target(TargetRole::SceneDepth).view,
+                        clear,
+                        timestamps,
+                    );
+                }
+                PassKind::Post(p) => {
+                    let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
+                    timed += timestamps.is_some() as usize;
+                    let cx = ParamContext {
+                        stack: &camera.post,
+                        camera,
+                        frame,
+                        out_size: plan.targets[p.output].size,
+                        in_size: plan.targets[p.inputs[0]].size,
+                    };
+                    self.post.encode(
+                        queue,
+                        encoder,
+                        &state.post[post_index],
+                        &uniforms(p, &cx),
+                        state.view(p.output),
+                        timestamps,
+                    );
+                    post_index += 1;
+                }
+            }
+        }
+        timed
+    }
+
+    /// Submits the frame, frees unused LUTs and fills the frames' GPU timings (`timed[i]`
+    /// passes were timed for frame i).
+    fn finish(&mut self, mut encoder: wgpu::CommandEncoder, frames: &mut [Frame], timed: &[usize]) {
         if let Some(timer) = &self.timer {
             timer.resolve(&mut encoder);
         }
@@ -313,15 +375,91 @@ impl Renderer {
             .flatten()
             .collect();
         self.post.retain_luts(&used_luts);
-        queue.submit([encoder.finish()]);
+        self.ctx.queue.submit([encoder.finish()]);
 
         if let Some(timer) = &self.timer {
-            let mut timings = timer.read(device).into_iter();
-            for frame in &mut frames {
-                frame.timings = timings.by_ref().take(frame.plan.passes.len()).collect();
+            let mut timings = timer.read(&self.ctx.device).into_iter();
+            for (frame, &n) in frames.iter_mut().zip(timed) {
+                frame.timings = timings.by_ref().take(n).collect();
             }
         }
-        Ok(frames)
+    }
+
+
+
+    /// Runs `camera`'s post stack on a given image instead of a rendered scene: `color` is the
+    /// linear HDR scene colour (rounded to f16 on upload, like the lit pass's target) and `depth`
+    /// the reverse-Z depth per pixel (effects that read depth need it). `key` names the camera
+    /// state to use (any entity; its targets are kept for the next call).
+    pub fn render_image(
+        &mut self,
+        key: Entity,
+        camera: &glint_scene::Camera,
+        color: &HdrImage,
+        depth: Option<&[f32]>,
+        frame: u64,
+    ) -> Result<Frame, RenderError> {
+        let size = glam::UVec2::new(color.width, color.height);
+        self.check_size(size)?;
+        if let Some(depth) = depth
+            && depth.len() != color.pixels.len()
+        {
+            return Err(RenderError::BadInput(format!(
+                "depth has {} values for {} pixels",
+                depth.len(),
+                color.pixels.len()
+            )));
+        }
+        let mut camera = camera.clone();
+        camera.size = size;
+        let plan_key = PlanKey {
+            size,
+            lit_variants: Default::default(),
+            post: crate::post::structure(&camera.post),
+            fuse: self.fuse_post,
+        };
+        let plan = self.prepare_camera(key, plan_key, &camera.post);
+        let state = &self.cameras[&key];
+        let halves: Vec<half::f16> = color.pixels.iter().flatten().map(|&v| half::f16::from_f32(v)).collect();
+        upload_2d(&self.ctx.queue, &state.target(TargetRole::SceneColor).texture, bytemuck::cast_slice(&halves), 8);
+        let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
+        if let Some(depth) = depth {
+            let target = &state.target(TargetRole::SceneDepth).view;
+            self.depth_writer
+                .get_or_insert_with(|| DepthWriter::new(&self.ctx.device))
+                .write(&self.ctx, &mut encoder, target, size, depth);
+        }
+        if let Some(timer) = &mut self.timer {
+            timer.begin_frame();
+        }
+        let timed = self.encode_camera(&mut encoder, key, &camera, frame, None);
+        let mut frames = [Frame {
+            camera: key,
+            frame_index: frame,
+            plan,
+            timings: Vec::new(),
+        }];
+        self.finish(encoder, &mut frames, &[timed]);
+        let [frame] = frames;
+        Ok(frame)
+    }
+
+    /// Reads any HDR target of the camera's last frame (scene colour, a ping target, a bloom
+    /// level…) as linear f32.
+    pub fn read_target(&self, camera: Entity, role: TargetRole) -> Result<HdrImage, RenderError> {
+        let state = self.state(camera)?;
+        let target = state
+            .targets
+            .get(&role)
+            .ok_or_else(|| RenderError::Readback(format!("the plan has no {role:?} target")))?;
+        read_hdr(&self.ctx, &target.1.texture)
+    }
+
+    /// Reads the depth target of the camera's last frame (reverse-Z: 1 at near, 0 at far).
+    pub fn read_depth(&self, camera: Entity) -> Result<Vec<f32>, RenderError> {
+        let texture = &self.state(camera)?.target(TargetRole::SceneDepth).texture;
+        let bytes = read_texture(&self.ctx.device, &self.ctx.queue, texture)?;
+        Ok(bytemuck::cast_slice(&bytes).to_vec())
     }
 
     /// Blocks until all submitted work is done (benchmarks time whole frames with it).
@@ -350,18 +488,7 @@ impl Renderer {
 
     /// Reads the camera's last HDR scene colour (linear, × 2^exposure, before the post stack).
     pub fn read_scene_color(&self, camera: Entity) -> Result<HdrImage, RenderError> {
-        let texture = &self.state(camera)?.target(TargetRole::SceneColor).texture;
-        let bytes = read_texture(&self.ctx.device, &self.ctx.queue, texture)?;
-        let halves: &[half::f16] = bytemuck::cast_slice(&bytes);
-        let pixels = halves
-            .chunks_exact(4)
-            .map(|c| [c[0].to_f32(), c[1].to_f32(), c[2].to_f32(), c[3].to_f32()])
-            .collect();
-        Ok(HdrImage {
-            width: texture.width(),
-            height: texture.height(),
-            pixels,
-        })
+        self.read_target(camera, TargetRole::SceneColor)
     }
 }
 
@@ -372,4 +499,18 @@ pub fn exposure_scale(stops: f32) -> f64 {
     } else {
         1.0
     }
+}
+
+fn read_hdr(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<HdrImage, RenderError> {
+    let bytes = read_texture(&ctx.device, &ctx.queue, texture)?;
+    let halves: &[half::f16] = bytemuck::cast_slice(&bytes);
+    let pixels = halves
+        .chunks_exact(4)
+        .map(|c| [c[0].to_f32(), c[1].to_f32(), c[2].to_f32(), c[3].to_f32()])
+        .collect();
+    Ok(HdrImage {
+        width: texture.width(),
+        height: texture.height(),
+        pixels,
+    })
 }

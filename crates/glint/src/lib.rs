@@ -2,11 +2,12 @@
 //! renderer and the headless runner.
 //!
 //! One frame: `World` → [`extract`](glint_scene::extract) → `RenderScene` → `FramePlan` per camera
-//! → passes → `Frame`. The CPU ground truth lives in [`reference`].
+//! → passes → `Frame`. The CPU ground truth lives in [`glint_reference`].
 
 pub mod headless;
 pub mod label;
 pub mod scenes;
+pub mod test_images;
 
 pub use glint_reference as reference;
 pub use glint_render as render;
@@ -23,5 +24,11 @@ pub mod prelude {
         PointLight, PostStack, PreviousTransform, RenderScene, Spin, Teleported, Time, Transform,
         animate, extract, step,
     };
+    pub use glint_scene::post::{
+        Bloom, BloomBlend, BoxBlur, ColorCorrection, ColorGrade, ColorReplace, CustomEffect,
+        DepthOfField, EdgeDetect, Exposure, FilmGrain, GaussianBlur, Greyscale, PostEffect, Sepia,
+        Tonemap, TonemapOperator, Vignette,
+    };
+    pub use glint_scene::lut::Lut3d;
     pub use hecs::{Entity, World};
 }

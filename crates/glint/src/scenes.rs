@@ -7,6 +7,7 @@ use glint_scene::{
     AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, Orbit, PointLight, Spin,
     Transform,
 };
+use glint_scene::post::{Bloom, DepthOfField, Tonemap};
 use hecs::{Entity, World};
 
 /// The showcase: a ground plane, spheres of rising shininess, a spinning cube and an orbiting
@@ -171,5 +172,16 @@ pub fn apply_scene_a_variant(world: &mut World, camera: Entity, full: bool) {
         return;
     };
     cam.post.effects.clear();
-    let _ = full;
+    if full {
+        cam.post.effects.push(Bloom::default().into());
+        cam.post.effects.push(
+            DepthOfField {
+                focus_distance: 14.0,
+                aperture: 0.15,
+                ..Default::default()
+            }
+            .into(),
+        );
+    }
+    cam.post.effects.push(Tonemap::default().into());
 }

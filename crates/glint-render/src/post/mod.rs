@@ -215,7 +215,9 @@ impl Composer<'_> {
 /// Appends the post passes of `stack` after the lit pass. The last pass always writes the
 /// output: a fused per-pixel pass whose closing step clamps to [0, 1] (the default tonemap,
 /// `TonemapOperator::None`, where the stack has no tonemap of its own).
-pub(crate) fn compose(stack: &PostStack, c: &mut Composer) {
+/// With `fuse` off every per-pixel effect gets a pass of its own (for measuring what fusion
+/// saves and checking that it changes nothing).
+pub(crate) fn compose(stack: &PostStack, fuse: bool, c: &mut Composer) {
     let enabled: Vec<(usize, &PostEffect)> = stack.enabled().collect();
     let mut i = 0;
     loop {
@@ -224,16 +226,19 @@ pub(crate) fn compose(stack: &PostStack, c: &mut Composer) {
         while i < enabled.len() && enabled[i].1.class() == EffectClass::PerPixel {
             i += 1;
         }
-        let run = &enabled[start..i];
         let last = i == enabled.len();
-        if !run.is_empty() || last {
-            let output = if last {
+        let chunks = split_run(&enabled[start..i], fuse);
+        let n = chunks.len().max(usize::from(last));
+        for k in 0..n {
+            let run = chunks.get(k).copied().unwrap_or(&[]);
+            let to_output = last && k + 1 == n;
+            let output = if to_output {
                 let size = c.size;
                 c.target(TargetRole::Output, "output", size)
             } else {
                 c.next_ping()
             };
-            let (program, luts) = FusedProgram::new(run, last);
+            let (program, luts) = FusedProgram::new(run, to_output);
             c.push(
                 "fused",
                 PostPass {
@@ -261,6 +266,30 @@ pub(crate) fn compose(stack: &PostStack, c: &mut Composer) {
         }
         i += 1;
     }
+}
+
+/// Splits a per-pixel run into passes: one when fusing (more only past the uniform or LUT
+/// budget of a pass), one per effect when not.
+fn split_run<'a, 'b>(run: &'b [(usize, &'a PostEffect)], fuse: bool) -> Vec<&'b [(usize, &'a PostEffect)]> {
+    if !fuse {
+        return run.chunks(1).collect();
+    }
+    let mut chunks = Vec::new();
+    let (mut start, mut params, mut luts) = (0, 0, 0);
+    for (i, (_, e)) in run.iter().enumerate() {
+        let p = fused::param_count(e);
+        let l = usize::from(matches!(e, PostEffect::ColorGrade(_)));
+        if params + p > fused::MAX_PARAMS || luts + l > fused::MAX_LUTS {
+            chunks.push(&run[start..i]);
+            (start, params, luts) = (i, 0, 0);
+        }
+        params += p;
+        luts += l;
+    }
+    if start < run.len() {
+        chunks.push(&run[start..]);
+    }
+    chunks
 }
 
 /// What the per-frame parameters of a pass are computed from.

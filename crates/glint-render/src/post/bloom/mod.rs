@@ -45,10 +45,11 @@ pub(crate) fn plan(b: &Bloom, index: usize, c: &mut Composer) {
     }
     let scene = c.current;
     pass(c, "bloom prefilter", index, "fs_prefilter", Params::BloomPrefilter, vec![scene], down[0]);
-    for l in 1..levels {
-        pass(c, "bloom down", index, "fs_down", Params::BloomDown, vec![down[l - 1]], down[l]);
-    }
+    // Each level is blurred before the next is taken from it, so blur widens level by level.
     for l in 0..levels {
+        if l > 0 {
+            pass(c, "bloom down", index, "fs_down", Params::BloomDown, vec![down[l - 1]], down[l]);
+        }
         pass(c, "bloom blur h", index, "fs_gaussian", Params::BloomBlur { horizontal: true }, vec![down[l]], temp[l]);
         pass(c, "bloom blur v", index, "fs_gaussian", Params::BloomBlur { horizontal: false }, vec![temp[l]], down[l]);
     }

@@ -1,0 +1,457 @@
+//! Every post effect on the CPU in f64, term for term what the WGSL computes, on an image (and a
+//! depth image where the effect reads depth). [`run_stack`] applies a whole stack.
+
+use glam::DVec3;
+use glint_scene::post::*;
+use glint_scene::{Camera, HdrImage};
+
+type Px = [f64; 4];
+
+/// A working image in f64.
+#[derive(Clone, Debug)]
+pub struct Image {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<Px>,
+}
+
+impl Image {
+    pub fn from_hdr(hdr: &HdrImage) -> Self {
+        Self {
+            width: hdr.width,
+            height: hdr.height,
+            pixels: hdr.pixels.iter().map(|p| p.map(|v| v as f64)).collect(),
+        }
+    }
+
+    pub fn to_hdr(&self) -> HdrImage {
+        HdrImage {
+            width: self.width,
+            height: self.height,
+            pixels: self.pixels.iter().map(|p| p.map(|v| v as f32)).collect(),
+        }
+    }
+
+    fn new(width: u32, height: u32) -> Self {
+        Self {
+            width,
+            height,
+            pixels: vec![[0.0; 4]; (width * height) as usize],
+        }
+    }
+
+    /// Clamp-to-edge load.
+    pub fn load(&self, x: i64, y: i64) -> Px {
+        let x = x.clamp(0, self.width as i64 - 1) as u32;
+        let y = y.clamp(0, self.height as i64 - 1) as u32;
+        self.pixels[(y * self.width + x) as usize]
+    }
+
+    fn map(&self, f: impl Fn(u32, u32, Px) -> Px) -> Self {
+        let mut out = Self::new(self.width, self.height);
+        for y in 0..self.height {
+            for x in 0..self.width {
+                let i = (y * self.width + x) as usize;
+                out.pixels[i] = f(x, y, self.pixels[i]);
+            }
+        }
+        out
+    }
+
+    /// Bilinear sample at continuous texel coordinate (texel centres at +0.5), clamp to edge.
+    fn bilinear(&self, x: f64, y: f64) -> Px {
+        let (gx, gy) = (x - 0.5, y - 0.5);
+        let (ix, iy) = (gx.floor() as i64, gy.floor() as i64);
+        let (fx, fy) = (gx - gx.floor(), gy - gy.floor());
+        let lerp = |a: Px, b: Px, t: f64| std::array::from_fn(|i| a[i] + (b[i] - a[i]) * t);
+        let a = lerp(self.load(ix, iy), self.load(ix + 1, iy), fx);
+        let b = lerp(self.load(ix, iy + 1), self.load(ix + 1, iy + 1), fx);
+        lerp(a, b, fy)
+    }
+}
+
+pub fn luminance(c: DVec3) -> f64 {
+    c.dot(DVec3::new(0.2126, 0.7152, 0.0722))
+}
+
+/// NaN → 0, ±Inf and values past f16 → ±65504.
+pub fn sanitize(c: Px) -> Px {
+    c.map(|v| if v.is_nan() { 0.0 } else { v.clamp(-65504.0, 65504.0) })
+}
+
+fn rgb(c: Px) -> DVec3 {
+    DVec3::new(c[0], c[1], c[2])
+}
+
+fn with_rgb(v: DVec3, a: f64) -> Px {
+    [v.x, v.y, v.z, a]
+}
+
+fn smoothstep(e0: f64, e1: f64, x: f64) -> f64 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// The PCG-style integer hash the shaders use.
+pub fn hash_u32(v: u32) -> u32 {
+    let state = v.wrapping_mul(747796405).wrapping_add(2891336453);
+    let word = ((state >> ((state >> 28) + 4)) ^ state).wrapping_mul(277803737);
+    (word >> 22) ^ word
+}
+
+pub fn hash3(x: u32, y: u32, z: u32) -> u32 {
+    hash_u32(x ^ hash_u32(y ^ hash_u32(z)))
+}
+
+/// The tonemapping curves; output in [0, 1].
+pub fn tonemap(op: TonemapOperator, white: f64, c: DVec3) -> DVec3 {
+    let x = c.max(DVec3::ZERO);
+    let o = match op {
+        TonemapOperator::None => x,
+        TonemapOperator::Reinhard => x / (DVec3::ONE + x),
+        TonemapOperator::ReinhardExtended => {
+            let l = luminance(x);
+            if l > 0.0 {
+                let w2 = white.max(1e-3).powi(2);
+                x * ((l * (1.0 + l / w2) / (1.0 + l)) / l)
+            } else {
+                x
+            }
+        }
+        TonemapOperator::AcesFilmic => {
+            let a = x * 0.6;
+            (a * (a * 2.51 + 0.03)) / (a * (a * 2.43 + 0.59) + 0.14)
+        }
+    };
+    o.clamp(DVec3::ZERO, DVec3::ONE)
+}
+
+/// One per-pixel effect at pixel `(x, y)` of a `w × h` image; `None` for a custom effect, which
+/// only its author can evaluate on the CPU.
+pub fn per_pixel(effect: &PostEffect, c: Px, x: u32, y: u32, w: u32, h: u32, frame: u64) -> Option<Px> {
+    let v = rgb(c);
+    let a = c[3];
+    let out = match effect {
+        PostEffect::Exposure(e) => {
+            let stops = if e.stops.is_finite() { e.stops.clamp(-64.0, 64.0) } else { 0.0 };
+            with_rgb(v * (stops as f64).exp2(), a)
+        }
+        PostEffect::Tonemap(t) => {
+            let white = if t.white.is_finite() { t.white as f64 } else { 1.0 };
+            with_rgb(tonemap(t.operator, white, v), a)
+        }
+        PostEffect::ColorCorrection(cc) => {
+            let mut x = v + DVec3::splat(cc.brightness as f64);
+            x = (x - DVec3::splat(0.18)) * cc.contrast as f64 + DVec3::splat(0.18);
+            let l = luminance(x);
+            x = DVec3::splat(l) + (x - DVec3::splat(l)) * cc.saturation as f64;
+            let k = DVec3::splat(1.0 / 3f64.sqrt());
+            let (sn, cs) = (cc.hue as f64).sin_cos();
+            x = x * cs + k.cross(x) * sn + k * k.dot(x) * (1.0 - cs);
+            let h = x.extend(1.0);
+            let m = cc.matrix.map(|r| r.as_dvec4());
+            [m[0].dot(h), m[1].dot(h), m[2].dot(h), a]
+        }
+        PostEffect::ColorGrade(g) => {
+            let graded = g.lut.sample([v.x, v.y, v.z]);
+            let s = g.strength.clamp(0.0, 1.0) as f64;
+            with_rgb(v.lerp(DVec3::from(graded), s), a)
+        }
+        PostEffect::Greyscale(g) => with_rgb(v.lerp(DVec3::splat(luminance(v)), g.amount as f64), a),
+        PostEffect::Sepia(s) => {
+            let sep = DVec3::new(
+                v.dot(DVec3::new(0.393, 0.769, 0.189)),
+                v.dot(DVec3::new(0.349, 0.686, 0.168)),
+                v.dot(DVec3::new(0.272, 0.534, 0.131)),
+            );
+            with_rgb(v.lerp(sep, s.amount as f64), a)
+        }
+        PostEffect::ColorReplace(r) => {
+            let d = v.distance(r.source.as_dvec3());
+            let (tol, soft) = (r.tolerance.max(0.0) as f64, r.softness.max(0.0) as f64);
+            let wgt = if soft > 0.0 {
+                1.0 - smoothstep(tol, tol + soft, d)
+            } else if d <= tol {
+                1.0
+            } else {
+                0.0
+            };
+            with_rgb(v.lerp(r.replacement.as_dvec3(), wgt), a)
+        }
+        PostEffect::Vignette(vg) => {
+            let aspect = w.max(1) as f64 / h.max(1) as f64;
+            let uv = ((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64);
+            let q = ((uv.0 - 0.5) * 2.0 * aspect, (uv.1 - 0.5) * 2.0);
+            let r = (q.0 * q.0 + q.1 * q.1).sqrt() / (aspect * aspect + 1.0).sqrt();
+            let (radius, soft) = (vg.radius as f64, vg.softness.max(0.0) as f64);
+            let edge = if soft > 0.0 {
+                smoothstep(radius, radius + soft, r)
+            } else if r > radius {
+                1.0
+            } else {
+                0.0
+            };
+            with_rgb(v * (1.0 - vg.intensity as f64 * edge), a)
+        }
+        PostEffect::FilmGrain(g) => {
+            let hsh = hash3(x, y, frame as u32 ^ g.seed);
+            let n = (hsh >> 8) as f64 / 16777216.0;
+            with_rgb(v + DVec3::splat((n - 0.5) * g.intensity as f64), a)
+        }
+        _ => return None,
+    };
+    Some(out)
+}
+
+fn separable(img: &Image, weights: &[f64], horizontal: bool) -> Image {
+    let r = (weights.len() / 2) as i64;
+    img.map(|x, y, _| {
+        let mut acc = [0.0; 4];
+        for (k, w) in weights.iter().enumerate() {
+            let o = k as i64 - r;
+            let s = if horizontal {
+                img.load(x as i64 + o, y as i64)
+            } else {
+                img.load(x as i64, y as i64 + o)
+            };
+            let s = sanitize(s);
+            for c in 0..4 {
+                acc[c] += s[c] * w;
+            }
+        }
+        acc
+    })
+}
+
+/// Normalised Gaussian weights out to `radius` taps.
+pub fn gaussian_weights(sigma: f64, radius: u32) -> Vec<f64> {
+    if radius == 0 || sigma <= 0.0 {
+        return vec![1.0];
+    }
+    let r = radius as i64;
+    let w: Vec<f64> = (-r..=r).map(|i| (-0.5 * (i * i) as f64 / (sigma * sigma)).exp()).collect();
+    let sum: f64 = w.iter().sum();
+    w.into_iter().map(|x| x / sum).collect()
+}
+
+/// The Gaussian's tap radius for `extent` σ (as the GPU uses, capped at 2048).
+pub fn gaussian_radius(sigma: f32, extent: f32) -> u32 {
+    if !(sigma > 0.0) || !sigma.is_finite() {
+        return 0;
+    }
+    ((sigma * extent.max(0.0)).ceil() as u32).min(2048)
+}
+
+pub fn gaussian_blur(img: &Image, sigma: f64, radius: u32) -> Image {
+    let w = gaussian_weights(sigma, radius);
+    separable(&separable(img, &w, true), &w, false)
+}
+
+pub fn box4(img: &Image) -> Image {
+    img.map(|x, y, _| {
+        let mut acc = [0.0; 4];
+        for dy in -1i64..=1 {
+            for dx in -1i64..=1 {
+                let w = ((2 - dx.abs()) * (2 - dy.abs())) as f64 / 16.0;
+                let s = sanitize(img.load(x as i64 + dx, y as i64 + dy));
+                for c in 0..4 {
+                    acc[c] += s[c] * w;
+                }
+            }
+        }
+        acc
+    })
+}
+
+pub fn box_blur(img: &Image, radius: u32) -> Image {
+    let w = vec![1.0 / (2 * radius + 1) as f64; (2 * radius + 1) as usize];
+    separable(&separable(img, &w, true), &w, false)
+}
+
+/// Linear view depth from reverse-Z depth.
+pub fn linear_depth(d: f64, near: f64, far: f64) -> f64 {
+    near * far / (d * (far - near) + near)
+}
+
+fn sobel(s: &[f64; 9]) -> f64 {
+    let gx = (s[2] + 2.0 * s[5] + s[8]) - (s[0] + 2.0 * s[3] + s[6]);
+    let gy = (s[6] + 2.0 * s[7] + s[8]) - (s[0] + 2.0 * s[1] + s[2]);
+    (gx * gx + gy * gy).sqrt()
+}
+
+pub fn edge_detect(img: &Image, depth: Option<&[f32]>, e: &EdgeDetect, camera: &Camera) -> Image {
+    let ramp = |t: f64, g: f64| smoothstep(t, t * 1.25 + 1e-6, g);
+    let (w, h) = (img.width as i64, img.height as i64);
+    img.map(|x, y, c| {
+        let mut lum = [0.0; 9];
+        let mut dep = [0.0; 9];
+        for i in 0..9i64 {
+            let (qx, qy) = (x as i64 + i % 3 - 1, y as i64 + i / 3 - 1);
+            lum[i as usize] = luminance(rgb(sanitize(img.load(qx, qy))));
+            if let (true, Some(d)) = (e.use_depth, depth) {
+                let (cx, cy) = (qx.clamp(0, w - 1), qy.clamp(0, h - 1));
+                dep[i as usize] = linear_depth(d[(cy * w + cx) as usize] as f64, camera.near as f64, camera.far as f64);
+            }
+        }
+        let mut wgt = ramp(e.threshold.max(0.0) as f64, sobel(&lum));
+        if e.use_depth && depth.is_some() {
+            wgt = wgt.max(ramp(e.depth_threshold.max(0.0) as f64, sobel(&dep) / dep[4].max(1e-6)));
+        }
+        let c = sanitize(c);
+        with_rgb(rgb(c).lerp(e.color.as_dvec3(), wgt), c[3])
+    })
+}
+
+fn half_size(n: u32) -> u32 {
+    n.div_ceil(2).max(1)
+}
+
+fn bright_pass(c: DVec3, threshold: f64, knee_fraction: f64) -> DVec3 {
+    let knee = threshold * knee_fraction;
+    let brightness = c.max_element();
+    let mut soft = (brightness - threshold + knee).clamp(0.0, 2.0 * knee);
+    soft = soft * soft / (4.0 * knee + 1e-5);
+    let contribution = soft.max(brightness - threshold) / brightness.max(1e-5);
+    c * contribution.max(0.0)
+}
+
+/// Bloom exactly as the GPU chain computes it (prefilter with Karis weights, mip chain,
+/// Gaussian per level, upsample sum, composite).
+pub fn bloom(img: &Image, b: &Bloom) -> Image {
+    let levels = b.levels.clamp(1, 8) as usize;
+    let (threshold, knee) = (b.threshold.max(0.0) as f64, b.knee.clamp(0.0, 1.0) as f64);
+    let mut down = Vec::new();
+    let mut prev = {
+        let mut m = Image::new(half_size(img.width), half_size(img.height));
+        for y in 0..m.height {
+            for x in 0..m.width {
+                let mut acc = DVec3::ZERO;
+                let mut wsum = 0.0;
+                for i in 0..4 {
+                    let s = sanitize(img.load(2 * x as i64 + i % 2, 2 * y as i64 + i / 2));
+                    let c = bright_pass(rgb(s).max(DVec3::ZERO), threshold, knee);
+                    let w = 1.0 / (1.0 + luminance(c));
+                    acc += c * w;
+                    wsum += w;
+                }
+                m.pixels[(y * m.width + x) as usize] = with_rgb(acc / wsum, 1.0);
+            }
+        }
+        m
+    };
+    for l in 0..levels {
+        if l > 0 {
+            let mut m = Image::new(half_size(prev.width), half_size(prev.height));
+            for y in 0..m.height {
+                for x in 0..m.width {
+                    let (x2, y2) = (2 * x as i64, 2 * y as i64);
+                    let s = [prev.load(x2, y2), prev.load(x2 + 1, y2), prev.load(x2, y2 + 1), prev.load(x2 + 1, y2 + 1)];
+                    m.pixels[(y * m.width + x) as usize] = std::array::from_fn(|c| s.iter().map(|p| p[c]).sum::<f64>() * 0.25);
+                }
+            }
+            prev = m;
+        }
+        let blurred = gaussian_blur(&prev, b.sigma as f64, gaussian_radius(b.sigma, 3.0));
+        down.push(blurred.clone());
+        prev = blurred;
+    }
+    let mut below = down[levels - 1].clone();
+    for l in (0..levels - 1).rev() {
+        let level = &down[l];
+        let (sx, sy) = (below.width as f64 / level.width as f64, below.height as f64 / level.height as f64);
+        below = level.map(|x, y, c| {
+            let u = below.bilinear((x as f64 + 0.5) * sx, (y as f64 + 0.5) * sy);
+            std::array::from_fn(|i| c[i] + u[i])
+        });
+    }
+    let (sx, sy) = (below.width as f64 / img.width as f64, below.height as f64 / img.height as f64);
+    let intensity = b.intensity.max(0.0) as f64;
+    img.map(|x, y, c| {
+        let scene = sanitize(c);
+        let bl = rgb(below.bilinear((x as f64 + 0.5) * sx, (y as f64 + 0.5) * sy)) / levels as f64;
+        let out = match b.blend {
+            BloomBlend::Additive => rgb(scene) + bl * intensity,
+            BloomBlend::EnergyPreserving => rgb(scene).lerp(bl, intensity),
+        };
+        with_rgb(out, scene[3])
+    })
+}
+
+/// The depth of field gather as the GPU computes it (same samples and weights), in f64.
+pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Camera) -> Image {
+    let max_radius = d.max_radius.clamp(0.0, 64.0) as f64;
+    let focus = d.focus_distance.max(1e-4) as f64;
+    let tan = ((camera.fov_y * 0.5) as f64).tan().max(1e-6);
+    let scale = 0.5 * d.aperture.max(0.0) as f64 * img.height as f64 / (2.0 * focus * tan);
+    let w = img.width as usize;
+    let coc_img = img.map(|x, y, c| {
+        let dist = linear_depth(depth[y as usize * w + x as usize] as f64, camera.near as f64, camera.far as f64);
+        let coc = (scale * (dist - focus) / dist).clamp(-max_radius, max_radius);
+        let c = sanitize(c);
+        // Stored as f16 on the GPU; the reference keeps f64.
+        [c[0], c[1], c[2], coc]
+    });
+    let cover = |coc: f64, r: f64| (coc.abs() - r + 0.5).clamp(0.0, 1.0) / (coc * coc).max(0.25);
+    let n = d.samples.clamp(1, 256);
+    coc_img.map(|x, y, centre| {
+        let mut wsum = cover(centre[3], 0.0);
+        let mut acc = rgb(centre) * wsum;
+        let rotation = (hash3(x, y, 7) >> 8) as f64 / 16777216.0 * 6.2831853;
+        for i in 0..n {
+            let r = max_radius * ((i as f64 + 0.5) / n as f64).sqrt();
+            let a = i as f64 * 2.39996323 + rotation;
+            let (ox, oy) = ((a.cos() * r).round(), (a.sin() * r).round());
+            let s = coc_img.load(x as i64 + ox as i64, y as i64 + oy as i64);
+            let dist = (ox * ox + oy * oy).sqrt();
+            let cw = if s[3] < centre[3] { cover(s[3], dist) } else { cover(centre[3], dist) };
+            acc += rgb(s) * cw;
+            wsum += cw;
+        }
+        with_rgb(acc / wsum, 1.0)
+    })
+}
+
+/// The whole stack on `color` (and `depth`, reverse-Z, where an effect needs it), ending like the
+/// GPU's last pass: sanitised and clamped to [0, 1] (linear; encode with `linear_to_srgb`).
+/// `custom` evaluates custom effects; without it they are an error.
+pub fn run_stack(
+    stack: &PostStack,
+    camera: &Camera,
+    color: &HdrImage,
+    depth: Option<&[f32]>,
+    frame: u64,
+    custom: Option<&dyn Fn(&CustomEffect, Px, (f64, f64)) -> Px>,
+) -> Result<HdrImage, String> {
+    let mut img = Image::from_hdr(color).map(|_, _, c| sanitize(c));
+    let (w, h) = (img.width, img.height);
+    for (_, effect) in stack.enabled() {
+        img = match effect {
+            PostEffect::BoxBlur(b) if b.radius == 0 => box4(&img),
+            PostEffect::BoxBlur(b) => box_blur(&img, b.radius.min(2048)),
+            PostEffect::GaussianBlur(g) => {
+                let mut out = img;
+                for _ in 0..g.repeat.clamp(1, 16) {
+                    out = gaussian_blur(&out, g.sigma as f64, gaussian_radius(g.sigma, g.extent));
+                }
+                out
+            }
+            PostEffect::EdgeDetect(e) => edge_detect(&img, depth, e, camera),
+            PostEffect::Bloom(b) => bloom(&img, b),
+            PostEffect::DepthOfField(d) => {
+                let depth = depth.ok_or("depth of field needs a depth image")?;
+                depth_of_field(&img, depth, d, camera)
+            }
+            PostEffect::Custom(c) => {
+                let f = custom.ok_or("a custom effect needs its CPU version")?;
+                img.map(|x, y, p| sanitize(f(c, p, ((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64))))
+            }
+            other => img.map(|x, y, p| sanitize(per_pixel(other, p, x, y, w, h, frame).unwrap_or(p))),
+        };
+    }
+    Ok(img
+        .map(|_, _, c| {
+            let c = sanitize(c);
+            [c[0].clamp(0.0, 1.0), c[1].clamp(0.0, 1.0), c[2].clamp(0.0, 1.0), 1.0]
+        })
+        .to_hdr())
+}

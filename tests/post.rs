@@ -1,0 +1,311 @@
+//! The post-process stack: frame plans for several stacks, every effect against its f64
+//! reference (`glint_reference::post`), fused against unfused, custom effects, run-time edits.
+//!
+//! Tolerances: effects computed the same way on both sides (colour effects, LUT, replacement,
+//! Sobel, box and Gaussian blurs) within 1/255 in the 8-bit output (the GPU keeps f16 between
+//! passes); bloom and depth of field compared in HDR with the bound stated at each test.
+
+mod common;
+
+use common::renderer;
+use glint::prelude::*;
+use glint::reference::linear_to_srgb;
+use glint::reference::post::run_stack;
+use glint::render::{PassKind, TargetRole};
+use glint::test_images::{depth_ramp, hdr_spots, photo_like};
+
+const W: u32 = 64;
+const H: u32 = 48;
+
+fn camera(stack: Vec<PostEffect>) -> Camera {
+    Camera {
+        post: PostStack::new(stack),
+        near: 0.1,
+        far: 100.0,
+        ..Camera::default().with_size(W, H)
+    }
+}
+
+/// Runs `camera`'s stack on `color` on the GPU and in f64; returns the largest 8-bit difference.
+fn gpu_vs_reference(r: &mut Renderer, camera: &Camera, color: &HdrImage, depth: Option<&[f32]>, frame: u64) -> u8 {
+    let key = World::new().spawn(());
+    let f = r.render_image(key, camera, color, depth, frame).unwrap();
+    let out = r.read_output(f.camera).unwrap();
+    // The GPU holds the input in f16: give the reference the same input.
+    let mut rounded = color.clone();
+    for p in &mut rounded.pixels {
+        *p = p.map(|v| half::f16::from_f32(v).to_f32());
+    }
+    let reference = run_stack(&camera.post, camera, &rounded, depth, frame, None).unwrap();
+    let mut worst = 0u8;
+    for (i, p) in out.pixels().enumerate() {
+        for c in 0..3 {
+            let want = (linear_to_srgb(reference.pixels[i][c] as f64) * 255.0).round() as i32;
+            worst = worst.max((p[c] as i32 - want).unsigned_abs() as u8);
+        }
+    }
+    worst
+}
+
+fn assert_exact(name: &str, stack: Vec<PostEffect>) {
+    let mut r = renderer();
+    let worst = gpu_vs_reference(&mut r, &camera(stack), &photo_like(W, H), None, 3);
+    println!("{name}: max 8-bit error {worst}");
+    assert!(worst <= 1, "{name}: off the reference by {worst}/255");
+}
+
+fn post_pass_count(plan: &FramePlan) -> usize {
+    plan.passes.iter().filter(|p| matches!(p.kind, PassKind::Post(_))).count()
+}
+
+fn plan_for(stack: Vec<PostEffect>) -> FramePlan {
+    let mut r = renderer();
+    let key = World::new().spawn(());
+    let f = r.render_image(key, &camera(stack), &photo_like(W, H), None, 0).unwrap();
+    (*f.plan).clone()
+}
+
+fn roles(plan: &FramePlan) -> Vec<TargetRole> {
+    plan.targets.iter().map(|t| t.role).collect()
+}
+
+#[test]
+fn plan_of_an_empty_stack_is_one_pass_to_the_output() {
+    let plan = plan_for(vec![]);
+    println!("{plan}");
+    assert_eq!(plan.passes.len(), 2);
+    assert_eq!(post_pass_count(&plan), 1);
+    assert_eq!(roles(&plan), [TargetRole::SceneColor, TargetRole::SceneDepth, TargetRole::Output]);
+    assert!(!plan.targets[1].sampled, "nothing reads depth");
+}
+
+#[test]
+fn plan_of_five_colour_effects_is_one_fused_pass() {
+    let plan = plan_for(vec![
+        Exposure { stops: 0.5, ..Default::default() }.into(),
+        ColorCorrection::default().into(),
+        Greyscale { amount: 0.3, ..Default::default() }.into(),
+        Sepia { amount: 0.2, ..Default::default() }.into(),
+        Tonemap::default().into(),
+    ]);
+    println!("{plan}");
+    assert_eq!(post_pass_count(&plan), 1);
+    assert_eq!(plan.targets.len(), 3, "no ping-pong targets for a single fused pass");
+    assert!(plan.to_string().contains("exposure → colour correction → greyscale → sepia → tonemap → clamp, sRGB"));
+}
+
+#[test]
+fn plan_of_bloom_only_has_its_chain_and_a_disabled_bloom_costs_nothing() {
+    let bloom = Bloom { levels: 3, ..Default::default() };
+    let plan = plan_for(vec![bloom.clone().into()]);
+    println!("{plan}");
+    let r = roles(&plan);
+    for l in 0..3 {
+        assert!(r.contains(&TargetRole::BloomDown(l)) && r.contains(&TargetRole::BloomTemp(l)));
+    }
+    assert!(!r.contains(&TargetRole::BloomDown(3)));
+    // prefilter, 2 down, 3 × (h + v), 2 up, composite, closing fused pass.
+    assert_eq!(post_pass_count(&plan), 1 + 2 + 6 + 2 + 1 + 1);
+    assert_eq!(plan.target(TargetRole::BloomDown(0)).unwrap().size, UVec2::new(W / 2, H / 2));
+
+    let disabled = plan_for(vec![Bloom { enabled: false, ..bloom }.into()]);
+    // Disabled effects are not part of the plan's key: the plan is the empty stack's.
+    assert_eq!(disabled, plan_for(vec![]));
+    assert_eq!(roles(&disabled), roles(&plan_for(vec![])));
+    assert_eq!(post_pass_count(&disabled), 1);
+}
+
+#[test]
+fn neighbourhood_effects_break_fusion_and_depth_is_sampled_only_when_read() {
+    let plan = plan_for(vec![
+        Exposure::default().into(),
+        Greyscale::default().into(),
+        GaussianBlur::default().into(),
+        Sepia::default().into(),
+        Vignette::default().into(),
+    ]);
+    println!("{plan}");
+    // fused(exposure, greyscale) → gaussian h, v → fused(sepia, vignette) → output.
+    assert_eq!(post_pass_count(&plan), 4);
+    assert!(!plan.target(TargetRole::SceneDepth).unwrap().sampled);
+    let dof = plan_for(vec![DepthOfField::default().into()]);
+    assert!(dof.target(TargetRole::SceneDepth).unwrap().sampled);
+    assert!(roles(&dof).contains(&TargetRole::Coc));
+}
+
+#[test]
+fn colour_effects_match_the_reference() {
+    use glam::Vec4;
+    assert_exact("exposure -1", vec![Exposure { stops: -1.0, ..Default::default() }.into()]);
+    for op in [TonemapOperator::None, TonemapOperator::Reinhard, TonemapOperator::ReinhardExtended, TonemapOperator::AcesFilmic] {
+        assert_exact(
+            &format!("tonemap {op:?}"),
+            vec![Exposure { stops: 2.0, ..Default::default() }.into(), Tonemap { operator: op, ..Default::default() }.into()],
+        );
+    }
+    assert_exact(
+        "colour correction",
+        vec![ColorCorrection { brightness: 0.02, contrast: 1.3, saturation: 1.4, hue: 0.7, ..Default::default() }.into()],
+    );
+    assert_exact("day for night", vec![ColorCorrection::day_for_night().into()]);
+    assert_exact(
+        "negative colour matrix",
+        vec![
+            ColorCorrection {
+                matrix: [Vec4::new(-1.0, 0.5, 0.0, 0.2), Vec4::new(0.0, 1.0, -2.0, 0.0), Vec4::new(0.3, 0.3, 0.3, -0.5)],
+                ..Default::default()
+            }
+            .into(),
+            Tonemap { operator: TonemapOperator::Reinhard, ..Default::default() }.into(),
+        ],
+    );
+    assert_exact("greyscale", vec![Greyscale::default().into()]);
+    assert_exact("sepia", vec![Sepia { amount: 0.8, ..Default::default() }.into()]);
+    assert_exact(
+        "colour replace",
+        vec![ColorReplace { source: Vec3::new(0.9, 0.2, 0.15), tolerance: 0.2, softness: 0.1, replacement: Vec3::new(0.1, 0.9, 0.9), ..Default::default() }.into()],
+    );
+    assert_exact("colour replace, hard edge", vec![ColorReplace { softness: 0.0, source: Vec3::new(0.15, 0.7, 0.3), ..Default::default() }.into()]);
+    assert_exact("vignette", vec![Vignette { intensity: 0.8, radius: 0.3, softness: 0.6, ..Default::default() }.into()]);
+    assert_exact("film grain", vec![FilmGrain { intensity: 0.2, seed: 9, ..Default::default() }.into()]);
+}
+
+#[test]
+fn luts_match_the_reference() {
+    // A LUT of size 2 (trilinear is exact for affine maps) and a curved 17³ one.
+    let swap = Lut3d::from_fn(2, |[r, g, b]| [g, b, 1.0 - r]);
+    assert_exact("LUT size 2", vec![ColorGrade::new(swap).into()]);
+    let curve = Lut3d::from_fn(17, |[r, g, b]| [r.powf(0.5), g * g, (b * 3.0).sin().abs()]);
+    assert_exact("LUT size 17", vec![ColorGrade { strength: 0.7, ..ColorGrade::new(curve) }.into()]);
+    let cube = Lut3d::parse_cube(
+        "TITLE \"warm\"\nLUT_3D_SIZE 2\n0 0 0\n1 0.1 0\n0 0.9 0.1\n1 1 0\n0.1 0 0.8\n1 0.1 0.8\n0 0.9 0.9\n1 0.95 0.85\n",
+    )
+    .unwrap();
+    assert_exact(".cube LUT", vec![ColorGrade::new(cube).into()]);
+}
+
+#[test]
+fn film_grain_is_seeded_by_the_frame_index() {
+    let cam = camera(vec![FilmGrain { intensity: 0.3, ..Default::default() }.into()]);
+    let mut r = renderer();
+    let key = World::new().spawn(());
+    let mut frame = |n| {
+        let f = r.render_image(key, &cam, &photo_like(W, H), None, n).unwrap();
+        r.read_output(f.camera).unwrap()
+    };
+    let (a, b, a2) = (frame(5), frame(6), frame(5));
+    assert!(a == a2, "same frame index, same grain");
+    assert!(a != b, "another frame index, other grain");
+}
+
+#[test]
+fn blurs_match_the_reference() {
+    assert_exact("box 4", vec![BoxBlur { radius: 0, ..Default::default() }.into()]);
+    assert_exact("box r3", vec![BoxBlur { radius: 3, ..Default::default() }.into()]);
+    for (sigma, repeat) in [(0.0, 1), (1.5, 1), (3.0, 2), (200.0, 1)] {
+        assert_exact(
+            &format!("gaussian sigma {sigma} ×{repeat}"),
+            vec![GaussianBlur { sigma, repeat, ..Default::default() }.into()],
+        );
+    }
+}
+
+#[test]
+fn edges_match_the_reference() {
+    for threshold in [0.0, 0.15, 1e9] {
+        assert_exact(&format!("sobel threshold {threshold}"), vec![EdgeDetect { threshold, ..Default::default() }.into()]);
+    }
+    // Depth edges on a depth ramp with a step in it.
+    let mut depth = depth_ramp(W, H, 0.1, 100.0, 2.0, 60.0);
+    for y in 10..30 {
+        for x in 20..40 {
+            depth[(y * W + x) as usize] = 0.05;
+        }
+    }
+    let cam = camera(vec![EdgeDetect { threshold: 1e9, use_depth: true, depth_threshold: 0.1, color: Vec3::new(1.0, 0.0, 0.0), ..Default::default() }.into()]);
+    let mut r = renderer();
+    let worst = gpu_vs_reference(&mut r, &cam, &photo_like(W, H), Some(&depth), 0);
+    assert!(worst <= 1, "depth edges off by {worst}");
+}
+
+#[test]
+fn fused_matches_unfused() {
+    let stack = vec![
+        Exposure { stops: 1.0, ..Default::default() }.into(),
+        ColorCorrection { saturation: 1.3, hue: 0.2, ..Default::default() }.into(),
+        Sepia { amount: 0.3, ..Default::default() }.into(),
+        Vignette::default().into(),
+        Tonemap::default().into(),
+    ];
+    let cam = camera(stack);
+    let mut r = renderer();
+    let key = World::new().spawn(());
+    let fused = r.render_image(key, &cam, &hdr_spots(W, H), None, 0).unwrap();
+    let a = r.read_output(key).unwrap();
+    r.set_post_fusion(false);
+    let unfused = r.render_image(key, &cam, &hdr_spots(W, H), None, 0).unwrap();
+    let b = r.read_output(key).unwrap();
+    assert_eq!((post_pass_count(&fused.plan), post_pass_count(&unfused.plan)), (1, 5));
+    let (report, _) = common::compare(&a, &b);
+    // f16 rounding between unfused passes is the only difference.
+    assert!(report.max_abs <= 1, "fused vs unfused: {report:?}");
+}
+
+#[test]
+fn custom_effects_fuse_like_built_ins() {
+    let invert = CustomEffect {
+        enabled: true,
+        function: "my_invert".into(),
+        wgsl: "fn my_invert(c: vec4<f32>, uv: vec2<f32>, p: vec4<f32>) -> vec4<f32> { return vec4<f32>(mix(c.rgb, 1.0 - c.rgb, p.x) * vec3<f32>(1.0, 1.0, uv.x), c.a); }".into(),
+        params: glam::Vec4::new(1.0, 0.0, 0.0, 0.0),
+    };
+    let cam = camera(vec![Greyscale { amount: 0.5, ..Default::default() }.into(), invert.into(), Sepia { amount: 0.5, ..Default::default() }.into()]);
+    let mut r = renderer();
+    let key = World::new().spawn(());
+    let f = r.render_image(key, &cam, &photo_like(W, H), None, 0).unwrap();
+    assert_eq!(post_pass_count(&f.plan), 1, "the custom effect fused with its neighbours");
+    let out = r.read_output(key).unwrap();
+    let cpu = |_: &CustomEffect, c: [f64; 4], uv: (f64, f64)| [1.0 - c[0], 1.0 - c[1], (1.0 - c[2]) * uv.0, c[3]];
+    let mut rounded = photo_like(W, H);
+    for p in &mut rounded.pixels {
+        *p = p.map(|v| half::f16::from_f32(v).to_f32());
+    }
+    let reference = run_stack(&cam.post, &cam, &rounded, None, 0, Some(&cpu)).unwrap();
+    for (i, p) in out.pixels().enumerate() {
+        for c in 0..3 {
+            let want = (linear_to_srgb(reference.pixels[i][c] as f64) * 255.0).round() as i32;
+            assert!((p[c] as i32 - want).abs() <= 1, "pixel {i}: {p:?} vs {want}");
+        }
+    }
+}
+
+#[test]
+fn editing_the_stack_takes_effect_next_frame_without_reallocating() {
+    let mut world = World::new();
+    let cam = glint::scenes::showcase(&mut world, 64, 36);
+    world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([
+        Bloom::default().into(),
+        Tonemap::default().into(),
+        Vignette::default().into(),
+    ]);
+    let mut app = Headless::with_renderer(world, renderer());
+    let first = app.render_frame(0, animate).unwrap();
+    let textures = app.renderer.stats().textures_created;
+    // A parameter edit: same plan, nothing rebuilt, a different picture.
+    if let PostEffect::Vignette(v) = &mut app.world.get::<&mut Camera>(cam).unwrap().post.effects[2] {
+        v.intensity = 1.0;
+    }
+    let edited = app.render_frame(0, animate).unwrap();
+    assert_eq!(app.renderer.stats().plans_built, 1);
+    assert!(first != edited);
+    // Disabling bloom and swapping the two colour effects: a new plan, no new textures.
+    {
+        let mut c = app.world.get::<&mut Camera>(cam).unwrap();
+        c.post.effects[0].set_enabled(false);
+        c.post.effects.swap(1, 2);
+    }
+    let frames = app.render().unwrap();
+    assert_eq!(app.renderer.stats().plans_built, 2);
+    assert_eq!(app.renderer.stats().textures_created, textures, "targets were reallocated");
+    assert!(!frames[0].plan.targets.iter().any(|t| matches!(t.role, TargetRole::BloomDown(_))));
+}
