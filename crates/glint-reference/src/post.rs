@@ -377,6 +377,16 @@ pub fn bloom(img: &Image, b: &Bloom) -> Image {
     })
 }
 
+/// Rounds to the nearest f16 (what a value stored in an Rgba16Float target becomes).
+fn half_round(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let e = v.abs().log2().floor().max(-14.0);
+    let ulp = (e - 10.0).exp2();
+    (v / ulp).round() * ulp
+}
+
 /// The depth of field gather as the GPU computes it (same samples and weights), in f64.
 pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Camera) -> Image {
     let max_radius = d.max_radius.clamp(0.0, 64.0) as f64;
@@ -393,12 +403,37 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
     });
     let cover = |coc: f64, r: f64| (coc.abs() - r + 0.5).clamp(0.0, 1.0) / (coc * coc).max(0.25);
     let n = d.samples.clamp(1, 256);
+    // Largest |CoC| per 8×8 tile, then over each tile's 3×3 neighbourhood.
+    const TILE: u32 = 8;
+    let (tw, th) = (img.width.div_ceil(TILE), img.height.div_ceil(TILE));
+    let mut tiles = Image::new(tw, th);
+    for ty in 0..th {
+        for tx in 0..tw {
+            let mut m: f64 = 0.0;
+            for y in 0..TILE {
+                for x in 0..TILE {
+                    m = m.max(coc_img.load((tx * TILE + x) as i64, (ty * TILE + y) as i64)[3].abs());
+                }
+            }
+            tiles.pixels[(ty * tw + tx) as usize] = [m, 0.0, 0.0, 1.0];
+        }
+    }
+    let neighbours = tiles.map(|x, y, _| {
+        let mut m: f64 = 0.0;
+        for i in 0..9i64 {
+            m = m.max(tiles.load(x as i64 + i % 3 - 1, y as i64 + i / 3 - 1)[0]);
+        }
+        [m, 0.0, 0.0, 1.0]
+    });
     coc_img.map(|x, y, centre| {
         let mut wsum = cover(centre[3], 0.0);
         let mut acc = rgb(centre) * wsum;
         let rotation = (hash3(x, y, 7) >> 8) as f64 / 16777216.0 * 6.2831853;
+        // The GPU stores tile maxima in f16.
+        let tile = half_round(neighbours.load((x / TILE) as i64, (y / TILE) as i64)[0]);
+        let radius = max_radius.min(tile);
         for i in 0..n {
-            let r = max_radius * ((i as f64 + 0.5) / n as f64).sqrt();
+            let r = radius * ((i as f64 + 0.5) / n as f64).sqrt();
             let a = i as f64 * 2.39996323 + rotation;
             let (ox, oy) = ((a.cos() * r).round(), (a.sin() * r).round());
             let s = coc_img.load(x as i64 + ox as i64, y as i64 + oy as i64);

@@ -31,8 +31,10 @@ pub enum TargetRole {
     /// Bloom's mip chain and its scratch textures, level 0 at ½ size.
     BloomDown(u8),
     BloomTemp(u8),
-    /// Depth of field's colour + circle of confusion.
+    /// Depth of field's colour + circle of confusion, and its per-tile CoC maxima.
     Coc,
+    DofTileMax,
+    DofNeighbourMax,
 }
 
 /// One texture the frame allocates.
@@ -149,6 +151,12 @@ impl FramePlan {
             targets,
             passes,
         }
+    }
+
+    /// The HDR target the final pass reads: the result of the stack before the output clamp.
+    pub fn final_hdr_target(&self) -> TargetRole {
+        let last = self.passes.last().expect("a plan has passes");
+        self.targets[last.reads.first().copied().unwrap_or(0)].role
     }
 
     pub fn size(&self) -> UVec2 {

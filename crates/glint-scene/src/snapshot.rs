@@ -1,7 +1,7 @@
 //! `extract`: the world → [`RenderScene`] step. The snapshot is plain data; the renderer and the
 //! CPU ground truth both consume it and never query the world themselves.
 
-use glam::{DMat4, DQuat, DVec3, Vec3};
+use glam::{DMat4, DQuat, DVec2, DVec3, Vec3};
 use hecs::{Entity, World};
 
 use crate::camera::Camera;
@@ -38,9 +38,20 @@ pub struct CameraView {
     pub rotation: DQuat,
     pub prev_position: DVec3,
     pub prev_rotation: DQuat,
+    /// Shift of the image in NDC, added after projection (an off-axis frustum). Zero for normal
+    /// rendering; thin-lens references shift each aperture sample so the focus plane stays put.
+    pub lens_shift: DVec2,
 }
 
 impl CameraView {
+    /// The projection with the lens shift applied: x_ndc += shift.x, y_ndc += shift.y.
+    pub fn projection(&self) -> DMat4 {
+        let mut shift = DMat4::IDENTITY;
+        shift.w_axis.x = self.lens_shift.x;
+        shift.w_axis.y = self.lens_shift.y;
+        shift * self.camera.projection()
+    }
+
     /// World → view matrix.
     pub fn view(&self) -> DMat4 {
         DMat4::from_rotation_translation(self.rotation, self.position).inverse()
@@ -48,20 +59,20 @@ impl CameraView {
 
     /// World → clip, reverse-Z.
     pub fn view_projection(&self) -> DMat4 {
-        self.camera.projection() * self.view()
+        self.projection() * self.view()
     }
 
     /// Camera-relative world → clip: the view's rotation only. The GPU works in world space
     /// shifted so the camera sits at the origin, which keeps f32 precise at huge coordinates.
     pub fn relative_view_projection(&self) -> DMat4 {
-        self.camera.projection() * DMat4::from_quat(self.rotation.inverse())
+        self.projection() * DMat4::from_quat(self.rotation.inverse())
     }
 
     /// Last frame's camera-relative view-projection, relative to *this* frame's camera position,
     /// so previous clip positions of camera-relative vertices stay consistent.
     pub fn prev_relative_view_projection(&self) -> DMat4 {
         let shift = DMat4::from_translation(self.position - self.prev_position);
-        self.camera.projection() * DMat4::from_quat(self.prev_rotation.inverse()) * shift
+        self.projection() * DMat4::from_quat(self.prev_rotation.inverse()) * shift
     }
 
     /// World-space ray through pixel `(x, y)` (fractional; 0.5 is a pixel centre), top-left origin.
@@ -212,6 +223,7 @@ pub fn extract(world: &World, time: &Time) -> RenderScene {
             rotation,
             prev_position,
             prev_rotation,
+            lens_shift: DVec2::ZERO,
         });
     }
     scene
@@ -274,6 +286,7 @@ mod tests {
             rotation: DQuat::IDENTITY,
             prev_position: DVec3::ZERO,
             prev_rotation: DQuat::IDENTITY,
+            lens_shift: DVec2::ZERO,
         };
         let (o, d) = view.ray(50.0, 25.0);
         assert_eq!(o, view.position);

@@ -4,6 +4,7 @@
 //! One frame: `World` → [`extract`](glint_scene::extract) → `RenderScene` → `FramePlan` per camera
 //! → passes → `Frame`. The CPU ground truth lives in [`glint_reference`].
 
+pub mod ground_truth;
 pub mod headless;
 pub mod label;
 pub mod scenes;

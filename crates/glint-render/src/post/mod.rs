@@ -66,6 +66,7 @@ pub enum Params {
     BloomUp,
     BloomComposite,
     DofCoc,
+    DofTiles,
     DofGather,
 }
 

@@ -18,17 +18,45 @@ fn fs_coc(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     return vec4<f32>(c.rgb, coc);
 }
 
+// Tile size of the CoC max passes (pixels).
+const TILE: i32 = 8;
+
+// The largest |CoC| in each TILE × TILE tile of t0's alpha.
+@fragment
+fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let base = vec2<i32>(pos.xy) * TILE;
+    var m = 0.0;
+    for (var y = 0; y < TILE; y = y + 1) {
+        for (var x = 0; x < TILE; x = x + 1) {
+            m = max(m, abs(load0(base + vec2<i32>(x, y)).a));
+        }
+    }
+    return vec4<f32>(m, 0.0, 0.0, 1.0);
+}
+
+// The largest tile value among a tile and its 8 neighbours: how far any CoC can reach here.
+@fragment
+fn fs_neighbour_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(pos.xy);
+    var m = 0.0;
+    for (var i = 0; i < 9; i = i + 1) {
+        m = max(m, load0(p + vec2<i32>(i % 3 - 1, i / 3 - 1)).x);
+    }
+    return vec4<f32>(m, 0.0, 0.0, 1.0);
+}
+
 fn cover(coc: f32, r: f32) -> f32 {
     let c = abs(coc);
     return clamp(c - r + 0.5, 0.0, 1.0) / max(c * c, 0.25);
 }
 
-// p0: max radius (px), sample count.
+// p0: max radius (px), sample count. t1: neighbour-max CoC per tile. The samples spread over the
+// largest CoC that can reach this pixel, so a small blur gets all its samples nearby.
 @fragment
 fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
     let centre = load0(p);
-    let radius = u.p[0].x;
+    let radius = min(u.p[0].x, load1(p / TILE).x);
     let n = u32(u.p[0].y);
     var w = cover(centre.a, 0.0);
     var acc = centre.rgb * w;

@@ -1,7 +1,7 @@
 //! Depth of field: a CoC pass (colour + signed circle of confusion from linear depth, thin-lens
 //! model) and a scatter-as-gather pass over a disc of samples with separate near/far handling.
 
-use glam::Vec4;
+use glam::{UVec2, Vec4};
 use glint_scene::post::DepthOfField;
 
 use super::{Composer, ParamContext, Params, PostPass, Program, StaticModule};
@@ -26,9 +26,34 @@ pub(crate) fn plan(index: usize, c: &mut Composer) {
             luts: Vec::new(),
         },
     );
+    let tiles = UVec2::new(size.x.div_ceil(TILE), size.y.div_ceil(TILE));
+    let tile_max = c.target(TargetRole::DofTileMax, "dof tile max", tiles);
+    let neighbour_max = c.target(TargetRole::DofNeighbourMax, "dof neighbour max", tiles);
+    for (name, entry, input, output) in [
+        ("dof tile max", "fs_tile_max", coc, tile_max),
+        ("dof neighbour max", "fs_neighbour_max", tile_max, neighbour_max),
+    ] {
+        c.push(
+            name,
+            PostPass {
+                program: Program::Static {
+                    module: StaticModule::Dof,
+                    entry,
+                },
+                effect: Some(index),
+                params: Params::DofTiles,
+                inputs: vec![input],
+                output,
+                luts: Vec::new(),
+            },
+        );
+    }
     c.current = coc;
-    c.step("dof gather", index, StaticModule::Dof, "fs_gather", Params::DofGather, vec![]);
+    c.step("dof gather", index, StaticModule::Dof, "fs_gather", Params::DofGather, vec![neighbour_max]);
 }
+
+/// Tile size of the CoC max passes, as in `dof.wgsl`.
+pub const TILE: u32 = 8;
 
 /// Circle-of-confusion radius in pixels per unit of `(d − focus) / d`: half the thin-lens blur
 /// diameter `aperture × |d − focus| / (focus × d)` mapped to pixels at the focus plane.

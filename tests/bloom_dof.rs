@@ -1,0 +1,266 @@
+//! Bloom and depth of field: the GPU chains against their f64 references, their behaviour at the
+//! extremes (a pixel of 65504, +Inf or NaN), and depth of field against the thin-lens ground
+//! truth (many renders through a jittered aperture).
+
+mod common;
+
+use common::renderer;
+use glint::prelude::*;
+use glint::reference::post::{Image, run_stack};
+use glint::test_images::{depth_ramp, hdr_spots, photo_like};
+
+const W: u32 = 64;
+const H: u32 = 48;
+
+fn f16_round(img: &HdrImage) -> HdrImage {
+    let mut out = img.clone();
+    for p in &mut out.pixels {
+        *p = p.map(|v| half::f16::from_f32(v).to_f32());
+    }
+    out
+}
+
+/// Runs the stack and returns the HDR result before the output clamp.
+fn gpu_hdr(r: &mut Renderer, camera: &Camera, color: &HdrImage, depth: Option<&[f32]>) -> HdrImage {
+    let key = World::new().spawn(());
+    let f = r.render_image(key, camera, color, depth, 0).unwrap();
+    r.read_target(key, f.plan.final_hdr_target()).unwrap()
+}
+
+/// (RMSE, max abs) over RGB.
+fn error(a: &HdrImage, b: &HdrImage) -> (f64, f64) {
+    let (mut sq, mut max, mut n) = (0.0, 0.0f64, 0.0);
+    for (p, q) in a.pixels.iter().zip(&b.pixels) {
+        for c in 0..3 {
+            let d = (p[c] as f64 - q[c] as f64).abs();
+            sq += d * d;
+            max = max.max(d);
+            n += 1.0;
+        }
+    }
+    ((sq / n).sqrt(), max)
+}
+
+fn bloom_camera(bloom: Bloom) -> Camera {
+    Camera {
+        post: PostStack::new([bloom.into()]),
+        ..Camera::default().with_size(W, H)
+    }
+}
+
+/// The f64 reference of the stack without the closing clamp (bloom only).
+fn bloom_reference(bloom: &Bloom, input: &HdrImage) -> HdrImage {
+    glint::reference::post::bloom(&Image::from_hdr(input), bloom).to_hdr()
+}
+
+#[test]
+fn bloom_matches_its_reference() {
+    let mut r = renderer();
+    for bloom in [
+        Bloom::default(),
+        Bloom { levels: 1, threshold: 0.0, knee: 0.0, ..Default::default() },
+        Bloom { levels: 6, blend: BloomBlend::EnergyPreserving, intensity: 0.5, ..Default::default() },
+        Bloom { threshold: 1e9, ..Default::default() },
+    ] {
+        let input = f16_round(&hdr_spots(W, H));
+        let gpu = gpu_hdr(&mut r, &bloom_camera(bloom.clone()), &input, None);
+        let reference = bloom_reference(&bloom, &input);
+        let (rmse, max) = error(&gpu, &reference);
+        // Relative to the brightest output value (the 500-radiance spot).
+        let peak = reference.pixels.iter().map(|p| p[0] as f64).fold(0.0, f64::max);
+        println!("bloom {bloom:?}: RMSE {rmse:.2e}, max {max:.2e}, peak {peak:.1}");
+        // f16 storage between the chain's passes: 2⁻¹¹ relative, a few roundings deep
+        // (measured: max 0.24 against a peak of 503, i.e. 5e-4 of it).
+        assert!(max <= peak * 1e-3 + 1e-3, "bloom off its reference by {max} (peak {peak})");
+    }
+    // A threshold of 1e9 blooms nothing: the output is the input.
+    let input = f16_round(&hdr_spots(W, H));
+    let gpu = gpu_hdr(&mut r, &bloom_camera(Bloom { threshold: 1e9, ..Default::default() }), &input, None);
+    assert_eq!(error(&gpu, &input).1, 0.0);
+}
+
+fn dark_with(value: f32) -> HdrImage {
+    let mut img = photo_like(W, H);
+    for p in &mut img.pixels {
+        for c in 0..3 {
+            p[c] *= 0.2;
+        }
+    }
+    img.set(20, 20, [value, value, value, 1.0]);
+    img
+}
+
+#[test]
+fn one_extreme_pixel_neither_explodes_nor_blacks_out() {
+    let bloom = Bloom { threshold: 0.5, intensity: 1.0, ..Default::default() };
+    let cam = bloom_camera(bloom);
+    let mut r = renderer();
+    let zero = gpu_hdr(&mut r, &cam, &dark_with(0.0), None);
+    for (name, value) in [("65504", 65504.0), ("+Inf", f32::INFINITY), ("NaN", f32::NAN)] {
+        let out = gpu_hdr(&mut r, &cam, &dark_with(value), None);
+        let mut worst_spread = 0.0f64;
+        for (i, (p, q)) in out.pixels.iter().zip(&zero.pixels).enumerate() {
+            for c in 0..3 {
+                assert!(p[c].is_finite(), "{name}: non-finite output at {i}");
+                assert!(p[c] >= 0.0, "{name}: negative output at {i}");
+                if i != (20 * W + 20) as usize {
+                    worst_spread = worst_spread.max((p[c] - q[c]) as f64);
+                    // No black block: every pixel keeps at least what the scene had there.
+                    assert!(p[c] >= q[c] - 1e-3, "{name}: pixel {i} darkened from {} to {}", q[c], p[c]);
+                }
+            }
+        }
+        println!("{name}: brightest spread onto a neighbour {worst_spread:.3}");
+        match value {
+            // NaN is treated as black: nothing spreads.
+            v if v.is_nan() => assert!(worst_spread < 1e-3, "NaN spread {worst_spread}"),
+            // Karis weighting caps what one texel adds around it (×1/(1+lum) per texel).
+            _ => assert!(worst_spread < 1.0, "{name}: one texel spread {worst_spread} onto its neighbours"),
+        }
+    }
+    // +Inf behaves as the f16 maximum.
+    let inf = gpu_hdr(&mut r, &cam, &dark_with(f32::INFINITY), None);
+    let max = gpu_hdr(&mut r, &cam, &dark_with(65504.0), None);
+    assert_eq!(error(&inf, &max).1, 0.0);
+}
+
+#[test]
+fn depth_of_field_matches_its_reference_gather() {
+    let mut r = renderer();
+    let cam = Camera {
+        post: PostStack::new([DepthOfField { focus_distance: 8.0, aperture: 0.4, max_radius: 6.0, samples: 24, ..Default::default() }.into()]),
+        near: 0.1,
+        far: 100.0,
+        ..Camera::default().with_size(W, H)
+    };
+    let input = f16_round(&photo_like(W, H));
+    let depth = depth_ramp(W, H, 0.1, 100.0, 2.0, 60.0);
+    let gpu = gpu_hdr(&mut r, &cam, &input, Some(&depth));
+    let reference = run_stack(
+        &PostStack::new(cam.post.effects.clone().into_iter().chain([Exposure::default().into()])),
+        &cam,
+        &input,
+        Some(&depth),
+        0,
+        None,
+    )
+    .unwrap();
+    let (rmse, max) = error(&gpu, &reference);
+    println!("DoF vs f64 gather: RMSE {rmse:.2e}, max {max:.2e}");
+    // The CoC is stored in f16, which can move a sample across a coverage edge: small, bounded
+    // (measured: RMSE 2e-4, max 7e-4).
+    assert!(rmse < 2e-3 && max < 0.02, "RMSE {rmse}, max {max}");
+    // And it does blur: far from the focus the image differs from the input.
+    let (rmse_vs_input, _) = error(&gpu, &input);
+    assert!(rmse_vs_input > 0.01, "depth of field changed nothing ({rmse_vs_input})");
+}
+
+/// A sharp sphere in focus at 8, a far wall of coloured tiles at 30, a thin near bar at 3 across
+/// the sphere's left side.
+fn dof_scene(size: u32) -> (World, Entity) {
+    let mut world = World::new();
+    let cam = world.spawn((
+        Camera {
+            near: 0.1,
+            far: 100.0,
+            clear_color: Vec3::ZERO,
+            ..Camera::default().with_size(size, size * 3 / 4)
+        },
+        Transform::IDENTITY,
+    ));
+    let quad = Mesh::new(MeshData::plane(1.0, 1));
+    for i in -8..8 {
+        for j in -6..6 {
+            let color = glint::scenes::hue_to_rgb(((i * 7 + j * 13) as f32 * 0.137).rem_euclid(1.0));
+            world.spawn((
+                Transform::from_translation(Vec3::new(i as f32 * 2.0 + 1.0, j as f32 * 2.0 + 1.0, -30.0))
+                    .with_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2))
+                    .with_scale(Vec3::splat(1.9)),
+                quad.clone(),
+                Material { ambient: 1.0, ..Material::color(color * 0.8) },
+            ));
+        }
+    }
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.0, 0.0, -8.0)),
+        Mesh::new(MeshData::uv_sphere(1.6, 48, 24)),
+        Material { ambient: 1.0, ..Material::color(Vec3::new(0.9, 0.9, 0.85)) },
+    ));
+    world.spawn((
+        Transform::from_translation(Vec3::new(-0.5, 0.0, -3.0)).with_scale(Vec3::new(0.12, 3.0, 0.12)),
+        Mesh::new(MeshData::cube()),
+        Material { ambient: 1.0, ..Material::color(Vec3::new(1.0, 0.3, 0.1)) },
+    ));
+    world.spawn((AmbientLight::default(),));
+    (world, cam)
+}
+
+#[test]
+fn depth_of_field_against_the_thin_lens_ground_truth() {
+    let dof = DepthOfField { focus_distance: 8.0, aperture: 0.5, max_radius: 10.0, samples: 48, ..Default::default() };
+    let (mut world, cam) = dof_scene(96);
+    let mut r = renderer();
+    let scene = extract(&world, &Time::default());
+    let truth = glint::ground_truth::thin_lens(&mut r, &scene, 0, &dof, 96).unwrap();
+    let sharp = {
+        let f = r.render(&scene).unwrap();
+        r.read_scene_color(f[0].camera).unwrap()
+    };
+    world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([dof.clone().into()]);
+    let scene = extract(&world, &Time::default());
+    let f = r.render(&scene).unwrap();
+    let ours = r.read_target(cam, f[0].plan.final_hdr_target()).unwrap();
+
+    // Regions: the background ring just outside the sphere (where a naive blur would smear the
+    // sharp sphere into a halo) and the sphere under the blurred near bar.
+    let (w, h) = (truth.width as f64, truth.height as f64);
+    let centre = (w / 2.0, h / 2.0);
+    let sphere_px = 1.6 / (8.0 * (30f64.to_radians()).tan()) * h / 2.0;
+    let mut ring = Vec::new();
+    let mut bar = Vec::new();
+    for y in 0..truth.height {
+        for x in 0..truth.width {
+            let d = ((x as f64 + 0.5 - centre.0).powi(2) + (y as f64 + 0.5 - centre.1).powi(2)).sqrt();
+            if d > sphere_px + 2.0 && d < sphere_px + 6.0 {
+                ring.push((y * truth.width + x) as usize);
+            }
+            if d < sphere_px - 3.0 && (x as f64 - (centre.0 - 0.5 / (3.0 * 30f64.to_radians().tan()) * h / 2.0)).abs() < 8.0 {
+                bar.push((y * truth.width + x) as usize);
+            }
+        }
+    }
+    let region_rmse = |a: &HdrImage, idx: &[usize]| {
+        let s: f64 = idx
+            .iter()
+            .map(|&i| (0..3).map(|c| (a.pixels[i][c] as f64 - truth.pixels[i][c] as f64).powi(2)).sum::<f64>())
+            .sum();
+        (s / (idx.len() * 3) as f64).sqrt()
+    };
+    if std::env::var("GLINT_DUMP").is_ok() {
+        for (name, img) in [("truth", &truth), ("ours", &ours), ("sharp", &sharp)] {
+            let rgba = image::RgbaImage::from_fn(img.width, img.height, |x, y| {
+                let p = img.get(x, y);
+                let e = |v: f32| (glint::reference::linear_to_srgb(v as f64) * 255.0).round() as u8;
+                image::Rgba([e(p[0]), e(p[1]), e(p[2]), 255])
+            });
+            rgba.save(format!("/tmp/dof_{name}.png")).unwrap();
+        }
+    }
+    let (all, _) = error(&ours, &truth);
+    let (all_sharp, _) = error(&sharp, &truth);
+    let (ring_ours, ring_sharp) = (region_rmse(&ours, &ring), region_rmse(&sharp, &ring));
+    let (bar_ours, bar_sharp) = (region_rmse(&ours, &bar), region_rmse(&sharp, &bar));
+    println!(
+        "DoF vs thin lens: whole RMSE {all:.4} (sharp {all_sharp:.4}); halo ring {ring_ours:.4} (sharp {ring_sharp:.4}, {} px); \
+         near bar over sphere {bar_ours:.4} (sharp {bar_sharp:.4}, {} px)",
+        ring.len(),
+        bar.len()
+    );
+    assert!(ring.len() > 50 && bar.len() > 20);
+    // Stated bounds (measured on lavapipe: whole 0.052, ring 0.090, bar 0.046 against 0.118,
+    // 0.194, 0.077 for the sharp image), and in each region clearly better than no blur at all.
+    assert!(all < 0.06, "whole-image RMSE {all}");
+    assert!(all < all_sharp * 0.6, "no better than the sharp image overall: {all} vs {all_sharp}");
+    assert!(ring_ours < 0.11 && ring_ours < ring_sharp * 0.6, "halo ring {ring_ours} vs sharp {ring_sharp}");
+    assert!(bar_ours < 0.06 && bar_ours < bar_sharp * 0.8, "near bar {bar_ours} vs sharp {bar_sharp}");
+}
