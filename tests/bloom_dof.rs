@@ -155,50 +155,10 @@ fn depth_of_field_matches_its_reference_gather() {
     assert!(rmse_vs_input > 0.01, "depth of field changed nothing ({rmse_vs_input})");
 }
 
-/// A sharp sphere in focus at 8, a far wall of coloured tiles at 30, a thin near bar at 3 across
-/// the sphere's left side.
-fn dof_scene(size: u32) -> (World, Entity) {
-    let mut world = World::new();
-    let cam = world.spawn((
-        Camera {
-            near: 0.1,
-            far: 100.0,
-            clear_color: Vec3::ZERO,
-            ..Camera::default().with_size(size, size * 3 / 4)
-        },
-        Transform::IDENTITY,
-    ));
-    let quad = Mesh::new(MeshData::plane(1.0, 1));
-    for i in -8..8 {
-        for j in -6..6 {
-            let color = glint::scenes::hue_to_rgb(((i * 7 + j * 13) as f32 * 0.137).rem_euclid(1.0));
-            world.spawn((
-                Transform::from_translation(Vec3::new(i as f32 * 2.0 + 1.0, j as f32 * 2.0 + 1.0, -30.0))
-                    .with_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2))
-                    .with_scale(Vec3::splat(1.9)),
-                quad.clone(),
-                Material { ambient: 1.0, ..Material::color(color * 0.8) },
-            ));
-        }
-    }
-    world.spawn((
-        Transform::from_translation(Vec3::new(0.0, 0.0, -8.0)),
-        Mesh::new(MeshData::uv_sphere(1.6, 48, 24)),
-        Material { ambient: 1.0, ..Material::color(Vec3::new(0.9, 0.9, 0.85)) },
-    ));
-    world.spawn((
-        Transform::from_translation(Vec3::new(-0.5, 0.0, -3.0)).with_scale(Vec3::new(0.12, 3.0, 0.12)),
-        Mesh::new(MeshData::cube()),
-        Material { ambient: 1.0, ..Material::color(Vec3::new(1.0, 0.3, 0.1)) },
-    ));
-    world.spawn((AmbientLight::default(),));
-    (world, cam)
-}
-
 #[test]
 fn depth_of_field_against_the_thin_lens_ground_truth() {
     let dof = DepthOfField { focus_distance: 8.0, aperture: 0.5, max_radius: 10.0, samples: 48, ..Default::default() };
-    let (mut world, cam) = dof_scene(96);
+    let (world, cam) = glint::scenes::dof_test_scene(96);
     let mut r = renderer();
     let scene = extract(&world, &Time::default());
     let truth = glint::ground_truth::thin_lens(&mut r, &scene, 0, &dof, 96).unwrap();

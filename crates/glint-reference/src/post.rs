@@ -387,6 +387,37 @@ fn half_round(v: f64) -> f64 {
     (v / ulp).round() * ulp
 }
 
+/// The bloom the mip chain approximates, computed at full resolution: the bright-pass per
+/// pixel, then the average over levels l of a Gaussian of the blur level l has accumulated in
+/// full-resolution pixels, σ_l² = Σ_{k ≤ l} (σ · 2^(k+1))², then the same blend.
+pub fn bloom_ideal(img: &Image, b: &Bloom) -> Image {
+    let levels = b.levels.clamp(1, 8);
+    let (threshold, knee) = (b.threshold.max(0.0) as f64, b.knee.clamp(0.0, 1.0) as f64);
+    let bright = img.map(|_, _, c| with_rgb(bright_pass(rgb(sanitize(c)).max(DVec3::ZERO), threshold, knee), 1.0));
+    let mut sum = Image::new(img.width, img.height);
+    let mut variance = 0.0;
+    for l in 0..levels {
+        variance += (b.sigma as f64 * 2f64.powi(l as i32 + 1)).powi(2);
+        let sigma = variance.sqrt();
+        let blurred = gaussian_blur(&bright, sigma, (sigma * 4.0).ceil() as u32);
+        for (acc, p) in sum.pixels.iter_mut().zip(&blurred.pixels) {
+            for c in 0..3 {
+                acc[c] += p[c] / levels as f64;
+            }
+        }
+    }
+    let intensity = b.intensity.max(0.0) as f64;
+    img.map(|x, y, c| {
+        let scene = sanitize(c);
+        let bl = rgb(sum.pixels[(y * img.width + x) as usize]);
+        let out = match b.blend {
+            BloomBlend::Additive => rgb(scene) + bl * intensity,
+            BloomBlend::EnergyPreserving => rgb(scene).lerp(bl, intensity),
+        };
+        with_rgb(out, scene[3])
+    })
+}
+
 /// The depth of field gather as the GPU computes it (same samples and weights), in f64.
 pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Camera) -> Image {
     let max_radius = d.max_radius.clamp(0.0, 64.0) as f64;

@@ -1,0 +1,155 @@
+//! Error against run time for every approximate effect, and what fusion saves.
+//!
+//!     cargo bench --bench effects
+//!
+//! For each effect at several quality levels: the GPU time of its passes (timestamp queries, the
+//! median of several runs) and its error against the ground truth (RMSE and max over linear RGB,
+//! and PSNR with a peak of 1). Ground truths: the Gaussian with taps to 8σ in f64; bloom computed
+//! at full resolution in f64 (`bloom_ideal`); depth of field as the average of 128 thin-lens
+//! renders. Times are for this adapter only; compare rows with each other, not across machines.
+
+use glint::prelude::*;
+use glint::reference::post::{Image, bloom_ideal, gaussian_blur};
+use glint::render::Frame;
+use glint::test_images::{hdr_spots, photo_like};
+
+const RUNS: usize = 7;
+
+struct Row {
+    effect: String,
+    quality: String,
+    gpu_ms: f64,
+    rmse: f64,
+    max: f64,
+}
+
+fn error(a: &HdrImage, b: &HdrImage) -> (f64, f64) {
+    let (mut sq, mut max, mut n) = (0.0, 0.0f64, 0.0);
+    for (p, q) in a.pixels.iter().zip(&b.pixels) {
+        for c in 0..3 {
+            let d = (p[c] as f64 - q[c] as f64).abs();
+            sq += d * d;
+            max = max.max(d);
+            n += 1.0;
+        }
+    }
+    ((sq / n).sqrt(), max)
+}
+
+fn psnr(rmse: f64) -> f64 {
+    if rmse == 0.0 { f64::INFINITY } else { -20.0 * rmse.log10() }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// GPU ms of the passes whose name starts with `prefix`.
+fn pass_ms(frame: &Frame, prefix: &str) -> f64 {
+    frame.timings.iter().filter(|t| t.pass.starts_with(prefix)).map(|t| t.gpu_ms).sum()
+}
+
+fn run_image(r: &mut Renderer, camera: &Camera, input: &HdrImage, prefix: &str) -> (f64, HdrImage) {
+    let key = World::new().spawn(());
+    let mut times = Vec::new();
+    let mut last = None;
+    r.render_image(key, camera, input, None, 0).unwrap(); // warm-up: pipelines, first upload
+    for _ in 0..RUNS {
+        let f = r.render_image(key, camera, input, None, 0).unwrap();
+        times.push(pass_ms(&f, prefix));
+        last = Some(f);
+    }
+    let hdr = r.read_target(key, last.unwrap().plan.final_hdr_target()).unwrap();
+    (median(times), hdr)
+}
+
+fn camera(size: (u32, u32), effects: Vec<PostEffect>) -> Camera {
+    Camera {
+        post: PostStack::new(effects),
+        ..Camera::default().with_size(size.0, size.1)
+    }
+}
+
+fn main() {
+    let mut r = Renderer::headless().expect("a GPU adapter");
+    if !r.set_gpu_timing(true) {
+        println!("{} offers no timestamp queries: no GPU times to report", r.adapter_name());
+    }
+    println!("adapter: {}", r.adapter_name());
+    let mut rows = Vec::new();
+
+    // Gaussian blur, sigma 6 px, 256×256.
+    let photo = photo_like(256, 256);
+    let truth = gaussian_blur(&Image::from_hdr(&photo), 6.0, 48).to_hdr();
+    for extent in [1.0, 1.5, 2.0, 3.0, 4.0] {
+        let cam = camera((256, 256), vec![GaussianBlur { sigma: 6.0, extent, ..Default::default() }.into()]);
+        let (ms, out) = run_image(&mut r, &cam, &photo, "gaussian");
+        let (rmse, max) = error(&out, &truth);
+        let taps = 2 * (6.0f32 * extent).ceil() as u32 + 1;
+        rows.push(Row { effect: "gaussian σ=6".into(), quality: format!("{extent}σ ({taps} taps)"), gpu_ms: ms, rmse, max });
+    }
+
+    // Bloom at 256×256 on the HDR-spots image.
+    let spots = hdr_spots(256, 256);
+    for levels in [1, 2, 3, 4, 6] {
+        let bloom = Bloom { levels, threshold: 1.0, intensity: 0.3, ..Default::default() };
+        let truth = bloom_ideal(&Image::from_hdr(&spots), &bloom).to_hdr();
+        let cam = camera((256, 256), vec![bloom.into()]);
+        let (ms, out) = run_image(&mut r, &cam, &spots, "bloom");
+        let (rmse, max) = error(&out, &truth);
+        rows.push(Row { effect: "bloom".into(), quality: format!("{levels} levels"), gpu_ms: ms, rmse, max });
+    }
+
+    // Depth of field on a rendered scene, against 128 thin-lens renders.
+    let dof = DepthOfField { focus_distance: 8.0, aperture: 0.5, max_radius: 12.0, samples: 8, ..Default::default() };
+    let (world, cam) = glint::scenes::dof_test_scene(192);
+    let scene = extract(&world, &Time::default());
+    let truth = glint::ground_truth::thin_lens(&mut r, &scene, 0, &dof, 128).unwrap();
+    for samples in [4, 8, 16, 32, 64] {
+        world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([DepthOfField { samples, ..dof.clone() }.into()]);
+        let scene = extract(&world, &Time::default());
+        let mut times = Vec::new();
+        let mut plan = None;
+        r.render(&scene).unwrap(); // warm-up
+        for _ in 0..RUNS {
+            let f = r.render(&scene).unwrap();
+            times.push(pass_ms(&f[0], "dof"));
+            plan = Some(f[0].plan.clone());
+        }
+        let out = r.read_target(cam, plan.unwrap().final_hdr_target()).unwrap();
+        let (rmse, max) = error(&out, &truth);
+        rows.push(Row { effect: "depth of field".into(), quality: format!("{samples} samples"), gpu_ms: median(times), rmse, max });
+    }
+
+    println!("\n| effect | quality | GPU ms | RMSE | max | PSNR dB |");
+    println!("|---|---|---:|---:|---:|---:|");
+    for row in &rows {
+        println!(
+            "| {} | {} | {:.3} | {:.2e} | {:.2e} | {:.1} |",
+            row.effect, row.quality, row.gpu_ms, row.rmse, row.max, psnr(row.rmse)
+        );
+    }
+
+    // Five colour effects, fused into one pass against one pass each, 1280×720.
+    let five = vec![
+        Exposure { stops: 0.5, ..Default::default() }.into(),
+        ColorCorrection { saturation: 1.2, ..Default::default() }.into(),
+        Sepia { amount: 0.3, ..Default::default() }.into(),
+        Vignette::default().into(),
+        Tonemap::default().into(),
+    ];
+    let big = photo_like(1280, 720);
+    let cam = camera((1280, 720), five);
+    let mut cost = |fuse: bool| {
+        r.set_post_fusion(fuse);
+        let key = World::new().spawn(());
+        r.render_image(key, &cam, &big, None, 0).unwrap(); // warm-up
+        let times: Vec<f64> = (0..RUNS)
+            .map(|_| r.render_image(key, &cam, &big, None, 0).unwrap().gpu_ms())
+            .collect();
+        median(times)
+    };
+    let (fused, unfused) = (cost(true), cost(false));
+    println!("\nfive colour effects at 1280×720: fused {fused:.2} ms (1 pass), unfused {unfused:.2} ms (5 passes), unfused / fused = {:.2}", unfused / fused.max(1e-9));
+}
