@@ -37,7 +37,11 @@ fn error(a: &HdrImage, b: &HdrImage) -> (f64, f64) {
 }
 
 fn psnr(rmse: f64) -> f64 {
-    if rmse == 0.0 { f64::INFINITY } else { -20.0 * rmse.log10() }
+    if rmse == 0.0 {
+        f64::INFINITY
+    } else {
+        -20.0 * rmse.log10()
+    }
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -47,7 +51,12 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// GPU ms of the passes whose name starts with `prefix`.
 fn pass_ms(frame: &Frame, prefix: &str) -> f64 {
-    frame.timings.iter().filter(|t| t.pass.starts_with(prefix)).map(|t| t.gpu_ms).sum()
+    frame
+        .timings
+        .iter()
+        .filter(|t| t.pass.starts_with(prefix))
+        .map(|t| t.gpu_ms)
+        .sum()
 }
 
 fn run_image(r: &mut Renderer, camera: &Camera, input: &HdrImage, prefix: &str) -> (f64, HdrImage) {
@@ -60,7 +69,9 @@ fn run_image(r: &mut Renderer, camera: &Camera, input: &HdrImage, prefix: &str) 
         times.push(pass_ms(&f, prefix));
         last = Some(f);
     }
-    let hdr = r.read_target(key, last.unwrap().plan.final_hdr_target()).unwrap();
+    let hdr = r
+        .read_target(key, last.unwrap().plan.final_hdr_target())
+        .unwrap();
     (median(times), hdr)
 }
 
@@ -74,7 +85,10 @@ fn camera(size: (u32, u32), effects: Vec<PostEffect>) -> Camera {
 fn main() {
     let mut r = Renderer::headless().expect("a GPU adapter");
     if !r.set_gpu_timing(true) {
-        println!("{} offers no timestamp queries: no GPU times to report", r.adapter_name());
+        println!(
+            "{} offers no timestamp queries: no GPU times to report",
+            r.adapter_name()
+        );
     }
     println!("adapter: {}", r.adapter_name());
     let mut rows = Vec::new();
@@ -83,31 +97,68 @@ fn main() {
     let photo = photo_like(256, 256);
     let truth = gaussian_blur(&Image::from_hdr(&photo), 6.0, 48).to_hdr();
     for extent in [1.0, 1.5, 2.0, 3.0, 4.0] {
-        let cam = camera((256, 256), vec![GaussianBlur { sigma: 6.0, extent, ..Default::default() }.into()]);
+        let cam = camera(
+            (256, 256),
+            vec![
+                GaussianBlur {
+                    sigma: 6.0,
+                    extent,
+                    ..Default::default()
+                }
+                .into(),
+            ],
+        );
         let (ms, out) = run_image(&mut r, &cam, &photo, "gaussian");
         let (rmse, max) = error(&out, &truth);
         let taps = 2 * (6.0f32 * extent).ceil() as u32 + 1;
-        rows.push(Row { effect: "gaussian σ=6".into(), quality: format!("{extent}σ ({taps} taps)"), gpu_ms: ms, rmse, max });
+        rows.push(Row {
+            effect: "gaussian σ=6".into(),
+            quality: format!("{extent}σ ({taps} taps)"),
+            gpu_ms: ms,
+            rmse,
+            max,
+        });
     }
 
     // Bloom at 256×256 on the HDR-spots image.
     let spots = hdr_spots(256, 256);
     for levels in [1, 2, 3, 4, 6] {
-        let bloom = Bloom { levels, threshold: 1.0, intensity: 0.3, ..Default::default() };
+        let bloom = Bloom {
+            levels,
+            threshold: 1.0,
+            intensity: 0.3,
+            ..Default::default()
+        };
         let truth = bloom_ideal(&Image::from_hdr(&spots), &bloom).to_hdr();
         let cam = camera((256, 256), vec![bloom.into()]);
         let (ms, out) = run_image(&mut r, &cam, &spots, "bloom");
         let (rmse, max) = error(&out, &truth);
-        rows.push(Row { effect: "bloom".into(), quality: format!("{levels} levels"), gpu_ms: ms, rmse, max });
+        rows.push(Row {
+            effect: "bloom".into(),
+            quality: format!("{levels} levels"),
+            gpu_ms: ms,
+            rmse,
+            max,
+        });
     }
 
     // Depth of field on a rendered scene, against 128 thin-lens renders.
-    let dof = DepthOfField { focus_distance: 8.0, aperture: 0.5, max_radius: 12.0, samples: 8, ..Default::default() };
+    let dof = DepthOfField {
+        focus_distance: 8.0,
+        aperture: 0.5,
+        max_radius: 12.0,
+        samples: 8,
+        ..Default::default()
+    };
     let (world, cam) = glint::scenes::dof_test_scene(192);
     let scene = extract(&world, &Time::default());
     let truth = glint::ground_truth::thin_lens(&mut r, &scene, 0, &dof, 128).unwrap();
     for samples in [4, 8, 16, 32, 64] {
-        world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([DepthOfField { samples, ..dof.clone() }.into()]);
+        world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([DepthOfField {
+            samples,
+            ..dof.clone()
+        }
+        .into()]);
         let scene = extract(&world, &Time::default());
         let mut times = Vec::new();
         let mut plan = None;
@@ -117,9 +168,17 @@ fn main() {
             times.push(pass_ms(&f[0], "dof"));
             plan = Some(f[0].plan.clone());
         }
-        let out = r.read_target(cam, plan.unwrap().final_hdr_target()).unwrap();
+        let out = r
+            .read_target(cam, plan.unwrap().final_hdr_target())
+            .unwrap();
         let (rmse, max) = error(&out, &truth);
-        rows.push(Row { effect: "depth of field".into(), quality: format!("{samples} samples"), gpu_ms: median(times), rmse, max });
+        rows.push(Row {
+            effect: "depth of field".into(),
+            quality: format!("{samples} samples"),
+            gpu_ms: median(times),
+            rmse,
+            max,
+        });
     }
 
     println!("\n| effect | quality | GPU ms | RMSE | max | PSNR dB |");
@@ -127,15 +186,32 @@ fn main() {
     for row in &rows {
         println!(
             "| {} | {} | {:.3} | {:.2e} | {:.2e} | {:.1} |",
-            row.effect, row.quality, row.gpu_ms, row.rmse, row.max, psnr(row.rmse)
+            row.effect,
+            row.quality,
+            row.gpu_ms,
+            row.rmse,
+            row.max,
+            psnr(row.rmse)
         );
     }
 
     // Five colour effects, fused into one pass against one pass each, 1280×720.
     let five = vec![
-        Exposure { stops: 0.5, ..Default::default() }.into(),
-        ColorCorrection { saturation: 1.2, ..Default::default() }.into(),
-        Sepia { amount: 0.3, ..Default::default() }.into(),
+        Exposure {
+            stops: 0.5,
+            ..Default::default()
+        }
+        .into(),
+        ColorCorrection {
+            saturation: 1.2,
+            ..Default::default()
+        }
+        .into(),
+        Sepia {
+            amount: 0.3,
+            ..Default::default()
+        }
+        .into(),
         Vignette::default().into(),
         Tonemap::default().into(),
     ];
@@ -151,5 +227,8 @@ fn main() {
         median(times)
     };
     let (fused, unfused) = (cost(true), cost(false));
-    println!("\nfive colour effects at 1280×720: fused {fused:.2} ms (1 pass), unfused {unfused:.2} ms (5 passes), unfused / fused = {:.2}", unfused / fused.max(1e-9));
+    println!(
+        "\nfive colour effects at 1280×720: fused {fused:.2} ms (1 pass), unfused {unfused:.2} ms (5 passes), unfused / fused = {:.2}",
+        unfused / fused.max(1e-9)
+    );
 }

@@ -58,32 +58,60 @@ fn bloom_matches_its_reference() {
     let mut r = renderer();
     for bloom in [
         Bloom::default(),
-        Bloom { levels: 1, threshold: 0.0, knee: 0.0, ..Default::default() },
-        Bloom { levels: 6, blend: BloomBlend::EnergyPreserving, intensity: 0.5, ..Default::default() },
-        Bloom { threshold: 1e9, ..Default::default() },
+        Bloom {
+            levels: 1,
+            threshold: 0.0,
+            knee: 0.0,
+            ..Default::default()
+        },
+        Bloom {
+            levels: 6,
+            blend: BloomBlend::EnergyPreserving,
+            intensity: 0.5,
+            ..Default::default()
+        },
+        Bloom {
+            threshold: 1e9,
+            ..Default::default()
+        },
     ] {
         let input = f16_round(&hdr_spots(W, H));
         let gpu = gpu_hdr(&mut r, &bloom_camera(bloom.clone()), &input, None);
         let reference = bloom_reference(&bloom, &input);
         let (rmse, max) = error(&gpu, &reference);
         // Relative to the brightest output value (the 500-radiance spot).
-        let peak = reference.pixels.iter().map(|p| p[0] as f64).fold(0.0, f64::max);
+        let peak = reference
+            .pixels
+            .iter()
+            .map(|p| p[0] as f64)
+            .fold(0.0, f64::max);
         println!("bloom {bloom:?}: RMSE {rmse:.2e}, max {max:.2e}, peak {peak:.1}");
         // f16 storage between the chain's passes: 2⁻¹¹ relative, a few roundings deep
         // (measured: max 0.24 against a peak of 503, i.e. 5e-4 of it).
-        assert!(max <= peak * 1e-3 + 1e-3, "bloom off its reference by {max} (peak {peak})");
+        assert!(
+            max <= peak * 1e-3 + 1e-3,
+            "bloom off its reference by {max} (peak {peak})"
+        );
     }
     // A threshold of 1e9 blooms nothing: the output is the input.
     let input = f16_round(&hdr_spots(W, H));
-    let gpu = gpu_hdr(&mut r, &bloom_camera(Bloom { threshold: 1e9, ..Default::default() }), &input, None);
+    let gpu = gpu_hdr(
+        &mut r,
+        &bloom_camera(Bloom {
+            threshold: 1e9,
+            ..Default::default()
+        }),
+        &input,
+        None,
+    );
     assert_eq!(error(&gpu, &input).1, 0.0);
 }
 
 fn dark_with(value: f32) -> HdrImage {
     let mut img = photo_like(W, H);
     for p in &mut img.pixels {
-        for c in 0..3 {
-            p[c] *= 0.2;
+        for v in &mut p[..3] {
+            *v *= 0.2;
         }
     }
     img.set(20, 20, [value, value, value, 1.0]);
@@ -92,11 +120,19 @@ fn dark_with(value: f32) -> HdrImage {
 
 #[test]
 fn one_extreme_pixel_neither_explodes_nor_blacks_out() {
-    let bloom = Bloom { threshold: 0.5, intensity: 1.0, ..Default::default() };
+    let bloom = Bloom {
+        threshold: 0.5,
+        intensity: 1.0,
+        ..Default::default()
+    };
     let cam = bloom_camera(bloom);
     let mut r = renderer();
     let zero = gpu_hdr(&mut r, &cam, &dark_with(0.0), None);
-    for (name, value) in [("65504", 65504.0), ("+Inf", f32::INFINITY), ("NaN", f32::NAN)] {
+    for (name, value) in [
+        ("65504", 65504.0),
+        ("+Inf", f32::INFINITY),
+        ("NaN", f32::NAN),
+    ] {
         let out = gpu_hdr(&mut r, &cam, &dark_with(value), None);
         let mut worst_spread = 0.0f64;
         for (i, (p, q)) in out.pixels.iter().zip(&zero.pixels).enumerate() {
@@ -106,7 +142,12 @@ fn one_extreme_pixel_neither_explodes_nor_blacks_out() {
                 if i != (20 * W + 20) as usize {
                     worst_spread = worst_spread.max((p[c] - q[c]) as f64);
                     // No black block: every pixel keeps at least what the scene had there.
-                    assert!(p[c] >= q[c] - 1e-3, "{name}: pixel {i} darkened from {} to {}", q[c], p[c]);
+                    assert!(
+                        p[c] >= q[c] - 1e-3,
+                        "{name}: pixel {i} darkened from {} to {}",
+                        q[c],
+                        p[c]
+                    );
                 }
             }
         }
@@ -115,7 +156,10 @@ fn one_extreme_pixel_neither_explodes_nor_blacks_out() {
             // NaN is treated as black: nothing spreads.
             v if v.is_nan() => assert!(worst_spread < 1e-3, "NaN spread {worst_spread}"),
             // Karis weighting caps what one texel adds around it (×1/(1+lum) per texel).
-            _ => assert!(worst_spread < 1.0, "{name}: one texel spread {worst_spread} onto its neighbours"),
+            _ => assert!(
+                worst_spread < 1.0,
+                "{name}: one texel spread {worst_spread} onto its neighbours"
+            ),
         }
     }
     // +Inf behaves as the f16 maximum.
@@ -128,7 +172,14 @@ fn one_extreme_pixel_neither_explodes_nor_blacks_out() {
 fn depth_of_field_matches_its_reference_gather() {
     let mut r = renderer();
     let cam = Camera {
-        post: PostStack::new([DepthOfField { focus_distance: 8.0, aperture: 0.4, max_radius: 6.0, samples: 24, ..Default::default() }.into()]),
+        post: PostStack::new([DepthOfField {
+            focus_distance: 8.0,
+            aperture: 0.4,
+            max_radius: 6.0,
+            samples: 24,
+            ..Default::default()
+        }
+        .into()]),
         near: 0.1,
         far: 100.0,
         ..Camera::default().with_size(W, H)
@@ -137,7 +188,13 @@ fn depth_of_field_matches_its_reference_gather() {
     let depth = depth_ramp(W, H, 0.1, 100.0, 2.0, 60.0);
     let gpu = gpu_hdr(&mut r, &cam, &input, Some(&depth));
     let reference = run_stack(
-        &PostStack::new(cam.post.effects.clone().into_iter().chain([Exposure::default().into()])),
+        &PostStack::new(
+            cam.post
+                .effects
+                .clone()
+                .into_iter()
+                .chain([Exposure::default().into()]),
+        ),
         &cam,
         &input,
         Some(&depth),
@@ -152,12 +209,21 @@ fn depth_of_field_matches_its_reference_gather() {
     assert!(rmse < 2e-3 && max < 0.02, "RMSE {rmse}, max {max}");
     // And it does blur: far from the focus the image differs from the input.
     let (rmse_vs_input, _) = error(&gpu, &input);
-    assert!(rmse_vs_input > 0.01, "depth of field changed nothing ({rmse_vs_input})");
+    assert!(
+        rmse_vs_input > 0.01,
+        "depth of field changed nothing ({rmse_vs_input})"
+    );
 }
 
 #[test]
 fn depth_of_field_against_the_thin_lens_ground_truth() {
-    let dof = DepthOfField { focus_distance: 8.0, aperture: 0.5, max_radius: 10.0, samples: 48, ..Default::default() };
+    let dof = DepthOfField {
+        focus_distance: 8.0,
+        aperture: 0.5,
+        max_radius: 10.0,
+        samples: 48,
+        ..Default::default()
+    };
     let (world, cam) = glint::scenes::dof_test_scene(96);
     let mut r = renderer();
     let scene = extract(&world, &Time::default());
@@ -180,11 +246,15 @@ fn depth_of_field_against_the_thin_lens_ground_truth() {
     let mut bar = Vec::new();
     for y in 0..truth.height {
         for x in 0..truth.width {
-            let d = ((x as f64 + 0.5 - centre.0).powi(2) + (y as f64 + 0.5 - centre.1).powi(2)).sqrt();
+            let d =
+                ((x as f64 + 0.5 - centre.0).powi(2) + (y as f64 + 0.5 - centre.1).powi(2)).sqrt();
             if d > sphere_px + 2.0 && d < sphere_px + 6.0 {
                 ring.push((y * truth.width + x) as usize);
             }
-            if d < sphere_px - 3.0 && (x as f64 - (centre.0 - 0.5 / (3.0 * 30f64.to_radians().tan()) * h / 2.0)).abs() < 8.0 {
+            if d < sphere_px - 3.0
+                && (x as f64 - (centre.0 - 0.5 / (3.0 * 30f64.to_radians().tan()) * h / 2.0)).abs()
+                    < 8.0
+            {
                 bar.push((y * truth.width + x) as usize);
             }
         }
@@ -192,7 +262,11 @@ fn depth_of_field_against_the_thin_lens_ground_truth() {
     let region_rmse = |a: &HdrImage, idx: &[usize]| {
         let s: f64 = idx
             .iter()
-            .map(|&i| (0..3).map(|c| (a.pixels[i][c] as f64 - truth.pixels[i][c] as f64).powi(2)).sum::<f64>())
+            .map(|&i| {
+                (0..3)
+                    .map(|c| (a.pixels[i][c] as f64 - truth.pixels[i][c] as f64).powi(2))
+                    .sum::<f64>()
+            })
             .sum();
         (s / (idx.len() * 3) as f64).sqrt()
     };
@@ -220,7 +294,16 @@ fn depth_of_field_against_the_thin_lens_ground_truth() {
     // Stated bounds (measured on lavapipe: whole 0.052, ring 0.090, bar 0.046 against 0.118,
     // 0.194, 0.077 for the sharp image), and in each region clearly better than no blur at all.
     assert!(all < 0.06, "whole-image RMSE {all}");
-    assert!(all < all_sharp * 0.6, "no better than the sharp image overall: {all} vs {all_sharp}");
-    assert!(ring_ours < 0.11 && ring_ours < ring_sharp * 0.6, "halo ring {ring_ours} vs sharp {ring_sharp}");
-    assert!(bar_ours < 0.06 && bar_ours < bar_sharp * 0.8, "near bar {bar_ours} vs sharp {bar_sharp}");
+    assert!(
+        all < all_sharp * 0.6,
+        "no better than the sharp image overall: {all} vs {all_sharp}"
+    );
+    assert!(
+        ring_ours < 0.11 && ring_ours < ring_sharp * 0.6,
+        "halo ring {ring_ours} vs sharp {ring_sharp}"
+    );
+    assert!(
+        bar_ours < 0.06 && bar_ours < bar_sharp * 0.8,
+        "near bar {bar_ours} vs sharp {bar_sharp}"
+    );
 }

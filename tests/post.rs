@@ -27,7 +27,13 @@ fn camera(stack: Vec<PostEffect>) -> Camera {
 }
 
 /// Runs `camera`'s stack on `color` on the GPU and in f64; returns the largest 8-bit difference.
-fn gpu_vs_reference(r: &mut Renderer, camera: &Camera, color: &HdrImage, depth: Option<&[f32]>, frame: u64) -> u8 {
+fn gpu_vs_reference(
+    r: &mut Renderer,
+    camera: &Camera,
+    color: &HdrImage,
+    depth: Option<&[f32]>,
+    frame: u64,
+) -> u8 {
     let key = World::new().spawn(());
     let f = r.render_image(key, camera, color, depth, frame).unwrap();
     let out = r.read_output(f.camera).unwrap();
@@ -55,13 +61,18 @@ fn assert_exact(name: &str, stack: Vec<PostEffect>) {
 }
 
 fn post_pass_count(plan: &FramePlan) -> usize {
-    plan.passes.iter().filter(|p| matches!(p.kind, PassKind::Post(_))).count()
+    plan.passes
+        .iter()
+        .filter(|p| matches!(p.kind, PassKind::Post(_)))
+        .count()
 }
 
 fn plan_for(stack: Vec<PostEffect>) -> FramePlan {
     let mut r = renderer();
     let key = World::new().spawn(());
-    let f = r.render_image(key, &camera(stack), &photo_like(W, H), None, 0).unwrap();
+    let f = r
+        .render_image(key, &camera(stack), &photo_like(W, H), None, 0)
+        .unwrap();
     (*f.plan).clone()
 }
 
@@ -75,28 +86,57 @@ fn plan_of_an_empty_stack_is_one_pass_to_the_output() {
     println!("{plan}");
     assert_eq!(plan.passes.len(), 2);
     assert_eq!(post_pass_count(&plan), 1);
-    assert_eq!(roles(&plan), [TargetRole::SceneColor, TargetRole::SceneDepth, TargetRole::Output]);
+    assert_eq!(
+        roles(&plan),
+        [
+            TargetRole::SceneColor,
+            TargetRole::SceneDepth,
+            TargetRole::Output
+        ]
+    );
     assert!(!plan.targets[1].sampled, "nothing reads depth");
 }
 
 #[test]
 fn plan_of_five_colour_effects_is_one_fused_pass() {
     let plan = plan_for(vec![
-        Exposure { stops: 0.5, ..Default::default() }.into(),
+        Exposure {
+            stops: 0.5,
+            ..Default::default()
+        }
+        .into(),
         ColorCorrection::default().into(),
-        Greyscale { amount: 0.3, ..Default::default() }.into(),
-        Sepia { amount: 0.2, ..Default::default() }.into(),
+        Greyscale {
+            amount: 0.3,
+            ..Default::default()
+        }
+        .into(),
+        Sepia {
+            amount: 0.2,
+            ..Default::default()
+        }
+        .into(),
         Tonemap::default().into(),
     ]);
     println!("{plan}");
     assert_eq!(post_pass_count(&plan), 1);
-    assert_eq!(plan.targets.len(), 3, "no ping-pong targets for a single fused pass");
-    assert!(plan.to_string().contains("exposure → colour correction → greyscale → sepia → tonemap → clamp, sRGB"));
+    assert_eq!(
+        plan.targets.len(),
+        3,
+        "no ping-pong targets for a single fused pass"
+    );
+    assert!(
+        plan.to_string()
+            .contains("exposure → colour correction → greyscale → sepia → tonemap → clamp, sRGB")
+    );
 }
 
 #[test]
 fn plan_of_bloom_only_has_its_chain_and_a_disabled_bloom_costs_nothing() {
-    let bloom = Bloom { levels: 3, ..Default::default() };
+    let bloom = Bloom {
+        levels: 3,
+        ..Default::default()
+    };
     let plan = plan_for(vec![bloom.clone().into()]);
     println!("{plan}");
     let r = roles(&plan);
@@ -106,9 +146,18 @@ fn plan_of_bloom_only_has_its_chain_and_a_disabled_bloom_costs_nothing() {
     assert!(!r.contains(&TargetRole::BloomDown(3)));
     // prefilter, 2 down, 3 × (h + v), 2 up, composite, closing fused pass.
     assert_eq!(post_pass_count(&plan), 1 + 2 + 6 + 2 + 1 + 1);
-    assert_eq!(plan.target(TargetRole::BloomDown(0)).unwrap().size, UVec2::new(W / 2, H / 2));
+    assert_eq!(
+        plan.target(TargetRole::BloomDown(0)).unwrap().size,
+        UVec2::new(W / 2, H / 2)
+    );
 
-    let disabled = plan_for(vec![Bloom { enabled: false, ..bloom }.into()]);
+    let disabled = plan_for(vec![
+        Bloom {
+            enabled: false,
+            ..bloom
+        }
+        .into(),
+    ]);
     // Disabled effects are not part of the plan's key: the plan is the empty stack's.
     assert_eq!(disabled, plan_for(vec![]));
     assert_eq!(roles(&disabled), roles(&plan_for(vec![])));
@@ -136,38 +185,132 @@ fn neighbourhood_effects_break_fusion_and_depth_is_sampled_only_when_read() {
 #[test]
 fn colour_effects_match_the_reference() {
     use glam::Vec4;
-    assert_exact("exposure -1", vec![Exposure { stops: -1.0, ..Default::default() }.into()]);
-    for op in [TonemapOperator::None, TonemapOperator::Reinhard, TonemapOperator::ReinhardExtended, TonemapOperator::AcesFilmic] {
+    assert_exact(
+        "exposure -1",
+        vec![
+            Exposure {
+                stops: -1.0,
+                ..Default::default()
+            }
+            .into(),
+        ],
+    );
+    for op in [
+        TonemapOperator::None,
+        TonemapOperator::Reinhard,
+        TonemapOperator::ReinhardExtended,
+        TonemapOperator::AcesFilmic,
+    ] {
         assert_exact(
             &format!("tonemap {op:?}"),
-            vec![Exposure { stops: 2.0, ..Default::default() }.into(), Tonemap { operator: op, ..Default::default() }.into()],
+            vec![
+                Exposure {
+                    stops: 2.0,
+                    ..Default::default()
+                }
+                .into(),
+                Tonemap {
+                    operator: op,
+                    ..Default::default()
+                }
+                .into(),
+            ],
         );
     }
     assert_exact(
         "colour correction",
-        vec![ColorCorrection { brightness: 0.02, contrast: 1.3, saturation: 1.4, hue: 0.7, ..Default::default() }.into()],
+        vec![
+            ColorCorrection {
+                brightness: 0.02,
+                contrast: 1.3,
+                saturation: 1.4,
+                hue: 0.7,
+                ..Default::default()
+            }
+            .into(),
+        ],
     );
-    assert_exact("day for night", vec![ColorCorrection::day_for_night().into()]);
+    assert_exact(
+        "day for night",
+        vec![ColorCorrection::day_for_night().into()],
+    );
     assert_exact(
         "negative colour matrix",
         vec![
             ColorCorrection {
-                matrix: [Vec4::new(-1.0, 0.5, 0.0, 0.2), Vec4::new(0.0, 1.0, -2.0, 0.0), Vec4::new(0.3, 0.3, 0.3, -0.5)],
+                matrix: [
+                    Vec4::new(-1.0, 0.5, 0.0, 0.2),
+                    Vec4::new(0.0, 1.0, -2.0, 0.0),
+                    Vec4::new(0.3, 0.3, 0.3, -0.5),
+                ],
                 ..Default::default()
             }
             .into(),
-            Tonemap { operator: TonemapOperator::Reinhard, ..Default::default() }.into(),
+            Tonemap {
+                operator: TonemapOperator::Reinhard,
+                ..Default::default()
+            }
+            .into(),
         ],
     );
     assert_exact("greyscale", vec![Greyscale::default().into()]);
-    assert_exact("sepia", vec![Sepia { amount: 0.8, ..Default::default() }.into()]);
+    assert_exact(
+        "sepia",
+        vec![
+            Sepia {
+                amount: 0.8,
+                ..Default::default()
+            }
+            .into(),
+        ],
+    );
     assert_exact(
         "colour replace",
-        vec![ColorReplace { source: Vec3::new(0.9, 0.2, 0.15), tolerance: 0.2, softness: 0.1, replacement: Vec3::new(0.1, 0.9, 0.9), ..Default::default() }.into()],
+        vec![
+            ColorReplace {
+                source: Vec3::new(0.9, 0.2, 0.15),
+                tolerance: 0.2,
+                softness: 0.1,
+                replacement: Vec3::new(0.1, 0.9, 0.9),
+                ..Default::default()
+            }
+            .into(),
+        ],
     );
-    assert_exact("colour replace, hard edge", vec![ColorReplace { softness: 0.0, source: Vec3::new(0.15, 0.7, 0.3), ..Default::default() }.into()]);
-    assert_exact("vignette", vec![Vignette { intensity: 0.8, radius: 0.3, softness: 0.6, ..Default::default() }.into()]);
-    assert_exact("film grain", vec![FilmGrain { intensity: 0.2, seed: 9, ..Default::default() }.into()]);
+    assert_exact(
+        "colour replace, hard edge",
+        vec![
+            ColorReplace {
+                softness: 0.0,
+                source: Vec3::new(0.15, 0.7, 0.3),
+                ..Default::default()
+            }
+            .into(),
+        ],
+    );
+    assert_exact(
+        "vignette",
+        vec![
+            Vignette {
+                intensity: 0.8,
+                radius: 0.3,
+                softness: 0.6,
+                ..Default::default()
+            }
+            .into(),
+        ],
+    );
+    assert_exact(
+        "film grain",
+        vec![
+            FilmGrain {
+                intensity: 0.2,
+                seed: 9,
+                ..Default::default()
+            }
+            .into(),
+        ],
+    );
 }
 
 #[test]
@@ -176,7 +319,16 @@ fn luts_match_the_reference() {
     let swap = Lut3d::from_fn(2, |[r, g, b]| [g, b, 1.0 - r]);
     assert_exact("LUT size 2", vec![ColorGrade::new(swap).into()]);
     let curve = Lut3d::from_fn(17, |[r, g, b]| [r.powf(0.5), g * g, (b * 3.0).sin().abs()]);
-    assert_exact("LUT size 17", vec![ColorGrade { strength: 0.7, ..ColorGrade::new(curve) }.into()]);
+    assert_exact(
+        "LUT size 17",
+        vec![
+            ColorGrade {
+                strength: 0.7,
+                ..ColorGrade::new(curve)
+            }
+            .into(),
+        ],
+    );
     let cube = Lut3d::parse_cube(
         "TITLE \"warm\"\nLUT_3D_SIZE 2\n0 0 0\n1 0.1 0\n0 0.9 0.1\n1 1 0\n0.1 0 0.8\n1 0.1 0.8\n0 0.9 0.9\n1 0.95 0.85\n",
     )
@@ -186,11 +338,19 @@ fn luts_match_the_reference() {
 
 #[test]
 fn film_grain_is_seeded_by_the_frame_index() {
-    let cam = camera(vec![FilmGrain { intensity: 0.3, ..Default::default() }.into()]);
+    let cam = camera(vec![
+        FilmGrain {
+            intensity: 0.3,
+            ..Default::default()
+        }
+        .into(),
+    ]);
     let mut r = renderer();
     let key = World::new().spawn(());
     let mut frame = |n| {
-        let f = r.render_image(key, &cam, &photo_like(W, H), None, n).unwrap();
+        let f = r
+            .render_image(key, &cam, &photo_like(W, H), None, n)
+            .unwrap();
         r.read_output(f.camera).unwrap()
     };
     let (a, b, a2) = (frame(5), frame(6), frame(5));
@@ -200,12 +360,37 @@ fn film_grain_is_seeded_by_the_frame_index() {
 
 #[test]
 fn blurs_match_the_reference() {
-    assert_exact("box 4", vec![BoxBlur { radius: 0, ..Default::default() }.into()]);
-    assert_exact("box r3", vec![BoxBlur { radius: 3, ..Default::default() }.into()]);
+    assert_exact(
+        "box 4",
+        vec![
+            BoxBlur {
+                radius: 0,
+                ..Default::default()
+            }
+            .into(),
+        ],
+    );
+    assert_exact(
+        "box r3",
+        vec![
+            BoxBlur {
+                radius: 3,
+                ..Default::default()
+            }
+            .into(),
+        ],
+    );
     for (sigma, repeat) in [(0.0, 1), (1.5, 1), (3.0, 2), (200.0, 1)] {
         assert_exact(
             &format!("gaussian sigma {sigma} ×{repeat}"),
-            vec![GaussianBlur { sigma, repeat, ..Default::default() }.into()],
+            vec![
+                GaussianBlur {
+                    sigma,
+                    repeat,
+                    ..Default::default()
+                }
+                .into(),
+            ],
         );
     }
 }
@@ -213,7 +398,16 @@ fn blurs_match_the_reference() {
 #[test]
 fn edges_match_the_reference() {
     for threshold in [0.0, 0.15, 1e9] {
-        assert_exact(&format!("sobel threshold {threshold}"), vec![EdgeDetect { threshold, ..Default::default() }.into()]);
+        assert_exact(
+            &format!("sobel threshold {threshold}"),
+            vec![
+                EdgeDetect {
+                    threshold,
+                    ..Default::default()
+                }
+                .into(),
+            ],
+        );
     }
     // Depth edges on a depth ramp with a step in it.
     let mut depth = depth_ramp(W, H, 0.1, 100.0, 2.0, 60.0);
@@ -222,7 +416,16 @@ fn edges_match_the_reference() {
             depth[(y * W + x) as usize] = 0.05;
         }
     }
-    let cam = camera(vec![EdgeDetect { threshold: 1e9, use_depth: true, depth_threshold: 0.1, color: Vec3::new(1.0, 0.0, 0.0), ..Default::default() }.into()]);
+    let cam = camera(vec![
+        EdgeDetect {
+            threshold: 1e9,
+            use_depth: true,
+            depth_threshold: 0.1,
+            color: Vec3::new(1.0, 0.0, 0.0),
+            ..Default::default()
+        }
+        .into(),
+    ]);
     let mut r = renderer();
     let worst = gpu_vs_reference(&mut r, &cam, &photo_like(W, H), Some(&depth), 0);
     assert!(worst <= 1, "depth edges off by {worst}");
@@ -231,21 +434,41 @@ fn edges_match_the_reference() {
 #[test]
 fn fused_matches_unfused() {
     let stack = vec![
-        Exposure { stops: 1.0, ..Default::default() }.into(),
-        ColorCorrection { saturation: 1.3, hue: 0.2, ..Default::default() }.into(),
-        Sepia { amount: 0.3, ..Default::default() }.into(),
+        Exposure {
+            stops: 1.0,
+            ..Default::default()
+        }
+        .into(),
+        ColorCorrection {
+            saturation: 1.3,
+            hue: 0.2,
+            ..Default::default()
+        }
+        .into(),
+        Sepia {
+            amount: 0.3,
+            ..Default::default()
+        }
+        .into(),
         Vignette::default().into(),
         Tonemap::default().into(),
     ];
     let cam = camera(stack);
     let mut r = renderer();
     let key = World::new().spawn(());
-    let fused = r.render_image(key, &cam, &hdr_spots(W, H), None, 0).unwrap();
+    let fused = r
+        .render_image(key, &cam, &hdr_spots(W, H), None, 0)
+        .unwrap();
     let a = r.read_output(key).unwrap();
     r.set_post_fusion(false);
-    let unfused = r.render_image(key, &cam, &hdr_spots(W, H), None, 0).unwrap();
+    let unfused = r
+        .render_image(key, &cam, &hdr_spots(W, H), None, 0)
+        .unwrap();
     let b = r.read_output(key).unwrap();
-    assert_eq!((post_pass_count(&fused.plan), post_pass_count(&unfused.plan)), (1, 5));
+    assert_eq!(
+        (post_pass_count(&fused.plan), post_pass_count(&unfused.plan)),
+        (1, 5)
+    );
     let (report, _) = common::compare(&a, &b);
     // f16 rounding between unfused passes is the only difference.
     assert!(report.max_abs <= 1, "fused vs unfused: {report:?}");
@@ -259,13 +482,33 @@ fn custom_effects_fuse_like_built_ins() {
         wgsl: "fn my_invert(c: vec4<f32>, uv: vec2<f32>, p: vec4<f32>) -> vec4<f32> { return vec4<f32>(mix(c.rgb, 1.0 - c.rgb, p.x) * vec3<f32>(1.0, 1.0, uv.x), c.a); }".into(),
         params: glam::Vec4::new(1.0, 0.0, 0.0, 0.0),
     };
-    let cam = camera(vec![Greyscale { amount: 0.5, ..Default::default() }.into(), invert.into(), Sepia { amount: 0.5, ..Default::default() }.into()]);
+    let cam = camera(vec![
+        Greyscale {
+            amount: 0.5,
+            ..Default::default()
+        }
+        .into(),
+        invert.into(),
+        Sepia {
+            amount: 0.5,
+            ..Default::default()
+        }
+        .into(),
+    ]);
     let mut r = renderer();
     let key = World::new().spawn(());
-    let f = r.render_image(key, &cam, &photo_like(W, H), None, 0).unwrap();
-    assert_eq!(post_pass_count(&f.plan), 1, "the custom effect fused with its neighbours");
+    let f = r
+        .render_image(key, &cam, &photo_like(W, H), None, 0)
+        .unwrap();
+    assert_eq!(
+        post_pass_count(&f.plan),
+        1,
+        "the custom effect fused with its neighbours"
+    );
     let out = r.read_output(key).unwrap();
-    let cpu = |_: &CustomEffect, c: [f64; 4], uv: (f64, f64)| [1.0 - c[0], 1.0 - c[1], (1.0 - c[2]) * uv.0, c[3]];
+    let cpu = |_: &CustomEffect, c: [f64; 4], uv: (f64, f64)| {
+        [1.0 - c[0], 1.0 - c[1], (1.0 - c[2]) * uv.0, c[3]]
+    };
     let mut rounded = photo_like(W, H);
     for p in &mut rounded.pixels {
         *p = p.map(|v| half::f16::from_f32(v).to_f32());
@@ -274,7 +517,10 @@ fn custom_effects_fuse_like_built_ins() {
     for (i, p) in out.pixels().enumerate() {
         for c in 0..3 {
             let want = (linear_to_srgb(reference.pixels[i][c] as f64) * 255.0).round() as i32;
-            assert!((p[c] as i32 - want).abs() <= 1, "pixel {i}: {p:?} vs {want}");
+            assert!(
+                (p[c] as i32 - want).abs() <= 1,
+                "pixel {i}: {p:?} vs {want}"
+            );
         }
     }
 }
@@ -292,7 +538,8 @@ fn editing_the_stack_takes_effect_next_frame_without_reallocating() {
     let first = app.render_frame(0, animate).unwrap();
     let textures = app.renderer.stats().textures_created;
     // A parameter edit: same plan, nothing rebuilt, a different picture.
-    if let PostEffect::Vignette(v) = &mut app.world.get::<&mut Camera>(cam).unwrap().post.effects[2] {
+    if let PostEffect::Vignette(v) = &mut app.world.get::<&mut Camera>(cam).unwrap().post.effects[2]
+    {
         v.intensity = 1.0;
     }
     let edited = app.render_frame(0, animate).unwrap();
@@ -306,6 +553,16 @@ fn editing_the_stack_takes_effect_next_frame_without_reallocating() {
     }
     let frames = app.render().unwrap();
     assert_eq!(app.renderer.stats().plans_built, 2);
-    assert_eq!(app.renderer.stats().textures_created, textures, "targets were reallocated");
-    assert!(!frames[0].plan.targets.iter().any(|t| matches!(t.role, TargetRole::BloomDown(_))));
+    assert_eq!(
+        app.renderer.stats().textures_created,
+        textures,
+        "targets were reallocated"
+    );
+    assert!(
+        !frames[0]
+            .plan
+            .targets
+            .iter()
+            .any(|t| matches!(t.role, TargetRole::BloomDown(_)))
+    );
 }

@@ -7,6 +7,9 @@ use glint_scene::{Camera, HdrImage};
 
 type Px = [f64; 4];
 
+/// The CPU version of a custom effect: (settings, colour, uv) → colour.
+pub type CustomFn<'a> = &'a dyn Fn(&CustomEffect, Px, (f64, f64)) -> Px;
+
 /// A working image in f64.
 #[derive(Clone, Debug)]
 pub struct Image {
@@ -76,7 +79,13 @@ pub fn luminance(c: DVec3) -> f64 {
 
 /// NaN → 0, ±Inf and values past f16 → ±65504.
 pub fn sanitize(c: Px) -> Px {
-    c.map(|v| if v.is_nan() { 0.0 } else { v.clamp(-65504.0, 65504.0) })
+    c.map(|v| {
+        if v.is_nan() {
+            0.0
+        } else {
+            v.clamp(-65504.0, 65504.0)
+        }
+    })
 }
 
 fn rgb(c: Px) -> DVec3 {
@@ -128,16 +137,32 @@ pub fn tonemap(op: TonemapOperator, white: f64, c: DVec3) -> DVec3 {
 
 /// One per-pixel effect at pixel `(x, y)` of a `w × h` image; `None` for a custom effect, which
 /// only its author can evaluate on the CPU.
-pub fn per_pixel(effect: &PostEffect, c: Px, x: u32, y: u32, w: u32, h: u32, frame: u64) -> Option<Px> {
+pub fn per_pixel(
+    effect: &PostEffect,
+    c: Px,
+    x: u32,
+    y: u32,
+    w: u32,
+    h: u32,
+    frame: u64,
+) -> Option<Px> {
     let v = rgb(c);
     let a = c[3];
     let out = match effect {
         PostEffect::Exposure(e) => {
-            let stops = if e.stops.is_finite() { e.stops.clamp(-64.0, 64.0) } else { 0.0 };
+            let stops = if e.stops.is_finite() {
+                e.stops.clamp(-64.0, 64.0)
+            } else {
+                0.0
+            };
             with_rgb(v * (stops as f64).exp2(), a)
         }
         PostEffect::Tonemap(t) => {
-            let white = if t.white.is_finite() { t.white as f64 } else { 1.0 };
+            let white = if t.white.is_finite() {
+                t.white as f64
+            } else {
+                1.0
+            };
             with_rgb(tonemap(t.operator, white, v), a)
         }
         PostEffect::ColorCorrection(cc) => {
@@ -157,7 +182,9 @@ pub fn per_pixel(effect: &PostEffect, c: Px, x: u32, y: u32, w: u32, h: u32, fra
             let s = g.strength.clamp(0.0, 1.0) as f64;
             with_rgb(v.lerp(DVec3::from(graded), s), a)
         }
-        PostEffect::Greyscale(g) => with_rgb(v.lerp(DVec3::splat(luminance(v)), g.amount as f64), a),
+        PostEffect::Greyscale(g) => {
+            with_rgb(v.lerp(DVec3::splat(luminance(v)), g.amount as f64), a)
+        }
         PostEffect::Sepia(s) => {
             let sep = DVec3::new(
                 v.dot(DVec3::new(0.393, 0.769, 0.189)),
@@ -229,14 +256,16 @@ pub fn gaussian_weights(sigma: f64, radius: u32) -> Vec<f64> {
         return vec![1.0];
     }
     let r = radius as i64;
-    let w: Vec<f64> = (-r..=r).map(|i| (-0.5 * (i * i) as f64 / (sigma * sigma)).exp()).collect();
+    let w: Vec<f64> = (-r..=r)
+        .map(|i| (-0.5 * (i * i) as f64 / (sigma * sigma)).exp())
+        .collect();
     let sum: f64 = w.iter().sum();
     w.into_iter().map(|x| x / sum).collect()
 }
 
 /// The Gaussian's tap radius for `extent` σ (as the GPU uses, capped at 2048).
 pub fn gaussian_radius(sigma: f32, extent: f32) -> u32 {
-    if !(sigma > 0.0) || !sigma.is_finite() {
+    if !sigma.is_finite() || sigma <= 0.0 {
         return 0;
     }
     ((sigma * extent.max(0.0)).ceil() as u32).min(2048)
@@ -290,12 +319,19 @@ pub fn edge_detect(img: &Image, depth: Option<&[f32]>, e: &EdgeDetect, camera: &
             lum[i as usize] = luminance(rgb(sanitize(img.load(qx, qy))));
             if let (true, Some(d)) = (e.use_depth, depth) {
                 let (cx, cy) = (qx.clamp(0, w - 1), qy.clamp(0, h - 1));
-                dep[i as usize] = linear_depth(d[(cy * w + cx) as usize] as f64, camera.near as f64, camera.far as f64);
+                dep[i as usize] = linear_depth(
+                    d[(cy * w + cx) as usize] as f64,
+                    camera.near as f64,
+                    camera.far as f64,
+                );
             }
         }
         let mut wgt = ramp(e.threshold.max(0.0) as f64, sobel(&lum));
         if e.use_depth && depth.is_some() {
-            wgt = wgt.max(ramp(e.depth_threshold.max(0.0) as f64, sobel(&dep) / dep[4].max(1e-6)));
+            wgt = wgt.max(ramp(
+                e.depth_threshold.max(0.0) as f64,
+                sobel(&dep) / dep[4].max(1e-6),
+            ));
         }
         let c = sanitize(c);
         with_rgb(rgb(c).lerp(e.color.as_dvec3(), wgt), c[3])
@@ -345,8 +381,14 @@ pub fn bloom(img: &Image, b: &Bloom) -> Image {
             for y in 0..m.height {
                 for x in 0..m.width {
                     let (x2, y2) = (2 * x as i64, 2 * y as i64);
-                    let s = [prev.load(x2, y2), prev.load(x2 + 1, y2), prev.load(x2, y2 + 1), prev.load(x2 + 1, y2 + 1)];
-                    m.pixels[(y * m.width + x) as usize] = std::array::from_fn(|c| s.iter().map(|p| p[c]).sum::<f64>() * 0.25);
+                    let s = [
+                        prev.load(x2, y2),
+                        prev.load(x2 + 1, y2),
+                        prev.load(x2, y2 + 1),
+                        prev.load(x2 + 1, y2 + 1),
+                    ];
+                    m.pixels[(y * m.width + x) as usize] =
+                        std::array::from_fn(|c| s.iter().map(|p| p[c]).sum::<f64>() * 0.25);
                 }
             }
             prev = m;
@@ -358,13 +400,19 @@ pub fn bloom(img: &Image, b: &Bloom) -> Image {
     let mut below = down[levels - 1].clone();
     for l in (0..levels - 1).rev() {
         let level = &down[l];
-        let (sx, sy) = (below.width as f64 / level.width as f64, below.height as f64 / level.height as f64);
+        let (sx, sy) = (
+            below.width as f64 / level.width as f64,
+            below.height as f64 / level.height as f64,
+        );
         below = level.map(|x, y, c| {
             let u = below.bilinear((x as f64 + 0.5) * sx, (y as f64 + 0.5) * sy);
             std::array::from_fn(|i| c[i] + u[i])
         });
     }
-    let (sx, sy) = (below.width as f64 / img.width as f64, below.height as f64 / img.height as f64);
+    let (sx, sy) = (
+        below.width as f64 / img.width as f64,
+        below.height as f64 / img.height as f64,
+    );
     let intensity = b.intensity.max(0.0) as f64;
     img.map(|x, y, c| {
         let scene = sanitize(c);
@@ -393,7 +441,12 @@ fn half_round(v: f64) -> f64 {
 pub fn bloom_ideal(img: &Image, b: &Bloom) -> Image {
     let levels = b.levels.clamp(1, 8);
     let (threshold, knee) = (b.threshold.max(0.0) as f64, b.knee.clamp(0.0, 1.0) as f64);
-    let bright = img.map(|_, _, c| with_rgb(bright_pass(rgb(sanitize(c)).max(DVec3::ZERO), threshold, knee), 1.0));
+    let bright = img.map(|_, _, c| {
+        with_rgb(
+            bright_pass(rgb(sanitize(c)).max(DVec3::ZERO), threshold, knee),
+            1.0,
+        )
+    });
     let mut sum = Image::new(img.width, img.height);
     let mut variance = 0.0;
     for l in 0..levels {
@@ -426,7 +479,11 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
     let scale = 0.5 * d.aperture.max(0.0) as f64 * img.height as f64 / (2.0 * focus * tan);
     let w = img.width as usize;
     let coc_img = img.map(|x, y, c| {
-        let dist = linear_depth(depth[y as usize * w + x as usize] as f64, camera.near as f64, camera.far as f64);
+        let dist = linear_depth(
+            depth[y as usize * w + x as usize] as f64,
+            camera.near as f64,
+            camera.far as f64,
+        );
         let coc = (scale * (dist - focus) / dist).clamp(-max_radius, max_radius);
         let c = sanitize(c);
         // Stored as f16 on the GPU; the reference keeps f64.
@@ -443,7 +500,8 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
             let mut m: f64 = 0.0;
             for y in 0..TILE {
                 for x in 0..TILE {
-                    m = m.max(coc_img.load((tx * TILE + x) as i64, (ty * TILE + y) as i64)[3].abs());
+                    m = m
+                        .max(coc_img.load((tx * TILE + x) as i64, (ty * TILE + y) as i64)[3].abs());
                 }
             }
             tiles.pixels[(ty * tw + tx) as usize] = [m, 0.0, 0.0, 1.0];
@@ -459,7 +517,7 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
     coc_img.map(|x, y, centre| {
         let mut wsum = cover(centre[3], 0.0);
         let mut acc = rgb(centre) * wsum;
-        let rotation = (hash3(x, y, 7) >> 8) as f64 / 16777216.0 * 6.2831853;
+        let rotation = (hash3(x, y, 7) >> 8) as f64 / 16777216.0 * std::f64::consts::TAU;
         // The GPU stores tile maxima in f16.
         let tile = half_round(neighbours.load((x / TILE) as i64, (y / TILE) as i64)[0]);
         let radius = max_radius.min(tile);
@@ -469,7 +527,11 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
             let (ox, oy) = ((a.cos() * r).round(), (a.sin() * r).round());
             let s = coc_img.load(x as i64 + ox as i64, y as i64 + oy as i64);
             let dist = (ox * ox + oy * oy).sqrt();
-            let cw = if s[3] < centre[3] { cover(s[3], dist) } else { cover(centre[3], dist) };
+            let cw = if s[3] < centre[3] {
+                cover(s[3], dist)
+            } else {
+                cover(centre[3], dist)
+            };
             acc += rgb(s) * cw;
             wsum += cw;
         }
@@ -486,7 +548,7 @@ pub fn run_stack(
     color: &HdrImage,
     depth: Option<&[f32]>,
     frame: u64,
-    custom: Option<&dyn Fn(&CustomEffect, Px, (f64, f64)) -> Px>,
+    custom: Option<CustomFn>,
 ) -> Result<HdrImage, String> {
     let mut img = Image::from_hdr(color).map(|_, _, c| sanitize(c));
     let (w, h) = (img.width, img.height);
@@ -509,15 +571,28 @@ pub fn run_stack(
             }
             PostEffect::Custom(c) => {
                 let f = custom.ok_or("a custom effect needs its CPU version")?;
-                img.map(|x, y, p| sanitize(f(c, p, ((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64))))
+                img.map(|x, y, p| {
+                    sanitize(f(
+                        c,
+                        p,
+                        ((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64),
+                    ))
+                })
             }
-            other => img.map(|x, y, p| sanitize(per_pixel(other, p, x, y, w, h, frame).unwrap_or(p))),
+            other => {
+                img.map(|x, y, p| sanitize(per_pixel(other, p, x, y, w, h, frame).unwrap_or(p)))
+            }
         };
     }
     Ok(img
         .map(|_, _, c| {
             let c = sanitize(c);
-            [c[0].clamp(0.0, 1.0), c[1].clamp(0.0, 1.0), c[2].clamp(0.0, 1.0), 1.0]
+            [
+                c[0].clamp(0.0, 1.0),
+                c[1].clamp(0.0, 1.0),
+                c[2].clamp(0.0, 1.0),
+                1.0,
+            ]
         })
         .to_hdr())
 }

@@ -203,7 +203,11 @@ impl fmt::Display for FramePlan {
                 f,
                 "  {:<3} {:<14} {:<16} {:>11} {:>12}",
                 i,
-                if t.role == TargetRole::SceneDepth && t.sampled { "scene depth*" } else { t.name },
+                if t.role == TargetRole::SceneDepth && t.sampled {
+                    "scene depth*"
+                } else {
+                    t.name
+                },
                 format!("{:?}", t.format),
                 format!("{}×{}", t.size.x, t.size.y),
                 kib(t.bytes())

@@ -8,13 +8,13 @@ use glint_scene::{HdrImage, RenderScene};
 use hecs::Entity;
 
 use crate::context::GpuContext;
+use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
 use crate::lit::{DrawList, LitBindings, LitPass, MaterialTable};
 use crate::mesh_cache::MeshCache;
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, uniforms};
-use crate::depth_writer::DepthWriter;
 use crate::readback::{read_texture, upload_2d};
 use crate::timing::{GpuTimer, PassTiming};
 
@@ -242,7 +242,13 @@ impl Renderer {
             state
                 .lit
                 .write(&self.ctx, &self.lit, &self.materials, scene, view, &list);
-            timed.push(self.encode_camera(&mut encoder, view.entity, &view.camera, scene.time.frame, Some(&list)));
+            timed.push(self.encode_camera(
+                &mut encoder,
+                view.entity,
+                &view.camera,
+                scene.time.frame,
+                Some(&list),
+            ));
             frames.push(Frame {
                 camera: view.entity,
                 frame_index: scene.time.frame,
@@ -256,7 +262,12 @@ impl Renderer {
 
     /// Builds the camera's plan and GPU state when its key changed (reusing every target whose
     /// description is unchanged) and returns the plan.
-    fn prepare_camera(&mut self, entity: Entity, key: PlanKey, stack: &glint_scene::PostStack) -> Arc<FramePlan> {
+    fn prepare_camera(
+        &mut self,
+        entity: Entity,
+        key: PlanKey,
+        stack: &glint_scene::PostStack,
+    ) -> Arc<FramePlan> {
         let device = &self.ctx.device;
         let queue = &self.ctx.queue;
         if let Some(state) = self.cameras.get(&entity).filter(|s| s.plan.key == key) {
@@ -288,7 +299,8 @@ impl Renderer {
         };
         for pass in &plan.passes {
             if let PassKind::Post(p) = &pass.kind {
-                let inputs: Vec<&wgpu::TextureView> = p.inputs.iter().map(|&i| state.view(i)).collect();
+                let inputs: Vec<&wgpu::TextureView> =
+                    p.inputs.iter().map(|&i| state.view(i)).collect();
                 let format = plan.targets[p.output].format;
                 let binding = self.post.bind(device, queue, p, stack, &inputs, format);
                 state.post.push(binding);
@@ -385,8 +397,6 @@ impl Renderer {
         }
     }
 
-
-
     /// Runs `camera`'s post stack on a given image instead of a rendered scene: `color` is the
     /// linear HDR scene colour (rounded to f16 on upload, like the lit pass's target) and `depth`
     /// the reverse-Z depth per pixel (effects that read depth need it). `key` names the camera
@@ -420,8 +430,18 @@ impl Renderer {
         };
         let plan = self.prepare_camera(key, plan_key, &camera.post);
         let state = &self.cameras[&key];
-        let halves: Vec<half::f16> = color.pixels.iter().flatten().map(|&v| half::f16::from_f32(v)).collect();
-        upload_2d(&self.ctx.queue, &state.target(TargetRole::SceneColor).texture, bytemuck::cast_slice(&halves), 8);
+        let halves: Vec<half::f16> = color
+            .pixels
+            .iter()
+            .flatten()
+            .map(|&v| half::f16::from_f32(v))
+            .collect();
+        upload_2d(
+            &self.ctx.queue,
+            &state.target(TargetRole::SceneColor).texture,
+            bytemuck::cast_slice(&halves),
+            8,
+        );
         let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
         if let Some(depth) = depth {
             let target = &state.target(TargetRole::SceneDepth).view;

@@ -17,7 +17,10 @@ pub struct Exposure {
 
 impl Default for Exposure {
     fn default() -> Self {
-        Self { enabled: true, stops: 0.0 }
+        Self {
+            enabled: true,
+            stops: 0.0,
+        }
     }
 }
 
@@ -131,7 +134,10 @@ pub struct Greyscale {
 
 impl Default for Greyscale {
     fn default() -> Self {
-        Self { enabled: true, amount: 1.0 }
+        Self {
+            enabled: true,
+            amount: 1.0,
+        }
     }
 }
 
@@ -144,7 +150,10 @@ pub struct Sepia {
 
 impl Default for Sepia {
     fn default() -> Self {
-        Self { enabled: true, amount: 1.0 }
+        Self {
+            enabled: true,
+            amount: 1.0,
+        }
     }
 }
 
@@ -258,7 +267,10 @@ pub struct BoxBlur {
 
 impl Default for BoxBlur {
     fn default() -> Self {
-        Self { enabled: true, radius: 0 }
+        Self {
+            enabled: true,
+            radius: 0,
+        }
     }
 }
 
@@ -466,8 +478,20 @@ macro_rules! into_effect {
     )*};
 }
 into_effect!(
-    Exposure, Tonemap, ColorCorrection, ColorGrade, Greyscale, Sepia, ColorReplace, Vignette,
-    FilmGrain, EdgeDetect, BoxBlur, GaussianBlur, Bloom, DepthOfField
+    Exposure,
+    Tonemap,
+    ColorCorrection,
+    ColorGrade,
+    Greyscale,
+    Sepia,
+    ColorReplace,
+    Vignette,
+    FilmGrain,
+    EdgeDetect,
+    BoxBlur,
+    GaussianBlur,
+    Bloom,
+    DepthOfField
 );
 
 impl From<CustomEffect> for PostEffect {

@@ -28,7 +28,11 @@ pub fn thin_lens(
     dof: &DepthOfField,
     samples: u32,
 ) -> Result<HdrImage, RenderError> {
-    let base = scene.cameras.get(camera_index).ok_or(RenderError::NoCamera)?.clone();
+    let base = scene
+        .cameras
+        .get(camera_index)
+        .ok_or(RenderError::NoCamera)?
+        .clone();
     let (w, h) = (base.camera.size.x, base.camera.size.y);
     let tan = (base.camera.fov_y as f64 * 0.5).tan();
     let aspect = base.camera.aspect();

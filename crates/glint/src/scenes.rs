@@ -3,11 +3,11 @@
 use std::f32::consts::TAU;
 
 use glam::{Quat, Vec3};
+use glint_scene::post::{Bloom, DepthOfField, Tonemap};
 use glint_scene::{
     AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, Orbit, PointLight, Spin,
     Transform,
 };
-use glint_scene::post::{Bloom, DepthOfField, Tonemap};
 use hecs::{Entity, World};
 
 /// The showcase: a ground plane, spheres of rising shininess, a spinning cube and an orbiting
@@ -204,25 +204,38 @@ pub fn dof_test_scene(size: u32) -> (World, Entity) {
         for j in -6..6 {
             let color = hue_to_rgb(((i * 7 + j * 13) as f32 * 0.137).rem_euclid(1.0));
             world.spawn((
-                Transform::from_translation(Vec3::new(i as f32 * 2.0 + 1.0, j as f32 * 2.0 + 1.0, -30.0))
-                    .with_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2))
-                    .with_scale(Vec3::splat(1.9)),
+                Transform::from_translation(Vec3::new(
+                    i as f32 * 2.0 + 1.0,
+                    j as f32 * 2.0 + 1.0,
+                    -30.0,
+                ))
+                .with_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2))
+                .with_scale(Vec3::splat(1.9)),
                 quad.clone(),
-                Material { ambient: 1.0, ..Material::color(color * 0.8) },
+                Material {
+                    ambient: 1.0,
+                    ..Material::color(color * 0.8)
+                },
             ));
         }
     }
     world.spawn((
         Transform::from_translation(Vec3::new(0.0, 0.0, -8.0)),
         Mesh::new(MeshData::uv_sphere(1.6, 48, 24)),
-        Material { ambient: 1.0, ..Material::color(Vec3::new(0.9, 0.9, 0.85)) },
+        Material {
+            ambient: 1.0,
+            ..Material::color(Vec3::new(0.9, 0.9, 0.85))
+        },
     ));
     world.spawn((
-        Transform::from_translation(Vec3::new(-0.5, 0.0, -3.0)).with_scale(Vec3::new(0.12, 3.0, 0.12)),
+        Transform::from_translation(Vec3::new(-0.5, 0.0, -3.0))
+            .with_scale(Vec3::new(0.12, 3.0, 0.12)),
         Mesh::new(MeshData::cube()),
-        Material { ambient: 1.0, ..Material::color(Vec3::new(1.0, 0.3, 0.1)) },
+        Material {
+            ambient: 1.0,
+            ..Material::color(Vec3::new(1.0, 0.3, 0.1))
+        },
     ));
     world.spawn((AmbientLight::default(),));
     (world, cam)
 }
-

@@ -42,7 +42,12 @@ pub fn photo_like(width: u32, height: u32) -> HdrImage {
 /// The photo-like image with very bright spots (radiance 5 to 500) for bloom.
 pub fn hdr_spots(width: u32, height: u32) -> HdrImage {
     let mut img = photo_like(width, height);
-    let spots = [(0.3, 0.3, 500.0), (0.7, 0.25, 40.0), (0.5, 0.7, 5.0), (0.15, 0.8, 100.0)];
+    let spots = [
+        (0.3, 0.3, 500.0),
+        (0.7, 0.25, 40.0),
+        (0.5, 0.7, 5.0),
+        (0.15, 0.8, 100.0),
+    ];
     for (u, v, value) in spots {
         let (cx, cy) = ((u * width as f32) as i32, (v * height as f32) as i32);
         for dy in -1..=1 {
@@ -59,7 +64,14 @@ pub fn hdr_spots(width: u32, height: u32) -> HdrImage {
 
 /// Reverse-Z depth of a ground plane receding from `near_distance` (bottom row) to
 /// `far_distance` (top row), for a camera with the given near and far planes.
-pub fn depth_ramp(width: u32, height: u32, near: f32, far: f32, near_distance: f32, far_distance: f32) -> Vec<f32> {
+pub fn depth_ramp(
+    width: u32,
+    height: u32,
+    near: f32,
+    far: f32,
+    near_distance: f32,
+    far_distance: f32,
+) -> Vec<f32> {
     let mut depth = Vec::with_capacity((width * height) as usize);
     for y in 0..height {
         let t = 1.0 - (y as f32 + 0.5) / height as f32;

@@ -87,7 +87,10 @@ impl FusedProgram {
             let p = |k: usize| format!("u.p[{}]", slot + k);
             let call = match effect {
                 PostEffect::ColorGrade(_) => {
-                    src.push_str(&format!("@group(0) @binding({}) var lut{lut}: texture_3d<f32>;\n", 4 + lut));
+                    src.push_str(&format!(
+                        "@group(0) @binding({}) var lut{lut}: texture_3d<f32>;\n",
+                        4 + lut
+                    ));
                     let c = format!("fx_color_grade(lut{lut}, c, {}, {}, {})", p(0), p(1), p(2));
                     lut += 1;
                     c
@@ -101,7 +104,11 @@ impl FusedProgram {
                 }
                 _ => {
                     let args: Vec<String> = (0..param_count(effect)).map(p).collect();
-                    format!("fx_{}(c, uv, px, {})", color::function_name(effect), args.join(", "))
+                    format!(
+                        "fx_{}(c, uv, px, {})",
+                        color::function_name(effect),
+                        args.join(", ")
+                    )
                 }
             };
             let file = color::wgsl(effect);

@@ -18,7 +18,9 @@ use glam::{UVec2, Vec4};
 use glint_scene::lut::Lut3d;
 use glint_scene::post::{EffectClass, PostEffect, PostStack};
 
-use crate::plan::{DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, PassDesc, PassKind, TargetDesc, TargetRole};
+use crate::plan::{
+    DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, PassDesc, PassKind, TargetDesc, TargetRole,
+};
 
 pub use fused::FusedProgram;
 
@@ -48,7 +50,10 @@ impl StaticModule {
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Program {
     Fused(FusedProgram),
-    Static { module: StaticModule, entry: &'static str },
+    Static {
+        module: StaticModule,
+        entry: &'static str,
+    },
 }
 
 /// Where a pass's per-frame parameters come from (computed each frame from the live settings,
@@ -89,11 +94,23 @@ impl Eq for PostPass {}
 /// What about an effect changes the passes or targets (anything else is a uniform).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Structure {
-    PerPixel { name: &'static str, lut: Option<u64>, custom: Option<(String, usize)> },
-    Box { radius_zero: bool },
-    Gaussian { repeat: u32 },
-    Edge { depth: bool },
-    Bloom { levels: u32 },
+    PerPixel {
+        name: &'static str,
+        lut: Option<u64>,
+        custom: Option<(String, usize)>,
+    },
+    Box {
+        radius_zero: bool,
+    },
+    Gaussian {
+        repeat: u32,
+    },
+    Edge {
+        depth: bool,
+    },
+    Bloom {
+        levels: u32,
+    },
     Dof,
 }
 
@@ -194,7 +211,15 @@ impl Composer<'_> {
     }
 
     /// A static pass from `current` to the next ping target; it becomes current.
-    pub fn step(&mut self, name: &'static str, effect: usize, module: StaticModule, entry: &'static str, params: Params, extra: Vec<usize>) {
+    pub fn step(
+        &mut self,
+        name: &'static str,
+        effect: usize,
+        module: StaticModule,
+        entry: &'static str,
+        params: Params,
+        extra: Vec<usize>,
+    ) {
         let output = self.next_ping();
         let mut inputs = vec![self.current];
         inputs.extend(extra);
@@ -271,7 +296,10 @@ pub(crate) fn compose(stack: &PostStack, fuse: bool, c: &mut Composer) {
 
 /// Splits a per-pixel run into passes: one when fusing (more only past the uniform or LUT
 /// budget of a pass), one per effect when not.
-fn split_run<'a, 'b>(run: &'b [(usize, &'a PostEffect)], fuse: bool) -> Vec<&'b [(usize, &'a PostEffect)]> {
+fn split_run<'a, 'b>(
+    run: &'b [(usize, &'a PostEffect)],
+    fuse: bool,
+) -> Vec<&'b [(usize, &'a PostEffect)]> {
     if !fuse {
         return run.chunks(1).collect();
     }
@@ -318,7 +346,9 @@ pub fn uniforms(pass: &PostPass, cx: &ParamContext) -> Vec<Vec4> {
             _ => Vec::new(),
         },
         (Params::Box4, _) => Vec::new(),
-        (Params::Box { horizontal }, Some(PostEffect::BoxBlur(b))) => blur::box_params(b, horizontal),
+        (Params::Box { horizontal }, Some(PostEffect::BoxBlur(b))) => {
+            blur::box_params(b, horizontal)
+        }
         (Params::Gaussian { horizontal }, Some(PostEffect::GaussianBlur(g))) => {
             blur::gaussian_params(g.sigma, g.extent, horizontal)
         }

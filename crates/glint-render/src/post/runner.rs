@@ -42,7 +42,10 @@ pub struct PostRunner {
     luts: HashMap<u64, GpuLut>,
 }
 
-fn texture_entry(binding: u32, dimension: wgpu::TextureViewDimension) -> wgpu::BindGroupLayoutEntry {
+fn texture_entry(
+    binding: u32,
+    dimension: wgpu::TextureViewDimension,
+) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::FRAGMENT,
@@ -114,7 +117,12 @@ impl PostRunner {
         })
     }
 
-    fn lut_view(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, lut: &Lut3d) -> &wgpu::TextureView {
+    fn lut_view(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        lut: &Lut3d,
+    ) -> &wgpu::TextureView {
         &self
             .luts
             .entry(lut.id())
@@ -135,7 +143,8 @@ impl PostRunner {
                     usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
                     view_formats: &[],
                 });
-                let texels: Vec<[f32; 4]> = lut.data().iter().map(|c| [c[0], c[1], c[2], 1.0]).collect();
+                let texels: Vec<[f32; 4]> =
+                    lut.data().iter().map(|c| [c[0], c[1], c[2], 1.0]).collect();
                 queue.write_texture(
                     wgpu::TexelCopyTextureInfo {
                         texture: &texture,
@@ -177,7 +186,10 @@ impl PostRunner {
     ) -> PassBinding {
         let (source, entry) = match &pass.program {
             Program::Fused(f) => (f.source(stack), "fs_main"),
-            Program::Static { module, entry } => (format!("{}\n{}", include_str!("common.wgsl"), module.source()), *entry),
+            Program::Static { module, entry } => (
+                format!("{}\n{}", include_str!("common.wgsl"), module.source()),
+                *entry,
+            ),
         };
         let key = PipelineKey {
             source,
@@ -237,7 +249,9 @@ impl PostRunner {
         let mut entries: Vec<wgpu::BindGroupEntry> = (0..3)
             .map(|i| wgpu::BindGroupEntry {
                 binding: i as u32,
-                resource: wgpu::BindingResource::TextureView(inputs.get(i).copied().unwrap_or(&self.dummy)),
+                resource: wgpu::BindingResource::TextureView(
+                    inputs.get(i).copied().unwrap_or(&self.dummy),
+                ),
             })
             .collect();
         entries.push(wgpu::BindGroupEntry {

@@ -10,17 +10,52 @@ pub const MAX_RADIUS: u32 = 2048;
 
 pub(crate) fn plan_box(b: &BoxBlur, index: usize, c: &mut Composer) {
     if b.radius == 0 {
-        c.step("box blur 4", index, StaticModule::Box, "fs_box4", Params::Box4, vec![]);
+        c.step(
+            "box blur 4",
+            index,
+            StaticModule::Box,
+            "fs_box4",
+            Params::Box4,
+            vec![],
+        );
     } else {
-        c.step("box blur h", index, StaticModule::Box, "fs_box", Params::Box { horizontal: true }, vec![]);
-        c.step("box blur v", index, StaticModule::Box, "fs_box", Params::Box { horizontal: false }, vec![]);
+        c.step(
+            "box blur h",
+            index,
+            StaticModule::Box,
+            "fs_box",
+            Params::Box { horizontal: true },
+            vec![],
+        );
+        c.step(
+            "box blur v",
+            index,
+            StaticModule::Box,
+            "fs_box",
+            Params::Box { horizontal: false },
+            vec![],
+        );
     }
 }
 
 pub(crate) fn plan_gaussian(g: &GaussianBlur, index: usize, c: &mut Composer) {
     for _ in 0..g.repeat.clamp(1, 16) {
-        c.step("gaussian h", index, StaticModule::Gaussian, "fs_gaussian", Params::Gaussian { horizontal: true }, vec![]);
-        c.step("gaussian v", index, StaticModule::Gaussian, "fs_gaussian", Params::Gaussian { horizontal: false }, vec![]);
+        c.step(
+            "gaussian h",
+            index,
+            StaticModule::Gaussian,
+            "fs_gaussian",
+            Params::Gaussian { horizontal: true },
+            vec![],
+        );
+        c.step(
+            "gaussian v",
+            index,
+            StaticModule::Gaussian,
+            "fs_gaussian",
+            Params::Gaussian { horizontal: false },
+            vec![],
+        );
     }
 }
 
@@ -35,7 +70,7 @@ pub fn box_params(b: &BoxBlur, horizontal: bool) -> Vec<Vec4> {
 
 /// Taps out to `extent` σ, capped at [`MAX_RADIUS`]; weights normalised to sum to 1.
 pub fn gaussian_radius(sigma: f32, extent: f32) -> u32 {
-    if !(sigma > 0.0) || !sigma.is_finite() {
+    if !sigma.is_finite() || sigma <= 0.0 {
         return 0;
     }
     ((sigma * extent.max(0.0)).ceil() as u32).min(MAX_RADIUS)
@@ -44,10 +79,17 @@ pub fn gaussian_radius(sigma: f32, extent: f32) -> u32 {
 pub fn gaussian_params(sigma: f32, extent: f32, horizontal: bool) -> Vec<Vec4> {
     let r = gaussian_radius(sigma, extent);
     let k = -0.5 / (sigma as f64 * sigma as f64);
-    let sum: f64 = (-(r as i64)..=r as i64).map(|i| (k * (i * i) as f64).exp()).sum();
+    let sum: f64 = (-(r as i64)..=r as i64)
+        .map(|i| (k * (i * i) as f64).exp())
+        .sum();
     let (dx, dy) = direction(horizontal);
     vec![
-        Vec4::new(if r == 0 { 0.0 } else { sigma }, r as f32, (1.0 / sum) as f32, 0.0),
+        Vec4::new(
+            if r == 0 { 0.0 } else { sigma },
+            r as f32,
+            (1.0 / sum) as f32,
+            0.0,
+        ),
         Vec4::new(dx, dy, 0.0, 0.0),
     ]
 }

@@ -53,8 +53,18 @@ pub fn tonemap_code(op: TonemapOperator) -> f32 {
 /// The effect's parameters as `vec4`s, matching its WGSL function's `p0, p1, …`.
 pub fn params(effect: &PostEffect, cx: &ParamContext) -> Vec<Vec4> {
     match effect {
-        PostEffect::Exposure(e) => vec![Vec4::new(finite(e.stops, 0.0).clamp(-64.0, 64.0).exp2(), 0.0, 0.0, 0.0)],
-        PostEffect::Tonemap(t) => vec![Vec4::new(tonemap_code(t.operator), finite(t.white, 1.0).max(1e-3), 0.0, 0.0)],
+        PostEffect::Exposure(e) => vec![Vec4::new(
+            finite(e.stops, 0.0).clamp(-64.0, 64.0).exp2(),
+            0.0,
+            0.0,
+            0.0,
+        )],
+        PostEffect::Tonemap(t) => vec![Vec4::new(
+            tonemap_code(t.operator),
+            finite(t.white, 1.0).max(1e-3),
+            0.0,
+            0.0,
+        )],
         PostEffect::ColorCorrection(c) => vec![
             Vec4::new(c.brightness, c.contrast, c.saturation, c.hue),
             c.matrix[0],
@@ -77,7 +87,12 @@ pub fn params(effect: &PostEffect, cx: &ParamContext) -> Vec<Vec4> {
         ],
         PostEffect::Vignette(v) => {
             let aspect = cx.out_size.x.max(1) as f32 / cx.out_size.y.max(1) as f32;
-            vec![Vec4::new(v.intensity, v.radius, v.softness.max(0.0), aspect)]
+            vec![Vec4::new(
+                v.intensity,
+                v.radius,
+                v.softness.max(0.0),
+                aspect,
+            )]
         }
         PostEffect::FilmGrain(g) => vec![Vec4::new(g.intensity, f32::from_bits(g.seed), 0.0, 0.0)],
         PostEffect::Custom(c) => vec![c.params],

@@ -31,7 +31,12 @@ pub(crate) fn plan(index: usize, c: &mut Composer) {
     let neighbour_max = c.target(TargetRole::DofNeighbourMax, "dof neighbour max", tiles);
     for (name, entry, input, output) in [
         ("dof tile max", "fs_tile_max", coc, tile_max),
-        ("dof neighbour max", "fs_neighbour_max", tile_max, neighbour_max),
+        (
+            "dof neighbour max",
+            "fs_neighbour_max",
+            tile_max,
+            neighbour_max,
+        ),
     ] {
         c.push(
             name,
@@ -49,7 +54,14 @@ pub(crate) fn plan(index: usize, c: &mut Composer) {
         );
     }
     c.current = coc;
-    c.step("dof gather", index, StaticModule::Dof, "fs_gather", Params::DofGather, vec![neighbour_max]);
+    c.step(
+        "dof gather",
+        index,
+        StaticModule::Dof,
+        "fs_gather",
+        Params::DofGather,
+        vec![neighbour_max],
+    );
 }
 
 /// Tile size of the CoC max passes, as in `dof.wgsl`.
@@ -75,7 +87,12 @@ pub fn params(d: &DepthOfField, params: Params, cx: &ParamContext) -> Vec<Vec4> 
             ),
             Vec4::new(max_radius, 0.0, 0.0, 0.0),
         ],
-        Params::DofGather => vec![Vec4::new(max_radius, d.samples.clamp(1, 256) as f32, 0.0, 0.0)],
+        Params::DofGather => vec![Vec4::new(
+            max_radius,
+            d.samples.clamp(1, 256) as f32,
+            0.0,
+            0.0,
+        )],
         _ => Vec::new(),
     }
 }

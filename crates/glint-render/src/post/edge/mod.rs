@@ -9,12 +9,24 @@ use super::{Composer, Params, StaticModule};
 
 pub(crate) fn plan(e: &EdgeDetect, index: usize, c: &mut Composer) {
     let extra = if e.use_depth { vec![c.depth()] } else { vec![] };
-    c.step("edge detect", index, StaticModule::Edge, "fs_edge", Params::Edge, extra);
+    c.step(
+        "edge detect",
+        index,
+        StaticModule::Edge,
+        "fs_edge",
+        Params::Edge,
+        extra,
+    );
 }
 
 pub fn params(e: &EdgeDetect, camera: &Camera) -> Vec<Vec4> {
     vec![
-        Vec4::new(e.threshold.max(0.0), if e.use_depth { 1.0 } else { 0.0 }, e.depth_threshold.max(0.0), 0.0),
+        Vec4::new(
+            e.threshold.max(0.0),
+            if e.use_depth { 1.0 } else { 0.0 },
+            e.depth_threshold.max(0.0),
+            0.0,
+        ),
         e.color.extend(0.0),
         Vec4::new(camera.near, camera.far, 0.0, 0.0),
     ]
