@@ -16,6 +16,7 @@ use crate::post::{self, Composer, PostPass, Program, Structure};
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub const VELOCITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
 
 /// What a target holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -24,6 +25,8 @@ pub enum TargetRole {
     SceneColor,
     /// Reverse-Z depth written by the lit pass.
     SceneDepth,
+    /// Screen-space velocity in pixels per frame, written by the lit pass only for motion blur.
+    Velocity,
     /// The camera's final 8-bit sRGB image.
     Output,
     /// The composer's ping-pong targets (HDR, full size).
@@ -35,6 +38,11 @@ pub enum TargetRole {
     Coc,
     DofTileMax,
     DofNeighbourMax,
+    /// Motion blur's per-tile velocity maxima.
+    MotionTileMax,
+    MotionNeighbourMax,
+    /// Afterimage's last output, kept across frames.
+    History,
 }
 
 /// One texture the frame allocates.
@@ -87,9 +95,14 @@ pub struct PlanKey {
 
 impl PlanKey {
     pub fn of(camera: &CameraView, scene: &RenderScene) -> Self {
+        let velocity = camera.camera.post.needs_velocity();
         Self {
             size: camera.camera.size,
-            lit_variants: scene.draws.iter().map(LitVariant::of).collect(),
+            lit_variants: scene
+                .draws
+                .iter()
+                .map(|d| LitVariant::of(d, velocity))
+                .collect(),
             post: post::structure(&camera.camera.post),
             fuse: true,
         }
@@ -128,13 +141,24 @@ impl FramePlan {
                 sampled: false,
             },
         ];
+        let mut writes = vec![0, 1];
+        if stack.needs_velocity() {
+            targets.push(TargetDesc {
+                role: TargetRole::Velocity,
+                name: "velocity",
+                format: VELOCITY_FORMAT,
+                size,
+                sampled: true,
+            });
+            writes.push(2);
+        }
         let mut passes = vec![PassDesc {
             name: "lit",
             kind: PassKind::Lit {
                 variants: key.lit_variants.iter().copied().collect(),
             },
             reads: vec![],
-            writes: vec![0, 1],
+            writes,
         }];
         post::compose(
             stack,
@@ -171,9 +195,9 @@ impl FramePlan {
         self.targets.iter().map(TargetDesc::bytes).sum()
     }
 
-    /// The lit-pass variant a draw uses (re-exported for tests and the inspector).
-    pub fn variant_of(draw: &DrawItem) -> LitVariant {
-        LitVariant::of(draw)
+    /// The lit-pass variant a draw uses in this plan.
+    pub fn variant_of(&self, draw: &DrawItem) -> LitVariant {
+        LitVariant::of(draw, self.target(TargetRole::Velocity).is_some())
     }
 }
 

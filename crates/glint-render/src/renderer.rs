@@ -10,7 +10,7 @@ use hecs::Entity;
 use crate::context::GpuContext;
 use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
-use crate::lit::{DrawList, LitBindings, LitPass, MaterialTable};
+use crate::lit::{DrawList, LitBindings, LitPass, LitTargets, MaterialTable};
 use crate::mesh_cache::MeshCache;
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
@@ -100,6 +100,8 @@ struct CameraState {
     lit: LitBindings,
     /// One per post pass of the plan, in order.
     post: Vec<PassBinding>,
+    /// The afterimage history holds a previous output of this camera at this size.
+    history_valid: bool,
 }
 
 impl CameraState {
@@ -247,6 +249,7 @@ impl Renderer {
                 view.entity,
                 &view.camera,
                 scene.time.frame,
+                view.cut,
                 Some(&list),
             ));
             frames.push(Frame {
@@ -275,10 +278,11 @@ impl Renderer {
         }
         let plan = Arc::new(FramePlan::build(key, stack));
         self.plans_built += 1;
-        let (mut old_targets, lit) = match self.cameras.remove(&entity) {
-            Some(s) => (s.targets, s.lit),
-            None => (HashMap::new(), LitBindings::new(device)),
+        let (mut old_targets, lit, history_valid) = match self.cameras.remove(&entity) {
+            Some(s) => (s.targets, s.lit, s.history_valid),
+            None => (HashMap::new(), LitBindings::new(device), false),
         };
+        let mut history_valid = history_valid;
         let targets: HashMap<_, _> = plan
             .targets
             .iter()
@@ -286,6 +290,9 @@ impl Renderer {
                 let reused = old_targets.remove(&desc.role).filter(|(d, _)| d == desc);
                 let entry = reused.unwrap_or_else(|| {
                     self.textures_created += 1;
+                    if desc.role == TargetRole::History {
+                        history_valid = false;
+                    }
                     (desc.clone(), create_target(device, desc))
                 });
                 (desc.role, entry)
@@ -296,6 +303,7 @@ impl Renderer {
             targets,
             lit,
             post: Vec::new(),
+            history_valid,
         };
         for pass in &plan.passes {
             if let PassKind::Post(p) = &pass.kind {
@@ -318,10 +326,14 @@ impl Renderer {
         entity: Entity,
         camera: &glint_scene::Camera,
         frame: u64,
+        cut: bool,
         list: Option<&DrawList>,
     ) -> usize {
         let device = &self.ctx.device;
         let queue = &self.ctx.queue;
+        let state = self.cameras.get_mut(&entity).expect("prepared");
+        let history_valid = state.history_valid && !cut;
+        state.history_valid = true;
         let state = &self.cameras[&entity];
         let plan = state.plan.clone();
         let mut post_index = 0;
@@ -334,13 +346,17 @@ impl Renderer {
                     timed += timestamps.is_some() as usize;
                     self.lit.prepare(device, variants);
                     let clear = camera.clear_color.as_dvec3() * exposure_scale(camera.exposure);
+                    let targets = LitTargets {
+                        color: &state.target(TargetRole::SceneColor).view,
+                        depth: &state.target(TargetRole::SceneDepth).view,
+                        velocity: state.targets.get(&TargetRole::Velocity).map(|t| &t.1.view),
+                    };
                     state.lit.encode(
                         encoder,
                         &self.lit,
                         &self.meshes.meshes,
                         &list.batches,
-                        &state.target(TargetRole::SceneColor).view,
-                        &state.target(TargetRole::SceneDepth).view,
+                        targets,
                         clear,
                         timestamps,
                     );
@@ -354,6 +370,7 @@ impl Renderer {
                         frame,
                         out_size: plan.targets[p.output].size,
                         in_size: plan.targets[p.inputs[0]].size,
+                        history_valid,
                     };
                     self.post.encode(
                         queue,
@@ -452,7 +469,7 @@ impl Renderer {
         if let Some(timer) = &mut self.timer {
             timer.begin_frame();
         }
-        let timed = self.encode_camera(&mut encoder, key, &camera, frame, None);
+        let timed = self.encode_camera(&mut encoder, key, &camera, frame, false, None);
         let mut frames = [Frame {
             camera: key,
             frame_index: frame,

@@ -22,7 +22,7 @@ pub use material::{Material, Texture, TextureData};
 pub use mesh::{Mesh, MeshData, MeshError};
 pub use post::{PostEffect, PostStack};
 pub use snapshot::{CameraView, DrawItem, PointLightItem, RenderScene, Skipped, extract};
-pub use systems::{Orbit, Spin, animate, step, sync_previous_transforms};
+pub use systems::{LinearMotion, Orbit, Spin, animate, step, sync_previous_transforms};
 pub use time::Time;
 pub use transform::{PreviousTransform, Teleported, Transform};
 

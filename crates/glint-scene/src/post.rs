@@ -364,6 +364,56 @@ impl Default for DepthOfField {
     }
 }
 
+/// True motion blur from per-object velocity: while it is enabled the lit pass also writes a
+/// screen-space velocity target, and a reconstruction filter (tile-max and neighbour-max
+/// velocity, then a depth- and velocity-aware gather along the dominant velocity; after McGuire et
+/// al., I3D 2012) spreads each moving thing along the path it swept while the shutter was open.
+/// The shutter closes at the frame's time, so streaks trail behind.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionBlur {
+    pub enabled: bool,
+    /// Fraction of the frame interval the shutter is open (0 = no blur, 1 = the whole frame).
+    pub shutter_angle: f32,
+    /// Gather samples per pixel.
+    pub samples: u32,
+    /// Longest streak in pixels; longer velocities are clamped to it.
+    pub max_radius: f32,
+    /// Tile size in pixels of the velocity max passes (the reach of a streak into its
+    /// neighbours is one tile).
+    pub tile_size: u32,
+}
+
+impl Default for MotionBlur {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            shutter_angle: 0.5,
+            samples: 16,
+            max_radius: 32.0,
+            tile_size: 16,
+        }
+    }
+}
+
+/// The classic cheap trail: blends the last output with the current frame,
+/// `out = mix(current, history, persistence)`. Its history target exists only while this effect
+/// is in the stack, and is reset on resize and on camera cuts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Afterimage {
+    pub enabled: bool,
+    /// Weight of the history, in [0, 1).
+    pub persistence: f32,
+}
+
+impl Default for Afterimage {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            persistence: 0.6,
+        }
+    }
+}
+
 /// Whether an effect reads only its own pixel (and so can share a pass with its neighbours in
 /// the stack) or reads other pixels (and so takes passes of its own).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -390,6 +440,8 @@ pub enum PostEffect {
     GaussianBlur(GaussianBlur),
     Bloom(Bloom),
     DepthOfField(DepthOfField),
+    MotionBlur(MotionBlur),
+    Afterimage(Afterimage),
 }
 
 /// The registry: one line per effect saying its name, class and whether it reads scene depth.
@@ -424,6 +476,8 @@ impl PostEffect {
             Self::GaussianBlur(_) => ("gaussian blur", Neighbourhood, false),
             Self::Bloom(_) => ("bloom", Neighbourhood, false),
             Self::DepthOfField(_) => ("depth of field", Neighbourhood, true),
+            Self::MotionBlur(_) => ("motion blur", Neighbourhood, true),
+            Self::Afterimage(_) => ("afterimage", Neighbourhood, false),
         }
     }
 
@@ -444,6 +498,8 @@ impl PostEffect {
             Self::GaussianBlur(e) => e.enabled,
             Self::Bloom(e) => e.enabled,
             Self::DepthOfField(e) => e.enabled,
+            Self::MotionBlur(e) => e.enabled,
+            Self::Afterimage(e) => e.enabled,
         }
     }
 
@@ -464,6 +520,8 @@ impl PostEffect {
             Self::GaussianBlur(e) => e.enabled = on,
             Self::Bloom(e) => e.enabled = on,
             Self::DepthOfField(e) => e.enabled = on,
+            Self::MotionBlur(e) => e.enabled = on,
+            Self::Afterimage(e) => e.enabled = on,
         }
     }
 }
@@ -491,7 +549,9 @@ into_effect!(
     BoxBlur,
     GaussianBlur,
     Bloom,
-    DepthOfField
+    DepthOfField,
+    MotionBlur,
+    Afterimage
 );
 
 impl From<CustomEffect> for PostEffect {
@@ -511,6 +571,13 @@ impl PostStack {
         Self {
             effects: effects.into_iter().collect(),
         }
+    }
+
+    /// True when the stack holds an enabled motion blur with an open shutter: only then does the
+    /// lit pass write velocity.
+    pub fn needs_velocity(&self) -> bool {
+        self.enabled()
+            .any(|(_, e)| matches!(e, PostEffect::MotionBlur(m) if m.shutter_angle > 0.0))
     }
 
     /// The enabled effects with their index in the stack.

@@ -41,6 +41,9 @@ pub struct CameraView {
     /// Shift of the image in NDC, added after projection (an off-axis frustum). Zero for normal
     /// rendering; thin-lens references shift each aperture sample so the focus plane stays put.
     pub lens_shift: DVec2,
+    /// The camera was teleported this frame (a cut): no velocity from its motion, and history
+    /// effects restart.
+    pub cut: bool,
 }
 
 impl CameraView {
@@ -224,6 +227,7 @@ pub fn extract(world: &World, time: &Time) -> RenderScene {
             prev_position,
             prev_rotation,
             lens_shift: DVec2::ZERO,
+            cut: teleported.is_some(),
         });
     }
     scene
@@ -287,6 +291,7 @@ mod tests {
             prev_position: DVec3::ZERO,
             prev_rotation: DQuat::IDENTITY,
             lens_shift: DVec2::ZERO,
+            cut: false,
         };
         let (o, d) = view.ray(50.0, 25.0);
         assert_eq!(o, view.position);

@@ -36,9 +36,21 @@ pub struct Orbit {
     pub phase: f32,
 }
 
-/// Applies [`Spin`] and [`Orbit`] at `time`.
+/// Moves an entity in a straight line: translation = origin + velocity × t.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearMotion {
+    pub origin: Vec3,
+    /// Units per second.
+    pub velocity: Vec3,
+}
+
+/// Applies [`Spin`], [`Orbit`] and [`LinearMotion`] at `time`.
 pub fn animate(world: &mut World, time: &Time) {
     let t = time.seconds();
+    for (transform, motion) in world.query_mut::<(&mut Transform, &LinearMotion)>() {
+        transform.translation =
+            (motion.origin.as_dvec3() + motion.velocity.as_dvec3() * t).as_vec3();
+    }
     for (transform, spin) in world.query_mut::<(&mut Transform, &Spin)>() {
         let angle = (spin.speed as f64 * t) % std::f64::consts::TAU;
         transform.rotation = Quat::from_axis_angle(spin.axis, angle as f32) * spin.base;
@@ -52,7 +64,8 @@ pub fn animate(world: &mut World, time: &Time) {
 }
 
 /// Gives every entity with a [`Transform`] a [`PreviousTransform`]: new entities and
-/// [`Teleported`] ones get previous = current (zero velocity this frame); the marker is removed.
+/// [`Teleported`] ones get previous = current (zero velocity this frame). The marker stays for
+/// the frame it applies to, so the renderer sees the cut; the next [`step`] removes it.
 pub fn sync_previous_transforms(world: &mut World) {
     let fresh: Vec<_> = world
         .query_mut::<hecs::Without<(hecs::Entity, &Transform), &PreviousTransform>>()
@@ -63,25 +76,25 @@ pub fn sync_previous_transforms(world: &mut World) {
         // The entity was just returned by the query, so the insert cannot fail.
         let _ = world.insert_one(entity, prev);
     }
-    let mut teleported = Vec::new();
-    for (entity, transform, prev, _) in world.query_mut::<(
-        hecs::Entity,
-        &Transform,
-        &mut PreviousTransform,
-        &Teleported,
-    )>() {
+    for (transform, prev, _) in
+        world.query_mut::<(&Transform, &mut PreviousTransform, &Teleported)>()
+    {
         prev.0 = transform.matrix();
-        teleported.push(entity);
-    }
-    for entity in teleported {
-        let _ = world.remove_one::<Teleported>(entity);
     }
 }
 
-/// Advances the world by one fixed step: records each entity's transform as its previous one,
-/// moves the clock to the next frame, runs `update`, then settles new and teleported entities
-/// (a `Teleported` marker added before or during the step zeroes that step's motion).
+/// Advances the world by one fixed step: drops last frame's `Teleported` markers, records each
+/// entity's transform as its previous one, moves the clock to the next frame, runs `update`, then
+/// settles new and teleported entities (a marker added during the step zeroes its motion).
 pub fn step(world: &mut World, time: &mut Time, mut update: impl FnMut(&mut World, &Time)) {
+    let stale: Vec<hecs::Entity> = world
+        .query_mut::<(hecs::Entity, &Teleported)>()
+        .into_iter()
+        .map(|(e, _)| e)
+        .collect();
+    for entity in stale {
+        let _ = world.remove_one::<Teleported>(entity);
+    }
     for (transform, prev) in world.query_mut::<(&Transform, &mut PreviousTransform)>() {
         prev.0 = transform.matrix();
     }
@@ -124,12 +137,20 @@ mod tests {
         assert_eq!(prev, Transform::default().matrix());
         assert_ne!(prev, cur);
 
-        // Teleporting resets the previous transform and consumes the marker.
-        world.insert_one(e, Teleported).unwrap();
-        step(&mut world, &mut time, animate);
+        // Teleporting during a step resets the previous transform; the marker lasts one frame.
+        step(&mut world, &mut time, |w, t| {
+            animate(w, t);
+            w.insert_one(e, Teleported).unwrap();
+        });
         let prev = world.get::<&PreviousTransform>(e).unwrap().0;
         assert_eq!(prev, world.get::<&Transform>(e).unwrap().matrix());
+        assert!(world.get::<&Teleported>(e).is_ok());
+        step(&mut world, &mut time, animate);
         assert!(world.get::<&Teleported>(e).is_err());
+        assert_ne!(
+            world.get::<&PreviousTransform>(e).unwrap().0,
+            world.get::<&Transform>(e).unwrap().matrix()
+        );
 
         // A paused clock (dt = 0) gives previous = current.
         time.set_step(0.0);

@@ -1,7 +1,7 @@
 //! Brute-force ground truths that need the renderer itself: many renders averaged in f64.
 //! They take the same inputs as the GPU effects (a `RenderScene`) and return linear HDR.
 
-use glam::{DVec2, DVec3};
+use glam::{DMat4, DVec2, DVec3};
 use glint_render::{RenderError, Renderer};
 use glint_scene::post::DepthOfField;
 use glint_scene::{HdrImage, PostStack, RenderScene};
@@ -64,5 +64,80 @@ pub fn thin_lens(
         width: w,
         height: h,
         pixels: sum.iter().map(|p| p.map(|v| (v / n) as f32)).collect(),
+    })
+}
+
+/// Linear interpolation of a world matrix between last frame (`t = 0`) and this one (`t = 1`):
+/// translation and scale lerp, rotation slerps. Matrices that do not decompose (a zero scale)
+/// interpolate element-wise.
+pub fn interpolate_matrix(prev: &DMat4, now: &DMat4, t: f64) -> DMat4 {
+    if prev == now {
+        return *now;
+    }
+    let decomposable = |m: &DMat4| m.determinant().abs() > 1e-12 && m.is_finite();
+    if decomposable(prev) && decomposable(now) {
+        let (s0, r0, t0) = prev.to_scale_rotation_translation();
+        let (s1, r1, t1) = now.to_scale_rotation_translation();
+        DMat4::from_scale_rotation_translation(s0.lerp(s1, t), r0.slerp(r1, t), t0.lerp(t1, t))
+    } else {
+        *prev * (1.0 - t) + *now * t
+    }
+}
+
+/// The scene at fraction `t` of the way from last frame to this one: every draw's model matrix
+/// and every camera's placement interpolated.
+pub fn scene_at(scene: &RenderScene, t: f64) -> RenderScene {
+    let mut out = scene.clone();
+    for d in &mut out.draws {
+        d.model = interpolate_matrix(&d.prev_model, &d.model, t);
+        d.prev_model = d.model;
+    }
+    for c in &mut out.cameras {
+        c.position = c.prev_position.lerp(c.position, t);
+        c.rotation = c.prev_rotation.slerp(c.rotation, t);
+        c.prev_position = c.position;
+        c.prev_rotation = c.rotation;
+    }
+    out
+}
+
+/// True motion blur's ground truth: `samples` sub-frames spread evenly over the open shutter —
+/// the last `shutter_angle` of the interval from last frame to this one — rendered and averaged
+/// in linear HDR (before the camera's stack).
+pub fn motion_blur(
+    renderer: &mut Renderer,
+    scene: &RenderScene,
+    camera_index: usize,
+    shutter_angle: f64,
+    samples: u32,
+) -> Result<HdrImage, RenderError> {
+    let base = scene
+        .cameras
+        .get(camera_index)
+        .ok_or(RenderError::NoCamera)?
+        .clone();
+    let (w, h) = (base.camera.size.x, base.camera.size.y);
+    let mut sum = vec![[0.0f64; 4]; (w * h) as usize];
+    let n = samples.max(1);
+    for i in 0..n {
+        let t = 1.0 - shutter_angle.clamp(0.0, 1.0) * (i as f64 + 0.5) / n as f64;
+        let mut sub = scene_at(scene, t);
+        sub.cameras = vec![sub.cameras[camera_index].clone()];
+        sub.cameras[0].camera.post = PostStack::default();
+        let frames = renderer.render(&sub)?;
+        let hdr = renderer.read_scene_color(frames[0].camera)?;
+        for (acc, px) in sum.iter_mut().zip(&hdr.pixels) {
+            for c in 0..4 {
+                acc[c] += px[c] as f64;
+            }
+        }
+    }
+    Ok(HdrImage {
+        width: w,
+        height: h,
+        pixels: sum
+            .iter()
+            .map(|p| p.map(|v| (v / n as f64) as f32))
+            .collect(),
     })
 }

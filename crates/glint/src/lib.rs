@@ -22,14 +22,14 @@ pub mod prelude {
     pub use glint_render::{Frame, FramePlan, RenderError, Renderer};
     pub use glint_scene::lut::Lut3d;
     pub use glint_scene::post::{
-        Bloom, BloomBlend, BoxBlur, ColorCorrection, ColorGrade, ColorReplace, CustomEffect,
-        DepthOfField, EdgeDetect, Exposure, FilmGrain, GaussianBlur, Greyscale, PostEffect, Sepia,
-        Tonemap, TonemapOperator, Vignette,
+        Afterimage, Bloom, BloomBlend, BoxBlur, ColorCorrection, ColorGrade, ColorReplace,
+        CustomEffect, DepthOfField, EdgeDetect, Exposure, FilmGrain, GaussianBlur, Greyscale,
+        MotionBlur, PostEffect, Sepia, Tonemap, TonemapOperator, Vignette,
     };
     pub use glint_scene::{
-        AmbientLight, Camera, DirectionalLight, HdrImage, Material, Mesh, MeshData, Orbit,
-        PointLight, PostStack, PreviousTransform, RenderScene, Spin, Teleported, Time, Transform,
-        animate, extract, step,
+        AmbientLight, Camera, DirectionalLight, HdrImage, LinearMotion, Material, Mesh, MeshData,
+        Orbit, PointLight, PostStack, PreviousTransform, RenderScene, Spin, Teleported, Time,
+        Transform, animate, extract, step,
     };
     pub use hecs::{Entity, World};
 }

@@ -239,3 +239,137 @@ pub fn dof_test_scene(size: u32) -> (World, Entity) {
     world.spawn((AmbientLight::default(),));
     (world, cam)
 }
+
+/// The motion blur test scenes: each a world with a camera, at frame 0, to be stepped with
+/// [`glint_scene::animate`]. Flat-lit (ambient only) so edges and streaks are easy to measure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MotionScene {
+    /// A cube crossing the view left to right at `speed` pixels per frame.
+    TranslatingCube { pixels_per_frame: u32 },
+    /// A spoked wheel spinning fast in front of a still backdrop.
+    SpinningWheel,
+    /// A still scene with the camera panning across it.
+    CameraPan,
+    /// A cube coming straight at the camera.
+    TowardCamera,
+    /// A thin bar moving fast sideways (where per-pixel blur breaks up).
+    ThinFastObject,
+}
+
+/// Builds a [`MotionScene`] with a camera of `width × height`; returns the camera.
+pub fn motion_scene(world: &mut World, kind: MotionScene, width: u32, height: u32) -> Entity {
+    use glint_scene::LinearMotion;
+    let flat = |c: Vec3| Material {
+        ambient: 1.0,
+        specular_strength: 0.0,
+        ..Material::color(c)
+    };
+    let cube = Mesh::new(MeshData::cube());
+    // Backdrop: a wall of coloured tiles at z = -12 (not behind the translating cube, whose
+    // streaks are measured against black).
+    let quad = Mesh::new(MeshData::plane(1.0, 1));
+    let backdrop = !matches!(kind, MotionScene::TranslatingCube { .. });
+    for i in (-10..10).filter(|_| backdrop) {
+        for j in -6..6 {
+            let color = hue_to_rgb(((i * 5 + j * 11) as f32 * 0.071).rem_euclid(1.0)) * 0.5
+                + Vec3::splat(0.1);
+            world.spawn((
+                Transform::from_translation(Vec3::new(i as f32 + 0.5, j as f32 + 0.5, -12.0))
+                    .with_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2))
+                    .with_scale(Vec3::splat(1.0)),
+                quad.clone(),
+                flat(color),
+            ));
+        }
+    }
+    world.spawn((AmbientLight::default(),));
+    let camera = Camera {
+        near: 0.1,
+        far: 100.0,
+        clear_color: Vec3::ZERO,
+        ..Camera::default().with_size(width, height)
+    };
+    // Pixels per unit at distance d for this camera.
+    let px_per_unit = |d: f32| height as f32 / (2.0 * d * (camera.fov_y * 0.5).tan());
+    let dt = 1.0 / 60.0;
+    match kind {
+        MotionScene::TranslatingCube { pixels_per_frame } => {
+            // The cube's front face is at distance 5.5.
+            let speed = pixels_per_frame as f32 / px_per_unit(5.5) / dt;
+            let origin = Vec3::new(-speed * dt * 3.0, 0.0, -6.0);
+            world.spawn((
+                Transform::from_translation(origin),
+                cube,
+                flat(Vec3::new(1.0, 0.9, 0.2)),
+                LinearMotion {
+                    origin,
+                    velocity: Vec3::new(speed, 0.0, 0.0),
+                },
+            ));
+        }
+        MotionScene::SpinningWheel => {
+            let wheel = world.spawn((
+                Transform::from_translation(Vec3::new(0.0, 0.0, -5.0)),
+                Mesh::new(MeshData::uv_sphere(0.25, 16, 8)),
+                flat(Vec3::splat(0.9)),
+            ));
+            let _ = wheel;
+            for k in 0..6 {
+                let base = Quat::from_rotation_z(k as f32 * std::f32::consts::PI / 3.0);
+                world.spawn((
+                    Transform::from_translation(Vec3::new(0.0, 0.0, -5.0)),
+                    Mesh::new(spoke()),
+                    flat(hue_to_rgb(k as f32 / 6.0)),
+                    Spin {
+                        axis: Vec3::Z,
+                        speed: 20.0,
+                        base,
+                    },
+                ));
+            }
+        }
+        MotionScene::CameraPan => {
+            world.spawn((
+                Transform::from_translation(Vec3::new(0.0, 0.0, -6.0)),
+                cube,
+                flat(Vec3::new(1.0, 0.9, 0.2)),
+            ));
+            return world.spawn((camera, Transform::IDENTITY, Spin::new(Vec3::Y, 6.0)));
+        }
+        MotionScene::TowardCamera => {
+            let origin = Vec3::new(0.3, 0.2, -9.0);
+            world.spawn((
+                Transform::from_translation(origin),
+                cube,
+                flat(Vec3::new(1.0, 0.9, 0.2)),
+                LinearMotion {
+                    origin,
+                    velocity: Vec3::new(0.0, 0.0, 40.0),
+                },
+            ));
+        }
+        MotionScene::ThinFastObject => {
+            let speed = 40.0 / px_per_unit(6.0) / dt;
+            let origin = Vec3::new(-speed * dt * 2.0, 0.0, -6.0);
+            world.spawn((
+                Transform::from_translation(origin).with_scale(Vec3::new(0.12, 2.0, 0.12)),
+                cube,
+                flat(Vec3::new(1.0, 1.0, 1.0)),
+                LinearMotion {
+                    origin,
+                    velocity: Vec3::new(speed, 0.0, 0.0),
+                },
+            ));
+        }
+    }
+    world.spawn((camera, Transform::IDENTITY))
+}
+
+/// One spoke of the wheel: a thin box from the hub outwards along +X.
+fn spoke() -> MeshData {
+    let mut m = MeshData::cube();
+    for p in &mut m.positions {
+        *p = Vec3::new((p.x + 0.5) * 1.6, p.y * 0.18, p.z * 0.1);
+    }
+    m
+}

@@ -12,10 +12,14 @@
 
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
+    // Last frame's camera-relative view-projection, relative to this frame's camera position.
+    prev_view_proj: mat4x4<f32>,
     // rgb: ambient light, a: the camera's exposure scale 2^stops.
     ambient: vec4<f32>,
     // x: directional light count, y: point light count.
     counts: vec4<u32>,
+    // xy: viewport size in pixels.
+    viewport: vec4<f32>,
 }
 
 struct DirectionalLight {
@@ -34,6 +38,8 @@ struct PointLight {
 struct Object {
     // Camera-relative model matrix.
     model: mat4x4<f32>,
+    // Last frame's model matrix, relative to this frame's camera position.
+    prev_model: mat4x4<f32>,
     // Columns of the cofactor (adjugate-transpose) normal matrix, sign-corrected.
     normal_x: vec4<f32>,
     normal_y: vec4<f32>,
@@ -71,6 +77,8 @@ struct VertexOut {
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
     @location(3) @interpolate(flat) material: u32,
+    @location(4) clip_now: vec4<f32>,
+    @location(5) clip_prev: vec4<f32>,
 }
 
 @vertex
@@ -84,6 +92,8 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
     out.normal = normal_matrix * in.normal;
     out.uv = in.uv;
     out.material = object.material.x;
+    out.clip_now = out.clip;
+    out.clip_prev = frame.prev_view_proj * (object.prev_model * vec4<f32>(in.position, 1.0));
     return out;
 }
 
@@ -132,8 +142,7 @@ fn point_attenuation(d2: f32, range: f32) -> f32 {
     return falloff * window * window;
 }
 
-@fragment
-fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+fn shade(in: VertexOut) -> vec4<f32> {
     let m = materials[in.material];
     let v = safe_normalize(-in.world_position, vec3<f32>(0.0, 0.0, 1.0));
     let n = safe_normalize(in.normal, v);
@@ -161,4 +170,32 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         out = vec3<f32>(0.0);
     }
     return vec4<f32>(out, 1.0);
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    return shade(in);
+}
+
+struct LitWithVelocity {
+    @location(0) color: vec4<f32>,
+    // Screen-space motion from last frame to this one, in pixels (x right, y down).
+    @location(1) velocity: vec2<f32>,
+}
+
+@fragment
+fn fs_velocity(in: VertexOut) -> LitWithVelocity {
+    var out: LitWithVelocity;
+    out.color = shade(in);
+    out.velocity = vec2<f32>(0.0);
+    // A vertex behind last frame's camera has no meaningful previous position: no streak.
+    if in.clip_prev.w > 1e-6 && in.clip_now.w > 1e-6 {
+        let now = in.clip_now.xy / in.clip_now.w;
+        let prev = in.clip_prev.xy / in.clip_prev.w;
+        let v = (now - prev) * 0.5 * frame.viewport.xy * vec2<f32>(1.0, -1.0);
+        if !(is_nan_or_inf(v.x) || is_nan_or_inf(v.y)) {
+            out.velocity = clamp(v, vec2<f32>(-4096.0), vec2<f32>(4096.0));
+        }
+    }
+    return out;
 }

@@ -11,7 +11,7 @@ use glint_scene::{CameraView, DrawItem, Material, RenderScene};
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
 use crate::mesh_cache::{GpuMesh, VERTEX_LAYOUT};
-use crate::plan::{DEPTH_FORMAT, HDR_FORMAT};
+use crate::plan::{DEPTH_FORMAT, HDR_FORMAT, VELOCITY_FORMAT};
 
 /// The shader variant a draw needs. Variants are cached pipelines; a scene pays only for those
 /// it uses. The materials work adds normal- and specular-map features here.
@@ -19,19 +19,30 @@ use crate::plan::{DEPTH_FORMAT, HDR_FORMAT};
 pub struct LitVariant {
     /// Negative determinant: the winding flips, so the front face is clockwise.
     pub mirrored: bool,
+    /// Also writes screen-space velocity (only for cameras whose stack has motion blur).
+    pub velocity: bool,
 }
 
 impl LitVariant {
-    pub fn of(draw: &DrawItem) -> Self {
+    pub fn of(draw: &DrawItem, velocity: bool) -> Self {
         Self {
-            mirrored: draw.model.determinant() < 0.0,
+            mirrored: is_mirrored(draw),
+            velocity,
         }
     }
 }
 
+pub fn is_mirrored(draw: &DrawItem) -> bool {
+    draw.model.determinant() < 0.0
+}
+
 impl fmt::Display for LitVariant {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(if self.mirrored { "mirrored" } else { "plain" })
+        f.write_str(if self.mirrored { "mirrored" } else { "plain" })?;
+        if self.velocity {
+            f.write_str("+velocity")?;
+        }
+        Ok(())
     }
 }
 
@@ -39,8 +50,11 @@ impl fmt::Display for LitVariant {
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct FrameUniforms {
     view_proj: Mat4,
+    prev_view_proj: Mat4,
     ambient: Vec4,
     counts: [u32; 4],
+    // xy: viewport size in pixels.
+    viewport: Vec4,
 }
 
 #[repr(C)]
@@ -61,6 +75,7 @@ struct GpuPointLight {
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct GpuObject {
     model: Mat4,
+    prev_model: Mat4,
     normal: [Vec4; 3],
     material: [u32; 4],
 }
@@ -259,9 +274,32 @@ impl LitPass {
                 multisample: Default::default(),
                 fragment: Some(wgpu::FragmentState {
                     module: &self.shader,
-                    entry_point: Some("fs_main"),
+                    entry_point: Some(if variant.velocity {
+                        "fs_velocity"
+                    } else {
+                        "fs_main"
+                    }),
                     compilation_options: Default::default(),
-                    targets: &[Some(HDR_FORMAT.into())],
+                    targets: if variant.velocity {
+                        &[
+                            Some(wgpu::ColorTargetState {
+                                format: HDR_FORMAT,
+                                blend: None,
+                                write_mask: wgpu::ColorWrites::ALL,
+                            }),
+                            Some(wgpu::ColorTargetState {
+                                format: VELOCITY_FORMAT,
+                                blend: None,
+                                write_mask: wgpu::ColorWrites::ALL,
+                            }),
+                        ]
+                    } else {
+                        &[Some(wgpu::ColorTargetState {
+                            format: HDR_FORMAT,
+                            blend: None,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })]
+                    },
                 }),
                 multiview_mask: None,
                 cache: None,
@@ -279,7 +317,7 @@ impl LitPass {
 
 /// A run of consecutive objects drawn with one instanced draw call.
 pub struct DrawBatch {
-    pub variant: LitVariant,
+    pub mirrored: bool,
     pub mesh: u64,
     pub first_object: u32,
     pub count: u32,
@@ -308,14 +346,14 @@ impl<'a> DrawList<'a> {
 /// Orders draws for batching (by variant, then mesh) and groups equal neighbours.
 pub fn batch_draws(scene: &RenderScene) -> (Vec<&DrawItem>, Vec<DrawBatch>) {
     let mut draws: Vec<&DrawItem> = scene.draws.iter().collect();
-    draws.sort_by_key(|d| (LitVariant::of(d), d.mesh.id(), d.entity.id()));
+    draws.sort_by_key(|d| (is_mirrored(d), d.mesh.id(), d.entity.id()));
     let mut batches: Vec<DrawBatch> = Vec::new();
     for (i, d) in draws.iter().enumerate() {
-        let variant = LitVariant::of(d);
+        let mirrored = is_mirrored(d);
         match batches.last_mut() {
-            Some(b) if b.variant == variant && b.mesh == d.mesh.id() => b.count += 1,
+            Some(b) if b.mirrored == mirrored && b.mesh == d.mesh.id() => b.count += 1,
             _ => batches.push(DrawBatch {
-                variant,
+                mirrored,
                 mesh: d.mesh.id(),
                 first_object: i as u32,
                 count: 1,
@@ -323,6 +361,14 @@ pub fn batch_draws(scene: &RenderScene) -> (Vec<&DrawItem>, Vec<DrawBatch>) {
         }
     }
     (draws, batches)
+}
+
+/// The targets the lit pass writes.
+#[derive(Clone, Copy)]
+pub struct LitTargets<'a> {
+    pub color: &'a wgpu::TextureView,
+    pub depth: &'a wgpu::TextureView,
+    pub velocity: Option<&'a wgpu::TextureView>,
 }
 
 /// One camera's lit-pass buffers and bind group.
@@ -370,6 +416,8 @@ impl LitBindings {
         let to_relative = DMat4::from_translation(-origin);
         let uniforms = FrameUniforms {
             view_proj: camera.relative_view_projection().as_mat4(),
+            prev_view_proj: camera.prev_relative_view_projection().as_mat4(),
+            viewport: camera.camera.size.as_vec2().extend(0.0).extend(0.0),
             ambient: scene
                 .ambient
                 .extend(crate::renderer::exposure_scale(camera.camera.exposure) as f32),
@@ -407,6 +455,7 @@ impl LitBindings {
                 let n = normal_matrix(&model).as_mat3();
                 GpuObject {
                     model: model.as_mat4(),
+                    prev_model: (to_relative * d.prev_model).as_mat4(),
                     normal: [
                         n.x_axis.extend(0.0),
                         n.y_axis.extend(0.0),
@@ -462,36 +511,48 @@ impl LitBindings {
     }
 
     /// Records the lit pass.
-    #[allow(clippy::too_many_arguments)]
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         lit: &LitPass,
         meshes: &HashMap<u64, GpuMesh>,
         batches: &[DrawBatch],
-        color: &wgpu::TextureView,
-        depth: &wgpu::TextureView,
+        targets: LitTargets<'_>,
         clear: DVec3,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("glint lit"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: color,
+        let velocity_attachment = targets
+            .velocity
+            .map(|view| wgpu::RenderPassColorAttachment {
+                view,
                 depth_slice: None,
                 resolve_target: None,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color {
-                        r: clear.x,
-                        g: clear.y,
-                        b: clear.z,
-                        a: 1.0,
-                    }),
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
                     store: wgpu::StoreOp::Store,
                 },
-            })],
+            });
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("glint lit"),
+            color_attachments: &[
+                Some(wgpu::RenderPassColorAttachment {
+                    view: targets.color,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: clear.x,
+                            g: clear.y,
+                            b: clear.z,
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                }),
+                velocity_attachment,
+            ][..1 + usize::from(targets.velocity.is_some())],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: depth,
+                view: targets.depth,
                 depth_ops: Some(wgpu::Operations {
                     load: wgpu::LoadOp::Clear(0.0),
                     store: wgpu::StoreOp::Store,
@@ -511,12 +572,16 @@ impl LitBindings {
             let Some(mesh) = meshes.get(&batch.mesh) else {
                 continue; // Rejected at upload (logged there).
             };
-            if current != Some(batch.variant) {
-                let Some(pipeline) = lit.pipelines.get(&batch.variant) else {
+            let variant = LitVariant {
+                mirrored: batch.mirrored,
+                velocity: targets.velocity.is_some(),
+            };
+            if current != Some(variant) {
+                let Some(pipeline) = lit.pipelines.get(&variant) else {
                     continue;
                 };
                 pass.set_pipeline(pipeline);
-                current = Some(batch.variant);
+                current = Some(variant);
             }
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);

@@ -1,5 +1,5 @@
 // Shared by every post pass: the bindings, a full-screen triangle, clamp-to-edge loads and a few
-// colour helpers. A pass reads up to three textures (t0 is its main input) and one uniform block.
+// colour helpers. A pass reads up to four textures (t0 is its main input) and one uniform block.
 
 struct PostUniforms {
     // xy: output size in pixels, zw: 1 / size.
@@ -14,7 +14,8 @@ struct PostUniforms {
 @group(0) @binding(0) var t0: texture_2d<f32>;
 @group(0) @binding(1) var t1: texture_2d<f32>;
 @group(0) @binding(2) var t2: texture_2d<f32>;
-@group(0) @binding(3) var<uniform> u: PostUniforms;
+@group(0) @binding(3) var t3: texture_2d<f32>;
+@group(0) @binding(4) var<uniform> u: PostUniforms;
 
 @vertex
 fn vs_fullscreen(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
@@ -36,6 +37,10 @@ fn load1(p: vec2<i32>) -> vec4<f32> {
 
 fn load2(p: vec2<i32>) -> vec4<f32> {
     return textureLoad(t2, clamp_coord(p, textureDimensions(t2)), 0);
+}
+
+fn load3(p: vec2<i32>) -> vec4<f32> {
+    return textureLoad(t3, clamp_coord(p, textureDimensions(t3)), 0);
 }
 
 // Bilinear sample of t1 at continuous texel coordinate `x` (texel centres at +0.5), clamp to edge.

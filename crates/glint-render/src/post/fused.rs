@@ -89,7 +89,7 @@ impl FusedProgram {
                 PostEffect::ColorGrade(_) => {
                     src.push_str(&format!(
                         "@group(0) @binding({}) var lut{lut}: texture_3d<f32>;\n",
-                        4 + lut
+                        5 + lut
                     ));
                     let c = format!("fx_color_grade(lut{lut}, c, {}, {}, {})", p(0), p(1), p(2));
                     lut += 1;

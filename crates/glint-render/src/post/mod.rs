@@ -4,12 +4,14 @@
 //! folder. Every pass reads textures and writes one target through the same executor
 //! ([`runner`]); the composer (this module) assigns the ping-pong targets.
 
+pub mod afterimage;
 pub mod bloom;
 pub mod blur;
 pub mod color;
 pub mod dof;
 pub mod edge;
 pub mod fused;
+pub mod motion;
 pub mod runner;
 
 use std::sync::Arc;
@@ -20,6 +22,7 @@ use glint_scene::post::{EffectClass, PostEffect, PostStack};
 
 use crate::plan::{
     DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, PassDesc, PassKind, TargetDesc, TargetRole,
+    VELOCITY_FORMAT,
 };
 
 pub use fused::FusedProgram;
@@ -32,6 +35,8 @@ pub enum StaticModule {
     Edge,
     Bloom,
     Dof,
+    Motion,
+    Afterimage,
 }
 
 impl StaticModule {
@@ -42,6 +47,8 @@ impl StaticModule {
             Self::Edge => include_str!("edge/edge.wgsl"),
             Self::Bloom => include_str!("bloom/bloom.wgsl"),
             Self::Dof => include_str!("dof/dof.wgsl"),
+            Self::Motion => include_str!("motion/motion.wgsl"),
+            Self::Afterimage => include_str!("afterimage/afterimage.wgsl"),
         }
     }
 }
@@ -73,6 +80,9 @@ pub enum Params {
     DofCoc,
     DofTiles,
     DofGather,
+    Motion,
+    AfterimageBlend,
+    AfterimageStore,
 }
 
 /// One post pass of a frame plan.
@@ -112,6 +122,11 @@ pub enum Structure {
         levels: u32,
     },
     Dof,
+    Motion {
+        tile: u32,
+        open: bool,
+    },
+    Afterimage,
 }
 
 /// The structural key of a stack: enabled effects with their index and structure.
@@ -141,6 +156,11 @@ pub fn structure(stack: &PostStack) -> Vec<(usize, Structure)> {
                     levels: b.levels.clamp(1, 8),
                 },
                 PostEffect::DepthOfField(_) => Structure::Dof,
+                PostEffect::MotionBlur(m) => Structure::Motion {
+                    tile: motion::tile_size(m),
+                    open: m.shutter_angle > 0.0,
+                },
+                PostEffect::Afterimage(_) => Structure::Afterimage,
                 _ => Structure::PerPixel {
                     name: e.name(),
                     lut: None,
@@ -168,6 +188,7 @@ impl Composer<'_> {
         let format = match role {
             TargetRole::Output => OUTPUT_FORMAT,
             TargetRole::SceneDepth => DEPTH_FORMAT,
+            TargetRole::Velocity => VELOCITY_FORMAT,
             _ => HDR_FORMAT,
         };
         self.targets.push(TargetDesc {
@@ -288,6 +309,8 @@ pub(crate) fn compose(stack: &PostStack, fuse: bool, c: &mut Composer) {
             PostEffect::EdgeDetect(e) => edge::plan(e, index, c),
             PostEffect::Bloom(b) => bloom::plan(b, index, c),
             PostEffect::DepthOfField(_) => dof::plan(index, c),
+            PostEffect::MotionBlur(m) => motion::plan(m, index, c),
+            PostEffect::Afterimage(_) => afterimage::plan(index, c),
             _ => unreachable!("per-pixel effects are fused above"),
         }
         i += 1;
@@ -329,6 +352,8 @@ pub struct ParamContext<'a> {
     /// Size of the pass's output and of its first input.
     pub out_size: UVec2,
     pub in_size: UVec2,
+    /// The afterimage history holds last frame's output (false after a resize or camera cut).
+    pub history_valid: bool,
 }
 
 /// The uniform block of one pass this frame: out size, in size, frame, then `p[..]`.
@@ -355,6 +380,10 @@ pub fn uniforms(pass: &PostPass, cx: &ParamContext) -> Vec<Vec4> {
         (Params::Edge, Some(PostEffect::EdgeDetect(e))) => edge::params(e, cx.camera),
         (params, Some(PostEffect::Bloom(b))) => bloom::params(b, params),
         (params, Some(PostEffect::DepthOfField(d))) => dof::params(d, params, cx),
+        (Params::Motion, Some(PostEffect::MotionBlur(m))) => motion::params(m, cx.camera),
+        (Params::AfterimageBlend, Some(PostEffect::Afterimage(a))) => {
+            afterimage::params(a, cx.history_valid)
+        }
         _ => Vec::new(),
     };
     u.extend(p);

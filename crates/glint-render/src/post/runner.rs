@@ -1,5 +1,5 @@
-//! The one executor behind every post pass: a full-screen triangle, up to three input textures
-//! (t0..t2), a uniform block and, for fused colour grades, 3D LUTs. Shader modules and pipelines
+//! The one executor behind every post pass: a full-screen triangle, up to four input textures
+//! (t0..t3), a uniform block and, for fused colour grades, 3D LUTs. Shader modules and pipelines
 //! are cached by source and entry point; bind groups are built when a plan is, and a frame only
 //! writes each pass's uniforms.
 
@@ -96,8 +96,9 @@ impl PostRunner {
                 texture_entry(0, wgpu::TextureViewDimension::D2),
                 texture_entry(1, wgpu::TextureViewDimension::D2),
                 texture_entry(2, wgpu::TextureViewDimension::D2),
+                texture_entry(3, wgpu::TextureViewDimension::D2),
                 wgpu::BindGroupLayoutEntry {
-                    binding: 3,
+                    binding: 4,
                     visibility: wgpu::ShaderStages::FRAGMENT,
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
@@ -108,7 +109,7 @@ impl PostRunner {
                 },
             ];
             for i in 0..luts {
-                entries.push(texture_entry(4 + i as u32, wgpu::TextureViewDimension::D3));
+                entries.push(texture_entry(5 + i as u32, wgpu::TextureViewDimension::D3));
             }
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("glint post"),
@@ -246,7 +247,7 @@ impl PostRunner {
             .iter()
             .map(|l| self.lut_view(device, queue, l).clone())
             .collect();
-        let mut entries: Vec<wgpu::BindGroupEntry> = (0..3)
+        let mut entries: Vec<wgpu::BindGroupEntry> = (0..4)
             .map(|i| wgpu::BindGroupEntry {
                 binding: i as u32,
                 resource: wgpu::BindingResource::TextureView(
@@ -255,12 +256,12 @@ impl PostRunner {
             })
             .collect();
         entries.push(wgpu::BindGroupEntry {
-            binding: 3,
+            binding: 4,
             resource: uniforms.as_entire_binding(),
         });
         for (i, view) in lut_views.iter().enumerate() {
             entries.push(wgpu::BindGroupEntry {
-                binding: 4 + i as u32,
+                binding: 5 + i as u32,
                 resource: wgpu::BindingResource::TextureView(view),
             });
         }

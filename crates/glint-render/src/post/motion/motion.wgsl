@@ -1,0 +1,151 @@
+// Motion blur reconstruction (after McGuire, Hennessy, Bukowski and Osman, "A Reconstruction
+// Filter for Plausible Motion Blur", I3D 2012), with the shutter closing at the frame's time, so
+// each streak trails behind what made it.
+//
+// Velocities are in pixels per frame; the passes scale them by the shutter angle and clamp their
+// length to the maximum radius. fs_tile_max: per tile, the longest velocity. fs_neighbour_max:
+// the longest among a tile and its 8 neighbours (how far any streak can reach into this tile).
+// fs_gather: samples forward along that dominant velocity, weighing each by whether it is in
+// front of the pixel (then its own streak must reach back to the pixel) or behind it (then the
+// pixel's streak must reach it).
+
+// p0: shutter angle, sample count, max radius (px), tile size (px); p1: near, far.
+fn blur_velocity(v: vec2<f32>) -> vec2<f32> {
+    let s = v * u.p[0].x;
+    let len = length(s);
+    if len > u.p[0].z {
+        return s * (u.p[0].z / len);
+    }
+    return s;
+}
+
+@fragment
+fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let tile = i32(u.p[0].w);
+    let base = vec2<i32>(pos.xy) * tile;
+    var best = vec2<f32>(0.0);
+    for (var y = 0; y < tile; y = y + 1) {
+        for (var x = 0; x < tile; x = x + 1) {
+            let v = blur_velocity(load0(base + vec2<i32>(x, y)).xy);
+            if dot(v, v) > dot(best, best) {
+                best = v;
+            }
+        }
+    }
+    return vec4<f32>(best, 0.0, 1.0);
+}
+
+// Looks as many tiles away as the longest streak can reach (max radius / tile size, at least
+// one), so a tile size smaller than the streaks still catches them.
+@fragment
+fn fs_neighbour_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(pos.xy);
+    let reach = max(i32(ceil(u.p[0].z / u.p[0].w)), 1);
+    var best = vec2<f32>(0.0);
+    for (var y = -reach; y <= reach; y = y + 1) {
+        for (var x = -reach; x <= reach; x = x + 1) {
+            let v = load0(p + vec2<i32>(x, y)).xy;
+            if dot(v, v) > dot(best, best) {
+                best = v;
+            }
+        }
+    }
+    return vec4<f32>(best, 0.0, 1.0);
+}
+
+fn view_depth(q: vec2<i32>) -> f32 {
+    let d = load3(q).x;
+    return u.p[1].x * u.p[1].y / (d * (u.p[1].y - u.p[1].x) + u.p[1].x);
+}
+
+// How much of the shutter interval the surface seen at sample q (offset o = q - p, velocity vq)
+// covers pixel p: its streak runs from q back along -vq, and a one-pixel footprint sweeping a
+// streak of length L covers each pixel on it for 1/L of the time.
+fn reach(o: vec2<f32>, vq: vec2<f32>) -> f32 {
+    let len2 = dot(vq, vq);
+    if len2 < 0.25 {
+        return 0.0;
+    }
+    let along = dot(o, vq) / len2;
+    if along < 0.0 || along > 1.0 + 0.5 / sqrt(len2) {
+        return 0.0;
+    }
+    let off_line = length(o - vq * clamp(along, 0.0, 1.0));
+    return clamp(1.5 - off_line, 0.0, 1.0) / max(sqrt(len2), 1.0);
+}
+
+// t0: colour, t1: velocity, t2: neighbour-max velocity (per tile), t3: depth.
+// Samples forward along the dominant velocity vn (streaks trail, so what covers p during the
+// shutter now lies ahead of it). Each sample is in front of p, on p's surface, or behind it:
+//   front: covers p for the time its streak reaches p (occluding everything else then);
+//   same:  p's own surface, covering p for its share of the rest;
+//   behind: stands in for what p's surface uncovered (the background it moved over).
+@fragment
+fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let p = vec2<i32>(pos.xy);
+    let centre = load0(p);
+    let tile = i32(u.p[0].w);
+    let vn = load2(p / tile).xy;
+    let len_n = length(vn);
+    if len_n < 0.5 {
+        return centre;
+    }
+    let vp = blur_velocity(load1(p).xy);
+    let len_p = length(vp);
+    let zp = view_depth(p);
+    let n = u32(u.p[0].y);
+    // Half the samples follow the neighbourhood's dominant velocity, half the pixel's own (where
+    // it moves): a rotating or deforming neighbourhood is not one direction (after Guertin et
+    // al., 2014).
+    let own = len_p >= 0.5 && n >= 2u;
+    let jitter = f32(hash3(u32(p.x), u32(p.y), u.frame.x) >> 8u) / 16777216.0;
+
+    var front_cover = 0.0;
+    var front_color = vec3<f32>(0.0);
+    // p itself: static, it covers p the whole time; moving, for 1/L of it.
+    var same_cover = select(1.0 / max(len_p, 1.0), 1.0, len_p < 0.5);
+    var same_color = centre.rgb * same_cover;
+    var behind_weight = 0.0;
+    var behind_color = vec3<f32>(0.0);
+    for (var i = 0u; i < n; i = i + 1u) {
+        var v = vn;
+        var count = n;
+        var k = i;
+        if own {
+            count = n / 2u;
+            k = i / 2u;
+            if (i & 1u) == 1u {
+                v = vp;
+            }
+        }
+        // Each half estimates the same coverage on its own: together they average.
+        let spacing = length(v) / f32(count) * select(1.0, 0.5, own);
+        let t = (f32(k) + jitter) / f32(count);
+        let offset = v * t;
+        let q = vec2<i32>(round(pos.xy + offset - 0.5));
+        let o = vec2<f32>(q - p);
+        if dot(o, o) < 0.25 {
+            continue;
+        }
+        let c = load0(q).rgb;
+        let vq = blur_velocity(load1(q).xy);
+        let relative = (view_depth(q) - zp) / max(zp, 1e-4);
+        let front = smoothstep(0.01, 0.03, -relative);
+        let behind = smoothstep(0.01, 0.03, relative);
+        let same = 1.0 - front - behind;
+        let cover = reach(o, vq) * spacing;
+        front_cover += front * cover;
+        front_color += front * cover * c;
+        same_cover += same * cover;
+        same_color += same * cover * c;
+        behind_weight += behind;
+        behind_color += behind * c;
+    }
+    let alpha_front = min(front_cover, 1.0);
+    let c_front = front_color / max(front_cover, 1e-6);
+    let s = min(same_cover, 1.0);
+    let c_same = same_color / max(same_cover, 1e-6);
+    let c_behind = select(c_same, behind_color / behind_weight, behind_weight > 1e-3);
+    let rest = s * c_same + (1.0 - s) * c_behind;
+    return vec4<f32>(alpha_front * c_front + (1.0 - alpha_front) * rest, centre.a);
+}
