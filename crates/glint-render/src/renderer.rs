@@ -350,6 +350,7 @@ impl Renderer {
                         color: &state.target(TargetRole::SceneColor).view,
                         depth: &state.target(TargetRole::SceneDepth).view,
                         velocity: state.targets.get(&TargetRole::Velocity).map(|t| &t.1.view),
+                        clear,
                     };
                     state.lit.encode(
                         encoder,
@@ -357,7 +358,6 @@ impl Renderer {
                         &self.meshes.meshes,
                         &list.batches,
                         targets,
-                        clear,
                         timestamps,
                     );
                 }

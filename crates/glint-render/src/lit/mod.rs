@@ -369,6 +369,8 @@ pub struct LitTargets<'a> {
     pub color: &'a wgpu::TextureView,
     pub depth: &'a wgpu::TextureView,
     pub velocity: Option<&'a wgpu::TextureView>,
+    /// Linear colour the HDR target is cleared to.
+    pub clear: DVec3,
 }
 
 /// One camera's lit-pass buffers and bind group.
@@ -518,7 +520,6 @@ impl LitBindings {
         meshes: &HashMap<u64, GpuMesh>,
         batches: &[DrawBatch],
         targets: LitTargets<'_>,
-        clear: DVec3,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let velocity_attachment = targets
@@ -541,9 +542,9 @@ impl LitBindings {
                     resolve_target: None,
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: clear.x,
-                            g: clear.y,
-                            b: clear.z,
+                            r: targets.clear.x,
+                            g: targets.clear.y,
+                            b: targets.clear.z,
                             a: 1.0,
                         }),
                         store: wgpu::StoreOp::Store,
