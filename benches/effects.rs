@@ -181,6 +181,55 @@ fn main() {
         });
     }
 
+    // Motion blur on the spinning wheel, against 256 sub-frames.
+    {
+        use glint::scenes::{MotionScene, motion_scene};
+        let mut world = World::new();
+        let cam = motion_scene(&mut world, MotionScene::SpinningWheel, 256, 192);
+        let mut app = Headless::with_renderer(world, r);
+        for _ in 0..3 {
+            app.step(animate);
+        }
+        let scene = app.snapshot();
+        let start = std::time::Instant::now();
+        let truth =
+            glint::ground_truth::motion_blur(&mut app.renderer, &scene, 0, 1.0, 256).unwrap();
+        let truth_ms = start.elapsed().as_secs_f64() * 1e3;
+        for samples in [4, 8, 16, 32] {
+            app.world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([MotionBlur {
+                shutter_angle: 1.0,
+                samples,
+                max_radius: 48.0,
+                ..Default::default()
+            }
+            .into()]);
+            app.render().unwrap(); // warm-up
+            let mut times = Vec::new();
+            let mut plan = None;
+            for _ in 0..RUNS {
+                let f = app.render().unwrap();
+                times.push(pass_ms(&f[0], "motion"));
+                plan = Some(f[0].plan.clone());
+            }
+            let out = app
+                .renderer
+                .read_target(cam, plan.unwrap().final_hdr_target())
+                .unwrap();
+            let (rmse, max) = error(&out, &truth);
+            rows.push(Row {
+                effect: "motion blur (wheel)".into(),
+                quality: format!("{samples} samples"),
+                gpu_ms: median(times),
+                rmse,
+                max,
+            });
+        }
+        println!(
+            "motion blur ground truth: 256 sub-frames in {truth_ms:.0} ms of wall time (render + readback each)"
+        );
+        r = app.renderer;
+    }
+
     println!("\n| effect | quality | GPU ms | RMSE | max | PSNR dB |");
     println!("|---|---|---:|---:|---:|---:|");
     for row in &rows {

@@ -174,6 +174,9 @@ pub fn apply_scene_a_variant(world: &mut World, camera: Entity, full: bool) {
     cam.post.effects.clear();
     if full {
         cam.post.effects.push(Bloom::default().into());
+        cam.post
+            .effects
+            .push(glint_scene::post::MotionBlur::default().into());
         cam.post.effects.push(
             DepthOfField {
                 focus_distance: 14.0,

@@ -75,11 +75,12 @@ fn reach(o: vec2<f32>, vq: vec2<f32>) -> f32 {
 }
 
 // t0: colour, t1: velocity, t2: neighbour-max velocity (per tile), t3: depth.
-// Samples forward along the dominant velocity vn (streaks trail, so what covers p during the
-// shutter now lies ahead of it). Each sample is in front of p, on p's surface, or behind it:
-//   front: covers p for the time its streak reaches p (occluding everything else then);
-//   same:  p's own surface, covering p for its share of the rest;
-//   behind: stands in for what p's surface uncovered (the background it moved over).
+// Samples forward (streaks trail, so what covers p during the shutter now lies ahead of it):
+// half along the neighbourhood's dominant velocity vn, half along the pixel's own velocity
+// (after Guertin et al., 2014), or all along vn for a still pixel. Each sample is
+//   in front of p: it covers p for the time its streak reaches p, occluding the rest;
+//   on p's surface (own-direction samples): p's surface covers p for its share of the time;
+//   behind p (own-direction samples): stands in for what p's surface moved over.
 @fragment
 fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
@@ -94,35 +95,25 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let len_p = length(vp);
     let zp = view_depth(p);
     let n = u32(u.p[0].y);
-    // Half the samples follow the neighbourhood's dominant velocity, half the pixel's own (where
-    // it moves): a rotating or deforming neighbourhood is not one direction (after Guertin et
-    // al., 2014).
     let own = len_p >= 0.5 && n >= 2u;
     let jitter = f32(hash3(u32(p.x), u32(p.y), u.frame.x) >> 8u) / 16777216.0;
 
     var front_cover = 0.0;
     var front_color = vec3<f32>(0.0);
-    // p itself: static, it covers p the whole time; moving, for 1/L of it.
-    var same_cover = select(1.0 / max(len_p, 1.0), 1.0, len_p < 0.5);
+    // A still p covers itself the whole time; a moving one for 1/L of it, plus what its own
+    // surface ahead contributes.
+    var same_cover = select(1.0 / max(len_p, 1.0), 1.0, !own);
     var same_color = centre.rgb * same_cover;
     var behind_weight = 0.0;
     var behind_color = vec3<f32>(0.0);
+    let count = select(n, n / 2u, own);
     for (var i = 0u; i < n; i = i + 1u) {
-        var v = vn;
-        var count = n;
-        var k = i;
-        if own {
-            count = n / 2u;
-            k = i / 2u;
-            if (i & 1u) == 1u {
-                v = vp;
-            }
-        }
-        // Each half estimates the same coverage on its own: together they average.
-        let spacing = length(v) / f32(count) * select(1.0, 0.5, own);
+        let along_own = own && (i & 1u) == 1u;
+        let v = select(vn, vp, along_own);
+        let k = select(i, i / 2u, own);
+        let spacing = length(v) / f32(count);
         let t = (f32(k) + jitter) / f32(count);
-        let offset = v * t;
-        let q = vec2<i32>(round(pos.xy + offset - 0.5));
+        let q = vec2<i32>(round(pos.xy + v * t - 0.5));
         let o = vec2<f32>(q - p);
         if dot(o, o) < 0.25 {
             continue;
@@ -132,14 +123,18 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
         let relative = (view_depth(q) - zp) / max(zp, 1e-4);
         let front = smoothstep(0.01, 0.03, -relative);
         let behind = smoothstep(0.01, 0.03, relative);
-        let same = 1.0 - front - behind;
         let cover = reach(o, vq) * spacing;
-        front_cover += front * cover;
-        front_color += front * cover * c;
-        same_cover += same * cover;
-        same_color += same * cover * c;
-        behind_weight += behind;
-        behind_color += behind * c;
+        // Both halves estimate the foreground's coverage: average them.
+        let share = select(1.0, 0.5, own);
+        front_cover += front * cover * share;
+        front_color += front * cover * share * c;
+        if along_own {
+            let same = 1.0 - front - behind;
+            same_cover += same * cover;
+            same_color += same * cover * c;
+            behind_weight += behind;
+            behind_color += behind * c;
+        }
     }
     let alpha_front = min(front_cover, 1.0);
     let c_front = front_color / max(front_cover, 1e-6);
