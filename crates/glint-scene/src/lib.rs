@@ -18,7 +18,7 @@ pub use camera::{Camera, Viewport};
 pub use image::HdrImage;
 pub use light::{AmbientLight, DirectionalLight, PointLight};
 pub use lut::{Lut3d, LutError};
-pub use material::{Material, Texture, TextureData};
+pub use material::{Material, Texture, TextureData, WrapMode};
 pub use mesh::{Mesh, MeshData, MeshError};
 pub use post::{PostEffect, PostStack};
 pub use snapshot::{CameraView, DrawItem, PointLightItem, RenderScene, Skipped, extract};

@@ -17,12 +17,15 @@ pub struct Material {
     pub specular_strength: f32,
     /// Blinn-Phong exponent; 0 is a flat specular of 1, very large values a pin-point highlight.
     pub shininess: f32,
-    /// Multiplies `base_color` (sRGB texels, decoded to linear). Filled by the materials work.
+    /// Multiplies `base_color` (sRGB texels, decoded to linear; alpha ignored).
     pub base_color_texture: Option<Texture>,
-    /// Tangent-space normal map (linear). Filled by the materials work.
+    /// Tangent-space normal map (linear, xyz → RGB as in glTF: +X along the tangent, +Y along
+    /// the bitangent, +Z out of the surface).
     pub normal_texture: Option<Texture>,
+    /// Scales the map's X and Y (glTF `normalTexture.scale`).
     pub normal_scale: f32,
-    /// Scales the specular term per texel (linear). Filled by the materials work.
+    /// Specular mask (linear): its RGB multiplies the specular colour per texel, so black texels
+    /// have no highlight.
     pub specular_texture: Option<Texture>,
 }
 
@@ -57,7 +60,16 @@ impl Material {
     }
 }
 
-/// Texel data of a 2D texture: tightly packed RGBA8 rows.
+/// How texture coordinates outside [0, 1] wrap.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum WrapMode {
+    #[default]
+    Repeat,
+    ClampToEdge,
+    MirroredRepeat,
+}
+
+/// Texel data of a 2D texture: tightly packed RGBA8 rows, top row first, with how it wraps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TextureData {
     pub width: u32,
@@ -65,6 +77,44 @@ pub struct TextureData {
     pub rgba8: Vec<u8>,
     /// True for colour textures stored in sRGB (decoded to linear when sampled).
     pub srgb: bool,
+    /// Wrapping along U and V.
+    pub wrap: [WrapMode; 2],
+}
+
+impl TextureData {
+    /// A `width × height` texture from RGBA8 texels (repeat wrapping), or `None` when the
+    /// length does not match.
+    pub fn new(width: u32, height: u32, rgba8: Vec<u8>, srgb: bool) -> Option<Self> {
+        (rgba8.len() as u64 == width as u64 * height as u64 * 4 && width > 0 && height > 0)
+            .then_some(Self {
+                width,
+                height,
+                rgba8,
+                srgb,
+                wrap: [WrapMode::Repeat; 2],
+            })
+    }
+
+    /// The texel at integer coordinates (wrapped), as 0..1 floats (no sRGB decoding).
+    pub fn texel(&self, x: i64, y: i64) -> [f32; 4] {
+        let wrap = |v: i64, n: u32, mode: WrapMode| -> u32 {
+            let n = n as i64;
+            (match mode {
+                WrapMode::Repeat => v.rem_euclid(n),
+                WrapMode::ClampToEdge => v.clamp(0, n - 1),
+                WrapMode::MirroredRepeat => {
+                    let m = v.rem_euclid(2 * n);
+                    if m < n { m } else { 2 * n - 1 - m }
+                }
+            }) as u32
+        };
+        let (x, y) = (
+            wrap(x, self.width, self.wrap[0]),
+            wrap(y, self.height, self.wrap[1]),
+        );
+        let i = ((y * self.width + x) * 4) as usize;
+        std::array::from_fn(|c| self.rgba8[i + c] as f32 / 255.0)
+    }
 }
 
 static NEXT_TEXTURE_ID: AtomicU64 = AtomicU64::new(1);
