@@ -10,6 +10,8 @@ pub mod label;
 pub mod scenes;
 pub mod test_images;
 
+pub use glint_app as app;
+pub use glint_assets as assets;
 pub use glint_reference as reference;
 pub use glint_render as render;
 pub use glint_scene as scene;

@@ -1,0 +1,1 @@
+//! Glint app (being written).

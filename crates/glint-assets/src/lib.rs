@@ -1,0 +1,1 @@
+//! Glint assets (being written).
