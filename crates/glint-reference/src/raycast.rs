@@ -16,6 +16,9 @@ pub struct Hit {
     pub t: f64,
     pub position: DVec3,
     pub normal: DVec3,
+    pub uv: glam::DVec2,
+    /// World tangent (xyz) and bitangent sign (w, including the model's mirroring).
+    pub tangent: glam::DVec4,
 }
 
 fn cofactor_normal_matrix(m: &DMat3) -> DMat3 {
@@ -30,6 +33,8 @@ fn cofactor_normal_matrix(m: &DMat3) -> DMat3 {
 struct WorldMesh {
     positions: Vec<DVec3>,
     normals: Vec<DVec3>,
+    uvs: Vec<glam::DVec2>,
+    tangents: Vec<glam::DVec4>,
     indices: Vec<u32>,
     centre: DVec3,
     radius: f64,
@@ -52,6 +57,14 @@ fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
                 .iter()
                 .map(|n| normal_matrix * n.as_dvec3())
                 .collect();
+            let model3 = DMat3::from_mat4(d.model);
+            let det_sign = if model3.determinant() < 0.0 { -1.0 } else { 1.0 };
+            let uvs = data.uvs.iter().map(|uv| uv.as_dvec2()).collect();
+            let tangents = data
+                .tangents
+                .iter()
+                .map(|t| (model3 * t.truncate().as_dvec3()).extend(t.w as f64 * det_sign))
+                .collect();
             let (lo, hi) = positions.iter().fold(
                 (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN)),
                 |(lo, hi), &p| (lo.min(p), hi.max(p)),
@@ -64,6 +77,8 @@ fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
             WorldMesh {
                 positions,
                 normals,
+                uvs,
+                tangents,
                 indices: data.indices.clone(),
                 centre,
                 radius,
@@ -124,12 +139,16 @@ fn cast(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3) -> Option
             }
             let w = 1.0 - u - v;
             let normal = mesh.normals[ia] * w + mesh.normals[b] * u + mesh.normals[c] * v;
+            let uv = mesh.uvs[ia] * w + mesh.uvs[b] * u + mesh.uvs[c] * v;
+            let tangent = mesh.tangents[ia] * w + mesh.tangents[b] * u + mesh.tangents[c] * v;
             best = Some(Hit {
                 entity: scene.draws[i].entity,
                 draw: i,
                 t,
                 position: o + d * t,
                 normal,
+                uv,
+                tangent,
             });
         }
     }
@@ -165,11 +184,7 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
     for (i, hit) in hits.iter().enumerate() {
         let c = match hit {
             Some(h) => {
-                let p = SurfacePoint {
-                    position: h.position,
-                    normal: h.normal,
-                    material: &scene.draws[h.draw].material,
-                };
+                let p = SurfacePoint::at_hit(h, &scene.draws[h.draw].material);
                 let c = shade(scene, &p, camera.position);
                 [c.x as f32, c.y as f32, c.z as f32, 1.0]
             }

@@ -1,14 +1,67 @@
 //! Blinn-Phong in f64, term for term the lit pass's formula (see `lit.wgsl`).
 
-use glam::DVec3;
-use glint_scene::{Material, PointLight, RenderScene};
+use glam::{DVec2, DVec3, DVec4};
+use glint_scene::{Material, PointLight, RenderScene, TextureData};
 
-/// A shaded point: world position and unit normal, with the material there.
+use crate::raycast::Hit;
+
+/// A shaded point: world position and unit normal, with the material there and, for its maps,
+/// the texture coordinate and tangent frame.
 #[derive(Clone, Debug)]
 pub struct SurfacePoint<'a> {
     pub position: DVec3,
     pub normal: DVec3,
     pub material: &'a Material,
+    pub uv: DVec2,
+    /// World tangent and bitangent sign (glTF: B = cross(N, T) × w).
+    pub tangent: DVec4,
+}
+
+impl<'a> SurfacePoint<'a> {
+    pub fn at_hit(h: &Hit, material: &'a Material) -> Self {
+        Self {
+            position: h.position,
+            normal: h.normal,
+            material,
+            uv: h.uv,
+            tangent: h.tangent,
+        }
+    }
+}
+
+fn srgb_decode(c: f64) -> f64 {
+    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+/// Bilinear sample of mip 0 at `uv` with the texture's wrap modes (what a trilinear sampler
+/// returns while the texture is magnified). sRGB texels are decoded before filtering, as the
+/// GPU does.
+pub fn sample_bilinear(t: &TextureData, uv: DVec2, srgb: bool) -> DVec4 {
+    let x = uv.x * t.width as f64 - 0.5;
+    let y = uv.y * t.height as f64 - 0.5;
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let texel = |dx: i64, dy: i64| {
+        let p = t.texel(x0 as i64 + dx, y0 as i64 + dy);
+        let d = |v: f32| if srgb { srgb_decode(v as f64) } else { v as f64 };
+        DVec4::new(d(p[0]), d(p[1]), d(p[2]), p[3] as f64)
+    };
+    let a = texel(0, 0).lerp(texel(1, 0), fx);
+    let b = texel(0, 1).lerp(texel(1, 1), fx);
+    a.lerp(b, fy)
+}
+
+/// The normal after the normal map (glTF convention), as `lit.wgsl`'s `perturb` computes it.
+pub fn perturbed_normal(n: DVec3, tangent: DVec4, texel: DVec3, scale: f64) -> DVec3 {
+    let mut t = tangent.truncate() - n * n.dot(tangent.truncate());
+    if t.length_squared() < 1e-12 {
+        t = n.any_orthonormal_vector();
+    }
+    let t = t.normalize();
+    let w = if tangent.w >= 0.0 { 1.0 } else { -1.0 };
+    let b = n.cross(t) * w;
+    let m = DVec3::new((texel.x * 2.0 - 1.0) * scale, (texel.y * 2.0 - 1.0) * scale, texel.z * 2.0 - 1.0);
+    (t * m.x + b * m.y + n * m.z).try_normalize().unwrap_or(n)
 }
 
 fn safe_pow(x: f64, s: f64) -> f64 {
@@ -106,6 +159,8 @@ mod tests {
             position: DVec3::ZERO,
             normal: DVec3::Y,
             material: &m,
+            uv: DVec2::ZERO,
+            tangent: DVec4::X,
         };
         let c = shade(&scene, &p, DVec3::new(0.0, 5.0, 0.0));
         // n·l = 1, n·h = 1: (ambient + 1) × albedo + specular strength.
@@ -124,6 +179,8 @@ mod tests {
             position: DVec3::ZERO,
             normal: DVec3::Y,
             material: &m,
+            uv: DVec2::ZERO,
+            tangent: DVec4::X,
         };
         let c = shade(&scene, &p, DVec3::new(0.0, 5.0, 0.0));
         let want = m.ambient as f64 * m.base_color.x as f64;

@@ -16,6 +16,7 @@ use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, uniforms};
 use crate::readback::{read_texture, upload_2d};
+use crate::texture_cache::TextureCache;
 use crate::timing::{GpuTimer, PassTiming};
 
 /// One camera's rendered frame: its plan and, when GPU timing is on, each pass's GPU time.
@@ -40,6 +41,8 @@ pub struct RendererStats {
     pub meshes: usize,
     pub materials: usize,
     pub lit_pipelines: usize,
+    /// Material textures resident on the GPU.
+    pub textures: usize,
     pub cameras: usize,
     /// Post-process pipelines built (fused variants and neighbourhood passes).
     pub post_pipelines: usize,
@@ -119,6 +122,7 @@ pub struct Renderer {
     meshes: MeshCache,
     materials: MaterialTable,
     lit: LitPass,
+    maps: TextureCache,
     post: PostRunner,
     cameras: HashMap<Entity, CameraState>,
     warned: HashSet<(Entity, &'static str)>,
@@ -137,10 +141,17 @@ impl Renderer {
 
     pub fn new(ctx: GpuContext) -> Self {
         let device = &ctx.device;
+        let anisotropic = ctx
+            .adapter
+            .get_downlevel_capabilities()
+            .flags
+            .contains(wgpu::DownlevelFlags::ANISOTROPIC_FILTERING);
+        let maps = TextureCache::new(device, &ctx.queue, anisotropic);
         Self {
             meshes: MeshCache::default(),
             materials: MaterialTable::new(device),
-            lit: LitPass::new(device),
+            lit: LitPass::new(device, &maps.layout),
+            maps,
             post: PostRunner::new(device),
             cameras: HashMap::new(),
             warned: HashSet::new(),
@@ -180,6 +191,7 @@ impl Renderer {
             meshes: self.meshes.len(),
             materials: self.materials.len(),
             lit_pipelines: self.lit.pipeline_count(),
+            textures: self.maps.len(),
             cameras: self.cameras.len(),
             post_pipelines: self.post.pipeline_count(),
             plans_built: self.plans_built,
@@ -222,6 +234,8 @@ impl Renderer {
 
         let device = &self.ctx.device;
         self.meshes.sync(device, scene);
+        self.maps
+            .sync(device, &self.ctx.queue, scene.draws.iter().map(|d| &d.material));
         let list = DrawList::new(scene, &mut self.materials, &self.ctx);
 
         // Cameras that left the scene free their targets.
@@ -356,6 +370,7 @@ impl Renderer {
                         encoder,
                         &self.lit,
                         &self.meshes.meshes,
+                        &self.maps,
                         &list.batches,
                         targets,
                         timestamps,

@@ -12,6 +12,7 @@ use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
 use crate::mesh_cache::{GpuMesh, VERTEX_LAYOUT};
 use crate::plan::{DEPTH_FORMAT, HDR_FORMAT, VELOCITY_FORMAT};
+use crate::texture_cache::{MaterialMaps, TextureCache};
 
 /// The shader variant a draw needs. Variants are cached pipelines; a scene pays only for those
 /// it uses. The materials work adds normal- and specular-map features here.
@@ -21,14 +22,59 @@ pub struct LitVariant {
     pub mirrored: bool,
     /// Also writes screen-space velocity (only for cameras whose stack has motion blur).
     pub velocity: bool,
+    /// The material's maps: each adds its shader path only where it is used.
+    pub base_map: bool,
+    pub normal_map: bool,
+    pub specular_map: bool,
 }
 
 impl LitVariant {
     pub fn of(draw: &DrawItem, velocity: bool) -> Self {
+        Self::with_maps(is_mirrored(draw), velocity, &MaterialMaps::of(&draw.material))
+    }
+
+    pub fn with_maps(mirrored: bool, velocity: bool, maps: &MaterialMaps) -> Self {
         Self {
-            mirrored: is_mirrored(draw),
+            mirrored,
             velocity,
+            base_map: maps.base_color.is_some(),
+            normal_map: maps.normal.is_some(),
+            specular_map: maps.specular.is_some(),
         }
+    }
+
+    fn has_maps(&self) -> bool {
+        self.base_map || self.normal_map || self.specular_map
+    }
+
+    /// `lit.wgsl` with the `//#if FEATURE … //#endif` blocks of the features this variant lacks
+    /// removed.
+    pub fn source(&self) -> String {
+        let features = [
+            ("BASE_MAP", self.base_map),
+            ("NORMAL_MAP", self.normal_map),
+            ("SPECULAR_MAP", self.specular_map),
+            ("VELOCITY", self.velocity),
+        ];
+        let mut out = String::new();
+        let mut skipping: Vec<bool> = Vec::new();
+        for line in include_str!("lit.wgsl").lines() {
+            let trimmed = line.trim();
+            if let Some(name) = trimmed.strip_prefix("//#if ") {
+                let on = features.iter().any(|(f, on)| *f == name.trim() && *on);
+                skipping.push(!on);
+                continue;
+            }
+            if trimmed == "//#endif" {
+                skipping.pop();
+                continue;
+            }
+            if !skipping.iter().any(|s| *s) {
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+        out
     }
 }
 
@@ -39,8 +85,15 @@ pub fn is_mirrored(draw: &DrawItem) -> bool {
 impl fmt::Display for LitVariant {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(if self.mirrored { "mirrored" } else { "plain" })?;
-        if self.velocity {
-            f.write_str("+velocity")?;
+        for (on, name) in [
+            (self.base_map, "+base map"),
+            (self.normal_map, "+normal map"),
+            (self.specular_map, "+specular map"),
+            (self.velocity, "+velocity"),
+        ] {
+            if on {
+                f.write_str(name)?;
+            }
         }
         Ok(())
     }
@@ -85,6 +138,7 @@ struct GpuObject {
 struct GpuMaterial {
     base_ambient: Vec4,
     specular_shininess: Vec4,
+    params: Vec4,
 }
 
 impl GpuMaterial {
@@ -95,6 +149,7 @@ impl GpuMaterial {
         Self {
             base_ambient: base.extend(finite(m.ambient, 0.0).max(0.0)),
             specular_shininess: specular.extend(finite(m.shininess, 0.0).max(0.0)),
+            params: Vec4::new(finite(m.normal_scale, 1.0), 0.0, 0.0, 0.0),
         }
     }
 }
@@ -150,12 +205,12 @@ impl MaterialTable {
         draws: &[&DrawItem],
     ) -> Vec<u32> {
         let mut table: Vec<GpuMaterial> = Vec::new();
-        let mut index: HashMap<[u32; 8], u32> = HashMap::new();
+        let mut index: HashMap<[u32; 12], u32> = HashMap::new();
         let indices = draws
             .iter()
             .map(|d| {
                 let gpu = GpuMaterial::of(&d.material);
-                let key: [u32; 8] = bytemuck::cast([gpu.base_ambient, gpu.specular_shininess]);
+                let key: [u32; 12] = bytemuck::cast([gpu.base_ambient, gpu.specular_shininess, gpu.params]);
                 *index.entry(key).or_insert_with(|| {
                     table.push(gpu);
                     table.len() as u32 - 1
@@ -186,15 +241,15 @@ impl MaterialTable {
 
 /// Pipelines (one per [`LitVariant`], built on first use) and the bind group layout.
 pub struct LitPass {
-    shader: wgpu::ShaderModule,
     layout: wgpu::BindGroupLayout,
-    pipeline_layout: wgpu::PipelineLayout,
+    /// Group 0 only, for variants without maps; group 0 + the material maps otherwise.
+    plain_layout: wgpu::PipelineLayout,
+    maps_layout: wgpu::PipelineLayout,
     pipelines: HashMap<LitVariant, wgpu::RenderPipeline>,
 }
 
 impl LitPass {
-    pub fn new(device: &wgpu::Device) -> Self {
-        let shader = device.create_shader_module(wgpu::include_wgsl!("lit.wgsl"));
+    pub fn new(device: &wgpu::Device, maps: &wgpu::BindGroupLayout) -> Self {
         let storage = |binding| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
@@ -224,15 +279,20 @@ impl LitPass {
                 storage(4),
             ],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        let plain_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("glint lit"),
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
+        let maps_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("glint lit with maps"),
+            bind_group_layouts: &[Some(&layout), Some(maps)],
+            immediate_size: 0,
+        });
         Self {
-            shader,
             layout,
-            pipeline_layout,
+            plain_layout,
+            maps_layout,
             pipelines: HashMap::new(),
         }
     }
@@ -244,11 +304,16 @@ impl LitPass {
 
     fn pipeline(&mut self, device: &wgpu::Device, variant: LitVariant) -> &wgpu::RenderPipeline {
         self.pipelines.entry(variant).or_insert_with(|| {
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(&format!("glint lit ({variant})")),
+                source: wgpu::ShaderSource::Wgsl(variant.source().into()),
+            });
+            let layout = if variant.has_maps() { &self.maps_layout } else { &self.plain_layout };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(&format!("glint lit ({variant})")),
-                layout: Some(&self.pipeline_layout),
+                layout: Some(layout),
                 vertex: wgpu::VertexState {
-                    module: &self.shader,
+                    module: &module,
                     entry_point: Some("vs_main"),
                     compilation_options: Default::default(),
                     buffers: &[Some(VERTEX_LAYOUT)],
@@ -273,7 +338,7 @@ impl LitPass {
                 }),
                 multisample: Default::default(),
                 fragment: Some(wgpu::FragmentState {
-                    module: &self.shader,
+                    module: &module,
                     entry_point: Some(if variant.velocity {
                         "fs_velocity"
                     } else {
@@ -318,6 +383,7 @@ impl LitPass {
 /// A run of consecutive objects drawn with one instanced draw call.
 pub struct DrawBatch {
     pub mirrored: bool,
+    pub maps: MaterialMaps,
     pub mesh: u64,
     pub first_object: u32,
     pub count: u32,
@@ -346,14 +412,16 @@ impl<'a> DrawList<'a> {
 /// Orders draws for batching (by variant, then mesh) and groups equal neighbours.
 pub fn batch_draws(scene: &RenderScene) -> (Vec<&DrawItem>, Vec<DrawBatch>) {
     let mut draws: Vec<&DrawItem> = scene.draws.iter().collect();
-    draws.sort_by_key(|d| (is_mirrored(d), d.mesh.id(), d.entity.id()));
+    draws.sort_by_key(|d| (is_mirrored(d), MaterialMaps::of(&d.material), d.mesh.id(), d.entity.id()));
     let mut batches: Vec<DrawBatch> = Vec::new();
     for (i, d) in draws.iter().enumerate() {
         let mirrored = is_mirrored(d);
+        let maps = MaterialMaps::of(&d.material);
         match batches.last_mut() {
-            Some(b) if b.mirrored == mirrored && b.mesh == d.mesh.id() => b.count += 1,
+            Some(b) if b.mirrored == mirrored && b.maps == maps && b.mesh == d.mesh.id() => b.count += 1,
             _ => batches.push(DrawBatch {
                 mirrored,
+                maps,
                 mesh: d.mesh.id(),
                 first_object: i as u32,
                 count: 1,
@@ -518,6 +586,7 @@ impl LitBindings {
         encoder: &mut wgpu::CommandEncoder,
         lit: &LitPass,
         meshes: &HashMap<u64, GpuMesh>,
+        maps: &TextureCache,
         batches: &[DrawBatch],
         targets: LitTargets<'_>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
@@ -573,16 +642,19 @@ impl LitBindings {
             let Some(mesh) = meshes.get(&batch.mesh) else {
                 continue; // Rejected at upload (logged there).
             };
-            let variant = LitVariant {
-                mirrored: batch.mirrored,
-                velocity: targets.velocity.is_some(),
-            };
+            let variant = LitVariant::with_maps(batch.mirrored, targets.velocity.is_some(), &batch.maps);
             if current != Some(variant) {
                 let Some(pipeline) = lit.pipelines.get(&variant) else {
                     continue;
                 };
                 pass.set_pipeline(pipeline);
                 current = Some(variant);
+            }
+            if !batch.maps.is_empty() {
+                let Some(group) = maps.get(&batch.maps) else {
+                    continue;
+                };
+                pass.set_bind_group(1, group, &[]);
             }
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
