@@ -1,1 +1,29 @@
-//! Glint app (being written).
+//! Glint's app layer: one loop for the window and for headless runs.
+//!
+//! - [`App`]: a world, systems `FnMut(&mut World, &Time, &Input)`, the fixed simulation step and
+//!   the renderer. [`App::run`] opens a winit window (or falls back to headless without a
+//!   display); [`App::run_headless`] renders offscreen, exactly one step per frame.
+//! - [`Input`]: keys (pressed / just pressed / just released), mouse position, delta, buttons
+//!   and scroll, passed to every system.
+//! - [`Options`]: the standard example flags (`--headless --frames N --size WxH --out FILE`).
+//! - [`controllers`]: [`OrbitController`] and [`FlyController`] camera components and systems.
+//! - [`inspector`]: the egui inspector (F1).
+//! - [`ScreenRect`]: where a camera appears in the window / the captured frame.
+//! - [`demos`]: the arena game and the split-screen scene used by the examples and tests.
+
+pub mod app;
+mod blit;
+pub mod controllers;
+pub mod demos;
+pub mod input;
+pub mod inspector;
+pub mod options;
+pub mod screen;
+
+pub use app::{App, AppError, WindowHook};
+pub use controllers::{FlyController, OrbitController, camera_controllers};
+pub use input::{Input, MouseButton};
+pub use options::Options;
+pub use screen::{ScreenRect, composite};
+pub use winit::keyboard::KeyCode;
+pub use {egui, winit};

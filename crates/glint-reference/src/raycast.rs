@@ -58,7 +58,11 @@ fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
                 .map(|n| normal_matrix * n.as_dvec3())
                 .collect();
             let model3 = DMat3::from_mat4(d.model);
-            let det_sign = if model3.determinant() < 0.0 { -1.0 } else { 1.0 };
+            let det_sign = if model3.determinant() < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
             let uvs = data.uvs.iter().map(|uv| uv.as_dvec2()).collect();
             let tangents = data
                 .tangents

@@ -30,7 +30,11 @@ impl<'a> SurfacePoint<'a> {
 }
 
 fn srgb_decode(c: f64) -> f64 {
-    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 /// Bilinear sample of mip 0 at `uv` with the texture's wrap modes (what a trilinear sampler
@@ -43,7 +47,13 @@ pub fn sample_bilinear(t: &TextureData, uv: DVec2, srgb: bool) -> DVec4 {
     let (fx, fy) = (x - x0, y - y0);
     let texel = |dx: i64, dy: i64| {
         let p = t.texel(x0 as i64 + dx, y0 as i64 + dy);
-        let d = |v: f32| if srgb { srgb_decode(v as f64) } else { v as f64 };
+        let d = |v: f32| {
+            if srgb {
+                srgb_decode(v as f64)
+            } else {
+                v as f64
+            }
+        };
         DVec4::new(d(p[0]), d(p[1]), d(p[2]), p[3] as f64)
     };
     let a = texel(0, 0).lerp(texel(1, 0), fx);
@@ -60,7 +70,11 @@ pub fn perturbed_normal(n: DVec3, tangent: DVec4, texel: DVec3, scale: f64) -> D
     let t = t.normalize();
     let w = if tangent.w >= 0.0 { 1.0 } else { -1.0 };
     let b = n.cross(t) * w;
-    let m = DVec3::new((texel.x * 2.0 - 1.0) * scale, (texel.y * 2.0 - 1.0) * scale, texel.z * 2.0 - 1.0);
+    let m = DVec3::new(
+        (texel.x * 2.0 - 1.0) * scale,
+        (texel.y * 2.0 - 1.0) * scale,
+        texel.z * 2.0 - 1.0,
+    );
     (t * m.x + b * m.y + n * m.z).try_normalize().unwrap_or(n)
 }
 
@@ -74,22 +88,23 @@ fn safe_pow(x: f64, s: f64) -> f64 {
     }
 }
 
-fn blinn_phong(n: DVec3, v: DVec3, l: DVec3, radiance: DVec3, m: &Material) -> DVec3 {
-    let albedo = m.base_color.as_dvec3().max(DVec3::ZERO);
-    let specular_color =
-        (m.specular_color.as_dvec3() * m.specular_strength as f64).max(DVec3::ZERO);
-    let ambient = (m.ambient as f64).max(0.0);
+/// The surface at a point after its maps: albedo, specular colour, ambient factor, shininess.
+struct Surface {
+    albedo: DVec3,
+    specular: DVec3,
+    ambient: f64,
+    shininess: f64,
+}
+
+fn blinn_phong(n: DVec3, v: DVec3, l: DVec3, radiance: DVec3, m: &Surface) -> DVec3 {
     let n_dot_l = n.dot(l).max(0.0);
     let half_sum = l + v;
     let specular = if n_dot_l > 0.0 && half_sum.length_squared() > 1e-12 {
-        safe_pow(
-            n.dot(half_sum.normalize()).clamp(0.0, 1.0),
-            (m.shininess as f64).max(0.0),
-        )
+        safe_pow(n.dot(half_sum.normalize()).clamp(0.0, 1.0), m.shininess)
     } else {
         0.0
     };
-    radiance * (ambient * albedo + n_dot_l * albedo + specular * specular_color)
+    radiance * (m.ambient * m.albedo + n_dot_l * m.albedo + specular * m.specular)
 }
 
 /// The inverse-square falloff with its 1 cm floor and the smooth window to zero at `range`.
@@ -103,17 +118,33 @@ pub fn point_attenuation(d2: f64, range: f64) -> f64 {
 
 /// Linear HDR radiance leaving `p` towards `eye`, under every light of `scene`.
 pub fn shade(scene: &RenderScene, p: &SurfacePoint, eye: DVec3) -> DVec3 {
-    let m = p.material;
+    let material = p.material;
     let to_eye = eye - p.position;
     let v = if to_eye.length_squared() > 0.0 {
         to_eye.normalize()
     } else {
         DVec3::Z
     };
-    let n = p.normal.try_normalize().unwrap_or(v);
-    let mut color = scene.ambient.as_dvec3()
-        * (m.ambient as f64).max(0.0)
-        * m.base_color.as_dvec3().max(DVec3::ZERO);
+    let mut n = p.normal.try_normalize().unwrap_or(v);
+    let mut surface = Surface {
+        albedo: material.base_color.as_dvec3().max(DVec3::ZERO),
+        specular: (material.specular_color.as_dvec3() * material.specular_strength as f64)
+            .max(DVec3::ZERO),
+        ambient: (material.ambient as f64).max(0.0),
+        shininess: (material.shininess as f64).max(0.0),
+    };
+    if let Some(t) = &material.base_color_texture {
+        surface.albedo *= sample_bilinear(t.data(), p.uv, t.data().srgb).truncate();
+    }
+    if let Some(t) = &material.specular_texture {
+        surface.specular *= sample_bilinear(t.data(), p.uv, false).truncate();
+    }
+    if let Some(t) = &material.normal_texture {
+        let texel = sample_bilinear(t.data(), p.uv, false).truncate();
+        n = perturbed_normal(n, p.tangent, texel, material.normal_scale as f64);
+    }
+    let m = &surface;
+    let mut color = scene.ambient.as_dvec3() * m.ambient * m.albedo;
     for light in &scene.directional_lights {
         let l = -light.direction.as_dvec3().normalize();
         let radiance = light.color.as_dvec3() * light.intensity as f64;

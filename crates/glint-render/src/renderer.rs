@@ -10,7 +10,7 @@ use hecs::Entity;
 use crate::context::GpuContext;
 use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
-use crate::lit::{DrawList, LitBindings, LitPass, LitTargets, MaterialTable};
+use crate::lit::{DrawList, LitBindings, LitPass, LitTargets, MaterialTable, Resident};
 use crate::mesh_cache::MeshCache;
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
@@ -234,8 +234,11 @@ impl Renderer {
 
         let device = &self.ctx.device;
         self.meshes.sync(device, scene);
-        self.maps
-            .sync(device, &self.ctx.queue, scene.draws.iter().map(|d| &d.material));
+        self.maps.sync(
+            device,
+            &self.ctx.queue,
+            scene.draws.iter().map(|d| &d.material),
+        );
         let list = DrawList::new(scene, &mut self.materials, &self.ctx);
 
         // Cameras that left the scene free their targets.
@@ -369,8 +372,10 @@ impl Renderer {
                     state.lit.encode(
                         encoder,
                         &self.lit,
-                        &self.meshes.meshes,
-                        &self.maps,
+                        Resident {
+                            meshes: &self.meshes.meshes,
+                            maps: &self.maps,
+                        },
                         &list.batches,
                         targets,
                         timestamps,

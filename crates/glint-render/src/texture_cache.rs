@@ -70,7 +70,11 @@ fn mip_chain(data: &TextureData, kind: Kind) -> Vec<(u32, u32, Vec<u8>)> {
         let v = match kind {
             Kind::Color => {
                 let c = c.clamp(0.0, 1.0);
-                if c <= 0.0031308 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+                if c <= 0.0031308 {
+                    c * 12.92
+                } else {
+                    1.055 * c.powf(1.0 / 2.4) - 0.055
+                }
             }
             Kind::Normal => c * 0.5 + 0.5,
             Kind::Linear => c,
@@ -82,7 +86,14 @@ fn mip_chain(data: &TextureData, kind: Kind) -> Vec<(u32, u32, Vec<u8>)> {
     let mut current: Vec<[f32; 4]> = data
         .rgba8
         .chunks_exact(4)
-        .map(|p| [decode(p[0]), decode(p[1]), decode(p[2]), p[3] as f32 / 255.0])
+        .map(|p| {
+            [
+                decode(p[0]),
+                decode(p[1]),
+                decode(p[2]),
+                p[3] as f32 / 255.0,
+            ]
+        })
         .collect();
     while w > 1 || h > 1 {
         let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
@@ -116,7 +127,14 @@ fn mip_chain(data: &TextureData, kind: Kind) -> Vec<(u32, u32, Vec<u8>)> {
         }
         let bytes = next
             .iter()
-            .flat_map(|p| [encode(p[0]), encode(p[1]), encode(p[2]), (p[3].clamp(0.0, 1.0) * 255.0).round() as u8])
+            .flat_map(|p| {
+                [
+                    encode(p[0]),
+                    encode(p[1]),
+                    encode(p[2]),
+                    (p[3].clamp(0.0, 1.0) * 255.0).round() as u8,
+                ]
+            })
             .collect();
         levels.push((nw, nh, bytes));
         current = next;
@@ -177,7 +195,12 @@ impl TextureCache {
 
     /// Uploads the maps `materials` use for the first time; frees textures and bind groups no
     /// material uses any more.
-    pub fn sync<'a>(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, materials: impl Iterator<Item = &'a Material>) {
+    pub fn sync<'a>(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        materials: impl Iterator<Item = &'a Material>,
+    ) {
         let mut used_maps = HashSet::new();
         let mut used_textures = HashSet::new();
         for m in materials {
@@ -194,7 +217,11 @@ impl TextureCache {
                 let Some(t) = texture else { continue };
                 used_textures.insert(t.id());
                 self.textures.entry(t.id()).or_insert_with(|| {
-                    let kind = if kind == Kind::Color && !t.data().srgb { Kind::Linear } else { kind };
+                    let kind = if kind == Kind::Color && !t.data().srgb {
+                        Kind::Linear
+                    } else {
+                        kind
+                    };
                     GpuTexture {
                         view: upload(device, queue, t.data(), kind, "glint material map"),
                         wrap: t.data().wrap,
@@ -233,12 +260,17 @@ impl TextureCache {
         let slots = [maps.base_color, maps.normal, maps.specular];
         let views: Vec<wgpu::TextureView> = slots
             .iter()
-            .map(|id| id.and_then(|id| self.textures.get(&id)).map_or(self.fallback.clone(), |t| t.view.clone()))
+            .map(|id| {
+                id.and_then(|id| self.textures.get(&id))
+                    .map_or(self.fallback.clone(), |t| t.view.clone())
+            })
             .collect();
         let samplers: Vec<wgpu::Sampler> = slots
             .iter()
             .map(|id| {
-                let wrap = id.and_then(|id| self.textures.get(&id)).map_or([WrapMode::Repeat; 2], |t| t.wrap);
+                let wrap = id
+                    .and_then(|id| self.textures.get(&id))
+                    .map_or([WrapMode::Repeat; 2], |t| t.wrap);
                 self.sampler(device, wrap)
             })
             .collect();
@@ -268,9 +300,19 @@ impl TextureCache {
     pub fn len(&self) -> usize {
         self.textures.len()
     }
+
+    pub fn is_empty(&self) -> bool {
+        self.textures.is_empty()
+    }
 }
 
-fn upload(device: &wgpu::Device, queue: &wgpu::Queue, data: &TextureData, kind: Kind, label: &str) -> wgpu::TextureView {
+fn upload(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    data: &TextureData,
+    kind: Kind,
+    label: &str,
+) -> wgpu::TextureView {
     let levels = mip_chain(data, kind);
     let format = if kind == Kind::Color {
         wgpu::TextureFormat::Rgba8UnormSrgb

@@ -187,11 +187,13 @@ impl MeshData {
     }
 
     /// Appends a vertex whose tangent frame comes from the surface derivatives dP/du and dP/dv,
-    /// with the MikkTSpace sign convention: w = sign(dot(cross(n, dP/du), dP/dv)).
+    /// in glTF's convention: the tangent runs along +u and the bitangent cross(n, t) × w points
+    /// towards decreasing v (up in the image, whose row 0 is v = 0), so
+    /// w = sign(dot(cross(n, dP/du), −dP/dv)).
     fn push_vertex(&mut self, position: Vec3, normal: Vec3, uv: Vec2, dp_du: Vec3, dp_dv: Vec3) {
         let tangent =
             (dp_du - normal * normal.dot(dp_du)).normalize_or(normal.any_orthonormal_vector());
-        let w = if normal.cross(tangent).dot(dp_dv) < 0.0 {
+        let w = if normal.cross(tangent).dot(-dp_dv) < 0.0 {
             -1.0
         } else {
             1.0
@@ -264,8 +266,9 @@ mod tests {
                     dpdu.normalize().dot(t.truncate()) > 0.9,
                     "tangent off dP/du"
                 );
+                // glTF: the bitangent points towards decreasing v.
                 let bitangent = mesh.normals[a].cross(t.truncate()) * t.w;
-                assert!(bitangent.dot(dpdv) > 0.0, "handedness wrong");
+                assert!(bitangent.dot(dpdv) < 0.0, "handedness wrong");
             }
         }
         for (n, t) in mesh.normals.iter().zip(&mesh.tangents) {

@@ -30,8 +30,8 @@ pub mod prelude {
     };
     pub use glint_scene::{
         AmbientLight, Camera, DirectionalLight, HdrImage, LinearMotion, Material, Mesh, MeshData,
-        Orbit, PointLight, PostStack, PreviousTransform, RenderScene, Spin, Teleported, Time,
-        Transform, animate, extract, step,
+        Orbit, PointLight, PostStack, PreviousTransform, RenderScene, Spin, Teleported, Texture,
+        TextureData, Time, Transform, WrapMode, animate, extract, step,
     };
     pub use hecs::{Entity, World};
 }

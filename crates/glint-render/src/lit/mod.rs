@@ -30,7 +30,11 @@ pub struct LitVariant {
 
 impl LitVariant {
     pub fn of(draw: &DrawItem, velocity: bool) -> Self {
-        Self::with_maps(is_mirrored(draw), velocity, &MaterialMaps::of(&draw.material))
+        Self::with_maps(
+            is_mirrored(draw),
+            velocity,
+            &MaterialMaps::of(&draw.material),
+        )
     }
 
     pub fn with_maps(mirrored: bool, velocity: bool, maps: &MaterialMaps) -> Self {
@@ -210,7 +214,8 @@ impl MaterialTable {
             .iter()
             .map(|d| {
                 let gpu = GpuMaterial::of(&d.material);
-                let key: [u32; 12] = bytemuck::cast([gpu.base_ambient, gpu.specular_shininess, gpu.params]);
+                let key: [u32; 12] =
+                    bytemuck::cast([gpu.base_ambient, gpu.specular_shininess, gpu.params]);
                 *index.entry(key).or_insert_with(|| {
                     table.push(gpu);
                     table.len() as u32 - 1
@@ -308,7 +313,11 @@ impl LitPass {
                 label: Some(&format!("glint lit ({variant})")),
                 source: wgpu::ShaderSource::Wgsl(variant.source().into()),
             });
-            let layout = if variant.has_maps() { &self.maps_layout } else { &self.plain_layout };
+            let layout = if variant.has_maps() {
+                &self.maps_layout
+            } else {
+                &self.plain_layout
+            };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(&format!("glint lit ({variant})")),
                 layout: Some(layout),
@@ -412,13 +421,22 @@ impl<'a> DrawList<'a> {
 /// Orders draws for batching (by variant, then mesh) and groups equal neighbours.
 pub fn batch_draws(scene: &RenderScene) -> (Vec<&DrawItem>, Vec<DrawBatch>) {
     let mut draws: Vec<&DrawItem> = scene.draws.iter().collect();
-    draws.sort_by_key(|d| (is_mirrored(d), MaterialMaps::of(&d.material), d.mesh.id(), d.entity.id()));
+    draws.sort_by_key(|d| {
+        (
+            is_mirrored(d),
+            MaterialMaps::of(&d.material),
+            d.mesh.id(),
+            d.entity.id(),
+        )
+    });
     let mut batches: Vec<DrawBatch> = Vec::new();
     for (i, d) in draws.iter().enumerate() {
         let mirrored = is_mirrored(d);
         let maps = MaterialMaps::of(&d.material);
         match batches.last_mut() {
-            Some(b) if b.mirrored == mirrored && b.maps == maps && b.mesh == d.mesh.id() => b.count += 1,
+            Some(b) if b.mirrored == mirrored && b.maps == maps && b.mesh == d.mesh.id() => {
+                b.count += 1
+            }
             _ => batches.push(DrawBatch {
                 mirrored,
                 maps,
@@ -429,6 +447,13 @@ pub fn batch_draws(scene: &RenderScene) -> (Vec<&DrawItem>, Vec<DrawBatch>) {
         }
     }
     (draws, batches)
+}
+
+/// What is resident on the GPU for drawing: meshes by id and material map bind groups.
+#[derive(Clone, Copy)]
+pub struct Resident<'a> {
+    pub meshes: &'a HashMap<u64, GpuMesh>,
+    pub maps: &'a TextureCache,
 }
 
 /// The targets the lit pass writes.
@@ -523,11 +548,13 @@ impl LitBindings {
             .map(|(d, &material)| {
                 let model = to_relative * d.model;
                 let n = normal_matrix(&model).as_mat3();
+                // The bitangent flips with a mirroring model matrix.
+                let det_sign = if model.determinant() < 0.0 { -1.0 } else { 1.0 };
                 GpuObject {
                     model: model.as_mat4(),
                     prev_model: (to_relative * d.prev_model).as_mat4(),
                     normal: [
-                        n.x_axis.extend(0.0),
+                        n.x_axis.extend(det_sign),
                         n.y_axis.extend(0.0),
                         n.z_axis.extend(0.0),
                     ],
@@ -585,8 +612,7 @@ impl LitBindings {
         &self,
         encoder: &mut wgpu::CommandEncoder,
         lit: &LitPass,
-        meshes: &HashMap<u64, GpuMesh>,
-        maps: &TextureCache,
+        resident: Resident<'_>,
         batches: &[DrawBatch],
         targets: LitTargets<'_>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
@@ -639,10 +665,11 @@ impl LitBindings {
         pass.set_bind_group(0, bind_group, &[]);
         let mut current: Option<LitVariant> = None;
         for batch in batches {
-            let Some(mesh) = meshes.get(&batch.mesh) else {
+            let Some(mesh) = resident.meshes.get(&batch.mesh) else {
                 continue; // Rejected at upload (logged there).
             };
-            let variant = LitVariant::with_maps(batch.mirrored, targets.velocity.is_some(), &batch.maps);
+            let variant =
+                LitVariant::with_maps(batch.mirrored, targets.velocity.is_some(), &batch.maps);
             if current != Some(variant) {
                 let Some(pipeline) = lit.pipelines.get(&variant) else {
                     continue;
@@ -651,7 +678,7 @@ impl LitBindings {
                 current = Some(variant);
             }
             if !batch.maps.is_empty() {
-                let Some(group) = maps.get(&batch.maps) else {
+                let Some(group) = resident.maps.get(&batch.maps) else {
                     continue;
                 };
                 pass.set_bind_group(1, group, &[]);

@@ -1,0 +1,734 @@
+//! The app: world + systems + fixed step + renderer, in a window or headless.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use glam::{UVec2, Vec2};
+use glint_render::{Frame, GpuContext, RenderError, Renderer};
+use glint_scene::{Time, step, sync_previous_transforms};
+use hecs::World;
+use image::RgbaImage;
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::event::{ElementState, MouseScrollDelta, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::window::{Window, WindowId};
+
+use crate::blit::Blit;
+use crate::input::Input;
+use crate::inspector::{FrameStats, Inspector};
+use crate::options::Options;
+use crate::screen::{composite, fit_cameras, placements};
+
+/// A system: runs once per fixed step with the world, the clock and this step's input.
+pub type System = Box<dyn FnMut(&mut World, &Time, &Input)>;
+/// A deterministic input script: called before each step with the frame about to be simulated.
+pub type InputScript = Box<dyn FnMut(u64, &mut Input)>;
+/// A test hook, called in the window after each presented frame (`frames` presented so far)
+/// and, while the window is minimised, about every 50 ms (so it can restore it).
+pub type WindowHook = Box<dyn FnMut(&Window, u64)>;
+
+/// Keys the app itself handles in the window.
+pub const INSPECTOR_KEY: KeyCode = KeyCode::F1;
+pub const VSYNC_KEY: KeyCode = KeyCode::F2;
+pub const CAPTURE_KEY: KeyCode = KeyCode::F12;
+
+/// Everything the app reports instead of panicking.
+#[derive(Debug)]
+pub enum AppError {
+    Render(RenderError),
+    /// The window, event loop or surface failed.
+    Window(String),
+    Image(image::ImageError),
+}
+
+impl std::fmt::Display for AppError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Render(e) => write!(f, "{e}"),
+            Self::Window(e) => write!(f, "window: {e}"),
+            Self::Image(e) => write!(f, "image: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for AppError {}
+
+impl From<RenderError> for AppError {
+    fn from(e: RenderError) -> Self {
+        Self::Render(e)
+    }
+}
+
+impl From<image::ImageError> for AppError {
+    fn from(e: image::ImageError) -> Self {
+        Self::Image(e)
+    }
+}
+
+/// A world, its systems and clock. The window and headless runs share everything but the
+/// surface: the same systems, the same fixed step ([`Time`]), the same [`Renderer`] and the same
+/// composite of camera outputs ([`crate::ScreenRect`]).
+pub struct App {
+    pub world: World,
+    pub time: Time,
+    pub input: Input,
+    pub options: Options,
+    pub inspector: Inspector,
+    pub title: String,
+    systems: Vec<System>,
+    script: Option<InputScript>,
+    window_hook: Option<WindowHook>,
+    /// Frames rendered so far.
+    frames_rendered: u64,
+}
+
+impl App {
+    pub fn new(mut world: World) -> Self {
+        sync_previous_transforms(&mut world);
+        Self {
+            world,
+            time: Time::default(),
+            input: Input::default(),
+            options: Options::default(),
+            inspector: Inspector::default(),
+            title: "Glint".into(),
+            systems: Vec::new(),
+            script: None,
+            window_hook: None,
+            frames_rendered: 0,
+        }
+    }
+
+    pub fn with_options(mut self, options: Options) -> Self {
+        self.options = options;
+        self
+    }
+
+    pub fn with_title(mut self, title: impl Into<String>) -> Self {
+        self.title = title.into();
+        self
+    }
+
+    /// Adds a system; systems run in the order added, once per fixed step.
+    pub fn add_system(mut self, system: impl FnMut(&mut World, &Time, &Input) + 'static) -> Self {
+        self.systems.push(Box::new(system));
+        self
+    }
+
+    /// Drives input from a script (called before every step, in the window too).
+    pub fn with_input_script(mut self, script: impl FnMut(u64, &mut Input) + 'static) -> Self {
+        self.script = Some(Box::new(script));
+        self
+    }
+
+    /// A hook on the real window (tests: resize, minimise).
+    pub fn with_window_hook(mut self, hook: impl FnMut(&Window, u64) + 'static) -> Self {
+        self.window_hook = Some(Box::new(hook));
+        self
+    }
+
+    /// Frames rendered so far.
+    pub fn frames_rendered(&self) -> u64 {
+        self.frames_rendered
+    }
+
+    /// One fixed simulation step: script, systems, then the step's input edges are cleared.
+    pub fn step(&mut self) {
+        if let Some(script) = &mut self.script {
+            script(self.time.frame + 1, &mut self.input);
+        }
+        let systems = &mut self.systems;
+        let input = &self.input;
+        step(&mut self.world, &mut self.time, |world, time| {
+            for system in systems.iter_mut() {
+                system(world, time, input);
+            }
+        });
+        self.input.end_step();
+    }
+
+    /// Sizes the cameras to a `screen`-sized window and renders every camera.
+    pub fn render(
+        &mut self,
+        renderer: &mut Renderer,
+        screen: UVec2,
+    ) -> Result<Vec<Frame>, RenderError> {
+        fit_cameras(&mut self.world, screen);
+        let scene = glint_scene::extract(&self.world, &self.time);
+        let frames = renderer.render(&scene)?;
+        self.frames_rendered += 1;
+        Ok(frames)
+    }
+
+    /// Runs `frames` frames offscreen at `options.size` (exactly one fixed step per frame, every
+    /// frame rendered) and returns the final frame: every camera composited at its screen
+    /// rectangle, after the post stacks, without UI.
+    pub fn run_headless(&mut self, frames: u64) -> Result<RgbaImage, AppError> {
+        let mut renderer = Renderer::headless()?;
+        self.run_headless_on(&mut renderer, frames)
+    }
+
+    /// [`App::run_headless`] on a renderer you opened.
+    pub fn run_headless_on(
+        &mut self,
+        renderer: &mut Renderer,
+        frames: u64,
+    ) -> Result<RgbaImage, AppError> {
+        let screen = UVec2::new(self.options.size.0, self.options.size.1);
+        let mut last = Vec::new();
+        for _ in 0..frames.max(1) {
+            self.step();
+            last = self.render(renderer, screen)?;
+            self.inspector.record(FrameStats::of(&last, None));
+        }
+        Ok(composite(renderer, &self.world, &last, screen)?)
+    }
+
+    /// Runs as the options say: headless, or in a window (falling back to headless, with a
+    /// message, where no display or window can be had). With `--out`, the final frame is written
+    /// there (headless always writes; default `frame.png`).
+    pub fn run(mut self) -> Result<(), AppError> {
+        let no_display =
+            std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none();
+        if !self.options.headless && cfg!(target_os = "linux") && no_display {
+            eprintln!(
+                "glint: no display (neither DISPLAY nor WAYLAND_DISPLAY is set); running headless."
+            );
+            self.options.headless = true;
+        }
+        if !self.options.headless {
+            match self.run_window()? {
+                WindowOutcome::Done => return Ok(()),
+                WindowOutcome::NoWindow(why) => {
+                    eprintln!("glint: no window ({why}); running headless.");
+                }
+            }
+        }
+        let frames = self.options.frames.unwrap_or(60);
+        let image = self.run_headless(frames)?;
+        let out = self
+            .options
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("frame.png"));
+        image.save(&out)?;
+        println!(
+            "glint: wrote frame {} ({}×{}) to {}",
+            self.time.frame,
+            image.width(),
+            image.height(),
+            out.display()
+        );
+        Ok(())
+    }
+
+    fn run_window(&mut self) -> Result<WindowOutcome, AppError> {
+        let mut builder = EventLoop::builder();
+        #[cfg(any(target_os = "linux", target_os = "freebsd", target_os = "openbsd"))]
+        {
+            // Tests drive windows from test threads.
+            use winit::platform::wayland::EventLoopBuilderExtWayland;
+            use winit::platform::x11::EventLoopBuilderExtX11;
+            EventLoopBuilderExtX11::with_any_thread(&mut builder, true);
+            EventLoopBuilderExtWayland::with_any_thread(&mut builder, true);
+        }
+        let event_loop = match builder.build() {
+            Ok(l) => l,
+            Err(e) => return Ok(WindowOutcome::NoWindow(e.to_string())),
+        };
+        let mut runner = Runner {
+            app: self,
+            gfx: None,
+            outcome: None,
+            last_instant: None,
+            accumulator: 0.0,
+            capture: false,
+        };
+        if let Err(e) = event_loop.run_app(&mut runner) {
+            return Err(AppError::Window(e.to_string()));
+        }
+        match runner.outcome.take() {
+            Some(Err(e)) => Err(e),
+            Some(Ok(outcome)) => Ok(outcome),
+            None => Ok(WindowOutcome::Done),
+        }
+    }
+}
+
+enum WindowOutcome {
+    Done,
+    NoWindow(String),
+}
+
+struct Gfx {
+    window: Arc<Window>,
+    surface: wgpu::Surface<'static>,
+    config: wgpu::SurfaceConfiguration,
+    renderer: Renderer,
+    blit: Blit,
+    egui_state: egui_winit::State,
+    egui_renderer: egui_wgpu::Renderer,
+    vsync: bool,
+    minimized: bool,
+}
+
+/// `GLINT_BACKEND` as the renderer reads it.
+fn backends_from_env() -> Option<wgpu::Backends> {
+    let name = std::env::var("GLINT_BACKEND").ok()?;
+    Some(match name.trim().to_ascii_lowercase().as_str() {
+        "vulkan" | "vk" => wgpu::Backends::VULKAN,
+        "gl" | "gles" | "opengl" => wgpu::Backends::GL,
+        "metal" => wgpu::Backends::METAL,
+        "dx12" => wgpu::Backends::DX12,
+        _ => return None,
+    })
+}
+
+impl Gfx {
+    fn new(event_loop: &ActiveEventLoop, app: &App) -> Result<Self, String> {
+        let (w, h) = app.options.size;
+        let attrs = Window::default_attributes()
+            .with_title(app.title.clone())
+            .with_inner_size(PhysicalSize::new(w, h));
+        let window = Arc::new(
+            event_loop
+                .create_window(attrs)
+                .map_err(|e| format!("creating the window: {e}"))?,
+        );
+        let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
+            event_loop.owned_display_handle(),
+        ));
+        if let Some(backends) = backends_from_env() {
+            desc.backends = backends;
+        }
+        let instance = wgpu::Instance::new(desc);
+        let surface = instance
+            .create_surface(window.clone())
+            .map_err(|e| format!("creating the surface: {e}"))?;
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            force_fallback_adapter: false,
+            compatible_surface: Some(&surface),
+            apply_limit_buckets: false,
+        }))
+        .map_err(|e| format!("no adapter can present to this window: {e}"))?;
+        let ctx = GpuContext::from_adapter(instance, adapter).map_err(|e| e.to_string())?;
+        let caps = surface.get_capabilities(&ctx.adapter);
+        let format = caps
+            .formats
+            .iter()
+            .copied()
+            .find(|f| f.is_srgb())
+            .or_else(|| caps.formats.first().copied())
+            .ok_or("the surface offers no format")?;
+        let size = window.inner_size();
+        let vsync = !app.options.no_vsync;
+        let config = wgpu::SurfaceConfiguration {
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            format,
+            width: size.width.max(1),
+            height: size.height.max(1),
+            present_mode: present_mode(vsync),
+            desired_maximum_frame_latency: 2,
+            alpha_mode: caps
+                .alpha_modes
+                .first()
+                .copied()
+                .unwrap_or(wgpu::CompositeAlphaMode::Auto),
+            view_formats: vec![],
+            color_space: wgpu::SurfaceColorSpace::Auto,
+        };
+        let minimized = size.width == 0 || size.height == 0;
+        if !minimized {
+            surface.configure(&ctx.device, &config);
+        }
+        let blit = Blit::new(&ctx.device, format);
+        let egui_renderer =
+            egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
+        let egui_ctx = egui::Context::default();
+        let max_side = ctx.device.limits().max_texture_dimension_2d as usize;
+        let egui_state = egui_winit::State::new(
+            egui_ctx,
+            egui::ViewportId::ROOT,
+            &*window,
+            Some(window.scale_factor() as f32),
+            None,
+            Some(max_side),
+        );
+        let renderer = Renderer::new(ctx);
+        println!(
+            "glint: window {}×{} on {}",
+            size.width,
+            size.height,
+            renderer.adapter_name()
+        );
+        Ok(Self {
+            window,
+            surface,
+            config,
+            renderer,
+            blit,
+            egui_state,
+            egui_renderer,
+            vsync,
+            minimized,
+        })
+    }
+
+    fn resize(&mut self, size: PhysicalSize<u32>) {
+        self.minimized = size.width == 0 || size.height == 0;
+        if self.minimized {
+            return;
+        }
+        self.config.width = size.width;
+        self.config.height = size.height;
+        self.configure();
+    }
+
+    fn configure(&mut self) {
+        let device = &self.renderer.context().device;
+        self.surface.configure(device, &self.config);
+    }
+
+    fn set_vsync(&mut self, on: bool) {
+        self.vsync = on;
+        self.config.present_mode = present_mode(on);
+        if !self.minimized {
+            self.configure();
+        }
+        println!("glint: vsync {}", if on { "on" } else { "off" });
+    }
+
+    fn screen(&self) -> UVec2 {
+        UVec2::new(self.config.width, self.config.height)
+    }
+}
+
+fn present_mode(vsync: bool) -> wgpu::PresentMode {
+    if vsync {
+        wgpu::PresentMode::AutoVsync
+    } else {
+        wgpu::PresentMode::AutoNoVsync
+    }
+}
+
+struct Runner<'a> {
+    app: &'a mut App,
+    gfx: Option<Gfx>,
+    outcome: Option<Result<WindowOutcome, AppError>>,
+    last_instant: Option<Instant>,
+    accumulator: f64,
+    capture: bool,
+}
+
+impl Runner<'_> {
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: AppError) {
+        self.outcome = Some(Err(error));
+        event_loop.exit();
+    }
+
+    /// Steps the simulation for the wall time since the last frame, renders, presents.
+    fn frame(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(gfx) = self.gfx.as_mut() else {
+            return;
+        };
+        if gfx.minimized || gfx.window.is_minimized() == Some(true) {
+            return;
+        }
+        let app = &mut *self.app;
+        let now = Instant::now();
+        let elapsed = self
+            .last_instant
+            .map_or(0.0, |t| (now - t).as_secs_f64().min(0.25));
+        self.last_instant = Some(now);
+        let cpu_start = Instant::now();
+        let dt = app.time.dt();
+        if app.options.frames.is_some() || dt == 0.0 {
+            // Scripted runs (and a paused clock) take exactly one step per frame, like headless.
+            app.step();
+        } else {
+            self.accumulator += elapsed;
+            let mut steps = 0;
+            while self.accumulator >= dt {
+                app.step();
+                self.accumulator -= dt;
+                steps += 1;
+                if steps == 8 {
+                    // Too far behind: drop the backlog rather than spiral.
+                    self.accumulator = 0.0;
+                    break;
+                }
+            }
+        }
+        let screen = gfx.screen();
+        let frames = match app.render(&mut gfx.renderer, screen) {
+            Ok(frames) => frames,
+            Err(RenderError::ZeroSize { .. }) => return,
+            Err(e) => return self.fail(event_loop, e.into()),
+        };
+
+        let want_capture = std::mem::take(&mut self.capture);
+        let last_scripted = app.options.frames == Some(app.frames_rendered);
+        if want_capture || last_scripted {
+            match composite(&gfx.renderer, &app.world, &frames, screen) {
+                Ok(image) => {
+                    let path = if last_scripted && !want_capture {
+                        app.options
+                            .out
+                            .clone()
+                            .unwrap_or_else(|| PathBuf::from("frame.png"))
+                    } else {
+                        PathBuf::from(format!("glint-{:06}.png", app.time.frame))
+                    };
+                    if let Err(e) = image.save(&path) {
+                        return self.fail(event_loop, e.into());
+                    }
+                    println!(
+                        "glint: saved frame {} to {}",
+                        app.time.frame,
+                        path.display()
+                    );
+                }
+                Err(e) => return self.fail(event_loop, e.into()),
+            }
+        }
+
+        let surface_texture = match gfx.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t) => Some((t, false)),
+            wgpu::CurrentSurfaceTexture::Suboptimal(t) => Some((t, true)),
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => None,
+            wgpu::CurrentSurfaceTexture::Outdated => {
+                gfx.configure();
+                None
+            }
+            wgpu::CurrentSurfaceTexture::Lost => {
+                let ctx = gfx.renderer.context();
+                match ctx.instance.create_surface(gfx.window.clone()) {
+                    Ok(surface) => {
+                        gfx.surface = surface;
+                        gfx.configure();
+                    }
+                    Err(e) => {
+                        return self.fail(event_loop, AppError::Window(e.to_string()));
+                    }
+                }
+                None
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                return self.fail(
+                    event_loop,
+                    AppError::Window("surface validation error".into()),
+                );
+            }
+        };
+        let cpu_ms = cpu_start.elapsed().as_secs_f64() * 1e3;
+        app.inspector.record(FrameStats::of(&frames, Some(cpu_ms)));
+        if let Some((surface_texture, suboptimal)) = surface_texture {
+            let ctx = gfx.renderer.context();
+            let view = surface_texture.texture.create_view(&Default::default());
+            let mut encoder = ctx.device.create_command_encoder(&Default::default());
+            let mut sources = Vec::new();
+            for (camera, origin) in placements(&app.world, &frames, screen) {
+                if let Ok(texture) = gfx.renderer.output_texture(camera) {
+                    sources.push((texture, origin));
+                }
+            }
+            gfx.blit
+                .draw(&ctx.device, &mut encoder, &view, screen, &sources);
+
+            let mut free = Vec::new();
+            let mut extra = Vec::new();
+            if app.inspector.visible {
+                let raw = gfx.egui_state.take_egui_input(&gfx.window);
+                let egui_ctx = gfx.egui_state.egui_ctx().clone();
+                let adapter = gfx.renderer.adapter_name();
+                let inspector = &mut app.inspector;
+                let world = &mut app.world;
+                let time = &mut app.time;
+                let mut output = egui_ctx.run_ui(raw, |ui| {
+                    inspector.ui(ui.ctx(), world, time, &adapter, &frames);
+                });
+                gfx.egui_state
+                    .handle_platform_output(&gfx.window, output.platform_output);
+                let jobs = egui_ctx.tessellate(output.shapes, output.pixels_per_point);
+                let descriptor = egui_wgpu::ScreenDescriptor {
+                    size_in_pixels: [screen.x, screen.y],
+                    pixels_per_point: output.pixels_per_point,
+                };
+                for (id, deltas) in &output.textures_delta.set {
+                    for delta in deltas {
+                        gfx.egui_renderer
+                            .update_texture(&ctx.device, &ctx.queue, *id, delta);
+                    }
+                }
+                extra = gfx.egui_renderer.update_buffers(
+                    &ctx.device,
+                    &ctx.queue,
+                    &mut encoder,
+                    &jobs,
+                    &descriptor,
+                );
+                {
+                    let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                        label: Some("glint-app egui"),
+                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                            view: &view,
+                            depth_slice: None,
+                            resolve_target: None,
+                            ops: wgpu::Operations {
+                                load: wgpu::LoadOp::Load,
+                                store: wgpu::StoreOp::Store,
+                            },
+                        })],
+                        depth_stencil_attachment: None,
+                        timestamp_writes: None,
+                        occlusion_query_set: None,
+                        multiview_mask: None,
+                    });
+                    gfx.egui_renderer
+                        .render(&mut pass.forget_lifetime(), &jobs, &descriptor);
+                }
+                free = output.textures_delta.free.iter().copied().collect();
+                output.textures_delta.clear();
+            }
+            extra.push(encoder.finish());
+            ctx.queue.submit(extra);
+            gfx.window.pre_present_notify();
+            ctx.queue.present(surface_texture);
+            for id in free {
+                gfx.egui_renderer.free_texture(&id);
+            }
+            if suboptimal {
+                gfx.configure();
+            }
+        }
+        if let Some(hook) = &mut app.window_hook {
+            hook(&gfx.window, app.frames_rendered);
+        }
+        if last_scripted {
+            self.outcome = Some(Ok(WindowOutcome::Done));
+            event_loop.exit();
+        }
+    }
+}
+
+impl ApplicationHandler for Runner<'_> {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.gfx.is_some() {
+            return;
+        }
+        match Gfx::new(event_loop, self.app) {
+            Ok(gfx) => {
+                let mut gfx = gfx;
+                gfx.renderer.set_gpu_timing(self.app.inspector.visible);
+                gfx.window.request_redraw();
+                self.gfx = Some(gfx);
+            }
+            Err(why) => {
+                self.outcome = Some(Ok(WindowOutcome::NoWindow(why)));
+                event_loop.exit();
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(gfx) = self.gfx.as_mut() else {
+            return;
+        };
+        let consumed = if self.app.inspector.visible {
+            gfx.egui_state.on_window_event(&gfx.window, &event).consumed
+        } else {
+            false
+        };
+        let input = &mut self.app.input;
+        match event {
+            WindowEvent::CloseRequested => {
+                self.outcome = Some(Ok(WindowOutcome::Done));
+                event_loop.exit();
+            }
+            WindowEvent::Resized(size) => {
+                gfx.resize(size);
+                gfx.window.request_redraw();
+            }
+            WindowEvent::Focused(false) => input.release_all(),
+            WindowEvent::KeyboardInput { event, .. } => {
+                let PhysicalKey::Code(code) = event.physical_key else {
+                    return;
+                };
+                if event.state == ElementState::Pressed {
+                    if !event.repeat {
+                        match code {
+                            INSPECTOR_KEY => {
+                                let inspector = &mut self.app.inspector;
+                                inspector.visible = !inspector.visible;
+                                gfx.renderer.set_gpu_timing(inspector.visible);
+                                return;
+                            }
+                            VSYNC_KEY => {
+                                let on = !gfx.vsync;
+                                gfx.set_vsync(on);
+                                return;
+                            }
+                            CAPTURE_KEY => {
+                                self.capture = true;
+                                return;
+                            }
+                            _ => {}
+                        }
+                    }
+                    if !consumed {
+                        input.press(code);
+                    }
+                } else {
+                    input.release(code);
+                }
+            }
+            WindowEvent::CursorMoved { position, .. } => {
+                let p = Vec2::new(position.x as f32, position.y as f32);
+                if let Some(old) = input.mouse_position {
+                    input.mouse_delta += p - old;
+                }
+                input.mouse_position = Some(p);
+            }
+            WindowEvent::CursorLeft { .. } => input.mouse_position = None,
+            WindowEvent::MouseInput { state, button, .. } => match state {
+                ElementState::Pressed if !consumed => input.press_button(button),
+                ElementState::Pressed => {}
+                ElementState::Released => input.release_button(button),
+            },
+            WindowEvent::MouseWheel { delta, .. } if !consumed => {
+                input.scroll += match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
+                };
+            }
+            WindowEvent::RedrawRequested => self.frame(event_loop),
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        let Some(gfx) = self.gfx.as_ref() else {
+            return;
+        };
+        let minimized = gfx.minimized || gfx.window.is_minimized() == Some(true);
+        if minimized {
+            // Nothing to draw: sleep until an event (or the test hook's next tick).
+            if let Some(hook) = &mut self.app.window_hook {
+                hook(&gfx.window, self.app.frames_rendered);
+                event_loop.set_control_flow(ControlFlow::WaitUntil(
+                    Instant::now() + Duration::from_millis(50),
+                ));
+            } else {
+                event_loop.set_control_flow(ControlFlow::Wait);
+            }
+            self.last_instant = None;
+        } else {
+            event_loop.set_control_flow(ControlFlow::Poll);
+            gfx.window.request_redraw();
+        }
+    }
+}

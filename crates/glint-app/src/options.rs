@@ -1,0 +1,93 @@
+//! The standard example flags.
+
+use std::path::PathBuf;
+
+use clap::Parser;
+
+/// `--headless --frames N --size WxH --out FILE.png` (plus `--no-vsync`).
+#[derive(Clone, Debug, Parser)]
+pub struct Options {
+    /// Render offscreen (no window) and write the last frame to --out.
+    #[arg(long)]
+    pub headless: bool,
+    /// Frames to run. Headless: one fixed step per frame (default 60). In a window: run this
+    /// many frames, save the last to --out and exit (default: run until closed).
+    #[arg(long)]
+    pub frames: Option<u64>,
+    /// Window / output size in physical pixels, WIDTHxHEIGHT.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    pub size: (u32, u32),
+    /// Where to write the final frame (headless, or a window run with --frames).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Present without waiting for vertical sync (toggle at run time with F2).
+    #[arg(long)]
+    pub no_vsync: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            headless: false,
+            frames: None,
+            size: (1280, 720),
+            out: None,
+            no_vsync: false,
+        }
+    }
+}
+
+impl Options {
+    /// Headless options for `frames` frames at `width`×`height`.
+    pub fn headless(frames: u64, width: u32, height: u32) -> Self {
+        Self {
+            headless: true,
+            frames: Some(frames),
+            size: (width, height),
+            ..Self::default()
+        }
+    }
+}
+
+/// Parses "WIDTHxHEIGHT" (also × or X), both sides at least 1.
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X', '×'])
+        .ok_or_else(|| format!("size {s:?} is not WIDTHxHEIGHT"))?;
+    let parse = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|e| format!("size {s:?}: {v:?} is not a whole number ({e})"))
+    };
+    let (w, h) = (parse(w)?, parse(h)?);
+    if w == 0 || h == 0 {
+        return Err(format!(
+            "size {s:?} is empty: both sides must be at least 1"
+        ));
+    }
+    Ok((w, h))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn flags_parse() {
+        let o = Options::parse_from([
+            "x",
+            "--headless",
+            "--frames",
+            "5",
+            "--size",
+            "64x32",
+            "--out",
+            "a.png",
+        ]);
+        assert!(o.headless);
+        assert_eq!(o.frames, Some(5));
+        assert_eq!(o.size, (64, 32));
+        assert_eq!(o.out.as_deref(), Some(std::path::Path::new("a.png")));
+        assert!(Options::try_parse_from(["x", "--size", "0x3"]).is_err());
+    }
+}

@@ -1,0 +1,107 @@
+//! Where cameras appear on screen, and the CPU composite of a captured frame.
+
+use glam::UVec2;
+use glint_render::{Frame, RenderError, Renderer};
+use glint_scene::Camera;
+use hecs::World;
+use image::RgbaImage;
+
+/// A camera's rectangle in the window (and in the captured frame), as fractions of the window:
+/// `x, y` from the top-left, `w, h` its size. A camera without one fills the window. The app
+/// keeps every camera's `size` equal to its rectangle in physical pixels, so presenting and
+/// capturing are 1:1 copies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScreenRect {
+    pub x: f32,
+    pub y: f32,
+    pub w: f32,
+    pub h: f32,
+}
+
+impl ScreenRect {
+    pub const FULL: Self = Self {
+        x: 0.0,
+        y: 0.0,
+        w: 1.0,
+        h: 1.0,
+    };
+
+    pub fn new(x: f32, y: f32, w: f32, h: f32) -> Self {
+        Self { x, y, w, h }
+    }
+
+    /// The rectangle in pixels of a `screen`-sized window: (origin, size), size at least 1×1
+    /// and clipped to the window.
+    pub fn pixels(&self, screen: UVec2) -> (UVec2, UVec2) {
+        let sx = screen.x as f32;
+        let sy = screen.y as f32;
+        let x0 = (self.x.clamp(0.0, 1.0) * sx).round() as u32;
+        let y0 = (self.y.clamp(0.0, 1.0) * sy).round() as u32;
+        let x1 = ((self.x + self.w).clamp(0.0, 1.0) * sx).round() as u32;
+        let y1 = ((self.y + self.h).clamp(0.0, 1.0) * sy).round() as u32;
+        let x0 = x0.min(screen.x.saturating_sub(1));
+        let y0 = y0.min(screen.y.saturating_sub(1));
+        let size = UVec2::new(x1.saturating_sub(x0).max(1), y1.saturating_sub(y0).max(1));
+        (UVec2::new(x0, y0), size)
+    }
+}
+
+/// Sets every camera's `size` to its [`ScreenRect`] (or the whole screen) at `screen` pixels.
+pub fn fit_cameras(world: &mut World, screen: UVec2) {
+    for (camera, rect) in world.query_mut::<(&mut Camera, Option<&ScreenRect>)>() {
+        let (_, size) = rect.copied().unwrap_or(ScreenRect::FULL).pixels(screen);
+        if camera.size != size {
+            camera.size = size;
+        }
+    }
+}
+
+/// Screen placement of each rendered frame, in render order (later cameras draw on top).
+pub fn placements(world: &World, frames: &[Frame], screen: UVec2) -> Vec<(hecs::Entity, UVec2)> {
+    frames
+        .iter()
+        .map(|frame| {
+            let rect = world
+                .get::<&ScreenRect>(frame.camera)
+                .map(|r| *r)
+                .unwrap_or(ScreenRect::FULL);
+            (frame.camera, rect.pixels(screen).0)
+        })
+        .collect()
+}
+
+/// The final frame as the window shows it before the UI: every camera's output (after its post
+/// stack) at its [`ScreenRect`], in render order, over black.
+pub fn composite(
+    renderer: &Renderer,
+    world: &World,
+    frames: &[Frame],
+    screen: UVec2,
+) -> Result<RgbaImage, RenderError> {
+    let first = frames.first().ok_or(RenderError::NoCamera)?;
+    if frames.len() == 1 && world.get::<&ScreenRect>(first.camera).is_err() {
+        return renderer.read_output(first.camera);
+    }
+    let mut out = RgbaImage::from_pixel(screen.x, screen.y, image::Rgba([0, 0, 0, 255]));
+    for (camera, origin) in placements(world, frames, screen) {
+        let img = renderer.read_output(camera)?;
+        image::imageops::replace(&mut out, &img, origin.x as i64, origin.y as i64);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rect_pixels() {
+        let s = UVec2::new(100, 50);
+        assert_eq!(ScreenRect::FULL.pixels(s), (UVec2::ZERO, s));
+        let r = ScreenRect::new(0.5, 0.5, 0.5, 0.5).pixels(s);
+        assert_eq!(r, (UVec2::new(50, 25), UVec2::new(50, 25)));
+        // Degenerate rectangles stay at least 1×1 inside the screen.
+        let r = ScreenRect::new(1.0, 1.0, 0.0, 0.0).pixels(s);
+        assert_eq!(r, (UVec2::new(99, 49), UVec2::new(1, 1)));
+    }
+}

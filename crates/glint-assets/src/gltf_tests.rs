@@ -1,0 +1,741 @@
+//! glTF loader tests on small files built here, in code (a data-URI buffer, a .glb, external
+//! files in a temp folder), then broken on purpose.
+
+use std::path::PathBuf;
+
+use glam::{Mat4, Quat, Vec2, Vec3};
+use glint_scene::{Camera, DirectionalLight, Material, Mesh, PointLight, Transform, WrapMode};
+use hecs::World;
+
+use crate::image_loader::encode_png;
+use crate::{AssetError, LoadOptions, base64_encode, load_gltf, load_gltf_slice};
+
+/// Accumulates a binary buffer with its bufferViews and accessors, and writes the glTF JSON.
+#[derive(Clone, Default)]
+struct Builder {
+    bin: Vec<u8>,
+    views: Vec<String>,
+    accessors: Vec<String>,
+}
+
+impl Builder {
+    fn view(&mut self, bytes: &[u8]) -> usize {
+        while !self.bin.len().is_multiple_of(4) {
+            self.bin.push(0);
+        }
+        let offset = self.bin.len();
+        self.bin.extend_from_slice(bytes);
+        self.views.push(format!(
+            r#"{{"buffer":0,"byteOffset":{offset},"byteLength":{}}}"#,
+            bytes.len()
+        ));
+        self.views.len() - 1
+    }
+
+    fn accessor(
+        &mut self,
+        bytes: &[u8],
+        component: u32,
+        ty: &str,
+        count: usize,
+        extra: &str,
+    ) -> usize {
+        let view = self.view(bytes);
+        self.accessors.push(format!(
+            r#"{{"bufferView":{view},"componentType":{component},"count":{count},"type":"{ty}"{extra}}}"#
+        ));
+        self.accessors.len() - 1
+    }
+
+    fn vec3(&mut self, v: &[Vec3], with_bounds: bool) -> usize {
+        let bytes: Vec<u8> = v
+            .iter()
+            .flat_map(|p| p.to_array())
+            .flat_map(f32::to_le_bytes)
+            .collect();
+        let extra = if with_bounds {
+            let lo = v.iter().fold(Vec3::INFINITY, |a, &b| a.min(b));
+            let hi = v.iter().fold(Vec3::NEG_INFINITY, |a, &b| a.max(b));
+            format!(
+                r#","min":[{},{},{}],"max":[{},{},{}]"#,
+                lo.x, lo.y, lo.z, hi.x, hi.y, hi.z
+            )
+        } else {
+            String::new()
+        };
+        self.accessor(&bytes, 5126, "VEC3", v.len(), &extra)
+    }
+
+    fn vec2(&mut self, v: &[Vec2]) -> usize {
+        let bytes: Vec<u8> = v
+            .iter()
+            .flat_map(|p| p.to_array())
+            .flat_map(f32::to_le_bytes)
+            .collect();
+        self.accessor(&bytes, 5126, "VEC2", v.len(), "")
+    }
+
+    fn indices(&mut self, indices: &[u32], component: u32) -> usize {
+        let bytes: Vec<u8> = match component {
+            5121 => indices.iter().map(|&i| i as u8).collect(),
+            5123 => indices
+                .iter()
+                .flat_map(|&i| (i as u16).to_le_bytes())
+                .collect(),
+            _ => indices.iter().flat_map(|&i| i.to_le_bytes()).collect(),
+        };
+        self.accessor(&bytes, component, "SCALAR", indices.len(), "")
+    }
+
+    /// The JSON with the buffer given by `buffer_uri` (`None`: a GLB's BIN chunk). `rest` holds
+    /// the other top-level members (meshes, nodes, scenes, …), without a leading comma.
+    fn json(&self, buffer_uri: Option<&str>, rest: &str) -> String {
+        let uri = buffer_uri
+            .map(|u| format!(r#","uri":"{u}""#))
+            .unwrap_or_default();
+        format!(
+            r#"{{"asset":{{"version":"2.0"}},"buffers":[{{"byteLength":{}{uri}}}],"bufferViews":[{}],"accessors":[{}],{rest}}}"#,
+            self.bin.len(),
+            self.views.join(","),
+            self.accessors.join(",")
+        )
+    }
+
+    fn data_uri(&self) -> String {
+        format!(
+            "data:application/octet-stream;base64,{}",
+            base64_encode(&self.bin)
+        )
+    }
+
+    fn embedded(&self, rest: &str) -> String {
+        self.json(Some(&self.data_uri()), rest)
+    }
+
+    fn glb(&self, rest: &str) -> Vec<u8> {
+        let mut json = self.json(None, rest).into_bytes();
+        while !json.len().is_multiple_of(4) {
+            json.push(b' ');
+        }
+        let mut bin = self.bin.clone();
+        while !bin.len().is_multiple_of(4) {
+            bin.push(0);
+        }
+        let total = 12 + 8 + json.len() + 8 + bin.len();
+        let mut out = Vec::new();
+        out.extend(b"glTF");
+        out.extend(2u32.to_le_bytes());
+        out.extend((total as u32).to_le_bytes());
+        out.extend((json.len() as u32).to_le_bytes());
+        out.extend(0x4E4F_534Au32.to_le_bytes());
+        out.extend(json);
+        out.extend((bin.len() as u32).to_le_bytes());
+        out.extend(0x004E_4942u32.to_le_bytes());
+        out.extend(bin);
+        out
+    }
+}
+
+/// A unit quad in the XY plane facing +Z (4 vertices, 2 triangles), glTF UVs (v down).
+fn quad() -> (Vec<Vec3>, Vec<Vec3>, Vec<Vec2>, Vec<u32>) {
+    (
+        vec![
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+        ],
+        vec![Vec3::Z; 4],
+        vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.0, 1.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(1.0, 0.0),
+        ],
+        vec![0, 1, 2, 0, 2, 3],
+    )
+}
+
+/// A builder holding the quad with u16 indices, and the JSON members of one mesh on one node.
+fn quad_file(material: &str) -> (Builder, String) {
+    let (p, n, uv, idx) = quad();
+    let mut b = Builder::default();
+    let (pa, na, ta) = (b.vec3(&p, true), b.vec3(&n, false), b.vec2(&uv));
+    let ia = b.indices(&idx, 5123);
+    let mat_ref = if material.is_empty() {
+        String::new()
+    } else {
+        r#","material":0"#.into()
+    };
+    let mats = if material.is_empty() {
+        String::new()
+    } else {
+        format!(r#""materials":[{material}],"#)
+    };
+    let rest = format!(
+        r#"{mats}"meshes":[{{"primitives":[{{"attributes":{{"POSITION":{pa},"NORMAL":{na},"TEXCOORD_0":{ta}}},"indices":{ia}{mat_ref}}}]}}],"nodes":[{{"mesh":0}}],"scenes":[{{"nodes":[0]}}],"scene":0"#
+    );
+    (b, rest)
+}
+
+fn no_defaults() -> LoadOptions {
+    LoadOptions {
+        add_defaults: false,
+        ..LoadOptions::default()
+    }
+}
+
+fn load_str(json: &str) -> Result<(World, crate::LoadedScene), AssetError> {
+    let mut world = World::new();
+    let scene = load_gltf_slice(json.as_bytes(), None, &mut world, &no_defaults())?;
+    Ok((world, scene))
+}
+
+fn meshes(world: &World) -> Vec<(Transform, Mesh, Material)> {
+    let mut q = world.query::<(&Transform, &Mesh, &Material)>();
+    q.iter()
+        .map(|(t, m, mat)| (*t, m.clone(), mat.clone()))
+        .collect()
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("glint-assets-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn embedded_external_and_glb_load_the_same_mesh() {
+    let (b, rest) = quad_file("");
+    let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+    let embedded = meshes(&world);
+    assert_eq!(embedded.len(), 1);
+    assert_eq!(scene.counts.primitives, 1);
+    assert_eq!(scene.counts.meshes, 1);
+    assert_eq!(scene.bounds, Some((Vec3::ZERO, Vec3::new(1.0, 1.0, 0.0))));
+    let data = embedded[0].1.data().clone();
+    data.validate().unwrap();
+    assert_eq!(data.indices, vec![0, 1, 2, 0, 2, 3]);
+    // UVs as stored: no V flip.
+    assert_eq!(data.uvs[1], Vec2::new(0.0, 1.0));
+
+    let mut world = World::new();
+    load_gltf_slice(&b.glb(&rest), None, &mut world, &no_defaults()).unwrap();
+    assert_eq!(meshes(&world)[0].1.data(), &data);
+
+    let dir = temp_dir("external");
+    std::fs::write(dir.join("quad data.bin"), &b.bin).unwrap();
+    std::fs::write(
+        dir.join("quad.gltf"),
+        b.json(Some("quad%20data.bin"), &rest),
+    )
+    .unwrap();
+    let mut world = World::new();
+    load_gltf(&dir.join("quad.gltf"), &mut world, &no_defaults()).unwrap();
+    assert_eq!(meshes(&world)[0].1.data(), &data);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn index_widths_and_no_indices() {
+    let (p, n, uv, idx) = quad();
+    let mut reference = None;
+    for component in [5121, 5123, 5125, 0] {
+        let mut b = Builder::default();
+        let (pa, na, ta) = (b.vec3(&p, true), b.vec3(&n, false), b.vec2(&uv));
+        let indices = if component == 0 {
+            // Unindexed: the 6 corners spelled out.
+            String::new()
+        } else {
+            format!(r#","indices":{}"#, b.indices(&idx, component))
+        };
+        let (pa, na, ta) = if component == 0 {
+            let mut b2 = Builder::default();
+            let pick = |v: &[Vec3]| idx.iter().map(|&i| v[i as usize]).collect::<Vec<_>>();
+            let uvs: Vec<Vec2> = idx.iter().map(|&i| uv[i as usize]).collect();
+            let r = (
+                b2.vec3(&pick(&p), true),
+                b2.vec3(&pick(&n), false),
+                b2.vec2(&uvs),
+            );
+            b = b2;
+            r
+        } else {
+            (pa, na, ta)
+        };
+        let rest = format!(
+            r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":{pa},"NORMAL":{na},"TEXCOORD_0":{ta}}}{indices}}}]}}],"nodes":[{{"mesh":0}}]"#
+        );
+        let (world, _) = load_str(&b.embedded(&rest)).unwrap();
+        let data = meshes(&world)[0].1.data().clone();
+        data.validate().unwrap();
+        if component == 0 {
+            assert_eq!(data.indices, vec![0, 1, 2, 3, 4, 5]);
+        } else {
+            assert_eq!(data.indices, idx, "component type {component}");
+            match &reference {
+                None => reference = Some(data),
+                Some(r) => assert_eq!(r, &data),
+            }
+        }
+    }
+}
+
+#[test]
+fn missing_normals_become_flat_normals() {
+    // A bent quad (two triangles at 90°) without NORMAL.
+    let p = [
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(0.0, 0.0, -1.0),
+    ];
+    let mut b = Builder::default();
+    let pa = b.vec3(&p, true);
+    let ia = b.indices(&[0, 1, 2, 0, 3, 1], 5123);
+    let rest = format!(
+        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":{pa}}},"indices":{ia}}}]}}],"nodes":[{{"mesh":0}}]"#
+    );
+    let (world, _) = load_str(&b.embedded(&rest)).unwrap();
+    let data = meshes(&world)[0].1.data().clone();
+    data.validate().unwrap();
+    assert_eq!(data.vertex_count(), 6, "split per triangle");
+    for (i, n) in data.normals.iter().enumerate() {
+        let expected = if i < 3 { Vec3::Z } else { Vec3::NEG_Y };
+        assert!(n.abs_diff_eq(expected, 1e-6), "{i}: {n}");
+    }
+    assert!(
+        data.uvs.iter().all(|uv| *uv == Vec2::ZERO),
+        "missing UVs are zeros"
+    );
+    assert!(data.tangents.iter().all(|t| t.is_finite()));
+}
+
+#[test]
+fn hierarchy_is_flattened_with_rotated_scaled_parent() {
+    let (b, _) = quad_file("");
+    let parent_r = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
+    let child_r = Quat::from_rotation_x(0.3);
+    let rest = format!(
+        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2}},"indices":3}}]}}],
+        "nodes":[
+          {{"children":[1],"translation":[1,0,0],"rotation":[{},{},{},{}],"scale":[2,2,2]}},
+          {{"mesh":0,"translation":[0,0,1],"rotation":[{},{},{},{}],"scale":[1,3,1]}}],
+        "scenes":[{{"nodes":[0]}}]"#,
+        parent_r.x, parent_r.y, parent_r.z, parent_r.w, child_r.x, child_r.y, child_r.z, child_r.w
+    );
+    let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let (t, ..) = meshes(&world)[0];
+    let expected = Mat4::from_scale_rotation_translation(Vec3::splat(2.0), parent_r, Vec3::X)
+        * Mat4::from_scale_rotation_translation(Vec3::new(1.0, 3.0, 1.0), child_r, Vec3::Z);
+    assert!(t.matrix().abs_diff_eq(expected, 1e-5), "{t:?}");
+    assert!(t.translation.abs_diff_eq(Vec3::new(3.0, 0.0, 0.0), 1e-5));
+    assert!(t.scale.abs_diff_eq(Vec3::new(2.0, 6.0, 2.0), 1e-5));
+
+    // A non-uniformly scaled parent over a rotated child shears: approximated, warned once.
+    let rest = r#""meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2},"indices":3}]}],
+        "nodes":[{"children":[1,2],"scale":[3,1,1]},
+                 {"mesh":0,"rotation":[0,0,0.38268343,0.9238795]},
+                 {"mesh":0,"rotation":[0,0,0.38268343,0.9238795]}],
+        "scenes":[{"nodes":[0]}]"#;
+    let (world, scene) = load_str(&b.embedded(rest)).unwrap();
+    assert_eq!(meshes(&world).len(), 2);
+    assert_eq!(scene.counts.meshes, 1, "one mesh instanced twice");
+    let shear: Vec<_> = scene
+        .warnings
+        .iter()
+        .filter(|w| w.contains("shear"))
+        .collect();
+    assert_eq!(shear.len(), 1, "{:?}", scene.warnings);
+    assert!(meshes(&world).iter().all(|(t, ..)| t.is_finite()));
+}
+
+#[test]
+fn matrix_nodes_and_negative_scale() {
+    let (b, _) = quad_file("");
+    let m = Mat4::from_scale_rotation_translation(
+        Vec3::new(-1.0, 2.0, 1.0),
+        Quat::from_rotation_z(0.5),
+        Vec3::new(0.0, 0.0, 5.0),
+    );
+    let cols: Vec<String> = m.to_cols_array().iter().map(|v| v.to_string()).collect();
+    let rest = format!(
+        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2}},"indices":3}}]}}],"nodes":[{{"mesh":0,"matrix":[{}]}}]"#,
+        cols.join(",")
+    );
+    let (world, _) = load_str(&b.embedded(&rest)).unwrap();
+    let (t, ..) = meshes(&world)[0];
+    assert!(t.matrix().abs_diff_eq(m, 1e-5), "{t:?}");
+}
+
+#[test]
+fn materials_map_to_blinn_phong_with_textures_and_wraps() {
+    let png = encode_png(2, 2, &[255; 16]).unwrap();
+    let (b, rest) = quad_file(
+        r#"{"pbrMetallicRoughness":{"baseColorFactor":[0.5,0.25,1.0,1.0],"metallicFactor":0.25,"roughnessFactor":0.5,
+            "baseColorTexture":{"index":0}},"normalTexture":{"index":1,"scale":0.5}}"#,
+    );
+    let img_uri = format!("data:image/png;base64,{}", base64_encode(&png));
+    let rest = format!(
+        r#"{rest},"images":[{{"uri":"{img_uri}"}}],"samplers":[{{"wrapS":33071,"wrapT":33648}}],
+        "textures":[{{"source":0,"sampler":0}},{{"source":0}}]"#
+    );
+    let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    assert_eq!((scene.counts.materials, scene.counts.textures), (1, 2));
+    let (_, _, m) = &meshes(&world)[0];
+    let base = Vec3::new(0.5, 0.25, 1.0);
+    assert!(m.base_color.abs_diff_eq(base * 0.75, 1e-6));
+    assert!(
+        m.specular_color
+            .abs_diff_eq(Vec3::splat(0.04).lerp(base, 0.25), 1e-6)
+    );
+    assert_eq!(m.specular_strength, 1.0);
+    assert!((m.shininess - (2.0 / 0.0625 - 2.0)).abs() < 1e-3);
+    assert_eq!(m.ambient, crate::GLTF_AMBIENT);
+    let bc = m.base_color_texture.as_ref().unwrap().data();
+    assert!(bc.srgb);
+    assert_eq!(bc.wrap, [WrapMode::ClampToEdge, WrapMode::MirroredRepeat]);
+    let nt = m.normal_texture.as_ref().unwrap().data();
+    assert!(!nt.srgb);
+    assert_eq!(nt.wrap, [WrapMode::Repeat; 2], "no sampler → repeat");
+    assert_eq!(m.normal_scale, 0.5);
+
+    // Roughness 0 and 1 stay in range; KHR_materials_specular sets strength and colour.
+    assert_eq!(crate::roughness_to_shininess(0.0), 4096.0);
+    assert_eq!(crate::roughness_to_shininess(1.0), 1.0);
+    let (b, rest) = quad_file(
+        r#"{"pbrMetallicRoughness":{"metallicFactor":0.0},"extensions":{"KHR_materials_specular":{"specularFactor":0.5,"specularColorFactor":[10,5,0]}}}"#,
+    );
+    let rest = format!(r#"{rest},"extensionsUsed":["KHR_materials_specular"]"#);
+    let (world, _) = load_str(&b.embedded(&rest)).unwrap();
+    let (_, _, m) = &meshes(&world)[0];
+    assert_eq!(m.specular_strength, 0.5);
+    assert!(m.specular_color.abs_diff_eq(Vec3::new(0.4, 0.2, 0.0), 1e-6));
+    assert!(
+        m.base_color.abs_diff_eq(Vec3::ONE, 1e-6),
+        "glTF default base colour is white"
+    );
+}
+
+#[test]
+fn missing_and_oversized_images_fall_back_to_the_placeholder() {
+    let wide = encode_png(16385, 1, &vec![128; 16385 * 4]).unwrap();
+    let (b, rest) = quad_file(
+        r#"{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}},"normalTexture":{"index":1}}"#,
+    );
+    let rest = format!(
+        r#"{rest},"images":[{{"uri":"no_such_image.png"}},{{"uri":"data:image/png;base64,{}"}}],"textures":[{{"source":0}},{{"source":1}}]"#,
+        base64_encode(&wide)
+    );
+    let dir = temp_dir("images");
+    std::fs::write(dir.join("scene.gltf"), b.embedded(&rest)).unwrap();
+    let mut world = World::new();
+    let scene = load_gltf(&dir.join("scene.gltf"), &mut world, &no_defaults()).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(scene.warnings.len(), 2, "{:?}", scene.warnings);
+    assert!(
+        scene.warnings[0].contains("no_such_image.png"),
+        "{}",
+        scene.warnings[0]
+    );
+    assert!(scene.warnings[1].contains("16385"), "{}", scene.warnings[1]);
+    let (_, _, m) = &meshes(&world)[0];
+    let placeholder = crate::placeholder_texture_data(true);
+    assert_eq!(
+        m.base_color_texture.as_ref().unwrap().data().rgba8,
+        placeholder.rgba8
+    );
+    assert!(m.base_color_texture.as_ref().unwrap().data().srgb);
+    let normal = m.normal_texture.as_ref().unwrap().data();
+    assert_eq!((normal.width, normal.srgb), (8, false));
+}
+
+#[test]
+fn degenerate_uvs_warn_once_and_give_no_nan() {
+    let (p, n, _, idx) = quad();
+    let mut b = Builder::default();
+    let (pa, na, ta) = (
+        b.vec3(&p, true),
+        b.vec3(&n, false),
+        b.vec2(&[Vec2::splat(0.5); 4]),
+    );
+    let ia = b.indices(&idx, 5123);
+    // A second primitive with zero normals and good UVs.
+    let (pb, nb, tb) = (
+        b.vec3(&p, true),
+        b.vec3(&[Vec3::ZERO; 4], false),
+        b.vec2(&quad().2),
+    );
+    let rest = format!(
+        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":{pa},"NORMAL":{na},"TEXCOORD_0":{ta}}},"indices":{ia}}},
+            {{"attributes":{{"POSITION":{pb},"NORMAL":{nb},"TEXCOORD_0":{tb}}},"indices":{ia}}}]}}],"nodes":[{{"mesh":0}}]"#
+    );
+    let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+    let degenerate: Vec<_> = scene
+        .warnings
+        .iter()
+        .filter(|w| w.contains("degenerate"))
+        .collect();
+    assert_eq!(degenerate.len(), 1, "{:?}", scene.warnings);
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("zero or non-finite normals"))
+    );
+    for (_, mesh, _) in meshes(&world) {
+        let d = mesh.data();
+        d.validate().unwrap();
+        assert!(
+            d.normals
+                .iter()
+                .all(|n| n.is_finite() && (n.length() - 1.0).abs() < 1e-5)
+        );
+        assert!(
+            d.tangents
+                .iter()
+                .all(|t| t.is_finite() && t.truncate().dot(Vec3::Z).abs() < 1e-5)
+        );
+    }
+}
+
+#[test]
+fn lights_and_cameras() {
+    let (b, _) = quad_file("");
+    let down = Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2);
+    let rest = format!(
+        r#""extensionsUsed":["KHR_lights_punctual"],
+        "extensions":{{"KHR_lights_punctual":{{"lights":[
+            {{"type":"directional","color":[1,0.5,0.25],"intensity":3}},
+            {{"type":"point","intensity":20,"range":7}},
+            {{"type":"point"}},
+            {{"type":"spot","spot":{{}}}}]}}}},
+        "cameras":[{{"type":"perspective","perspective":{{"yfov":0.8,"znear":0.05}}}},
+                   {{"type":"orthographic","orthographic":{{"xmag":1,"ymag":1,"znear":0.1,"zfar":10}}}}],
+        "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2}},"indices":3}}]}}],
+        "nodes":[{{"mesh":0}},
+          {{"rotation":[{},{},{},{}],"extensions":{{"KHR_lights_punctual":{{"light":0}}}}}},
+          {{"translation":[1,2,3],"extensions":{{"KHR_lights_punctual":{{"light":1}}}}}},
+          {{"extensions":{{"KHR_lights_punctual":{{"light":2}}}}}},
+          {{"extensions":{{"KHR_lights_punctual":{{"light":3}}}}}},
+          {{"translation":[0,1,5],"scale":[2,2,2],"camera":0}},
+          {{"camera":1}}],
+        "scenes":[{{"nodes":[0,1,2,3,4,5,6]}}]"#,
+        down.x, down.y, down.z, down.w
+    );
+    let mut world = World::new();
+    let options = LoadOptions {
+        size: glam::UVec2::new(320, 200),
+        ..LoadOptions::default()
+    };
+    let scene = load_gltf_slice(b.embedded(&rest).as_bytes(), None, &mut world, &options).unwrap();
+    assert_eq!((scene.counts.lights, scene.counts.cameras), (4, 1));
+    assert!(scene.default_light.is_none() && scene.default_camera.is_none());
+    assert_eq!(
+        scene.warnings.len(),
+        2,
+        "spot + orthographic: {:?}",
+        scene.warnings
+    );
+
+    let dirs: Vec<DirectionalLight> = world.query::<&DirectionalLight>().iter().copied().collect();
+    assert_eq!(dirs.len(), 1);
+    assert!(
+        dirs[0].direction.abs_diff_eq(Vec3::NEG_Y, 1e-6),
+        "node −Z rotated down: {:?}",
+        dirs[0]
+    );
+    assert_eq!(
+        (dirs[0].color, dirs[0].intensity),
+        (Vec3::new(1.0, 0.5, 0.25), 3.0)
+    );
+
+    let mut points: Vec<(Transform, PointLight)> = world
+        .query::<(&Transform, &PointLight)>()
+        .iter()
+        .map(|(t, l)| (*t, *l))
+        .collect();
+    points.sort_by(|a, b| b.1.intensity.total_cmp(&a.1.intensity));
+    assert_eq!(points.len(), 3);
+    assert_eq!(points[0].0.translation, Vec3::new(1.0, 2.0, 3.0));
+    assert_eq!((points[0].1.intensity, points[0].1.range), (20.0, 7.0));
+    assert_eq!(
+        (points[1].1.intensity, points[1].1.range),
+        (1.0, f32::INFINITY)
+    );
+
+    let cams: Vec<(Camera, Transform)> = world
+        .query::<(&Camera, &Transform)>()
+        .iter()
+        .map(|(c, t)| (c.clone(), *t))
+        .collect();
+    assert_eq!(cams.len(), 1);
+    let (c, t) = &cams[0];
+    assert_eq!((c.fov_y, c.near, c.far), (0.8, 0.05, 1000.0));
+    assert_eq!(c.size, glam::UVec2::new(320, 200));
+    assert_eq!(t.translation, Vec3::new(0.0, 1.0, 5.0));
+    assert_eq!(t.scale, Vec3::ONE);
+}
+
+#[test]
+fn defaults_frame_the_scene() {
+    let (b, _) = quad_file("");
+    let rest = r#""meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2},"indices":3}]}],
+        "nodes":[{"mesh":0,"translation":[10,0,0],"scale":[4,2,1]}]"#;
+    let mut world = World::new();
+    let scene = load_gltf_slice(
+        b.embedded(rest).as_bytes(),
+        None,
+        &mut world,
+        &LoadOptions::default(),
+    )
+    .unwrap();
+    let (lo, hi) = scene.bounds.unwrap();
+    assert!(
+        lo.abs_diff_eq(Vec3::new(10.0, 0.0, 0.0), 1e-6)
+            && hi.abs_diff_eq(Vec3::new(14.0, 2.0, 0.0), 1e-6)
+    );
+    assert!(
+        world
+            .get::<&DirectionalLight>(scene.default_light.unwrap())
+            .is_ok()
+    );
+    let cam = scene.default_camera.unwrap();
+    let camera = world.get::<&Camera>(cam).unwrap().clone();
+    let t = *world.get::<&Transform>(cam).unwrap();
+    assert_eq!(camera.size, LoadOptions::default().size);
+    let centre = (lo + hi) * 0.5;
+    let radius = (hi - lo).length() * 0.5;
+    let forward = t.rotation * Vec3::NEG_Z;
+    let to_centre = centre - t.translation;
+    assert!(
+        forward.dot(to_centre.normalize()) > 0.9999,
+        "looks at the centre"
+    );
+    assert!(
+        t.translation.y > centre.y && t.translation.z > centre.z,
+        "front-above"
+    );
+    let distance = to_centre.length();
+    assert!(
+        radius / distance < (camera.fov_y * 0.5).sin(),
+        "sphere fits vertically"
+    );
+    assert!(camera.near < distance - radius && camera.far > distance + radius);
+    assert_eq!(scene.entities.len(), 3);
+}
+
+#[test]
+fn errors_name_the_problem() {
+    let (b, rest) = quad_file("");
+    let good = b.embedded(&rest);
+    assert!(load_str(&good).is_ok());
+
+    // JSON error.
+    let err = load_str(&good[..good.len() - 5]).err().unwrap();
+    assert!(matches!(err, AssetError::Json { .. }), "{err}");
+    assert!(err.to_string().contains("<memory>"), "{err}");
+
+    // Truncated .glb, at several cut points.
+    let glb = b.glb(&rest);
+    let mut world = World::new();
+    assert!(load_gltf_slice(&glb, None, &mut world, &no_defaults()).is_ok());
+    for cut in [4, 11, 20, glb.len() / 2, glb.len() - 3] {
+        let err = load_gltf_slice(&glb[..cut], None, &mut world, &no_defaults()).unwrap_err();
+        assert!(
+            matches!(err, AssetError::Glb { .. } | AssetError::Json { .. }),
+            "cut {cut}: {err}"
+        );
+    }
+
+    // Missing .bin (named in the error), and a .bin shorter than byteLength.
+    let dir = temp_dir("errors");
+    let path = dir.join("scene.gltf");
+    std::fs::write(&path, b.json(Some("scene.bin"), &rest)).unwrap();
+    let err = load_gltf(&path, &mut world, &no_defaults()).unwrap_err();
+    assert!(matches!(err, AssetError::Buffer { index: 0, .. }), "{err}");
+    assert!(
+        err.to_string().contains("scene.bin") && err.to_string().contains("scene.gltf"),
+        "{err}"
+    );
+    std::fs::write(dir.join("scene.bin"), &b.bin[..10]).unwrap();
+    let err = load_gltf(&path, &mut world, &no_defaults()).unwrap_err();
+    assert!(err.to_string().contains("byteLength"), "{err}");
+    let err = load_gltf(&dir.join("absent.gltf"), &mut world, &no_defaults()).unwrap_err();
+    assert!(matches!(err, AssetError::Io { .. }), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    // Accessor out of range: POSITION claims 40 vertices (normals too, to stay consistent).
+    let mut b2 = b.clone();
+    b2.accessors[0] = b2.accessors[0].replace(r#""count":4"#, r#""count":40"#);
+    let err = load_str(&b2.embedded(&rest)).err().unwrap();
+    assert!(
+        matches!(err, AssetError::Accessor { index: 0, .. }),
+        "{err}"
+    );
+
+    // A bufferView past its buffer.
+    let mut b3 = b.clone();
+    b3.views[0] = b3.views[0].replace(r#""byteLength":48"#, r#""byteLength":4800"#);
+    let err = load_str(&b3.embedded(&rest)).err().unwrap();
+    assert!(matches!(err, AssetError::Invalid { .. }), "{err}");
+
+    // An index past the vertex count.
+    let (p, n, uv, _) = quad();
+    let mut b4 = Builder::default();
+    let (pa, na, ta) = (b4.vec3(&p, true), b4.vec3(&n, false), b4.vec2(&uv));
+    let ia = b4.indices(&[0, 1, 2, 0, 2, 9], 5123);
+    let rest4 = format!(
+        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":{pa},"NORMAL":{na},"TEXCOORD_0":{ta}}},"indices":{ia}}}]}}],"nodes":[{{"mesh":0}}]"#
+    );
+    let err = load_str(&b4.embedded(&rest4)).err().unwrap();
+    assert!(
+        matches!(
+            err,
+            AssetError::Mesh {
+                mesh: 0,
+                primitive: 0,
+                ..
+            }
+        ),
+        "{err}"
+    );
+    assert!(err.to_string().contains("index 9"), "{err}");
+
+    // Unsupported required extension.
+    let draco = format!(
+        r#"{rest},"extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"]"#
+    );
+    let err = load_str(&b.embedded(&draco)).err().unwrap();
+    assert!(
+        matches!(&err, AssetError::UnsupportedExtension { extension, .. } if extension == "KHR_draco_mesh_compression"),
+        "{err}"
+    );
+
+    // Schema error: a mesh referring to accessor 99.
+    let bad_ref = rest.replace(r#""POSITION":0"#, r#""POSITION":99"#);
+    let err = load_str(&b.embedded(&bad_ref)).err().unwrap();
+    assert!(matches!(err, AssetError::Invalid { .. }), "{err}");
+
+    // An external buffer without a base folder.
+    let err = load_str(&b.json(Some("scene.bin"), &rest)).err().unwrap();
+    assert!(matches!(err, AssetError::Buffer { .. }), "{err}");
+
+    // A GLB whose buffer has no BIN chunk.
+    let json_only = b.json(None, &rest);
+    let err = load_str(&json_only).err().unwrap();
+    assert!(matches!(err, AssetError::Buffer { .. }), "{err}");
+}
+
+#[test]
+fn non_triangle_primitives_are_skipped() {
+    let (b, _) = quad_file("");
+    let rest = r#""meshes":[{"primitives":[{"attributes":{"POSITION":0},"mode":1},
+        {"attributes":{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2},"indices":3}]}],"nodes":[{"mesh":0}]"#;
+    let (world, scene) = load_str(&b.embedded(rest)).unwrap();
+    assert_eq!(meshes(&world).len(), 1);
+    assert_eq!(scene.warnings.len(), 1, "{:?}", scene.warnings);
+}

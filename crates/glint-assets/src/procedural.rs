@@ -1,0 +1,438 @@
+//! Procedural textures made by the project, and its own small glTF scene.
+//!
+//! Everything here is deterministic code. [`write_procedural_assets`] writes the textures as
+//! PNGs into `assets/textures/` and the scene into `assets/scenes/`; a test regenerates them and
+//! checks they match the committed files byte for byte (`GLINT_BLESS_ASSETS=1` rewrites them).
+//!
+//! # Normal-map convention (glTF)
+//!
+//! Tangent space: +X along +u (the tangent), **+Y towards decreasing v**, i.e. "up" in the
+//! image (glTF: "+X is right and +Y is up"; glTF's UV (0, 0) is the image's top-left), +Z out of
+//! the surface. For a height field h(u, v) (in the same units as u and v) the normal is
+//!
+//! ```text
+//! n = normalize(−∂h/∂u, +∂h/∂v, 1)
+//! ```
+//!
+//! (+∂h/∂v because +Y = −v), encoded as `rgb = round((n × 0.5 + 0.5) × 255)`, alpha 255. That is
+//! the convention of the tangents glTF files ship and of [`crate::generate_tangents`]
+//! (bitangent = cross(n, t) × w = −∂P/∂v).
+
+use std::path::{Path, PathBuf};
+
+use glam::{DVec3, Quat, Vec3};
+use glint_scene::{MeshData, TextureData, Transform};
+
+use crate::AssetError;
+use crate::image_loader::encode_png;
+
+/// Side of every procedural texture, in texels.
+pub const TEXTURE_SIZE: u32 = 256;
+
+/// Bumps per side of the bump texture (the pattern tiles).
+pub const BUMP_CELLS: f64 = 4.0;
+/// Radius of a bump as a fraction of its cell.
+pub const BUMP_RADIUS: f64 = 0.4;
+/// Height of a bump, in UV units.
+pub const BUMP_HEIGHT: f64 = 0.03;
+
+fn texture(
+    width: u32,
+    height: u32,
+    srgb: bool,
+    mut texel: impl FnMut(u32, u32) -> [u8; 4],
+) -> TextureData {
+    let mut rgba = Vec::with_capacity((width * height * 4) as usize);
+    for y in 0..height {
+        for x in 0..width {
+            rgba.extend(texel(x, y));
+        }
+    }
+    TextureData::new(width, height, rgba, srgb).expect("size matches")
+}
+
+/// Texel centre (x, y) → (u, v).
+fn uv(x: u32, y: u32, size: u32) -> (f64, f64) {
+    (
+        (x as f64 + 0.5) / size as f64,
+        (y as f64 + 0.5) / size as f64,
+    )
+}
+
+/// An 8×8 checker of warm white and slate blue (sRGB), 256² texels.
+pub fn checker_albedo() -> TextureData {
+    let cell = TEXTURE_SIZE / 8;
+    texture(TEXTURE_SIZE, TEXTURE_SIZE, true, |x, y| {
+        if (x / cell + y / cell).is_multiple_of(2) {
+            [230, 220, 200, 255]
+        } else {
+            [60, 90, 150, 255]
+        }
+    })
+}
+
+/// The bump height field at (u, v): a tiling grid of [`BUMP_CELLS`]² round bumps,
+/// h = [`BUMP_HEIGHT`] × (1 − (r/R)²)² inside radius R = [`BUMP_RADIUS`] / [`BUMP_CELLS`] of each
+/// cell centre (r in UV units), 0 outside. C¹-continuous.
+pub fn height_bumps(u: f64, v: f64) -> f64 {
+    let (du, dv) = bump_offset(u, v);
+    let r2 = (du * du + dv * dv) / bump_radius().powi(2);
+    if r2 < 1.0 {
+        BUMP_HEIGHT * (1.0 - r2).powi(2)
+    } else {
+        0.0
+    }
+}
+
+fn bump_radius() -> f64 {
+    BUMP_RADIUS / BUMP_CELLS
+}
+
+/// Offset from the nearest bump centre, in UV units.
+fn bump_offset(u: f64, v: f64) -> (f64, f64) {
+    let f = |t: f64| ((t * BUMP_CELLS).rem_euclid(1.0) - 0.5) / BUMP_CELLS;
+    (f(u), f(v))
+}
+
+/// The exact tangent-space normal of [`height_bumps`] at (u, v), in the convention of the module
+/// docs: normalize(−∂h/∂u, +∂h/∂v, 1).
+pub fn bump_normal(u: f64, v: f64) -> DVec3 {
+    let (du, dv) = bump_offset(u, v);
+    let r = bump_radius();
+    let s2 = (du * du + dv * dv) / (r * r);
+    let (hu, hv) = if s2 < 1.0 {
+        let k = -4.0 * BUMP_HEIGHT * (1.0 - s2) / (r * r);
+        (k * du, k * dv)
+    } else {
+        (0.0, 0.0)
+    };
+    DVec3::new(-hu, hv, 1.0).normalize()
+}
+
+/// Encodes a unit tangent-space normal as RGBA8: round((n × 0.5 + 0.5) × 255).
+pub fn encode_normal(n: DVec3) -> [u8; 4] {
+    let c = |x: f64| ((x * 0.5 + 0.5) * 255.0).round().clamp(0.0, 255.0) as u8;
+    [c(n.x), c(n.y), c(n.z), 255]
+}
+
+/// The bump normal map (linear), [`bump_normal`] at every texel centre.
+pub fn bumps_normal_map() -> TextureData {
+    texture(TEXTURE_SIZE, TEXTURE_SIZE, false, |x, y| {
+        let (u, v) = uv(x, y, TEXTURE_SIZE);
+        encode_normal(bump_normal(u, v))
+    })
+}
+
+/// The brick height field: 4 bricks across and 8 rows down per tile, odd rows offset by half a
+/// brick; mortar grooves of depth 0.01 (UV units) with a smooth bevel.
+pub fn height_bricks(u: f64, v: f64) -> f64 {
+    let (bw, bh) = (0.25, 0.125);
+    let row = (v / bh).floor();
+    let shift = if (row as i64).rem_euclid(2) == 1 {
+        0.5 * bw
+    } else {
+        0.0
+    };
+    let fx = ((u + shift) / bw).rem_euclid(1.0) * bw;
+    let fy = (v / bh).rem_euclid(1.0) * bh;
+    let d = fx.min(bw - fx).min(fy).min(bh - fy);
+    let (mortar, bevel) = (0.006, 0.012);
+    let t = ((d - mortar) / bevel).clamp(0.0, 1.0);
+    0.01 * t * t * (3.0 - 2.0 * t)
+}
+
+/// The brick normal map (linear), from [`height_bricks`] by central differences of half a texel.
+pub fn bricks_normal_map() -> TextureData {
+    let e = 0.5 / TEXTURE_SIZE as f64;
+    texture(TEXTURE_SIZE, TEXTURE_SIZE, false, |x, y| {
+        let (u, v) = uv(x, y, TEXTURE_SIZE);
+        let hu = (height_bricks(u + e, v) - height_bricks(u - e, v)) / (2.0 * e);
+        let hv = (height_bricks(u, v + e) - height_bricks(u, v - e)) / (2.0 * e);
+        encode_normal(DVec3::new(-hu, hv, 1.0).normalize())
+    })
+}
+
+/// A specular mask (linear): horizontal white stripes 16 texels tall every 64 on black.
+pub fn specular_stripes() -> TextureData {
+    texture(TEXTURE_SIZE, TEXTURE_SIZE, false, |_, y| {
+        if y % 64 < 16 {
+            [255, 255, 255, 255]
+        } else {
+            [0, 0, 0, 255]
+        }
+    })
+}
+
+/// The procedural textures and the file names they are written under in `assets/textures/`.
+pub fn procedural_textures() -> Vec<(&'static str, TextureData)> {
+    vec![
+        ("checker.png", checker_albedo()),
+        ("bumps_normal.png", bumps_normal_map()),
+        ("bricks_normal.png", bricks_normal_map()),
+        ("specular_stripes.png", specular_stripes()),
+    ]
+}
+
+fn write(path: PathBuf, bytes: &[u8]) -> Result<PathBuf, AssetError> {
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).map_err(|source| AssetError::Io {
+            path: parent.to_path_buf(),
+            source,
+        })?;
+    }
+    std::fs::write(&path, bytes).map_err(|source| AssetError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    Ok(path)
+}
+
+/// Writes `textures/*.png` and `scenes/bumps.gltf` + `scenes/bumps.bin` under `dir` (the
+/// repository's `assets/`), returning the files written.
+pub fn write_procedural_assets(dir: &Path) -> Result<Vec<PathBuf>, AssetError> {
+    let mut written = Vec::new();
+    for (name, t) in procedural_textures() {
+        let png = encode_png(t.width, t.height, &t.rgba8)?;
+        written.push(write(dir.join("textures").join(name), &png)?);
+    }
+    let (json, bin) = bumps_scene();
+    written.push(write(dir.join("scenes/bumps.bin"), &bin)?);
+    written.push(write(dir.join("scenes/bumps.gltf"), json.as_bytes())?);
+    Ok(written)
+}
+
+/// The `bumps` scene as (glTF JSON, its `bumps.bin`): a 4 × 4 plane with the bump normal map, a
+/// unit cube with the checker, a point light and a camera. Images are referenced as
+/// `../textures/*.png`. No tangents are stored: the loader generates them.
+pub fn bumps_scene() -> (String, Vec<u8>) {
+    let mut bin = Vec::new();
+    let mut views = Vec::new();
+    let mut accessors = Vec::new();
+    let mut add = |bytes: Vec<u8>, component: u32, ty: &str, count: usize, bounds: String| {
+        while bin.len() % 4 != 0 {
+            bin.push(0);
+        }
+        views.push(format!(
+            r#"{{"buffer":0,"byteOffset":{},"byteLength":{}}}"#,
+            bin.len(),
+            bytes.len()
+        ));
+        bin.extend(bytes);
+        accessors.push(format!(
+            r#"{{"bufferView":{},"componentType":{component},"count":{count},"type":"{ty}"{bounds}}}"#,
+            views.len() - 1
+        ));
+        accessors.len() - 1
+    };
+    let mut primitive = |mesh: &MeshData, material: usize| {
+        let f = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+        let (lo, hi) = mesh.bounds().expect("mesh has vertices");
+        let bounds = format!(
+            r#","min":[{},{},{}],"max":[{},{},{}]"#,
+            lo.x, lo.y, lo.z, hi.x, hi.y, hi.z
+        );
+        let n = mesh.vertex_count();
+        let p = add(
+            f(&mesh
+                .positions
+                .iter()
+                .flat_map(|v| v.to_array())
+                .collect::<Vec<_>>()),
+            5126,
+            "VEC3",
+            n,
+            bounds,
+        );
+        let nn = add(
+            f(&mesh
+                .normals
+                .iter()
+                .flat_map(|v| v.to_array())
+                .collect::<Vec<_>>()),
+            5126,
+            "VEC3",
+            n,
+            String::new(),
+        );
+        let t = add(
+            f(&mesh
+                .uvs
+                .iter()
+                .flat_map(|v| v.to_array())
+                .collect::<Vec<_>>()),
+            5126,
+            "VEC2",
+            n,
+            String::new(),
+        );
+        let i = add(
+            mesh.indices
+                .iter()
+                .flat_map(|&i| (i as u16).to_le_bytes())
+                .collect(),
+            5123,
+            "SCALAR",
+            mesh.indices.len(),
+            String::new(),
+        );
+        format!(
+            r#"{{"primitives":[{{"attributes":{{"POSITION":{p},"NORMAL":{nn},"TEXCOORD_0":{t}}},"indices":{i},"material":{material}}}]}}"#
+        )
+    };
+    let plane = primitive(&MeshData::plane(4.0, 1), 0);
+    let cube = primitive(&MeshData::cube(), 1);
+    let q = |q: Quat| format!("[{},{},{},{}]", q.x, q.y, q.z, q.w);
+    let v3 = |v: Vec3| format!("[{},{},{}]", v.x, v.y, v.z);
+    let cube_rotation = Quat::from_rotation_y(30f32.to_radians());
+    let camera = Transform::looking_at(Vec3::new(0.0, 3.0, 6.0), Vec3::new(0.0, 0.3, 0.0), Vec3::Y);
+    let json = format!(
+        r#"{{
+  "asset": {{"version": "2.0", "generator": "glint-assets procedural::bumps_scene"}},
+  "extensionsUsed": ["KHR_lights_punctual"],
+  "extensions": {{"KHR_lights_punctual": {{"lights": [
+    {{"name": "key", "type": "point", "color": [1, 0.95, 0.9], "intensity": 15, "range": 20}}
+  ]}}}},
+  "scene": 0,
+  "scenes": [{{"name": "bumps", "nodes": [0, 1, 2, 3]}}],
+  "nodes": [
+    {{"name": "plane", "mesh": 0}},
+    {{"name": "cube", "mesh": 1, "translation": [0.8, 0.5, -0.3], "rotation": {cube_rot}}},
+    {{"name": "light", "translation": [0, 2.5, 1.5], "extensions": {{"KHR_lights_punctual": {{"light": 0}}}}}},
+    {{"name": "camera", "camera": 0, "translation": {cam_t}, "rotation": {cam_r}}}
+  ],
+  "cameras": [{{"type": "perspective", "perspective": {{"yfov": 0.8, "znear": 0.05, "zfar": 100}}}}],
+  "meshes": [{plane}, {cube}],
+  "materials": [
+    {{"name": "bumpy", "pbrMetallicRoughness": {{"baseColorFactor": [0.8, 0.8, 0.8, 1], "metallicFactor": 0, "roughnessFactor": 0.4}},
+     "normalTexture": {{"index": 0, "scale": 1}}}},
+    {{"name": "checker", "pbrMetallicRoughness": {{"baseColorTexture": {{"index": 1}}, "metallicFactor": 0, "roughnessFactor": 0.6}}}}
+  ],
+  "samplers": [{{"wrapS": 10497, "wrapT": 10497}}],
+  "textures": [{{"source": 0, "sampler": 0}}, {{"source": 1, "sampler": 0}}],
+  "images": [{{"uri": "../textures/bumps_normal.png"}}, {{"uri": "../textures/checker.png"}}],
+  "buffers": [{{"uri": "bumps.bin", "byteLength": {len}}}],
+  "bufferViews": [{views}],
+  "accessors": [{accessors}]
+}}
+"#,
+        cube_rot = q(cube_rotation),
+        cam_t = v3(camera.translation),
+        cam_r = q(camera.rotation),
+        len = bin.len(),
+        views = views.join(", "),
+        accessors = accessors.join(", "),
+    );
+    (json, bin)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets");
+
+    #[test]
+    fn committed_assets_match_the_generators() {
+        let dir =
+            std::env::temp_dir().join(format!("glint-assets-procedural-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        if std::env::var_os("GLINT_BLESS_ASSETS").is_some() {
+            write_procedural_assets(Path::new(ASSETS)).unwrap();
+        }
+        let written = write_procedural_assets(&dir).unwrap();
+        assert_eq!(written.len(), 6);
+        for path in written {
+            let relative = path.strip_prefix(&dir).unwrap();
+            let committed = Path::new(ASSETS).join(relative);
+            let expected = std::fs::read(&committed).unwrap_or_else(|e| {
+                panic!(
+                    "{}: {e} (run with GLINT_BLESS_ASSETS=1)",
+                    committed.display()
+                )
+            });
+            assert!(
+                std::fs::read(&path).unwrap() == expected,
+                "{} differs from its generator",
+                committed.display()
+            );
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn bump_normals_follow_the_height_field() {
+        let map = bumps_normal_map();
+        assert!(!map.srgb);
+        // Finite differences of the exposed height field agree with the exact normal.
+        let e = 1e-6;
+        for &(u, v) in &[
+            (0.1, 0.1),
+            (0.16, 0.09),
+            (0.12, 0.2),
+            (0.37, 0.62),
+            (0.5, 0.5),
+        ] {
+            let hu = (height_bumps(u + e, v) - height_bumps(u - e, v)) / (2.0 * e);
+            let hv = (height_bumps(u, v + e) - height_bumps(u, v - e)) / (2.0 * e);
+            let fd = DVec3::new(-hu, hv, 1.0).normalize();
+            assert!((fd - bump_normal(u, v)).length() < 1e-6, "{u},{v}");
+        }
+        // Right of a bump's centre the surface faces +X (+u); below it in the image (larger v)
+        // it faces −Y, because +Y is image-up.
+        let (cu, cv) = (0.125, 0.125);
+        assert!(bump_normal(cu + 0.05, cv).x > 0.2);
+        assert!(bump_normal(cu, cv + 0.05).y < -0.2);
+        assert!(bump_normal(cu, cv - 0.05).y > 0.2);
+        // The encoded texel matches the f64 normal at its centre.
+        let (x, y) = (20u32, 40u32);
+        let n = bump_normal((x as f64 + 0.5) / 256.0, (y as f64 + 0.5) / 256.0);
+        let t = map.texel(x as i64, y as i64);
+        for (c, expected) in [t[0], t[1], t[2]].iter().zip([n.x, n.y, n.z]) {
+            assert!((*c as f64 * 2.0 - 1.0 - expected).abs() < 1.0 / 255.0 + 1e-9);
+        }
+        // Flat between bumps.
+        assert_eq!(encode_normal(bump_normal(0.0, 0.0)), [128, 128, 255, 255]);
+    }
+
+    #[test]
+    fn other_textures() {
+        let c = checker_albedo();
+        assert!(c.srgb);
+        assert_ne!(c.texel(0, 0), c.texel(32, 0));
+        assert_eq!(c.texel(0, 0), c.texel(32, 32));
+        let s = specular_stripes();
+        assert_eq!(s.texel(5, 0)[0], 1.0);
+        assert_eq!(s.texel(5, 20)[0], 0.0);
+        let b = bricks_normal_map();
+        // Brick faces are flat; the bevel next to a vertical mortar line tilts the normal.
+        assert_eq!(b.texel(32, 8), [128.0 / 255.0, 128.0 / 255.0, 1.0, 1.0]);
+        let left_edge = b.texel(65, 8);
+        assert!(
+            left_edge[0] < 0.45,
+            "a bevel rising to the right (+u) faces −X: {left_edge:?}"
+        );
+    }
+
+    #[test]
+    fn bumps_scene_loads() {
+        let mut world = hecs::World::new();
+        let path = Path::new(ASSETS).join("scenes/bumps.gltf");
+        let scene = crate::load_gltf(&path, &mut world, &crate::LoadOptions::default()).unwrap();
+        assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+        assert_eq!(scene.counts.primitives, 2);
+        assert_eq!(
+            (
+                scene.counts.lights,
+                scene.counts.cameras,
+                scene.counts.textures
+            ),
+            (1, 1, 2)
+        );
+        let mut q = world.query::<(&glint_scene::Mesh, &glint_scene::Material)>();
+        let mats: Vec<_> = q.iter().map(|(_, m)| m.clone()).collect();
+        let normal = mats[0].normal_texture.as_ref().unwrap().data();
+        assert_eq!(normal.rgba8, bumps_normal_map().rgba8);
+        let albedo = mats[1].base_color_texture.as_ref().unwrap().data();
+        assert!(albedo.srgb && albedo.rgba8 == checker_albedo().rgba8);
+    }
+}
