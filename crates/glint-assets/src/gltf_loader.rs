@@ -869,8 +869,21 @@ fn material_from_gltf(
     };
     let pbr = material.pbr_metallic_roughness();
     let base = Vec4::from(pbr.base_color_factor()).truncate();
-    let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
-    let roughness = pbr.roughness_factor();
+    // The metallic-roughness texture is not read. Its factors then only scale texel values we
+    // do not have: a factor of 1 over a mostly dielectric texture would turn the whole material
+    // black. So with a texture present, metallic counts as 0 (diffuse keeps the base colour)
+    // and roughness as half its factor.
+    let (metallic, roughness) = if pbr.metallic_roughness_texture().is_some() {
+        loader.warn(format!(
+            "{name}: metallicRoughnessTexture is not read; metallic taken as 0, roughness as half its factor"
+        ));
+        (0.0, pbr.roughness_factor() * 0.5)
+    } else {
+        (
+            pbr.metallic_factor().clamp(0.0, 1.0),
+            pbr.roughness_factor(),
+        )
+    };
     let (specular_factor, specular_color_factor) = match material.specular() {
         Some(s) => {
             if s.specular_texture().is_some() || s.specular_color_texture().is_some() {

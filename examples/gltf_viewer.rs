@@ -1,0 +1,70 @@
+//! Loads any .gltf / .glb file into a world and renders it headless (a camera and a light are
+//! added where the file has none).
+//!
+//!     cargo run --release --example gltf_viewer -- assets/scenes/bumps.gltf --headless --frames 1 --size 800x600 --out bumps.png
+
+use clap::Parser;
+use glint::assets::{LoadOptions, load_gltf};
+use glint::prelude::*;
+
+#[derive(Parser)]
+#[command(about = "Render a glTF 2.0 file with Glint")]
+struct Args {
+    /// The .gltf or .glb file.
+    path: std::path::PathBuf,
+    #[arg(long)]
+    headless: bool,
+    #[arg(long, default_value_t = 1)]
+    frames: u64,
+    #[arg(long, default_value = "800x600", value_parser = glint::parse_size)]
+    size: (u32, u32),
+    #[arg(long, default_value = "gltf_viewer.png")]
+    out: std::path::PathBuf,
+    /// Exposure in stops, for files whose lights are much brighter or dimmer than 1.
+    #[arg(long, default_value_t = 0.0)]
+    exposure: f32,
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let args = Args::parse();
+    if !args.headless {
+        println!("glint: rendering headless (the windowed viewer is the app's showcase).");
+    }
+    let mut world = World::new();
+    let options = LoadOptions {
+        size: UVec2::new(args.size.0, args.size.1),
+        ..Default::default()
+    };
+    let loaded = match load_gltf(&args.path, &mut world, &options) {
+        Ok(loaded) => loaded,
+        Err(e) => {
+            eprintln!("glint: {e}");
+            std::process::exit(1);
+        }
+    };
+    println!("loaded {}: {:?}", args.path.display(), loaded.counts);
+    for w in &loaded.warnings {
+        println!("  warning: {w}");
+    }
+    world.spawn((AmbientLight {
+        color: Vec3::ONE,
+        intensity: 0.3,
+    },));
+    for camera in world.query_mut::<&mut Camera>() {
+        camera.exposure = args.exposure;
+        camera.size = UVec2::new(args.size.0, args.size.1);
+        camera.post = PostStack::new([Tonemap::default().into()]);
+    }
+    let mut app = Headless::new(world)?;
+    let image = app.render_frame(args.frames.saturating_sub(1), animate)?;
+    image.save(&args.out)?;
+    println!(
+        "wrote {} ({}×{}) on {}",
+        args.out.display(),
+        image.width(),
+        image.height(),
+        app.renderer.adapter_name()
+    );
+    Ok(())
+}
