@@ -75,6 +75,15 @@ fn the_projects_own_scene_renders() {
         report.max_abs > 20,
         "the bump map changes nothing: {report:?}"
     );
+    common::assert_golden(
+        "bumps_gltf_96",
+        &with,
+        common::Tolerance {
+            flip_mean: 0.005,
+            flip_p99: 0.1,
+            max_abs: 24,
+        },
+    );
 }
 
 #[test]
