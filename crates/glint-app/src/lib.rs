@@ -23,7 +23,7 @@ pub mod screen;
 pub use app::{App, AppError, WindowHook};
 pub use controllers::{FlyController, OrbitController, camera_controllers};
 pub use input::{Input, MouseButton};
-pub use options::Options;
+pub use options::{Options, parse_size};
 pub use screen::{ScreenRect, composite};
 pub use winit::keyboard::KeyCode;
 pub use {egui, winit};

@@ -33,36 +33,53 @@ pub fn thin_lens(
         .get(camera_index)
         .ok_or(RenderError::NoCamera)?
         .clone();
-    let (w, h) = (base.camera.size.x, base.camera.size.y);
     let tan = (base.camera.fov_y as f64 * 0.5).tan();
     let aspect = base.camera.aspect();
     let focus = dof.focus_distance.max(1e-4) as f64;
-    let mut sum = vec![[0.0f64; 4]; (w * h) as usize];
-    let points = disc_samples(samples);
-    for p in &points {
-        let offset = *p * (dof.aperture as f64 * 0.5);
+    let views = disc_samples(samples).into_iter().map(|p| {
+        let offset = p * (dof.aperture as f64 * 0.5);
         let mut view = base.clone();
-        view.camera.post = PostStack::default();
         view.position = base.position + base.rotation * DVec3::new(offset.x, offset.y, 0.0);
         view.prev_position = view.position;
         // A point on the focus plane keeps its image position: shift NDC by offset / (F tan).
         view.lens_shift = DVec2::new(offset.x / (focus * tan * aspect), offset.y / (focus * tan));
-        let single = RenderScene {
+        RenderScene {
             cameras: vec![view],
             ..scene.clone()
-        };
-        let frames = renderer.render(&single)?;
+        }
+    });
+    average_renders(renderer, views)
+}
+
+/// Renders each scene through its first camera (with no post stack) and averages the linear
+/// HDR scene colours in f64.
+fn average_renders(
+    renderer: &mut Renderer,
+    scenes: impl Iterator<Item = RenderScene>,
+) -> Result<HdrImage, RenderError> {
+    let mut sum: Vec<[f64; 4]> = Vec::new();
+    let (mut width, mut height, mut n) = (0, 0, 0u32);
+    for mut scene in scenes {
+        scene.cameras.truncate(1);
+        let view = scene.cameras.first_mut().ok_or(RenderError::NoCamera)?;
+        view.camera.post = PostStack::default();
+        let frames = renderer.render(&scene)?;
         let hdr = renderer.read_scene_color(frames[0].camera)?;
+        if sum.is_empty() {
+            (width, height) = (hdr.width, hdr.height);
+            sum = vec![[0.0; 4]; hdr.pixels.len()];
+        }
         for (acc, px) in sum.iter_mut().zip(&hdr.pixels) {
             for c in 0..4 {
                 acc[c] += px[c] as f64;
             }
         }
+        n += 1;
     }
-    let n = points.len() as f64;
+    let n = n.max(1) as f64;
     Ok(HdrImage {
-        width: w,
-        height: h,
+        width,
+        height,
         pixels: sum.iter().map(|p| p.map(|v| (v / n) as f32)).collect(),
     })
 }
@@ -111,33 +128,15 @@ pub fn motion_blur(
     shutter_angle: f64,
     samples: u32,
 ) -> Result<HdrImage, RenderError> {
-    let base = scene
-        .cameras
-        .get(camera_index)
-        .ok_or(RenderError::NoCamera)?
-        .clone();
-    let (w, h) = (base.camera.size.x, base.camera.size.y);
-    let mut sum = vec![[0.0f64; 4]; (w * h) as usize];
+    if camera_index >= scene.cameras.len() {
+        return Err(RenderError::NoCamera);
+    }
     let n = samples.max(1);
-    for i in 0..n {
+    let subframes = (0..n).map(|i| {
         let t = 1.0 - shutter_angle.clamp(0.0, 1.0) * (i as f64 + 0.5) / n as f64;
         let mut sub = scene_at(scene, t);
         sub.cameras = vec![sub.cameras[camera_index].clone()];
-        sub.cameras[0].camera.post = PostStack::default();
-        let frames = renderer.render(&sub)?;
-        let hdr = renderer.read_scene_color(frames[0].camera)?;
-        for (acc, px) in sum.iter_mut().zip(&hdr.pixels) {
-            for c in 0..4 {
-                acc[c] += px[c] as f64;
-            }
-        }
-    }
-    Ok(HdrImage {
-        width: w,
-        height: h,
-        pixels: sum
-            .iter()
-            .map(|p| p.map(|v| (v / n as f64) as f32))
-            .collect(),
-    })
+        sub
+    });
+    average_renders(renderer, subframes)
 }

@@ -59,28 +59,9 @@ impl Headless {
     }
 }
 
-/// Parses "WIDTHxHEIGHT" (also with × or X), e.g. "1280x720".
-pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let (w, h) = s
-        .split_once(['x', 'X', '×'])
-        .ok_or_else(|| format!("size {s:?} is not WIDTHxHEIGHT"))?;
-    let parse = |v: &str| {
-        v.trim()
-            .parse::<u32>()
-            .map_err(|e| format!("size {s:?}: {v:?} is not a whole number ({e})"))
-    };
-    let (w, h) = (parse(w)?, parse(h)?);
-    if w == 0 || h == 0 {
-        return Err(format!(
-            "size {s:?} is empty: both sides must be at least 1"
-        ));
-    }
-    Ok((w, h))
-}
-
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use glint_app::parse_size;
 
     #[test]
     fn sizes_parse() {

@@ -16,7 +16,8 @@ pub use glint_reference as reference;
 pub use glint_render as render;
 pub use glint_scene as scene;
 
-pub use headless::{Headless, parse_size};
+pub use glint_app::parse_size;
+pub use headless::Headless;
 
 pub mod prelude {
     pub use crate::headless::Headless;
