@@ -131,3 +131,168 @@ fn normal_map_samples_respond_to_their_maps() {
         );
     }
 }
+
+fn luminance(img: &image::RgbaImage, x: u32, y: u32) -> f64 {
+    let p = img.get_pixel(x, y);
+    p[0] as f64 * 0.2126 + p[1] as f64 * 0.7152 + p[2] as f64 * 0.0722
+}
+
+/// Bounding boxes (x0, y0, x1, y1) of the bright connected regions of `img`.
+fn regions(img: &image::RgbaImage) -> Vec<(u32, u32, u32, u32)> {
+    let (w, h) = img.dimensions();
+    let mut seen = vec![false; (w * h) as usize];
+    let mut out = Vec::new();
+    for start in 0..w * h {
+        if seen[start as usize] || luminance(img, start % w, start / w) < 20.0 {
+            continue;
+        }
+        let mut stack = vec![start];
+        seen[start as usize] = true;
+        let (mut x0, mut y0, mut x1, mut y1, mut area) = (w, h, 0, 0, 0);
+        while let Some(i) = stack.pop() {
+            let (x, y) = (i % w, i / w);
+            (x0, y0, x1, y1, area) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y), area + 1);
+            for (dx, dy) in [(1i32, 0i32), (-1, 0), (0, 1), (0, -1)] {
+                let (nx, ny) = (x as i32 + dx, y as i32 + dy);
+                if nx >= 0 && ny >= 0 && (nx as u32) < w && (ny as u32) < h {
+                    let j = ny as u32 * w + nx as u32;
+                    if !seen[j as usize] && luminance(img, nx as u32, ny as u32) >= 20.0 {
+                        seen[j as usize] = true;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        if area > 60 {
+            out.push((x0, y0, x1, y1));
+        }
+    }
+    out
+}
+
+/// A cell's luminance resampled to 8×8, normalised to zero mean.
+fn pattern(img: &image::RgbaImage, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> Vec<f64> {
+    let mut v: Vec<f64> = (0..64)
+        .map(|k| {
+            let (i, j) = (k % 8, k / 8);
+            let x = x0 + ((x1 - x0) as f64 * (i as f64 + 0.5) / 8.0) as u32;
+            let y = y0 + ((y1 - y0) as f64 * (j as f64 + 0.5) / 8.0) as u32;
+            luminance(img, x, y)
+        })
+        .collect();
+    let mean = v.iter().sum::<f64>() / 64.0;
+    v.iter_mut().for_each(|x| *x -= mean);
+    v
+}
+
+/// NormalTangentMirrorTest, seen from the front with light from above: each row holds a cell of
+/// real bump geometry and three normal-mapped ones (plain, V-mirrored, U-mirrored), which must
+/// light alike (the sample's README). The cells are found in the render without normal maps
+/// (the geometry cells are the ones that still show a bump); each normal-mapped cell's shading
+/// pattern is compared with the geometry cell of its row. Flipping the maps' green channel (the
+/// README's "incorrect flipped Y") must make them differ: the check can fail.
+#[test]
+fn normal_tangent_mirror_test_lights_like_its_geometry() {
+    let Some(dir) = samples_dir() else {
+        eprintln!("../shared/gltf-samples is absent: nothing to check");
+        return;
+    };
+    let path = dir.join("NormalTangentMirrorTest/glTF/NormalTangentMirrorTest.gltf");
+    let mut r = renderer();
+    let mut render = |mode: &str| {
+        let mut world = World::new();
+        let options = LoadOptions {
+            add_defaults: false,
+            size: UVec2::new(192, 192),
+            ..Default::default()
+        };
+        let loaded = load_gltf(&path, &mut world, &options).unwrap();
+        let (lo, hi) = loaded.bounds.unwrap();
+        let centre = (lo + hi) * 0.5;
+        let radius = (hi - lo).length() * 0.5;
+        let fov = 40f32.to_radians();
+        world.spawn((
+            Camera {
+                fov_y: fov,
+                clear_color: Vec3::ZERO,
+                ..Camera::default().with_size(192, 192)
+            },
+            Transform::looking_at(
+                centre + Vec3::Z * (radius / (fov * 0.5).tan()),
+                centre,
+                Vec3::Y,
+            ),
+        ));
+        world.spawn((DirectionalLight {
+            direction: Vec3::new(0.0, -1.0, -0.6),
+            color: Vec3::ONE,
+            intensity: 1.0,
+        },));
+        for m in world.query_mut::<&mut Material>() {
+            m.specular_strength = 0.0;
+            m.base_color_texture = None; // the labels' edges would add gradients of their own
+            match mode {
+                "none" => m.normal_texture = None,
+                "flipped" => {
+                    if let Some(t) = &m.normal_texture {
+                        let mut data = t.data().clone();
+                        for px in data.rgba8.chunks_exact_mut(4) {
+                            px[1] = 255 - px[1];
+                        }
+                        m.normal_texture = Some(Texture::new(data));
+                    }
+                }
+                _ => {}
+            }
+        }
+        let frames = r.render(&extract(&world, &Time::default())).unwrap();
+        r.read_output(frames[0].camera).unwrap()
+    };
+    let (correct, plain, flipped) = (render("correct"), render("none"), render("flipped"));
+    let cells: Vec<_> = regions(&plain)
+        .into_iter()
+        .filter(|&(x0, y0, x1, y1)| {
+            let (w, h) = (x1 - x0, y1 - y0);
+            w > 6 && h > 6 && (w as f64 / h as f64 - 1.0).abs() < 0.4
+        })
+        .collect();
+    let bumpy = |c: &(u32, u32, u32, u32)| {
+        pattern(&plain, *c).iter().map(|v| v * v).sum::<f64>() > 64.0 * 4.0
+    };
+    type Cell = (u32, u32, u32, u32);
+    let (geometry, mapped): (Vec<&Cell>, Vec<&Cell>) = cells.iter().partition(|c| bumpy(c));
+    assert!(
+        geometry.len() >= 8 && mapped.len() >= 24,
+        "found {} geometry and {} mapped cells",
+        geometry.len(),
+        mapped.len()
+    );
+    let mismatch = |img: &image::RgbaImage| {
+        let mut total = 0.0;
+        for cell in &mapped {
+            let row = geometry
+                .iter()
+                .min_by_key(|g: &&&Cell| ((g.1 + g.3) as i64 - (cell.1 + cell.3) as i64).abs())
+                .unwrap();
+            let (a, b) = (pattern(img, **cell), pattern(img, **row));
+            total += a.iter().zip(&b).map(|(x, y)| (x - y).abs()).sum::<f64>() / 64.0;
+        }
+        total / mapped.len() as f64
+    };
+    let (good, bad) = (mismatch(&correct), mismatch(&flipped));
+    println!(
+        "{} geometry and {} normal-mapped cells; mean difference from their row's geometry cell: {good:.2} (flipped green: {bad:.2})",
+        geometry.len(),
+        mapped.len()
+    );
+    // Measured on lavapipe: 6.4 (8-bit levels per pixel; the maps are an 8-bit approximation of
+    // the bump) against 25.4 with the green channel flipped.
+    assert!(
+        good < 10.0,
+        "normal-mapped cells shade unlike the geometry ({good:.2} per pixel)"
+    );
+    assert!(
+        bad > good * 2.5,
+        "flipping the green channel changed too little: the check could not fail"
+    );
+}
