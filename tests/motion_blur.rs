@@ -371,3 +371,67 @@ fn afterimage_history_exists_only_with_it_and_resets_on_cuts_and_resize() {
     let (a, b) = frame(&mut trail, &mut plain, false, Some(UVec2::new(48, 36)));
     assert!(a == b, "history survived a resize");
 }
+
+#[test]
+fn a_static_object_in_front_of_a_moving_one_stays_sharp_and_frames_repeat() {
+    let mut world = World::new();
+    let cam = motion_scene(
+        &mut world,
+        MotionScene::TranslatingCube {
+            pixels_per_frame: 20,
+        },
+        W,
+        H,
+    );
+    // A still, dark-blue block in front of the cube's path.
+    let front = world.spawn((
+        Transform::from_translation(Vec3::new(-0.15, 0.0, -3.0))
+            .with_scale(Vec3::new(0.3, 1.2, 0.2)),
+        Mesh::new(MeshData::cube()),
+        Material {
+            ambient: 1.0,
+            specular_strength: 0.0,
+            ..Material::color(Vec3::new(0.1, 0.2, 0.8))
+        },
+    ));
+    let mut app = Headless::with_renderer(world, renderer());
+    app.step(animate);
+    app.step(animate);
+    app.step(animate);
+    let sharp = app.render_frame(3, animate).unwrap();
+    with_stack(&mut app.world, cam, vec![blur(32)]);
+    let blurred = app.render_frame(3, animate).unwrap();
+    let again = app.render_frame(3, animate).unwrap();
+    assert!(
+        blurred == again,
+        "the same frame through motion blur differs between renders"
+    );
+    assert!(blurred != sharp, "the moving cube must blur");
+    // The block covers the image centre; its interior must be untouched by the streak behind it.
+    let blue = |p: &image::Rgba<u8>| p[2] > 120 && p[0] < 90;
+    let mut inside = 0;
+    for y in 0..H {
+        for x in 0..W {
+            let s = sharp.get_pixel(x, y);
+            let neighbours_blue =
+                [(0i32, 0i32), (2, 0), (-2, 0), (0, 2), (0, -2)]
+                    .iter()
+                    .all(|(dx, dy)| {
+                        let (nx, ny) = (x as i32 + dx, y as i32 + dy);
+                        nx >= 0
+                            && ny >= 0
+                            && (nx as u32) < W
+                            && (ny as u32) < H
+                            && blue(sharp.get_pixel(nx as u32, ny as u32))
+                    });
+            if neighbours_blue {
+                inside += 1;
+                let b = blurred.get_pixel(x, y);
+                let d = (0..3).map(|c| s[c].abs_diff(b[c])).max().unwrap();
+                assert!(d <= 1, "the static block at ({x}, {y}) changed by {d}");
+            }
+        }
+    }
+    assert!(inside > 100, "only {inside} interior block pixels");
+    let _ = front;
+}
