@@ -1,0 +1,201 @@
+//! Every example's headless path, run as the binary a user runs (cargo builds examples before
+//! tests), at a small size: it must exit cleanly and write a picture that is not blank, and the
+//! same command twice must write the same bytes. The showcase also runs in a real window under
+//! Xvfb where `xvfb-run` exists, saving its last frame through the app's own capture.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn example(name: &str) -> PathBuf {
+    // tests run from target/<profile>/deps; examples live in target/<profile>/examples.
+    let exe = std::env::current_exe().unwrap();
+    exe.parent()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .join("examples")
+        .join(name)
+}
+
+fn out_dir() -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/example-tests");
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn run(name: &str, args: &[&str], out: &Path) -> image::RgbaImage {
+    let bin = example(name);
+    assert!(bin.exists(), "{} was not built", bin.display());
+    let output = Command::new(&bin)
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{name} {args:?} failed:\n{}\n{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    image::open(out)
+        .unwrap_or_else(|e| panic!("{name} wrote no image: {e}"))
+        .to_rgba8()
+}
+
+fn spread(img: &image::RgbaImage) -> f64 {
+    let lum: Vec<f64> = img
+        .pixels()
+        .map(|p| (p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0)
+        .collect();
+    let mean = lum.iter().sum::<f64>() / lum.len() as f64;
+    (lum.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / lum.len() as f64).sqrt()
+}
+
+fn check(name: &str, args: &[&str], size: (u32, u32)) {
+    let dir = out_dir();
+    let a = run(name, args, &dir.join(format!("{name}-a.png")));
+    let b = run(name, args, &dir.join(format!("{name}-b.png")));
+    assert_eq!(a.dimensions(), size, "{name}");
+    assert!(spread(&a) > 5.0, "{name} wrote a blank picture");
+    assert!(a == b, "{name}: two runs wrote different pictures");
+}
+
+#[test]
+fn showcase_headless() {
+    check(
+        "showcase",
+        &["--headless", "--frames", "10", "--size", "96x54"],
+        (96, 54),
+    );
+}
+
+#[test]
+fn scene_a_headless() {
+    check(
+        "scene_a",
+        &["--frames", "2", "--warmup", "1", "--size", "96x54"],
+        (96, 54),
+    );
+    check(
+        "scene_a",
+        &[
+            "--variant",
+            "full",
+            "--frames",
+            "2",
+            "--warmup",
+            "1",
+            "--size",
+            "96x54",
+        ],
+        (96, 54),
+    );
+}
+
+#[test]
+fn post_gallery_headless() {
+    check(
+        "post_gallery",
+        &["--headless", "--frames", "5", "--size", "256x144"],
+        (256, 144),
+    );
+}
+
+#[test]
+fn motion_blur_headless() {
+    check(
+        "motion_blur",
+        &[
+            "--headless",
+            "--frames",
+            "4",
+            "--size",
+            "192x64",
+            "--truth-samples",
+            "8",
+        ],
+        (192, 64),
+    );
+}
+
+#[test]
+fn gltf_viewer_headless() {
+    check(
+        "gltf_viewer",
+        &["assets/scenes/bumps.gltf", "--headless", "--size", "96x72"],
+        (96, 72),
+    );
+}
+
+#[test]
+fn game_and_split_screen_headless() {
+    check(
+        "game",
+        &["--headless", "--frames", "30", "--size", "96x54"],
+        (96, 54),
+    );
+    check(
+        "split_screen",
+        &["--headless", "--frames", "10", "--size", "96x54"],
+        (96, 54),
+    );
+}
+
+#[test]
+fn a_broken_gltf_is_a_clear_error() {
+    let dir = out_dir();
+    let broken = dir.join("broken.gltf");
+    std::fs::write(
+        &broken,
+        b"{ \"asset\": { \"version\": \"2.0\" }, \"meshes\": [ ",
+    )
+    .unwrap();
+    let output = Command::new(example("gltf_viewer"))
+        .arg(&broken)
+        .args(["--headless", "--out"])
+        .arg(dir.join("broken.png"))
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("broken.gltf"),
+        "the error does not name the file: {stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn showcase_in_a_real_window() {
+    if Command::new("xvfb-run").arg("--help").output().is_err() {
+        eprintln!("xvfb-run is not installed: the windowed run is not checked here");
+        return;
+    }
+    let out = out_dir().join("showcase-window.png");
+    let _ = std::fs::remove_file(&out);
+    let output = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 320x240x24"])
+        .arg(example("showcase"))
+        .args(["--frames", "8", "--size", "160x90", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let log = format!(
+        "{}\n{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(output.status.success(), "windowed showcase failed:\n{log}");
+    assert!(
+        !log.contains("falling back to headless")
+            && !log.to_lowercase().contains("headless instead"),
+        "it did not open a window:\n{log}"
+    );
+    let img = image::open(&out)
+        .unwrap_or_else(|e| panic!("no capture ({e}):\n{log}"))
+        .to_rgba8();
+    assert!(spread(&img) > 5.0, "the window's capture is blank");
+}
