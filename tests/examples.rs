@@ -3,7 +3,11 @@
 //! same command twice must write the same bytes. The showcase also runs in a real window under
 //! Xvfb where `xvfb-run` exists, saving its last frame through the app's own capture.
 
+mod common;
+
 use std::path::{Path, PathBuf};
+
+use common::spread;
 use std::process::Command;
 
 fn example(name: &str) -> PathBuf {
@@ -42,15 +46,6 @@ fn run(name: &str, args: &[&str], out: &Path) -> image::RgbaImage {
     image::open(out)
         .unwrap_or_else(|e| panic!("{name} wrote no image: {e}"))
         .to_rgba8()
-}
-
-fn spread(img: &image::RgbaImage) -> f64 {
-    let lum: Vec<f64> = img
-        .pixels()
-        .map(|p| (p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0)
-        .collect();
-    let mean = lum.iter().sum::<f64>() / lum.len() as f64;
-    (lum.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / lum.len() as f64).sqrt()
 }
 
 fn check(name: &str, args: &[&str], size: (u32, u32)) {

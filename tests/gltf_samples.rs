@@ -8,7 +8,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{assert_hdr_sane, renderer};
+use common::{assert_hdr_sane, renderer, spread};
 use glint::assets::{LoadOptions, load_gltf};
 use glint::prelude::*;
 
@@ -52,15 +52,6 @@ fn render_file(r: &mut Renderer, path: &Path, strip_normal_maps: bool) -> image:
     let frames = r.render(&scene).unwrap();
     assert_hdr_sane(r, frames[0].camera);
     r.read_output(frames[0].camera).unwrap()
-}
-
-fn spread(img: &image::RgbaImage) -> f64 {
-    let lum: Vec<f64> = img
-        .pixels()
-        .map(|p| (p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0)
-        .collect();
-    let mean = lum.iter().sum::<f64>() / lum.len() as f64;
-    (lum.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / lum.len() as f64).sqrt()
 }
 
 #[test]

@@ -205,3 +205,13 @@ pub fn assert_hdr_sane(renderer: &Renderer, camera: Entity) -> HdrImage {
     }
     hdr
 }
+
+/// Standard deviation of an image's luminance: near 0 for a blank picture.
+pub fn spread(img: &RgbaImage) -> f64 {
+    let lum: Vec<f64> = img
+        .pixels()
+        .map(|p| (p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0)
+        .collect();
+    let mean = lum.iter().sum::<f64>() / lum.len() as f64;
+    (lum.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / lum.len() as f64).sqrt()
+}

@@ -231,7 +231,31 @@ impl Composer<'_> {
         });
     }
 
-    /// A static pass from `current` to the next ping target; it becomes current.
+    /// A pass of a neighbourhood effect's shader (`module`, `entry`) from `inputs` to `output`.
+    pub fn fixed(
+        &mut self,
+        name: &'static str,
+        effect: usize,
+        (module, entry): (StaticModule, &'static str),
+        params: Params,
+        inputs: Vec<usize>,
+        output: usize,
+    ) {
+        self.push(
+            name,
+            PostPass {
+                program: Program::Static { module, entry },
+                effect: Some(effect),
+                params,
+                inputs,
+                output,
+                luts: Vec::new(),
+            },
+        );
+    }
+
+    /// A static pass from `current` (plus `extra` inputs) to the next ping target, which becomes
+    /// current.
     pub fn step(
         &mut self,
         name: &'static str,
@@ -244,17 +268,7 @@ impl Composer<'_> {
         let output = self.next_ping();
         let mut inputs = vec![self.current];
         inputs.extend(extra);
-        self.push(
-            name,
-            PostPass {
-                program: Program::Static { module, entry },
-                effect: Some(effect),
-                params,
-                inputs,
-                output,
-                luts: Vec::new(),
-            },
-        );
+        self.fixed(name, effect, (module, entry), params, inputs, output);
         self.current = output;
     }
 }

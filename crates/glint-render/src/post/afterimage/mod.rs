@@ -4,7 +4,7 @@
 use glam::Vec4;
 use glint_scene::post::Afterimage;
 
-use super::{Composer, Params, PostPass, Program, StaticModule};
+use super::{Composer, Params, StaticModule};
 use crate::plan::TargetRole;
 
 pub(crate) fn plan(index: usize, c: &mut Composer) {
@@ -19,19 +19,13 @@ pub(crate) fn plan(index: usize, c: &mut Composer) {
         vec![history],
     );
     let result = c.current;
-    c.push(
+    c.fixed(
         "afterimage store",
-        PostPass {
-            program: Program::Static {
-                module: StaticModule::Afterimage,
-                entry: "fs_copy",
-            },
-            effect: Some(index),
-            params: Params::AfterimageStore,
-            inputs: vec![result],
-            output: history,
-            luts: Vec::new(),
-        },
+        index,
+        (StaticModule::Afterimage, "fs_copy"),
+        Params::AfterimageStore,
+        vec![result],
+        history,
     );
 }
 

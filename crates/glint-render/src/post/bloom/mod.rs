@@ -6,7 +6,7 @@ use glam::{UVec2, Vec4};
 use glint_scene::post::{Bloom, BloomBlend};
 
 use super::blur::gaussian_params;
-use super::{Composer, Params, PostPass, Program, StaticModule};
+use super::{Composer, Params, StaticModule};
 use crate::plan::TargetRole;
 
 const DOWN_NAMES: [&str; 8] = [
@@ -43,24 +43,13 @@ fn pass(
     inputs: Vec<usize>,
     output: usize,
 ) {
-    c.push(
-        name,
-        PostPass {
-            program: Program::Static {
-                module: if entry == "fs_gaussian" {
-                    StaticModule::Gaussian
-                } else {
-                    StaticModule::Bloom
-                },
-                entry,
-            },
-            effect: Some(index),
-            params,
-            inputs,
-            output,
-            luts: Vec::new(),
-        },
-    );
+    // The blur steps reuse the Gaussian's shader.
+    let module = if entry == "fs_gaussian" {
+        StaticModule::Gaussian
+    } else {
+        StaticModule::Bloom
+    };
+    c.fixed(name, index, (module, entry), params, inputs, output);
 }
 
 pub(crate) fn plan(b: &Bloom, index: usize, c: &mut Composer) {

@@ -4,7 +4,7 @@
 use glam::{UVec2, Vec4};
 use glint_scene::post::DepthOfField;
 
-use super::{Composer, ParamContext, Params, PostPass, Program, StaticModule};
+use super::{Composer, ParamContext, Params, StaticModule};
 use crate::plan::TargetRole;
 
 pub(crate) fn plan(index: usize, c: &mut Composer) {
@@ -12,19 +12,14 @@ pub(crate) fn plan(index: usize, c: &mut Composer) {
     let size = c.size;
     let coc = c.target(TargetRole::Coc, "dof colour+coc", size);
     let input = c.current;
-    c.push(
+    let dof = |entry| (StaticModule::Dof, entry);
+    c.fixed(
         "dof coc",
-        PostPass {
-            program: Program::Static {
-                module: StaticModule::Dof,
-                entry: "fs_coc",
-            },
-            effect: Some(index),
-            params: Params::DofCoc,
-            inputs: vec![input, depth],
-            output: coc,
-            luts: Vec::new(),
-        },
+        index,
+        dof("fs_coc"),
+        Params::DofCoc,
+        vec![input, depth],
+        coc,
     );
     let tiles = UVec2::new(size.x.div_ceil(TILE), size.y.div_ceil(TILE));
     let tile_max = c.target(TargetRole::DofTileMax, "dof tile max", tiles);
@@ -38,19 +33,13 @@ pub(crate) fn plan(index: usize, c: &mut Composer) {
             neighbour_max,
         ),
     ] {
-        c.push(
+        c.fixed(
             name,
-            PostPass {
-                program: Program::Static {
-                    module: StaticModule::Dof,
-                    entry,
-                },
-                effect: Some(index),
-                params: Params::DofTiles,
-                inputs: vec![input],
-                output,
-                luts: Vec::new(),
-            },
+            index,
+            dof(entry),
+            Params::DofTiles,
+            vec![input],
+            output,
         );
     }
     c.current = coc;

@@ -6,7 +6,7 @@ use glam::{UVec2, Vec4};
 use glint_scene::Camera;
 use glint_scene::post::MotionBlur;
 
-use super::{Composer, Params, PostPass, Program, StaticModule};
+use super::{Composer, Params, StaticModule};
 use crate::plan::TargetRole;
 
 pub fn tile_size(m: &MotionBlur) -> u32 {
@@ -41,19 +41,13 @@ pub(crate) fn plan(m: &MotionBlur, index: usize, c: &mut Composer) {
             neighbour_max,
         ),
     ] {
-        c.push(
+        c.fixed(
             name,
-            PostPass {
-                program: Program::Static {
-                    module: StaticModule::Motion,
-                    entry,
-                },
-                effect: Some(index),
-                params: Params::Motion,
-                inputs: vec![input],
-                output,
-                luts: Vec::new(),
-            },
+            index,
+            (StaticModule::Motion, entry),
+            Params::Motion,
+            vec![input],
+            output,
         );
     }
     c.step(
