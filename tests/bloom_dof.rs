@@ -28,17 +28,10 @@ fn gpu_hdr(r: &mut Renderer, camera: &Camera, color: &HdrImage, depth: Option<&[
 }
 
 /// (RMSE, max abs) over RGB.
+/// (RMSE, max abs) over RGB.
 fn error(a: &HdrImage, b: &HdrImage) -> (f64, f64) {
-    let (mut sq, mut max, mut n) = (0.0, 0.0f64, 0.0);
-    for (p, q) in a.pixels.iter().zip(&b.pixels) {
-        for c in 0..3 {
-            let d = (p[c] as f64 - q[c] as f64).abs();
-            sq += d * d;
-            max = max.max(d);
-            n += 1.0;
-        }
-    }
-    ((sq / n).sqrt(), max)
+    let e = glint::reference::image_error(a, b);
+    (e.rmse, e.max)
 }
 
 fn bloom_camera(bloom: Bloom) -> Camera {

@@ -30,13 +30,7 @@ fn blur(samples: u32) -> PostEffect {
 }
 
 fn rmse(a: &HdrImage, b: &HdrImage) -> f64 {
-    let mut s = 0.0;
-    for (p, q) in a.pixels.iter().zip(&b.pixels) {
-        for c in 0..3 {
-            s += (p[c] as f64 - q[c] as f64).powi(2);
-        }
-    }
-    (s / (a.pixels.len() * 3) as f64).sqrt()
+    glint::reference::image_error(a, b).rmse
 }
 
 /// Steps `world` to `frame` and returns (motion-blurred HDR, sharp HDR, ground truth).

@@ -1,10 +1,12 @@
 //! Glint's ground truth: the CPU versions, in f64, of what the GPU computes. They take the same
 //! inputs as the GPU path (a [`RenderScene`](glint_scene::RenderScene)) and return the same types.
 
+pub mod metrics;
 pub mod post;
 pub mod raycast;
 pub mod shading;
 
+pub use metrics::{ImageError, image_error};
 pub use raycast::{Hit, raycast, render_reference};
 pub use shading::{SurfacePoint, shade};
 

@@ -1,0 +1,55 @@
+//! How far an image is from its ground truth: the figures every error-against-run-time report
+//! and accuracy test states.
+
+use glint_scene::HdrImage;
+
+/// Error over the RGB channels of two images of one size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ImageError {
+    pub rmse: f64,
+    pub max: f64,
+}
+
+impl ImageError {
+    /// PSNR in dB with a peak of 1 (linear values); infinite for identical images.
+    pub fn psnr(&self) -> f64 {
+        if self.rmse == 0.0 {
+            f64::INFINITY
+        } else {
+            -20.0 * self.rmse.log10()
+        }
+    }
+}
+
+/// RMSE and largest absolute difference over RGB (alpha ignored).
+pub fn image_error(a: &HdrImage, b: &HdrImage) -> ImageError {
+    let (mut sq, mut max, mut n) = (0.0, 0.0f64, 0.0);
+    for (p, q) in a.pixels.iter().zip(&b.pixels) {
+        for c in 0..3 {
+            let d = (p[c] as f64 - q[c] as f64).abs();
+            sq += d * d;
+            max = max.max(d);
+            n += 1.0;
+        }
+    }
+    ImageError {
+        rmse: if n > 0.0 { (sq / n).sqrt() } else { 0.0 },
+        max,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn error_of_a_known_difference() {
+        let a = HdrImage::new(2, 1);
+        let mut b = HdrImage::new(2, 1);
+        b.set(0, 0, [0.3, 0.0, 0.0, 1.0]);
+        let e = image_error(&a, &b);
+        assert!((e.max - 0.3).abs() < 1e-7);
+        assert!((e.rmse - (0.09f64 / 6.0).sqrt()).abs() < 1e-7);
+        assert_eq!(image_error(&a, &a).psnr(), f64::INFINITY);
+    }
+}
