@@ -1,13 +1,12 @@
 //! The showcase: lit spheres of rising shininess, moving cubes, coloured point lights, and the
 //! full post stack (bloom, motion blur, depth of field, ACES, vignette). In a window: drag to
 //! orbit, scroll to zoom, F1 inspector (lights, materials, camera, the post stack), F2 vsync,
-//! F12 screenshot. Headless with the usual flags:
+//! F12 screenshot. Headless with the usual flags (`--inspector` draws the inspector into the frame):
 //!
 //!     cargo run --release --example showcase -- --headless --frames 60 --size 1280x720 --out showcase.png
 
 use clap::Parser;
-use glint::app::{App, Options, OrbitController, camera_controllers};
-use glint::prelude::*;
+use glint::app::Options;
 
 #[derive(Parser)]
 #[command(about = "Glint's showcase scene")]
@@ -22,50 +21,7 @@ struct Args {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let args = Args::parse();
-    let (w, h) = args.options.size;
-    let mut world = World::new();
-    let camera = glint::scenes::showcase(&mut world, w, h);
-    if !args.plain {
-        world.get::<&mut Camera>(camera)?.post = PostStack::new([
-            Bloom {
-                threshold: 0.8,
-                intensity: 0.4,
-                ..Default::default()
-            }
-            .into(),
-            MotionBlur {
-                shutter_angle: 0.5,
-                ..Default::default()
-            }
-            .into(),
-            DepthOfField {
-                focus_distance: 10.0,
-                aperture: 0.08,
-                ..Default::default()
-            }
-            .into(),
-            Tonemap::default().into(),
-            Vignette {
-                intensity: 0.35,
-                ..Default::default()
-            }
-            .into(),
-        ]);
-    }
-    world.insert_one(
-        camera,
-        OrbitController {
-            target: Vec3::new(0.0, 0.6, 0.5),
-            distance: 10.5,
-            pitch: 0.39,
-            ..Default::default()
-        },
-    )?;
-    let mut app = App::new(world)
-        .with_title("Glint showcase")
-        .with_options(args.options)
-        .add_system(|world, time, _| animate(world, time))
-        .add_system(camera_controllers);
+    let (mut app, _camera) = glint::showcase::app(args.options, args.plain);
     if app.options.headless {
         let frames = app.options.frames.unwrap_or(60);
         let image = app.run_headless(frames)?;

@@ -30,31 +30,58 @@ fn out_dir() -> PathBuf {
 fn run(name: &str, args: &[&str], out: &Path) -> image::RgbaImage {
     let bin = example(name);
     assert!(bin.exists(), "{} was not built", bin.display());
+    // As on a fresh machine: no runtime directory, no display, the default log filter.
     let output = Command::new(&bin)
         .args(args)
         .arg("--out")
         .arg(out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("RUST_LOG")
         .output()
         .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
         output.status.success(),
-        "{name} {args:?} failed:\n{}\n{}",
+        "{name} {args:?} failed:\n{}\n{stderr}",
         String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
     );
+    assert_clean_log(name, &stderr);
     image::open(out)
         .unwrap_or_else(|e| panic!("{name} wrote no image: {e}"))
         .to_rgba8()
 }
 
-fn check(name: &str, args: &[&str], size: (u32, u32)) {
+/// A clean start prints no error or warning: a user reads one as a failure.
+fn assert_clean_log(name: &str, stderr: &str) {
+    let alarming: Vec<&str> = stderr
+        .lines()
+        .filter(|l| {
+            let l = l.to_ascii_lowercase();
+            l.contains("error") || l.contains("warn")
+        })
+        .collect();
+    assert!(
+        alarming.is_empty(),
+        "{name} printed errors or warnings on a clean start:\n{}",
+        alarming.join("\n")
+    );
+}
+
+/// Runs `name` twice with `args`: a picture of `size`, not blank, the same bytes both times.
+fn check(name: &str, args: &[&str], size: (u32, u32)) -> image::RgbaImage {
+    // Tests run in parallel: each check writes files of its own.
+    static CHECKS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let id = CHECKS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let dir = out_dir();
-    let a = run(name, args, &dir.join(format!("{name}-a.png")));
-    let b = run(name, args, &dir.join(format!("{name}-b.png")));
+    let a = run(name, args, &dir.join(format!("{name}-{id}-a.png")));
+    let b = run(name, args, &dir.join(format!("{name}-{id}-b.png")));
     assert_eq!(a.dimensions(), size, "{name}");
     assert!(spread(&a) > 5.0, "{name} wrote a blank picture");
     assert!(a == b, "{name}: two runs wrote different pictures");
+    a
 }
 
 #[test]
@@ -63,6 +90,27 @@ fn showcase_headless() {
         "showcase",
         &["--headless", "--frames", "10", "--size", "96x54"],
         (96, 54),
+    );
+}
+
+#[test]
+fn showcase_headless_with_the_inspector() {
+    // The UI drawn into a headless frame: deterministic, and over the scene.
+    let args = ["--headless", "--frames", "4", "--size", "400x300"];
+    let with = check(
+        "showcase",
+        &[&args[..], &["--inspector"]].concat(),
+        (400, 300),
+    );
+    let without = run("showcase", &args, &out_dir().join("showcase-no-ui.png"));
+    let differing = with
+        .pixels()
+        .zip(without.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differing > 20_000,
+        "--inspector changed only {differing} pixels: the inspector is not in the frame"
     );
 }
 

@@ -5,6 +5,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use glam::{UVec2, Vec2};
+use glint_render::context::backend_choices;
 use glint_render::{Frame, GpuContext, RenderError, Renderer};
 use glint_scene::{Time, step, sync_previous_transforms};
 use hecs::World;
@@ -16,10 +17,10 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{Window, WindowId};
 
-use crate::blit::Blit;
 use crate::input::Input;
 use crate::inspector::{FrameStats, Inspector};
 use crate::options::Options;
+use crate::overlay::{OffscreenScreen, Overlay, headless_input};
 use crate::screen::{composite, fit_cameras, placements};
 
 /// A system: runs once per fixed step with the world, the clock and this step's input.
@@ -83,6 +84,15 @@ pub struct App {
     window_hook: Option<WindowHook>,
     /// Frames rendered so far.
     frames_rendered: u64,
+    /// Where headless frames with the UI are drawn (made on the first such frame).
+    headless_screen: Option<HeadlessScreen>,
+}
+
+/// The offscreen screen of headless runs with the UI, on one renderer's device.
+struct HeadlessScreen {
+    device: wgpu::Device,
+    overlay: Overlay,
+    target: OffscreenScreen,
 }
 
 impl App {
@@ -99,10 +109,13 @@ impl App {
             script: None,
             window_hook: None,
             frames_rendered: 0,
+            headless_screen: None,
         }
     }
 
+    /// Takes the standard flags; `--inspector` opens the inspector from the first frame.
     pub fn with_options(mut self, options: Options) -> Self {
+        self.inspector.visible |= options.inspector;
         self.options = options;
         self
     }
@@ -165,7 +178,8 @@ impl App {
 
     /// Runs `frames` frames offscreen at `options.size` (exactly one fixed step per frame, every
     /// frame rendered) and returns the final frame: every camera composited at its screen
-    /// rectangle, after the post stacks, without UI.
+    /// rectangle, after the post stacks, and with the inspector over them when it is visible
+    /// (drawn as the window draws it, see [`crate::overlay`]).
     pub fn run_headless(&mut self, frames: u64) -> Result<RgbaImage, AppError> {
         let mut renderer = Renderer::headless()?;
         self.run_headless_on(&mut renderer, frames)
@@ -179,12 +193,61 @@ impl App {
     ) -> Result<RgbaImage, AppError> {
         let screen = UVec2::new(self.options.size.0, self.options.size.1);
         let mut last = Vec::new();
+        let mut with_ui = false;
         for _ in 0..frames.max(1) {
             self.step();
             last = self.render(renderer, screen)?;
             self.inspector.record(FrameStats::of(&last, None));
+            with_ui = self.inspector.visible;
+            if with_ui {
+                self.draw_headless_screen(renderer, screen, &last);
+            }
+        }
+        if with_ui && let Some(screen) = &self.headless_screen {
+            return Ok(screen.target.read(renderer.context())?);
         }
         Ok(composite(renderer, &self.world, &last, screen)?)
+    }
+
+    /// Lays out this frame's inspector (when it is visible) from `input` and applies its edits.
+    fn run_inspector(
+        &mut self,
+        overlay: &Overlay,
+        input: egui::RawInput,
+        adapter: &str,
+        frames: &[Frame],
+    ) -> Option<egui::FullOutput> {
+        if !self.inspector.visible {
+            return None;
+        }
+        let (inspector, world, time) = (&mut self.inspector, &mut self.world, &mut self.time);
+        Some(overlay.run_ui(input, |ui| {
+            inspector.ui(ui.ctx(), world, time, adapter, frames)
+        }))
+    }
+
+    /// Draws the screen of a headless frame (cameras, then the UI) into the offscreen target.
+    fn draw_headless_screen(&mut self, renderer: &Renderer, screen: UVec2, frames: &[Frame]) {
+        let gpu = renderer.context();
+        let mut headless = match self.headless_screen.take() {
+            Some(s) if s.device == gpu.device => s,
+            _ => HeadlessScreen {
+                device: gpu.device.clone(),
+                overlay: Overlay::new(&gpu.device, OffscreenScreen::FORMAT),
+                target: OffscreenScreen::new(&gpu.device, screen),
+            },
+        };
+        if headless.target.size() != screen {
+            headless.target = OffscreenScreen::new(&gpu.device, screen);
+        }
+        let max_side = gpu.device.limits().max_texture_dimension_2d as usize;
+        let input = headless_input(screen, self.frames_rendered, max_side);
+        let ui = self.run_inspector(&headless.overlay, input, &renderer.adapter_name(), frames);
+        let sources = screen_sources(renderer, &self.world, frames, screen);
+        headless
+            .overlay
+            .draw(gpu, headless.target.view(), screen, &sources, ui);
+        self.headless_screen = Some(headless);
     }
 
     /// Runs as the options say: headless, or in a window (falling back to headless, with a
@@ -258,6 +321,19 @@ impl App {
     }
 }
 
+/// Each rendered camera's output texture at its origin on a `screen`-sized screen.
+fn screen_sources<'r>(
+    renderer: &'r Renderer,
+    world: &World,
+    frames: &[Frame],
+    screen: UVec2,
+) -> Vec<(&'r wgpu::Texture, UVec2)> {
+    placements(world, frames, screen)
+        .into_iter()
+        .filter_map(|(camera, origin)| Some((renderer.output_texture(camera).ok()?, origin)))
+        .collect()
+}
+
 enum WindowOutcome {
     Done,
     NoWindow(String),
@@ -268,23 +344,10 @@ struct Gfx {
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     renderer: Renderer,
-    blit: Blit,
+    overlay: Overlay,
     egui_state: egui_winit::State,
-    egui_renderer: egui_wgpu::Renderer,
     vsync: bool,
     minimized: bool,
-}
-
-/// `GLINT_BACKEND` as the renderer reads it.
-fn backends_from_env() -> Option<wgpu::Backends> {
-    let name = std::env::var("GLINT_BACKEND").ok()?;
-    Some(match name.trim().to_ascii_lowercase().as_str() {
-        "vulkan" | "vk" => wgpu::Backends::VULKAN,
-        "gl" | "gles" | "opengl" => wgpu::Backends::GL,
-        "metal" => wgpu::Backends::METAL,
-        "dx12" => wgpu::Backends::DX12,
-        _ => return None,
-    })
 }
 
 impl Gfx {
@@ -298,30 +361,54 @@ impl Gfx {
                 .create_window(attrs)
                 .map_err(|e| format!("creating the window: {e}"))?,
         );
-        let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
-            event_loop.owned_display_handle(),
-        ));
-        if let Some(backends) = backends_from_env() {
+        // The renderer's backend order (GL last), each with a surface of its own.
+        let choices = backend_choices().map_err(|e| e.to_string())?;
+        let mut found = None;
+        let mut why = Vec::new();
+        for backends in choices {
+            let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
+                event_loop.owned_display_handle(),
+            ));
             desc.backends = backends;
+            let instance = wgpu::Instance::new(desc);
+            let surface = match instance.create_surface(window.clone()) {
+                Ok(surface) => surface,
+                Err(e) => {
+                    why.push(format!("{backends:?}: creating the surface: {e}"));
+                    continue;
+                }
+            };
+            let adapter =
+                pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+                    power_preference: wgpu::PowerPreference::HighPerformance,
+                    force_fallback_adapter: false,
+                    compatible_surface: Some(&surface),
+                    apply_limit_buckets: false,
+                }));
+            match adapter {
+                Ok(adapter) => {
+                    found = Some((instance, surface, adapter));
+                    break;
+                }
+                Err(e) => why.push(format!("{backends:?}: {e}")),
+            }
         }
-        let instance = wgpu::Instance::new(desc);
-        let surface = instance
-            .create_surface(window.clone())
-            .map_err(|e| format!("creating the surface: {e}"))?;
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter: false,
-            compatible_surface: Some(&surface),
-            apply_limit_buckets: false,
-        }))
-        .map_err(|e| format!("no adapter can present to this window: {e}"))?;
+        let (instance, surface, adapter) = found
+            .ok_or_else(|| format!("no adapter can present to this window ({})", why.join("; ")))?;
         let ctx = GpuContext::from_adapter(instance, adapter).map_err(|e| e.to_string())?;
         let caps = surface.get_capabilities(&ctx.adapter);
+        // A plain (not sRGB) 8-bit format where there is one: egui blends in gamma space, and
+        // the blit encodes the camera outputs to sRGB itself.
         let format = caps
             .formats
             .iter()
             .copied()
-            .find(|f| f.is_srgb())
+            .find(|f| {
+                matches!(
+                    f,
+                    wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm
+                )
+            })
             .or_else(|| caps.formats.first().copied())
             .ok_or("the surface offers no format")?;
         let size = window.inner_size();
@@ -345,13 +432,10 @@ impl Gfx {
         if !minimized {
             surface.configure(&ctx.device, &config);
         }
-        let blit = Blit::new(&ctx.device, format);
-        let egui_renderer =
-            egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
-        let egui_ctx = egui::Context::default();
+        let overlay = Overlay::new(&ctx.device, format);
         let max_side = ctx.device.limits().max_texture_dimension_2d as usize;
         let egui_state = egui_winit::State::new(
-            egui_ctx,
+            overlay.egui_ctx().clone(),
             egui::ViewportId::ROOT,
             &*window,
             Some(window.scale_factor() as f32),
@@ -370,9 +454,8 @@ impl Gfx {
             surface,
             config,
             renderer,
-            blit,
+            overlay,
             egui_state,
-            egui_renderer,
             vsync,
             minimized,
         })
@@ -527,80 +610,23 @@ impl Runner<'_> {
         let cpu_ms = cpu_start.elapsed().as_secs_f64() * 1e3;
         app.inspector.record(FrameStats::of(&frames, Some(cpu_ms)));
         if let Some((surface_texture, suboptimal)) = surface_texture {
-            let ctx = gfx.renderer.context();
             let view = surface_texture.texture.create_view(&Default::default());
-            let mut encoder = ctx.device.create_command_encoder(&Default::default());
-            let mut sources = Vec::new();
-            for (camera, origin) in placements(&app.world, &frames, screen) {
-                if let Ok(texture) = gfx.renderer.output_texture(camera) {
-                    sources.push((texture, origin));
-                }
+            let input = app
+                .inspector
+                .visible
+                .then(|| gfx.egui_state.take_egui_input(&gfx.window));
+            let adapter = gfx.renderer.adapter_name();
+            let mut ui =
+                input.and_then(|input| app.run_inspector(&gfx.overlay, input, &adapter, &frames));
+            if let Some(output) = &mut ui {
+                let platform = std::mem::take(&mut output.platform_output);
+                gfx.egui_state.handle_platform_output(&gfx.window, platform);
             }
-            gfx.blit
-                .draw(&ctx.device, &mut encoder, &view, screen, &sources);
-
-            let mut free = Vec::new();
-            let mut extra = Vec::new();
-            if app.inspector.visible {
-                let raw = gfx.egui_state.take_egui_input(&gfx.window);
-                let egui_ctx = gfx.egui_state.egui_ctx().clone();
-                let adapter = gfx.renderer.adapter_name();
-                let inspector = &mut app.inspector;
-                let world = &mut app.world;
-                let time = &mut app.time;
-                let mut output = egui_ctx.run_ui(raw, |ui| {
-                    inspector.ui(ui.ctx(), world, time, &adapter, &frames);
-                });
-                gfx.egui_state
-                    .handle_platform_output(&gfx.window, output.platform_output);
-                let jobs = egui_ctx.tessellate(output.shapes, output.pixels_per_point);
-                let descriptor = egui_wgpu::ScreenDescriptor {
-                    size_in_pixels: [screen.x, screen.y],
-                    pixels_per_point: output.pixels_per_point,
-                };
-                for (id, deltas) in &output.textures_delta.set {
-                    for delta in deltas {
-                        gfx.egui_renderer
-                            .update_texture(&ctx.device, &ctx.queue, *id, delta);
-                    }
-                }
-                extra = gfx.egui_renderer.update_buffers(
-                    &ctx.device,
-                    &ctx.queue,
-                    &mut encoder,
-                    &jobs,
-                    &descriptor,
-                );
-                {
-                    let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                        label: Some("glint-app egui"),
-                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                            view: &view,
-                            depth_slice: None,
-                            resolve_target: None,
-                            ops: wgpu::Operations {
-                                load: wgpu::LoadOp::Load,
-                                store: wgpu::StoreOp::Store,
-                            },
-                        })],
-                        depth_stencil_attachment: None,
-                        timestamp_writes: None,
-                        occlusion_query_set: None,
-                        multiview_mask: None,
-                    });
-                    gfx.egui_renderer
-                        .render(&mut pass.forget_lifetime(), &jobs, &descriptor);
-                }
-                free = output.textures_delta.free.iter().copied().collect();
-                output.textures_delta.clear();
-            }
-            extra.push(encoder.finish());
-            ctx.queue.submit(extra);
+            let sources = screen_sources(&gfx.renderer, &app.world, &frames, screen);
+            gfx.overlay
+                .draw(gfx.renderer.context(), &view, screen, &sources, ui);
             gfx.window.pre_present_notify();
-            ctx.queue.present(surface_texture);
-            for id in free {
-                gfx.egui_renderer.free_texture(&id);
-            }
+            gfx.renderer.context().queue.present(surface_texture);
             if suboptimal {
                 gfx.configure();
             }

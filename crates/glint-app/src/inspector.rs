@@ -1,15 +1,21 @@
 //! The egui inspector (F1): frame times, adapter, frame plans, entities and their components,
-//! lights, materials, cameras and the active camera's post stack. Edits go straight into the
-//! world; the next frame renders them.
+//! lights, materials, cameras and the active camera's post stack.
+//!
+//! Widgets never write to the world while they draw: each change becomes an [`Edit`], and
+//! [`apply`] carries the frame's edits out after the UI has run. Tests drive exactly what a click
+//! does by calling [`apply`] with the same edit. [`Inspector::show_panels`] opens chosen panels
+//! from code (headless frames, goldens, a user's shortcut).
 
 use std::collections::VecDeque;
+use std::sync::Arc;
 
 use egui::{Color32, Ui};
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use glint_render::Frame;
 use glint_scene::post::{
-    Afterimage, Bloom, BoxBlur, ColorCorrection, ColorGrade, DepthOfField, EdgeDetect, Exposure,
-    FilmGrain, GaussianBlur, Greyscale, MotionBlur, Sepia, Tonemap, TonemapOperator, Vignette,
+    Afterimage, Bloom, BoxBlur, ColorCorrection, ColorGrade, ColorReplace, CustomEffect,
+    DepthOfField, EdgeDetect, Exposure, FilmGrain, GaussianBlur, Greyscale, MotionBlur, Sepia,
+    Tonemap, TonemapOperator, Vignette,
 };
 use glint_scene::{
     AmbientLight, Camera, DirectionalLight, LinearMotion, Lut3d, Material, Mesh, Orbit, PointLight,
@@ -39,12 +45,49 @@ impl FrameStats {
 
 const HISTORY: usize = 240;
 
-/// Inspector state: whether it shows, the frame-time history and the selected camera.
+/// The inspector's title, also its window's id.
+pub const TITLE: &str = "Inspector (F1)";
+/// Where the inspector's window opens, in points from the screen's top-left corner.
+pub const DEFAULT_POS: [f32; 2] = [8.0, 8.0];
+/// Its size when it opens, in points.
+pub const DEFAULT_SIZE: [f32; 2] = [360.0, 520.0];
+
+/// A collapsible part of the inspector, to open from code with [`Inspector::show_panels`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Panel {
+    /// The frame plans: passes, targets with their sizes and bytes, pass timings.
+    Plans,
+    /// The list of entities.
+    Entities,
+    /// One entity's components (inside [`Panel::Entities`]).
+    Entity(Entity),
+    /// The selected camera's post stack.
+    PostStack,
+    /// The parameters of the effect at this index of the stack (inside [`Panel::PostStack`]).
+    Effect(usize),
+}
+
+/// Frames a [`Inspector::show_panels`] request holds the panels open: long enough for egui's
+/// open animation to finish and the scroll to settle on the last panel asked for.
+const REQUEST_FRAMES: u32 = 8;
+
+#[derive(Clone, Debug)]
+struct PanelRequest {
+    open: Vec<Panel>,
+    frames_left: u32,
+}
+
+/// Inspector state: whether it shows, the frame-time history, the selected camera and any panel
+/// request from code.
 #[derive(Debug, Default)]
 pub struct Inspector {
     pub visible: bool,
     pub history: VecDeque<FrameStats>,
     pub camera: Option<Entity>,
+    /// Hide what differs between runs and machines (the adapter's name, CPU and GPU times and
+    /// their graph), so a frame with the inspector open is the same everywhere: goldens.
+    pub hide_measurements: bool,
+    request: Option<PanelRequest>,
 }
 
 impl Inspector {
@@ -55,7 +98,29 @@ impl Inspector {
         self.history.push_back(stats);
     }
 
-    /// Draws the inspector for this frame.
+    /// Opens exactly `panels` (every other collapsible part closes) for the next frames and
+    /// scrolls to the last one. Panels inside others need their parents listed too, e.g.
+    /// `[Panel::Entities, Panel::Entity(light)]`.
+    pub fn show_panels(&mut self, panels: impl IntoIterator<Item = Panel>) {
+        self.request = Some(PanelRequest {
+            open: panels.into_iter().collect(),
+            frames_left: REQUEST_FRAMES,
+        });
+    }
+
+    /// What the current request says of `panel`: open, closed, or nothing (the user decides).
+    fn wanted(&self, panel: Panel) -> Option<bool> {
+        self.request.as_ref().map(|r| r.open.contains(&panel))
+    }
+
+    /// Whether the current request scrolls to `panel`.
+    fn focus(&self, panel: Panel) -> bool {
+        self.request
+            .as_ref()
+            .is_some_and(|r| r.open.last() == Some(&panel))
+    }
+
+    /// Draws the inspector for this frame, then applies the edits its widgets made.
     pub fn ui(
         &mut self,
         ctx: &egui::Context,
@@ -64,48 +129,76 @@ impl Inspector {
         adapter: &str,
         frames: &[Frame],
     ) {
-        egui::Window::new("Inspector (F1)")
-            .default_width(360.0)
-            .default_height(520.0)
+        let mut edits = Vec::new();
+        if self.camera.is_none_or(|c| !world.contains(c)) {
+            self.camera = frames.first().map(|f| f.camera);
+        }
+        egui::Window::new(TITLE)
+            .default_pos(DEFAULT_POS)
+            .default_size(DEFAULT_SIZE)
             .show(ctx, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     self.frame_section(ui, time, adapter);
-                    egui::CollapsingHeader::new("Frame plans").show(ui, |ui| plans(ui, frames));
-                    egui::CollapsingHeader::new("Entities")
-                        .default_open(true)
-                        .show(ui, |ui| entities(ui, world));
-                    if self.camera.is_none_or(|c| !world.contains(c)) {
-                        self.camera = frames.first().map(|f| f.camera);
-                    }
-                    egui::CollapsingHeader::new("Post stack")
-                        .default_open(true)
-                        .show(ui, |ui| {
-                            ui.horizontal(|ui| {
-                                ui.label("camera");
-                                for frame in frames {
-                                    let name = format!("{:?}", frame.camera);
-                                    ui.selectable_value(&mut self.camera, Some(frame.camera), name);
-                                }
-                            });
-                            if let Some(camera) = self.camera
-                                && let Ok(mut cam) = world.get::<&mut Camera>(camera)
-                            {
-                                post_stack(ui, &mut cam.post.effects);
-                            }
-                        });
+                    self.section(ui, "Frame plans", Panel::Plans, false, |ui, me| {
+                        plans(ui, frames, me.hide_measurements)
+                    });
+                    self.section(ui, "Entities", Panel::Entities, true, |ui, me| {
+                        me.entities(ui, world, &mut edits)
+                    });
+                    self.section(ui, "Post stack", Panel::PostStack, true, |ui, me| {
+                        me.post_section(ui, world, frames, &mut edits)
+                    });
                 });
             });
+        for edit in edits {
+            apply(world, edit);
+        }
+        if let Some(request) = &mut self.request {
+            request.frames_left = request.frames_left.saturating_sub(1);
+            if request.frames_left == 0 {
+                self.request = None;
+            }
+        }
+    }
+
+    /// A collapsing section that follows panel requests.
+    fn section(
+        &mut self,
+        ui: &mut Ui,
+        title: &str,
+        panel: Panel,
+        default_open: bool,
+        body: impl FnOnce(&mut Ui, &mut Self),
+    ) {
+        let response = egui::CollapsingHeader::new(title)
+            .default_open(default_open)
+            .open(self.wanted(panel))
+            .show(ui, |ui| body(ui, self));
+        if self.focus(panel) {
+            response
+                .header_response
+                .scroll_to_me(Some(egui::Align::Min));
+        }
     }
 
     fn frame_section(&mut self, ui: &mut Ui, time: &mut Time, adapter: &str) {
-        ui.label(format!("adapter: {adapter}"));
+        let hide = self.hide_measurements;
+        ui.label(format!(
+            "adapter: {}",
+            if hide { "(hidden)" } else { adapter }
+        ));
         let last = self.history.back().copied().unwrap_or_default();
+        let (cpu, gpu) = if hide {
+            (None, None)
+        } else {
+            (last.cpu_ms, last.gpu_ms)
+        };
         ui.label(format!(
             "frame {}  t = {:.2} s   CPU {}   GPU {}",
             time.frame,
             time.seconds(),
-            fmt_ms(last.cpu_ms),
-            fmt_ms(last.gpu_ms)
+            fmt_ms(cpu),
+            fmt_ms(gpu)
         ));
         let mut paused = time.is_paused();
         if ui.checkbox(&mut paused, "pause simulation").changed() {
@@ -115,8 +208,12 @@ impl Inspector {
             ui.allocate_exact_size(egui::vec2(ui.available_width(), 60.0), egui::Sense::hover());
         let painter = ui.painter_at(rect);
         painter.rect_filled(rect, 2.0, Color32::from_gray(24));
-        let max = self
-            .history
+        let history: Vec<FrameStats> = if hide {
+            Vec::new()
+        } else {
+            self.history.iter().copied().collect()
+        };
+        let max = history
             .iter()
             .flat_map(|s| [s.cpu_ms, s.gpu_ms])
             .flatten()
@@ -126,8 +223,7 @@ impl Inspector {
             (0usize, Color32::from_rgb(90, 200, 255)),
             (1, Color32::from_rgb(255, 170, 60)),
         ] {
-            let points: Vec<egui::Pos2> = self
-                .history
+            let points: Vec<egui::Pos2> = history
                 .iter()
                 .enumerate()
                 .filter_map(|(i, s)| {
@@ -146,13 +242,218 @@ impl Inspector {
             "graph: CPU (blue), GPU (orange), top = {max:.1} ms"
         ));
     }
+
+    fn entities(&mut self, ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
+        let list: Vec<Entity> = world.iter().map(|e| e.entity()).collect();
+        ui.label(format!("{} entities", list.len()));
+        for entity in list {
+            let names = component_names(world, entity);
+            let panel = Panel::Entity(entity);
+            let response = egui::CollapsingHeader::new(format!("{entity:?}: {}", names.join(", ")))
+                .id_salt(entity)
+                .open(self.wanted(panel))
+                .show(ui, |ui| edit_entity(ui, world, entity, edits));
+            if self.focus(panel) {
+                response
+                    .header_response
+                    .scroll_to_me(Some(egui::Align::Min));
+            }
+        }
+    }
+
+    fn post_section(
+        &mut self,
+        ui: &mut Ui,
+        world: &World,
+        frames: &[Frame],
+        edits: &mut Vec<Edit>,
+    ) {
+        ui.horizontal(|ui| {
+            ui.label("camera");
+            for frame in frames {
+                let name = format!("{:?}", frame.camera);
+                ui.selectable_value(&mut self.camera, Some(frame.camera), name);
+            }
+        });
+        let Some(camera) = self.camera else {
+            return;
+        };
+        let Ok(cam) = world.get::<&Camera>(camera) else {
+            return;
+        };
+        for (i, effect) in cam.post.effects.iter().enumerate() {
+            ui.push_id(i, |ui| self.effect_row(ui, camera, i, effect, edits));
+        }
+        egui::ComboBox::from_label("add effect")
+            .selected_text("…")
+            .show_ui(ui, |ui| {
+                for effect in effect_catalogue() {
+                    if ui.selectable_label(false, effect.name()).clicked() {
+                        edits.push(Edit::Stack(camera, StackEdit::Add(effect)));
+                    }
+                }
+            });
+    }
+
+    /// One effect of the stack: on/off, move, remove; its parameters fold out below.
+    fn effect_row(
+        &self,
+        ui: &mut Ui,
+        camera: Entity,
+        index: usize,
+        effect: &PostEffect,
+        edits: &mut Vec<Edit>,
+    ) {
+        let panel = Panel::Effect(index);
+        let id = ui.make_persistent_id("effect");
+        let mut state =
+            egui::collapsing_header::CollapsingState::load_with_default_open(ui.ctx(), id, false);
+        if let Some(open) = self.wanted(panel) {
+            state.set_open(open);
+        }
+        let stack = |edit| Edit::Stack(camera, edit);
+        let header = state.show_header(ui, |ui| {
+            let mut on = effect.enabled();
+            if ui
+                .checkbox(&mut on, format!("{index}: {}", effect.name()))
+                .changed()
+            {
+                edits.push(stack(StackEdit::SetEnabled(index, on)));
+            }
+            if ui.small_button("▲").on_hover_text("move up").clicked() && index > 0 {
+                edits.push(stack(StackEdit::Move {
+                    from: index,
+                    to: index - 1,
+                }));
+            }
+            if ui.small_button("▼").on_hover_text("move down").clicked() {
+                edits.push(stack(StackEdit::Move {
+                    from: index,
+                    to: index + 1,
+                }));
+            }
+            if ui.small_button("×").on_hover_text("remove").clicked() {
+                edits.push(stack(StackEdit::Remove(index)));
+            }
+        });
+        let (_, header, _) = header.body(|ui| {
+            let mut edited = effect.clone();
+            effect_params(ui, &mut edited);
+            if edited != *effect {
+                edits.push(stack(StackEdit::Set(index, edited)));
+            }
+        });
+        if self.focus(panel) {
+            header.response.scroll_to_me(Some(egui::Align::Min));
+        }
+    }
+}
+
+/// One change the inspector makes to the world: the value a widget left a component with.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Edit {
+    Transform(Entity, Transform),
+    DirectionalLight(Entity, DirectionalLight),
+    PointLight(Entity, PointLight),
+    AmbientLight(Entity, AmbientLight),
+    Material(Entity, Box<Material>),
+    /// The camera's own settings (its post stack is edited with [`Edit::Stack`]).
+    CameraView(Entity, CameraView),
+    /// A change to a camera's post stack.
+    Stack(Entity, StackEdit),
+}
+
+/// The settings of a [`Camera`] the inspector edits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraView {
+    pub fov_y: f32,
+    pub exposure: f32,
+    pub clear_color: Vec3,
+}
+
+impl CameraView {
+    pub fn of(camera: &Camera) -> Self {
+        Self {
+            fov_y: camera.fov_y,
+            exposure: camera.exposure,
+            clear_color: camera.clear_color,
+        }
+    }
+}
+
+/// A change to a post stack, by effect index.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StackEdit {
+    SetEnabled(usize, bool),
+    /// Moves the effect at `from` to `to` (the effects between shift by one).
+    Move {
+        from: usize,
+        to: usize,
+    },
+    Remove(usize),
+    Add(PostEffect),
+    /// New parameters for the effect at this index.
+    Set(usize, PostEffect),
+}
+
+/// Carries out one edit. Returns false, changing nothing, where the entity, its component or the
+/// effect index no longer exists.
+pub fn apply(world: &mut World, edit: Edit) -> bool {
+    fn set<T: hecs::Component>(world: &World, entity: Entity, value: T) -> bool {
+        match world.get::<&mut T>(entity) {
+            Ok(mut c) => {
+                *c = value;
+                true
+            }
+            Err(_) => false,
+        }
+    }
+    match edit {
+        Edit::Transform(e, v) => set(world, e, v),
+        Edit::DirectionalLight(e, v) => set(world, e, v),
+        Edit::PointLight(e, v) => set(world, e, v),
+        Edit::AmbientLight(e, v) => set(world, e, v),
+        Edit::Material(e, v) => set(world, e, *v),
+        Edit::CameraView(e, v) => match world.get::<&mut Camera>(e) {
+            Ok(mut c) => {
+                c.fov_y = v.fov_y;
+                c.exposure = v.exposure;
+                c.clear_color = v.clear_color;
+                true
+            }
+            Err(_) => false,
+        },
+        Edit::Stack(e, edit) => match world.get::<&mut Camera>(e) {
+            Ok(mut c) => apply_to_stack(&mut c.post.effects, edit),
+            Err(_) => false,
+        },
+    }
+}
+
+/// Applies one edit to a list of effects.
+pub fn apply_to_stack(effects: &mut Vec<PostEffect>, edit: StackEdit) -> bool {
+    let n = effects.len();
+    match edit {
+        StackEdit::SetEnabled(i, on) if i < n => effects[i].set_enabled(on),
+        StackEdit::Move { from, to } if from < n && to < n => {
+            let effect = effects.remove(from);
+            effects.insert(to, effect);
+        }
+        StackEdit::Remove(i) if i < n => {
+            effects.remove(i);
+        }
+        StackEdit::Add(effect) => effects.push(effect),
+        StackEdit::Set(i, effect) if i < n => effects[i] = effect,
+        _ => return false,
+    }
+    true
 }
 
 fn fmt_ms(v: Option<f64>) -> String {
     v.map_or("–".into(), |v| format!("{v:.2} ms"))
 }
 
-fn plans(ui: &mut Ui, frames: &[Frame]) {
+fn plans(ui: &mut Ui, frames: &[Frame], hide_measurements: bool) {
     for frame in frames {
         ui.label(format!(
             "camera {:?}: {} passes, {} targets, {:.1} KiB",
@@ -180,8 +481,10 @@ fn plans(ui: &mut Ui, frames: &[Frame]) {
                 .small(),
             );
         }
-        for timing in &frame.timings {
-            ui.label(format!("  {}: {:.3} ms GPU", timing.pass, timing.gpu_ms));
+        if !hide_measurements {
+            for timing in &frame.timings {
+                ui.label(format!("  {}: {:.3} ms GPU", timing.pass, timing.gpu_ms));
+            }
         }
     }
 }
@@ -239,86 +542,136 @@ fn slider(ui: &mut Ui, label: &str, v: &mut f32, range: std::ops::RangeInclusive
     ui.add(egui::Slider::new(v, range).text(label));
 }
 
-fn entities(ui: &mut Ui, world: &mut World) {
-    let list: Vec<Entity> = world.iter().map(|e| e.entity()).collect();
-    ui.label(format!("{} entities", list.len()));
-    for entity in list {
-        let names = component_names(world, entity);
-        egui::CollapsingHeader::new(format!("{entity:?}: {}", names.join(", ")))
-            .id_salt(entity)
-            .show(ui, |ui| edit_entity(ui, world, entity));
+/// Shows a copy of `entity`'s `T` in `widgets` and records an edit when they change it.
+fn edit_copy<T: hecs::Component + Clone + PartialEq>(
+    world: &World,
+    entity: Entity,
+    edits: &mut Vec<Edit>,
+    widgets: impl FnOnce(&mut T),
+    edit: impl FnOnce(T) -> Edit,
+) {
+    let Some(before) = world.get::<&T>(entity).ok().map(|c| (*c).clone()) else {
+        return;
+    };
+    let mut after = before.clone();
+    widgets(&mut after);
+    if after != before {
+        edits.push(edit(after));
     }
 }
 
-fn edit_entity(ui: &mut Ui, world: &World, entity: Entity) {
-    if let Ok(mut t) = world.get::<&mut Transform>(entity) {
-        vec3(ui, "position", &mut t.translation, 0.05);
-        vec3(ui, "scale", &mut t.scale, 0.01);
-    }
-    if let Ok(mut l) = world.get::<&mut DirectionalLight>(entity) {
-        ui.label("directional light");
-        color(ui, "colour", &mut l.color);
-        slider(ui, "intensity", &mut l.intensity, 0.0..=20.0);
-        let mut d = l.direction;
-        vec3(ui, "direction", &mut d, 0.01);
-        if d != l.direction && d.length_squared() > 1e-8 {
-            l.direction = d.normalize();
-        }
-    }
-    if let Ok(mut l) = world.get::<&mut PointLight>(entity) {
-        ui.label("point light (position above)");
-        color(ui, "colour", &mut l.color);
-        slider(ui, "intensity", &mut l.intensity, 0.0..=200.0);
-        let mut infinite = l.range.is_infinite();
-        ui.checkbox(&mut infinite, "infinite range");
-        if infinite {
-            l.range = f32::INFINITY;
-        } else {
-            if !l.range.is_finite() {
-                l.range = 10.0;
+fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>) {
+    edit_copy(
+        world,
+        entity,
+        edits,
+        |t: &mut Transform| {
+            vec3(ui, "position", &mut t.translation, 0.05);
+            vec3(ui, "scale", &mut t.scale, 0.01);
+        },
+        |t| Edit::Transform(entity, t),
+    );
+    edit_copy(
+        world,
+        entity,
+        edits,
+        |l: &mut DirectionalLight| {
+            ui.label("directional light");
+            color(ui, "colour", &mut l.color);
+            slider(ui, "intensity", &mut l.intensity, 0.0..=20.0);
+            let mut d = l.direction;
+            vec3(ui, "direction", &mut d, 0.01);
+            if d != l.direction && d.length_squared() > 1e-8 {
+                l.direction = d.normalize();
             }
-            slider(ui, "range", &mut l.range, 0.1..=100.0);
-        }
+        },
+        |l| Edit::DirectionalLight(entity, l),
+    );
+    edit_copy(
+        world,
+        entity,
+        edits,
+        |l: &mut PointLight| {
+            ui.label("point light (position above)");
+            color(ui, "colour", &mut l.color);
+            slider(ui, "intensity", &mut l.intensity, 0.0..=200.0);
+            let mut infinite = l.range.is_infinite();
+            ui.checkbox(&mut infinite, "infinite range");
+            if infinite {
+                l.range = f32::INFINITY;
+            } else {
+                if !l.range.is_finite() {
+                    l.range = 10.0;
+                }
+                slider(ui, "range", &mut l.range, 0.1..=100.0);
+            }
+        },
+        |l| Edit::PointLight(entity, l),
+    );
+    edit_copy(
+        world,
+        entity,
+        edits,
+        |l: &mut AmbientLight| {
+            ui.label("ambient light");
+            color(ui, "colour", &mut l.color);
+            slider(ui, "intensity", &mut l.intensity, 0.0..=5.0);
+        },
+        |l| Edit::AmbientLight(entity, l),
+    );
+    edit_copy(
+        world,
+        entity,
+        edits,
+        |m: &mut Material| {
+            ui.label("material");
+            color(ui, "base colour", &mut m.base_color);
+            slider(ui, "ambient", &mut m.ambient, 0.0..=20.0);
+            color(ui, "specular colour", &mut m.specular_color);
+            slider(ui, "specular strength", &mut m.specular_strength, 0.0..=4.0);
+            ui.add(
+                egui::Slider::new(&mut m.shininess, 0.0..=512.0)
+                    .logarithmic(true)
+                    .text("shininess"),
+            );
+        },
+        |m| Edit::Material(entity, Box::new(m)),
+    );
+    let Ok(camera) = world.get::<&Camera>(entity) else {
+        return;
+    };
+    ui.label(format!(
+        "camera {}×{}, order {}",
+        camera.size.x, camera.size.y, camera.order
+    ));
+    let before = CameraView::of(&camera);
+    let mut view = before;
+    let mut fov = view.fov_y.to_degrees();
+    if ui
+        .add(egui::Slider::new(&mut fov, 5.0..=150.0).text("fov (°)"))
+        .changed()
+    {
+        view.fov_y = fov.to_radians();
     }
-    if let Ok(mut l) = world.get::<&mut AmbientLight>(entity) {
-        ui.label("ambient light");
-        color(ui, "colour", &mut l.color);
-        slider(ui, "intensity", &mut l.intensity, 0.0..=5.0);
-    }
-    if let Ok(mut m) = world.get::<&mut Material>(entity) {
-        ui.label("material");
-        color(ui, "base colour", &mut m.base_color);
-        slider(ui, "ambient", &mut m.ambient, 0.0..=20.0);
-        color(ui, "specular colour", &mut m.specular_color);
-        slider(ui, "specular strength", &mut m.specular_strength, 0.0..=4.0);
-        ui.add(
-            egui::Slider::new(&mut m.shininess, 0.0..=512.0)
-                .logarithmic(true)
-                .text("shininess"),
-        );
-    }
-    if let Ok(mut c) = world.get::<&mut Camera>(entity) {
-        ui.label(format!(
-            "camera {}×{}, order {}",
-            c.size.x, c.size.y, c.order
-        ));
-        let mut fov = c.fov_y.to_degrees();
-        if ui
-            .add(egui::Slider::new(&mut fov, 5.0..=150.0).text("fov (°)"))
-            .changed()
-        {
-            c.fov_y = fov.to_radians();
-        }
-        slider(ui, "exposure (stops)", &mut c.exposure, -8.0..=8.0);
-        color(ui, "clear colour", &mut c.clear_color);
-        ui.label(format!(
-            "{} post effects (edit below)",
-            c.post.effects.len()
-        ));
+    slider(ui, "exposure (stops)", &mut view.exposure, -8.0..=8.0);
+    color(ui, "clear colour", &mut view.clear_color);
+    ui.label(format!(
+        "{} post effects (edit below)",
+        camera.post.effects.len()
+    ));
+    if view != before {
+        edits.push(Edit::CameraView(entity, view));
     }
 }
 
-/// Every effect the "add" menu offers, with default parameters.
+/// WGSL of the custom effect the "add" menu offers: a template to start a user effect from.
+const INVERT_WGSL: &str = "fn invert(c: vec4<f32>, uv: vec2<f32>, p: vec4<f32>) -> vec4<f32> {
+    let amount = clamp(p.x, 0.0, 1.0);
+    return vec4<f32>(mix(c.rgb, vec3<f32>(1.0) - clamp(c.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), amount), c.a);
+}";
+
+/// Every effect the "add" menu offers, with default parameters: one of each kind the stack has
+/// (the custom effect as a WGSL template that inverts display colours, `params.x` = amount).
 pub fn effect_catalogue() -> Vec<PostEffect> {
     vec![
         Exposure::default().into(),
@@ -327,8 +680,16 @@ pub fn effect_catalogue() -> Vec<PostEffect> {
         ColorGrade::new(Lut3d::identity(16)).into(),
         Greyscale::default().into(),
         Sepia::default().into(),
+        ColorReplace::default().into(),
         Vignette::default().into(),
         FilmGrain::default().into(),
+        CustomEffect {
+            enabled: true,
+            function: "invert".into(),
+            wgsl: Arc::from(INVERT_WGSL),
+            params: Vec4::new(1.0, 0.0, 0.0, 0.0),
+        }
+        .into(),
         EdgeDetect::default().into(),
         BoxBlur::default().into(),
         GaussianBlur::default().into(),
@@ -337,65 +698,6 @@ pub fn effect_catalogue() -> Vec<PostEffect> {
         MotionBlur::default().into(),
         Afterimage::default().into(),
     ]
-}
-
-enum StackEdit {
-    Up(usize),
-    Down(usize),
-    Remove(usize),
-    Add(PostEffect),
-}
-
-/// Applies one edit to a stack (the inspector's buttons).
-fn apply(effects: &mut Vec<PostEffect>, edit: StackEdit) {
-    match edit {
-        StackEdit::Up(i) if i > 0 => effects.swap(i, i - 1),
-        StackEdit::Down(i) if i + 1 < effects.len() => effects.swap(i, i + 1),
-        StackEdit::Remove(i) if i < effects.len() => {
-            effects.remove(i);
-        }
-        StackEdit::Add(e) => effects.push(e),
-        _ => {}
-    }
-}
-
-fn post_stack(ui: &mut Ui, effects: &mut Vec<PostEffect>) {
-    let mut edit = None;
-    for (i, effect) in effects.iter_mut().enumerate() {
-        ui.push_id(i, |ui| {
-            ui.horizontal(|ui| {
-                let mut on = effect.enabled();
-                if ui
-                    .checkbox(&mut on, format!("{i}: {}", effect.name()))
-                    .changed()
-                {
-                    effect.set_enabled(on);
-                }
-                if ui.small_button("▲").on_hover_text("move up").clicked() {
-                    edit = Some(StackEdit::Up(i));
-                }
-                if ui.small_button("▼").on_hover_text("move down").clicked() {
-                    edit = Some(StackEdit::Down(i));
-                }
-                if ui.small_button("✖").on_hover_text("remove").clicked() {
-                    edit = Some(StackEdit::Remove(i));
-                }
-            });
-            ui.indent("params", |ui| effect_params(ui, effect));
-        });
-    }
-    egui::ComboBox::from_label("add effect")
-        .selected_text("…")
-        .show_ui(ui, |ui| {
-            for effect in effect_catalogue() {
-                if ui.selectable_label(false, effect.name()).clicked() {
-                    edit = Some(StackEdit::Add(effect));
-                }
-            }
-        });
-    if let Some(edit) = edit {
-        apply(effects, edit);
-    }
 }
 
 fn effect_params(ui: &mut Ui, effect: &mut PostEffect) {
@@ -498,26 +800,102 @@ mod tests {
     use super::*;
 
     #[test]
-    fn stack_edits() {
-        let mut fx: Vec<PostEffect> = vec![Bloom::default().into(), Vignette::default().into()];
-        apply(&mut fx, StackEdit::Down(0));
-        assert_eq!(fx[0].name(), "vignette");
-        apply(&mut fx, StackEdit::Up(1));
-        assert_eq!(fx[0].name(), "bloom");
-        apply(&mut fx, StackEdit::Up(0));
-        assert_eq!(fx[0].name(), "bloom");
-        apply(&mut fx, StackEdit::Add(Sepia::default().into()));
-        apply(&mut fx, StackEdit::Remove(0));
-        let names: Vec<_> = fx.iter().map(|e| e.name()).collect();
-        assert_eq!(names, ["vignette", "sepia"]);
+    fn the_ui_fonts_have_every_symbol_the_inspector_draws() {
+        let ctx = egui::Context::default();
+        ctx.set_fonts(crate::overlay::ui_fonts());
+        ctx.run_ui(Default::default(), |_| {})
+            .textures_delta
+            .clear();
+        // Buttons, units and the frame plan's names (½, ¼, ⅛ levels; "640×360").
+        let symbols = "▲▼×…–°σ½¼⅛";
+        for family in [egui::FontFamily::Proportional, egui::FontFamily::Monospace] {
+            let font = egui::FontId::new(14.0, family.clone());
+            for c in symbols.chars() {
+                let ok = ctx.fonts_mut(|f| f.has_glyph(&font, c));
+                assert!(
+                    ok,
+                    "{c:?} is missing from {family:?}: it would draw as a box"
+                );
+            }
+        }
     }
 
     #[test]
-    fn inspector_draws_headless() {
+    fn stack_edits() {
+        let mut fx: Vec<PostEffect> = vec![Bloom::default().into(), Vignette::default().into()];
+        let names = |fx: &[PostEffect]| fx.iter().map(|e| e.name()).collect::<Vec<_>>();
+        assert!(apply_to_stack(&mut fx, StackEdit::Move { from: 0, to: 1 }));
+        assert_eq!(names(&fx), ["vignette", "bloom"]);
+        assert!(!apply_to_stack(&mut fx, StackEdit::Move { from: 1, to: 2 }));
+        assert!(apply_to_stack(&mut fx, StackEdit::SetEnabled(1, false)));
+        assert!(!fx[1].enabled());
+        apply_to_stack(&mut fx, StackEdit::Add(Sepia::default().into()));
+        apply_to_stack(&mut fx, StackEdit::Remove(0));
+        assert_eq!(names(&fx), ["bloom", "sepia"]);
+        assert!(!apply_to_stack(&mut fx, StackEdit::Remove(2)));
+        assert!(apply_to_stack(
+            &mut fx,
+            StackEdit::Set(1, Greyscale::default().into())
+        ));
+        assert_eq!(names(&fx), ["bloom", "greyscale"]);
+    }
+
+    /// Position of each kind of effect in [`effect_catalogue`]. The match has no catch-all arm,
+    /// so a new kind of effect does not compile until it is listed here, and the count below
+    /// then fails until the catalogue offers it.
+    fn kind(effect: &PostEffect) -> usize {
+        match effect {
+            PostEffect::Exposure(_) => 0,
+            PostEffect::Tonemap(_) => 1,
+            PostEffect::ColorCorrection(_) => 2,
+            PostEffect::ColorGrade(_) => 3,
+            PostEffect::Greyscale(_) => 4,
+            PostEffect::Sepia(_) => 5,
+            PostEffect::ColorReplace(_) => 6,
+            PostEffect::Vignette(_) => 7,
+            PostEffect::FilmGrain(_) => 8,
+            PostEffect::Custom(_) => 9,
+            PostEffect::EdgeDetect(_) => 10,
+            PostEffect::BoxBlur(_) => 11,
+            PostEffect::GaussianBlur(_) => 12,
+            PostEffect::Bloom(_) => 13,
+            PostEffect::DepthOfField(_) => 14,
+            PostEffect::MotionBlur(_) => 15,
+            PostEffect::Afterimage(_) => 16,
+        }
+    }
+    const KINDS: usize = 17;
+
+    #[test]
+    fn the_add_menu_offers_every_kind_of_effect_once() {
+        let kinds: Vec<usize> = effect_catalogue().iter().map(kind).collect();
+        assert_eq!(kinds, (0..KINDS).collect::<Vec<_>>());
+        assert!(effect_catalogue().iter().all(PostEffect::enabled));
+    }
+
+    #[test]
+    fn edits_change_the_world_and_refuse_what_is_gone() {
+        let mut world = World::new();
+        let light = world.spawn((Transform::IDENTITY, PointLight::default()));
+        let red = PointLight {
+            color: Vec3::X,
+            ..PointLight::default()
+        };
+        assert!(apply(&mut world, Edit::PointLight(light, red)));
+        assert_eq!(*world.get::<&PointLight>(light).unwrap(), red);
+        // The entity has no material, and a despawned entity has nothing.
+        let m = Box::new(Material::default());
+        assert!(!apply(&mut world, Edit::Material(light, m.clone())));
+        world.despawn(light).unwrap();
+        assert!(!apply(&mut world, Edit::PointLight(light, red)));
+    }
+
+    #[test]
+    fn inspector_lays_out_every_panel_without_a_window() {
         // The whole UI runs against a world without a window (egui needs no GPU to lay out).
         let mut world = World::new();
         world.spawn((Transform::IDENTITY, DirectionalLight::default()));
-        world.spawn((Transform::IDENTITY, PointLight::default()));
+        let light = world.spawn((Transform::IDENTITY, PointLight::default()));
         world.spawn((
             Transform::IDENTITY,
             Mesh::new(glint_scene::MeshData::cube()),
@@ -535,15 +913,22 @@ mod tests {
             cpu_ms: Some(2.0),
             gpu_ms: None,
         });
+        inspector.show_panels([
+            Panel::Entities,
+            Panel::Entity(light),
+            Panel::PostStack,
+            Panel::Effect(3),
+        ]);
         let mut time = Time::default();
         let ctx = egui::Context::default();
-        for _ in 0..2 {
+        for _ in 0..REQUEST_FRAMES + 1 {
             let mut out = ctx.run_ui(Default::default(), |ui| {
                 inspector.ui(ui.ctx(), &mut world, &mut time, "test", &[]);
             });
             assert!(!out.shapes.is_empty());
             out.textures_delta.clear();
         }
+        assert!(inspector.request.is_none(), "the request ends");
         assert_eq!(component_names(&world, cam), ["Transform", "Camera"]);
     }
 }

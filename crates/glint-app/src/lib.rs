@@ -7,7 +7,9 @@
 //!   and scroll, passed to every system.
 //! - [`Options`]: the standard example flags (`--headless --frames N --size WxH --out FILE`).
 //! - [`controllers`]: [`OrbitController`] and [`FlyController`] camera components and systems.
-//! - [`inspector`]: the egui inspector (F1).
+//! - [`inspector`]: the egui inspector (F1), its [`inspector::Edit`]s and panels.
+//! - [`overlay`]: the screen — camera outputs, then the UI — drawn by one path in the window and
+//!   headless.
 //! - [`ScreenRect`]: where a camera appears in the window / the captured frame.
 //! - [`demos`]: the arena game and the split-screen scene used by the examples and tests.
 
@@ -18,6 +20,7 @@ pub mod demos;
 pub mod input;
 pub mod inspector;
 pub mod options;
+pub mod overlay;
 pub mod screen;
 
 pub use app::{App, AppError, WindowHook};

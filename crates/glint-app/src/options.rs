@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Parser;
 
-/// `--headless --frames N --size WxH --out FILE.png` (plus `--no-vsync`).
+/// `--headless --frames N --size WxH --out FILE.png` (plus `--no-vsync`, `--inspector`).
 #[derive(Clone, Debug, Parser)]
 pub struct Options {
     /// Render offscreen (no window) and write the last frame to --out.
@@ -23,6 +23,10 @@ pub struct Options {
     /// Present without waiting for vertical sync (toggle at run time with F2).
     #[arg(long)]
     pub no_vsync: bool,
+    /// Open the inspector from the first frame (F1 toggles it). Headless, it is drawn into the
+    /// written frame as the window would show it.
+    #[arg(long)]
+    pub inspector: bool,
 }
 
 impl Default for Options {
@@ -33,6 +37,7 @@ impl Default for Options {
             size: (1280, 720),
             out: None,
             no_vsync: false,
+            inspector: false,
         }
     }
 }

@@ -8,6 +8,7 @@ pub mod ground_truth;
 pub mod headless;
 pub mod label;
 pub mod scenes;
+pub mod showcase;
 pub mod test_images;
 
 pub use glint_app as app;
