@@ -138,6 +138,10 @@ fn windowed_under_xvfb() {
         .output()
         .is_ok_and(|o| o.status.success());
     if !have_xvfb {
+        assert!(
+            std::env::var_os("GLINT_REQUIRE_XVFB").is_none(),
+            "xvfb-run is not installed, and GLINT_REQUIRE_XVFB is set"
+        );
         println!("note: xvfb-run not found; skipping the windowed test");
         return;
     }

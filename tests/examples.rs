@@ -213,7 +213,11 @@ fn a_broken_gltf_is_a_clear_error() {
 #[test]
 fn showcase_in_a_real_window() {
     if Command::new("xvfb-run").arg("--help").output().is_err() {
-        eprintln!("xvfb-run is not installed: the windowed run is not checked here");
+        assert!(
+            std::env::var_os("GLINT_REQUIRE_XVFB").is_none(),
+            "xvfb-run is not installed, and GLINT_REQUIRE_XVFB is set"
+        );
+        println!("note: xvfb-run is not installed: the windowed run is not checked here");
         return;
     }
     let out = out_dir().join("showcase-window.png");
@@ -224,6 +228,9 @@ fn showcase_in_a_real_window() {
         .args(["--frames", "8", "--size", "160x90", "--out"])
         .arg(&out)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("RUST_LOG")
         .output()
         .unwrap();
     let log = format!(
@@ -232,6 +239,10 @@ fn showcase_in_a_real_window() {
         String::from_utf8_lossy(&output.stderr)
     );
     assert!(output.status.success(), "windowed showcase failed:\n{log}");
+    assert_clean_log(
+        "showcase in a window",
+        &String::from_utf8_lossy(&output.stderr),
+    );
     assert!(
         !log.contains("falling back to headless")
             && !log.to_lowercase().contains("headless instead"),

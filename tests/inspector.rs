@@ -170,11 +170,12 @@ fn golden_inspector_post_stack_with_depth_of_field_parameters() {
 }
 
 #[test]
-fn inspector_frames_are_identical_across_runs_and_differ_from_the_scene_alone() {
+fn inspector_frames_are_identical_across_runs_and_show_from_the_first_frame() {
+    // One frame: the inspector shows in full on the first frame it is drawn.
     let small = |visible: bool| {
-        let (mut app, _) = glint::showcase::app(Options::headless(4, 400, 300), true);
+        let (mut app, _) = glint::showcase::app(Options::headless(1, 400, 300), true);
         app.inspector.visible = visible;
-        app.run_headless_on(&mut renderer(), 4).unwrap()
+        app.run_headless_on(&mut renderer(), 1).unwrap()
     };
     let (a, b, plain) = (small(true), small(true), small(false));
     assert!(a == b, "two runs with the inspector differ");

@@ -5,7 +5,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use glam::{UVec2, Vec2};
-use glint_render::context::backend_choices;
+use glint_render::context::{WindowSystem, backend_choices, instance_for};
 use glint_render::{Frame, GpuContext, RenderError, Renderer};
 use glint_scene::{Time, step, sync_previous_transforms};
 use hecs::World;
@@ -15,6 +15,7 @@ use winit::dpi::PhysicalSize;
 use winit::event::{ElementState, MouseScrollDelta, WindowEvent};
 use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::keyboard::{KeyCode, PhysicalKey};
+use winit::raw_window_handle::{HasDisplayHandle, RawDisplayHandle};
 use winit::window::{Window, WindowId};
 
 use crate::input::Input;
@@ -93,6 +94,8 @@ struct HeadlessScreen {
     device: wgpu::Device,
     overlay: Overlay,
     target: OffscreenScreen,
+    /// The frame the UI was last drawn on.
+    last_ui_frame: Option<u64>,
 }
 
 impl App {
@@ -233,20 +236,30 @@ impl App {
             Some(s) if s.device == gpu.device => s,
             _ => HeadlessScreen {
                 device: gpu.device.clone(),
-                overlay: Overlay::new(&gpu.device, OffscreenScreen::FORMAT),
+                overlay: Overlay::headless(&gpu.device, OffscreenScreen::FORMAT),
                 target: OffscreenScreen::new(&gpu.device, screen),
+                last_ui_frame: None,
             },
         };
         if headless.target.size() != screen {
             headless.target = OffscreenScreen::new(&gpu.device, screen);
         }
+        // egui sizes a window that has just appeared in an invisible pass: run that pass first,
+        // so that even the first frame with the UI shows it.
+        let appeared = headless
+            .last_ui_frame
+            .is_none_or(|f| f + 1 != self.frames_rendered);
         let max_side = gpu.device.limits().max_texture_dimension_2d as usize;
-        let input = headless_input(screen, self.frames_rendered, max_side);
-        let ui = self.run_inspector(&headless.overlay, input, &renderer.adapter_name(), frames);
+        let adapter = renderer.adapter_name();
         let sources = screen_sources(renderer, &self.world, frames, screen);
-        headless
-            .overlay
-            .draw(gpu, headless.target.view(), screen, &sources, ui);
+        for _ in 0..if appeared { 2 } else { 1 } {
+            let input = headless_input(screen, self.frames_rendered, max_side);
+            let ui = self.run_inspector(&headless.overlay, input, &adapter, frames);
+            headless
+                .overlay
+                .draw(gpu, headless.target.view(), screen, &sources, ui);
+        }
+        headless.last_ui_frame = Some(self.frames_rendered);
         self.headless_screen = Some(headless);
     }
 
@@ -362,6 +375,11 @@ impl Gfx {
                 .map_err(|e| format!("creating the window: {e}"))?,
         );
         // The renderer's backend order (GL last), each with a surface of its own.
+        let window_system = match event_loop.display_handle().map(|h| h.as_raw()) {
+            Ok(RawDisplayHandle::Wayland(_)) => WindowSystem::Wayland,
+            Ok(RawDisplayHandle::Xlib(_) | RawDisplayHandle::Xcb(_)) => WindowSystem::X11,
+            _ => WindowSystem::Any,
+        };
         let choices = backend_choices().map_err(|e| e.to_string())?;
         let mut found = None;
         let mut why = Vec::new();
@@ -370,7 +388,7 @@ impl Gfx {
                 event_loop.owned_display_handle(),
             ));
             desc.backends = backends;
-            let instance = wgpu::Instance::new(desc);
+            let instance = instance_for(desc, window_system);
             let surface = match instance.create_surface(window.clone()) {
                 Ok(surface) => surface,
                 Err(e) => {

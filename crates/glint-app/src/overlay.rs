@@ -36,6 +36,16 @@ impl Overlay {
         }
     }
 
+    /// An overlay for headless frames: without UI animations, so that every frame shows the UI
+    /// settled (a window fully faded in, a section fully open), whatever the frame count.
+    pub fn headless(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let overlay = Self::new(device, format);
+        overlay
+            .egui_ctx
+            .all_styles_mut(|style| style.animation_time = 0.0);
+        overlay
+    }
+
     /// The UI's context (the window's egui-winit state shares it).
     pub fn egui_ctx(&self) -> &egui::Context {
         &self.egui_ctx

@@ -32,23 +32,51 @@ pub fn backend_choices() -> Result<Vec<wgpu::Backends>, RenderError> {
     Ok(vec![backends.unwrap_or(wgpu::Backends::all())])
 }
 
-/// Where the choice is Vulkan alone, a Vulkan instance without the platform surface extensions
-/// (Xlib, XCB, Wayland), wrapped for wgpu. A headless renderer never makes a surface, and with
-/// those extensions enabled Mesa's device-select layer connects to a Wayland (and X) server while
-/// it lists adapters — on a machine without `XDG_RUNTIME_DIR` that prints
-/// `error: XDG_RUNTIME_DIR is invalid or not set` once per listing. None where this does not
-/// apply or fails (the caller then makes wgpu's usual instance).
+/// The window system an instance makes surfaces for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WindowSystem {
+    /// No surfaces: a headless renderer.
+    None,
+    X11,
+    Wayland,
+    /// Any that wgpu knows (wgpu's own instance).
+    Any,
+}
+
+/// The instance to make for `desc`: wgpu's own, except where the choice is Vulkan on a Unix
+/// desktop. There the instance leaves out the surface extensions of the window systems it will
+/// not present to. With every one enabled (wgpu's default), Mesa's device-select layer connects
+/// to a Wayland server while it lists adapters, even for a headless renderer or an X11 window,
+/// and on a machine without `XDG_RUNTIME_DIR` prints `error: XDG_RUNTIME_DIR is invalid or not
+/// set` for each listing.
+pub fn instance_for(desc: wgpu::InstanceDescriptor, windows: WindowSystem) -> wgpu::Instance {
+    match vulkan_instance_for(&desc, windows) {
+        Some(instance) => instance,
+        None => wgpu::Instance::new(desc),
+    }
+}
+
 #[cfg(all(unix, not(target_vendor = "apple"), not(target_os = "android")))]
-fn windowless_vulkan_instance(desc: &wgpu::InstanceDescriptor) -> Option<wgpu::Instance> {
+fn vulkan_instance_for(
+    desc: &wgpu::InstanceDescriptor,
+    windows: WindowSystem,
+) -> Option<wgpu::Instance> {
+    use std::ffi::CStr;
     use wgpu::hal;
-    if !(desc.backends == wgpu::Backends::VULKAN || desc.backends == wgpu::Backends::PRIMARY) {
+    // Vulkan is the only primary backend on these systems.
+    if windows == WindowSystem::Any
+        || !(desc.backends == wgpu::Backends::VULKAN || desc.backends == wgpu::Backends::PRIMARY)
+    {
         return None;
     }
-    const SURFACES: [&std::ffi::CStr; 3] = [
-        c"VK_KHR_xlib_surface",
-        c"VK_KHR_xcb_surface",
-        c"VK_KHR_wayland_surface",
-    ];
+    const X11: [&CStr; 2] = [c"VK_KHR_xlib_surface", c"VK_KHR_xcb_surface"];
+    const WAYLAND: [&CStr; 1] = [c"VK_KHR_wayland_surface"];
+    let unused: Vec<&CStr> = match windows {
+        WindowSystem::None => [&X11[..], &WAYLAND[..]].concat(),
+        WindowSystem::X11 => WAYLAND.to_vec(),
+        WindowSystem::Wayland => X11.to_vec(),
+        WindowSystem::Any => Vec::new(),
+    };
     let hal_desc = hal::InstanceDescriptor {
         name: "glint",
         flags: desc.flags,
@@ -57,28 +85,27 @@ fn windowless_vulkan_instance(desc: &wgpu::InstanceDescriptor) -> Option<wgpu::I
         telemetry: None,
         display: None,
     };
-    let without_surfaces = |args: hal::vulkan::CreateInstanceCallbackArgs<'_, '_, '_>| {
-        args.extensions.retain(|e| !SURFACES.contains(e));
+    let leave_out = move |args: hal::vulkan::CreateInstanceCallbackArgs<'_, '_, '_>| {
+        args.extensions.retain(|e| !unused.contains(e));
     };
     // SAFETY: wgpu-hal asks callers not to remove extensions, because it takes those it found
-    // to be enabled. The only ones removed here are the window-system surface extensions, and
-    // wgpu-hal checks for each of them before it makes a surface of that kind (an error, not
-    // undefined behaviour); this instance never makes one. The instance is handed to wgpu,
+    // to be enabled. The only ones removed here are surface extensions of window systems this
+    // instance makes no surface for, and wgpu-hal checks for each of them before it makes a
+    // surface of that kind (an error, not undefined behaviour). The instance is handed to wgpu,
     // which owns it from then on, as `from_hal` requires.
-    let instance = unsafe {
-        hal::vulkan::Instance::init_with_callback(&hal_desc, Some(Box::new(without_surfaces)))
-    };
+    let instance =
+        unsafe { hal::vulkan::Instance::init_with_callback(&hal_desc, Some(Box::new(leave_out))) };
     match instance {
         Ok(instance) => Some(unsafe { wgpu::Instance::from_hal::<hal::api::Vulkan>(instance) }),
         Err(e) => {
-            log::debug!("glint: no windowless Vulkan instance ({e}); using wgpu's own");
+            log::debug!("glint: no Vulkan instance of our own ({e}); using wgpu's");
             None
         }
     }
 }
 
 #[cfg(not(all(unix, not(target_vendor = "apple"), not(target_os = "android"))))]
-fn windowless_vulkan_instance(_: &wgpu::InstanceDescriptor) -> Option<wgpu::Instance> {
+fn vulkan_instance_for(_: &wgpu::InstanceDescriptor, _: WindowSystem) -> Option<wgpu::Instance> {
     None
 }
 
@@ -90,10 +117,7 @@ impl GpuContext {
         for &backends in &choices {
             let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
             desc.backends = backends;
-            let instance = match windowless_vulkan_instance(&desc) {
-                Some(instance) => instance,
-                None => wgpu::Instance::new(desc),
-            };
+            let instance = instance_for(desc, WindowSystem::None);
             let adapter =
                 pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
                     power_preference: wgpu::PowerPreference::HighPerformance,
