@@ -5,6 +5,12 @@
 
 mod common;
 
+/// Afterimage's history target.
+const AFTERIMAGE_HISTORY: TargetRole = TargetRole::Private {
+    effect: "afterimage",
+    slot: 0,
+};
+
 use common::renderer;
 use glint::ground_truth::motion_blur;
 use glint::prelude::*;
@@ -319,7 +325,7 @@ fn afterimage_history_exists_only_with_it_and_resets_on_cuts_and_resize() {
     let (mut plain, plain_cam) = make();
     let f = trail.render().unwrap();
     assert!(
-        f[0].plan.target(TargetRole::History).is_none(),
+        f[0].plan.target(AFTERIMAGE_HISTORY).is_none(),
         "no history without the effect"
     );
     with_stack(
@@ -346,7 +352,7 @@ fn afterimage_history_exists_only_with_it_and_resets_on_cuts_and_resize() {
             }
         }
         let f = trail.render().unwrap();
-        assert!(f[0].plan.target(TargetRole::History).is_some());
+        assert!(f[0].plan.target(AFTERIMAGE_HISTORY).is_some());
         plain.render().unwrap();
         (
             trail.renderer.read_output(cam).unwrap(),

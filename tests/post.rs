@@ -14,6 +14,21 @@ use glint::reference::post::run_stack;
 use glint::render::{PassKind, TargetRole};
 use glint::test_images::{depth_ramp, hdr_spots, photo_like};
 
+/// Bloom's targets: level `l` of its chain and its scratch texture.
+fn bloom_down(l: u8) -> TargetRole {
+    TargetRole::Private {
+        effect: "bloom",
+        slot: l,
+    }
+}
+
+fn bloom_temp(l: u8) -> TargetRole {
+    TargetRole::Private {
+        effect: "bloom",
+        slot: 8 + l,
+    }
+}
+
 const W: u32 = 64;
 const H: u32 = 48;
 
@@ -141,13 +156,13 @@ fn plan_of_bloom_only_has_its_chain_and_a_disabled_bloom_costs_nothing() {
     println!("{plan}");
     let r = roles(&plan);
     for l in 0..3 {
-        assert!(r.contains(&TargetRole::BloomDown(l)) && r.contains(&TargetRole::BloomTemp(l)));
+        assert!(r.contains(&bloom_down(l)) && r.contains(&bloom_temp(l)));
     }
-    assert!(!r.contains(&TargetRole::BloomDown(3)));
+    assert!(!r.contains(&bloom_down(3)));
     // prefilter, 2 down, 3 × (h + v), 2 up, composite, closing fused pass.
     assert_eq!(post_pass_count(&plan), 1 + 2 + 6 + 2 + 1 + 1);
     assert_eq!(
-        plan.target(TargetRole::BloomDown(0)).unwrap().size,
+        plan.target(bloom_down(0)).unwrap().size,
         UVec2::new(W / 2, H / 2)
     );
 
@@ -179,7 +194,10 @@ fn neighbourhood_effects_break_fusion_and_depth_is_sampled_only_when_read() {
     assert!(!plan.target(TargetRole::SceneDepth).unwrap().sampled);
     let dof = plan_for(vec![DepthOfField::default().into()]);
     assert!(dof.target(TargetRole::SceneDepth).unwrap().sampled);
-    assert!(roles(&dof).contains(&TargetRole::Coc));
+    assert!(roles(&dof).contains(&TargetRole::Private {
+        effect: "depth of field",
+        slot: 0,
+    }));
 }
 
 #[test]
@@ -558,11 +576,11 @@ fn editing_the_stack_takes_effect_next_frame_without_reallocating() {
         textures,
         "targets were reallocated"
     );
-    assert!(
-        !frames[0]
-            .plan
-            .targets
-            .iter()
-            .any(|t| matches!(t.role, TargetRole::BloomDown(_)))
-    );
+    assert!(!frames[0].plan.targets.iter().any(|t| matches!(
+        t.role,
+        TargetRole::Private {
+            effect: "bloom",
+            ..
+        }
+    )));
 }

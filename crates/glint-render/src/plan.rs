@@ -7,7 +7,7 @@ use std::collections::BTreeSet;
 use std::fmt;
 
 use glam::UVec2;
-use glint_scene::{CameraView, DrawItem, PostStack, RenderScene};
+use glint_scene::{CameraView, PostStack, RenderScene};
 
 use crate::lit::LitVariant;
 use crate::post::{self, Composer, PostPass, Program, Structure};
@@ -31,18 +31,9 @@ pub enum TargetRole {
     Output,
     /// The composer's ping-pong targets (HDR, full size).
     Ping(u8),
-    /// Bloom's mip chain and its scratch textures, level 0 at ½ size.
-    BloomDown(u8),
-    BloomTemp(u8),
-    /// Depth of field's colour + circle of confusion, and its per-tile CoC maxima.
-    Coc,
-    DofTileMax,
-    DofNeighbourMax,
-    /// Motion blur's per-tile velocity maxima.
-    MotionTileMax,
-    MotionNeighbourMax,
-    /// Afterimage's last output, kept across frames.
-    History,
+    /// A target of an effect's own (bloom's mip chain, depth of field's CoC, motion blur's
+    /// tiles, afterimage's history…), numbered by the effect. Effects of one kind share them.
+    Private { effect: &'static str, slot: u8 },
 }
 
 /// One texture the frame allocates.
@@ -54,6 +45,8 @@ pub struct TargetDesc {
     pub size: UVec2,
     /// Read by a later pass as a texture (the depth target only when an effect reads depth).
     pub sampled: bool,
+    /// Keeps its contents from one frame to the next (a history): cleared when (re)created.
+    pub persistent: bool,
 }
 
 impl TargetDesc {
@@ -118,10 +111,6 @@ pub struct FramePlan {
 }
 
 impl FramePlan {
-    pub fn for_camera(camera: &CameraView, scene: &RenderScene) -> Self {
-        Self::build(PlanKey::of(camera, scene), &camera.camera.post)
-    }
-
     /// The plan for `key`; `stack` is the stack the key was taken from.
     pub fn build(key: PlanKey, stack: &PostStack) -> Self {
         let size = key.size;
@@ -132,6 +121,7 @@ impl FramePlan {
                 format: HDR_FORMAT,
                 size,
                 sampled: true,
+                persistent: false,
             },
             TargetDesc {
                 role: TargetRole::SceneDepth,
@@ -139,6 +129,7 @@ impl FramePlan {
                 format: DEPTH_FORMAT,
                 size,
                 sampled: false,
+                persistent: false,
             },
         ];
         let mut writes = vec![0, 1];
@@ -149,6 +140,7 @@ impl FramePlan {
                 format: VELOCITY_FORMAT,
                 size,
                 sampled: true,
+                persistent: false,
             });
             writes.push(2);
         }
@@ -193,11 +185,6 @@ impl FramePlan {
 
     pub fn total_bytes(&self) -> u64 {
         self.targets.iter().map(TargetDesc::bytes).sum()
-    }
-
-    /// The lit-pass variant a draw uses in this plan.
-    pub fn variant_of(&self, draw: &DrawItem) -> LitVariant {
-        LitVariant::of(draw, self.target(TargetRole::Velocity).is_some())
     }
 }
 

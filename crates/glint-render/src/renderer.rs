@@ -307,7 +307,7 @@ impl Renderer {
                 let reused = old_targets.remove(&desc.role).filter(|(d, _)| d == desc);
                 let entry = reused.unwrap_or_else(|| {
                     self.textures_created += 1;
-                    if desc.role == TargetRole::History {
+                    if desc.persistent {
                         history_valid = false;
                     }
                     (desc.clone(), create_target(device, desc))
@@ -362,7 +362,7 @@ impl Renderer {
                     let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
                     timed += timestamps.is_some() as usize;
                     self.lit.prepare(device, variants);
-                    let clear = camera.clear_color.as_dvec3() * exposure_scale(camera.exposure);
+                    let clear = camera.clear_color.as_dvec3() * camera.exposure_scale();
                     let targets = LitTargets {
                         color: &state.target(TargetRole::SceneColor).view,
                         depth: &state.target(TargetRole::SceneDepth).view,
@@ -546,15 +546,6 @@ impl Renderer {
     /// Reads the camera's last HDR scene colour (linear, × 2^exposure, before the post stack).
     pub fn read_scene_color(&self, camera: Entity) -> Result<HdrImage, RenderError> {
         self.read_target(camera, TargetRole::SceneColor)
-    }
-}
-
-/// 2^stops, with non-finite exposure treated as 0 stops.
-pub fn exposure_scale(stops: f32) -> f64 {
-    if stops.is_finite() {
-        (stops as f64).clamp(-64.0, 64.0).exp2()
-    } else {
-        1.0
     }
 }
 

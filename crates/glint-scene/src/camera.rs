@@ -47,6 +47,16 @@ impl Camera {
         self
     }
 
+    /// 2^exposure, the factor the lit pass scales radiance by (non-finite exposure counts as 0
+    /// stops, the stops are clamped to ±64).
+    pub fn exposure_scale(&self) -> f64 {
+        if self.exposure.is_finite() {
+            (self.exposure as f64).clamp(-64.0, 64.0).exp2()
+        } else {
+            1.0
+        }
+    }
+
     pub fn aspect(&self) -> f64 {
         self.size.x.max(1) as f64 / self.size.y.max(1) as f64
     }

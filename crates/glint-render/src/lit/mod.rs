@@ -513,9 +513,7 @@ impl LitBindings {
             view_proj: camera.relative_view_projection().as_mat4(),
             prev_view_proj: camera.prev_relative_view_projection().as_mat4(),
             viewport: camera.camera.size.as_vec2().extend(0.0).extend(0.0),
-            ambient: scene
-                .ambient
-                .extend(crate::renderer::exposure_scale(camera.camera.exposure) as f32),
+            ambient: scene.ambient.extend(camera.camera.exposure_scale() as f32),
             counts: [
                 scene.directional_lights.len() as u32,
                 scene.point_lights.len() as u32,

@@ -7,11 +7,10 @@ use std::hash::{Hash, Hasher};
 use std::sync::Arc;
 
 use glam::Vec4;
+use glint_scene::PostStack;
 use glint_scene::lut::Lut3d;
-use glint_scene::post::PostEffect;
 
-use super::ParamContext;
-use super::color;
+use super::{FusedEffect, GpuSide, ParamContext, RunStep, gpu};
 
 /// The most `vec4` parameters and LUTs one fused pass holds; longer runs split.
 pub const MAX_PARAMS: usize = 56;
@@ -23,8 +22,8 @@ pub struct FusedStep {
     /// Index in the camera's stack.
     pub effect: usize,
     pub name: &'static str,
-    /// For a custom effect: its function name and source.
-    pub custom: Option<(String, Arc<str>)>,
+    /// What shapes its shader besides its kind (see [`FusedEffect::structure`]).
+    pub key: Vec<u64>,
 }
 
 /// A fused per-pixel pass: its steps and whether it writes the final output (then it closes
@@ -35,90 +34,70 @@ pub struct FusedProgram {
     pub to_output: bool,
 }
 
-pub fn source_hash(s: &str) -> usize {
+/// A stable hash of a string (a custom effect's source or name in a structure key).
+pub fn source_hash(s: &str) -> u64 {
     let mut h = std::collections::hash_map::DefaultHasher::new();
     s.hash(&mut h);
-    h.finish() as usize
-}
-
-/// How many `vec4` parameters an effect's function takes.
-pub fn param_count(effect: &PostEffect) -> usize {
-    match effect {
-        PostEffect::ColorCorrection(_) => 4,
-        PostEffect::ColorGrade(_) => 3,
-        PostEffect::ColorReplace(_) => 2,
-        _ => 1,
-    }
+    h.finish()
 }
 
 impl FusedProgram {
-    pub fn new(run: &[(usize, &PostEffect)], to_output: bool) -> (Self, Vec<Arc<Lut3d>>) {
-        let mut luts = Vec::new();
+    pub fn new(run: &[RunStep], to_output: bool) -> (Self, Vec<Arc<Lut3d>>) {
+        let luts = run
+            .iter()
+            .filter_map(|(_, _, f)| f.lut().cloned())
+            .collect();
         let steps = run
             .iter()
-            .map(|&(effect, e)| {
-                if let PostEffect::ColorGrade(g) = e {
-                    luts.push(g.lut.clone());
-                }
-                FusedStep {
-                    effect,
-                    name: e.name(),
-                    custom: match e {
-                        PostEffect::Custom(c) => Some((c.function.clone(), c.wgsl.clone())),
-                        _ => None,
-                    },
-                }
+            .map(|&(effect, e, f)| FusedStep {
+                effect,
+                name: e.name(),
+                key: f.structure(),
             })
             .collect();
         (Self { steps, to_output }, luts)
     }
 
+    /// The fused effects of this pass in `stack`, in order.
+    fn effects<'a>(&self, stack: &'a PostStack) -> impl Iterator<Item = &'a dyn FusedEffect> {
+        self.steps
+            .iter()
+            .filter_map(|step| match stack.effects.get(step.effect).map(gpu) {
+                Some(GpuSide::Fused(f)) => Some(f),
+                _ => None,
+            })
+    }
+
     /// The generated WGSL.
-    pub fn source(&self, stack: &glint_scene::PostStack) -> String {
+    pub fn source(&self, stack: &PostStack) -> String {
         let mut src = String::from(include_str!("common.wgsl"));
-        let mut included: Vec<&'static str> = Vec::new();
+        let mut included: Vec<&str> = Vec::new();
         let mut body = String::new();
         let mut slot = 0;
         let mut lut = 0;
-        for step in &self.steps {
-            let Some(effect) = stack.effects.get(step.effect) else {
-                continue;
-            };
-            let p = |k: usize| format!("u.p[{}]", slot + k);
-            let call = match effect {
-                PostEffect::ColorGrade(_) => {
-                    src.push_str(&format!(
-                        "@group(0) @binding({}) var lut{lut}: texture_3d<f32>;\n",
-                        5 + lut
-                    ));
-                    let c = format!("fx_color_grade(lut{lut}, c, {}, {}, {})", p(0), p(1), p(2));
-                    lut += 1;
-                    c
-                }
-                PostEffect::Custom(custom) => {
-                    if !src.contains(&*custom.wgsl) {
-                        src.push_str(&custom.wgsl);
-                        src.push('\n');
-                    }
-                    format!("{}(c, uv, {})", custom.function, p(0))
-                }
-                _ => {
-                    let args: Vec<String> = (0..param_count(effect)).map(p).collect();
-                    format!(
-                        "fx_{}(c, uv, px, {})",
-                        color::function_name(effect),
-                        args.join(", ")
-                    )
-                }
-            };
-            let file = color::wgsl(effect);
-            if !included.contains(&step.name) {
-                included.push(step.name);
-                src.push_str(file);
+        for effect in self.effects(stack) {
+            let params: Vec<String> = (0..effect.param_count())
+                .map(|k| format!("u.p[{}]", slot + k))
+                .collect();
+            let lut_name = effect.lut().map(|_| {
+                src.push_str(&format!(
+                    "@group(0) @binding({}) var lut{lut}: texture_3d<f32>;\n",
+                    5 + lut
+                ));
+                lut += 1;
+                format!("lut{}", lut - 1)
+            });
+            let wgsl = effect.wgsl();
+            if !included.contains(&wgsl) {
+                included.push(wgsl);
+                src.push_str(wgsl);
                 src.push('\n');
             }
-            body.push_str(&format!("    c = {call};\n"));
-            slot += param_count(effect);
+            body.push_str(&format!(
+                "    c = {};\n",
+                effect.call(&params, lut_name.as_deref())
+            ));
+            slot += effect.param_count();
         }
         src.push_str(
             "\n@fragment\nfn fs_main(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {\n    \
@@ -137,13 +116,7 @@ impl FusedProgram {
 
     /// This frame's parameters, in step order.
     pub fn params(&self, cx: &ParamContext) -> Vec<Vec4> {
-        let mut p = Vec::new();
-        for step in &self.steps {
-            if let Some(effect) = cx.stack.effects.get(step.effect) {
-                p.extend(color::params(effect, cx));
-            }
-        }
-        p
+        self.effects(cx.stack).flat_map(|f| f.params(cx)).collect()
     }
 }
 

@@ -10,6 +10,7 @@ pub mod blur;
 pub mod color;
 pub mod dof;
 pub mod edge;
+pub mod effect;
 pub mod fused;
 pub mod motion;
 pub mod runner;
@@ -18,71 +19,28 @@ use std::sync::Arc;
 
 use glam::{UVec2, Vec4};
 use glint_scene::lut::Lut3d;
-use glint_scene::post::{EffectClass, PostEffect, PostStack};
+use glint_scene::post::{PostEffect, PostStack};
 
 use crate::plan::{
     DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, PassDesc, PassKind, TargetDesc, TargetRole,
     VELOCITY_FORMAT,
 };
 
+pub use effect::{FusedEffect, GpuSide, PassEffect, gpu};
 pub use fused::FusedProgram;
 
-/// Shader modules of the neighbourhood effects, each a `.wgsl` file beside its Rust.
+/// A neighbourhood effect's shader module: a `.wgsl` file beside its Rust.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum StaticModule {
-    Box,
-    Gaussian,
-    Edge,
-    Bloom,
-    Dof,
-    Motion,
-    Afterimage,
-}
-
-impl StaticModule {
-    pub fn source(self) -> &'static str {
-        match self {
-            Self::Box => include_str!("blur/box.wgsl"),
-            Self::Gaussian => include_str!("blur/gaussian.wgsl"),
-            Self::Edge => include_str!("edge/edge.wgsl"),
-            Self::Bloom => include_str!("bloom/bloom.wgsl"),
-            Self::Dof => include_str!("dof/dof.wgsl"),
-            Self::Motion => include_str!("motion/motion.wgsl"),
-            Self::Afterimage => include_str!("afterimage/afterimage.wgsl"),
-        }
-    }
+pub struct Shader {
+    pub name: &'static str,
+    pub wgsl: &'static str,
 }
 
 /// The shader a post pass runs.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Program {
     Fused(FusedProgram),
-    Static {
-        module: StaticModule,
-        entry: &'static str,
-    },
-}
-
-/// Where a pass's per-frame parameters come from (computed each frame from the live settings,
-/// so editing a parameter never rebuilds anything).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Params {
-    Fused,
-    Box4,
-    Box { horizontal: bool },
-    Gaussian { horizontal: bool },
-    Edge,
-    BloomPrefilter,
-    BloomDown,
-    BloomBlur { horizontal: bool },
-    BloomUp,
-    BloomComposite,
-    DofCoc,
-    DofTiles,
-    DofGather,
-    Motion,
-    AfterimageBlend,
-    AfterimageStore,
+    Static { shader: Shader, entry: &'static str },
 }
 
 /// One post pass of a frame plan.
@@ -91,7 +49,9 @@ pub struct PostPass {
     pub program: Program,
     /// The effect's index in the camera's stack (none for a fused pass, whose steps carry theirs).
     pub effect: Option<usize>,
-    pub params: Params,
+    /// Which of its effect's passes this is, as the effect numbers them (its uniforms depend on
+    /// it; computed each frame from the live settings, so editing a parameter rebuilds nothing).
+    pub stage: u8,
     /// Textures read, in binding order (t0, t1, t2), as indices into the plan's targets.
     pub inputs: Vec<usize>,
     pub output: usize,
@@ -101,32 +61,12 @@ pub struct PostPass {
 
 impl Eq for PostPass {}
 
-/// What about an effect changes the passes or targets (anything else is a uniform).
+/// What about an effect changes the passes or targets (anything else is a uniform): its name and
+/// whatever its GPU side says shapes its passes.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub enum Structure {
-    PerPixel {
-        name: &'static str,
-        lut: Option<u64>,
-        custom: Option<(String, usize)>,
-    },
-    Box {
-        radius_zero: bool,
-    },
-    Gaussian {
-        repeat: u32,
-    },
-    Edge {
-        depth: bool,
-    },
-    Bloom {
-        levels: u32,
-    },
-    Dof,
-    Motion {
-        tile: u32,
-        open: bool,
-    },
-    Afterimage,
+pub struct Structure {
+    pub effect: &'static str,
+    pub key: Vec<u64>,
 }
 
 /// The structural key of a stack: enabled effects with their index and structure.
@@ -134,71 +74,96 @@ pub fn structure(stack: &PostStack) -> Vec<(usize, Structure)> {
     stack
         .enabled()
         .map(|(i, e)| {
-            let s = match e {
-                PostEffect::ColorGrade(g) => Structure::PerPixel {
-                    name: e.name(),
-                    lut: Some(g.lut.id()),
-                    custom: None,
-                },
-                PostEffect::Custom(c) => Structure::PerPixel {
-                    name: e.name(),
-                    lut: None,
-                    custom: Some((c.function.clone(), fused::source_hash(&c.wgsl))),
-                },
-                PostEffect::BoxBlur(b) => Structure::Box {
-                    radius_zero: b.radius == 0,
-                },
-                PostEffect::GaussianBlur(g) => Structure::Gaussian {
-                    repeat: g.repeat.clamp(1, 16),
-                },
-                PostEffect::EdgeDetect(d) => Structure::Edge { depth: d.use_depth },
-                PostEffect::Bloom(b) => Structure::Bloom {
-                    levels: b.levels.clamp(1, 8),
-                },
-                PostEffect::DepthOfField(_) => Structure::Dof,
-                PostEffect::MotionBlur(m) => Structure::Motion {
-                    tile: motion::tile_size(m),
-                    open: m.shutter_angle > 0.0,
-                },
-                PostEffect::Afterimage(_) => Structure::Afterimage,
-                _ => Structure::PerPixel {
-                    name: e.name(),
-                    lut: None,
-                    custom: None,
-                },
+            let key = match gpu(e) {
+                GpuSide::Fused(f) => f.structure(),
+                GpuSide::Passes(p) => p.structure(),
             };
-            (i, s)
+            (
+                i,
+                Structure {
+                    effect: e.name(),
+                    key,
+                },
+            )
         })
         .collect()
 }
 
-/// Builds targets and passes as the stack needs them. Used only by `FramePlan::build`.
-pub(crate) struct Composer<'a> {
-    pub targets: &'a mut Vec<TargetDesc>,
-    pub passes: &'a mut Vec<PassDesc>,
+/// Builds targets and passes as the stack needs them: `FramePlan::build` makes one, each
+/// neighbourhood effect's [`PassEffect::plan`] adds its passes through it.
+pub struct Composer<'a> {
+    pub(crate) targets: &'a mut Vec<TargetDesc>,
+    pub(crate) passes: &'a mut Vec<PassDesc>,
+    /// The frame's size.
     pub size: UVec2,
+    /// The target holding the image so far (the next effect's input).
     pub current: usize,
 }
 
 impl Composer<'_> {
     pub fn target(&mut self, role: TargetRole, name: &'static str, size: UVec2) -> usize {
-        if let Some(i) = self.targets.iter().position(|t| t.role == role) {
-            return i;
-        }
         let format = match role {
             TargetRole::Output => OUTPUT_FORMAT,
             TargetRole::SceneDepth => DEPTH_FORMAT,
             TargetRole::Velocity => VELOCITY_FORMAT,
             _ => HDR_FORMAT,
         };
+        self.add_target(role, name, format, size, false)
+    }
+
+    fn add_target(
+        &mut self,
+        role: TargetRole,
+        name: &'static str,
+        format: wgpu::TextureFormat,
+        size: UVec2,
+        persistent: bool,
+    ) -> usize {
+        if let Some(i) = self.targets.iter().position(|t| t.role == role) {
+            return i;
+        }
         self.targets.push(TargetDesc {
             role,
             name,
             format,
             size,
             sampled: true,
+            persistent,
         });
         self.targets.len() - 1
+    }
+
+    /// A target of the effect named `effect` (its `slot`-th), HDR unless `format` says
+    /// otherwise. Effects of one kind share their targets, one after the other.
+    pub fn private(
+        &mut self,
+        effect: &'static str,
+        slot: u8,
+        name: &'static str,
+        size: UVec2,
+    ) -> usize {
+        let role = TargetRole::Private { effect, slot };
+        self.add_target(role, name, HDR_FORMAT, size, false)
+    }
+
+    /// A private target that keeps its contents from one frame to the next (a history).
+    pub fn persistent(
+        &mut self,
+        effect: &'static str,
+        slot: u8,
+        name: &'static str,
+        size: UVec2,
+    ) -> usize {
+        let role = TargetRole::Private { effect, slot };
+        self.add_target(role, name, HDR_FORMAT, size, true)
+    }
+
+    /// The velocity target (the lit pass writes it when an effect reads velocity).
+    pub fn velocity(&self) -> usize {
+        self.targets
+            .iter()
+            .position(|t| t.role == TargetRole::Velocity)
+            .expect("the lit pass writes velocity when an effect reads it")
     }
 
     /// The ping-pong target that is not the current input.
@@ -231,22 +196,22 @@ impl Composer<'_> {
         });
     }
 
-    /// A pass of a neighbourhood effect's shader (`module`, `entry`) from `inputs` to `output`.
+    /// A pass of a neighbourhood effect's shader (`shader`, `entry`) from `inputs` to `output`.
     pub fn fixed(
         &mut self,
         name: &'static str,
         effect: usize,
-        (module, entry): (StaticModule, &'static str),
-        params: Params,
+        (shader, entry): (Shader, &'static str),
+        stage: u8,
         inputs: Vec<usize>,
         output: usize,
     ) {
         self.push(
             name,
             PostPass {
-                program: Program::Static { module, entry },
+                program: Program::Static { shader, entry },
                 effect: Some(effect),
-                params,
+                stage,
                 inputs,
                 output,
                 luts: Vec::new(),
@@ -260,15 +225,14 @@ impl Composer<'_> {
         &mut self,
         name: &'static str,
         effect: usize,
-        module: StaticModule,
-        entry: &'static str,
-        params: Params,
+        (shader, entry): (Shader, &'static str),
+        stage: u8,
         extra: Vec<usize>,
     ) {
         let output = self.next_ping();
         let mut inputs = vec![self.current];
         inputs.extend(extra);
-        self.fixed(name, effect, (module, entry), params, inputs, output);
+        self.fixed(name, effect, (shader, entry), stage, inputs, output);
         self.current = output;
     }
 }
@@ -283,12 +247,15 @@ pub(crate) fn compose(stack: &PostStack, fuse: bool, c: &mut Composer) {
     let mut i = 0;
     loop {
         // A run of per-pixel effects (possibly empty) fuses into one pass.
-        let start = i;
-        while i < enabled.len() && enabled[i].1.class() == EffectClass::PerPixel {
+        let mut run = Vec::new();
+        while let Some(&(index, effect)) = enabled.get(i)
+            && let GpuSide::Fused(f) = gpu(effect)
+        {
+            run.push((index, effect, f));
             i += 1;
         }
         let last = i == enabled.len();
-        let chunks = split_run(&enabled[start..i], fuse);
+        let chunks = split_run(&run, fuse);
         let n = chunks.len().max(usize::from(last));
         for k in 0..n {
             let run = chunks.get(k).copied().unwrap_or(&[]);
@@ -305,7 +272,7 @@ pub(crate) fn compose(stack: &PostStack, fuse: bool, c: &mut Composer) {
                 PostPass {
                     program: Program::Fused(program),
                     effect: None,
-                    params: Params::Fused,
+                    stage: 0,
                     inputs: vec![c.current],
                     output,
                     luts,
@@ -313,38 +280,30 @@ pub(crate) fn compose(stack: &PostStack, fuse: bool, c: &mut Composer) {
             );
             c.current = output;
         }
-        if last {
+        let Some(&(index, effect)) = enabled.get(i) else {
             break;
-        }
-        let (index, effect) = enabled[i];
-        match effect {
-            PostEffect::BoxBlur(b) => blur::plan_box(b, index, c),
-            PostEffect::GaussianBlur(g) => blur::plan_gaussian(g, index, c),
-            PostEffect::EdgeDetect(e) => edge::plan(e, index, c),
-            PostEffect::Bloom(b) => bloom::plan(b, index, c),
-            PostEffect::DepthOfField(_) => dof::plan(index, c),
-            PostEffect::MotionBlur(m) => motion::plan(m, index, c),
-            PostEffect::Afterimage(_) => afterimage::plan(index, c),
-            _ => unreachable!("per-pixel effects are fused above"),
+        };
+        if let GpuSide::Passes(p) = gpu(effect) {
+            p.plan(index, c);
         }
         i += 1;
     }
 }
 
+/// A per-pixel effect of a run: its index in the stack, the effect and its GPU side.
+pub type RunStep<'a> = (usize, &'a PostEffect, &'a dyn FusedEffect);
+
 /// Splits a per-pixel run into passes: one when fusing (more only past the uniform or LUT
 /// budget of a pass), one per effect when not.
-fn split_run<'a, 'b>(
-    run: &'b [(usize, &'a PostEffect)],
-    fuse: bool,
-) -> Vec<&'b [(usize, &'a PostEffect)]> {
+fn split_run<'a, 'b>(run: &'b [RunStep<'a>], fuse: bool) -> Vec<&'b [RunStep<'a>]> {
     if !fuse {
         return run.chunks(1).collect();
     }
     let mut chunks = Vec::new();
     let (mut start, mut params, mut luts) = (0, 0, 0);
-    for (i, (_, e)) in run.iter().enumerate() {
-        let p = fused::param_count(e);
-        let l = usize::from(matches!(e, PostEffect::ColorGrade(_)));
+    for (i, (_, _, f)) in run.iter().enumerate() {
+        let p = f.param_count();
+        let l = usize::from(f.lut().is_some());
         if params + p > fused::MAX_PARAMS || luts + l > fused::MAX_LUTS {
             chunks.push(&run[start..i]);
             (start, params, luts) = (i, 0, 0);
@@ -378,28 +337,15 @@ pub fn uniforms(pass: &PostPass, cx: &ParamContext) -> Vec<Vec4> {
         cx.in_size.as_vec2().extend(0.0).extend(0.0),
         Vec4::from_array(bytemuck::cast([cx.frame as u32, 0u32, 0, 0])),
     ];
-    let effect = pass.effect.and_then(|i| cx.stack.effects.get(i));
-    let p = match (pass.params, effect) {
-        (Params::Fused, _) => match &pass.program {
-            Program::Fused(f) => f.params(cx),
-            _ => Vec::new(),
-        },
-        (Params::Box4, _) => Vec::new(),
-        (Params::Box { horizontal }, Some(PostEffect::BoxBlur(b))) => {
-            blur::box_params(b, horizontal)
+    match &pass.program {
+        Program::Fused(f) => u.extend(f.params(cx)),
+        // A static pass belongs to a neighbourhood effect of the stack its plan was built from.
+        Program::Static { .. } => {
+            let effect = pass.effect.and_then(|i| cx.stack.effects.get(i));
+            if let Some(GpuSide::Passes(e)) = effect.map(gpu) {
+                u.extend(e.uniforms(pass.stage, cx));
+            }
         }
-        (Params::Gaussian { horizontal }, Some(PostEffect::GaussianBlur(g))) => {
-            blur::gaussian_params(g.sigma, g.extent, horizontal)
-        }
-        (Params::Edge, Some(PostEffect::EdgeDetect(e))) => edge::params(e, cx.camera),
-        (params, Some(PostEffect::Bloom(b))) => bloom::params(b, params),
-        (params, Some(PostEffect::DepthOfField(d))) => dof::params(d, params, cx),
-        (Params::Motion, Some(PostEffect::MotionBlur(m))) => motion::params(m, cx.camera),
-        (Params::AfterimageBlend, Some(PostEffect::Afterimage(a))) => {
-            afterimage::params(a, cx.history_valid)
-        }
-        _ => Vec::new(),
-    };
-    u.extend(p);
+    }
     u
 }

@@ -187,8 +187,8 @@ impl PostRunner {
     ) -> PassBinding {
         let (source, entry) = match &pass.program {
             Program::Fused(f) => (f.source(stack), "fs_main"),
-            Program::Static { module, entry } => (
-                format!("{}\n{}", include_str!("common.wgsl"), module.source()),
+            Program::Static { shader, entry } => (
+                format!("{}\n{}", include_str!("common.wgsl"), shader.wgsl),
                 *entry,
             ),
         };

@@ -4,36 +4,43 @@
 use glam::Vec4;
 use glint_scene::post::Afterimage;
 
-use super::{Composer, Params, StaticModule};
-use crate::plan::TargetRole;
+use super::{Composer, ParamContext, PassEffect, Shader};
 
-pub(crate) fn plan(index: usize, c: &mut Composer) {
-    let size = c.size;
-    let history = c.target(TargetRole::History, "afterimage history", size);
-    c.step(
-        "afterimage blend",
-        index,
-        StaticModule::Afterimage,
-        "fs_blend",
-        Params::AfterimageBlend,
-        vec![history],
-    );
-    let result = c.current;
-    c.fixed(
-        "afterimage store",
-        index,
-        (StaticModule::Afterimage, "fs_copy"),
-        Params::AfterimageStore,
-        vec![result],
-        history,
-    );
-}
+const AFTERIMAGE: Shader = Shader {
+    name: "afterimage",
+    wgsl: include_str!("afterimage.wgsl"),
+};
 
-pub fn params(a: &Afterimage, history_valid: bool) -> Vec<Vec4> {
-    vec![Vec4::new(
-        a.persistence.clamp(0.0, 0.999),
-        if history_valid { 1.0 } else { 0.0 },
-        0.0,
-        0.0,
-    )]
+const BLEND: u8 = 0;
+const STORE: u8 = 1;
+
+impl PassEffect for Afterimage {
+    fn plan(&self, index: usize, c: &mut Composer) {
+        let size = c.size;
+        let history = c.persistent("afterimage", 0, "afterimage history", size);
+        let blend = (AFTERIMAGE, "fs_blend");
+        c.step("afterimage blend", index, blend, BLEND, vec![history]);
+        let result = c.current;
+        let store = (AFTERIMAGE, "fs_copy");
+        c.fixed(
+            "afterimage store",
+            index,
+            store,
+            STORE,
+            vec![result],
+            history,
+        );
+    }
+
+    fn uniforms(&self, stage: u8, cx: &ParamContext) -> Vec<Vec4> {
+        match stage {
+            BLEND => vec![Vec4::new(
+                self.persistence(),
+                if cx.history_valid { 1.0 } else { 0.0 },
+                0.0,
+                0.0,
+            )],
+            _ => Vec::new(),
+        }
+    }
 }

@@ -5,9 +5,8 @@
 use glam::{UVec2, Vec4};
 use glint_scene::post::{Bloom, BloomBlend};
 
-use super::blur::gaussian_params;
-use super::{Composer, Params, StaticModule};
-use crate::plan::TargetRole;
+use super::blur::{GAUSSIAN, gaussian_params};
+use super::{Composer, ParamContext, PassEffect, Shader};
 
 const DOWN_NAMES: [&str; 8] = [
     "bloom ½",
@@ -30,126 +29,110 @@ const TEMP_NAMES: [&str; 8] = [
     "bloom tmp 1/256",
 ];
 
+const BLOOM: Shader = Shader {
+    name: "bloom",
+    wgsl: include_str!("bloom.wgsl"),
+};
+
+/// Stages of bloom's passes (their uniforms differ).
+const PREFILTER: u8 = 0;
+const DOWN: u8 = 1;
+const BLUR_H: u8 = 2;
+const BLUR_V: u8 = 3;
+const UP: u8 = 4;
+const COMPOSITE: u8 = 5;
+
 fn half(s: UVec2) -> UVec2 {
     UVec2::new(s.x.div_ceil(2), s.y.div_ceil(2)).max(UVec2::ONE)
 }
 
-fn pass(
-    c: &mut Composer,
-    name: &'static str,
-    index: usize,
-    entry: &'static str,
-    params: Params,
-    inputs: Vec<usize>,
-    output: usize,
-) {
-    // The blur steps reuse the Gaussian's shader.
-    let module = if entry == "fs_gaussian" {
-        StaticModule::Gaussian
-    } else {
-        StaticModule::Bloom
-    };
-    c.fixed(name, index, (module, entry), params, inputs, output);
-}
+/// Private targets: "down" for slot `l`, "temp" for slot `8 + l`.
+const TEMP_SLOT: u8 = 8;
 
-pub(crate) fn plan(b: &Bloom, index: usize, c: &mut Composer) {
-    let levels = b.levels.clamp(1, 8) as usize;
-    let mut size = c.size;
-    let mut down = Vec::new();
-    let mut temp = Vec::new();
-    for l in 0..levels {
-        size = half(size);
-        down.push(c.target(TargetRole::BloomDown(l as u8), DOWN_NAMES[l], size));
-        temp.push(c.target(TargetRole::BloomTemp(l as u8), TEMP_NAMES[l], size));
+impl PassEffect for Bloom {
+    fn structure(&self) -> Vec<u64> {
+        vec![u64::from(self.levels())]
     }
-    let scene = c.current;
-    pass(
-        c,
-        "bloom prefilter",
-        index,
-        "fs_prefilter",
-        Params::BloomPrefilter,
-        vec![scene],
-        down[0],
-    );
-    // Each level is blurred before the next is taken from it, so blur widens level by level.
-    for l in 0..levels {
-        if l > 0 {
-            pass(
-                c,
-                "bloom down",
-                index,
-                "fs_down",
-                Params::BloomDown,
-                vec![down[l - 1]],
-                down[l],
-            );
+
+    fn plan(&self, index: usize, c: &mut Composer) {
+        let levels = self.levels() as usize;
+        let mut size = c.size;
+        let mut down = Vec::new();
+        let mut temp = Vec::new();
+        for l in 0..levels {
+            size = half(size);
+            down.push(c.private("bloom", l as u8, DOWN_NAMES[l], size));
+            temp.push(c.private("bloom", TEMP_SLOT + l as u8, TEMP_NAMES[l], size));
         }
-        pass(
-            c,
-            "bloom blur h",
+        let scene = c.current;
+        let bloom = |entry| (BLOOM, entry);
+        // The blur steps reuse the Gaussian's shader.
+        let blur = (GAUSSIAN, "fs_gaussian");
+        let prefilter = bloom("fs_prefilter");
+        c.fixed(
+            "bloom prefilter",
             index,
-            "fs_gaussian",
-            Params::BloomBlur { horizontal: true },
-            vec![down[l]],
-            temp[l],
+            prefilter,
+            PREFILTER,
+            vec![scene],
+            down[0],
         );
-        pass(
-            c,
-            "bloom blur v",
+        // Each level is blurred before the next is taken from it, so blur widens level by level.
+        for l in 0..levels {
+            if l > 0 {
+                c.fixed(
+                    "bloom down",
+                    index,
+                    bloom("fs_down"),
+                    DOWN,
+                    vec![down[l - 1]],
+                    down[l],
+                );
+            }
+            c.fixed("bloom blur h", index, blur, BLUR_H, vec![down[l]], temp[l]);
+            c.fixed("bloom blur v", index, blur, BLUR_V, vec![temp[l]], down[l]);
+        }
+        // Sum from the smallest level up: temp[l] = down[l] + upsample(sum below).
+        let mut below = down[levels - 1];
+        for l in (0..levels - 1).rev() {
+            c.fixed(
+                "bloom up",
+                index,
+                bloom("fs_up"),
+                UP,
+                vec![down[l], below],
+                temp[l],
+            );
+            below = temp[l];
+        }
+        let output = c.next_ping();
+        let composite = bloom("fs_composite");
+        c.fixed(
+            "bloom composite",
             index,
-            "fs_gaussian",
-            Params::BloomBlur { horizontal: false },
-            vec![temp[l]],
-            down[l],
+            composite,
+            COMPOSITE,
+            vec![scene, below],
+            output,
         );
+        c.current = output;
     }
-    // Sum from the smallest level up: temp[l] = down[l] + upsample(sum below).
-    let mut below = down[levels - 1];
-    for l in (0..levels - 1).rev() {
-        pass(
-            c,
-            "bloom up",
-            index,
-            "fs_up",
-            Params::BloomUp,
-            vec![down[l], below],
-            temp[l],
-        );
-        below = temp[l];
-    }
-    let output = c.next_ping();
-    pass(
-        c,
-        "bloom composite",
-        index,
-        "fs_composite",
-        Params::BloomComposite,
-        vec![scene, below],
-        output,
-    );
-    c.current = output;
-}
 
-pub fn params(b: &Bloom, params: Params) -> Vec<Vec4> {
-    match params {
-        Params::BloomPrefilter => vec![Vec4::new(
-            b.threshold.max(0.0),
-            b.knee.clamp(0.0, 1.0),
-            0.0,
-            0.0,
-        )],
-        Params::BloomBlur { horizontal } => gaussian_params(b.sigma, 3.0, horizontal),
-        Params::BloomComposite => vec![Vec4::new(
-            b.intensity.max(0.0),
-            if b.blend == BloomBlend::EnergyPreserving {
-                1.0
-            } else {
-                0.0
-            },
-            b.levels.clamp(1, 8) as f32,
-            0.0,
-        )],
-        _ => Vec::new(),
+    fn uniforms(&self, stage: u8, _: &ParamContext) -> Vec<Vec4> {
+        match stage {
+            PREFILTER => vec![Vec4::new(self.threshold(), self.knee(), 0.0, 0.0)],
+            BLUR_H | BLUR_V => gaussian_params(self.sigma, Bloom::BLUR_EXTENT, stage == BLUR_H),
+            COMPOSITE => vec![Vec4::new(
+                self.intensity(),
+                if self.blend == BloomBlend::EnergyPreserving {
+                    1.0
+                } else {
+                    0.0
+                },
+                self.levels() as f32,
+                0.0,
+            )],
+            _ => Vec::new(),
+        }
     }
 }

@@ -1,88 +1,80 @@
 //! Box and Gaussian blurs: separable horizontal + vertical passes (the 4-sample box is one pass).
 
 use glam::Vec4;
-use glint_scene::post::{BoxBlur, GaussianBlur};
+use glint_scene::post::{BoxBlur, GaussianBlur, gaussian_radius};
 
-use super::{Composer, Params, StaticModule};
+use super::{Composer, ParamContext, PassEffect, Shader};
 
-/// Kernel half-widths beyond this many taps are cut (a sigma of ~680 px at 3σ).
-pub const MAX_RADIUS: u32 = 2048;
+const BOX: Shader = Shader {
+    name: "box blur",
+    wgsl: include_str!("box.wgsl"),
+};
+pub(crate) const GAUSSIAN: Shader = Shader {
+    name: "gaussian blur",
+    wgsl: include_str!("gaussian.wgsl"),
+};
 
-pub(crate) fn plan_box(b: &BoxBlur, index: usize, c: &mut Composer) {
-    if b.radius == 0 {
-        c.step(
-            "box blur 4",
-            index,
-            StaticModule::Box,
-            "fs_box4",
-            Params::Box4,
-            vec![],
-        );
+/// Stages: the horizontal and the vertical pass (the 4-sample box has one, of either).
+const HORIZONTAL: u8 = 0;
+const VERTICAL: u8 = 1;
+
+impl PassEffect for BoxBlur {
+    fn structure(&self) -> Vec<u64> {
+        vec![u64::from(self.radius == 0)]
+    }
+
+    fn plan(&self, index: usize, c: &mut Composer) {
+        if self.radius == 0 {
+            c.step("box blur 4", index, (BOX, "fs_box4"), HORIZONTAL, vec![]);
+        } else {
+            c.step("box blur h", index, (BOX, "fs_box"), HORIZONTAL, vec![]);
+            c.step("box blur v", index, (BOX, "fs_box"), VERTICAL, vec![]);
+        }
+    }
+
+    fn uniforms(&self, stage: u8, _: &ParamContext) -> Vec<Vec4> {
+        if self.radius == 0 {
+            return Vec::new();
+        }
+        let (dx, dy) = direction(stage);
+        vec![Vec4::new(self.radius() as f32, dx, dy, 0.0)]
+    }
+}
+
+impl PassEffect for GaussianBlur {
+    fn structure(&self) -> Vec<u64> {
+        vec![u64::from(self.repeat())]
+    }
+
+    fn plan(&self, index: usize, c: &mut Composer) {
+        for _ in 0..self.repeat() {
+            let pass = (GAUSSIAN, "fs_gaussian");
+            c.step("gaussian h", index, pass, HORIZONTAL, vec![]);
+            c.step("gaussian v", index, pass, VERTICAL, vec![]);
+        }
+    }
+
+    fn uniforms(&self, stage: u8, _: &ParamContext) -> Vec<Vec4> {
+        gaussian_params(self.sigma, self.extent, stage == HORIZONTAL)
+    }
+}
+
+fn direction(stage: u8) -> (f32, f32) {
+    if stage == HORIZONTAL {
+        (1.0, 0.0)
     } else {
-        c.step(
-            "box blur h",
-            index,
-            StaticModule::Box,
-            "fs_box",
-            Params::Box { horizontal: true },
-            vec![],
-        );
-        c.step(
-            "box blur v",
-            index,
-            StaticModule::Box,
-            "fs_box",
-            Params::Box { horizontal: false },
-            vec![],
-        );
+        (0.0, 1.0)
     }
 }
 
-pub(crate) fn plan_gaussian(g: &GaussianBlur, index: usize, c: &mut Composer) {
-    for _ in 0..g.repeat.clamp(1, 16) {
-        c.step(
-            "gaussian h",
-            index,
-            StaticModule::Gaussian,
-            "fs_gaussian",
-            Params::Gaussian { horizontal: true },
-            vec![],
-        );
-        c.step(
-            "gaussian v",
-            index,
-            StaticModule::Gaussian,
-            "fs_gaussian",
-            Params::Gaussian { horizontal: false },
-            vec![],
-        );
-    }
-}
-
-fn direction(horizontal: bool) -> (f32, f32) {
-    if horizontal { (1.0, 0.0) } else { (0.0, 1.0) }
-}
-
-pub fn box_params(b: &BoxBlur, horizontal: bool) -> Vec<Vec4> {
-    let (dx, dy) = direction(horizontal);
-    vec![Vec4::new(b.radius.min(MAX_RADIUS) as f32, dx, dy, 0.0)]
-}
-
-/// Taps out to `extent` σ, capped at [`MAX_RADIUS`]; weights normalised to sum to 1.
-pub fn gaussian_radius(sigma: f32, extent: f32) -> u32 {
-    if !sigma.is_finite() || sigma <= 0.0 {
-        return 0;
-    }
-    ((sigma * extent.max(0.0)).ceil() as u32).min(MAX_RADIUS)
-}
-
+/// The Gaussian shader's parameters: σ, radius, 1 / Σ weights, and the direction.
 pub fn gaussian_params(sigma: f32, extent: f32, horizontal: bool) -> Vec<Vec4> {
     let r = gaussian_radius(sigma, extent);
     let k = -0.5 / (sigma as f64 * sigma as f64);
     let sum: f64 = (-(r as i64)..=r as i64)
         .map(|i| (k * (i * i) as f64).exp())
         .sum();
-    let (dx, dy) = direction(horizontal);
+    let (dx, dy) = if horizontal { (1.0, 0.0) } else { (0.0, 1.0) };
     vec![
         Vec4::new(
             if r == 0 { 0.0 } else { sigma },

@@ -1,45 +1,19 @@
 //! The per-pixel colour effects: exposure, tonemap, colour correction, colour grade (3D LUT),
-//! greyscale, sepia, colour replacement, vignette and film grain. Each is one WGSL function
-//! beside this file; [`params`] packs its settings into the fused pass's uniforms.
+//! greyscale, sepia, colour replacement, vignette and film grain, and the user's custom effects.
+//! Each built-in is one WGSL function in a file beside this one; its [`FusedEffect`] packs its
+//! settings into the fused pass's uniforms.
+
+use std::sync::Arc;
 
 use glam::{Vec3, Vec4};
-use glint_scene::post::{PostEffect, TonemapOperator};
+use glint_scene::lut::Lut3d;
+use glint_scene::post::{
+    ColorCorrection, ColorGrade, ColorReplace, CustomEffect, Exposure, FilmGrain, Greyscale, Sepia,
+    Tonemap, TonemapOperator, Vignette,
+};
 
-use super::ParamContext;
-
-pub fn function_name(effect: &PostEffect) -> &'static str {
-    match effect {
-        PostEffect::Exposure(_) => "exposure",
-        PostEffect::Tonemap(_) => "tonemap",
-        PostEffect::ColorCorrection(_) => "color_correction",
-        PostEffect::ColorGrade(_) => "color_grade",
-        PostEffect::Greyscale(_) => "greyscale",
-        PostEffect::Sepia(_) => "sepia",
-        PostEffect::ColorReplace(_) => "color_replace",
-        PostEffect::Vignette(_) => "vignette",
-        PostEffect::FilmGrain(_) => "film_grain",
-        _ => "",
-    }
-}
-
-pub fn wgsl(effect: &PostEffect) -> &'static str {
-    match effect {
-        PostEffect::Exposure(_) => include_str!("exposure.wgsl"),
-        PostEffect::Tonemap(_) => include_str!("tonemap.wgsl"),
-        PostEffect::ColorCorrection(_) => include_str!("color_correction.wgsl"),
-        PostEffect::ColorGrade(_) => include_str!("color_grade.wgsl"),
-        PostEffect::Greyscale(_) => include_str!("greyscale.wgsl"),
-        PostEffect::Sepia(_) => include_str!("sepia.wgsl"),
-        PostEffect::ColorReplace(_) => include_str!("color_replace.wgsl"),
-        PostEffect::Vignette(_) => include_str!("vignette.wgsl"),
-        PostEffect::FilmGrain(_) => include_str!("film_grain.wgsl"),
-        _ => "",
-    }
-}
-
-fn finite(x: f32, fallback: f32) -> f32 {
-    if x.is_finite() { x } else { fallback }
-}
+use super::fused::source_hash;
+use super::{FusedEffect, ParamContext};
 
 pub fn tonemap_code(op: TonemapOperator) -> f32 {
     match op {
@@ -50,52 +24,144 @@ pub fn tonemap_code(op: TonemapOperator) -> f32 {
     }
 }
 
-/// The effect's parameters as `vec4`s, matching its WGSL function's `p0, p1, …`.
-pub fn params(effect: &PostEffect, cx: &ParamContext) -> Vec<Vec4> {
-    match effect {
-        PostEffect::Exposure(e) => vec![Vec4::new(
-            finite(e.stops, 0.0).clamp(-64.0, 64.0).exp2(),
-            0.0,
-            0.0,
-            0.0,
-        )],
-        PostEffect::Tonemap(t) => vec![Vec4::new(
-            tonemap_code(t.operator),
-            finite(t.white, 1.0).max(1e-3),
-            0.0,
-            0.0,
-        )],
-        PostEffect::ColorCorrection(c) => vec![
-            Vec4::new(c.brightness, c.contrast, c.saturation, c.hue),
-            c.matrix[0],
-            c.matrix[1],
-            c.matrix[2],
-        ],
-        PostEffect::ColorGrade(g) => {
-            let (lo, hi) = g.lut.domain();
-            vec![
-                Vec4::new(g.strength.clamp(0.0, 1.0), g.lut.size() as f32, 0.0, 0.0),
-                Vec3::from(lo).extend(0.0),
-                Vec3::from(hi).extend(0.0),
-            ]
+/// The `wgsl` and `function` of a built-in colour effect whose function lives in `FILE.wgsl`.
+macro_rules! builtin {
+    ($file:literal) => {
+        fn wgsl(&self) -> &str {
+            include_str!(concat!($file, ".wgsl"))
         }
-        PostEffect::Greyscale(g) => vec![Vec4::new(g.amount, 0.0, 0.0, 0.0)],
-        PostEffect::Sepia(s) => vec![Vec4::new(s.amount, 0.0, 0.0, 0.0)],
-        PostEffect::ColorReplace(r) => vec![
-            r.source.extend(r.tolerance.max(0.0)),
-            r.replacement.extend(r.softness.max(0.0)),
-        ],
-        PostEffect::Vignette(v) => {
-            let aspect = cx.out_size.x.max(1) as f32 / cx.out_size.y.max(1) as f32;
-            vec![Vec4::new(
-                v.intensity,
-                v.radius,
-                v.softness.max(0.0),
-                aspect,
-            )]
+        fn function(&self) -> &str {
+            $file
         }
-        PostEffect::FilmGrain(g) => vec![Vec4::new(g.intensity, f32::from_bits(g.seed), 0.0, 0.0)],
-        PostEffect::Custom(c) => vec![c.params],
-        _ => Vec::new(),
+    };
+}
+
+impl FusedEffect for Exposure {
+    builtin!("exposure");
+    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
+        vec![Vec4::new(self.stops().exp2(), 0.0, 0.0, 0.0)]
+    }
+}
+
+impl FusedEffect for Tonemap {
+    builtin!("tonemap");
+    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
+        vec![Vec4::new(
+            tonemap_code(self.operator),
+            self.white(),
+            0.0,
+            0.0,
+        )]
+    }
+}
+
+impl FusedEffect for ColorCorrection {
+    builtin!("color_correction");
+    fn param_count(&self) -> usize {
+        4
+    }
+    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
+        vec![
+            Vec4::new(self.brightness, self.contrast, self.saturation, self.hue),
+            self.matrix[0],
+            self.matrix[1],
+            self.matrix[2],
+        ]
+    }
+}
+
+impl FusedEffect for ColorGrade {
+    builtin!("color_grade");
+    fn param_count(&self) -> usize {
+        3
+    }
+    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
+        let (lo, hi) = self.lut.domain();
+        vec![
+            Vec4::new(self.strength(), self.lut.size() as f32, 0.0, 0.0),
+            Vec3::from(lo).extend(0.0),
+            Vec3::from(hi).extend(0.0),
+        ]
+    }
+    fn lut(&self) -> Option<&Arc<Lut3d>> {
+        Some(&self.lut)
+    }
+    fn structure(&self) -> Vec<u64> {
+        vec![self.lut.id()]
+    }
+    fn call(&self, p: &[String], lut: Option<&str>) -> String {
+        let lut = lut.unwrap_or("lut0");
+        format!("fx_color_grade({lut}, c, {}, {}, {})", p[0], p[1], p[2])
+    }
+}
+
+impl FusedEffect for Greyscale {
+    builtin!("greyscale");
+    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
+        vec![Vec4::new(self.amount, 0.0, 0.0, 0.0)]
+    }
+}
+
+impl FusedEffect for Sepia {
+    builtin!("sepia");
+    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
+        vec![Vec4::new(self.amount, 0.0, 0.0, 0.0)]
+    }
+}
+
+impl FusedEffect for ColorReplace {
+    builtin!("color_replace");
+    fn param_count(&self) -> usize {
+        2
+    }
+    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
+        vec![
+            self.source.extend(self.tolerance()),
+            self.replacement.extend(self.softness()),
+        ]
+    }
+}
+
+impl FusedEffect for Vignette {
+    builtin!("vignette");
+    fn params(&self, cx: &ParamContext) -> Vec<Vec4> {
+        let aspect = cx.out_size.x.max(1) as f32 / cx.out_size.y.max(1) as f32;
+        vec![Vec4::new(
+            self.intensity,
+            self.radius,
+            self.softness(),
+            aspect,
+        )]
+    }
+}
+
+impl FusedEffect for FilmGrain {
+    builtin!("film_grain");
+    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
+        vec![Vec4::new(
+            self.intensity,
+            f32::from_bits(self.seed),
+            0.0,
+            0.0,
+        )]
+    }
+}
+
+/// A user's WGSL function `fn NAME(c, uv, p) -> vec4<f32>`, fused like a built-in.
+impl FusedEffect for CustomEffect {
+    fn wgsl(&self) -> &str {
+        &self.wgsl
+    }
+    fn function(&self) -> &str {
+        &self.function
+    }
+    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
+        vec![self.params]
+    }
+    fn structure(&self) -> Vec<u64> {
+        vec![source_hash(&self.function), source_hash(&self.wgsl)]
+    }
+    fn call(&self, p: &[String], _: Option<&str>) -> String {
+        format!("{}(c, uv, {})", self.function, p[0])
     }
 }

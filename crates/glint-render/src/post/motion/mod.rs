@@ -1,73 +1,67 @@
 //! True motion blur: tile-max and neighbour-max velocity passes, then a depth- and
 //! velocity-aware gather along the dominant velocity. Reads the velocity target the lit pass
-//! writes only while this effect is enabled, and the depth target.
+//! writes only while this effect is enabled with an open shutter, and the depth target.
 
 use glam::{UVec2, Vec4};
-use glint_scene::Camera;
 use glint_scene::post::MotionBlur;
 
-use super::{Composer, Params, StaticModule};
-use crate::plan::TargetRole;
+use super::{Composer, ParamContext, PassEffect, Shader};
 
-pub fn tile_size(m: &MotionBlur) -> u32 {
-    m.tile_size.clamp(4, 64)
-}
+const MOTION: Shader = Shader {
+    name: "motion blur",
+    wgsl: include_str!("motion.wgsl"),
+};
 
-pub(crate) fn plan(m: &MotionBlur, index: usize, c: &mut Composer) {
-    if m.shutter_angle <= 0.0 {
-        return; // a closed shutter is no blur: nothing to run
+impl PassEffect for MotionBlur {
+    fn structure(&self) -> Vec<u64> {
+        vec![
+            u64::from(self.tile_size()),
+            u64::from(self.shutter_angle > 0.0),
+        ]
     }
-    let velocity = c
-        .targets
-        .iter()
-        .position(|t| t.role == TargetRole::Velocity)
-        .expect("the lit pass writes velocity when motion blur is on");
-    let depth = c.depth();
-    let size = c.size;
-    let t = tile_size(m);
-    let tiles = UVec2::new(size.x.div_ceil(t), size.y.div_ceil(t));
-    let tile_max = c.target(TargetRole::MotionTileMax, "motion tile max", tiles);
-    let neighbour_max = c.target(
-        TargetRole::MotionNeighbourMax,
-        "motion neighbour max",
-        tiles,
-    );
-    for (name, entry, input, output) in [
-        ("motion tile max", "fs_tile_max", velocity, tile_max),
-        (
-            "motion neighbour max",
-            "fs_neighbour_max",
-            tile_max,
-            neighbour_max,
-        ),
-    ] {
+
+    fn plan(&self, index: usize, c: &mut Composer) {
+        if self.shutter_angle <= 0.0 {
+            return; // a closed shutter is no blur: nothing to run
+        }
+        let velocity = c.velocity();
+        let depth = c.depth();
+        let size = c.size;
+        let t = self.tile_size();
+        let tiles = UVec2::new(size.x.div_ceil(t), size.y.div_ceil(t));
+        let tile_max = c.private("motion blur", 0, "motion tile max", tiles);
+        let neighbour_max = c.private("motion blur", 1, "motion neighbour max", tiles);
+        let motion = |entry| (MOTION, entry);
         c.fixed(
-            name,
+            "motion tile max",
             index,
-            (StaticModule::Motion, entry),
-            Params::Motion,
-            vec![input],
-            output,
+            motion("fs_tile_max"),
+            0,
+            vec![velocity],
+            tile_max,
         );
+        let neighbours = motion("fs_neighbour_max");
+        c.fixed(
+            "motion neighbour max",
+            index,
+            neighbours,
+            0,
+            vec![tile_max],
+            neighbour_max,
+        );
+        let extra = vec![velocity, neighbour_max, depth];
+        c.step("motion gather", index, motion("fs_gather"), 0, extra);
     }
-    c.step(
-        "motion gather",
-        index,
-        StaticModule::Motion,
-        "fs_gather",
-        Params::Motion,
-        vec![velocity, neighbour_max, depth],
-    );
-}
 
-pub fn params(m: &MotionBlur, camera: &Camera) -> Vec<Vec4> {
-    vec![
-        Vec4::new(
-            m.shutter_angle.clamp(0.0, 1.0),
-            m.samples.clamp(1, 128) as f32,
-            m.max_radius.clamp(0.0, 256.0),
-            tile_size(m) as f32,
-        ),
-        Vec4::new(camera.near, camera.far, 0.0, 0.0),
-    ]
+    fn uniforms(&self, _: u8, cx: &ParamContext) -> Vec<Vec4> {
+        vec![
+            Vec4::new(
+                self.shutter(),
+                self.samples() as f32,
+                self.max_radius(),
+                self.tile_size() as f32,
+            ),
+            Vec4::new(cx.camera.near, cx.camera.far, 0.0, 0.0),
+        ]
+    }
 }

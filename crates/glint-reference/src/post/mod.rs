@@ -1,11 +1,18 @@
 //! Every post effect on the CPU in f64, term for term what the WGSL computes, on an image (and a
-//! depth image where the effect reads depth). [`run_stack`] applies a whole stack.
+//! depth image where the effect reads depth). [`run_stack`] applies a whole stack through each
+//! effect's [`CpuEffect`]; the per-pixel ones are in [`color`], the neighbourhood ones here.
+
+mod color;
+mod effect;
 
 use glam::DVec3;
 use glint_scene::post::*;
 use glint_scene::{Camera, HdrImage};
 
-type Px = [f64; 4];
+pub use effect::{CpuContext, CpuEffect, CpuPixel, PixelAt, cpu};
+
+/// One RGBA pixel in f64.
+pub type Px = [f64; 4];
 
 /// The CPU version of a custom effect: (settings, colour, uv) → colour.
 pub type CustomFn<'a> = &'a dyn Fn(&CustomEffect, Px, (f64, f64)) -> Px;
@@ -135,101 +142,6 @@ pub fn tonemap(op: TonemapOperator, white: f64, c: DVec3) -> DVec3 {
     o.clamp(DVec3::ZERO, DVec3::ONE)
 }
 
-/// One per-pixel effect at pixel `(x, y)` of a `w × h` image; `None` for a custom effect, which
-/// only its author can evaluate on the CPU.
-pub fn per_pixel(
-    effect: &PostEffect,
-    c: Px,
-    x: u32,
-    y: u32,
-    w: u32,
-    h: u32,
-    frame: u64,
-) -> Option<Px> {
-    let v = rgb(c);
-    let a = c[3];
-    let out = match effect {
-        PostEffect::Exposure(e) => {
-            let stops = if e.stops.is_finite() {
-                e.stops.clamp(-64.0, 64.0)
-            } else {
-                0.0
-            };
-            with_rgb(v * (stops as f64).exp2(), a)
-        }
-        PostEffect::Tonemap(t) => {
-            let white = if t.white.is_finite() {
-                t.white as f64
-            } else {
-                1.0
-            };
-            with_rgb(tonemap(t.operator, white, v), a)
-        }
-        PostEffect::ColorCorrection(cc) => {
-            let mut x = v + DVec3::splat(cc.brightness as f64);
-            x = (x - DVec3::splat(0.18)) * cc.contrast as f64 + DVec3::splat(0.18);
-            let l = luminance(x);
-            x = DVec3::splat(l) + (x - DVec3::splat(l)) * cc.saturation as f64;
-            let k = DVec3::splat(1.0 / 3f64.sqrt());
-            let (sn, cs) = (cc.hue as f64).sin_cos();
-            x = x * cs + k.cross(x) * sn + k * k.dot(x) * (1.0 - cs);
-            let h = x.extend(1.0);
-            let m = cc.matrix.map(|r| r.as_dvec4());
-            [m[0].dot(h), m[1].dot(h), m[2].dot(h), a]
-        }
-        PostEffect::ColorGrade(g) => {
-            let graded = g.lut.sample([v.x, v.y, v.z]);
-            let s = g.strength.clamp(0.0, 1.0) as f64;
-            with_rgb(v.lerp(DVec3::from(graded), s), a)
-        }
-        PostEffect::Greyscale(g) => {
-            with_rgb(v.lerp(DVec3::splat(luminance(v)), g.amount as f64), a)
-        }
-        PostEffect::Sepia(s) => {
-            let sep = DVec3::new(
-                v.dot(DVec3::new(0.393, 0.769, 0.189)),
-                v.dot(DVec3::new(0.349, 0.686, 0.168)),
-                v.dot(DVec3::new(0.272, 0.534, 0.131)),
-            );
-            with_rgb(v.lerp(sep, s.amount as f64), a)
-        }
-        PostEffect::ColorReplace(r) => {
-            let d = v.distance(r.source.as_dvec3());
-            let (tol, soft) = (r.tolerance.max(0.0) as f64, r.softness.max(0.0) as f64);
-            let wgt = if soft > 0.0 {
-                1.0 - smoothstep(tol, tol + soft, d)
-            } else if d <= tol {
-                1.0
-            } else {
-                0.0
-            };
-            with_rgb(v.lerp(r.replacement.as_dvec3(), wgt), a)
-        }
-        PostEffect::Vignette(vg) => {
-            let aspect = w.max(1) as f64 / h.max(1) as f64;
-            let uv = ((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64);
-            let q = ((uv.0 - 0.5) * 2.0 * aspect, (uv.1 - 0.5) * 2.0);
-            let r = (q.0 * q.0 + q.1 * q.1).sqrt() / (aspect * aspect + 1.0).sqrt();
-            let (radius, soft) = (vg.radius as f64, vg.softness.max(0.0) as f64);
-            let edge = if soft > 0.0 {
-                smoothstep(radius, radius + soft, r)
-            } else if r > radius {
-                1.0
-            } else {
-                0.0
-            };
-            with_rgb(v * (1.0 - vg.intensity as f64 * edge), a)
-        }
-        PostEffect::FilmGrain(g) => {
-            let hsh = hash3(x, y, frame as u32 ^ g.seed);
-            let n = (hsh >> 8) as f64 / 16777216.0;
-            with_rgb(v + DVec3::splat((n - 0.5) * g.intensity as f64), a)
-        }
-        _ => return None,
-    };
-    Some(out)
-}
-
 fn separable(img: &Image, weights: &[f64], horizontal: bool) -> Image {
     let r = (weights.len() / 2) as i64;
     img.map(|x, y, _| {
@@ -261,14 +173,6 @@ pub fn gaussian_weights(sigma: f64, radius: u32) -> Vec<f64> {
         .collect();
     let sum: f64 = w.iter().sum();
     w.into_iter().map(|x| x / sum).collect()
-}
-
-/// The Gaussian's tap radius for `extent` σ (as the GPU uses, capped at 2048).
-pub fn gaussian_radius(sigma: f32, extent: f32) -> u32 {
-    if !sigma.is_finite() || sigma <= 0.0 {
-        return 0;
-    }
-    ((sigma * extent.max(0.0)).ceil() as u32).min(2048)
 }
 
 pub fn gaussian_blur(img: &Image, sigma: f64, radius: u32) -> Image {
@@ -326,10 +230,10 @@ pub fn edge_detect(img: &Image, depth: Option<&[f32]>, e: &EdgeDetect, camera: &
                 );
             }
         }
-        let mut wgt = ramp(e.threshold.max(0.0) as f64, sobel(&lum));
+        let mut wgt = ramp(e.threshold() as f64, sobel(&lum));
         if e.use_depth && depth.is_some() {
             wgt = wgt.max(ramp(
-                e.depth_threshold.max(0.0) as f64,
+                e.depth_threshold() as f64,
                 sobel(&dep) / dep[4].max(1e-6),
             ));
         }
@@ -354,8 +258,8 @@ fn bright_pass(c: DVec3, threshold: f64, knee_fraction: f64) -> DVec3 {
 /// Bloom exactly as the GPU chain computes it (prefilter with Karis weights, mip chain,
 /// Gaussian per level, upsample sum, composite).
 pub fn bloom(img: &Image, b: &Bloom) -> Image {
-    let levels = b.levels.clamp(1, 8) as usize;
-    let (threshold, knee) = (b.threshold.max(0.0) as f64, b.knee.clamp(0.0, 1.0) as f64);
+    let levels = b.levels() as usize;
+    let (threshold, knee) = (b.threshold() as f64, b.knee() as f64);
     let mut down = Vec::new();
     let mut prev = {
         let mut m = Image::new(half_size(img.width), half_size(img.height));
@@ -393,7 +297,11 @@ pub fn bloom(img: &Image, b: &Bloom) -> Image {
             }
             prev = m;
         }
-        let blurred = gaussian_blur(&prev, b.sigma as f64, gaussian_radius(b.sigma, 3.0));
+        let blurred = gaussian_blur(
+            &prev,
+            b.sigma as f64,
+            gaussian_radius(b.sigma, Bloom::BLUR_EXTENT),
+        );
         down.push(blurred.clone());
         prev = blurred;
     }
@@ -413,7 +321,7 @@ pub fn bloom(img: &Image, b: &Bloom) -> Image {
         below.width as f64 / img.width as f64,
         below.height as f64 / img.height as f64,
     );
-    let intensity = b.intensity.max(0.0) as f64;
+    let intensity = b.intensity() as f64;
     img.map(|x, y, c| {
         let scene = sanitize(c);
         let bl = rgb(below.bilinear((x as f64 + 0.5) * sx, (y as f64 + 0.5) * sy)) / levels as f64;
@@ -439,8 +347,8 @@ fn half_round(v: f64) -> f64 {
 /// pixel, then the average over levels l of a Gaussian of the blur level l has accumulated in
 /// full-resolution pixels, σ_l² = Σ_{k ≤ l} (σ · 2^(k+1))², then the same blend.
 pub fn bloom_ideal(img: &Image, b: &Bloom) -> Image {
-    let levels = b.levels.clamp(1, 8);
-    let (threshold, knee) = (b.threshold.max(0.0) as f64, b.knee.clamp(0.0, 1.0) as f64);
+    let levels = b.levels();
+    let (threshold, knee) = (b.threshold() as f64, b.knee() as f64);
     let bright = img.map(|_, _, c| {
         with_rgb(
             bright_pass(rgb(sanitize(c)).max(DVec3::ZERO), threshold, knee),
@@ -459,7 +367,7 @@ pub fn bloom_ideal(img: &Image, b: &Bloom) -> Image {
             }
         }
     }
-    let intensity = b.intensity.max(0.0) as f64;
+    let intensity = b.intensity() as f64;
     img.map(|x, y, c| {
         let scene = sanitize(c);
         let bl = rgb(sum.pixels[(y * img.width + x) as usize]);
@@ -473,8 +381,8 @@ pub fn bloom_ideal(img: &Image, b: &Bloom) -> Image {
 
 /// The depth of field gather as the GPU computes it (same samples and weights), in f64.
 pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Camera) -> Image {
-    let max_radius = d.max_radius.clamp(0.0, 64.0) as f64;
-    let focus = d.focus_distance.max(1e-4) as f64;
+    let max_radius = d.max_radius() as f64;
+    let focus = d.focus_distance() as f64;
     let tan = ((camera.fov_y * 0.5) as f64).tan().max(1e-6);
     let scale = 0.5 * d.aperture.max(0.0) as f64 * img.height as f64 / (2.0 * focus * tan);
     let w = img.width as usize;
@@ -490,9 +398,9 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
         [c[0], c[1], c[2], coc]
     });
     let cover = |coc: f64, r: f64| (coc.abs() - r + 0.5).clamp(0.0, 1.0) / (coc * coc).max(0.25);
-    let n = d.samples.clamp(1, 256);
+    let n = d.samples();
     // Largest |CoC| per 8×8 tile, then over each tile's 3×3 neighbourhood.
-    const TILE: u32 = 8;
+    const TILE: u32 = DepthOfField::TILE;
     let (tw, th) = (img.width.div_ceil(TILE), img.height.div_ceil(TILE));
     let mut tiles = Image::new(tw, th);
     for ty in 0..th {
@@ -550,39 +458,15 @@ pub fn run_stack(
     frame: u64,
     custom: Option<CustomFn>,
 ) -> Result<HdrImage, String> {
+    let cx = CpuContext {
+        camera,
+        depth,
+        frame,
+        custom,
+    };
     let mut img = Image::from_hdr(color).map(|_, _, c| sanitize(c));
-    let (w, h) = (img.width, img.height);
     for (_, effect) in stack.enabled() {
-        img = match effect {
-            PostEffect::BoxBlur(b) if b.radius == 0 => box4(&img),
-            PostEffect::BoxBlur(b) => box_blur(&img, b.radius.min(2048)),
-            PostEffect::GaussianBlur(g) => {
-                let mut out = img;
-                for _ in 0..g.repeat.clamp(1, 16) {
-                    out = gaussian_blur(&out, g.sigma as f64, gaussian_radius(g.sigma, g.extent));
-                }
-                out
-            }
-            PostEffect::EdgeDetect(e) => edge_detect(&img, depth, e, camera),
-            PostEffect::Bloom(b) => bloom(&img, b),
-            PostEffect::DepthOfField(d) => {
-                let depth = depth.ok_or("depth of field needs a depth image")?;
-                depth_of_field(&img, depth, d, camera)
-            }
-            PostEffect::Custom(c) => {
-                let f = custom.ok_or("a custom effect needs its CPU version")?;
-                img.map(|x, y, p| {
-                    sanitize(f(
-                        c,
-                        p,
-                        ((x as f64 + 0.5) / w as f64, (y as f64 + 0.5) / h as f64),
-                    ))
-                })
-            }
-            other => {
-                img.map(|x, y, p| sanitize(per_pixel(other, p, x, y, w, h, frame).unwrap_or(p)))
-            }
-        };
+        img = cpu(effect).apply(&img, &cx)?;
     }
     Ok(img
         .map(|_, _, c| {

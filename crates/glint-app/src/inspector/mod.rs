@@ -6,21 +6,19 @@
 //! does by calling [`apply`] with the same edit. [`Inspector::show_panels`] opens chosen panels
 //! from code (headless frames, goldens, a user's shortcut).
 
+mod effects;
+
 use std::collections::VecDeque;
-use std::sync::Arc;
 
 use egui::{Color32, Ui};
-use glam::{Vec3, Vec4};
+use glam::Vec3;
 use glint_render::Frame;
-use glint_scene::post::{
-    Afterimage, Bloom, BoxBlur, ColorCorrection, ColorGrade, ColorReplace, CustomEffect,
-    DepthOfField, EdgeDetect, Exposure, FilmGrain, GaussianBlur, Greyscale, MotionBlur, Sepia,
-    Tonemap, TonemapOperator, Vignette,
-};
 use glint_scene::{
-    AmbientLight, Camera, DirectionalLight, LinearMotion, Lut3d, Material, Mesh, Orbit, PointLight,
+    AmbientLight, Camera, DirectionalLight, LinearMotion, Material, Mesh, Orbit, PointLight,
     PostEffect, PreviousTransform, Spin, Teleported, Time, Transform,
 };
+
+pub use effects::{Inspect, effect_catalogue, effect_params};
 use hecs::{Entity, World};
 
 use crate::controllers::{FlyController, OrbitController};
@@ -664,140 +662,10 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
     }
 }
 
-/// WGSL of the custom effect the "add" menu offers: a template to start a user effect from.
-const INVERT_WGSL: &str = "fn invert(c: vec4<f32>, uv: vec2<f32>, p: vec4<f32>) -> vec4<f32> {
-    let amount = clamp(p.x, 0.0, 1.0);
-    return vec4<f32>(mix(c.rgb, vec3<f32>(1.0) - clamp(c.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), amount), c.a);
-}";
-
-/// Every effect the "add" menu offers, with default parameters: one of each kind the stack has
-/// (the custom effect as a WGSL template that inverts display colours, `params.x` = amount).
-pub fn effect_catalogue() -> Vec<PostEffect> {
-    vec![
-        Exposure::default().into(),
-        Tonemap::default().into(),
-        ColorCorrection::default().into(),
-        ColorGrade::new(Lut3d::identity(16)).into(),
-        Greyscale::default().into(),
-        Sepia::default().into(),
-        ColorReplace::default().into(),
-        Vignette::default().into(),
-        FilmGrain::default().into(),
-        CustomEffect {
-            enabled: true,
-            function: "invert".into(),
-            wgsl: Arc::from(INVERT_WGSL),
-            params: Vec4::new(1.0, 0.0, 0.0, 0.0),
-        }
-        .into(),
-        EdgeDetect::default().into(),
-        BoxBlur::default().into(),
-        GaussianBlur::default().into(),
-        Bloom::default().into(),
-        DepthOfField::default().into(),
-        MotionBlur::default().into(),
-        Afterimage::default().into(),
-    ]
-}
-
-fn effect_params(ui: &mut Ui, effect: &mut PostEffect) {
-    match effect {
-        PostEffect::Exposure(e) => slider(ui, "stops", &mut e.stops, -8.0..=8.0),
-        PostEffect::Tonemap(e) => {
-            egui::ComboBox::from_label("operator")
-                .selected_text(format!("{:?}", e.operator))
-                .show_ui(ui, |ui| {
-                    for op in [
-                        TonemapOperator::None,
-                        TonemapOperator::Reinhard,
-                        TonemapOperator::ReinhardExtended,
-                        TonemapOperator::AcesFilmic,
-                    ] {
-                        ui.selectable_value(&mut e.operator, op, format!("{op:?}"));
-                    }
-                });
-            slider(ui, "white", &mut e.white, 0.1..=20.0);
-        }
-        PostEffect::ColorCorrection(e) => {
-            slider(ui, "brightness", &mut e.brightness, -1.0..=1.0);
-            slider(ui, "contrast", &mut e.contrast, 0.0..=3.0);
-            slider(ui, "saturation", &mut e.saturation, 0.0..=3.0);
-            slider(
-                ui,
-                "hue",
-                &mut e.hue,
-                -std::f32::consts::PI..=std::f32::consts::PI,
-            );
-        }
-        PostEffect::ColorGrade(e) => slider(ui, "strength", &mut e.strength, 0.0..=1.0),
-        PostEffect::Greyscale(e) => slider(ui, "amount", &mut e.amount, 0.0..=1.0),
-        PostEffect::Sepia(e) => slider(ui, "amount", &mut e.amount, 0.0..=1.0),
-        PostEffect::ColorReplace(e) => {
-            color(ui, "source", &mut e.source);
-            color(ui, "replacement", &mut e.replacement);
-            slider(ui, "tolerance", &mut e.tolerance, 0.0..=1.0);
-            slider(ui, "softness", &mut e.softness, 0.0..=1.0);
-        }
-        PostEffect::Vignette(e) => {
-            slider(ui, "intensity", &mut e.intensity, 0.0..=1.0);
-            slider(ui, "radius", &mut e.radius, 0.0..=1.5);
-            slider(ui, "softness", &mut e.softness, 0.0..=1.0);
-        }
-        PostEffect::FilmGrain(e) => slider(ui, "intensity", &mut e.intensity, 0.0..=1.0),
-        PostEffect::Custom(e) => {
-            ui.label(format!("custom fn {}", e.function));
-            vec4(ui, &mut e.params);
-        }
-        PostEffect::EdgeDetect(e) => {
-            slider(ui, "threshold", &mut e.threshold, 0.0..=2.0);
-            color(ui, "colour", &mut e.color);
-            ui.checkbox(&mut e.use_depth, "use depth");
-            slider(ui, "depth threshold", &mut e.depth_threshold, 0.0..=1.0);
-        }
-        PostEffect::BoxBlur(e) => {
-            ui.add(egui::Slider::new(&mut e.radius, 0..=16).text("radius"));
-        }
-        PostEffect::GaussianBlur(e) => {
-            slider(ui, "sigma", &mut e.sigma, 0.1..=16.0);
-            slider(ui, "extent (σ)", &mut e.extent, 1.0..=4.0);
-            ui.add(egui::Slider::new(&mut e.repeat, 1..=4).text("repeat"));
-        }
-        PostEffect::Bloom(e) => {
-            slider(ui, "threshold", &mut e.threshold, 0.0..=8.0);
-            slider(ui, "knee", &mut e.knee, 0.0..=1.0);
-            slider(ui, "intensity", &mut e.intensity, 0.0..=2.0);
-            ui.add(egui::Slider::new(&mut e.levels, 1..=8).text("levels"));
-            slider(ui, "sigma", &mut e.sigma, 0.5..=4.0);
-        }
-        PostEffect::DepthOfField(e) => {
-            slider(ui, "focus distance", &mut e.focus_distance, 0.1..=100.0);
-            slider(ui, "aperture", &mut e.aperture, 0.0..=1.0);
-            slider(ui, "max radius", &mut e.max_radius, 1.0..=32.0);
-            ui.add(egui::Slider::new(&mut e.samples, 4..=64).text("samples"));
-        }
-        PostEffect::MotionBlur(e) => {
-            slider(ui, "shutter angle", &mut e.shutter_angle, 0.0..=1.0);
-            ui.add(egui::Slider::new(&mut e.samples, 2..=32).text("samples"));
-            slider(ui, "max radius", &mut e.max_radius, 1.0..=64.0);
-        }
-        PostEffect::Afterimage(e) => slider(ui, "persistence", &mut e.persistence, 0.0..=0.99),
-    }
-}
-
-fn vec4(ui: &mut Ui, v: &mut glam::Vec4) {
-    ui.horizontal(|ui| {
-        ui.label("params");
-        let mut a = v.to_array();
-        for c in &mut a {
-            ui.add(egui::DragValue::new(c).speed(0.01));
-        }
-        *v = glam::Vec4::from(a);
-    });
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glint_scene::post::{Bloom, Greyscale, Sepia, Vignette};
 
     #[test]
     fn the_ui_fonts_have_every_symbol_the_inspector_draws() {
@@ -840,36 +708,11 @@ mod tests {
         assert_eq!(names(&fx), ["bloom", "greyscale"]);
     }
 
-    /// Position of each kind of effect in [`effect_catalogue`]. The match has no catch-all arm,
-    /// so a new kind of effect does not compile until it is listed here, and the count below
-    /// then fails until the catalogue offers it.
-    fn kind(effect: &PostEffect) -> usize {
-        match effect {
-            PostEffect::Exposure(_) => 0,
-            PostEffect::Tonemap(_) => 1,
-            PostEffect::ColorCorrection(_) => 2,
-            PostEffect::ColorGrade(_) => 3,
-            PostEffect::Greyscale(_) => 4,
-            PostEffect::Sepia(_) => 5,
-            PostEffect::ColorReplace(_) => 6,
-            PostEffect::Vignette(_) => 7,
-            PostEffect::FilmGrain(_) => 8,
-            PostEffect::Custom(_) => 9,
-            PostEffect::EdgeDetect(_) => 10,
-            PostEffect::BoxBlur(_) => 11,
-            PostEffect::GaussianBlur(_) => 12,
-            PostEffect::Bloom(_) => 13,
-            PostEffect::DepthOfField(_) => 14,
-            PostEffect::MotionBlur(_) => 15,
-            PostEffect::Afterimage(_) => 16,
-        }
-    }
-    const KINDS: usize = 17;
-
     #[test]
     fn the_add_menu_offers_every_kind_of_effect_once() {
-        let kinds: Vec<usize> = effect_catalogue().iter().map(kind).collect();
-        assert_eq!(kinds, (0..KINDS).collect::<Vec<_>>());
+        // The catalogue is generated from the effect list; this checks the generation.
+        let names: Vec<&str> = effect_catalogue().iter().map(PostEffect::name).collect();
+        assert_eq!(names, PostEffect::NAMES);
         assert!(effect_catalogue().iter().all(PostEffect::enabled));
     }
 

@@ -1,0 +1,18 @@
+use std::sync::Arc;
+
+use super::EffectSettings;
+use glam::Vec4;
+
+/// A user effect: a WGSL function `fn NAME(c: vec4<f32>, uv: vec2<f32>, p: vec4<f32>) -> vec4<f32>`
+/// of the colour, the UV and four parameters. It fuses with neighbouring per-pixel effects.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CustomEffect {
+    pub enabled: bool,
+    /// The WGSL function's name (a valid identifier, unique in the stack's source).
+    pub function: String,
+    /// WGSL source defining `function` (and any helpers it needs).
+    pub wgsl: Arc<str>,
+    pub params: Vec4,
+}
+
+impl EffectSettings for CustomEffect {}

@@ -1,0 +1,204 @@
+//! The camera's post-process stack: an ordered list of effect settings, plain structs with
+//! public fields and an `enabled` flag. The renderer turns the enabled ones into passes (fusing
+//! consecutive per-pixel effects into one); a disabled effect costs nothing.
+//!
+//! **Effects are listed once**, in [`with_effects!`]: one line per effect gives its variant of
+//! [`PostEffect`], its settings type, its name and its [`EffectClass`]. The enum, its names,
+//! classes and enabled flags come from that list here; the GPU side (glint-render), the f64 side
+//! (glint-reference) and the inspector (glint-app) each generate their dispatch from the same list,
+//! so an effect missing a side is a compile error there, never a catch-all arm. Each effect's
+//! settings live in a file of their own, with the clamping accessors that every side calls.
+
+mod afterimage;
+mod bloom;
+mod box_blur;
+mod color_correction;
+mod color_grade;
+mod color_replace;
+mod custom;
+mod depth_of_field;
+mod edge_detect;
+mod exposure;
+mod film_grain;
+mod gaussian_blur;
+mod greyscale;
+mod motion_blur;
+mod sepia;
+mod tonemap;
+mod vignette;
+
+pub use afterimage::Afterimage;
+pub use bloom::{Bloom, BloomBlend};
+pub use box_blur::BoxBlur;
+pub use color_correction::ColorCorrection;
+pub use color_grade::ColorGrade;
+pub use color_replace::ColorReplace;
+pub use custom::CustomEffect;
+pub use depth_of_field::DepthOfField;
+pub use edge_detect::EdgeDetect;
+pub use exposure::Exposure;
+pub use film_grain::FilmGrain;
+pub use gaussian_blur::{GaussianBlur, gaussian_radius};
+pub use greyscale::Greyscale;
+pub use motion_blur::MotionBlur;
+pub use sepia::Sepia;
+pub use tonemap::{Tonemap, TonemapOperator};
+pub use vignette::Vignette;
+
+/// Blur kernels are cut beyond this many taps from the centre (a sigma of ~680 px at 3σ).
+pub const MAX_BLUR_RADIUS: u32 = 2048;
+
+/// Whether an effect reads only its own pixel (and so can share a pass with its neighbours in
+/// the stack) or reads other pixels (and so takes passes of its own).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EffectClass {
+    PerPixel,
+    Neighbourhood,
+}
+
+/// What an effect's settings say about the scene targets it needs. Every effect implements it
+/// (the list below requires it); most keep the default.
+pub trait EffectSettings {
+    /// Reads per-pixel velocity (the lit pass then writes the velocity target).
+    fn reads_velocity(&self) -> bool {
+        false
+    }
+}
+
+/// The list of effects, one line each: `Variant(settings type): "name", class;`. It calls
+/// `$then! { … }` with the list, so that each crate generates what it needs from it (this crate
+/// the [`PostEffect`] enum, glint-render its GPU dispatch, glint-reference its f64 dispatch,
+/// glint-app its inspector). Adding an effect is its files plus one line here.
+#[macro_export]
+macro_rules! with_effects {
+    ($then:ident) => {
+        $then! {
+            Exposure($crate::post::Exposure): "exposure", PerPixel;
+            Tonemap($crate::post::Tonemap): "tonemap", PerPixel;
+            ColorCorrection($crate::post::ColorCorrection): "colour correction", PerPixel;
+            ColorGrade($crate::post::ColorGrade): "colour grade", PerPixel;
+            Greyscale($crate::post::Greyscale): "greyscale", PerPixel;
+            Sepia($crate::post::Sepia): "sepia", PerPixel;
+            ColorReplace($crate::post::ColorReplace): "colour replace", PerPixel;
+            Vignette($crate::post::Vignette): "vignette", PerPixel;
+            FilmGrain($crate::post::FilmGrain): "film grain", PerPixel;
+            Custom($crate::post::CustomEffect): "custom", PerPixel;
+            EdgeDetect($crate::post::EdgeDetect): "edge detect", Neighbourhood;
+            BoxBlur($crate::post::BoxBlur): "box blur", Neighbourhood;
+            GaussianBlur($crate::post::GaussianBlur): "gaussian blur", Neighbourhood;
+            Bloom($crate::post::Bloom): "bloom", Neighbourhood;
+            DepthOfField($crate::post::DepthOfField): "depth of field", Neighbourhood;
+            MotionBlur($crate::post::MotionBlur): "motion blur", Neighbourhood;
+            Afterimage($crate::post::Afterimage): "afterimage", Neighbourhood;
+        }
+    };
+}
+
+macro_rules! define_post_effect {
+    ($($variant:ident($ty:ty): $name:literal, $class:ident;)*) => {
+        /// One effect of a camera's post-process stack.
+        #[derive(Clone, Debug, PartialEq)]
+        pub enum PostEffect {
+            $($variant($ty),)*
+        }
+
+        impl PostEffect {
+            /// Every effect's name, in the list's order.
+            pub const NAMES: &'static [&'static str] = &[$($name),*];
+
+            pub fn name(&self) -> &'static str {
+                match self {
+                    $(Self::$variant(_) => $name,)*
+                }
+            }
+
+            pub fn class(&self) -> EffectClass {
+                match self {
+                    $(Self::$variant(_) => EffectClass::$class,)*
+                }
+            }
+
+            pub fn enabled(&self) -> bool {
+                match self {
+                    $(Self::$variant(e) => e.enabled,)*
+                }
+            }
+
+            pub fn set_enabled(&mut self, on: bool) {
+                match self {
+                    $(Self::$variant(e) => e.enabled = on,)*
+                }
+            }
+
+            /// The effect's settings as the trait every effect implements.
+            pub fn settings(&self) -> &dyn EffectSettings {
+                match self {
+                    $(Self::$variant(e) => e,)*
+                }
+            }
+        }
+
+        $(impl From<$ty> for PostEffect {
+            fn from(e: $ty) -> Self {
+                Self::$variant(e)
+            }
+        })*
+    };
+}
+
+with_effects!(define_post_effect);
+
+/// A camera's ordered list of post effects; the order in the list is the order applied.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PostStack {
+    pub effects: Vec<PostEffect>,
+}
+
+impl PostStack {
+    pub fn new(effects: impl IntoIterator<Item = PostEffect>) -> Self {
+        Self {
+            effects: effects.into_iter().collect(),
+        }
+    }
+
+    /// True when an enabled effect reads velocity (an enabled motion blur with an open
+    /// shutter): only then does the lit pass write it.
+    pub fn needs_velocity(&self) -> bool {
+        self.enabled().any(|(_, e)| e.settings().reads_velocity())
+    }
+
+    /// The enabled effects with their index in the stack.
+    pub fn enabled(&self) -> impl Iterator<Item = (usize, &PostEffect)> {
+        self.effects.iter().enumerate().filter(|(_, e)| e.enabled())
+    }
+}
+
+/// `x` where it is finite, else `fallback`: settings from a UI or a file may be anything.
+pub(crate) fn finite_or(x: f32, fallback: f32) -> f32 {
+    if x.is_finite() { x } else { fallback }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique() {
+        let mut names = PostEffect::NAMES.to_vec();
+        names.sort();
+        names.dedup();
+        assert_eq!(names.len(), PostEffect::NAMES.len());
+    }
+
+    #[test]
+    fn velocity_only_for_an_open_shutter() {
+        let open = PostStack::new([MotionBlur::default().into()]);
+        assert!(open.needs_velocity());
+        let closed = PostStack::new([MotionBlur {
+            shutter_angle: 0.0,
+            ..Default::default()
+        }
+        .into()]);
+        assert!(!closed.needs_velocity());
+    }
+}
