@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::renderer;
+use common::{gpu_vs_reference, renderer};
 use glint::prelude::*;
 use glint::reference::linear_to_srgb;
 use glint::reference::post::run_stack;
@@ -39,33 +39,6 @@ fn camera(stack: Vec<PostEffect>) -> Camera {
         far: 100.0,
         ..Camera::default().with_size(W, H)
     }
-}
-
-/// Runs `camera`'s stack on `color` on the GPU and in f64; returns the largest 8-bit difference.
-fn gpu_vs_reference(
-    r: &mut Renderer,
-    camera: &Camera,
-    color: &HdrImage,
-    depth: Option<&[f32]>,
-    frame: u64,
-) -> u8 {
-    let key = World::new().spawn(());
-    let f = r.render_image(key, camera, color, depth, frame).unwrap();
-    let out = r.read_output(f.camera).unwrap();
-    // The GPU holds the input in f16: give the reference the same input.
-    let mut rounded = color.clone();
-    for p in &mut rounded.pixels {
-        *p = p.map(|v| half::f16::from_f32(v).to_f32());
-    }
-    let reference = run_stack(&camera.post, camera, &rounded, depth, frame, None).unwrap();
-    let mut worst = 0u8;
-    for (i, p) in out.pixels().enumerate() {
-        for c in 0..3 {
-            let want = (linear_to_srgb(reference.pixels[i][c] as f64) * 255.0).round() as i32;
-            worst = worst.max((p[c] as i32 - want).unsigned_abs() as u8);
-        }
-    }
-    worst
 }
 
 fn assert_exact(name: &str, stack: Vec<PostEffect>) {

@@ -28,7 +28,8 @@ pub mod prelude {
     pub use glint_scene::post::{
         Afterimage, Bloom, BloomBlend, BoxBlur, ColorCorrection, ColorGrade, ColorReplace,
         CustomEffect, DepthOfField, EdgeDetect, Exposure, FilmGrain, GaussianBlur, Greyscale,
-        MotionBlur, PostEffect, Sepia, Tonemap, TonemapOperator, Vignette,
+        KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Tonemap, TonemapOperator,
+        Vignette,
     };
     pub use glint_scene::{
         AmbientLight, Camera, DirectionalLight, HdrImage, LinearMotion, Material, Mesh, MeshData,

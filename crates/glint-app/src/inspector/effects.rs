@@ -2,6 +2,9 @@
 //! ([`glint_scene::with_effects!`]): an effect of the list without its [`Inspect`] here does not
 //! compile, and the "add effect" menu ([`effect_catalogue`]) offers every effect of the list.
 
+mod kawase_blur;
+mod lift_gamma_gain;
+
 use std::sync::Arc;
 
 use egui::Ui;

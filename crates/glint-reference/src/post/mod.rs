@@ -4,6 +4,8 @@
 
 mod color;
 mod effect;
+mod kawase;
+mod lift_gamma_gain;
 
 use glam::DVec3;
 use glint_scene::post::*;

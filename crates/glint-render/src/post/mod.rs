@@ -12,6 +12,8 @@ pub mod dof;
 pub mod edge;
 pub mod effect;
 pub mod fused;
+pub mod kawase;
+pub mod lift_gamma_gain;
 pub mod motion;
 pub mod runner;
 

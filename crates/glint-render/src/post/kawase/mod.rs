@@ -1,0 +1,72 @@
+//! The dual-filter Kawase blur: a chain of half-size downsamples, then upsamples back to full
+//! size, in targets of its own ("down" at each level, "up" at each level above the smallest).
+
+use glam::{UVec2, Vec4};
+use glint_scene::post::KawaseBlur;
+
+use super::{Composer, ParamContext, PassEffect, Shader};
+
+const KAWASE: Shader = Shader {
+    name: "kawase blur",
+    wgsl: include_str!("kawase.wgsl"),
+};
+
+const DOWN_NAMES: [&str; 6] = [
+    "kawase ½",
+    "kawase ¼",
+    "kawase ⅛",
+    "kawase 1/16",
+    "kawase 1/32",
+    "kawase 1/64",
+];
+const UP_NAMES: [&str; 6] = [
+    "kawase up ½",
+    "kawase up ¼",
+    "kawase up ⅛",
+    "kawase up 1/16",
+    "kawase up 1/32",
+    "kawase up 1/64",
+];
+/// Slots of its private targets: "down" at `l`, "up" at `UP_SLOT + l`.
+const UP_SLOT: u8 = 8;
+
+/// Half a size, rounded up, at least one texel (as the f64 side halves it).
+pub fn half(s: UVec2) -> UVec2 {
+    UVec2::new(s.x.div_ceil(2), s.y.div_ceil(2)).max(UVec2::ONE)
+}
+
+impl PassEffect for KawaseBlur {
+    fn structure(&self) -> Vec<u64> {
+        vec![u64::from(self.iterations())]
+    }
+
+    fn plan(&self, index: usize, c: &mut Composer) {
+        let n = self.iterations() as usize;
+        let mut size = c.size;
+        let mut down = Vec::new();
+        for (l, name) in DOWN_NAMES.iter().enumerate().take(n) {
+            size = half(size);
+            down.push(c.private("kawase blur", l as u8, name, size));
+        }
+        let (pass_down, pass_up) = ((KAWASE, "fs_down"), (KAWASE, "fs_up"));
+        let mut input = c.current;
+        for &level in &down {
+            c.fixed("kawase down", index, pass_down, 0, vec![input], level);
+            input = level;
+        }
+        // Up through the levels above the smallest, then to full size in the next ping target.
+        for l in (0..n - 1).rev() {
+            let size = c.targets[down[l]].size;
+            let up = c.private("kawase blur", UP_SLOT + l as u8, UP_NAMES[l], size);
+            c.fixed("kawase up", index, pass_up, 0, vec![input], up);
+            input = up;
+        }
+        let output = c.next_ping();
+        c.fixed("kawase up", index, pass_up, 0, vec![input], output);
+        c.current = output;
+    }
+
+    fn uniforms(&self, _: u8, _: &ParamContext) -> Vec<Vec4> {
+        vec![Vec4::new(self.offset(), 0.0, 0.0, 0.0)]
+    }
+}
