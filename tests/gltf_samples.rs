@@ -12,8 +12,15 @@ use common::{assert_hdr_sane, renderer, spread};
 use glint::assets::{LoadOptions, load_gltf};
 use glint::prelude::*;
 
+/// `../shared/gltf-samples` where it exists. With `GLINT_REQUIRE_SAMPLES` set (CI sets it where
+/// the folder is beside the checkout) its absence fails instead of skipping.
 fn samples_dir() -> Option<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/gltf-samples");
+    assert!(
+        dir.is_dir() || std::env::var_os("GLINT_REQUIRE_SAMPLES").is_none(),
+        "{} is absent, and GLINT_REQUIRE_SAMPLES is set",
+        dir.display()
+    );
     dir.is_dir().then_some(dir)
 }
 

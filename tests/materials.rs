@@ -129,7 +129,7 @@ fn normal_mapped_plane_lights_from_the_correct_side() {
         },));
         let (out, frame) = render(&world);
         let variants = match &frame.plan.passes[0].kind {
-            PassKind::Lit { variants } => variants.clone(),
+            PassKind::Lit { variants, .. } => variants.clone(),
             _ => unreachable!(),
         };
         assert!(
@@ -263,7 +263,7 @@ fn a_plain_scene_compiles_no_map_variants_and_maps_free_with_their_materials() {
     let mut r = renderer();
     let frames = r.render(&extract(&world, &Time::default())).unwrap();
     match &frames[0].plan.passes[0].kind {
-        PassKind::Lit { variants } => assert!(
+        PassKind::Lit { variants, .. } => assert!(
             variants
                 .iter()
                 .all(|v| !v.base_map && !v.normal_map && !v.specular_map)
@@ -354,7 +354,9 @@ fn base_colour_map_matches_the_reference() {
     },));
     let (out, frame) = render(&world);
     match &frame.plan.passes[0].kind {
-        PassKind::Lit { variants } => assert!(variants.iter().all(|v| v.base_map && !v.normal_map)),
+        PassKind::Lit { variants, .. } => {
+            assert!(variants.iter().all(|v| v.base_map && !v.normal_map))
+        }
         _ => unreachable!(),
     }
     let scene = extract(&world, &Time::default());

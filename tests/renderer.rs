@@ -131,7 +131,9 @@ fn mirrored_models_keep_outward_normals_and_winding() {
         let mut r = renderer();
         let frames = r.render(&extract(&world, &Time::default())).unwrap();
         let variants = match &frames[0].plan.passes[0].kind {
-            PassKind::Lit { variants } => variants.iter().map(|v| v.mirrored).collect::<Vec<_>>(),
+            PassKind::Lit { variants, .. } => {
+                variants.iter().map(|v| v.mirrored).collect::<Vec<_>>()
+            }
             _ => unreachable!(),
         };
         (r.read_output(cam).unwrap(), variants)
@@ -189,7 +191,9 @@ fn passes_are_timed_on_the_gpu_where_offered() {
         frames[0]
             .timings
             .iter()
-            .all(|t| t.gpu_ms >= 0.0 && t.gpu_ms.is_finite())
+            .all(|t| t.gpu_ms > 0.0 && t.gpu_ms.is_finite()),
+        "every pass takes some time: {:?}",
+        frames[0].timings
     );
     assert!(frames[0].gpu_ms() > 0.0);
 }

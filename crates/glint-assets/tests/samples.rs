@@ -11,8 +11,14 @@ use hecs::World;
 
 const SAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/gltf-samples");
 
+/// The samples where they exist. With `GLINT_REQUIRE_SAMPLES` set (CI sets it where the folder is
+/// beside the checkout) their absence fails instead of skipping.
 fn samples() -> Option<PathBuf> {
     let dir = Path::new(SAMPLES);
+    assert!(
+        dir.is_dir() || std::env::var_os("GLINT_REQUIRE_SAMPLES").is_none(),
+        "{SAMPLES} is absent, and GLINT_REQUIRE_SAMPLES is set"
+    );
     if dir.is_dir() {
         Some(dir.to_path_buf())
     } else {

@@ -21,8 +21,15 @@ impl ImageError {
     }
 }
 
-/// RMSE and largest absolute difference over RGB (alpha ignored).
+/// RMSE and largest absolute difference over RGB (alpha ignored). Images of different sizes
+/// are infinitely far apart (every bound then fails), rather than compared on a prefix.
 pub fn image_error(a: &HdrImage, b: &HdrImage) -> ImageError {
+    if (a.width, a.height) != (b.width, b.height) || a.pixels.len() != b.pixels.len() {
+        return ImageError {
+            rmse: f64::INFINITY,
+            max: f64::INFINITY,
+        };
+    }
     let (mut sq, mut max, mut n) = (0.0, 0.0f64, 0.0);
     for (p, q) in a.pixels.iter().zip(&b.pixels) {
         for c in 0..3 {
@@ -51,5 +58,12 @@ mod tests {
         assert!((e.max - 0.3).abs() < 1e-7);
         assert!((e.rmse - (0.09f64 / 6.0).sqrt()).abs() < 1e-7);
         assert_eq!(image_error(&a, &a).psnr(), f64::INFINITY);
+        // A smaller image is not compared on a prefix.
+        let small = HdrImage {
+            width: 1,
+            height: 1,
+            pixels: vec![a.pixels[0]],
+        };
+        assert_eq!(image_error(&a, &small).rmse, f64::INFINITY);
     }
 }

@@ -21,15 +21,6 @@ pub struct Hit {
     pub tangent: glam::DVec4,
 }
 
-fn cofactor_normal_matrix(m: &DMat3) -> DMat3 {
-    let c = DMat3::from_cols(
-        m.y_axis.cross(m.z_axis),
-        m.z_axis.cross(m.x_axis),
-        m.x_axis.cross(m.y_axis),
-    );
-    if m.determinant() < 0.0 { -c } else { c }
-}
-
 struct WorldMesh {
     positions: Vec<DVec3>,
     normals: Vec<DVec3>,
@@ -46,7 +37,8 @@ fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
         .iter()
         .map(|d| {
             let data = d.mesh.data();
-            let normal_matrix = cofactor_normal_matrix(&DMat3::from_mat4(d.model));
+            // The GPU's normal matrix (cofactor, sign- and scale-corrected): directions match.
+            let normal_matrix = glint_scene::normal_matrix(&d.model);
             let positions: Vec<DVec3> = data
                 .positions
                 .iter()

@@ -2,8 +2,8 @@
 //! references). A full-screen pass writes `frag_depth`, since copies cannot write depth formats.
 
 use crate::context::GpuContext;
-use crate::plan::DEPTH_FORMAT;
 use crate::readback::upload_2d;
+use crate::targets::DEPTH_FORMAT;
 
 pub struct DepthWriter {
     layout: wgpu::BindGroupLayout,

@@ -11,6 +11,7 @@ pub mod plan;
 pub mod post;
 pub mod readback;
 pub mod renderer;
+pub mod targets;
 pub mod texture_cache;
 pub mod timing;
 

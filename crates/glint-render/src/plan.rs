@@ -11,68 +11,47 @@ use glint_scene::{CameraView, PostStack, RenderScene};
 
 use crate::lit::LitVariant;
 use crate::post::{self, Composer, PostPass, Program, Structure};
-
-/// Formats of the scene targets.
-pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
-pub const VELOCITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
-
-/// What a target holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum TargetRole {
-    /// Linear HDR colour written by the lit pass.
-    SceneColor,
-    /// Reverse-Z depth written by the lit pass.
-    SceneDepth,
-    /// Screen-space velocity in pixels per frame, written by the lit pass only for motion blur.
-    Velocity,
-    /// The camera's final 8-bit sRGB image.
-    Output,
-    /// The composer's ping-pong targets (HDR, full size).
-    Ping(u8),
-    /// A target of an effect's own (bloom's mip chain, depth of field's CoC, motion blur's
-    /// tiles, afterimage's history…), numbered by the effect. Effects of one kind share them.
-    Private { effect: &'static str, slot: u8 },
-}
-
-/// One texture the frame allocates.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct TargetDesc {
-    pub role: TargetRole,
-    pub name: &'static str,
-    pub format: wgpu::TextureFormat,
-    pub size: UVec2,
-    /// Read by a later pass as a texture (the depth target only when an effect reads depth).
-    pub sampled: bool,
-    /// Keeps its contents from one frame to the next (a history): cleared when (re)created.
-    pub persistent: bool,
-}
-
-impl TargetDesc {
-    pub fn bytes(&self) -> u64 {
-        let texel = self.format.block_copy_size(None).unwrap_or(4) as u64;
-        self.size.x as u64 * self.size.y as u64 * texel
-    }
-}
+pub use crate::targets::{
+    DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, TargetDesc, TargetRole, VELOCITY_FORMAT,
+};
 
 /// What a pass does.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PassKind {
-    /// Draws the lit geometry with the listed shader variants.
-    Lit { variants: Vec<LitVariant> },
+    /// Draws the lit geometry with the listed shader variants into `writes` (scene colour,
+    /// depth and, for motion blur, velocity).
+    Lit {
+        variants: Vec<LitVariant>,
+        writes: Vec<usize>,
+    },
     /// A post-process pass: a fused run of per-pixel effects, or one step of a neighbourhood
     /// effect. The last one writes the output.
     Post(PostPass),
 }
 
-/// One pass of the frame, in order; `reads` and `writes` index [`FramePlan::targets`].
+/// One pass of the frame, in order.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PassDesc {
     pub name: &'static str,
     pub kind: PassKind,
-    pub reads: Vec<usize>,
-    pub writes: Vec<usize>,
+}
+
+impl PassDesc {
+    /// The targets it reads, as indices into [`FramePlan::targets`].
+    pub fn reads(&self) -> &[usize] {
+        match &self.kind {
+            PassKind::Lit { .. } => &[],
+            PassKind::Post(p) => &p.inputs,
+        }
+    }
+
+    /// The targets it writes.
+    pub fn writes(&self) -> &[usize] {
+        match &self.kind {
+            PassKind::Lit { writes, .. } => writes,
+            PassKind::Post(p) => std::slice::from_ref(&p.output),
+        }
+    }
 }
 
 /// Everything the plan depends on. The renderer rebuilds the plan only when this changes.
@@ -87,18 +66,30 @@ pub struct PlanKey {
 }
 
 impl PlanKey {
-    pub fn of(camera: &CameraView, scene: &RenderScene) -> Self {
-        let velocity = camera.camera.post.needs_velocity();
+    /// The key of a frame of `size` drawing with `lit_variants`, then running `stack`.
+    pub fn new(
+        size: UVec2,
+        lit_variants: BTreeSet<LitVariant>,
+        stack: &PostStack,
+        fuse: bool,
+    ) -> Self {
         Self {
-            size: camera.camera.size,
-            lit_variants: scene
-                .draws
-                .iter()
-                .map(|d| LitVariant::of(d, velocity))
-                .collect(),
-            post: post::structure(&camera.camera.post),
-            fuse: true,
+            size,
+            lit_variants,
+            post: post::structure(stack),
+            fuse,
         }
+    }
+
+    /// The key of `camera`'s frame of `scene`.
+    pub fn of(camera: &CameraView, scene: &RenderScene, fuse: bool) -> Self {
+        let velocity = camera.camera.post.needs_velocity();
+        let variants = scene
+            .draws
+            .iter()
+            .map(|d| LitVariant::of(d, velocity))
+            .collect();
+        Self::new(camera.camera.size, variants, &camera.camera.post, fuse)
     }
 }
 
@@ -144,24 +135,29 @@ impl FramePlan {
             });
             writes.push(2);
         }
-        let mut passes = vec![PassDesc {
+        let lit = PassDesc {
             name: "lit",
             kind: PassKind::Lit {
                 variants: key.lit_variants.iter().copied().collect(),
+                writes,
             },
-            reads: vec![],
-            writes,
-        }];
-        post::compose(
+        };
+        let post_passes = post::compose(
             stack,
             key.fuse,
-            &mut Composer {
+            Composer {
                 targets: &mut targets,
-                passes: &mut passes,
+                passes: Vec::new(),
                 size,
                 current: 0,
             },
         );
+        let passes = std::iter::once(lit)
+            .chain(post_passes.into_iter().map(|(name, pass)| PassDesc {
+                name,
+                kind: PassKind::Post(pass),
+            }))
+            .collect();
         Self {
             key,
             targets,
@@ -172,7 +168,7 @@ impl FramePlan {
     /// The HDR target the final pass reads: the result of the stack before the output clamp.
     pub fn final_hdr_target(&self) -> TargetRole {
         let last = self.passes.last().expect("a plan has passes");
-        self.targets[last.reads.first().copied().unwrap_or(0)].role
+        self.targets[last.reads().first().copied().unwrap_or(0)].role
     }
 
     pub fn size(&self) -> UVec2 {
@@ -239,7 +235,7 @@ impl fmt::Display for FramePlan {
         };
         for (i, p) in self.passes.iter().enumerate() {
             let detail = match &p.kind {
-                PassKind::Lit { variants } => {
+                PassKind::Lit { variants, .. } => {
                     let v: Vec<_> = variants.iter().map(|v| v.to_string()).collect();
                     format!(
                         "variants: {}",
@@ -260,8 +256,8 @@ impl fmt::Display for FramePlan {
                 "  {:<3} {:<14} {:<28} {:<28} {}",
                 i,
                 p.name,
-                names(&p.reads),
-                names(&p.writes),
+                names(p.reads()),
+                names(p.writes()),
                 detail
             )?;
         }

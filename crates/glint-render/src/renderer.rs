@@ -254,8 +254,7 @@ impl Renderer {
         let mut frames = Vec::with_capacity(scene.cameras.len());
         let mut timed = Vec::with_capacity(scene.cameras.len());
         for view in &scene.cameras {
-            let mut key = PlanKey::of(view, scene);
-            key.fuse = self.fuse_post;
+            let key = PlanKey::of(view, scene, self.fuse_post);
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
             state
@@ -357,7 +356,7 @@ impl Renderer {
         let mut timed = 0;
         for pass in &plan.passes {
             match &pass.kind {
-                PassKind::Lit { variants } => {
+                PassKind::Lit { variants, .. } => {
                     let Some(list) = list else { continue };
                     let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
                     timed += timestamps.is_some() as usize;
@@ -459,12 +458,7 @@ impl Renderer {
         }
         let mut camera = camera.clone();
         camera.size = size;
-        let plan_key = PlanKey {
-            size,
-            lit_variants: Default::default(),
-            post: crate::post::structure(&camera.post),
-            fuse: self.fuse_post,
-        };
+        let plan_key = PlanKey::new(size, Default::default(), &camera.post, self.fuse_post);
         let plan = self.prepare_camera(key, plan_key, &camera.post);
         let state = &self.cameras[&key];
         let halves: Vec<half::f16> = color

@@ -24,7 +24,7 @@ pub use post::{PostEffect, PostStack};
 pub use snapshot::{CameraView, DrawItem, PointLightItem, RenderScene, Skipped, extract};
 pub use systems::{LinearMotion, Orbit, Spin, animate, step, sync_previous_transforms};
 pub use time::Time;
-pub use transform::{PreviousTransform, Teleported, Transform};
+pub use transform::{PreviousTransform, Teleported, Transform, normal_matrix};
 
 pub use glam;
 pub use hecs;

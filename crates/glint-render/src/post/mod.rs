@@ -23,9 +23,8 @@ use glam::{UVec2, Vec4};
 use glint_scene::lut::Lut3d;
 use glint_scene::post::{PostEffect, PostStack};
 
-use crate::plan::{
-    DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, PassDesc, PassKind, TargetDesc, TargetRole,
-    VELOCITY_FORMAT,
+use crate::targets::{
+    DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, TargetDesc, TargetRole, VELOCITY_FORMAT,
 };
 
 pub use effect::{FusedEffect, GpuSide, PassEffect, gpu};
@@ -91,11 +90,12 @@ pub fn structure(stack: &PostStack) -> Vec<(usize, Structure)> {
         .collect()
 }
 
-/// Builds targets and passes as the stack needs them: `FramePlan::build` makes one, each
-/// neighbourhood effect's [`PassEffect::plan`] adds its passes through it.
+/// Builds targets and passes as the stack needs them: `FramePlan::build` makes one and wraps
+/// the passes [`compose`] returns; each neighbourhood effect's [`PassEffect::plan`] adds its
+/// passes through it.
 pub struct Composer<'a> {
     pub(crate) targets: &'a mut Vec<TargetDesc>,
-    pub(crate) passes: &'a mut Vec<PassDesc>,
+    pub(crate) passes: Vec<(&'static str, PostPass)>,
     /// The frame's size.
     pub size: UVec2,
     /// The target holding the image so far (the next effect's input).
@@ -190,12 +190,7 @@ impl Composer<'_> {
     }
 
     pub fn push(&mut self, name: &'static str, pass: PostPass) {
-        self.passes.push(PassDesc {
-            name,
-            reads: pass.inputs.clone(),
-            writes: vec![pass.output],
-            kind: PassKind::Post(pass),
-        });
+        self.passes.push((name, pass));
     }
 
     /// A pass of a neighbourhood effect's shader (`shader`, `entry`) from `inputs` to `output`.
@@ -244,7 +239,12 @@ impl Composer<'_> {
 /// `TonemapOperator::None`, where the stack has no tonemap of its own).
 /// With `fuse` off every per-pixel effect gets a pass of its own (for measuring what fusion
 /// saves and checking that it changes nothing).
-pub(crate) fn compose(stack: &PostStack, fuse: bool, c: &mut Composer) {
+pub(crate) fn compose(
+    stack: &PostStack,
+    fuse: bool,
+    mut c: Composer,
+) -> Vec<(&'static str, PostPass)> {
+    let c = &mut c;
     let enabled: Vec<(usize, &PostEffect)> = stack.enabled().collect();
     let mut i = 0;
     loop {
@@ -290,6 +290,7 @@ pub(crate) fn compose(stack: &PostStack, fuse: bool, c: &mut Composer) {
         }
         i += 1;
     }
+    std::mem::take(&mut c.passes)
 }
 
 /// A per-pixel effect of a run: its index in the stack, the effect and its GPU side.

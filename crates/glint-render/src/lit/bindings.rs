@@ -1,0 +1,257 @@
+//! One camera's lit-pass buffers and bind groups, and the frame's drawing.
+
+use std::collections::HashMap;
+
+use bytemuck::Zeroable;
+use glam::{DMat4, DVec3};
+use glint_scene::{CameraView, RenderScene};
+
+use super::gpu_types::{FrameUniforms, GpuDirectionalLight, GpuObject, GpuPointLight};
+use super::{DrawBatch, DrawList, LitPass, LitVariant, MaterialTable, normal_matrix};
+use crate::context::GpuContext;
+use crate::gpu_buffer::GrowableBuffer;
+use crate::mesh_cache::GpuMesh;
+use crate::texture_cache::TextureCache;
+
+/// What is resident on the GPU for drawing: meshes by id and material map bind groups.
+#[derive(Clone, Copy)]
+pub struct Resident<'a> {
+    pub meshes: &'a HashMap<u64, GpuMesh>,
+    pub maps: &'a TextureCache,
+}
+
+/// The targets the lit pass writes.
+#[derive(Clone, Copy)]
+pub struct LitTargets<'a> {
+    pub color: &'a wgpu::TextureView,
+    pub depth: &'a wgpu::TextureView,
+    pub velocity: Option<&'a wgpu::TextureView>,
+    /// Linear colour the HDR target is cleared to.
+    pub clear: DVec3,
+}
+
+/// One camera's lit-pass buffers and bind group.
+pub struct LitBindings {
+    frame: wgpu::Buffer,
+    directional: GrowableBuffer,
+    points: GrowableBuffer,
+    objects: GrowableBuffer,
+    bind_group: Option<wgpu::BindGroup>,
+    material_generation: u64,
+}
+
+impl LitBindings {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let storage =
+            |label, size| GrowableBuffer::new(device, label, wgpu::BufferUsages::STORAGE, size);
+        Self {
+            frame: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("glint lit frame"),
+                size: std::mem::size_of::<FrameUniforms>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            directional: storage("glint directional lights", 32),
+            points: storage("glint point lights", 32 * 64),
+            objects: storage("glint objects", 128 * 64),
+            bind_group: None,
+            material_generation: u64::MAX,
+        }
+    }
+
+    /// Writes this frame's uniforms for `camera`: per-frame work writes buffers and nothing else
+    /// (the bind group is rebuilt only when a buffer had to grow).
+    pub fn write(
+        &mut self,
+        ctx: &GpuContext,
+        lit: &LitPass,
+        materials: &MaterialTable,
+        scene: &RenderScene,
+        camera: &CameraView,
+        list: &DrawList,
+    ) {
+        let (device, queue) = (&ctx.device, &ctx.queue);
+        let origin = camera.position;
+        let to_relative = DMat4::from_translation(-origin);
+        let uniforms = FrameUniforms {
+            view_proj: camera.relative_view_projection().as_mat4(),
+            prev_view_proj: camera.prev_relative_view_projection().as_mat4(),
+            viewport: camera.camera.size.as_vec2().extend(0.0).extend(0.0),
+            ambient: scene.ambient.extend(camera.camera.exposure_scale() as f32),
+            counts: [
+                scene.directional_lights.len() as u32,
+                scene.point_lights.len() as u32,
+                0,
+                0,
+            ],
+        };
+        queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
+
+        let mut directional: Vec<GpuDirectionalLight> = scene
+            .directional_lights
+            .iter()
+            .map(|l| GpuDirectionalLight {
+                to_light: (-l.direction.normalize()).extend(0.0),
+                radiance: (l.color * l.intensity).extend(0.0),
+            })
+            .collect();
+        let mut points: Vec<GpuPointLight> = scene
+            .point_lights
+            .iter()
+            .map(|p| GpuPointLight {
+                position_range: (p.position - origin).as_vec3().extend(p.light.range),
+                radiance: (p.light.color * p.light.intensity).extend(0.0),
+            })
+            .collect();
+        let objects: Vec<GpuObject> = list
+            .draws
+            .iter()
+            .zip(&list.material_indices)
+            .map(|(d, &material)| {
+                let model = to_relative * d.model;
+                let n = normal_matrix(&model).as_mat3();
+                // The bitangent flips with a mirroring model matrix.
+                let det_sign = if model.determinant() < 0.0 { -1.0 } else { 1.0 };
+                GpuObject {
+                    model: model.as_mat4(),
+                    prev_model: (to_relative * d.prev_model).as_mat4(),
+                    normal: [
+                        n.x_axis.extend(det_sign),
+                        n.y_axis.extend(0.0),
+                        n.z_axis.extend(0.0),
+                    ],
+                    material: [material, 0, 0, 0],
+                }
+            })
+            .collect();
+        // Storage bindings may not be empty; a zero count in the uniforms keeps the padding unread.
+        if directional.is_empty() {
+            directional.push(GpuDirectionalLight::zeroed());
+        }
+        if points.is_empty() {
+            points.push(GpuPointLight::zeroed());
+        }
+        let mut rebind =
+            self.bind_group.is_none() || self.material_generation != materials.generation;
+        rebind |= self.directional.write(device, queue, &directional);
+        rebind |= self.points.write(device, queue, &points);
+        if !objects.is_empty() {
+            rebind |= self.objects.write(device, queue, &objects);
+        }
+        if rebind {
+            self.material_generation = materials.generation;
+            self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("glint lit"),
+                layout: &lit.layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: self.frame.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: self.directional.buffer().as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: self.points.buffer().as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: self.objects.buffer().as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 4,
+                        resource: materials.buffer.buffer().as_entire_binding(),
+                    },
+                ],
+            }));
+        }
+    }
+
+    /// Records the lit pass.
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        lit: &LitPass,
+        resident: Resident<'_>,
+        batches: &[DrawBatch],
+        targets: LitTargets<'_>,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let velocity_attachment = targets
+            .velocity
+            .map(|view| wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            });
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("glint lit"),
+            color_attachments: &[
+                Some(wgpu::RenderPassColorAttachment {
+                    view: targets.color,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: targets.clear.x,
+                            g: targets.clear.y,
+                            b: targets.clear.z,
+                            a: 1.0,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                }),
+                velocity_attachment,
+            ][..1 + usize::from(targets.velocity.is_some())],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        let Some(bind_group) = &self.bind_group else {
+            return;
+        };
+        pass.set_bind_group(0, bind_group, &[]);
+        let mut current: Option<LitVariant> = None;
+        for batch in batches {
+            let Some(mesh) = resident.meshes.get(&batch.mesh) else {
+                continue; // Rejected at upload (logged there).
+            };
+            let variant =
+                LitVariant::with_maps(batch.mirrored, targets.velocity.is_some(), &batch.maps);
+            if current != Some(variant) {
+                let Some(pipeline) = lit.pipelines.get(&variant) else {
+                    continue;
+                };
+                pass.set_pipeline(pipeline);
+                current = Some(variant);
+            }
+            if !batch.maps.is_empty() {
+                let Some(group) = resident.maps.get(&batch.maps) else {
+                    continue;
+                };
+                pass.set_bind_group(1, group, &[]);
+            }
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(
+                0..mesh.index_count,
+                0,
+                batch.first_object..batch.first_object + batch.count,
+            );
+        }
+    }
+}

@@ -1,0 +1,60 @@
+//! The lit pass's GPU structs, laid out as `lit.wgsl` reads them.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec4};
+use glint_scene::Material;
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub(crate) struct FrameUniforms {
+    pub(crate) view_proj: Mat4,
+    pub(crate) prev_view_proj: Mat4,
+    pub(crate) ambient: Vec4,
+    pub(crate) counts: [u32; 4],
+    // xy: viewport size in pixels.
+    pub(crate) viewport: Vec4,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub(crate) struct GpuDirectionalLight {
+    pub(crate) to_light: Vec4,
+    pub(crate) radiance: Vec4,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub(crate) struct GpuPointLight {
+    pub(crate) position_range: Vec4,
+    pub(crate) radiance: Vec4,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub(crate) struct GpuObject {
+    pub(crate) model: Mat4,
+    pub(crate) prev_model: Mat4,
+    pub(crate) normal: [Vec4; 3],
+    pub(crate) material: [u32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable, PartialEq)]
+pub(crate) struct GpuMaterial {
+    pub(crate) base_ambient: Vec4,
+    pub(crate) specular_shininess: Vec4,
+    pub(crate) params: Vec4,
+}
+
+impl GpuMaterial {
+    pub(crate) fn of(m: &Material) -> Self {
+        let finite = |v: f32, fallback: f32| if v.is_finite() { v } else { fallback };
+        let base = m.base_color.max(glam::Vec3::ZERO);
+        let specular = (m.specular_color * m.specular_strength).max(glam::Vec3::ZERO);
+        Self {
+            base_ambient: base.extend(finite(m.ambient, 0.0).max(0.0)),
+            specular_shininess: specular.extend(finite(m.shininess, 0.0).max(0.0)),
+            params: Vec4::new(finite(m.normal_scale, 1.0), 0.0, 0.0, 0.0),
+        }
+    }
+}

@@ -1,0 +1,72 @@
+//! The material table: every material's parameters, deduplicated, in one buffer.
+
+use std::collections::HashMap;
+
+use glint_scene::{DrawItem, Material};
+
+use super::gpu_types::GpuMaterial;
+use crate::gpu_buffer::GrowableBuffer;
+
+/// Material parameters shared by all cameras, deduplicated; rewritten only when they change.
+pub struct MaterialTable {
+    pub(super) buffer: GrowableBuffer,
+    uploaded: Vec<GpuMaterial>,
+    pub(super) generation: u64,
+}
+
+impl MaterialTable {
+    pub fn new(device: &wgpu::Device) -> Self {
+        Self {
+            buffer: GrowableBuffer::new(
+                device,
+                "glint materials",
+                wgpu::BufferUsages::STORAGE,
+                std::mem::size_of::<GpuMaterial>() as u64,
+            ),
+            uploaded: Vec::new(),
+            generation: 0,
+        }
+    }
+
+    /// Returns each draw's material index.
+    pub fn sync(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        draws: &[&DrawItem],
+    ) -> Vec<u32> {
+        let mut table: Vec<GpuMaterial> = Vec::new();
+        let mut index: HashMap<[u32; 12], u32> = HashMap::new();
+        let indices = draws
+            .iter()
+            .map(|d| {
+                let gpu = GpuMaterial::of(&d.material);
+                let key: [u32; 12] =
+                    bytemuck::cast([gpu.base_ambient, gpu.specular_shininess, gpu.params]);
+                *index.entry(key).or_insert_with(|| {
+                    table.push(gpu);
+                    table.len() as u32 - 1
+                })
+            })
+            .collect();
+        if table.is_empty() {
+            table.push(GpuMaterial::of(&Material::default()));
+        }
+        if table != self.uploaded {
+            if self.buffer.write(device, queue, &table) {
+                self.generation += 1;
+            }
+            self.uploaded = table;
+        }
+        indices
+    }
+
+    /// Number of distinct materials on the GPU now.
+    pub fn len(&self) -> usize {
+        self.uploaded.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.uploaded.is_empty()
+    }
+}

@@ -1,0 +1,110 @@
+//! The lit shader variant a draw needs, and its WGSL source.
+
+use std::fmt;
+
+use glint_scene::DrawItem;
+
+use super::preprocess::preprocess;
+use crate::texture_cache::MaterialMaps;
+
+/// The shader variant a draw needs. Variants are cached pipelines; a scene pays only for those
+/// it uses. The materials work adds normal- and specular-map features here.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct LitVariant {
+    /// Negative determinant: the winding flips, so the front face is clockwise.
+    pub mirrored: bool,
+    /// Also writes screen-space velocity (only for cameras whose stack has motion blur).
+    pub velocity: bool,
+    /// The material's maps: each adds its shader path only where it is used.
+    pub base_map: bool,
+    pub normal_map: bool,
+    pub specular_map: bool,
+}
+
+impl LitVariant {
+    pub fn of(draw: &DrawItem, velocity: bool) -> Self {
+        Self::with_maps(
+            is_mirrored(draw),
+            velocity,
+            &MaterialMaps::of(&draw.material),
+        )
+    }
+
+    pub fn with_maps(mirrored: bool, velocity: bool, maps: &MaterialMaps) -> Self {
+        Self {
+            mirrored,
+            velocity,
+            base_map: maps.base_color.is_some(),
+            normal_map: maps.normal.is_some(),
+            specular_map: maps.specular.is_some(),
+        }
+    }
+
+    pub(super) fn has_maps(&self) -> bool {
+        self.base_map || self.normal_map || self.specular_map
+    }
+
+    /// `lit.wgsl` with the `//#if FEATURE … //#else … //#endif` blocks chosen for this variant
+    /// (see [`preprocess`]; a test runs every variant through it).
+    pub fn source(&self) -> String {
+        let features = [
+            ("BASE_MAP", self.base_map),
+            ("NORMAL_MAP", self.normal_map),
+            ("SPECULAR_MAP", self.specular_map),
+            ("VELOCITY", self.velocity),
+        ];
+        preprocess(include_str!("lit.wgsl"), &features)
+            .unwrap_or_else(|e| panic!("lit.wgsl does not preprocess: {e}"))
+    }
+
+    /// Every variant there is.
+    pub fn all() -> impl Iterator<Item = Self> {
+        (0..32u32).map(|bits| Self {
+            mirrored: bits & 1 != 0,
+            velocity: bits & 2 != 0,
+            base_map: bits & 4 != 0,
+            normal_map: bits & 8 != 0,
+            specular_map: bits & 16 != 0,
+        })
+    }
+}
+
+pub fn is_mirrored(draw: &DrawItem) -> bool {
+    draw.model.determinant() < 0.0
+}
+
+impl fmt::Display for LitVariant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(if self.mirrored { "mirrored" } else { "plain" })?;
+        for (on, name) in [
+            (self.base_map, "+base map"),
+            (self.normal_map, "+normal map"),
+            (self.specular_map, "+specular map"),
+            (self.velocity, "+velocity"),
+        ] {
+            if on {
+                f.write_str(name)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_variant_preprocesses_and_differs_by_its_features() {
+        let plain = LitVariant::all().next().unwrap().source();
+        for v in LitVariant::all() {
+            let src = v.source();
+            let directive = src.lines().any(|l| l.trim_start().starts_with("//#"));
+            assert!(!directive, "{v}: a directive is left");
+            assert_eq!(src.contains("var base_map"), v.base_map, "{v}");
+            if v.has_maps() || v.velocity {
+                assert!(src.len() > plain.len(), "{v} adds nothing");
+            }
+        }
+    }
+}

@@ -1,0 +1,48 @@
+//! Formats and target descriptions: the leaf that the plan, the lit pass and the effects all
+//! import (it imports nothing of the crate), so the plan's types form no import circle.
+
+use glam::UVec2;
+
+/// Formats of the scene targets.
+pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+pub const VELOCITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
+
+/// What a target holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TargetRole {
+    /// Linear HDR colour written by the lit pass.
+    SceneColor,
+    /// Reverse-Z depth written by the lit pass.
+    SceneDepth,
+    /// Screen-space velocity in pixels per frame, written by the lit pass only for motion blur.
+    Velocity,
+    /// The camera's final 8-bit sRGB image.
+    Output,
+    /// The composer's ping-pong targets (HDR, full size).
+    Ping(u8),
+    /// A target of an effect's own (bloom's mip chain, depth of field's CoC, motion blur's
+    /// tiles, afterimage's history…), numbered by the effect. Effects of one kind share them.
+    Private { effect: &'static str, slot: u8 },
+}
+
+/// One texture the frame allocates.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TargetDesc {
+    pub role: TargetRole,
+    pub name: &'static str,
+    pub format: wgpu::TextureFormat,
+    pub size: UVec2,
+    /// Read by a later pass as a texture (the depth target only when an effect reads depth).
+    pub sampled: bool,
+    /// Keeps its contents from one frame to the next (a history): cleared when (re)created.
+    pub persistent: bool,
+}
+
+impl TargetDesc {
+    pub fn bytes(&self) -> u64 {
+        let texel = self.format.block_copy_size(None).unwrap_or(4) as u64;
+        self.size.x as u64 * self.size.y as u64 * texel
+    }
+}
