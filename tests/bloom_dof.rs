@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::renderer;
+use common::{f16_round, gpu_hdr, renderer};
 use glint::prelude::*;
 use glint::reference::post::{Image, run_stack};
 use glint::test_images::{depth_ramp, hdr_spots, photo_like};
@@ -12,22 +12,6 @@ use glint::test_images::{depth_ramp, hdr_spots, photo_like};
 const W: u32 = 64;
 const H: u32 = 48;
 
-fn f16_round(img: &HdrImage) -> HdrImage {
-    let mut out = img.clone();
-    for p in &mut out.pixels {
-        *p = p.map(|v| half::f16::from_f32(v).to_f32());
-    }
-    out
-}
-
-/// Runs the stack and returns the HDR result before the output clamp.
-fn gpu_hdr(r: &mut Renderer, camera: &Camera, color: &HdrImage, depth: Option<&[f32]>) -> HdrImage {
-    let key = World::new().spawn(());
-    let f = r.render_image(key, camera, color, depth, 0).unwrap();
-    r.read_target(key, f.plan.final_hdr_target()).unwrap()
-}
-
-/// (RMSE, max abs) over RGB.
 /// (RMSE, max abs) over RGB.
 fn error(a: &HdrImage, b: &HdrImage) -> (f64, f64) {
     let e = glint::reference::image_error(a, b);

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{gpu_vs_reference, renderer};
+use common::{f16_round, gpu_hdr, gpu_vs_reference, renderer};
 use glint::prelude::*;
 use glint::reference::post::run_stack;
 use glint::render::TargetRole;
@@ -50,21 +50,9 @@ fn noise(width: u32, height: u32) -> HdrImage {
 /// Largest difference between the GPU's HDR result (before the output pass) and the f64
 /// version's, on the same f16-rounded input.
 fn hdr_error(r: &mut Renderer, cam: &Camera, image: &HdrImage) -> f64 {
-    let key = World::new().spawn(());
-    let f = r.render_image(key, cam, image, None, 0).unwrap();
-    let gpu = r.read_target(f.camera, f.plan.final_hdr_target()).unwrap();
-    let mut rounded = image.clone();
-    for p in &mut rounded.pixels {
-        *p = p.map(|v| half::f16::from_f32(v).to_f32());
-    }
-    let reference = run_stack(&cam.post, cam, &rounded, None, 0, None).unwrap();
-    let mut worst = 0f64;
-    for (g, r) in gpu.pixels.iter().zip(&reference.pixels) {
-        for c in 0..3 {
-            worst = worst.max((g[c] as f64 - r[c] as f64).abs());
-        }
-    }
-    worst
+    let gpu = gpu_hdr(r, cam, image, None);
+    let reference = run_stack(&cam.post, cam, &f16_round(image), None, 0, None).unwrap();
+    glint::reference::image_error(&gpu, &reference).max
 }
 
 #[test]

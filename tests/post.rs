@@ -7,9 +7,8 @@
 
 mod common;
 
-use common::{gpu_vs_reference, renderer};
+use common::{f16_round, gpu_vs_reference, max_srgb_error, renderer};
 use glint::prelude::*;
-use glint::reference::linear_to_srgb;
 use glint::reference::post::run_stack;
 use glint::render::{PassKind, TargetRole};
 use glint::test_images::{depth_ramp, hdr_spots, photo_like};
@@ -500,20 +499,13 @@ fn custom_effects_fuse_like_built_ins() {
     let cpu = |_: &CustomEffect, c: [f64; 4], uv: (f64, f64)| {
         [1.0 - c[0], 1.0 - c[1], (1.0 - c[2]) * uv.0, c[3]]
     };
-    let mut rounded = photo_like(W, H);
-    for p in &mut rounded.pixels {
-        *p = p.map(|v| half::f16::from_f32(v).to_f32());
-    }
+    let rounded = f16_round(&photo_like(W, H));
     let reference = run_stack(&cam.post, &cam, &rounded, None, 0, Some(&cpu)).unwrap();
-    for (i, p) in out.pixels().enumerate() {
-        for c in 0..3 {
-            let want = (linear_to_srgb(reference.pixels[i][c] as f64) * 255.0).round() as i32;
-            assert!(
-                (p[c] as i32 - want).abs() <= 1,
-                "pixel {i}: {p:?} vs {want}"
-            );
-        }
-    }
+    let worst = max_srgb_error(&out, &reference);
+    assert!(
+        worst <= 1,
+        "the custom effect is off its CPU version by {worst}/255"
+    );
 }
 
 #[test]

@@ -217,7 +217,41 @@ pub fn spread(img: &RgbaImage) -> f64 {
     (lum.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / lum.len() as f64).sqrt()
 }
 
-/// Runs `camera`'s stack on `color` on the GPU and in f64; returns the largest 8-bit difference.
+/// `img` as the GPU holds it in an f16 target: give a reference the same input.
+pub fn f16_round(img: &HdrImage) -> HdrImage {
+    let mut out = img.clone();
+    for p in &mut out.pixels {
+        *p = p.map(|v| half::f16::from_f32(v).to_f32());
+    }
+    out
+}
+
+/// Runs `camera`'s stack on `color` on the GPU and returns the HDR result before the output pass.
+pub fn gpu_hdr(
+    r: &mut Renderer,
+    camera: &Camera,
+    color: &HdrImage,
+    depth: Option<&[f32]>,
+) -> HdrImage {
+    let key = World::new().spawn(());
+    let f = r.render_image(key, camera, color, depth, 0).unwrap();
+    r.read_target(key, f.plan.final_hdr_target()).unwrap()
+}
+
+/// The largest difference, in 8-bit steps, between an sRGB output and a linear reference.
+pub fn max_srgb_error(out: &RgbaImage, reference: &HdrImage) -> u8 {
+    let mut worst = 0u8;
+    for (i, p) in out.pixels().enumerate() {
+        for c in 0..3 {
+            let want = (linear_to_srgb(reference.pixels[i][c] as f64) * 255.0).round() as i32;
+            worst = worst.max((p[c] as i32 - want).unsigned_abs().min(255) as u8);
+        }
+    }
+    worst
+}
+
+/// Runs `camera`'s stack on `color` on the GPU and in f64 (on the same f16-rounded input);
+/// returns the largest 8-bit difference.
 pub fn gpu_vs_reference(
     r: &mut Renderer,
     camera: &Camera,
@@ -228,18 +262,6 @@ pub fn gpu_vs_reference(
     let key = World::new().spawn(());
     let f = r.render_image(key, camera, color, depth, frame).unwrap();
     let out = r.read_output(f.camera).unwrap();
-    // The GPU holds the input in f16: give the reference the same input.
-    let mut rounded = color.clone();
-    for p in &mut rounded.pixels {
-        *p = p.map(|v| half::f16::from_f32(v).to_f32());
-    }
-    let reference = run_stack(&camera.post, camera, &rounded, depth, frame, None).unwrap();
-    let mut worst = 0u8;
-    for (i, p) in out.pixels().enumerate() {
-        for c in 0..3 {
-            let want = (linear_to_srgb(reference.pixels[i][c] as f64) * 255.0).round() as i32;
-            worst = worst.max((p[c] as i32 - want).unsigned_abs() as u8);
-        }
-    }
-    worst
+    let reference = run_stack(&camera.post, camera, &f16_round(color), depth, frame, None).unwrap();
+    max_srgb_error(&out, &reference)
 }
