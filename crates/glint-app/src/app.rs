@@ -23,6 +23,7 @@ use crate::inspector::{FrameStats, Inspector};
 use crate::options::Options;
 use crate::overlay::{OffscreenScreen, Overlay, headless_input};
 use crate::screen::{composite, fit_cameras, placements};
+use crate::wall_clock::WallClock;
 
 /// A system: runs once per fixed step with the world, the clock and this step's input.
 pub type System = Box<dyn FnMut(&mut World, &Time, &Input)>;
@@ -319,8 +320,7 @@ impl App {
             app: self,
             gfx: None,
             outcome: None,
-            last_instant: None,
-            accumulator: 0.0,
+            clock: WallClock::default(),
             capture: false,
         };
         if let Err(e) = event_loop.run_app(&mut runner) {
@@ -520,8 +520,7 @@ struct Runner<'a> {
     app: &'a mut App,
     gfx: Option<Gfx>,
     outcome: Option<Result<WindowOutcome, AppError>>,
-    last_instant: Option<Instant>,
-    accumulator: f64,
+    clock: WallClock,
     capture: bool,
 }
 
@@ -531,7 +530,8 @@ impl Runner<'_> {
         event_loop.exit();
     }
 
-    /// Steps the simulation for the wall time since the last frame, renders, presents.
+    /// Steps the simulation for the wall time since the last frame, renders, saves a capture if
+    /// one is due, presents.
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
         let Some(gfx) = self.gfx.as_mut() else {
             return;
@@ -540,29 +540,16 @@ impl Runner<'_> {
             return;
         }
         let app = &mut *self.app;
-        let now = Instant::now();
-        let elapsed = self
-            .last_instant
-            .map_or(0.0, |t| (now - t).as_secs_f64().min(0.25));
-        self.last_instant = Some(now);
         let cpu_start = Instant::now();
-        let dt = app.time.dt();
-        if app.options.frames.is_some() || dt == 0.0 {
+        let steps = if app.options.frames.is_some() || app.time.dt() == 0.0 {
             // Scripted runs (and a paused clock) take exactly one step per frame, like headless.
-            app.step();
+            self.clock.steps(cpu_start, 0.0);
+            1
         } else {
-            self.accumulator += elapsed;
-            let mut steps = 0;
-            while self.accumulator >= dt {
-                app.step();
-                self.accumulator -= dt;
-                steps += 1;
-                if steps == 8 {
-                    // Too far behind: drop the backlog rather than spiral.
-                    self.accumulator = 0.0;
-                    break;
-                }
-            }
+            self.clock.steps(cpu_start, app.time.dt())
+        };
+        for _ in 0..steps {
+            app.step();
         }
         let screen = gfx.screen();
         let frames = match app.render(&mut gfx.renderer, screen) {
@@ -570,84 +557,27 @@ impl Runner<'_> {
             Err(RenderError::ZeroSize { .. }) => return,
             Err(e) => return self.fail(event_loop, e.into()),
         };
-
         let want_capture = std::mem::take(&mut self.capture);
         let last_scripted = app.options.frames == Some(app.frames_rendered);
-        if want_capture || last_scripted {
-            match composite(&gfx.renderer, &app.world, &frames, screen) {
-                Ok(image) => {
-                    let path = if last_scripted && !want_capture {
-                        app.options
-                            .out
-                            .clone()
-                            .unwrap_or_else(|| PathBuf::from("frame.png"))
-                    } else {
-                        PathBuf::from(format!("glint-{:06}.png", app.time.frame))
-                    };
-                    if let Err(e) = image.save(&path) {
-                        return self.fail(event_loop, e.into());
-                    }
-                    println!(
-                        "glint: saved frame {} to {}",
-                        app.time.frame,
-                        path.display()
-                    );
-                }
-                Err(e) => return self.fail(event_loop, e.into()),
-            }
+        if (want_capture || last_scripted)
+            && let Err(e) = save_capture(
+                app,
+                &gfx.renderer,
+                &frames,
+                screen,
+                last_scripted && !want_capture,
+            )
+        {
+            return self.fail(event_loop, e);
         }
-
-        let surface_texture = match gfx.surface.get_current_texture() {
-            wgpu::CurrentSurfaceTexture::Success(t) => Some((t, false)),
-            wgpu::CurrentSurfaceTexture::Suboptimal(t) => Some((t, true)),
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => None,
-            wgpu::CurrentSurfaceTexture::Outdated => {
-                gfx.configure();
-                None
-            }
-            wgpu::CurrentSurfaceTexture::Lost => {
-                let ctx = gfx.renderer.context();
-                match ctx.instance.create_surface(gfx.window.clone()) {
-                    Ok(surface) => {
-                        gfx.surface = surface;
-                        gfx.configure();
-                    }
-                    Err(e) => {
-                        return self.fail(event_loop, AppError::Window(e.to_string()));
-                    }
-                }
-                None
-            }
-            wgpu::CurrentSurfaceTexture::Validation => {
-                return self.fail(
-                    event_loop,
-                    AppError::Window("surface validation error".into()),
-                );
-            }
+        let surface_texture = match gfx.acquire() {
+            Ok(texture) => texture,
+            Err(e) => return self.fail(event_loop, e),
         };
         let cpu_ms = cpu_start.elapsed().as_secs_f64() * 1e3;
         app.inspector.record(FrameStats::of(&frames, Some(cpu_ms)));
         if let Some((surface_texture, suboptimal)) = surface_texture {
-            let view = surface_texture.texture.create_view(&Default::default());
-            let input = app
-                .inspector
-                .visible
-                .then(|| gfx.egui_state.take_egui_input(&gfx.window));
-            let adapter = gfx.renderer.adapter_name();
-            let mut ui =
-                input.and_then(|input| app.run_inspector(&gfx.overlay, input, &adapter, &frames));
-            if let Some(output) = &mut ui {
-                let platform = std::mem::take(&mut output.platform_output);
-                gfx.egui_state.handle_platform_output(&gfx.window, platform);
-            }
-            let sources = screen_sources(&gfx.renderer, &app.world, &frames, screen);
-            gfx.overlay
-                .draw(gfx.renderer.context(), &view, screen, &sources, ui);
-            gfx.window.pre_present_notify();
-            gfx.renderer.context().queue.present(surface_texture);
-            if suboptimal {
-                gfx.configure();
-            }
+            gfx.present(app, &frames, surface_texture, suboptimal);
         }
         if let Some(hook) = &mut app.window_hook {
             hook(&gfx.window, app.frames_rendered);
@@ -655,6 +585,93 @@ impl Runner<'_> {
         if last_scripted {
             self.outcome = Some(Ok(WindowOutcome::Done));
             event_loop.exit();
+        }
+    }
+}
+
+/// Saves the scene as the window shows it without the UI: to `--out` at the end of a scripted
+/// run, else (F12) to `glint-FRAME.png`.
+fn save_capture(
+    app: &App,
+    renderer: &Renderer,
+    frames: &[Frame],
+    screen: UVec2,
+    to_out: bool,
+) -> Result<(), AppError> {
+    let image = composite(renderer, &app.world, frames, screen)?;
+    let path = if to_out {
+        app.options
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("frame.png"))
+    } else {
+        PathBuf::from(format!("glint-{:06}.png", app.time.frame))
+    };
+    image.save(&path)?;
+    println!(
+        "glint: saved frame {} to {}",
+        app.time.frame,
+        path.display()
+    );
+    Ok(())
+}
+
+impl Gfx {
+    /// The surface's next texture (and whether it is suboptimal), or none this frame: a lost
+    /// surface is made again, an outdated one reconfigured, a timeout or occlusion skipped.
+    fn acquire(&mut self) -> Result<Option<(wgpu::SurfaceTexture, bool)>, AppError> {
+        Ok(match self.surface.get_current_texture() {
+            wgpu::CurrentSurfaceTexture::Success(t) => Some((t, false)),
+            wgpu::CurrentSurfaceTexture::Suboptimal(t) => Some((t, true)),
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => None,
+            wgpu::CurrentSurfaceTexture::Outdated => {
+                self.configure();
+                None
+            }
+            wgpu::CurrentSurfaceTexture::Lost => {
+                let ctx = self.renderer.context();
+                self.surface = ctx
+                    .instance
+                    .create_surface(self.window.clone())
+                    .map_err(|e| AppError::Window(e.to_string()))?;
+                self.configure();
+                None
+            }
+            wgpu::CurrentSurfaceTexture::Validation => {
+                return Err(AppError::Window("surface validation error".into()));
+            }
+        })
+    }
+
+    /// Draws the screen (cameras, then the inspector when it shows) into `texture` and presents.
+    fn present(
+        &mut self,
+        app: &mut App,
+        frames: &[Frame],
+        texture: wgpu::SurfaceTexture,
+        suboptimal: bool,
+    ) {
+        let screen = self.screen();
+        let view = texture.texture.create_view(&Default::default());
+        let input = app
+            .inspector
+            .visible
+            .then(|| self.egui_state.take_egui_input(&self.window));
+        let adapter = self.renderer.adapter_name();
+        let mut ui =
+            input.and_then(|input| app.run_inspector(&self.overlay, input, &adapter, frames));
+        if let Some(output) = &mut ui {
+            let platform = std::mem::take(&mut output.platform_output);
+            self.egui_state
+                .handle_platform_output(&self.window, platform);
+        }
+        let sources = screen_sources(&self.renderer, &app.world, frames, screen);
+        self.overlay
+            .draw(self.renderer.context(), &view, screen, &sources, ui);
+        self.window.pre_present_notify();
+        self.renderer.context().queue.present(texture);
+        if suboptimal {
+            self.configure();
         }
     }
 }
@@ -769,7 +786,7 @@ impl ApplicationHandler for Runner<'_> {
             } else {
                 event_loop.set_control_flow(ControlFlow::Wait);
             }
-            self.last_instant = None;
+            self.clock.pause();
         } else {
             event_loop.set_control_flow(ControlFlow::Poll);
             gfx.window.request_redraw();

@@ -22,6 +22,7 @@ pub mod inspector;
 pub mod options;
 pub mod overlay;
 pub mod screen;
+mod wall_clock;
 
 pub use app::{App, AppError, WindowHook};
 pub use controllers::{FlyController, OrbitController, camera_controllers};
