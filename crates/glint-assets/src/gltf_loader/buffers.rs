@@ -1,0 +1,80 @@
+//! Buffers (GLB chunk, `data:` URI or file) and accessor bounds.
+
+use super::Loader;
+use crate::AssetError;
+use crate::util::decode_data_uri;
+
+pub(super) fn load_buffer(
+    loader: &Loader,
+    buffer: &gltf::Buffer,
+    blob: &mut Option<Vec<u8>>,
+) -> Result<Vec<u8>, AssetError> {
+    let index = buffer.index();
+    let data = match buffer.source() {
+        gltf::buffer::Source::Bin => blob.take().ok_or_else(|| {
+            loader.buffer_error(index, "refers to the GLB binary chunk, which is missing")
+        })?,
+        gltf::buffer::Source::Uri(uri) => match decode_data_uri(uri) {
+            Some(decoded) => {
+                decoded.map_err(|e| loader.buffer_error(index, format!("bad data URI: {e}")))?
+            }
+            None => {
+                let path = loader.resolve(uri).ok_or_else(|| {
+                    loader.buffer_error(
+                        index,
+                        format!("external file {uri:?} but no base folder to find it in"),
+                    )
+                })?;
+                std::fs::read(&path).map_err(|e| {
+                    loader.buffer_error(index, format!("cannot read {}: {e}", path.display()))
+                })?
+            }
+        },
+    };
+    if data.len() < buffer.length() {
+        return Err(loader.buffer_error(
+            index,
+            format!(
+                "has {} bytes but byteLength is {} (truncated?)",
+                data.len(),
+                buffer.length()
+            ),
+        ));
+    }
+    Ok(data)
+}
+
+/// Checks that an accessor's elements lie inside its bufferView (views were checked against
+/// their buffers already).
+pub(super) fn check_accessor(loader: &Loader, accessor: &gltf::Accessor) -> Result<(), AssetError> {
+    let error = |message: String| AssetError::Accessor {
+        path: loader.label.clone(),
+        index: accessor.index(),
+        message,
+    };
+    let count = accessor.count();
+    if count == 0 {
+        return Err(error("has count 0".into()));
+    }
+    if accessor.sparse().is_some() {
+        return Err(error("is sparse, which this loader does not read".into()));
+    }
+    let Some(view) = accessor.view() else {
+        return Err(error("has no bufferView".into()));
+    };
+    let elem = accessor.size();
+    let stride = view.stride().unwrap_or(elem);
+    let end = (count - 1)
+        .checked_mul(stride)
+        .and_then(|n| n.checked_add(elem))
+        .and_then(|n| n.checked_add(accessor.offset()));
+    if end.is_none_or(|end| end > view.length()) {
+        return Err(error(format!(
+            "{count} elements of {elem} bytes (stride {stride}, offset {}) run past bufferView {} ({} bytes)",
+            accessor.offset(),
+            view.index(),
+            view.length()
+        )));
+    }
+    Ok(())
+}

@@ -1,0 +1,199 @@
+//! Materials: glTF metallic-roughness onto Blinn-Phong, textures and images.
+
+use std::path::PathBuf;
+
+use glam::{Vec3, Vec4};
+use glint_scene::{Material, Texture, TextureData, WrapMode};
+
+use super::{GLTF_AMBIENT, Loader};
+use crate::AssetError;
+use crate::image_loader::{decode_texture_data, placeholder_texture_data};
+use crate::util::decode_data_uri;
+
+pub(super) fn material_for(
+    loader: &mut Loader,
+    document: &gltf::Document,
+    material: gltf::Material,
+) -> Material {
+    let key = material.index();
+    if let Some(m) = loader.materials.get(&key) {
+        return m.clone();
+    }
+    let m = material_from_gltf(loader, document, &material);
+    loader.materials.insert(key, m.clone());
+    m
+}
+
+/// Roughness → Blinn-Phong shininess: `2 / max(roughness⁴, 1e-4) − 2`, clamped to [1, 4096]
+/// (the Beckmann/Blinn-Phong equivalence with α = roughness²).
+pub fn roughness_to_shininess(roughness: f32) -> f32 {
+    let a2 = roughness.clamp(0.0, 1.0).powi(4).max(1e-4);
+    (2.0 / a2 - 2.0).clamp(1.0, 4096.0)
+}
+
+/// Builds a Blinn-Phong [`Material`] from a glTF material (factors are linear in glTF):
+///
+/// * diffuse `base_color` = baseColorFactor.rgb × (1 − metallic), with `baseColorTexture` (sRGB)
+///   multiplying it;
+/// * `specular_color` = mix(F0, baseColorFactor.rgb, metallic), where the dielectric
+///   F0 = min(0.04 × specularColorFactor, 1) (specularColorFactor = 1 without
+///   `KHR_materials_specular`);
+/// * `specular_strength` = specularFactor (1 without the extension);
+/// * `shininess` = [`roughness_to_shininess`]\(roughnessFactor\) = clamp(2 / max(r⁴, 1e-4) − 2,
+///   1, 4096);
+/// * `ambient` = [`GLTF_AMBIENT`];
+/// * `normalTexture` (linear) with its `scale` → `normal_texture`, `normal_scale`.
+///
+/// Ignored, with a warning when a texture is dropped: metallicRoughnessTexture, occlusion,
+/// emissive, alpha, the specular textures, and texture sets other than TEXCOORD_0.
+pub(super) fn material_from_gltf(
+    loader: &mut Loader,
+    document: &gltf::Document,
+    material: &gltf::Material,
+) -> Material {
+    let name = match material.index() {
+        Some(i) => format!("material {i}"),
+        None => "default material".to_string(),
+    };
+    let pbr = material.pbr_metallic_roughness();
+    let base = Vec4::from(pbr.base_color_factor()).truncate();
+    // The metallic-roughness texture is not read. Its factors then only scale texel values we
+    // do not have: a factor of 1 over a mostly dielectric texture would turn the whole material
+    // black. So with a texture present, metallic counts as 0 (diffuse keeps the base colour)
+    // and roughness as half its factor.
+    let (metallic, roughness) = if pbr.metallic_roughness_texture().is_some() {
+        loader.warn(format!(
+            "{name}: metallicRoughnessTexture is not read; metallic taken as 0, roughness as half its factor"
+        ));
+        (0.0, pbr.roughness_factor() * 0.5)
+    } else {
+        (
+            pbr.metallic_factor().clamp(0.0, 1.0),
+            pbr.roughness_factor(),
+        )
+    };
+    let (specular_factor, specular_color_factor) = match material.specular() {
+        Some(s) => {
+            if s.specular_texture().is_some() || s.specular_color_texture().is_some() {
+                loader.warn(format!(
+                    "{name}: KHR_materials_specular textures are ignored (factors used)"
+                ));
+            }
+            (s.specular_factor(), Vec3::from(s.specular_color_factor()))
+        }
+        None => (1.0, Vec3::ONE),
+    };
+    let f0 = (specular_color_factor * 0.04).min(Vec3::ONE);
+    let mut m = Material {
+        base_color: base * (1.0 - metallic),
+        ambient: GLTF_AMBIENT,
+        specular_color: f0.lerp(base, metallic),
+        specular_strength: specular_factor,
+        shininess: roughness_to_shininess(roughness),
+        ..Material::default()
+    };
+    if let Some(info) = pbr.base_color_texture() {
+        if info.tex_coord() != 0 {
+            loader.warn(format!(
+                "{name}: baseColorTexture uses TEXCOORD_{}; TEXCOORD_0 used instead",
+                info.tex_coord()
+            ));
+        }
+        m.base_color_texture = Some(texture_for(loader, document, &info.texture(), true));
+    }
+    if let Some(normal) = material.normal_texture() {
+        if normal.tex_coord() != 0 {
+            loader.warn(format!(
+                "{name}: normalTexture uses TEXCOORD_{}; TEXCOORD_0 used instead",
+                normal.tex_coord()
+            ));
+        }
+        m.normal_texture = Some(texture_for(loader, document, &normal.texture(), false));
+        m.normal_scale = normal.scale();
+    }
+    if pbr.metallic_roughness_texture().is_some() {
+        log::debug!(
+            "{}: {name}: metallicRoughnessTexture ignored (factors used)",
+            loader.label.display()
+        );
+    }
+    m
+}
+
+pub(super) fn wrap_mode(mode: gltf::texture::WrappingMode) -> WrapMode {
+    match mode {
+        gltf::texture::WrappingMode::ClampToEdge => WrapMode::ClampToEdge,
+        gltf::texture::WrappingMode::MirroredRepeat => WrapMode::MirroredRepeat,
+        gltf::texture::WrappingMode::Repeat => WrapMode::Repeat,
+    }
+}
+
+pub(super) fn texture_for(
+    loader: &mut Loader,
+    _document: &gltf::Document,
+    texture: &gltf::Texture,
+    srgb: bool,
+) -> Texture {
+    let key = (texture.index(), srgb);
+    if let Some(t) = loader.textures.get(&key) {
+        return t.clone();
+    }
+    let image = texture.source();
+    let mut data = match image_data(loader, &image, srgb) {
+        Ok(data) => data,
+        Err(e) => {
+            loader.warn(format!("{e}; using the placeholder texture"));
+            placeholder_texture_data(srgb)
+        }
+    };
+    let sampler = texture.sampler();
+    data.wrap = [wrap_mode(sampler.wrap_s()), wrap_mode(sampler.wrap_t())];
+    let t = Texture::new(data);
+    loader.textures.insert(key, t.clone());
+    t
+}
+
+pub(super) fn image_data(
+    loader: &Loader,
+    image: &gltf::Image,
+    srgb: bool,
+) -> Result<TextureData, AssetError> {
+    let described = |what: String| {
+        format!(
+            "{} image {} ({what})",
+            loader.label.display(),
+            image.index()
+        )
+    };
+    match image.source() {
+        gltf::image::Source::View { view, .. } => {
+            let buffer = &loader.buffers[view.buffer().index()];
+            let bytes = &buffer[view.offset()..view.offset() + view.length()];
+            decode_texture_data(
+                bytes,
+                srgb,
+                &described(format!("bufferView {}", view.index())),
+            )
+        }
+        gltf::image::Source::Uri { uri, .. } => match decode_data_uri(uri) {
+            Some(decoded) => {
+                let bytes = decoded.map_err(|message| AssetError::Image {
+                    path: PathBuf::from(described("data URI".into())),
+                    message,
+                })?;
+                decode_texture_data(&bytes, srgb, &described("data URI".into()))
+            }
+            None => {
+                let path = loader.resolve(uri).ok_or_else(|| AssetError::Image {
+                    path: PathBuf::from(uri),
+                    message: "external image, but no base folder to find it in".into(),
+                })?;
+                let bytes = std::fs::read(&path).map_err(|source| AssetError::Io {
+                    path: path.clone(),
+                    source,
+                })?;
+                decode_texture_data(&bytes, srgb, &path.display().to_string())
+            }
+        },
+    }
+}

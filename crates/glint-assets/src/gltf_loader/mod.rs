@@ -1,0 +1,195 @@
+//! glTF 2.0 (`.gltf` with external or `data:` buffers, and `.glb`) into a hecs [`World`].
+//!
+//! What is read, and how it maps onto Glint's components:
+//!
+//! * **Nodes**: the hierarchy of the default scene (or the first, or every root node when the
+//!   file has no scene) is flattened: world = parent × local, decomposed into a [`Transform`](glint_scene::Transform). A
+//!   matrix with shear cannot be a `Transform`; it is approximated by the decomposition and a
+//!   warning is logged once per file.
+//! * **Meshes**: every primitive of mode `TRIANGLES` becomes one entity with `Transform`, `Mesh`
+//!   and `Material` (other modes are skipped with a warning). Indices may be u8/u16/u32 or absent
+//!   (0..n). A primitive without `NORMAL` gets **flat normals**: its vertices are split per
+//!   triangle and each gets its face's normal. Without `TEXCOORD_0` the UVs are zero and the
+//!   tangents any orthonormal frame of the normal (nothing can be mapped). Tangents
+//!   come from `TANGENT` when present; otherwise they are **always generated** with MikkTSpace
+//!   ([`crate::generate_tangents`]: every Glint mesh needs a tangent per vertex, and the cost is
+//!   small), in the glTF convention described in [`crate::tangents`]. UVs are used as stored:
+//!   glTF's (0, 0) is the image's top-left and [`TextureData`](glint_scene::TextureData) rows are top row first, so there
+//!   is no V flip.
+//! * **Materials**: see `material_from_gltf` (in `materials.rs`) for the metallic/roughness → Blinn-Phong mapping.
+//! * **Images**: PNG/JPEG, from a bufferView, a `data:` URI or a file next to the glTF. Missing,
+//!   undecodable or oversized images become the magenta/black placeholder with a warning.
+//! * **KHR_lights_punctual**: directional → [`DirectionalLight`](glint_scene::DirectionalLight) (direction = the node's −Z in
+//!   world space), point → [`PointLight`](glint_scene::PointLight), spot → `PointLight` with a warning. Intensities are
+//!   taken as they are (times [`LoadOptions::light_scale`]): glTF point lights are in candela,
+//!   and a candela at distance d gives I/d² lux, which is exactly Glint's `intensity / d²`
+//!   falloff; directional lights are in lux, which Glint uses directly. So one Glint intensity
+//!   unit is one lux at the surface.
+//! * **Cameras**: perspective → [`Camera`](glint_scene::Camera) (yfov, znear, zfar or 1000 when absent), size from
+//!   [`LoadOptions::size`], transform from the node (scale dropped). Orthographic is skipped.
+//! * With [`LoadOptions::add_defaults`], a file without lights gets a directional light and a
+//!   file without cameras gets one framing the scene's bounds.
+
+mod buffers;
+mod materials;
+mod meshes;
+mod nodes;
+mod scene;
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use glam::{UVec2, Vec3};
+use glint_scene::{Material, Mesh, Texture};
+use hecs::{Entity, World};
+
+use crate::AssetError;
+use crate::util::percent_decode;
+
+pub use materials::roughness_to_shininess;
+pub use nodes::framing_camera;
+use scene::load;
+
+/// Required extensions this loader implements.
+pub const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual", "KHR_materials_specular"];
+
+/// The `ambient` factor given to every glTF material (glTF has no ambient term).
+pub const GLTF_AMBIENT: f32 = 0.1;
+
+/// How to load a glTF file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadOptions {
+    /// Add a directional light when the file has no light, and a camera framing the scene when
+    /// it has no camera.
+    pub add_defaults: bool,
+    /// Output size given to every camera created.
+    pub size: UVec2,
+    /// Multiplies every light intensity read from the file.
+    pub light_scale: f32,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self {
+            add_defaults: true,
+            size: UVec2::new(1280, 720),
+            light_scale: 1.0,
+        }
+    }
+}
+
+/// How many of each thing a load created.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SceneCounts {
+    /// Distinct glTF meshes instanced by nodes.
+    pub meshes: usize,
+    /// Entities with a `Mesh` (one per instanced triangle primitive).
+    pub primitives: usize,
+    /// Distinct materials created.
+    pub materials: usize,
+    /// Distinct textures created (placeholders included).
+    pub textures: usize,
+    /// Lights spawned from the file (defaults not counted).
+    pub lights: usize,
+    /// Cameras spawned from the file (defaults not counted).
+    pub cameras: usize,
+}
+
+/// What [`load_gltf`] put into the world.
+#[derive(Clone, Debug, Default)]
+pub struct LoadedScene {
+    /// Every entity spawned, in order (meshes, lights, cameras, then defaults).
+    pub entities: Vec<Entity>,
+    /// World-space bounds of all mesh entities, or `None` when there are none.
+    pub bounds: Option<(Vec3, Vec3)>,
+    pub counts: SceneCounts,
+    /// The default light added (see [`LoadOptions::add_defaults`]).
+    pub default_light: Option<Entity>,
+    /// The default camera added.
+    pub default_camera: Option<Entity>,
+    /// Everything that was approximated, skipped or replaced; each was also logged.
+    pub warnings: Vec<String>,
+}
+
+/// Loads a `.gltf` or `.glb` file into `world`. External buffers and images resolve relative to
+/// the file's folder.
+pub fn load_gltf(
+    path: &Path,
+    world: &mut World,
+    options: &LoadOptions,
+) -> Result<LoadedScene, AssetError> {
+    let bytes = std::fs::read(path).map_err(|source| AssetError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    load(&bytes, path.parent(), path.to_path_buf(), world, options)
+}
+
+/// Loads glTF JSON or GLB bytes. External buffers and images resolve relative to `base_dir`; with
+/// `None`, only embedded data can be used (an external buffer is an error, an external image the
+/// placeholder). Errors name the file as `<memory>`.
+pub fn load_gltf_slice(
+    bytes: &[u8],
+    base_dir: Option<&Path>,
+    world: &mut World,
+    options: &LoadOptions,
+) -> Result<LoadedScene, AssetError> {
+    load(bytes, base_dir, PathBuf::from("<memory>"), world, options)
+}
+
+pub(super) struct Loader<'a> {
+    pub(super) label: PathBuf,
+    pub(super) base_dir: Option<&'a Path>,
+    pub(super) buffers: Vec<Vec<u8>>,
+    pub(super) warnings: Vec<String>,
+    pub(super) textures: HashMap<(usize, bool), Texture>,
+    pub(super) materials: HashMap<Option<usize>, Material>,
+    pub(super) primitives: HashMap<(usize, usize), Option<(Mesh, Material)>>,
+    pub(super) shear_warned: bool,
+}
+
+impl Loader<'_> {
+    pub(super) fn warn(&mut self, message: String) {
+        log::warn!("{}: {message}", self.label.display());
+        self.warnings.push(message);
+    }
+
+    pub(super) fn buffer_error(&self, index: usize, message: impl Into<String>) -> AssetError {
+        AssetError::Buffer {
+            path: self.label.clone(),
+            index,
+            message: message.into(),
+        }
+    }
+
+    /// Resolves a relative URI next to the glTF file.
+    pub(super) fn resolve(&self, uri: &str) -> Option<PathBuf> {
+        self.base_dir.map(|dir| dir.join(percent_decode(uri)))
+    }
+}
+
+pub(super) fn map_gltf_error(label: &Path, error: gltf::Error) -> AssetError {
+    let path = label.to_path_buf();
+    match error {
+        gltf::Error::Binary(e) => AssetError::Glb {
+            path,
+            message: e.to_string(),
+        },
+        gltf::Error::Deserialize(e) => AssetError::Json {
+            path,
+            message: e.to_string(),
+        },
+        gltf::Error::Validation(errors) => AssetError::Invalid {
+            path,
+            message: errors
+                .iter()
+                .map(|(p, e)| format!("{}: {e}", p.as_str()))
+                .collect::<Vec<_>>()
+                .join("; "),
+        },
+        other => AssetError::Invalid {
+            path,
+            message: other.to_string(),
+        },
+    }
+}

@@ -1,0 +1,262 @@
+//! The walk over a file: validation, buffers, the node hierarchy with its meshes, lights and
+//! cameras, and the defaults.
+
+use std::collections::{HashMap, HashSet};
+use std::path::{Path, PathBuf};
+
+use glam::{DMat4, DVec3, Mat4, Vec3};
+use glint_scene::{Camera, DirectionalLight, PointLight, Transform};
+use hecs::World;
+
+use super::buffers::load_buffer;
+use super::meshes::load_primitive;
+use super::nodes::{decompose, framing_camera};
+use super::{LoadOptions, LoadedScene, Loader, SUPPORTED_EXTENSIONS, map_gltf_error};
+use crate::AssetError;
+
+pub(super) fn load(
+    bytes: &[u8],
+    base_dir: Option<&Path>,
+    label: PathBuf,
+    world: &mut World,
+    options: &LoadOptions,
+) -> Result<LoadedScene, AssetError> {
+    let gltf::Gltf { document, blob } =
+        gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| map_gltf_error(&label, e))?;
+    if let Some(ext) = document
+        .extensions_required()
+        .find(|e| !SUPPORTED_EXTENSIONS.contains(e))
+    {
+        return Err(AssetError::UnsupportedExtension {
+            path: label,
+            extension: ext.to_string(),
+        });
+    }
+    let root = document.into_json();
+    check_references(&root, &label)?;
+    // gltf-json's validation indexes some references without checking them; the ones known to
+    // panic are checked above, and any other panic becomes an error rather than a crash.
+    let validated = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        gltf::Document::from_json(root)
+    }));
+    let document = match validated {
+        Ok(result) => result.map_err(|e| map_gltf_error(&label, e))?,
+        Err(_) => {
+            return Err(AssetError::Invalid {
+                path: label,
+                message: "the glTF validator failed on a broken reference".into(),
+            });
+        }
+    };
+
+    let mut loader = Loader {
+        label,
+        base_dir,
+        buffers: Vec::new(),
+        warnings: Vec::new(),
+        textures: HashMap::new(),
+        materials: HashMap::new(),
+        primitives: HashMap::new(),
+        shear_warned: false,
+    };
+    let mut blob = blob;
+    for buffer in document.buffers() {
+        let data = load_buffer(&loader, &buffer, &mut blob)?;
+        loader.buffers.push(data);
+    }
+    for view in document.views() {
+        let len = loader.buffers[view.buffer().index()].len();
+        let end = view.offset().checked_add(view.length());
+        if end.is_none_or(|end| end > len) {
+            return Err(AssetError::Invalid {
+                path: loader.label.clone(),
+                message: format!(
+                    "bufferView {} (offset {}, length {}) is past the end of buffer {} ({len} bytes)",
+                    view.index(),
+                    view.offset(),
+                    view.length(),
+                    view.buffer().index()
+                ),
+            });
+        }
+    }
+
+    let mut scene = LoadedScene::default();
+    let roots: Vec<gltf::Node> = match document
+        .default_scene()
+        .or_else(|| document.scenes().next())
+    {
+        Some(s) => s.nodes().collect(),
+        None => {
+            let children: HashSet<usize> = document
+                .nodes()
+                .flat_map(|n| n.children().map(|c| c.index()).collect::<Vec<_>>())
+                .collect();
+            document
+                .nodes()
+                .filter(|n| !children.contains(&n.index()))
+                .collect()
+        }
+    };
+    let mut stack: Vec<(gltf::Node, DMat4)> = roots
+        .into_iter()
+        .rev()
+        .map(|n| (n, DMat4::IDENTITY))
+        .collect();
+    let mut visited = HashSet::new();
+    let mut meshes_used = HashSet::new();
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    while let Some((node, parent)) = stack.pop() {
+        if !visited.insert(node.index()) {
+            loader.warn(format!(
+                "node {} is reached twice (a cycle?); skipped",
+                node.index()
+            ));
+            continue;
+        }
+        let local = Mat4::from_cols_array_2d(&node.transform().matrix()).as_dmat4();
+        let world_m = parent * local;
+        for child in node.children().collect::<Vec<_>>().into_iter().rev() {
+            stack.push((child, world_m));
+        }
+        let Some(transform) = decompose(&mut loader, &world_m, node.index()) else {
+            continue;
+        };
+        if let Some(mesh) = node.mesh() {
+            meshes_used.insert(mesh.index());
+            for primitive in mesh.primitives() {
+                let key = (mesh.index(), primitive.index());
+                if !loader.primitives.contains_key(&key) {
+                    let value = load_primitive(&mut loader, &document, &mesh, &primitive)?;
+                    loader.primitives.insert(key, value);
+                }
+                let Some((m, mat)) = loader.primitives[&key].clone() else {
+                    continue;
+                };
+                if let Some((a, b)) = m.data().bounds() {
+                    let matrix = transform.matrix();
+                    for i in 0..8 {
+                        let corner = Vec3::new(
+                            if i & 1 == 0 { a.x } else { b.x },
+                            if i & 2 == 0 { a.y } else { b.y },
+                            if i & 4 == 0 { a.z } else { b.z },
+                        );
+                        let p = matrix.transform_point3(corner);
+                        lo = lo.min(p);
+                        hi = hi.max(p);
+                    }
+                }
+                scene.entities.push(world.spawn((transform, m, mat)));
+                scene.counts.primitives += 1;
+            }
+        }
+        if let Some(light) = node.light() {
+            let color = Vec3::from(light.color());
+            let intensity = light.intensity() * options.light_scale;
+            let entity = match light.kind() {
+                gltf::khr_lights_punctual::Kind::Directional => {
+                    let direction = world_m
+                        .transform_vector3(DVec3::NEG_Z)
+                        .normalize_or(DVec3::NEG_Z)
+                        .as_vec3();
+                    world.spawn((
+                        Transform::from_translation(transform.translation),
+                        DirectionalLight {
+                            direction,
+                            color,
+                            intensity,
+                        },
+                    ))
+                }
+                kind => {
+                    if matches!(kind, gltf::khr_lights_punctual::Kind::Spot { .. }) {
+                        loader.warn(format!(
+                            "light {} is a spot light; loaded as a point light (no cone)",
+                            light.index()
+                        ));
+                    }
+                    world.spawn((
+                        Transform::from_translation(transform.translation),
+                        PointLight {
+                            color,
+                            intensity,
+                            range: light.range().filter(|r| *r > 0.0).unwrap_or(f32::INFINITY),
+                        },
+                    ))
+                }
+            };
+            scene.entities.push(entity);
+            scene.counts.lights += 1;
+        }
+        if let Some(camera) = node.camera() {
+            match camera.projection() {
+                gltf::camera::Projection::Perspective(p) => {
+                    let cam = Camera {
+                        fov_y: p.yfov(),
+                        near: p.znear(),
+                        far: p.zfar().unwrap_or(1000.0),
+                        size: options.size,
+                        ..Camera::default()
+                    };
+                    let t = Transform {
+                        scale: Vec3::ONE,
+                        ..transform
+                    };
+                    scene.entities.push(world.spawn((cam, t)));
+                    scene.counts.cameras += 1;
+                }
+                gltf::camera::Projection::Orthographic(_) => loader.warn(format!(
+                    "camera {} is orthographic, which Glint does not have; skipped",
+                    camera.index()
+                )),
+            }
+        }
+    }
+
+    scene.bounds = (lo.x <= hi.x).then_some((lo, hi));
+    scene.counts.meshes = meshes_used.len();
+    scene.counts.materials = loader.materials.len();
+    scene.counts.textures = loader.textures.len();
+    if options.add_defaults {
+        if scene.counts.lights == 0 {
+            let e = world.spawn((DirectionalLight::default(),));
+            scene.default_light = Some(e);
+            scene.entities.push(e);
+        }
+        if scene.counts.cameras == 0 {
+            let (camera, transform) = framing_camera(scene.bounds, options.size);
+            let e = world.spawn((camera, transform));
+            scene.default_camera = Some(e);
+            scene.entities.push(e);
+        }
+    }
+    scene.warnings = loader.warnings;
+    Ok(scene)
+}
+
+/// Checks the accessor references of mesh primitives (gltf-json's validator indexes POSITION's
+/// accessor before checking it exists).
+pub(super) fn check_references(root: &gltf::json::Root, label: &Path) -> Result<(), AssetError> {
+    let count = root.accessors.len();
+    for (mi, mesh) in root.meshes.iter().enumerate() {
+        for (pi, primitive) in mesh.primitives.iter().enumerate() {
+            let refs = primitive
+                .attributes
+                .values()
+                .map(|a| a.value())
+                .chain(primitive.indices.map(|i| i.value()));
+            for index in refs {
+                if index >= count {
+                    return Err(AssetError::Invalid {
+                        path: label.to_path_buf(),
+                        message: format!(
+                            "mesh {mi} primitive {pi} refers to accessor {index}, but there are {count}"
+                        ),
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
