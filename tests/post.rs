@@ -319,7 +319,7 @@ fn luts_match_the_reference() {
             .into(),
         ],
     );
-    let cube = Lut3d::parse_cube(
+    let cube = glint::assets::parse_cube(
         "TITLE \"warm\"\nLUT_3D_SIZE 2\n0 0 0\n1 0.1 0\n0 0.9 0.1\n1 1 0\n0.1 0 0.8\n1 0.1 0.8\n0 0.9 0.9\n1 0.95 0.85\n",
     )
     .unwrap();

@@ -10,6 +10,7 @@
 mod error;
 pub mod gltf_loader;
 pub mod image_loader;
+pub mod lut;
 pub mod procedural;
 pub mod tangents;
 mod util;
@@ -23,6 +24,7 @@ pub use image_loader::{
     MAX_TEXTURE_BYTES, MAX_TEXTURE_SIDE, decode_texture, decode_texture_data, load_texture,
     placeholder_texture_data,
 };
+pub use lut::{LutError, load_cube, lut_from_png_strip, parse_cube};
 pub use tangents::{TangentReport, generate_tangents};
 pub use util::base64_encode;
 

@@ -1,6 +1,7 @@
 //! Glint's ground truth: the CPU versions, in f64, of what the GPU computes. They take the same
 //! inputs as the GPU path (a [`RenderScene`](glint_scene::RenderScene)) and return the same types.
 
+pub mod lut;
 pub mod metrics;
 pub mod post;
 pub mod raycast;

@@ -17,7 +17,7 @@ pub mod transform;
 pub use camera::{Camera, Viewport};
 pub use image::HdrImage;
 pub use light::{AmbientLight, DirectionalLight, PointLight};
-pub use lut::{Lut3d, LutError};
+pub use lut::Lut3d;
 pub use material::{Material, Texture, TextureData, WrapMode};
 pub use mesh::{Mesh, MeshData, MeshError};
 pub use post::{PostEffect, PostStack};

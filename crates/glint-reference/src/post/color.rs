@@ -36,7 +36,7 @@ impl CpuPixel for ColorCorrection {
 impl CpuPixel for ColorGrade {
     fn pixel(&self, c: Px, _: &PixelAt) -> Px {
         let v = rgb(c);
-        let graded = self.lut.sample([v.x, v.y, v.z]);
+        let graded = crate::lut::sample(&self.lut, [v.x, v.y, v.z]);
         with_rgb(v.lerp(DVec3::from(graded), self.strength() as f64), c[3])
     }
 }
