@@ -13,7 +13,7 @@ use glint_scene::lut::Lut3d;
 use super::{FusedEffect, GpuSide, ParamContext, RunStep, gpu};
 
 /// The most `vec4` parameters and LUTs one fused pass holds; longer runs split.
-pub const MAX_PARAMS: usize = 56;
+pub const MAX_PARAMS: usize = super::PARAM_VEC4S;
 pub const MAX_LUTS: usize = 4;
 
 /// One effect of a fused pass.

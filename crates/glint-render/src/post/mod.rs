@@ -30,6 +30,13 @@ use crate::targets::{
 pub use effect::{FusedEffect, GpuSide, PassEffect, gpu};
 pub use fused::FusedProgram;
 
+/// The `vec4`s of every pass's uniform block before its parameters: output size, input size,
+/// frame index (`PostUniforms` in `common.wgsl`).
+pub const HEADER_VEC4S: usize = 3;
+/// The `vec4` parameters one pass can hold: the length of `PostUniforms.p` in `common.wgsl` (a
+/// test keeps the two equal). A fused run longer than this splits into several passes.
+pub const PARAM_VEC4S: usize = 60;
+
 /// A neighbourhood effect's shader module: a `.wgsl` file beside its Rust.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Shader {
@@ -351,4 +358,15 @@ pub fn uniforms(pass: &PostPass, cx: &ParamContext) -> Vec<Vec4> {
         }
     }
     u
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shader_holds_the_parameter_budget() {
+        let declared = format!("p: array<vec4<f32>, {PARAM_VEC4S}>");
+        assert!(include_str!("common.wgsl").contains(&declared));
+    }
 }

@@ -11,8 +11,8 @@ use glint_scene::lut::Lut3d;
 
 use super::{PostPass, Program};
 
-/// Uniform block size in `vec4`s: out size, in size, frame, then 60 parameters.
-const UNIFORM_VEC4S: usize = 63;
+/// Uniform block size in `vec4`s: the header, then the parameters.
+const UNIFORM_VEC4S: usize = super::HEADER_VEC4S + super::PARAM_VEC4S;
 
 /// A pass's GPU objects for one camera.
 pub struct PassBinding {
@@ -287,6 +287,15 @@ impl PostRunner {
         output: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
+        // Fused runs split at the budget and no other pass comes near it, so this cannot be
+        // short; if it ever were, the log says so instead of the picture quietly changing.
+        if uniforms.len() > UNIFORM_VEC4S {
+            log::error!(
+                "glint: pass {} has {} uniform vec4s, more than the {UNIFORM_VEC4S} it can hold",
+                binding.pipeline.entry,
+                uniforms.len()
+            );
+        }
         let mut block = [Vec4::ZERO; UNIFORM_VEC4S];
         for (dst, src) in block.iter_mut().zip(uniforms) {
             *dst = *src;
