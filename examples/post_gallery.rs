@@ -3,7 +3,7 @@
 //!
 //!     cargo run --release --example post_gallery -- --headless --frames 60 --size 1280x720 --out gallery.png
 //!
-//! `--size` is the size of the whole sheet; it holds 4 × 4 tiles.
+//! `--size` is the size of the whole sheet; it holds 6 × 3 tiles.
 
 use clap::Parser;
 use glint::label::draw_label;
@@ -22,8 +22,8 @@ struct Args {
     out: std::path::PathBuf,
 }
 
-const COLUMNS: u32 = 4;
-const ROWS: u32 = 4;
+const COLUMNS: u32 = 6;
+const ROWS: u32 = 3;
 
 /// A warm, slightly crushed grade: what a LUT from a colourist might do.
 fn warm_lut() -> Lut3d {
@@ -109,6 +109,19 @@ fn tiles() -> Vec<(&'static str, Vec<PostEffect>)> {
             ],
         ),
         (
+            "lift gamma gain",
+            vec![
+                aces(),
+                LiftGammaGain {
+                    lift: Vec3::new(0.0, 0.01, 0.05),
+                    gamma: Vec3::new(1.0, 1.0, 0.9),
+                    gain: Vec3::new(1.12, 1.0, 0.85),
+                    ..Default::default()
+                }
+                .into(),
+            ],
+        ),
+        (
             "edge detect",
             vec![
                 EdgeDetect {
@@ -124,6 +137,17 @@ fn tiles() -> Vec<(&'static str, Vec<PostEffect>)> {
             vec![
                 GaussianBlur {
                     sigma: 3.0,
+                    ..Default::default()
+                }
+                .into(),
+                aces(),
+            ],
+        ),
+        (
+            "kawase blur",
+            vec![
+                KawaseBlur {
+                    iterations: 2,
                     ..Default::default()
                 }
                 .into(),
@@ -198,7 +222,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut app = Headless::new(world)?;
     println!("adapter: {}", app.renderer.adapter_name());
     let last = args.frames.saturating_sub(1);
-    let mut sheet = image::RgbaImage::new(tile_w * COLUMNS, tile_h * ROWS);
+    // The sheet is the size asked for; tiles that do not divide it leave a black margin.
+    let mut sheet =
+        image::RgbaImage::from_pixel(args.size.0, args.size.1, image::Rgba([0, 0, 0, 255]));
     let scale = if tile_h >= 160 { 2 } else { 1 };
     for (i, (name, effects)) in tiles().into_iter().enumerate() {
         app.world.get::<&mut Camera>(camera)?.post = PostStack::new(effects);
