@@ -173,12 +173,19 @@ fn golden_inspector_post_stack_with_depth_of_field_parameters() {
 fn inspector_frames_are_identical_across_runs_and_show_from_the_first_frame() {
     // One frame: the inspector shows in full on the first frame it is drawn.
     let small = |visible: bool| {
-        let (mut app, _) = glint::showcase::app(Options::headless(1, 400, 300), true);
+        let (mut app, _) = glint::showcase::app(Options::headless(1, 640, 300), true);
         app.inspector.visible = visible;
         app.run_headless_on(&mut renderer(), 1).unwrap()
     };
     let (a, b, plain) = (small(true), small(true), small(false));
     assert!(a == b, "two runs with the inspector differ");
+    // Beside the inspector (and its shadow) the screen is the scene, byte for byte: the screen
+    // is drawn by copying each camera's output, as a capture writes it.
+    let beside = (0..a.height())
+        .flat_map(|y| (520..a.width()).map(move |x| (x, y)))
+        .filter(|&(x, y)| a.get_pixel(x, y) != plain.get_pixel(x, y))
+        .count();
+    assert_eq!(beside, 0, "the scene beside the inspector differs from the capture");
     let (x0, y0, x1, y1) = title_region(&a);
     let changed = (y0..y1)
         .flat_map(|y| (x0..x1).map(move |x| (x, y)))

@@ -1,6 +1,10 @@
-//! Copies camera outputs into the window surface (before the UI is drawn over them).
+//! Copies camera outputs into the window surface (before the UI is drawn over them), byte for
+//! byte: the window shows exactly what a capture writes.
 
 pub(crate) struct Blit {
+    /// The target encodes sRGB itself: sources are read decoded. Otherwise they are read as
+    /// their bytes, which then land in the target unchanged.
+    target_srgb: bool,
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
     sampler: wgpu::Sampler,
@@ -35,11 +39,6 @@ impl Blit {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let entry = if format.is_srgb() {
-            "fs_srgb"
-        } else {
-            "fs_unorm"
-        };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("glint-app blit"),
             layout: Some(&pipeline_layout),
@@ -54,7 +53,7 @@ impl Blit {
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
-                entry_point: Some(entry),
+                entry_point: Some("fs_copy"),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
                     format,
@@ -72,6 +71,7 @@ impl Blit {
             ..Default::default()
         });
         Self {
+            target_srgb: format.is_srgb(),
             layout,
             pipeline,
             sampler,
@@ -90,7 +90,16 @@ impl Blit {
         let groups: Vec<_> = sources
             .iter()
             .map(|(texture, origin)| {
-                let view = texture.create_view(&Default::default());
+                // 1:1 texel-centre samples of the right view copy every byte exactly.
+                let format = if self.target_srgb {
+                    texture.format()
+                } else {
+                    texture.format().remove_srgb_suffix()
+                };
+                let view = texture.create_view(&wgpu::TextureViewDescriptor {
+                    format: Some(format),
+                    ..Default::default()
+                });
                 let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("glint-app blit"),
                     layout: &self.layout,

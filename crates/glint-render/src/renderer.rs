@@ -88,7 +88,13 @@ fn create_target(device: &wgpu::Device, desc: &TargetDesc) -> Target {
         dimension: wgpu::TextureDimension::D2,
         format: desc.format,
         usage,
-        view_formats: &[],
+        // The output can also be viewed without its sRGB decode, so a presenter can copy its
+        // bytes as they are into a plain 8-bit surface.
+        view_formats: if desc.format == crate::targets::OUTPUT_FORMAT {
+            &[crate::targets::OUTPUT_BYTES_FORMAT]
+        } else {
+            &[]
+        },
     });
     let view = texture.create_view(&Default::default());
     Target { texture, view }
