@@ -17,7 +17,8 @@ pub struct GpuContext {
 /// else wgpu's own `WGPU_BACKEND` alone where that is set, else the primary backends (Vulkan,
 /// Metal, DX12) and only then GL. GL comes last and apart because merely creating a GL instance
 /// probes for displays (EGL, Wayland), which a headless renderer does not need and which prints
-/// errors on a machine without them.
+/// errors on a machine without them. So a Vulkan adapter, even a software one (lavapipe), wins
+/// over GL: on a machine whose GPU has only a GL driver, set `GLINT_BACKEND=gl`.
 pub fn backend_choices() -> Result<Vec<wgpu::Backends>, RenderError> {
     let name = std::env::var("GLINT_BACKEND").unwrap_or_default();
     let backends = match name.trim().to_ascii_lowercase().as_str() {
@@ -88,14 +89,17 @@ fn vulkan_instance_for(
     let leave_out = move |args: hal::vulkan::CreateInstanceCallbackArgs<'_, '_, '_>| {
         args.extensions.retain(|e| !unused.contains(e));
     };
-    // SAFETY: wgpu-hal asks callers not to remove extensions, because it takes those it found
+    // SAFETY: `init_with_callback` is unsafe because the callback may change the instance's
+    // creation; wgpu-hal asks callers not to remove extensions, since it takes those it found
     // to be enabled. The only ones removed here are surface extensions of window systems this
-    // instance makes no surface for, and wgpu-hal checks for each of them before it makes a
-    // surface of that kind (an error, not undefined behaviour). The instance is handed to wgpu,
-    // which owns it from then on, as `from_hal` requires.
+    // instance makes no surface for, and wgpu-hal (30.0.2, vulkan/instance.rs) looks each of
+    // them up in the instance's final extension list before it makes a surface of that kind,
+    // returning an error without it. Re-check that on a wgpu upgrade.
     let instance =
         unsafe { hal::vulkan::Instance::init_with_callback(&hal_desc, Some(Box::new(leave_out))) };
     match instance {
+        // SAFETY: the instance was just made by wgpu-hal for the Vulkan API and is handed over
+        // whole; wgpu owns and destroys it from here on, as `from_hal` requires.
         Ok(instance) => Some(unsafe { wgpu::Instance::from_hal::<hal::api::Vulkan>(instance) }),
         Err(e) => {
             log::debug!("glint: no Vulkan instance of our own ({e}); using wgpu's");
