@@ -185,7 +185,10 @@ fn inspector_frames_are_identical_across_runs_and_show_from_the_first_frame() {
         .flat_map(|y| (520..a.width()).map(move |x| (x, y)))
         .filter(|&(x, y)| a.get_pixel(x, y) != plain.get_pixel(x, y))
         .count();
-    assert_eq!(beside, 0, "the scene beside the inspector differs from the capture");
+    assert_eq!(
+        beside, 0,
+        "the scene beside the inspector differs from the capture"
+    );
     let (x0, y0, x1, y1) = title_region(&a);
     let changed = (y0..y1)
         .flat_map(|y| (x0..x1).map(move |x| (x, y)))

@@ -8,6 +8,7 @@ use common::{f16_round, gpu_hdr, gpu_vs_reference, renderer};
 use glint::prelude::*;
 use glint::reference::post::run_stack;
 use glint::render::TargetRole;
+use glint::render::post::kawase;
 use glint::test_images::photo_like;
 
 const W: u32 = 64;
@@ -92,15 +93,9 @@ fn its_targets_are_its_own_and_only_while_enabled() {
         .plan
         .targets
         .iter()
-        .filter(|t| {
-            matches!(
-                t.role,
-                TargetRole::Private {
-                    effect: "kawase blur",
-                    ..
-                }
-            )
-        })
+        .filter(
+            |t| matches!(t.role, TargetRole::Private { effect, .. } if effect == kawase::TARGETS),
+        )
         .map(|t| (t.name, t.size))
         .collect();
     // Three downsamples (½, ¼, ⅛) and the upsamples to ¼ and ½; the last one writes a ping target.

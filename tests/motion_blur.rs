@@ -7,7 +7,7 @@ mod common;
 
 /// Afterimage's history target.
 const AFTERIMAGE_HISTORY: TargetRole = TargetRole::Private {
-    effect: "afterimage",
+    effect: glint::render::post::afterimage::TARGETS,
     slot: 0,
 };
 

@@ -10,21 +10,22 @@ mod common;
 use common::{f16_round, gpu_vs_reference, max_srgb_error, renderer};
 use glint::prelude::*;
 use glint::reference::post::run_stack;
+use glint::render::post::bloom;
 use glint::render::{PassKind, TargetRole};
 use glint::test_images::{depth_ramp, hdr_spots, photo_like};
 
 /// Bloom's targets: level `l` of its chain and its scratch texture.
 fn bloom_down(l: u8) -> TargetRole {
     TargetRole::Private {
-        effect: "bloom",
+        effect: bloom::TARGETS,
         slot: l,
     }
 }
 
 fn bloom_temp(l: u8) -> TargetRole {
     TargetRole::Private {
-        effect: "bloom",
-        slot: 8 + l,
+        effect: bloom::TARGETS,
+        slot: bloom::TEMP_SLOT + l,
     }
 }
 
@@ -167,7 +168,7 @@ fn neighbourhood_effects_break_fusion_and_depth_is_sampled_only_when_read() {
     let dof = plan_for(vec![DepthOfField::default().into()]);
     assert!(dof.target(TargetRole::SceneDepth).unwrap().sampled);
     assert!(roles(&dof).contains(&TargetRole::Private {
-        effect: "depth of field",
+        effect: glint::render::post::dof::TARGETS,
         slot: 0,
     }));
 }
@@ -548,4 +549,37 @@ fn editing_the_stack_takes_effect_next_frame_without_reallocating() {
             ..
         }
     )));
+}
+
+#[test]
+fn a_fused_pass_holds_exactly_the_parameter_budget() {
+    // Colour correction takes 4 vec4s: 15 of them fill the 60 a pass holds, 16 split into two
+    // passes. Both must match the f64 stack, so every parameter reached its shader.
+    let corrections = |n: usize| -> Vec<PostEffect> {
+        (0..n)
+            .map(|i| {
+                ColorCorrection {
+                    brightness: 0.004 * i as f32,
+                    saturation: 1.0 - 0.01 * i as f32,
+                    ..Default::default()
+                }
+                .into()
+            })
+            .collect()
+    };
+    assert_eq!(glint::render::post::PARAM_VEC4S, 60);
+    let mut r = renderer();
+    for (n, passes) in [(15, 1), (16, 2)] {
+        let cam = camera(corrections(n));
+        let key = World::new().spawn(());
+        let f = r
+            .render_image(key, &cam, &photo_like(W, H), None, 0)
+            .unwrap();
+        assert_eq!(post_pass_count(&f.plan), passes, "{n} corrections");
+        let worst = gpu_vs_reference(&mut r, &cam, &photo_like(W, H), None, 0);
+        assert!(
+            worst <= 1,
+            "{n} corrections: off the reference by {worst}/255"
+        );
+    }
 }

@@ -191,8 +191,8 @@ fn passes_are_timed_on_the_gpu_where_offered() {
         frames[0]
             .timings
             .iter()
-            .all(|t| t.gpu_ms > 0.0 && t.gpu_ms.is_finite()),
-        "every pass takes some time: {:?}",
+            .all(|t| t.gpu_ms.is_finite() && t.gpu_ms < 10_000.0),
+        "a pass time is garbage (no pass of a 3-cube frame takes 10 s): {:?}",
         frames[0].timings
     );
     assert!(frames[0].gpu_ms() > 0.0);

@@ -253,12 +253,17 @@ impl App {
         let max_side = gpu.device.limits().max_texture_dimension_2d as usize;
         let adapter = renderer.adapter_name();
         let sources = screen_sources(renderer, &self.world, frames, screen);
-        for _ in 0..if appeared { 2 } else { 1 } {
+        // The layout pass is drawn too (its texture uploads, such as the font atlas, count);
+        // the real pass then draws over it. Headless input has no events, so neither edits.
+        for pass in 0..if appeared { 2 } else { 1 } {
             let input = headless_input(screen, self.frames_rendered, max_side);
             let ui = self.run_inspector(&headless.overlay, input, &adapter, frames);
             headless
                 .overlay
                 .draw(gpu, headless.target.view(), screen, &sources, ui);
+            if appeared && pass == 0 {
+                self.inspector.replay_frame();
+            }
         }
         headless.last_ui_frame = Some(self.frames_rendered);
         self.headless_screen = Some(headless);

@@ -251,9 +251,19 @@ pub fn lut_from_png_strip(width: u32, height: u32, rgba8: &[u8]) -> Result<Lut3d
     table(size, data, [0.0; 3], [1.0; 3])
 }
 
-/// The parsed table as a [`Lut3d`] (the parsers have checked what [`Lut3d::from_table`] asks).
+/// The parsed table as a [`Lut3d`]. The parsers check sizes, counts, values and the domain
+/// themselves (with line numbers); this names what [`Lut3d::from_table`] refused if it ever does.
 fn table(size: u32, data: Vec<[f32; 3]>, min: [f32; 3], max: [f32; 3]) -> Result<Lut3d, LutError> {
-    Lut3d::from_table(size, data, min, max).ok_or(LutError::InvalidDomain { min, max })
+    let (expected, found) = ((size as usize).pow(3), data.len());
+    Lut3d::from_table(size, data, min, max).ok_or(if expected != found {
+        LutError::EntryCount {
+            size,
+            expected,
+            found,
+        }
+    } else {
+        LutError::InvalidDomain { min, max }
+    })
 }
 
 fn set_once<T>(

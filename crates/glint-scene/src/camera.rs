@@ -50,11 +50,7 @@ impl Camera {
     /// 2^exposure, the factor the lit pass scales radiance by (non-finite exposure counts as 0
     /// stops, the stops are clamped to ±64).
     pub fn exposure_scale(&self) -> f64 {
-        if self.exposure.is_finite() {
-            (self.exposure as f64).clamp(-64.0, 64.0).exp2()
-        } else {
-            1.0
-        }
+        (crate::post::clamp_stops(self.exposure) as f64).exp2()
     }
 
     pub fn aspect(&self) -> f64 {

@@ -24,7 +24,7 @@ pub trait Inspect {
         Self: Sized;
 }
 
-fn count(ui: &mut Ui, label: &str, v: &mut u32, range: std::ops::RangeInclusive<u32>) {
+pub(super) fn count(ui: &mut Ui, label: &str, v: &mut u32, range: std::ops::RangeInclusive<u32>) {
     ui.add(egui::Slider::new(v, range).text(label));
 }
 

@@ -106,6 +106,14 @@ impl Inspector {
         });
     }
 
+    /// Gives back the frame a layout-only pass took from a panel request (a headless screen
+    /// lays a newly shown window out twice on its first frame).
+    pub(crate) fn replay_frame(&mut self) {
+        if let Some(request) = &mut self.request {
+            request.frames_left += 1;
+        }
+    }
+
     /// What the current request says of `panel`: open, closed, or nothing (the user decides).
     fn wanted(&self, panel: Panel) -> Option<bool> {
         self.request.as_ref().map(|r| r.open.contains(&panel))
@@ -432,17 +440,28 @@ pub fn apply(world: &mut World, edit: Edit) -> bool {
 pub fn apply_to_stack(effects: &mut Vec<PostEffect>, edit: StackEdit) -> bool {
     let n = effects.len();
     match edit {
-        StackEdit::SetEnabled(i, on) if i < n => effects[i].set_enabled(on),
-        StackEdit::Move { from, to } if from < n && to < n => {
+        StackEdit::SetEnabled(i, on) => match effects.get_mut(i) {
+            Some(effect) => effect.set_enabled(on),
+            None => return false,
+        },
+        StackEdit::Move { from, to } => {
+            if from >= n || to >= n {
+                return false;
+            }
             let effect = effects.remove(from);
             effects.insert(to, effect);
         }
-        StackEdit::Remove(i) if i < n => {
+        StackEdit::Remove(i) => {
+            if i >= n {
+                return false;
+            }
             effects.remove(i);
         }
         StackEdit::Add(effect) => effects.push(effect),
-        StackEdit::Set(i, effect) if i < n => effects[i] = effect,
-        _ => return false,
+        StackEdit::Set(i, effect) => match effects.get_mut(i) {
+            Some(slot) => *slot = effect,
+            None => return false,
+        },
     }
     true
 }
@@ -773,5 +792,75 @@ mod tests {
         }
         assert!(inspector.request.is_none(), "the request ends");
         assert_eq!(component_names(&world, cam), ["Transform", "Camera"]);
+    }
+
+    /// Where the text `label` was drawn in `shapes`, if anywhere.
+    fn text_rect(shapes: &[egui::epaint::ClippedShape], label: &str) -> Option<egui::Rect> {
+        fn find(shape: &egui::Shape, label: &str) -> Option<egui::Rect> {
+            match shape {
+                egui::Shape::Text(t) if t.galley.text() == label => {
+                    Some(t.galley.rect.translate(t.pos.to_vec2()))
+                }
+                egui::Shape::Vec(shapes) => shapes.iter().find_map(|s| find(s, label)),
+                _ => None,
+            }
+        }
+        shapes.iter().find_map(|c| find(&c.shape, label))
+    }
+
+    #[test]
+    fn a_click_on_an_effect_goes_through_an_edit_into_the_world() {
+        // Real egui input (pointer events), the real widgets, the real edit path.
+        let mut world = World::new();
+        let mut cam = Camera::default();
+        cam.post.effects = vec![Bloom::default().into(), Vignette::default().into()];
+        let cam = world.spawn((cam, Transform::IDENTITY));
+        let mut inspector = Inspector {
+            visible: true,
+            camera: Some(cam),
+            ..Default::default()
+        };
+        inspector.show_panels([Panel::PostStack]);
+        let mut time = Time::default();
+        let ctx = egui::Context::default();
+        ctx.set_fonts(crate::overlay::ui_fonts());
+        let mut frame = |events: Vec<egui::Event>, n: u64| {
+            let input = egui::RawInput {
+                events,
+                ..crate::overlay::headless_input(glam::UVec2::new(800, 600), n, 4096)
+            };
+            let mut out = ctx.run_ui(input, |ui| {
+                inspector.ui(ui.ctx(), &mut world, &mut time, "test", &[]);
+            });
+            out.textures_delta.clear();
+            (
+                out.shapes,
+                world.get::<&Camera>(cam).unwrap().post.effects[1].enabled(),
+            )
+        };
+        let mut shapes = Vec::new();
+        for n in 0..4 {
+            shapes = frame(vec![], n).0;
+        }
+        let at = text_rect(&shapes, "1: vignette")
+            .expect("the post stack lists the vignette")
+            .center();
+        let button = |pressed| egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        };
+        assert!(frame(vec![egui::Event::PointerMoved(at)], 4).1);
+        assert!(
+            frame(vec![button(true)], 5).1,
+            "a press alone changes nothing"
+        );
+        let (_, enabled) = frame(vec![button(false)], 6);
+        assert!(
+            !enabled,
+            "clicking the vignette's checkbox did not disable it"
+        );
+        assert!(world.get::<&Camera>(cam).unwrap().post.effects[0].enabled());
     }
 }

@@ -1,12 +1,8 @@
 //! The dual-filter Kawase blur in f64: the GPU's passes, tap for tap, at the same sizes.
 
-use glint_scene::post::KawaseBlur;
+use glint_scene::post::{KawaseBlur, half_extent};
 
 use super::{CpuContext, CpuEffect, Image, Px, sanitize};
-
-fn half(n: u32) -> u32 {
-    n.div_ceil(2).max(1)
-}
 
 /// `src` resampled to `width × height`: each output pixel's centre mapped into `src`'s texel
 /// coordinates, then `taps` (offset in texels, weight) summed and divided by their total weight.
@@ -57,7 +53,7 @@ impl CpuEffect for KawaseBlur {
         let mut levels = vec![img.map(|_, _, c| sanitize(c))];
         for _ in 0..self.iterations() {
             let prev = levels.last().expect("level 0 exists");
-            let (w, h) = (half(prev.width), half(prev.height));
+            let (w, h) = (half_extent(prev.width), half_extent(prev.height));
             levels.push(resample(prev, w, h, &down));
         }
         let mut current = levels.pop().expect("one downsample at least");

@@ -244,10 +244,6 @@ pub fn edge_detect(img: &Image, depth: Option<&[f32]>, e: &EdgeDetect, camera: &
     })
 }
 
-fn half_size(n: u32) -> u32 {
-    n.div_ceil(2).max(1)
-}
-
 fn bright_pass(c: DVec3, threshold: f64, knee_fraction: f64) -> DVec3 {
     let knee = threshold * knee_fraction;
     let brightness = c.max_element();
@@ -264,7 +260,7 @@ pub fn bloom(img: &Image, b: &Bloom) -> Image {
     let (threshold, knee) = (b.threshold() as f64, b.knee() as f64);
     let mut down = Vec::new();
     let mut prev = {
-        let mut m = Image::new(half_size(img.width), half_size(img.height));
+        let mut m = Image::new(half_extent(img.width), half_extent(img.height));
         for y in 0..m.height {
             for x in 0..m.width {
                 let mut acc = DVec3::ZERO;
@@ -283,7 +279,7 @@ pub fn bloom(img: &Image, b: &Bloom) -> Image {
     };
     for l in 0..levels {
         if l > 0 {
-            let mut m = Image::new(half_size(prev.width), half_size(prev.height));
+            let mut m = Image::new(half_extent(prev.width), half_extent(prev.height));
             for y in 0..m.height {
                 for x in 0..m.width {
                     let (x2, y2) = (2 * x as i64, 2 * y as i64);

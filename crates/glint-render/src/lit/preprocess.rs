@@ -7,8 +7,8 @@
 /// are on) removed.
 pub fn preprocess(src: &str, features: &[(&str, bool)]) -> Result<String, String> {
     let mut out = String::with_capacity(src.len());
-    // Per open block: whether its current branch is kept.
-    let mut keep: Vec<bool> = Vec::new();
+    // Per open block: whether its current branch is kept, and whether it has had its `//#else`.
+    let mut keep: Vec<(bool, bool)> = Vec::new();
     for (number, line) in src.lines().enumerate() {
         let at = || format!("line {}", number + 1);
         let trimmed = line.trim();
@@ -19,16 +19,19 @@ pub fn preprocess(src: &str, features: &[(&str, bool)]) -> Result<String, String
                 .find(|(f, _)| *f == name)
                 .map(|(_, on)| *on)
                 .ok_or_else(|| format!("{}: unknown feature {name:?}", at()))?;
-            keep.push(on);
+            keep.push((on, false));
         } else if trimmed == "//#else" {
-            let branch = keep
+            let (branch, had_else) = keep
                 .last_mut()
                 .ok_or_else(|| format!("{}: //#else without //#if", at()))?;
-            *branch = !*branch;
+            if *had_else {
+                return Err(format!("{}: a second //#else in one block", at()));
+            }
+            (*branch, *had_else) = (!*branch, true);
         } else if trimmed == "//#endif" {
             keep.pop()
                 .ok_or_else(|| format!("{}: //#endif without //#if", at()))?;
-        } else if keep.iter().all(|k| *k) {
+        } else if keep.iter().all(|(k, _)| *k) {
             out.push_str(line);
             out.push('\n');
         }
@@ -66,5 +69,7 @@ mod tests {
         assert!(preprocess("//#endif\n", &[]).is_err());
         assert!(preprocess("//#else\n", &[]).is_err());
         assert!(preprocess("//#if X\n", &[("X", true)]).is_err());
+        let twice = "//#if X\n//#else\n//#else\n//#endif\n";
+        assert!(preprocess(twice, &[("X", true)]).is_err());
     }
 }

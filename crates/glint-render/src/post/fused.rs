@@ -16,14 +16,12 @@ use super::{FusedEffect, GpuSide, ParamContext, RunStep, gpu};
 pub const MAX_PARAMS: usize = super::PARAM_VEC4S;
 pub const MAX_LUTS: usize = 4;
 
-/// One effect of a fused pass.
+/// One effect of a fused pass (what else shapes its shader is in the plan's key).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct FusedStep {
     /// Index in the camera's stack.
     pub effect: usize,
     pub name: &'static str,
-    /// What shapes its shader besides its kind (see [`FusedEffect::structure`]).
-    pub key: Vec<u64>,
 }
 
 /// A fused per-pixel pass: its steps and whether it writes the final output (then it closes
@@ -34,7 +32,8 @@ pub struct FusedProgram {
     pub to_output: bool,
 }
 
-/// A stable hash of a string (a custom effect's source or name in a structure key).
+/// A hash of a string, for a structure key (a custom effect's name and source): equal strings
+/// hash equal within one process, which is all a plan key needs.
 pub fn source_hash(s: &str) -> u64 {
     let mut h = std::collections::hash_map::DefaultHasher::new();
     s.hash(&mut h);
@@ -49,10 +48,9 @@ impl FusedProgram {
             .collect();
         let steps = run
             .iter()
-            .map(|&(effect, e, f)| FusedStep {
+            .map(|&(effect, e, _)| FusedStep {
                 effect,
                 name: e.name(),
-                key: f.structure(),
             })
             .collect();
         (Self { steps, to_output }, luts)

@@ -37,6 +37,26 @@ pub const HEADER_VEC4S: usize = 3;
 /// test keeps the two equal). A fused run longer than this splits into several passes.
 pub const PARAM_VEC4S: usize = 60;
 
+/// Names the passes of a neighbourhood effect whose uniforms differ by pass:
+/// `stages!(Stage { A, B })` makes `enum Stage { A, B }` and `Stage::of(u8)`; a pass stores
+/// `Stage::A as u8` in [`PostPass::stage`], and the effect's uniforms match on `Stage::of`, so a
+/// stage added to the enum must be given its parameters.
+macro_rules! stages {
+    ($name:ident { $($stage:ident),* $(,)? }) => {
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        enum $name {
+            $($stage),*
+        }
+
+        impl $name {
+            fn of(stage: u8) -> Option<Self> {
+                [$(Self::$stage),*].get(usize::from(stage)).copied()
+            }
+        }
+    };
+}
+pub(crate) use stages;
+
 /// A neighbourhood effect's shader module: a `.wgsl` file beside its Rust.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Shader {
@@ -115,7 +135,7 @@ impl Composer<'_> {
             TargetRole::Output => OUTPUT_FORMAT,
             TargetRole::SceneDepth => DEPTH_FORMAT,
             TargetRole::Velocity => VELOCITY_FORMAT,
-            _ => HDR_FORMAT,
+            TargetRole::SceneColor | TargetRole::Ping(_) | TargetRole::Private { .. } => HDR_FORMAT,
         };
         self.add_target(role, name, format, size, false)
     }

@@ -185,9 +185,10 @@ impl PostRunner {
         inputs: &[&wgpu::TextureView],
         format: wgpu::TextureFormat,
     ) -> PassBinding {
-        let (source, entry) = match &pass.program {
-            Program::Fused(f) => (f.source(stack), "fs_main"),
+        let (label, source, entry) = match &pass.program {
+            Program::Fused(f) => ("glint fused post", f.source(stack), "fs_main"),
             Program::Static { shader, entry } => (
+                shader.name,
                 format!("{}\n{}", include_str!("common.wgsl"), shader.wgsl),
                 *entry,
             ),
@@ -202,7 +203,7 @@ impl PostRunner {
         if !self.pipelines.contains_key(&key) {
             let module = self.modules.entry(key.source.clone()).or_insert_with(|| {
                 device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("glint post"),
+                    label: Some(label),
                     source: wgpu::ShaderSource::Wgsl(key.source.clone().into()),
                 })
             });

@@ -19,8 +19,14 @@ impl Default for Exposure {
 impl Exposure {
     /// The stops applied: finite, within ±64 (the colour scales by 2^this).
     pub fn stops(&self) -> f32 {
-        finite_or(self.stops, 0.0).clamp(-64.0, 64.0)
+        clamp_stops(self.stops)
     }
+}
+
+/// Stops of exposure as applied anywhere (this effect, a camera's exposure): 0 where not
+/// finite, within ±64.
+pub fn clamp_stops(stops: f32) -> f32 {
+    finite_or(stops, 0.0).clamp(-64.0, 64.0)
 }
 
 impl EffectSettings for Exposure {}

@@ -38,7 +38,7 @@ pub use color_replace::ColorReplace;
 pub use custom::CustomEffect;
 pub use depth_of_field::DepthOfField;
 pub use edge_detect::EdgeDetect;
-pub use exposure::Exposure;
+pub use exposure::{Exposure, clamp_stops};
 pub use film_grain::FilmGrain;
 pub use gaussian_blur::{GaussianBlur, gaussian_radius};
 pub use greyscale::Greyscale;
@@ -48,6 +48,12 @@ pub use motion_blur::MotionBlur;
 pub use sepia::Sepia;
 pub use tonemap::{Tonemap, TonemapOperator};
 pub use vignette::Vignette;
+
+/// Each side of the next level of a half-size chain (bloom's, Kawase's): half, rounded up, at
+/// least one texel.
+pub fn half_extent(n: u32) -> u32 {
+    n.div_ceil(2).max(1)
+}
 
 /// Blur kernels are cut beyond this many taps from the centre (a sigma of ~680 px at 3σ).
 pub const MAX_BLUR_RADIUS: u32 = 2048;

@@ -3,12 +3,12 @@
 use egui::Ui;
 use glint_scene::post::KawaseBlur;
 
-use super::Inspect;
+use super::{Inspect, count};
 use crate::inspector::slider;
 
 impl Inspect for KawaseBlur {
     fn inspect(&mut self, ui: &mut Ui) {
-        ui.add(egui::Slider::new(&mut self.iterations, 1..=6).text("iterations"));
+        count(ui, "iterations", &mut self.iterations, 1..=6);
         slider(ui, "offset", &mut self.offset, 0.0..=4.0);
     }
 

@@ -1,4 +1,4 @@
-//! Lift, gamma, gain in the inspector: a colour each (gamma and gain up to 2).
+//! Lift, gamma, gain in the inspector: three values each (lift ±0.5, gamma 0.1 to 4, gain 0 to 4).
 
 use egui::Ui;
 use glam::Vec3;

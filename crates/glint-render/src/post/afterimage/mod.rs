@@ -4,43 +4,52 @@
 use glam::Vec4;
 use glint_scene::post::Afterimage;
 
-use super::{Composer, ParamContext, PassEffect, Shader};
+use super::{Composer, ParamContext, PassEffect, Shader, stages};
+
+/// The owner name of its private target: the history (0).
+pub const TARGETS: &str = "afterimage";
 
 const AFTERIMAGE: Shader = Shader {
     name: "afterimage",
     wgsl: include_str!("afterimage.wgsl"),
 };
 
-const BLEND: u8 = 0;
-const STORE: u8 = 1;
+stages!(Stage { Blend, Store });
 
 impl PassEffect for Afterimage {
     fn plan(&self, index: usize, c: &mut Composer) {
         let size = c.size;
-        let history = c.persistent("afterimage", 0, "afterimage history", size);
+        let history = c.persistent(TARGETS, 0, "afterimage history", size);
         let blend = (AFTERIMAGE, "fs_blend");
-        c.step("afterimage blend", index, blend, BLEND, vec![history]);
+        c.step(
+            "afterimage blend",
+            index,
+            blend,
+            Stage::Blend as u8,
+            vec![history],
+        );
         let result = c.current;
         let store = (AFTERIMAGE, "fs_copy");
         c.fixed(
             "afterimage store",
             index,
             store,
-            STORE,
+            Stage::Store as u8,
             vec![result],
             history,
         );
     }
 
     fn uniforms(&self, stage: u8, cx: &ParamContext) -> Vec<Vec4> {
-        match stage {
-            BLEND => vec![Vec4::new(
+        match Stage::of(stage) {
+            Some(Stage::Blend) => vec![Vec4::new(
                 self.persistence(),
                 if cx.history_valid { 1.0 } else { 0.0 },
                 0.0,
                 0.0,
             )],
-            _ => Vec::new(),
+            // The store is a plain copy; there is no other stage.
+            Some(Stage::Store) | None => Vec::new(),
         }
     }
 }

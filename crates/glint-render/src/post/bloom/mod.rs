@@ -3,10 +3,10 @@
 //! Targets: per level a "down" texture and a "temp" one (blur scratch, then the upsampled sum).
 
 use glam::{UVec2, Vec4};
-use glint_scene::post::{Bloom, BloomBlend};
+use glint_scene::post::{Bloom, BloomBlend, half_extent};
 
 use super::blur::{GAUSSIAN, gaussian_params};
-use super::{Composer, ParamContext, PassEffect, Shader};
+use super::{Composer, ParamContext, PassEffect, Shader, stages};
 
 const DOWN_NAMES: [&str; 8] = [
     "bloom ½",
@@ -34,20 +34,22 @@ const BLOOM: Shader = Shader {
     wgsl: include_str!("bloom.wgsl"),
 };
 
-/// Stages of bloom's passes (their uniforms differ).
-const PREFILTER: u8 = 0;
-const DOWN: u8 = 1;
-const BLUR_H: u8 = 2;
-const BLUR_V: u8 = 3;
-const UP: u8 = 4;
-const COMPOSITE: u8 = 5;
+stages!(Stage {
+    Prefilter,
+    Down,
+    BlurH,
+    BlurV,
+    Up,
+    Composite,
+});
 
 fn half(s: UVec2) -> UVec2 {
-    UVec2::new(s.x.div_ceil(2), s.y.div_ceil(2)).max(UVec2::ONE)
+    UVec2::new(half_extent(s.x), half_extent(s.y))
 }
 
-/// Private targets: "down" for slot `l`, "temp" for slot `8 + l`.
-const TEMP_SLOT: u8 = 8;
+/// The owner name of bloom's private targets: "down" at slot `l`, "temp" at `TEMP_SLOT + l`.
+pub const TARGETS: &str = "bloom";
+pub const TEMP_SLOT: u8 = 8;
 
 impl PassEffect for Bloom {
     fn structure(&self) -> Vec<u64> {
@@ -61,8 +63,8 @@ impl PassEffect for Bloom {
         let mut temp = Vec::new();
         for l in 0..levels {
             size = half(size);
-            down.push(c.private("bloom", l as u8, DOWN_NAMES[l], size));
-            temp.push(c.private("bloom", TEMP_SLOT + l as u8, TEMP_NAMES[l], size));
+            down.push(c.private(TARGETS, l as u8, DOWN_NAMES[l], size));
+            temp.push(c.private(TARGETS, TEMP_SLOT + l as u8, TEMP_NAMES[l], size));
         }
         let scene = c.current;
         let bloom = |entry| (BLOOM, entry);
@@ -73,7 +75,7 @@ impl PassEffect for Bloom {
             "bloom prefilter",
             index,
             prefilter,
-            PREFILTER,
+            Stage::Prefilter as u8,
             vec![scene],
             down[0],
         );
@@ -84,13 +86,27 @@ impl PassEffect for Bloom {
                     "bloom down",
                     index,
                     bloom("fs_down"),
-                    DOWN,
+                    Stage::Down as u8,
                     vec![down[l - 1]],
                     down[l],
                 );
             }
-            c.fixed("bloom blur h", index, blur, BLUR_H, vec![down[l]], temp[l]);
-            c.fixed("bloom blur v", index, blur, BLUR_V, vec![temp[l]], down[l]);
+            c.fixed(
+                "bloom blur h",
+                index,
+                blur,
+                Stage::BlurH as u8,
+                vec![down[l]],
+                temp[l],
+            );
+            c.fixed(
+                "bloom blur v",
+                index,
+                blur,
+                Stage::BlurV as u8,
+                vec![temp[l]],
+                down[l],
+            );
         }
         // Sum from the smallest level up: temp[l] = down[l] + upsample(sum below).
         let mut below = down[levels - 1];
@@ -99,7 +115,7 @@ impl PassEffect for Bloom {
                 "bloom up",
                 index,
                 bloom("fs_up"),
-                UP,
+                Stage::Up as u8,
                 vec![down[l], below],
                 temp[l],
             );
@@ -111,7 +127,7 @@ impl PassEffect for Bloom {
             "bloom composite",
             index,
             composite,
-            COMPOSITE,
+            Stage::Composite as u8,
             vec![scene, below],
             output,
         );
@@ -119,10 +135,12 @@ impl PassEffect for Bloom {
     }
 
     fn uniforms(&self, stage: u8, _: &ParamContext) -> Vec<Vec4> {
-        match stage {
-            PREFILTER => vec![Vec4::new(self.threshold(), self.knee(), 0.0, 0.0)],
-            BLUR_H | BLUR_V => gaussian_params(self.sigma, Bloom::BLUR_EXTENT, stage == BLUR_H),
-            COMPOSITE => vec![Vec4::new(
+        match Stage::of(stage) {
+            Some(Stage::Prefilter) => vec![Vec4::new(self.threshold(), self.knee(), 0.0, 0.0)],
+            Some(blur @ (Stage::BlurH | Stage::BlurV)) => {
+                gaussian_params(self.sigma, Bloom::BLUR_EXTENT, blur == Stage::BlurH)
+            }
+            Some(Stage::Composite) => vec![Vec4::new(
                 self.intensity(),
                 if self.blend == BloomBlend::EnergyPreserving {
                     1.0
@@ -132,7 +150,8 @@ impl PassEffect for Bloom {
                 self.levels() as f32,
                 0.0,
             )],
-            _ => Vec::new(),
+            // The box down- and upsamples take no parameters; there is no other stage.
+            Some(Stage::Down | Stage::Up) | None => Vec::new(),
         }
     }
 }

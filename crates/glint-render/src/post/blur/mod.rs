@@ -3,7 +3,7 @@
 use glam::Vec4;
 use glint_scene::post::{BoxBlur, GaussianBlur, gaussian_radius};
 
-use super::{Composer, ParamContext, PassEffect, Shader};
+use super::{Composer, ParamContext, PassEffect, Shader, stages};
 
 const BOX: Shader = Shader {
     name: "box blur",
@@ -14,9 +14,11 @@ pub(crate) const GAUSSIAN: Shader = Shader {
     wgsl: include_str!("gaussian.wgsl"),
 };
 
-/// Stages: the horizontal and the vertical pass (the 4-sample box has one, of either).
-const HORIZONTAL: u8 = 0;
-const VERTICAL: u8 = 1;
+// The horizontal and the vertical pass (the 4-sample box is one pass, taking no parameters).
+stages!(Stage {
+    Horizontal,
+    Vertical,
+});
 
 impl PassEffect for BoxBlur {
     fn structure(&self) -> Vec<u64> {
@@ -25,10 +27,28 @@ impl PassEffect for BoxBlur {
 
     fn plan(&self, index: usize, c: &mut Composer) {
         if self.radius == 0 {
-            c.step("box blur 4", index, (BOX, "fs_box4"), HORIZONTAL, vec![]);
+            c.step(
+                "box blur 4",
+                index,
+                (BOX, "fs_box4"),
+                Stage::Horizontal as u8,
+                vec![],
+            );
         } else {
-            c.step("box blur h", index, (BOX, "fs_box"), HORIZONTAL, vec![]);
-            c.step("box blur v", index, (BOX, "fs_box"), VERTICAL, vec![]);
+            c.step(
+                "box blur h",
+                index,
+                (BOX, "fs_box"),
+                Stage::Horizontal as u8,
+                vec![],
+            );
+            c.step(
+                "box blur v",
+                index,
+                (BOX, "fs_box"),
+                Stage::Vertical as u8,
+                vec![],
+            );
         }
     }
 
@@ -36,7 +56,7 @@ impl PassEffect for BoxBlur {
         if self.radius == 0 {
             return Vec::new();
         }
-        let (dx, dy) = direction(stage);
+        let (dx, dy) = direction(Stage::of(stage) == Some(Stage::Horizontal));
         vec![Vec4::new(self.radius() as f32, dx, dy, 0.0)]
     }
 }
@@ -49,22 +69,19 @@ impl PassEffect for GaussianBlur {
     fn plan(&self, index: usize, c: &mut Composer) {
         for _ in 0..self.repeat() {
             let pass = (GAUSSIAN, "fs_gaussian");
-            c.step("gaussian h", index, pass, HORIZONTAL, vec![]);
-            c.step("gaussian v", index, pass, VERTICAL, vec![]);
+            c.step("gaussian h", index, pass, Stage::Horizontal as u8, vec![]);
+            c.step("gaussian v", index, pass, Stage::Vertical as u8, vec![]);
         }
     }
 
     fn uniforms(&self, stage: u8, _: &ParamContext) -> Vec<Vec4> {
-        gaussian_params(self.sigma, self.extent, stage == HORIZONTAL)
+        let horizontal = Stage::of(stage) == Some(Stage::Horizontal);
+        gaussian_params(self.sigma, self.extent, horizontal)
     }
 }
 
-fn direction(stage: u8) -> (f32, f32) {
-    if stage == HORIZONTAL {
-        (1.0, 0.0)
-    } else {
-        (0.0, 1.0)
-    }
+fn direction(horizontal: bool) -> (f32, f32) {
+    if horizontal { (1.0, 0.0) } else { (0.0, 1.0) }
 }
 
 /// The Gaussian shader's parameters: σ, radius, 1 / Σ weights, and the direction.
@@ -74,7 +91,7 @@ pub fn gaussian_params(sigma: f32, extent: f32, horizontal: bool) -> Vec<Vec4> {
     let sum: f64 = (-(r as i64)..=r as i64)
         .map(|i| (k * (i * i) as f64).exp())
         .sum();
-    let (dx, dy) = if horizontal { (1.0, 0.0) } else { (0.0, 1.0) };
+    let (dx, dy) = direction(horizontal);
     vec![
         Vec4::new(
             if r == 0 { 0.0 } else { sigma },

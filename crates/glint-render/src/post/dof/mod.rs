@@ -5,41 +5,42 @@
 use glam::{UVec2, Vec4};
 use glint_scene::post::DepthOfField;
 
-use super::{Composer, ParamContext, PassEffect, Shader};
+use super::{Composer, ParamContext, PassEffect, Shader, stages};
+
+/// The owner name of its private targets: colour + CoC (0), tile max (1), neighbour max (2).
+pub const TARGETS: &str = "depth of field";
 
 const DOF: Shader = Shader {
     name: "depth of field",
     wgsl: include_str!("dof.wgsl"),
 };
 
-const COC: u8 = 0;
-const TILES: u8 = 1;
-const GATHER: u8 = 2;
+stages!(Stage { Coc, Tiles, Gather });
 
 impl PassEffect for DepthOfField {
     fn plan(&self, index: usize, c: &mut Composer) {
         let depth = c.depth();
         let size = c.size;
-        let coc = c.private("depth of field", 0, "dof colour+coc", size);
+        let coc = c.private(TARGETS, 0, "dof colour+coc", size);
         let input = c.current;
         let dof = |entry| (DOF, entry);
         c.fixed(
             "dof coc",
             index,
             dof("fs_coc"),
-            COC,
+            Stage::Coc as u8,
             vec![input, depth],
             coc,
         );
         let tile = DepthOfField::TILE;
         let tiles = UVec2::new(size.x.div_ceil(tile), size.y.div_ceil(tile));
-        let tile_max = c.private("depth of field", 1, "dof tile max", tiles);
-        let neighbour_max = c.private("depth of field", 2, "dof neighbour max", tiles);
+        let tile_max = c.private(TARGETS, 1, "dof tile max", tiles);
+        let neighbour_max = c.private(TARGETS, 2, "dof neighbour max", tiles);
         c.fixed(
             "dof tile max",
             index,
             dof("fs_tile_max"),
-            TILES,
+            Stage::Tiles as u8,
             vec![coc],
             tile_max,
         );
@@ -48,7 +49,7 @@ impl PassEffect for DepthOfField {
             "dof neighbour max",
             index,
             neighbours,
-            TILES,
+            Stage::Tiles as u8,
             vec![tile_max],
             neighbour_max,
         );
@@ -57,14 +58,14 @@ impl PassEffect for DepthOfField {
             "dof gather",
             index,
             dof("fs_gather"),
-            GATHER,
+            Stage::Gather as u8,
             vec![neighbour_max],
         );
     }
 
     fn uniforms(&self, stage: u8, cx: &ParamContext) -> Vec<Vec4> {
-        match stage {
-            COC => vec![
+        match Stage::of(stage) {
+            Some(Stage::Coc) => vec![
                 Vec4::new(
                     cx.camera.near,
                     cx.camera.far,
@@ -73,13 +74,14 @@ impl PassEffect for DepthOfField {
                 ),
                 Vec4::new(self.max_radius(), 0.0, 0.0, 0.0),
             ],
-            GATHER => vec![Vec4::new(
+            Some(Stage::Gather) => vec![Vec4::new(
                 self.max_radius(),
                 self.samples() as f32,
                 0.0,
                 0.0,
             )],
-            _ => Vec::new(),
+            // The tile passes take no parameters; there is no other stage.
+            Some(Stage::Tiles) | None => Vec::new(),
         }
     }
 }

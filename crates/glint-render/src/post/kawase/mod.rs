@@ -2,7 +2,7 @@
 //! size, in targets of its own ("down" at each level, "up" at each level above the smallest).
 
 use glam::{UVec2, Vec4};
-use glint_scene::post::KawaseBlur;
+use glint_scene::post::{KawaseBlur, half_extent};
 
 use super::{Composer, ParamContext, PassEffect, Shader};
 
@@ -27,12 +27,12 @@ const UP_NAMES: [&str; 6] = [
     "kawase up 1/32",
     "kawase up 1/64",
 ];
-/// Slots of its private targets: "down" at `l`, "up" at `UP_SLOT + l`.
-const UP_SLOT: u8 = 8;
+/// The owner name of its private targets: "down" at slot `l`, "up" at `UP_SLOT + l`.
+pub const TARGETS: &str = "kawase blur";
+pub const UP_SLOT: u8 = 8;
 
-/// Half a size, rounded up, at least one texel (as the f64 side halves it).
-pub fn half(s: UVec2) -> UVec2 {
-    UVec2::new(s.x.div_ceil(2), s.y.div_ceil(2)).max(UVec2::ONE)
+fn half(s: UVec2) -> UVec2 {
+    UVec2::new(half_extent(s.x), half_extent(s.y))
 }
 
 impl PassEffect for KawaseBlur {
@@ -46,7 +46,7 @@ impl PassEffect for KawaseBlur {
         let mut down = Vec::new();
         for (l, name) in DOWN_NAMES.iter().enumerate().take(n) {
             size = half(size);
-            down.push(c.private("kawase blur", l as u8, name, size));
+            down.push(c.private(TARGETS, l as u8, name, size));
         }
         let (pass_down, pass_up) = ((KAWASE, "fs_down"), (KAWASE, "fs_up"));
         let mut input = c.current;
@@ -57,7 +57,7 @@ impl PassEffect for KawaseBlur {
         // Up through the levels above the smallest, then to full size in the next ping target.
         for l in (0..n - 1).rev() {
             let size = c.targets[down[l]].size;
-            let up = c.private("kawase blur", UP_SLOT + l as u8, UP_NAMES[l], size);
+            let up = c.private(TARGETS, UP_SLOT + l as u8, UP_NAMES[l], size);
             c.fixed("kawase up", index, pass_up, 0, vec![input], up);
             input = up;
         }

@@ -7,6 +7,9 @@ use glint_scene::post::MotionBlur;
 
 use super::{Composer, ParamContext, PassEffect, Shader};
 
+/// The owner name of its private targets: tile max (0), neighbour max (1).
+pub const TARGETS: &str = "motion blur";
+
 const MOTION: Shader = Shader {
     name: "motion blur",
     wgsl: include_str!("motion.wgsl"),
@@ -29,8 +32,8 @@ impl PassEffect for MotionBlur {
         let size = c.size;
         let t = self.tile_size();
         let tiles = UVec2::new(size.x.div_ceil(t), size.y.div_ceil(t));
-        let tile_max = c.private("motion blur", 0, "motion tile max", tiles);
-        let neighbour_max = c.private("motion blur", 1, "motion neighbour max", tiles);
+        let tile_max = c.private(TARGETS, 0, "motion tile max", tiles);
+        let neighbour_max = c.private(TARGETS, 1, "motion neighbour max", tiles);
         let motion = |entry| (MOTION, entry);
         c.fixed(
             "motion tile max",
