@@ -162,8 +162,8 @@ impl Composer<'_> {
         self.targets.len() - 1
     }
 
-    /// A target of the effect named `effect` (its `slot`-th), HDR unless `format` says
-    /// otherwise. Effects of one kind share their targets, one after the other.
+    /// An HDR target of the effect named `effect` (its `slot`-th). Effects of one kind share
+    /// their targets, one after the other.
     pub fn private(
         &mut self,
         effect: &'static str,
