@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{f16_round, gpu_hdr, gpu_vs_reference, renderer};
+use common::{f16_round, gpu_hdr, gpu_vs_reference, renderer, stack_camera};
 use glint::prelude::*;
 use glint::reference::post::run_stack;
 use glint::render::TargetRole;
@@ -15,10 +15,7 @@ const W: u32 = 64;
 const H: u32 = 48;
 
 fn camera(stack: Vec<PostEffect>) -> Camera {
-    Camera {
-        post: PostStack::new(stack),
-        ..Camera::default().with_size(W, H)
-    }
+    stack_camera(stack, W, H)
 }
 
 fn kawase(iterations: u32, offset: f32) -> PostEffect {
@@ -149,10 +146,7 @@ fn spread_of_a_dot(r: &mut Renderer, iterations: u32) -> f64 {
         height: h,
         pixels,
     };
-    let cam = Camera {
-        post: PostStack::new([kawase(iterations, 1.0)]),
-        ..Camera::default().with_size(w, h)
-    };
+    let cam = stack_camera(vec![kawase(iterations, 1.0)], w, h);
     let key = World::new().spawn(());
     let f = r.render_image(key, &cam, &image, None, 0).unwrap();
     let out = r.read_target(f.camera, f.plan.final_hdr_target()).unwrap();

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{gpu_vs_reference, renderer};
+use common::{gpu_vs_reference, renderer, stack_camera};
 use glint::prelude::*;
 use glint::reference::linear_to_srgb;
 use glint::render::PassKind;
@@ -13,10 +13,7 @@ const W: u32 = 64;
 const H: u32 = 48;
 
 fn camera(stack: Vec<PostEffect>) -> Camera {
-    Camera {
-        post: PostStack::new(stack),
-        ..Camera::default().with_size(W, H)
-    }
+    stack_camera(stack, W, H)
 }
 
 fn grade(lift: Vec3, gamma: Vec3, gain: Vec3) -> PostEffect {

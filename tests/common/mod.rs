@@ -265,3 +265,11 @@ pub fn gpu_vs_reference(
     let reference = run_stack(&camera.post, camera, &f16_round(color), depth, frame, None).unwrap();
     max_srgb_error(&out, &reference)
 }
+
+/// A default camera of `width × height` running `stack`.
+pub fn stack_camera(stack: Vec<PostEffect>, width: u32, height: u32) -> Camera {
+    Camera {
+        post: PostStack::new(stack),
+        ..Camera::default().with_size(width, height)
+    }
+}

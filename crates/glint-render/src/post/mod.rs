@@ -183,8 +183,9 @@ impl Composer<'_> {
         name: &'static str,
         size: UVec2,
     ) -> usize {
-        let role = TargetRole::Private { effect, slot };
-        self.add_target(role, name, HDR_FORMAT, size, true)
+        let i = self.private(effect, slot, name, size);
+        self.targets[i].persistent = true;
+        i
     }
 
     /// The velocity target (the lit pass writes it when an effect reads velocity).
