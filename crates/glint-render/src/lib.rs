@@ -4,6 +4,7 @@
 pub mod context;
 mod depth_writer;
 pub mod error;
+pub mod floor;
 mod gpu_buffer;
 pub mod lit;
 mod mesh_cache;

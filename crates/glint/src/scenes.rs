@@ -376,3 +376,57 @@ fn spoke() -> MeshData {
     }
     m
 }
+
+/// `count` unit cubes (half of them spinning, half orbiting) in a square grid over a plane, one
+/// directional light, a camera seeing the whole grid: the CPU-at-scale benchmark. Returns the
+/// camera entity.
+pub fn moving_cubes(world: &mut World, count: usize, width: u32, height: u32) -> Entity {
+    let side = (count as f64).sqrt().ceil().max(1.0) as usize;
+    let spacing = 1.5;
+    let half = side as f32 * spacing * 0.5;
+    world.spawn((
+        Transform::IDENTITY,
+        Mesh::new(MeshData::plane(2.0 * half + 4.0, 1)),
+        Material::color(Vec3::splat(0.5)),
+    ));
+    let cube = Mesh::new(MeshData::cube());
+    let materials: Vec<Material> = (0..8)
+        .map(|k| Material::color(hue_to_rgb(k as f32 / 8.0)).with_specular(0.4, 32.0))
+        .collect();
+    for i in 0..count {
+        let (x, z) = ((i % side) as f32, (i / side) as f32);
+        let at = Vec3::new(x * spacing - half, 0.5, z * spacing - half);
+        let material = materials[i % materials.len()].clone();
+        let entity = world.spawn((
+            Transform::from_translation(at).with_scale(Vec3::splat(0.5)),
+            cube.clone(),
+            material,
+        ));
+        if i % 2 == 0 {
+            let _ = world.insert_one(entity, Spin::new(Vec3::Y, 1.0 + (i % 7) as f32 * 0.1));
+        } else {
+            let _ = world.insert_one(
+                entity,
+                Orbit {
+                    center: at,
+                    radius: 0.2,
+                    speed: 2.0,
+                    phase: i as f32,
+                },
+            );
+        }
+    }
+    world.spawn((DirectionalLight {
+        direction: Vec3::new(-0.3, -1.0, -0.2),
+        color: Vec3::ONE,
+        intensity: 1.0,
+    },));
+    world.spawn((
+        Camera::default().with_size(width, height),
+        Transform::looking_at(
+            Vec3::new(0.0, half * 1.2 + 3.0, half * 1.6 + 3.0),
+            Vec3::ZERO,
+            Vec3::Y,
+        ),
+    ))
+}

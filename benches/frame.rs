@@ -1,0 +1,198 @@
+//! The frame benchmark: every frame Glint is judged by, against floor passes measured in the
+//! same process, alternating so that a machine's drift hits every row alike.
+//!
+//!     cargo bench --bench frame            (GLINT_BENCH_ROUNDS=N for more or fewer rounds)
+//!
+//! Rows: the floor (a full-screen copy; a full-screen pass of scene A's 9 lights with the light
+//! data as shader constants), scene A `plain` and `full`, the showcase, and 100 / 1,000 /
+//! 10,000 moving cubes at 64×64 (CPU ms of step + extract + render submit, and GPU ms). Each
+//! figure is the median over rounds; ratios are to the floor of the same run.
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use glint::prelude::*;
+use glint::render::floor::{FloorProbe, FloorTimes};
+
+const FRAMES_PER_ROUND: usize = 4;
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// One benchmarked world with its own renderer, and what was measured on it.
+struct Case {
+    name: String,
+    app: Headless,
+    /// GPU ms per frame, and per pass (summed over passes of the same name).
+    gpu: Vec<f64>,
+    passes: BTreeMap<&'static str, Vec<f64>>,
+    /// Wall ms of step + extract + render submit (no GPU wait).
+    cpu: Vec<f64>,
+    /// Wall ms of a whole frame to GPU completion.
+    wall: Vec<f64>,
+    order: Vec<&'static str>,
+    plan: String,
+}
+
+impl Case {
+    fn new(name: impl Into<String>, world: World) -> Self {
+        let mut app = Headless::new(world).expect("a renderer");
+        app.step(animate);
+        app.render().expect("the first frame");
+        app.renderer.wait_idle();
+        Self {
+            name: name.into(),
+            app,
+            gpu: Vec::new(),
+            passes: BTreeMap::new(),
+            cpu: Vec::new(),
+            wall: Vec::new(),
+            order: Vec::new(),
+            plan: String::new(),
+        }
+    }
+
+    /// One round: a timed frame (GPU timestamps) and an untimed one (CPU cost alone), repeated.
+    fn round(&mut self) {
+        for _ in 0..FRAMES_PER_ROUND {
+            self.app.renderer.set_gpu_timing(true);
+            let start = Instant::now();
+            self.app.step(animate);
+            let frames = self.app.render().expect("a frame");
+            self.app.renderer.wait_idle();
+            self.wall.push(start.elapsed().as_secs_f64() * 1e3);
+            let frame = &frames[0];
+            self.gpu.push(frame.gpu_ms());
+            let mut sums: BTreeMap<&'static str, f64> = BTreeMap::new();
+            for t in &frame.timings {
+                *sums.entry(t.pass).or_default() += t.gpu_ms;
+                if !self.order.contains(&t.pass) {
+                    self.order.push(t.pass);
+                }
+            }
+            for (pass, ms) in sums {
+                self.passes.entry(pass).or_default().push(ms);
+            }
+            if self.plan.is_empty() {
+                self.plan = frame.plan.to_string();
+            }
+
+            self.app.renderer.set_gpu_timing(false);
+            let start = Instant::now();
+            self.app.step(animate);
+            self.app.render().expect("a frame");
+            self.cpu.push(start.elapsed().as_secs_f64() * 1e3);
+            self.app.renderer.wait_idle();
+        }
+    }
+}
+
+fn scene_a(full: bool) -> World {
+    let mut world = World::new();
+    let camera = glint::scenes::scene_a(&mut world, 1280, 720);
+    glint::scenes::apply_scene_a_variant(&mut world, camera, full);
+    world
+}
+
+fn showcase() -> World {
+    let mut world = World::new();
+    let camera = glint::scenes::showcase(&mut world, 1280, 720);
+    if let Ok(mut cam) = world.get::<&mut Camera>(camera) {
+        cam.post = glint::showcase::post_stack();
+    }
+    world
+}
+
+fn cubes(n: usize) -> World {
+    let mut world = World::new();
+    glint::scenes::moving_cubes(&mut world, n, 64, 64);
+    world
+}
+
+fn main() {
+    let rounds: usize = std::env::var("GLINT_BENCH_ROUNDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5);
+    let mut cases = vec![
+        Case::new("scene A plain", scene_a(false)),
+        Case::new("scene A full", scene_a(true)),
+        Case::new("showcase", showcase()),
+        Case::new("100 cubes (64×64)", cubes(100)),
+        Case::new("1,000 cubes (64×64)", cubes(1_000)),
+        Case::new("10,000 cubes (64×64)", cubes(10_000)),
+    ];
+    let probe_scene = cases[0].app.snapshot();
+    let ctx = cases[0].app.renderer.context();
+    println!("adapter: {}", cases[0].app.renderer.adapter_name());
+    let plane = probe_scene.draws[0].material.clone();
+    let Some(mut floor) = FloorProbe::new(ctx, &probe_scene, &probe_scene.cameras[0], &plane)
+    else {
+        println!("this adapter has no timestamp queries: nothing to measure");
+        return;
+    };
+    floor.measure(ctx);
+
+    let mut floors: Vec<FloorTimes> = Vec::new();
+    for round in 0..rounds {
+        eprint!("\rround {}/{rounds}", round + 1);
+        for case in &mut cases {
+            case.round();
+        }
+        let ctx = cases[0].app.renderer.context();
+        for _ in 0..3 {
+            floors.push(floor.measure(ctx));
+        }
+    }
+    eprintln!();
+    let copy = median(&mut floors.iter().map(|f| f.copy_ms).collect::<Vec<_>>());
+    let lights = median(&mut floors.iter().map(|f| f.lights_ms).collect::<Vec<_>>());
+    let floor_ms = copy + lights;
+    println!(
+        "rounds {rounds} × {FRAMES_PER_ROUND} frames per row; medians; floor F = copy + 9-light = {floor_ms:.2} ms\n"
+    );
+    println!("| row | GPU ms | × F | CPU ms | frame ms (to GPU done) |");
+    println!("|---|---:|---:|---:|---:|");
+    println!(
+        "| floor: full-screen copy (1280×720, Rgba16Float) | {copy:.2} | {:.2} | | |",
+        copy / floor_ms
+    );
+    println!(
+        "| floor: full-screen 9-light pass, lights as constants | {lights:.2} | {:.2} | | |",
+        lights / floor_ms
+    );
+    for case in &mut cases {
+        let gpu = median(&mut case.gpu);
+        let cpu = median(&mut case.cpu);
+        let wall = median(&mut case.wall);
+        println!(
+            "| {} | {gpu:.2} | {:.2} | {cpu:.2} | {wall:.2} |",
+            case.name,
+            gpu / floor_ms
+        );
+    }
+    for case in &mut cases {
+        println!(
+            "\n{}: GPU ms per pass (× copy floor, × 9-light floor)",
+            case.name
+        );
+        for pass in &case.order {
+            let ms = median(case.passes.get_mut(pass).expect("timed"));
+            println!(
+                "  {pass:<22} {ms:8.2}   {:6.2} × copy   {:5.2} × lights",
+                ms / copy,
+                ms / lights
+            );
+        }
+    }
+    if std::env::var_os("GLINT_BENCH_PLANS").is_some() {
+        for case in &cases {
+            println!("\n{}\n{}", case.name, case.plan);
+        }
+    }
+}

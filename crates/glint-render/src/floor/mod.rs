@@ -1,0 +1,235 @@
+//! The floor passes: what a full-screen pass costs on this adapter, measured in the same process
+//! as the frame it is compared with (absolute times differ from machine to machine; ratios to
+//! the floor do not). `copy` reads and writes one HDR texel per pixel; `lights` shades a ground
+//! plane with a scene's lights and one material compiled into the shader as constants, the
+//! cheapest form of the lit pass's maths.
+
+use std::fmt::Write;
+
+use glam::{UVec2, Vec3};
+use glint_scene::{CameraView, Material, RenderScene};
+
+use crate::context::GpuContext;
+use crate::targets::HDR_FORMAT;
+use crate::timing::GpuTimer;
+
+/// GPU ms of one run of each floor pass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FloorTimes {
+    pub copy_ms: f64,
+    pub lights_ms: f64,
+}
+
+pub struct FloorProbe {
+    copy: wgpu::RenderPipeline,
+    lights: wgpu::RenderPipeline,
+    bind_group: wgpu::BindGroup,
+    target: wgpu::TextureView,
+    timer: GpuTimer,
+}
+
+fn vec3(v: Vec3) -> String {
+    format!("vec3<f32>({:?}, {:?}, {:?})", v.x, v.y, v.z)
+}
+
+/// The WGSL constants and the unrolled `scene_lights` of `scene` seen from `camera`.
+pub fn light_constants(scene: &RenderScene, camera: &CameraView, material: &Material) -> String {
+    let size = camera.camera.size.as_vec2();
+    let rotation = camera.rotation.as_quat();
+    let tan = (camera.camera.fov_y * 0.5).tan();
+    let aspect = size.x / size.y;
+    let mut s = String::new();
+    let consts = [
+        ("EYE", camera.position.as_vec3()),
+        ("RAY_X", rotation * Vec3::X * tan * aspect),
+        ("RAY_Y", rotation * Vec3::Y * tan),
+        ("RAY_Z", rotation * Vec3::NEG_Z),
+        ("AMBIENT_LIGHT", scene.ambient),
+        ("ALBEDO", material.base_color),
+        (
+            "SPECULAR",
+            material.specular_color * material.specular_strength,
+        ),
+    ];
+    for (name, v) in consts {
+        writeln!(s, "const {name} = {};", vec3(v)).unwrap();
+    }
+    writeln!(s, "const VIEWPORT = vec2<f32>({:?}, {:?});", size.x, size.y).unwrap();
+    writeln!(s, "const AMBIENT: f32 = {:?};", material.ambient).unwrap();
+    writeln!(s, "const SHININESS: f32 = {:?};", material.shininess).unwrap();
+    s.push_str("fn scene_lights(p: vec3<f32>, n: vec3<f32>, v: vec3<f32>) -> vec3<f32> {\n");
+    s.push_str("    var c = vec3<f32>(0.0);\n");
+    for l in &scene.directional_lights {
+        let to_light = -l.direction.normalize_or(Vec3::NEG_Y);
+        let radiance = l.color * l.intensity;
+        writeln!(
+            s,
+            "    c += directional(n, v, {}, {});",
+            vec3(to_light),
+            vec3(radiance)
+        )
+        .unwrap();
+    }
+    for p in &scene.point_lights {
+        let at = p.position.as_vec3();
+        let radiance = p.light.color * p.light.intensity;
+        writeln!(
+            s,
+            "    c += point(p, n, v, vec4<f32>({:?}, {:?}, {:?}, {:?}), {});",
+            at.x,
+            at.y,
+            at.z,
+            p.light.range,
+            vec3(radiance)
+        )
+        .unwrap();
+    }
+    s.push_str("    return c;\n}\n");
+    s
+}
+
+impl FloorProbe {
+    /// The floor passes at `camera`'s size, the light pass with `scene`'s lights and `material`.
+    /// `None` where the adapter has no timestamp queries.
+    pub fn new(
+        ctx: &GpuContext,
+        scene: &RenderScene,
+        camera: &CameraView,
+        material: &Material,
+    ) -> Option<Self> {
+        if !ctx.timestamps {
+            return None;
+        }
+        let device = &ctx.device;
+        let size: UVec2 = camera.camera.size;
+        let source = format!(
+            "{}\n{}",
+            include_str!("floor.wgsl"),
+            light_constants(scene, camera, material)
+        );
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("glint floor"),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("glint floor"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("glint floor"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = |entry| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(entry),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_fullscreen"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    targets: &[Some(HDR_FORMAT.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let texture = |label| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width: size.x,
+                        height: size.y,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: HDR_FORMAT,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                        | wgpu::TextureUsages::TEXTURE_BINDING,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let source_view = texture("glint floor source");
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("glint floor"),
+            layout: &layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::TextureView(&source_view),
+            }],
+        });
+        Some(Self {
+            copy: pipeline("fs_copy"),
+            lights: pipeline("fs_lights"),
+            bind_group,
+            target: texture("glint floor target"),
+            timer: GpuTimer::new(device, &ctx.queue),
+        })
+    }
+
+    /// Runs each floor pass once and returns their GPU times.
+    pub fn measure(&mut self, ctx: &GpuContext) -> FloorTimes {
+        let mut encoder = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("glint floor"),
+            });
+        self.timer.begin_frame();
+        for (name, pipeline) in [("copy", &self.copy), ("lights", &self.lights)] {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some(name),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &self.target,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: self.timer.pass(name),
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.draw(0..3, 0..1);
+        }
+        self.timer.resolve(&mut encoder);
+        ctx.queue.submit([encoder.finish()]);
+        let times = self.timer.read(&ctx.device);
+        let ms = |name: &str| {
+            times
+                .iter()
+                .find(|t| t.pass == name)
+                .map_or(f64::NAN, |t| t.gpu_ms)
+        };
+        FloorTimes {
+            copy_ms: ms("copy"),
+            lights_ms: ms("lights"),
+        }
+    }
+}
