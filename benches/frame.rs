@@ -12,6 +12,7 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use glint::prelude::*;
+use glint::render::TargetRole;
 use glint::render::floor::{FloorProbe, FloorTimes};
 
 const FRAMES_PER_ROUND: usize = 4;
@@ -119,14 +120,28 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(5);
-    let mut cases = vec![
-        Case::new("scene A plain", scene_a(false)),
-        Case::new("scene A full", scene_a(true)),
-        Case::new("showcase", showcase()),
-        Case::new("100 cubes (64×64)", cubes(100)),
-        Case::new("1,000 cubes (64×64)", cubes(1_000)),
-        Case::new("10,000 cubes (64×64)", cubes(10_000)),
+    // GLINT_BENCH_ONLY=name,name keeps the rows whose names contain one of them (scene A plain
+    // always runs: its scene and camera feed the floor pass).
+    let only: Option<Vec<String>> = std::env::var("GLINT_BENCH_ONLY")
+        .ok()
+        .map(|s| s.split(',').map(str::to_owned).collect());
+    let wanted = |name: &str| {
+        only.as_ref()
+            .is_none_or(|o| o.iter().any(|w| name.contains(w.as_str())))
+    };
+    let builders: Vec<(&str, Box<dyn Fn() -> World>)> = vec![
+        ("scene A full", Box::new(|| scene_a(true))),
+        ("showcase", Box::new(showcase)),
+        ("100 cubes (64×64)", Box::new(|| cubes(100))),
+        ("1,000 cubes (64×64)", Box::new(|| cubes(1_000))),
+        ("10,000 cubes (64×64)", Box::new(|| cubes(10_000))),
     ];
+    let mut cases = vec![Case::new("scene A plain", scene_a(false))];
+    for (name, build) in builders {
+        if wanted(name) {
+            cases.push(Case::new(name, build()));
+        }
+    }
     let probe_scene = cases[0].app.snapshot();
     let ctx = cases[0].app.renderer.context();
     println!("adapter: {}", cases[0].app.renderer.adapter_name());
@@ -187,6 +202,34 @@ fn main() {
                 "  {pass:<22} {ms:8.2}   {:6.2} × copy   {:5.2} × lights",
                 ms / copy,
                 ms / lights
+            );
+        }
+    }
+    println!("\nTiles that run a gather (the others copy their pixels):");
+    for case in &cases {
+        let camera = case.app.snapshot().cameras[0].entity;
+        let renderer = &case.app.renderer;
+        let share = |effect, slot, costly: &dyn Fn([f32; 4]) -> bool| {
+            let role = TargetRole::Private { effect, slot };
+            renderer.read_target(camera, role).ok().map(|t| {
+                let n = t.pixels.iter().filter(|&&p| costly(p)).count();
+                format!(
+                    "{:.0} % of {}",
+                    100.0 * n as f64 / t.pixels.len() as f64,
+                    t.pixels.len()
+                )
+            })
+        };
+        let motion = share(glint::render::post::motion::TARGETS, 1, &|p| {
+            p[0] * p[0] + p[1] * p[1] >= 0.25
+        });
+        let dof = share(glint::render::post::dof::TARGETS, 2, &|p| p[0] >= 0.5);
+        if motion.is_some() || dof.is_some() {
+            println!(
+                "  {:<22} motion blur: {:<16} depth of field: {}",
+                case.name,
+                motion.unwrap_or_else(|| "-".into()),
+                dof.unwrap_or_else(|| "-".into())
             );
         }
     }

@@ -6,6 +6,8 @@ use bytemuck::{Pod, Zeroable};
 use glint_scene::{Mesh, RenderScene};
 use wgpu::util::DeviceExt;
 
+use crate::lit::Sphere;
+
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 struct Vertex {
@@ -25,6 +27,8 @@ pub struct GpuMesh {
     pub vertices: wgpu::Buffer,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
+    /// Encloses every vertex (for culling).
+    pub bounds: Sphere,
 }
 
 /// GPU copies of meshes keyed by [`Mesh::id`].
@@ -63,6 +67,11 @@ impl MeshCache {
         }
     }
 
+    /// The bounding sphere of a resident mesh.
+    pub fn bounds(&self, id: u64) -> Option<Sphere> {
+        self.meshes.get(&id).map(|m| m.bounds)
+    }
+
     /// Number of meshes resident on the GPU.
     pub fn len(&self) -> usize {
         self.meshes.len()
@@ -96,5 +105,23 @@ fn upload(device: &wgpu::Device, mesh: &Mesh) -> Result<Option<GpuMesh>, glint_s
             usage: wgpu::BufferUsages::INDEX,
         }),
         index_count: data.indices.len() as u32,
+        bounds: bounding_sphere(data),
     }))
+}
+
+/// A sphere around the box of `positions` (validated finite at upload): not the smallest, but
+/// tight for the boxes, spheres and planes scenes are made of.
+fn bounding_sphere(data: &glint_scene::MeshData) -> Sphere {
+    let (min, max) = data.bounds().unwrap_or_default();
+    let center = (min + max) * 0.5;
+    let radius = data
+        .positions
+        .iter()
+        .map(|p| p.distance(center))
+        .fold(0.0f32, f32::max);
+    // One part in 10^5 of slack against rounding in the transform.
+    Sphere {
+        center,
+        radius: radius * 1.00001 + 1e-6,
+    }
 }

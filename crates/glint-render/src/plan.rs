@@ -9,7 +9,7 @@ use std::fmt;
 use glam::UVec2;
 use glint_scene::{CameraView, PostStack, RenderScene};
 
-use crate::lit::LitVariant;
+use crate::lit::{LightSlots, LitVariant};
 use crate::post::{self, Composer, PostPass, Program, Structure};
 pub use crate::targets::{
     DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, TargetDesc, TargetRole, VELOCITY_FORMAT,
@@ -22,6 +22,8 @@ pub enum PassKind {
     /// depth and, for motion blur, velocity).
     Lit {
         variants: Vec<LitVariant>,
+        /// The light counts its shaders are compiled for.
+        lights: LightSlots,
         writes: Vec<usize>,
     },
     /// A post-process pass: a fused run of per-pixel effects, or one step of a neighbourhood
@@ -59,6 +61,7 @@ impl PassDesc {
 pub struct PlanKey {
     pub size: UVec2,
     pub lit_variants: BTreeSet<LitVariant>,
+    pub lights: LightSlots,
     /// The enabled effects' positions and structure (parameters are uniforms, not structure).
     pub post: Vec<(usize, Structure)>,
     /// Fuse consecutive per-pixel effects (on unless switched off for measurement).
@@ -66,16 +69,19 @@ pub struct PlanKey {
 }
 
 impl PlanKey {
-    /// The key of a frame of `size` drawing with `lit_variants`, then running `stack`.
+    /// The key of a frame of `size` drawing with `lit_variants` and `lights`, then running
+    /// `stack`.
     pub fn new(
         size: UVec2,
         lit_variants: BTreeSet<LitVariant>,
+        lights: LightSlots,
         stack: &PostStack,
         fuse: bool,
     ) -> Self {
         Self {
             size,
             lit_variants,
+            lights,
             post: post::structure(stack),
             fuse,
         }
@@ -89,7 +95,14 @@ impl PlanKey {
             .iter()
             .map(|d| LitVariant::of(d, velocity))
             .collect();
-        Self::new(camera.camera.size, variants, &camera.camera.post, fuse)
+        let lights = LightSlots::of(scene);
+        Self::new(
+            camera.camera.size,
+            variants,
+            lights,
+            &camera.camera.post,
+            fuse,
+        )
     }
 }
 
@@ -139,6 +152,7 @@ impl FramePlan {
             name: "lit",
             kind: PassKind::Lit {
                 variants: key.lit_variants.iter().copied().collect(),
+                lights: key.lights,
                 writes,
             },
         };
@@ -235,10 +249,12 @@ impl fmt::Display for FramePlan {
         };
         for (i, p) in self.passes.iter().enumerate() {
             let detail = match &p.kind {
-                PassKind::Lit { variants, .. } => {
+                PassKind::Lit {
+                    variants, lights, ..
+                } => {
                     let v: Vec<_> = variants.iter().map(|v| v.to_string()).collect();
                     format!(
-                        "variants: {}",
+                        "variants: {}; {lights}",
                         if v.is_empty() {
                             "none".into()
                         } else {

@@ -10,7 +10,9 @@ use hecs::Entity;
 use crate::context::GpuContext;
 use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
-use crate::lit::{DrawList, LitBindings, LitPass, LitTargets, MaterialTable, Resident};
+use crate::lit::{
+    CameraDraws, DrawList, LitBindings, LitPass, LitTargets, MaterialTable, Resident,
+};
 use crate::mesh_cache::MeshCache;
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
@@ -27,6 +29,9 @@ pub struct Frame {
     pub frame_index: u64,
     pub plan: Arc<FramePlan>,
     pub timings: Vec<PassTiming>,
+    /// Objects the lit pass drew, and those frustum culling left out.
+    pub drawn: u32,
+    pub culled: u32,
 }
 
 impl Frame {
@@ -261,24 +266,35 @@ impl Renderer {
         let mut timed = Vec::with_capacity(scene.cameras.len());
         for view in &scene.cameras {
             let key = PlanKey::of(view, scene, self.fuse_post);
+            let lights = key.lights;
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
+            let visible = CameraDraws::new(&list, view, &self.meshes);
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
-            state
-                .lit
-                .write(&self.ctx, &self.lit, &self.materials, scene, view, &list);
+            state.lit.write(
+                &self.ctx,
+                &self.lit,
+                &self.materials,
+                scene,
+                view,
+                &list,
+                &visible,
+                lights,
+            );
             timed.push(self.encode_camera(
                 &mut encoder,
                 view.entity,
                 &view.camera,
                 scene.time.frame,
                 view.cut,
-                Some(&list),
+                Some(&visible),
             ));
             frames.push(Frame {
                 camera: view.entity,
                 frame_index: scene.time.frame,
                 plan,
                 timings: Vec::new(),
+                drawn: visible.drawn(),
+                culled: visible.culled,
             });
         }
         self.finish(encoder, &mut frames, &timed);
@@ -331,8 +347,10 @@ impl Renderer {
             if let PassKind::Post(p) = &pass.kind {
                 let inputs: Vec<&wgpu::TextureView> =
                     p.inputs.iter().map(|&i| state.view(i)).collect();
-                let format = plan.targets[p.output].format;
-                let binding = self.post.bind(device, queue, p, stack, &inputs, format);
+                let out = &plan.targets[p.output];
+                let binding = self
+                    .post
+                    .bind(device, queue, p, stack, &inputs, out.format, out.size);
                 state.post.push(binding);
             }
         }
@@ -349,7 +367,7 @@ impl Renderer {
         camera: &glint_scene::Camera,
         frame: u64,
         cut: bool,
-        list: Option<&DrawList>,
+        visible: Option<&CameraDraws>,
     ) -> usize {
         let device = &self.ctx.device;
         let queue = &self.ctx.queue;
@@ -362,11 +380,13 @@ impl Renderer {
         let mut timed = 0;
         for pass in &plan.passes {
             match &pass.kind {
-                PassKind::Lit { variants, .. } => {
-                    let Some(list) = list else { continue };
+                PassKind::Lit {
+                    variants, lights, ..
+                } => {
+                    let Some(visible) = visible else { continue };
                     let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
                     timed += timestamps.is_some() as usize;
-                    self.lit.prepare(device, variants);
+                    self.lit.prepare(device, variants, *lights);
                     let clear = camera.clear_color.as_dvec3() * camera.exposure_scale();
                     let targets = LitTargets {
                         color: &state.target(TargetRole::SceneColor).view,
@@ -381,7 +401,7 @@ impl Renderer {
                             meshes: &self.meshes.meshes,
                             maps: &self.maps,
                         },
-                        &list.batches,
+                        visible,
                         targets,
                         timestamps,
                     );
@@ -464,7 +484,13 @@ impl Renderer {
         }
         let mut camera = camera.clone();
         camera.size = size;
-        let plan_key = PlanKey::new(size, Default::default(), &camera.post, self.fuse_post);
+        let plan_key = PlanKey::new(
+            size,
+            Default::default(),
+            Default::default(),
+            &camera.post,
+            self.fuse_post,
+        );
         let plan = self.prepare_camera(key, plan_key, &camera.post);
         let state = &self.cameras[&key];
         let halves: Vec<half::f16> = color
@@ -495,6 +521,8 @@ impl Renderer {
             frame_index: frame,
             plan,
             timings: Vec::new(),
+            drawn: 0,
+            culled: 0,
         }];
         self.finish(encoder, &mut frames, &[timed]);
         let [frame] = frames;

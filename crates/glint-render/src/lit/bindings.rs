@@ -7,7 +7,7 @@ use glam::{DMat4, DVec3};
 use glint_scene::{CameraView, RenderScene};
 
 use super::gpu_types::{FrameUniforms, GpuDirectionalLight, GpuObject, GpuPointLight};
-use super::{DrawBatch, DrawList, LitPass, LitVariant, MaterialTable, normal_matrix};
+use super::{CameraDraws, DrawList, LightSlots, LitPass, LitVariant, MaterialTable, normal_matrix};
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
 use crate::mesh_cache::GpuMesh;
@@ -38,12 +38,19 @@ pub struct LitBindings {
     objects: GrowableBuffer,
     bind_group: Option<wgpu::BindGroup>,
     material_generation: u64,
+    /// The light slots the bind group and the pipelines are for.
+    lights: LightSlots,
 }
 
 impl LitBindings {
     pub fn new(device: &wgpu::Device) -> Self {
         let storage =
             |label, size| GrowableBuffer::new(device, label, wgpu::BufferUsages::STORAGE, size);
+        // Light arrays are uniform blocks for most scenes and storage for very many lights.
+        let lights = |label, size| {
+            let usage = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::STORAGE;
+            GrowableBuffer::new(device, label, usage, size)
+        };
         Self {
             frame: device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("glint lit frame"),
@@ -51,16 +58,19 @@ impl LitBindings {
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             }),
-            directional: storage("glint directional lights", 32),
-            points: storage("glint point lights", 32 * 64),
+            directional: lights("glint directional lights", 32),
+            points: lights("glint point lights", 32 * 64),
             objects: storage("glint objects", 128 * 64),
             bind_group: None,
             material_generation: u64::MAX,
+            lights: LightSlots::default(),
         }
     }
 
-    /// Writes this frame's uniforms for `camera`: per-frame work writes buffers and nothing else
-    /// (the bind group is rebuilt only when a buffer had to grow).
+    /// Writes this frame's uniforms for `camera`, its lights padded to `lights`: per-frame work
+    /// writes buffers and nothing else (the bind group is rebuilt only when a buffer had to grow
+    /// or the light slots changed).
+    #[allow(clippy::too_many_arguments)]
     pub fn write(
         &mut self,
         ctx: &GpuContext,
@@ -69,6 +79,8 @@ impl LitBindings {
         scene: &RenderScene,
         camera: &CameraView,
         list: &DrawList,
+        visible: &CameraDraws,
+        lights: LightSlots,
     ) {
         let (device, queue) = (&ctx.device, &ctx.queue);
         let origin = camera.position;
@@ -98,16 +110,28 @@ impl LitBindings {
         let mut points: Vec<GpuPointLight> = scene
             .point_lights
             .iter()
-            .map(|p| GpuPointLight {
-                position_range: (p.position - origin).as_vec3().extend(p.light.range),
-                radiance: (p.light.color * p.light.intensity).extend(0.0),
+            .map(|p| {
+                let range = p.light.range;
+                // A light of no range (or NaN) reaches nothing: it gets no radiance and a
+                // 1/range² that puts every surface out of its reach. An infinite range is 0.
+                let reaches = range > 0.0;
+                let inv_range2 = if reaches {
+                    1.0 / (range * range)
+                } else {
+                    f32::MAX
+                };
+                let radiance = p.light.color * p.light.intensity;
+                GpuPointLight {
+                    position_inv_range2: (p.position - origin).as_vec3().extend(inv_range2),
+                    radiance: if reaches { radiance } else { glam::Vec3::ZERO }.extend(0.0),
+                }
             })
             .collect();
-        let objects: Vec<GpuObject> = list
-            .draws
+        let objects: Vec<GpuObject> = visible
+            .objects
             .iter()
-            .zip(&list.material_indices)
-            .map(|(d, &material)| {
+            .map(|&i| {
+                let (d, material) = (list.draws[i as usize], list.material_indices[i as usize]);
                 let model = to_relative * d.model;
                 let n = normal_matrix(&model).as_mat3();
                 // The bitangent flips with a mirroring model matrix.
@@ -124,15 +148,17 @@ impl LitBindings {
                 }
             })
             .collect();
-        // Storage bindings may not be empty; a zero count in the uniforms keeps the padding unread.
-        if directional.is_empty() {
-            directional.push(GpuDirectionalLight::zeroed());
-        }
-        if points.is_empty() {
-            points.push(GpuPointLight::zeroed());
-        }
-        let mut rebind =
-            self.bind_group.is_none() || self.material_generation != materials.generation;
+        // Padding slots are dark (and, for point lights, of range 0: out of reach of every
+        // surface); an empty kind keeps one unread slot, as bindings may not be empty.
+        directional.resize(
+            lights.directional.max(1) as usize,
+            GpuDirectionalLight::zeroed(),
+        );
+        points.resize(lights.point.max(1) as usize, GpuPointLight::zeroed());
+        let mut rebind = self.bind_group.is_none()
+            || self.material_generation != materials.generation
+            || self.lights != lights;
+        self.lights = lights;
         rebind |= self.directional.write(device, queue, &directional);
         rebind |= self.points.write(device, queue, &points);
         if !objects.is_empty() {
@@ -140,9 +166,17 @@ impl LitBindings {
         }
         if rebind {
             self.material_generation = materials.generation;
+            // Exact sizes: a uniform block binds no more than the shader's array.
+            fn lights_binding(buffer: &GrowableBuffer, slots: u32) -> wgpu::BindingResource<'_> {
+                wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: buffer.buffer(),
+                    offset: 0,
+                    size: std::num::NonZeroU64::new(u64::from(slots.max(1)) * 32),
+                })
+            }
             self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("glint lit"),
-                layout: &lit.layout,
+                layout: &lit.layouts(lights).group,
                 entries: &[
                     wgpu::BindGroupEntry {
                         binding: 0,
@@ -150,11 +184,11 @@ impl LitBindings {
                     },
                     wgpu::BindGroupEntry {
                         binding: 1,
-                        resource: self.directional.buffer().as_entire_binding(),
+                        resource: lights_binding(&self.directional, lights.directional),
                     },
                     wgpu::BindGroupEntry {
                         binding: 2,
-                        resource: self.points.buffer().as_entire_binding(),
+                        resource: lights_binding(&self.points, lights.point),
                     },
                     wgpu::BindGroupEntry {
                         binding: 3,
@@ -175,7 +209,7 @@ impl LitBindings {
         encoder: &mut wgpu::CommandEncoder,
         lit: &LitPass,
         resident: Resident<'_>,
-        batches: &[DrawBatch],
+        visible: &CameraDraws,
         targets: LitTargets<'_>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
@@ -226,14 +260,14 @@ impl LitBindings {
         };
         pass.set_bind_group(0, bind_group, &[]);
         let mut current: Option<LitVariant> = None;
-        for batch in batches {
+        for batch in &visible.batches {
             let Some(mesh) = resident.meshes.get(&batch.mesh) else {
                 continue; // Rejected at upload (logged there).
             };
             let variant =
                 LitVariant::with_maps(batch.mirrored, targets.velocity.is_some(), &batch.maps);
             if current != Some(variant) {
-                let Some(pipeline) = lit.pipelines.get(&variant) else {
+                let Some(pipeline) = lit.pipelines.get(&(variant, self.lights)) else {
                     continue;
                 };
                 pass.set_pipeline(pipeline);

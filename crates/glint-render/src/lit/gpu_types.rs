@@ -25,7 +25,8 @@ pub(crate) struct GpuDirectionalLight {
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub(crate) struct GpuPointLight {
-    pub(crate) position_range: Vec4,
+    /// xyz: camera-relative position, w: 1 / range².
+    pub(crate) position_inv_range2: Vec4,
     pub(crate) radiance: Vec4,
 }
 

@@ -5,6 +5,7 @@
 //   diffuse  = max(n·l, 0) × light × albedo
 //   specular = clamp(n·h, 0, 1)^shininess × light × specular, only where n·l > 0
 //   point light = colour × intensity / max(d², d_min²) × clamp(1 − (d/range)⁴, 0, 1)²
+//                 (d/range)² as d² × (1/range²), precomputed per light
 //
 // The stable forms: d_min = 1 cm keeps a touching light finite, and l = n when d ≈ 0; h is
 // undefined when l + v = 0 (light exactly opposite the view), where the specular term is 0;
@@ -12,6 +13,10 @@
 //
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
 // (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, VELOCITY): a plain material's shader has no texture code.
+// The light counts are compiled in (`DIRECTIONAL_COUNT`, `POINT_COUNT` and the array sizes
+// `*_SLOTS`, prepended by the Rust side): the loops have constant bounds, a kind of light the
+// scene lacks costs nothing, and the light data sits in uniform arrays (UNIFORM_LIGHTS) unless
+// there are too many lights for one uniform block.
 
 struct FrameUniforms {
     view_proj: mat4x4<f32>,
@@ -19,7 +24,7 @@ struct FrameUniforms {
     prev_view_proj: mat4x4<f32>,
     // rgb: ambient light, a: the camera's exposure scale 2^stops.
     ambient: vec4<f32>,
-    // x: directional light count, y: point light count.
+    // Unused (the light counts are compiled into the shader).
     counts: vec4<u32>,
     // xy: viewport size in pixels.
     viewport: vec4<f32>,
@@ -33,8 +38,9 @@ struct DirectionalLight {
 }
 
 struct PointLight {
-    // xyz: camera-relative position, w: range.
-    position_range: vec4<f32>,
+    // xyz: camera-relative position, w: 1 / range² (f32::MAX for a light of no range, whose
+    // radiance is 0).
+    position_inv_range2: vec4<f32>,
     radiance: vec4<f32>,
 }
 
@@ -61,8 +67,13 @@ struct Material {
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
+//#if UNIFORM_LIGHTS
+@group(0) @binding(1) var<uniform> directional_lights: array<DirectionalLight, DIRECTIONAL_SLOTS>;
+@group(0) @binding(2) var<uniform> point_lights: array<PointLight, POINT_SLOTS>;
+//#else
 @group(0) @binding(1) var<storage, read> directional_lights: array<DirectionalLight>;
 @group(0) @binding(2) var<storage, read> point_lights: array<PointLight>;
+//#endif
 @group(0) @binding(3) var<storage, read> objects: array<Object>;
 @group(0) @binding(4) var<storage, read> materials: array<Material>;
 //#if BASE_MAP
@@ -93,7 +104,12 @@ struct VertexOut {
     @location(0) world_position: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
-    @location(3) @interpolate(flat) material: u32,
+    // The material, fetched once per vertex rather than once per fragment.
+    @location(3) @interpolate(flat) base_ambient: vec4<f32>,
+    @location(7) @interpolate(flat) specular_shininess: vec4<f32>,
+//#if NORMAL_MAP
+    @location(8) @interpolate(flat) material_params: vec4<f32>,
+//#endif
 //#if VELOCITY
     @location(4) clip_now: vec4<f32>,
     @location(5) clip_prev: vec4<f32>,
@@ -114,7 +130,12 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
     out.world_position = world.xyz;
     out.normal = normal_matrix * in.normal;
     out.uv = in.uv;
-    out.material = object.material.x;
+    let material = materials[object.material.x];
+    out.base_ambient = material.base_ambient;
+    out.specular_shininess = material.specular_shininess;
+//#if NORMAL_MAP
+    out.material_params = material.params;
+//#endif
 //#if VELOCITY
     out.clip_now = out.clip;
     out.clip_prev = frame.prev_view_proj * (object.prev_model * vec4<f32>(in.position, 1.0));
@@ -139,15 +160,11 @@ fn safe_normalize(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
     return fallback;
 }
 
-// x^s for x in [0, 1], s ≥ 0, with 0^0 = 1 and no NaN or Inf for any s.
+// x^s for x in [0, 1], s ≥ 0, with 0^0 = 1 and no NaN or Inf for any s: log2 of at least 1e-30
+// is finite, s × it is finite or -Inf, exp2 of that is in [0, 1].
 fn safe_pow(x: f32, s: f32) -> f32 {
-    if s <= 0.0 {
-        return 1.0;
-    }
-    if x <= 0.0 {
-        return 0.0;
-    }
-    return exp2(s * log2(min(x, 1.0)));
+    let p = exp2(s * log2(clamp(x, 1e-30, 1.0)));
+    return select(p, 0.0, x <= 0.0 && s > 0.0);
 }
 
 // The surface at a fragment: albedo, specular colour and shininess after the maps.
@@ -162,13 +179,14 @@ struct Surface {
 fn blinn_phong(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>, m: Surface) -> vec3<f32> {
     let albedo = m.albedo;
     let n_dot_l = max(dot(n, l), 0.0);
-    var specular = 0.0;
     let half_sum = l + v;
     let half_len2 = dot(half_sum, half_sum);
-    if n_dot_l > 0.0 && half_len2 > 1e-12 {
-        let h = half_sum * inverseSqrt(half_len2);
-        specular = safe_pow(clamp(dot(n, h), 0.0, 1.0), m.shininess);
-    }
+    // Selects rather than branches: on a SIMD rasteriser both sides run anyway. With l = -v the
+    // half vector is undefined (h_len2 = 0): its inverseSqrt is Inf, the product NaN, and the
+    // select drops it.
+    let n_dot_h = dot(n, half_sum) * inverseSqrt(max(half_len2, 1e-12));
+    let lit = n_dot_l > 0.0 && half_len2 > 1e-12;
+    let specular = select(0.0, safe_pow(clamp(n_dot_h, 0.0, 1.0), m.shininess), lit);
     return radiance * (m.ambient * albedo + n_dot_l * albedo + specular * m.specular);
 }
 
@@ -191,16 +209,31 @@ fn perturb(n: vec3<f32>, tangent: vec4<f32>, texel: vec3<f32>, scale: f32) -> ve
 }
 //#endif
 
-fn point_attenuation(d2: f32, range: f32) -> f32 {
-    let falloff = 1.0 / max(d2, MIN_LIGHT_DISTANCE * MIN_LIGHT_DISTANCE);
-    let ratio2 = d2 / (range * range);
-    let window = clamp(1.0 - ratio2 * ratio2, 0.0, 1.0);
-    return falloff * window * window;
+// The window (1 − (d/range)⁴)² over d², given ratio2 = (d/range)² < 1.
+fn point_attenuation(d2: f32, ratio2: f32) -> f32 {
+    let window = 1.0 - ratio2 * ratio2;
+    return window * window / max(d2, MIN_LIGHT_DISTANCE * MIN_LIGHT_DISTANCE);
+}
+
+fn directional_light(i: u32, n: vec3<f32>, v: vec3<f32>, m: Surface) -> vec3<f32> {
+    let light = directional_lights[i];
+    return blinn_phong(n, v, light.to_light.xyz, light.radiance.rgb, m);
+}
+
+fn point_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> vec3<f32> {
+    let light = point_lights[i];
+    let to_light = light.position_inv_range2.xyz - p;
+    let d2 = dot(to_light, to_light);
+    let ratio2 = d2 * light.position_inv_range2.w;
+    // A light touching the surface lights it head-on.
+    let l = select(n, to_light * inverseSqrt(d2), d2 > 1e-30);
+    // Out of range (padding slots are too): no light, and no branch to take.
+    let attenuation = select(0.0, point_attenuation(d2, ratio2), ratio2 < 1.0);
+    return blinn_phong(n, v, l, light.radiance.rgb * attenuation, m);
 }
 
 fn shade(in: VertexOut) -> vec4<f32> {
-    let material = materials[in.material];
-    var m = Surface(material.base_ambient.rgb, material.base_ambient.a, material.specular_shininess.rgb, material.specular_shininess.a);
+    var m = Surface(in.base_ambient.rgb, in.base_ambient.a, in.specular_shininess.rgb, in.specular_shininess.a);
 //#if BASE_MAP
     m.albedo *= textureSample(base_map, base_sampler, in.uv).rgb;
 //#endif
@@ -210,26 +243,12 @@ fn shade(in: VertexOut) -> vec4<f32> {
     let v = safe_normalize(-in.world_position, vec3<f32>(0.0, 0.0, 1.0));
     var n = safe_normalize(in.normal, v);
 //#if NORMAL_MAP
-    n = perturb(n, in.tangent, textureSample(normal_map, normal_sampler, in.uv).xyz, material.params.x);
+    n = perturb(n, in.tangent, textureSample(normal_map, normal_sampler, in.uv).xyz, in.material_params.x);
 //#endif
 
     var color = frame.ambient.rgb * m.ambient * m.albedo;
-    for (var i = 0u; i < frame.counts.x; i = i + 1u) {
-        let light = directional_lights[i];
-        color += blinn_phong(n, v, light.to_light.xyz, light.radiance.rgb, m);
-    }
-    for (var i = 0u; i < frame.counts.y; i = i + 1u) {
-        let light = point_lights[i];
-        let to_light = light.position_range.xyz - in.world_position;
-        let d2 = dot(to_light, to_light);
-        let range = light.position_range.w;
-        if d2 >= range * range {
-            continue;
-        }
-        // A light touching the surface lights it head-on.
-        let l = safe_normalize(to_light, n);
-        color += blinn_phong(n, v, l, light.radiance.rgb * point_attenuation(d2, range), m);
-    }
+    // The Rust side writes `sum_lights`: the light loops, unrolled when there are few lights.
+    color += sum_lights(in.world_position, n, v, m);
 
     var out = clamp(color * frame.ambient.a, vec3<f32>(0.0), vec3<f32>(F16_MAX));
     if is_nan_or_inf(out.r) || is_nan_or_inf(out.g) || is_nan_or_inf(out.b) {

@@ -2,7 +2,7 @@
 //! into the HDR scene colour and depth targets with Blinn-Phong shading.
 //!
 //! - [`variant`]: the shader variant a draw needs (maps, mirroring, velocity) and its WGSL,
-//!   chosen by [`preprocess`];
+//!   chosen by [`preprocess`]; [`lights`]: the light counts a shader is compiled for;
 //! - [`gpu_types`]: the structs as the shader reads them; [`materials`]: the material table;
 //! - [`pipelines`]: a pipeline per variant; [`batching`]: draw order and instanced batches;
 //! - [`bindings`]: one camera's buffers and bind groups, and the draws.
@@ -10,14 +10,16 @@
 mod batching;
 mod bindings;
 mod gpu_types;
+mod lights;
 mod materials;
 mod pipelines;
 mod preprocess;
 mod variant;
 
-pub use batching::{DrawBatch, DrawList, batch_draws};
+pub use batching::{CameraDraws, DrawBatch, DrawList, Sphere, batch_draws};
 pub use bindings::{LitBindings, LitTargets, Resident};
 pub use glint_scene::normal_matrix;
+pub use lights::{LightSlots, MAX_UNIFORM_LIGHTS};
 pub use materials::MaterialTable;
 pub use pipelines::LitPass;
 pub use variant::{LitVariant, is_mirrored};

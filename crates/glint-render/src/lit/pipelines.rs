@@ -2,65 +2,83 @@
 
 use std::collections::HashMap;
 
-use super::LitVariant;
+use super::{LightSlots, LitVariant};
 use crate::mesh_cache::VERTEX_LAYOUT;
 use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, VELOCITY_FORMAT};
 
-/// Pipelines (one per [`LitVariant`], built on first use) and the bind group layout.
+/// The bind group layout of lights in uniform arrays or in storage arrays, and the pipeline
+/// layouts built on it: group 0 only (variants without maps), group 0 + the material maps.
+pub(super) struct Layouts {
+    pub(super) group: wgpu::BindGroupLayout,
+    plain: wgpu::PipelineLayout,
+    maps: wgpu::PipelineLayout,
+}
+
+/// A lit pipeline: a shader variant compiled for a number of lights.
+pub type PipelineKey = (LitVariant, LightSlots);
+
+/// Pipelines (one per [`LitVariant`] and [`LightSlots`], built on first use) and the layouts.
 pub struct LitPass {
-    pub(super) layout: wgpu::BindGroupLayout,
-    /// Group 0 only, for variants without maps; group 0 + the material maps otherwise.
-    plain_layout: wgpu::PipelineLayout,
-    maps_layout: wgpu::PipelineLayout,
-    pub(super) pipelines: HashMap<LitVariant, wgpu::RenderPipeline>,
+    uniform_lights: Layouts,
+    storage_lights: Layouts,
+    pub(super) pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+}
+
+fn layouts(device: &wgpu::Device, maps: &wgpu::BindGroupLayout, uniform_lights: bool) -> Layouts {
+    let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    };
+    let storage = wgpu::BufferBindingType::Storage { read_only: true };
+    let lights = if uniform_lights {
+        wgpu::BufferBindingType::Uniform
+    } else {
+        storage
+    };
+    let group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("glint lit"),
+        entries: &[
+            buffer(0, wgpu::BufferBindingType::Uniform),
+            buffer(1, lights),
+            buffer(2, lights),
+            buffer(3, storage),
+            buffer(4, storage),
+        ],
+    });
+    let plain = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("glint lit"),
+        bind_group_layouts: &[Some(&group)],
+        immediate_size: 0,
+    });
+    let maps = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("glint lit with maps"),
+        bind_group_layouts: &[Some(&group), Some(maps)],
+        immediate_size: 0,
+    });
+    Layouts { group, plain, maps }
 }
 
 impl LitPass {
     pub fn new(device: &wgpu::Device, maps: &wgpu::BindGroupLayout) -> Self {
-        let storage = |binding| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Storage { read_only: true },
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
-        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("glint lit"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
-                storage(1),
-                storage(2),
-                storage(3),
-                storage(4),
-            ],
-        });
-        let plain_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("glint lit"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let maps_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("glint lit with maps"),
-            bind_group_layouts: &[Some(&layout), Some(maps)],
-            immediate_size: 0,
-        });
         Self {
-            layout,
-            plain_layout,
-            maps_layout,
+            uniform_lights: layouts(device, maps, true),
+            storage_lights: layouts(device, maps, false),
             pipelines: HashMap::new(),
+        }
+    }
+
+    /// The layouts for `lights`.
+    pub(super) fn layouts(&self, lights: LightSlots) -> &Layouts {
+        if lights.uniform() {
+            &self.uniform_lights
+        } else {
+            &self.storage_lights
         }
     }
 
@@ -69,16 +87,22 @@ impl LitPass {
         self.pipelines.len()
     }
 
-    fn pipeline(&mut self, device: &wgpu::Device, variant: LitVariant) -> &wgpu::RenderPipeline {
-        self.pipelines.entry(variant).or_insert_with(|| {
+    fn pipeline(&mut self, device: &wgpu::Device, key: PipelineKey) -> &wgpu::RenderPipeline {
+        let (variant, lights) = key;
+        let layouts = if lights.uniform() {
+            &self.uniform_lights
+        } else {
+            &self.storage_lights
+        };
+        self.pipelines.entry(key).or_insert_with(|| {
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(&format!("glint lit ({variant})")),
-                source: wgpu::ShaderSource::Wgsl(variant.source().into()),
+                source: wgpu::ShaderSource::Wgsl(variant.source(lights).into()),
             });
             let layout = if variant.has_maps() {
-                &self.maps_layout
+                &layouts.maps
             } else {
-                &self.plain_layout
+                &layouts.plain
             };
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(&format!("glint lit ({variant})")),
@@ -143,10 +167,10 @@ impl LitPass {
         })
     }
 
-    /// Builds every pipeline `variants` need before the pass borrows them.
-    pub fn prepare(&mut self, device: &wgpu::Device, variants: &[LitVariant]) {
+    /// Builds every pipeline `variants` need for `lights` before the pass borrows them.
+    pub fn prepare(&mut self, device: &wgpu::Device, variants: &[LitVariant], lights: LightSlots) {
         for &v in variants {
-            self.pipeline(device, v);
+            self.pipeline(device, (v, lights));
         }
     }
 }

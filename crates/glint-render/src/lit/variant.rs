@@ -4,6 +4,7 @@ use std::fmt;
 
 use glint_scene::DrawItem;
 
+use super::lights::LightSlots;
 use super::preprocess::preprocess;
 use crate::texture_cache::MaterialMaps;
 
@@ -44,17 +45,19 @@ impl LitVariant {
         self.base_map || self.normal_map || self.specular_map
     }
 
-    /// `lit.wgsl` with the `//#if FEATURE … //#else … //#endif` blocks chosen for this variant
-    /// (see [`preprocess`]; a test runs every variant through it).
-    pub fn source(&self) -> String {
+    /// `lit.wgsl` compiled for `lights`, with the `//#if FEATURE … //#else … //#endif` blocks
+    /// chosen for this variant (see [`preprocess`]; a test runs every variant through it).
+    pub fn source(&self, lights: LightSlots) -> String {
         let features = [
             ("BASE_MAP", self.base_map),
             ("NORMAL_MAP", self.normal_map),
             ("SPECULAR_MAP", self.specular_map),
             ("VELOCITY", self.velocity),
+            ("UNIFORM_LIGHTS", lights.uniform()),
         ];
-        preprocess(include_str!("lit.wgsl"), &features)
-            .unwrap_or_else(|e| panic!("lit.wgsl does not preprocess: {e}"))
+        let body = preprocess(include_str!("lit.wgsl"), &features)
+            .unwrap_or_else(|e| panic!("lit.wgsl does not preprocess: {e}"));
+        format!("{}\n{body}\n{}", lights.wgsl_constants(), lights.wgsl_sum())
     }
 
     /// Every variant there is.
@@ -96,9 +99,10 @@ mod tests {
 
     #[test]
     fn every_variant_preprocesses_and_differs_by_its_features() {
-        let plain = LitVariant::all().next().unwrap().source();
+        let lights = LightSlots::default();
+        let plain = LitVariant::all().next().unwrap().source(lights);
         for v in LitVariant::all() {
-            let src = v.source();
+            let src = v.source(lights);
             let directive = src.lines().any(|l| l.trim_start().starts_with("//#"));
             assert!(!directive, "{v}: a directive is left");
             assert_eq!(src.contains("var base_map"), v.base_map, "{v}");

@@ -6,7 +6,7 @@ struct PostUniforms {
     out_size: vec4<f32>,
     // xy: size of t0 in pixels.
     in_size: vec4<f32>,
-    // x: frame index.
+    // x: frame index, y: tile size of a tiled pass.
     frame: vec4<u32>,
     p: array<vec4<f32>, 60>,
 }

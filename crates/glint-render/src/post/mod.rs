@@ -71,6 +71,24 @@ pub enum Program {
     Static { shader: Shader, entry: &'static str },
 }
 
+/// A pass drawn tile by tile (`tiles.wgsl`): the pass's entry runs on the tiles where the
+/// effect's shader says `tile_is_costly`, `cheap` (a copy of what the effect leaves unchanged)
+/// on the others, so a frame pays for a gather only where it changes pixels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Tiles {
+    /// Tile size in pixels.
+    pub size: u32,
+    /// The fragment entry for the tiles that need no gather.
+    pub cheap: &'static str,
+}
+
+impl Tiles {
+    /// Tiles covering `size`.
+    pub fn count(&self, size: UVec2) -> u32 {
+        size.x.div_ceil(self.size) * size.y.div_ceil(self.size)
+    }
+}
+
 /// One post pass of a frame plan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PostPass {
@@ -85,6 +103,8 @@ pub struct PostPass {
     pub output: usize,
     /// 3D LUTs the pass reads (fused colour grades), in binding order.
     pub luts: Vec<Arc<Lut3d>>,
+    /// Drawn tile by tile rather than as one full-screen triangle.
+    pub tiles: Option<Tiles>,
 }
 
 impl Eq for PostPass {}
@@ -240,8 +260,16 @@ impl Composer<'_> {
                 inputs,
                 output,
                 luts: Vec::new(),
+                tiles: None,
             },
         );
+    }
+
+    /// Makes the last pass added a tiled one.
+    pub fn tiled(&mut self, tiles: Tiles) {
+        if let Some((_, pass)) = self.passes.last_mut() {
+            pass.tiles = Some(tiles);
+        }
     }
 
     /// A static pass from `current` (plus `extra` inputs) to the next ping target, which becomes
@@ -306,6 +334,7 @@ pub(crate) fn compose(
                     inputs: vec![c.current],
                     output,
                     luts,
+                    tiles: None,
                 },
             );
             c.current = output;
@@ -366,7 +395,13 @@ pub fn uniforms(pass: &PostPass, cx: &ParamContext) -> Vec<Vec4> {
     let mut u = vec![
         Vec4::new(o.x, o.y, 1.0 / o.x, 1.0 / o.y),
         cx.in_size.as_vec2().extend(0.0).extend(0.0),
-        Vec4::from_array(bytemuck::cast([cx.frame as u32, 0u32, 0, 0])),
+        // y: a tiled pass's tile size (tiles.wgsl).
+        Vec4::from_array(bytemuck::cast([
+            cx.frame as u32,
+            pass.tiles.map_or(0, |t| t.size),
+            0,
+            0,
+        ])),
     ];
     match &pass.program {
         Program::Fused(f) => u.extend(f.params(cx)),

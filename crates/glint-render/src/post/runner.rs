@@ -1,5 +1,6 @@
-//! The one executor behind every post pass: a full-screen triangle, up to four input textures
-//! (t0..t3), a uniform block and, for fused colour grades, 3D LUTs. Shader modules and pipelines
+//! The one executor behind every post pass: a full-screen triangle (or, for a tiled pass, a quad
+//! per tile drawn by one of two pipelines, see `tiles.wgsl`), up to four input textures (t0..t3),
+//! a uniform block and, for fused colour grades, 3D LUTs. Shader modules and pipelines
 //! are cached by source and entry point; bind groups are built when a plan is, and a frame only
 //! writes each pass's uniforms.
 
@@ -9,7 +10,7 @@ use glam::Vec4;
 use glint_scene::PostStack;
 use glint_scene::lut::Lut3d;
 
-use super::{PostPass, Program};
+use super::{PostPass, Program, Tiles};
 
 /// Uniform block size in `vec4`s: the header, then the parameters.
 const UNIFORM_VEC4S: usize = super::HEADER_VEC4S + super::PARAM_VEC4S;
@@ -19,11 +20,14 @@ pub struct PassBinding {
     uniforms: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     pipeline: PipelineKey,
+    /// A tiled pass's pipeline for its cheap tiles, and the tile count.
+    cheap: Option<(PipelineKey, u32)>,
 }
 
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 struct PipelineKey {
     source: String,
+    vertex: &'static str,
     entry: &'static str,
     format: wgpu::TextureFormat,
     luts: usize,
@@ -48,7 +52,8 @@ fn texture_entry(
 ) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
+        // Tiled passes classify their tiles in the vertex stage.
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
         ty: wgpu::BindingType::Texture {
             sample_type: wgpu::TextureSampleType::Float { filterable: false },
             view_dimension: dimension,
@@ -99,7 +104,7 @@ impl PostRunner {
                 texture_entry(3, wgpu::TextureViewDimension::D2),
                 wgpu::BindGroupLayoutEntry {
                     binding: 4,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
                         has_dynamic_offset: false,
@@ -175,7 +180,51 @@ impl PostRunner {
         self.luts.retain(|id, _| used.contains(id));
     }
 
-    /// Builds (or finds) the pipeline and creates the bind group and uniform buffer of `pass`.
+    /// Builds the pipeline of `key` unless it exists.
+    fn pipeline(&mut self, device: &wgpu::Device, key: &PipelineKey, label: &'static str) {
+        self.layout(device, key.luts);
+        if self.pipelines.contains_key(key) {
+            return;
+        }
+        let module = self.modules.entry(key.source.clone()).or_insert_with(|| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some(label),
+                source: wgpu::ShaderSource::Wgsl(key.source.clone().into()),
+            })
+        });
+        let layout = &self.layouts[&key.luts];
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("glint post"),
+            bind_group_layouts: &[Some(layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(key.entry),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module,
+                entry_point: Some(key.vertex),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: None,
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module,
+                entry_point: Some(key.entry),
+                compilation_options: Default::default(),
+                targets: &[Some(key.format.into())],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        self.pipelines.insert(key.clone(), pipeline);
+    }
+
+    /// Builds (or finds) the pipelines and creates the bind group and uniform buffer of `pass`,
+    /// which writes a target of `format` and `size`.
+    #[allow(clippy::too_many_arguments)]
     pub fn bind(
         &mut self,
         device: &wgpu::Device,
@@ -184,58 +233,45 @@ impl PostRunner {
         stack: &PostStack,
         inputs: &[&wgpu::TextureView],
         format: wgpu::TextureFormat,
+        size: glam::UVec2,
     ) -> PassBinding {
         let (label, source, entry) = match &pass.program {
             Program::Fused(f) => ("glint fused post", f.source(stack), "fs_main"),
-            Program::Static { shader, entry } => (
-                shader.name,
-                format!("{}\n{}", include_str!("common.wgsl"), shader.wgsl),
-                *entry,
-            ),
+            Program::Static { shader, entry } => {
+                let tiles = if pass.tiles.is_some() {
+                    include_str!("tiles.wgsl")
+                } else {
+                    ""
+                };
+                let common = include_str!("common.wgsl");
+                (
+                    shader.name,
+                    format!("{common}\n{}\n{tiles}", shader.wgsl),
+                    *entry,
+                )
+            }
         };
         let key = PipelineKey {
             source,
+            vertex: if pass.tiles.is_some() {
+                "vs_tile_costly"
+            } else {
+                "vs_fullscreen"
+            },
             entry,
             format,
             luts: pass.luts.len(),
         };
-        self.layout(device, key.luts);
-        if !self.pipelines.contains_key(&key) {
-            let module = self.modules.entry(key.source.clone()).or_insert_with(|| {
-                device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some(label),
-                    source: wgpu::ShaderSource::Wgsl(key.source.clone().into()),
-                })
-            });
-            let layout = &self.layouts[&key.luts];
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("glint post"),
-                bind_group_layouts: &[Some(layout)],
-                immediate_size: 0,
-            });
-            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(entry),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some("vs_fullscreen"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some(entry),
-                    compilation_options: Default::default(),
-                    targets: &[Some(format.into())],
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
-            self.pipelines.insert(key.clone(), pipeline);
-        }
+        self.pipeline(device, &key, label);
+        let cheap = pass.tiles.map(|tiles: Tiles| {
+            let cheap = PipelineKey {
+                vertex: "vs_tile_cheap",
+                entry: tiles.cheap,
+                ..key.clone()
+            };
+            self.pipeline(device, &cheap, label);
+            (cheap, tiles.count(size))
+        });
 
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("glint post uniforms"),
@@ -275,6 +311,7 @@ impl PostRunner {
             uniforms,
             bind_group,
             pipeline: key,
+            cheap,
         }
     }
 
@@ -318,8 +355,15 @@ impl PostRunner {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.pipelines[&binding.pipeline]);
         pass.set_bind_group(0, &binding.bind_group, &[]);
-        pass.draw(0..3, 0..1);
+        pass.set_pipeline(&self.pipelines[&binding.pipeline]);
+        match &binding.cheap {
+            None => pass.draw(0..3, 0..1),
+            Some((cheap, tiles)) => {
+                pass.draw(0..6, 0..*tiles);
+                pass.set_pipeline(&self.pipelines[cheap]);
+                pass.draw(0..6, 0..*tiles);
+            }
+        }
     }
 }

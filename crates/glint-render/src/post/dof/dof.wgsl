@@ -50,6 +50,26 @@ fn cover(coc: f32, r: f32) -> f32 {
     return clamp(c - r + 0.5, 0.0, 1.0) / max(c * c, 0.25);
 }
 
+// The gather is drawn tile by tile (tiles.wgsl, TILE pixels): where no CoC of half a pixel or
+// more reaches a tile, every sample offset rounds to the pixel itself and the gather returns
+// the pixel's colour, so fs_in_focus copies it instead.
+// A drawn tile spans DRAW_TILES × DRAW_TILES CoC tiles (fewer, larger quads cost the
+// rasteriser less) and gathers if any of them does.
+const DRAW_TILES: i32 = 4;
+
+fn tile_is_costly(tile: vec2<i32>) -> bool {
+    var m = 0.0;
+    for (var i = 0; i < DRAW_TILES * DRAW_TILES; i = i + 1) {
+        m = max(m, load1(tile * DRAW_TILES + vec2<i32>(i % DRAW_TILES, i / DRAW_TILES)).x);
+    }
+    return min(u.p[0].x, m) >= 0.5;
+}
+
+@fragment
+fn fs_in_focus(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return vec4<f32>(load0(vec2<i32>(pos.xy)).rgb, 1.0);
+}
+
 // p0: max radius (px), sample count. t1: neighbour-max CoC per tile. The samples spread over the
 // largest CoC that can reach this pixel, so a small blur gets all its samples nearby.
 @fragment
@@ -57,7 +77,8 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
     let centre = load0(p);
     let radius = min(u.p[0].x, load1(p / TILE).x);
-    let n = u32(u.p[0].y);
+    // A disc of radius r holds about πr² texels: more samples than that only repeat texels.
+    let n = min(u32(u.p[0].y), max(4u, u32(ceil(3.1415927 * radius * radius))));
     var w = cover(centre.a, 0.0);
     var acc = centre.rgb * w;
     let rotation = f32(hash3(u32(p.x), u32(p.y), 7u) >> 8u) / 16777216.0 * 6.2831853;

@@ -5,7 +5,7 @@
 use glam::{UVec2, Vec4};
 use glint_scene::post::DepthOfField;
 
-use super::{Composer, ParamContext, PassEffect, Shader, stages};
+use super::{Composer, ParamContext, PassEffect, Shader, Tiles, stages};
 
 /// The owner name of its private targets: colour + CoC (0), tile max (1), neighbour max (2).
 pub const TARGETS: &str = "depth of field";
@@ -61,6 +61,11 @@ impl PassEffect for DepthOfField {
             Stage::Gather as u8,
             vec![neighbour_max],
         );
+        c.tiled(Tiles {
+            // DRAW_TILES in dof.wgsl.
+            size: tile * 4,
+            cheap: "fs_in_focus",
+        });
     }
 
     fn uniforms(&self, stage: u8, cx: &ParamContext) -> Vec<Vec4> {

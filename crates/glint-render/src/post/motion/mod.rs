@@ -5,7 +5,7 @@
 use glam::{UVec2, Vec4};
 use glint_scene::post::MotionBlur;
 
-use super::{Composer, ParamContext, PassEffect, Shader};
+use super::{Composer, ParamContext, PassEffect, Shader, Tiles};
 
 /// The owner name of its private targets: tile max (0), neighbour max (1).
 pub const TARGETS: &str = "motion blur";
@@ -54,6 +54,10 @@ impl PassEffect for MotionBlur {
         );
         let extra = vec![velocity, neighbour_max, depth];
         c.step("motion gather", index, motion("fs_gather"), 0, extra);
+        c.tiled(Tiles {
+            size: t,
+            cheap: "fs_still",
+        });
     }
 
     fn uniforms(&self, _: u8, cx: &ParamContext) -> Vec<Vec4> {

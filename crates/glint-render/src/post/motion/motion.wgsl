@@ -74,6 +74,19 @@ fn reach(o: vec2<f32>, vq: vec2<f32>) -> f32 {
     return clamp(1.5 - off_line, 0.0, 1.0) / max(sqrt(len2), 1.0);
 }
 
+// The gather is drawn tile by tile (tiles.wgsl, at the velocity tile size): a tile whose
+// neighbourhood moves less than half a pixel is copied (fs_still), as the gather would leave
+// it unchanged.
+fn tile_is_costly(tile: vec2<i32>) -> bool {
+    let vn = load2(tile).xy;
+    return dot(vn, vn) >= 0.25;
+}
+
+@fragment
+fn fs_still(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return load0(vec2<i32>(pos.xy));
+}
+
 // t0: colour, t1: velocity, t2: neighbour-max velocity (per tile), t3: depth.
 // Samples forward (streaks trail, so what covers p during the shutter now lies ahead of it):
 // half along the neighbourhood's dominant velocity vn, half along the pixel's own velocity
@@ -94,7 +107,8 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let vp = blur_velocity(load1(p).xy);
     let len_p = length(vp);
     let zp = view_depth(p);
-    let n = u32(u.p[0].y);
+    // Samples closer than a pixel apart only repeat texels: about two per pixel of streak.
+    let n = min(u32(u.p[0].y), 2u * u32(ceil(len_n)) + 2u);
     let own = len_p >= 0.5 && n >= 2u;
     let jitter = f32(hash3(u32(p.x), u32(p.y), u.frame.x) >> 8u) / 16777216.0;
 
