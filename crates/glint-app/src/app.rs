@@ -88,6 +88,8 @@ pub struct App {
     frames_rendered: u64,
     /// Where headless frames with the UI are drawn (made on the first such frame).
     headless_screen: Option<HeadlessScreen>,
+    /// The frame's snapshot, kept so that its allocations are reused.
+    scene: glint_scene::RenderScene,
 }
 
 /// The offscreen screen of headless runs with the UI, on one renderer's device.
@@ -114,6 +116,7 @@ impl App {
             window_hook: None,
             frames_rendered: 0,
             headless_screen: None,
+            scene: Default::default(),
         }
     }
 
@@ -174,8 +177,8 @@ impl App {
         screen: UVec2,
     ) -> Result<Vec<Frame>, RenderError> {
         fit_cameras(&mut self.world, screen);
-        let scene = glint_scene::extract(&self.world, &self.time);
-        let frames = renderer.render(&scene)?;
+        glint_scene::extract_into(&self.world, &self.time, &mut self.scene);
+        let frames = renderer.render(&self.scene)?;
         self.frames_rendered += 1;
         Ok(frames)
     }

@@ -262,9 +262,17 @@ impl fmt::Display for FramePlan {
                         }
                     )
                 }
-                PassKind::Post(p) => match &p.program {
-                    Program::Fused(f) => f.to_string(),
-                    Program::Static { entry, .. } => entry.trim_start_matches("fs_").to_string(),
+                PassKind::Post(p) => match (&p.program, p.tiles) {
+                    (Program::Fused(f), _) => f.to_string(),
+                    (Program::Static { entry, .. }, None) => {
+                        entry.trim_start_matches("fs_").to_string()
+                    }
+                    (Program::Static { entry, .. }, Some(tiles)) => format!(
+                        "{} on {} px tiles that need it, {} elsewhere",
+                        entry.trim_start_matches("fs_"),
+                        tiles.size,
+                        tiles.cheap.trim_start_matches("fs_")
+                    ),
                 },
             };
             writeln!(

@@ -21,7 +21,9 @@ pub use lut::Lut3d;
 pub use material::{Material, Texture, TextureData, WrapMode};
 pub use mesh::{Mesh, MeshData, MeshError};
 pub use post::{PostEffect, PostStack};
-pub use snapshot::{CameraView, DrawItem, PointLightItem, RenderScene, Skipped, extract};
+pub use snapshot::{
+    CameraView, DrawItem, PointLightItem, RenderScene, Skipped, extract, extract_into,
+};
 pub use systems::{LinearMotion, Orbit, Spin, animate, step, sync_previous_transforms};
 pub use time::Time;
 pub use transform::{PreviousTransform, Teleported, Transform, normal_matrix};

@@ -120,10 +120,21 @@ fn rigid(transform: &Transform) -> (DVec3, DQuat) {
 
 /// Takes the per-frame snapshot of `world` at `time`.
 pub fn extract(world: &World, time: &Time) -> RenderScene {
-    let mut scene = RenderScene {
-        time: *time,
-        ..RenderScene::default()
-    };
+    let mut scene = RenderScene::default();
+    extract_into(world, time, &mut scene);
+    scene
+}
+
+/// [`extract`] into an existing snapshot, reusing its allocations: a loop that keeps one
+/// `RenderScene` allocates nothing per entity from one frame to the next.
+pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
+    scene.time = *time;
+    scene.draws.clear();
+    scene.directional_lights.clear();
+    scene.point_lights.clear();
+    scene.ambient = Vec3::ZERO;
+    scene.cameras.clear();
+    scene.skipped.clear();
 
     let mut draws = world.query::<(
         Entity,
@@ -233,7 +244,6 @@ pub fn extract(world: &World, time: &Time) -> RenderScene {
     scene
         .cameras
         .sort_by_key(|c| (c.camera.order, c.entity.id()));
-    scene
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! Stepping a world at the fixed time step and rendering it without a window.
 
 use glint_render::{Frame, RenderError, Renderer};
-use glint_scene::{RenderScene, Time, extract, step, sync_previous_transforms};
+use glint_scene::{RenderScene, Time, extract, extract_into, step, sync_previous_transforms};
 use hecs::World;
 
 /// A world, its clock and a renderer: step, render, read back. Frame N depends only on the
@@ -10,6 +10,8 @@ pub struct Headless {
     pub world: World,
     pub time: Time,
     pub renderer: Renderer,
+    /// The frame's snapshot, kept so that its allocations are reused.
+    scene: RenderScene,
 }
 
 impl Headless {
@@ -24,6 +26,7 @@ impl Headless {
             world,
             time: Time::default(),
             renderer,
+            scene: RenderScene::default(),
         }
     }
 
@@ -39,8 +42,8 @@ impl Headless {
 
     /// Renders the current frame for every camera.
     pub fn render(&mut self) -> Result<Vec<Frame>, RenderError> {
-        let scene = self.snapshot();
-        self.renderer.render(&scene)
+        extract_into(&self.world, &self.time, &mut self.scene);
+        self.renderer.render(&self.scene)
     }
 
     /// Steps until the clock reaches `frame` (no-op if it is there already), renders, and

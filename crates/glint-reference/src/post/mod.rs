@@ -396,7 +396,6 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
         [c[0], c[1], c[2], coc]
     });
     let cover = |coc: f64, r: f64| (coc.abs() - r + 0.5).clamp(0.0, 1.0) / (coc * coc).max(0.25);
-    let n = d.samples();
     // Largest |CoC| per 8×8 tile, then over each tile's 3×3 neighbourhood.
     const TILE: u32 = DepthOfField::TILE;
     let (tw, th) = (img.width.div_ceil(TILE), img.height.div_ceil(TILE));
@@ -427,6 +426,7 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
         // The GPU stores tile maxima in f16.
         let tile = half_round(neighbours.load((x / TILE) as i64, (y / TILE) as i64)[0]);
         let radius = max_radius.min(tile);
+        let n = d.samples_for_radius(radius);
         for i in 0..n {
             let r = radius * ((i as f64 + 0.5) / n as f64).sqrt();
             let a = i as f64 * 2.39996323 + rotation;

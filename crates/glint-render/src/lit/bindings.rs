@@ -40,6 +40,7 @@ pub struct LitBindings {
     material_generation: u64,
     /// The light slots the bind group and the pipelines are for.
     lights: LightSlots,
+    objects_scratch: Vec<GpuObject>,
 }
 
 impl LitBindings {
@@ -64,6 +65,7 @@ impl LitBindings {
             bind_group: None,
             material_generation: u64::MAX,
             lights: LightSlots::default(),
+            objects_scratch: Vec::new(),
         }
     }
 
@@ -127,27 +129,26 @@ impl LitBindings {
                 }
             })
             .collect();
-        let objects: Vec<GpuObject> = visible
-            .objects
-            .iter()
-            .map(|&i| {
-                let (d, material) = (list.draws[i as usize], list.material_indices[i as usize]);
-                let model = to_relative * d.model;
-                let n = normal_matrix(&model).as_mat3();
-                // The bitangent flips with a mirroring model matrix.
-                let det_sign = if model.determinant() < 0.0 { -1.0 } else { 1.0 };
-                GpuObject {
-                    model: model.as_mat4(),
-                    prev_model: (to_relative * d.prev_model).as_mat4(),
-                    normal: [
-                        n.x_axis.extend(det_sign),
-                        n.y_axis.extend(0.0),
-                        n.z_axis.extend(0.0),
-                    ],
-                    material: [material, 0, 0, 0],
-                }
-            })
-            .collect();
+        // Reused from frame to frame: the list of objects is the largest per-frame allocation.
+        let mut objects = std::mem::take(&mut self.objects_scratch);
+        objects.clear();
+        objects.extend(visible.objects.iter().map(|&i| {
+            let (d, material) = (list.draws[i as usize], list.material_indices[i as usize]);
+            let model = to_relative * d.model;
+            let n = normal_matrix(&model).as_mat3();
+            // The bitangent flips with a mirroring model matrix.
+            let det_sign = if model.determinant() < 0.0 { -1.0 } else { 1.0 };
+            GpuObject {
+                model: model.as_mat4(),
+                prev_model: (to_relative * d.prev_model).as_mat4(),
+                normal: [
+                    n.x_axis.extend(det_sign),
+                    n.y_axis.extend(0.0),
+                    n.z_axis.extend(0.0),
+                ],
+                material: [material, 0, 0, 0],
+            }
+        }));
         // Padding slots are dark (and, for point lights, of range 0: out of reach of every
         // surface); an empty kind keeps one unread slot, as bindings may not be empty.
         directional.resize(
@@ -164,6 +165,7 @@ impl LitBindings {
         if !objects.is_empty() {
             rebind |= self.objects.write(device, queue, &objects);
         }
+        self.objects_scratch = objects;
         if rebind {
             self.material_generation = materials.generation;
             // Exact sizes: a uniform block binds no more than the shader's array.

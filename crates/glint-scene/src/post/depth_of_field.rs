@@ -50,6 +50,16 @@ impl DepthOfField {
         self.samples.clamp(1, 256)
     }
 
+    /// The samples a gather of `radius` pixels takes: [`samples`](Self::samples), but no more
+    /// than the ≈ πr² texels its disc holds (at least 4), since more would only repeat texels.
+    /// The GPU gather computes the same in f32.
+    pub fn samples_for_radius(&self, radius: f64) -> u32 {
+        let texels = (std::f64::consts::PI * radius * radius)
+            .ceil()
+            .clamp(4.0, 1e6) as u32;
+        self.samples().min(texels)
+    }
+
     /// Circle-of-confusion radius in pixels per unit of `(d − focus) / d`, for a camera of
     /// vertical field of view `fov_y` and an image `height` pixels tall (see the type's docs).
     pub fn coc_scale(&self, fov_y: f32, height: u32) -> f32 {

@@ -77,7 +77,8 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
     let centre = load0(p);
     let radius = min(u.p[0].x, load1(p / TILE).x);
-    // A disc of radius r holds about πr² texels: more samples than that only repeat texels.
+    // A disc of radius r holds about πr² texels: more samples than that only repeat texels
+    // (DepthOfField::samples_for_radius).
     let n = min(u32(u.p[0].y), max(4u, u32(ceil(3.1415927 * radius * radius))));
     var w = cover(centre.a, 0.0);
     var acc = centre.rgb * w;
