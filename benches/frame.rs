@@ -93,6 +93,9 @@ impl Case {
     }
 }
 
+/// A row's name and the world it renders.
+type Row = (&'static str, fn() -> World);
+
 fn scene_a(full: bool) -> World {
     let mut world = World::new();
     let camera = glint::scenes::scene_a(&mut world, 1280, 720);
@@ -129,12 +132,12 @@ fn main() {
         only.as_ref()
             .is_none_or(|o| o.iter().any(|w| name.contains(w.as_str())))
     };
-    let builders: Vec<(&str, Box<dyn Fn() -> World>)> = vec![
-        ("scene A full", Box::new(|| scene_a(true))),
-        ("showcase", Box::new(showcase)),
-        ("100 cubes (64×64)", Box::new(|| cubes(100))),
-        ("1,000 cubes (64×64)", Box::new(|| cubes(1_000))),
-        ("10,000 cubes (64×64)", Box::new(|| cubes(10_000))),
+    let builders: [Row; 5] = [
+        ("scene A full", || scene_a(true)),
+        ("showcase", showcase),
+        ("100 cubes (64×64)", || cubes(100)),
+        ("1,000 cubes (64×64)", || cubes(1_000)),
+        ("10,000 cubes (64×64)", || cubes(10_000)),
     ];
     let mut cases = vec![Case::new("scene A plain", scene_a(false))];
     for (name, build) in builders {

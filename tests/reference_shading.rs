@@ -186,3 +186,26 @@ fn many_point_lights_all_count() {
     assert_eq!(extract(&world, &Time::default()).point_lights.len(), 300);
     check("plane / 300 point lights", &world);
 }
+
+#[test]
+fn more_lights_than_a_uniform_block_holds_all_count() {
+    // Past MAX_UNIFORM_LIGHTS the lit shader reads its lights from a storage array (another
+    // pipeline layout and shader path): 1,100 dim lights must still all count.
+    let n = glint::render::lit::MAX_UNIFORM_LIGHTS as usize + 76;
+    let mut world = world_with_camera(Vec3::new(0.0, 6.0, 6.0), Vec3::ZERO);
+    plane(&mut world, material().with_specular(0.2, 8.0));
+    for i in 0..n {
+        let a = i as f32 / n as f32 * std::f32::consts::TAU;
+        world.spawn((
+            PointLight {
+                color: glint::scenes::hue_to_rgb(i as f32 / n as f32),
+                intensity: 0.006,
+                range: 8.0,
+            },
+            Transform::from_translation(Vec3::new(3.0 * a.cos(), 0.5, 3.0 * a.sin())),
+        ));
+    }
+    let slots = glint::render::lit::LightSlots::of(&extract(&world, &Time::default()));
+    assert!(!slots.uniform(), "{slots}");
+    check("plane / 1,100 point lights (storage)", &world);
+}

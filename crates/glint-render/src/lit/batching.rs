@@ -101,6 +101,10 @@ fn frustum_planes(view_projection: &DMat4) -> [DVec4; 6] {
     })
 }
 
+/// A batch group's nearest view depth, its index in [`DrawList::groups`], and its visible
+/// objects with their view depths.
+type VisibleGroup = (f64, usize, Vec<(f64, u32)>);
+
 /// One camera's view of the frame's draws: the objects it draws, nearest first, in instanced
 /// batches, and how many it culled.
 pub struct CameraDraws {
@@ -119,8 +123,8 @@ impl CameraDraws {
         let planes = frustum_planes(&view_projection);
         let origin = DMat4::from_translation(-camera.position);
         let mut culled = 0;
-        // Per group: its visible objects with their view depth.
-        let mut groups: Vec<(f64, usize, Vec<(f64, u32)>)> = Vec::with_capacity(list.groups.len());
+        // Per group: its nearest depth, its index, its visible objects with their view depth.
+        let mut groups: Vec<VisibleGroup> = Vec::with_capacity(list.groups.len());
         for (g, group) in list.groups.iter().enumerate() {
             let bounds = meshes.bounds(group.mesh);
             let mut visible = Vec::with_capacity(group.count as usize);
@@ -131,10 +135,11 @@ impl CameraDraws {
                     Some(s) => world_sphere(&model, s),
                     None => (model.w_axis.truncate(), f64::INFINITY),
                 };
-                let inside = planes
+                // Outside only when surely outside: a NaN distance keeps the object.
+                let outside = planes
                     .iter()
-                    .all(|p| !(p.truncate().dot(center) + p.w < -radius));
-                if !inside {
+                    .any(|p| p.truncate().dot(center) + p.w < -radius);
+                if outside {
                     culled += 1;
                     continue;
                 }
