@@ -148,6 +148,7 @@ fn main() {
     let probe_scene = cases[0].app.snapshot();
     let ctx = cases[0].app.renderer.context();
     println!("adapter: {}", cases[0].app.renderer.adapter_name());
+    // Scene A spawns its ground plane first; the floor pass shades that plane's material.
     let plane = probe_scene.draws[0].material.clone();
     let Some(mut floor) = FloorProbe::new(ctx, &probe_scene, &probe_scene.cameras[0], &plane)
     else {

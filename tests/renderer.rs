@@ -198,42 +198,38 @@ fn passes_are_timed_on_the_gpu_where_offered() {
     assert!(frames[0].gpu_ms() > 0.0);
 }
 
+/// Three cubes in view, a big plane whose centre is behind the camera but which reaches into
+/// view, and, with `unseen`, a cube behind the camera and one far off to the side. Renders one
+/// frame and returns (drawn, culled) and the picture.
+fn culling_scene(unseen: bool) -> ((u32, u32), image::RgbaImage) {
+    let (mut world, cam, _) = scene_with_cubes(3);
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.0, -0.5, 10.0)),
+        Mesh::new(MeshData::plane(40.0, 1)),
+        Material::default(),
+    ));
+    if unseen {
+        let cube = Mesh::new(MeshData::cube());
+        for at in [Vec3::new(0.0, 3.0, 12.0), Vec3::new(60.0, 0.0, 0.0)] {
+            world.spawn((
+                Transform::from_translation(at),
+                cube.clone(),
+                Material::default(),
+            ));
+        }
+    }
+    let mut app = Headless::with_renderer(world, renderer());
+    let frames = app.render().unwrap();
+    let counts = (frames[0].drawn, frames[0].culled);
+    (counts, app.renderer.read_output(cam).unwrap())
+}
+
 #[test]
 fn frustum_culling_leaves_out_only_what_the_camera_cannot_see() {
-    let (mut world, cam, _) = scene_with_cubes(3);
-    let cube = Mesh::new(MeshData::cube());
-    // Behind the camera, and far off to the side: culled.
-    world.spawn((
-        Transform::from_translation(Vec3::new(0.0, 3.0, 12.0)),
-        cube.clone(),
-        Material::default(),
-    ));
-    world.spawn((
-        Transform::from_translation(Vec3::new(60.0, 0.0, 0.0)),
-        cube.clone(),
-        Material::default(),
-    ));
-    // A big plane whose centre is behind the camera but which reaches into view: drawn.
-    world.spawn((
-        Transform::from_translation(Vec3::new(0.0, -0.5, 10.0)),
-        Mesh::new(MeshData::plane(40.0, 1)),
-        Material::default(),
-    ));
-    let mut app = Headless::with_renderer(world, renderer());
-    let frames = app.render().unwrap();
-    let frame = &frames[0];
-    assert_eq!((frame.drawn, frame.culled), (4, 2));
-    let culled = app.renderer.read_output(cam).unwrap();
-
+    let (counts, with_unseen) = culling_scene(true);
+    assert_eq!(counts, (4, 2));
     // The same picture without the two unseen cubes: culling changed no pixel.
-    let (mut world, cam, _) = scene_with_cubes(3);
-    world.spawn((
-        Transform::from_translation(Vec3::new(0.0, -0.5, 10.0)),
-        Mesh::new(MeshData::plane(40.0, 1)),
-        Material::default(),
-    ));
-    let mut app = Headless::with_renderer(world, renderer());
-    let frames = app.render().unwrap();
-    assert_eq!((frames[0].drawn, frames[0].culled), (4, 0));
-    assert_eq!(app.renderer.read_output(cam).unwrap(), culled);
+    let (counts, without) = culling_scene(false);
+    assert_eq!(counts, (4, 0));
+    assert!(with_unseen == without, "culling changed the picture");
 }

@@ -60,35 +60,6 @@ impl LightSlots {
     }
 }
 
-/// Light counts up to which the light loops are written out call by call.
-const UNROLL: u32 = 16;
-
-impl LightSlots {
-    /// `sum_lights`, the lit shader's sum over the lights: straight-line calls with constant
-    /// indices for a few lights, a loop with a constant bound for many.
-    pub fn wgsl_sum(&self) -> String {
-        let mut s = String::from(
-            "fn sum_lights(p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> vec3<f32> {\n    var c = vec3<f32>(0.0);\n",
-        );
-        for (count, call) in [
-            (self.directional, "directional_light({i}, n, v, m)"),
-            (self.point, "point_light({i}, p, n, v, m)"),
-        ] {
-            if count <= UNROLL {
-                for i in 0..count {
-                    s += &format!("    c += {};\n", call.replace("{i}", &format!("{i}u")));
-                }
-            } else {
-                s += &format!(
-                    "    for (var i = 0u; i < {count}u; i = i + 1u) {{\n        c += {};\n    }}\n",
-                    call.replace("{i}", "i")
-                );
-            }
-        }
-        s + "    return c;\n}\n"
-    }
-}
-
 impl fmt::Display for LightSlots {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(

@@ -247,8 +247,12 @@ fn shade(in: VertexOut) -> vec4<f32> {
 //#endif
 
     var color = frame.ambient.rgb * m.ambient * m.albedo;
-    // The Rust side writes `sum_lights`: the light loops, unrolled when there are few lights.
-    color += sum_lights(in.world_position, n, v, m);
+    for (var i = 0u; i < DIRECTIONAL_COUNT; i = i + 1u) {
+        color += directional_light(i, n, v, m);
+    }
+    for (var i = 0u; i < POINT_COUNT; i = i + 1u) {
+        color += point_light(i, in.world_position, n, v, m);
+    }
 
     var out = clamp(color * frame.ambient.a, vec3<f32>(0.0), vec3<f32>(F16_MAX));
     if is_nan_or_inf(out.r) || is_nan_or_inf(out.g) || is_nan_or_inf(out.b) {

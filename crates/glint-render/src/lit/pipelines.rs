@@ -75,11 +75,13 @@ impl LitPass {
 
     /// The layouts for `lights`.
     pub(super) fn layouts(&self, lights: LightSlots) -> &Layouts {
-        if lights.uniform() {
-            &self.uniform_lights
-        } else {
-            &self.storage_lights
-        }
+        Self::choose(&self.uniform_lights, &self.storage_lights, lights)
+    }
+
+    // A function of the two fields rather than of `self`, so `pipeline` can hold a layout while
+    // it inserts into `pipelines`.
+    fn choose<'a>(uniform: &'a Layouts, storage: &'a Layouts, lights: LightSlots) -> &'a Layouts {
+        if lights.uniform() { uniform } else { storage }
     }
 
     /// Number of pipelines built so far.
@@ -89,11 +91,7 @@ impl LitPass {
 
     fn pipeline(&mut self, device: &wgpu::Device, key: PipelineKey) -> &wgpu::RenderPipeline {
         let (variant, lights) = key;
-        let layouts = if lights.uniform() {
-            &self.uniform_lights
-        } else {
-            &self.storage_lights
-        };
+        let layouts = Self::choose(&self.uniform_lights, &self.storage_lights, lights);
         self.pipelines.entry(key).or_insert_with(|| {
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(&format!("glint lit ({variant})")),

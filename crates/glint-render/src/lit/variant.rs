@@ -57,7 +57,7 @@ impl LitVariant {
         ];
         let body = preprocess(include_str!("lit.wgsl"), &features)
             .unwrap_or_else(|e| panic!("lit.wgsl does not preprocess: {e}"));
-        format!("{}\n{body}\n{}", lights.wgsl_constants(), lights.wgsl_sum())
+        format!("{}\n{body}", lights.wgsl_constants())
     }
 
     /// Every variant there is.
