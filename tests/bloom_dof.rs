@@ -147,6 +147,15 @@ fn one_extreme_pixel_neither_explodes_nor_blacks_out() {
 
 #[test]
 fn depth_of_field_matches_its_reference_gather() {
+    matches_reference_gather(false);
+}
+
+#[test]
+fn half_resolution_depth_of_field_matches_its_reference() {
+    matches_reference_gather(true);
+}
+
+fn matches_reference_gather(half_resolution: bool) {
     let mut r = renderer();
     let cam = Camera {
         post: PostStack::new([DepthOfField {
@@ -154,6 +163,7 @@ fn depth_of_field_matches_its_reference_gather() {
             aperture: 0.4,
             max_radius: 6.0,
             samples: 24,
+            half_resolution,
             ..Default::default()
         }
         .into()]),
@@ -180,7 +190,9 @@ fn depth_of_field_matches_its_reference_gather() {
     )
     .unwrap();
     let (rmse, max) = error(&gpu, &reference);
-    println!("DoF vs f64 gather: RMSE {rmse:.2e}, max {max:.2e}");
+    println!(
+        "DoF (half resolution: {half_resolution}) vs f64 gather: RMSE {rmse:.2e}, max {max:.2e}"
+    );
     // The CoC is stored in f16, which can move a sample across a coverage edge: small, bounded
     // (measured: RMSE 2e-4, max 7e-4).
     assert!(rmse < 2e-3 && max < 0.02, "RMSE {rmse}, max {max}");
@@ -192,15 +204,29 @@ fn depth_of_field_matches_its_reference_gather() {
     );
 }
 
-#[test]
-fn depth_of_field_against_the_thin_lens_ground_truth() {
-    let dof = DepthOfField {
+/// RMSE against the thin-lens truth (96 renders) of `dof` on the DoF test scene, of the sharp
+/// image, and in two regions: the halo ring just outside the sphere and the sphere under the
+/// blurred near bar.
+struct ThinLens {
+    all: f64,
+    all_sharp: f64,
+    ring: f64,
+    ring_sharp: f64,
+    bar: f64,
+    bar_sharp: f64,
+}
+
+fn thin_lens_dof() -> DepthOfField {
+    DepthOfField {
         focus_distance: 8.0,
         aperture: 0.5,
         max_radius: 10.0,
         samples: 48,
         ..Default::default()
-    };
+    }
+}
+
+fn against_thin_lens(dof: &DepthOfField, label: &str) -> ThinLens {
     let (world, cam) = glint::scenes::dof_test_scene(96);
     let mut r = renderer();
     let scene = extract(&world, &Time::default());
@@ -262,12 +288,32 @@ fn depth_of_field_against_the_thin_lens_ground_truth() {
     let (ring_ours, ring_sharp) = (region_rmse(&ours, &ring), region_rmse(&sharp, &ring));
     let (bar_ours, bar_sharp) = (region_rmse(&ours, &bar), region_rmse(&sharp, &bar));
     println!(
-        "DoF vs thin lens: whole RMSE {all:.4} (sharp {all_sharp:.4}); halo ring {ring_ours:.4} (sharp {ring_sharp:.4}, {} px); \
+        "DoF ({label}) vs thin lens: whole RMSE {all:.4} (sharp {all_sharp:.4}); halo ring {ring_ours:.4} (sharp {ring_sharp:.4}, {} px); \
          near bar over sphere {bar_ours:.4} (sharp {bar_sharp:.4}, {} px)",
         ring.len(),
         bar.len()
     );
     assert!(ring.len() > 50 && bar.len() > 20);
+    ThinLens {
+        all,
+        all_sharp,
+        ring: ring_ours,
+        ring_sharp,
+        bar: bar_ours,
+        bar_sharp,
+    }
+}
+
+#[test]
+fn depth_of_field_against_the_thin_lens_ground_truth() {
+    let ThinLens {
+        all,
+        all_sharp,
+        ring: ring_ours,
+        ring_sharp,
+        bar: bar_ours,
+        bar_sharp,
+    } = against_thin_lens(&thin_lens_dof(), "full resolution");
     // Stated bounds (measured on lavapipe: whole 0.052, ring 0.090, bar 0.046 against 0.118,
     // 0.194, 0.077 for the sharp image), and in each region clearly better than no blur at all.
     assert!(all < 0.06, "whole-image RMSE {all}");
@@ -283,4 +329,29 @@ fn depth_of_field_against_the_thin_lens_ground_truth() {
         bar_ours < 0.06 && bar_ours < bar_sharp * 0.8,
         "near bar {bar_ours} vs sharp {bar_sharp}"
     );
+}
+
+#[test]
+fn half_resolution_depth_of_field_keeps_within_a_tenth_of_full_resolution() {
+    // Same samples, a quarter of the pixels gathered: the error against the thin-lens truth may
+    // grow by at most 10 % overall and in each region (measured in this run, both ways).
+    let full = against_thin_lens(&thin_lens_dof(), "full resolution");
+    let half = against_thin_lens(
+        &DepthOfField {
+            half_resolution: true,
+            ..thin_lens_dof()
+        },
+        "half resolution",
+    );
+    for (name, h, f, sharp) in [
+        ("whole", half.all, full.all, full.all_sharp),
+        ("halo ring", half.ring, full.ring, full.ring_sharp),
+        ("near bar", half.bar, full.bar, full.bar_sharp),
+    ] {
+        assert!(h <= f * 1.1, "{name}: half {h:.4} against full {f:.4}");
+        assert!(
+            h < sharp * 0.8,
+            "{name}: half {h:.4} no better than sharp {sharp:.4}"
+        );
+    }
 }

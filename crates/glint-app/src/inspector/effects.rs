@@ -211,6 +211,7 @@ impl Inspect for DepthOfField {
         slider(ui, "aperture", &mut self.aperture, 0.0..=1.0);
         slider(ui, "max radius", &mut self.max_radius, 1.0..=32.0);
         count(ui, "samples", &mut self.samples, 4..=64);
+        ui.checkbox(&mut self.half_resolution, "half resolution");
     }
     fn example() -> Self {
         Self::default()

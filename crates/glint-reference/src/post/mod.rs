@@ -419,6 +419,9 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
         }
         [m, 0.0, 0.0, 1.0]
     });
+    if d.half_resolution {
+        return half_resolution_dof(&coc_img, &neighbours, d);
+    }
     coc_img.map(|x, y, centre| {
         let mut wsum = cover(centre[3], 0.0);
         let mut acc = rgb(centre) * wsum;
@@ -442,6 +445,84 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
             wsum += cw;
         }
         with_rgb(acc / wsum, 1.0)
+    })
+}
+
+/// The half-resolution path of [`depth_of_field`], as the GPU computes it: the CoC-aware 2×2
+/// downsample, the gather at half size (radii in half-size pixels, alpha = the share of samples
+/// clearly in front), the CoC-weighted bilinear upsample and the mix with the sharp pixel.
+fn half_resolution_dof(coc_img: &Image, neighbours: &Image, d: &DepthOfField) -> Image {
+    const TILE: u32 = DepthOfField::TILE;
+    let cover = |coc: f64, r: f64| (coc.abs() - r + 0.5).clamp(0.0, 1.0) / (coc * coc).max(0.25);
+    let max_radius = d.max_radius() as f64;
+    let mut down = Image::new(coc_img.width.div_ceil(2), coc_img.height.div_ceil(2));
+    down = down.map(|x, y, _| {
+        let s: Vec<Px> = (0..4i64)
+            .map(|i| coc_img.load(2 * x as i64 + i % 2, 2 * y as i64 + i / 2))
+            .collect();
+        let nearest = s.iter().map(|p| p[3]).fold(f64::INFINITY, f64::min);
+        let kept: Vec<&Px> = s.iter().filter(|p| p[3] - nearest <= 1.0).collect();
+        let mut m = [0.0; 4];
+        for p in &kept {
+            for c in 0..4 {
+                m[c] += p[c] / kept.len() as f64;
+            }
+        }
+        // Stored in f16 on the GPU; the comparisons below see the rounded CoC.
+        m[3] = half_round(m[3]);
+        m
+    });
+    let blur = down.map(|x, y, centre| {
+        let coc = centre[3] * 0.5;
+        let tile = half_round(neighbours.load((x / (TILE / 2)) as i64, (y / (TILE / 2)) as i64)[0]);
+        let radius = max_radius.min(tile) * 0.5;
+        let n = d.samples_for_radius(radius);
+        let mut wsum = cover(coc, 0.0);
+        let mut acc = rgb(centre) * wsum;
+        let mut front = 0.0;
+        let rotation = (hash3(x, y, 7) >> 8) as f64 / 16777216.0 * std::f64::consts::TAU;
+        for i in 0..n {
+            let r = radius * ((i as f64 + 0.5) / n as f64).sqrt();
+            let a = i as f64 * 2.39996323 + rotation;
+            let (ox, oy) = ((a.cos() * r).round(), (a.sin() * r).round());
+            let s = down.load(x as i64 + ox as i64, y as i64 + oy as i64);
+            let dist = (ox * ox + oy * oy).sqrt();
+            let cw = if s[3] < centre[3] {
+                cover(s[3] * 0.5, dist)
+            } else {
+                cover(coc, dist)
+            };
+            acc += rgb(s) * cw;
+            wsum += cw;
+            if s[3] < centre[3] - 1.0 {
+                front += cw;
+            }
+        }
+        with_rgb(acc / wsum, front / wsum)
+    });
+    coc_img.map(|x, y, full| {
+        let fx = (x as f64 + 0.5) * 0.5 - 0.5;
+        let fy = (y as f64 + 0.5) * 0.5 - 0.5;
+        let (ix, iy) = (fx.floor(), fy.floor());
+        let (tx, ty) = (fx - ix, fy - iy);
+        let mut acc = [0.0; 4];
+        let mut wsum = 0.0;
+        for k in 0..4i64 {
+            let (ox, oy) = (k % 2, k / 2);
+            let bw = if ox == 1 { tx } else { 1.0 - tx } * if oy == 1 { ty } else { 1.0 - ty };
+            let (qx, qy) = (ix as i64 + ox, iy as i64 + oy);
+            let sw = bw / (1.0 + (down.load(qx, qy)[3] - full[3]).abs());
+            let b = blur.load(qx, qy);
+            for c in 0..4 {
+                acc[c] += b[c] * sw;
+            }
+            wsum += sw;
+        }
+        let b = acc.map(|v| v / wsum.max(1e-6));
+        let e = ((full[3].abs() - 0.5) / 1.5).clamp(0.0, 1.0);
+        // FOREGROUND_GAIN in dof.wgsl.
+        let t = (e * e * (3.0 - 2.0 * e)).max((b[3] * 8.0).clamp(0.0, 1.0));
+        with_rgb(rgb(full).lerp(rgb(b), t), 1.0)
     })
 }
 

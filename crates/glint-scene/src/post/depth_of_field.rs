@@ -17,6 +17,10 @@ pub struct DepthOfField {
     pub max_radius: f32,
     /// Gather samples per pixel (the quality knob).
     pub samples: u32,
+    /// Gather on a half-size image (a quarter of the pixels) and composite at full size: sharp
+    /// pixels stay sharp, a blurred foreground still covers them, and a sharp foreground leaves
+    /// no halo on the blur behind it.
+    pub half_resolution: bool,
 }
 
 impl Default for DepthOfField {
@@ -27,6 +31,7 @@ impl Default for DepthOfField {
             aperture: 0.1,
             max_radius: 12.0,
             samples: 32,
+            half_resolution: true,
         }
     }
 }

@@ -95,3 +95,89 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     }
     return vec4<f32>(acc / w, 1.0);
 }
+
+// ---- Half resolution (DepthOfField::half_resolution): downsample, gather at half size,
+// composite at full size. CoC stays in full-resolution pixels in every target. ----
+
+// Of a 2×2 block of t0 (colour + CoC) the nearest sample (smallest signed CoC) decides: the
+// samples within 1 px of its CoC are averaged, so a foreground edge keeps its own colour and
+// CoC rather than a mix of near and far.
+@fragment
+fn fs_downsample(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let base = vec2<i32>(pos.xy) * 2;
+    let s0 = load0(base);
+    let s1 = load0(base + vec2<i32>(1, 0));
+    let s2 = load0(base + vec2<i32>(0, 1));
+    let s3 = load0(base + vec2<i32>(1, 1));
+    let nearest = min(min(s0.a, s1.a), min(s2.a, s3.a));
+    let k = vec4<f32>(
+        select(0.0, 1.0, s0.a - nearest <= 1.0),
+        select(0.0, 1.0, s1.a - nearest <= 1.0),
+        select(0.0, 1.0, s2.a - nearest <= 1.0),
+        select(0.0, 1.0, s3.a - nearest <= 1.0),
+    );
+    return (s0 * k.x + s1 * k.y + s2 * k.z + s3 * k.w) / (k.x + k.y + k.z + k.w);
+}
+
+// The gather of fs_gather on the half-size image (t0: half colour + CoC, t1: neighbour-max CoC
+// per full-size tile), radii and distances in half-size pixels. Alpha: the share of the result
+// that came from samples clearly in front of the pixel (a blurred foreground over it), which
+// the composite needs where the pixel itself is sharp.
+@fragment
+fn fs_gather_half(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let q = vec2<i32>(pos.xy);
+    let centre = load0(q);
+    let coc = centre.a * 0.5;
+    let radius = min(u.p[0].x, load1(q / (TILE / 2)).x) * 0.5;
+    let n = min(u32(u.p[0].y), max(4u, u32(ceil(3.1415927 * radius * radius))));
+    var w = cover(coc, 0.0);
+    var acc = centre.rgb * w;
+    var front = 0.0;
+    let rotation = f32(hash3(u32(q.x), u32(q.y), 7u) >> 8u) / 16777216.0 * 6.2831853;
+    for (var i = 0u; i < n; i = i + 1u) {
+        let r = radius * sqrt((f32(i) + 0.5) / f32(n));
+        let a = f32(i) * 2.39996323 + rotation;
+        let o = vec2<i32>(round(vec2<f32>(cos(a), sin(a)) * r));
+        let s = load0(q + o);
+        let dist = length(vec2<f32>(o));
+        let nearer = s.a < centre.a;
+        let cw = select(cover(coc, dist), cover(s.a * 0.5, dist), nearer);
+        acc += s.rgb * cw;
+        w += cw;
+        front += select(0.0, cw, s.a < centre.a - 1.0);
+    }
+    return vec4<f32>(acc / w, front / w);
+}
+
+@fragment
+fn fs_in_focus_half(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return vec4<f32>(load0(vec2<i32>(pos.xy)).rgb, 0.0);
+}
+
+// t0: full colour + CoC, t1: half blur (alpha: foreground share), t2: half colour + CoC. The
+// blur is upsampled bilinearly with each half texel weighed down by how far its CoC is from
+// this pixel's (no halo of a sharp foreground on the blurred background behind it), then mixed
+// with the sharp pixel by the pixel's own CoC or the foreground over it, whichever is larger.
+const FOREGROUND_GAIN: f32 = 8.0;
+
+@fragment
+fn fs_composite(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let full = load0(vec2<i32>(pos.xy));
+    let x = pos.xy * 0.5 - 0.5;
+    let i = vec2<i32>(floor(x));
+    let f = x - floor(x);
+    var acc = vec4<f32>(0.0);
+    var wsum = 0.0;
+    for (var k = 0; k < 4; k = k + 1) {
+        let o = vec2<i32>(k % 2, k / 2);
+        let bw = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
+        let sw = bw / (1.0 + abs(load2(i + o).a - full.a));
+        acc += load1(i + o) * sw;
+        wsum += sw;
+    }
+    let blur = acc / max(wsum, 1e-6);
+    // The foreground share is a fraction of the gathered weight, where the sharp centre weighs
+    // most: a share of 1/8 already means the blurred foreground is visible over the pixel.
+    let t = max(smoothstep(0.5, 2.0, abs(full.a)), saturate(blur.a * FOREGROUND_GAIN));
+    return vec4<f32>(mix(full.rgb, blur.rgb, t), 1.0);
+}

@@ -15,9 +15,19 @@ const DOF: Shader = Shader {
     wgsl: include_str!("dof.wgsl"),
 };
 
-stages!(Stage { Coc, Tiles, Gather });
+stages!(Stage {
+    Coc,
+    Tiles,
+    Gather,
+    Downsample,
+    Composite
+});
 
 impl PassEffect for DepthOfField {
+    fn structure(&self) -> Vec<u64> {
+        vec![u64::from(self.half_resolution)]
+    }
+
     fn plan(&self, index: usize, c: &mut Composer) {
         let depth = c.depth();
         let size = c.size;
@@ -53,6 +63,41 @@ impl PassEffect for DepthOfField {
             vec![tile_max],
             neighbour_max,
         );
+        if self.half_resolution {
+            let half = UVec2::new(size.x.div_ceil(2), size.y.div_ceil(2));
+            let down = c.private(TARGETS, 3, "dof half colour+coc", half);
+            let blur = c.private(TARGETS, 4, "dof half blur", half);
+            c.fixed(
+                "dof downsample",
+                index,
+                dof("fs_downsample"),
+                Stage::Downsample as u8,
+                vec![coc],
+                down,
+            );
+            c.fixed(
+                "dof gather",
+                index,
+                dof("fs_gather_half"),
+                Stage::Gather as u8,
+                vec![down, neighbour_max],
+                blur,
+            );
+            // 16 half-size pixels: DRAW_TILES CoC tiles, as at full size.
+            c.tiled(Tiles {
+                size: tile * 2,
+                cheap: "fs_in_focus_half",
+            });
+            c.current = coc;
+            c.step(
+                "dof composite",
+                index,
+                dof("fs_composite"),
+                Stage::Composite as u8,
+                vec![blur, down],
+            );
+            return;
+        }
         c.current = coc;
         c.step(
             "dof gather",
@@ -85,8 +130,8 @@ impl PassEffect for DepthOfField {
                 0.0,
                 0.0,
             )],
-            // The tile passes take no parameters; there is no other stage.
-            Some(Stage::Tiles) | None => Vec::new(),
+            // These passes take no parameters; there is no other stage.
+            Some(Stage::Tiles | Stage::Downsample | Stage::Composite) | None => Vec::new(),
         }
     }
 }
