@@ -230,7 +230,7 @@ fn against_thin_lens(dof: &DepthOfField, label: &str) -> ThinLens {
     let (world, cam) = glint::scenes::dof_test_scene(96);
     let mut r = renderer();
     let scene = extract(&world, &Time::default());
-    let truth = glint::ground_truth::thin_lens(&mut r, &scene, 0, &dof, 96).unwrap();
+    let truth = glint::ground_truth::thin_lens(&mut r, &scene, 0, dof, 96).unwrap();
     let sharp = {
         let f = r.render(&scene).unwrap();
         r.read_scene_color(f[0].camera).unwrap()
