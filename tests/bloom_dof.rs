@@ -47,6 +47,12 @@ fn bloom_matches_its_reference() {
             intensity: 0.5,
             ..Default::default()
         },
+        // A wide σ: every level gets a make-up blur, at a spacing of 2 texels and more.
+        Bloom {
+            levels: 3,
+            sigma: 4.0,
+            ..Default::default()
+        },
         Bloom {
             threshold: 1e9,
             ..Default::default()

@@ -14,7 +14,7 @@ use glint::render::post::bloom;
 use glint::render::{PassKind, TargetRole};
 use glint::test_images::{depth_ramp, hdr_spots, photo_like};
 
-/// Bloom's targets: level `l` of its chain and its scratch texture.
+/// Bloom's targets: level `l` of its chain and the upsample sum into it.
 fn bloom_down(l: u8) -> TargetRole {
     TargetRole::Private {
         effect: bloom::TARGETS,
@@ -22,10 +22,10 @@ fn bloom_down(l: u8) -> TargetRole {
     }
 }
 
-fn bloom_temp(l: u8) -> TargetRole {
+fn bloom_up(l: u8) -> TargetRole {
     TargetRole::Private {
         effect: bloom::TARGETS,
-        slot: bloom::TEMP_SLOT + l,
+        slot: bloom::UP_SLOT + l,
     }
 }
 
@@ -129,14 +129,21 @@ fn plan_of_bloom_only_has_its_chain_and_a_disabled_bloom_costs_nothing() {
     println!("{plan}");
     let r = roles(&plan);
     for l in 0..3 {
-        assert!(r.contains(&bloom_down(l)) && r.contains(&bloom_temp(l)));
+        assert!(r.contains(&bloom_down(l)));
     }
+    // The default σ asks for a make-up blur on the ¼ level only; the smallest level is summed
+    // straight from its "down" texture.
+    assert!(r.contains(&bloom_up(0)) && r.contains(&bloom_up(1)) && !r.contains(&bloom_up(2)));
     assert!(!r.contains(&bloom_down(3)));
-    // prefilter, 2 down, 3 × (h + v), 2 up, composite, closing fused pass.
-    assert_eq!(post_pass_count(&plan), 1 + 2 + 6 + 2 + 1 + 1);
+    // prefilter (½), tent (¼), 2 down, 2 up, composite, closing fused pass.
+    assert_eq!(post_pass_count(&plan), 2 + 2 + 2 + 1 + 1);
     assert_eq!(
         plan.target(bloom_down(0)).unwrap().size,
-        UVec2::new(W / 2, H / 2)
+        UVec2::new(W / 4, H / 4)
+    );
+    assert_eq!(
+        plan.target(bloom_down(2)).unwrap().size,
+        UVec2::new(W / 16, H / 16)
     );
 
     let disabled = plan_for(vec![

@@ -253,68 +253,113 @@ fn bright_pass(c: DVec3, threshold: f64, knee_fraction: f64) -> DVec3 {
     c * contribution.max(0.0)
 }
 
-/// Bloom exactly as the GPU chain computes it (prefilter with Karis weights, mip chain,
-/// Gaussian per level, upsample sum, composite).
+/// The 13-tap downsample as weights over the 6×6 source texels around a destination texel: half
+/// a 4×4 box, half the 4×4 box spread by ±1 texel diagonally (the WGSL has the same table).
+fn down13_weight(i: usize, j: usize) -> f64 {
+    const INNER: [f64; 6] = [0.0, 0.25, 0.25, 0.25, 0.25, 0.0];
+    const WIDE: [f64; 6] = [0.125, 0.125, 0.25, 0.25, 0.125, 0.125];
+    0.5 * INNER[i] * INNER[j] + 0.5 * WIDE[i] * WIDE[j]
+}
+
+/// Bloom exactly as the GPU chain computes it: the bright-pass with a Karis average per 2×2 block
+/// (½ size), a tent over 4×4 blocks (¼ size), 13-tap downsamples, per-level make-up blur, bilinear upsample sum,
+/// composite.
 pub fn bloom(img: &Image, b: &Bloom) -> Image {
     let levels = b.levels() as usize;
     let (threshold, knee) = (b.threshold() as f64, b.knee() as f64);
-    let mut down = Vec::new();
-    let mut prev = {
-        let mut m = Image::new(half_extent(img.width), half_extent(img.height));
+    // ½ size: the Karis average of each 2×2 block.
+    let mut blocks = Image::new(half_extent(img.width), half_extent(img.height));
+    for y in 0..blocks.height {
+        for x in 0..blocks.width {
+            let mut acc = DVec3::ZERO;
+            let mut wsum = 0.0;
+            for i in 0..4 {
+                let s = sanitize(img.load(2 * x as i64 + i % 2, 2 * y as i64 + i / 2));
+                let c = bright_pass(rgb(s).max(DVec3::ZERO), threshold, knee);
+                let w = 1.0 / (1.0 + luminance(c));
+                acc += c * w;
+                wsum += w;
+            }
+            blocks.pixels[(y * blocks.width + x) as usize] = with_rgb(acc / wsum, 1.0);
+        }
+    }
+    // ¼ size: a [1,3,3,1]² tent over the 4×4 blocks around each texel.
+    const TENT: [f64; 4] = [0.125, 0.375, 0.375, 0.125];
+    let mut first = Image::new(half_extent(blocks.width), half_extent(blocks.height));
+    for y in 0..first.height {
+        for x in 0..first.width {
+            let mut acc = [0.0; 4];
+            for (j, wy) in TENT.iter().enumerate() {
+                for (i, wx) in TENT.iter().enumerate() {
+                    let s = blocks.load(2 * x as i64 - 1 + i as i64, 2 * y as i64 - 1 + j as i64);
+                    for c in 0..4 {
+                        acc[c] += s[c] * (wx * wy);
+                    }
+                }
+            }
+            first.pixels[(y * first.width + x) as usize] = acc;
+        }
+    }
+    let mut down = vec![first];
+    for l in 1..levels {
+        let src = &down[l - 1];
+        let mut m = Image::new(half_extent(src.width), half_extent(src.height));
         for y in 0..m.height {
             for x in 0..m.width {
-                let mut acc = DVec3::ZERO;
-                let mut wsum = 0.0;
-                for i in 0..4 {
-                    let s = sanitize(img.load(2 * x as i64 + i % 2, 2 * y as i64 + i / 2));
-                    let c = bright_pass(rgb(s).max(DVec3::ZERO), threshold, knee);
-                    let w = 1.0 / (1.0 + luminance(c));
-                    acc += c * w;
-                    wsum += w;
+                let mut acc = [0.0; 4];
+                for j in 0..6 {
+                    for i in 0..6 {
+                        let w = down13_weight(i, j);
+                        let s = src.load(2 * x as i64 - 2 + i as i64, 2 * y as i64 - 2 + j as i64);
+                        for c in 0..4 {
+                            acc[c] += w * s[c];
+                        }
+                    }
                 }
-                m.pixels[(y * m.width + x) as usize] = with_rgb(acc / wsum, 1.0);
+                m.pixels[(y * m.width + x) as usize] = acc;
             }
         }
-        m
-    };
-    for l in 0..levels {
-        if l > 0 {
-            let mut m = Image::new(half_extent(prev.width), half_extent(prev.height));
-            for y in 0..m.height {
-                for x in 0..m.width {
-                    let (x2, y2) = (2 * x as i64, 2 * y as i64);
-                    let s = [
-                        prev.load(x2, y2),
-                        prev.load(x2 + 1, y2),
-                        prev.load(x2, y2 + 1),
-                        prev.load(x2 + 1, y2 + 1),
-                    ];
-                    m.pixels[(y * m.width + x) as usize] =
-                        std::array::from_fn(|c| s.iter().map(|p| p[c]).sum::<f64>() * 0.25);
-                }
-            }
-            prev = m;
-        }
-        let blurred = gaussian_blur(
-            &prev,
-            b.sigma as f64,
-            gaussian_radius(b.sigma, Bloom::BLUR_EXTENT),
-        );
-        down.push(blurred.clone());
-        prev = blurred;
+        down.push(m);
     }
-    let mut below = down[levels - 1].clone();
-    for l in (0..levels - 1).rev() {
+    // Up: U_l = blur_l(D_l) + bilinear(U_{l+1}).
+    let mut below: Option<Image> = None;
+    for l in (0..levels).rev() {
         let level = &down[l];
-        let (sx, sy) = (
-            below.width as f64 / level.width as f64,
-            below.height as f64 / level.height as f64,
-        );
-        below = level.map(|x, y, c| {
-            let u = below.bilinear((x as f64 + 0.5) * sx, (y as f64 + 0.5) * sy);
-            std::array::from_fn(|i| c[i] + u[i])
+        let (a, spacing) = b.level_blur(l as u32);
+        let w = [a, 1.0 - 2.0 * a, a];
+        let up = level.map(|x, y, c| {
+            let (cx, cy) = (x as f64 + 0.5, y as f64 + 0.5);
+            let mut acc = if a > 0.0 {
+                let mut acc = [0.0; 4];
+                for j in 0..3 {
+                    for i in 0..3 {
+                        let s = i64::from(spacing);
+                        let (dx, dy) = ((i as i64 - 1) * s, (j as i64 - 1) * s);
+                        let p = level.load(x as i64 + dx, y as i64 + dy);
+                        for k in 0..4 {
+                            acc[k] += w[i] * w[j] * p[k];
+                        }
+                    }
+                }
+                acc
+            } else {
+                c
+            };
+            if let Some(below) = &below {
+                let (sx, sy) = (
+                    below.width as f64 / level.width as f64,
+                    below.height as f64 / level.height as f64,
+                );
+                let u = below.bilinear(cx * sx, cy * sy);
+                for k in 0..4 {
+                    acc[k] += u[k];
+                }
+            }
+            acc
         });
+        below = Some(up);
     }
+    let below = below.expect("at least one level");
     let (sx, sy) = (
         below.width as f64 / img.width as f64,
         below.height as f64 / img.height as f64,
@@ -341,9 +386,9 @@ fn half_round(v: f64) -> f64 {
     (v / ulp).round() * ulp
 }
 
-/// The bloom the mip chain approximates, computed at full resolution: the bright-pass per
-/// pixel, then the average over levels l of a Gaussian of the blur level l has accumulated in
-/// full-resolution pixels, σ_l² = Σ_{k ≤ l} (σ · 2^(k+1))², then the same blend.
+/// The bloom the mip chain approximates (the ground truth it is measured against), computed at
+/// full resolution: the bright-pass per pixel, then the average over levels l of a Gaussian of
+/// the blur level l has accumulated in full-resolution pixels, σ_l² = Σ_{k ≤ l} (σ · 2^(k+1))², then the same blend.
 pub fn bloom_ideal(img: &Image, b: &Bloom) -> Image {
     let levels = b.levels();
     let (threshold, knee) = (b.threshold() as f64, b.knee() as f64);

@@ -1,15 +1,14 @@
-//! Bloom: bright-pass with a Karis-weighted ½-size downsample, a mip chain of `levels`, a
-//! Gaussian on each level, an upsample chain that sums them, and a blend onto the scene.
-//! Targets: per level a "down" texture and a "temp" one (blur scratch, then the upsampled sum).
+//! Bloom: a bright-pass to ½ size (Karis average per 2×2 block), a tent over 8×8 pixels to ¼, a
+//! chain of `levels` mips taken with a 13-tap filter, an upsample chain that sums them (with a
+//! small make-up blur on the levels whose filters blur less than `sigma` asks), and a blend onto
+//! the scene. Targets: per level a "down" texture and, where a pass writes it, an "up" one.
 
 use glam::{UVec2, Vec4};
 use glint_scene::post::{Bloom, BloomBlend, half_extent};
 
-use super::blur::{GAUSSIAN, gaussian_params};
 use super::{Composer, ParamContext, PassEffect, Shader, stages};
 
 const DOWN_NAMES: [&str; 8] = [
-    "bloom ½",
     "bloom ¼",
     "bloom ⅛",
     "bloom 1/16",
@@ -17,16 +16,17 @@ const DOWN_NAMES: [&str; 8] = [
     "bloom 1/64",
     "bloom 1/128",
     "bloom 1/256",
+    "bloom 1/512",
 ];
-const TEMP_NAMES: [&str; 8] = [
-    "bloom tmp ½",
-    "bloom tmp ¼",
-    "bloom tmp ⅛",
-    "bloom tmp 1/16",
-    "bloom tmp 1/32",
-    "bloom tmp 1/64",
-    "bloom tmp 1/128",
-    "bloom tmp 1/256",
+const UP_NAMES: [&str; 8] = [
+    "bloom up ¼",
+    "bloom up ⅛",
+    "bloom up 1/16",
+    "bloom up 1/32",
+    "bloom up 1/64",
+    "bloom up 1/128",
+    "bloom up 1/256",
+    "bloom up 1/512",
 ];
 
 const BLOOM: Shader = Shader {
@@ -36,110 +36,123 @@ const BLOOM: Shader = Shader {
 
 stages!(Stage {
     Prefilter,
+    Quarter,
     Down,
-    BlurH,
-    BlurV,
-    Up,
     Composite,
 });
+
+/// The up pass into level `l` is stage `UP_STAGE + l`: each level has its own make-up blur.
+const UP_STAGE: u8 = 8;
 
 fn half(s: UVec2) -> UVec2 {
     UVec2::new(half_extent(s.x), half_extent(s.y))
 }
 
-/// The owner name of bloom's private targets: "down" at slot `l`, "temp" at `TEMP_SLOT + l`.
+/// The owner name of bloom's private targets: "down" at slot `l`, "up" at `UP_SLOT + l`, the
+/// ½-size bright-pass at `BRIGHT_SLOT`.
 pub const TARGETS: &str = "bloom";
-pub const TEMP_SLOT: u8 = 8;
+pub const UP_SLOT: u8 = 8;
+pub const BRIGHT_SLOT: u8 = 16;
 
 impl PassEffect for Bloom {
     fn structure(&self) -> Vec<u64> {
-        vec![u64::from(self.levels())]
+        // Which levels need a make-up blur decides which up passes exist.
+        let blurred = (0..self.levels()).fold(0u64, |bits, l| {
+            bits | (u64::from(self.level_blur(l).0 > 0.0) << l)
+        });
+        vec![u64::from(self.levels()), blurred]
     }
 
     fn plan(&self, index: usize, c: &mut Composer) {
         let levels = self.levels() as usize;
-        let mut size = c.size;
+        let mut size = half(half(c.size));
         let mut down = Vec::new();
-        let mut temp = Vec::new();
-        for l in 0..levels {
-            size = half(size);
-            down.push(c.private(TARGETS, l as u8, DOWN_NAMES[l], size));
-            temp.push(c.private(TARGETS, TEMP_SLOT + l as u8, TEMP_NAMES[l], size));
+        for (l, name) in DOWN_NAMES.iter().enumerate().take(levels) {
+            if l > 0 {
+                size = half(size);
+            }
+            down.push(c.private(TARGETS, l as u8, name, size));
         }
+        let bright = c.private(TARGETS, BRIGHT_SLOT, "bloom bright ½", half(c.size));
         let scene = c.current;
         let bloom = |entry| (BLOOM, entry);
-        // The blur steps reuse the Gaussian's shader.
-        let blur = (GAUSSIAN, "fs_gaussian");
-        let prefilter = bloom("fs_prefilter");
         c.fixed(
             "bloom prefilter",
             index,
-            prefilter,
+            bloom("fs_prefilter"),
             Stage::Prefilter as u8,
             vec![scene],
+            bright,
+        );
+        c.fixed(
+            "bloom ¼",
+            index,
+            bloom("fs_quarter"),
+            Stage::Quarter as u8,
+            vec![bright],
             down[0],
         );
-        // Each level is blurred before the next is taken from it, so blur widens level by level.
-        for l in 0..levels {
-            if l > 0 {
-                c.fixed(
-                    "bloom down",
-                    index,
-                    bloom("fs_down"),
-                    Stage::Down as u8,
-                    vec![down[l - 1]],
-                    down[l],
-                );
-            }
+        for l in 1..levels {
             c.fixed(
-                "bloom blur h",
+                "bloom down",
                 index,
-                blur,
-                Stage::BlurH as u8,
-                vec![down[l]],
-                temp[l],
-            );
-            c.fixed(
-                "bloom blur v",
-                index,
-                blur,
-                Stage::BlurV as u8,
-                vec![temp[l]],
+                bloom("fs_down"),
+                Stage::Down as u8,
+                vec![down[l - 1]],
                 down[l],
             );
         }
-        // Sum from the smallest level up: temp[l] = down[l] + upsample(sum below).
-        let mut below = down[levels - 1];
-        for l in (0..levels - 1).rev() {
+        // From the smallest level up: up[l] = blur_l(down[l]) + upsample(up[l + 1]). The smallest
+        // level needs no pass of its own unless it is blurred.
+        let mut below = None;
+        for l in (0..levels).rev() {
+            if below.is_none() && self.level_blur(l as u32).0 == 0.0 {
+                below = Some(down[l]);
+                continue;
+            }
+            let up = c.private(
+                TARGETS,
+                UP_SLOT + l as u8,
+                UP_NAMES[l],
+                c.targets[down[l]].size,
+            );
+            let inputs = [Some(down[l]), below].into_iter().flatten().collect();
             c.fixed(
                 "bloom up",
                 index,
                 bloom("fs_up"),
-                Stage::Up as u8,
-                vec![down[l], below],
-                temp[l],
+                UP_STAGE + l as u8,
+                inputs,
+                up,
             );
-            below = temp[l];
+            below = Some(up);
         }
         let output = c.next_ping();
-        let composite = bloom("fs_composite");
         c.fixed(
             "bloom composite",
             index,
-            composite,
+            bloom("fs_composite"),
             Stage::Composite as u8,
-            vec![scene, below],
+            vec![scene, below.expect("at least one level")],
             output,
         );
         c.current = output;
     }
 
     fn uniforms(&self, stage: u8, _: &ParamContext) -> Vec<Vec4> {
+        if stage >= UP_STAGE {
+            let level = u32::from(stage - UP_STAGE);
+            let (a, spacing) = self.level_blur(level);
+            let has_below = level + 1 < self.levels();
+            return vec![Vec4::new(
+                a as f32,
+                spacing as f32,
+                if has_below { 1.0 } else { 0.0 },
+                0.0,
+            )];
+        }
         match Stage::of(stage) {
             Some(Stage::Prefilter) => vec![Vec4::new(self.threshold(), self.knee(), 0.0, 0.0)],
-            Some(blur @ (Stage::BlurH | Stage::BlurV)) => {
-                gaussian_params(self.sigma, Bloom::BLUR_EXTENT, blur == Stage::BlurH)
-            }
             Some(Stage::Composite) => vec![Vec4::new(
                 self.intensity(),
                 if self.blend == BloomBlend::EnergyPreserving {
@@ -150,8 +163,8 @@ impl PassEffect for Bloom {
                 self.levels() as f32,
                 0.0,
             )],
-            // The box down- and upsamples take no parameters; there is no other stage.
-            Some(Stage::Down | Stage::Up) | None => Vec::new(),
+            // The tent and the 13-tap downsample take no parameters; there is no other stage.
+            Some(Stage::Quarter | Stage::Down) | None => Vec::new(),
         }
     }
 }

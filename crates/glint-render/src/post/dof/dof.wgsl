@@ -8,14 +8,20 @@ fn linear_depth(d: f32, near: f32, far: f32) -> f32 {
     return near * far / (d * (far - near) + near);
 }
 
-// p0: near, far, focus distance, CoC radius scale (px); p1.x: max radius (px).
+// Every stage: p0: near, far, focus distance, CoC radius scale (px); p1: max radius (px),
+// sample count.
+
+// The signed CoC radius (px) of a reverse-Z depth value.
+fn coc_of(depth: f32) -> f32 {
+    let d = linear_depth(depth, u.p[0].x, u.p[0].y);
+    return clamp(u.p[0].w * (d - u.p[0].z) / d, -u.p[1].x, u.p[1].x);
+}
+
 @fragment
 fn fs_coc(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
     let c = sanitize(load0(p));
-    let d = linear_depth(load1(p).x, u.p[0].x, u.p[0].y);
-    let coc = clamp(u.p[0].w * (d - u.p[0].z) / d, -u.p[1].x, u.p[1].x);
-    return vec4<f32>(c.rgb, coc);
+    return vec4<f32>(c.rgb, coc_of(load1(p).x));
 }
 
 // Tile size of the CoC max passes (pixels).
@@ -29,6 +35,19 @@ fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     for (var y = 0; y < TILE; y = y + 1) {
         for (var x = 0; x < TILE; x = x + 1) {
             m = max(m, abs(load0(base + vec2<i32>(x, y)).a));
+        }
+    }
+    return vec4<f32>(m, 0.0, 0.0, 1.0);
+}
+
+// The same from depth (t0), where no CoC target exists.
+@fragment
+fn fs_tile_max_depth(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let base = vec2<i32>(pos.xy) * TILE;
+    var m = 0.0;
+    for (var y = 0; y < TILE; y = y + 1) {
+        for (var x = 0; x < TILE; x = x + 1) {
+            m = max(m, abs(coc_of(load0(base + vec2<i32>(x, y)).x)));
         }
     }
     return vec4<f32>(m, 0.0, 0.0, 1.0);
@@ -62,7 +81,7 @@ fn tile_is_costly(tile: vec2<i32>) -> bool {
     for (var i = 0; i < DRAW_TILES * DRAW_TILES; i = i + 1) {
         m = max(m, load1(tile * DRAW_TILES + vec2<i32>(i % DRAW_TILES, i / DRAW_TILES)).x);
     }
-    return min(u.p[0].x, m) >= 0.5;
+    return min(u.p[1].x, m) >= 0.5;
 }
 
 @fragment
@@ -70,16 +89,16 @@ fn fs_in_focus(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     return vec4<f32>(load0(vec2<i32>(pos.xy)).rgb, 1.0);
 }
 
-// p0: max radius (px), sample count. t1: neighbour-max CoC per tile. The samples spread over the
+// t1: neighbour-max CoC per tile. The samples spread over the
 // largest CoC that can reach this pixel, so a small blur gets all its samples nearby.
 @fragment
 fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
     let centre = load0(p);
-    let radius = min(u.p[0].x, load1(p / TILE).x);
+    let radius = min(u.p[1].x, load1(p / TILE).x);
     // A disc of radius r holds about πr² texels: more samples than that only repeat texels
     // (DepthOfField::samples_for_radius).
-    let n = min(u32(u.p[0].y), max(4u, u32(ceil(3.1415927 * radius * radius))));
+    let n = min(u32(u.p[1].y), max(4u, u32(ceil(3.1415927 * radius * radius))));
     var w = cover(centre.a, 0.0);
     var acc = centre.rgb * w;
     let rotation = f32(hash3(u32(p.x), u32(p.y), 7u) >> 8u) / 16777216.0 * 6.2831853;
@@ -99,16 +118,21 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 // ---- Half resolution (DepthOfField::half_resolution): downsample, gather at half size,
 // composite at full size. CoC stays in full-resolution pixels in every target. ----
 
-// Of a 2×2 block of t0 (colour + CoC) the nearest sample (smallest signed CoC) decides: the
+// Colour (t0) and CoC (from depth, t1) of a full-size pixel.
+fn colour_coc(p: vec2<i32>) -> vec4<f32> {
+    return vec4<f32>(sanitize(load0(p)).rgb, coc_of(load1(p).x));
+}
+
+// Of a 2×2 block of full-size pixels the nearest sample (smallest signed CoC) decides: the
 // samples within 1 px of its CoC are averaged, so a foreground edge keeps its own colour and
 // CoC rather than a mix of near and far.
 @fragment
 fn fs_downsample(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let base = vec2<i32>(pos.xy) * 2;
-    let s0 = load0(base);
-    let s1 = load0(base + vec2<i32>(1, 0));
-    let s2 = load0(base + vec2<i32>(0, 1));
-    let s3 = load0(base + vec2<i32>(1, 1));
+    let s0 = colour_coc(base);
+    let s1 = colour_coc(base + vec2<i32>(1, 0));
+    let s2 = colour_coc(base + vec2<i32>(0, 1));
+    let s3 = colour_coc(base + vec2<i32>(1, 1));
     let nearest = min(min(s0.a, s1.a), min(s2.a, s3.a));
     let k = vec4<f32>(
         select(0.0, 1.0, s0.a - nearest <= 1.0),
@@ -128,8 +152,8 @@ fn fs_gather_half(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let q = vec2<i32>(pos.xy);
     let centre = load0(q);
     let coc = centre.a * 0.5;
-    let radius = min(u.p[0].x, load1(q / (TILE / 2)).x) * 0.5;
-    let n = min(u32(u.p[0].y), max(4u, u32(ceil(3.1415927 * radius * radius))));
+    let radius = min(u.p[1].x, load1(q / (TILE / 2)).x) * 0.5;
+    let n = min(u32(u.p[1].y), max(4u, u32(ceil(3.1415927 * radius * radius))));
     var w = cover(coc, 0.0);
     var acc = centre.rgb * w;
     var front = 0.0;
@@ -154,7 +178,7 @@ fn fs_in_focus_half(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32>
     return vec4<f32>(load0(vec2<i32>(pos.xy)).rgb, 0.0);
 }
 
-// t0: full colour + CoC, t1: half blur (alpha: foreground share), t2: half colour + CoC. The
+// t0: full colour, t1: half blur (alpha: foreground share), t2: half colour + CoC, t3: depth. The
 // blur is upsampled bilinearly with each half texel weighed down by how far its CoC is from
 // this pixel's (no halo of a sharp foreground on the blurred background behind it), then mixed
 // with the sharp pixel by the pixel's own CoC or the foreground over it, whichever is larger.
@@ -162,7 +186,8 @@ const FOREGROUND_GAIN: f32 = 8.0;
 
 @fragment
 fn fs_composite(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    let full = load0(vec2<i32>(pos.xy));
+    let p = vec2<i32>(pos.xy);
+    let full = vec4<f32>(sanitize(load0(p)).rgb, coc_of(load3(p).x));
     let x = pos.xy * 0.5 - 0.5;
     let i = vec2<i32>(floor(x));
     let f = x - floor(x);

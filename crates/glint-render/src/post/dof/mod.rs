@@ -1,11 +1,13 @@
-//! Depth of field: a CoC pass (colour + signed circle of confusion from linear depth, thin-lens
-//! model, [`DepthOfField::coc_scale`]), tile-max and neighbour-max CoC passes, and a
-//! scatter-as-gather pass over a disc of samples with separate near/far handling.
+//! Depth of field: the signed circle of confusion from linear depth (thin-lens model,
+//! [`DepthOfField::coc_scale`]), tile-max and neighbour-max CoC passes, and a scatter-as-gather
+//! pass over a disc of samples with separate near/far handling. At full resolution a CoC pass
+//! writes colour + CoC first; at half resolution the downsample, the tile max and the composite
+//! take the CoC from depth themselves, so no full-size pass is spent on it.
 
 use glam::{UVec2, Vec4};
 use glint_scene::post::DepthOfField;
 
-use super::{Composer, ParamContext, PassEffect, Shader, Tiles, stages};
+use super::{Composer, ParamContext, PassEffect, Shader, Tiles};
 
 /// The owner name of its private targets: colour + CoC (0), tile max (1), neighbour max (2).
 pub const TARGETS: &str = "depth of field";
@@ -15,13 +17,15 @@ const DOF: Shader = Shader {
     wgsl: include_str!("dof.wgsl"),
 };
 
-stages!(Stage {
+/// The passes' stage numbers (they all take the same uniforms).
+#[derive(Clone, Copy)]
+enum Stage {
     Coc,
     Tiles,
     Gather,
     Downsample,
-    Composite
-});
+    Composite,
+}
 
 impl PassEffect for DepthOfField {
     fn structure(&self) -> Vec<u64> {
@@ -31,39 +35,32 @@ impl PassEffect for DepthOfField {
     fn plan(&self, index: usize, c: &mut Composer) {
         let depth = c.depth();
         let size = c.size;
-        let coc = c.private(TARGETS, 0, "dof colour+coc", size);
         let input = c.current;
         let dof = |entry| (DOF, entry);
-        c.fixed(
-            "dof coc",
-            index,
-            dof("fs_coc"),
-            Stage::Coc as u8,
-            vec![input, depth],
-            coc,
-        );
         let tile = DepthOfField::TILE;
         let tiles = UVec2::new(size.x.div_ceil(tile), size.y.div_ceil(tile));
         let tile_max = c.private(TARGETS, 1, "dof tile max", tiles);
         let neighbour_max = c.private(TARGETS, 2, "dof neighbour max", tiles);
-        c.fixed(
-            "dof tile max",
-            index,
-            dof("fs_tile_max"),
-            Stage::Tiles as u8,
-            vec![coc],
-            tile_max,
-        );
         let neighbours = dof("fs_neighbour_max");
-        c.fixed(
-            "dof neighbour max",
-            index,
-            neighbours,
-            Stage::Tiles as u8,
-            vec![tile_max],
-            neighbour_max,
-        );
         if self.half_resolution {
+            // No full-size CoC target: the tile max, the downsample and the composite each work
+            // the CoC out from depth where they need it.
+            c.fixed(
+                "dof tile max",
+                index,
+                dof("fs_tile_max_depth"),
+                Stage::Tiles as u8,
+                vec![depth],
+                tile_max,
+            );
+            c.fixed(
+                "dof neighbour max",
+                index,
+                neighbours,
+                Stage::Tiles as u8,
+                vec![tile_max],
+                neighbour_max,
+            );
             let half = UVec2::new(size.x.div_ceil(2), size.y.div_ceil(2));
             let down = c.private(TARGETS, 3, "dof half colour+coc", half);
             let blur = c.private(TARGETS, 4, "dof half blur", half);
@@ -72,7 +69,7 @@ impl PassEffect for DepthOfField {
                 index,
                 dof("fs_downsample"),
                 Stage::Downsample as u8,
-                vec![coc],
+                vec![input, depth],
                 down,
             );
             c.fixed(
@@ -88,16 +85,40 @@ impl PassEffect for DepthOfField {
                 size: tile * 2,
                 cheap: "fs_in_focus_half",
             });
-            c.current = coc;
             c.step(
                 "dof composite",
                 index,
                 dof("fs_composite"),
                 Stage::Composite as u8,
-                vec![blur, down],
+                vec![blur, down, depth],
             );
             return;
         }
+        let coc = c.private(TARGETS, 0, "dof colour+coc", size);
+        c.fixed(
+            "dof coc",
+            index,
+            dof("fs_coc"),
+            Stage::Coc as u8,
+            vec![input, depth],
+            coc,
+        );
+        c.fixed(
+            "dof tile max",
+            index,
+            dof("fs_tile_max"),
+            Stage::Tiles as u8,
+            vec![coc],
+            tile_max,
+        );
+        c.fixed(
+            "dof neighbour max",
+            index,
+            neighbours,
+            Stage::Tiles as u8,
+            vec![tile_max],
+            neighbour_max,
+        );
         c.current = coc;
         c.step(
             "dof gather",
@@ -113,25 +134,16 @@ impl PassEffect for DepthOfField {
         });
     }
 
-    fn uniforms(&self, stage: u8, cx: &ParamContext) -> Vec<Vec4> {
-        match Stage::of(stage) {
-            Some(Stage::Coc) => vec![
-                Vec4::new(
-                    cx.camera.near,
-                    cx.camera.far,
-                    self.focus_distance(),
-                    self.coc_scale(cx.camera.fov_y, cx.camera.size.y),
-                ),
-                Vec4::new(self.max_radius(), 0.0, 0.0, 0.0),
-            ],
-            Some(Stage::Gather) => vec![Vec4::new(
-                self.max_radius(),
-                self.samples() as f32,
-                0.0,
-                0.0,
-            )],
-            // These passes take no parameters; there is no other stage.
-            Some(Stage::Tiles | Stage::Downsample | Stage::Composite) | None => Vec::new(),
-        }
+    /// Every stage gets the same block: the CoC from depth is worked out in several of them.
+    fn uniforms(&self, _: u8, cx: &ParamContext) -> Vec<Vec4> {
+        vec![
+            Vec4::new(
+                cx.camera.near,
+                cx.camera.far,
+                self.focus_distance(),
+                self.coc_scale(cx.camera.fov_y, cx.camera.size.y),
+            ),
+            Vec4::new(self.max_radius(), self.samples() as f32, 0.0, 0.0),
+        ]
     }
 }
