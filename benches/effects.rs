@@ -73,6 +73,9 @@ fn camera(size: (u32, u32), effects: Vec<PostEffect>) -> Camera {
 
 fn main() {
     let mut r = Renderer::headless().expect("a GPU adapter");
+    // Unfused, every effect's HDR result lands in a target (fused, a composite may write the
+    // output directly); the fusion row at the end turns it on for itself.
+    r.set_post_fusion(false);
     if !r.set_gpu_timing(true) {
         println!(
             "{} offers no timestamp queries: no GPU times to report",

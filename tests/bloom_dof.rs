@@ -243,6 +243,8 @@ fn against_thin_lens(dof: &DepthOfField, label: &str) -> ThinLens {
     };
     world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([dof.clone().into()]);
     let scene = extract(&world, &Time::default());
+    // Unfused, so the HDR result lands in a target (see `common::gpu_hdr`).
+    r.set_post_fusion(false);
     let f = r.render(&scene).unwrap();
     let ours = r.read_target(cam, f[0].plan.final_hdr_target()).unwrap();
 

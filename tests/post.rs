@@ -135,8 +135,8 @@ fn plan_of_bloom_only_has_its_chain_and_a_disabled_bloom_costs_nothing() {
     // straight from its "down" texture.
     assert!(r.contains(&bloom_up(0)) && r.contains(&bloom_up(1)) && !r.contains(&bloom_up(2)));
     assert!(!r.contains(&bloom_down(3)));
-    // prefilter (½), tent (¼), 2 down, 2 up, composite, closing fused pass.
-    assert_eq!(post_pass_count(&plan), 2 + 2 + 2 + 1 + 1);
+    // prefilter (½), tent (¼), 2 down, 2 up, and the composite, which writes the output.
+    assert_eq!(post_pass_count(&plan), 2 + 2 + 2 + 1);
     assert_eq!(
         plan.target(bloom_down(0)).unwrap().size,
         UVec2::new(W / 4, H / 4)
@@ -172,12 +172,23 @@ fn neighbourhood_effects_break_fusion_and_depth_is_sampled_only_when_read() {
     // fused(exposure, greyscale) → gaussian h, v → fused(sepia, vignette) → output.
     assert_eq!(post_pass_count(&plan), 4);
     assert!(!plan.target(TargetRole::SceneDepth).unwrap().sampled);
+    let dof_target = |slot| TargetRole::Private {
+        effect: glint::render::post::dof::TARGETS,
+        slot,
+    };
+    // Half resolution (the default) works the CoC out from depth: no full-size colour + CoC.
     let dof = plan_for(vec![DepthOfField::default().into()]);
     assert!(dof.target(TargetRole::SceneDepth).unwrap().sampled);
-    assert!(roles(&dof).contains(&TargetRole::Private {
-        effect: glint::render::post::dof::TARGETS,
-        slot: 0,
-    }));
+    assert!(!roles(&dof).contains(&dof_target(0)) && roles(&dof).contains(&dof_target(3)));
+    let full = plan_for(vec![
+        DepthOfField {
+            half_resolution: false,
+            ..Default::default()
+        }
+        .into(),
+    ]);
+    assert!(full.target(TargetRole::SceneDepth).unwrap().sampled);
+    assert!(roles(&full).contains(&dof_target(0)) && !roles(&full).contains(&dof_target(3)));
 }
 
 #[test]
@@ -470,6 +481,60 @@ fn fused_matches_unfused() {
     let (report, _) = common::compare(&a, &b);
     // f16 rounding between unfused passes is the only difference.
     assert!(report.max_abs <= 1, "fused vs unfused: {report:?}");
+}
+
+/// Bloom's and depth of field's composites lead the fused pass after them: the colour effects
+/// and the tonemap cost no pass of their own, and the image is the unfused one.
+#[test]
+fn a_composite_fuses_with_the_colour_effects_after_it() {
+    let tail = || -> Vec<PostEffect> {
+        vec![
+            Exposure {
+                stops: 0.5,
+                ..Default::default()
+            }
+            .into(),
+            Vignette::default().into(),
+            Tonemap::default().into(),
+        ]
+    };
+    let dof = DepthOfField {
+        focus_distance: 6.0,
+        aperture: 0.4,
+        ..Default::default()
+    };
+    let depth = depth_ramp(W, H, 0.1, 100.0, 2.0, 40.0);
+    for (name, first, depth) in [
+        ("bloom", PostEffect::from(Bloom::default()), None),
+        ("dof composite", dof.into(), Some(&depth[..])),
+    ] {
+        let mut stack = vec![first];
+        stack.extend(tail());
+        let cam = camera(stack);
+        let mut r = renderer();
+        let key = World::new().spawn(());
+        let input = hdr_spots(W, H);
+        let fused = r.render_image(key, &cam, &input, depth, 0).unwrap();
+        let a = r.read_output(key).unwrap();
+        r.set_post_fusion(false);
+        let unfused = r.render_image(key, &cam, &input, depth, 0).unwrap();
+        let b = r.read_output(key).unwrap();
+        println!("{}", fused.plan);
+        let last = fused.plan.passes.last().unwrap();
+        assert!(
+            last.name.starts_with(name),
+            "{name}: last pass {}",
+            last.name
+        );
+        // Unfused: the composite, exposure, vignette, and tonemap with the closing clamp.
+        assert_eq!(
+            post_pass_count(&unfused.plan) - post_pass_count(&fused.plan),
+            3,
+            "{name}"
+        );
+        let (report, _) = common::compare(&a, &b);
+        assert!(report.max_abs <= 1, "{name}: fused vs unfused: {report:?}");
+    }
 }
 
 #[test]

@@ -227,6 +227,9 @@ pub fn f16_round(img: &HdrImage) -> HdrImage {
 }
 
 /// Runs `camera`'s stack on `color` on the GPU and returns the HDR result before the output pass.
+/// Fusion is off for it: fused, the last effect's pass may write the output itself (the HDR
+/// result then never lands in a target); `fused_matches_unfused` checks that fusing changes
+/// nothing.
 pub fn gpu_hdr(
     r: &mut Renderer,
     camera: &Camera,
@@ -234,7 +237,9 @@ pub fn gpu_hdr(
     depth: Option<&[f32]>,
 ) -> HdrImage {
     let key = World::new().spawn(());
+    r.set_post_fusion(false);
     let f = r.render_image(key, camera, color, depth, 0).unwrap();
+    r.set_post_fusion(true);
     r.read_target(key, f.plan.final_hdr_target()).unwrap()
 }
 

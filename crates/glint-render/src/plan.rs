@@ -164,6 +164,7 @@ impl FramePlan {
                 passes: Vec::new(),
                 size,
                 current: 0,
+                head: None,
             },
         );
         let passes = std::iter::once(lit)
@@ -180,6 +181,8 @@ impl FramePlan {
     }
 
     /// The HDR target the final pass reads: the result of the stack before the output clamp.
+    /// Where a composite leads the final fused pass ([`crate::post::FusedHead`]) it is the
+    /// composite's first input, not the result: plan with post fusion off to read the result.
     pub fn final_hdr_target(&self) -> TargetRole {
         let last = self.passes.last().expect("a plan has passes");
         self.targets[last.reads().first().copied().unwrap_or(0)].role

@@ -1,6 +1,11 @@
 //! Fusion: a run of consecutive per-pixel effects becomes one generated shader that loads the
 //! pixel once, applies each effect's function in stack order and writes once. The program (the
 //! list of effect kinds) is the shader variant; parameters are uniforms.
+//!
+//! A neighbourhood effect whose last pass is per-pixel given its own targets (bloom's composite,
+//! depth of field's composite) hands that pass over as the program's [`FusedHead`]: the head
+//! computes the pixel in place of the load, so the colour effects and the tonemap after it cost
+//! no pass of their own.
 
 use std::fmt;
 use std::hash::{Hash, Hasher};
@@ -10,7 +15,7 @@ use glam::Vec4;
 use glint_scene::PostStack;
 use glint_scene::lut::Lut3d;
 
-use super::{FusedEffect, GpuSide, ParamContext, RunStep, gpu};
+use super::{FusedEffect, GpuSide, ParamContext, RunStep, Shader, gpu};
 
 /// The most `vec4` parameters and LUTs one fused pass holds; longer runs split.
 pub const MAX_PARAMS: usize = super::PARAM_VEC4S;
@@ -24,10 +29,27 @@ pub struct FusedStep {
     pub name: &'static str,
 }
 
-/// A fused per-pixel pass: its steps and whether it writes the final output (then it closes
-/// with the default clamp to [0, 1]).
+/// The per-pixel last pass of a neighbourhood effect, at the head of a fused program:
+/// `fn FUNCTION(pos: vec2<f32>) -> vec4<f32>` in the effect's shader, reading the pass's inputs
+/// (t0..t3) and its own uniforms from `u.p[0]` on.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct FusedHead {
+    /// The pass's name (the fused pass takes it).
+    pub name: &'static str,
+    pub shader: Shader,
+    pub function: &'static str,
+    /// Index in the camera's stack, and the stage its uniforms are asked for.
+    pub effect: usize,
+    pub stage: u8,
+    /// How many `vec4` uniforms it reads.
+    pub params: usize,
+}
+
+/// A fused per-pixel pass: its head (if a neighbourhood effect's last pass leads it), its steps
+/// and whether it writes the final output (then it closes with the default clamp to [0, 1]).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct FusedProgram {
+    pub head: Option<FusedHead>,
     pub steps: Vec<FusedStep>,
     pub to_output: bool,
 }
@@ -41,7 +63,11 @@ pub fn source_hash(s: &str) -> u64 {
 }
 
 impl FusedProgram {
-    pub fn new(run: &[RunStep], to_output: bool) -> (Self, Vec<Arc<Lut3d>>) {
+    pub fn new(
+        head: Option<FusedHead>,
+        run: &[RunStep],
+        to_output: bool,
+    ) -> (Self, Vec<Arc<Lut3d>>) {
         let luts = run
             .iter()
             .filter_map(|(_, _, f)| f.lut().cloned())
@@ -53,7 +79,14 @@ impl FusedProgram {
                 name: e.name(),
             })
             .collect();
-        (Self { steps, to_output }, luts)
+        (
+            Self {
+                head,
+                steps,
+                to_output,
+            },
+            luts,
+        )
     }
 
     /// The fused effects of this pass in `stack`, in order.
@@ -69,9 +102,13 @@ impl FusedProgram {
     /// The generated WGSL.
     pub fn source(&self, stack: &PostStack) -> String {
         let mut src = String::from(include_str!("common.wgsl"));
+        if let Some(head) = &self.head {
+            src.push_str(head.shader.wgsl);
+            src.push('\n');
+        }
         let mut included: Vec<&str> = Vec::new();
         let mut body = String::new();
-        let mut slot = 0;
+        let mut slot = self.head.as_ref().map_or(0, |h| h.params);
         let mut lut = 0;
         for effect in self.effects(stack) {
             let params: Vec<String> = (0..effect.param_count())
@@ -99,9 +136,15 @@ impl FusedProgram {
         }
         src.push_str(
             "\n@fragment\nfn fs_main(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {\n    \
-             let px = vec2<u32>(pos.xy);\n    let uv = pos.xy * u.out_size.zw;\n    \
-             var c = sanitize(load0(vec2<i32>(pos.xy)));\n",
+             let px = vec2<u32>(pos.xy);\n    let uv = pos.xy * u.out_size.zw;\n",
         );
+        match &self.head {
+            Some(head) => src.push_str(&format!(
+                "    var c = sanitize({}(pos.xy));\n",
+                head.function
+            )),
+            None => src.push_str("    var c = sanitize(load0(vec2<i32>(pos.xy)));\n"),
+        }
         src.push_str(&body);
         if self.to_output {
             src.push_str("    c = sanitize(c);\n    c = vec4<f32>(clamp(c.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);\n");
@@ -112,15 +155,29 @@ impl FusedProgram {
         src
     }
 
-    /// This frame's parameters, in step order.
+    /// This frame's parameters: the head's, then the steps' in order.
     pub fn params(&self, cx: &ParamContext) -> Vec<Vec4> {
-        self.effects(cx.stack).flat_map(|f| f.params(cx)).collect()
+        let mut params = Vec::new();
+        if let Some(head) = &self.head {
+            if let Some(GpuSide::Passes(e)) = cx.stack.effects.get(head.effect).map(gpu) {
+                params = e.uniforms(head.stage, cx);
+            }
+            // The steps' slots start after the head's, whatever it returned.
+            params.resize(head.params, Vec4::ZERO);
+        }
+        params.extend(self.effects(cx.stack).flat_map(|f| f.params(cx)));
+        params
     }
 }
 
 impl fmt::Display for FusedProgram {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let names: Vec<&str> = self.steps.iter().map(|s| s.name).collect();
+        let names: Vec<&str> = self
+            .head
+            .iter()
+            .map(|h| h.name)
+            .chain(self.steps.iter().map(|s| s.name))
+            .collect();
         let closing = if self.to_output { "clamp, sRGB" } else { "" };
         match (names.is_empty(), self.to_output) {
             (true, _) => write!(f, "{closing}"),

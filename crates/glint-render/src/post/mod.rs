@@ -28,7 +28,7 @@ use crate::targets::{
 };
 
 pub use effect::{FusedEffect, GpuSide, PassEffect, gpu};
-pub use fused::FusedProgram;
+pub use fused::{FusedHead, FusedProgram};
 
 /// The `vec4`s of every pass's uniform block before its parameters: output size, input size,
 /// frame index (`PostUniforms` in `common.wgsl`).
@@ -147,6 +147,9 @@ pub struct Composer<'a> {
     pub size: UVec2,
     /// The target holding the image so far (the next effect's input).
     pub current: usize,
+    /// A neighbourhood effect's per-pixel last pass, not yet placed: it leads the next fused
+    /// pass (with its inputs).
+    pub(crate) head: Option<(FusedHead, Vec<usize>)>,
 }
 
 impl Composer<'_> {
@@ -274,6 +277,30 @@ impl Composer<'_> {
 
     /// A static pass from `current` (plus `extra` inputs) to the next ping target, which becomes
     /// current.
+    /// Ends an effect with a per-pixel pass: `function(pos)` in `shader` (see [`FusedHead`]),
+    /// reading `inputs` and `params` uniforms of `stage`. The per-pixel effects that follow fuse
+    /// into it; where a neighbourhood effect follows, it runs alone.
+    #[allow(clippy::too_many_arguments)]
+    pub fn per_pixel_tail(
+        &mut self,
+        name: &'static str,
+        effect: usize,
+        (shader, function): (Shader, &'static str),
+        stage: u8,
+        params: usize,
+        inputs: Vec<usize>,
+    ) {
+        let head = FusedHead {
+            name,
+            shader,
+            function,
+            effect,
+            stage,
+            params,
+        };
+        self.head = Some((head, inputs));
+    }
+
     pub fn step(
         &mut self,
         name: &'static str,
@@ -313,7 +340,18 @@ pub(crate) fn compose(
             i += 1;
         }
         let last = i == enabled.len();
-        let chunks = split_run(&run, fuse);
+        let mut head = c.head.take();
+        let head_params = head.as_ref().map_or(0, |(h, _)| h.params);
+        let mut chunks = split_run(&run, fuse, head_params);
+        // A pending head leads the first pass; unfused, or with no per-pixel effect after it,
+        // it is a pass of its own. Unfused, it never writes the output itself, so its HDR result
+        // stays readable in a target.
+        if head.is_some() && (!fuse || chunks.is_empty()) {
+            chunks.insert(0, &[]);
+            if !fuse && last && run.is_empty() {
+                chunks.push(&[]);
+            }
+        }
         let n = chunks.len().max(usize::from(last));
         for k in 0..n {
             let run = chunks.get(k).copied().unwrap_or(&[]);
@@ -324,14 +362,19 @@ pub(crate) fn compose(
             } else {
                 c.next_ping()
             };
-            let (program, luts) = FusedProgram::new(run, to_output);
+            let (head, inputs) = match head.take() {
+                Some((h, inputs)) => (Some(h), inputs),
+                None => (None, vec![c.current]),
+            };
+            let name = head.as_ref().map_or("fused", |h| h.name);
+            let (program, luts) = FusedProgram::new(head, run, to_output);
             c.push(
-                "fused",
+                name,
                 PostPass {
                     program: Program::Fused(program),
                     effect: None,
                     stage: 0,
-                    inputs: vec![c.current],
+                    inputs,
                     output,
                     luts,
                     tiles: None,
@@ -354,13 +397,17 @@ pub(crate) fn compose(
 pub type RunStep<'a> = (usize, &'a PostEffect, &'a dyn FusedEffect);
 
 /// Splits a per-pixel run into passes: one when fusing (more only past the uniform or LUT
-/// budget of a pass), one per effect when not.
-fn split_run<'a, 'b>(run: &'b [RunStep<'a>], fuse: bool) -> Vec<&'b [RunStep<'a>]> {
+/// budget of a pass, whose first holds `head_params` of a head already), one per effect when not.
+fn split_run<'a, 'b>(
+    run: &'b [RunStep<'a>],
+    fuse: bool,
+    head_params: usize,
+) -> Vec<&'b [RunStep<'a>]> {
     if !fuse {
         return run.chunks(1).collect();
     }
     let mut chunks = Vec::new();
-    let (mut start, mut params, mut luts) = (0, 0, 0);
+    let (mut start, mut params, mut luts) = (0, head_params, 0);
     for (i, (_, _, f)) in run.iter().enumerate() {
         let p = f.param_count();
         let l = usize::from(f.lut().is_some());

@@ -3,7 +3,7 @@
 // first (NaN → 0, Inf → 65504). fs_quarter: ½ → ¼ size, a tent over 4×4 blocks (the chain's
 // first level; two passes read 4× fewer texels than one pass straight to ¼).
 // fs_down: the 13-tap filter as weights over 6×6 source texels. fs_up: this level (with its
-// make-up blur) plus the bilinear upsample of the level below. fs_composite: the scene and the
+// make-up blur) plus the bilinear upsample of the level below. bloom_composite: the scene and the
 // bloom (sum of levels / level count), additive or energy-preserving.
 
 // p0.x: threshold, p0.y: knee (fraction of threshold).
@@ -87,12 +87,12 @@ fn fs_up(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     return acc;
 }
 
-// p0: intensity, blend (0 additive, 1 energy-preserving), level count.
-@fragment
-fn fs_composite(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    let scene = sanitize(load0(vec2<i32>(pos.xy)));
+// The head of a fused pass (FusedHead): t0 the scene, t1 the bloom. p0: intensity, blend
+// (0 additive, 1 energy-preserving), level count.
+fn bloom_composite(pos: vec2<f32>) -> vec4<f32> {
+    let scene = sanitize(load0(vec2<i32>(pos)));
     let scale = vec2<f32>(textureDimensions(t1)) / vec2<f32>(textureDimensions(t0));
-    let bloom = bilinear1(pos.xy * scale).rgb / u.p[0].z;
+    let bloom = bilinear1(pos * scale).rgb / u.p[0].z;
     var c = scene.rgb + bloom * u.p[0].x;
     if u.p[0].y > 0.5 {
         c = mix(scene.rgb, bloom, u.p[0].x);

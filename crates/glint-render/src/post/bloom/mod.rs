@@ -127,16 +127,15 @@ impl PassEffect for Bloom {
             );
             below = Some(up);
         }
-        let output = c.next_ping();
-        c.fixed(
+        // The blend is per pixel: the colour effects after bloom fuse into it.
+        c.per_pixel_tail(
             "bloom composite",
             index,
-            bloom("fs_composite"),
+            bloom("bloom_composite"),
             Stage::Composite as u8,
+            1,
             vec![scene, below.expect("at least one level")],
-            output,
         );
-        c.current = output;
     }
 
     fn uniforms(&self, stage: u8, _: &ParamContext) -> Vec<Vec4> {

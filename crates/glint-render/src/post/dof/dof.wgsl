@@ -184,11 +184,11 @@ fn fs_in_focus_half(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32>
 // with the sharp pixel by the pixel's own CoC or the foreground over it, whichever is larger.
 const FOREGROUND_GAIN: f32 = 8.0;
 
-@fragment
-fn fs_composite(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    let p = vec2<i32>(pos.xy);
+// The head of a fused pass (FusedHead).
+fn dof_composite(pos: vec2<f32>) -> vec4<f32> {
+    let p = vec2<i32>(pos);
     let full = vec4<f32>(sanitize(load0(p)).rgb, coc_of(load3(p).x));
-    let x = pos.xy * 0.5 - 0.5;
+    let x = pos * 0.5 - 0.5;
     let i = vec2<i32>(floor(x));
     let f = x - floor(x);
     var acc = vec4<f32>(0.0);

@@ -85,12 +85,14 @@ impl PassEffect for DepthOfField {
                 size: tile * 2,
                 cheap: "fs_in_focus_half",
             });
-            c.step(
+            // Per pixel given its targets: the colour effects after it fuse into it.
+            c.per_pixel_tail(
                 "dof composite",
                 index,
-                dof("fs_composite"),
+                dof("dof_composite"),
                 Stage::Composite as u8,
-                vec![blur, down, depth],
+                2,
+                vec![input, blur, down, depth],
             );
             return;
         }
