@@ -36,16 +36,26 @@ pub struct GpuMesh {
 pub struct MeshCache {
     pub(crate) meshes: HashMap<u64, GpuMesh>,
     rejected: HashSet<u64>,
+    /// The meshes this frame uses (kept between frames to reuse its memory).
+    used: HashSet<u64>,
 }
 
 impl MeshCache {
     /// Uploads meshes the scene uses for the first time and frees those it no longer uses.
     pub fn sync(&mut self, device: &wgpu::Device, scene: &RenderScene) {
-        let used: HashSet<u64> = scene.draws.iter().map(|d| d.mesh.id()).collect();
-        self.meshes.retain(|id, _| used.contains(id));
-        self.rejected.retain(|id| used.contains(id));
+        // Draws of one mesh mostly come in runs: each run is looked at once.
+        let mut used = std::mem::take(&mut self.used);
+        used.clear();
+        let mut last = None;
         for draw in &scene.draws {
             let id = draw.mesh.id();
+            if last == Some(id) {
+                continue;
+            }
+            last = Some(id);
+            if !used.insert(id) {
+                continue;
+            }
             if self.meshes.contains_key(&id) || self.rejected.contains(&id) {
                 continue;
             }
@@ -65,6 +75,9 @@ impl MeshCache {
                 }
             }
         }
+        self.meshes.retain(|id, _| used.contains(id));
+        self.rejected.retain(|id| used.contains(id));
+        self.used = used;
     }
 
     /// The bounding sphere of a resident mesh.

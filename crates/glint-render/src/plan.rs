@@ -95,6 +95,31 @@ impl PlanKey {
             .iter()
             .map(|d| LitVariant::of(d, velocity))
             .collect();
+        Self::with_variants(camera, scene, variants, fuse)
+    }
+
+    /// The same key from the frame's batches (each batch is of one variant): what the renderer
+    /// uses, as it has them already.
+    pub fn of_batches(
+        camera: &CameraView,
+        scene: &RenderScene,
+        batches: &[crate::lit::DrawBatch],
+        fuse: bool,
+    ) -> Self {
+        let velocity = camera.camera.post.needs_velocity();
+        let variants = batches
+            .iter()
+            .map(|b| LitVariant::with_maps(b.mirrored, velocity, &b.maps))
+            .collect();
+        Self::with_variants(camera, scene, variants, fuse)
+    }
+
+    fn with_variants(
+        camera: &CameraView,
+        scene: &RenderScene,
+        variants: std::collections::BTreeSet<LitVariant>,
+        fuse: bool,
+    ) -> Self {
         let lights = LightSlots::of(scene);
         Self::new(
             camera.camera.size,

@@ -11,7 +11,8 @@ use crate::context::GpuContext;
 use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
 use crate::lit::{
-    CameraDraws, DrawList, LitBindings, LitPass, LitTargets, MaterialTable, Resident,
+    CameraDraws, DrawList, DrawListScratch, LitBindings, LitPass, LitTargets, MaterialTable,
+    Resident,
 };
 use crate::mesh_cache::MeshCache;
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
@@ -132,6 +133,9 @@ pub struct Renderer {
     ctx: GpuContext,
     meshes: MeshCache,
     materials: MaterialTable,
+    draw_scratch: DrawListScratch,
+    /// Each camera's culled, ordered instances in turn (kept to reuse its memory).
+    visible: CameraDraws,
     lit: LitPass,
     maps: TextureCache,
     post: PostRunner,
@@ -161,6 +165,8 @@ impl Renderer {
         Self {
             meshes: MeshCache::default(),
             materials: MaterialTable::new(device),
+            draw_scratch: DrawListScratch::default(),
+            visible: CameraDraws::default(),
             lit: LitPass::new(device, &maps.layout),
             maps,
             post: PostRunner::new(device),
@@ -250,7 +256,12 @@ impl Renderer {
             &self.ctx.queue,
             scene.draws.iter().map(|d| &d.material),
         );
-        let list = DrawList::new(scene, &mut self.materials, &self.ctx);
+        let list = DrawList::new(
+            scene,
+            &mut self.materials,
+            &self.ctx,
+            &mut self.draw_scratch,
+        );
 
         // Cameras that left the scene free their targets.
         let live: HashSet<Entity> = scene.cameras.iter().map(|c| c.entity).collect();
@@ -268,7 +279,8 @@ impl Renderer {
             let key = PlanKey::of(view, scene, self.fuse_post);
             let lights = key.lights;
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
-            let visible = CameraDraws::new(&list, view, &self.meshes);
+            let mut visible = std::mem::take(&mut self.visible);
+            visible.update(&list, view, &self.meshes);
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
             state.lit.write(
                 &self.ctx,
@@ -276,7 +288,6 @@ impl Renderer {
                 &self.materials,
                 scene,
                 view,
-                &list,
                 &visible,
                 lights,
             );
@@ -296,6 +307,7 @@ impl Renderer {
                 drawn: visible.drawn(),
                 culled: visible.culled,
             });
+            self.visible = visible;
         }
         self.finish(encoder, &mut frames, &timed);
         Ok(frames)

@@ -6,6 +6,9 @@
 use glam::{DMat4, DVec3, DVec4, Vec3};
 use glint_scene::{CameraView, DrawItem, RenderScene};
 
+use rustc_hash::FxHashMap;
+
+use super::gpu_types::GpuObject;
 use super::{MaterialTable, is_mirrored};
 use crate::context::GpuContext;
 use crate::mesh_cache::MeshCache;
@@ -29,9 +32,26 @@ pub struct DrawList<'a> {
     pub material_indices: Vec<u32>,
 }
 
+/// What decides a draw's batch: mirroring, material maps, mesh.
+type BatchKey = (bool, MaterialMaps, u64);
+
+/// Per-frame scratch of the draw list, kept so that a frame allocates nothing for it.
+#[derive(Default)]
+pub struct DrawListScratch {
+    /// Each draw's group, in extract order.
+    group_of: Vec<u32>,
+    keys: Vec<BatchKey>,
+    index: FxHashMap<BatchKey, u32>,
+}
+
 impl<'a> DrawList<'a> {
-    pub fn new(scene: &'a RenderScene, materials: &mut MaterialTable, ctx: &GpuContext) -> Self {
-        let (draws, groups) = batch_draws(scene);
+    pub fn new(
+        scene: &'a RenderScene,
+        materials: &mut MaterialTable,
+        ctx: &GpuContext,
+        scratch: &mut DrawListScratch,
+    ) -> Self {
+        let (draws, groups) = batch_draws(scene, scratch);
         let material_indices = materials.sync(&ctx.device, &ctx.queue, &draws);
         Self {
             draws,
@@ -41,35 +61,77 @@ impl<'a> DrawList<'a> {
     }
 }
 
-/// Orders draws for batching (by variant, then mesh) and groups equal neighbours.
-pub fn batch_draws(scene: &RenderScene) -> (Vec<&DrawItem>, Vec<DrawBatch>) {
-    let mut draws: Vec<&DrawItem> = scene.draws.iter().collect();
-    draws.sort_by_cached_key(|d| {
-        (
-            is_mirrored(d),
-            MaterialMaps::of(&d.material),
-            d.mesh.id(),
-            d.entity.id(),
-        )
-    });
-    let mut batches: Vec<DrawBatch> = Vec::new();
-    for (i, d) in draws.iter().enumerate() {
-        let mirrored = is_mirrored(d);
-        let maps = MaterialMaps::of(&d.material);
-        match batches.last_mut() {
-            Some(b) if b.mirrored == mirrored && b.maps == maps && b.mesh == d.mesh.id() => {
-                b.count += 1
-            }
-            _ => batches.push(DrawBatch {
-                mirrored,
-                maps,
-                mesh: d.mesh.id(),
-                first_object: i as u32,
-                count: 1,
+/// Groups draws for batching: groups in the order of their keys (mirroring, material maps,
+/// mesh), draws within a group in extract order (which depends only on the world). Linear
+/// time: draws that share their neighbour's key (the usual run of one archetype and mesh) are
+/// not even hashed.
+pub fn batch_draws<'a>(
+    scene: &'a RenderScene,
+    scratch: &mut DrawListScratch,
+) -> (Vec<&'a DrawItem>, Vec<DrawBatch>) {
+    let DrawListScratch {
+        group_of,
+        keys,
+        index,
+    } = scratch;
+    group_of.clear();
+    keys.clear();
+    index.clear();
+    let mut last: Option<(BatchKey, u32)> = None;
+    for d in &scene.draws {
+        let key = (is_mirrored(d), MaterialMaps::of(&d.material), d.mesh.id());
+        let group = match last {
+            Some((k, g)) if k == key => g,
+            _ => *index.entry(key).or_insert_with(|| {
+                keys.push(key);
+                keys.len() as u32 - 1
             }),
-        }
+        };
+        last = Some((key, group));
+        group_of.push(group);
     }
+    // Groups in key order; each group's first slot, counting sort style.
+    let mut order: Vec<u32> = (0..keys.len() as u32).collect();
+    order.sort_unstable_by_key(|&g| keys[g as usize]);
+    let mut counts = vec![0u32; keys.len()];
+    for &g in group_of.iter() {
+        counts[g as usize] += 1;
+    }
+    let mut next = vec![0u32; keys.len()];
+    let mut batches = Vec::with_capacity(keys.len());
+    let mut first = 0;
+    for &g in &order {
+        let (mirrored, maps, mesh) = keys[g as usize];
+        next[g as usize] = first;
+        batches.push(DrawBatch {
+            mirrored,
+            maps,
+            mesh,
+            first_object: first,
+            count: counts[g as usize],
+        });
+        first += counts[g as usize];
+    }
+    let mut slots: Vec<Option<&DrawItem>> = vec![None; scene.draws.len()];
+    for (d, &g) in scene.draws.iter().zip(group_of.iter()) {
+        let slot = &mut next[g as usize];
+        slots[*slot as usize] = Some(d);
+        *slot += 1;
+    }
+    let draws = slots.into_iter().flatten().collect();
     (draws, batches)
+}
+
+/// `translation(-origin) * model`, without a full product where `model` is affine (the usual
+/// case); the same values either way, as the skipped terms are exact zeros and ones.
+pub fn relative_to(model: &DMat4, origin: DVec3) -> DMat4 {
+    if model.row(3) == DVec4::W {
+        let mut m = *model;
+        m.w_axis -= origin.extend(0.0);
+        m
+    } else {
+        DMat4::from_translation(-origin) * *model
+    }
 }
 
 /// A bounding sphere in a mesh's own space.
@@ -101,36 +163,54 @@ fn frustum_planes(view_projection: &DMat4) -> [DVec4; 6] {
     })
 }
 
-/// A batch group's nearest view depth, its index in [`DrawList::groups`], and its visible
-/// objects with their view depths.
-type VisibleGroup = (f64, usize, Vec<(f64, u32)>);
+/// A sort key ordering by view depth (as `f64::total_cmp` does), then by object index: one
+/// integer compare per step of the sort.
+fn depth_key(depth: f64, index: u32) -> u128 {
+    let bits = depth.to_bits();
+    let ordered = if bits >> 63 == 1 {
+        !bits
+    } else {
+        bits | 1 << 63
+    };
+    (u128::from(ordered) << 32) | u128::from(index)
+}
 
-/// One camera's view of the frame's draws: the objects it draws, nearest first, in instanced
-/// batches, and how many it culled.
+/// One camera's view of the frame's draws: the instances it draws, nearest first, in
+/// instanced batches, and how many it culled. Kept from frame to frame, so that a frame
+/// allocates nothing for it.
+#[derive(Default)]
 pub struct CameraDraws {
-    /// Indices into [`DrawList::draws`], in drawing order (the objects buffer's order).
-    pub objects: Vec<u32>,
+    /// The objects buffer, in drawing order.
+    pub(crate) instances: Vec<GpuObject>,
     pub batches: Vec<DrawBatch>,
     pub culled: u32,
+    /// Instances in the order they were built (the draw list's), before the depth sort.
+    built: Vec<GpuObject>,
+    /// Per batch group: its nearest depth, its index and its keys' range in `keys`.
+    groups: Vec<(f64, usize, std::ops::Range<usize>)>,
+    keys: Vec<u128>,
 }
 
 impl CameraDraws {
-    /// Culls `list` against `camera`'s frustum and orders what is left front to back. A draw
-    /// whose mesh is not resident, or whose bounds are not finite, is kept (the draw itself
-    /// decides), so culling can only remove what cannot be seen.
-    pub fn new(list: &DrawList, camera: &CameraView, meshes: &MeshCache) -> Self {
+    /// Culls `list` against `camera`'s frustum, builds the instance data of what is left (in
+    /// the draw list's order, so the draws are read front to back in memory) and orders it
+    /// front to back. A draw whose mesh is not resident, or whose bounds are not finite, is
+    /// kept (the draw itself decides), so culling can only remove what cannot be seen.
+    pub fn update(&mut self, list: &DrawList, camera: &CameraView, meshes: &MeshCache) {
         let view_projection = camera.relative_view_projection();
         let planes = frustum_planes(&view_projection);
-        let origin = DMat4::from_translation(-camera.position);
-        let mut culled = 0;
-        // Per group: its nearest depth, its index, its visible objects with their view depth.
-        let mut groups: Vec<VisibleGroup> = Vec::with_capacity(list.groups.len());
+        let depth_row = view_projection.row(3);
+        self.culled = 0;
+        self.built.clear();
+        self.groups.clear();
+        self.keys.clear();
         for (g, group) in list.groups.iter().enumerate() {
             let bounds = meshes.bounds(group.mesh);
-            let mut visible = Vec::with_capacity(group.count as usize);
+            let start = self.keys.len();
+            let mut nearest = f64::MAX;
             for i in group.first_object..group.first_object + group.count {
                 let draw = list.draws[i as usize];
-                let model = origin * draw.model;
+                let model = relative_to(&draw.model, camera.position);
                 let (center, radius) = match bounds {
                     Some(s) => world_sphere(&model, s),
                     None => (model.w_axis.truncate(), f64::INFINITY),
@@ -140,42 +220,50 @@ impl CameraDraws {
                     .iter()
                     .any(|p| p.truncate().dot(center) + p.w < -radius);
                 if outside {
-                    culled += 1;
+                    self.culled += 1;
                     continue;
                 }
-                let depth = view_projection.row(3).dot(center.extend(1.0));
+                let depth = depth_row.dot(center.extend(1.0));
                 let depth = if depth.is_finite() { depth } else { f64::MAX };
-                visible.push((depth, i));
+                nearest = nearest.min(depth);
+                self.keys.push(depth_key(depth, self.built.len() as u32));
+                self.built.push(GpuObject::new(
+                    &model,
+                    &relative_to(&draw.prev_model, camera.position),
+                    group.mirrored,
+                    list.material_indices[i as usize],
+                ));
             }
-            if visible.is_empty() {
-                continue;
+            if self.keys.len() > start {
+                // Keys are unique: an unstable sort is deterministic.
+                self.keys[start..].sort_unstable();
+                self.groups.push((nearest, g, start..self.keys.len()));
             }
-            visible.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            groups.push((visible[0].0, g, visible));
         }
-        groups.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut objects = Vec::with_capacity(list.draws.len());
-        let mut batches = Vec::with_capacity(groups.len());
-        for (_, g, visible) in groups {
-            let group = &list.groups[g];
-            batches.push(DrawBatch {
+        self.groups
+            .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        self.instances.clear();
+        self.batches.clear();
+        for (_, g, range) in &self.groups {
+            let group = &list.groups[*g];
+            self.batches.push(DrawBatch {
                 mirrored: group.mirrored,
                 maps: group.maps,
                 mesh: group.mesh,
-                first_object: objects.len() as u32,
-                count: visible.len() as u32,
+                first_object: self.instances.len() as u32,
+                count: range.len() as u32,
             });
-            objects.extend(visible.into_iter().map(|(_, i)| i));
-        }
-        Self {
-            objects,
-            batches,
-            culled,
+            let built = &self.built;
+            self.instances.extend(
+                self.keys[range.clone()]
+                    .iter()
+                    .map(|&k| built[k as u32 as usize]),
+            );
         }
     }
 
     pub fn drawn(&self) -> u32 {
-        self.objects.len() as u32
+        self.instances.len() as u32
     }
 }
 
@@ -186,9 +274,10 @@ fn world_sphere(model: &DMat4, s: Sphere) -> (DVec3, f64) {
     let scale = model
         .x_axis
         .truncate()
-        .length()
-        .max(model.y_axis.truncate().length())
-        .max(model.z_axis.truncate().length());
+        .length_squared()
+        .max(model.y_axis.truncate().length_squared())
+        .max(model.z_axis.truncate().length_squared())
+        .sqrt();
     let radius = f64::from(s.radius) * scale;
     (
         center,

@@ -3,11 +3,11 @@
 use std::collections::HashMap;
 
 use bytemuck::Zeroable;
-use glam::{DMat4, DVec3};
+use glam::DVec3;
 use glint_scene::{CameraView, RenderScene};
 
-use super::gpu_types::{FrameUniforms, GpuDirectionalLight, GpuObject, GpuPointLight};
-use super::{CameraDraws, DrawList, LightSlots, LitPass, LitVariant, MaterialTable, normal_matrix};
+use super::gpu_types::{FrameUniforms, GpuDirectionalLight, GpuPointLight};
+use super::{CameraDraws, LightSlots, LitPass, LitVariant, MaterialTable};
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
 use crate::mesh_cache::GpuMesh;
@@ -40,7 +40,6 @@ pub struct LitBindings {
     material_generation: u64,
     /// The light slots the bind group and the pipelines are for.
     lights: LightSlots,
-    objects_scratch: Vec<GpuObject>,
 }
 
 impl LitBindings {
@@ -65,7 +64,6 @@ impl LitBindings {
             bind_group: None,
             material_generation: u64::MAX,
             lights: LightSlots::default(),
-            objects_scratch: Vec::new(),
         }
     }
 
@@ -80,13 +78,11 @@ impl LitBindings {
         materials: &MaterialTable,
         scene: &RenderScene,
         camera: &CameraView,
-        list: &DrawList,
         visible: &CameraDraws,
         lights: LightSlots,
     ) {
         let (device, queue) = (&ctx.device, &ctx.queue);
         let origin = camera.position;
-        let to_relative = DMat4::from_translation(-origin);
         let uniforms = FrameUniforms {
             view_proj: camera.relative_view_projection().as_mat4(),
             prev_view_proj: camera.prev_relative_view_projection().as_mat4(),
@@ -129,26 +125,6 @@ impl LitBindings {
                 }
             })
             .collect();
-        // Reused from frame to frame: the list of objects is the largest per-frame allocation.
-        let mut objects = std::mem::take(&mut self.objects_scratch);
-        objects.clear();
-        objects.extend(visible.objects.iter().map(|&i| {
-            let (d, material) = (list.draws[i as usize], list.material_indices[i as usize]);
-            let model = to_relative * d.model;
-            let n = normal_matrix(&model).as_mat3();
-            // The bitangent flips with a mirroring model matrix.
-            let det_sign = if model.determinant() < 0.0 { -1.0 } else { 1.0 };
-            GpuObject {
-                model: model.as_mat4(),
-                prev_model: (to_relative * d.prev_model).as_mat4(),
-                normal: [
-                    n.x_axis.extend(det_sign),
-                    n.y_axis.extend(0.0),
-                    n.z_axis.extend(0.0),
-                ],
-                material: [material, 0, 0, 0],
-            }
-        }));
         // Padding slots are dark (and, for point lights, of range 0: out of reach of every
         // surface); an empty kind keeps one unread slot, as bindings may not be empty.
         directional.resize(
@@ -162,10 +138,9 @@ impl LitBindings {
         self.lights = lights;
         rebind |= self.directional.write(device, queue, &directional);
         rebind |= self.points.write(device, queue, &points);
-        if !objects.is_empty() {
-            rebind |= self.objects.write(device, queue, &objects);
+        if !visible.instances.is_empty() {
+            rebind |= self.objects.write(device, queue, &visible.instances);
         }
-        self.objects_scratch = objects;
         if rebind {
             self.material_generation = materials.generation;
             // Exact sizes: a uniform block binds no more than the shader's array.

@@ -1,7 +1,7 @@
 //! The lit pass's GPU structs, laid out as `lit.wgsl` reads them.
 
 use bytemuck::{Pod, Zeroable};
-use glam::{Mat4, Vec4};
+use glam::{DMat4, Mat4, Vec4};
 use glint_scene::Material;
 
 #[repr(C)]
@@ -30,13 +30,27 @@ pub(crate) struct GpuPointLight {
     pub(crate) radiance: Vec4,
 }
 
+/// One instance: camera-relative model matrices as the three rows of their affine form (the
+/// shader works out the normal matrix), 112 bytes.
 #[repr(C)]
 #[derive(Clone, Copy, Pod, Zeroable)]
 pub(crate) struct GpuObject {
-    pub(crate) model: Mat4,
-    pub(crate) prev_model: Mat4,
-    pub(crate) normal: [Vec4; 3],
+    pub(crate) model: [Vec4; 3],
+    pub(crate) prev_model: [Vec4; 3],
+    /// x: material index, y: 1 where the model mirrors.
     pub(crate) material: [u32; 4],
+}
+
+impl GpuObject {
+    /// An object from its camera-relative model matrices (affine: the last row is dropped).
+    pub(crate) fn new(model: &DMat4, prev_model: &DMat4, mirrored: bool, material: u32) -> Self {
+        let rows = |m: &DMat4| [m.row(0).as_vec4(), m.row(1).as_vec4(), m.row(2).as_vec4()];
+        Self {
+            model: rows(model),
+            prev_model: rows(prev_model),
+            material: [material, u32::from(mirrored), 0, 0],
+        }
+    }
 }
 
 #[repr(C)]

@@ -45,16 +45,32 @@ struct PointLight {
 }
 
 struct Object {
-    // Camera-relative model matrix.
-    model: mat4x4<f32>,
-    // Last frame's model matrix, relative to this frame's camera position.
-    prev_model: mat4x4<f32>,
-    // Columns of the cofactor (adjugate-transpose) normal matrix, sign-corrected.
-    normal_x: vec4<f32>,
-    normal_y: vec4<f32>,
-    normal_z: vec4<f32>,
-    // x: material index.
+    // Camera-relative model matrix, affine: its three rows (as the columns of a mat3x4, so
+    // that `vec4(p, 1) * model` is the transformed point).
+    model: mat3x4<f32>,
+    // Last frame's model matrix, relative to this frame's camera position, the same way.
+    prev_model: mat3x4<f32>,
+    // x: material index, y: 1 where the model mirrors (negative determinant).
     material: vec4<u32>,
+}
+
+// The normal matrix of a model's linear part (rows r0, r1, r2): its cofactor matrix, sign-
+// corrected, from columns scaled to at most unit length first, so that tiny or huge scales
+// neither underflow nor overflow (the direction is all that matters; the result is normalised
+// later).
+fn normal_matrix(model: mat3x4<f32>, mirrored: bool) -> mat3x3<f32> {
+    var c0 = vec3<f32>(model[0].x, model[1].x, model[2].x);
+    var c1 = vec3<f32>(model[0].y, model[1].y, model[2].y);
+    var c2 = vec3<f32>(model[0].z, model[1].z, model[2].z);
+    let largest = max(dot(c0, c0), max(dot(c1, c1), dot(c2, c2)));
+    if largest > 0.0 && largest < 3.4e38 {
+        let k = inverseSqrt(largest);
+        c0 *= k;
+        c1 *= k;
+        c2 *= k;
+    }
+    let sign = select(1.0, -1.0, mirrored);
+    return mat3x3<f32>(cross(c1, c2) * sign, cross(c2, c0) * sign, cross(c0, c1) * sign);
 }
 
 struct Material {
@@ -123,12 +139,12 @@ struct VertexOut {
 @vertex
 fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOut {
     let object = objects[object_index];
-    let world = object.model * vec4<f32>(in.position, 1.0);
-    let normal_matrix = mat3x3<f32>(object.normal_x.xyz, object.normal_y.xyz, object.normal_z.xyz);
+    let world = vec4<f32>(vec4<f32>(in.position, 1.0) * object.model, 1.0);
+    let mirrored = object.material.y == 1u;
     var out: VertexOut;
     out.clip = frame.view_proj * world;
     out.world_position = world.xyz;
-    out.normal = normal_matrix * in.normal;
+    out.normal = normal_matrix(object.model, mirrored) * in.normal;
     out.uv = in.uv;
     let material = materials[object.material.x];
     out.base_ambient = material.base_ambient;
@@ -138,11 +154,13 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
 //#endif
 //#if VELOCITY
     out.clip_now = out.clip;
-    out.clip_prev = frame.prev_view_proj * (object.prev_model * vec4<f32>(in.position, 1.0));
+    out.clip_prev = frame.prev_view_proj * vec4<f32>(vec4<f32>(in.position, 1.0) * object.prev_model, 1.0);
 //#endif
 //#if NORMAL_MAP
-    let model3 = mat3x3<f32>(object.model[0].xyz, object.model[1].xyz, object.model[2].xyz);
-    out.tangent = vec4<f32>(model3 * in.tangent.xyz, in.tangent.w * object.normal_x.w);
+    out.tangent = vec4<f32>(
+        vec4<f32>(in.tangent.xyz, 0.0) * object.model,
+        in.tangent.w * select(1.0, -1.0, mirrored),
+    );
 //#endif
     return out;
 }

@@ -1,8 +1,7 @@
 //! The material table: every material's parameters, deduplicated, in one buffer.
 
-use std::collections::HashMap;
-
 use glint_scene::{DrawItem, Material};
+use rustc_hash::FxHashMap;
 
 use super::gpu_types::GpuMaterial;
 use crate::gpu_buffer::GrowableBuffer;
@@ -12,6 +11,9 @@ pub struct MaterialTable {
     pub(super) buffer: GrowableBuffer,
     uploaded: Vec<GpuMaterial>,
     pub(super) generation: u64,
+    /// This frame's table and index, kept between frames so that a frame allocates nothing.
+    table: Vec<GpuMaterial>,
+    index: FxHashMap<[u32; 12], u32>,
 }
 
 impl MaterialTable {
@@ -25,6 +27,8 @@ impl MaterialTable {
             ),
             uploaded: Vec::new(),
             generation: 0,
+            table: Vec::new(),
+            index: FxHashMap::default(),
         }
     }
 
@@ -35,8 +39,9 @@ impl MaterialTable {
         queue: &wgpu::Queue,
         draws: &[&DrawItem],
     ) -> Vec<u32> {
-        let mut table: Vec<GpuMaterial> = Vec::new();
-        let mut index: HashMap<[u32; 12], u32> = HashMap::new();
+        let (table, index) = (&mut self.table, &mut self.index);
+        table.clear();
+        index.clear();
         let indices = draws
             .iter()
             .map(|d| {
@@ -52,11 +57,11 @@ impl MaterialTable {
         if table.is_empty() {
             table.push(GpuMaterial::of(&Material::default()));
         }
-        if table != self.uploaded {
-            if self.buffer.write(device, queue, &table) {
+        if *table != self.uploaded {
+            if self.buffer.write(device, queue, table) {
                 self.generation += 1;
             }
-            self.uploaded = table;
+            std::mem::swap(table, &mut self.uploaded);
         }
         indices
     }

@@ -16,7 +16,9 @@ mod pipelines;
 mod preprocess;
 mod variant;
 
-pub use batching::{CameraDraws, DrawBatch, DrawList, Sphere, batch_draws};
+pub use batching::{
+    CameraDraws, DrawBatch, DrawList, DrawListScratch, Sphere, batch_draws, relative_to,
+};
 pub use bindings::{LitBindings, LitTargets, Resident};
 pub use glint_scene::normal_matrix;
 pub use lights::{LightSlots, MAX_UNIFORM_LIGHTS};

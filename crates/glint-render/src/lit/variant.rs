@@ -73,7 +73,13 @@ impl LitVariant {
 }
 
 pub fn is_mirrored(draw: &DrawItem) -> bool {
-    draw.model.determinant() < 0.0
+    let m = &draw.model;
+    // An affine model (the usual case) has the sign of its 3×3 part's determinant.
+    if m.row(3) == glam::DVec4::W {
+        glam::DMat3::from_mat4(*m).determinant() < 0.0
+    } else {
+        m.determinant() < 0.0
+    }
 }
 
 impl fmt::Display for LitVariant {
