@@ -3,7 +3,7 @@
 //! bounding spheres, and front-to-back order (batches by their nearest instance, instances by
 //! view depth) so that early depth testing rejects most hidden fragments.
 
-use glam::{DMat4, DVec3, DVec4, Vec3};
+use glam::{DMat4, DVec3, DVec4, Mat4, Vec3};
 use glint_scene::{CameraView, DrawItem, RenderScene};
 
 use rustc_hash::FxHashMap;
@@ -198,8 +198,10 @@ impl CameraDraws {
     /// kept (the draw itself decides), so culling can only remove what cannot be seen.
     pub fn update(&mut self, list: &DrawList, camera: &CameraView, meshes: &MeshCache) {
         let view_projection = camera.relative_view_projection();
-        let planes = frustum_planes(&view_projection);
-        let depth_row = view_projection.row(3);
+        // Camera-relative, f32 is exact enough for culling and ordering (and is what the GPU
+        // draws with).
+        let planes = frustum_planes(&view_projection).map(|p| p.as_vec4());
+        let depth_row = view_projection.row(3).as_vec4();
         self.culled = 0;
         self.built.clear();
         self.groups.clear();
@@ -210,26 +212,28 @@ impl CameraDraws {
             let mut nearest = f64::MAX;
             for i in group.first_object..group.first_object + group.count {
                 let draw = list.draws[i as usize];
-                let model = relative_to(&draw.model, camera.position);
+                let model = relative_to(&draw.model, camera.position).as_mat4();
                 let (center, radius) = match bounds {
                     Some(s) => world_sphere(&model, s),
-                    None => (model.w_axis.truncate(), f64::INFINITY),
+                    None => (model.w_axis.truncate(), f32::INFINITY),
                 };
-                // Outside only when surely outside: a NaN distance keeps the object.
+                // Outside only when surely outside: a NaN distance keeps the object, and a margin
+                // of f32's rounding at the centre's distance keeps one that only rounding culls.
+                let margin = radius + center.abs().max_element() * 1e-6;
                 let outside = planes
                     .iter()
-                    .any(|p| p.truncate().dot(center) + p.w < -radius);
+                    .any(|p| p.truncate().dot(center) + p.w < -margin);
                 if outside {
                     self.culled += 1;
                     continue;
                 }
-                let depth = depth_row.dot(center.extend(1.0));
+                let depth = f64::from(depth_row.dot(center.extend(1.0)));
                 let depth = if depth.is_finite() { depth } else { f64::MAX };
                 nearest = nearest.min(depth);
                 self.keys.push(depth_key(depth, self.built.len() as u32));
                 self.built.push(GpuObject::new(
                     &model,
-                    &relative_to(&draw.prev_model, camera.position),
+                    &relative_to(&draw.prev_model, camera.position).as_mat4(),
                     group.mirrored,
                     list.material_indices[i as usize],
                 ));
@@ -269,8 +273,8 @@ impl CameraDraws {
 
 /// A mesh's bounding sphere under `model`: the centre transformed, the radius scaled by the
 /// largest axis scale.
-fn world_sphere(model: &DMat4, s: Sphere) -> (DVec3, f64) {
-    let center = model.transform_point3(s.center.as_dvec3());
+fn world_sphere(model: &Mat4, s: Sphere) -> (Vec3, f32) {
+    let center = model.transform_point3(s.center);
     let scale = model
         .x_axis
         .truncate()
@@ -278,13 +282,13 @@ fn world_sphere(model: &DMat4, s: Sphere) -> (DVec3, f64) {
         .max(model.y_axis.truncate().length_squared())
         .max(model.z_axis.truncate().length_squared())
         .sqrt();
-    let radius = f64::from(s.radius) * scale;
+    let radius = s.radius * scale;
     (
         center,
         if radius.is_finite() {
             radius
         } else {
-            f64::INFINITY
+            f32::INFINITY
         },
     )
 }

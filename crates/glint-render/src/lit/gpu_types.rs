@@ -1,7 +1,7 @@
 //! The lit pass's GPU structs, laid out as `lit.wgsl` reads them.
 
 use bytemuck::{Pod, Zeroable};
-use glam::{DMat4, Mat4, Vec4};
+use glam::{Mat4, Vec4};
 use glint_scene::Material;
 
 #[repr(C)]
@@ -43,8 +43,8 @@ pub(crate) struct GpuObject {
 
 impl GpuObject {
     /// An object from its camera-relative model matrices (affine: the last row is dropped).
-    pub(crate) fn new(model: &DMat4, prev_model: &DMat4, mirrored: bool, material: u32) -> Self {
-        let rows = |m: &DMat4| [m.row(0).as_vec4(), m.row(1).as_vec4(), m.row(2).as_vec4()];
+    pub(crate) fn new(model: &Mat4, prev_model: &Mat4, mirrored: bool, material: u32) -> Self {
+        let rows = |m: &Mat4| [m.row(0), m.row(1), m.row(2)];
         Self {
             model: rows(model),
             prev_model: rows(prev_model),
