@@ -93,6 +93,24 @@ impl Case {
     }
 }
 
+impl Case {
+    /// One frame with the lit pass's fragment invocations counted: (fragments, pixels covered
+    /// by geometry, from the depth target).
+    fn overdraw(&mut self) -> Option<(u64, u64)> {
+        if !self.app.renderer.set_lit_statistics(true) {
+            return None;
+        }
+        self.app.step(animate);
+        let frames = self.app.render().expect("a frame");
+        self.app.renderer.set_lit_statistics(false);
+        let frame = &frames[0];
+        let depth = self.app.renderer.read_depth(frame.camera).ok()?;
+        // Reverse-Z: the depth target is cleared to 0 (the far plane).
+        let covered = depth.iter().filter(|&&d| d > 0.0).count() as u64;
+        Some((frame.lit_fragments?, covered))
+    }
+}
+
 /// A row's name and the world it renders.
 type Row = (&'static str, fn() -> World);
 
@@ -140,6 +158,12 @@ fn main() {
         ("10,000 cubes (64×64)", || cubes(10_000)),
     ];
     let mut cases = vec![Case::new("scene A plain", scene_a(false))];
+    if wanted("back to front") {
+        // What the front-to-back order buys: the same frame drawn back to front.
+        let mut case = Case::new("scene A plain, back to front", scene_a(false));
+        case.app.renderer.set_front_to_back(false);
+        cases.push(case);
+    }
     for (name, build) in builders {
         if wanted(name) {
             cases.push(Case::new(name, build()));
@@ -235,6 +259,24 @@ fn main() {
                 motion.unwrap_or_else(|| "-".into()),
                 dof.unwrap_or_else(|| "-".into())
             );
+        }
+    }
+    println!(
+        "\nDepth complexity: lit-pass fragment shader invocations (pipeline statistics) per pixel \
+         the frame covers. Lavapipe counts fragments before the depth test (the back-to-front row \
+         counts the same), so this is what early depth testing has to reject, not what is shaded:"
+    );
+    for case in &mut cases {
+        match case.overdraw() {
+            Some((fragments, covered)) => println!(
+                "  {:<22} {fragments:>9} fragments / {covered:>8} covered pixels = {:.2}",
+                case.name,
+                fragments as f64 / covered.max(1) as f64
+            ),
+            None => println!(
+                "  {:<22} (no pipeline statistics on this adapter)",
+                case.name
+            ),
         }
     }
     if std::env::var_os("GLINT_BENCH_PLANS").is_some() {

@@ -11,6 +11,8 @@ pub struct GpuContext {
     pub info: wgpu::AdapterInfo,
     /// The device was opened with timestamp queries, so passes can be timed on the GPU.
     pub timestamps: bool,
+    /// The adapter counts shader invocations (pipeline statistics queries).
+    pub pipeline_statistics: bool,
 }
 
 /// The backends to try, in order: `GLINT_BACKEND=vulkan|gl|metal|dx12` alone where it is set,
@@ -146,9 +148,15 @@ impl GpuContext {
     ) -> Result<Self, RenderError> {
         let info = adapter.get_info();
         let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        let pipeline_statistics = adapter
+            .features()
+            .contains(wgpu::Features::PIPELINE_STATISTICS_QUERY);
         let mut required_features = wgpu::Features::empty();
         if timestamps {
             required_features |= wgpu::Features::TIMESTAMP_QUERY;
+        }
+        if pipeline_statistics {
+            required_features |= wgpu::Features::PIPELINE_STATISTICS_QUERY;
         }
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("glint device"),
@@ -174,6 +182,7 @@ impl GpuContext {
             queue,
             info,
             timestamps,
+            pipeline_statistics,
         })
     }
 

@@ -20,7 +20,7 @@ use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, uniforms};
 use crate::readback::{read_texture, upload_2d};
 use crate::texture_cache::TextureCache;
-use crate::timing::{GpuTimer, PassTiming};
+use crate::timing::{GpuTimer, LitStatistics, PassTiming};
 
 /// One camera's rendered frame: its plan and, when GPU timing is on, each pass's GPU time.
 /// The pixels stay on the GPU until [`Renderer::read_output`] asks for them.
@@ -33,6 +33,8 @@ pub struct Frame {
     /// Objects the lit pass drew, and those frustum culling left out.
     pub drawn: u32,
     pub culled: u32,
+    /// Fragment shader invocations of the lit pass, with [`Renderer::set_lit_statistics`] on.
+    pub lit_fragments: Option<u64>,
 }
 
 impl Frame {
@@ -142,8 +144,10 @@ pub struct Renderer {
     cameras: HashMap<Entity, CameraState>,
     warned: HashSet<(Entity, &'static str)>,
     timer: Option<GpuTimer>,
+    lit_stats: Option<LitStatistics>,
     depth_writer: Option<DepthWriter>,
     fuse_post: bool,
+    front_to_back: bool,
     textures_created: u64,
     plans_built: u64,
 }
@@ -173,8 +177,10 @@ impl Renderer {
             cameras: HashMap::new(),
             warned: HashSet::new(),
             timer: None,
+            lit_stats: None,
             depth_writer: None,
             fuse_post: true,
+            front_to_back: true,
             textures_created: 0,
             plans_built: 0,
             ctx,
@@ -195,6 +201,21 @@ impl Renderer {
         self.timer =
             (on && self.ctx.timestamps).then(|| GpuTimer::new(&self.ctx.device, &self.ctx.queue));
         self.timer.is_some()
+    }
+
+    /// Counting the lit pass's fragment shader invocations per frame ([`Frame::lit_fragments`]),
+    /// where the adapter offers pipeline statistics; returns whether counting is on. Each frame
+    /// then waits for the GPU.
+    pub fn set_lit_statistics(&mut self, on: bool) -> bool {
+        self.lit_stats =
+            (on && self.ctx.pipeline_statistics).then(|| LitStatistics::new(&self.ctx.device));
+        self.lit_stats.is_some()
+    }
+
+    /// Opaque draws front to back (on by default), so early depth testing rejects hidden
+    /// fragments before they are shaded. Off, back to front: for measuring what the order buys.
+    pub fn set_front_to_back(&mut self, on: bool) {
+        self.front_to_back = on;
     }
 
     /// Fusion of consecutive per-pixel effects (on by default). Off, each effect runs as its own
@@ -273,6 +294,9 @@ impl Renderer {
         if let Some(timer) = &mut self.timer {
             timer.begin_frame();
         }
+        if let Some(stats) = &mut self.lit_stats {
+            stats.begin_frame();
+        }
         let mut frames = Vec::with_capacity(scene.cameras.len());
         let mut timed = Vec::with_capacity(scene.cameras.len());
         for view in &scene.cameras {
@@ -280,7 +304,7 @@ impl Renderer {
             let lights = key.lights;
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
             let mut visible = std::mem::take(&mut self.visible);
-            visible.update(&list, view, &self.meshes);
+            visible.update(&list, view, &self.meshes, self.front_to_back);
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
             state.lit.write(
                 &self.ctx,
@@ -304,6 +328,7 @@ impl Renderer {
                 frame_index: scene.time.frame,
                 plan,
                 timings: Vec::new(),
+                lit_fragments: None,
                 drawn: visible.drawn(),
                 culled: visible.culled,
             });
@@ -398,6 +423,7 @@ impl Renderer {
                     let Some(visible) = visible else { continue };
                     let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
                     timed += timestamps.is_some() as usize;
+                    let statistics = self.lit_stats.as_mut().and_then(|s| s.next());
                     self.lit.prepare(device, variants, *lights);
                     let clear = camera.clear_color.as_dvec3() * camera.exposure_scale();
                     let targets = LitTargets {
@@ -416,6 +442,7 @@ impl Renderer {
                         visible,
                         targets,
                         timestamps,
+                        statistics,
                     );
                 }
                 PassKind::Post(p) => {
@@ -450,6 +477,9 @@ impl Renderer {
         if let Some(timer) = &self.timer {
             timer.resolve(&mut encoder);
         }
+        if let Some(stats) = &self.lit_stats {
+            stats.resolve(&mut encoder);
+        }
         let used_luts: HashSet<u64> = self
             .cameras
             .values()
@@ -467,6 +497,13 @@ impl Renderer {
             let mut timings = timer.read(&self.ctx.device).into_iter();
             for (frame, &n) in frames.iter_mut().zip(timed) {
                 frame.timings = timings.by_ref().take(n).collect();
+            }
+        }
+        if let Some(stats) = &self.lit_stats {
+            // One query per camera with a lit pass, in camera order.
+            let counts = stats.read(&self.ctx.device);
+            for (frame, count) in frames.iter_mut().zip(counts) {
+                frame.lit_fragments = Some(count);
             }
         }
     }
@@ -533,6 +570,7 @@ impl Renderer {
             frame_index: frame,
             plan,
             timings: Vec::new(),
+            lit_fragments: None,
             drawn: 0,
             culled: 0,
         }];

@@ -99,3 +99,82 @@ impl GpuTimer {
             .collect()
     }
 }
+
+/// Fragment shader invocations of each camera's lit pass (pipeline statistics queries, where the
+/// adapter offers them): against the pixels a frame covers, how much overdraw its draw order and
+/// early depth testing leave.
+pub struct LitStatistics {
+    query_set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    readback: wgpu::Buffer,
+    used: u32,
+}
+
+impl LitStatistics {
+    const MAX_CAMERAS: u32 = 16;
+
+    pub fn new(device: &wgpu::Device) -> Self {
+        let bytes = u64::from(Self::MAX_CAMERAS) * 8;
+        Self {
+            query_set: device.create_query_set(&wgpu::QuerySetDescriptor {
+                label: Some("glint lit statistics"),
+                ty: wgpu::QueryType::PipelineStatistics(
+                    wgpu::PipelineStatisticsTypes::FRAGMENT_SHADER_INVOCATIONS,
+                ),
+                count: Self::MAX_CAMERAS,
+            }),
+            resolve: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("glint lit statistics resolve"),
+                size: bytes,
+                usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                mapped_at_creation: false,
+            }),
+            readback: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("glint lit statistics readback"),
+                size: bytes,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            }),
+            used: 0,
+        }
+    }
+
+    pub fn begin_frame(&mut self) {
+        self.used = 0;
+    }
+
+    /// The query for the next lit pass, or `None` once the set is full.
+    pub fn next(&mut self) -> Option<(&wgpu::QuerySet, u32)> {
+        (self.used < Self::MAX_CAMERAS).then(|| {
+            self.used += 1;
+            (&self.query_set, self.used - 1)
+        })
+    }
+
+    pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
+        if self.used > 0 {
+            encoder.resolve_query_set(&self.query_set, 0..self.used, &self.resolve, 0);
+            encoder.copy_buffer_to_buffer(
+                &self.resolve,
+                0,
+                &self.readback,
+                0,
+                u64::from(self.used) * 8,
+            );
+        }
+    }
+
+    /// Waits for the frame and returns each lit pass's fragment invocations, in pass order.
+    pub fn read(&self, device: &wgpu::Device) -> Vec<u64> {
+        if self.used == 0 {
+            return Vec::new();
+        }
+        match crate::readback::map_read(device, &self.readback, u64::from(self.used) * 8) {
+            Ok(bytes) => bytemuck::cast_slice(&bytes).to_vec(),
+            Err(e) => {
+                log::warn!("glint: lit statistics unavailable this frame: {e}");
+                Vec::new()
+            }
+        }
+    }
+}

@@ -196,7 +196,14 @@ impl CameraDraws {
     /// the draw list's order, so the draws are read front to back in memory) and orders it
     /// front to back. A draw whose mesh is not resident, or whose bounds are not finite, is
     /// kept (the draw itself decides), so culling can only remove what cannot be seen.
-    pub fn update(&mut self, list: &DrawList, camera: &CameraView, meshes: &MeshCache) {
+    /// `front_to_back` off reverses the order (for measuring what the order buys).
+    pub fn update(
+        &mut self,
+        list: &DrawList,
+        camera: &CameraView,
+        meshes: &MeshCache,
+        front_to_back: bool,
+    ) {
         let view_projection = camera.relative_view_projection();
         // Camera-relative, f32 is exact enough for culling and ordering (and is what the GPU
         // draws with).
@@ -246,6 +253,12 @@ impl CameraDraws {
         }
         self.groups
             .sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        if !front_to_back {
+            self.groups.reverse();
+            for (_, _, range) in &self.groups {
+                self.keys[range.clone()].reverse();
+            }
+        }
         self.instances.clear();
         self.batches.clear();
         for (_, g, range) in &self.groups {

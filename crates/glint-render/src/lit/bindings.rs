@@ -189,6 +189,7 @@ impl LitBindings {
         visible: &CameraDraws,
         targets: LitTargets<'_>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+        statistics: Option<(&wgpu::QuerySet, u32)>,
     ) {
         let velocity_attachment = targets
             .velocity
@@ -232,9 +233,26 @@ impl LitBindings {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        let Some(bind_group) = &self.bind_group else {
-            return;
-        };
+        if let Some((set, index)) = statistics {
+            pass.begin_pipeline_statistics_query(set, index);
+        }
+        if let Some(bind_group) = &self.bind_group {
+            self.draw(&mut pass, lit, resident, visible, targets, bind_group);
+        }
+        if statistics.is_some() {
+            pass.end_pipeline_statistics_query();
+        }
+    }
+
+    fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        lit: &LitPass,
+        resident: Resident<'_>,
+        visible: &CameraDraws,
+        targets: LitTargets<'_>,
+        bind_group: &wgpu::BindGroup,
+    ) {
         pass.set_bind_group(0, bind_group, &[]);
         let mut current: Option<LitVariant> = None;
         for batch in &visible.batches {
