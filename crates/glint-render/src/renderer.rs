@@ -423,7 +423,7 @@ impl Renderer {
                     let Some(visible) = visible else { continue };
                     let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
                     timed += timestamps.is_some() as usize;
-                    let statistics = self.lit_stats.as_mut().and_then(|s| s.next());
+                    let statistics = self.lit_stats.as_mut().and_then(|s| s.next_query());
                     self.lit.prepare(device, variants, *lights);
                     let clear = camera.clear_color.as_dvec3() * camera.exposure_scale();
                     let targets = LitTargets {

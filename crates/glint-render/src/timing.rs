@@ -144,7 +144,7 @@ impl LitStatistics {
     }
 
     /// The query for the next lit pass, or `None` once the set is full.
-    pub fn next(&mut self) -> Option<(&wgpu::QuerySet, u32)> {
+    pub fn next_query(&mut self) -> Option<(&wgpu::QuerySet, u32)> {
         (self.used < Self::MAX_CAMERAS).then(|| {
             self.used += 1;
             (&self.query_set, self.used - 1)

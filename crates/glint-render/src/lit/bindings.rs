@@ -181,6 +181,7 @@ impl LitBindings {
     }
 
     /// Records the lit pass.
+    #[allow(clippy::too_many_arguments)]
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
