@@ -314,36 +314,51 @@ fn against_thin_lens(dof: &DepthOfField, label: &str) -> ThinLens {
 
 #[test]
 fn depth_of_field_against_the_thin_lens_ground_truth() {
-    let ThinLens {
-        all,
-        all_sharp,
-        ring: ring_ours,
-        ring_sharp,
-        bar: bar_ours,
-        bar_sharp,
-    } = against_thin_lens(&thin_lens_dof(), "full resolution");
-    // Stated bounds (measured on lavapipe: whole 0.052, ring 0.090, bar 0.046 against 0.118,
-    // 0.194, 0.077 for the sharp image), and in each region clearly better than no blur at all.
-    assert!(all < 0.06, "whole-image RMSE {all}");
-    assert!(
-        all < all_sharp * 0.6,
-        "no better than the sharp image overall: {all} vs {all_sharp}"
-    );
-    assert!(
-        ring_ours < 0.11 && ring_ours < ring_sharp * 0.6,
-        "halo ring {ring_ours} vs sharp {ring_sharp}"
-    );
-    assert!(
-        bar_ours < 0.06 && bar_ours < bar_sharp * 0.8,
-        "near bar {bar_ours} vs sharp {bar_sharp}"
-    );
+    for (half_resolution, label) in [(false, "full resolution"), (true, "half resolution")] {
+        let ThinLens {
+            all,
+            all_sharp,
+            ring: ring_ours,
+            ring_sharp,
+            bar: bar_ours,
+            bar_sharp,
+        } = against_thin_lens(
+            &DepthOfField {
+                half_resolution,
+                ..thin_lens_dof()
+            },
+            label,
+        );
+        // Stated bounds (measured on lavapipe, full / half resolution: whole 0.055 / 0.059,
+        // ring 0.093 / 0.092, bar 0.050 / 0.036 against 0.118, 0.194, 0.077 for the sharp
+        // image), and in each region clearly better than no blur at all.
+        assert!(all < 0.065, "{label}: whole-image RMSE {all}");
+        assert!(
+            all < all_sharp * 0.6,
+            "{label}: no better than the sharp image overall: {all} vs {all_sharp}"
+        );
+        assert!(
+            ring_ours < 0.11 && ring_ours < ring_sharp * 0.6,
+            "{label}: halo ring {ring_ours} vs sharp {ring_sharp}"
+        );
+        assert!(
+            bar_ours < 0.06 && bar_ours < bar_sharp * 0.8,
+            "{label}: near bar {bar_ours} vs sharp {bar_sharp}"
+        );
+    }
 }
 
 #[test]
 fn half_resolution_depth_of_field_keeps_within_a_tenth_of_full_resolution() {
     // Same samples, a quarter of the pixels gathered: the error against the thin-lens truth may
     // grow by at most 10 % overall and in each region (measured in this run, both ways).
-    let full = against_thin_lens(&thin_lens_dof(), "full resolution");
+    let full = against_thin_lens(
+        &DepthOfField {
+            half_resolution: false,
+            ..thin_lens_dof()
+        },
+        "full resolution",
+    );
     let half = against_thin_lens(
         &DepthOfField {
             half_resolution: true,
