@@ -315,14 +315,7 @@ fn against_thin_lens(dof: &DepthOfField, label: &str) -> ThinLens {
 #[test]
 fn depth_of_field_against_the_thin_lens_ground_truth() {
     for (half_resolution, label) in [(false, "full resolution"), (true, "half resolution")] {
-        let ThinLens {
-            all,
-            all_sharp,
-            ring: ring_ours,
-            ring_sharp,
-            bar: bar_ours,
-            bar_sharp,
-        } = against_thin_lens(
+        let t = against_thin_lens(
             &DepthOfField {
                 half_resolution,
                 ..thin_lens_dof()
@@ -332,18 +325,24 @@ fn depth_of_field_against_the_thin_lens_ground_truth() {
         // Stated bounds (measured on lavapipe, full / half resolution: whole 0.055 / 0.059,
         // ring 0.093 / 0.092, bar 0.050 / 0.036 against 0.118, 0.194, 0.077 for the sharp
         // image), and in each region clearly better than no blur at all.
-        assert!(all < 0.065, "{label}: whole-image RMSE {all}");
+        assert!(t.all < 0.065, "{label}: whole-image RMSE {}", t.all);
         assert!(
-            all < all_sharp * 0.6,
-            "{label}: no better than the sharp image overall: {all} vs {all_sharp}"
+            t.all < t.all_sharp * 0.6,
+            "{label}: no better than the sharp image overall: {} vs {}",
+            t.all,
+            t.all_sharp
         );
         assert!(
-            ring_ours < 0.11 && ring_ours < ring_sharp * 0.6,
-            "{label}: halo ring {ring_ours} vs sharp {ring_sharp}"
+            t.ring < 0.11 && t.ring < t.ring_sharp * 0.6,
+            "{label}: halo ring {} vs sharp {}",
+            t.ring,
+            t.ring_sharp
         );
         assert!(
-            bar_ours < 0.06 && bar_ours < bar_sharp * 0.8,
-            "{label}: near bar {bar_ours} vs sharp {bar_sharp}"
+            t.bar < 0.06 && t.bar < t.bar_sharp * 0.8,
+            "{label}: near bar {} vs sharp {}",
+            t.bar,
+            t.bar_sharp
         );
     }
 }

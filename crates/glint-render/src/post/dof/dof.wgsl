@@ -27,30 +27,28 @@ fn fs_coc(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 // Tile size of the CoC max passes (pixels).
 const TILE: i32 = 8;
 
-// The largest |CoC| in each TILE × TILE tile of t0's alpha.
-@fragment
-fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    let base = vec2<i32>(pos.xy) * TILE;
+// The largest |CoC| in each TILE × TILE tile: of t0's alpha (the colour + CoC target), or worked
+// out from t0's depth where there is no CoC target.
+fn tile_max(pos: vec2<f32>, from_depth: bool) -> vec4<f32> {
+    let base = vec2<i32>(pos) * TILE;
     var m = 0.0;
     for (var y = 0; y < TILE; y = y + 1) {
         for (var x = 0; x < TILE; x = x + 1) {
-            m = max(m, abs(load0(base + vec2<i32>(x, y)).a));
+            let s = load0(base + vec2<i32>(x, y));
+            m = max(m, abs(select(s.a, coc_of(s.x), from_depth)));
         }
     }
     return vec4<f32>(m, 0.0, 0.0, 1.0);
 }
 
-// The same from depth (t0), where no CoC target exists.
+@fragment
+fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return tile_max(pos.xy, false);
+}
+
 @fragment
 fn fs_tile_max_depth(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    let base = vec2<i32>(pos.xy) * TILE;
-    var m = 0.0;
-    for (var y = 0; y < TILE; y = y + 1) {
-        for (var x = 0; x < TILE; x = x + 1) {
-            m = max(m, abs(coc_of(load0(base + vec2<i32>(x, y)).x)));
-        }
-    }
-    return vec4<f32>(m, 0.0, 0.0, 1.0);
+    return tile_max(pos.xy, true);
 }
 
 // The largest tile value among a tile and its 8 neighbours: how far any CoC can reach here.

@@ -41,26 +41,41 @@ impl PassEffect for DepthOfField {
         let tiles = UVec2::new(size.x.div_ceil(tile), size.y.div_ceil(tile));
         let tile_max = c.private(TARGETS, 1, "dof tile max", tiles);
         let neighbour_max = c.private(TARGETS, 2, "dof neighbour max", tiles);
-        let neighbours = dof("fs_neighbour_max");
+        // The CoC tiles: at half resolution from depth (there is no full-size CoC target; the
+        // tile max, the downsample and the composite each work the CoC out where they need it),
+        // at full resolution from the colour + CoC target.
+        let (tile_entry, tile_input) = if self.half_resolution {
+            ("fs_tile_max_depth", depth)
+        } else {
+            let coc = c.private(TARGETS, 0, "dof colour+coc", size);
+            c.fixed(
+                "dof coc",
+                index,
+                dof("fs_coc"),
+                Stage::Coc as u8,
+                vec![input, depth],
+                coc,
+            );
+            c.current = coc;
+            ("fs_tile_max", coc)
+        };
+        c.fixed(
+            "dof tile max",
+            index,
+            dof(tile_entry),
+            Stage::Tiles as u8,
+            vec![tile_input],
+            tile_max,
+        );
+        c.fixed(
+            "dof neighbour max",
+            index,
+            dof("fs_neighbour_max"),
+            Stage::Tiles as u8,
+            vec![tile_max],
+            neighbour_max,
+        );
         if self.half_resolution {
-            // No full-size CoC target: the tile max, the downsample and the composite each work
-            // the CoC out from depth where they need it.
-            c.fixed(
-                "dof tile max",
-                index,
-                dof("fs_tile_max_depth"),
-                Stage::Tiles as u8,
-                vec![depth],
-                tile_max,
-            );
-            c.fixed(
-                "dof neighbour max",
-                index,
-                neighbours,
-                Stage::Tiles as u8,
-                vec![tile_max],
-                neighbour_max,
-            );
             let half = UVec2::new(size.x.div_ceil(2), size.y.div_ceil(2));
             let down = c.private(TARGETS, 3, "dof half colour+coc", half);
             let blur = c.private(TARGETS, 4, "dof half blur", half);
@@ -96,32 +111,6 @@ impl PassEffect for DepthOfField {
             );
             return;
         }
-        let coc = c.private(TARGETS, 0, "dof colour+coc", size);
-        c.fixed(
-            "dof coc",
-            index,
-            dof("fs_coc"),
-            Stage::Coc as u8,
-            vec![input, depth],
-            coc,
-        );
-        c.fixed(
-            "dof tile max",
-            index,
-            dof("fs_tile_max"),
-            Stage::Tiles as u8,
-            vec![coc],
-            tile_max,
-        );
-        c.fixed(
-            "dof neighbour max",
-            index,
-            neighbours,
-            Stage::Tiles as u8,
-            vec![tile_max],
-            neighbour_max,
-        );
-        c.current = coc;
         c.step(
             "dof gather",
             index,
