@@ -2,6 +2,7 @@
 //! references). A full-screen pass writes `frag_depth`, since copies cannot write depth formats.
 
 use crate::context::GpuContext;
+use crate::fullscreen::texture_entry;
 use crate::readback::upload_2d;
 use crate::targets::DEPTH_FORMAT;
 
@@ -15,16 +16,7 @@ impl DepthWriter {
         let shader = device.create_shader_module(wgpu::include_wgsl!("depth_writer.wgsl"));
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("glint depth writer"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                    view_dimension: wgpu::TextureViewDimension::D2,
-                    multisampled: false,
-                },
-                count: None,
-            }],
+            entries: &[texture_entry(0, wgpu::TextureViewDimension::D2)],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("glint depth writer"),

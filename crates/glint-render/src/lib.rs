@@ -5,6 +5,7 @@ pub mod context;
 mod depth_writer;
 pub mod error;
 pub mod floor;
+mod fullscreen;
 mod gpu_buffer;
 pub mod lit;
 mod mesh_cache;

@@ -87,20 +87,9 @@ impl PlanKey {
         }
     }
 
-    /// The key of `camera`'s frame of `scene`.
-    pub fn of(camera: &CameraView, scene: &RenderScene, fuse: bool) -> Self {
-        let velocity = camera.camera.post.needs_velocity();
-        let variants = scene
-            .draws
-            .iter()
-            .map(|d| LitVariant::of(d, velocity))
-            .collect();
-        Self::with_variants(camera, scene, variants, fuse)
-    }
-
-    /// The same key from the frame's batches (each batch is of one variant): what the renderer
-    /// uses, as it has them already.
-    pub fn of_batches(
+    /// The key of `camera`'s frame of `scene`, whose draws are grouped in `batches` (each batch
+    /// is of one lit variant).
+    pub fn of(
         camera: &CameraView,
         scene: &RenderScene,
         batches: &[crate::lit::DrawBatch],
@@ -111,15 +100,6 @@ impl PlanKey {
             .iter()
             .map(|b| LitVariant::with_maps(b.mirrored, velocity, &b.maps))
             .collect();
-        Self::with_variants(camera, scene, variants, fuse)
-    }
-
-    fn with_variants(
-        camera: &CameraView,
-        scene: &RenderScene,
-        variants: std::collections::BTreeSet<LitVariant>,
-        fuse: bool,
-    ) -> Self {
         let lights = LightSlots::of(scene);
         Self::new(
             camera.camera.size,

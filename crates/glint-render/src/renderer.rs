@@ -300,7 +300,7 @@ impl Renderer {
         let mut frames = Vec::with_capacity(scene.cameras.len());
         let mut timed = Vec::with_capacity(scene.cameras.len());
         for view in &scene.cameras {
-            let key = PlanKey::of(view, scene, self.fuse_post);
+            let key = PlanKey::of(view, scene, &list.groups, self.fuse_post);
             let lights = key.lights;
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
             let mut visible = std::mem::take(&mut self.visible);

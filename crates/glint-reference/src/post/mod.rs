@@ -422,6 +422,20 @@ pub fn bloom_ideal(img: &Image, b: &Bloom) -> Image {
     })
 }
 
+/// How much a sample of circle of confusion `coc` (px) covers a pixel `r` px away, per unit of
+/// its disc's area (as `cover` in `dof.wgsl`).
+fn cover(coc: f64, r: f64) -> f64 {
+    (coc.abs() - r + 0.5).clamp(0.0, 1.0) / (coc * coc).max(0.25)
+}
+
+/// Sample `i` of `n` on a disc of `radius`: a golden-angle spiral turned by `rotation`, rounded
+/// to whole pixels (as `disc_offset` in `dof.wgsl`).
+fn disc_offset(i: u32, n: u32, radius: f64, rotation: f64) -> (f64, f64) {
+    let r = radius * ((f64::from(i) + 0.5) / f64::from(n)).sqrt();
+    let a = f64::from(i) * 2.39996323 + rotation;
+    ((a.cos() * r).round(), (a.sin() * r).round())
+}
+
 /// The depth of field gather as the GPU computes it (same samples and weights), in f64.
 pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Camera) -> Image {
     let max_radius = d.max_radius() as f64;
@@ -440,7 +454,6 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
         // Stored as f16 on the GPU; the reference keeps f64.
         [c[0], c[1], c[2], coc]
     });
-    let cover = |coc: f64, r: f64| (coc.abs() - r + 0.5).clamp(0.0, 1.0) / (coc * coc).max(0.25);
     // Largest |CoC| per 8×8 tile, then over each tile's 3×3 neighbourhood.
     const TILE: u32 = DepthOfField::TILE;
     let (tw, th) = (img.width.div_ceil(TILE), img.height.div_ceil(TILE));
@@ -476,9 +489,7 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
         let radius = max_radius.min(tile);
         let n = d.samples_for_radius(radius);
         for i in 0..n {
-            let r = radius * ((i as f64 + 0.5) / n as f64).sqrt();
-            let a = i as f64 * 2.39996323 + rotation;
-            let (ox, oy) = ((a.cos() * r).round(), (a.sin() * r).round());
+            let (ox, oy) = disc_offset(i, n, radius, rotation);
             let s = coc_img.load(x as i64 + ox as i64, y as i64 + oy as i64);
             let dist = (ox * ox + oy * oy).sqrt();
             let cw = if s[3] < centre[3] {
@@ -498,7 +509,6 @@ pub fn depth_of_field(img: &Image, depth: &[f32], d: &DepthOfField, camera: &Cam
 /// clearly in front), the CoC-weighted bilinear upsample and the mix with the sharp pixel.
 fn half_resolution_dof(coc_img: &Image, neighbours: &Image, d: &DepthOfField) -> Image {
     const TILE: u32 = DepthOfField::TILE;
-    let cover = |coc: f64, r: f64| (coc.abs() - r + 0.5).clamp(0.0, 1.0) / (coc * coc).max(0.25);
     let max_radius = d.max_radius() as f64;
     let mut down = Image::new(coc_img.width.div_ceil(2), coc_img.height.div_ceil(2));
     down = down.map(|x, y, _| {
@@ -527,9 +537,7 @@ fn half_resolution_dof(coc_img: &Image, neighbours: &Image, d: &DepthOfField) ->
         let mut front = 0.0;
         let rotation = (hash3(x, y, 7) >> 8) as f64 / 16777216.0 * std::f64::consts::TAU;
         for i in 0..n {
-            let r = radius * ((i as f64 + 0.5) / n as f64).sqrt();
-            let a = i as f64 * 2.39996323 + rotation;
-            let (ox, oy) = ((a.cos() * r).round(), (a.sin() * r).round());
+            let (ox, oy) = disc_offset(i, n, radius, rotation);
             let s = down.load(x as i64 + ox as i64, y as i64 + oy as i64);
             let dist = (ox * ox + oy * oy).sqrt();
             let cw = if s[3] < centre[3] {

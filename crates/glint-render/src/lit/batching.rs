@@ -35,13 +35,15 @@ pub struct DrawList<'a> {
 /// What decides a draw's batch: mirroring, material maps, mesh.
 type BatchKey = (bool, MaterialMaps, u64);
 
-/// Per-frame scratch of the draw list, kept so that a frame allocates nothing for it.
+/// Per-frame scratch of the draw list, kept so that a frame allocates only the list itself.
 #[derive(Default)]
 pub struct DrawListScratch {
     /// Each draw's group, in extract order.
     group_of: Vec<u32>,
     keys: Vec<BatchKey>,
     index: FxHashMap<BatchKey, u32>,
+    /// The draws' indices in batch order.
+    order: Vec<u32>,
 }
 
 impl<'a> DrawList<'a> {
@@ -73,6 +75,7 @@ pub fn batch_draws<'a>(
         group_of,
         keys,
         index,
+        order,
     } = scratch;
     group_of.clear();
     keys.clear();
@@ -90,9 +93,9 @@ pub fn batch_draws<'a>(
         last = Some((key, group));
         group_of.push(group);
     }
-    // Groups in key order; each group's first slot, counting sort style.
-    let mut order: Vec<u32> = (0..keys.len() as u32).collect();
-    order.sort_unstable_by_key(|&g| keys[g as usize]);
+    // Groups in key order, and each group's first slot: a counting sort of the draws.
+    let mut groups: Vec<u32> = (0..keys.len() as u32).collect();
+    groups.sort_unstable_by_key(|&g| keys[g as usize]);
     let mut counts = vec![0u32; keys.len()];
     for &g in group_of.iter() {
         counts[g as usize] += 1;
@@ -100,7 +103,7 @@ pub fn batch_draws<'a>(
     let mut next = vec![0u32; keys.len()];
     let mut batches = Vec::with_capacity(keys.len());
     let mut first = 0;
-    for &g in &order {
+    for &g in &groups {
         let (mirrored, maps, mesh) = keys[g as usize];
         next[g as usize] = first;
         batches.push(DrawBatch {
@@ -112,13 +115,14 @@ pub fn batch_draws<'a>(
         });
         first += counts[g as usize];
     }
-    let mut slots: Vec<Option<&DrawItem>> = vec![None; scene.draws.len()];
-    for (d, &g) in scene.draws.iter().zip(group_of.iter()) {
+    order.clear();
+    order.resize(scene.draws.len(), 0);
+    for (i, &g) in group_of.iter().enumerate() {
         let slot = &mut next[g as usize];
-        slots[*slot as usize] = Some(d);
+        order[*slot as usize] = i as u32;
         *slot += 1;
     }
-    let draws = slots.into_iter().flatten().collect();
+    let draws = order.iter().map(|&i| &scene.draws[i as usize]).collect();
     (draws, batches)
 }
 

@@ -23,14 +23,6 @@ pub struct LitVariant {
 }
 
 impl LitVariant {
-    pub fn of(draw: &DrawItem, velocity: bool) -> Self {
-        Self::with_maps(
-            is_mirrored(draw),
-            velocity,
-            &MaterialMaps::of(&draw.material),
-        )
-    }
-
     pub fn with_maps(mirrored: bool, velocity: bool, maps: &MaterialMaps) -> Self {
         Self {
             mirrored,

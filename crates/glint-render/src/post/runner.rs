@@ -10,6 +10,8 @@ use glam::Vec4;
 use glint_scene::PostStack;
 use glint_scene::lut::Lut3d;
 
+use crate::fullscreen::{colour_pass, texture_entry};
+
 use super::{PostPass, Program, Tiles};
 
 /// Uniform block size in `vec4`s: the header, then the parameters.
@@ -44,23 +46,6 @@ pub struct PostRunner {
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     dummy: wgpu::TextureView,
     luts: HashMap<u64, GpuLut>,
-}
-
-fn texture_entry(
-    binding: u32,
-    dimension: wgpu::TextureViewDimension,
-) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        // Tiled passes classify their tiles in the vertex stage.
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable: false },
-            view_dimension: dimension,
-            multisampled: false,
-        },
-        count: None,
-    }
 }
 
 impl PostRunner {
@@ -339,22 +324,7 @@ impl PostRunner {
             *dst = *src;
         }
         queue.write_buffer(&binding.uniforms, 0, bytemuck::cast_slice(&block));
-        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some(binding.pipeline.entry),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: output,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
-            timestamp_writes: timestamps,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut pass = colour_pass(encoder, binding.pipeline.entry, output, timestamps);
         pass.set_bind_group(0, &binding.bind_group, &[]);
         pass.set_pipeline(&self.pipelines[&binding.pipeline]);
         match &binding.cheap {

@@ -62,6 +62,14 @@ fn fs_neighbour_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32>
     return vec4<f32>(m, 0.0, 0.0, 1.0);
 }
 
+// Sample `i` of `n` on a disc of `radius`: a golden-angle spiral turned by `rotation`, rounded
+// to whole pixels.
+fn disc_offset(i: u32, n: u32, radius: f32, rotation: f32) -> vec2<i32> {
+    let r = radius * sqrt((f32(i) + 0.5) / f32(n));
+    let a = f32(i) * 2.39996323 + rotation;
+    return vec2<i32>(round(vec2<f32>(cos(a), sin(a)) * r));
+}
+
 fn cover(coc: f32, r: f32) -> f32 {
     let c = abs(coc);
     return clamp(c - r + 0.5, 0.0, 1.0) / max(c * c, 0.25);
@@ -101,9 +109,7 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     var acc = centre.rgb * w;
     let rotation = f32(hash3(u32(p.x), u32(p.y), 7u) >> 8u) / 16777216.0 * 6.2831853;
     for (var i = 0u; i < n; i = i + 1u) {
-        let r = radius * sqrt((f32(i) + 0.5) / f32(n));
-        let a = f32(i) * 2.39996323 + rotation;
-        let o = vec2<i32>(round(vec2<f32>(cos(a), sin(a)) * r));
+        let o = disc_offset(i, n, radius, rotation);
         let s = load0(p + o);
         let dist = length(vec2<f32>(o));
         let cw = select(cover(centre.a, dist), cover(s.a, dist), s.a < centre.a);
@@ -157,9 +163,7 @@ fn fs_gather_half(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     var front = 0.0;
     let rotation = f32(hash3(u32(q.x), u32(q.y), 7u) >> 8u) / 16777216.0 * 6.2831853;
     for (var i = 0u; i < n; i = i + 1u) {
-        let r = radius * sqrt((f32(i) + 0.5) / f32(n));
-        let a = f32(i) * 2.39996323 + rotation;
-        let o = vec2<i32>(round(vec2<f32>(cos(a), sin(a)) * r));
+        let o = disc_offset(i, n, radius, rotation);
         let s = load0(q + o);
         let dist = length(vec2<f32>(o));
         let nearer = s.a < centre.a;
