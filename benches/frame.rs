@@ -95,14 +95,19 @@ impl Case {
 
 impl Case {
     /// One frame with the lit pass's fragment invocations counted: (fragments, pixels covered
-    /// by geometry, from the depth target).
+    /// by geometry, from the depth target), with the scene colour kept in its target.
     fn overdraw(&mut self) -> Option<(u64, u64)> {
         if !self.app.renderer.set_lit_statistics(true) {
             return None;
         }
+        // The geometry's fragments only: a lit pass that closes the frame also shades the
+        // background, which is no overdraw.
+        let readable = self.app.renderer.scene_color_readable();
+        self.app.renderer.set_scene_color_readable(true);
         self.app.step(animate);
         let frames = self.app.render().expect("a frame");
         self.app.renderer.set_lit_statistics(false);
+        self.app.renderer.set_scene_color_readable(readable);
         let frame = &frames[0];
         let depth = self.app.renderer.read_depth(frame.camera).ok()?;
         // Reverse-Z: the depth target is cleared to 0 (the far plane).
@@ -162,6 +167,12 @@ fn main() {
         // What the front-to-back order buys: the same frame drawn back to front.
         let mut case = Case::new("scene A plain, back to front", scene_a(false));
         case.app.renderer.set_front_to_back(false);
+        cases.push(case);
+    }
+    if wanted("two passes") {
+        // What closing the frame in the lit pass buys: the same frame as lit pass + fused pass.
+        let mut case = Case::new("scene A plain, two passes", scene_a(false));
+        case.app.renderer.set_scene_color_readable(true);
         cases.push(case);
     }
     for (name, build) in builders {

@@ -66,6 +66,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     ));
     world.insert_one(camera, Spin::new(Vec3::Y, 0.8))?;
     let mut app = Headless::new(world)?;
+    // The sharp frame is read as HDR scene colour.
+    app.renderer.set_scene_color_readable(true);
     println!("adapter: {}", app.renderer.adapter_name());
     let last = args.frames.saturating_sub(1).max(1);
     while app.time.frame < last {

@@ -1,6 +1,7 @@
 //! The renderer's bookkeeping: uploads happen once, despawned things free their GPU resources,
 //! the frame plan is built once for a steady scene and prints as a table, winding flips for
-//! mirrored models, several cameras render to their own targets, and passes can be timed.
+//! mirrored models, several cameras render to their own targets, passes can be timed, and a
+//! per-pixel stack closes the frame in the lit pass.
 
 mod common;
 
@@ -232,4 +233,111 @@ fn frustum_culling_leaves_out_only_what_the_camera_cannot_see() {
     let (counts, without) = culling_scene(false);
     assert_eq!(counts, (4, 0));
     assert!(with_unseen == without, "culling changed the picture");
+}
+
+/// `scene_with_cubes` with a visible background, a point light's highlights and `stack`, at
+/// frame 3 (film grain reads the frame index and the pixel).
+fn closing_scene(stack: Vec<PostEffect>) -> (World, Entity, Time) {
+    let (mut world, cam, _) = scene_with_cubes(4);
+    world.spawn((
+        PointLight {
+            color: Vec3::new(1.0, 0.8, 0.6),
+            intensity: 40.0,
+            range: 10.0,
+        },
+        Transform::from_translation(Vec3::new(0.5, 1.5, 1.5)),
+    ));
+    {
+        let mut camera = world.get::<&mut Camera>(cam).unwrap();
+        camera.clear_color = Vec3::new(0.3, 0.1, 0.05);
+        camera.exposure = 0.5;
+        camera.post = PostStack::new(stack);
+    }
+    let mut time = Time::default();
+    time.frame = 3;
+    (world, cam, time)
+}
+
+#[test]
+fn a_per_pixel_stack_closes_the_frame_in_the_lit_pass() {
+    let stack = vec![
+        ColorCorrection {
+            saturation: 1.3,
+            contrast: 1.1,
+            ..Default::default()
+        }
+        .into(),
+        FilmGrain {
+            intensity: 0.2,
+            ..Default::default()
+        }
+        .into(),
+        Tonemap {
+            operator: TonemapOperator::AcesFilmic,
+            ..Default::default()
+        }
+        .into(),
+    ];
+    let (world, cam, time) = closing_scene(stack);
+    let scene = extract(&world, &time);
+    let mut closing = renderer();
+    closing.set_scene_color_readable(false);
+    let plan = closing.render(&scene).unwrap()[0].plan.clone();
+    println!("{plan}");
+    assert_eq!(plan.passes.len(), 1, "the lit pass is the frame");
+    assert!(plan.lit_closing().is_some());
+    assert!(
+        plan.target(TargetRole::SceneColor).is_none(),
+        "no HDR target"
+    );
+    assert!(
+        plan.to_string()
+            .contains("then colour correction → film grain → tonemap → clamp, sRGB")
+    );
+    let err = closing.read_scene_color(cam).unwrap_err().to_string();
+    assert!(err.contains("SceneColor"), "a clear error: {err}");
+    let closed = closing.read_output(cam).unwrap();
+
+    // The same frame as lit pass + fused pass: the same bytes (the lit pass rounds to f16 as
+    // lavapipe's scene-colour target would; another driver may round the other way).
+    let mut two = renderer();
+    two.set_scene_color_readable(true);
+    let plan = two.render(&scene).unwrap()[0].plan.clone();
+    assert_eq!(plan.passes.len(), 2);
+    let passes = two.read_output(cam).unwrap();
+    let differ = closed
+        .pixels()
+        .zip(passes.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    let worst = closed
+        .pixels()
+        .zip(passes.pixels())
+        .flat_map(|(a, b)| (0..3).map(|c| a.0[c].abs_diff(b.0[c])))
+        .max()
+        .unwrap();
+    assert_eq!(
+        differ, 0,
+        "{differ} pixels differ from lit + fused pass (by up to {worst})"
+    );
+    // Both the geometry and the background were drawn.
+    let corner = *closed.get_pixel(0, 0);
+    assert!(corner.0[0] > 40, "background shaded: {corner:?}");
+    assert!(closed.pixels().any(|p| *p != corner), "geometry drawn");
+}
+
+#[test]
+fn a_stack_with_a_neighbourhood_effect_or_a_lut_keeps_its_passes() {
+    let lut = glint::scene::lut::Lut3d::from_fn(2, |[r, g, b]| [g, b, r]);
+    for stack in [
+        vec![Bloom::default().into(), Tonemap::default().into()],
+        vec![ColorGrade::new(lut).into(), Tonemap::default().into()],
+    ] {
+        let (world, _, time) = closing_scene(stack);
+        let mut r = renderer();
+        r.set_scene_color_readable(false);
+        let plan = r.render(&extract(&world, &time)).unwrap()[0].plan.clone();
+        assert!(plan.lit_closing().is_none(), "{plan}");
+        assert!(plan.target(TargetRole::SceneColor).is_some());
+    }
 }

@@ -9,10 +9,15 @@ use glint::reference::post::run_stack;
 use glint::reference::{Hit, linear_to_srgb, render_reference};
 use image::RgbaImage;
 
-/// A headless renderer, or a failure that says how to get one.
+/// A headless renderer, or a failure that says how to get one. It keeps the scene colour
+/// readable, for the HDR checks (the lit pass then never closes a frame; tests of that path turn
+/// it off).
 pub fn renderer() -> Renderer {
     match Renderer::headless() {
-        Ok(r) => r,
+        Ok(mut r) => {
+            r.set_scene_color_readable(true);
+            r
+        }
         Err(e) => panic!("{e}"),
     }
 }

@@ -19,12 +19,15 @@ pub use crate::targets::{
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PassKind {
     /// Draws the lit geometry with the listed shader variants into `writes` (scene colour,
-    /// depth and, for motion blur, velocity).
+    /// depth and, for motion blur, velocity; or the output and depth where it closes the frame).
     Lit {
         variants: Vec<LitVariant>,
         /// The light counts its shaders are compiled for.
         lights: LightSlots,
         writes: Vec<usize>,
+        /// The stack's per-pixel program, where the lit pass runs it and writes the output
+        /// ([`post::closes_in_lit`]).
+        closing: Option<post::FusedProgram>,
     },
     /// A post-process pass: a fused run of per-pixel effects, or one step of a neighbourhood
     /// effect. The last one writes the output.
@@ -66,6 +69,9 @@ pub struct PlanKey {
     pub post: Vec<(usize, Structure)>,
     /// Fuse consecutive per-pixel effects (on unless switched off for measurement).
     pub fuse: bool,
+    /// Let the lit pass close the frame where the stack allows ([`post::closes_in_lit`]); off
+    /// where the scene colour must stay readable.
+    pub lit_closes: bool,
 }
 
 impl PlanKey {
@@ -84,16 +90,19 @@ impl PlanKey {
             lights,
             post: post::structure(stack),
             fuse,
+            lit_closes: false,
         }
     }
 
     /// The key of `camera`'s frame of `scene`, whose draws are grouped in `batches` (each batch
-    /// is of one lit variant).
+    /// is of one lit variant). `scene_colour_readable` keeps the HDR scene colour in a target
+    /// (the lit pass then never closes the frame).
     pub fn of(
         camera: &CameraView,
         scene: &RenderScene,
         batches: &[crate::lit::DrawBatch],
         fuse: bool,
+        scene_colour_readable: bool,
     ) -> Self {
         let velocity = camera.camera.post.needs_velocity();
         let variants = batches
@@ -101,13 +110,11 @@ impl PlanKey {
             .map(|b| LitVariant::with_maps(b.mirrored, velocity, &b.maps))
             .collect();
         let lights = LightSlots::of(scene);
-        Self::new(
-            camera.camera.size,
-            variants,
-            lights,
-            &camera.camera.post,
-            fuse,
-        )
+        let stack = &camera.camera.post;
+        Self {
+            lit_closes: fuse && !scene_colour_readable && post::closes_in_lit(stack).is_some(),
+            ..Self::new(camera.camera.size, variants, lights, stack, fuse)
+        }
     }
 }
 
@@ -122,6 +129,10 @@ pub struct FramePlan {
 impl FramePlan {
     /// The plan for `key`; `stack` is the stack the key was taken from.
     pub fn build(key: PlanKey, stack: &PostStack) -> Self {
+        let closing = key.lit_closes.then(|| post::closes_in_lit(stack)).flatten();
+        if let Some(closing) = closing {
+            return Self::closed_in_lit(key, closing);
+        }
         let size = key.size;
         let mut targets = vec![
             TargetDesc {
@@ -159,6 +170,7 @@ impl FramePlan {
                 variants: key.lit_variants.iter().copied().collect(),
                 lights: key.lights,
                 writes,
+                closing: None,
             },
         };
         let post_passes = post::compose(
@@ -185,10 +197,54 @@ impl FramePlan {
         }
     }
 
+    /// One pass: the lit pass draws into the output and depth, running `closing` on each
+    /// fragment (and on the background, which it draws after the geometry).
+    fn closed_in_lit(key: PlanKey, closing: post::FusedProgram) -> Self {
+        let target = |role, name, format, sampled| TargetDesc {
+            role,
+            name,
+            format,
+            size: key.size,
+            sampled,
+            persistent: false,
+        };
+        let targets = vec![
+            target(TargetRole::Output, "output", OUTPUT_FORMAT, true),
+            target(TargetRole::SceneDepth, "scene depth", DEPTH_FORMAT, false),
+        ];
+        let lit = PassDesc {
+            name: "lit",
+            kind: PassKind::Lit {
+                variants: key.lit_variants.iter().copied().collect(),
+                lights: key.lights,
+                writes: vec![0, 1],
+                closing: Some(closing),
+            },
+        };
+        Self {
+            key,
+            targets,
+            passes: vec![lit],
+        }
+    }
+
+    /// The stack's program the lit pass closes the frame with, if it does.
+    pub fn lit_closing(&self) -> Option<&post::FusedProgram> {
+        self.passes.iter().find_map(|p| match &p.kind {
+            PassKind::Lit { closing, .. } => closing.as_ref(),
+            PassKind::Post(_) => None,
+        })
+    }
+
     /// The HDR target the final pass reads: the result of the stack before the output clamp.
     /// Where a composite leads the final fused pass ([`crate::post::FusedHead`]) it is the
     /// composite's first input, not the result: plan with post fusion off to read the result.
+    /// Where the lit pass closes the frame there is none (reading the scene colour then fails
+    /// with a clear error): keep the scene colour readable to have one.
     pub fn final_hdr_target(&self) -> TargetRole {
+        if self.lit_closing().is_some() {
+            return TargetRole::SceneColor;
+        }
         let last = self.passes.last().expect("a plan has passes");
         self.targets[last.reads().first().copied().unwrap_or(0)].role
     }
@@ -258,11 +314,17 @@ impl fmt::Display for FramePlan {
         for (i, p) in self.passes.iter().enumerate() {
             let detail = match &p.kind {
                 PassKind::Lit {
-                    variants, lights, ..
+                    variants,
+                    lights,
+                    closing,
+                    ..
                 } => {
                     let v: Vec<_> = variants.iter().map(|v| v.to_string()).collect();
+                    let closes = closing
+                        .as_ref()
+                        .map_or(String::new(), |c| format!("; then {c}"));
                     format!(
-                        "variants: {}; {lights}",
+                        "variants: {}; {lights}{closes}",
                         if v.is_empty() {
                             "none".into()
                         } else {

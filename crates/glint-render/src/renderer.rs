@@ -11,13 +11,13 @@ use crate::context::GpuContext;
 use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
 use crate::lit::{
-    CameraDraws, DrawList, DrawListScratch, LitBindings, LitPass, LitTargets, MaterialTable,
-    Resident,
+    CameraDraws, Closing, DrawList, DrawListScratch, LitBindings, LitPass, LitTargets,
+    MaterialTable, Resident,
 };
 use crate::mesh_cache::MeshCache;
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
-use crate::post::{ParamContext, uniforms};
+use crate::post::{ParamContext, closing_uniforms, uniforms};
 use crate::readback::{read_texture, upload_2d};
 use crate::texture_cache::TextureCache;
 use crate::timing::{GpuTimer, LitStatistics, PassTiming};
@@ -117,6 +117,8 @@ struct CameraState {
     lit: LitBindings,
     /// One per post pass of the plan, in order.
     post: Vec<PassBinding>,
+    /// The WGSL of the program the lit pass closes the frame with, if it does.
+    closing: Option<Closing>,
     /// The afterimage history holds a previous output of this camera at this size.
     history_valid: bool,
 }
@@ -147,6 +149,7 @@ pub struct Renderer {
     lit_stats: Option<LitStatistics>,
     depth_writer: Option<DepthWriter>,
     fuse_post: bool,
+    scene_color_readable: bool,
     front_to_back: bool,
     textures_created: u64,
     plans_built: u64,
@@ -180,6 +183,7 @@ impl Renderer {
             lit_stats: None,
             depth_writer: None,
             fuse_post: true,
+            scene_color_readable: false,
             front_to_back: true,
             textures_created: 0,
             plans_built: 0,
@@ -222,6 +226,17 @@ impl Renderer {
     /// pass: for benchmarks and for checking that fusion changes nothing.
     pub fn set_post_fusion(&mut self, on: bool) {
         self.fuse_post = on;
+    }
+
+    /// Keeps each frame's HDR scene colour in a target, for [`Renderer::read_scene_color`]
+    /// (off by default). Off, a camera whose stack is per-pixel only has its lit pass close the
+    /// frame: the output is written directly and there is no scene colour to read.
+    pub fn set_scene_color_readable(&mut self, on: bool) {
+        self.scene_color_readable = on;
+    }
+
+    pub fn scene_color_readable(&self) -> bool {
+        self.scene_color_readable
     }
 
     pub fn stats(&self) -> RendererStats {
@@ -300,7 +315,13 @@ impl Renderer {
         let mut frames = Vec::with_capacity(scene.cameras.len());
         let mut timed = Vec::with_capacity(scene.cameras.len());
         for view in &scene.cameras {
-            let key = PlanKey::of(view, scene, &list.groups, self.fuse_post);
+            let key = PlanKey::of(
+                view,
+                scene,
+                &list.groups,
+                self.fuse_post,
+                self.scene_color_readable,
+            );
             let lights = key.lights;
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
             let mut visible = std::mem::take(&mut self.visible);
@@ -315,6 +336,19 @@ impl Renderer {
                 &visible,
                 lights,
             );
+            if let Some(program) = plan.lit_closing() {
+                let cx = ParamContext {
+                    stack: &view.camera.post,
+                    camera: &view.camera,
+                    frame: scene.time.frame,
+                    out_size: plan.size(),
+                    in_size: plan.size(),
+                    history_valid: false,
+                };
+                state
+                    .lit
+                    .write_closing(&self.ctx, &self.lit, &closing_uniforms(program, &cx));
+            }
             timed.push(self.encode_camera(
                 &mut encoder,
                 view.entity,
@@ -373,11 +407,15 @@ impl Renderer {
                 (desc.role, entry)
             })
             .collect();
+        let closing = plan
+            .lit_closing()
+            .map(|program| Closing::from(program.pixel_function(stack)));
         let mut state = CameraState {
             plan: plan.clone(),
             targets,
             lit,
             post: Vec::new(),
+            closing,
             history_valid,
         };
         for pass in &plan.passes {
@@ -424,13 +462,20 @@ impl Renderer {
                     let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
                     timed += timestamps.is_some() as usize;
                     let statistics = self.lit_stats.as_mut().and_then(|s| s.next_query());
-                    self.lit.prepare(device, variants, *lights);
+                    let closing = state.closing.as_ref();
+                    self.lit.prepare(device, variants, *lights, closing);
                     let clear = camera.clear_color.as_dvec3() * camera.exposure_scale();
+                    let color = if closing.is_some() {
+                        TargetRole::Output
+                    } else {
+                        TargetRole::SceneColor
+                    };
                     let targets = LitTargets {
-                        color: &state.target(TargetRole::SceneColor).view,
+                        color: &state.target(color).view,
                         depth: &state.target(TargetRole::SceneDepth).view,
                         velocity: state.targets.get(&TargetRole::Velocity).map(|t| &t.1.view),
                         clear,
+                        closing,
                     };
                     state.lit.encode(
                         encoder,

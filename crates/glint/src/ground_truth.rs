@@ -57,6 +57,25 @@ fn average_renders(
     renderer: &mut Renderer,
     scenes: impl Iterator<Item = RenderScene>,
 ) -> Result<HdrImage, RenderError> {
+    let readable = renderer.scene_color_readable();
+    renderer.set_scene_color_readable(true);
+    let sum = sum_renders(renderer, scenes);
+    renderer.set_scene_color_readable(readable);
+    let (sum, width, height, n) = sum?;
+    let n = n.max(1) as f64;
+    Ok(HdrImage {
+        width,
+        height,
+        pixels: sum.iter().map(|p| p.map(|v| (v / n) as f32)).collect(),
+    })
+}
+
+/// The sum of the renders' HDR scene colours in f64, their size and count.
+#[allow(clippy::type_complexity)]
+fn sum_renders(
+    renderer: &mut Renderer,
+    scenes: impl Iterator<Item = RenderScene>,
+) -> Result<(Vec<[f64; 4]>, u32, u32, u32), RenderError> {
     let mut sum: Vec<[f64; 4]> = Vec::new();
     let (mut width, mut height, mut n) = (0, 0, 0u32);
     for mut scene in scenes {
@@ -76,12 +95,7 @@ fn average_renders(
         }
         n += 1;
     }
-    let n = n.max(1) as f64;
-    Ok(HdrImage {
-        width,
-        height,
-        pixels: sum.iter().map(|p| p.map(|v| (v / n) as f32)).collect(),
-    })
+    Ok((sum, width, height, n))
 }
 
 /// Linear interpolation of a world matrix between last frame (`t = 0`) and this one (`t = 1`):

@@ -7,6 +7,7 @@ use glam::DVec3;
 use glint_scene::{CameraView, RenderScene};
 
 use super::gpu_types::{FrameUniforms, GpuDirectionalLight, GpuPointLight};
+use super::pipelines::Closing;
 use super::{CameraDraws, LightSlots, LitPass, LitVariant, MaterialTable};
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
@@ -23,11 +24,27 @@ pub struct Resident<'a> {
 /// The targets the lit pass writes.
 #[derive(Clone, Copy)]
 pub struct LitTargets<'a> {
+    /// The HDR scene colour, or the output where the pass closes the frame.
     pub color: &'a wgpu::TextureView,
     pub depth: &'a wgpu::TextureView,
     pub velocity: Option<&'a wgpu::TextureView>,
     /// Linear colour the HDR target is cleared to.
     pub clear: DVec3,
+    /// The program the pass closes the frame with (its uniforms written by
+    /// [`LitBindings::write_closing`]).
+    pub closing: Option<&'a Closing>,
+}
+
+/// `x` rounded toward zero to a value f16 holds: what the HDR target stores when cleared to `x`
+/// on lavapipe (measured; a driver that rounds to nearest differs by one f16 step), so that a
+/// lit pass closing the frame shades the background from the value the fused pass would read.
+fn f16_toward_zero(x: f32) -> f32 {
+    let nearest = half::f16::from_f32(x);
+    if nearest.to_f32().abs() > x.abs() {
+        half::f16::from_bits(nearest.to_bits() - 1).to_f32()
+    } else {
+        nearest.to_f32()
+    }
 }
 
 /// One camera's lit-pass buffers and bind group.
@@ -40,6 +57,8 @@ pub struct LitBindings {
     material_generation: u64,
     /// The light slots the bind group and the pipelines are for.
     lights: LightSlots,
+    /// The closing program's uniform block and its bind group (made on first use).
+    closing: Option<(wgpu::Buffer, wgpu::BindGroup)>,
 }
 
 impl LitBindings {
@@ -64,7 +83,32 @@ impl LitBindings {
             bind_group: None,
             material_generation: u64::MAX,
             lights: LightSlots::default(),
+            closing: None,
         }
+    }
+
+    /// Writes this frame's uniform block of the program the pass closes the frame with.
+    pub fn write_closing(&mut self, ctx: &GpuContext, lit: &LitPass, uniforms: &[glam::Vec4]) {
+        let (buffer, _) = self.closing.get_or_insert_with(|| {
+            let buffer = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("glint lit closing"),
+                // The whole `PostUniforms` block, whatever the program uses of it.
+                size: ((crate::post::HEADER_VEC4S + crate::post::PARAM_VEC4S) * 16) as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("glint lit closing"),
+                layout: &lit.closing_group,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buffer.as_entire_binding(),
+                }],
+            });
+            (buffer, group)
+        });
+        ctx.queue
+            .write_buffer(buffer, 0, bytemuck::cast_slice(uniforms));
     }
 
     /// Writes this frame's uniforms for `camera`, its lights padded to `lights`: per-frame work
@@ -88,12 +132,10 @@ impl LitBindings {
             prev_view_proj: camera.prev_relative_view_projection().as_mat4(),
             viewport: camera.camera.size.as_vec2().extend(0.0).extend(0.0),
             ambient: scene.ambient.extend(camera.camera.exposure_scale() as f32),
-            counts: [
-                scene.directional_lights.len() as u32,
-                scene.point_lights.len() as u32,
-                0,
-                0,
-            ],
+            clear: (camera.camera.clear_color.as_dvec3() * camera.camera.exposure_scale())
+                .as_vec3()
+                .map(f16_toward_zero)
+                .extend(1.0),
         };
         queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
 
@@ -238,7 +280,19 @@ impl LitBindings {
             pass.begin_pipeline_statistics_query(set, index);
         }
         if let Some(bind_group) = &self.bind_group {
+            let closing = targets.closing.zip(self.closing.as_ref());
+            if let Some((_, (_, group))) = closing {
+                pass.set_bind_group(2, group, &[]);
+            }
             self.draw(&mut pass, lit, resident, visible, targets, bind_group);
+            // After the geometry, so that the depth test leaves the background only the pixels
+            // nothing covers.
+            let background =
+                closing.and_then(|(c, _)| lit.backgrounds.get(&(self.lights, c.clone())));
+            if let Some(pipeline) = background {
+                pass.set_pipeline(pipeline);
+                pass.draw(0..3, 0..1);
+            }
         }
         if statistics.is_some() {
             pass.end_pipeline_statistics_query();
@@ -263,7 +317,8 @@ impl LitBindings {
             let variant =
                 LitVariant::with_maps(batch.mirrored, targets.velocity.is_some(), &batch.maps);
             if current != Some(variant) {
-                let Some(pipeline) = lit.pipelines.get(&(variant, self.lights)) else {
+                let key = (variant, self.lights, targets.closing.cloned());
+                let Some(pipeline) = lit.pipelines.get(&key) else {
                     continue;
                 };
                 pass.set_pipeline(pipeline);

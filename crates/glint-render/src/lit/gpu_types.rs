@@ -10,7 +10,8 @@ pub(crate) struct FrameUniforms {
     pub(crate) view_proj: Mat4,
     pub(crate) prev_view_proj: Mat4,
     pub(crate) ambient: Vec4,
-    pub(crate) counts: [u32; 4],
+    // rgb: the background (clear colour × exposure).
+    pub(crate) clear: Vec4,
     // xy: viewport size in pixels.
     pub(crate) viewport: Vec4,
 }

@@ -12,7 +12,8 @@
 // 0^0 = 1 and x^s for huge s goes to 0 without Inf; the result is clamped to the f16 range.
 //
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
-// (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, VELOCITY): a plain material's shader has no texture code.
+// (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, VELOCITY, CLOSING): a plain material's shader has no
+// texture code.
 // The light counts are compiled in (`DIRECTIONAL_COUNT`, `POINT_COUNT` and the array sizes
 // `*_SLOTS`, prepended by the Rust side): the loops have constant bounds, a kind of light the
 // scene lacks costs nothing, and the light data sits in uniform arrays (UNIFORM_LIGHTS) unless
@@ -24,8 +25,9 @@ struct FrameUniforms {
     prev_view_proj: mat4x4<f32>,
     // rgb: ambient light, a: the camera's exposure scale 2^stops.
     ambient: vec4<f32>,
-    // Unused (the light counts are compiled into the shader).
-    counts: vec4<u32>,
+    // rgb: the background (clear colour × exposure), which the HDR target is cleared to, or which
+    // the background draw shades where the lit pass closes the frame.
+    clear: vec4<f32>,
     // xy: viewport size in pixels.
     viewport: vec4<f32>,
 }
@@ -306,5 +308,41 @@ fn fs_velocity(in: VertexOut) -> LitWithVelocity {
         }
     }
     return out;
+}
+//#endif
+
+//#if CLOSING
+// The lit pass closes the frame: the stack is per-pixel only, so its fused program (appended by
+// the Rust side as `close_pixel`, from `post/pixel.wgsl` and the effects' functions) runs on each
+// shaded fragment and the pass writes the output. The HDR colour is rounded to f16 first, as the
+// scene-colour target would store it (toward zero, as lavapipe writes an f16 target), so the
+// output has the bytes of lit pass + fused pass.
+
+// Toward zero to f16's precision without a conversion (pack2x16float costs lavapipe as much as
+// a full-screen pass): a normal f16 keeps 10 of f32's 23 mantissa bits; below f16's smallest
+// normal (2⁻¹⁴) its step is 2⁻²⁴. Values past f16's range do not reach here (`shade` clamps).
+fn as_stored(c: vec4<f32>) -> vec4<f32> {
+    let normal = bitcast<vec4<f32>>(bitcast<vec4<u32>>(c) & vec4<u32>(0xffffe000u));
+    let subnormal = trunc(c * 16777216.0) * (1.0 / 16777216.0);
+    return select(normal, subnormal, abs(c) < vec4<f32>(6.103515625e-5));
+}
+
+@fragment
+fn fs_closing(in: VertexOut) -> @location(0) vec4<f32> {
+    return close_pixel(as_stored(shade(in)), in.clip.xy);
+}
+
+// The background, drawn after the geometry as a full-screen triangle on the far plane: the
+// depth test leaves it only the pixels nothing covers (whose depth is still the cleared far 0).
+@vertex
+fn vs_background(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+// The clear colour comes rounded as the target would store it.
+@fragment
+fn fs_background(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return close_pixel(vec4<f32>(frame.clear.rgb, 1.0), pos.xy);
 }
 //#endif

@@ -23,5 +23,5 @@ pub use bindings::{LitBindings, LitTargets, Resident};
 pub use glint_scene::normal_matrix;
 pub use lights::{LightSlots, MAX_UNIFORM_LIGHTS};
 pub use materials::MaterialTable;
-pub use pipelines::LitPass;
+pub use pipelines::{Closing, LitPass};
 pub use variant::{LitVariant, is_mirrored};

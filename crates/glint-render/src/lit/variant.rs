@@ -10,7 +10,7 @@ use crate::texture_cache::MaterialMaps;
 
 /// The shader variant a draw needs. Variants are cached pipelines; a scene pays only for those
 /// it uses. The materials work adds normal- and specular-map features here.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct LitVariant {
     /// Negative determinant: the winding flips, so the front face is clockwise.
     pub mirrored: bool,
@@ -40,16 +40,27 @@ impl LitVariant {
     /// `lit.wgsl` compiled for `lights`, with the `//#if FEATURE … //#else … //#endif` blocks
     /// chosen for this variant (see [`preprocess`]; a test runs every variant through it).
     pub fn source(&self, lights: LightSlots) -> String {
+        self.source_closing(lights, None)
+    }
+
+    /// [`LitVariant::source`], closing the frame with `closing` (a fused program's
+    /// `close_pixel` function, [`crate::post::FusedProgram::pixel_function`]) where given.
+    pub fn source_closing(&self, lights: LightSlots, closing: Option<&str>) -> String {
         let features = [
             ("BASE_MAP", self.base_map),
             ("NORMAL_MAP", self.normal_map),
             ("SPECULAR_MAP", self.specular_map),
             ("VELOCITY", self.velocity),
             ("UNIFORM_LIGHTS", lights.uniform()),
+            ("CLOSING", closing.is_some()),
         ];
         let body = preprocess(include_str!("lit.wgsl"), &features)
             .unwrap_or_else(|e| panic!("lit.wgsl does not preprocess: {e}"));
-        format!("{}\n{body}", lights.wgsl_constants())
+        format!(
+            "{}\n{body}\n{}",
+            lights.wgsl_constants(),
+            closing.unwrap_or_default()
+        )
     }
 
     /// Every variant there is.

@@ -1,15 +1,7 @@
-// Shared by every post pass: the bindings, a full-screen triangle, clamp-to-edge loads and a few
-// colour helpers. A pass reads up to four textures (t0 is its main input) and one uniform block.
-
-struct PostUniforms {
-    // xy: output size in pixels, zw: 1 / size.
-    out_size: vec4<f32>,
-    // xy: size of t0 in pixels.
-    in_size: vec4<f32>,
-    // x: frame index, y: tile size of a tiled pass.
-    frame: vec4<u32>,
-    p: array<vec4<f32>, 60>,
-}
+// Shared by every post pass: the bindings, a full-screen triangle and clamp-to-edge loads (after
+// `pixel.wgsl`, whose uniform block and colour helpers a post pass and the lit pass that closes
+// a frame have in common). A pass reads up to four textures (t0 is its main input) and one
+// uniform block.
 
 @group(0) @binding(0) var t0: texture_2d<f32>;
 @group(0) @binding(1) var t1: texture_2d<f32>;
@@ -54,35 +46,6 @@ fn bilinear1(x: vec2<f32>) -> vec4<f32> {
     return mix(a, b, f.y);
 }
 
-fn luminance(c: vec3<f32>) -> f32 {
-    return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
-}
-
 fn is_nan_or_inf(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
-}
-
-// NaN → 0, ±Inf and values past f16 → ±65504: what every pass reads from an HDR target.
-fn sanitize(c: vec4<f32>) -> vec4<f32> {
-    var o = c;
-    for (var i = 0; i < 4; i = i + 1) {
-        let x = c[i];
-        if (bitcast<u32>(x) & 0x7fffffffu) > 0x7f800000u {
-            o[i] = 0.0;
-        } else {
-            o[i] = clamp(x, -65504.0, 65504.0);
-        }
-    }
-    return o;
-}
-
-// A 32-bit integer hash (PCG output permutation); the CPU reference uses the same.
-fn hash_u32(v: u32) -> u32 {
-    let state = v * 747796405u + 2891336453u;
-    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
-    return (word >> 22u) ^ word;
-}
-
-fn hash3(x: u32, y: u32, z: u32) -> u32 {
-    return hash_u32(x ^ hash_u32(y ^ hash_u32(z)));
 }

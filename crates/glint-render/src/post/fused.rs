@@ -99,13 +99,63 @@ impl FusedProgram {
             })
     }
 
-    /// The generated WGSL.
+    /// The generated WGSL of the pass.
     pub fn source(&self, stack: &PostStack) -> String {
-        let mut src = String::from(include_str!("common.wgsl"));
+        let mut src = String::from(super::COMMON_WGSL);
         if let Some(head) = &self.head {
             src.push_str(head.shader.wgsl);
             src.push('\n');
         }
+        let body = self.functions(stack, &mut src, |k| {
+            format!("@group(0) @binding({})", 5 + k)
+        });
+        src.push_str(
+            "\n@fragment\nfn fs_main(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {\n    \
+             let px = vec2<u32>(pos.xy);\n    let uv = pos.xy * u.out_size.zw;\n",
+        );
+        match &self.head {
+            Some(head) => src.push_str(&format!(
+                "    var c = sanitize({}(pos.xy));\n",
+                head.function
+            )),
+            None => src.push_str("    var c = sanitize(load0(vec2<i32>(pos.xy)));\n"),
+        }
+        src.push_str(&body);
+        src.push_str(self.closing());
+        src
+    }
+
+    /// The program as `fn close_pixel(hdr: vec4<f32>, pos: vec2<f32>) -> vec4<f32>`, for the lit
+    /// pass to run on each shaded fragment ([`super::closes_in_lit`]): its uniform block at
+    /// group 2, binding 0, its LUTs after it. A program with a head has no such form.
+    pub fn pixel_function(&self, stack: &PostStack) -> String {
+        assert!(
+            self.head.is_none(),
+            "a head reads textures the lit pass has not written"
+        );
+        let mut src = String::from(include_str!("pixel.wgsl"));
+        src.push_str("@group(2) @binding(0) var<uniform> u: PostUniforms;\n");
+        let body = self.functions(stack, &mut src, |k| {
+            format!("@group(2) @binding({})", 1 + k)
+        });
+        src.push_str(
+            "\nfn close_pixel(hdr: vec4<f32>, pos: vec2<f32>) -> vec4<f32> {\n    \
+             let px = vec2<u32>(pos);\n    let uv = pos * u.out_size.zw;\n    \
+             var c = sanitize(hdr);\n",
+        );
+        src.push_str(&body);
+        src.push_str(self.closing());
+        src
+    }
+
+    /// Appends the effects' functions (each once) and their LUT declarations (`binding(k)`
+    /// places the k-th) to `src`; returns the body that applies them to `c` in order.
+    fn functions(
+        &self,
+        stack: &PostStack,
+        src: &mut String,
+        binding: impl Fn(usize) -> String,
+    ) -> String {
         let mut included: Vec<&str> = Vec::new();
         let mut body = String::new();
         let mut slot = self.head.as_ref().map_or(0, |h| h.params);
@@ -116,8 +166,8 @@ impl FusedProgram {
                 .collect();
             let lut_name = effect.lut().map(|_| {
                 src.push_str(&format!(
-                    "@group(0) @binding({}) var lut{lut}: texture_3d<f32>;\n",
-                    5 + lut
+                    "{} var lut{lut}: texture_3d<f32>;\n",
+                    binding(lut)
                 ));
                 lut += 1;
                 format!("lut{}", lut - 1)
@@ -134,25 +184,16 @@ impl FusedProgram {
             ));
             slot += effect.param_count();
         }
-        src.push_str(
-            "\n@fragment\nfn fs_main(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {\n    \
-             let px = vec2<u32>(pos.xy);\n    let uv = pos.xy * u.out_size.zw;\n",
-        );
-        match &self.head {
-            Some(head) => src.push_str(&format!(
-                "    var c = sanitize({}(pos.xy));\n",
-                head.function
-            )),
-            None => src.push_str("    var c = sanitize(load0(vec2<i32>(pos.xy)));\n"),
-        }
-        src.push_str(&body);
+        body
+    }
+
+    /// The end of the function: the output clamp where the program writes the output.
+    fn closing(&self) -> &'static str {
         if self.to_output {
-            src.push_str("    c = sanitize(c);\n    c = vec4<f32>(clamp(c.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);\n");
+            "    c = sanitize(c);\n    c = vec4<f32>(clamp(c.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);\n    return c;\n}\n"
         } else {
-            src.push_str("    c = sanitize(c);\n");
+            "    c = sanitize(c);\n    return c;\n}\n"
         }
-        src.push_str("    return c;\n}\n");
-        src
     }
 
     /// This frame's parameters: the head's, then the steps' in order.

@@ -30,10 +30,18 @@ use crate::targets::{
 pub use effect::{FusedEffect, GpuSide, PassEffect, gpu};
 pub use fused::{FusedHead, FusedProgram};
 
+/// The WGSL every post pass starts with: the uniform block and colour helpers (`pixel.wgsl`),
+/// then the bindings and loads (`common.wgsl`).
+pub const COMMON_WGSL: &str = concat!(
+    include_str!("pixel.wgsl"),
+    "\n",
+    include_str!("common.wgsl")
+);
+
 /// The `vec4`s of every pass's uniform block before its parameters: output size, input size,
-/// frame index (`PostUniforms` in `common.wgsl`).
+/// frame index (`PostUniforms` in `pixel.wgsl`).
 pub const HEADER_VEC4S: usize = 3;
-/// The `vec4` parameters one pass can hold: the length of `PostUniforms.p` in `common.wgsl` (a
+/// The `vec4` parameters one pass can hold: the length of `PostUniforms.p` in `pixel.wgsl` (a
 /// test keeps the two equal). A fused run longer than this splits into several passes.
 pub const PARAM_VEC4S: usize = 60;
 
@@ -393,6 +401,26 @@ pub(crate) fn compose(
     std::mem::take(&mut c.passes)
 }
 
+/// The program that closes the frame inside the lit pass, where every enabled effect of the
+/// stack is per-pixel and one pass holds them all: the lit pass then runs it on each shaded
+/// fragment and writes the output, so the frame has no HDR target to write and read back and
+/// no post pass. Not for a stack with a LUT (the lit pass binds none) or a custom effect (its
+/// helpers could clash with the lit shader's names); those keep their fused pass.
+pub fn closes_in_lit(stack: &PostStack) -> Option<FusedProgram> {
+    let mut run: Vec<RunStep> = Vec::new();
+    for (index, effect) in stack.enabled() {
+        let GpuSide::Fused(f) = gpu(effect) else {
+            return None;
+        };
+        if f.lut().is_some() || matches!(effect, PostEffect::Custom(_)) {
+            return None;
+        }
+        run.push((index, effect, f));
+    }
+    let params: usize = run.iter().map(|(_, _, f)| f.param_count()).sum();
+    (params <= fused::MAX_PARAMS).then(|| FusedProgram::new(None, &run, true).0)
+}
+
 /// A per-pixel effect of a run: its index in the stack, the effect and its GPU side.
 pub type RunStep<'a> = (usize, &'a PostEffect, &'a dyn FusedEffect);
 
@@ -436,20 +464,27 @@ pub struct ParamContext<'a> {
     pub history_valid: bool,
 }
 
-/// The uniform block of one pass this frame: out size, in size, frame, then `p[..]`.
-pub fn uniforms(pass: &PostPass, cx: &ParamContext) -> Vec<Vec4> {
+/// The head of a uniform block: out size, in size, frame and a tiled pass's tile size.
+fn header(cx: &ParamContext, tile: u32) -> Vec<Vec4> {
     let o = cx.out_size.as_vec2();
-    let mut u = vec![
+    vec![
         Vec4::new(o.x, o.y, 1.0 / o.x, 1.0 / o.y),
         cx.in_size.as_vec2().extend(0.0).extend(0.0),
         // y: a tiled pass's tile size (tiles.wgsl).
-        Vec4::from_array(bytemuck::cast([
-            cx.frame as u32,
-            pass.tiles.map_or(0, |t| t.size),
-            0,
-            0,
-        ])),
-    ];
+        Vec4::from_array(bytemuck::cast([cx.frame as u32, tile, 0, 0])),
+    ]
+}
+
+/// The uniform block of a program that closes the frame in the lit pass ([`closes_in_lit`]).
+pub fn closing_uniforms(program: &FusedProgram, cx: &ParamContext) -> Vec<Vec4> {
+    let mut u = header(cx, 0);
+    u.extend(program.params(cx));
+    u
+}
+
+/// The uniform block of one pass this frame: out size, in size, frame, then `p[..]`.
+pub fn uniforms(pass: &PostPass, cx: &ParamContext) -> Vec<Vec4> {
+    let mut u = header(cx, pass.tiles.map_or(0, |t| t.size));
     match &pass.program {
         Program::Fused(f) => u.extend(f.params(cx)),
         // A static pass belongs to a neighbourhood effect of the stack its plan was built from.
@@ -470,6 +505,6 @@ mod tests {
     #[test]
     fn the_shader_holds_the_parameter_budget() {
         let declared = format!("p: array<vec4<f32>, {PARAM_VEC4S}>");
-        assert!(include_str!("common.wgsl").contains(&declared));
+        assert!(include_str!("pixel.wgsl").contains(&declared));
     }
 }

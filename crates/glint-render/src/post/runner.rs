@@ -228,7 +228,7 @@ impl PostRunner {
                 } else {
                     ""
                 };
-                let common = include_str!("common.wgsl");
+                let common = super::COMMON_WGSL;
                 (
                     shader.name,
                     format!("{common}\n{}\n{tiles}", shader.wgsl),

@@ -1,0 +1,42 @@
+// What a pixel's post-process functions may use, wherever they run: the uniform block's layout
+// and the colour helpers. Post passes bind the block at group 0 (`common.wgsl`); the lit pass
+// that closes a frame with the stack's per-pixel effects binds it at group 2.
+
+struct PostUniforms {
+    // xy: output size in pixels, zw: 1 / size.
+    out_size: vec4<f32>,
+    // xy: size of t0 in pixels.
+    in_size: vec4<f32>,
+    // x: frame index, y: tile size of a tiled pass.
+    frame: vec4<u32>,
+    p: array<vec4<f32>, 60>,
+}
+
+fn luminance(c: vec3<f32>) -> f32 {
+    return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
+}
+
+// NaN → 0, ±Inf and values past f16 → ±65504: what every pass reads from an HDR target.
+fn sanitize(c: vec4<f32>) -> vec4<f32> {
+    var o = c;
+    for (var i = 0; i < 4; i = i + 1) {
+        let x = c[i];
+        if (bitcast<u32>(x) & 0x7fffffffu) > 0x7f800000u {
+            o[i] = 0.0;
+        } else {
+            o[i] = clamp(x, -65504.0, 65504.0);
+        }
+    }
+    return o;
+}
+
+// A 32-bit integer hash (PCG output permutation); the CPU reference uses the same.
+fn hash_u32(v: u32) -> u32 {
+    let state = v * 747796405u + 2891336453u;
+    let word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+    return (word >> 22u) ^ word;
+}
+
+fn hash3(x: u32, y: u32, z: u32) -> u32 {
+    return hash_u32(x ^ hash_u32(y ^ hash_u32(z)));
+}
