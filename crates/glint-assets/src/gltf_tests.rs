@@ -283,6 +283,38 @@ fn index_widths_and_no_indices() {
 }
 
 #[test]
+fn accessors_of_the_wrong_type_for_their_use_are_clear_errors() {
+    // Float indices made the `gltf` crate reach `unreachable!()`; u8 positions read as garbage.
+    let (p, n, uv, idx) = quad();
+    for (what, float_indices) in [("float indices", true), ("u8 positions", false)] {
+        let mut b = Builder::default();
+        let pa = if float_indices {
+            b.vec3(&p, true)
+        } else {
+            b.accessor(&[0; 12], 5121, "VEC3", 4, r#","min":[0,0,0],"max":[0,0,0]"#)
+        };
+        let (na, ta) = (b.vec3(&n, false), b.vec2(&uv));
+        let ia = if float_indices {
+            let bytes: Vec<u8> = idx.iter().flat_map(|&i| (i as f32).to_le_bytes()).collect();
+            b.accessor(&bytes, 5126, "SCALAR", idx.len(), "")
+        } else {
+            b.indices(&idx, 5123)
+        };
+        let rest = format!(
+            r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":{pa},"NORMAL":{na},"TEXCOORD_0":{ta}}},"indices":{ia}}}]}}],"nodes":[{{"mesh":0}}]"#
+        );
+        match load_str(&b.embedded(&rest)) {
+            Err(AssetError::Accessor { message, .. }) => {
+                println!("{what}: {message}");
+                let used_as = if float_indices { "Indices" } else { "Position" };
+                assert!(message.contains(used_as), "{what}: {message}");
+            }
+            other => panic!("{what}: {:?}", other.map(|_| ())),
+        }
+    }
+}
+
+#[test]
 fn missing_normals_become_flat_normals() {
     // A bent quad (two triangles at 90°) without NORMAL.
     let p = [

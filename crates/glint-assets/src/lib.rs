@@ -30,3 +30,5 @@ pub use util::base64_encode;
 
 #[cfg(test)]
 mod gltf_tests;
+#[cfg(test)]
+mod mutation_tests;

@@ -78,3 +78,60 @@ pub(super) fn check_accessor(loader: &Loader, accessor: &gltf::Accessor) -> Resu
     }
     Ok(())
 }
+
+/// What a mesh reads an accessor as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum AccessorUse {
+    Position,
+    Normal,
+    Tangent,
+    TexCoord,
+    Indices,
+}
+
+/// Checks that an accessor has the shape and component type its use allows (glTF 2.0, §3.7.2.1
+/// and §3.7.2.1's index rules): the `gltf` crate's readers assume it, reading garbage or
+/// reaching `unreachable!` otherwise.
+pub(super) fn check_use(
+    loader: &Loader,
+    accessor: &gltf::Accessor,
+    used_as: AccessorUse,
+) -> Result<(), AssetError> {
+    use gltf::accessor::{DataType, Dimensions};
+    let (dims, ty, normalized) = (
+        accessor.dimensions(),
+        accessor.data_type(),
+        accessor.normalized(),
+    );
+    let ok = match used_as {
+        AccessorUse::Position | AccessorUse::Normal => {
+            dims == Dimensions::Vec3 && ty == DataType::F32
+        }
+        AccessorUse::Tangent => dims == Dimensions::Vec4 && ty == DataType::F32,
+        AccessorUse::TexCoord => {
+            dims == Dimensions::Vec2
+                && match ty {
+                    DataType::F32 => true,
+                    DataType::U8 | DataType::U16 => normalized,
+                    _ => false,
+                }
+        }
+        AccessorUse::Indices => {
+            dims == Dimensions::Scalar
+                && !normalized
+                && matches!(ty, DataType::U8 | DataType::U16 | DataType::U32)
+        }
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(AssetError::Accessor {
+            path: loader.label.clone(),
+            index: accessor.index(),
+            message: format!(
+                "is {dims:?} of {ty:?}{}, which is not allowed for {used_as:?}",
+                if normalized { " (normalized)" } else { "" }
+            ),
+        })
+    }
+}

@@ -4,7 +4,7 @@ use glam::{Vec2, Vec3, Vec4};
 use glint_scene::{Material, Mesh, MeshData};
 
 use super::Loader;
-use super::buffers::check_accessor;
+use super::buffers::{AccessorUse, check_accessor, check_use};
 use super::materials::material_for;
 use crate::AssetError;
 use crate::tangents::generate_tangents;
@@ -33,24 +33,22 @@ pub(super) fn load_primitive(
         loader.warn(format!("mesh {mi} primitive {pi} has no POSITION; skipped"));
         return Ok(None);
     };
-    let mut used = vec![position_accessor.clone()];
-    for semantic in [
-        gltf::Semantic::Normals,
-        gltf::Semantic::TexCoords(0),
-        gltf::Semantic::Tangents,
+    let mut used = vec![(position_accessor.clone(), AccessorUse::Position)];
+    for (semantic, used_as) in [
+        (gltf::Semantic::Normals, AccessorUse::Normal),
+        (gltf::Semantic::TexCoords(0), AccessorUse::TexCoord),
+        (gltf::Semantic::Tangents, AccessorUse::Tangent),
     ] {
-        used.extend(primitive.get(&semantic));
+        used.extend(primitive.get(&semantic).map(|a| (a, used_as)));
     }
-    used.extend(primitive.indices());
-    for accessor in &used {
+    used.extend(primitive.indices().map(|a| (a, AccessorUse::Indices)));
+    for (accessor, used_as) in &used {
         check_accessor(loader, accessor)?;
+        check_use(loader, accessor, *used_as)?;
     }
     let n = position_accessor.count();
-    for accessor in &used[1..] {
-        if primitive
-            .indices()
-            .is_some_and(|i| i.index() == accessor.index())
-        {
+    for (accessor, used_as) in &used[1..] {
+        if *used_as == AccessorUse::Indices {
             continue;
         }
         if accessor.count() != n {

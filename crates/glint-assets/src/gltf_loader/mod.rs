@@ -16,6 +16,11 @@
 //!   small), in the glTF convention described in [`crate::tangents`]. UVs are used as stored:
 //!   glTF's (0, 0) is the image's top-left and [`TextureData`](glint_scene::TextureData) rows are top row first, so there
 //!   is no V flip.
+//! * **Accessors** are checked before anything reads them: within their bufferView, and of the
+//!   shape and component type their use allows (POSITION and NORMAL f32 VEC3, TANGENT f32 VEC4,
+//!   TEXCOORD_0 f32 or normalized u8/u16 VEC2, indices u8/u16/u32 SCALAR), so no reader of the
+//!   `gltf` crate reads garbage or reaches a panic; a GLB header shorter than itself is refused.
+//!   `mutation_tests.rs` feeds the loader hundreds of broken files, none of which may panic it.
 //! * **Materials**: see `material_from_gltf` (in `materials.rs`) for the metallic/roughness → Blinn-Phong mapping.
 //! * **Images**: PNG/JPEG, from a bufferView, a `data:` URI or a file next to the glTF. Missing,
 //!   undecodable or oversized images become the magenta/black placeholder with a warning.

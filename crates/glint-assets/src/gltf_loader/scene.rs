@@ -14,6 +14,23 @@ use super::nodes::{decompose, framing_camera};
 use super::{LoadOptions, LoadedScene, Loader, SUPPORTED_EXTENSIONS, map_gltf_error};
 use crate::AssetError;
 
+/// A GLB whose header claims a total length shorter than the header itself: the `gltf` crate
+/// would subtract past zero, so it is refused here.
+fn check_glb_header(bytes: &[u8], label: &Path) -> Result<(), AssetError> {
+    if let Some(length) = bytes
+        .strip_prefix(b"glTF")
+        .and_then(|rest| rest.get(4..8))
+        .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+        && length < 12
+    {
+        return Err(AssetError::Glb {
+            path: label.to_path_buf(),
+            message: format!("the header's total length {length} is shorter than the header"),
+        });
+    }
+    Ok(())
+}
+
 pub(super) fn load(
     bytes: &[u8],
     base_dir: Option<&Path>,
@@ -21,6 +38,7 @@ pub(super) fn load(
     world: &mut World,
     options: &LoadOptions,
 ) -> Result<LoadedScene, AssetError> {
+    check_glb_header(bytes, &label)?;
     let gltf::Gltf { document, blob } =
         gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| map_gltf_error(&label, e))?;
     if let Some(ext) = document
