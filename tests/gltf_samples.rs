@@ -225,6 +225,7 @@ fn normal_tangent_mirror_test_lights_like_its_geometry() {
             direction: Vec3::new(0.0, -1.0, -0.6),
             color: Vec3::ONE,
             intensity: 1.0,
+            shadows: None,
         },));
         for m in world.query_mut::<&mut Material>() {
             m.specular_strength = 0.0;

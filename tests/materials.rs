@@ -126,6 +126,7 @@ fn normal_mapped_plane_lights_from_the_correct_side() {
             direction,
             color: Vec3::ONE,
             intensity: 1.0,
+            shadows: None,
         },));
         let (out, frame) = render(&world);
         let variants = match &frame.plan.passes[0].kind {
@@ -415,6 +416,7 @@ fn mirrored_uvs_with_generated_tangents_keep_the_bumps_consistent() {
             direction,
             color: Vec3::ONE,
             intensity: 1.0,
+            shadows: None,
         },));
         let (out, _) = render(&world);
         let scene = extract(&world, &Time::default());

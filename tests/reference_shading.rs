@@ -82,6 +82,7 @@ fn plane_under_directional_light() {
         direction: Vec3::new(0.3, -1.0, -0.6),
         color: Vec3::new(1.0, 0.9, 0.8),
         intensity: 0.8,
+        shadows: None,
     },));
     check("plane / directional", &world);
 }
@@ -126,6 +127,7 @@ fn sphere_under_directional_light() {
         direction: Vec3::new(-0.5, -0.6, -0.8),
         color: Vec3::ONE,
         intensity: 0.9,
+        shadows: None,
     },));
     check("sphere / directional", &world);
 }

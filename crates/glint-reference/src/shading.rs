@@ -185,6 +185,7 @@ mod tests {
             direction: DVec3::NEG_Y.as_vec3(),
             color: glam::Vec3::ONE,
             intensity: 1.0,
+            shadows: None,
         });
         let p = SurfacePoint {
             position: DVec3::ZERO,

@@ -16,7 +16,10 @@ pub mod transform;
 
 pub use camera::{Camera, Viewport};
 pub use image::HdrImage;
-pub use light::{AmbientLight, DirectionalLight, PointLight};
+pub use light::{
+    AmbientLight, DirectionalLight, NotShadowCaster, NotShadowReceiver, PointLight, ShadowFilter,
+    ShadowSettings,
+};
 pub use lut::Lut3d;
 pub use material::{Material, Texture, TextureData, WrapMode};
 pub use mesh::{Mesh, MeshData, MeshError};

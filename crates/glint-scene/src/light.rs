@@ -6,6 +6,9 @@ pub struct DirectionalLight {
     pub direction: Vec3,
     pub color: Vec3,
     pub intensity: f32,
+    /// Shadows cast by this light (off by default; a scene without them pays nothing). The
+    /// first directional light that asks for them casts them.
+    pub shadows: Option<ShadowSettings>,
 }
 
 impl Default for DirectionalLight {
@@ -14,9 +17,100 @@ impl Default for DirectionalLight {
             direction: Vec3::new(-0.3, -1.0, -0.2),
             color: Vec3::ONE,
             intensity: 1.0,
+            shadows: None,
         }
     }
 }
+
+impl DirectionalLight {
+    /// This light, casting shadows with `settings`.
+    pub fn with_shadows(self, settings: ShadowSettings) -> Self {
+        Self {
+            shadows: Some(settings),
+            ..self
+        }
+    }
+}
+
+/// How a depth-map shadow is filtered where a receiver looks it up.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ShadowFilter {
+    /// One comparison: hard, aliased edges.
+    Hard,
+    /// 3×3 comparisons one texel apart.
+    #[default]
+    Pcf3x3,
+    /// 16 comparisons on a Poisson disc of 1.5 texels, rotated per pixel by a hash of its
+    /// position (not of the frame, so frames stay byte-identical).
+    Poisson16,
+}
+
+/// Cascaded shadow maps of a directional light: the view from `near` to `max_distance` is split
+/// into `cascades` slices (the practical scheme: `split_lambda` blends logarithmic and uniform
+/// splits), each with its own map fitted around the slice's bounding sphere and snapped to whole
+/// texels, so shadows hold still while the camera moves.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowSettings {
+    /// Texels per side of each cascade's map.
+    pub resolution: u32,
+    /// 1 to 4.
+    pub cascades: u32,
+    pub filter: ShadowFilter,
+    /// How far the receiver's lookup moves toward the light, in texels of its cascade (a
+    /// constant depth bias, in world units that follow the map's resolution).
+    pub depth_bias: f32,
+    /// How far the receiver's lookup moves along its normal, in texels of its cascade (keeps
+    /// surfaces at grazing light from shadowing themselves).
+    pub normal_offset: f32,
+    /// Shadows reach this far from the camera (world units), at most to its far plane.
+    pub max_distance: f32,
+    /// 0: uniform splits, 1: logarithmic.
+    pub split_lambda: f32,
+}
+
+impl Default for ShadowSettings {
+    fn default() -> Self {
+        Self {
+            resolution: 1024,
+            cascades: 3,
+            filter: ShadowFilter::Pcf3x3,
+            depth_bias: 1.0,
+            normal_offset: 1.5,
+            max_distance: 60.0,
+            split_lambda: 0.7,
+        }
+    }
+}
+
+impl ShadowSettings {
+    /// The settings as the renderer uses them: resolution 16 to 8192, 1 to 4 cascades, finite
+    /// non-negative biases, a positive distance, a lambda in [0, 1].
+    pub fn sanitized(&self) -> Self {
+        let finite_or = |x: f32, d: f32| if x.is_finite() { x } else { d };
+        let d = Self::default();
+        Self {
+            resolution: self.resolution.clamp(16, 8192),
+            cascades: self.cascades.clamp(1, 4),
+            filter: self.filter,
+            depth_bias: finite_or(self.depth_bias, d.depth_bias).clamp(0.0, 64.0),
+            normal_offset: finite_or(self.normal_offset, d.normal_offset).clamp(0.0, 64.0),
+            max_distance: if self.max_distance > 0.0 && self.max_distance.is_finite() {
+                self.max_distance
+            } else {
+                d.max_distance
+            },
+            split_lambda: finite_or(self.split_lambda, d.split_lambda).clamp(0.0, 1.0),
+        }
+    }
+}
+
+/// Marks a mesh entity that casts no shadow.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct NotShadowCaster;
+
+/// Marks a mesh entity that no shadow falls on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct NotShadowReceiver;
 
 /// A point light at its entity's `Transform` translation.
 ///

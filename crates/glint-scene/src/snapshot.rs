@@ -5,7 +5,9 @@ use glam::{DMat4, DQuat, DVec2, DVec3, Vec3};
 use hecs::{Entity, World};
 
 use crate::camera::Camera;
-use crate::light::{AmbientLight, DirectionalLight, PointLight};
+use crate::light::{
+    AmbientLight, DirectionalLight, NotShadowCaster, NotShadowReceiver, PointLight,
+};
 use crate::material::Material;
 use crate::mesh::Mesh;
 use crate::time::Time;
@@ -19,6 +21,10 @@ pub struct DrawItem {
     pub material: Material,
     pub model: DMat4,
     pub prev_model: DMat4,
+    /// Casts shadows (no [`crate::NotShadowCaster`]).
+    pub casts_shadows: bool,
+    /// Shadows fall on it (no [`crate::NotShadowReceiver`]).
+    pub receives_shadows: bool,
 }
 
 /// A point light with its world position.
@@ -143,8 +149,12 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         &Material,
         Option<&PreviousTransform>,
         Option<&Teleported>,
+        Option<&NotShadowCaster>,
+        Option<&NotShadowReceiver>,
     )>();
-    for (entity, transform, mesh, material, prev, teleported) in draws.iter() {
+    for (entity, transform, mesh, material, prev, teleported, not_caster, not_receiver) in
+        draws.iter()
+    {
         if !transform.is_finite() {
             scene.skipped.push(Skipped {
                 entity,
@@ -163,6 +173,8 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             material: material.clone(),
             model,
             prev_model,
+            casts_shadows: not_caster.is_none(),
+            receives_shadows: not_receiver.is_none(),
         });
     }
 

@@ -63,6 +63,7 @@ pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
         direction: Vec3::new(-0.4, -1.0, -0.5),
         color: Vec3::new(1.0, 0.95, 0.9),
         intensity: 0.45,
+        shadows: None,
     },));
     world.spawn((AmbientLight {
         color: Vec3::new(0.5, 0.6, 0.8),
@@ -130,6 +131,7 @@ pub fn scene_a(world: &mut World, width: u32, height: u32) -> Entity {
         direction: Vec3::new(-0.3, -1.0, -0.2),
         color: Vec3::ONE,
         intensity: 0.8,
+        shadows: None,
     },));
     world.spawn((AmbientLight {
         color: Vec3::ONE,
@@ -420,6 +422,7 @@ pub fn moving_cubes(world: &mut World, count: usize, width: u32, height: u32) ->
         direction: Vec3::new(-0.3, -1.0, -0.2),
         color: Vec3::ONE,
         intensity: 1.0,
+        shadows: None,
     },));
     world.spawn((
         Camera::default().with_size(width, height),

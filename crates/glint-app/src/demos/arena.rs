@@ -110,6 +110,7 @@ pub fn build(world: &mut World, width: u32, height: u32) -> Entity {
         direction: Vec3::new(-0.4, -1.0, -0.3).normalize(),
         color: Vec3::ONE,
         intensity: 1.6,
+        shadows: None,
     },));
     world.spawn((AmbientLight {
         color: Vec3::new(0.6, 0.7, 1.0),

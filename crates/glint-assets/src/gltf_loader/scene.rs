@@ -184,6 +184,7 @@ pub(super) fn load(
                             direction,
                             color,
                             intensity,
+                            shadows: None,
                         },
                     ))
                 }
