@@ -6,7 +6,7 @@ use glam::{DMat3, DVec3};
 use glint_scene::{CameraView, HdrImage, RenderScene};
 use hecs::Entity;
 
-use crate::shading::{SurfacePoint, shade};
+use crate::shading::{SurfacePoint, shade_visible};
 
 /// What a ray hit.
 #[derive(Clone, Copy, Debug)]
@@ -21,7 +21,8 @@ pub struct Hit {
     pub tangent: glam::DVec4,
 }
 
-struct WorldMesh {
+/// A draw's mesh in world space (f64), with its bounding sphere.
+pub struct WorldMesh {
     positions: Vec<DVec3>,
     normals: Vec<DVec3>,
     uvs: Vec<glam::DVec2>,
@@ -31,7 +32,7 @@ struct WorldMesh {
     radius: f64,
 }
 
-fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
+pub fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
     scene
         .draws
         .iter()
@@ -151,6 +152,50 @@ fn cast(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3) -> Option
     best
 }
 
+/// Möller–Trumbore for either face: the ray parameter t of a hit, if any.
+fn intersect_either(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<f64> {
+    let e1 = b - a;
+    let e2 = c - a;
+    let p = d.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() <= 1e-300 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = o - a;
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v = d.dot(q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    Some(e2.dot(q) * inv)
+}
+
+/// Whether anything that casts shadows lies on the ray from `o` along unit `d` (either face of
+/// a triangle, as the shadow pass draws both), past a start offset relative to `o`'s magnitude.
+pub fn occluded(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3) -> bool {
+    let start = 1e-7 * o.abs().max_element().max(1.0);
+    meshes.iter().enumerate().any(|(i, mesh)| {
+        if !scene.draws[i].casts_shadows {
+            return false;
+        }
+        let oc = mesh.centre - o;
+        let along = oc.dot(d);
+        let r2 = mesh.radius * mesh.radius * (1.0 + 1e-9) + 1e-12;
+        if along < -mesh.radius || oc.length_squared() - along * along > r2 {
+            return false;
+        }
+        mesh.indices.chunks_exact(3).any(|tri| {
+            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|k| mesh.positions[k as usize]);
+            intersect_either(o, d, a, b, c).is_some_and(|t| t > start)
+        })
+    })
+}
+
 /// The hit through each pixel centre of `camera`, rows top to bottom.
 pub fn raycast(scene: &RenderScene, camera: &CameraView) -> Vec<Option<Hit>> {
     let meshes = world_meshes(scene);
@@ -171,9 +216,16 @@ pub fn raycast(scene: &RenderScene, camera: &CameraView) -> Vec<Option<Hit>> {
 }
 
 /// The scene shaded in f64 through `camera`: linear HDR, clear colour where nothing is hit,
-/// before exposure and output. Also returns the hits, so tests can mask silhouettes.
+/// before exposure and output. Also returns the hits, so tests can mask silhouettes. The first
+/// directional light with shadows casts them, by shadow rays: a point is lit by it when no
+/// caster lies between it and the light (receivers marked `NotShadowReceiver` are always lit).
 pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, Vec<Option<Hit>>) {
     let hits = raycast(scene, camera);
+    let meshes = world_meshes(scene);
+    let shadow_light = scene
+        .directional_lights
+        .iter()
+        .position(|l| l.shadows.is_some());
     let size = camera.camera.size;
     let mut image = HdrImage::new(size.x, size.y);
     let clear = camera.camera.clear_color;
@@ -181,7 +233,14 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
         let c = match hit {
             Some(h) => {
                 let p = SurfacePoint::at_hit(h, &scene.draws[h.draw].material);
-                let c = shade(scene, &p, camera.position);
+                let receives = scene.draws[h.draw].receives_shadows;
+                let visible = |i: usize, l: DVec3| {
+                    let shadowed = receives
+                        && Some(i) == shadow_light
+                        && occluded(scene, &meshes, h.position, l);
+                    if shadowed { 0.0 } else { 1.0 }
+                };
+                let c = shade_visible(scene, &p, camera.position, &visible);
                 [c.x as f32, c.y as f32, c.z as f32, 1.0]
             }
             None => [clear.x, clear.y, clear.z, 1.0],

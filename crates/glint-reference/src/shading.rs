@@ -116,8 +116,19 @@ pub fn point_attenuation(d2: f64, range: f64) -> f64 {
     falloff * window * window
 }
 
-/// Linear HDR radiance leaving `p` towards `eye`, under every light of `scene`.
+/// Linear HDR radiance leaving `p` towards `eye`, under every light of `scene`, unshadowed.
 pub fn shade(scene: &RenderScene, p: &SurfacePoint, eye: DVec3) -> DVec3 {
+    shade_visible(scene, p, eye, &|_, _| 1.0)
+}
+
+/// [`shade`], with directional light `i` scaled by `visible(i, l)` (1: unoccluded, 0: in
+/// shadow; `l` points from `p` to the light).
+pub fn shade_visible(
+    scene: &RenderScene,
+    p: &SurfacePoint,
+    eye: DVec3,
+    visible: &dyn Fn(usize, DVec3) -> f64,
+) -> DVec3 {
     let material = p.material;
     let to_eye = eye - p.position;
     let v = if to_eye.length_squared() > 0.0 {
@@ -145,10 +156,13 @@ pub fn shade(scene: &RenderScene, p: &SurfacePoint, eye: DVec3) -> DVec3 {
     }
     let m = &surface;
     let mut color = scene.ambient.as_dvec3() * m.ambient * m.albedo;
-    for light in &scene.directional_lights {
+    for (i, light) in scene.directional_lights.iter().enumerate() {
         let l = -light.direction.as_dvec3().normalize();
         let radiance = light.color.as_dvec3() * light.intensity as f64;
-        color += blinn_phong(n, v, l, radiance, m);
+        let lit = blinn_phong(n, v, l, radiance, m);
+        if lit != DVec3::ZERO {
+            color += lit * visible(i, l);
+        }
     }
     for item in &scene.point_lights {
         let to_light = item.position - p.position;

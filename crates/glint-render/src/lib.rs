@@ -1,5 +1,5 @@
 //! Glint's wgpu renderer. Data path of one frame: [`RenderScene`](glint_scene::RenderScene) →
-//! [`FramePlan`] per camera → passes (lit, post stack) → [`Frame`].
+//! [`FramePlan`] per camera → passes (shadow, lit, post stack) → [`Frame`].
 
 pub mod context;
 mod depth_writer;
@@ -13,6 +13,7 @@ pub mod plan;
 pub mod post;
 pub mod readback;
 pub mod renderer;
+pub mod shadow;
 pub mod targets;
 pub mod texture_cache;
 pub mod timing;

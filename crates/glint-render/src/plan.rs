@@ -18,6 +18,12 @@ pub use crate::targets::{
 /// What a pass does.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum PassKind {
+    /// Draws the shadow casters into each cascade of the shadow map (`writes`).
+    Shadow {
+        cascades: u32,
+        resolution: u32,
+        writes: usize,
+    },
     /// Draws the lit geometry with the listed shader variants into `writes` (scene colour,
     /// depth and, for motion blur, velocity; or the output and depth where it closes the frame).
     Lit {
@@ -25,6 +31,8 @@ pub enum PassKind {
         /// The light counts its shaders are compiled for.
         lights: LightSlots,
         writes: Vec<usize>,
+        /// The shadow map, where a light casts shadows.
+        reads: Vec<usize>,
         /// The stack's per-pixel program, where the lit pass runs it and writes the output
         /// ([`post::closes_in_lit`]).
         closing: Option<post::FusedProgram>,
@@ -45,7 +53,8 @@ impl PassDesc {
     /// The targets it reads, as indices into [`FramePlan::targets`].
     pub fn reads(&self) -> &[usize] {
         match &self.kind {
-            PassKind::Lit { .. } => &[],
+            PassKind::Shadow { .. } => &[],
+            PassKind::Lit { reads, .. } => reads,
             PassKind::Post(p) => &p.inputs,
         }
     }
@@ -53,6 +62,7 @@ impl PassDesc {
     /// The targets it writes.
     pub fn writes(&self) -> &[usize] {
         match &self.kind {
+            PassKind::Shadow { writes, .. } => std::slice::from_ref(writes),
             PassKind::Lit { writes, .. } => writes,
             PassKind::Post(p) => std::slice::from_ref(&p.output),
         }
@@ -72,6 +82,9 @@ pub struct PlanKey {
     /// Let the lit pass close the frame where the stack allows ([`post::closes_in_lit`]); off
     /// where the scene colour must stay readable.
     pub lit_closes: bool,
+    /// The shadow map's resolution, where a light casts shadows (its cascades and filter are in
+    /// `lights`).
+    pub shadow_resolution: Option<u32>,
 }
 
 impl PlanKey {
@@ -91,6 +104,7 @@ impl PlanKey {
             post: post::structure(stack),
             fuse,
             lit_closes: false,
+            shadow_resolution: None,
         }
     }
 
@@ -113,6 +127,7 @@ impl PlanKey {
         let stack = &camera.camera.post;
         Self {
             lit_closes: fuse && !scene_colour_readable && post::closes_in_lit(stack).is_some(),
+            shadow_resolution: crate::shadow::shadow_light(scene).map(|(_, s)| s.resolution),
             ..Self::new(camera.camera.size, variants, lights, stack, fuse)
         }
     }
@@ -164,12 +179,14 @@ impl FramePlan {
             });
             writes.push(2);
         }
+        let shadow = shadow_pass(&key, &mut targets);
         let lit = PassDesc {
             name: "lit",
             kind: PassKind::Lit {
                 variants: key.lit_variants.iter().copied().collect(),
                 lights: key.lights,
                 writes,
+                reads: shadow.iter().map(|(_, t)| *t).collect(),
                 closing: None,
             },
         };
@@ -184,7 +201,10 @@ impl FramePlan {
                 head: None,
             },
         );
-        let passes = std::iter::once(lit)
+        let passes = shadow
+            .map(|(p, _)| p)
+            .into_iter()
+            .chain(std::iter::once(lit))
             .chain(post_passes.into_iter().map(|(name, pass)| PassDesc {
                 name,
                 kind: PassKind::Post(pass),
@@ -208,23 +228,26 @@ impl FramePlan {
             sampled,
             persistent: false,
         };
-        let targets = vec![
+        let mut targets = vec![
             target(TargetRole::Output, "output", OUTPUT_FORMAT, true),
             target(TargetRole::SceneDepth, "scene depth", DEPTH_FORMAT, false),
         ];
+        let shadow = shadow_pass(&key, &mut targets);
         let lit = PassDesc {
             name: "lit",
             kind: PassKind::Lit {
                 variants: key.lit_variants.iter().copied().collect(),
                 lights: key.lights,
                 writes: vec![0, 1],
+                reads: shadow.iter().map(|(_, t)| *t).collect(),
                 closing: Some(closing),
             },
         };
+        let passes = shadow.map(|(p, _)| p).into_iter().chain([lit]).collect();
         Self {
             key,
             targets,
-            passes: vec![lit],
+            passes,
         }
     }
 
@@ -232,7 +255,7 @@ impl FramePlan {
     pub fn lit_closing(&self) -> Option<&post::FusedProgram> {
         self.passes.iter().find_map(|p| match &p.kind {
             PassKind::Lit { closing, .. } => closing.as_ref(),
-            PassKind::Post(_) => None,
+            PassKind::Post(_) | PassKind::Shadow { .. } => None,
         })
     }
 
@@ -260,6 +283,30 @@ impl FramePlan {
     pub fn total_bytes(&self) -> u64 {
         self.targets.iter().map(TargetDesc::bytes).sum()
     }
+}
+
+/// The shadow pass and its map (added to `targets`), where a light casts shadows.
+fn shadow_pass(key: &PlanKey, targets: &mut Vec<TargetDesc>) -> Option<(PassDesc, usize)> {
+    let shader = key.lights.shadow?;
+    let resolution = key.shadow_resolution?;
+    targets.push(TargetDesc {
+        role: TargetRole::ShadowMap,
+        name: "shadow map",
+        format: crate::shadow::SHADOW_FORMAT,
+        size: UVec2::new(resolution * shader.cascades, resolution),
+        sampled: true,
+        persistent: false,
+    });
+    let writes = targets.len() - 1;
+    let pass = PassDesc {
+        name: "shadow",
+        kind: PassKind::Shadow {
+            cascades: shader.cascades,
+            resolution,
+            writes,
+        },
+    };
+    Some((pass, writes))
 }
 
 fn kib(bytes: u64) -> String {
@@ -313,6 +360,11 @@ impl fmt::Display for FramePlan {
         };
         for (i, p) in self.passes.iter().enumerate() {
             let detail = match &p.kind {
+                PassKind::Shadow {
+                    cascades,
+                    resolution,
+                    ..
+                } => format!("{cascades} cascades of {resolution}² casters' depth"),
                 PassKind::Lit {
                     variants,
                     lights,

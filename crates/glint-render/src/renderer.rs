@@ -12,13 +12,14 @@ use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
 use crate::lit::{
     CameraDraws, Closing, DrawList, DrawListScratch, LitBindings, LitPass, LitTargets,
-    MaterialTable, Resident,
+    MaterialTable, Resident, ShadowInputs,
 };
 use crate::mesh_cache::MeshCache;
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, closing_uniforms, uniforms};
 use crate::readback::{read_texture, upload_2d};
+use crate::shadow::{ShadowBindings, ShadowPass, shadow_light};
 use crate::texture_cache::TextureCache;
 use crate::timing::{GpuTimer, LitStatistics, PassTiming};
 
@@ -76,6 +77,11 @@ fn create_target(device: &wgpu::Device, desc: &TargetDesc) -> Target {
         TargetRole::SceneDepth => {
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC
         }
+        TargetRole::ShadowMap => {
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC
+        }
         // COPY_DST lets `render_image` feed the stack a given image.
         _ => {
             wgpu::TextureUsages::RENDER_ATTACHMENT
@@ -119,6 +125,10 @@ struct CameraState {
     post: Vec<PassBinding>,
     /// The WGSL of the program the lit pass closes the frame with, if it does.
     closing: Option<Closing>,
+    /// The casters and cascades, where a light casts shadows.
+    shadows: Option<ShadowBindings>,
+    /// Which plan build made the shadow map (the lit bind group follows it).
+    shadow_generation: u64,
     /// The afterimage history holds a previous output of this camera at this size.
     history_valid: bool,
 }
@@ -148,6 +158,7 @@ pub struct Renderer {
     timer: Option<GpuTimer>,
     lit_stats: Option<LitStatistics>,
     depth_writer: Option<DepthWriter>,
+    shadow_pass: Option<ShadowPass>,
     fuse_post: bool,
     scene_color_readable: bool,
     front_to_back: bool,
@@ -182,6 +193,7 @@ impl Renderer {
             timer: None,
             lit_stats: None,
             depth_writer: None,
+            shadow_pass: None,
             fuse_post: true,
             scene_color_readable: false,
             front_to_back: true,
@@ -327,6 +339,28 @@ impl Renderer {
             let mut visible = std::mem::take(&mut self.visible);
             visible.update(&list, view, &self.meshes, self.front_to_back);
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
+            let shadow = match (&mut state.shadows, &self.shadow_pass, shadow_light(scene)) {
+                (Some(bindings), Some(pass), Some((light, settings))) => {
+                    let direction = scene.directional_lights[light].direction.as_dvec3();
+                    bindings.update(
+                        &self.ctx,
+                        pass,
+                        &list,
+                        &self.meshes,
+                        view,
+                        direction,
+                        &settings,
+                    );
+                    let map = &state.targets[&TargetRole::ShadowMap].1.view;
+                    Some(ShadowInputs {
+                        block: &bindings.lit_block,
+                        map,
+                        light,
+                        generation: state.shadow_generation,
+                    })
+                }
+                _ => None,
+            };
             state.lit.write(
                 &self.ctx,
                 &self.lit,
@@ -335,6 +369,7 @@ impl Renderer {
                 view,
                 &visible,
                 lights,
+                shadow,
             );
             if let Some(program) = plan.lit_closing() {
                 let cx = ParamContext {
@@ -387,9 +422,9 @@ impl Renderer {
         }
         let plan = Arc::new(FramePlan::build(key, stack));
         self.plans_built += 1;
-        let (mut old_targets, lit, history_valid) = match self.cameras.remove(&entity) {
-            Some(s) => (s.targets, s.lit, s.history_valid),
-            None => (HashMap::new(), LitBindings::new(device), false),
+        let (mut old_targets, lit, shadows, history_valid) = match self.cameras.remove(&entity) {
+            Some(s) => (s.targets, s.lit, s.shadows, s.history_valid),
+            None => (HashMap::new(), LitBindings::new(device), None, false),
         };
         let mut history_valid = history_valid;
         let targets: HashMap<_, _> = plan
@@ -410,12 +445,19 @@ impl Renderer {
         let closing = plan
             .lit_closing()
             .map(|program| Closing::from(program.pixel_function(stack)));
+        let has_shadows = plan.target(TargetRole::ShadowMap).is_some();
+        if has_shadows {
+            self.shadow_pass
+                .get_or_insert_with(|| ShadowPass::new(device));
+        }
         let mut state = CameraState {
             plan: plan.clone(),
             targets,
             lit,
             post: Vec::new(),
             closing,
+            shadows: has_shadows.then(|| shadows.unwrap_or_else(|| ShadowBindings::new(device))),
+            shadow_generation: self.plans_built,
             history_valid,
         };
         for pass in &plan.passes {
@@ -455,6 +497,20 @@ impl Renderer {
         let mut timed = 0;
         for pass in &plan.passes {
             match &pass.kind {
+                PassKind::Shadow { .. } => {
+                    let (Some(_), Some(bindings), Some(shadow_pass)) =
+                        (visible, &state.shadows, &self.shadow_pass)
+                    else {
+                        continue;
+                    };
+                    timed += bindings.encode(
+                        encoder,
+                        shadow_pass,
+                        &self.meshes.meshes,
+                        &state.target(TargetRole::ShadowMap).view,
+                        self.timer.as_mut(),
+                    );
+                }
                 PassKind::Lit {
                     variants, lights, ..
                 } => {

@@ -22,6 +22,8 @@ pub enum TargetRole {
     Velocity,
     /// The camera's final 8-bit sRGB image.
     Output,
+    /// The shadow-casting light's cascades side by side (standard depth, not reverse-Z).
+    ShadowMap,
     /// The composer's ping-pong targets (HDR, full size).
     Ping(u8),
     /// A target of an effect's own (bloom's mip chain, depth of field's CoC, motion blur's

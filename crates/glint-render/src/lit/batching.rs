@@ -242,12 +242,15 @@ impl CameraDraws {
                 let depth = if depth.is_finite() { depth } else { f64::MAX };
                 nearest = nearest.min(depth);
                 self.keys.push(depth_key(depth, self.built.len() as u32));
-                self.built.push(GpuObject::new(
-                    &model,
-                    &relative_to(&draw.prev_model, camera.position).as_mat4(),
-                    group.mirrored,
-                    list.material_indices[i as usize],
-                ));
+                self.built.push(
+                    GpuObject::new(
+                        &model,
+                        &relative_to(&draw.prev_model, camera.position).as_mat4(),
+                        group.mirrored,
+                        list.material_indices[i as usize],
+                    )
+                    .receiving_shadows(draw.receives_shadows),
+                );
             }
             if self.keys.len() > start {
                 // Keys are unique: an unstable sort is deterministic.

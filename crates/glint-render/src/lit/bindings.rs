@@ -47,6 +47,17 @@ fn f16_toward_zero(x: f32) -> f32 {
     }
 }
 
+/// What the lit pass reads of the shadows: the shadow block, the cascades' depth array, the
+/// index of the casting light among the scene's directional lights, and a number that changes
+/// whenever the map was made anew (the bind group is rebuilt then).
+#[derive(Clone, Copy)]
+pub struct ShadowInputs<'a> {
+    pub block: &'a wgpu::Buffer,
+    pub map: &'a wgpu::TextureView,
+    pub light: usize,
+    pub generation: u64,
+}
+
 /// One camera's lit-pass buffers and bind group.
 pub struct LitBindings {
     frame: wgpu::Buffer,
@@ -59,6 +70,9 @@ pub struct LitBindings {
     lights: LightSlots,
     /// The closing program's uniform block and its bind group (made on first use).
     closing: Option<(wgpu::Buffer, wgpu::BindGroup)>,
+    /// The shadow map generation the bind groups hold, and the shadows' bind group.
+    shadow_generation: Option<u64>,
+    shadow_group: Option<wgpu::BindGroup>,
 }
 
 impl LitBindings {
@@ -84,6 +98,8 @@ impl LitBindings {
             material_generation: u64::MAX,
             lights: LightSlots::default(),
             closing: None,
+            shadow_generation: None,
+            shadow_group: None,
         }
     }
 
@@ -124,6 +140,7 @@ impl LitBindings {
         camera: &CameraView,
         visible: &CameraDraws,
         lights: LightSlots,
+        shadow: Option<ShadowInputs<'_>>,
     ) {
         let (device, queue) = (&ctx.device, &ctx.queue);
         let origin = camera.position;
@@ -139,9 +156,21 @@ impl LitBindings {
         };
         queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
 
+        // The shadow-casting light goes to slot 0, where the shader looks its shadow up.
+        let first = shadow.map_or(0, |s| s.light);
         let mut directional: Vec<GpuDirectionalLight> = scene
             .directional_lights
-            .iter()
+            .get(first..=first)
+            .into_iter()
+            .flatten()
+            .chain(
+                scene
+                    .directional_lights
+                    .iter()
+                    .enumerate()
+                    .filter(|&(i, _)| i != first)
+                    .map(|(_, l)| l),
+            )
             .map(|l| GpuDirectionalLight {
                 to_light: (-l.direction.normalize()).extend(0.0),
                 radiance: (l.color * l.intensity).extend(0.0),
@@ -174,9 +203,12 @@ impl LitBindings {
             GpuDirectionalLight::zeroed(),
         );
         points.resize(lights.point.max(1) as usize, GpuPointLight::zeroed());
+        let shadow_generation = shadow.map(|s| s.generation);
         let mut rebind = self.bind_group.is_none()
             || self.material_generation != materials.generation
-            || self.lights != lights;
+            || self.lights != lights
+            || self.shadow_generation != shadow_generation;
+        self.shadow_generation = shadow_generation;
         self.lights = lights;
         rebind |= self.directional.write(device, queue, &directional);
         rebind |= self.points.write(device, queue, &points);
@@ -193,31 +225,48 @@ impl LitBindings {
                     size: std::num::NonZeroU64::new(u64::from(slots.max(1)) * 32),
                 })
             }
+            let entries = [
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: self.frame.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: lights_binding(&self.directional, lights.directional),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: lights_binding(&self.points, lights.point),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: self.objects.buffer().as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: materials.buffer.buffer().as_entire_binding(),
+                },
+            ];
+            self.shadow_group = shadow.map(|s| {
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("glint lit shadows"),
+                    layout: &lit.shadow_group,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: s.block.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::TextureView(s.map),
+                        },
+                    ],
+                })
+            });
             self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("glint lit"),
                 layout: &lit.layouts(lights).group,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: self.frame.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: lights_binding(&self.directional, lights.directional),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: lights_binding(&self.points, lights.point),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: self.objects.buffer().as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 4,
-                        resource: materials.buffer.buffer().as_entire_binding(),
-                    },
-                ],
+                entries: &entries,
             }));
         }
     }
@@ -283,6 +332,9 @@ impl LitBindings {
             let closing = targets.closing.zip(self.closing.as_ref());
             if let Some((_, (_, group))) = closing {
                 pass.set_bind_group(2, group, &[]);
+            }
+            if let Some(group) = &self.shadow_group {
+                pass.set_bind_group(3, group, &[]);
             }
             self.draw(&mut pass, lit, resident, visible, targets, bind_group);
             // After the geometry, so that the depth test leaves the background only the pixels

@@ -38,7 +38,7 @@ pub(crate) struct GpuPointLight {
 pub(crate) struct GpuObject {
     pub(crate) model: [Vec4; 3],
     pub(crate) prev_model: [Vec4; 3],
-    /// x: material index, y: 1 where the model mirrors.
+    /// x: material index, y: 1 where the model mirrors, z: 1 where shadows fall on it.
     pub(crate) material: [u32; 4],
 }
 
@@ -49,8 +49,14 @@ impl GpuObject {
         Self {
             model: rows(model),
             prev_model: rows(prev_model),
-            material: [material, u32::from(mirrored), 0, 0],
+            material: [material, u32::from(mirrored), 1, 0],
         }
+    }
+
+    /// This object with shadows falling on it or not.
+    pub(crate) fn receiving_shadows(mut self, on: bool) -> Self {
+        self.material[2] = u32::from(on);
+        self
     }
 }
 

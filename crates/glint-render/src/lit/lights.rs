@@ -7,6 +7,8 @@ use std::fmt;
 
 use glint_scene::RenderScene;
 
+use crate::shadow::ShadowShader;
+
 /// Light slots past which counts round up to a multiple of [`SLOT_STEP`] (padding slots are
 /// dark and out of range), so a scene whose light count changes now and then does not compile a
 /// pipeline per count.
@@ -22,6 +24,8 @@ pub const MAX_UNIFORM_LIGHTS: u32 = 1024;
 pub struct LightSlots {
     pub directional: u32,
     pub point: u32,
+    /// The first directional light casts shadows (it is slot 0), looked up like this.
+    pub shadow: Option<ShadowShader>,
 }
 
 fn slots(count: usize) -> u32 {
@@ -38,6 +42,7 @@ impl LightSlots {
         Self {
             directional: slots(scene.directional_lights.len()),
             point: slots(scene.point_lights.len()),
+            shadow: crate::shadow::shadow_light(scene).map(|(_, s)| ShadowShader::of(&s)),
         }
     }
 
@@ -49,9 +54,10 @@ impl LightSlots {
     /// The WGSL constants the lit shader is compiled with. An array needs at least one element,
     /// so an empty kind keeps one (unread) slot.
     pub fn wgsl_constants(&self) -> String {
+        let shadow = self.shadow.map_or(String::new(), |s| s.wgsl_constants());
         format!(
             "const DIRECTIONAL_COUNT: u32 = {}u;\nconst DIRECTIONAL_SLOTS: u32 = {}u;\n\
-             const POINT_COUNT: u32 = {}u;\nconst POINT_SLOTS: u32 = {}u;\n",
+             const POINT_COUNT: u32 = {}u;\nconst POINT_SLOTS: u32 = {}u;\n{shadow}",
             self.directional,
             self.directional.max(1),
             self.point,
@@ -68,7 +74,11 @@ impl fmt::Display for LightSlots {
             self.directional,
             self.point,
             if self.uniform() { "uniform" } else { "storage" }
-        )
+        )?;
+        match self.shadow {
+            Some(s) => write!(f, "; light 0 shadowed: {s}"),
+            None => Ok(()),
+        }
     }
 }
 
@@ -86,6 +96,7 @@ mod tests {
         let many = LightSlots {
             directional: 1,
             point: slots(5000),
+            shadow: None,
         };
         assert!(!many.uniform());
         assert!(LightSlots::default().uniform());

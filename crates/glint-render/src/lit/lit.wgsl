@@ -12,8 +12,8 @@
 // 0^0 = 1 and x^s for huge s goes to 0 without Inf; the result is clamped to the f16 range.
 //
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
-// (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, VELOCITY, CLOSING): a plain material's shader has no
-// texture code.
+// (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, VELOCITY, CLOSING, SHADOWS): a plain material's shader
+// has no texture code, and a scene without shadows no shadow lookup.
 // The light counts are compiled in (`DIRECTIONAL_COUNT`, `POINT_COUNT` and the array sizes
 // `*_SLOTS`, prepended by the Rust side): the loops have constant bounds, a kind of light the
 // scene lacks costs nothing, and the light data sits in uniform arrays (UNIFORM_LIGHTS) unless
@@ -106,6 +106,25 @@ struct Material {
 @group(1) @binding(4) var specular_map: texture_2d<f32>;
 @group(1) @binding(5) var specular_sampler: sampler;
 //#endif
+//#if SHADOWS
+struct ShadowCascade {
+    // Camera-relative world → the map (x, y in [−1, 1], y up; depth 0 nearest the light).
+    view_proj: mat4x4<f32>,
+    // x: the view depth where the cascade ends, y: a texel's world size.
+    params: vec4<f32>,
+}
+
+struct Shadows {
+    cascades: array<ShadowCascade, 4>,
+    // x: depth bias, y: normal offset, both in texels of the receiver's cascade; z: the map's
+    // resolution.
+    bias: vec4<f32>,
+}
+
+@group(3) @binding(0) var<uniform> shadows: Shadows;
+// The cascades side by side, each `bias.z` texels square.
+@group(3) @binding(1) var shadow_map: texture_2d<f32>;
+//#endif
 
 const MIN_LIGHT_DISTANCE: f32 = 0.01;
 const F16_MAX: f32 = 65504.0;
@@ -136,6 +155,11 @@ struct VertexOut {
     // xyz: world tangent, w: bitangent sign (handedness × the model's determinant sign).
     @location(6) tangent: vec4<f32>,
 //#endif
+//#if SHADOWS
+    // The camera's view depth (clip w), which picks the cascade.
+    @location(9) view_depth: f32,
+    @location(10) @interpolate(flat) receives_shadows: u32,
+//#endif
 }
 
 @vertex
@@ -153,6 +177,10 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
     out.specular_shininess = material.specular_shininess;
 //#if NORMAL_MAP
     out.material_params = material.params;
+//#endif
+//#if SHADOWS
+    out.view_depth = out.clip.w;
+    out.receives_shadows = object.material.z;
 //#endif
 //#if VELOCITY
     out.clip_now = out.clip;
@@ -252,6 +280,69 @@ fn point_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> 
     return blinn_phong(n, v, l, light.radiance.rgb * attenuation, m);
 }
 
+//#if SHADOWS
+// 1 where `depth` is no deeper than the map's at texel `x` (floored, clamped to the map) of
+// `cascade`. Clamped as a float before the conversion: lanes the branch around this leaves
+// inactive still run it on lavapipe, and a NaN or huge float made an integer is undefined.
+fn shadow_compare(x: vec2<f32>, cascade: u32, depth: f32) -> f32 {
+    let size = shadows.bias.z;
+    let texel = clamp(floor(x), vec2<f32>(0.0), vec2<f32>(size - 1.0));
+    let t = vec2<i32>(texel) + vec2<i32>(i32(cascade) * i32(size), 0);
+    return select(0.0, 1.0, depth <= textureLoad(shadow_map, t, 0).r);
+}
+
+// Cascade `c`, picked by selects among constant indices: indexing the uniform array with a
+// per-fragment value or a loop's counter, or copying an element into a variable under a branch,
+// crashes lavapipe (Mesa 22.3) while it draws.
+fn pick(a: vec4<f32>, b: vec4<f32>, d: vec4<f32>, e: vec4<f32>, c: u32) -> vec4<f32> {
+    return select(select(select(a, b, c == 1u), d, c == 2u), e, c == 3u);
+}
+
+fn cascade_at(c: u32) -> ShadowCascade {
+    let a = shadows.cascades[0];
+    let b = shadows.cascades[1];
+    let d = shadows.cascades[2];
+    let e = shadows.cascades[3];
+    let m = mat4x4<f32>(
+        pick(a.view_proj[0], b.view_proj[0], d.view_proj[0], e.view_proj[0], c),
+        pick(a.view_proj[1], b.view_proj[1], d.view_proj[1], e.view_proj[1], c),
+        pick(a.view_proj[2], b.view_proj[2], d.view_proj[2], e.view_proj[2], c),
+        pick(a.view_proj[3], b.view_proj[3], d.view_proj[3], e.view_proj[3], c),
+    );
+    return ShadowCascade(m, pick(a.params, b.params, d.params, e.params, c));
+}
+
+// How much of light 0 reaches camera-relative `p` (1: all), `n` its geometric normal, `l` the
+// direction to the light, `view_depth` its depth along the camera's view, `px` its pixel. The
+// filter, `shadow_filter`, is generated for the scene's setting (`ShadowShader::wgsl`).
+fn shadow_factor(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, view_depth: f32, px: vec2<f32>) -> f32 {
+    // The first cascade that reaches `view_depth` (ends grow with the index; unused ones are
+    // never reached).
+    var c = u32(view_depth > shadows.cascades[0].params.x);
+    c += u32(SHADOW_CASCADES > 1u && view_depth > shadows.cascades[1].params.x);
+    c += u32(SHADOW_CASCADES > 2u && view_depth > shadows.cascades[2].params.x);
+    c += u32(SHADOW_CASCADES > 3u && view_depth > shadows.cascades[3].params.x);
+    // Straight-line, no early return: divergent branches around this lookup crash lavapipe
+    // (Mesa 22.3) while it draws, so every fragment computes it and a select keeps it.
+    let cascade = cascade_at(min(c, SHADOW_CASCADES - 1u));
+    let texel = cascade.params.y;
+    // Moved toward the light and along the normal by the biases, so a lit surface does not
+    // shadow itself: the surface's depth changes by tan θ per texel the filter reaches sideways,
+    // so the normal offset grows with sin θ and with the filter's reach (SHADOW_REACH texels).
+    let cos_t = clamp(dot(n, l), 0.0, 1.0);
+    let sin_t = sqrt(1.0 - cos_t * cos_t);
+    let lift = shadows.bias.y * texel * sin_t * SHADOW_REACH;
+    let q = p + n * lift + l * (shadows.bias.x * texel);
+    let m = cascade.view_proj * vec4<f32>(q, 1.0);
+    let uv = vec2<f32>(m.x * 0.5 + 0.5, 0.5 - m.y * 0.5);
+    let inside = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0)) && m.z < 1.0;
+    // Nothing lies nearer the light than the map's near plane (it is fitted to the casters).
+    let lit = shadow_filter(clamp(uv, vec2<f32>(0.0), vec2<f32>(1.0)) * shadows.bias.z, min(c, SHADOW_CASCADES - 1u), max(m.z, 0.0), px);
+    // Past the last cascade, or outside its map: unshadowed.
+    return select(1.0, lit, c < SHADOW_CASCADES && inside);
+}
+//#endif
+
 fn shade(in: VertexOut) -> vec4<f32> {
     var m = Surface(in.base_ambient.rgb, in.base_ambient.a, in.specular_shininess.rgb, in.specular_shininess.a);
 //#if BASE_MAP
@@ -262,13 +353,25 @@ fn shade(in: VertexOut) -> vec4<f32> {
 //#endif
     let v = safe_normalize(-in.world_position, vec3<f32>(0.0, 0.0, 1.0));
     var n = safe_normalize(in.normal, v);
+//#if SHADOWS
+    let geometric_normal = n;
+//#endif
 //#if NORMAL_MAP
     n = perturb(n, in.tangent, textureSample(normal_map, normal_sampler, in.uv).xyz, in.material_params.x);
 //#endif
 
     var color = frame.ambient.rgb * m.ambient * m.albedo;
+//#if SHADOWS
+    let to_light = directional_lights[0].to_light.xyz;
+    let shadow = shadow_factor(in.world_position, geometric_normal, to_light, in.view_depth, in.clip.xy);
+    let shadowed = select(1.0, shadow, in.receives_shadows != 0u);
+//#endif
     for (var i = 0u; i < DIRECTIONAL_COUNT; i = i + 1u) {
+//#if SHADOWS
+        color += directional_light(i, n, v, m) * select(1.0, shadowed, i == 0u);
+//#else
         color += directional_light(i, n, v, m);
+//#endif
     }
     for (var i = 0u; i < POINT_COUNT; i = i + 1u) {
         color += point_light(i, in.world_position, n, v, m);

@@ -19,8 +19,9 @@ mod variant;
 pub use batching::{
     CameraDraws, DrawBatch, DrawList, DrawListScratch, Sphere, batch_draws, relative_to,
 };
-pub use bindings::{LitBindings, LitTargets, Resident};
+pub use bindings::{LitBindings, LitTargets, Resident, ShadowInputs};
 pub use glint_scene::normal_matrix;
+pub(crate) use gpu_types::GpuObject;
 pub use lights::{LightSlots, MAX_UNIFORM_LIGHTS};
 pub use materials::MaterialTable;
 pub use pipelines::{Closing, LitPass};

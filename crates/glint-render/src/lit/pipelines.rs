@@ -7,15 +7,9 @@ use super::{LightSlots, LitVariant};
 use crate::mesh_cache::VERTEX_LAYOUT;
 use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, VELOCITY_FORMAT};
 
-/// The bind group layout of lights in uniform arrays or in storage arrays, and the pipeline
-/// layouts built on it: group 0 only (variants without maps), group 0 + the material maps; and
-/// the same with the closing program's uniforms at group 2.
+/// The bind group layout of lights in uniform arrays or in storage arrays (group 0).
 pub(super) struct Layouts {
     pub(super) group: wgpu::BindGroupLayout,
-    plain: wgpu::PipelineLayout,
-    maps: wgpu::PipelineLayout,
-    plain_closing: wgpu::PipelineLayout,
-    maps_closing: wgpu::PipelineLayout,
 }
 
 /// The `close_pixel` WGSL of the program a lit pass closes its frame with.
@@ -26,22 +20,22 @@ pub type Closing = Arc<str>;
 pub type PipelineKey = (LitVariant, LightSlots, Option<Closing>);
 
 /// Pipelines (one per [`LitVariant`], [`LightSlots`] and closing program, built on first use),
-/// the background pipelines of closing programs, and the layouts.
+/// the background pipelines of closing programs, and the bind group layouts: group 0 (frame,
+/// lights, objects, materials), 1 the material maps, 2 the closing program's uniforms, 3 the
+/// shadows; a pipeline's layout has the groups its shader uses.
 pub struct LitPass {
-    uniform_lights: Layouts,
-    storage_lights: Layouts,
+    /// By uniform light arrays or storage.
+    layouts: [Layouts; 2],
+    maps_group: wgpu::BindGroupLayout,
     /// The closing program's uniform block (group 2).
     pub(super) closing_group: wgpu::BindGroupLayout,
+    /// The shadow block and the shadow map (group 3).
+    pub(super) shadow_group: wgpu::BindGroupLayout,
     pub(super) pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     pub(super) backgrounds: HashMap<(LightSlots, Closing), wgpu::RenderPipeline>,
 }
 
-fn layouts(
-    device: &wgpu::Device,
-    maps: &wgpu::BindGroupLayout,
-    closing: &wgpu::BindGroupLayout,
-    uniform_lights: bool,
-) -> Layouts {
+fn layouts(device: &wgpu::Device, uniform_lights: bool) -> Layouts {
     let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
@@ -68,44 +62,39 @@ fn layouts(
             buffer(4, storage),
         ],
     });
-    let layout = |label, groups: &[Option<&wgpu::BindGroupLayout>]| {
-        device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some(label),
-            bind_group_layouts: groups,
-            immediate_size: 0,
-        })
-    };
-    Layouts {
-        plain: layout("glint lit", &[Some(&group)]),
-        maps: layout("glint lit with maps", &[Some(&group), Some(maps)]),
-        plain_closing: layout("glint lit closing", &[Some(&group), None, Some(closing)]),
-        maps_closing: layout(
-            "glint lit with maps closing",
-            &[Some(&group), Some(maps), Some(closing)],
-        ),
-        group,
-    }
+    Layouts { group }
 }
 
 impl LitPass {
     pub fn new(device: &wgpu::Device, maps: &wgpu::BindGroupLayout) -> Self {
+        let uniform = |binding, visibility| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
         let closing_group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("glint lit closing"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
+            entries: &[uniform(0, wgpu::ShaderStages::FRAGMENT)],
+        });
+        // The shadow map is read with loads and compared in the shader, so every driver gives
+        // the same result.
+        let shadow_group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("glint lit shadows"),
+            entries: &[
+                uniform(0, wgpu::ShaderStages::FRAGMENT),
+                crate::fullscreen::texture_entry(1, wgpu::TextureViewDimension::D2),
+            ],
         });
         Self {
-            uniform_lights: layouts(device, maps, &closing_group, true),
-            storage_lights: layouts(device, maps, &closing_group, false),
+            layouts: [layouts(device, false), layouts(device, true)],
+            maps_group: maps.clone(),
             closing_group,
+            shadow_group,
             pipelines: HashMap::new(),
             backgrounds: HashMap::new(),
         }
@@ -113,11 +102,32 @@ impl LitPass {
 
     /// The layouts for `lights`.
     pub(super) fn layouts(&self, lights: LightSlots) -> &Layouts {
-        if lights.uniform() {
-            &self.uniform_lights
-        } else {
-            &self.storage_lights
-        }
+        &self.layouts[usize::from(lights.uniform())]
+    }
+
+    /// The pipeline layout of a shader with maps, closing and shadows as given.
+    fn pipeline_layout(
+        &self,
+        device: &wgpu::Device,
+        lights: LightSlots,
+        maps: bool,
+        closing: bool,
+    ) -> wgpu::PipelineLayout {
+        let groups = [
+            Some(&self.layouts(lights).group),
+            maps.then_some(&self.maps_group),
+            closing.then_some(&self.closing_group),
+            lights.shadow.is_some().then_some(&self.shadow_group),
+        ];
+        let used = groups
+            .iter()
+            .rposition(Option::is_some)
+            .map_or(1, |i| i + 1);
+        device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("glint lit"),
+            bind_group_layouts: &groups[..used],
+            immediate_size: 0,
+        })
     }
 
     /// Number of pipelines built so far.
@@ -130,19 +140,13 @@ impl LitPass {
             return;
         }
         let (variant, lights, closing) = &key;
-        let layouts = self.layouts(*lights);
+        let layout = self.pipeline_layout(device, *lights, variant.has_maps(), closing.is_some());
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(&format!("glint lit ({variant})")),
             source: wgpu::ShaderSource::Wgsl(
                 variant.source_closing(*lights, closing.as_deref()).into(),
             ),
         });
-        let layout = match (variant.has_maps(), closing.is_some()) {
-            (false, false) => &layouts.plain,
-            (true, false) => &layouts.maps,
-            (false, true) => &layouts.plain_closing,
-            (true, true) => &layouts.maps_closing,
-        };
         let target = |format| {
             Some(wgpu::ColorTargetState {
                 format,
@@ -161,7 +165,7 @@ impl LitPass {
         };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&format!("glint lit ({variant})")),
-            layout: Some(layout),
+            layout: Some(&layout),
             vertex: wgpu::VertexState {
                 module: &module,
                 entry_point: Some("vs_main"),
@@ -206,7 +210,7 @@ impl LitPass {
         if self.backgrounds.contains_key(&key) {
             return;
         }
-        let layout = &self.layouts(lights).plain_closing;
+        let layout = self.pipeline_layout(device, lights, false, true);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("glint lit background"),
             source: wgpu::ShaderSource::Wgsl(
@@ -217,7 +221,7 @@ impl LitPass {
         });
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("glint lit background"),
-            layout: Some(layout),
+            layout: Some(&layout),
             vertex: wgpu::VertexState {
                 module: &module,
                 entry_point: Some("vs_background"),

@@ -53,6 +53,7 @@ impl LitVariant {
             ("VELOCITY", self.velocity),
             ("UNIFORM_LIGHTS", lights.uniform()),
             ("CLOSING", closing.is_some()),
+            ("SHADOWS", lights.shadow.is_some()),
         ];
         let body = preprocess(include_str!("lit.wgsl"), &features)
             .unwrap_or_else(|e| panic!("lit.wgsl does not preprocess: {e}"));

@@ -167,6 +167,7 @@ impl Composer<'_> {
             TargetRole::SceneDepth => DEPTH_FORMAT,
             TargetRole::Velocity => VELOCITY_FORMAT,
             TargetRole::SceneColor | TargetRole::Ping(_) | TargetRole::Private { .. } => HDR_FORMAT,
+            TargetRole::ShadowMap => crate::shadow::SHADOW_FORMAT,
         };
         self.add_target(role, name, format, size, false)
     }

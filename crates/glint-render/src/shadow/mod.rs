@@ -1,0 +1,437 @@
+//! Shadows of a directional light: cascaded shadow maps. The plan has a shadow pass (one depth
+//! render per cascade, side by side in one depth texture) only when a directional light asks for
+//! shadows; the lit shader then has a shadow lookup (a light-slots feature) and no scene without
+//! shadows compiles one.
+//!
+//! - [`cascades`]: the cascades' split distances and matrices (f64, snapped to whole texels);
+//! - `shadow.wgsl`: the casters' depth-only vertex shader;
+//! - [`ShadowPass`] (pipeline, samplers) and [`ShadowBindings`] (one camera's casters and
+//!   cascades), here.
+
+pub mod cascades;
+
+use std::fmt;
+
+use bytemuck::{Pod, Zeroable};
+use glam::{DVec3, Mat4, Vec4};
+use glint_scene::{CameraView, RenderScene, ShadowFilter, ShadowSettings};
+
+use crate::context::GpuContext;
+use crate::gpu_buffer::GrowableBuffer;
+use crate::lit::{DrawList, GpuObject, relative_to};
+use crate::mesh_cache::{GpuMesh, MeshCache, VERTEX_LAYOUT};
+use cascades::{Cascade, fit};
+
+/// The shadow maps' format (standard depth: 0 nearest the light).
+pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// The most cascades (the lit shader's uniform array holds this many).
+pub const MAX_CASCADES: usize = 4;
+
+/// The directional light that casts shadows: the first that asks for them, with its index among
+/// the scene's directional lights and its settings as the renderer uses them.
+pub fn shadow_light(scene: &RenderScene) -> Option<(usize, ShadowSettings)> {
+    scene
+        .directional_lights
+        .iter()
+        .enumerate()
+        .find_map(|(i, l)| {
+            l.shadows.map(|s| {
+                let mut s = s.sanitized();
+                // The cascades sit side by side in one texture no wider than every device allows.
+                s.resolution = s.resolution.min(MAX_MAP_WIDTH / s.cascades);
+                (i, s)
+            })
+        })
+}
+
+/// The widest shadow map: WebGPU's guaranteed 2D texture size.
+pub const MAX_MAP_WIDTH: u32 = 8192;
+
+/// What of the shadows shapes the lit shader: its cascade count and filter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ShadowShader {
+    pub cascades: u32,
+    pub filter: ShadowFilter,
+}
+
+impl ShadowShader {
+    pub fn of(settings: &ShadowSettings) -> Self {
+        let s = settings.sanitized();
+        Self {
+            cascades: s.cascades,
+            filter: s.filter,
+        }
+    }
+
+    /// The cascade count and `shadow_filter(x, cascade, depth, px)` (x: the lookup in texels)
+    /// for the lit shader, written out tap by tap: straight-line code, no arrays to index.
+    pub(crate) fn wgsl_constants(&self) -> String {
+        // How far sideways the filter reads, in texels (the normal offset scales with it).
+        let reach = match self.filter {
+            ShadowFilter::Hard => 1.0,
+            ShadowFilter::Pcf3x3 => 2.0,
+            ShadowFilter::Poisson16 => 2.5,
+        };
+        let mut f = format!(
+            "const SHADOW_CASCADES: u32 = {}u;\nconst SHADOW_REACH: f32 = {reach:?};\n\n\
+             fn shadow_filter(x: vec2<f32>, c: u32, depth: f32, px: vec2<f32>) -> f32 {{\n",
+            self.cascades
+        );
+        match self.filter {
+            ShadowFilter::Hard => {
+                f.push_str("    return shadow_compare(x, c, depth);\n");
+            }
+            ShadowFilter::Pcf3x3 => {
+                // Nine bilinear comparisons one texel apart are the 4×4 texels they cover, with
+                // column weights (1 − f, 1, 1, f), rows the same, over 9.
+                f.push_str(
+                    "    let t = x - 0.5;\n    let i = floor(t) + 0.5;\n    \
+                     let f = t - floor(t);\n    var lit = 0.0;\n",
+                );
+                let w = ["(1.0 - f.{a})", "1.0", "1.0", "f.{a}"];
+                for dy in 0..4 {
+                    for dx in 0..4 {
+                        f.push_str(&format!(
+                            "    lit += {} * {} * shadow_compare(i + vec2<f32>({:.1}, {:.1}), c, depth);\n",
+                            w[dx].replace("{a}", "x"),
+                            w[dy].replace("{a}", "y"),
+                            dx as f32 - 1.0,
+                            dy as f32 - 1.0
+                        ));
+                    }
+                }
+                f.push_str("    return lit / 9.0;\n");
+            }
+            ShadowFilter::Poisson16 => {
+                // The disc turns per pixel by a hash of its position (not of the frame).
+                f.push_str(
+                    "    let h = (u32(px.x) * 73856093u) ^ (u32(px.y) * 19349663u);\n    \
+                     let a = f32(h & 1023u) * (6.2831853 / 1024.0);\n    \
+                     let r = 1.5 * vec2<f32>(cos(a), sin(a));\n    var lit = 0.0;\n",
+                );
+                for [u, v] in POISSON {
+                    f.push_str(&format!(
+                        "    lit += shadow_compare(x + vec2<f32>({u:?} * r.x - {v:?} * r.y, {u:?} * r.y + {v:?} * r.x), c, depth);\n"
+                    ));
+                }
+                f.push_str("    return lit / 16.0;\n");
+            }
+        }
+        f.push_str("}\n");
+        f
+    }
+}
+
+impl fmt::Display for ShadowShader {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let filter = match self.filter {
+            ShadowFilter::Hard => "1 tap",
+            ShadowFilter::Pcf3x3 => "PCF 3×3",
+            ShadowFilter::Poisson16 => "Poisson 16",
+        };
+        write!(f, "{} cascades, {filter}", self.cascades)
+    }
+}
+
+/// 16 points of a Poisson disc of radius 1.
+const POISSON: [[f32; 2]; 16] = [
+    [-0.942, -0.399],
+    [0.946, -0.769],
+    [-0.094, -0.929],
+    [0.345, 0.294],
+    [-0.916, 0.458],
+    [-0.815, -0.879],
+    [-0.383, 0.277],
+    [0.975, 0.756],
+    [0.443, -0.975],
+    [0.537, -0.474],
+    [-0.265, -0.419],
+    [0.792, 0.191],
+    [-0.242, 0.997],
+    [-0.814, 0.914],
+    [0.2, 0.786],
+    [0.144, -0.141],
+];
+
+/// One cascade as the lit shader reads it.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct GpuCascade {
+    view_proj: Mat4,
+    /// x: the view depth where the cascade ends, y: a texel's world size.
+    params: Vec4,
+}
+
+/// The lit shader's shadow block (`Shadows` in `lit.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub(crate) struct GpuShadows {
+    cascades: [GpuCascade; MAX_CASCADES],
+    /// x: depth bias (texels), y: normal offset (texels), z: resolution.
+    bias: Vec4,
+}
+
+/// The shadow pass's pipeline.
+pub struct ShadowPass {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl ShadowPass {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX,
+            ty: wgpu::BindingType::Buffer {
+                ty,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("glint shadow"),
+            entries: &[
+                entry(0, wgpu::BufferBindingType::Uniform),
+                entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("glint shadow"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("glint shadow"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shadow.wgsl").into()),
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("glint shadow"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_shadow"),
+                compilation_options: Default::default(),
+                buffers: &[Some(VERTEX_LAYOUT)],
+            },
+            // Both faces cast: a single-sided plane shadows what is behind it too.
+            primitive: wgpu::PrimitiveState {
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: SHADOW_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                // The receivers' lookup carries the bias (in texels, see `ShadowSettings`).
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
+        Self { layout, pipeline }
+    }
+}
+
+/// A run of casters sharing a mesh.
+struct CasterBatch {
+    mesh: u64,
+    first: u32,
+    count: u32,
+}
+
+/// One camera's casters (camera-relative, not culled by the camera: a caster behind it can
+/// shadow what it sees), its cascades' matrices and the lit shader's shadow block.
+pub struct ShadowBindings {
+    casters: GrowableBuffer,
+    instances: Vec<GpuObject>,
+    batches: Vec<CasterBatch>,
+    views: Vec<wgpu::Buffer>,
+    groups: Vec<wgpu::BindGroup>,
+    pub(crate) lit_block: wgpu::Buffer,
+    /// This frame's cascades (for tests and the inspector).
+    pub cascades: Vec<Cascade>,
+    /// Texels per side of each cascade's square.
+    resolution: u32,
+}
+
+impl ShadowBindings {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let uniform = |label, size| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        Self {
+            casters: GrowableBuffer::new(
+                device,
+                "glint shadow casters",
+                wgpu::BufferUsages::STORAGE,
+                112 * 64,
+            ),
+            instances: Vec::new(),
+            batches: Vec::new(),
+            views: (0..MAX_CASCADES)
+                .map(|_| uniform("glint shadow cascade", 64))
+                .collect(),
+            groups: Vec::new(),
+            lit_block: uniform(
+                "glint lit shadows",
+                std::mem::size_of::<GpuShadows>() as u64,
+            ),
+            cascades: Vec::new(),
+            resolution: 1,
+        }
+    }
+
+    /// Builds this frame's casters and cascades for `camera` and writes them.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update(
+        &mut self,
+        ctx: &GpuContext,
+        pass: &ShadowPass,
+        list: &DrawList,
+        meshes: &MeshCache,
+        camera: &CameraView,
+        direction: DVec3,
+        settings: &ShadowSettings,
+    ) {
+        let forward = cascades::light_basis(direction).2;
+        self.instances.clear();
+        self.batches.clear();
+        let mut toward_light: Option<f64> = None;
+        for group in &list.groups {
+            let first = self.instances.len() as u32;
+            let bounds = meshes.bounds(group.mesh);
+            for i in group.first_object..group.first_object + group.count {
+                let draw = list.draws[i as usize];
+                if !draw.casts_shadows {
+                    continue;
+                }
+                let model = relative_to(&draw.model, camera.position).as_mat4();
+                // How far toward the light the caster reaches (its bounding sphere), in f64
+                // world space; a caster of unknown or infinite bounds does not move the range.
+                if let Some(b) = bounds {
+                    let centre = draw.model.transform_point3(b.center.as_dvec3());
+                    let scale = [draw.model.x_axis, draw.model.y_axis, draw.model.z_axis]
+                        .map(|a| a.truncate().length())
+                        .into_iter()
+                        .fold(0.0, f64::max);
+                    let reach = centre.dot(forward) - f64::from(b.radius) * scale;
+                    if reach.is_finite() {
+                        toward_light = Some(toward_light.map_or(reach, |t| t.min(reach)));
+                    }
+                }
+                self.instances.push(GpuObject::new(
+                    &model,
+                    &model,
+                    group.mirrored,
+                    list.material_indices[i as usize],
+                ));
+            }
+            let count = self.instances.len() as u32 - first;
+            if count > 0 {
+                self.batches.push(CasterBatch {
+                    mesh: group.mesh,
+                    first,
+                    count,
+                });
+            }
+        }
+        self.cascades = fit(camera, direction, settings, toward_light);
+        self.resolution = settings.sanitized().resolution;
+        let (device, queue) = (&ctx.device, &ctx.queue);
+        let grew = if self.instances.is_empty() {
+            false
+        } else {
+            self.casters.write(device, queue, &self.instances)
+        };
+        if grew || self.groups.is_empty() {
+            self.groups = self
+                .views
+                .iter()
+                .map(|view| {
+                    device.create_bind_group(&wgpu::BindGroupDescriptor {
+                        label: Some("glint shadow cascade"),
+                        layout: &pass.layout,
+                        entries: &[
+                            wgpu::BindGroupEntry {
+                                binding: 0,
+                                resource: view.as_entire_binding(),
+                            },
+                            wgpu::BindGroupEntry {
+                                binding: 1,
+                                resource: self.casters.buffer().as_entire_binding(),
+                            },
+                        ],
+                    })
+                })
+                .collect();
+        }
+        let mut block = GpuShadows::zeroed();
+        for (i, c) in self.cascades.iter().enumerate() {
+            queue.write_buffer(&self.views[i], 0, bytemuck::bytes_of(&c.view_proj));
+            block.cascades[i] = GpuCascade {
+                view_proj: c.view_proj,
+                params: Vec4::new(c.far, c.texel, 0.0, 0.0),
+            };
+        }
+        let s = settings.sanitized();
+        block.bias = Vec4::new(s.depth_bias, s.normal_offset, s.resolution as f32, 0.0);
+        queue.write_buffer(&self.lit_block, 0, bytemuck::bytes_of(&block));
+    }
+
+    /// Records the shadow pass: each cascade's casters into its square of the map (side by
+    /// side, `resolution` texels each); returns how many passes were timed.
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        pass: &ShadowPass,
+        meshes: &std::collections::HashMap<u64, GpuMesh>,
+        map: &wgpu::TextureView,
+        timer: Option<&mut crate::timing::GpuTimer>,
+    ) -> usize {
+        let timestamps = timer.and_then(|t| t.pass("shadow"));
+        let timed = usize::from(timestamps.is_some());
+        let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("glint shadow"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: map,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        rp.set_pipeline(&pass.pipeline);
+        let size = self.resolution as f32;
+        for (c, group) in self.groups.iter().enumerate().take(self.cascades.len()) {
+            rp.set_viewport(c as f32 * size, 0.0, size, size, 0.0, 1.0);
+            rp.set_bind_group(0, group, &[]);
+            for batch in &self.batches {
+                let Some(mesh) = meshes.get(&batch.mesh) else {
+                    continue;
+                };
+                rp.set_vertex_buffer(0, mesh.vertices.slice(..));
+                rp.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                rp.draw_indexed(
+                    0..mesh.index_count,
+                    0,
+                    batch.first..batch.first + batch.count,
+                );
+            }
+        }
+        timed
+    }
+}
