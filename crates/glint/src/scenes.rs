@@ -5,8 +5,8 @@ use std::f32::consts::TAU;
 use glam::{Quat, Vec3};
 use glint_scene::post::{Bloom, DepthOfField, Tonemap};
 use glint_scene::{
-    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, Orbit, PointLight, Spin,
-    Transform,
+    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, Orbit, PointLight,
+    ShadowSettings, Spin, Transform,
 };
 use hecs::{Entity, World};
 
@@ -59,11 +59,15 @@ pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
         Spin::new(Vec3::Y, 2.0),
     ));
 
+    // The sun casts shadows: every object touches the ground through its contact shadow.
     world.spawn((DirectionalLight {
         direction: Vec3::new(-0.4, -1.0, -0.5),
         color: Vec3::new(1.0, 0.95, 0.9),
-        intensity: 0.45,
-        shadows: None,
+        intensity: 0.9,
+        shadows: Some(ShadowSettings {
+            max_distance: 30.0,
+            ..Default::default()
+        }),
     },));
     world.spawn((AmbientLight {
         color: Vec3::new(0.5, 0.6, 0.8),

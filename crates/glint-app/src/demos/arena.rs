@@ -7,8 +7,8 @@
 use glam::{Vec3, Vec4};
 use glint_scene::post::{Bloom, ColorCorrection, MotionBlur, Tonemap, Vignette};
 use glint_scene::{
-    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, PostEffect, PostStack, Time,
-    Transform,
+    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, PostEffect, PostStack,
+    ShadowSettings, Time, Transform,
 };
 use hecs::{Entity, World};
 use winit::keyboard::KeyCode;
@@ -110,7 +110,10 @@ pub fn build(world: &mut World, width: u32, height: u32) -> Entity {
         direction: Vec3::new(-0.4, -1.0, -0.3).normalize(),
         color: Vec3::ONE,
         intensity: 1.6,
-        shadows: None,
+        shadows: Some(ShadowSettings {
+            max_distance: 40.0,
+            ..Default::default()
+        }),
     },));
     world.spawn((AmbientLight {
         color: Vec3::new(0.6, 0.7, 1.0),
