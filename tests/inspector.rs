@@ -344,6 +344,25 @@ fn inspector_edits_change_the_next_frame_as_they_say() {
     *direct.world.get::<&mut Material>(sphere).unwrap() = material;
     let dull = frame(&mut edited, &mut direct);
     assert!(dull != red_light, "changing shininess changed nothing");
+
+    // 5. The sun's shadows off: the shadowed ground is lit, so the frame brightens.
+    assert!(sun.1.shadows.is_some(), "the showcase's sun casts shadows");
+    let unshadowed = DirectionalLight {
+        shadows: None,
+        ..red
+    };
+    assert!(inspector::apply(
+        &mut edited.world,
+        Edit::DirectionalLight(sun.0, unshadowed)
+    ));
+    *direct.world.get::<&mut DirectionalLight>(sun.0).unwrap() = unshadowed;
+    let no_shadows = frame(&mut edited, &mut direct);
+    assert!(
+        mean(&no_shadows, 0, all) > mean(&dull, 0, all) + 0.2,
+        "shadows off: red mean {:.2} → {:.2}",
+        mean(&dull, 0, all),
+        mean(&no_shadows, 0, all)
+    );
 }
 
 #[test]

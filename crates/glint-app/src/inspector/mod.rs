@@ -15,7 +15,7 @@ use glam::Vec3;
 use glint_render::Frame;
 use glint_scene::{
     AmbientLight, Camera, DirectionalLight, LinearMotion, Material, Mesh, Orbit, PointLight,
-    PostEffect, PreviousTransform, Spin, Teleported, Time, Transform,
+    PostEffect, PreviousTransform, ShadowFilter, ShadowSettings, Spin, Teleported, Time, Transform,
 };
 
 pub use effects::{Inspect, effect_catalogue, effect_params};
@@ -577,6 +577,44 @@ fn edit_copy<T: hecs::Component + Clone + PartialEq>(
     }
 }
 
+/// A light's shadows: on or off, and their settings while on.
+fn shadow_settings(ui: &mut Ui, shadows: &mut Option<ShadowSettings>) {
+    let mut on = shadows.is_some();
+    ui.checkbox(&mut on, "casts shadows");
+    if !on {
+        *shadows = None;
+        return;
+    }
+    let s = shadows.get_or_insert_with(ShadowSettings::default);
+    egui::ComboBox::from_label("shadow map")
+        .selected_text(format!("{}²", s.resolution))
+        .show_ui(ui, |ui| {
+            for r in [256, 512, 1024, 2048, 4096] {
+                ui.selectable_value(&mut s.resolution, r, format!("{r}²"));
+            }
+        });
+    ui.add(egui::Slider::new(&mut s.cascades, 1..=4).text("cascades"));
+    egui::ComboBox::from_label("filter")
+        .selected_text(format!("{:?}", s.filter))
+        .show_ui(ui, |ui| {
+            for f in [
+                ShadowFilter::Hard,
+                ShadowFilter::Pcf3x3,
+                ShadowFilter::Poisson16,
+            ] {
+                ui.selectable_value(&mut s.filter, f, format!("{f:?}"));
+            }
+        });
+    slider(ui, "depth bias (texels)", &mut s.depth_bias, 0.0..=8.0);
+    slider(
+        ui,
+        "normal offset (texels)",
+        &mut s.normal_offset,
+        0.0..=8.0,
+    );
+    slider(ui, "shadow distance", &mut s.max_distance, 1.0..=500.0);
+}
+
 fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>) {
     edit_copy(
         world,
@@ -601,6 +639,7 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
             if d != l.direction && d.length_squared() > 1e-8 {
                 l.direction = d.normalize();
             }
+            shadow_settings(ui, &mut l.shadows);
         },
         |l| Edit::DirectionalLight(entity, l),
     );
