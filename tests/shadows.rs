@@ -8,101 +8,32 @@
 mod common;
 
 use common::renderer;
+use glint::ground_truth::{ShadowError, shadow_error};
 use glint::prelude::*;
-use glint::reference::{Hit, render_reference};
 use glint::render::{PassKind, TargetRole};
 use glint::scene::{NotShadowCaster, ShadowFilter, ShadowSettings};
 
 const W: u32 = 160;
 const H: u32 = 90;
 
-/// A sphere, a cube and a thin pole over a plane, lit by a sun along `sun` casting shadows with
-/// `settings` (none: no shadows), everything moved by `offset`.
 fn shadow_scene(sun: Vec3, settings: Option<ShadowSettings>, offset: Vec3) -> World {
     let mut world = World::new();
-    world.spawn((
-        Camera {
-            near: 0.1,
-            far: 100.0,
-            clear_color: Vec3::ZERO,
-            ..Camera::default().with_size(W, H)
-        },
-        Transform::looking_at(
-            offset + Vec3::new(0.0, 4.0, 7.0),
-            offset + Vec3::new(0.0, 0.3, 0.0),
-            Vec3::Y,
-        ),
-    ));
-    let grey = Material {
-        specular_strength: 0.0,
-        ..Material::color(Vec3::splat(0.7))
-    };
-    world.spawn((
-        Transform::from_translation(offset),
-        Mesh::new(MeshData::plane(12.0, 1)),
-        grey.clone(),
-    ));
-    world.spawn((
-        Transform::from_translation(offset + Vec3::new(-1.5, 0.8, 0.0)),
-        Mesh::new(MeshData::uv_sphere(0.8, 32, 16)),
-        grey.clone(),
-    ));
-    world.spawn((
-        Transform::from_translation(offset + Vec3::new(1.2, 0.5, 0.5)),
-        Mesh::new(MeshData::cube()),
-        grey.clone(),
-    ));
-    world.spawn((
-        Transform::from_translation(offset + Vec3::new(0.2, 1.0, -1.2))
-            .with_scale(Vec3::new(0.08, 2.0, 0.08)),
-        Mesh::new(MeshData::cube()),
-        grey,
-    ));
-    world.spawn((DirectionalLight {
-        direction: sun,
-        intensity: 2.0,
-        shadows: settings,
-        ..Default::default()
-    },));
-    world.spawn((AmbientLight {
-        color: Vec3::ONE,
-        intensity: 0.2,
-    },));
+    glint::scenes::shadow_scene(&mut world, sun, settings, offset, W, H);
     world
 }
 
-/// Whether every neighbour within `r` pixels has the same surface and the same state.
-fn interior(hits: &[Option<Hit>], state: &[bool], x: u32, y: u32, r: i32) -> bool {
-    let at = |x: i32, y: i32| (y * W as i32 + x) as usize;
-    let (x, y) = (x as i32, y as i32);
-    if x < r || y < r || x + r >= W as i32 || y + r >= H as i32 {
-        return false;
-    }
-    let c = at(x, y);
-    (-r..=r).all(|dy| {
-        (-r..=r).all(|dx| {
-            let n = at(x + dx, y + dy);
-            hits[n].map(|h| h.draw) == hits[c].map(|h| h.draw) && state[n] == state[c]
-        })
-    })
-}
-
 struct ShadowReport {
-    /// Pixels whose lit/shadowed state differs from the rays', of those compared.
-    wrong: usize,
-    compared: usize,
-    rmse: f64,
+    error: ShadowError,
     gpu_ms: f64,
 }
 
-/// Renders `world` on the GPU (HDR) and in f64 with and without shadow rays; compares the
-/// states of pixels at least 2 pixels from a shadow or silhouette edge.
+/// Renders `world` on the GPU (HDR, timed) and compares it with ray-traced shadows.
 fn compare(world: &World) -> ShadowReport {
     let mut r = renderer();
     r.set_gpu_timing(true);
     let scene = extract(world, &Time::default());
+    r.render(&scene).unwrap();
     let frames = r.render(&scene).unwrap();
-    let frames = r.render(&scene).unwrap_or(frames);
     let gpu = r.read_scene_color(frames[0].camera).unwrap();
     let gpu_ms = frames[0]
         .timings
@@ -110,52 +41,22 @@ fn compare(world: &World) -> ShadowReport {
         .filter(|t| t.pass == "shadow" || t.pass == "lit")
         .map(|t| t.gpu_ms)
         .sum();
-    let camera = &scene.cameras[0];
-    let (truth, hits) = render_reference(&scene, camera);
-    let mut unshadowed = scene.clone();
-    for l in &mut unshadowed.directional_lights {
-        l.shadows = None;
-    }
-    let (lit, _) = render_reference(&unshadowed, camera);
-    let mut sunless = scene.clone();
-    sunless.directional_lights.clear();
-    let (dark, _) = render_reference(&sunless, camera);
-    let lum = |p: [f32; 4]| 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64;
-    let n = (W * H) as usize;
-    // Shadowed: nearer the sunless value than the sunlit one.
-    let shadowed = |v: f64, i: usize| v < (lum(lit.pixels[i]) + lum(dark.pixels[i])) * 0.5;
-    let ref_shadowed: Vec<bool> = (0..n).map(|i| shadowed(lum(truth.pixels[i]), i)).collect();
-    let (mut wrong, mut compared, mut sq) = (0, 0, 0.0);
-    for y in 0..H {
-        for x in 0..W {
-            let i = (y * W + x) as usize;
-            for c in 0..3 {
-                sq += (gpu.pixels[i][c] as f64 - truth.pixels[i][c] as f64).powi(2);
-            }
-            // Only where the sun makes a visible difference, away from edges.
-            let sun_share = lum(lit.pixels[i]) - lum(dark.pixels[i]);
-            if hits[i].is_none() || sun_share < 0.02 || !interior(&hits, &ref_shadowed, x, y, 2) {
-                continue;
-            }
-            compared += 1;
-            wrong += usize::from(shadowed(lum(gpu.pixels[i]), i) != ref_shadowed[i]);
-        }
-    }
     ShadowReport {
-        wrong,
-        compared,
-        rmse: (sq / (3 * n) as f64).sqrt(),
+        error: shadow_error(&scene, &gpu).unwrap(),
         gpu_ms,
     }
 }
 
+/// A sun 35° above the horizon: shadows long enough to have interiors at this size.
 fn sun() -> Vec3 {
-    Vec3::new(-0.6, -1.0, -0.5)
+    Vec3::new(-1.0, -0.7, -0.6)
 }
 
 #[test]
 fn shadows_match_ray_traced_shadows() {
-    println!("| resolution | filter | GPU ms (shadow + lit) | wrong state | RMSE |");
+    println!(
+        "| resolution | filter | GPU ms (shadow + lit) | wrong state (of which ray-shadowed) | RMSE |"
+    );
     println!("|---:|---|---:|---:|---:|");
     for (resolution, filter) in [
         (512, ShadowFilter::Hard),
@@ -169,27 +70,48 @@ fn shadows_match_ray_traced_shadows() {
             filter,
             ..Default::default()
         };
-        let report = compare(&shadow_scene(sun(), Some(settings), Vec3::ZERO));
-        let fraction = report.wrong as f64 / report.compared.max(1) as f64;
+        let ShadowReport { error, gpu_ms } =
+            compare(&shadow_scene(sun(), Some(settings), Vec3::ZERO));
         println!(
-            "| {resolution} | {filter:?} | {:.2} | {} of {} ({:.3} %) | {:.4} |",
-            report.gpu_ms,
-            report.wrong,
-            report.compared,
-            fraction * 100.0,
-            report.rmse
+            "| {resolution} | {filter:?} | {gpu_ms:.2} | {} of {} ({}) ({:.3} %) | {:.4} |",
+            error.wrong,
+            error.compared,
+            error.shadowed,
+            error.wrong_fraction() * 100.0,
+            error.rmse
         );
         assert!(
-            report.compared > (W * H / 3) as usize,
+            error.compared > (W * H / 3) as usize,
             "too few pixels compared"
         );
         assert!(
-            fraction < 0.005,
+            error.shadowed > 100,
+            "too few shadowed pixels compared: {error:?}"
+        );
+        assert!(
+            error.wrong_fraction() < 0.002,
             "{resolution} {filter:?}: {} of {} pixels in the wrong state",
-            report.wrong,
-            report.compared
+            error.wrong,
+            error.compared
         );
     }
+    // The comparison can fail: a frame without the shadow map has its shadows missing.
+    let settings = Some(ShadowSettings::default());
+    let mut scene = extract(&shadow_scene(sun(), settings, Vec3::ZERO), &Time::default());
+    let without = {
+        let mut unshadowed = scene.clone();
+        unshadowed.directional_lights[0].shadows = None;
+        let mut r = renderer();
+        let frames = r.render(&unshadowed).unwrap();
+        r.read_scene_color(frames[0].camera).unwrap()
+    };
+    scene.directional_lights[0].shadows = settings;
+    let missing = shadow_error(&scene, &without).unwrap();
+    println!("without the map: {missing:?}");
+    assert!(
+        missing.wrong * 2 > missing.shadowed && missing.wrong_fraction() > 0.01,
+        "the comparison cannot tell shadows from none: {missing:?}"
+    );
 }
 
 /// The scene colour of `world`'s first camera, with shadows as the world says.
@@ -339,10 +261,10 @@ fn a_caster_behind_the_camera_shadows_what_it_sees() {
         shadows: Some(ShadowSettings::default()),
         ..Default::default()
     },));
-    let report = compare(&world);
-    println!("{} of {} wrong", report.wrong, report.compared);
-    assert!(report.compared > 100);
-    assert!(report.wrong as f64 / (report.compared as f64) < 0.01);
+    let error = compare(&world).error;
+    println!("{} of {} wrong", error.wrong, error.compared);
+    assert!(error.compared > 100);
+    assert!(error.wrong_fraction() < 0.01);
     // And the slab really shadows part of the view: some of the ground is dark.
     let image = hdr(&world);
     let mut unlit = world;

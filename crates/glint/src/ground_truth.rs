@@ -2,6 +2,7 @@
 //! They take the same inputs as the GPU effects (a `RenderScene`) and return linear HDR.
 
 use glam::{DMat4, DVec2, DVec3};
+use glint_reference::{Hit, render_reference};
 use glint_render::{RenderError, Renderer};
 use glint_scene::post::DepthOfField;
 use glint_scene::{HdrImage, PostStack, RenderScene};
@@ -153,4 +154,88 @@ pub fn motion_blur(
         sub
     });
     average_renders(renderer, subframes)
+}
+
+/// Shadow maps against ray-traced shadows (`glint_reference::render_reference` casts a shadow
+/// ray per pixel) on one frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowError {
+    /// Pixels whose lit/shadowed state differs from the rays', of those compared: pixels where
+    /// the sun makes a visible difference, at least 2 pixels from a shadow or silhouette edge
+    /// (where filtering and rasterisation rightly differ).
+    pub wrong: usize,
+    pub compared: usize,
+    /// Of the compared pixels, those the rays shadow.
+    pub shadowed: usize,
+    /// RMSE of the linear colour over the whole frame.
+    pub rmse: f64,
+}
+
+impl ShadowError {
+    pub fn wrong_fraction(&self) -> f64 {
+        self.wrong as f64 / self.compared.max(1) as f64
+    }
+}
+
+/// Whether every neighbour within `r` pixels has the same surface and the same state.
+fn interior(hits: &[Option<Hit>], state: &[bool], w: u32, h: u32, x: u32, y: u32) -> bool {
+    let r = 2;
+    let at = |x: i32, y: i32| (y * w as i32 + x) as usize;
+    let (x, y) = (x as i32, y as i32);
+    if x < r || y < r || x + r >= w as i32 || y + r >= h as i32 {
+        return false;
+    }
+    let c = at(x, y);
+    (-r..=r).all(|dy| {
+        (-r..=r).all(|dx| {
+            let n = at(x + dx, y + dy);
+            hits[n].map(|h| h.draw) == hits[c].map(|h| h.draw) && state[n] == state[c]
+        })
+    })
+}
+
+/// Compares `gpu`, the renderer's HDR scene colour of `scene`'s first camera, with the f64
+/// reference with shadow rays. A pixel is shadowed where its luminance is nearer the sunless
+/// reference's than the unshadowed one's.
+pub fn shadow_error(scene: &RenderScene, gpu: &HdrImage) -> Result<ShadowError, RenderError> {
+    let camera = scene.cameras.first().ok_or(RenderError::NoCamera)?;
+    let (truth, hits) = render_reference(scene, camera);
+    let mut unshadowed = scene.clone();
+    for l in &mut unshadowed.directional_lights {
+        l.shadows = None;
+    }
+    let (lit, _) = render_reference(&unshadowed, camera);
+    let mut sunless = scene.clone();
+    sunless.directional_lights.clear();
+    let (dark, _) = render_reference(&sunless, camera);
+    let exposure = camera.camera.exposure_scale();
+    let lum = |p: [f32; 4]| 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64;
+    let (w, h) = (truth.width, truth.height);
+    let n = (w * h) as usize;
+    let shadowed = |v: f64, i: usize| v < (lum(lit.pixels[i]) + lum(dark.pixels[i])) * 0.5;
+    let ref_shadowed: Vec<bool> = (0..n).map(|i| shadowed(lum(truth.pixels[i]), i)).collect();
+    let (mut wrong, mut compared, mut shadowed_compared, mut sq) = (0, 0, 0, 0.0);
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            let g = gpu.pixels[i].map(|v| (v as f64 / exposure) as f32);
+            for (a, b) in g.iter().zip(&truth.pixels[i]).take(3) {
+                sq += (*a as f64 - *b as f64).powi(2);
+            }
+            let sun_share = lum(lit.pixels[i]) - lum(dark.pixels[i]);
+            if hits[i].is_none() || sun_share < 0.02 || !interior(&hits, &ref_shadowed, w, h, x, y)
+            {
+                continue;
+            }
+            compared += 1;
+            shadowed_compared += usize::from(ref_shadowed[i]);
+            wrong += usize::from(shadowed(lum(g), i) != ref_shadowed[i]);
+        }
+    }
+    Ok(ShadowError {
+        wrong,
+        compared,
+        shadowed: shadowed_compared,
+        rmse: (sq / (3 * n).max(1) as f64).sqrt(),
+    })
 }

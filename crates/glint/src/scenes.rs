@@ -437,3 +437,65 @@ pub fn moving_cubes(world: &mut World, count: usize, width: u32, height: u32) ->
         ),
     ))
 }
+
+/// A sphere, a cube and a thin pole over a plane, lit by a sun shining along `sun` that casts
+/// shadows with `settings` (none: no shadows), everything moved by `offset`: the scene shadows
+/// are measured on against ray-traced shadows.
+pub fn shadow_scene(
+    world: &mut World,
+    sun: Vec3,
+    settings: Option<ShadowSettings>,
+    offset: Vec3,
+    width: u32,
+    height: u32,
+) -> Entity {
+    let camera = world.spawn((
+        Camera {
+            near: 0.1,
+            far: 100.0,
+            clear_color: Vec3::ZERO,
+            ..Camera::default().with_size(width, height)
+        },
+        Transform::looking_at(
+            offset + Vec3::new(0.5, 3.2, 4.2),
+            offset + Vec3::new(0.3, 0.2, -0.2),
+            Vec3::Y,
+        ),
+    ));
+    let grey = Material {
+        specular_strength: 0.0,
+        ..Material::color(Vec3::splat(0.7))
+    };
+    world.spawn((
+        Transform::from_translation(offset),
+        Mesh::new(MeshData::plane(12.0, 1)),
+        grey.clone(),
+    ));
+    world.spawn((
+        Transform::from_translation(offset + Vec3::new(-1.5, 0.8, 0.0)),
+        Mesh::new(MeshData::uv_sphere(0.8, 32, 16)),
+        grey.clone(),
+    ));
+    world.spawn((
+        Transform::from_translation(offset + Vec3::new(1.2, 0.5, 0.5)),
+        Mesh::new(MeshData::cube()),
+        grey.clone(),
+    ));
+    world.spawn((
+        Transform::from_translation(offset + Vec3::new(0.2, 1.0, -1.2))
+            .with_scale(Vec3::new(0.08, 2.0, 0.08)),
+        Mesh::new(MeshData::cube()),
+        grey,
+    ));
+    world.spawn((DirectionalLight {
+        direction: sun,
+        intensity: 1.0,
+        shadows: settings,
+        ..Default::default()
+    },));
+    world.spawn((AmbientLight {
+        color: Vec3::ONE,
+        intensity: 0.2,
+    },));
+    camera
+}
