@@ -11,6 +11,7 @@
 use glint::prelude::*;
 use glint::reference::post::{Image, bloom_ideal, gaussian_blur};
 use glint::render::Frame;
+use glint::scene::{ShadowFilter, ShadowSettings};
 use glint::test_images::{hdr_spots, photo_like};
 
 const RUNS: usize = 7;
@@ -235,6 +236,53 @@ fn main() {
             psnr(row.rmse)
         );
     }
+
+    // Directional shadows against ray-traced shadows (a sphere, a cube and a thin pole over a
+    // plane, 640×360): GPU ms of the shadow pass + lit pass, pixels in the wrong lit/shadowed
+    // state away from edges, RMSE of the linear colour.
+    r.set_scene_color_readable(true);
+    println!(
+        "\n| shadows (640×360) | GPU ms (shadow + lit) | wrong state | ray-shadowed pixels compared | RMSE |"
+    );
+    println!("|---|---:|---:|---:|---:|");
+    for (resolution, filter) in [
+        (512, ShadowFilter::Hard),
+        (1024, ShadowFilter::Hard),
+        (1024, ShadowFilter::Pcf3x3),
+        (2048, ShadowFilter::Hard),
+        (2048, ShadowFilter::Pcf3x3),
+        (2048, ShadowFilter::Poisson16),
+        (4096, ShadowFilter::Pcf3x3),
+    ] {
+        let settings = ShadowSettings {
+            resolution,
+            filter,
+            ..Default::default()
+        };
+        let mut world = World::new();
+        let sun = Vec3::new(-1.0, -0.7, -0.6);
+        glint::scenes::shadow_scene(&mut world, sun, Some(settings), Vec3::ZERO, 640, 360);
+        let scene = extract(&world, &Time::default());
+        let mut last = None;
+        let times: Vec<f64> = (0..RUNS)
+            .map(|_| {
+                let frame = r.render(&scene).unwrap().remove(0);
+                let ms = pass_ms(&frame, "shadow") + pass_ms(&frame, "lit");
+                last = Some(frame);
+                ms
+            })
+            .collect();
+        let gpu = r.read_scene_color(last.unwrap().camera).unwrap();
+        let e = glint::ground_truth::shadow_error(&scene, &gpu).unwrap();
+        println!(
+            "| {resolution}², {filter:?} | {:.2} | {:.3} % | {} | {:.4} |",
+            median(times),
+            e.wrong_fraction() * 100.0,
+            e.shadowed,
+            e.rmse
+        );
+    }
+    r.set_scene_color_readable(false);
 
     // Five colour effects, fused into one pass against one pass each, 1280×720.
     let five = vec![
