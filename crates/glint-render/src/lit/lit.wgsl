@@ -287,7 +287,11 @@ fn point_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> 
 fn shadow_compare(x: vec2<f32>, cascade: u32, depth: f32) -> f32 {
     let size = shadows.bias.z;
     let texel = clamp(floor(x), vec2<f32>(0.0), vec2<f32>(size - 1.0));
-    let t = vec2<i32>(texel) + vec2<i32>(i32(cascade) * i32(size), 0);
+    return shadow_texel(vec2<i32>(texel) + vec2<i32>(i32(cascade) * i32(size), 0), depth);
+}
+
+// 1 where `depth` is no deeper than the map's at texel `t` of the whole map (inside it).
+fn shadow_texel(t: vec2<i32>, depth: f32) -> f32 {
     return select(0.0, 1.0, depth <= textureLoad(shadow_map, t, 0).r);
 }
 

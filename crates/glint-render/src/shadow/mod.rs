@@ -83,20 +83,22 @@ impl ShadowShader {
             }
             ShadowFilter::Pcf3x3 => {
                 // Nine bilinear comparisons one texel apart are the 4×4 texels they cover, with
-                // column weights (1 − f, 1, 1, f), rows the same, over 9.
+                // column weights (1 − f, 1, 1, f), rows the same, over 9. The block is clamped
+                // once, inside the cascade's square, so the taps need no clamp of their own.
                 f.push_str(
-                    "    let t = x - 0.5;\n    let i = floor(t) + 0.5;\n    \
-                     let f = t - floor(t);\n    var lit = 0.0;\n",
+                    "    let t = x - 0.5;\n    let f = t - floor(t);\n    \
+                     let size = shadows.bias.z;\n    \
+                     let corner = clamp(floor(t) - 1.0, vec2<f32>(0.0), vec2<f32>(size - 4.0));\n    \
+                     let b = vec2<i32>(corner) + vec2<i32>(i32(c) * i32(size), 0);\n    \
+                     var lit = 0.0;\n",
                 );
                 let w = ["(1.0 - f.{a})", "1.0", "1.0", "f.{a}"];
                 for dy in 0..4 {
                     for dx in 0..4 {
                         f.push_str(&format!(
-                            "    lit += {} * {} * shadow_compare(i + vec2<f32>({:.1}, {:.1}), c, depth);\n",
+                            "    lit += {} * {} * shadow_texel(b + vec2<i32>({dx}, {dy}), depth);\n",
                             w[dx].replace("{a}", "x"),
                             w[dy].replace("{a}", "y"),
-                            dx as f32 - 1.0,
-                            dy as f32 - 1.0
                         ));
                     }
                 }
