@@ -10,6 +10,7 @@ mod common;
 use common::renderer;
 use glint::ground_truth::{ShadowError, shadow_error};
 use glint::prelude::*;
+use glint::reference::render_reference;
 use glint::render::{PassKind, TargetRole};
 use glint::scene::{NotShadowCaster, ShadowFilter, ShadowSettings};
 
@@ -368,4 +369,98 @@ fn shadowed_frames_are_byte_identical() {
         r.read_output(frames[0].camera).unwrap()
     };
     assert!(frame() == frame());
+}
+
+#[test]
+fn a_cube_on_the_ground_meets_its_shadow_within_two_texels() {
+    // Looking straight down at the ground beside a unit cube whose shadow falls toward −x: on
+    // the middle row, the ground the rays shadow starts at the cube's face (x = −0.5); the GPU's
+    // shadow must start within 2 texels of it.
+    let (w, h) = (400u32, 40u32);
+    let sun = Vec3::new(-1.0, -1.0, 0.0);
+    let settings = ShadowSettings::default();
+    let mut world = World::new();
+    world.spawn((
+        Camera {
+            near: 0.05,
+            far: 50.0,
+            fov_y: 40f32.to_radians(),
+            ..Camera::default().with_size(w, h)
+        },
+        Transform::looking_at(
+            Vec3::new(-1.0, 2.5, 0.0),
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::NEG_Z,
+        ),
+    ));
+    let grey = Material {
+        specular_strength: 0.0,
+        ..Material::color(Vec3::splat(0.7))
+    };
+    let plane = world.spawn((
+        Transform::IDENTITY,
+        Mesh::new(MeshData::plane(20.0, 1)),
+        grey.clone(),
+    ));
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.0, 0.5, 0.0)),
+        Mesh::new(MeshData::cube()),
+        grey,
+    ));
+    world.spawn((DirectionalLight {
+        direction: sun,
+        shadows: Some(settings),
+        ..Default::default()
+    },));
+    let scene = extract(&world, &Time::default());
+    let gpu = {
+        let mut r = renderer();
+        let frames = r.render(&scene).unwrap();
+        r.read_scene_color(frames[0].camera).unwrap()
+    };
+    let camera = &scene.cameras[0];
+    let (_, hits) = render_reference(&scene, camera);
+    let mut unshadowed = scene.clone();
+    unshadowed.directional_lights[0].shadows = None;
+    let (lit, _) = render_reference(&unshadowed, camera);
+    let lum = |p: [f32; 4]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+    // The ground's lit and ambient-only values on this row (ambient: none, so dark is 0).
+    let y = h / 2;
+    let plane_draw = scene.draws.iter().position(|d| d.entity == plane).unwrap();
+    let mut first_shadowed_x = None;
+    let mut nearest_ground = f64::NEG_INFINITY;
+    for x in (0..w).rev() {
+        let i = (y * w + x) as usize;
+        let Some(hit) = hits[i] else { continue };
+        // Walking from the cube's −x face toward −x across the ground.
+        if hit.draw != plane_draw || hit.position.x > -0.5 {
+            continue;
+        }
+        nearest_ground = nearest_ground.max(hit.position.x);
+        if lum(gpu.pixels[i]) < 0.5 * lum(lit.pixels[i]) {
+            first_shadowed_x = Some(hit.position.x);
+            break;
+        }
+    }
+    let first = first_shadowed_x.expect("the GPU shadows some of the ground beside the cube");
+    let cascades = glint::render::shadow::cascades::fit(camera, sun.as_dvec3(), &settings, None);
+    let depth = 2.5; // the ground's view depth
+    let texel = cascades
+        .iter()
+        .find(|c| f64::from(c.far) >= depth)
+        .map(|c| f64::from(c.texel))
+        .unwrap();
+    let gap = (-0.5 - first).max(0.0) / texel;
+    println!(
+        "gap between the cube and its shadow: {gap:.2} texels ({texel:.4} m each); ground seen \
+         from x = {nearest_ground:.3}"
+    );
+    assert!(
+        nearest_ground > -0.5 - texel,
+        "the view reaches the cube's face"
+    );
+    assert!(
+        gap <= 2.0,
+        "a gap of {gap:.2} texels between the cube and its shadow"
+    );
 }
