@@ -48,6 +48,7 @@ fn point_light_scene(height: f32, intensity: f32) -> World {
             color: Vec3::ONE,
             intensity,
             range: 5.0,
+            shadows: None,
         },
         Transform::from_translation(Vec3::new(0.0, height, 0.0)),
     ));

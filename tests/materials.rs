@@ -209,6 +209,7 @@ fn masked_areas_have_no_highlight() {
             color: Vec3::ONE,
             intensity: 4.0,
             range: 20.0,
+            shadows: None,
         },
         Transform::from_translation(Vec3::new(0.0, 1.5, 0.0)),
     ));
@@ -320,6 +321,7 @@ fn golden_bumpy_checker() {
             color: Vec3::new(0.4, 0.6, 1.0),
             intensity: 3.0,
             range: 10.0,
+            shadows: None,
         },
         Transform::from_translation(Vec3::new(-1.0, 1.0, -1.0)),
     ));

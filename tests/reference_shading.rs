@@ -96,6 +96,7 @@ fn plane_under_point_light() {
             color: Vec3::new(0.9, 0.8, 1.0),
             intensity: 1.5,
             range: 6.0,
+            shadows: None,
         },
         Transform::from_translation(Vec3::new(0.5, 0.8, 0.5)),
     ));
@@ -145,6 +146,7 @@ fn sphere_under_point_lights() {
                 color: c,
                 intensity: 3.0,
                 range: f32::INFINITY,
+                shadows: None,
             },
             Transform::from_translation(p),
         ));
@@ -181,6 +183,7 @@ fn many_point_lights_all_count() {
                 color: glint::scenes::hue_to_rgb(i as f32 / 300.0),
                 intensity: 0.02,
                 range: 8.0,
+                shadows: None,
             },
             Transform::from_translation(Vec3::new(3.0 * a.cos(), 0.5, 3.0 * a.sin())),
         ));
@@ -203,6 +206,7 @@ fn more_lights_than_a_uniform_block_holds_all_count() {
                 color: glint::scenes::hue_to_rgb(i as f32 / n as f32),
                 intensity: 0.006,
                 range: 8.0,
+                shadows: None,
             },
             Transform::from_translation(Vec3::new(3.0 * a.cos(), 0.5, 3.0 * a.sin())),
         ));

@@ -244,6 +244,7 @@ fn closing_scene(stack: Vec<PostEffect>) -> (World, Entity, Time) {
             color: Vec3::new(1.0, 0.8, 0.6),
             intensity: 40.0,
             range: 10.0,
+            shadows: None,
         },
         Transform::from_translation(Vec3::new(0.5, 1.5, 1.5)),
     ));

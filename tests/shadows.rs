@@ -209,10 +209,7 @@ fn shadows_cost_nothing_where_no_light_casts_them() {
             ..
         }
     ));
-    assert!(
-        with.to_string()
-            .contains("light 0 shadowed: 2 cascades, PCF 3×3")
-    );
+    assert!(with.to_string().contains("shadows: 2 cascades, PCF 3×3"));
 }
 
 #[test]
@@ -463,4 +460,138 @@ fn a_cube_on_the_ground_meets_its_shadow_within_two_texels() {
         gap <= 2.0,
         "a gap of {gap:.2} texels between the cube and its shadow"
     );
+}
+
+/// A cube and a sphere on a plane under `count` (1 to 4) shadow-casting point lights (and
+/// ambient).
+fn point_lights_scene(settings: Option<ShadowSettings>, count: usize) -> World {
+    let mut world = World::new();
+    glint::scenes::shadow_scene(&mut world, sun(), None, Vec3::ZERO, W, H);
+    let sun = world
+        .query::<(Entity, &DirectionalLight)>()
+        .iter()
+        .map(|(e, _)| e)
+        .next()
+        .unwrap();
+    world.despawn(sun).unwrap();
+    for (position, color) in [
+        (Vec3::new(-3.0, 2.5, 1.0), Vec3::new(1.0, 0.6, 0.4)),
+        (Vec3::new(2.5, 3.0, 2.0), Vec3::new(0.4, 0.7, 1.0)),
+        (Vec3::new(0.5, 1.5, -2.5), Vec3::new(0.6, 1.0, 0.5)),
+        (Vec3::new(-0.5, 4.0, 2.5), Vec3::new(1.0, 1.0, 1.0)),
+    ]
+    .into_iter()
+    .take(count)
+    {
+        world.spawn((
+            Transform::from_translation(position),
+            PointLight {
+                color,
+                intensity: 12.0,
+                range: 15.0,
+                shadows: settings,
+            },
+        ));
+    }
+    world
+}
+
+fn point_scene(settings: Option<ShadowSettings>) -> World {
+    point_lights_scene(settings, 4)
+}
+
+#[test]
+fn point_light_shadows_match_ray_traced_shadows() {
+    // One light casting (the lit/shadowed state is by all the casting lights together).
+    for filter in [ShadowFilter::Hard, ShadowFilter::Pcf3x3] {
+        let settings = ShadowSettings {
+            resolution: 1024,
+            filter,
+            ..Default::default()
+        };
+        let ShadowReport { error, gpu_ms } = compare(&point_lights_scene(Some(settings), 1));
+        println!(
+            "a point light, {filter:?}: {} of {} wrong ({} ray-shadowed), RMSE {:.4}, {gpu_ms:.2} ms",
+            error.wrong, error.compared, error.shadowed, error.rmse
+        );
+        assert!(error.shadowed > 100, "too few shadowed pixels: {error:?}");
+        assert!(error.wrong_fraction() < 0.005, "{filter:?}: {error:?}");
+    }
+    // The comparison fails a frame without the cube maps.
+    let settings = Some(ShadowSettings::default());
+    let scene = extract(&point_lights_scene(settings, 1), &Time::default());
+    let without = hdr(&point_lights_scene(None, 1));
+    let missing = shadow_error(&scene, &without).unwrap();
+    assert!(missing.wrong * 2 > missing.shadowed, "{missing:?}");
+}
+
+#[test]
+fn point_light_shadows_are_planned_and_stay_finite_at_the_extremes() {
+    let mut r = renderer();
+    let world = point_scene(Some(ShadowSettings {
+        resolution: 256,
+        ..Default::default()
+    }));
+    let frames = r.render(&extract(&world, &Time::default())).unwrap();
+    let plan = &frames[0].plan;
+    println!("{plan}");
+    let map = plan.target(TargetRole::ShadowMap).expect("a shadow map");
+    assert_eq!(
+        map.size,
+        UVec2::new(6 * 256, 4 * 256),
+        "six faces per light, a row each"
+    );
+    assert!(plan.to_string().contains("4 point light cube maps"));
+
+    let finite = |world: &World, what: &str| {
+        let image = hdr(world);
+        assert!(
+            image.pixels.iter().flatten().all(|v| v.is_finite()),
+            "{what}: non-finite pixels"
+        );
+    };
+    let with_light = |position: Vec3, range: f32| {
+        let mut world = point_scene(Some(ShadowSettings::default()));
+        world.spawn((
+            Transform::from_translation(position),
+            PointLight {
+                range,
+                shadows: Some(ShadowSettings::default()),
+                ..Default::default()
+            },
+        ));
+        world
+    };
+    // A fifth shadowed light (it lights, unshadowed), one touching the ground, one inside the
+    // cube, one of infinite range, one of no range.
+    finite(&with_light(Vec3::new(0.0, 3.0, 0.0), 10.0), "a fifth light");
+    let mut world = point_scene(None);
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.0, 1e-4, 1.5)),
+        PointLight {
+            shadows: Some(ShadowSettings::default()),
+            ..Default::default()
+        },
+    ));
+    finite(&world, "a light touching the ground");
+    let mut world = point_scene(None);
+    world.spawn((
+        Transform::from_translation(Vec3::new(1.2, 0.5, 0.5)),
+        PointLight {
+            shadows: Some(ShadowSettings::default()),
+            ..Default::default()
+        },
+    ));
+    finite(&world, "a light inside the cube");
+    let mut world = point_scene(None);
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.0, 3.0, 0.0)),
+        PointLight {
+            range: f32::INFINITY,
+            shadows: Some(ShadowSettings::default()),
+            ..Default::default()
+        },
+    ));
+    finite(&world, "infinite range");
+    finite(&with_light(Vec3::new(0.0, 3.0, 0.0), 0.0), "no range");
 }

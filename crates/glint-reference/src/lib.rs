@@ -9,7 +9,7 @@ pub mod shading;
 
 pub use metrics::{ImageError, image_error};
 pub use raycast::{Hit, occluded, raycast, render_reference, world_meshes};
-pub use shading::{SurfacePoint, shade, shade_visible};
+pub use shading::{LightIndex, SurfacePoint, shade, shade_visible};
 
 /// Linear → sRGB transfer (IEC 61966-2-1), on one channel in [0, 1].
 pub fn linear_to_srgb(c: f64) -> f64 {

@@ -6,7 +6,7 @@ use glam::{DMat3, DVec3};
 use glint_scene::{CameraView, HdrImage, RenderScene};
 use hecs::Entity;
 
-use crate::shading::{SurfacePoint, shade_visible};
+use crate::shading::{LightIndex, SurfacePoint, shade_visible};
 
 /// What a ray hit.
 #[derive(Clone, Copy, Debug)]
@@ -175,9 +175,10 @@ fn intersect_either(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<
     Some(e2.dot(q) * inv)
 }
 
-/// Whether anything that casts shadows lies on the ray from `o` along unit `d` (either face of
-/// a triangle, as the shadow pass draws both), past a start offset relative to `o`'s magnitude.
-pub fn occluded(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3) -> bool {
+/// Whether anything that casts shadows lies on the ray from `o` along unit `d` before `max_t`
+/// (either face of a triangle, as the shadow pass draws both), past a start offset relative to
+/// `o`'s magnitude.
+pub fn occluded(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3, max_t: f64) -> bool {
     let start = 1e-7 * o.abs().max_element().max(1.0);
     meshes.iter().enumerate().any(|(i, mesh)| {
         if !scene.draws[i].casts_shadows {
@@ -191,7 +192,7 @@ pub fn occluded(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3) -
         }
         mesh.indices.chunks_exact(3).any(|tri| {
             let [a, b, c] = [tri[0], tri[1], tri[2]].map(|k| mesh.positions[k as usize]);
-            intersect_either(o, d, a, b, c).is_some_and(|t| t > start)
+            intersect_either(o, d, a, b, c).is_some_and(|t| t > start && t < max_t)
         })
     })
 }
@@ -216,9 +217,11 @@ pub fn raycast(scene: &RenderScene, camera: &CameraView) -> Vec<Option<Hit>> {
 }
 
 /// The scene shaded in f64 through `camera`: linear HDR, clear colour where nothing is hit,
-/// before exposure and output. Also returns the hits, so tests can mask silhouettes. The first
-/// directional light with shadows casts them, by shadow rays: a point is lit by it when no
-/// caster lies between it and the light (receivers marked `NotShadowReceiver` are always lit).
+/// before exposure and output. Also returns the hits, so tests can mask silhouettes. The lights
+/// that cast shadows on the GPU (the first directional light with shadows, the first four point
+/// lights with shadows and a range) cast them here by shadow rays: a point is lit by a light
+/// when no caster lies between it and the light (receivers marked `NotShadowReceiver` are
+/// always lit).
 pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, Vec<Option<Hit>>) {
     let hits = raycast(scene, camera);
     let meshes = world_meshes(scene);
@@ -226,6 +229,14 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
         .directional_lights
         .iter()
         .position(|l| l.shadows.is_some());
+    let point_shadows: Vec<usize> = scene
+        .point_lights
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.light.shadows.is_some() && p.light.range > 0.0)
+        .map(|(i, _)| i)
+        .take(glint_scene::MAX_POINT_SHADOWS)
+        .collect();
     let size = camera.camera.size;
     let mut image = HdrImage::new(size.x, size.y);
     let clear = camera.camera.clear_color;
@@ -234,10 +245,13 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
             Some(h) => {
                 let p = SurfacePoint::at_hit(h, &scene.draws[h.draw].material);
                 let receives = scene.draws[h.draw].receives_shadows;
-                let visible = |i: usize, l: DVec3| {
-                    let shadowed = receives
-                        && Some(i) == shadow_light
-                        && occluded(scene, &meshes, h.position, l);
+                let visible = |light: LightIndex, l: DVec3, distance: f64| {
+                    let casts = match light {
+                        LightIndex::Directional(i) => Some(i) == shadow_light,
+                        LightIndex::Point(i) => point_shadows.contains(&i),
+                    };
+                    let shadowed =
+                        receives && casts && occluded(scene, &meshes, h.position, l, distance);
                     if shadowed { 0.0 } else { 1.0 }
                 };
                 let c = shade_visible(scene, &p, camera.position, &visible);

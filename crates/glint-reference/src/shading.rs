@@ -118,16 +118,23 @@ pub fn point_attenuation(d2: f64, range: f64) -> f64 {
 
 /// Linear HDR radiance leaving `p` towards `eye`, under every light of `scene`, unshadowed.
 pub fn shade(scene: &RenderScene, p: &SurfacePoint, eye: DVec3) -> DVec3 {
-    shade_visible(scene, p, eye, &|_, _| 1.0)
+    shade_visible(scene, p, eye, &|_, _, _| 1.0)
 }
 
-/// [`shade`], with directional light `i` scaled by `visible(i, l)` (1: unoccluded, 0: in
-/// shadow; `l` points from `p` to the light).
+/// One of a scene's lights, by its index among its kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightIndex {
+    Directional(usize),
+    Point(usize),
+}
+
+/// [`shade`], with each light scaled by `visible(light, l, distance)` (1: unoccluded, 0: in
+/// shadow; `l` points from `p` to the light, `distance` is infinite for a directional light).
 pub fn shade_visible(
     scene: &RenderScene,
     p: &SurfacePoint,
     eye: DVec3,
-    visible: &dyn Fn(usize, DVec3) -> f64,
+    visible: &dyn Fn(LightIndex, DVec3, f64) -> f64,
 ) -> DVec3 {
     let material = p.material;
     let to_eye = eye - p.position;
@@ -161,10 +168,10 @@ pub fn shade_visible(
         let radiance = light.color.as_dvec3() * light.intensity as f64;
         let lit = blinn_phong(n, v, l, radiance, m);
         if lit != DVec3::ZERO {
-            color += lit * visible(i, l);
+            color += lit * visible(LightIndex::Directional(i), l, f64::INFINITY);
         }
     }
-    for item in &scene.point_lights {
+    for (i, item) in scene.point_lights.iter().enumerate() {
         let to_light = item.position - p.position;
         let d2 = to_light.length_squared();
         let range = item.light.range as f64;
@@ -175,7 +182,10 @@ pub fn shade_visible(
         let radiance = item.light.color.as_dvec3()
             * item.light.intensity as f64
             * point_attenuation(d2, range);
-        color += blinn_phong(n, v, l, radiance, m);
+        let lit = blinn_phong(n, v, l, radiance, m);
+        if lit != DVec3::ZERO {
+            color += lit * visible(LightIndex::Point(i), l, d2.sqrt());
+        }
     }
     color.clamp(DVec3::ZERO, DVec3::splat(65504.0))
 }

@@ -21,6 +21,7 @@ pub enum PassKind {
     /// Draws the shadow casters into each cascade of the shadow map (`writes`).
     Shadow {
         cascades: u32,
+        points: u32,
         resolution: u32,
         writes: usize,
     },
@@ -127,7 +128,7 @@ impl PlanKey {
         let stack = &camera.camera.post;
         Self {
             lit_closes: fuse && !scene_colour_readable && post::closes_in_lit(stack).is_some(),
-            shadow_resolution: crate::shadow::shadow_light(scene).map(|(_, s)| s.resolution),
+            shadow_resolution: crate::shadow::frame_shadow_settings(scene).map(|s| s.resolution),
             ..Self::new(camera.camera.size, variants, lights, stack, fuse)
         }
     }
@@ -293,7 +294,12 @@ fn shadow_pass(key: &PlanKey, targets: &mut Vec<TargetDesc>) -> Option<(PassDesc
         role: TargetRole::ShadowMap,
         name: "shadow map",
         format: crate::shadow::SHADOW_FORMAT,
-        size: UVec2::new(resolution * shader.cascades, resolution),
+        size: crate::shadow::ShadowLayout {
+            resolution,
+            cascades: shader.cascades,
+            points: shader.points,
+        }
+        .size(),
         sampled: true,
         persistent: false,
     });
@@ -302,6 +308,7 @@ fn shadow_pass(key: &PlanKey, targets: &mut Vec<TargetDesc>) -> Option<(PassDesc
         name: "shadow",
         kind: PassKind::Shadow {
             cascades: shader.cascades,
+            points: shader.points,
             resolution,
             writes,
         },
@@ -362,9 +369,13 @@ impl fmt::Display for FramePlan {
             let detail = match &p.kind {
                 PassKind::Shadow {
                     cascades,
+                    points,
                     resolution,
                     ..
-                } => format!("{cascades} cascades of {resolution}² casters' depth"),
+                } => format!(
+                    "casters' depth in {resolution}² squares: {cascades} cascades, {} cube faces",
+                    6 * points
+                ),
                 PassKind::Lit {
                     variants,
                     lights,

@@ -19,7 +19,7 @@ use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, closing_uniforms, uniforms};
 use crate::readback::{read_texture, upload_2d};
-use crate::shadow::{ShadowBindings, ShadowPass, shadow_light};
+use crate::shadow::{ShadowBindings, ShadowPass, point_shadow_lights, shadow_light};
 use crate::texture_cache::TextureCache;
 use crate::timing::{GpuTimer, LitStatistics, PassTiming};
 
@@ -339,23 +339,15 @@ impl Renderer {
             let mut visible = std::mem::take(&mut self.visible);
             visible.update(&list, view, &self.meshes, self.front_to_back);
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
-            let shadow = match (&mut state.shadows, &self.shadow_pass, shadow_light(scene)) {
-                (Some(bindings), Some(pass), Some((light, settings))) => {
-                    let direction = scene.directional_lights[light].direction.as_dvec3();
-                    bindings.update(
-                        &self.ctx,
-                        pass,
-                        &list,
-                        &self.meshes,
-                        view,
-                        direction,
-                        &settings,
-                    );
+            let shadow = match (&mut state.shadows, &self.shadow_pass) {
+                (Some(bindings), Some(pass)) => {
+                    bindings.update(&self.ctx, pass, &list, &self.meshes, view, scene);
                     let map = &state.targets[&TargetRole::ShadowMap].1.view;
                     Some(ShadowInputs {
                         block: &bindings.lit_block,
                         map,
-                        light,
+                        light: shadow_light(scene).map_or(0, |(i, _)| i),
+                        point_lights: point_shadow_lights(scene),
                         generation: state.shadow_generation,
                     })
                 }
@@ -369,7 +361,7 @@ impl Renderer {
                 view,
                 &visible,
                 lights,
-                shadow,
+                shadow.as_ref(),
             );
             if let Some(program) = plan.lit_closing() {
                 let cx = ParamContext {

@@ -17,8 +17,8 @@ pub mod transform;
 pub use camera::{Camera, Viewport};
 pub use image::HdrImage;
 pub use light::{
-    AmbientLight, DirectionalLight, NotShadowCaster, NotShadowReceiver, PointLight, ShadowFilter,
-    ShadowSettings,
+    AmbientLight, DirectionalLight, MAX_POINT_SHADOWS, NotShadowCaster, NotShadowReceiver,
+    PointLight, ShadowFilter, ShadowSettings,
 };
 pub use lut::Lut3d;
 pub use material::{Material, Texture, TextureData, WrapMode};

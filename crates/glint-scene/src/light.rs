@@ -123,7 +123,15 @@ pub struct PointLight {
     pub color: Vec3,
     pub intensity: f32,
     pub range: f32,
+    /// Shadows cast by this light through a cube shadow map (off by default). The first
+    /// [`MAX_POINT_SHADOWS`] point lights that ask cast them; of the settings, `resolution`
+    /// (shared with the directional light's map when there is one), `filter` (the first shadowed
+    /// light's, directional first), `depth_bias` and `normal_offset` apply.
+    pub shadows: Option<ShadowSettings>,
 }
+
+/// The most point lights that cast shadows in one frame.
+pub const MAX_POINT_SHADOWS: usize = 4;
 
 impl PointLight {
     /// Distance below which inverse-square falloff stops growing (1 cm in scene units of metres).
@@ -136,6 +144,7 @@ impl Default for PointLight {
             color: Vec3::ONE,
             intensity: 10.0,
             range: 20.0,
+            shadows: None,
         }
     }
 }

@@ -195,8 +195,8 @@ fn interior(hits: &[Option<Hit>], state: &[bool], w: u32, h: u32, x: u32, y: u32
 }
 
 /// Compares `gpu`, the renderer's HDR scene colour of `scene`'s first camera, with the f64
-/// reference with shadow rays. A pixel is shadowed where its luminance is nearer the sunless
-/// reference's than the unshadowed one's.
+/// reference with shadow rays. A pixel is shadowed where its luminance is nearer the reference
+/// without the shadow-casting lights than the unshadowed one.
 pub fn shadow_error(scene: &RenderScene, gpu: &HdrImage) -> Result<ShadowError, RenderError> {
     let camera = scene.cameras.first().ok_or(RenderError::NoCamera)?;
     let (truth, hits) = render_reference(scene, camera);
@@ -204,10 +204,19 @@ pub fn shadow_error(scene: &RenderScene, gpu: &HdrImage) -> Result<ShadowError, 
     for l in &mut unshadowed.directional_lights {
         l.shadows = None;
     }
+    for p in &mut unshadowed.point_lights {
+        p.light.shadows = None;
+    }
     let (lit, _) = render_reference(&unshadowed, camera);
-    let mut sunless = scene.clone();
-    sunless.directional_lights.clear();
-    let (dark, _) = render_reference(&sunless, camera);
+    // Without the lights that cast shadows: what a fully shadowed pixel shows.
+    let mut dark_scene = scene.clone();
+    dark_scene
+        .directional_lights
+        .retain(|l| l.shadows.is_none());
+    dark_scene
+        .point_lights
+        .retain(|p| p.light.shadows.is_none());
+    let (dark, _) = render_reference(&dark_scene, camera);
     let exposure = camera.camera.exposure_scale();
     let lum = |p: [f32; 4]| 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64;
     let (w, h) = (truth.width, truth.height);
@@ -222,8 +231,10 @@ pub fn shadow_error(scene: &RenderScene, gpu: &HdrImage) -> Result<ShadowError, 
             for (a, b) in g.iter().zip(&truth.pixels[i]).take(3) {
                 sq += (*a as f64 - *b as f64).powi(2);
             }
-            let sun_share = lum(lit.pixels[i]) - lum(dark.pixels[i]);
-            if hits[i].is_none() || sun_share < 0.02 || !interior(&hits, &ref_shadowed, w, h, x, y)
+            let light_share = lum(lit.pixels[i]) - lum(dark.pixels[i]);
+            if hits[i].is_none()
+                || light_share < 0.02
+                || !interior(&hits, &ref_shadowed, w, h, x, y)
             {
                 continue;
             }

@@ -85,6 +85,7 @@ pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
             color,
             intensity: 3.0,
             range: 12.0,
+            shadows: None,
         });
         entity.add(Transform::from_translation(position + Vec3::Y * 1.8));
         if let Some(phase) = orbit {
@@ -148,6 +149,7 @@ pub fn scene_a(world: &mut World, width: u32, height: u32) -> Entity {
                 color: hue_to_rgb(k as f32 / 8.0),
                 intensity: 8.0,
                 range: 16.0,
+                shadows: None,
             },
             Transform::from_translation(Vec3::new(8.0 * a.cos(), 3.0, 8.0 * a.sin())),
         ));

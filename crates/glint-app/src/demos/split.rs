@@ -55,6 +55,7 @@ pub fn build(world: &mut World) -> (Entity, Entity) {
             color: Vec3::new(1.0, 0.6, 0.3),
             intensity: 4.0,
             range: 12.0,
+            shadows: None,
         },
         Mesh::new(MeshData::uv_sphere(0.15, 12, 6)),
         Material {

@@ -201,6 +201,7 @@ pub(super) fn load(
                             color,
                             intensity,
                             range: light.range().filter(|r| *r > 0.0).unwrap_or(f32::INFINITY),
+                            shadows: None,
                         },
                     ))
                 }

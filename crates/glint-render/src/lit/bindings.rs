@@ -47,14 +47,15 @@ fn f16_toward_zero(x: f32) -> f32 {
     }
 }
 
-/// What the lit pass reads of the shadows: the shadow block, the cascades' depth array, the
-/// index of the casting light among the scene's directional lights, and a number that changes
-/// whenever the map was made anew (the bind group is rebuilt then).
-#[derive(Clone, Copy)]
+/// What the lit pass reads of the shadows: the shadow block, the map, the index of the casting
+/// light among the scene's directional lights and those of the casting point lights, and a
+/// number that changes whenever the map was made anew (the bind group is rebuilt then).
 pub struct ShadowInputs<'a> {
     pub block: &'a wgpu::Buffer,
     pub map: &'a wgpu::TextureView,
     pub light: usize,
+    /// The shadow-casting point lights, by index: they go to the first point slots, in order.
+    pub point_lights: Vec<usize>,
     pub generation: u64,
 }
 
@@ -140,7 +141,7 @@ impl LitBindings {
         camera: &CameraView,
         visible: &CameraDraws,
         lights: LightSlots,
-        shadow: Option<ShadowInputs<'_>>,
+        shadow: Option<&ShadowInputs<'_>>,
     ) {
         let (device, queue) = (&ctx.device, &ctx.queue);
         let origin = camera.position;
@@ -176,9 +177,19 @@ impl LitBindings {
                 radiance: (l.color * l.intensity).extend(0.0),
             })
             .collect();
-        let mut points: Vec<GpuPointLight> = scene
-            .point_lights
+        // The shadow-casting point lights go first, in order, where the shader looks them up.
+        let casting: &[usize] = shadow.map_or(&[], |s| &s.point_lights);
+        let mut points: Vec<GpuPointLight> = casting
             .iter()
+            .map(|&i| &scene.point_lights[i])
+            .chain(
+                scene
+                    .point_lights
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| !casting.contains(i))
+                    .map(|(_, p)| p),
+            )
             .map(|p| {
                 let range = p.light.range;
                 // A light of no range (or NaN) reaches nothing: it gets no radiance and a

@@ -24,7 +24,8 @@ pub const MAX_UNIFORM_LIGHTS: u32 = 1024;
 pub struct LightSlots {
     pub directional: u32,
     pub point: u32,
-    /// The first directional light casts shadows (it is slot 0), looked up like this.
+    /// Shadows: the casting directional light is slot 0 and the casting point lights the first
+    /// point slots, looked up like this.
     pub shadow: Option<ShadowShader>,
 }
 
@@ -42,7 +43,7 @@ impl LightSlots {
         Self {
             directional: slots(scene.directional_lights.len()),
             point: slots(scene.point_lights.len()),
-            shadow: crate::shadow::shadow_light(scene).map(|(_, s)| ShadowShader::of(&s)),
+            shadow: ShadowShader::of(scene),
         }
     }
 
@@ -76,7 +77,7 @@ impl fmt::Display for LightSlots {
             if self.uniform() { "uniform" } else { "storage" }
         )?;
         match self.shadow {
-            Some(s) => write!(f, "; light 0 shadowed: {s}"),
+            Some(s) => write!(f, "; shadows: {s}"),
             None => Ok(()),
         }
     }

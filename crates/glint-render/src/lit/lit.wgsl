@@ -116,9 +116,12 @@ struct ShadowCascade {
 
 struct Shadows {
     cascades: array<ShadowCascade, 4>,
-    // x: depth bias, y: normal offset, both in texels of the receiver's cascade; z: the map's
-    // resolution.
+    // x: depth bias, y: normal offset, both in texels of the receiver's cascade or cube face; z:
+    // the side of one square of the map, in texels.
     bias: vec4<f32>,
+    // Per shadow-casting point light (the first point slots): x near, y far, z its row's first
+    // texel.
+    points: array<vec4<f32>, 4>,
 }
 
 @group(3) @binding(0) var<uniform> shadows: Shadows;
@@ -281,13 +284,13 @@ fn point_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> 
 }
 
 //#if SHADOWS
-// 1 where `depth` is no deeper than the map's at texel `x` (floored, clamped to the map) of
-// `cascade`. Clamped as a float before the conversion: lanes the branch around this leaves
-// inactive still run it on lavapipe, and a NaN or huge float made an integer is undefined.
-fn shadow_compare(x: vec2<f32>, cascade: u32, depth: f32) -> f32 {
+// 1 where `depth` is no deeper than the map's at texel `x` (floored, clamped to the square)
+// of the square whose first texel is `origin`. Clamped as a float before the conversion, so
+// that no NaN or huge float is made an integer.
+fn shadow_compare(x: vec2<f32>, origin: vec2<i32>, depth: f32) -> f32 {
     let size = shadows.bias.z;
     let texel = clamp(floor(x), vec2<f32>(0.0), vec2<f32>(size - 1.0));
-    return shadow_texel(vec2<i32>(texel) + vec2<i32>(i32(cascade) * i32(size), 0), depth);
+    return shadow_texel(vec2<i32>(texel) + origin, depth);
 }
 
 // 1 where `depth` is no deeper than the map's at texel `t` of the whole map (inside it).
@@ -341,9 +344,68 @@ fn shadow_factor(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, view_depth: f32, px: 
     let uv = vec2<f32>(m.x * 0.5 + 0.5, 0.5 - m.y * 0.5);
     let inside = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0)) && m.z < 1.0;
     // Nothing lies nearer the light than the map's near plane (it is fitted to the casters).
-    let lit = shadow_filter(clamp(uv, vec2<f32>(0.0), vec2<f32>(1.0)) * shadows.bias.z, min(c, SHADOW_CASCADES - 1u), max(m.z, 0.0), px);
+    let square = i32(min(c, SHADOW_CASCADES - 1u)) * i32(shadows.bias.z);
+    let x = clamp(uv, vec2<f32>(0.0), vec2<f32>(1.0)) * shadows.bias.z;
+    let lit = shadow_filter(x, vec2<i32>(square, 0), max(m.z, 0.0), px);
     // Past the last cascade, or outside its map: unshadowed.
     return select(1.0, lit, c < SHADOW_CASCADES && inside);
+}
+
+// Cube face `face`'s axis, right and up (the table `shadow::CUBE_FACES` renders with), as the
+// columns of a matrix; picked by selects (no branch, no indexing).
+fn pick6(v0: vec3<f32>, v1: vec3<f32>, v2: vec3<f32>, v3: vec3<f32>, v4: vec3<f32>, v5: vec3<f32>, face: u32) -> vec3<f32> {
+    var v = v0;
+    v = select(v, v1, face == 1u);
+    v = select(v, v2, face == 2u);
+    v = select(v, v3, face == 3u);
+    v = select(v, v4, face == 4u);
+    v = select(v, v5, face == 5u);
+    return v;
+}
+
+fn cube_face(face: u32) -> mat3x3<f32> {
+    let x = vec3<f32>(1.0, 0.0, 0.0);
+    let y = vec3<f32>(0.0, 1.0, 0.0);
+    let z = vec3<f32>(0.0, 0.0, 1.0);
+    return mat3x3<f32>(
+        pick6(x, -x, y, -y, z, -z, face),
+        pick6(-z, z, x, x, x, -x, face),
+        pick6(y, y, -z, z, y, y, face),
+    );
+}
+
+// How much of point light `i` (a shadow-casting slot) reaches camera-relative `p`, `n` its
+// geometric normal: the light's cube map, looked up on the face `p` lies behind. Straight-line,
+// like `shadow_factor`.
+fn point_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
+    let light = point_lights[i].position_inv_range2.xyz;
+    let info = shadows.points[i];
+    let to_light = light - p;
+    let d = max(length(to_light), 1e-6);
+    let l = to_light / d;
+    let cos_t = clamp(dot(n, l), 0.0, 1.0);
+    let sin_t = sqrt(1.0 - cos_t * cos_t);
+    // A texel's world size at this distance (a face spans 90°: 2 d over the square).
+    let texel = 2.0 * d / shadows.bias.z;
+    let lift = shadows.bias.y * texel * sin_t * SHADOW_REACH;
+    let q = p + n * lift + l * (shadows.bias.x * texel);
+    let v = q - light;
+    let a = abs(v);
+    let on_x = a.x >= a.y & a.x >= a.z;
+    let on_y = !on_x & a.y >= a.z;
+    let face = select(select(select(5u, 4u, v.z > 0.0), select(3u, 2u, v.y > 0.0), on_y), select(1u, 0u, v.x > 0.0), on_x);
+    let axes = cube_face(face);
+    let z = max(dot(v, axes[0]), 1e-6);
+    let ndc = vec2<f32>(dot(v, axes[1]), dot(v, axes[2])) / z;
+    let uv = clamp(vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y), vec2<f32>(0.0), vec2<f32>(1.0));
+    let near = info.x;
+    let far = info.y;
+    let depth = clamp(far / (far - near) * (1.0 - near / z), 0.0, 1.0);
+    let size = shadows.bias.z;
+    let origin = vec2<i32>(i32(face) * i32(size), i32(info.z));
+    let lit = shadow_filter(uv * size, origin, depth, px);
+    // Past its far plane (its range) the light reaches nothing anyway.
+    return select(1.0, lit, z < far);
 }
 //#endif
 
@@ -368,7 +430,7 @@ fn shade(in: VertexOut) -> vec4<f32> {
 //#if SHADOWS
     let to_light = directional_lights[0].to_light.xyz;
     let shadow = shadow_factor(in.world_position, geometric_normal, to_light, in.view_depth, in.clip.xy);
-    let shadowed = select(1.0, shadow, in.receives_shadows != 0u);
+    let shadowed = select(1.0, shadow, (in.receives_shadows != 0u) & DIRECTIONAL_SHADOW);
 //#endif
     for (var i = 0u; i < DIRECTIONAL_COUNT; i = i + 1u) {
 //#if SHADOWS
@@ -377,9 +439,20 @@ fn shade(in: VertexOut) -> vec4<f32> {
         color += directional_light(i, n, v, m);
 //#endif
     }
+//#if SHADOWS
+    let receives = in.receives_shadows != 0u;
+    for (var i = 0u; i < POINT_SHADOWS; i = i + 1u) {
+        let s = point_shadow(i, in.world_position, geometric_normal, in.clip.xy);
+        color += point_light(i, in.world_position, n, v, m) * select(1.0, s, receives);
+    }
+    for (var i = POINT_SHADOWS; i < POINT_COUNT; i = i + 1u) {
+        color += point_light(i, in.world_position, n, v, m);
+    }
+//#else
     for (var i = 0u; i < POINT_COUNT; i = i + 1u) {
         color += point_light(i, in.world_position, n, v, m);
     }
+//#endif
 
     var out = clamp(color * frame.ambient.a, vec3<f32>(0.0), vec3<f32>(F16_MAX));
     if is_nan_or_inf(out.r) || is_nan_or_inf(out.g) || is_nan_or_inf(out.b) {

@@ -1,7 +1,8 @@
-//! Shadows of a directional light: cascaded shadow maps. The plan has a shadow pass (one depth
-//! render per cascade, side by side in one depth texture) only when a directional light asks for
-//! shadows; the lit shader then has a shadow lookup (a light-slots feature) and no scene without
-//! shadows compiles one.
+//! Shadows: cascaded shadow maps for the first directional light that asks, cube maps for the
+//! first [`MAX_POINT_SHADOWS`] point lights that ask. All of them are squares of one depth
+//! texture: row 0 holds the cascades side by side, then one row of six cube faces per point
+//! light. The plan has a shadow pass only when a light asks for shadows; the lit shader then has
+//! the lookups (a light-slots feature), and no scene without shadows compiles one.
 //!
 //! - [`cascades`]: the cascades' split distances and matrices (f64, snapped to whole texels);
 //! - `shadow.wgsl`: the casters' depth-only vertex shader;
@@ -14,7 +15,7 @@ use std::fmt;
 
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Mat4, Vec4};
-use glint_scene::{CameraView, RenderScene, ShadowFilter, ShadowSettings};
+use glint_scene::{CameraView, MAX_POINT_SHADOWS, RenderScene, ShadowFilter, ShadowSettings};
 
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
@@ -44,23 +45,130 @@ pub fn shadow_light(scene: &RenderScene) -> Option<(usize, ShadowSettings)> {
         })
 }
 
-/// The widest shadow map: WebGPU's guaranteed 2D texture size.
+/// The widest and tallest shadow map: WebGPU's guaranteed 2D texture size.
 pub const MAX_MAP_WIDTH: u32 = 8192;
 
-/// What of the shadows shapes the lit shader: its cascade count and filter.
+/// The point lights that cast shadows: the first [`MAX_POINT_SHADOWS`] that ask and reach
+/// anything (a range > 0), by index among the scene's point lights.
+pub fn point_shadow_lights(scene: &RenderScene) -> Vec<usize> {
+    scene
+        .point_lights
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.light.shadows.is_some() && p.light.range > 0.0)
+        .map(|(i, _)| i)
+        .take(MAX_POINT_SHADOWS)
+        .collect()
+}
+
+/// The settings that hold for all of a frame's shadows (resolution, filter, biases): the
+/// directional light's where it casts, else the first shadowed point light's; with the
+/// resolution made small enough for the whole map to fit [`MAX_MAP_WIDTH`].
+pub fn frame_shadow_settings(scene: &RenderScene) -> Option<ShadowSettings> {
+    let directional = shadow_light(scene);
+    let points = point_shadow_lights(scene);
+    let mut s = directional.map(|(_, s)| s).or_else(|| {
+        points
+            .first()
+            .and_then(|&i| scene.point_lights[i].light.shadows)
+            .map(|s| s.sanitized())
+    })?;
+    let layout = ShadowLayout {
+        resolution: 1,
+        cascades: directional.map_or(0, |(_, d)| d.cascades),
+        points: points.len() as u32,
+    };
+    let squares = layout.size().max_element().max(1);
+    s.resolution = s.resolution.min(MAX_MAP_WIDTH / squares);
+    Some(s)
+}
+
+/// Where each shadow sits in the map, in squares of `resolution` texels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ShadowLayout {
+    pub resolution: u32,
+    /// The directional light's cascades (0: none), side by side in row 0.
+    pub cascades: u32,
+    /// Point lights, one row of six faces each after the cascades' row.
+    pub points: u32,
+}
+
+impl ShadowLayout {
+    /// The map's size in texels.
+    pub fn size(&self) -> glam::UVec2 {
+        let columns = self.cascades.max(if self.points > 0 { 6 } else { 0 });
+        let rows = u32::from(self.cascades > 0) + self.points;
+        glam::UVec2::new(columns, rows) * self.resolution
+    }
+
+    /// The row of point light `k`.
+    pub fn point_row(&self, k: u32) -> u32 {
+        u32::from(self.cascades > 0) + k
+    }
+}
+
+/// A cube face: the axis it looks along, and its right and up axes (the same table renders the
+/// faces and looks them up, `lit.wgsl`'s `cube_face`).
+pub const CUBE_FACES: [[DVec3; 3]; 6] = [
+    [DVec3::X, DVec3::NEG_Z, DVec3::Y],
+    [DVec3::NEG_X, DVec3::Z, DVec3::Y],
+    [DVec3::Y, DVec3::X, DVec3::NEG_Z],
+    [DVec3::NEG_Y, DVec3::X, DVec3::Z],
+    [DVec3::Z, DVec3::X, DVec3::Y],
+    [DVec3::NEG_Z, DVec3::NEG_X, DVec3::Y],
+];
+
+/// A point light's shadow depth range: from `near` to `far` (its range, or 10⁴ for none).
+pub fn point_depth_range(range: f32) -> (f64, f64) {
+    let far = if range.is_finite() {
+        f64::from(range)
+    } else {
+        1e4
+    };
+    ((far * 1e-4).max(1e-3).min(far * 0.5), far)
+}
+
+/// Face `face`'s view-projection for a light at camera-relative `light`: 90° square frustum,
+/// depth = far/(far − near) × (1 − near/z), z along the face's axis.
+fn cube_face_view_proj(light: DVec3, face: usize, near: f64, far: f64) -> Mat4 {
+    let [f, r, u] = CUBE_FACES[face];
+    let a = far / (far - near);
+    let b = -far * near / (far - near);
+    // Rows: x = r·(p − L), y = u·(p − L), z = a·f·(p − L) + b, w = f·(p − L).
+    let row =
+        |axis: DVec3, scale: f64, add: f64| (axis * scale).extend(-light.dot(axis) * scale + add);
+    let rows = [
+        row(r, 1.0, 0.0),
+        row(u, 1.0, 0.0),
+        row(f, a, b),
+        row(f, 1.0, 0.0),
+    ];
+    glam::DMat4::from_cols_array_2d(&[
+        [rows[0].x, rows[1].x, rows[2].x, rows[3].x],
+        [rows[0].y, rows[1].y, rows[2].y, rows[3].y],
+        [rows[0].z, rows[1].z, rows[2].z, rows[3].z],
+        [rows[0].w, rows[1].w, rows[2].w, rows[3].w],
+    ])
+    .as_mat4()
+}
+
+/// What of the shadows shapes the lit shader: the directional light's cascade count (0: it
+/// casts none), how many point lights cast, and the filter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ShadowShader {
     pub cascades: u32,
+    pub points: u32,
     pub filter: ShadowFilter,
 }
 
 impl ShadowShader {
-    pub fn of(settings: &ShadowSettings) -> Self {
-        let s = settings.sanitized();
-        Self {
-            cascades: s.cascades,
-            filter: s.filter,
-        }
+    pub fn of(scene: &RenderScene) -> Option<Self> {
+        let settings = frame_shadow_settings(scene)?;
+        Some(Self {
+            cascades: shadow_light(scene).map_or(0, |(_, s)| s.cascades),
+            points: point_shadow_lights(scene).len() as u32,
+            filter: settings.filter,
+        })
     }
 
     /// The cascade count and `shadow_filter(x, cascade, depth, px)` (x: the lookup in texels)
@@ -73,13 +181,16 @@ impl ShadowShader {
             ShadowFilter::Poisson16 => 2.5,
         };
         let mut f = format!(
-            "const SHADOW_CASCADES: u32 = {}u;\nconst SHADOW_REACH: f32 = {reach:?};\n\n\
-             fn shadow_filter(x: vec2<f32>, c: u32, depth: f32, px: vec2<f32>) -> f32 {{\n",
-            self.cascades
+            "const SHADOW_CASCADES: u32 = {}u;\nconst DIRECTIONAL_SHADOW: bool = {};\n\
+             const POINT_SHADOWS: u32 = {}u;\nconst SHADOW_REACH: f32 = {reach:?};\n\n\
+             fn shadow_filter(x: vec2<f32>, origin: vec2<i32>, depth: f32, px: vec2<f32>) -> f32 {{\n",
+            self.cascades.max(1),
+            self.cascades > 0,
+            self.points
         );
         match self.filter {
             ShadowFilter::Hard => {
-                f.push_str("    return shadow_compare(x, c, depth);\n");
+                f.push_str("    return shadow_compare(x, origin, depth);\n");
             }
             ShadowFilter::Pcf3x3 => {
                 // Nine bilinear comparisons one texel apart are the 4×4 texels they cover, with
@@ -89,7 +200,7 @@ impl ShadowShader {
                     "    let t = x - 0.5;\n    let f = t - floor(t);\n    \
                      let size = shadows.bias.z;\n    \
                      let corner = clamp(floor(t) - 1.0, vec2<f32>(0.0), vec2<f32>(size - 4.0));\n    \
-                     let b = vec2<i32>(corner) + vec2<i32>(i32(c) * i32(size), 0);\n    \
+                     let b = vec2<i32>(corner) + origin;\n    \
                      var lit = 0.0;\n",
                 );
                 let w = ["(1.0 - f.{a})", "1.0", "1.0", "f.{a}"];
@@ -113,7 +224,7 @@ impl ShadowShader {
                 );
                 for [u, v] in POISSON {
                     f.push_str(&format!(
-                        "    lit += shadow_compare(x + vec2<f32>({u:?} * r.x - {v:?} * r.y, {u:?} * r.y + {v:?} * r.x), c, depth);\n"
+                        "    lit += shadow_compare(x + vec2<f32>({u:?} * r.x - {v:?} * r.y, {u:?} * r.y + {v:?} * r.x), origin, depth);\n"
                     ));
                 }
                 f.push_str("    return lit / 16.0;\n");
@@ -131,7 +242,11 @@ impl fmt::Display for ShadowShader {
             ShadowFilter::Pcf3x3 => "PCF 3×3",
             ShadowFilter::Poisson16 => "Poisson 16",
         };
-        write!(f, "{} cascades, {filter}", self.cascades)
+        match (self.cascades, self.points) {
+            (0, p) => write!(f, "{p} point light cube maps, {filter}"),
+            (c, 0) => write!(f, "{c} cascades, {filter}"),
+            (c, p) => write!(f, "{c} cascades + {p} point light cube maps, {filter}"),
+        }
     }
 }
 
@@ -171,6 +286,8 @@ pub(crate) struct GpuShadows {
     cascades: [GpuCascade; MAX_CASCADES],
     /// x: depth bias (texels), y: normal offset (texels), z: resolution.
     bias: Vec4,
+    /// Per shadowed point light: x near, y far, z its row's first texel (y).
+    points: [Vec4; MAX_POINT_SHADOWS],
 }
 
 /// The shadow pass's pipeline.
@@ -253,6 +370,8 @@ pub struct ShadowBindings {
     batches: Vec<CasterBatch>,
     views: Vec<wgpu::Buffer>,
     groups: Vec<wgpu::BindGroup>,
+    /// This frame's squares of the map (in squares) and their view-projections.
+    squares: Vec<(glam::UVec2, Mat4)>,
     pub(crate) lit_block: wgpu::Buffer,
     /// This frame's cascades (for tests and the inspector).
     pub cascades: Vec<Cascade>,
@@ -279,10 +398,9 @@ impl ShadowBindings {
             ),
             instances: Vec::new(),
             batches: Vec::new(),
-            views: (0..MAX_CASCADES)
-                .map(|_| uniform("glint shadow cascade", 64))
-                .collect(),
+            views: Vec::new(),
             groups: Vec::new(),
+            squares: Vec::new(),
             lit_block: uniform(
                 "glint lit shadows",
                 std::mem::size_of::<GpuShadows>() as u64,
@@ -292,8 +410,7 @@ impl ShadowBindings {
         }
     }
 
-    /// Builds this frame's casters and cascades for `camera` and writes them.
-    #[allow(clippy::too_many_arguments)]
+    /// Builds this frame's casters, cascades and cube faces for `camera` and writes them.
     pub fn update(
         &mut self,
         ctx: &GpuContext,
@@ -301,9 +418,16 @@ impl ShadowBindings {
         list: &DrawList,
         meshes: &MeshCache,
         camera: &CameraView,
-        direction: DVec3,
-        settings: &ShadowSettings,
+        scene: &RenderScene,
     ) {
+        let Some(settings) = frame_shadow_settings(scene) else {
+            return;
+        };
+        let directional = shadow_light(scene);
+        let points = point_shadow_lights(scene);
+        let direction = directional.map_or(DVec3::NEG_Y, |(i, _)| {
+            scene.directional_lights[i].direction.as_dvec3()
+        });
         let forward = cascades::light_basis(direction).2;
         self.instances.clear();
         self.batches.clear();
@@ -346,21 +470,74 @@ impl ShadowBindings {
                 });
             }
         }
-        self.cascades = fit(camera, direction, settings, toward_light);
-        self.resolution = settings.sanitized().resolution;
+        self.cascades = match directional {
+            Some((_, d)) => fit(
+                camera,
+                direction,
+                &ShadowSettings {
+                    resolution: settings.resolution,
+                    ..d
+                },
+                toward_light,
+            ),
+            None => Vec::new(),
+        };
+        self.resolution = settings.resolution;
+        let layout = ShadowLayout {
+            resolution: settings.resolution,
+            cascades: self.cascades.len() as u32,
+            points: points.len() as u32,
+        };
+        // Every square of the map: its place (in squares) and its view-projection.
+        let mut block = GpuShadows::zeroed();
+        self.squares.clear();
+        for (i, c) in self.cascades.iter().enumerate() {
+            self.squares
+                .push((glam::UVec2::new(i as u32, 0), c.view_proj));
+            block.cascades[i] = GpuCascade {
+                view_proj: c.view_proj,
+                params: Vec4::new(c.far, c.texel, 0.0, 0.0),
+            };
+        }
+        for (k, &light) in points.iter().enumerate() {
+            let item = &scene.point_lights[light];
+            let (near, far) = point_depth_range(item.light.range);
+            let position = item.position - camera.position;
+            let row = layout.point_row(k as u32);
+            for face in 0..6 {
+                let view_proj = cube_face_view_proj(position, face, near, far);
+                self.squares
+                    .push((glam::UVec2::new(face as u32, row), view_proj));
+            }
+            block.points[k] = Vec4::new(
+                near as f32,
+                far as f32,
+                (row * settings.resolution) as f32,
+                0.0,
+            );
+        }
         let (device, queue) = (&ctx.device, &ctx.queue);
+        while self.views.len() < self.squares.len() {
+            self.views
+                .push(device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("glint shadow view"),
+                    size: 64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                }));
+        }
         let grew = if self.instances.is_empty() {
             false
         } else {
             self.casters.write(device, queue, &self.instances)
         };
-        if grew || self.groups.is_empty() {
+        if grew || self.groups.len() != self.views.len() {
             self.groups = self
                 .views
                 .iter()
                 .map(|view| {
                     device.create_bind_group(&wgpu::BindGroupDescriptor {
-                        label: Some("glint shadow cascade"),
+                        label: Some("glint shadow view"),
                         layout: &pass.layout,
                         entries: &[
                             wgpu::BindGroupEntry {
@@ -376,21 +553,20 @@ impl ShadowBindings {
                 })
                 .collect();
         }
-        let mut block = GpuShadows::zeroed();
-        for (i, c) in self.cascades.iter().enumerate() {
-            queue.write_buffer(&self.views[i], 0, bytemuck::bytes_of(&c.view_proj));
-            block.cascades[i] = GpuCascade {
-                view_proj: c.view_proj,
-                params: Vec4::new(c.far, c.texel, 0.0, 0.0),
-            };
+        for ((_, view_proj), buffer) in self.squares.iter().zip(&self.views) {
+            queue.write_buffer(buffer, 0, bytemuck::bytes_of(view_proj));
         }
-        let s = settings.sanitized();
-        block.bias = Vec4::new(s.depth_bias, s.normal_offset, s.resolution as f32, 0.0);
+        block.bias = Vec4::new(
+            settings.depth_bias,
+            settings.normal_offset,
+            settings.resolution as f32,
+            0.0,
+        );
         queue.write_buffer(&self.lit_block, 0, bytemuck::bytes_of(&block));
     }
 
-    /// Records the shadow pass: each cascade's casters into its square of the map (side by
-    /// side, `resolution` texels each); returns how many passes were timed.
+    /// Records the shadow pass: the casters into each square of the map (cascades, then cube
+    /// faces, `resolution` texels each); returns how many passes were timed.
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -418,8 +594,9 @@ impl ShadowBindings {
         });
         rp.set_pipeline(&pass.pipeline);
         let size = self.resolution as f32;
-        for (c, group) in self.groups.iter().enumerate().take(self.cascades.len()) {
-            rp.set_viewport(c as f32 * size, 0.0, size, size, 0.0, 1.0);
+        for ((square, _), group) in self.squares.iter().zip(&self.groups) {
+            let origin = square.as_vec2() * size;
+            rp.set_viewport(origin.x, origin.y, size, size, 0.0, 1.0);
             rp.set_bind_group(0, group, &[]);
             for batch in &self.batches {
                 let Some(mesh) = meshes.get(&batch.mesh) else {
