@@ -661,6 +661,7 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
                 }
                 slider(ui, "range", &mut l.range, 0.1..=100.0);
             }
+            shadow_settings(ui, &mut l.shadows);
         },
         |l| Edit::PointLight(entity, l),
     );
