@@ -84,14 +84,15 @@ pub fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
         .collect()
 }
 
-/// Möller–Trumbore; returns (t, u, v) for front faces (counter-clockwise seen from the ray).
-fn intersect(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f64, f64)> {
+/// Möller–Trumbore: (t, u, v) and the determinant, whose sign tells the face (positive: counter-
+/// clockwise seen from the ray); none for a degenerate triangle or a miss.
+fn intersect_any(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f64, f64, f64)> {
     let e1 = b - a;
     let e2 = c - a;
     let p = d.cross(e2);
     let det = e1.dot(p);
-    if det <= 1e-300 {
-        return None; // back-facing or degenerate: culled, as on the GPU
+    if det.abs() <= 1e-300 {
+        return None;
     }
     let inv = 1.0 / det;
     let s = o - a;
@@ -104,8 +105,14 @@ fn intersect(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f
     if v < 0.0 || u + v > 1.0 {
         return None;
     }
-    let t = e2.dot(q) * inv;
-    (t > 0.0).then_some((t, u, v))
+    Some((e2.dot(q) * inv, u, v, det))
+}
+
+/// (t, u, v) of a front face ahead of the ray (back faces are culled, as on the GPU).
+fn intersect(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f64, f64)> {
+    intersect_any(o, d, a, b, c)
+        .filter(|&(t, _, _, det)| det > 0.0 && t > 0.0)
+        .map(|(t, u, v, _)| (t, u, v))
 }
 
 fn cast(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3) -> Option<Hit> {
@@ -152,29 +159,6 @@ fn cast(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3) -> Option
     best
 }
 
-/// Möller–Trumbore for either face: the ray parameter t of a hit, if any.
-fn intersect_either(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<f64> {
-    let e1 = b - a;
-    let e2 = c - a;
-    let p = d.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() <= 1e-300 {
-        return None;
-    }
-    let inv = 1.0 / det;
-    let s = o - a;
-    let u = s.dot(p) * inv;
-    if !(0.0..=1.0).contains(&u) {
-        return None;
-    }
-    let q = s.cross(e1);
-    let v = d.dot(q) * inv;
-    if v < 0.0 || u + v > 1.0 {
-        return None;
-    }
-    Some(e2.dot(q) * inv)
-}
-
 /// Whether anything that casts shadows lies on the ray from `o` along unit `d` before `max_t`
 /// (either face of a triangle, as the shadow pass draws both), past a start offset relative to
 /// `o`'s magnitude.
@@ -192,7 +176,7 @@ pub fn occluded(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3, m
         }
         mesh.indices.chunks_exact(3).any(|tri| {
             let [a, b, c] = [tri[0], tri[1], tri[2]].map(|k| mesh.positions[k as usize]);
-            intersect_either(o, d, a, b, c).is_some_and(|t| t > start && t < max_t)
+            intersect_any(o, d, a, b, c).is_some_and(|(t, ..)| t > start && t < max_t)
         })
     })
 }

@@ -181,16 +181,7 @@ impl FramePlan {
             writes.push(2);
         }
         let shadow = shadow_pass(&key, &mut targets);
-        let lit = PassDesc {
-            name: "lit",
-            kind: PassKind::Lit {
-                variants: key.lit_variants.iter().copied().collect(),
-                lights: key.lights,
-                writes,
-                reads: shadow.iter().map(|(_, t)| *t).collect(),
-                closing: None,
-            },
-        };
+        let lit = lit_pass(&key, writes, shadow.as_ref(), None);
         let post_passes = post::compose(
             stack,
             key.fuse,
@@ -234,16 +225,7 @@ impl FramePlan {
             target(TargetRole::SceneDepth, "scene depth", DEPTH_FORMAT, false),
         ];
         let shadow = shadow_pass(&key, &mut targets);
-        let lit = PassDesc {
-            name: "lit",
-            kind: PassKind::Lit {
-                variants: key.lit_variants.iter().copied().collect(),
-                lights: key.lights,
-                writes: vec![0, 1],
-                reads: shadow.iter().map(|(_, t)| *t).collect(),
-                closing: Some(closing),
-            },
-        };
+        let lit = lit_pass(&key, vec![0, 1], shadow.as_ref(), Some(closing));
         let passes = shadow.map(|(p, _)| p).into_iter().chain([lit]).collect();
         Self {
             key,
@@ -283,6 +265,25 @@ impl FramePlan {
 
     pub fn total_bytes(&self) -> u64 {
         self.targets.iter().map(TargetDesc::bytes).sum()
+    }
+}
+
+/// The lit pass of `key`, writing `writes`, reading the shadow map where there is one.
+fn lit_pass(
+    key: &PlanKey,
+    writes: Vec<usize>,
+    shadow: Option<&(PassDesc, usize)>,
+    closing: Option<post::FusedProgram>,
+) -> PassDesc {
+    PassDesc {
+        name: "lit",
+        kind: PassKind::Lit {
+            variants: key.lit_variants.iter().copied().collect(),
+            lights: key.lights,
+            writes,
+            reads: shadow.iter().map(|(_, t)| *t).collect(),
+            closing,
+        },
     }
 }
 
