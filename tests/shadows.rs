@@ -201,14 +201,15 @@ fn shadows_cost_nothing_where_no_light_casts_them() {
     let map = with.target(TargetRole::ShadowMap).expect("a shadow map");
     assert_eq!(map.size, UVec2::new(1024, 512), "two cascades side by side");
     assert_eq!(map.bytes(), 512 * 512 * 4 * 2);
-    assert!(matches!(
-        with.passes[0].kind,
-        PassKind::Shadow {
-            cascades: 2,
-            resolution: 512,
-            ..
+    match &with.passes[0].kind {
+        PassKind::Shadow { layout, .. } => {
+            assert_eq!(
+                (layout.cascades, layout.resolution, layout.points),
+                (2, 512, 0)
+            );
         }
-    ));
+        other => panic!("the first pass is {other:?}"),
+    }
     assert!(with.to_string().contains("shadows: 2 cascades, PCF 3×3"));
 }
 

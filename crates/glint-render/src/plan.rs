@@ -20,9 +20,7 @@ pub use crate::targets::{
 pub enum PassKind {
     /// Draws the shadow casters into each cascade of the shadow map (`writes`).
     Shadow {
-        cascades: u32,
-        points: u32,
-        resolution: u32,
+        layout: crate::shadow::ShadowLayout,
         writes: usize,
     },
     /// Draws the lit geometry with the listed shader variants into `writes` (scene colour,
@@ -83,9 +81,8 @@ pub struct PlanKey {
     /// Let the lit pass close the frame where the stack allows ([`post::closes_in_lit`]); off
     /// where the scene colour must stay readable.
     pub lit_closes: bool,
-    /// The shadow map's resolution, where a light casts shadows (its cascades and filter are in
-    /// `lights`).
-    pub shadow_resolution: Option<u32>,
+    /// The shadow map's layout, where a light casts shadows (the filter is in `lights`).
+    pub shadow_layout: Option<crate::shadow::ShadowLayout>,
 }
 
 impl PlanKey {
@@ -105,7 +102,7 @@ impl PlanKey {
             post: post::structure(stack),
             fuse,
             lit_closes: false,
-            shadow_resolution: None,
+            shadow_layout: None,
         }
     }
 
@@ -128,7 +125,7 @@ impl PlanKey {
         let stack = &camera.camera.post;
         Self {
             lit_closes: fuse && !scene_colour_readable && post::closes_in_lit(stack).is_some(),
-            shadow_resolution: crate::shadow::frame_shadow_settings(scene).map(|s| s.resolution),
+            shadow_layout: crate::shadow::shadow_layout(scene),
             ..Self::new(camera.camera.size, variants, lights, stack, fuse)
         }
     }
@@ -289,30 +286,20 @@ fn lit_pass(
 
 /// The shadow pass and its map (added to `targets`), where a light casts shadows.
 fn shadow_pass(key: &PlanKey, targets: &mut Vec<TargetDesc>) -> Option<(PassDesc, usize)> {
-    let shader = key.lights.shadow?;
-    let resolution = key.shadow_resolution?;
+    key.lights.shadow?;
+    let layout = key.shadow_layout?;
     targets.push(TargetDesc {
         role: TargetRole::ShadowMap,
         name: "shadow map",
         format: crate::shadow::SHADOW_FORMAT,
-        size: crate::shadow::ShadowLayout {
-            resolution,
-            cascades: shader.cascades,
-            points: shader.points,
-        }
-        .size(),
+        size: layout.size(),
         sampled: true,
         persistent: false,
     });
     let writes = targets.len() - 1;
     let pass = PassDesc {
         name: "shadow",
-        kind: PassKind::Shadow {
-            cascades: shader.cascades,
-            points: shader.points,
-            resolution,
-            writes,
-        },
+        kind: PassKind::Shadow { layout, writes },
     };
     Some((pass, writes))
 }
@@ -368,14 +355,12 @@ impl fmt::Display for FramePlan {
         };
         for (i, p) in self.passes.iter().enumerate() {
             let detail = match &p.kind {
-                PassKind::Shadow {
-                    cascades,
-                    points,
-                    resolution,
-                    ..
-                } => format!(
-                    "casters' depth in {resolution}² squares: {cascades} cascades, {} cube faces",
-                    6 * points
+                PassKind::Shadow { layout, .. } => format!(
+                    "casters' depth: {} cascades of {}², {} cube faces of {}²",
+                    layout.cascades,
+                    layout.resolution,
+                    6 * layout.points,
+                    layout.point_resolution
                 ),
                 PassKind::Lit {
                     variants,

@@ -79,13 +79,18 @@ pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
         (Vec3::new(0.3, 1.0, 0.4), Vec3::ZERO, Some(0.0)),
         (Vec3::new(1.0, 0.8, 0.3), Vec3::ZERO, Some(TAU / 2.0)),
     ];
-    for (color, position, orbit) in lights {
+    for (i, (color, position, orbit)) in lights.into_iter().enumerate() {
         let mut entity = hecs::EntityBuilder::new();
+        // The last, warm orbiting light casts shadows too (cube faces of 512²).
+        let shadows = (i == 3).then_some(ShadowSettings {
+            resolution: 512,
+            ..Default::default()
+        });
         entity.add(PointLight {
             color,
             intensity: 3.0,
             range: 12.0,
-            shadows: None,
+            shadows,
         });
         entity.add(Transform::from_translation(position + Vec3::Y * 1.8));
         if let Some(phase) = orbit {

@@ -117,10 +117,10 @@ struct ShadowCascade {
 struct Shadows {
     cascades: array<ShadowCascade, 4>,
     // x: depth bias, y: normal offset, both in texels of the receiver's cascade or cube face; z:
-    // the side of one square of the map, in texels.
+    // the side of a cascade's square, in texels.
     bias: vec4<f32>,
     // Per shadow-casting point light (the first point slots): x near, y far, z its row's first
-    // texel.
+    // texel, w its faces' side in texels.
     points: array<vec4<f32>, 4>,
 }
 
@@ -287,8 +287,7 @@ fn point_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> 
 // 1 where `depth` is no deeper than the map's at texel `x` (floored, clamped to the square)
 // of the square whose first texel is `origin`. Clamped as a float before the conversion, so
 // that no NaN or huge float is made an integer.
-fn shadow_compare(x: vec2<f32>, origin: vec2<i32>, depth: f32) -> f32 {
-    let size = shadows.bias.z;
+fn shadow_compare(x: vec2<f32>, origin: vec2<i32>, size: f32, depth: f32) -> f32 {
     let texel = clamp(floor(x), vec2<f32>(0.0), vec2<f32>(size - 1.0));
     return shadow_texel(vec2<i32>(texel) + origin, depth);
 }
@@ -346,7 +345,7 @@ fn shadow_factor(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, view_depth: f32, px: 
     // Nothing lies nearer the light than the map's near plane (it is fitted to the casters).
     let square = i32(min(c, SHADOW_CASCADES - 1u)) * i32(shadows.bias.z);
     let x = clamp(uv, vec2<f32>(0.0), vec2<f32>(1.0)) * shadows.bias.z;
-    let lit = shadow_filter(x, vec2<i32>(square, 0), max(m.z, 0.0), px);
+    let lit = shadow_filter(x, vec2<i32>(square, 0), shadows.bias.z, max(m.z, 0.0), px);
     // Past the last cascade, or outside its map: unshadowed.
     return select(1.0, lit, c < SHADOW_CASCADES && inside);
 }
@@ -385,8 +384,9 @@ fn point_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
     let l = to_light / d;
     let cos_t = clamp(dot(n, l), 0.0, 1.0);
     let sin_t = sqrt(1.0 - cos_t * cos_t);
-    // A texel's world size at this distance (a face spans 90°: 2 d over the square).
-    let texel = 2.0 * d / shadows.bias.z;
+    // A texel's world size at this distance (a face spans 90°: 2 d over its side).
+    let size = info.w;
+    let texel = 2.0 * d / size;
     let lift = shadows.bias.y * texel * sin_t * SHADOW_REACH;
     let q = p + n * lift + l * (shadows.bias.x * texel);
     let v = q - light;
@@ -401,9 +401,8 @@ fn point_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
     let near = info.x;
     let far = info.y;
     let depth = clamp(far / (far - near) * (1.0 - near / z), 0.0, 1.0);
-    let size = shadows.bias.z;
     let origin = vec2<i32>(i32(face) * i32(size), i32(info.z));
-    let lit = shadow_filter(uv * size, origin, depth, px);
+    let lit = shadow_filter(uv * size, origin, size, depth, px);
     // Past its far plane (its range) the light reaches nothing anyway.
     return select(1.0, lit, z < far);
 }

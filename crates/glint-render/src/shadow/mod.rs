@@ -61,49 +61,66 @@ pub fn point_shadow_lights(scene: &RenderScene) -> Vec<usize> {
         .collect()
 }
 
-/// The settings that hold for all of a frame's shadows (resolution, filter, biases): the
-/// directional light's where it casts, else the first shadowed point light's; with the
-/// resolution made small enough for the whole map to fit [`MAX_MAP_WIDTH`].
+/// The settings that hold for all of a frame's shadows (filter, biases): the directional
+/// light's where it casts, else the first shadowed point light's.
 pub fn frame_shadow_settings(scene: &RenderScene) -> Option<ShadowSettings> {
-    let directional = shadow_light(scene);
-    let points = point_shadow_lights(scene);
-    let mut s = directional.map(|(_, s)| s).or_else(|| {
-        points
+    shadow_light(scene).map(|(_, s)| s).or_else(|| {
+        point_shadow_lights(scene)
             .first()
             .and_then(|&i| scene.point_lights[i].light.shadows)
             .map(|s| s.sanitized())
-    })?;
-    let layout = ShadowLayout {
-        resolution: 1,
-        cascades: directional.map_or(0, |(_, d)| d.cascades),
-        points: points.len() as u32,
-    };
-    let squares = layout.size().max_element().max(1);
-    s.resolution = s.resolution.min(MAX_MAP_WIDTH / squares);
-    Some(s)
+    })
 }
 
-/// Where each shadow sits in the map, in squares of `resolution` texels.
+/// The map of a frame's shadows: the cascades at the directional light's resolution, the cube
+/// faces at the first shadowed point light's, both made small enough for the map to fit
+/// [`MAX_MAP_WIDTH`] each way.
+pub fn shadow_layout(scene: &RenderScene) -> Option<ShadowLayout> {
+    let directional = shadow_light(scene);
+    let points = point_shadow_lights(scene);
+    let cascades = directional.map_or(0, |(_, d)| d.cascades);
+    let resolution = directional.map_or(0, |(_, d)| d.resolution.min(MAX_MAP_WIDTH / cascades));
+    let count = points.len() as u32;
+    let point_resolution = points
+        .first()
+        .and_then(|&i| scene.point_lights[i].light.shadows)
+        .map_or(0, |s| {
+            let room = (MAX_MAP_WIDTH - resolution) / count.max(1);
+            s.sanitized().resolution.min(MAX_MAP_WIDTH / 6).min(room)
+        });
+    (cascades > 0 || count > 0).then_some(ShadowLayout {
+        resolution,
+        point_resolution,
+        cascades,
+        points: count,
+    })
+}
+
+/// Where each shadow sits in the map: row 0 holds the cascades' squares (`resolution` texels),
+/// then a row of six cube faces (`point_resolution` texels) per point light.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ShadowLayout {
     pub resolution: u32,
-    /// The directional light's cascades (0: none), side by side in row 0.
+    pub point_resolution: u32,
+    /// The directional light's cascades (0: none).
     pub cascades: u32,
-    /// Point lights, one row of six faces each after the cascades' row.
+    /// Shadow-casting point lights.
     pub points: u32,
 }
 
 impl ShadowLayout {
     /// The map's size in texels.
     pub fn size(&self) -> glam::UVec2 {
-        let columns = self.cascades.max(if self.points > 0 { 6 } else { 0 });
-        let rows = u32::from(self.cascades > 0) + self.points;
-        glam::UVec2::new(columns, rows) * self.resolution
+        let faces = if self.points > 0 { 6 } else { 0 };
+        glam::UVec2::new(
+            (self.cascades * self.resolution).max(faces * self.point_resolution),
+            self.point_row(self.points),
+        )
     }
 
-    /// The row of point light `k`.
+    /// The first texel row of point light `k`'s faces.
     pub fn point_row(&self, k: u32) -> u32 {
-        u32::from(self.cascades > 0) + k
+        u32::from(self.cascades > 0) * self.resolution + k * self.point_resolution
     }
 }
 
@@ -183,14 +200,14 @@ impl ShadowShader {
         let mut f = format!(
             "const SHADOW_CASCADES: u32 = {}u;\nconst DIRECTIONAL_SHADOW: bool = {};\n\
              const POINT_SHADOWS: u32 = {}u;\nconst SHADOW_REACH: f32 = {reach:?};\n\n\
-             fn shadow_filter(x: vec2<f32>, origin: vec2<i32>, depth: f32, px: vec2<f32>) -> f32 {{\n",
+             fn shadow_filter(x: vec2<f32>, origin: vec2<i32>, size: f32, depth: f32, px: vec2<f32>) -> f32 {{\n",
             self.cascades.max(1),
             self.cascades > 0,
             self.points
         );
         match self.filter {
             ShadowFilter::Hard => {
-                f.push_str("    return shadow_compare(x, origin, depth);\n");
+                f.push_str("    return shadow_compare(x, origin, size, depth);\n");
             }
             ShadowFilter::Pcf3x3 => {
                 // Nine bilinear comparisons one texel apart are the 4×4 texels they cover, with
@@ -198,7 +215,6 @@ impl ShadowShader {
                 // once, inside the cascade's square, so the taps need no clamp of their own.
                 f.push_str(
                     "    let t = x - 0.5;\n    let f = t - floor(t);\n    \
-                     let size = shadows.bias.z;\n    \
                      let corner = clamp(floor(t) - 1.0, vec2<f32>(0.0), vec2<f32>(size - 4.0));\n    \
                      let b = vec2<i32>(corner) + origin;\n    \
                      var lit = 0.0;\n",
@@ -224,7 +240,7 @@ impl ShadowShader {
                 );
                 for [u, v] in POISSON {
                     f.push_str(&format!(
-                        "    lit += shadow_compare(x + vec2<f32>({u:?} * r.x - {v:?} * r.y, {u:?} * r.y + {v:?} * r.x), origin, depth);\n"
+                        "    lit += shadow_compare(x + vec2<f32>({u:?} * r.x - {v:?} * r.y, {u:?} * r.y + {v:?} * r.x), origin, size, depth);\n"
                     ));
                 }
                 f.push_str("    return lit / 16.0;\n");
@@ -286,7 +302,7 @@ pub(crate) struct GpuShadows {
     cascades: [GpuCascade; MAX_CASCADES],
     /// x: depth bias (texels), y: normal offset (texels), z: resolution.
     bias: Vec4,
-    /// Per shadowed point light: x near, y far, z its row's first texel (y).
+    /// Per shadowed point light: x near, y far, z its row's first texel (y), w its faces' side.
     points: [Vec4; MAX_POINT_SHADOWS],
 }
 
@@ -370,13 +386,11 @@ pub struct ShadowBindings {
     batches: Vec<CasterBatch>,
     views: Vec<wgpu::Buffer>,
     groups: Vec<wgpu::BindGroup>,
-    /// This frame's squares of the map (in squares) and their view-projections.
-    squares: Vec<(glam::UVec2, Mat4)>,
+    /// This frame's squares of the map: first texel, side in texels, view-projection.
+    squares: Vec<(glam::UVec2, u32, Mat4)>,
     pub(crate) lit_block: wgpu::Buffer,
     /// This frame's cascades (for tests and the inspector).
     pub cascades: Vec<Cascade>,
-    /// Texels per side of each cascade's square.
-    resolution: u32,
 }
 
 impl ShadowBindings {
@@ -406,7 +420,6 @@ impl ShadowBindings {
                 std::mem::size_of::<GpuShadows>() as u64,
             ),
             cascades: Vec::new(),
-            resolution: 1,
         }
     }
 
@@ -420,7 +433,8 @@ impl ShadowBindings {
         camera: &CameraView,
         scene: &RenderScene,
     ) {
-        let Some(settings) = frame_shadow_settings(scene) else {
+        let (Some(settings), Some(layout)) = (frame_shadow_settings(scene), shadow_layout(scene))
+        else {
             return;
         };
         let directional = shadow_light(scene);
@@ -475,25 +489,19 @@ impl ShadowBindings {
                 camera,
                 direction,
                 &ShadowSettings {
-                    resolution: settings.resolution,
+                    resolution: layout.resolution,
                     ..d
                 },
                 toward_light,
             ),
             None => Vec::new(),
         };
-        self.resolution = settings.resolution;
-        let layout = ShadowLayout {
-            resolution: settings.resolution,
-            cascades: self.cascades.len() as u32,
-            points: points.len() as u32,
-        };
-        // Every square of the map: its place (in squares) and its view-projection.
+        // Every square of the map: its first texel, its side and its view-projection.
         let mut block = GpuShadows::zeroed();
         self.squares.clear();
         for (i, c) in self.cascades.iter().enumerate() {
-            self.squares
-                .push((glam::UVec2::new(i as u32, 0), c.view_proj));
+            let origin = glam::UVec2::new(i as u32 * layout.resolution, 0);
+            self.squares.push((origin, layout.resolution, c.view_proj));
             block.cascades[i] = GpuCascade {
                 view_proj: c.view_proj,
                 params: Vec4::new(c.far, c.texel, 0.0, 0.0),
@@ -504,17 +512,13 @@ impl ShadowBindings {
             let (near, far) = point_depth_range(item.light.range);
             let position = item.position - camera.position;
             let row = layout.point_row(k as u32);
+            let side = layout.point_resolution;
             for face in 0..6 {
                 let view_proj = cube_face_view_proj(position, face, near, far);
-                self.squares
-                    .push((glam::UVec2::new(face as u32, row), view_proj));
+                let origin = glam::UVec2::new(face as u32 * side, row);
+                self.squares.push((origin, side, view_proj));
             }
-            block.points[k] = Vec4::new(
-                near as f32,
-                far as f32,
-                (row * settings.resolution) as f32,
-                0.0,
-            );
+            block.points[k] = Vec4::new(near as f32, far as f32, row as f32, side as f32);
         }
         let (device, queue) = (&ctx.device, &ctx.queue);
         while self.views.len() < self.squares.len() {
@@ -553,13 +557,13 @@ impl ShadowBindings {
                 })
                 .collect();
         }
-        for ((_, view_proj), buffer) in self.squares.iter().zip(&self.views) {
+        for ((_, _, view_proj), buffer) in self.squares.iter().zip(&self.views) {
             queue.write_buffer(buffer, 0, bytemuck::bytes_of(view_proj));
         }
         block.bias = Vec4::new(
             settings.depth_bias,
             settings.normal_offset,
-            settings.resolution as f32,
+            layout.resolution as f32,
             0.0,
         );
         queue.write_buffer(&self.lit_block, 0, bytemuck::bytes_of(&block));
@@ -593,9 +597,8 @@ impl ShadowBindings {
             multiview_mask: None,
         });
         rp.set_pipeline(&pass.pipeline);
-        let size = self.resolution as f32;
-        for ((square, _), group) in self.squares.iter().zip(&self.groups) {
-            let origin = square.as_vec2() * size;
+        for ((origin, side, _), group) in self.squares.iter().zip(&self.groups) {
+            let (origin, size) = (origin.as_vec2(), *side as f32);
             rp.set_viewport(origin.x, origin.y, size, size, 0.0, 1.0);
             rp.set_bind_group(0, group, &[]);
             for batch in &self.batches {
