@@ -35,14 +35,7 @@ pub fn shadow_light(scene: &RenderScene) -> Option<(usize, ShadowSettings)> {
         .directional_lights
         .iter()
         .enumerate()
-        .find_map(|(i, l)| {
-            l.shadows.map(|s| {
-                let mut s = s.sanitized();
-                // The cascades sit side by side in one texture no wider than every device allows.
-                s.resolution = s.resolution.min(MAX_MAP_WIDTH / s.cascades);
-                (i, s)
-            })
-        })
+        .find_map(|(i, l)| l.shadows.map(|s| (i, s.sanitized())))
 }
 
 /// The widest and tallest shadow map: WebGPU's guaranteed 2D texture size.
