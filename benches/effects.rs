@@ -6,7 +6,9 @@
 //! median of several runs) and its error against the ground truth (RMSE and max over linear RGB,
 //! and PSNR with a peak of 1). Ground truths: the Gaussian with taps to 8σ in f64; bloom computed
 //! at full resolution in f64 (`bloom_ideal`); depth of field as the average of 128 thin-lens
-//! renders. Times are for this adapter only; compare rows with each other, not across machines.
+//! renders; shadows against ray-traced shadows; anti-aliasing against the output supersampled
+//! 16× (`glint::ground_truth::supersampled`). Times are for this adapter only; compare rows with
+//! each other, not across machines.
 
 use glint::prelude::*;
 use glint::reference::post::{Image, bloom_ideal, gaussian_blur};
@@ -284,6 +286,8 @@ fn main() {
     }
     r.set_scene_color_readable(false);
 
+    antialiasing_table(&mut r);
+
     // Five colour effects, fused into one pass against one pass each, 1280×720.
     let five = vec![
         Exposure {
@@ -320,4 +324,77 @@ fn main() {
         "\nfive colour effects at 1280×720: fused {fused:.2} ms (1 pass), unfused {unfused:.2} ms (5 passes), unfused / fused = {:.2}",
         unfused / fused.max(1e-9)
     );
+}
+
+/// The scene built by `build` at frame `frame`, with a tonemap for its stack (the truth renders
+/// it at 4× the size, where a neighbourhood effect would reach differently).
+fn aa_scene(build: impl Fn(&mut World) -> Entity, frame: u64) -> RenderScene {
+    let mut world = World::new();
+    let cam = build(&mut world);
+    world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([Tonemap::default().into()]);
+    let mut time = Time::default();
+    while time.frame < frame {
+        step(&mut world, &mut time, animate);
+    }
+    animate(&mut world, &time);
+    extract(&world, &time)
+}
+
+/// Anti-aliasing modes against 16 samples per pixel, at 640×360: GPU ms of the whole frame
+/// (every pass), RMSE and max over the frame and RMSE on the edge pixels, in sRGB-encoded units.
+fn antialiasing_table(r: &mut Renderer) {
+    let (w, h) = (640, 360);
+    for (name, scene) in [
+        (
+            "showcase",
+            aa_scene(|world| glint::scenes::showcase(world, w, h), 30),
+        ),
+        (
+            "wires and a turning bar",
+            aa_scene(|world| glint::scenes::wires(world, w, h), 40),
+        ),
+    ] {
+        let truth = glint::ground_truth::supersampled(r, &scene, 0, 4).unwrap();
+        println!(
+            "\n| AA, {name} (640×360, {} edge pixels) | GPU ms (frame) | RMSE | max | edge RMSE |",
+            truth.edges.iter().filter(|&&e| e).count()
+        );
+        println!("|---|---:|---:|---:|---:|");
+        for (label, msaa, fxaa) in [
+            ("none", 1, false),
+            ("FXAA", 1, true),
+            ("MSAA 2×", 2, false),
+            ("MSAA 4×", 4, false),
+            ("MSAA 4× + FXAA", 4, true),
+        ] {
+            if r.context().msaa_samples(msaa) != msaa {
+                println!("| {label} | this adapter has no {msaa}× | | | |");
+                continue;
+            }
+            let mut s = scene.clone();
+            s.cameras[0].camera.msaa = msaa;
+            if fxaa {
+                s.cameras[0].camera.post.effects.push(Fxaa::default().into());
+            }
+            r.render(&s).unwrap(); // warm-up: pipelines
+            let mut last = None;
+            let times: Vec<f64> = (0..RUNS)
+                .map(|_| {
+                    let frame = r.render(&s).unwrap().remove(0);
+                    let ms = frame.gpu_ms();
+                    last = Some(frame);
+                    ms
+                })
+                .collect();
+            let out = r.read_output(last.unwrap().camera).unwrap();
+            let e = glint::ground_truth::aa_error(&truth, &out);
+            println!(
+                "| {label} | {:.2} | {:.4} | {:.3} | {:.4} |",
+                median(times),
+                e.rmse,
+                e.max,
+                e.edge_rmse
+            );
+        }
+    }
 }

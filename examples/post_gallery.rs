@@ -1,9 +1,9 @@
-//! The showcase scene once per post effect and once with a full stack, tiled into one labelled
-//! PNG.
+//! The showcase scene once per post effect, with MSAA, and once with a full stack, tiled into
+//! one labelled PNG (its lamps are emissive: the bloom tiles show them glowing).
 //!
 //!     cargo run --release --example post_gallery -- --headless --frames 60 --size 1280x720 --out gallery.png
 //!
-//! `--size` is the size of the whole sheet; it holds 6 × 3 tiles.
+//! `--size` is the size of the whole sheet; it holds 5 × 4 tiles.
 
 use clap::Parser;
 use glint::label::draw_label;
@@ -22,8 +22,8 @@ struct Args {
     out: std::path::PathBuf,
 }
 
-const COLUMNS: u32 = 6;
-const ROWS: u32 = 3;
+const COLUMNS: u32 = 5;
+const ROWS: u32 = 4;
 
 /// A warm, slightly crushed grade: what a LUT from a colourist might do.
 fn warm_lut() -> Lut3d {
@@ -33,11 +33,13 @@ fn warm_lut() -> Lut3d {
     })
 }
 
-fn tiles() -> Vec<(&'static str, Vec<PostEffect>)> {
+/// Each tile: its label, its stack and the camera's MSAA samples.
+fn tiles() -> Vec<(&'static str, Vec<PostEffect>, u32)> {
     let aces = || PostEffect::from(Tonemap::default());
-    vec![
+    let single = [
         ("no effects (clamp)", vec![]),
         ("tonemap ACES", vec![aces()]),
+        ("ACES, FXAA", vec![aces(), Fxaa::default().into()]),
         (
             "exposure +1, ACES",
             vec![
@@ -155,7 +157,7 @@ fn tiles() -> Vec<(&'static str, Vec<PostEffect>)> {
             ],
         ),
         (
-            "bloom",
+            "bloom (emissive lamps)",
             vec![
                 Bloom {
                     threshold: 0.6,
@@ -207,7 +209,11 @@ fn tiles() -> Vec<(&'static str, Vec<PostEffect>)> {
                 .into(),
             ],
         ),
-    ]
+    ];
+    let mut tiles: Vec<_> = single.into_iter().map(|(n, e)| (n, e, 1)).collect();
+    // MSAA is the camera's, not the stack's: beside FXAA, after the plain tonemap.
+    tiles.insert(3, ("ACES, MSAA 4×", vec![aces()], 4));
+    tiles
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -226,8 +232,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut sheet =
         image::RgbaImage::from_pixel(args.size.0, args.size.1, image::Rgba([0, 0, 0, 255]));
     let scale = if tile_h >= 160 { 2 } else { 1 };
-    for (i, (name, effects)) in tiles().into_iter().enumerate() {
-        app.world.get::<&mut Camera>(camera)?.post = PostStack::new(effects);
+    for (i, (name, effects, msaa)) in tiles().into_iter().enumerate() {
+        {
+            let mut cam = app.world.get::<&mut Camera>(camera)?;
+            cam.post = PostStack::new(effects);
+            cam.msaa = msaa;
+        }
         let tile = app.render_frame(last, animate)?;
         let (x, y) = ((i as u32 % COLUMNS) * tile_w, (i as u32 / COLUMNS) * tile_h);
         image::imageops::replace(&mut sheet, &tile, x as i64, y as i64);

@@ -453,6 +453,36 @@ fn materials_map_to_blinn_phong_with_textures_and_wraps() {
 }
 
 #[test]
+fn emissive_factor_strength_and_texture() {
+    let png = encode_png(2, 2, &[200; 16]).unwrap();
+    let img_uri = format!("data:image/png;base64,{}", base64_encode(&png));
+    let (b, rest) = quad_file(
+        r#"{"emissiveFactor":[1.0,0.5,0.25],"emissiveTexture":{"index":0},
+            "extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":40.0}}}"#,
+    );
+    let rest = format!(
+        r#"{rest},"images":[{{"uri":"{img_uri}"}}],"textures":[{{"source":0}}],
+        "extensionsUsed":["KHR_materials_emissive_strength"],
+        "extensionsRequired":["KHR_materials_emissive_strength"]"#
+    );
+    let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let (_, _, m) = &meshes(&world)[0];
+    assert_eq!(m.emissive, Vec3::new(1.0, 0.5, 0.25));
+    assert_eq!(m.emissive_strength, 40.0);
+    assert_eq!(m.emission(), Vec3::new(40.0, 20.0, 10.0));
+    assert!(m.emissive_texture.as_ref().unwrap().data().srgb);
+
+    // A black factor emits nothing: its texture is not kept (no map path for nothing).
+    let (b, rest) = quad_file(r#"{"emissiveTexture":{"index":0}}"#);
+    let rest = format!(r#"{rest},"images":[{{"uri":"{img_uri}"}}],"textures":[{{"source":0}}]"#);
+    let (world, _) = load_str(&b.embedded(&rest)).unwrap();
+    let (_, _, m) = &meshes(&world)[0];
+    assert_eq!(m.emission(), Vec3::ZERO);
+    assert!(m.emissive_texture.is_none());
+}
+
+#[test]
 fn missing_and_oversized_images_fall_back_to_the_placeholder() {
     let wide = encode_png(16385, 1, &vec![128; 16385 * 4]).unwrap();
     let (b, rest) = quad_file(

@@ -187,7 +187,11 @@ pub fn shade_visible(
             color += lit * visible(LightIndex::Point(i), l, d2.sqrt());
         }
     }
-    color.clamp(DVec3::ZERO, DVec3::splat(65504.0))
+    let mut emission = material.emission().as_dvec3();
+    if let Some(t) = &material.emissive_texture {
+        emission *= sample_bilinear(t.data(), p.uv, t.data().srgb).truncate();
+    }
+    (color + emission).clamp(DVec3::ZERO, DVec3::splat(65504.0))
 }
 
 #[cfg(test)]

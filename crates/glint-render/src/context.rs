@@ -13,6 +13,9 @@ pub struct GpuContext {
     pub timestamps: bool,
     /// The adapter counts shader invocations (pipeline statistics queries).
     pub pipeline_statistics: bool,
+    /// The MSAA sample counts the lit pass can use (every scene target's format supports
+    /// them), ascending, 1 included.
+    pub msaa_counts: Vec<u32>,
 }
 
 /// The backends to try, in order: `GLINT_BACKEND=vulkan|gl|metal|dx12` alone where it is set,
@@ -158,6 +161,27 @@ impl GpuContext {
         if pipeline_statistics {
             required_features |= wgpu::Features::PIPELINE_STATISTICS_QUERY;
         }
+        // Sample counts other than 1 and 4 (which WebGPU guarantees) need the adapter's own
+        // format features.
+        let format_features = adapter
+            .features()
+            .contains(wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES);
+        if format_features {
+            required_features |= wgpu::Features::TEXTURE_ADAPTER_SPECIFIC_FORMAT_FEATURES;
+        }
+        let msaa_counts = [1, 2, 4]
+            .into_iter()
+            .filter(|&n| {
+                n == 1
+                    || (format_features || n == 4)
+                        && crate::targets::MSAA_FORMATS.iter().all(|&f| {
+                            adapter
+                                .get_texture_format_features(f)
+                                .flags
+                                .sample_count_supported(n)
+                        })
+            })
+            .collect();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("glint device"),
             required_features,
@@ -183,7 +207,18 @@ impl GpuContext {
             info,
             timestamps,
             pipeline_statistics,
+            msaa_counts,
         })
+    }
+
+    /// The most samples per pixel up to `asked` that the lit pass can use here.
+    pub fn msaa_samples(&self, asked: u32) -> u32 {
+        self.msaa_counts
+            .iter()
+            .copied()
+            .filter(|&n| n <= asked.max(1))
+            .max()
+            .unwrap_or(1)
     }
 
     /// "name (backend)", for logs and reports.

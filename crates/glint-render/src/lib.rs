@@ -9,6 +9,7 @@ mod fullscreen;
 mod gpu_buffer;
 pub mod lit;
 mod mesh_cache;
+pub mod msaa;
 pub mod plan;
 pub mod post;
 pub mod readback;

@@ -36,6 +36,13 @@ pub enum PassKind {
         /// ([`post::closes_in_lit`]).
         closing: Option<post::FusedProgram>,
     },
+    /// With MSAA, where an effect reads depth or velocity: each pixel takes the depth and the
+    /// velocity of its sample nearest the camera (`reads`: the multisampled depth, then
+    /// velocity; `writes`: the single-sample scene depth and velocity the effects read).
+    Resolve {
+        reads: Vec<usize>,
+        writes: Vec<usize>,
+    },
     /// A post-process pass: a fused run of per-pixel effects, or one step of a neighbourhood
     /// effect. The last one writes the output.
     Post(PostPass),
@@ -54,6 +61,7 @@ impl PassDesc {
         match &self.kind {
             PassKind::Shadow { .. } => &[],
             PassKind::Lit { reads, .. } => reads,
+            PassKind::Resolve { reads, .. } => reads,
             PassKind::Post(p) => &p.inputs,
         }
     }
@@ -63,6 +71,7 @@ impl PassDesc {
         match &self.kind {
             PassKind::Shadow { writes, .. } => std::slice::from_ref(writes),
             PassKind::Lit { writes, .. } => writes,
+            PassKind::Resolve { writes, .. } => writes,
             PassKind::Post(p) => std::slice::from_ref(&p.output),
         }
     }
@@ -83,6 +92,8 @@ pub struct PlanKey {
     pub lit_closes: bool,
     /// The shadow map's layout, where a light casts shadows (the filter is in `lights`).
     pub shadow_layout: Option<crate::shadow::ShadowLayout>,
+    /// Samples per pixel of the lit pass (1: no MSAA), as the adapter supports them.
+    pub msaa: u32,
 }
 
 impl PlanKey {
@@ -103,18 +114,21 @@ impl PlanKey {
             fuse,
             lit_closes: false,
             shadow_layout: None,
+            msaa: 1,
         }
     }
 
     /// The key of `camera`'s frame of `scene`, whose draws are grouped in `batches` (each batch
     /// is of one lit variant). `scene_colour_readable` keeps the HDR scene colour in a target
-    /// (the lit pass then never closes the frame).
+    /// (the lit pass then never closes the frame); `msaa` is the camera's sample count as the
+    /// adapter supports it (a multisampled frame keeps its scene colour too: it resolves there).
     pub fn of(
         camera: &CameraView,
         scene: &RenderScene,
         batches: &[crate::lit::DrawBatch],
         fuse: bool,
         scene_colour_readable: bool,
+        msaa: u32,
     ) -> Self {
         let velocity = camera.camera.post.needs_velocity();
         let variants = batches
@@ -124,8 +138,12 @@ impl PlanKey {
         let lights = LightSlots::of(scene);
         let stack = &camera.camera.post;
         Self {
-            lit_closes: fuse && !scene_colour_readable && post::closes_in_lit(stack).is_some(),
+            lit_closes: fuse
+                && !scene_colour_readable
+                && msaa == 1
+                && post::closes_in_lit(stack).is_some(),
             shadow_layout: crate::shadow::shadow_layout(scene),
+            msaa,
             ..Self::new(camera.camera.size, variants, lights, stack, fuse)
         }
     }
@@ -147,36 +165,58 @@ impl FramePlan {
             return Self::closed_in_lit(key, closing);
         }
         let size = key.size;
-        let mut targets = vec![
-            TargetDesc {
-                role: TargetRole::SceneColor,
-                name: "scene colour",
-                format: HDR_FORMAT,
+        let velocity = stack.needs_velocity();
+        let mut targets = vec![TargetDesc::new(
+            TargetRole::SceneColor,
+            "scene colour",
+            HDR_FORMAT,
+            size,
+            true,
+        )];
+        let writes = if key.msaa > 1 {
+            // The lit pass draws into multisampled targets and resolves the colour into the
+            // scene colour; depth and velocity resolve only for the effects that read them.
+            let multisampled = |role, name, format| TargetDesc {
+                samples: key.msaa,
+                ..TargetDesc::new(role, name, format, size, false)
+            };
+            targets.push(multisampled(
+                TargetRole::MultisampledColor,
+                "scene colour ms",
+                HDR_FORMAT,
+            ));
+            targets.push(multisampled(
+                TargetRole::MultisampledDepth,
+                "scene depth ms",
+                DEPTH_FORMAT,
+            ));
+            if velocity {
+                targets.push(multisampled(
+                    TargetRole::MultisampledVelocity,
+                    "velocity ms",
+                    VELOCITY_FORMAT,
+                ));
+            }
+            (1..targets.len()).chain([0]).collect()
+        } else {
+            targets.push(TargetDesc::new(
+                TargetRole::SceneDepth,
+                "scene depth",
+                DEPTH_FORMAT,
                 size,
-                sampled: true,
-                persistent: false,
-            },
-            TargetDesc {
-                role: TargetRole::SceneDepth,
-                name: "scene depth",
-                format: DEPTH_FORMAT,
-                size,
-                sampled: false,
-                persistent: false,
-            },
-        ];
-        let mut writes = vec![0, 1];
-        if stack.needs_velocity() {
-            targets.push(TargetDesc {
-                role: TargetRole::Velocity,
-                name: "velocity",
-                format: VELOCITY_FORMAT,
-                size,
-                sampled: true,
-                persistent: false,
-            });
-            writes.push(2);
-        }
+                false,
+            ));
+            if velocity {
+                targets.push(TargetDesc::new(
+                    TargetRole::Velocity,
+                    "velocity",
+                    VELOCITY_FORMAT,
+                    size,
+                    true,
+                ));
+            }
+            (0..targets.len()).collect()
+        };
         let shadow = shadow_pass(&key, &mut targets);
         let lit = lit_pass(&key, writes, shadow.as_ref(), None);
         let post_passes = post::compose(
@@ -190,10 +230,14 @@ impl FramePlan {
                 head: None,
             },
         );
+        let resolve = (key.msaa > 1)
+            .then(|| resolve_pass(&targets))
+            .flatten();
         let passes = shadow
             .map(|(p, _)| p)
             .into_iter()
             .chain(std::iter::once(lit))
+            .chain(resolve)
             .chain(post_passes.into_iter().map(|(name, pass)| PassDesc {
                 name,
                 kind: PassKind::Post(pass),
@@ -209,14 +253,7 @@ impl FramePlan {
     /// One pass: the lit pass draws into the output and depth, running `closing` on each
     /// fragment (and on the background, which it draws after the geometry).
     fn closed_in_lit(key: PlanKey, closing: post::FusedProgram) -> Self {
-        let target = |role, name, format, sampled| TargetDesc {
-            role,
-            name,
-            format,
-            size: key.size,
-            sampled,
-            persistent: false,
-        };
+        let target = |role, name, format, sampled| TargetDesc::new(role, name, format, key.size, sampled);
         let mut targets = vec![
             target(TargetRole::Output, "output", OUTPUT_FORMAT, true),
             target(TargetRole::SceneDepth, "scene depth", DEPTH_FORMAT, false),
@@ -235,7 +272,7 @@ impl FramePlan {
     pub fn lit_closing(&self) -> Option<&post::FusedProgram> {
         self.passes.iter().find_map(|p| match &p.kind {
             PassKind::Lit { closing, .. } => closing.as_ref(),
-            PassKind::Post(_) | PassKind::Shadow { .. } => None,
+            PassKind::Post(_) | PassKind::Shadow { .. } | PassKind::Resolve { .. } => None,
         })
     }
 
@@ -284,18 +321,38 @@ fn lit_pass(
     }
 }
 
+/// With MSAA, the pass that resolves depth and velocity for the effects that read them (they
+/// made the single-sample targets while the stack was composed); none where no effect does.
+fn resolve_pass(targets: &[TargetDesc]) -> Option<PassDesc> {
+    let find = |role| targets.iter().position(|t| t.role == role);
+    let writes: Vec<usize> = [TargetRole::SceneDepth, TargetRole::Velocity]
+        .into_iter()
+        .filter_map(find)
+        .collect();
+    if writes.is_empty() {
+        return None;
+    }
+    let reads = [TargetRole::MultisampledDepth, TargetRole::MultisampledVelocity]
+        .into_iter()
+        .filter_map(find)
+        .collect();
+    Some(PassDesc {
+        name: "msaa resolve",
+        kind: PassKind::Resolve { reads, writes },
+    })
+}
+
 /// The shadow pass and its map (added to `targets`), where a light casts shadows.
 fn shadow_pass(key: &PlanKey, targets: &mut Vec<TargetDesc>) -> Option<(PassDesc, usize)> {
     key.lights.shadow?;
     let layout = key.shadow_layout?;
-    targets.push(TargetDesc {
-        role: TargetRole::ShadowMap,
-        name: "shadow map",
-        format: crate::shadow::SHADOW_FORMAT,
-        size: layout.size(),
-        sampled: true,
-        persistent: false,
-    });
+    targets.push(TargetDesc::new(
+        TargetRole::ShadowMap,
+        "shadow map",
+        crate::shadow::SHADOW_FORMAT,
+        layout.size(),
+        true,
+    ));
     let writes = targets.len() - 1;
     let pass = PassDesc {
         name: "shadow",
@@ -335,7 +392,11 @@ impl fmt::Display for FramePlan {
                 } else {
                     t.name
                 },
-                format!("{:?}", t.format),
+                if t.samples > 1 {
+                    format!("{:?} ×{}", t.format, t.samples)
+                } else {
+                    format!("{:?}", t.format)
+                },
                 format!("{}×{}", t.size.x, t.size.y),
                 kib(t.bytes())
             )?;
@@ -372,14 +433,22 @@ impl fmt::Display for FramePlan {
                     let closes = closing
                         .as_ref()
                         .map_or(String::new(), |c| format!("; then {c}"));
+                    let msaa = if self.key.msaa > 1 {
+                        format!("; {}× MSAA, colour resolved at its end", self.key.msaa)
+                    } else {
+                        String::new()
+                    };
                     format!(
-                        "variants: {}; {lights}{closes}",
+                        "variants: {}; {lights}{msaa}{closes}",
                         if v.is_empty() {
                             "none".into()
                         } else {
                             v.join(", ")
                         }
                     )
+                }
+                PassKind::Resolve { .. } => {
+                    "depth and velocity of the sample nearest the camera".to_string()
                 }
                 PassKind::Post(p) => match (&p.program, p.tiles) {
                     (Program::Fused(f), _) => f.to_string(),

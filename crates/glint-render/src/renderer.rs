@@ -15,6 +15,7 @@ use crate::lit::{
     MaterialTable, Resident, ShadowInputs,
 };
 use crate::mesh_cache::MeshCache;
+use crate::msaa::{MsaaResolve, ResolveBinding, ResolveKind};
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, closing_uniforms, uniforms};
@@ -68,6 +69,12 @@ struct Target {
 
 fn create_target(device: &wgpu::Device, desc: &TargetDesc) -> Target {
     let usage = match desc.role {
+        // Resolved at the end of the lit pass; nothing reads the samples.
+        TargetRole::MultisampledColor => wgpu::TextureUsages::RENDER_ATTACHMENT,
+        // Read by the resolve pass.
+        TargetRole::MultisampledDepth | TargetRole::MultisampledVelocity => {
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING
+        }
         // Depth is a texture binding only when an effect reads it; copies serve readback.
         TargetRole::SceneDepth if desc.sampled => {
             wgpu::TextureUsages::RENDER_ATTACHMENT
@@ -98,7 +105,7 @@ fn create_target(device: &wgpu::Device, desc: &TargetDesc) -> Target {
             depth_or_array_layers: 1,
         },
         mip_level_count: 1,
-        sample_count: 1,
+        sample_count: desc.samples.max(1),
         dimension: wgpu::TextureDimension::D2,
         format: desc.format,
         usage,
@@ -127,6 +134,8 @@ struct CameraState {
     closing: Option<Closing>,
     /// The casters and cascades, where a light casts shadows.
     shadows: Option<ShadowBindings>,
+    /// The MSAA resolve of depth and velocity, where the plan has one.
+    resolve: Option<ResolveBinding>,
     /// Which plan build made the shadow map (the lit bind group follows it).
     shadow_generation: u64,
     /// The afterimage history holds a previous output of this camera at this size.
@@ -159,6 +168,7 @@ pub struct Renderer {
     lit_stats: Option<LitStatistics>,
     depth_writer: Option<DepthWriter>,
     shadow_pass: Option<ShadowPass>,
+    msaa_resolve: Option<MsaaResolve>,
     fuse_post: bool,
     scene_color_readable: bool,
     front_to_back: bool,
@@ -194,6 +204,7 @@ impl Renderer {
             lit_stats: None,
             depth_writer: None,
             shadow_pass: None,
+            msaa_resolve: None,
             fuse_post: true,
             scene_color_readable: false,
             front_to_back: true,
@@ -327,12 +338,22 @@ impl Renderer {
         let mut frames = Vec::with_capacity(scene.cameras.len());
         let mut timed = Vec::with_capacity(scene.cameras.len());
         for view in &scene.cameras {
+            let asked = view.camera.msaa_samples();
+            let msaa = self.ctx.msaa_samples(asked);
+            if msaa < asked && self.warned.insert((view.entity, "msaa")) {
+                log::warn!(
+                    "glint: camera {:?} asks for {asked}× MSAA; this adapter offers {:?}, so it renders with {msaa}×",
+                    view.entity,
+                    self.ctx.msaa_counts
+                );
+            }
             let key = PlanKey::of(
                 view,
                 scene,
                 &list.groups,
                 self.fuse_post,
                 self.scene_color_readable,
+                msaa,
             );
             let lights = key.lights;
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
@@ -442,11 +463,37 @@ impl Renderer {
             self.shadow_pass
                 .get_or_insert_with(|| ShadowPass::new(device));
         }
+        let resolve = plan.passes.iter().find_map(|p| match &p.kind {
+            PassKind::Resolve { reads, writes } => Some((reads, writes)),
+            _ => None,
+        });
+        let resolve = resolve.map(|(reads, writes)| {
+            let role = |i: &usize| plan.targets[*i].role;
+            let kind = ResolveKind {
+                depth: writes.iter().any(|i| role(i) == TargetRole::SceneDepth),
+                velocity: writes.iter().any(|i| role(i) == TargetRole::Velocity),
+            };
+            let view = |r: TargetRole| {
+                reads
+                    .iter()
+                    .find(|i| role(i) == r)
+                    .map(|i| &targets[&plan.targets[*i].role].1.view)
+            };
+            self.msaa_resolve
+                .get_or_insert_with(|| MsaaResolve::new(device))
+                .bind(
+                    device,
+                    kind,
+                    view(TargetRole::MultisampledDepth).expect("a resolve reads the depth"),
+                    view(TargetRole::MultisampledVelocity),
+                )
+        });
         let mut state = CameraState {
             plan: plan.clone(),
             targets,
             lit,
             post: Vec::new(),
+            resolve,
             closing,
             shadows: has_shadows.then(|| shadows.unwrap_or_else(|| ShadowBindings::new(device))),
             shadow_generation: self.plans_built,
@@ -511,19 +558,35 @@ impl Renderer {
                     timed += timestamps.is_some() as usize;
                     let statistics = self.lit_stats.as_mut().and_then(|s| s.next_query());
                     let closing = state.closing.as_ref();
-                    self.lit.prepare(device, variants, *lights, closing);
+                    let samples = plan.key.msaa;
+                    self.lit.prepare(device, variants, *lights, closing, samples);
                     let clear = camera.clear_color.as_dvec3() * camera.exposure_scale();
-                    let color = if closing.is_some() {
-                        TargetRole::Output
+                    let view = |role| state.targets.get(&role).map(|t| &t.1.view);
+                    let targets = if samples > 1 {
+                        LitTargets {
+                            color: &state.target(TargetRole::MultisampledColor).view,
+                            resolve: view(TargetRole::SceneColor),
+                            samples,
+                            depth: &state.target(TargetRole::MultisampledDepth).view,
+                            velocity: view(TargetRole::MultisampledVelocity),
+                            clear,
+                            closing: None,
+                        }
                     } else {
-                        TargetRole::SceneColor
-                    };
-                    let targets = LitTargets {
-                        color: &state.target(color).view,
-                        depth: &state.target(TargetRole::SceneDepth).view,
-                        velocity: state.targets.get(&TargetRole::Velocity).map(|t| &t.1.view),
-                        clear,
-                        closing,
+                        let color = if closing.is_some() {
+                            TargetRole::Output
+                        } else {
+                            TargetRole::SceneColor
+                        };
+                        LitTargets {
+                            color: &state.target(color).view,
+                            resolve: None,
+                            samples,
+                            depth: &state.target(TargetRole::SceneDepth).view,
+                            velocity: view(TargetRole::Velocity),
+                            clear,
+                            closing,
+                        }
                     };
                     state.lit.encode(
                         encoder,
@@ -536,6 +599,23 @@ impl Renderer {
                         targets,
                         timestamps,
                         statistics,
+                    );
+                }
+                PassKind::Resolve { .. } => {
+                    let (Some(_), Some(binding), Some(resolve)) =
+                        (visible, &state.resolve, &self.msaa_resolve)
+                    else {
+                        continue;
+                    };
+                    let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
+                    timed += timestamps.is_some() as usize;
+                    let view = |role| state.targets.get(&role).map(|t| &t.1.view);
+                    resolve.encode(
+                        encoder,
+                        binding,
+                        view(TargetRole::SceneDepth),
+                        view(TargetRole::Velocity),
+                        timestamps,
                     );
                 }
                 PassKind::Post(p) => {
@@ -675,17 +755,29 @@ impl Renderer {
     /// Reads any HDR target of the camera's last frame (scene colour, a ping target, a bloom
     /// level…) as linear f32.
     pub fn read_target(&self, camera: Entity, role: TargetRole) -> Result<HdrImage, RenderError> {
+        read_hdr(&self.ctx, self.readable(camera, role)?)
+    }
+
+    /// The camera's single-sample target of `role`, or why it cannot be read back.
+    fn readable(&self, camera: Entity, role: TargetRole) -> Result<&wgpu::Texture, RenderError> {
         let state = self.state(camera)?;
-        let target = state
+        let (desc, target) = state
             .targets
             .get(&role)
             .ok_or_else(|| RenderError::Readback(format!("the plan has no {role:?} target")))?;
-        read_hdr(&self.ctx, &target.1.texture)
+        if desc.samples > 1 {
+            return Err(RenderError::Readback(format!(
+                "{role:?} is multisampled ({}×): read its resolved target",
+                desc.samples
+            )));
+        }
+        Ok(&target.texture)
     }
 
-    /// Reads the depth target of the camera's last frame (reverse-Z: 1 at near, 0 at far).
+    /// Reads the depth target of the camera's last frame (reverse-Z: 1 at near, 0 at far). With
+    /// MSAA there is one only where an effect reads depth (the resolve pass writes it).
     pub fn read_depth(&self, camera: Entity) -> Result<Vec<f32>, RenderError> {
-        let texture = &self.state(camera)?.target(TargetRole::SceneDepth).texture;
+        let texture = self.readable(camera, TargetRole::SceneDepth)?;
         let bytes = read_texture(&self.ctx.device, &self.ctx.queue, texture)?;
         Ok(bytemuck::cast_slice(&bytes).to_vec())
     }
@@ -703,7 +795,7 @@ impl Renderer {
 
     /// The camera's final output texture (8-bit sRGB), e.g. to present or copy.
     pub fn output_texture(&self, camera: Entity) -> Result<&wgpu::Texture, RenderError> {
-        Ok(&self.state(camera)?.target(TargetRole::Output).texture)
+        self.readable(camera, TargetRole::Output)
     }
 
     /// Reads the camera's last output back as an sRGB RGBA8 image.

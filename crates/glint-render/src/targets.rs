@@ -10,6 +10,8 @@ pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSr
 /// The output's bytes without the sRGB decode: a view format of every output texture.
 pub const OUTPUT_BYTES_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 pub const VELOCITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
+/// The formats the lit pass renders multisampled with MSAA.
+pub const MSAA_FORMATS: [wgpu::TextureFormat; 3] = [HDR_FORMAT, DEPTH_FORMAT, VELOCITY_FORMAT];
 
 /// What a target holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -24,6 +26,13 @@ pub enum TargetRole {
     Output,
     /// The shadow-casting light's cascades side by side (standard depth, not reverse-Z).
     ShadowMap,
+    /// The lit pass's multisampled colour, depth and velocity, where the camera asks for MSAA:
+    /// the colour resolves into [`TargetRole::SceneColor`] at the end of the lit pass, depth and
+    /// velocity into [`TargetRole::SceneDepth`] and [`TargetRole::Velocity`] by the resolve pass
+    /// (only where an effect reads them).
+    MultisampledColor,
+    MultisampledDepth,
+    MultisampledVelocity,
     /// The composer's ping-pong targets (HDR, full size).
     Ping(u8),
     /// A target of an effect's own (bloom's mip chain, depth of field's CoC, motion blur's
@@ -42,11 +51,32 @@ pub struct TargetDesc {
     pub sampled: bool,
     /// Keeps its contents from one frame to the next (a history): cleared when (re)created.
     pub persistent: bool,
+    /// Samples per texel: 1, or the camera's MSAA count for the multisampled targets.
+    pub samples: u32,
 }
 
 impl TargetDesc {
     pub fn bytes(&self) -> u64 {
         let texel = self.format.block_copy_size(None).unwrap_or(4) as u64;
-        self.size.x as u64 * self.size.y as u64 * texel
+        self.size.x as u64 * self.size.y as u64 * texel * u64::from(self.samples.max(1))
+    }
+
+    /// A single-sample target that no frame keeps.
+    pub fn new(
+        role: TargetRole,
+        name: &'static str,
+        format: wgpu::TextureFormat,
+        size: UVec2,
+        sampled: bool,
+    ) -> Self {
+        Self {
+            role,
+            name,
+            format,
+            size,
+            sampled,
+            persistent: false,
+            samples: 1,
+        }
     }
 }

@@ -13,6 +13,7 @@ pub struct MaterialMaps {
     pub base_color: Option<u64>,
     pub normal: Option<u64>,
     pub specular: Option<u64>,
+    pub emissive: Option<u64>,
 }
 
 impl MaterialMaps {
@@ -21,6 +22,7 @@ impl MaterialMaps {
             base_color: m.base_color_texture.as_ref().map(Texture::id),
             normal: m.normal_texture.as_ref().map(Texture::id),
             specular: m.specular_texture.as_ref().map(Texture::id),
+            emissive: m.emissive_texture.as_ref().map(Texture::id),
         }
     }
 
@@ -28,6 +30,10 @@ impl MaterialMaps {
         *self == Self::default()
     }
 }
+
+/// The map slots of a material's bind group: base colour, normal, specular, emissive (texture
+/// at binding 2i, sampler at 2i + 1).
+const MAP_SLOTS: usize = 4;
 
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Kind {
@@ -154,7 +160,7 @@ fn address(mode: WrapMode) -> wgpu::AddressMode {
 impl TextureCache {
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, anisotropic: bool) -> Self {
         let mut entries = Vec::new();
-        for i in 0..3 {
+        for i in 0..MAP_SLOTS as u32 {
             entries.push(wgpu::BindGroupLayoutEntry {
                 binding: 2 * i,
                 visibility: wgpu::ShaderStages::FRAGMENT,
@@ -213,6 +219,7 @@ impl TextureCache {
                 (&m.base_color_texture, Kind::Color),
                 (&m.normal_texture, Kind::Normal),
                 (&m.specular_texture, Kind::Linear),
+                (&m.emissive_texture, Kind::Color),
             ] {
                 let Some(t) = texture else { continue };
                 used_textures.insert(t.id());
@@ -257,7 +264,7 @@ impl TextureCache {
     }
 
     fn bind_group(&mut self, device: &wgpu::Device, maps: MaterialMaps) -> wgpu::BindGroup {
-        let slots = [maps.base_color, maps.normal, maps.specular];
+        let slots = [maps.base_color, maps.normal, maps.specular, maps.emissive];
         let views: Vec<wgpu::TextureView> = slots
             .iter()
             .map(|id| {
@@ -275,7 +282,7 @@ impl TextureCache {
             })
             .collect();
         let mut entries = Vec::new();
-        for i in 0..3 {
+        for i in 0..MAP_SLOTS {
             entries.push(wgpu::BindGroupEntry {
                 binding: 2 * i as u32,
                 resource: wgpu::BindingResource::TextureView(&views[i]),

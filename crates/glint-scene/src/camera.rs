@@ -24,6 +24,10 @@ pub struct Camera {
     pub order: i32,
     /// The post-process stack, applied in order after the lit pass.
     pub post: PostStack,
+    /// Multisample anti-aliasing: samples per pixel of the lit pass, 1 (off, the default), 2 or
+    /// 4 ([`Camera::msaa_samples`]). The lit pass then renders multisampled colour and depth and
+    /// resolves them before the stack; the renderer lowers a count its adapter lacks.
+    pub msaa: u32,
 }
 
 impl Default for Camera {
@@ -37,6 +41,7 @@ impl Default for Camera {
             size: UVec2::new(256, 256),
             order: 0,
             post: PostStack::default(),
+            msaa: 1,
         }
     }
 }
@@ -45,6 +50,21 @@ impl Camera {
     pub fn with_size(mut self, width: u32, height: u32) -> Self {
         self.size = UVec2::new(width, height);
         self
+    }
+
+    pub fn with_msaa(mut self, samples: u32) -> Self {
+        self.msaa = samples;
+        self
+    }
+
+    /// The samples per pixel asked for, as a count the lit pass knows: 4 for 4 or more, 2 for 2
+    /// or 3, else 1.
+    pub fn msaa_samples(&self) -> u32 {
+        match self.msaa {
+            4.. => 4,
+            2 | 3 => 2,
+            _ => 1,
+        }
     }
 
     /// 2^exposure, the factor the lit pass scales radiance by (non-finite exposure counts as 0

@@ -6,7 +6,8 @@ use glam::Vec3;
 /// A Blinn-Phong material, in linear light.
 ///
 /// ambient = `ambient` × light × albedo; diffuse = max(n·l, 0) × light × albedo;
-/// specular = clamp(n·h)^`shininess` × light × `specular_color` × `specular_strength`.
+/// specular = clamp(n·h)^`shininess` × light × `specular_color` × `specular_strength`;
+/// emission = `emissive` × `emissive_strength` (× the emissive texture), added after lighting.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     /// Albedo (linear RGB).
@@ -27,6 +28,13 @@ pub struct Material {
     /// Specular mask (linear): its RGB multiplies the specular colour per texel, so black texels
     /// have no highlight.
     pub specular_texture: Option<Texture>,
+    /// Light the surface gives off itself, in linear HDR units (so a lamp's value is expected to
+    /// lie far above 1), independent of every light; bloom spreads what is bright enough.
+    pub emissive: Vec3,
+    /// Multiplies `emissive` (glTF `KHR_materials_emissive_strength`).
+    pub emissive_strength: f32,
+    /// Multiplies the emission per texel (sRGB, decoded to linear; alpha ignored).
+    pub emissive_texture: Option<Texture>,
 }
 
 impl Default for Material {
@@ -41,6 +49,9 @@ impl Default for Material {
             normal_texture: None,
             normal_scale: 1.0,
             specular_texture: None,
+            emissive: Vec3::ZERO,
+            emissive_strength: 1.0,
+            emissive_texture: None,
         }
     }
 }
@@ -52,6 +63,31 @@ impl Material {
             ..Self::default()
         }
     }
+
+    /// A material that glows with `color` × `strength` (linear HDR) on top of its lighting.
+    pub fn with_emission(mut self, color: Vec3, strength: f32) -> Self {
+        self.emissive = color;
+        self.emissive_strength = strength;
+        self
+    }
+
+    /// The emission the renderer and the reference add: `emissive × emissive_strength` per
+    /// channel, with NaN and negative values as 0 and the rest at most [`Material::MAX_EMISSION`]
+    /// (finite, so that no texel of 0 makes a NaN of it; the lit pass then clamps the sum to the
+    /// f16 range as it does lighting).
+    pub fn emission(&self) -> Vec3 {
+        let e = self.emissive * self.emissive_strength;
+        Vec3::from_array(e.to_array().map(|c| {
+            if c > 0.0 {
+                c.min(Self::MAX_EMISSION)
+            } else {
+                0.0
+            }
+        }))
+    }
+
+    /// The largest emission a channel keeps (1e30: far past f16, far from f32's overflow).
+    pub const MAX_EMISSION: f32 = 1e30;
 
     pub fn with_specular(mut self, strength: f32, shininess: f32) -> Self {
         self.specular_strength = strength;

@@ -2,7 +2,7 @@
 //! They take the same inputs as the GPU effects (a `RenderScene`) and return linear HDR.
 
 use glam::{DMat4, DVec2, DVec3};
-use glint_reference::{Hit, render_reference};
+use glint_reference::{Hit, linear_to_srgb, render_reference, srgb_to_linear};
 use glint_render::{RenderError, Renderer};
 use glint_scene::post::DepthOfField;
 use glint_scene::{HdrImage, PostStack, RenderScene};
@@ -249,4 +249,119 @@ pub fn shadow_error(scene: &RenderScene, gpu: &HdrImage) -> Result<ShadowError, 
         shadowed: shadowed_compared,
         rmse: (sq / (3 * n).max(1) as f64).sqrt(),
     })
+}
+
+/// Anti-aliasing's ground truth: the camera's output with `factor`² samples per pixel.
+#[derive(Clone, Debug)]
+pub struct Supersampled {
+    /// Linear display colour per pixel (the output's sRGB decoded), the average of the samples.
+    pub image: HdrImage,
+    /// Pixels whose samples differ by more than [`Supersampled::EDGE_SPREAD`] in sRGB-encoded
+    /// luma: where an edge, a wire or a highlight crosses the pixel, and aliasing shows.
+    pub edges: Vec<bool>,
+}
+
+impl Supersampled {
+    /// The spread of a pixel's samples (sRGB-encoded luma, 0 to 1) that makes it an edge pixel.
+    pub const EDGE_SPREAD: f64 = 0.1;
+}
+
+/// Renders camera `camera_index` of `scene` at `factor` times its width and height, one sample
+/// per pixel (no MSAA, no FXAA), and box-filters the output down to the camera's size in f64,
+/// averaging in linear light: `factor`² samples per pixel. The stack is kept otherwise, so this
+/// is the truth for stacks of per-pixel effects (a tonemap, colour grading); a neighbourhood
+/// effect's reach in pixels would differ at the larger size.
+pub fn supersampled(
+    renderer: &mut Renderer,
+    scene: &RenderScene,
+    camera_index: usize,
+    factor: u32,
+) -> Result<Supersampled, RenderError> {
+    let base = scene
+        .cameras
+        .get(camera_index)
+        .ok_or(RenderError::NoCamera)?;
+    let factor = factor.max(1);
+    let size = base.camera.size;
+    let mut view = base.clone();
+    view.camera.size = size * factor;
+    view.camera.msaa = 1;
+    view.camera
+        .post
+        .effects
+        .retain(|e| !matches!(e, glint_scene::post::PostEffect::Fxaa(_)));
+    let big = RenderScene {
+        cameras: vec![view],
+        ..scene.clone()
+    };
+    let frames = renderer.render(&big)?;
+    let out = renderer.read_output(frames[0].camera)?;
+    let (w, h) = (size.x, size.y);
+    let mut image = HdrImage::new(w, h);
+    let mut edges = vec![false; (w * h) as usize];
+    let n = f64::from(factor * factor);
+    for y in 0..h {
+        for x in 0..w {
+            let mut sum = [0.0f64; 3];
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for sy in 0..factor {
+                for sx in 0..factor {
+                    let p = out.get_pixel(x * factor + sx, y * factor + sy).0;
+                    let encoded = [0, 1, 2].map(|c| f64::from(p[c]) / 255.0);
+                    let luma = 0.2126 * encoded[0] + 0.7152 * encoded[1] + 0.0722 * encoded[2];
+                    (lo, hi) = (lo.min(luma), hi.max(luma));
+                    for c in 0..3 {
+                        sum[c] += srgb_to_linear(encoded[c]);
+                    }
+                }
+            }
+            let i = (y * w + x) as usize;
+            image.pixels[i] = [
+                (sum[0] / n) as f32,
+                (sum[1] / n) as f32,
+                (sum[2] / n) as f32,
+                1.0,
+            ];
+            edges[i] = hi - lo > Supersampled::EDGE_SPREAD;
+        }
+    }
+    Ok(Supersampled { image, edges })
+}
+
+/// An anti-aliased output against [`supersampled`], in sRGB-encoded units (0 to 1, as the
+/// output stores them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AaError {
+    /// Over the whole frame, every channel.
+    pub rmse: f64,
+    pub max: f64,
+    /// Over the edge pixels only ([`Supersampled::edges`]).
+    pub edge_rmse: f64,
+    pub edge_pixels: usize,
+}
+
+/// Compares `output` (the camera's 8-bit sRGB output) with the supersampled truth.
+pub fn aa_error(truth: &Supersampled, output: &image::RgbaImage) -> AaError {
+    let (mut sq, mut edge_sq, mut max, mut edge_pixels) = (0.0, 0.0, 0.0f64, 0);
+    for (i, p) in output.pixels().enumerate() {
+        let t = truth.image.pixels[i];
+        let mut px = 0.0;
+        for c in 0..3 {
+            let e = f64::from(p.0[c]) / 255.0 - linear_to_srgb(f64::from(t[c]));
+            px += e * e;
+            max = max.max(e.abs());
+        }
+        sq += px;
+        if truth.edges[i] {
+            edge_sq += px;
+            edge_pixels += 1;
+        }
+    }
+    let n = (output.width() * output.height()) as f64;
+    AaError {
+        rmse: (sq / (3.0 * n).max(1.0)).sqrt(),
+        max,
+        edge_rmse: (edge_sq / (3.0 * edge_pixels as f64).max(1.0)).sqrt(),
+        edge_pixels,
+    }
 }

@@ -28,7 +28,7 @@ pub mod prelude {
     pub use glint_scene::post::{
         Afterimage, Bloom, BloomBlend, BoxBlur, ColorCorrection, ColorGrade, ColorReplace,
         CustomEffect, DepthOfField, EdgeDetect, Exposure, FilmGrain, GaussianBlur, Greyscale,
-        KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Tonemap, TonemapOperator,
+        Fxaa, KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Tonemap, TonemapOperator,
         Vignette,
     };
     pub use glint_scene::{

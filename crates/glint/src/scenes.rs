@@ -5,18 +5,20 @@ use std::f32::consts::TAU;
 use glam::{Quat, Vec3};
 use glint_scene::post::{Bloom, DepthOfField, Tonemap};
 use glint_scene::{
-    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, Orbit, PointLight,
-    ShadowSettings, Spin, Transform,
+    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, NotShadowCaster, Orbit,
+    PointLight, ShadowSettings, Spin, Transform,
 };
 use hecs::{Entity, World};
 
 /// The showcase: a ground plane, spheres of rising shininess, a spinning cube and an orbiting
-/// one, a directional light and four coloured point lights (two of them orbiting).
+/// one, a directional light and four coloured point lights (two of them orbiting), each with a
+/// glowing lamp.
 /// Returns the camera entity.
 pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
     let plane = Mesh::new(MeshData::plane(20.0, 1));
     let sphere = Mesh::new(MeshData::uv_sphere(0.8, 48, 24));
     let cube = Mesh::new(MeshData::cube());
+    let bulb = Mesh::new(MeshData::uv_sphere(0.12, 16, 8));
 
     world.spawn((
         Transform::IDENTITY,
@@ -102,6 +104,22 @@ pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
             });
         }
         world.spawn(entity.build());
+        // Its lamp: a small glowing bulb where the light is, bright enough for bloom. It casts
+        // no shadow, or its own light would be shut inside it.
+        let mut lamp = hecs::EntityBuilder::new();
+        lamp.add(Transform::from_translation(position + Vec3::Y * 1.8));
+        lamp.add(bulb.clone());
+        lamp.add(Material::color(color * 0.2).with_emission(color, 12.0));
+        lamp.add(NotShadowCaster);
+        if let Some(phase) = orbit {
+            lamp.add(Orbit {
+                center: Vec3::new(0.0, 1.8, 0.0),
+                radius: 5.0,
+                speed: 0.5,
+                phase,
+            });
+        }
+        world.spawn(lamp.build());
     }
 
     world.spawn((
@@ -505,4 +523,59 @@ pub fn shadow_scene(
         intensity: 0.2,
     },));
     camera
+}
+
+/// Anti-aliasing's hard case: twelve thin wires (0.6 to 2.4 pixels wide at 640×360) at angles
+/// spread over a half turn, in front of a bright wall, and a thin bar spinning about the view
+/// axis, so each frame shows its edge at a new angle. Returns the camera entity.
+pub fn wires(world: &mut World, width: u32, height: u32) -> Entity {
+    let cube = Mesh::new(MeshData::cube());
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.0, 0.0, -1.5)).with_scale(Vec3::new(40.0, 24.0, 0.2)),
+        cube.clone(),
+        Material::color(Vec3::new(0.85, 0.8, 0.7)).with_specular(0.1, 8.0),
+    ));
+    let wire = Material::color(Vec3::new(0.05, 0.05, 0.08)).with_specular(0.6, 64.0);
+    for i in 0..12 {
+        let (col, row) = ((i % 4) as f32, (i / 4) as f32);
+        let angle = std::f32::consts::PI * i as f32 / 12.0 + 0.07;
+        // A pixel is about 0.026 m wide at the wires' distance.
+        let thickness = 0.016 + 0.0042 * i as f32;
+        world.spawn((
+            Transform {
+                translation: Vec3::new(-3.6 + 2.4 * col, 1.9 - 1.9 * row, 0.0),
+                rotation: Quat::from_rotation_z(angle),
+                scale: Vec3::new(2.2, thickness, thickness),
+            },
+            cube.clone(),
+            wire.clone(),
+        ));
+    }
+    world.spawn((
+        Transform {
+            translation: Vec3::new(0.0, -0.2, 0.5),
+            rotation: Quat::IDENTITY,
+            scale: Vec3::new(6.5, 0.05, 0.05),
+        },
+        cube,
+        Material::color(Vec3::new(0.9, 0.2, 0.1)).with_specular(0.8, 128.0),
+        Spin::new(Vec3::Z, 0.35),
+    ));
+    world.spawn((DirectionalLight {
+        direction: Vec3::new(-0.3, -0.5, -1.0),
+        color: Vec3::ONE,
+        intensity: 1.2,
+        shadows: None,
+    },));
+    world.spawn((AmbientLight {
+        color: Vec3::ONE,
+        intensity: 0.3,
+    },));
+    world.spawn((
+        Camera {
+            post: glint_scene::PostStack::new([Tonemap::default().into()]),
+            ..Camera::default().with_size(width, height)
+        },
+        Transform::looking_at(Vec3::new(0.0, 0.0, 8.0), Vec3::ZERO, Vec3::Y),
+    ))
 }

@@ -7,6 +7,9 @@ use glint_scene::post::{Bloom, DepthOfField, MotionBlur, Tonemap, Vignette};
 use glint_scene::{Camera, PostStack, animate};
 use hecs::{Entity, World};
 
+/// The showcase camera's MSAA samples: its edges are smooth.
+pub const MSAA: u32 = 4;
+
 /// The showcase's post stack: bloom, motion blur, depth of field, ACES, vignette.
 pub fn post_stack() -> PostStack {
     PostStack::new([
@@ -42,8 +45,11 @@ pub fn app(options: Options, plain: bool) -> (App, Entity) {
     let (w, h) = options.size;
     let mut world = World::new();
     let camera = crate::scenes::showcase(&mut world, w, h);
-    if !plain && let Ok(mut cam) = world.get::<&mut Camera>(camera) {
-        cam.post = post_stack();
+    if let Ok(mut cam) = world.get::<&mut Camera>(camera) {
+        cam.msaa = MSAA;
+        if !plain {
+            cam.post = post_stack();
+        }
     }
     world
         .insert_one(

@@ -1,8 +1,9 @@
 //! "Arena": dodge the glowing projectiles. WASD moves the player (the blue cube); every
 //! projectile that leaves the arena without touching you scores a point; a hit costs one of five
 //! health points (the red pips). Reach [`WIN_SCORE`] to win; at 0 health the game is over;
-//! R restarts. The camera has motion blur and bloom (projectiles are emissive-looking: high
-//! `ambient`, bright colours); the colour grade drains and turns red as health falls.
+//! R restarts. The camera has motion blur and bloom (projectiles and health pips glow: emissive
+//! materials far above 1, which bloom spreads); the colour grade drains and turns red as health
+//! falls.
 
 use glam::{Vec3, Vec4};
 use glint_scene::post::{Bloom, ColorCorrection, MotionBlur, Tonemap, Vignette};
@@ -159,10 +160,8 @@ pub fn build(world: &mut World, width: u32, height: u32) -> Entity {
                 ))
                 .with_scale(Vec3::splat(0.4)),
                 pip.clone(),
-                Material {
-                    ambient: 3.0,
-                    ..Material::color(Vec3::new(1.0, 0.1, 0.1))
-                },
+                Material::color(Vec3::new(0.5, 0.05, 0.05))
+                    .with_emission(Vec3::new(1.0, 0.1, 0.1), 2.5),
             ))
         })
         .collect();
@@ -246,10 +245,7 @@ pub fn system(world: &mut World, time: &Time, input: &Input) {
         world.spawn((
             Transform::from_translation(from),
             Mesh::new(MeshData::uv_sphere(PROJECTILE_RADIUS, 16, 8)),
-            Material {
-                ambient: 12.0,
-                ..Material::color(colour)
-            },
+            Material::color(colour * 0.3).with_emission(colour, 8.0),
             Projectile { velocity },
         ));
         let interval = 24u64.saturating_sub(arena.score as u64 / 5).max(8);

@@ -375,6 +375,7 @@ pub struct CameraView {
     pub fov_y: f32,
     pub exposure: f32,
     pub clear_color: Vec3,
+    pub msaa: u32,
 }
 
 impl CameraView {
@@ -383,6 +384,7 @@ impl CameraView {
             fov_y: camera.fov_y,
             exposure: camera.exposure,
             clear_color: camera.clear_color,
+            msaa: camera.msaa_samples(),
         }
     }
 }
@@ -425,6 +427,7 @@ pub fn apply(world: &mut World, edit: Edit) -> bool {
                 c.fov_y = v.fov_y;
                 c.exposure = v.exposure;
                 c.clear_color = v.clear_color;
+                c.msaa = v.msaa;
                 true
             }
             Err(_) => false,
@@ -712,6 +715,13 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
     }
     slider(ui, "exposure (stops)", &mut view.exposure, -8.0..=8.0);
     color(ui, "clear colour", &mut view.clear_color);
+    egui::ComboBox::from_label("MSAA")
+        .selected_text(format!("{}×", view.msaa))
+        .show_ui(ui, |ui| {
+            for n in [1, 2, 4] {
+                ui.selectable_value(&mut view.msaa, n, format!("{n}×"));
+            }
+        });
     ui.label(format!(
         "{} post effects (edit below)",
         camera.post.effects.len()

@@ -42,10 +42,13 @@ pub fn roughness_to_shininess(roughness: f32) -> f32 {
 /// * `shininess` = [`roughness_to_shininess`]\(roughnessFactor\) = clamp(2 / max(r⁴, 1e-4) − 2,
 ///   1, 4096);
 /// * `ambient` = [`GLTF_AMBIENT`];
-/// * `normalTexture` (linear) with its `scale` → `normal_texture`, `normal_scale`.
+/// * `normalTexture` (linear) with its `scale` → `normal_texture`, `normal_scale`;
+/// * `emissiveFactor` → `emissive`, `KHR_materials_emissive_strength` → `emissive_strength`,
+///   `emissiveTexture` (sRGB) → `emissive_texture` (dropped where the factor is black, since it
+///   would multiply nothing).
 ///
 /// Ignored, with a warning when a texture is dropped: metallicRoughnessTexture, occlusion,
-/// emissive, alpha, the specular textures, and texture sets other than TEXCOORD_0.
+/// alpha, the specular textures, and texture sets other than TEXCOORD_0.
 pub(super) fn material_from_gltf(
     loader: &mut Loader,
     document: &gltf::Document,
@@ -110,6 +113,19 @@ pub(super) fn material_from_gltf(
         }
         m.normal_texture = Some(texture_for(loader, document, &normal.texture(), false));
         m.normal_scale = normal.scale();
+    }
+    m.emissive = Vec3::from(material.emissive_factor());
+    m.emissive_strength = material.emissive_strength().unwrap_or(1.0);
+    if let Some(info) = material.emissive_texture()
+        && m.emission() != Vec3::ZERO
+    {
+        if info.tex_coord() != 0 {
+            loader.warn(format!(
+                "{name}: emissiveTexture uses TEXCOORD_{}; TEXCOORD_0 used instead",
+                info.tex_coord()
+            ));
+        }
+        m.emissive_texture = Some(texture_for(loader, document, &info.texture(), true));
     }
     if pbr.metallic_roughness_texture().is_some() {
         log::debug!(

@@ -56,7 +56,11 @@ pub use nodes::framing_camera;
 use scene::load;
 
 /// Required extensions this loader implements.
-pub const SUPPORTED_EXTENSIONS: &[&str] = &["KHR_lights_punctual", "KHR_materials_specular"];
+pub const SUPPORTED_EXTENSIONS: &[&str] = &[
+    "KHR_lights_punctual",
+    "KHR_materials_specular",
+    "KHR_materials_emissive_strength",
+];
 
 /// The `ambient` factor given to every glTF material (glTF has no ambient term).
 pub const GLTF_AMBIENT: f32 = 0.1;

@@ -123,6 +123,12 @@ impl CpuEffect for Afterimage {
     }
 }
 
+impl CpuEffect for Fxaa {
+    fn apply(&self, img: &Image, _: &CpuContext) -> Result<Image, String> {
+        Ok(super::fxaa(img, self))
+    }
+}
+
 macro_rules! cpu_dispatch {
     ($($variant:ident($ty:ty): $name:literal, $class:ident;)*) => {
         /// The f64 side of `effect`.

@@ -4,6 +4,7 @@
 
 mod color;
 mod effect;
+mod fxaa;
 mod kawase;
 mod lift_gamma_gain;
 
@@ -12,6 +13,7 @@ use glint_scene::post::*;
 use glint_scene::{Camera, HdrImage};
 
 pub use effect::{CpuContext, CpuEffect, CpuPixel, PixelAt, cpu};
+pub use fxaa::fxaa;
 
 /// One RGBA pixel in f64.
 pub type Px = [f64; 4];

@@ -24,8 +24,12 @@ pub struct Resident<'a> {
 /// The targets the lit pass writes.
 #[derive(Clone, Copy)]
 pub struct LitTargets<'a> {
-    /// The HDR scene colour, or the output where the pass closes the frame.
+    /// The HDR scene colour, or the output where the pass closes the frame; with MSAA the
+    /// multisampled colour, which resolves into `resolve`.
     pub color: &'a wgpu::TextureView,
+    pub resolve: Option<&'a wgpu::TextureView>,
+    /// Samples per pixel of every attachment.
+    pub samples: u32,
     pub depth: &'a wgpu::TextureView,
     pub velocity: Option<&'a wgpu::TextureView>,
     /// Linear colour the HDR target is cleared to.
@@ -311,7 +315,7 @@ impl LitBindings {
                 Some(wgpu::RenderPassColorAttachment {
                     view: targets.color,
                     depth_slice: None,
-                    resolve_target: None,
+                    resolve_target: targets.resolve,
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color {
                             r: targets.clear.x,
@@ -319,7 +323,12 @@ impl LitBindings {
                             b: targets.clear.z,
                             a: 1.0,
                         }),
-                        store: wgpu::StoreOp::Store,
+                        // The samples are needed no more once resolved.
+                        store: if targets.resolve.is_some() {
+                            wgpu::StoreOp::Discard
+                        } else {
+                            wgpu::StoreOp::Store
+                        },
                     },
                 }),
                 velocity_attachment,
@@ -380,7 +389,12 @@ impl LitBindings {
             let variant =
                 LitVariant::with_maps(batch.mirrored, targets.velocity.is_some(), &batch.maps);
             if current != Some(variant) {
-                let key = (variant, self.lights, targets.closing.cloned());
+                let key = (
+                    variant,
+                    self.lights,
+                    targets.closing.cloned(),
+                    targets.samples,
+                );
                 let Some(pipeline) = lit.pipelines.get(&key) else {
                     continue;
                 };

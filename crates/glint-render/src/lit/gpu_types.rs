@@ -65,6 +65,7 @@ impl GpuObject {
 pub(crate) struct GpuMaterial {
     pub(crate) base_ambient: Vec4,
     pub(crate) specular_shininess: Vec4,
+    /// x: normal map scale, yzw: emission (linear HDR).
     pub(crate) params: Vec4,
 }
 
@@ -73,10 +74,11 @@ impl GpuMaterial {
         let finite = |v: f32, fallback: f32| if v.is_finite() { v } else { fallback };
         let base = m.base_color.max(glam::Vec3::ZERO);
         let specular = (m.specular_color * m.specular_strength).max(glam::Vec3::ZERO);
+        let emission = m.emission();
         Self {
             base_ambient: base.extend(finite(m.ambient, 0.0).max(0.0)),
             specular_shininess: specular.extend(finite(m.shininess, 0.0).max(0.0)),
-            params: Vec4::new(finite(m.normal_scale, 1.0), 0.0, 0.0, 0.0),
+            params: Vec4::new(finite(m.normal_scale, 1.0), emission.x, emission.y, emission.z),
         }
     }
 }

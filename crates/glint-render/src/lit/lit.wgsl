@@ -6,13 +6,14 @@
 //   specular = clamp(n·h, 0, 1)^shininess × light × specular, only where n·l > 0
 //   point light = colour × intensity / max(d², d_min²) × clamp(1 − (d/range)⁴, 0, 1)²
 //                 (d/range)² as d² × (1/range²), precomputed per light
+//   emission = the material's emissive × strength (× its emissive map), added after lighting
 //
 // The stable forms: d_min = 1 cm keeps a touching light finite, and l = n when d ≈ 0; h is
 // undefined when l + v = 0 (light exactly opposite the view), where the specular term is 0;
 // 0^0 = 1 and x^s for huge s goes to 0 without Inf; the result is clamped to the f16 range.
 //
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
-// (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, VELOCITY, CLOSING, SHADOWS): a plain material's shader
+// (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, EMISSIVE_MAP, VELOCITY, CLOSING, SHADOWS): a plain material's shader
 // has no texture code, and a scene without shadows no shadow lookup.
 // The light counts are compiled in (`DIRECTIONAL_COUNT`, `POINT_COUNT` and the array sizes
 // `*_SLOTS`, prepended by the Rust side): the loops have constant bounds, a kind of light the
@@ -80,7 +81,7 @@ struct Material {
     base_ambient: vec4<f32>,
     // rgb: specular colour × strength, a: shininess.
     specular_shininess: vec4<f32>,
-    // x: normal map scale.
+    // x: normal map scale, yzw: emission (linear HDR, finite).
     params: vec4<f32>,
 }
 
@@ -105,6 +106,10 @@ struct Material {
 //#if SPECULAR_MAP
 @group(1) @binding(4) var specular_map: texture_2d<f32>;
 @group(1) @binding(5) var specular_sampler: sampler;
+//#endif
+//#if EMISSIVE_MAP
+@group(1) @binding(6) var emissive_map: texture_2d<f32>;
+@group(1) @binding(7) var emissive_sampler: sampler;
 //#endif
 //#if SHADOWS
 struct ShadowCascade {
@@ -147,9 +152,7 @@ struct VertexOut {
     // The material, fetched once per vertex rather than once per fragment.
     @location(3) @interpolate(flat) base_ambient: vec4<f32>,
     @location(7) @interpolate(flat) specular_shininess: vec4<f32>,
-//#if NORMAL_MAP
     @location(8) @interpolate(flat) material_params: vec4<f32>,
-//#endif
 //#if VELOCITY
     @location(4) clip_now: vec4<f32>,
     @location(5) clip_prev: vec4<f32>,
@@ -178,9 +181,7 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
     let material = materials[object.material.x];
     out.base_ambient = material.base_ambient;
     out.specular_shininess = material.specular_shininess;
-//#if NORMAL_MAP
     out.material_params = material.params;
-//#endif
 //#if SHADOWS
     out.view_depth = out.clip.w;
     out.receives_shadows = object.material.z;
@@ -452,6 +453,12 @@ fn shade(in: VertexOut) -> vec4<f32> {
         color += point_light(i, in.world_position, n, v, m);
     }
 //#endif
+
+    var emission = in.material_params.yzw;
+//#if EMISSIVE_MAP
+    emission *= textureSample(emissive_map, emissive_sampler, in.uv).rgb;
+//#endif
+    color += emission;
 
     var out = clamp(color * frame.ambient.a, vec3<f32>(0.0), vec3<f32>(F16_MAX));
     if is_nan_or_inf(out.r) || is_nan_or_inf(out.g) || is_nan_or_inf(out.b) {

@@ -16,8 +16,8 @@ pub(super) struct Layouts {
 pub type Closing = Arc<str>;
 
 /// A lit pipeline: a shader variant compiled for a number of lights, closing the frame with a
-/// program or writing the scene colour.
-pub type PipelineKey = (LitVariant, LightSlots, Option<Closing>);
+/// program or writing the scene colour, into targets of a number of samples (MSAA).
+pub type PipelineKey = (LitVariant, LightSlots, Option<Closing>, u32);
 
 /// Pipelines (one per [`LitVariant`], [`LightSlots`] and closing program, built on first use),
 /// the background pipelines of closing programs, and the bind group layouts: group 0 (frame,
@@ -139,7 +139,7 @@ impl LitPass {
         if self.pipelines.contains_key(&key) {
             return;
         }
-        let (variant, lights, closing) = &key;
+        let (variant, lights, closing, samples) = &key;
         let layout = self.pipeline_layout(device, *lights, variant.has_maps(), closing.is_some());
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(&format!("glint lit ({variant})")),
@@ -190,7 +190,10 @@ impl LitPass {
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
-            multisample: Default::default(),
+            multisample: wgpu::MultisampleState {
+                count: *samples,
+                ..Default::default()
+            },
             fragment: Some(wgpu::FragmentState {
                 module: &module,
                 entry_point: Some(entry),
@@ -255,17 +258,19 @@ impl LitPass {
         self.backgrounds.insert(key, pipeline);
     }
 
-    /// Builds every pipeline `variants` need for `lights` before the pass borrows them.
-    /// With `closing`, the pipelines close the frame and its background pipeline is built too.
+    /// Builds every pipeline `variants` need for `lights` and `samples` per pixel before the
+    /// pass borrows them. With `closing`, the pipelines close the frame and its background
+    /// pipeline is built too (a closing frame has one sample).
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
         variants: &[LitVariant],
         lights: LightSlots,
         closing: Option<&Closing>,
+        samples: u32,
     ) {
         for &v in variants {
-            self.pipeline(device, (v, lights, closing.cloned()));
+            self.pipeline(device, (v, lights, closing.cloned(), samples));
         }
         if let Some(closing) = closing {
             self.background(device, lights, closing);

@@ -20,6 +20,7 @@ pub struct LitVariant {
     pub base_map: bool,
     pub normal_map: bool,
     pub specular_map: bool,
+    pub emissive_map: bool,
 }
 
 impl LitVariant {
@@ -30,11 +31,12 @@ impl LitVariant {
             base_map: maps.base_color.is_some(),
             normal_map: maps.normal.is_some(),
             specular_map: maps.specular.is_some(),
+            emissive_map: maps.emissive.is_some(),
         }
     }
 
     pub(super) fn has_maps(&self) -> bool {
-        self.base_map || self.normal_map || self.specular_map
+        self.base_map || self.normal_map || self.specular_map || self.emissive_map
     }
 
     /// `lit.wgsl` compiled for `lights`, with the `//#if FEATURE … //#else … //#endif` blocks
@@ -50,6 +52,7 @@ impl LitVariant {
             ("BASE_MAP", self.base_map),
             ("NORMAL_MAP", self.normal_map),
             ("SPECULAR_MAP", self.specular_map),
+            ("EMISSIVE_MAP", self.emissive_map),
             ("VELOCITY", self.velocity),
             ("UNIFORM_LIGHTS", lights.uniform()),
             ("CLOSING", closing.is_some()),
@@ -66,12 +69,13 @@ impl LitVariant {
 
     /// Every variant there is.
     pub fn all() -> impl Iterator<Item = Self> {
-        (0..32u32).map(|bits| Self {
+        (0..64u32).map(|bits| Self {
             mirrored: bits & 1 != 0,
             velocity: bits & 2 != 0,
             base_map: bits & 4 != 0,
             normal_map: bits & 8 != 0,
             specular_map: bits & 16 != 0,
+            emissive_map: bits & 32 != 0,
         })
     }
 }
@@ -93,6 +97,7 @@ impl fmt::Display for LitVariant {
             (self.base_map, "+base map"),
             (self.normal_map, "+normal map"),
             (self.specular_map, "+specular map"),
+            (self.emissive_map, "+emissive map"),
             (self.velocity, "+velocity"),
         ] {
             if on {

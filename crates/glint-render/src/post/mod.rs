@@ -12,6 +12,7 @@ pub mod dof;
 pub mod edge;
 pub mod effect;
 pub mod fused;
+pub mod fxaa;
 pub mod kawase;
 pub mod lift_gamma_gain;
 pub mod motion;
@@ -168,6 +169,9 @@ impl Composer<'_> {
             TargetRole::Velocity => VELOCITY_FORMAT,
             TargetRole::SceneColor | TargetRole::Ping(_) | TargetRole::Private { .. } => HDR_FORMAT,
             TargetRole::ShadowMap => crate::shadow::SHADOW_FORMAT,
+            TargetRole::MultisampledColor => HDR_FORMAT,
+            TargetRole::MultisampledDepth => DEPTH_FORMAT,
+            TargetRole::MultisampledVelocity => VELOCITY_FORMAT,
         };
         self.add_target(role, name, format, size, false)
     }
@@ -184,12 +188,8 @@ impl Composer<'_> {
             return i;
         }
         self.targets.push(TargetDesc {
-            role,
-            name,
-            format,
-            size,
-            sampled: true,
             persistent,
+            ..TargetDesc::new(role, name, format, size, true)
         });
         self.targets.len() - 1
     }
@@ -220,12 +220,11 @@ impl Composer<'_> {
         i
     }
 
-    /// The velocity target (the lit pass writes it when an effect reads velocity).
-    pub fn velocity(&self) -> usize {
-        self.targets
-            .iter()
-            .position(|t| t.role == TargetRole::Velocity)
-            .expect("the lit pass writes velocity when an effect reads it")
+    /// The velocity target: the lit pass writes it when an effect reads velocity, or with
+    /// MSAA the resolve pass does (it is made here then).
+    pub fn velocity(&mut self) -> usize {
+        let size = self.size;
+        self.target(TargetRole::Velocity, "velocity", size)
     }
 
     /// The ping-pong target that is not the current input.
@@ -239,12 +238,11 @@ impl Composer<'_> {
         }
     }
 
+    /// The scene depth, as a texture: the lit pass's depth target, or with MSAA the resolve
+    /// pass's (made here then).
     pub fn depth(&mut self) -> usize {
-        let i = self
-            .targets
-            .iter()
-            .position(|t| t.role == TargetRole::SceneDepth)
-            .expect("the lit pass's depth target exists");
+        let size = self.size;
+        let i = self.target(TargetRole::SceneDepth, "scene depth", size);
         self.targets[i].sampled = true;
         i
     }

@@ -20,6 +20,7 @@ mod depth_of_field;
 mod edge_detect;
 mod exposure;
 mod film_grain;
+mod fxaa;
 mod gaussian_blur;
 mod greyscale;
 mod kawase_blur;
@@ -40,6 +41,7 @@ pub use depth_of_field::DepthOfField;
 pub use edge_detect::EdgeDetect;
 pub use exposure::{Exposure, clamp_stops};
 pub use film_grain::FilmGrain;
+pub use fxaa::Fxaa;
 pub use gaussian_blur::{GaussianBlur, gaussian_radius};
 pub use greyscale::Greyscale;
 pub use kawase_blur::KawaseBlur;
@@ -102,6 +104,7 @@ macro_rules! with_effects {
             DepthOfField($crate::post::DepthOfField): "depth of field", Neighbourhood;
             MotionBlur($crate::post::MotionBlur): "motion blur", Neighbourhood;
             Afterimage($crate::post::Afterimage): "afterimage", Neighbourhood;
+            Fxaa($crate::post::Fxaa): "fxaa", Neighbourhood;
         }
     };
 }
