@@ -374,7 +374,11 @@ fn antialiasing_table(r: &mut Renderer) {
             let mut s = scene.clone();
             s.cameras[0].camera.msaa = msaa;
             if fxaa {
-                s.cameras[0].camera.post.effects.push(Fxaa::default().into());
+                s.cameras[0]
+                    .camera
+                    .post
+                    .effects
+                    .push(Fxaa::default().into());
             }
             r.render(&s).unwrap(); // warm-up: pipelines
             let mut last = None;

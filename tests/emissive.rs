@@ -136,7 +136,10 @@ fn emission_does_not_depend_on_lights_and_a_dark_scene_shows_it() {
     r.render(&extract(&world, &Time::default())).unwrap();
     let hdr = assert_hdr_sane(&r, cam);
     let centre = hdr.get(16, 16);
-    assert!((centre[0] - 0.5).abs() < 1e-3 && (centre[1] - 0.25).abs() < 1e-3, "{centre:?}");
+    assert!(
+        (centre[0] - 0.5).abs() < 1e-3 && (centre[1] - 0.25).abs() < 1e-3,
+        "{centre:?}"
+    );
     assert_eq!(hdr.get(0, 0)[0], 0.0);
 }
 
@@ -188,11 +191,7 @@ fn extreme_strengths_stay_finite_and_nan_counts_as_none() {
         );
         r.render(&extract(&world, &Time::default())).unwrap();
         let hdr = assert_hdr_sane(&r, cam);
-        let peak = hdr
-            .pixels
-            .iter()
-            .map(|p| p[0])
-            .fold(0.0f32, f32::max);
+        let peak = hdr.pixels.iter().map(|p| p[0]).fold(0.0f32, f32::max);
         println!("strength {strength}: brightest red {peak}");
         if strength >= 1e30 {
             assert_eq!(peak, 65504.0, "{strength}: not clamped to the f16 range");

@@ -133,7 +133,7 @@ impl PlanKey {
         let velocity = camera.camera.post.needs_velocity();
         let variants = batches
             .iter()
-            .map(|b| LitVariant::with_maps(b.mirrored, velocity, &b.maps))
+            .map(|b| LitVariant::of_batch(b, velocity))
             .collect();
         let lights = LightSlots::of(scene);
         let stack = &camera.camera.post;
@@ -182,18 +182,18 @@ impl FramePlan {
             };
             targets.push(multisampled(
                 TargetRole::MultisampledColor,
-                "scene colour ms",
+                "ms colour",
                 HDR_FORMAT,
             ));
             targets.push(multisampled(
                 TargetRole::MultisampledDepth,
-                "scene depth ms",
+                "ms depth",
                 DEPTH_FORMAT,
             ));
             if velocity {
                 targets.push(multisampled(
                     TargetRole::MultisampledVelocity,
-                    "velocity ms",
+                    "ms velocity",
                     VELOCITY_FORMAT,
                 ));
             }
@@ -230,9 +230,7 @@ impl FramePlan {
                 head: None,
             },
         );
-        let resolve = (key.msaa > 1)
-            .then(|| resolve_pass(&targets))
-            .flatten();
+        let resolve = (key.msaa > 1).then(|| resolve_pass(&targets)).flatten();
         let passes = shadow
             .map(|(p, _)| p)
             .into_iter()
@@ -253,7 +251,8 @@ impl FramePlan {
     /// One pass: the lit pass draws into the output and depth, running `closing` on each
     /// fragment (and on the background, which it draws after the geometry).
     fn closed_in_lit(key: PlanKey, closing: post::FusedProgram) -> Self {
-        let target = |role, name, format, sampled| TargetDesc::new(role, name, format, key.size, sampled);
+        let target =
+            |role, name, format, sampled| TargetDesc::new(role, name, format, key.size, sampled);
         let mut targets = vec![
             target(TargetRole::Output, "output", OUTPUT_FORMAT, true),
             target(TargetRole::SceneDepth, "scene depth", DEPTH_FORMAT, false),
@@ -332,10 +331,13 @@ fn resolve_pass(targets: &[TargetDesc]) -> Option<PassDesc> {
     if writes.is_empty() {
         return None;
     }
-    let reads = [TargetRole::MultisampledDepth, TargetRole::MultisampledVelocity]
-        .into_iter()
-        .filter_map(find)
-        .collect();
+    let reads = [
+        TargetRole::MultisampledDepth,
+        TargetRole::MultisampledVelocity,
+    ]
+    .into_iter()
+    .filter_map(find)
+    .collect();
     Some(PassDesc {
         name: "msaa resolve",
         kind: PassKind::Resolve { reads, writes },

@@ -559,7 +559,8 @@ impl Renderer {
                     let statistics = self.lit_stats.as_mut().and_then(|s| s.next_query());
                     let closing = state.closing.as_ref();
                     let samples = plan.key.msaa;
-                    self.lit.prepare(device, variants, *lights, closing, samples);
+                    self.lit
+                        .prepare(device, variants, *lights, closing, samples);
                     let clear = camera.clear_color.as_dvec3() * camera.exposure_scale();
                     let view = |role| state.targets.get(&role).map(|t| &t.1.view);
                     let targets = if samples > 1 {

@@ -37,7 +37,10 @@ pub enum TargetRole {
     Ping(u8),
     /// A target of an effect's own (bloom's mip chain, depth of field's CoC, motion blur's
     /// tiles, afterimage's history…), numbered by the effect. Effects of one kind share them.
-    Private { effect: &'static str, slot: u8 },
+    Private {
+        effect: &'static str,
+        slot: u8,
+    },
 }
 
 /// One texture the frame allocates.

@@ -346,8 +346,8 @@ pub fn aa_error(truth: &Supersampled, output: &image::RgbaImage) -> AaError {
     for (i, p) in output.pixels().enumerate() {
         let t = truth.image.pixels[i];
         let mut px = 0.0;
-        for c in 0..3 {
-            let e = f64::from(p.0[c]) / 255.0 - linear_to_srgb(f64::from(t[c]));
+        for (&ours, &want) in p.0.iter().zip(&t).take(3) {
+            let e = f64::from(ours) / 255.0 - linear_to_srgb(f64::from(want));
             px += e * e;
             max = max.max(e.abs());
         }

@@ -27,8 +27,8 @@ pub mod prelude {
     pub use glint_scene::lut::Lut3d;
     pub use glint_scene::post::{
         Afterimage, Bloom, BloomBlend, BoxBlur, ColorCorrection, ColorGrade, ColorReplace,
-        CustomEffect, DepthOfField, EdgeDetect, Exposure, FilmGrain, GaussianBlur, Greyscale,
-        Fxaa, KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Tonemap, TonemapOperator,
+        CustomEffect, DepthOfField, EdgeDetect, Exposure, FilmGrain, Fxaa, GaussianBlur, Greyscale,
+        KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Tonemap, TonemapOperator,
         Vignette,
     };
     pub use glint_scene::{

@@ -531,7 +531,8 @@ pub fn shadow_scene(
 pub fn wires(world: &mut World, width: u32, height: u32) -> Entity {
     let cube = Mesh::new(MeshData::cube());
     world.spawn((
-        Transform::from_translation(Vec3::new(0.0, 0.0, -1.5)).with_scale(Vec3::new(40.0, 24.0, 0.2)),
+        Transform::from_translation(Vec3::new(0.0, 0.0, -1.5))
+            .with_scale(Vec3::new(40.0, 24.0, 0.2)),
         cube.clone(),
         Material::color(Vec3::new(0.85, 0.8, 0.7)).with_specular(0.1, 8.0),
     ));

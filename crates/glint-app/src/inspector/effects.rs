@@ -240,10 +240,25 @@ impl Inspect for Afterimage {
 
 impl Inspect for Fxaa {
     fn inspect(&mut self, ui: &mut Ui) {
-        slider(ui, "edge threshold", &mut self.edge_threshold, 1.0 / 64.0..=0.5);
-        slider(ui, "edge threshold min", &mut self.edge_threshold_min, 0.0..=0.1);
+        slider(
+            ui,
+            "edge threshold",
+            &mut self.edge_threshold,
+            1.0 / 64.0..=0.5,
+        );
+        slider(
+            ui,
+            "edge threshold min",
+            &mut self.edge_threshold_min,
+            0.0..=0.1,
+        );
         slider(ui, "sub-pixel", &mut self.subpixel, 0.0..=1.0);
-        count(ui, "search steps", &mut self.search_steps, 1..=Fxaa::MAX_SEARCH_STEPS);
+        count(
+            ui,
+            "search steps",
+            &mut self.search_steps,
+            1..=Fxaa::MAX_SEARCH_STEPS,
+        );
     }
     fn example() -> Self {
         Self::default()

@@ -694,6 +694,12 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
                     .logarithmic(true)
                     .text("shininess"),
             );
+            color(ui, "emissive colour", &mut m.emissive);
+            ui.add(
+                egui::Slider::new(&mut m.emissive_strength, 0.0..=100.0)
+                    .logarithmic(true)
+                    .text("emissive strength"),
+            );
         },
         |m| Edit::Material(entity, Box::new(m)),
     );

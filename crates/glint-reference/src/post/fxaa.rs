@@ -62,14 +62,14 @@ fn fxaa_pixel(img: &Image, x: i64, y: i64, f: &Fxaa) -> Px {
         let step = Fxaa::step_length(i) as f64;
         if !done_neg {
             d_neg += step;
-            end_neg = luma_between(img, start.0 - along.0 * d_neg, start.1 - along.1 * d_neg)
-                - average;
+            end_neg =
+                luma_between(img, start.0 - along.0 * d_neg, start.1 - along.1 * d_neg) - average;
             done_neg = end_neg.abs() >= gradient;
         }
         if !done_pos {
             d_pos += step;
-            end_pos = luma_between(img, start.0 + along.0 * d_pos, start.1 + along.1 * d_pos)
-                - average;
+            end_pos =
+                luma_between(img, start.0 + along.0 * d_pos, start.1 + along.1 * d_pos) - average;
             done_pos = end_pos.abs() >= gradient;
         }
     }
@@ -82,10 +82,7 @@ fn fxaa_pixel(img: &Image, x: i64, y: i64, f: &Fxaa) -> Px {
     let smooth_speck = (3.0 - 2.0 * speck) * speck * speck;
     let offset = (if sloped { edge_offset } else { 0.0 })
         .max(smooth_speck * smooth_speck * f.subpixel() as f64);
-    let other = sanitize(img.load(
-        x + (across.0 * side) as i64,
-        y + (across.1 * side) as i64,
-    ));
+    let other = sanitize(img.load(x + (across.0 * side) as i64, y + (across.1 * side) as i64));
     let mixed: DVec3 = rgb(c).lerp(rgb(other), offset);
     with_rgb(mixed, c[3])
 }

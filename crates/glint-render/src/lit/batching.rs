@@ -18,6 +18,8 @@ use crate::texture_cache::MaterialMaps;
 pub struct DrawBatch {
     pub mirrored: bool,
     pub maps: MaterialMaps,
+    /// Its material glows (emission or an emissive map): only then has its shader the path.
+    pub emissive: bool,
     pub mesh: u64,
     pub first_object: u32,
     pub count: u32,
@@ -32,8 +34,8 @@ pub struct DrawList<'a> {
     pub material_indices: Vec<u32>,
 }
 
-/// What decides a draw's batch: mirroring, material maps, mesh.
-type BatchKey = (bool, MaterialMaps, u64);
+/// What decides a draw's batch: mirroring, material maps, emission, mesh.
+type BatchKey = (bool, MaterialMaps, bool, u64);
 
 /// Per-frame scratch of the draw list, kept so that a frame allocates only the list itself.
 #[derive(Default)]
@@ -82,7 +84,14 @@ pub fn batch_draws<'a>(
     index.clear();
     let mut last: Option<(BatchKey, u32)> = None;
     for d in &scene.draws {
-        let key = (is_mirrored(d), MaterialMaps::of(&d.material), d.mesh.id());
+        let emissive =
+            d.material.emission() != glam::Vec3::ZERO || d.material.emissive_texture.is_some();
+        let key = (
+            is_mirrored(d),
+            MaterialMaps::of(&d.material),
+            emissive,
+            d.mesh.id(),
+        );
         let group = match last {
             Some((k, g)) if k == key => g,
             _ => *index.entry(key).or_insert_with(|| {
@@ -104,11 +113,12 @@ pub fn batch_draws<'a>(
     let mut batches = Vec::with_capacity(keys.len());
     let mut first = 0;
     for &g in &groups {
-        let (mirrored, maps, mesh) = keys[g as usize];
+        let (mirrored, maps, emissive, mesh) = keys[g as usize];
         next[g as usize] = first;
         batches.push(DrawBatch {
             mirrored,
             maps,
+            emissive,
             mesh,
             first_object: first,
             count: counts[g as usize],
@@ -273,6 +283,7 @@ impl CameraDraws {
             self.batches.push(DrawBatch {
                 mirrored: group.mirrored,
                 maps: group.maps,
+                emissive: group.emissive,
                 mesh: group.mesh,
                 first_object: self.instances.len() as u32,
                 count: range.len() as u32,

@@ -386,8 +386,7 @@ impl LitBindings {
             let Some(mesh) = resident.meshes.get(&batch.mesh) else {
                 continue; // Rejected at upload (logged there).
             };
-            let variant =
-                LitVariant::with_maps(batch.mirrored, targets.velocity.is_some(), &batch.maps);
+            let variant = LitVariant::of_batch(batch, targets.velocity.is_some());
             if current != Some(variant) {
                 let key = (
                     variant,

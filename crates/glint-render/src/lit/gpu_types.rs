@@ -78,7 +78,12 @@ impl GpuMaterial {
         Self {
             base_ambient: base.extend(finite(m.ambient, 0.0).max(0.0)),
             specular_shininess: specular.extend(finite(m.shininess, 0.0).max(0.0)),
-            params: Vec4::new(finite(m.normal_scale, 1.0), emission.x, emission.y, emission.z),
+            params: Vec4::new(
+                finite(m.normal_scale, 1.0),
+                emission.x,
+                emission.y,
+                emission.z,
+            ),
         }
     }
 }

@@ -13,7 +13,8 @@
 // 0^0 = 1 and x^s for huge s goes to 0 without Inf; the result is clamped to the f16 range.
 //
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
-// (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, EMISSIVE_MAP, VELOCITY, CLOSING, SHADOWS): a plain material's shader
+// (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, EMISSIVE, EMISSIVE_MAP, VELOCITY, CLOSING, SHADOWS;
+// MATERIAL_PARAMS where the normal map or emission reads the material's third vector): a plain material's shader
 // has no texture code, and a scene without shadows no shadow lookup.
 // The light counts are compiled in (`DIRECTIONAL_COUNT`, `POINT_COUNT` and the array sizes
 // `*_SLOTS`, prepended by the Rust side): the loops have constant bounds, a kind of light the
@@ -152,7 +153,9 @@ struct VertexOut {
     // The material, fetched once per vertex rather than once per fragment.
     @location(3) @interpolate(flat) base_ambient: vec4<f32>,
     @location(7) @interpolate(flat) specular_shininess: vec4<f32>,
+//#if MATERIAL_PARAMS
     @location(8) @interpolate(flat) material_params: vec4<f32>,
+//#endif
 //#if VELOCITY
     @location(4) clip_now: vec4<f32>,
     @location(5) clip_prev: vec4<f32>,
@@ -181,7 +184,9 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
     let material = materials[object.material.x];
     out.base_ambient = material.base_ambient;
     out.specular_shininess = material.specular_shininess;
+//#if MATERIAL_PARAMS
     out.material_params = material.params;
+//#endif
 //#if SHADOWS
     out.view_depth = out.clip.w;
     out.receives_shadows = object.material.z;
@@ -454,11 +459,13 @@ fn shade(in: VertexOut) -> vec4<f32> {
     }
 //#endif
 
+//#if EMISSIVE
     var emission = in.material_params.yzw;
 //#if EMISSIVE_MAP
     emission *= textureSample(emissive_map, emissive_sampler, in.uv).rgb;
 //#endif
     color += emission;
+//#endif
 
     var out = clamp(color * frame.ambient.a, vec3<f32>(0.0), vec3<f32>(F16_MAX));
     if is_nan_or_inf(out.r) || is_nan_or_inf(out.g) || is_nan_or_inf(out.b) {

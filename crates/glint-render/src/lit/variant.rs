@@ -20,6 +20,9 @@ pub struct LitVariant {
     pub base_map: bool,
     pub normal_map: bool,
     pub specular_map: bool,
+    /// The material glows: emission is added after lighting (and read from a map where
+    /// `emissive_map` is set too).
+    pub emissive: bool,
     pub emissive_map: bool,
 }
 
@@ -31,7 +34,16 @@ impl LitVariant {
             base_map: maps.base_color.is_some(),
             normal_map: maps.normal.is_some(),
             specular_map: maps.specular.is_some(),
+            emissive: maps.emissive.is_some(),
             emissive_map: maps.emissive.is_some(),
+        }
+    }
+
+    /// The variant of a batch's draws.
+    pub fn of_batch(batch: &super::DrawBatch, velocity: bool) -> Self {
+        Self {
+            emissive: batch.emissive,
+            ..Self::with_maps(batch.mirrored, velocity, &batch.maps)
         }
     }
 
@@ -52,7 +64,12 @@ impl LitVariant {
             ("BASE_MAP", self.base_map),
             ("NORMAL_MAP", self.normal_map),
             ("SPECULAR_MAP", self.specular_map),
+            ("EMISSIVE", self.emissive || self.emissive_map),
             ("EMISSIVE_MAP", self.emissive_map),
+            (
+                "MATERIAL_PARAMS",
+                self.normal_map || self.emissive || self.emissive_map,
+            ),
             ("VELOCITY", self.velocity),
             ("UNIFORM_LIGHTS", lights.uniform()),
             ("CLOSING", closing.is_some()),
@@ -69,13 +86,14 @@ impl LitVariant {
 
     /// Every variant there is.
     pub fn all() -> impl Iterator<Item = Self> {
-        (0..64u32).map(|bits| Self {
+        (0..128u32).map(|bits| Self {
             mirrored: bits & 1 != 0,
             velocity: bits & 2 != 0,
             base_map: bits & 4 != 0,
             normal_map: bits & 8 != 0,
             specular_map: bits & 16 != 0,
             emissive_map: bits & 32 != 0,
+            emissive: bits & 64 != 0,
         })
     }
 }
@@ -97,6 +115,7 @@ impl fmt::Display for LitVariant {
             (self.base_map, "+base map"),
             (self.normal_map, "+normal map"),
             (self.specular_map, "+specular map"),
+            (self.emissive && !self.emissive_map, "+emissive"),
             (self.emissive_map, "+emissive map"),
             (self.velocity, "+velocity"),
         ] {

@@ -51,10 +51,7 @@ pub struct ResolveBinding {
 impl MsaaResolve {
     pub fn new(device: &wgpu::Device) -> Self {
         let depth = entry(0, wgpu::TextureSampleType::Depth);
-        let velocity = entry(
-            1,
-            wgpu::TextureSampleType::Float { filterable: false },
-        );
+        let velocity = entry(1, wgpu::TextureSampleType::Float { filterable: false });
         let layout = |entries: &[wgpu::BindGroupLayoutEntry]| {
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("glint msaa resolve"),
@@ -63,7 +60,11 @@ impl MsaaResolve {
         };
         Self {
             // The multisampled depth is read in every kind: it picks the sample.
-            layouts: [layout(&[depth]), layout(&[depth, velocity]), layout(&[depth, velocity])],
+            layouts: [
+                layout(&[depth]),
+                layout(&[depth, velocity]),
+                layout(&[depth, velocity]),
+            ],
             pipelines: Default::default(),
             shader: device.create_shader_module(wgpu::include_wgsl!("resolve.wgsl")),
         }
