@@ -4,7 +4,8 @@
 //!     cargo bench --bench frame            (GLINT_BENCH_ROUNDS=N for more or fewer rounds)
 //!
 //! Rows: the floor (a full-screen copy; a full-screen pass of scene A's 9 lights with the light
-//! data as shader constants), scene A `plain` and `full`, the showcase, and 100 / 1,000 /
+//! data as shader constants), scene A `plain` and `full`, the showcase (without AA, with MSAA 4×,
+//! with FXAA), and 100 / 1,000 /
 //! 10,000 moving cubes at 64×64 (CPU ms of step + extract + render submit, and GPU ms). Each
 //! figure is the median over rounds; ratios are to the floor of the same run.
 
@@ -126,11 +127,17 @@ fn scene_a(full: bool) -> World {
     world
 }
 
-fn showcase() -> World {
+fn showcase(msaa: u32, fxaa: bool) -> World {
     let mut world = World::new();
     let camera = glint::scenes::showcase(&mut world, 1280, 720);
     if let Ok(mut cam) = world.get::<&mut Camera>(camera) {
         cam.post = glint::showcase::post_stack();
+        cam.msaa = msaa;
+        if fxaa {
+            cam.post
+                .effects
+                .push(glint::scene::post::Fxaa::default().into());
+        }
     }
     world
 }
@@ -155,9 +162,11 @@ fn main() {
         only.as_ref()
             .is_none_or(|o| o.iter().any(|w| name.contains(w.as_str())))
     };
-    let builders: [Row; 5] = [
+    let builders: [Row; 7] = [
         ("scene A full", || scene_a(true)),
-        ("showcase", showcase),
+        ("showcase", || showcase(1, false)),
+        ("showcase, MSAA 4×", || showcase(4, false)),
+        ("showcase, FXAA", || showcase(1, true)),
         ("100 cubes (64×64)", || cubes(100)),
         ("1,000 cubes (64×64)", || cubes(1_000)),
         ("10,000 cubes (64×64)", || cubes(10_000)),

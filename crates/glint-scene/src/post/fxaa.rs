@@ -56,15 +56,15 @@ impl Fxaa {
         self.search_steps.clamp(1, Self::MAX_SEARCH_STEPS)
     }
 
-    /// The distance in pixels each search step moves, for step `i` (0-based): one pixel for the
-    /// first steps, then growing, so a few steps reach far along a long edge.
-    pub fn step_length(i: u32) -> f32 {
+    /// The whole pixels each search step moves, for step `i` (0-based): one for the first five,
+    /// then growing, so a few steps reach far along a long edge (8 steps: 11 pixels each way;
+    /// 16 steps: 61).
+    pub fn step_length(i: u32) -> u32 {
         match i {
-            0..=4 => 1.0,
-            5 => 1.5,
-            6..=9 => 2.0,
-            10..=11 => 4.0,
-            _ => 8.0,
+            0..=4 => 1,
+            5..=8 => 2,
+            9..=10 => 4,
+            _ => 8,
         }
     }
 }

@@ -12,34 +12,28 @@
 // the same, term for term, in f64.
 
 // sqrt of the luminance: close to the sRGB encoding (a perceptual scale, so one threshold means
-// the same visible contrast in the dark and the bright) at a fraction of its cost.
+// the same visible contrast in the dark and the bright) at a fraction of its cost. NaN counts as
+// 0 and the clamp takes infinities, so a texel needs no sanitising for its luma.
 fn fxaa_luma(c: vec4<f32>) -> f32 {
-    return sqrt(clamp(luminance(c.rgb), 0.0, 1.0));
+    let l = luminance(c.rgb);
+    return sqrt(clamp(select(l, 0.0, (bitcast<u32>(l) & 0x7fffffffu) > 0x7f800000u), 0.0, 1.0));
 }
 
 fn luma_at(p: vec2<i32>) -> f32 {
-    return fxaa_luma(sanitize(load0(p)));
+    return fxaa_luma(load0(p));
 }
 
-// Luma interpolated between texel centres (at +0.5) around `x`, clamp to edge.
-fn luma_between(x: vec2<f32>) -> f32 {
-    let g = x - 0.5;
-    let i = vec2<i32>(floor(g));
-    let f = g - floor(g);
-    let a = mix(luma_at(i), luma_at(i + vec2<i32>(1, 0)), f.x);
-    let b = mix(luma_at(i + vec2<i32>(0, 1)), luma_at(i + vec2<i32>(1, 1)), f.x);
-    return mix(a, b, f.y);
-}
-
-// Pixels the search's step `i` moves (`Fxaa::step_length`).
-fn search_step(i: u32) -> f32 {
-    return select(select(select(select(8.0, 4.0, i <= 11u), 2.0, i <= 9u), 1.5, i == 5u), 1.0, i <= 4u);
+// Pixels the search's step `i` moves (`Fxaa::step_length`): whole pixels, so each sample lies
+// on a texel centre along the edge and halfway across it, where bilinear filtering is the mean
+// of two texels.
+fn search_step(i: u32) -> i32 {
+    return select(select(select(8, 4, i <= 10u), 2, i <= 8u), 1, i <= 4u);
 }
 
 fn fxaa_at(pos: vec2<f32>) -> vec4<f32> {
     let p = vec2<i32>(pos);
     let c = sanitize(load0(p));
-    let m = fxaa_luma(c);
+    let m = luma_at(p);
     let n = luma_at(p + vec2<i32>(0, -1));
     let s = luma_at(p + vec2<i32>(0, 1));
     let e = luma_at(p + vec2<i32>(1, 0));
@@ -65,13 +59,14 @@ fn fxaa_at(pos: vec2<f32>) -> vec4<f32> {
     let toward_1 = g1 >= g2;
     let gradient = 0.25 * max(g1, g2);
     let average = 0.5 * (m + select(l2, l1, toward_1));
-    let across = select(vec2<f32>(1.0, 0.0), vec2<f32>(0.0, 1.0), horizontal);
-    let along = select(vec2<f32>(0.0, 1.0), vec2<f32>(1.0, 0.0), horizontal);
-    let side = select(1.0, -1.0, toward_1);
-    let start = pos + across * (0.5 * side);
+    let across = select(vec2<i32>(1, 0), vec2<i32>(0, 1), horizontal);
+    let along = select(vec2<i32>(0, 1), vec2<i32>(1, 0), horizontal);
+    let side = select(1, -1, toward_1);
+    // The search samples halfway between this row (or column) and the neighbour's across.
+    let beside = across * side;
 
-    var d_neg = 0.0;
-    var d_pos = 0.0;
+    var d_neg = 0;
+    var d_pos = 0;
     var end_neg = 0.0;
     var end_pos = 0.0;
     var done_neg = false;
@@ -81,20 +76,25 @@ fn fxaa_at(pos: vec2<f32>) -> vec4<f32> {
         let step = search_step(i);
         let next_neg = d_neg + step;
         let next_pos = d_pos + step;
-        let l_neg = luma_between(start - along * next_neg) - average;
-        let l_pos = luma_between(start + along * next_pos) - average;
+        let q_neg = p - along * next_neg;
+        let q_pos = p + along * next_pos;
+        let l_neg = 0.5 * (luma_at(q_neg) + luma_at(q_neg + beside)) - average;
+        let l_pos = 0.5 * (luma_at(q_pos) + luma_at(q_pos + beside)) - average;
         d_neg = select(next_neg, d_neg, done_neg);
         d_pos = select(next_pos, d_pos, done_pos);
         end_neg = select(l_neg, end_neg, done_neg);
         end_pos = select(l_pos, end_pos, done_pos);
         done_neg = done_neg || abs(l_neg) >= gradient;
         done_pos = done_pos || abs(l_pos) >= gradient;
+        if done_neg && done_pos {
+            break;
+        }
     }
     let nearer_neg = d_neg < d_pos;
-    let nearest = min(d_neg, d_pos);
+    let nearest = f32(min(d_neg, d_pos));
     // The pixel lies `nearest` from the nearer end of an edge `d_neg + d_pos` long: the edge
     // crosses it halfway at an end and not at all at the middle.
-    let edge_offset = 0.5 - nearest / (d_neg + d_pos);
+    let edge_offset = 0.5 - nearest / f32(d_neg + d_pos);
     // Only where the nearer end steps the other way from this pixel's side of the average is
     // this pixel on the edge's sloped side.
     let end = select(end_pos, end_neg, nearer_neg);
@@ -103,6 +103,6 @@ fn fxaa_at(pos: vec2<f32>) -> vec4<f32> {
     let speck = clamp(abs(around - m) / range, 0.0, 1.0);
     let smooth_speck = (3.0 - 2.0 * speck) * speck * speck;
     let offset = max(select(0.0, edge_offset, sloped), smooth_speck * smooth_speck * u.p[0].z);
-    let other = sanitize(load0(p + vec2<i32>(across * side)));
+    let other = sanitize(load0(p + beside));
     return vec4<f32>(mix(c.rgb, other.rgb, offset), c.a);
 }
