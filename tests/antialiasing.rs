@@ -184,7 +184,7 @@ fn has(plan: &FramePlan, role: TargetRole) -> bool {
 }
 
 #[test]
-fn multisampled_targets_only_with_msaa_and_a_resolve_only_for_effects_that_read_depth() {
+fn multisampled_targets_only_with_msaa_and_depth_resolved_only_for_effects_that_read_it() {
     let tonemap = PostStack::new([Tonemap::default().into()]);
     let camera = |msaa: u32, post: PostStack| Camera {
         msaa,
@@ -203,14 +203,19 @@ fn multisampled_targets_only_with_msaa_and_a_resolve_only_for_effects_that_read_
         msaa.target(TargetRole::MultisampledDepth).unwrap().samples,
         4
     );
-    // Nothing reads depth: no single-sample depth, no resolve pass, no velocity.
+    // Nothing reads depth: no single-sample depth, no velocity; the resolve writes the colour.
     assert!(!has(&msaa, TargetRole::SceneDepth) && !has(&msaa, TargetRole::Velocity));
-    assert!(
-        !msaa
-            .passes
-            .iter()
-            .any(|p| matches!(p.kind, PassKind::Resolve { .. }))
-    );
+    let resolve = msaa
+        .passes
+        .iter()
+        .find(|p| matches!(p.kind, PassKind::Resolve { .. }))
+        .expect("a resolve");
+    let roles: Vec<TargetRole> = resolve
+        .writes()
+        .iter()
+        .map(|&i| msaa.targets[i].role)
+        .collect();
+    assert_eq!(roles, [TargetRole::SceneColor]);
     assert!(msaa.to_string().contains("×4"));
     assert!(msaa.total_bytes() > plain.total_bytes());
 
@@ -228,7 +233,7 @@ fn multisampled_targets_only_with_msaa_and_a_resolve_only_for_effects_that_read_
         .iter()
         .map(|&i| dof.targets[i].role)
         .collect();
-    assert_eq!(roles, [TargetRole::SceneDepth]);
+    assert_eq!(roles, [TargetRole::SceneColor, TargetRole::SceneDepth]);
 
     let motion = plan(camera(4, PostStack::new([MotionBlur::default().into()])));
     assert!(has(&motion, TargetRole::MultisampledVelocity));
@@ -243,7 +248,14 @@ fn multisampled_targets_only_with_msaa_and_a_resolve_only_for_effects_that_read_
         .map(|&i| motion.targets[i].role)
         .collect();
     roles.sort_by_key(|r| format!("{r:?}"));
-    assert_eq!(roles, [TargetRole::SceneDepth, TargetRole::Velocity]);
+    assert_eq!(
+        roles,
+        [
+            TargetRole::SceneColor,
+            TargetRole::SceneDepth,
+            TargetRole::Velocity
+        ]
+    );
 }
 
 #[test]

@@ -36,9 +36,11 @@ pub enum PassKind {
         /// ([`post::closes_in_lit`]).
         closing: Option<post::FusedProgram>,
     },
-    /// With MSAA, where an effect reads depth or velocity: each pixel takes the depth and the
-    /// velocity of its sample nearest the camera (`reads`: the multisampled depth, then
-    /// velocity; `writes`: the single-sample scene depth and velocity the effects read).
+    /// With MSAA: resolves the lit pass's multisampled colour into the scene colour (each
+    /// sample weighted by 1 / (1 + its brightest channel)) and, where an effect reads them, its
+    /// depth and velocity into the single-sample targets the effects read (the sample nearest
+    /// the camera). `reads`: the multisampled colour, depth and velocity; `writes`: the scene
+    /// colour, depth and velocity.
     Resolve {
         reads: Vec<usize>,
         writes: Vec<usize>,
@@ -174,8 +176,8 @@ impl FramePlan {
             true,
         )];
         let writes = if key.msaa > 1 {
-            // The lit pass draws into multisampled targets and resolves the colour into the
-            // scene colour; depth and velocity resolve only for the effects that read them.
+            // The lit pass draws into multisampled targets; the resolve pass after it writes
+            // the scene colour, and depth and velocity for the effects that read them.
             let multisampled = |role, name, format| TargetDesc {
                 samples: key.msaa,
                 ..TargetDesc::new(role, name, format, size, false)
@@ -197,7 +199,7 @@ impl FramePlan {
                     VELOCITY_FORMAT,
                 ));
             }
-            (1..targets.len()).chain([0]).collect()
+            (1..targets.len()).collect()
         } else {
             targets.push(TargetDesc::new(
                 TargetRole::SceneDepth,
@@ -230,7 +232,7 @@ impl FramePlan {
                 head: None,
             },
         );
-        let resolve = (key.msaa > 1).then(|| resolve_pass(&targets)).flatten();
+        let resolve = (key.msaa > 1).then(|| resolve_pass(&targets));
         let passes = shadow
             .map(|(p, _)| p)
             .into_iter()
@@ -320,28 +322,30 @@ fn lit_pass(
     }
 }
 
-/// With MSAA, the pass that resolves depth and velocity for the effects that read them (they
-/// made the single-sample targets while the stack was composed); none where no effect does.
-fn resolve_pass(targets: &[TargetDesc]) -> Option<PassDesc> {
+/// With MSAA, the pass that resolves the colour, and depth and velocity for the effects that
+/// read them (they made the single-sample targets while the stack was composed).
+fn resolve_pass(targets: &[TargetDesc]) -> PassDesc {
     let find = |role| targets.iter().position(|t| t.role == role);
-    let writes: Vec<usize> = [TargetRole::SceneDepth, TargetRole::Velocity]
-        .into_iter()
-        .filter_map(find)
-        .collect();
-    if writes.is_empty() {
-        return None;
-    }
+    let writes = [
+        TargetRole::SceneColor,
+        TargetRole::SceneDepth,
+        TargetRole::Velocity,
+    ]
+    .into_iter()
+    .filter_map(find)
+    .collect();
     let reads = [
+        TargetRole::MultisampledColor,
         TargetRole::MultisampledDepth,
         TargetRole::MultisampledVelocity,
     ]
     .into_iter()
     .filter_map(find)
     .collect();
-    Some(PassDesc {
+    PassDesc {
         name: "msaa resolve",
         kind: PassKind::Resolve { reads, writes },
-    })
+    }
 }
 
 /// The shadow pass and its map (added to `targets`), where a light casts shadows.
@@ -436,7 +440,7 @@ impl fmt::Display for FramePlan {
                         .as_ref()
                         .map_or(String::new(), |c| format!("; then {c}"));
                     let msaa = if self.key.msaa > 1 {
-                        format!("; {}× MSAA, colour resolved at its end", self.key.msaa)
+                        format!("; {}× MSAA", self.key.msaa)
                     } else {
                         String::new()
                     };
@@ -449,8 +453,13 @@ impl fmt::Display for FramePlan {
                         }
                     )
                 }
-                PassKind::Resolve { .. } => {
-                    "depth and velocity of the sample nearest the camera".to_string()
+                PassKind::Resolve { writes, .. } => {
+                    let more = if writes.len() > 1 {
+                        "; depth and velocity of the sample nearest the camera"
+                    } else {
+                        ""
+                    };
+                    format!("colour weighted by 1 / (1 + brightest channel){more}")
                 }
                 PassKind::Post(p) => match (&p.program, p.tiles) {
                     (Program::Fused(f), _) => f.to_string(),

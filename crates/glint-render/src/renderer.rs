@@ -15,7 +15,7 @@ use crate::lit::{
     MaterialTable, Resident, ShadowInputs,
 };
 use crate::mesh_cache::MeshCache;
-use crate::msaa::{MsaaResolve, ResolveBinding, ResolveKind};
+use crate::msaa::{MsaaResolve, ResolveBinding, ResolveKind, ResolveTargets};
 use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, closing_uniforms, uniforms};
@@ -69,10 +69,10 @@ struct Target {
 
 fn create_target(device: &wgpu::Device, desc: &TargetDesc) -> Target {
     let usage = match desc.role {
-        // Resolved at the end of the lit pass; nothing reads the samples.
-        TargetRole::MultisampledColor => wgpu::TextureUsages::RENDER_ATTACHMENT,
         // Read by the resolve pass.
-        TargetRole::MultisampledDepth | TargetRole::MultisampledVelocity => {
+        TargetRole::MultisampledColor
+        | TargetRole::MultisampledDepth
+        | TargetRole::MultisampledVelocity => {
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING
         }
         // Depth is a texture binding only when an effect reads it; copies serve readback.
@@ -134,7 +134,7 @@ struct CameraState {
     closing: Option<Closing>,
     /// The casters and cascades, where a light casts shadows.
     shadows: Option<ShadowBindings>,
-    /// The MSAA resolve of depth and velocity, where the plan has one.
+    /// The MSAA resolve, where the plan has one.
     resolve: Option<ResolveBinding>,
     /// Which plan build made the shadow map (the lit bind group follows it).
     shadow_generation: u64,
@@ -484,6 +484,7 @@ impl Renderer {
                 .bind(
                     device,
                     kind,
+                    view(TargetRole::MultisampledColor).expect("a resolve reads the colour"),
                     view(TargetRole::MultisampledDepth).expect("a resolve reads the depth"),
                     view(TargetRole::MultisampledVelocity),
                 )
@@ -566,7 +567,6 @@ impl Renderer {
                     let targets = if samples > 1 {
                         LitTargets {
                             color: &state.target(TargetRole::MultisampledColor).view,
-                            resolve: view(TargetRole::SceneColor),
                             samples,
                             depth: &state.target(TargetRole::MultisampledDepth).view,
                             velocity: view(TargetRole::MultisampledVelocity),
@@ -581,7 +581,6 @@ impl Renderer {
                         };
                         LitTargets {
                             color: &state.target(color).view,
-                            resolve: None,
                             samples,
                             depth: &state.target(TargetRole::SceneDepth).view,
                             velocity: view(TargetRole::Velocity),
@@ -611,13 +610,12 @@ impl Renderer {
                     let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
                     timed += timestamps.is_some() as usize;
                     let view = |role| state.targets.get(&role).map(|t| &t.1.view);
-                    resolve.encode(
-                        encoder,
-                        binding,
-                        view(TargetRole::SceneDepth),
-                        view(TargetRole::Velocity),
-                        timestamps,
-                    );
+                    let targets = ResolveTargets {
+                        color: &state.target(TargetRole::SceneColor).view,
+                        depth: view(TargetRole::SceneDepth),
+                        velocity: view(TargetRole::Velocity),
+                    };
+                    resolve.encode(encoder, binding, targets, timestamps);
                 }
                 PassKind::Post(p) => {
                     let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));

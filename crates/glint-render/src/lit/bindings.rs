@@ -25,9 +25,8 @@ pub struct Resident<'a> {
 #[derive(Clone, Copy)]
 pub struct LitTargets<'a> {
     /// The HDR scene colour, or the output where the pass closes the frame; with MSAA the
-    /// multisampled colour, which resolves into `resolve`.
+    /// multisampled colour (the resolve pass reads it).
     pub color: &'a wgpu::TextureView,
-    pub resolve: Option<&'a wgpu::TextureView>,
     /// Samples per pixel of every attachment.
     pub samples: u32,
     pub depth: &'a wgpu::TextureView,
@@ -315,7 +314,7 @@ impl LitBindings {
                 Some(wgpu::RenderPassColorAttachment {
                     view: targets.color,
                     depth_slice: None,
-                    resolve_target: targets.resolve,
+                    resolve_target: None,
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color {
                             r: targets.clear.x,
@@ -323,12 +322,7 @@ impl LitBindings {
                             b: targets.clear.z,
                             a: 1.0,
                         }),
-                        // The samples are needed no more once resolved.
-                        store: if targets.resolve.is_some() {
-                            wgpu::StoreOp::Discard
-                        } else {
-                            wgpu::StoreOp::Store
-                        },
+                        store: wgpu::StoreOp::Store,
                     },
                 }),
                 velocity_attachment,

@@ -1,19 +1,33 @@
-//! Multisample anti-aliasing's resolve of depth and velocity (`resolve.wgsl`): one full-screen
-//! pass, only where a camera has MSAA and an effect of its stack reads depth or velocity. The
-//! colour needs no pass of its own: the lit pass resolves it into the scene colour as it ends.
+//! Multisample anti-aliasing's resolve (`resolve.wgsl`): one full-screen pass after the lit pass
+//! of a camera with MSAA, which resolves the colour into the scene colour (weighted so that a
+//! bright sample does not outweigh the rest) and, where an effect reads them, depth and velocity
+//! into the single-sample targets the effects read (the sample nearest the camera).
 
-use crate::fullscreen::colour_pass;
-use crate::targets::{DEPTH_FORMAT, VELOCITY_FORMAT};
+use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, VELOCITY_FORMAT};
 
-/// Which single-sample targets a resolve writes.
+/// Which single-sample targets a resolve writes besides the scene colour.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ResolveKind {
     pub depth: bool,
     pub velocity: bool,
 }
 
-/// The resolve pipelines (one per [`ResolveKind`], built on first use).
+impl ResolveKind {
+    /// Its fragment entry and how many of the bindings (colour, depth, velocity) it reads: the
+    /// velocity's sample is picked by depth.
+    fn entry(self) -> (&'static str, usize) {
+        match (self.depth, self.velocity) {
+            (false, false) => ("fs_color", 1),
+            (true, false) => ("fs_color_depth", 2),
+            (false, true) => ("fs_color_velocity", 3),
+            (true, true) => ("fs_color_depth_velocity", 3),
+        }
+    }
+}
+
+/// The resolve pipelines (one per [`ResolveKind`], built on first use) and their layouts.
 pub struct MsaaResolve {
+    /// By how many bindings the entry reads (1 to 3).
     layouts: [wgpu::BindGroupLayout; 3],
     pipelines: std::collections::HashMap<ResolveKind, wgpu::RenderPipeline>,
     shader: wgpu::ShaderModule,
@@ -32,66 +46,66 @@ fn entry(binding: u32, sample_type: wgpu::TextureSampleType) -> wgpu::BindGroupL
     }
 }
 
-impl ResolveKind {
-    fn index(self) -> usize {
-        match (self.depth, self.velocity) {
-            (true, false) => 0,
-            (false, true) => 1,
-            _ => 2,
-        }
-    }
-}
-
 /// A resolve's bind group, made when the camera's plan is.
 pub struct ResolveBinding {
     kind: ResolveKind,
     group: wgpu::BindGroup,
 }
 
+/// The single-sample targets a resolve writes.
+pub struct ResolveTargets<'a> {
+    pub color: &'a wgpu::TextureView,
+    pub depth: Option<&'a wgpu::TextureView>,
+    pub velocity: Option<&'a wgpu::TextureView>,
+}
+
 impl MsaaResolve {
     pub fn new(device: &wgpu::Device) -> Self {
-        let depth = entry(0, wgpu::TextureSampleType::Depth);
-        let velocity = entry(1, wgpu::TextureSampleType::Float { filterable: false });
-        let layout = |entries: &[wgpu::BindGroupLayoutEntry]| {
+        let float = wgpu::TextureSampleType::Float { filterable: false };
+        let all = [
+            entry(0, float),
+            entry(1, wgpu::TextureSampleType::Depth),
+            entry(2, float),
+        ];
+        let layout = |n: usize| {
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("glint msaa resolve"),
-                entries,
+                entries: &all[..n],
             })
         };
         Self {
-            // The multisampled depth is read in every kind: it picks the sample.
-            layouts: [
-                layout(&[depth]),
-                layout(&[depth, velocity]),
-                layout(&[depth, velocity]),
-            ],
+            layouts: [layout(1), layout(2), layout(3)],
             pipelines: Default::default(),
             shader: device.create_shader_module(wgpu::include_wgsl!("resolve.wgsl")),
         }
     }
 
-    /// The bind group of a resolve reading `depth` (and `velocity`) into the targets `kind` says.
+    /// The bind group of a resolve of `kind` reading the multisampled `color`, `depth` and
+    /// `velocity` (those it needs).
     pub fn bind(
         &mut self,
         device: &wgpu::Device,
         kind: ResolveKind,
+        color: &wgpu::TextureView,
         depth: &wgpu::TextureView,
         velocity: Option<&wgpu::TextureView>,
     ) -> ResolveBinding {
         self.pipeline(device, kind);
-        let mut entries = vec![wgpu::BindGroupEntry {
-            binding: 0,
-            resource: wgpu::BindingResource::TextureView(depth),
-        }];
-        if let Some(v) = velocity.filter(|_| kind.velocity) {
-            entries.push(wgpu::BindGroupEntry {
-                binding: 1,
-                resource: wgpu::BindingResource::TextureView(v),
-            });
-        }
+        let (_, n) = kind.entry();
+        let views = [Some(color), Some(depth), velocity];
+        let entries: Vec<wgpu::BindGroupEntry> = views[..n]
+            .iter()
+            .enumerate()
+            .filter_map(|(i, v)| {
+                v.map(|view| wgpu::BindGroupEntry {
+                    binding: i as u32,
+                    resource: wgpu::BindingResource::TextureView(view),
+                })
+            })
+            .collect();
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("glint msaa resolve"),
-            layout: &self.layouts[kind.index()],
+            layout: &self.layouts[n - 1],
             entries: &entries,
         });
         ResolveBinding { kind, group }
@@ -101,16 +115,16 @@ impl MsaaResolve {
         if self.pipelines.contains_key(&kind) {
             return;
         }
+        let (entry, n) = kind.entry();
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("glint msaa resolve"),
-            bind_group_layouts: &[Some(&self.layouts[kind.index()])],
+            bind_group_layouts: &[Some(&self.layouts[n - 1])],
             immediate_size: 0,
         });
-        let (entry, targets) = match (kind.depth, kind.velocity) {
-            (true, false) => ("fs_depth", vec![]),
-            (false, _) => ("fs_velocity", vec![Some(VELOCITY_FORMAT.into())]),
-            (true, true) => ("fs_depth_velocity", vec![Some(VELOCITY_FORMAT.into())]),
-        };
+        let mut targets = vec![Some(HDR_FORMAT.into())];
+        if kind.velocity {
+            targets.push(Some(VELOCITY_FORMAT.into()));
+        }
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("glint msaa resolve"),
             layout: Some(&layout),
@@ -141,45 +155,52 @@ impl MsaaResolve {
         self.pipelines.insert(kind, pipeline);
     }
 
-    /// Records the resolve into `depth` and `velocity` (those its kind writes).
+    /// Records the resolve into `targets`.
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         binding: &ResolveBinding,
-        depth: Option<&wgpu::TextureView>,
-        velocity: Option<&wgpu::TextureView>,
+        targets: ResolveTargets<'_>,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let Some(pipeline) = self.pipelines.get(&binding.kind) else {
             return;
         };
-        let depth_attachment = depth.map(|view| wgpu::RenderPassDepthStencilAttachment {
-            view,
-            depth_ops: Some(wgpu::Operations {
-                load: wgpu::LoadOp::Clear(0.0),
-                store: wgpu::StoreOp::Store,
-            }),
-            stencil_ops: None,
-        });
-        let mut pass = match (velocity, depth_attachment) {
-            (Some(v), None) => colour_pass(encoder, "glint msaa resolve", v, timestamps),
-            (v, d) => encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("glint msaa resolve"),
-                color_attachments: &[v.map(|view| wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })][..usize::from(v.is_some())],
-                depth_stencil_attachment: d,
-                timestamp_writes: timestamps,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            }),
+        let attachment = |view| {
+            Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })
         };
+        let mut colour = vec![attachment(targets.color)];
+        if binding.kind.velocity
+            && let Some(v) = targets.velocity
+        {
+            colour.push(attachment(v));
+        }
+        let depth = targets.depth.filter(|_| binding.kind.depth).map(|view| {
+            wgpu::RenderPassDepthStencilAttachment {
+                view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }
+        });
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("glint msaa resolve"),
+            color_attachments: &colour,
+            depth_stencil_attachment: depth,
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
         pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &binding.group, &[]);
         pass.draw(0..3, 0..1);
