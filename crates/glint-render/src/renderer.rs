@@ -472,6 +472,7 @@ impl Renderer {
             let kind = ResolveKind {
                 depth: writes.iter().any(|i| role(i) == TargetRole::SceneDepth),
                 velocity: writes.iter().any(|i| role(i) == TargetRole::Velocity),
+                samples: plan.key.msaa,
             };
             let view = |r: TargetRole| {
                 reads

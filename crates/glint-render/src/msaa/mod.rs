@@ -5,11 +5,13 @@
 
 use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, VELOCITY_FORMAT};
 
-/// Which single-sample targets a resolve writes besides the scene colour.
+/// Which single-sample targets a resolve writes besides the scene colour, and from how many
+/// samples per pixel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ResolveKind {
     pub depth: bool,
     pub velocity: bool,
+    pub samples: u32,
 }
 
 impl ResolveKind {
@@ -30,7 +32,6 @@ pub struct MsaaResolve {
     /// By how many bindings the entry reads (1 to 3).
     layouts: [wgpu::BindGroupLayout; 3],
     pipelines: std::collections::HashMap<ResolveKind, wgpu::RenderPipeline>,
-    shader: wgpu::ShaderModule,
 }
 
 fn entry(binding: u32, sample_type: wgpu::TextureSampleType) -> wgpu::BindGroupLayoutEntry {
@@ -76,7 +77,6 @@ impl MsaaResolve {
         Self {
             layouts: [layout(1), layout(2), layout(3)],
             pipelines: Default::default(),
-            shader: device.create_shader_module(wgpu::include_wgsl!("resolve.wgsl")),
         }
     }
 
@@ -116,6 +116,17 @@ impl MsaaResolve {
             return;
         }
         let (entry, n) = kind.entry();
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("glint msaa resolve"),
+            source: wgpu::ShaderSource::Wgsl(
+                format!(
+                    "const SAMPLES: u32 = {}u;\n{}",
+                    kind.samples,
+                    include_str!("resolve.wgsl")
+                )
+                .into(),
+            ),
+        });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("glint msaa resolve"),
             bind_group_layouts: &[Some(&self.layouts[n - 1])],
@@ -129,7 +140,7 @@ impl MsaaResolve {
             label: Some("glint msaa resolve"),
             layout: Some(&layout),
             vertex: wgpu::VertexState {
-                module: &self.shader,
+                module: &shader,
                 entry_point: Some("vs_fullscreen"),
                 compilation_options: Default::default(),
                 buffers: &[],
@@ -144,7 +155,7 @@ impl MsaaResolve {
             }),
             multisample: Default::default(),
             fragment: Some(wgpu::FragmentState {
-                module: &self.shader,
+                module: &shader,
                 entry_point: Some(entry),
                 compilation_options: Default::default(),
                 targets: &targets,

@@ -12,6 +12,8 @@
 // so depth of field and motion blur treat an edge pixel as part of the surface in front, as they
 // do without MSAA.
 
+// `SAMPLES`, the sample count, is prepended by the Rust side: the loops have constant bounds.
+
 @group(0) @binding(0) var color_ms: texture_multisampled_2d<f32>;
 @group(0) @binding(1) var depth_ms: texture_depth_multisampled_2d;
 @group(0) @binding(2) var velocity_ms: texture_multisampled_2d<f32>;
@@ -25,7 +27,7 @@ fn vs_fullscreen(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f
 fn resolved_color(p: vec2<i32>) -> vec4<f32> {
     var sum = vec4<f32>(0.0);
     var weights = 0.0;
-    for (var s = 0u; s < textureNumSamples(color_ms); s = s + 1u) {
+    for (var s = 0u; s < SAMPLES; s = s + 1u) {
         let c = textureLoad(color_ms, p, s);
         // The lit pass writes finite colours in [0, 65504].
         let w = 1.0 / (1.0 + max(c.r, max(c.g, c.b)));
@@ -39,7 +41,7 @@ fn resolved_color(p: vec2<i32>) -> vec4<f32> {
 fn nearest(p: vec2<i32>) -> vec2<f32> {
     var best = 0u;
     var depth = textureLoad(depth_ms, p, 0);
-    for (var s = 1u; s < textureNumSamples(depth_ms); s = s + 1u) {
+    for (var s = 1u; s < SAMPLES; s = s + 1u) {
         let d = textureLoad(depth_ms, p, s);
         best = select(best, s, d > depth);
         depth = max(depth, d);
