@@ -793,6 +793,46 @@ fn errors_name_the_problem() {
 }
 
 #[test]
+fn strips_and_fans_become_lists_in_their_winding() {
+    // The quad: 0 top-left, 1 bottom-left, 2 bottom-right, 3 top-right (counter-clockwise seen
+    // from +Z). As a strip 0 1 3 2 and as a fan 0 1 2 3 it is the same two front faces.
+    for (mode, order, want) in [
+        (5, [0u32, 1, 3, 2], [0u32, 1, 3, 1, 2, 3]),
+        (6, [0, 1, 2, 3], [1, 2, 0, 2, 3, 0]),
+    ] {
+        let (p, n, uv, _) = quad();
+        let mut b = Builder::default();
+        let (pa, na, ta) = (b.vec3(&p, true), b.vec3(&n, false), b.vec2(&uv));
+        let ia = b.indices(&order, 5125);
+        let rest = format!(
+            r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":{pa},"NORMAL":{na},"TEXCOORD_0":{ta}}},"indices":{ia},"mode":{mode}}}]}}],"nodes":[{{"mesh":0}}]"#
+        );
+        let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+        assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+        let data = meshes(&world)[0].1.data().clone();
+        assert_eq!(data.indices, want, "mode {mode}");
+        for tri in data.indices.chunks_exact(3) {
+            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| data.positions[i as usize]);
+            assert!(
+                (b - a).cross(c - a).z > 0.0,
+                "mode {mode}: {tri:?} faces away"
+            );
+        }
+    }
+    // Two indices make no triangle: the primitive is skipped with a warning, not an error.
+    let (p, n, uv, _) = quad();
+    let mut b = Builder::default();
+    let (pa, na, ta) = (b.vec3(&p, true), b.vec3(&n, false), b.vec2(&uv));
+    let ia = b.indices(&[0, 1], 5125);
+    let rest = format!(
+        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":{pa},"NORMAL":{na},"TEXCOORD_0":{ta}}},"indices":{ia},"mode":6}}]}}],"nodes":[{{"mesh":0}}]"#
+    );
+    let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+    assert!(meshes(&world).is_empty());
+    assert_eq!(scene.warnings.len(), 1, "{:?}", scene.warnings);
+}
+
+#[test]
 fn non_triangle_primitives_are_skipped() {
     let (b, _) = quad_file("");
     let rest = r#""meshes":[{"primitives":[{"attributes":{"POSITION":0},"mode":1},

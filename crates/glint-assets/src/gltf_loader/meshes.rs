@@ -22,10 +22,14 @@ pub(super) fn load_primitive(
         primitive: pi,
         message,
     };
-    if primitive.mode() != gltf::mesh::Mode::Triangles {
+    use gltf::mesh::Mode;
+    let mode = primitive.mode();
+    if !matches!(
+        mode,
+        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+    ) {
         loader.warn(format!(
-            "mesh {mi} primitive {pi} has mode {:?}; only TRIANGLES are drawn, skipped",
-            primitive.mode()
+            "mesh {mi} primitive {pi} has mode {mode:?}; only triangles are drawn, skipped"
         ));
         return Ok(None);
     }
@@ -111,6 +115,17 @@ pub(super) fn load_primitive(
             .collect(),
         None => (0..n as u32).collect(),
     };
+    let indices = match mode {
+        Mode::TriangleStrip => strip_to_list(&indices),
+        Mode::TriangleFan => fan_to_list(&indices),
+        _ => indices,
+    };
+    if indices.is_empty() {
+        loader.warn(format!(
+            "mesh {mi} primitive {pi} has no triangles ({mode:?}); skipped"
+        ));
+        return Ok(None);
+    }
     for (name, len) in [
         ("POSITION", positions.len()),
         ("NORMAL", normals.as_ref().map_or(n, Vec::len)),
@@ -189,6 +204,21 @@ pub(super) fn load_primitive(
     data.validate()
         .map_err(|e| mesh_error(loader, e.to_string()))?;
     Ok(Some((Mesh::new(data), material)))
+}
+
+/// A triangle strip's triangles as a list, in the strip's winding: triangle i is
+/// (v_i, v_{i+1+i%2}, v_{i+2-i%2}) (glTF 2.0, 3.7.2.1).
+pub(super) fn strip_to_list(strip: &[u32]) -> Vec<u32> {
+    (0..strip.len().saturating_sub(2))
+        .flat_map(|i| [strip[i], strip[i + 1 + i % 2], strip[i + 2 - i % 2]])
+        .collect()
+}
+
+/// A triangle fan's triangles as a list: triangle i is (v_{i+1}, v_{i+2}, v_0).
+pub(super) fn fan_to_list(fan: &[u32]) -> Vec<u32> {
+    (0..fan.len().saturating_sub(2))
+        .flat_map(|i| [fan[i + 1], fan[i + 2], fan[0]])
+        .collect()
 }
 
 /// Splits the vertices per triangle and gives each its face normal (a zero-area face gets +Z).

@@ -6,8 +6,9 @@
 //!   file has no scene) is flattened: world = parent × local, decomposed into a [`Transform`](glint_scene::Transform). A
 //!   matrix with shear cannot be a `Transform`; it is approximated by the decomposition and a
 //!   warning is logged once per file.
-//! * **Meshes**: every primitive of mode `TRIANGLES` becomes one entity with `Transform`, `Mesh`
-//!   and `Material` (other modes are skipped with a warning). Indices may be u8/u16/u32 or absent
+//! * **Meshes**: every primitive of mode `TRIANGLES`, `TRIANGLE_STRIP` or `TRIANGLE_FAN` (the
+//!   last two converted to lists, winding kept) becomes one entity with `Transform`, `Mesh` and
+//!   `Material` (points and lines are skipped with a warning). Indices may be u8/u16/u32 or absent
 //!   (0..n). A primitive without `NORMAL` gets **flat normals**: its vertices are split per
 //!   triangle and each gets its face's normal. Without `TEXCOORD_0` the UVs are zero and the
 //!   tangents any orthonormal frame of the normal (nothing can be mapped). Tangents
