@@ -36,6 +36,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         size: UVec2::new(args.size.0, args.size.1),
         ..Default::default()
     };
+    // Wall-clock time is printed, never rendered: frames stay deterministic.
+    let started = std::time::Instant::now();
     let loaded = match load_gltf(&args.path, &mut world, &options) {
         Ok(loaded) => loaded,
         Err(e) => {
@@ -43,7 +45,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             std::process::exit(1);
         }
     };
-    println!("loaded {}: {:?}", args.path.display(), loaded.counts);
+    println!(
+        "loaded {} in {:.0} ms: {:?}",
+        args.path.display(),
+        started.elapsed().as_secs_f64() * 1e3,
+        loaded.counts
+    );
     for w in &loaded.warnings {
         println!("  warning: {w}");
     }

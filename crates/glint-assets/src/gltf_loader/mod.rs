@@ -153,6 +153,8 @@ pub(super) struct Loader<'a> {
     pub(super) buffers: Vec<Vec<u8>>,
     pub(super) warnings: Vec<String>,
     pub(super) textures: HashMap<(usize, bool), Texture>,
+    /// Images decoded ahead, in parallel, by index (an error as its message).
+    pub(super) images: HashMap<usize, Result<glint_scene::TextureData, String>>,
     pub(super) materials: HashMap<Option<usize>, Material>,
     pub(super) primitives: HashMap<(usize, usize), Option<(Mesh, Material)>>,
     pub(super) shear_warned: bool,

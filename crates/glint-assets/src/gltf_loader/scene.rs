@@ -73,6 +73,7 @@ pub(super) fn load(
         buffers: Vec::new(),
         warnings: Vec::new(),
         textures: HashMap::new(),
+        images: HashMap::new(),
         materials: HashMap::new(),
         primitives: HashMap::new(),
         shear_warned: false,
@@ -98,6 +99,8 @@ pub(super) fn load(
             });
         }
     }
+
+    super::materials::decode_images(&mut loader, &document);
 
     let mut scene = LoadedScene::default();
     let roots: Vec<gltf::Node> = match document
