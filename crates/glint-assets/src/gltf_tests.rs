@@ -418,18 +418,29 @@ fn materials_map_to_blinn_phong_with_textures_and_wraps() {
     assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
     assert_eq!((scene.counts.materials, scene.counts.textures), (1, 2));
     let (_, _, m) = &meshes(&world)[0];
+    // A metal with a base colour texture: converted per texel. The white texture's diffuse
+    // keeps 1 − 0.25 × 0.7 of it, its specular map holds mix(F0, base, 0.25) and the gloss of
+    // roughness 0.5 (shininess 30) under the material's 4096.
     let base = Vec3::new(0.5, 0.25, 1.0);
-    assert!(m.base_color.abs_diff_eq(base * 0.75, 1e-6));
-    assert!(
-        m.specular_color
-            .abs_diff_eq(Vec3::splat(0.04).lerp(base, 0.25), 1e-6)
-    );
+    assert_eq!(m.base_color, base);
+    assert_eq!(m.specular_color, Vec3::ONE);
     assert_eq!(m.specular_strength, 1.0);
-    assert!((m.shininess - (2.0 / 0.0625 - 2.0)).abs() < 1e-3);
+    assert_eq!(m.shininess, 4096.0);
     assert_eq!(m.ambient, crate::GLTF_AMBIENT);
     let bc = m.base_color_texture.as_ref().unwrap().data();
     assert!(bc.srgb);
     assert_eq!(bc.wrap, [WrapMode::ClampToEdge, WrapMode::MirroredRepeat]);
+    let diffuse = srgb_decode(bc.texel(0, 0)[0]);
+    assert!((diffuse - 0.825).abs() < 0.005, "{diffuse}");
+    let sm = m.specular_texture.as_ref().unwrap().data();
+    assert!(!sm.srgb);
+    let want = Vec3::splat(0.04).lerp(base, 0.25);
+    let texel = sm.texel(1, 1);
+    for c in 0..3 {
+        assert!((texel[c] - want[c]).abs() <= 0.5 / 255.0, "{texel:?} {want}");
+    }
+    let shininess = 4097f32.powf(texel[3]) - 1.0;
+    assert!((shininess - (2.0 / 0.0625 - 2.0)).abs() < 1.5, "{shininess}");
     let nt = m.normal_texture.as_ref().unwrap().data();
     assert!(!nt.srgb);
     assert_eq!(nt.wrap, [WrapMode::Repeat; 2], "no sampler → repeat");
@@ -486,7 +497,7 @@ fn emissive_factor_strength_and_texture() {
 fn missing_and_oversized_images_fall_back_to_the_placeholder() {
     let wide = encode_png(16385, 1, &vec![128; 16385 * 4]).unwrap();
     let (b, rest) = quad_file(
-        r#"{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}},"normalTexture":{"index":1}}"#,
+        r#"{"pbrMetallicRoughness":{"baseColorTexture":{"index":0},"metallicFactor":0},"normalTexture":{"index":1}}"#,
     );
     let rest = format!(
         r#"{rest},"images":[{{"uri":"no_such_image.png"}},{{"uri":"data:image/png;base64,{}"}}],"textures":[{{"source":0}},{{"source":1}}]"#,
@@ -840,4 +851,12 @@ fn non_triangle_primitives_are_skipped() {
     let (world, scene) = load_str(&b.embedded(rest)).unwrap();
     assert_eq!(meshes(&world).len(), 1);
     assert_eq!(scene.warnings.len(), 1, "{:?}", scene.warnings);
+}
+
+fn srgb_decode(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
 }

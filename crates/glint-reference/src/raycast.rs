@@ -3,10 +3,10 @@
 //! (perspective-correct barycentrics of the transformed vertex normals).
 
 use glam::{DMat3, DVec3};
-use glint_scene::{CameraView, HdrImage, RenderScene};
+use glint_scene::{AlphaMode, CameraView, HdrImage, RenderScene};
 use hecs::Entity;
 
-use crate::shading::{LightIndex, SurfacePoint, shade_visible};
+use crate::shading::{LightIndex, SurfacePoint, opacity, shade_visible};
 
 /// What a ray hit.
 #[derive(Clone, Copy, Debug)]
@@ -108,55 +108,94 @@ fn intersect_any(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<(f6
     Some((e2.dot(q) * inv, u, v, det))
 }
 
-/// (t, u, v) of a front face ahead of the ray (back faces are culled, as on the GPU).
-fn intersect(o: DVec3, d: DVec3, a: DVec3, b: DVec3, c: DVec3) -> Option<(f64, f64, f64)> {
-    intersect_any(o, d, a, b, c)
-        .filter(|&(t, _, _, det)| det > 0.0 && t > 0.0)
-        .map(|(t, u, v, _)| (t, u, v))
+/// The hits of the ray on draw `i`'s triangles ahead of it, as the GPU rasterises them: front
+/// faces (back faces too where the material is double-sided, with their tangent frame flipped),
+/// without the fragments an alpha mask discards.
+fn hits_on<'a>(
+    scene: &'a RenderScene,
+    meshes: &'a [WorldMesh],
+    i: usize,
+    o: DVec3,
+    d: DVec3,
+) -> impl Iterator<Item = Hit> + 'a {
+    let mesh = &meshes[i];
+    let draw = &scene.draws[i];
+    // Skip meshes whose bounding sphere the ray misses.
+    let oc = mesh.centre - o;
+    let along = oc.dot(d);
+    let missed =
+        oc.length_squared() - along * along > mesh.radius * mesh.radius * (1.0 + 1e-9) + 1e-12;
+    let triangles = if missed { &[][..] } else { &mesh.indices[..] };
+    // A mirrored model's triangles wind the other way; the GPU flips its front face.
+    let mirrored = draw.model.determinant() < 0.0;
+    let material = &draw.material;
+    triangles.chunks_exact(3).filter_map(move |tri| {
+        let [ia, ib, ic] = [tri[0], tri[1], tri[2]].map(|k| k as usize);
+        let (b, c) = if mirrored { (ic, ib) } else { (ib, ic) };
+        let (t, u, v, det) = intersect_any(
+            o,
+            d,
+            mesh.positions[ia],
+            mesh.positions[b],
+            mesh.positions[c],
+        )?;
+        let front = det > 0.0;
+        if t <= 0.0 || !(front || material.double_sided) {
+            return None;
+        }
+        let w = 1.0 - u - v;
+        let uv = mesh.uvs[ia] * w + mesh.uvs[b] * u + mesh.uvs[c] * v;
+        if let AlphaMode::Mask { .. } = material.alpha_mode
+            && opacity(material, uv) < material.alpha_mode.cutoff() as f64
+        {
+            return None;
+        }
+        let normal = mesh.normals[ia] * w + mesh.normals[b] * u + mesh.normals[c] * v;
+        let tangent = mesh.tangents[ia] * w + mesh.tangents[b] * u + mesh.tangents[c] * v;
+        let facing = if front { 1.0 } else { -1.0 };
+        Some(Hit {
+            entity: draw.entity,
+            draw: i,
+            t,
+            position: o + d * t,
+            normal: normal * facing,
+            uv,
+            tangent: tangent * facing,
+        })
+    })
 }
 
+/// The nearest hit on a surface that is not blended.
 fn cast(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3) -> Option<Hit> {
     let mut best: Option<Hit> = None;
-    for (i, mesh) in meshes.iter().enumerate() {
-        // Skip meshes whose bounding sphere the ray misses.
-        let oc = mesh.centre - o;
-        let along = oc.dot(d);
-        if oc.length_squared() - along * along > mesh.radius * mesh.radius * (1.0 + 1e-9) + 1e-12 {
+    for i in 0..meshes.len() {
+        if scene.draws[i].material.is_blended() {
             continue;
         }
-        for tri in mesh.indices.chunks_exact(3) {
-            let [ia, ib, ic] = [tri[0], tri[1], tri[2]].map(|k| k as usize);
-            let mirrored = scene.draws[i].model.determinant() < 0.0;
-            // A mirrored model's triangles wind the other way; the GPU flips its front face.
-            let (b, c) = if mirrored { (ic, ib) } else { (ib, ic) };
-            let Some((t, u, v)) = intersect(
-                o,
-                d,
-                mesh.positions[ia],
-                mesh.positions[b],
-                mesh.positions[c],
-            ) else {
-                continue;
-            };
-            if best.is_some_and(|h| h.t <= t) {
-                continue;
+        for hit in hits_on(scene, meshes, i, o, d) {
+            if best.is_none_or(|h| hit.t < h.t) {
+                best = Some(hit);
             }
-            let w = 1.0 - u - v;
-            let normal = mesh.normals[ia] * w + mesh.normals[b] * u + mesh.normals[c] * v;
-            let uv = mesh.uvs[ia] * w + mesh.uvs[b] * u + mesh.uvs[c] * v;
-            let tangent = mesh.tangents[ia] * w + mesh.tangents[b] * u + mesh.tangents[c] * v;
-            best = Some(Hit {
-                entity: scene.draws[i].entity,
-                draw: i,
-                t,
-                position: o + d * t,
-                normal,
-                uv,
-                tangent,
-            });
         }
     }
     best
+}
+
+/// The hits on blended surfaces nearer than `max_t`, farthest first (the order they blend in).
+pub fn blended_hits(
+    scene: &RenderScene,
+    meshes: &[WorldMesh],
+    o: DVec3,
+    d: DVec3,
+    max_t: f64,
+) -> Vec<Hit> {
+    let mut hits: Vec<Hit> = (0..meshes.len())
+        .filter(|&i| scene.draws[i].material.is_blended())
+        .flat_map(|i| hits_on(scene, meshes, i, o, d))
+        .filter(|h| h.t < max_t)
+        .collect();
+    hits.sort_by(|a, b| b.t.total_cmp(&a.t));
+    hits
 }
 
 /// Whether anything that casts shadows lies on the ray from `o` along unit `d` before `max_t`
@@ -181,6 +220,12 @@ pub fn occluded(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3, m
     })
 }
 
+/// Whether the camera's depth range keeps `h`, a hit of a ray from `o`.
+fn in_depth_range(camera: &CameraView, o: DVec3, h: &Hit) -> bool {
+    let depth = (h.position - o).dot(camera.rotation * DVec3::NEG_Z);
+    depth >= camera.camera.near as f64 && depth <= camera.camera.far as f64
+}
+
 /// The hit through each pixel centre of `camera`, rows top to bottom.
 pub fn raycast(scene: &RenderScene, camera: &CameraView) -> Vec<Option<Hit>> {
     let meshes = world_meshes(scene);
@@ -189,11 +234,7 @@ pub fn raycast(scene: &RenderScene, camera: &CameraView) -> Vec<Option<Hit>> {
     for y in 0..size.y {
         for x in 0..size.x {
             let (o, d) = camera.ray(x as f64 + 0.5, y as f64 + 0.5);
-            let hit = cast(scene, &meshes, o, d).filter(|h| {
-                // Only what the camera's depth range keeps.
-                let depth = (h.position - o).dot(camera.rotation * DVec3::NEG_Z);
-                depth >= camera.camera.near as f64 && depth <= camera.camera.far as f64
-            });
+            let hit = cast(scene, &meshes, o, d).filter(|h| in_depth_range(camera, o, h));
             hits.push(hit);
         }
     }
@@ -224,26 +265,39 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
     let size = camera.camera.size;
     let mut image = HdrImage::new(size.x, size.y);
     let clear = camera.camera.clear_color;
-    for (i, hit) in hits.iter().enumerate() {
-        let c = match hit {
-            Some(h) => {
-                let p = SurfacePoint::at_hit(h, &scene.draws[h.draw].material);
-                let receives = scene.draws[h.draw].receives_shadows;
-                let visible = |light: LightIndex, l: DVec3, distance: f64| {
-                    let casts = match light {
-                        LightIndex::Directional(i) => Some(i) == shadow_light,
-                        LightIndex::Point(i) => point_shadows.contains(&i),
-                    };
-                    let shadowed =
-                        receives && casts && occluded(scene, &meshes, h.position, l, distance);
-                    if shadowed { 0.0 } else { 1.0 }
-                };
-                let c = shade_visible(scene, &p, camera.position, &visible);
-                [c.x as f32, c.y as f32, c.z as f32, 1.0]
-            }
-            None => [clear.x, clear.y, clear.z, 1.0],
+    let shade_hit = |h: &Hit| {
+        let p = SurfacePoint::at_hit(h, &scene.draws[h.draw].material);
+        let receives = scene.draws[h.draw].receives_shadows;
+        let visible = |light: LightIndex, l: DVec3, distance: f64| {
+            let casts = match light {
+                LightIndex::Directional(i) => Some(i) == shadow_light,
+                LightIndex::Point(i) => point_shadows.contains(&i),
+            };
+            let shadowed = receives && casts && occluded(scene, &meshes, h.position, l, distance);
+            if shadowed { 0.0 } else { 1.0 }
         };
-        image.pixels[i] = c;
+        shade_visible(scene, &p, camera.position, &visible)
+    };
+    let any_blended = scene.draws.iter().any(|d| d.material.is_blended());
+    for (i, hit) in hits.iter().enumerate() {
+        let mut c = match hit {
+            Some(h) => shade_hit(h),
+            None => clear.as_dvec3(),
+        };
+        if any_blended {
+            // Blended surfaces in front, farthest first, each over what is behind it.
+            let (x, y) = (i as u32 % size.x, i as u32 / size.x);
+            let (o, d) = camera.ray(x as f64 + 0.5, y as f64 + 0.5);
+            let max_t = hit.map_or(f64::INFINITY, |h| h.t);
+            for b in blended_hits(scene, &meshes, o, d, max_t) {
+                if !in_depth_range(camera, o, &b) {
+                    continue;
+                }
+                let a = opacity(&scene.draws[b.draw].material, b.uv);
+                c = shade_hit(&b) * a + c * (1.0 - a);
+            }
+        }
+        image.pixels[i] = [c.x as f32, c.y as f32, c.z as f32, 1.0];
     }
     (image, hits)
 }

@@ -61,6 +61,16 @@ pub fn sample_bilinear(t: &TextureData, uv: DVec2, srgb: bool) -> DVec4 {
     a.lerp(b, fy)
 }
 
+/// The opacity at `uv`: the material's, times its base colour texture's alpha (bilinear, as
+/// the lit pass samples it while magnified).
+pub fn opacity(material: &Material, uv: DVec2) -> f64 {
+    let texel = material
+        .base_color_texture
+        .as_ref()
+        .map_or(1.0, |t| sample_bilinear(t.data(), uv, false).w);
+    material.opacity() as f64 * texel
+}
+
 /// The normal after the normal map (glTF convention), as `lit.wgsl`'s `perturb` computes it.
 pub fn perturbed_normal(n: DVec3, tangent: DVec4, texel: DVec3, scale: f64) -> DVec3 {
     let mut t = tangent.truncate() - n * n.dot(tangent.truncate());
@@ -155,7 +165,16 @@ pub fn shade_visible(
         surface.albedo *= sample_bilinear(t.data(), p.uv, t.data().srgb).truncate();
     }
     if let Some(t) = &material.specular_texture {
-        surface.specular *= sample_bilinear(t.data(), p.uv, false).truncate();
+        let texel = sample_bilinear(t.data(), p.uv, false);
+        surface.specular *= texel.truncate();
+        // Alpha is gloss (see `Material::specular_texture`).
+        if texel.w < 1.0 {
+            surface.shininess = ((1.0 + surface.shininess).powf(texel.w) - 1.0).max(0.0);
+        }
+    }
+    if let Some(t) = &material.occlusion_texture {
+        let occlusion = sample_bilinear(t.data(), p.uv, false).x;
+        surface.ambient *= 1.0 + material.occlusion() as f64 * (occlusion - 1.0);
     }
     if let Some(t) = &material.normal_texture {
         let texel = sample_bilinear(t.data(), p.uv, false).truncate();

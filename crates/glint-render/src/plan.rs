@@ -133,15 +133,18 @@ impl PlanKey {
         msaa: u32,
     ) -> Self {
         let velocity = camera.camera.post.needs_velocity();
-        let variants = batches
+        let variants: BTreeSet<LitVariant> = batches
             .iter()
             .map(|b| LitVariant::of_batch(b, velocity))
             .collect();
+        // Blending mixes HDR colour: the frame cannot be closed (tonemapped) fragment by fragment.
+        let blends = variants.iter().any(LitVariant::blends);
         let lights = LightSlots::of(scene);
         let stack = &camera.camera.post;
         Self {
             lit_closes: fuse
                 && !scene_colour_readable
+                && !blends
                 && msaa == 1
                 && post::closes_in_lit(stack).is_some(),
             shadow_layout: crate::shadow::shadow_layout(scene),

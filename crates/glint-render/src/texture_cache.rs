@@ -14,6 +14,7 @@ pub struct MaterialMaps {
     pub normal: Option<u64>,
     pub specular: Option<u64>,
     pub emissive: Option<u64>,
+    pub occlusion: Option<u64>,
 }
 
 impl MaterialMaps {
@@ -23,6 +24,7 @@ impl MaterialMaps {
             normal: m.normal_texture.as_ref().map(Texture::id),
             specular: m.specular_texture.as_ref().map(Texture::id),
             emissive: m.emissive_texture.as_ref().map(Texture::id),
+            occlusion: m.occlusion_texture.as_ref().map(Texture::id),
         }
     }
 
@@ -31,9 +33,9 @@ impl MaterialMaps {
     }
 }
 
-/// The map slots of a material's bind group: base colour, normal, specular, emissive (texture
-/// at binding 2i, sampler at 2i + 1).
-const MAP_SLOTS: usize = 4;
+/// The map slots of a material's bind group: base colour, normal, specular, emissive, occlusion
+/// (texture at binding 2i, sampler at 2i + 1).
+const MAP_SLOTS: usize = 5;
 
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Kind {
@@ -220,6 +222,7 @@ impl TextureCache {
                 (&m.normal_texture, Kind::Normal),
                 (&m.specular_texture, Kind::Linear),
                 (&m.emissive_texture, Kind::Color),
+                (&m.occlusion_texture, Kind::Linear),
             ] {
                 let Some(t) = texture else { continue };
                 used_textures.insert(t.id());
@@ -264,7 +267,13 @@ impl TextureCache {
     }
 
     fn bind_group(&mut self, device: &wgpu::Device, maps: MaterialMaps) -> wgpu::BindGroup {
-        let slots = [maps.base_color, maps.normal, maps.specular, maps.emissive];
+        let slots = [
+            maps.base_color,
+            maps.normal,
+            maps.specular,
+            maps.emissive,
+            maps.occlusion,
+        ];
         let views: Vec<wgpu::TextureView> = slots
             .iter()
             .map(|id| {

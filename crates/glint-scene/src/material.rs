@@ -26,7 +26,8 @@ pub struct Material {
     /// Scales the map's X and Y (glTF `normalTexture.scale`).
     pub normal_scale: f32,
     /// Specular mask (linear): its RGB multiplies the specular colour per texel, so black texels
-    /// have no highlight.
+    /// have no highlight; its alpha is gloss, the texel's shininess being
+    /// (1 + `shininess`)^alpha − 1 (an opaque map keeps `shininess`, alpha 0 gives 0).
     pub specular_texture: Option<Texture>,
     /// Light the surface gives off itself, in linear HDR units (so a lamp's value is expected to
     /// lie far above 1), independent of every light; bloom spreads what is bright enough.
@@ -35,6 +36,43 @@ pub struct Material {
     pub emissive_strength: f32,
     /// Multiplies the emission per texel (sRGB, decoded to linear; alpha ignored).
     pub emissive_texture: Option<Texture>,
+    /// Ambient occlusion (linear, red channel; glTF `occlusionTexture`): the ambient term is
+    /// scaled by 1 + `occlusion_strength` × (texel − 1), direct light is not.
+    pub occlusion_texture: Option<Texture>,
+    pub occlusion_strength: f32,
+    /// Opacity, multiplied by the base colour texture's alpha; read only where `alpha_mode` is
+    /// not [`AlphaMode::Opaque`].
+    pub alpha: f32,
+    pub alpha_mode: AlphaMode,
+    /// Both faces are drawn, back faces lit with their normal turned toward the viewer.
+    pub double_sided: bool,
+}
+
+/// How a material's opacity (`alpha` × the base texture's alpha) is used.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum AlphaMode {
+    /// Opacity is ignored: the surface is fully opaque.
+    #[default]
+    Opaque,
+    /// Fragments whose opacity is below `cutoff` are discarded, the rest drawn opaque.
+    Mask { cutoff: f32 },
+    /// Blended over what lies behind (colour × opacity + behind × (1 − opacity)), drawn after
+    /// the opaque surfaces, back to front, without writing depth.
+    Blend,
+}
+
+impl AlphaMode {
+    /// glTF's default cutoff.
+    pub const DEFAULT_CUTOFF: f32 = 0.5;
+
+    /// The cutoff a mask uses: in [0, 1], NaN as the default.
+    pub fn cutoff(&self) -> f32 {
+        match *self {
+            AlphaMode::Mask { cutoff } if cutoff.is_nan() => Self::DEFAULT_CUTOFF,
+            AlphaMode::Mask { cutoff } => cutoff.clamp(0.0, 1.0),
+            _ => 0.0,
+        }
+    }
 }
 
 impl Default for Material {
@@ -52,6 +90,11 @@ impl Default for Material {
             emissive: Vec3::ZERO,
             emissive_strength: 1.0,
             emissive_texture: None,
+            occlusion_texture: None,
+            occlusion_strength: 1.0,
+            alpha: 1.0,
+            alpha_mode: AlphaMode::Opaque,
+            double_sided: false,
         }
     }
 }
@@ -88,6 +131,29 @@ impl Material {
 
     /// The largest emission a channel keeps (1e30: far past f16, far from f32's overflow).
     pub const MAX_EMISSION: f32 = 1e30;
+
+    /// The opacity the renderer and the reference use: `alpha` in [0, 1], NaN as 1.
+    pub fn opacity(&self) -> f32 {
+        if self.alpha.is_nan() {
+            1.0
+        } else {
+            self.alpha.clamp(0.0, 1.0)
+        }
+    }
+
+    /// The occlusion strength used: in [0, 1], NaN as 1.
+    pub fn occlusion(&self) -> f32 {
+        if self.occlusion_strength.is_nan() {
+            1.0
+        } else {
+            self.occlusion_strength.clamp(0.0, 1.0)
+        }
+    }
+
+    /// Whether the material is blended over what lies behind it.
+    pub fn is_blended(&self) -> bool {
+        self.alpha_mode == AlphaMode::Blend
+    }
 
     pub fn with_specular(mut self, strength: f32, shininess: f32) -> Self {
         self.specular_strength = strength;

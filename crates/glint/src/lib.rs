@@ -32,7 +32,8 @@ pub mod prelude {
         Vignette,
     };
     pub use glint_scene::{
-        AmbientLight, Camera, DirectionalLight, HdrImage, LinearMotion, Material, Mesh, MeshData,
+        AlphaMode, AmbientLight, Camera, DirectionalLight, HdrImage, LinearMotion, Material, Mesh,
+        MeshData,
         Orbit, PointLight, PostStack, PreviousTransform, RenderScene, Spin, Teleported, Texture,
         TextureData, Time, Transform, WrapMode, animate, extract, step,
     };

@@ -3,8 +3,11 @@
 use std::path::PathBuf;
 
 use glam::{Vec3, Vec4};
-use glint_scene::{Material, Texture, TextureData, WrapMode};
+use glint_scene::{AlphaMode, Material, Texture, TextureData, WrapMode};
 
+use super::pbr::{
+    BakeInput, MAX_SHININESS, bake, diffuse_share, roughness_to_shininess, specular_color,
+};
 use super::{GLTF_AMBIENT, Loader};
 use crate::AssetError;
 use crate::image_loader::{decode_texture_data, placeholder_texture_data};
@@ -24,31 +27,27 @@ pub(super) fn material_for(
     m
 }
 
-/// Roughness → Blinn-Phong shininess: `2 / max(roughness⁴, 1e-4) − 2`, clamped to [1, 4096]
-/// (the Beckmann/Blinn-Phong equivalence with α = roughness²).
-pub fn roughness_to_shininess(roughness: f32) -> f32 {
-    let a2 = roughness.clamp(0.0, 1.0).powi(4).max(1e-4);
-    (2.0 / a2 - 2.0).clamp(1.0, 4096.0)
-}
-
-/// Builds a Blinn-Phong [`Material`] from a glTF material (factors are linear in glTF):
+/// Builds a Blinn-Phong [`Material`] from a glTF material (factors are linear in glTF), by the
+/// mapping of [`super::pbr`]:
 ///
-/// * diffuse `base_color` = baseColorFactor.rgb × (1 − metallic), with `baseColorTexture` (sRGB)
-///   multiplying it;
-/// * `specular_color` = mix(F0, baseColorFactor.rgb, metallic), where the dielectric
-///   F0 = min(0.04 × specularColorFactor, 1) (specularColorFactor = 1 without
-///   `KHR_materials_specular`);
-/// * `specular_strength` = specularFactor (1 without the extension);
-/// * `shininess` = [`roughness_to_shininess`]\(roughnessFactor\) = clamp(2 / max(r⁴, 1e-4) − 2,
-///   1, 4096);
-/// * `ambient` = [`GLTF_AMBIENT`];
+/// * diffuse `base_color` = baseColorFactor.rgb × (1 − metallic × (1 − 0.3)), `specular_color`
+///   = mix(F0, baseColorFactor.rgb, metallic), F0 = min(0.04 × specularColorFactor, 1)
+///   (specularColorFactor = 1 without `KHR_materials_specular`), `specular_strength` =
+///   specularFactor (1 without it), `shininess` from roughness ([`roughness_to_shininess`]);
+/// * with a `metallicRoughnessTexture`, or a metal with a `baseColorTexture`, the same per
+///   texel, baked into a base colour texture and a specular map ([`super::pbr::bake`]);
+///   otherwise `baseColorTexture` (sRGB) multiplies the diffuse;
+/// * `occlusionTexture` (R, linear) and its strength scale the ambient term;
 /// * `normalTexture` (linear) with its `scale` → `normal_texture`, `normal_scale`;
 /// * `emissiveFactor` → `emissive`, `KHR_materials_emissive_strength` → `emissive_strength`,
 ///   `emissiveTexture` (sRGB) → `emissive_texture` (dropped where the factor is black, since it
-///   would multiply nothing).
+///   would multiply nothing);
+/// * `alphaMode`, `alphaCutoff`, baseColorFactor.a → `alpha_mode`, `alpha`; `doubleSided`;
+/// * `KHR_materials_unlit`: no lighting, the base colour (and texture) as emission;
+/// * `ambient` = [`GLTF_AMBIENT`].
 ///
-/// Ignored, with a warning when a texture is dropped: metallicRoughnessTexture, occlusion,
-/// alpha, the specular textures, and texture sets other than TEXCOORD_0.
+/// Ignored, with a warning: the specular extension's textures, and texture sets other than
+/// TEXCOORD_0 (read from TEXCOORD_0).
 pub(super) fn material_from_gltf(
     loader: &mut Loader,
     document: &gltf::Document,
@@ -59,22 +58,10 @@ pub(super) fn material_from_gltf(
         None => "default material".to_string(),
     };
     let pbr = material.pbr_metallic_roughness();
-    let base = Vec4::from(pbr.base_color_factor()).truncate();
-    // The metallic-roughness texture is not read. Its factors then only scale texel values we
-    // do not have: a factor of 1 over a mostly dielectric texture would turn the whole material
-    // black. So with a texture present, metallic counts as 0 (diffuse keeps the base colour)
-    // and roughness as half its factor.
-    let (metallic, roughness) = if pbr.metallic_roughness_texture().is_some() {
-        loader.warn(format!(
-            "{name}: metallicRoughnessTexture is not read; metallic taken as 0, roughness as half its factor"
-        ));
-        (0.0, pbr.roughness_factor() * 0.5)
-    } else {
-        (
-            pbr.metallic_factor().clamp(0.0, 1.0),
-            pbr.roughness_factor(),
-        )
-    };
+    let base_rgba = Vec4::from(pbr.base_color_factor());
+    let base = base_rgba.truncate();
+    let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
+    let roughness = pbr.roughness_factor().clamp(0.0, 1.0);
     let (specular_factor, specular_color_factor) = match material.specular() {
         Some(s) => {
             if s.specular_texture().is_some() || s.specular_color_texture().is_some() {
@@ -88,29 +75,69 @@ pub(super) fn material_from_gltf(
     };
     let f0 = (specular_color_factor * 0.04).min(Vec3::ONE);
     let mut m = Material {
-        base_color: base * (1.0 - metallic),
+        base_color: base * diffuse_share(metallic),
         ambient: GLTF_AMBIENT,
-        specular_color: f0.lerp(base, metallic),
+        specular_color: specular_color(base, metallic, f0),
         specular_strength: specular_factor,
         shininess: roughness_to_shininess(roughness),
+        alpha: base_rgba.w,
+        alpha_mode: match material.alpha_mode() {
+            gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+            gltf::material::AlphaMode::Mask => AlphaMode::Mask {
+                cutoff: material.alpha_cutoff().unwrap_or(AlphaMode::DEFAULT_CUTOFF),
+            },
+            gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+        },
+        double_sided: material.double_sided(),
         ..Material::default()
     };
-    if let Some(info) = pbr.base_color_texture() {
-        if info.tex_coord() != 0 {
-            loader.warn(format!(
-                "{name}: baseColorTexture uses TEXCOORD_{}; TEXCOORD_0 used instead",
-                info.tex_coord()
-            ));
+    let base_texture = pbr.base_color_texture().map(|info| {
+        warn_texcoord(loader, &name, "baseColorTexture", info.tex_coord());
+        texture_for(loader, document, &info.texture(), true)
+    });
+    if material.unlit() {
+        // Unlit: the base colour is all there is, shown as emission; the base texture stays
+        // only where its alpha is read.
+        m.base_color = Vec3::ZERO;
+        m.ambient = 0.0;
+        m.specular_strength = 0.0;
+        m.emissive = base;
+        m.emissive_texture = base_texture.clone();
+        if m.alpha_mode != AlphaMode::Opaque {
+            m.base_color_texture = base_texture;
         }
-        m.base_color_texture = Some(texture_for(loader, document, &info.texture(), true));
+        return m;
+    }
+    let metal_rough = pbr.metallic_roughness_texture().map(|info| {
+        warn_texcoord(loader, &name, "metallicRoughnessTexture", info.tex_coord());
+        texture_for(loader, document, &info.texture(), false)
+    });
+    if metal_rough.is_some() || (base_texture.is_some() && metallic > 0.0) {
+        let input = BakeInput {
+            base_factor: base,
+            metallic_factor: metallic,
+            roughness_factor: roughness,
+            f0,
+            base: base_texture.as_ref().map(Texture::data),
+            metal_rough: metal_rough.as_ref().map(Texture::data),
+        };
+        if let Some(baked) = bake(&input) {
+            m.base_color = base;
+            m.base_color_texture = Some(Texture::new(baked.diffuse));
+            m.specular_color = Vec3::ONE;
+            m.shininess = MAX_SHININESS;
+            m.specular_texture = Some(Texture::new(baked.specular));
+        }
+    } else {
+        m.base_color_texture = base_texture;
+    }
+    if let Some(info) = material.occlusion_texture() {
+        warn_texcoord(loader, &name, "occlusionTexture", info.tex_coord());
+        m.occlusion_texture = Some(texture_for(loader, document, &info.texture(), false));
+        m.occlusion_strength = info.strength();
     }
     if let Some(normal) = material.normal_texture() {
-        if normal.tex_coord() != 0 {
-            loader.warn(format!(
-                "{name}: normalTexture uses TEXCOORD_{}; TEXCOORD_0 used instead",
-                normal.tex_coord()
-            ));
-        }
+        warn_texcoord(loader, &name, "normalTexture", normal.tex_coord());
         m.normal_texture = Some(texture_for(loader, document, &normal.texture(), false));
         m.normal_scale = normal.scale();
     }
@@ -119,24 +146,22 @@ pub(super) fn material_from_gltf(
     if let Some(info) = material.emissive_texture()
         && m.emission() != Vec3::ZERO
     {
-        if info.tex_coord() != 0 {
-            loader.warn(format!(
-                "{name}: emissiveTexture uses TEXCOORD_{}; TEXCOORD_0 used instead",
-                info.tex_coord()
-            ));
-        }
+        warn_texcoord(loader, &name, "emissiveTexture", info.tex_coord());
         m.emissive_texture = Some(texture_for(loader, document, &info.texture(), true));
-    }
-    if pbr.metallic_roughness_texture().is_some() {
-        log::debug!(
-            "{}: {name}: metallicRoughnessTexture ignored (factors used)",
-            loader.label.display()
-        );
     }
     m
 }
 
-/// Decodes every image a material reads (base colour, normal, emissive) ahead of the
+fn warn_texcoord(loader: &mut Loader, name: &str, texture: &str, set: u32) {
+    if set != 0 {
+        loader.warn(format!(
+            "{name}: {texture} uses TEXCOORD_{set}; TEXCOORD_0 used instead"
+        ));
+    }
+}
+
+/// Decodes every image a material reads (base colour, metallic-roughness, normal, occlusion,
+/// emissive) ahead of the
 /// materials, on up to one thread per core (DamagedHelmet, three 2048² JPEGs, loads in 205 ms
 /// on two cores against 232 ms pinned to one; the rest is mostly its mesh and tangents). A
 /// thread that fails leaves its images to be decoded when their texture is made.
@@ -147,7 +172,11 @@ pub(super) fn decode_images(loader: &mut Loader, document: &gltf::Document) {
             m.pbr_metallic_roughness()
                 .base_color_texture()
                 .map(|t| t.texture()),
+            m.pbr_metallic_roughness()
+                .metallic_roughness_texture()
+                .map(|t| t.texture()),
             m.normal_texture().map(|t| t.texture()),
+            m.occlusion_texture().map(|t| t.texture()),
             m.emissive_texture().map(|t| t.texture()),
         ];
         for image in textures.into_iter().flatten().map(|t| t.source()) {

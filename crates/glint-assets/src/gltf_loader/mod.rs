@@ -40,6 +40,7 @@ mod buffers;
 mod materials;
 mod meshes;
 mod nodes;
+pub mod pbr;
 mod scene;
 
 use std::collections::HashMap;
@@ -52,7 +53,7 @@ use hecs::{Entity, World};
 use crate::AssetError;
 use crate::util::percent_decode;
 
-pub use materials::roughness_to_shininess;
+pub use pbr::roughness_to_shininess;
 pub use nodes::framing_camera;
 use scene::load;
 
@@ -61,6 +62,7 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_lights_punctual",
     "KHR_materials_specular",
     "KHR_materials_emissive_strength",
+    "KHR_materials_unlit",
 ];
 
 /// The `ambient` factor given to every glTF material (glTF has no ambient term).

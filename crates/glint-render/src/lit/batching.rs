@@ -9,17 +9,20 @@ use glint_scene::{CameraView, DrawItem, RenderScene};
 use rustc_hash::FxHashMap;
 
 use super::gpu_types::GpuObject;
+use super::variant::{Opacity, Shading};
 use super::{MaterialTable, is_mirrored};
 use crate::context::GpuContext;
 use crate::mesh_cache::MeshCache;
 use crate::texture_cache::MaterialMaps;
 
 /// A run of consecutive objects drawn with one instanced draw call.
+#[derive(Clone, Copy, Debug)]
 pub struct DrawBatch {
     pub mirrored: bool,
     pub maps: MaterialMaps,
-    /// Its material glows (emission or an emissive map): only then has its shader the path.
-    pub emissive: bool,
+    /// What else of its material picks the shader variant and pipeline (emission, opacity,
+    /// double-sidedness).
+    pub shading: Shading,
     pub mesh: u64,
     pub first_object: u32,
     pub count: u32,
@@ -34,8 +37,8 @@ pub struct DrawList<'a> {
     pub material_indices: Vec<u32>,
 }
 
-/// What decides a draw's batch: mirroring, material maps, emission, mesh.
-type BatchKey = (bool, MaterialMaps, bool, u64);
+/// What decides a draw's batch: mirroring, material maps, shading, mesh.
+type BatchKey = (bool, MaterialMaps, Shading, u64);
 
 /// Per-frame scratch of the draw list, kept so that a frame allocates only the list itself.
 #[derive(Default)]
@@ -84,12 +87,10 @@ pub fn batch_draws<'a>(
     index.clear();
     let mut last: Option<(BatchKey, u32)> = None;
     for d in &scene.draws {
-        let emissive =
-            d.material.emission() != glam::Vec3::ZERO || d.material.emissive_texture.is_some();
         let key = (
             is_mirrored(d),
             MaterialMaps::of(&d.material),
-            emissive,
+            Shading::of(&d.material),
             d.mesh.id(),
         );
         let group = match last {
@@ -113,12 +114,12 @@ pub fn batch_draws<'a>(
     let mut batches = Vec::with_capacity(keys.len());
     let mut first = 0;
     for &g in &groups {
-        let (mirrored, maps, emissive, mesh) = keys[g as usize];
+        let (mirrored, maps, shading, mesh) = keys[g as usize];
         next[g as usize] = first;
         batches.push(DrawBatch {
             mirrored,
             maps,
-            emissive,
+            shading,
             mesh,
             first_object: first,
             count: counts[g as usize],
@@ -203,6 +204,8 @@ pub struct CameraDraws {
     /// Per batch group: its nearest depth, its index and its keys' range in `keys`.
     groups: Vec<(f64, usize, std::ops::Range<usize>)>,
     keys: Vec<u128>,
+    /// The blended instances' keys with their group, drawn after the rest, farthest first.
+    blended: Vec<(u128, usize)>,
 }
 
 impl CameraDraws {
@@ -227,6 +230,7 @@ impl CameraDraws {
         self.built.clear();
         self.groups.clear();
         self.keys.clear();
+        self.blended.clear();
         for (g, group) in list.groups.iter().enumerate() {
             let bounds = meshes.bounds(group.mesh);
             let start = self.keys.len();
@@ -262,7 +266,9 @@ impl CameraDraws {
                     .receiving_shadows(draw.receives_shadows),
                 );
             }
-            if self.keys.len() > start {
+            if group.shading.opacity == Opacity::Blend {
+                self.blended.extend(self.keys.drain(start..).map(|k| (k, g)));
+            } else if self.keys.len() > start {
                 // Keys are unique: an unstable sort is deterministic.
                 self.keys[start..].sort_unstable();
                 self.groups.push((nearest, g, start..self.keys.len()));
@@ -281,12 +287,9 @@ impl CameraDraws {
         for (_, g, range) in &self.groups {
             let group = &list.groups[*g];
             self.batches.push(DrawBatch {
-                mirrored: group.mirrored,
-                maps: group.maps,
-                emissive: group.emissive,
-                mesh: group.mesh,
                 first_object: self.instances.len() as u32,
                 count: range.len() as u32,
+                ..*group
             });
             let built = &self.built;
             self.instances.extend(
@@ -294,6 +297,26 @@ impl CameraDraws {
                     .iter()
                     .map(|&k| built[k as u32 as usize]),
             );
+        }
+        // Blended surfaces after everything opaque, each object behind the ones in front of it
+        // (the farthest first; ties by build order): runs of one group share a batch.
+        self.blended
+            .sort_unstable_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+        let mut last = None;
+        for &(k, g) in &self.blended {
+            if last == Some(g)
+                && let Some(b) = self.batches.last_mut()
+            {
+                b.count += 1;
+            } else {
+                self.batches.push(DrawBatch {
+                    first_object: self.instances.len() as u32,
+                    count: 1,
+                    ..list.groups[g]
+                });
+            }
+            last = Some(g);
+            self.instances.push(self.built[k as u32 as usize]);
         }
     }
 

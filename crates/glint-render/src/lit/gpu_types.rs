@@ -67,6 +67,8 @@ pub(crate) struct GpuMaterial {
     pub(crate) specular_shininess: Vec4,
     /// x: normal map scale, yzw: emission (linear HDR).
     pub(crate) params: Vec4,
+    /// x: occlusion strength, y: opacity, z: alpha cutoff (a mask's; 0 otherwise).
+    pub(crate) extra: Vec4,
 }
 
 impl GpuMaterial {
@@ -84,6 +86,7 @@ impl GpuMaterial {
                 emission.y,
                 emission.z,
             ),
+            extra: Vec4::new(m.occlusion(), m.opacity(), m.alpha_mode.cutoff(), 0.0),
         }
     }
 }

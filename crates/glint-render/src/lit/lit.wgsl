@@ -13,9 +13,11 @@
 // 0^0 = 1 and x^s for huge s goes to 0 without Inf; the result is clamped to the f16 range.
 //
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
-// (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, EMISSIVE, EMISSIVE_MAP, VELOCITY, CLOSING, SHADOWS;
-// MATERIAL_PARAMS where the normal map or emission reads the material's third vector): a plain material's shader
-// has no texture code, and a scene without shadows no shadow lookup.
+// (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, EMISSIVE, EMISSIVE_MAP, OCCLUSION_MAP, ALPHA (either
+// ALPHA_MASK or ALPHA_BLEND), DOUBLE_SIDED, VELOCITY, CLOSING, SHADOWS; MATERIAL_PARAMS where the
+// normal map or emission reads the material's third vector, MATERIAL_EXTRA where occlusion or
+// opacity read its fourth): a plain material's shader has no texture code, and a scene without
+// shadows no shadow lookup.
 // The light counts are compiled in (`DIRECTIONAL_COUNT`, `POINT_COUNT` and the array sizes
 // `*_SLOTS`, prepended by the Rust side): the loops have constant bounds, a kind of light the
 // scene lacks costs nothing, and the light data sits in uniform arrays (UNIFORM_LIGHTS) unless
@@ -84,6 +86,8 @@ struct Material {
     specular_shininess: vec4<f32>,
     // x: normal map scale, yzw: emission (linear HDR, finite).
     params: vec4<f32>,
+    // x: occlusion strength, y: opacity, z: a mask's alpha cutoff.
+    extra: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -111,6 +115,10 @@ struct Material {
 //#if EMISSIVE_MAP
 @group(1) @binding(6) var emissive_map: texture_2d<f32>;
 @group(1) @binding(7) var emissive_sampler: sampler;
+//#endif
+//#if OCCLUSION_MAP
+@group(1) @binding(8) var occlusion_map: texture_2d<f32>;
+@group(1) @binding(9) var occlusion_sampler: sampler;
 //#endif
 //#if SHADOWS
 struct ShadowCascade {
@@ -156,6 +164,9 @@ struct VertexOut {
 //#if MATERIAL_PARAMS
     @location(8) @interpolate(flat) material_params: vec4<f32>,
 //#endif
+//#if MATERIAL_EXTRA
+    @location(11) @interpolate(flat) material_extra: vec4<f32>,
+//#endif
 //#if VELOCITY
     @location(4) clip_now: vec4<f32>,
     @location(5) clip_prev: vec4<f32>,
@@ -186,6 +197,9 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
     out.specular_shininess = material.specular_shininess;
 //#if MATERIAL_PARAMS
     out.material_params = material.params;
+//#endif
+//#if MATERIAL_EXTRA
+    out.material_extra = material.extra;
 //#endif
 //#if SHADOWS
     out.view_depth = out.clip.w;
@@ -414,22 +428,40 @@ fn point_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
 }
 //#endif
 
-fn shade(in: VertexOut) -> vec4<f32> {
+// The fragment's colour (linear HDR, after exposure) and, for a blended surface, its opacity
+// (1 otherwise); `front`: whether the fragment is of a front face.
+fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     var m = Surface(in.base_ambient.rgb, in.base_ambient.a, in.specular_shininess.rgb, in.specular_shininess.a);
 //#if BASE_MAP
-    m.albedo *= textureSample(base_map, base_sampler, in.uv).rgb;
+    let base_texel = textureSample(base_map, base_sampler, in.uv);
+    m.albedo *= base_texel.rgb;
 //#endif
 //#if SPECULAR_MAP
-    m.specular *= textureSample(specular_map, specular_sampler, in.uv).rgb;
+    let specular_texel = textureSample(specular_map, specular_sampler, in.uv);
+    m.specular *= specular_texel.rgb;
+    // Alpha is gloss: shininess (1 + s)^a − 1, exactly s where the map is opaque.
+    let glossy = exp2(log2(1.0 + m.shininess) * specular_texel.a) - 1.0;
+    m.shininess = select(max(glossy, 0.0), m.shininess, specular_texel.a >= 1.0);
+//#endif
+//#if OCCLUSION_MAP
+    let occlusion = textureSample(occlusion_map, occlusion_sampler, in.uv).r;
+    m.ambient *= 1.0 + in.material_extra.x * (occlusion - 1.0);
 //#endif
     let v = safe_normalize(-in.world_position, vec3<f32>(0.0, 0.0, 1.0));
     var n = safe_normalize(in.normal, v);
+//#if DOUBLE_SIDED
+    // A back face is lit as its front turned toward the viewer: its whole tangent frame flips.
+    let facing = select(-1.0, 1.0, front);
+//#else
+    let facing = 1.0;
+//#endif
 //#if SHADOWS
-    let geometric_normal = n;
+    let geometric_normal = n * facing;
 //#endif
 //#if NORMAL_MAP
     n = perturb(n, in.tangent, textureSample(normal_map, normal_sampler, in.uv).xyz, in.material_params.x);
 //#endif
+    n *= facing;
 
     var color = frame.ambient.rgb * m.ambient * m.albedo;
 //#if SHADOWS
@@ -471,12 +503,28 @@ fn shade(in: VertexOut) -> vec4<f32> {
     if is_nan_or_inf(out.r) || is_nan_or_inf(out.g) || is_nan_or_inf(out.b) {
         out = vec3<f32>(0.0);
     }
-    return vec4<f32>(out, 1.0);
+    var alpha = 1.0;
+//#if ALPHA
+    var opacity = in.material_extra.y;
+//#if BASE_MAP
+    opacity *= base_texel.a;
+//#endif
+//#if ALPHA_BLEND
+    alpha = opacity;
+//#endif
+//#if ALPHA_MASK
+    // Last, after every texture sample (which wants the whole quad of fragments alive).
+    if opacity < in.material_extra.z {
+        discard;
+    }
+//#endif
+//#endif
+    return vec4<f32>(out, alpha);
 }
 
 @fragment
-fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    return shade(in);
+fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return shade(in, front);
 }
 
 struct LitWithVelocity {
@@ -487,9 +535,9 @@ struct LitWithVelocity {
 
 //#if VELOCITY
 @fragment
-fn fs_velocity(in: VertexOut) -> LitWithVelocity {
+fn fs_velocity(in: VertexOut, @builtin(front_facing) front: bool) -> LitWithVelocity {
     var out: LitWithVelocity;
-    out.color = shade(in);
+    out.color = shade(in, front);
     out.velocity = vec2<f32>(0.0);
     // A vertex behind last frame's camera has no meaningful previous position: no streak.
     if in.clip_prev.w > 1e-6 && in.clip_now.w > 1e-6 {
@@ -521,8 +569,8 @@ fn as_stored(c: vec4<f32>) -> vec4<f32> {
 }
 
 @fragment
-fn fs_closing(in: VertexOut) -> @location(0) vec4<f32> {
-    return close_pixel(as_stored(shade(in)), in.clip.xy);
+fn fs_closing(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+    return close_pixel(as_stored(shade(in, front)), in.clip.xy);
 }
 
 // The background, drawn after the geometry as a full-screen triangle on the far plane: the

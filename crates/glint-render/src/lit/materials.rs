@@ -13,7 +13,7 @@ pub struct MaterialTable {
     pub(super) generation: u64,
     /// This frame's table and index, kept between frames so that a frame allocates nothing.
     table: Vec<GpuMaterial>,
-    index: FxHashMap<[u32; 12], u32>,
+    index: FxHashMap<[u32; 16], u32>,
 }
 
 impl MaterialTable {
@@ -46,8 +46,12 @@ impl MaterialTable {
             .iter()
             .map(|d| {
                 let gpu = GpuMaterial::of(&d.material);
-                let key: [u32; 12] =
-                    bytemuck::cast([gpu.base_ambient, gpu.specular_shininess, gpu.params]);
+                let key: [u32; 16] = bytemuck::cast([
+                    gpu.base_ambient,
+                    gpu.specular_shininess,
+                    gpu.params,
+                    gpu.extra,
+                ]);
                 *index.entry(key).or_insert_with(|| {
                     table.push(gpu);
                     table.len() as u32 - 1

@@ -147,21 +147,30 @@ impl LitPass {
                 variant.source_closing(*lights, closing.as_deref()).into(),
             ),
         });
-        let target = |format| {
+        // A blended surface is mixed over the colour behind it (its shader outputs its opacity
+        // as alpha) and leaves velocity alone: motion blur streaks what it sees through it.
+        let blends = variant.blends();
+        let color = |format| {
             Some(wgpu::ColorTargetState {
                 format,
-                blend: None,
+                blend: blends.then_some(wgpu::BlendState::ALPHA_BLENDING),
                 write_mask: wgpu::ColorWrites::ALL,
             })
         };
+        let velocity = Some(wgpu::ColorTargetState {
+            format: VELOCITY_FORMAT,
+            blend: None,
+            write_mask: if blends {
+                wgpu::ColorWrites::empty()
+            } else {
+                wgpu::ColorWrites::ALL
+            },
+        });
         let (entry, targets) = match (closing.is_some(), variant.velocity) {
             // Velocity is for motion blur, which is no per-pixel effect: a closing frame has none.
-            (true, _) => ("fs_closing", vec![target(OUTPUT_FORMAT)]),
-            (false, true) => (
-                "fs_velocity",
-                vec![target(HDR_FORMAT), target(VELOCITY_FORMAT)],
-            ),
-            (false, false) => ("fs_main", vec![target(HDR_FORMAT)]),
+            (true, _) => ("fs_closing", vec![color(OUTPUT_FORMAT)]),
+            (false, true) => ("fs_velocity", vec![color(HDR_FORMAT), velocity]),
+            (false, false) => ("fs_main", vec![color(HDR_FORMAT)]),
         };
         let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some(&format!("glint lit ({variant})")),
@@ -179,12 +188,14 @@ impl LitPass {
                 } else {
                     wgpu::FrontFace::Ccw
                 },
-                cull_mode: Some(wgpu::Face::Back),
+                cull_mode: (!variant.double_sided).then_some(wgpu::Face::Back),
                 ..Default::default()
             },
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
+                // Blended surfaces are drawn after the opaque ones, tested against their depth
+                // but not hiding each other.
+                depth_write_enabled: Some(!blends),
                 // Reverse-Z: nearer is greater.
                 depth_compare: Some(wgpu::CompareFunction::Greater),
                 stencil: Default::default(),

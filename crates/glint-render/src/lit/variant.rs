@@ -2,11 +2,46 @@
 
 use std::fmt;
 
-use glint_scene::DrawItem;
+use glint_scene::{AlphaMode, DrawItem, Material};
 
 use super::lights::LightSlots;
 use super::preprocess::preprocess;
 use crate::texture_cache::MaterialMaps;
+
+/// How a variant treats opacity (the material's [`AlphaMode`], without its cutoff, which is a
+/// material parameter).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Opacity {
+    #[default]
+    Opaque,
+    /// Fragments below the cutoff are discarded.
+    Mask,
+    /// Blended over what is behind, after the opaque draws, without depth writes.
+    Blend,
+}
+
+/// What of a material, besides its maps, decides its shader variant and pipeline.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Shading {
+    /// It glows (emission or an emissive map).
+    pub emissive: bool,
+    pub opacity: Opacity,
+    pub double_sided: bool,
+}
+
+impl Shading {
+    pub fn of(m: &Material) -> Self {
+        Self {
+            emissive: m.emission() != glam::Vec3::ZERO || m.emissive_texture.is_some(),
+            opacity: match m.alpha_mode {
+                AlphaMode::Opaque => Opacity::Opaque,
+                AlphaMode::Mask { .. } => Opacity::Mask,
+                AlphaMode::Blend => Opacity::Blend,
+            },
+            double_sided: m.double_sided,
+        }
+    }
+}
 
 /// The shader variant a draw needs. Variants are cached pipelines; a scene pays only for those
 /// it uses. The materials work adds normal- and specular-map features here.
@@ -24,6 +59,11 @@ pub struct LitVariant {
     /// `emissive_map` is set too).
     pub emissive: bool,
     pub emissive_map: bool,
+    /// The ambient term is scaled by an occlusion map.
+    pub occlusion_map: bool,
+    pub opacity: Opacity,
+    /// Drawn without culling, back faces lit with their normal flipped.
+    pub double_sided: bool,
 }
 
 impl LitVariant {
@@ -36,19 +76,33 @@ impl LitVariant {
             specular_map: maps.specular.is_some(),
             emissive: maps.emissive.is_some(),
             emissive_map: maps.emissive.is_some(),
+            occlusion_map: maps.occlusion.is_some(),
+            opacity: Opacity::Opaque,
+            double_sided: false,
         }
     }
 
     /// The variant of a batch's draws.
     pub fn of_batch(batch: &super::DrawBatch, velocity: bool) -> Self {
         Self {
-            emissive: batch.emissive,
+            emissive: batch.shading.emissive,
+            opacity: batch.shading.opacity,
+            double_sided: batch.shading.double_sided,
             ..Self::with_maps(batch.mirrored, velocity, &batch.maps)
         }
     }
 
     pub(super) fn has_maps(&self) -> bool {
-        self.base_map || self.normal_map || self.specular_map || self.emissive_map
+        self.base_map
+            || self.normal_map
+            || self.specular_map
+            || self.emissive_map
+            || self.occlusion_map
+    }
+
+    /// Whether its draws blend over what is behind them.
+    pub fn blends(&self) -> bool {
+        self.opacity == Opacity::Blend
     }
 
     /// `lit.wgsl` compiled for `lights`, with the `//#if FEATURE … //#else … //#endif` blocks
@@ -70,6 +124,15 @@ impl LitVariant {
                 "MATERIAL_PARAMS",
                 self.normal_map || self.emissive || self.emissive_map,
             ),
+            ("OCCLUSION_MAP", self.occlusion_map),
+            ("ALPHA", self.opacity != Opacity::Opaque),
+            ("ALPHA_MASK", self.opacity == Opacity::Mask),
+            ("ALPHA_BLEND", self.opacity == Opacity::Blend),
+            (
+                "MATERIAL_EXTRA",
+                self.occlusion_map || self.opacity != Opacity::Opaque,
+            ),
+            ("DOUBLE_SIDED", self.double_sided),
             ("VELOCITY", self.velocity),
             ("UNIFORM_LIGHTS", lights.uniform()),
             ("CLOSING", closing.is_some()),
@@ -86,7 +149,7 @@ impl LitVariant {
 
     /// Every variant there is.
     pub fn all() -> impl Iterator<Item = Self> {
-        (0..128u32).map(|bits| Self {
+        (0..128u32 * 12).map(|bits| Self {
             mirrored: bits & 1 != 0,
             velocity: bits & 2 != 0,
             base_map: bits & 4 != 0,
@@ -94,6 +157,9 @@ impl LitVariant {
             specular_map: bits & 16 != 0,
             emissive_map: bits & 32 != 0,
             emissive: bits & 64 != 0,
+            occlusion_map: (bits >> 7) & 1 != 0,
+            double_sided: (bits >> 8) & 1 != 0,
+            opacity: [Opacity::Opaque, Opacity::Mask, Opacity::Blend][(bits >> 9) as usize % 3],
         })
     }
 }
@@ -117,6 +183,10 @@ impl fmt::Display for LitVariant {
             (self.specular_map, "+specular map"),
             (self.emissive && !self.emissive_map, "+emissive"),
             (self.emissive_map, "+emissive map"),
+            (self.occlusion_map, "+occlusion map"),
+            (self.opacity == Opacity::Mask, "+alpha mask"),
+            (self.opacity == Opacity::Blend, "+blend"),
+            (self.double_sided, "+double-sided"),
             (self.velocity, "+velocity"),
         ] {
             if on {
