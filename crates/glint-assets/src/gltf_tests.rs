@@ -437,10 +437,16 @@ fn materials_map_to_blinn_phong_with_textures_and_wraps() {
     let want = Vec3::splat(0.04).lerp(base, 0.25);
     let texel = sm.texel(1, 1);
     for c in 0..3 {
-        assert!((texel[c] - want[c]).abs() <= 0.5 / 255.0, "{texel:?} {want}");
+        assert!(
+            (texel[c] - want[c]).abs() <= 0.5 / 255.0,
+            "{texel:?} {want}"
+        );
     }
     let shininess = 4097f32.powf(texel[3]) - 1.0;
-    assert!((shininess - (2.0 / 0.0625 - 2.0)).abs() < 1.5, "{shininess}");
+    assert!(
+        (shininess - (2.0 / 0.0625 - 2.0)).abs() < 1.5,
+        "{shininess}"
+    );
     let nt = m.normal_texture.as_ref().unwrap().data();
     assert!(!nt.srgb);
     assert_eq!(nt.wrap, [WrapMode::Repeat; 2], "no sampler → repeat");

@@ -16,7 +16,7 @@ use crate::lit::{
 };
 use crate::mesh_cache::MeshCache;
 use crate::msaa::{MsaaResolve, ResolveBinding, ResolveKind, ResolveTargets};
-use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
+use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole, VELOCITY_FORMAT};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, closing_uniforms, uniforms};
 use crate::readback::{read_texture, upload_2d};
@@ -815,9 +815,15 @@ impl Renderer {
 fn read_hdr(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<HdrImage, RenderError> {
     let bytes = read_texture(&ctx.device, &ctx.queue, texture)?;
     let halves: &[half::f16] = bytemuck::cast_slice(&bytes);
+    // Rgba16Float targets, or the two channels of the velocity target (its others read as 0).
+    let channels = if texture.format() == VELOCITY_FORMAT {
+        2
+    } else {
+        4
+    };
     let pixels = halves
-        .chunks_exact(4)
-        .map(|c| [c[0].to_f32(), c[1].to_f32(), c[2].to_f32(), c[3].to_f32()])
+        .chunks_exact(channels)
+        .map(|c| std::array::from_fn(|i| c.get(i).map_or(0.0, |v| v.to_f32())))
         .collect();
     Ok(HdrImage {
         width: texture.width(),

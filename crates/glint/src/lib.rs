@@ -33,9 +33,8 @@ pub mod prelude {
     };
     pub use glint_scene::{
         AlphaMode, AmbientLight, Camera, DirectionalLight, HdrImage, LinearMotion, Material, Mesh,
-        MeshData,
-        Orbit, PointLight, PostStack, PreviousTransform, RenderScene, Spin, Teleported, Texture,
-        TextureData, Time, Transform, WrapMode, animate, extract, step,
+        MeshData, Orbit, PointLight, PostStack, PreviousTransform, RenderScene, Spin, Teleported,
+        Texture, TextureData, Time, Transform, WrapMode, animate, extract, step,
     };
     pub use hecs::{Entity, World};
 }

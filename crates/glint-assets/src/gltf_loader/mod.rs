@@ -53,8 +53,8 @@ use hecs::{Entity, World};
 use crate::AssetError;
 use crate::util::percent_decode;
 
-pub use pbr::roughness_to_shininess;
 pub use nodes::framing_camera;
+pub use pbr::roughness_to_shininess;
 use scene::load;
 
 /// Required extensions this loader implements.

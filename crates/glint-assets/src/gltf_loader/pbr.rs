@@ -90,7 +90,11 @@ pub fn bake(input: &BakeInput) -> Option<Baked> {
         let metallic = (input.metallic_factor * mr.z).clamp(0.0, 1.0);
         let roughness = (input.roughness_factor * mr.y).clamp(0.0, 1.0);
         let diffuse = base_texel.truncate() * diffuse_share(metallic);
-        let specular = specular_color(input.base_factor * base_texel.truncate(), metallic, input.f0);
+        let specular = specular_color(
+            input.base_factor * base_texel.truncate(),
+            metallic,
+            input.f0,
+        );
         let to_byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
         (
             [
@@ -215,7 +219,10 @@ mod tests {
         assert_eq!(diffuse_share(0.0), 1.0);
         assert!((diffuse_share(1.0) - METAL_DIFFUSE_SHARE).abs() < 1e-6);
         assert_eq!(specular_color(base, 1.0, Vec3::splat(0.04)), base);
-        assert_eq!(specular_color(base, 0.0, Vec3::splat(0.04)), Vec3::splat(0.04));
+        assert_eq!(
+            specular_color(base, 0.0, Vec3::splat(0.04)),
+            Vec3::splat(0.04)
+        );
     }
 
     #[test]
@@ -225,7 +232,13 @@ mod tests {
         let mr = texture(
             2,
             2,
-            |x, _| if x == 0 { [0, 255, 0, 255] } else { [0, 0, 255, 255] },
+            |x, _| {
+                if x == 0 {
+                    [0, 255, 0, 255]
+                } else {
+                    [0, 0, 255, 255]
+                }
+            },
             false,
         );
         let baked = bake(&BakeInput {

@@ -267,7 +267,8 @@ impl CameraDraws {
                 );
             }
             if group.shading.opacity == Opacity::Blend {
-                self.blended.extend(self.keys.drain(start..).map(|k| (k, g)));
+                self.blended
+                    .extend(self.keys.drain(start..).map(|k| (k, g)));
             } else if self.keys.len() > start {
                 // Keys are unique: an unstable sort is deterministic.
                 self.keys[start..].sort_unstable();
