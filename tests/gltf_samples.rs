@@ -295,3 +295,86 @@ fn normal_tangent_mirror_test_lights_like_its_geometry() {
         "flipping the green channel changed too little: the check could not fail"
     );
 }
+
+/// Of the pixels that are not the background (`clear`, the top-left pixel), the share that
+/// `keep` keeps.
+fn share_of_object(img: &image::RgbaImage, keep: impl Fn(&image::Rgba<u8>) -> bool) -> f64 {
+    let clear = *img.get_pixel(0, 0);
+    let object: Vec<&image::Rgba<u8>> = img
+        .pixels()
+        .filter(|p| (0..3).any(|c| (p[c] as i32 - clear[c] as i32).abs() > 12))
+        .collect();
+    assert!(object.len() > 200, "{} object pixels", object.len());
+    object.iter().filter(|p| keep(p)).count() as f64 / object.len() as f64
+}
+
+#[test]
+fn metals_keep_their_colour_and_are_not_black() {
+    let Some(dir) = samples_dir() else {
+        eprintln!("../shared/gltf-samples is absent: nothing to check");
+        return;
+    };
+    let mut r = renderer();
+    let path = |name: &str| dir.join(name).join("glTF").join(format!("{name}.gltf"));
+    // MultiUVTest is a metal (the default metallic 1) with a base colour texture: its faces
+    // must show the texture's colours, not a uniform grey.
+    let cube = render_file(&mut r, &path("MultiUVTest"), false);
+    let coloured = share_of_object(&cube, |p| {
+        let (hi, lo) = (p[0].max(p[1]).max(p[2]), p[0].min(p[1]).min(p[2]));
+        hi - lo > 40
+    });
+    // MetalRoughSpheresNoTextures: half its spheres are metals; none may be black.
+    let spheres = render_file(&mut r, &path("MetalRoughSpheresNoTextures"), false);
+    let black = share_of_object(&spheres, |p| luminance_of(p) < 20.0);
+    println!("MultiUVTest: {coloured:.2} of the cube coloured; spheres: {black:.3} black");
+    assert!(
+        coloured > 0.3,
+        "MultiUVTest is grey: {coloured:.2} coloured"
+    );
+    assert!(black < 0.05, "{black:.3} of the spheres are black");
+}
+
+fn luminance_of(p: &image::Rgba<u8>) -> f64 {
+    p[0] as f64 * 0.2126 + p[1] as f64 * 0.7152 + p[2] as f64 * 0.0722
+}
+
+#[test]
+fn alpha_blend_mode_test_loads_its_four_modes() {
+    let Some(dir) = samples_dir() else {
+        eprintln!("../shared/gltf-samples is absent: nothing to check");
+        return;
+    };
+    let path = dir.join("AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf");
+    let mut world = World::new();
+    load_gltf(&path, &mut world, &LoadOptions::default()).unwrap();
+    let mut modes: Vec<String> = world
+        .query::<&Material>()
+        .iter()
+        .map(|m| format!("{:?} {}", m.alpha_mode, m.double_sided))
+        .collect();
+    modes.sort();
+    modes.dedup();
+    assert_eq!(
+        modes,
+        [
+            "Blend true",
+            "Mask { cutoff: 0.25 } true",
+            "Mask { cutoff: 0.5 } true",
+            "Mask { cutoff: 0.75 } true",
+            "Opaque false",
+            "Opaque true",
+        ],
+    );
+    // Rendered, the masks cut their panels at different heights and the blend shows the wall
+    // through it; the plan has the blended variant and no lit closing.
+    let mut r = renderer();
+    for camera in world.query_mut::<&mut Camera>() {
+        camera.size = UVec2::new(96, 96);
+    }
+    let frames = r.render(&extract(&world, &Time::default())).unwrap();
+    let plan = frames[0].plan.to_string();
+    assert!(
+        plan.contains("+blend") && plan.contains("+alpha mask"),
+        "{plan}"
+    );
+}
