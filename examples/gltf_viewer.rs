@@ -2,6 +2,9 @@
 //! added where the file has none).
 //!
 //!     cargo run --release --example gltf_viewer -- assets/scenes/bumps.gltf --headless --frames 1 --size 800x600 --out bumps.png
+//!
+//! A file's animation plays on the fixed 60 Hz step: `--frames N` renders frame N, which is
+//! exactly 1/60 × (N − 1) s into the clip (`--clip` picks another clip of the file).
 
 use clap::Parser;
 use glint::assets::{LoadOptions, load_gltf};
@@ -14,8 +17,12 @@ struct Args {
     path: std::path::PathBuf,
     #[arg(long)]
     headless: bool,
+    /// Render frame N (1: the first); the file's animation is at (N − 1) / 60 s.
     #[arg(long, default_value_t = 1)]
     frames: u64,
+    /// Which of the file's animation clips plays (0: the first).
+    #[arg(long, default_value_t = 0)]
+    clip: usize,
     #[arg(long, default_value = "800x600", value_parser = glint::parse_size)]
     size: (u32, u32),
     #[arg(long, default_value = "gltf_viewer.png")]
@@ -58,6 +65,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         color: Vec3::ONE,
         intensity: 0.3,
     },));
+    for player in world.query_mut::<&mut AnimationPlayer>() {
+        if args.clip >= player.rig.clips.len() {
+            eprintln!(
+                "glint: the file has {} animation clips; --clip {} is not one",
+                player.rig.clips.len(),
+                args.clip
+            );
+            std::process::exit(1);
+        }
+        player.clip = args.clip;
+        let clip = &player.rig.clips[args.clip];
+        println!("playing \"{}\" ({:.2} s)", clip.name, clip.duration);
+    }
     for camera in world.query_mut::<&mut Camera>() {
         camera.exposure = args.exposure;
         camera.size = UVec2::new(args.size.0, args.size.1);

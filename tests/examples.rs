@@ -173,6 +173,30 @@ fn gltf_viewer_headless() {
 }
 
 #[test]
+fn gltf_viewer_plays_a_files_animation() {
+    // Frame N is the animation at N − 1 steps: deterministic (`check` runs it twice), and a
+    // different picture from frame 1 as the cubes move.
+    let args = |frames: &'static str| {
+        [
+            "assets/scenes/animated.gltf",
+            "--headless",
+            "--size",
+            "96x72",
+            "--frames",
+            frames,
+        ]
+    };
+    let first = check("gltf_viewer", &args("1"), (96, 72));
+    let later = check("gltf_viewer", &args("45"), (96, 72));
+    let moved = first
+        .pixels()
+        .zip(later.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(moved > 100, "only {moved} pixels changed in 44 frames");
+}
+
+#[test]
 fn game_and_split_screen_headless() {
     check(
         "game",

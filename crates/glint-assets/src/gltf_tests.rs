@@ -866,3 +866,118 @@ fn srgb_decode(c: f32) -> f32 {
         ((c + 0.055) / 1.055).powf(2.4)
     }
 }
+
+#[test]
+fn animations_play_the_files_keys_exactly_and_interpolate_between() {
+    use glint_scene::{AnimationPlayer, Time, play_animations};
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/animated.gltf");
+    let mut world = World::new();
+    let scene = load_gltf(&path, &mut world, &no_defaults()).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    assert_eq!(scene.counts.animations, 1);
+    assert_eq!(world.query::<&AnimationPlayer>().iter().count(), 1);
+    // The cubes, by where they rest: the bouncer at x = 1.5, the blinker at x = −1.5.
+    let entity_at = |world: &World, x: f32| {
+        world
+            .query::<(hecs::Entity, &Transform, &Mesh)>()
+            .iter()
+            .find(|(_, t, _)| (t.translation.x - x).abs() < 1e-6)
+            .map(|(e, ..)| e)
+            .unwrap()
+    };
+    let (bouncer, blinker) = (entity_at(&world, 1.5), entity_at(&world, -1.5));
+    // The file's data (see `procedural::animated_scene`): turntable angle linear in quarter
+    // turns a second; bounce a Hermite spline through y = 0.5, 1.6, 0.5 with slopes 2.2, 0,
+    // −2.2; blink scale 0.8 and 0.4 held a second each.
+    let hermite = |s: f32, p0: f32, m0: f32, p1: f32, m1: f32| {
+        let (s2, s3) = (s * s, s * s * s);
+        (2.0 * s3 - 3.0 * s2 + 1.0) * p0
+            + (s3 - 2.0 * s2 + s) * m0
+            + (-2.0 * s3 + 3.0 * s2) * p1
+            + (s3 - s2) * m1
+    };
+    let bounce_y = |t: f32| {
+        if t <= 1.0 {
+            hermite(t, 0.5, 2.2, 1.6, 0.0)
+        } else {
+            hermite(t - 1.0, 1.6, 0.0, 0.5, -2.2)
+        }
+    };
+    let time = Time::with_step(0.25);
+    for frame in 0..=16u64 {
+        let t = frame as f32 * 0.25;
+        let mut at = time;
+        at.frame = frame;
+        play_animations(&mut world, &at);
+        let turn = Quat::from_rotation_y(t % 4.0 * std::f32::consts::FRAC_PI_2);
+        let local = Vec3::new(1.5, bounce_y(t % 2.0), 0.0);
+        let want = turn * local;
+        let got = world.get::<&Transform>(bouncer).unwrap().translation;
+        assert!(
+            got.abs_diff_eq(want, 1e-5),
+            "t = {t}: bouncer at {got}, want {want}"
+        );
+        let got_rotation = world.get::<&Transform>(bouncer).unwrap().rotation;
+        assert!(
+            got_rotation.dot(turn).abs() > 1.0 - 1e-6,
+            "t = {t}: {got_rotation}"
+        );
+        let scale = if (t % 4.0).floor() as u32 % 2 == 0 {
+            0.8
+        } else {
+            0.4
+        };
+        let got = world.get::<&Transform>(blinker).unwrap().scale;
+        assert!(
+            got.abs_diff_eq(Vec3::splat(scale), 1e-6),
+            "t = {t}: blinker scale {got}"
+        );
+    }
+}
+
+#[test]
+fn broken_animation_channels_are_skipped_and_the_model_still_loads() {
+    // One good channel and three broken ones: a float index accessor used as key times is
+    // fine, but u16 key times, counts that disagree and decreasing times are not.
+    let (mut b, _) = quad_file("");
+    let f = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+    let good_t = b.accessor(
+        &f(&[0.0, 1.0]),
+        5126,
+        "SCALAR",
+        2,
+        r#","min":[0],"max":[1]"#,
+    );
+    let good_v = b.vec3(&[Vec3::ZERO, Vec3::Y], false);
+    let u16_t = b.accessor(&[0, 0, 1, 0], 5123, "SCALAR", 2, "");
+    let three_v = b.vec3(&[Vec3::ZERO, Vec3::Y, Vec3::X], false);
+    let down_t = b.accessor(
+        &f(&[1.0, 0.5]),
+        5126,
+        "SCALAR",
+        2,
+        r#","min":[0.5],"max":[1]"#,
+    );
+    let rest = format!(
+        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2}},"indices":3}}]}}],
+        "nodes":[{{"mesh":0}}],"scenes":[{{"nodes":[0]}}],
+        "animations":[{{"samplers":[
+            {{"input":{good_t},"output":{good_v}}},
+            {{"input":{u16_t},"output":{good_v}}},
+            {{"input":{good_t},"output":{three_v}}},
+            {{"input":{down_t},"output":{good_v}}}],
+          "channels":[
+            {{"sampler":0,"target":{{"node":0,"path":"translation"}}}},
+            {{"sampler":1,"target":{{"node":0,"path":"scale"}}}},
+            {{"sampler":2,"target":{{"node":0,"path":"scale"}}}},
+            {{"sampler":3,"target":{{"node":0,"path":"scale"}}}}]}}]"#
+    );
+    let (_, scene) = load_str(&b.embedded(&rest)).unwrap();
+    assert_eq!(scene.counts.animations, 1);
+    let skipped: Vec<_> = scene
+        .warnings
+        .iter()
+        .filter(|w| w.contains("skipped"))
+        .collect();
+    assert_eq!(skipped.len(), 3, "{:?}", scene.warnings);
+}

@@ -187,7 +187,8 @@ fn write(path: PathBuf, bytes: &[u8]) -> Result<PathBuf, AssetError> {
     Ok(path)
 }
 
-/// Writes `textures/*.png` and `scenes/bumps.gltf` + `scenes/bumps.bin` under `dir` (the
+/// Writes `textures/*.png`, `scenes/bumps.gltf` + `scenes/bumps.bin` and `scenes/animated.gltf` +
+/// `scenes/animated.bin` under `dir` (the
 /// repository's `assets/`), returning the files written.
 pub fn write_procedural_assets(dir: &Path) -> Result<Vec<PathBuf>, AssetError> {
     let mut written = Vec::new();
@@ -198,74 +199,66 @@ pub fn write_procedural_assets(dir: &Path) -> Result<Vec<PathBuf>, AssetError> {
     let (json, bin) = bumps_scene();
     written.push(write(dir.join("scenes/bumps.bin"), &bin)?);
     written.push(write(dir.join("scenes/bumps.gltf"), json.as_bytes())?);
+    let (json, bin) = animated_scene();
+    written.push(write(dir.join("scenes/animated.bin"), &bin)?);
+    written.push(write(dir.join("scenes/animated.gltf"), json.as_bytes())?);
     Ok(written)
 }
 
-/// The `bumps` scene as (glTF JSON, its `bumps.bin`): a 4 × 4 plane with the bump normal map, a
-/// unit cube with the checker, a point light and a camera. Images are referenced as
-/// `../textures/*.png`. No tangents are stored: the loader generates them.
-pub fn bumps_scene() -> (String, Vec<u8>) {
-    let mut bin = Vec::new();
-    let mut views = Vec::new();
-    let mut accessors = Vec::new();
-    let mut add = |bytes: Vec<u8>, component: u32, ty: &str, count: usize, bounds: String| {
-        while bin.len() % 4 != 0 {
-            bin.push(0);
+/// A glTF binary buffer under construction, with its bufferViews and accessors as JSON.
+#[derive(Default)]
+struct GltfBuffer {
+    bin: Vec<u8>,
+    views: Vec<String>,
+    accessors: Vec<String>,
+}
+
+impl GltfBuffer {
+    /// Appends `bytes` (4-byte aligned) as a bufferView and an accessor over it; its index.
+    fn add(
+        &mut self,
+        bytes: Vec<u8>,
+        component: u32,
+        ty: &str,
+        count: usize,
+        bounds: String,
+    ) -> usize {
+        while self.bin.len() % 4 != 0 {
+            self.bin.push(0);
         }
-        views.push(format!(
+        self.views.push(format!(
             r#"{{"buffer":0,"byteOffset":{},"byteLength":{}}}"#,
-            bin.len(),
+            self.bin.len(),
             bytes.len()
         ));
-        bin.extend(bytes);
-        accessors.push(format!(
+        self.bin.extend(bytes);
+        self.accessors.push(format!(
             r#"{{"bufferView":{},"componentType":{component},"count":{count},"type":"{ty}"{bounds}}}"#,
-            views.len() - 1
+            self.views.len() - 1
         ));
-        accessors.len() - 1
-    };
-    let mut primitive = |mesh: &MeshData, material: usize| {
-        let f = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+        self.accessors.len() - 1
+    }
+
+    /// f32 values as an accessor of `ty` (`count` elements).
+    fn floats(&mut self, values: &[f32], ty: &str, count: usize, bounds: String) -> usize {
+        let bytes = values.iter().flat_map(|x| x.to_le_bytes()).collect();
+        self.add(bytes, 5126, ty, count, bounds)
+    }
+
+    /// A mesh's positions, normals, UVs and u16 indices; the mesh's JSON (one primitive).
+    fn primitive(&mut self, mesh: &MeshData, material: usize) -> String {
         let (lo, hi) = mesh.bounds().expect("mesh has vertices");
         let bounds = format!(
             r#","min":[{},{},{}],"max":[{},{},{}]"#,
             lo.x, lo.y, lo.z, hi.x, hi.y, hi.z
         );
         let n = mesh.vertex_count();
-        let p = add(
-            f(&mesh
-                .positions
-                .iter()
-                .flat_map(|v| v.to_array())
-                .collect::<Vec<_>>()),
-            5126,
-            "VEC3",
-            n,
-            bounds,
-        );
-        let nn = add(
-            f(&mesh
-                .normals
-                .iter()
-                .flat_map(|v| v.to_array())
-                .collect::<Vec<_>>()),
-            5126,
-            "VEC3",
-            n,
-            String::new(),
-        );
-        let t = add(
-            f(&mesh
-                .uvs
-                .iter()
-                .flat_map(|v| v.to_array())
-                .collect::<Vec<_>>()),
-            5126,
-            "VEC2",
-            n,
-            String::new(),
-        );
-        let i = add(
+        let flat3 = |v: &[Vec3]| v.iter().flat_map(|v| v.to_array()).collect::<Vec<_>>();
+        let p = self.floats(&flat3(&mesh.positions), "VEC3", n, bounds);
+        let nn = self.floats(&flat3(&mesh.normals), "VEC3", n, String::new());
+        let uvs: Vec<f32> = mesh.uvs.iter().flat_map(|v| v.to_array()).collect();
+        let t = self.floats(&uvs, "VEC2", n, String::new());
+        let i = self.add(
             mesh.indices
                 .iter()
                 .flat_map(|&i| (i as u16).to_le_bytes())
@@ -278,9 +271,21 @@ pub fn bumps_scene() -> (String, Vec<u8>) {
         format!(
             r#"{{"primitives":[{{"attributes":{{"POSITION":{p},"NORMAL":{nn},"TEXCOORD_0":{t}}},"indices":{i},"material":{material}}}]}}"#
         )
-    };
-    let plane = primitive(&MeshData::plane(4.0, 1), 0);
-    let cube = primitive(&MeshData::cube(), 1);
+    }
+}
+
+/// The `bumps` scene as (glTF JSON, its `bumps.bin`): a 4 × 4 plane with the bump normal map, a
+/// unit cube with the checker, a point light and a camera. Images are referenced as
+/// `../textures/*.png`. No tangents are stored: the loader generates them.
+pub fn bumps_scene() -> (String, Vec<u8>) {
+    let mut buffer = GltfBuffer::default();
+    let plane = buffer.primitive(&MeshData::plane(4.0, 1), 0);
+    let cube = buffer.primitive(&MeshData::cube(), 1);
+    let GltfBuffer {
+        bin,
+        views,
+        accessors,
+    } = buffer;
     let q = |q: Quat| format!("[{},{},{},{}]", q.x, q.y, q.z, q.w);
     let v3 = |v: Vec3| format!("[{},{},{}]", v.x, v.y, v.z);
     let cube_rotation = Quat::from_rotation_y(30f32.to_radians());
@@ -325,6 +330,103 @@ pub fn bumps_scene() -> (String, Vec<u8>) {
     (json, bin)
 }
 
+/// The `animated` scene as (glTF JSON, its `animated.bin`): a turntable node turning once in
+/// 4 s (LINEAR rotation, five keys) carrying a cube that bounces (CUBICSPLINE translation,
+/// twice) and a cube that blinks between two sizes (STEP scale, a key a second), over a ground,
+/// with a sun and a camera. One clip, "show", 4 s long.
+pub fn animated_scene() -> (String, Vec<u8>) {
+    let mut buffer = GltfBuffer::default();
+    let ground = buffer.primitive(&MeshData::plane(6.0, 1), 0);
+    let cube = buffer.primitive(&MeshData::cube(), 1);
+    let gold = buffer.primitive(&MeshData::cube(), 2);
+    let times = |b: &mut GltfBuffer, t: &[f32]| {
+        let bounds = format!(r#","min":[{}],"max":[{}]"#, t[0], t[t.len() - 1]);
+        b.floats(t, "SCALAR", t.len(), bounds)
+    };
+    // Turntable: 0°, 90°, 180°, 270°, 360° about +Y.
+    let turn_t = times(&mut buffer, &[0.0, 1.0, 2.0, 3.0, 4.0]);
+    let turn: Vec<f32> = (0..5)
+        .flat_map(|k| Quat::from_rotation_y(k as f32 * std::f32::consts::FRAC_PI_2).to_array())
+        .collect();
+    let turn_v = buffer.floats(&turn, "VEC4", 5, String::new());
+    // Bounce twice: y 0.5 → 1.6 → 0.5 → 1.6 → 0.5, leaving the ground at 2.2 units/s and
+    // landing at −2.2; per key: in-tangent, value, out-tangent.
+    let bounce_t = times(&mut buffer, &[0.0, 1.0, 2.0, 3.0, 4.0]);
+    let ground_key = [[0.0, -2.2, 0.0], [1.5, 0.5, 0.0], [0.0, 2.2, 0.0]];
+    let top_key = [[0.0, 0.0, 0.0], [1.5, 1.6, 0.0], [0.0, 0.0, 0.0]];
+    let bounce: Vec<f32> = [ground_key, top_key, ground_key, top_key, ground_key]
+        .iter()
+        .flatten()
+        .flatten()
+        .copied()
+        .collect();
+    let bounce_v = buffer.floats(&bounce, "VEC3", 15, String::new());
+    // Blink: full size, half, full, half.
+    let blink_t = times(&mut buffer, &[0.0, 1.0, 2.0, 3.0]);
+    let blink: Vec<f32> = [1.0, 0.5, 1.0, 0.5]
+        .iter()
+        .flat_map(|&s| [s * 0.8, s * 0.8, s * 0.8])
+        .collect();
+    let blink_v = buffer.floats(&blink, "VEC3", 4, String::new());
+    let GltfBuffer {
+        bin,
+        views,
+        accessors,
+    } = buffer;
+    let q = |q: Quat| format!("[{},{},{},{}]", q.x, q.y, q.z, q.w);
+    let v3 = |v: Vec3| format!("[{},{},{}]", v.x, v.y, v.z);
+    let camera = Transform::looking_at(Vec3::new(0.0, 3.5, 6.5), Vec3::new(0.0, 0.6, 0.0), Vec3::Y);
+    let sun = Transform::looking_at(Vec3::ZERO, Vec3::new(-0.4, -1.0, -0.5), Vec3::Y);
+    let json = format!(
+        r#"{{
+  "asset": {{"version": "2.0", "generator": "glint-assets procedural::animated_scene"}},
+  "extensionsUsed": ["KHR_lights_punctual"],
+  "extensions": {{"KHR_lights_punctual": {{"lights": [
+    {{"name": "sun", "type": "directional", "color": [1, 0.96, 0.9], "intensity": 1.4}}
+  ]}}}},
+  "scene": 0,
+  "scenes": [{{"name": "animated", "nodes": [0, 1, 4, 5]}}],
+  "nodes": [
+    {{"name": "ground", "mesh": 0}},
+    {{"name": "turntable", "children": [2, 3]}},
+    {{"name": "bouncer", "mesh": 1, "translation": [1.5, 0.5, 0]}},
+    {{"name": "blinker", "mesh": 2, "translation": [-1.5, 0.5, 0], "scale": [0.8, 0.8, 0.8]}},
+    {{"name": "sun", "rotation": {sun_r}, "extensions": {{"KHR_lights_punctual": {{"light": 0}}}}}},
+    {{"name": "camera", "camera": 0, "translation": {cam_t}, "rotation": {cam_r}}}
+  ],
+  "cameras": [{{"type": "perspective", "perspective": {{"yfov": 0.8, "znear": 0.05, "zfar": 100}}}}],
+  "meshes": [{ground}, {cube}, {gold}],
+  "materials": [
+    {{"name": "ground", "pbrMetallicRoughness": {{"baseColorFactor": [0.5, 0.5, 0.55, 1], "metallicFactor": 0, "roughnessFactor": 0.8}}}},
+    {{"name": "red", "pbrMetallicRoughness": {{"baseColorFactor": [0.8, 0.15, 0.1, 1], "metallicFactor": 0, "roughnessFactor": 0.4}}}},
+    {{"name": "gold", "pbrMetallicRoughness": {{"baseColorFactor": [1.0, 0.75, 0.3, 1], "metallicFactor": 1, "roughnessFactor": 0.35}}}}
+  ],
+  "animations": [{{"name": "show",
+    "samplers": [
+      {{"input": {turn_t}, "output": {turn_v}, "interpolation": "LINEAR"}},
+      {{"input": {bounce_t}, "output": {bounce_v}, "interpolation": "CUBICSPLINE"}},
+      {{"input": {blink_t}, "output": {blink_v}, "interpolation": "STEP"}}
+    ],
+    "channels": [
+      {{"sampler": 0, "target": {{"node": 1, "path": "rotation"}}}},
+      {{"sampler": 1, "target": {{"node": 2, "path": "translation"}}}},
+      {{"sampler": 2, "target": {{"node": 3, "path": "scale"}}}}
+    ]}}],
+  "buffers": [{{"uri": "animated.bin", "byteLength": {len}}}],
+  "bufferViews": [{views}],
+  "accessors": [{accessors}]
+}}
+"#,
+        sun_r = q(sun.rotation),
+        cam_t = v3(camera.translation),
+        cam_r = q(camera.rotation),
+        len = bin.len(),
+        views = views.join(", "),
+        accessors = accessors.join(", "),
+    );
+    (json, bin)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -340,7 +442,7 @@ mod tests {
             write_procedural_assets(Path::new(ASSETS)).unwrap();
         }
         let written = write_procedural_assets(&dir).unwrap();
-        assert_eq!(written.len(), 6);
+        assert_eq!(written.len(), 8);
         for path in written {
             let relative = path.strip_prefix(&dir).unwrap();
             let committed = Path::new(ASSETS).join(relative);

@@ -2,6 +2,7 @@
 //! over a `&mut World`, and the per-frame [`RenderScene`] snapshot that the renderer and the CPU
 //! ground truth both consume. Nothing here knows about the GPU.
 
+pub mod animation;
 pub mod camera;
 pub mod image;
 pub mod light;
@@ -14,6 +15,7 @@ pub mod systems;
 pub mod time;
 pub mod transform;
 
+pub use animation::{AnimationClip, AnimationPlayer, Rig, play_animations};
 pub use camera::{Camera, Viewport};
 pub use image::HdrImage;
 pub use light::{

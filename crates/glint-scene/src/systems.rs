@@ -44,8 +44,10 @@ pub struct LinearMotion {
     pub velocity: Vec3,
 }
 
-/// Applies [`Spin`], [`Orbit`] and [`LinearMotion`] at `time`.
+/// Applies [`Spin`], [`Orbit`], [`LinearMotion`] and every
+/// [`AnimationPlayer`](crate::AnimationPlayer) at `time`.
 pub fn animate(world: &mut World, time: &Time) {
+    crate::animation::play_animations(world, time);
     let t = time.seconds();
     for (transform, motion) in world.query_mut::<(&mut Transform, &LinearMotion)>() {
         transform.translation =

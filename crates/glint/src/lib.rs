@@ -32,9 +32,9 @@ pub mod prelude {
         Vignette,
     };
     pub use glint_scene::{
-        AlphaMode, AmbientLight, Camera, DirectionalLight, HdrImage, LinearMotion, Material, Mesh,
-        MeshData, Orbit, PointLight, PostStack, PreviousTransform, RenderScene, Spin, Teleported,
-        Texture, TextureData, Time, Transform, WrapMode, animate, extract, step,
+        AlphaMode, AmbientLight, AnimationPlayer, Camera, DirectionalLight, HdrImage, LinearMotion,
+        Material, Mesh, MeshData, Orbit, PointLight, PostStack, PreviousTransform, RenderScene,
+        Spin, Teleported, Texture, TextureData, Time, Transform, WrapMode, animate, extract, step,
     };
     pub use hecs::{Entity, World};
 }

@@ -87,6 +87,12 @@ pub(super) enum AccessorUse {
     Tangent,
     TexCoord,
     Indices,
+    /// An animation's key times.
+    KeyTimes,
+    /// An animation's translations or scales.
+    Vector3,
+    /// An animation's rotations.
+    Rotation,
 }
 
 /// Checks that an accessor has the shape and component type its use allows (glTF 2.0, §3.7.2.1
@@ -120,6 +126,16 @@ pub(super) fn check_use(
             dims == Dimensions::Scalar
                 && !normalized
                 && matches!(ty, DataType::U8 | DataType::U16 | DataType::U32)
+        }
+        AccessorUse::KeyTimes => dims == Dimensions::Scalar && ty == DataType::F32,
+        AccessorUse::Vector3 => dims == Dimensions::Vec3 && ty == DataType::F32,
+        AccessorUse::Rotation => {
+            dims == Dimensions::Vec4
+                && match ty {
+                    DataType::F32 => true,
+                    DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16 => normalized,
+                    _ => false,
+                }
         }
     };
     if ok {

@@ -36,6 +36,7 @@
 //! * With [`LoadOptions::add_defaults`], a file without lights gets a directional light and a
 //!   file without cameras gets one framing the scene's bounds.
 
+mod animation;
 mod buffers;
 mod materials;
 mod meshes;
@@ -105,6 +106,8 @@ pub struct SceneCounts {
     pub lights: usize,
     /// Cameras spawned from the file (defaults not counted).
     pub cameras: usize,
+    /// Animation clips loaded (played by one `AnimationPlayer`).
+    pub animations: usize,
 }
 
 /// What [`load_gltf`] put into the world.

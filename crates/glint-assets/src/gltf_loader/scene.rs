@@ -5,9 +5,11 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use glam::{DMat4, DVec3, Mat4, Vec3};
-use glint_scene::{Camera, DirectionalLight, PointLight, Transform};
+use glint_scene::animation::TargetKind;
+use glint_scene::{AnimationPlayer, Camera, DirectionalLight, PointLight, Transform};
 use hecs::World;
 
+use super::animation::{Walk, load_rig};
 use super::buffers::load_buffer;
 use super::meshes::load_primitive;
 use super::nodes::{decompose, framing_camera};
@@ -119,16 +121,17 @@ pub(super) fn load(
                 .collect()
         }
     };
-    let mut stack: Vec<(gltf::Node, DMat4)> = roots
+    let mut stack: Vec<(gltf::Node, DMat4, Option<usize>)> = roots
         .into_iter()
         .rev()
-        .map(|n| (n, DMat4::IDENTITY))
+        .map(|n| (n, DMat4::IDENTITY, None))
         .collect();
+    let mut walk = Walk::new(document.nodes().len());
     let mut visited = HashSet::new();
     let mut meshes_used = HashSet::new();
     let mut lo = Vec3::splat(f32::INFINITY);
     let mut hi = Vec3::splat(f32::NEG_INFINITY);
-    while let Some((node, parent)) = stack.pop() {
+    while let Some((node, parent, parent_index)) = stack.pop() {
         if !visited.insert(node.index()) {
             loader.warn(format!(
                 "node {} is reached twice (a cycle?); skipped",
@@ -136,10 +139,12 @@ pub(super) fn load(
             ));
             continue;
         }
+        walk.order.push(node.index());
+        walk.parents[node.index()] = parent_index;
         let local = Mat4::from_cols_array_2d(&node.transform().matrix()).as_dmat4();
         let world_m = parent * local;
         for child in node.children().collect::<Vec<_>>().into_iter().rev() {
-            stack.push((child, world_m));
+            stack.push((child, world_m, Some(node.index())));
         }
         let Some(transform) = decompose(&mut loader, &world_m, node.index()) else {
             continue;
@@ -168,7 +173,10 @@ pub(super) fn load(
                         hi = hi.max(p);
                     }
                 }
-                scene.entities.push(world.spawn((transform, m, mat)));
+                let entity = world.spawn((transform, m, mat));
+                walk.targets
+                    .push((entity, node.index(), TargetKind::Transform));
+                scene.entities.push(entity);
                 scene.counts.primitives += 1;
             }
         }
@@ -209,6 +217,7 @@ pub(super) fn load(
                     ))
                 }
             };
+            walk.targets.push((entity, node.index(), TargetKind::Light));
             scene.entities.push(entity);
             scene.counts.lights += 1;
         }
@@ -226,7 +235,10 @@ pub(super) fn load(
                         scale: Vec3::ONE,
                         ..transform
                     };
-                    scene.entities.push(world.spawn((cam, t)));
+                    let entity = world.spawn((cam, t));
+                    walk.targets
+                        .push((entity, node.index(), TargetKind::Unscaled));
+                    scene.entities.push(entity);
                     scene.counts.cameras += 1;
                 }
                 gltf::camera::Projection::Orthographic(_) => loader.warn(format!(
@@ -237,6 +249,11 @@ pub(super) fn load(
         }
     }
 
+    if let Some(rig) = load_rig(&mut loader, &document, walk) {
+        scene.counts.animations = rig.clips.len();
+        let player = world.spawn((AnimationPlayer::new(std::sync::Arc::new(rig)),));
+        scene.entities.push(player);
+    }
     scene.bounds = (lo.x <= hi.x).then_some((lo, hi));
     scene.counts.meshes = meshes_used.len();
     scene.counts.materials = loader.materials.len();

@@ -1,0 +1,162 @@
+//! glTF animations → a [`Rig`] and its clips. Every channel's accessors are checked before the
+//! `gltf` crate's reader touches them; a channel that fails (wrong type, sparse, counts that
+//! disagree, times not increasing, non-finite values) is skipped with a warning, and the model
+//! still loads. Morph-target weights are not animated (Glint has no morph targets): skipped
+//! with one warning.
+
+use glam::{Quat, Vec3, Vec4};
+use glint_scene::animation::{
+    AnimationClip, Channel, Interpolation, Property, Rig, RigNode, TargetKind,
+};
+use hecs::Entity;
+
+use super::Loader;
+use super::buffers::{AccessorUse, check_accessor, check_use};
+
+/// The node walk's record: each visited node's parent, in visiting order (parents first).
+pub(super) struct Walk {
+    pub order: Vec<usize>,
+    pub parents: Vec<Option<usize>>,
+    pub targets: Vec<(Entity, usize, TargetKind)>,
+}
+
+impl Walk {
+    pub fn new(nodes: usize) -> Self {
+        Self {
+            order: Vec::new(),
+            parents: vec![None; nodes],
+            targets: Vec::new(),
+        }
+    }
+}
+
+/// The file's animations over the walked hierarchy, or `None` where it has none that loads.
+pub(super) fn load_rig(loader: &mut Loader, document: &gltf::Document, walk: Walk) -> Option<Rig> {
+    let mut clips = Vec::new();
+    let mut morph_warned = false;
+    for animation in document.animations() {
+        let name = animation.name().map_or_else(
+            || format!("animation {}", animation.index()),
+            str::to_string,
+        );
+        let mut channels = Vec::new();
+        for channel in animation.channels() {
+            let what = format!("{name} channel {}", channel.index());
+            match load_channel(loader, &channel) {
+                Ok(Some(c)) => channels.push(c),
+                Ok(None) => {
+                    if !morph_warned {
+                        morph_warned = true;
+                        loader.warn(format!(
+                            "{what}: morph target weights are not animated (Glint has no morph targets)"
+                        ));
+                    }
+                }
+                Err(e) => loader.warn(format!("{what} skipped: {e}")),
+            }
+        }
+        if channels.is_empty() {
+            continue;
+        }
+        let duration = channels
+            .iter()
+            .filter_map(|c| c.times.last().copied())
+            .fold(0.0, f32::max);
+        clips.push(AnimationClip {
+            name,
+            channels,
+            duration,
+        });
+    }
+    if clips.is_empty() {
+        return None;
+    }
+    let nodes = document
+        .nodes()
+        .map(|n| {
+            let (translation, rotation, scale) = n.transform().decomposed();
+            RigNode {
+                parent: walk.parents[n.index()],
+                rest: glam::Mat4::from_cols_array_2d(&n.transform().matrix()).as_dmat4(),
+                translation: Vec3::from(translation),
+                rotation: Quat::from_array(rotation).normalize(),
+                scale: Vec3::from(scale),
+            }
+        })
+        .collect::<Vec<_>>();
+    // A node the walk skipped (unreachable, or reached twice) keeps its rest pose and moves no
+    // entity; only reachable nodes are posed, parents first.
+    Some(Rig {
+        nodes,
+        order: walk.order,
+        clips,
+        targets: walk.targets,
+    })
+}
+
+/// One channel, `None` for morph weights.
+fn load_channel(
+    loader: &Loader,
+    channel: &gltf::animation::Channel,
+) -> Result<Option<Channel>, String> {
+    use gltf::animation::{Interpolation as I, Property as P};
+    let property = match channel.target().property() {
+        P::Translation => Property::Translation,
+        P::Rotation => Property::Rotation,
+        P::Scale => Property::Scale,
+        P::MorphTargetWeights => return Ok(None),
+    };
+    let sampler = channel.sampler();
+    let interpolation = match sampler.interpolation() {
+        I::Step => Interpolation::Step,
+        I::Linear => Interpolation::Linear,
+        I::CubicSpline => Interpolation::CubicSpline,
+    };
+    let (input, output) = (sampler.input(), sampler.output());
+    check_accessor(loader, &input).map_err(|e| e.to_string())?;
+    check_use(loader, &input, AccessorUse::KeyTimes).map_err(|e| e.to_string())?;
+    check_accessor(loader, &output).map_err(|e| e.to_string())?;
+    let output_use = match property {
+        Property::Rotation => AccessorUse::Rotation,
+        _ => AccessorUse::Vector3,
+    };
+    check_use(loader, &output, output_use).map_err(|e| e.to_string())?;
+    let per_key = if interpolation == Interpolation::CubicSpline {
+        3
+    } else {
+        1
+    };
+    if output.count() != input.count() * per_key {
+        return Err(format!(
+            "{} key times but {} values ({per_key} a key for {interpolation:?})",
+            input.count(),
+            output.count()
+        ));
+    }
+    let reader = channel.reader(|b| loader.buffers.get(b.index()).map(Vec::as_slice));
+    let times: Vec<f32> = reader
+        .read_inputs()
+        .ok_or("its key times cannot be read")?
+        .collect();
+    if times.iter().any(|t| !t.is_finite()) || times.windows(2).any(|w| w[1] <= w[0]) {
+        return Err("its key times are not finite and increasing".into());
+    }
+    use gltf::animation::util::ReadOutputs;
+    let values: Vec<Vec4> = match reader.read_outputs().ok_or("its values cannot be read")? {
+        ReadOutputs::Translations(v) | ReadOutputs::Scales(v) => {
+            v.map(|v| Vec3::from(v).extend(0.0)).collect()
+        }
+        ReadOutputs::Rotations(r) => r.into_f32().map(Vec4::from).collect(),
+        ReadOutputs::MorphTargetWeights(_) => return Ok(None),
+    };
+    if values.len() != times.len() * per_key || !values.iter().all(|v| v.is_finite()) {
+        return Err("its values are not finite".into());
+    }
+    Ok(Some(Channel {
+        node: channel.target().node().index(),
+        property,
+        interpolation,
+        times,
+        values,
+    }))
+}
