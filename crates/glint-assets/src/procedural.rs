@@ -223,7 +223,7 @@ impl GltfBuffer {
         count: usize,
         bounds: String,
     ) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         self.views.push(format!(

@@ -17,6 +17,10 @@ pub struct Hit {
     pub position: DVec3,
     pub normal: DVec3,
     pub uv: glam::DVec2,
+    /// The second UV set (the first where the mesh has none) and the vertex colour (white
+    /// where it has none).
+    pub uv1: glam::DVec2,
+    pub color: glam::DVec4,
     /// World tangent (xyz) and bitangent sign (w, including the model's mirroring).
     pub tangent: glam::DVec4,
 }
@@ -26,6 +30,8 @@ pub struct WorldMesh {
     positions: Vec<DVec3>,
     normals: Vec<DVec3>,
     uvs: Vec<glam::DVec2>,
+    uvs1: Vec<glam::DVec2>,
+    colors: Vec<glam::DVec4>,
     tangents: Vec<glam::DVec4>,
     indices: Vec<u32>,
     centre: DVec3,
@@ -56,7 +62,17 @@ pub fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
             } else {
                 1.0
             };
-            let uvs = data.uvs.iter().map(|uv| uv.as_dvec2()).collect();
+            let uvs: Vec<glam::DVec2> = data.uvs.iter().map(|uv| uv.as_dvec2()).collect();
+            let uvs1 = if data.uvs1.is_empty() {
+                uvs.clone()
+            } else {
+                data.uvs1.iter().map(|uv| uv.as_dvec2()).collect()
+            };
+            let colors = if data.colors.is_empty() {
+                vec![glam::DVec4::ONE; uvs.len()]
+            } else {
+                data.colors.iter().map(|c| c.as_dvec4()).collect()
+            };
             let tangents = data
                 .tangents
                 .iter()
@@ -75,6 +91,8 @@ pub fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
                 positions,
                 normals,
                 uvs,
+                uvs1,
+                colors,
                 tangents,
                 indices: data.indices.clone(),
                 centre,
@@ -145,8 +163,16 @@ fn hits_on<'a>(
         }
         let w = 1.0 - u - v;
         let uv = mesh.uvs[ia] * w + mesh.uvs[b] * u + mesh.uvs[c] * v;
+        let uv1 = mesh.uvs1[ia] * w + mesh.uvs1[b] * u + mesh.uvs1[c] * v;
+        let color = mesh.colors[ia] * w + mesh.colors[b] * u + mesh.colors[c] * v;
+        let point = SurfacePoint {
+            uv,
+            uv1,
+            color,
+            ..SurfacePoint::at_rest(material)
+        };
         if let AlphaMode::Mask { .. } = material.alpha_mode
-            && opacity(material, uv) < material.alpha_mode.cutoff() as f64
+            && opacity(&point) < material.alpha_mode.cutoff() as f64
         {
             return None;
         }
@@ -160,6 +186,8 @@ fn hits_on<'a>(
             position: o + d * t,
             normal: normal * facing,
             uv,
+            uv1,
+            color,
             tangent: tangent * facing,
         })
     })
@@ -293,7 +321,7 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
                 if !in_depth_range(camera, o, &b) {
                     continue;
                 }
-                let a = opacity(&scene.draws[b.draw].material, b.uv);
+                let a = opacity(&SurfacePoint::at_hit(&b, &scene.draws[b.draw].material));
                 c = shade_hit(&b) * a + c * (1.0 - a);
             }
         }

@@ -13,6 +13,10 @@ pub struct SurfacePoint<'a> {
     pub normal: DVec3,
     pub material: &'a Material,
     pub uv: DVec2,
+    /// The second UV set, for the maps that read it.
+    pub uv1: DVec2,
+    /// The vertex colour (linear RGBA; white without vertex colours).
+    pub color: DVec4,
     /// World tangent and bitangent sign (glTF: B = cross(N, T) × w).
     pub tangent: DVec4,
 }
@@ -24,8 +28,28 @@ impl<'a> SurfacePoint<'a> {
             normal: h.normal,
             material,
             uv: h.uv,
+            uv1: h.uv1,
+            color: h.color,
             tangent: h.tangent,
         }
+    }
+
+    /// A point at the origin facing +Y with `material`, at UV 0, white.
+    pub fn at_rest(material: &'a Material) -> Self {
+        Self {
+            position: DVec3::ZERO,
+            normal: DVec3::Y,
+            material,
+            uv: DVec2::ZERO,
+            uv1: DVec2::ZERO,
+            color: DVec4::ONE,
+            tangent: DVec4::X,
+        }
+    }
+
+    /// The coordinates a map of set `set` (0 or 1) reads.
+    pub fn uv_of(&self, set: u8) -> DVec2 {
+        if set == 1 { self.uv1 } else { self.uv }
     }
 }
 
@@ -61,14 +85,14 @@ pub fn sample_bilinear(t: &TextureData, uv: DVec2, srgb: bool) -> DVec4 {
     a.lerp(b, fy)
 }
 
-/// The opacity at `uv`: the material's, times its base colour texture's alpha (bilinear, as
-/// the lit pass samples it while magnified).
-pub fn opacity(material: &Material, uv: DVec2) -> f64 {
-    let texel = material
-        .base_color_texture
-        .as_ref()
-        .map_or(1.0, |t| sample_bilinear(t.data(), uv, false).w);
-    material.opacity() as f64 * texel
+/// The opacity at `p`: the material's, times its base colour texture's alpha (bilinear, as
+/// the lit pass samples it while magnified) and the vertex colour's.
+pub fn opacity(p: &SurfacePoint) -> f64 {
+    let material = p.material;
+    let texel = material.base_color_texture.as_ref().map_or(1.0, |t| {
+        sample_bilinear(t.data(), p.uv_of(material.uv_sets.base_color), false).w
+    });
+    material.opacity() as f64 * texel * p.color.w
 }
 
 /// The normal after the normal map (glTF convention), as `lit.wgsl`'s `perturb` computes it.
@@ -161,11 +185,14 @@ pub fn shade_visible(
         ambient: (material.ambient as f64).max(0.0),
         shininess: (material.shininess as f64).max(0.0),
     };
+    let sets = material.uv_sets;
     if let Some(t) = &material.base_color_texture {
-        surface.albedo *= sample_bilinear(t.data(), p.uv, t.data().srgb).truncate();
+        surface.albedo *=
+            sample_bilinear(t.data(), p.uv_of(sets.base_color), t.data().srgb).truncate();
     }
+    surface.albedo *= p.color.truncate();
     if let Some(t) = &material.specular_texture {
-        let texel = sample_bilinear(t.data(), p.uv, false);
+        let texel = sample_bilinear(t.data(), p.uv_of(sets.specular), false);
         surface.specular *= texel.truncate();
         // Alpha is gloss (see `Material::specular_texture`).
         if texel.w < 1.0 {
@@ -173,11 +200,11 @@ pub fn shade_visible(
         }
     }
     if let Some(t) = &material.occlusion_texture {
-        let occlusion = sample_bilinear(t.data(), p.uv, false).x;
+        let occlusion = sample_bilinear(t.data(), p.uv_of(sets.occlusion), false).x;
         surface.ambient *= 1.0 + material.occlusion() as f64 * (occlusion - 1.0);
     }
     if let Some(t) = &material.normal_texture {
-        let texel = sample_bilinear(t.data(), p.uv, false).truncate();
+        let texel = sample_bilinear(t.data(), p.uv_of(sets.normal), false).truncate();
         n = perturbed_normal(n, p.tangent, texel, material.normal_scale as f64);
     }
     let m = &surface;
@@ -208,7 +235,7 @@ pub fn shade_visible(
     }
     let mut emission = material.emission().as_dvec3();
     if let Some(t) = &material.emissive_texture {
-        emission *= sample_bilinear(t.data(), p.uv, t.data().srgb).truncate();
+        emission *= sample_bilinear(t.data(), p.uv_of(sets.emissive), t.data().srgb).truncate();
     }
     (color + emission).clamp(DVec3::ZERO, DVec3::splat(65504.0))
 }
@@ -239,6 +266,8 @@ mod tests {
             normal: DVec3::Y,
             material: &m,
             uv: DVec2::ZERO,
+            uv1: DVec2::ZERO,
+            color: DVec4::ONE,
             tangent: DVec4::X,
         };
         let c = shade(&scene, &p, DVec3::new(0.0, 5.0, 0.0));
@@ -259,6 +288,8 @@ mod tests {
             normal: DVec3::Y,
             material: &m,
             uv: DVec2::ZERO,
+            uv1: DVec2::ZERO,
+            color: DVec4::ONE,
             tangent: DVec4::X,
         };
         let c = shade(&scene, &p, DVec3::new(0.0, 5.0, 0.0));

@@ -23,8 +23,25 @@ pub const VERTEX_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferL
     attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4],
 };
 
+/// The second stream, only of meshes with a second UV set or vertex colours (only the lit
+/// variants of such meshes read it).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct ExtraVertex {
+    uv1: [f32; 2],
+    color: [f32; 4],
+}
+
+pub const EXTRA_VERTEX_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: std::mem::size_of::<ExtraVertex>() as u64,
+    step_mode: wgpu::VertexStepMode::Vertex,
+    attributes: &wgpu::vertex_attr_array![4 => Float32x2, 5 => Float32x4],
+};
+
 pub struct GpuMesh {
     pub vertices: wgpu::Buffer,
+    /// [`EXTRA_VERTEX_LAYOUT`]'s stream, where the mesh has one.
+    pub extra: Option<wgpu::Buffer>,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
     /// Encloses every vertex (for culling).
@@ -106,7 +123,23 @@ fn upload(device: &wgpu::Device, mesh: &Mesh) -> Result<Option<GpuMesh>, glint_s
         })
         .collect();
     let label = format!("glint mesh {}", mesh.id());
+    // A missing second set reads as the first; missing colours as white.
+    let extra: Option<Vec<ExtraVertex>> = data.has_extra_stream().then(|| {
+        (0..data.vertex_count())
+            .map(|i| ExtraVertex {
+                uv1: data.uvs1.get(i).unwrap_or(&data.uvs[i]).to_array(),
+                color: data.colors.get(i).map_or([1.0; 4], |c| c.to_array()),
+            })
+            .collect()
+    });
     Ok(Some(GpuMesh {
+        extra: extra.map(|extra| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(&label),
+                contents: bytemuck::cast_slice(&extra),
+                usage: wgpu::BufferUsages::VERTEX,
+            })
+        }),
         vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(&label),
             contents: bytemuck::cast_slice(&vertices),

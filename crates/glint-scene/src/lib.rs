@@ -23,7 +23,7 @@ pub use light::{
     PointLight, ShadowFilter, ShadowSettings,
 };
 pub use lut::Lut3d;
-pub use material::{AlphaMode, Material, Texture, TextureData, WrapMode};
+pub use material::{AlphaMode, Material, Texture, TextureData, UvSets, WrapMode};
 pub use mesh::{Mesh, MeshData, MeshError};
 pub use post::{PostEffect, PostStack};
 pub use snapshot::{

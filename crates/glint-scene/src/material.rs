@@ -46,6 +46,37 @@ pub struct Material {
     pub alpha_mode: AlphaMode,
     /// Both faces are drawn, back faces lit with their normal turned toward the viewer.
     pub double_sided: bool,
+    /// Which texture coordinates each map reads: 0 the mesh's `uvs`, 1 its `uvs1` (where the
+    /// mesh has none, `uvs`).
+    pub uv_sets: UvSets,
+}
+
+/// The texture coordinate set (0 or 1) of each of a material's maps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct UvSets {
+    pub base_color: u8,
+    pub normal: u8,
+    pub specular: u8,
+    pub emissive: u8,
+    pub occlusion: u8,
+}
+
+impl UvSets {
+    /// One bit per map reading set 1: base colour 1, normal 2, specular 4, emissive 8,
+    /// occlusion 16 (as the lit shader reads them).
+    pub fn bits(&self) -> u32 {
+        [
+            self.base_color,
+            self.normal,
+            self.specular,
+            self.emissive,
+            self.occlusion,
+        ]
+        .iter()
+        .enumerate()
+        .map(|(i, &set)| u32::from(set == 1) << i)
+        .sum()
+    }
 }
 
 /// How a material's opacity (`alpha` × the base texture's alpha) is used.
@@ -95,6 +126,7 @@ impl Default for Material {
             alpha: 1.0,
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
+            uv_sets: UvSets::default(),
         }
     }
 }

@@ -14,6 +14,12 @@ pub struct MeshData {
     pub uvs: Vec<Vec2>,
     pub tangents: Vec<Vec4>,
     pub indices: Vec<u32>,
+    /// A second set of texture coordinates (glTF `TEXCOORD_1`), for the maps that ask for it;
+    /// empty where the mesh has none.
+    pub uvs1: Vec<Vec2>,
+    /// Linear RGBA per vertex (glTF `COLOR_0`), multiplying the base colour and opacity;
+    /// empty where the mesh has none.
+    pub colors: Vec<Vec4>,
 }
 
 /// What is wrong with a [`MeshData`] that the renderer refuses to upload.
@@ -76,6 +82,16 @@ impl MeshData {
                 });
             }
         }
+        // The optional streams: absent, or one per vertex.
+        for (attribute, len) in [("uvs1", self.uvs1.len()), ("colors", self.colors.len())] {
+            if len != 0 && len != vertices {
+                return Err(MeshError::AttributeLength {
+                    attribute,
+                    len,
+                    vertices,
+                });
+            }
+        }
         if !self.indices.len().is_multiple_of(3) {
             return Err(MeshError::IndexCount(self.indices.len()));
         }
@@ -86,6 +102,12 @@ impl MeshData {
             return Err(MeshError::NonFinitePosition(i));
         }
         Ok(())
+    }
+
+    /// Whether the mesh has a second UV set or vertex colours (the lit pass then reads a
+    /// second vertex stream).
+    pub fn has_extra_stream(&self) -> bool {
+        !self.uvs1.is_empty() || !self.colors.is_empty()
     }
 
     /// Axis-aligned bounds of the positions, or `None` for an empty mesh.

@@ -87,6 +87,8 @@ pub(super) enum AccessorUse {
     Tangent,
     TexCoord,
     Indices,
+    /// Vertex colours (`COLOR_0`).
+    Color,
     /// An animation's key times.
     KeyTimes,
     /// An animation's translations or scales.
@@ -126,6 +128,14 @@ pub(super) fn check_use(
             dims == Dimensions::Scalar
                 && !normalized
                 && matches!(ty, DataType::U8 | DataType::U16 | DataType::U32)
+        }
+        AccessorUse::Color => {
+            matches!(dims, Dimensions::Vec3 | Dimensions::Vec4)
+                && match ty {
+                    DataType::F32 => true,
+                    DataType::U8 | DataType::U16 => normalized,
+                    _ => false,
+                }
         }
         AccessorUse::KeyTimes => dims == Dimensions::Scalar && ty == DataType::F32,
         AccessorUse::Vector3 => dims == Dimensions::Vec3 && ty == DataType::F32,

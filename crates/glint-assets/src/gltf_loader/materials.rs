@@ -46,8 +46,8 @@ pub(super) fn material_for(
 /// * `KHR_materials_unlit`: no lighting, the base colour (and texture) as emission;
 /// * `ambient` = [`GLTF_AMBIENT`].
 ///
-/// Ignored, with a warning: the specular extension's textures, and texture sets other than
-/// TEXCOORD_0 (read from TEXCOORD_0).
+/// Each texture reads the UV set it names (TEXCOORD_0 or TEXCOORD_1; a higher one is read as
+/// TEXCOORD_0 with a warning). Ignored, with a warning: the specular extension's textures.
 pub(super) fn material_from_gltf(
     loader: &mut Loader,
     document: &gltf::Document,
@@ -92,7 +92,7 @@ pub(super) fn material_from_gltf(
         ..Material::default()
     };
     let base_texture = pbr.base_color_texture().map(|info| {
-        warn_texcoord(loader, &name, "baseColorTexture", info.tex_coord());
+        m.uv_sets.base_color = uv_set(loader, &name, "baseColorTexture", info.tex_coord());
         texture_for(loader, document, &info.texture(), true)
     });
     if material.unlit() {
@@ -103,14 +103,23 @@ pub(super) fn material_from_gltf(
         m.specular_strength = 0.0;
         m.emissive = base;
         m.emissive_texture = base_texture.clone();
+        m.uv_sets.emissive = m.uv_sets.base_color;
         if m.alpha_mode != AlphaMode::Opaque {
             m.base_color_texture = base_texture;
         }
         return m;
     }
-    let metal_rough = pbr.metallic_roughness_texture().map(|info| {
-        warn_texcoord(loader, &name, "metallicRoughnessTexture", info.tex_coord());
-        texture_for(loader, document, &info.texture(), false)
+    let metal_rough = pbr.metallic_roughness_texture().and_then(|info| {
+        let set = uv_set(loader, &name, "metallicRoughnessTexture", info.tex_coord());
+        // Baked together with the base colour, texel by texel: both must read one UV set.
+        if base_texture.is_some() && set != m.uv_sets.base_color {
+            loader.warn(format!(
+                "{name}: metallicRoughnessTexture and baseColorTexture read different UV sets; the metallic-roughness texture is ignored (factors used)"
+            ));
+            return None;
+        }
+        m.uv_sets.base_color = set;
+        Some(texture_for(loader, document, &info.texture(), false))
     });
     if metal_rough.is_some() || (base_texture.is_some() && metallic > 0.0) {
         let input = BakeInput {
@@ -127,17 +136,18 @@ pub(super) fn material_from_gltf(
             m.specular_color = Vec3::ONE;
             m.shininess = MAX_SHININESS;
             m.specular_texture = Some(Texture::new(baked.specular));
+            m.uv_sets.specular = m.uv_sets.base_color;
         }
     } else {
         m.base_color_texture = base_texture;
     }
     if let Some(info) = material.occlusion_texture() {
-        warn_texcoord(loader, &name, "occlusionTexture", info.tex_coord());
+        m.uv_sets.occlusion = uv_set(loader, &name, "occlusionTexture", info.tex_coord());
         m.occlusion_texture = Some(texture_for(loader, document, &info.texture(), false));
         m.occlusion_strength = info.strength();
     }
     if let Some(normal) = material.normal_texture() {
-        warn_texcoord(loader, &name, "normalTexture", normal.tex_coord());
+        m.uv_sets.normal = uv_set(loader, &name, "normalTexture", normal.tex_coord());
         m.normal_texture = Some(texture_for(loader, document, &normal.texture(), false));
         m.normal_scale = normal.scale();
     }
@@ -146,18 +156,21 @@ pub(super) fn material_from_gltf(
     if let Some(info) = material.emissive_texture()
         && m.emission() != Vec3::ZERO
     {
-        warn_texcoord(loader, &name, "emissiveTexture", info.tex_coord());
+        m.uv_sets.emissive = uv_set(loader, &name, "emissiveTexture", info.tex_coord());
         m.emissive_texture = Some(texture_for(loader, document, &info.texture(), true));
     }
     m
 }
 
-fn warn_texcoord(loader: &mut Loader, name: &str, texture: &str, set: u32) {
-    if set != 0 {
+/// The UV set a texture reads: 0 or 1; a higher one is read as 0, with a warning.
+fn uv_set(loader: &mut Loader, name: &str, texture: &str, set: u32) -> u8 {
+    if set > 1 {
         loader.warn(format!(
             "{name}: {texture} uses TEXCOORD_{set}; TEXCOORD_0 used instead"
         ));
+        return 0;
     }
+    set as u8
 }
 
 /// Decodes every image a material reads (base colour, metallic-roughness, normal, occlusion,

@@ -41,6 +41,8 @@ pub(super) fn load_primitive(
     for (semantic, used_as) in [
         (gltf::Semantic::Normals, AccessorUse::Normal),
         (gltf::Semantic::TexCoords(0), AccessorUse::TexCoord),
+        (gltf::Semantic::TexCoords(1), AccessorUse::TexCoord),
+        (gltf::Semantic::Colors(0), AccessorUse::Color),
         (gltf::Semantic::Tangents, AccessorUse::Tangent),
     ] {
         used.extend(primitive.get(&semantic).map(|a| (a, used_as)));
@@ -96,6 +98,24 @@ pub(super) fn load_primitive(
                 .collect(),
         ),
         None => None,
+    };
+    let uvs1: Vec<Vec2> = match primitive.get(&gltf::Semantic::TexCoords(1)) {
+        Some(_) => reader
+            .read_tex_coords(1)
+            .ok_or_else(|| mesh_error(loader, bad_type("TEXCOORD_1")))?
+            .into_f32()
+            .map(Vec2::from)
+            .collect(),
+        None => Vec::new(),
+    };
+    let colors: Vec<Vec4> = match primitive.get(&gltf::Semantic::Colors(0)) {
+        Some(_) => reader
+            .read_colors(0)
+            .ok_or_else(|| mesh_error(loader, bad_type("COLOR_0")))?
+            .into_rgba_f32()
+            .map(|c| Vec4::from(c).clamp(Vec4::ZERO, Vec4::ONE))
+            .collect(),
+        None => Vec::new(),
     };
     let tangents: Option<Vec<Vec4>> = match primitive.get(&gltf::Semantic::Tangents) {
         Some(_) => Some(
@@ -163,6 +183,8 @@ pub(super) fn load_primitive(
         uvs: uvs.unwrap_or_else(|| vec![Vec2::ZERO; n]),
         tangents: tangents.clone().unwrap_or_default(),
         indices,
+        uvs1,
+        colors,
     };
     if normals.is_none() {
         flat_normals(&mut data, tangents.is_some());
@@ -233,6 +255,8 @@ pub(super) fn flat_normals(mesh: &mut MeshData, keep_tangents: bool) {
             mesh.positions.push(old.positions[v]);
             mesh.normals.push(normal);
             mesh.uvs.push(old.uvs[v]);
+            mesh.uvs1.extend(old.uvs1.get(v));
+            mesh.colors.extend(old.colors.get(v));
             if keep_tangents {
                 mesh.tangents.push(old.tangents[v]);
             }

@@ -90,7 +90,7 @@ pub fn batch_draws<'a>(
         let key = (
             is_mirrored(d),
             MaterialMaps::of(&d.material),
-            Shading::of(&d.material),
+            Shading::of(&d.material, d.mesh.data()),
             d.mesh.id(),
         );
         let group = match last {

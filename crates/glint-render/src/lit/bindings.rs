@@ -401,6 +401,12 @@ impl LitBindings {
                 pass.set_bind_group(1, group, &[]);
             }
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            if variant.extra_stream {
+                let Some(extra) = &mesh.extra else {
+                    continue;
+                };
+                pass.set_vertex_buffer(1, extra.slice(..));
+            }
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(
                 0..mesh.index_count,

@@ -67,7 +67,8 @@ pub(crate) struct GpuMaterial {
     pub(crate) specular_shininess: Vec4,
     /// x: normal map scale, yzw: emission (linear HDR).
     pub(crate) params: Vec4,
-    /// x: occlusion strength, y: opacity, z: alpha cutoff (a mask's; 0 otherwise).
+    /// x: occlusion strength, y: opacity, z: alpha cutoff (a mask's; 0 otherwise), w: the maps
+    /// that read the second UV set ([`glint_scene::UvSets::bits`]).
     pub(crate) extra: Vec4,
 }
 
@@ -86,7 +87,12 @@ impl GpuMaterial {
                 emission.y,
                 emission.z,
             ),
-            extra: Vec4::new(m.occlusion(), m.opacity(), m.alpha_mode.cutoff(), 0.0),
+            extra: Vec4::new(
+                m.occlusion(),
+                m.opacity(),
+                m.alpha_mode.cutoff(),
+                m.uv_sets.bits() as f32,
+            ),
         }
     }
 }

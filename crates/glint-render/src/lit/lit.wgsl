@@ -14,7 +14,7 @@
 //
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
 // (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, EMISSIVE, EMISSIVE_MAP, OCCLUSION_MAP, ALPHA (either
-// ALPHA_MASK or ALPHA_BLEND), DOUBLE_SIDED, VELOCITY, CLOSING, SHADOWS; MATERIAL_PARAMS where the
+// ALPHA_MASK or ALPHA_BLEND), DOUBLE_SIDED, VERTEX_EXTRA (a second UV set and vertex colours), VELOCITY, CLOSING, SHADOWS; MATERIAL_PARAMS where the
 // normal map or emission reads the material's third vector, MATERIAL_EXTRA where occlusion or
 // opacity read its fourth): a plain material's shader has no texture code, and a scene without
 // shadows no shadow lookup.
@@ -86,7 +86,8 @@ struct Material {
     specular_shininess: vec4<f32>,
     // x: normal map scale, yzw: emission (linear HDR, finite).
     params: vec4<f32>,
-    // x: occlusion strength, y: opacity, z: a mask's alpha cutoff.
+    // x: occlusion strength, y: opacity, z: a mask's alpha cutoff, w: the maps reading the
+    // second UV set (bits: base 1, normal 2, specular 4, emissive 8, occlusion 16).
     extra: vec4<f32>,
 }
 
@@ -151,6 +152,10 @@ struct VertexIn {
     @location(1) normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
     @location(3) tangent: vec4<f32>,
+//#if VERTEX_EXTRA
+    @location(4) uv1: vec2<f32>,
+    @location(5) color: vec4<f32>,
+//#endif
 }
 
 struct VertexOut {
@@ -166,6 +171,10 @@ struct VertexOut {
 //#endif
 //#if MATERIAL_EXTRA
     @location(11) @interpolate(flat) material_extra: vec4<f32>,
+//#endif
+//#if VERTEX_EXTRA
+    @location(12) uv1: vec2<f32>,
+    @location(13) color: vec4<f32>,
 //#endif
 //#if VELOCITY
     @location(4) clip_now: vec4<f32>,
@@ -192,6 +201,10 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
     out.world_position = world.xyz;
     out.normal = normal_matrix(object.model, mirrored) * in.normal;
     out.uv = in.uv;
+//#if VERTEX_EXTRA
+    out.uv1 = in.uv1;
+    out.color = in.color;
+//#endif
     let material = materials[object.material.x];
     out.base_ambient = material.base_ambient;
     out.specular_shininess = material.specular_shininess;
@@ -428,23 +441,37 @@ fn point_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
 }
 //#endif
 
+// The texture coordinates of the map whose bit is `map` (see `Material.extra.w`).
+//#if VERTEX_EXTRA
+fn map_uv(in: VertexOut, map: u32) -> vec2<f32> {
+    return select(in.uv, in.uv1, (u32(in.material_extra.w) & map) != 0u);
+}
+//#else
+fn map_uv(in: VertexOut, map: u32) -> vec2<f32> {
+    return in.uv;
+}
+//#endif
+
 // The fragment's colour (linear HDR, after exposure) and, for a blended surface, its opacity
 // (1 otherwise); `front`: whether the fragment is of a front face.
 fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     var m = Surface(in.base_ambient.rgb, in.base_ambient.a, in.specular_shininess.rgb, in.specular_shininess.a);
 //#if BASE_MAP
-    let base_texel = textureSample(base_map, base_sampler, in.uv);
+    let base_texel = textureSample(base_map, base_sampler, map_uv(in, 1u));
     m.albedo *= base_texel.rgb;
 //#endif
+//#if VERTEX_EXTRA
+    m.albedo *= in.color.rgb;
+//#endif
 //#if SPECULAR_MAP
-    let specular_texel = textureSample(specular_map, specular_sampler, in.uv);
+    let specular_texel = textureSample(specular_map, specular_sampler, map_uv(in, 4u));
     m.specular *= specular_texel.rgb;
     // Alpha is gloss: shininess (1 + s)^a − 1, exactly s where the map is opaque.
     let glossy = exp2(log2(1.0 + m.shininess) * specular_texel.a) - 1.0;
     m.shininess = select(max(glossy, 0.0), m.shininess, specular_texel.a >= 1.0);
 //#endif
 //#if OCCLUSION_MAP
-    let occlusion = textureSample(occlusion_map, occlusion_sampler, in.uv).r;
+    let occlusion = textureSample(occlusion_map, occlusion_sampler, map_uv(in, 16u)).r;
     m.ambient *= 1.0 + in.material_extra.x * (occlusion - 1.0);
 //#endif
     let v = safe_normalize(-in.world_position, vec3<f32>(0.0, 0.0, 1.0));
@@ -459,7 +486,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     let geometric_normal = n * facing;
 //#endif
 //#if NORMAL_MAP
-    n = perturb(n, in.tangent, textureSample(normal_map, normal_sampler, in.uv).xyz, in.material_params.x);
+    n = perturb(n, in.tangent, textureSample(normal_map, normal_sampler, map_uv(in, 2u)).xyz, in.material_params.x);
 //#endif
     n *= facing;
 
@@ -494,7 +521,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
 //#if EMISSIVE
     var emission = in.material_params.yzw;
 //#if EMISSIVE_MAP
-    emission *= textureSample(emissive_map, emissive_sampler, in.uv).rgb;
+    emission *= textureSample(emissive_map, emissive_sampler, map_uv(in, 8u)).rgb;
 //#endif
     color += emission;
 //#endif
@@ -508,6 +535,9 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     var opacity = in.material_extra.y;
 //#if BASE_MAP
     opacity *= base_texel.a;
+//#endif
+//#if VERTEX_EXTRA
+    opacity *= in.color.a;
 //#endif
 //#if ALPHA_BLEND
     alpha = opacity;

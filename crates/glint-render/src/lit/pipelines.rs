@@ -4,7 +4,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use super::{LightSlots, LitVariant};
-use crate::mesh_cache::VERTEX_LAYOUT;
+use crate::mesh_cache::{EXTRA_VERTEX_LAYOUT, VERTEX_LAYOUT};
 use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, VELOCITY_FORMAT};
 
 /// The bind group layout of lights in uniform arrays or in storage arrays (group 0).
@@ -179,7 +179,11 @@ impl LitPass {
                 module: &module,
                 entry_point: Some("vs_main"),
                 compilation_options: Default::default(),
-                buffers: &[Some(VERTEX_LAYOUT)],
+                buffers: if variant.extra_stream {
+                    &[Some(VERTEX_LAYOUT), Some(EXTRA_VERTEX_LAYOUT)]
+                } else {
+                    &[Some(VERTEX_LAYOUT)]
+                },
             },
             primitive: wgpu::PrimitiveState {
                 topology: wgpu::PrimitiveTopology::TriangleList,

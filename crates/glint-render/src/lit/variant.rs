@@ -2,7 +2,7 @@
 
 use std::fmt;
 
-use glint_scene::{AlphaMode, DrawItem, Material};
+use glint_scene::{AlphaMode, DrawItem, Material, MeshData};
 
 use super::lights::LightSlots;
 use super::preprocess::preprocess;
@@ -27,11 +27,14 @@ pub struct Shading {
     pub emissive: bool,
     pub opacity: Opacity,
     pub double_sided: bool,
+    /// The mesh has a second UV set or vertex colours.
+    pub extra_stream: bool,
 }
 
 impl Shading {
-    pub fn of(m: &Material) -> Self {
+    pub fn of(m: &Material, mesh: &MeshData) -> Self {
         Self {
+            extra_stream: mesh.has_extra_stream(),
             emissive: m.emission() != glam::Vec3::ZERO || m.emissive_texture.is_some(),
             opacity: match m.alpha_mode {
                 AlphaMode::Opaque => Opacity::Opaque,
@@ -64,6 +67,8 @@ pub struct LitVariant {
     pub opacity: Opacity,
     /// Drawn without culling, back faces lit with their normal flipped.
     pub double_sided: bool,
+    /// Reads the mesh's second stream (second UV set, vertex colours).
+    pub extra_stream: bool,
 }
 
 impl LitVariant {
@@ -79,6 +84,7 @@ impl LitVariant {
             occlusion_map: maps.occlusion.is_some(),
             opacity: Opacity::Opaque,
             double_sided: false,
+            extra_stream: false,
         }
     }
 
@@ -88,6 +94,7 @@ impl LitVariant {
             emissive: batch.shading.emissive,
             opacity: batch.shading.opacity,
             double_sided: batch.shading.double_sided,
+            extra_stream: batch.shading.extra_stream,
             ..Self::with_maps(batch.mirrored, velocity, &batch.maps)
         }
     }
@@ -130,8 +137,9 @@ impl LitVariant {
             ("ALPHA_BLEND", self.opacity == Opacity::Blend),
             (
                 "MATERIAL_EXTRA",
-                self.occlusion_map || self.opacity != Opacity::Opaque,
+                self.occlusion_map || self.opacity != Opacity::Opaque || self.extra_stream,
             ),
+            ("VERTEX_EXTRA", self.extra_stream),
             ("DOUBLE_SIDED", self.double_sided),
             ("VELOCITY", self.velocity),
             ("UNIFORM_LIGHTS", lights.uniform()),
@@ -149,7 +157,7 @@ impl LitVariant {
 
     /// Every variant there is.
     pub fn all() -> impl Iterator<Item = Self> {
-        (0..128u32 * 12).map(|bits| Self {
+        (0..128u32 * 24).map(|bits| Self {
             mirrored: bits & 1 != 0,
             velocity: bits & 2 != 0,
             base_map: bits & 4 != 0,
@@ -160,6 +168,7 @@ impl LitVariant {
             occlusion_map: (bits >> 7) & 1 != 0,
             double_sided: (bits >> 8) & 1 != 0,
             opacity: [Opacity::Opaque, Opacity::Mask, Opacity::Blend][(bits >> 9) as usize % 3],
+            extra_stream: bits / (128 * 12) == 1,
         })
     }
 }
@@ -187,6 +196,7 @@ impl fmt::Display for LitVariant {
             (self.opacity == Opacity::Mask, "+alpha mask"),
             (self.opacity == Opacity::Blend, "+blend"),
             (self.double_sided, "+double-sided"),
+            (self.extra_stream, "+uv1/colours"),
             (self.velocity, "+velocity"),
         ] {
             if on {

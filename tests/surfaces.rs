@@ -1,6 +1,7 @@
-//! Opacity (masked and blended surfaces), double-sided surfaces, occlusion maps and gloss in
-//! the specular map's alpha, each against the f64 reference; the order blended surfaces are
-//! drawn in, what they leave of the velocity target, and what the plan pays for them.
+//! Surface features against the f64 reference: opacity (masked and blended surfaces),
+//! double-sided surfaces, occlusion maps, gloss in the specular map's alpha, a second UV set
+//! and vertex colours; the order blended surfaces are drawn in, what they leave of the
+//! velocity target, and what the plan pays for them.
 
 mod common;
 
@@ -374,4 +375,66 @@ fn blended_surfaces_leave_velocity_and_the_plan_pays_only_for_them() {
     )]);
     let frames = r.render(&extract(&with_glass, &Time::default())).unwrap();
     assert!(!closes(&frames[0]), "{}", frames[0].plan);
+}
+
+#[test]
+fn a_second_uv_set_and_vertex_colours_match_the_reference() {
+    // An 8×8 texture of gentle ramps (red along u, blue along v; clamped, so that no wrap
+    // mixes its edges), read through a second UV set that mirrors the first along u, under
+    // vertex colours fading red → white → blue.
+    let mut rgba = Vec::new();
+    for y in 0..8u32 {
+        for x in 0..8u32 {
+            rgba.extend([(40 + x * 28) as u8, 120, (60 + y * 20) as u8, 255]);
+        }
+    }
+    let mut data = TextureData::new(8, 8, rgba, true).unwrap();
+    data.wrap = [WrapMode::ClampToEdge; 2];
+    let texture = Texture::new(data);
+    let mut mesh = MeshData::plane(2.4, 1);
+    mesh.uvs1 = mesh
+        .uvs
+        .iter()
+        .map(|uv| Vec2::new(1.0 - uv.x, uv.y))
+        .collect();
+    mesh.colors = vec![
+        Vec4::new(1.0, 0.3, 0.3, 1.0),
+        Vec4::ONE,
+        Vec4::ONE,
+        Vec4::new(0.3, 0.4, 1.0, 1.0),
+    ];
+    let material = |set: u8| Material {
+        base_color_texture: Some(texture.clone()),
+        uv_sets: glint::scene::UvSets {
+            base_color: set,
+            ..Default::default()
+        },
+        ..Material::color(Vec3::ONE)
+    };
+    let world = ground_world(vec![(
+        above(0.8, 0.0),
+        Mesh::new(mesh.clone()),
+        material(1),
+    )]);
+    let (worst, compared) = against_reference(&world);
+    println!("uv1 and colours: {worst} steps over {compared} px");
+    assert!(compared > 3000, "{compared}");
+    // Bound: lavapipe's coarse bilinear weights on the ramps' 28 steps a texel (see
+    // tests/emissive.rs); the mirror read the wrong way round is off by over 100 steps.
+    assert!(worst <= 4, "{worst} steps off the reference");
+
+    // The first set shows the quadrants the other way round.
+    let mut r = renderer();
+    let mut frame = |m: Material| {
+        let w = ground_world(vec![(above(0.8, 0.0), Mesh::new(mesh.clone()), m)]);
+        let frames = r.render(&extract(&w, &Time::default())).unwrap();
+        r.read_output(frames[0].camera).unwrap()
+    };
+    let (one, zero) = (frame(material(1)), frame(material(0)));
+    let differ = one
+        .pixels()
+        .zip(zero.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(differ > 1000, "the UV set changes {differ} pixels");
 }
