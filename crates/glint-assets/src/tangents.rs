@@ -201,6 +201,7 @@ mod tests {
             uvs: uvs.to_vec(),
             tangents: vec![],
             indices: vec![0, 1, 2, 0, 2, 3],
+            ..MeshData::default()
         }
     }
 

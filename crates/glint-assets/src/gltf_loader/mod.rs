@@ -19,10 +19,17 @@
 //!   is no V flip.
 //! * **Accessors** are checked before anything reads them: within their bufferView, and of the
 //!   shape and component type their use allows (POSITION and NORMAL f32 VEC3, TANGENT f32 VEC4,
-//!   TEXCOORD_0 f32 or normalized u8/u16 VEC2, indices u8/u16/u32 SCALAR), so no reader of the
+//!   TEXCOORD_0/1 f32 or normalized u8/u16 VEC2, COLOR_0 f32 or normalized u8/u16 VEC3/VEC4,
+//!   indices u8/u16/u32 SCALAR, animation times f32 SCALAR, translations and scales f32 VEC3,
+//!   rotations f32 or normalized 8/16-bit VEC4), so no reader of the
 //!   `gltf` crate reads garbage or reaches a panic; a GLB header shorter than itself is refused.
 //!   `mutation_tests.rs` feeds the loader hundreds of broken files, none of which may panic it.
-//! * **Materials**: see `material_from_gltf` (in `materials.rs`) for the metallic/roughness → Blinn-Phong mapping.
+//! * **Materials**: see `material_from_gltf` (in `materials.rs`) and [`pbr`] for the
+//!   metallic/roughness → Blinn-Phong mapping (per texel where the file has textures), alpha
+//!   modes, double-sidedness, occlusion, the UV set of each map and `KHR_materials_unlit`.
+//! * **Animations**: node translation, rotation and scale channels (STEP, LINEAR, CUBICSPLINE)
+//!   become one `AnimationPlayer` over a `Rig` of the walked hierarchy (`animation.rs`); a
+//!   channel whose accessors fail the checks is skipped with a warning.
 //! * **Images**: PNG/JPEG, from a bufferView, a `data:` URI or a file next to the glTF. Missing,
 //!   undecodable or oversized images become the magenta/black placeholder with a warning.
 //! * **KHR_lights_punctual**: directional → [`DirectionalLight`](glint_scene::DirectionalLight) (direction = the node's −Z in
