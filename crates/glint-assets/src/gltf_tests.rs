@@ -101,6 +101,13 @@ impl Builder {
         )
     }
 
+    /// Where bufferView `view` starts in the buffer.
+    fn views_offset(&self, view: usize) -> usize {
+        let v = &self.views[view];
+        let start = v.find("byteOffset\":").unwrap() + "byteOffset\":".len();
+        v[start..].split(',').next().unwrap().parse().unwrap()
+    }
+
     fn data_uri(&self) -> String {
         format!(
             "data:application/octet-stream;base64,{}",
@@ -284,14 +291,15 @@ fn index_widths_and_no_indices() {
 
 #[test]
 fn accessors_of_the_wrong_type_for_their_use_are_clear_errors() {
-    // Float indices made the `gltf` crate reach `unreachable!()`; u8 positions read as garbage.
+    // Float indices made the `gltf` crate reach `unreachable!()`; u32 positions are allowed
+    // neither by glTF nor by KHR_mesh_quantization.
     let (p, n, uv, idx) = quad();
-    for (what, float_indices) in [("float indices", true), ("u8 positions", false)] {
+    for (what, float_indices) in [("float indices", true), ("u32 positions", false)] {
         let mut b = Builder::default();
         let pa = if float_indices {
             b.vec3(&p, true)
         } else {
-            b.accessor(&[0; 12], 5121, "VEC3", 4, r#","min":[0,0,0],"max":[0,0,0]"#)
+            b.accessor(&[0; 48], 5125, "VEC3", 4, r#","min":[0,0,0],"max":[0,0,0]"#)
         };
         let (na, ta) = (b.vec3(&n, false), b.vec2(&uv));
         let ia = if float_indices {
@@ -980,4 +988,71 @@ fn broken_animation_channels_are_skipped_and_the_model_still_loads() {
         .filter(|w| w.contains("skipped"))
         .collect();
     assert_eq!(skipped.len(), 3, "{:?}", scene.warnings);
+}
+
+#[test]
+fn quantized_attributes_and_sparse_accessors_load() {
+    // KHR_mesh_quantization: u16 positions (not normalised, scaled by the node), i8 normalised
+    // normals, u16 normalised UVs; the positions accessor overrides vertex 2 sparsely.
+    let mut b = Builder::default();
+    let u16s = |v: &[u16]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+    let pa_view = u16s(&[0, 0, 0, 100, 0, 0, 7, 7, 7, 0, 100, 0]);
+    let pa = b.accessor(
+        &pa_view,
+        5123,
+        "VEC3",
+        4,
+        r#","min":[0,0,0],"max":[100,100,0]"#,
+    );
+    let sparse_indices = b.view(&[2]);
+    let sparse_values = b.view(&u16s(&[100, 100, 0]));
+    b.accessors[pa] = b.accessors[pa].trim_end_matches('}').to_string()
+        + &format!(
+            r#","sparse":{{"count":1,"indices":{{"bufferView":{sparse_indices},"componentType":5121}},"values":{{"bufferView":{sparse_values}}}}}}}"#
+        );
+    let na = b.accessor(
+        &[0, 0, 127, 0, 0, 127, 0, 0, 127, 0, 0, 127],
+        5120,
+        "VEC3",
+        4,
+        r#","normalized":true"#,
+    );
+    let ta = b.accessor(
+        &u16s(&[0, 0, 65535, 0, 65535, 65535, 0, 65535]),
+        5123,
+        "VEC2",
+        4,
+        r#","normalized":true"#,
+    );
+    let ia = b.indices(&[0, 1, 2, 0, 2, 3], 5121);
+    let rest = format!(
+        r#""extensionsUsed":["KHR_mesh_quantization"],"extensionsRequired":["KHR_mesh_quantization"],
+        "meshes":[{{"primitives":[{{"attributes":{{"POSITION":{pa},"NORMAL":{na},"TEXCOORD_0":{ta}}},"indices":{ia}}}]}}],
+        "nodes":[{{"mesh":0,"scale":[0.01,0.01,0.01]}}]"#
+    );
+    let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let (t, mesh, _) = &meshes(&world)[0];
+    let data = mesh.data();
+    assert_eq!(
+        data.positions,
+        [
+            Vec3::ZERO,
+            Vec3::new(100.0, 0.0, 0.0),
+            Vec3::new(100.0, 100.0, 0.0),
+            Vec3::new(0.0, 100.0, 0.0)
+        ]
+    );
+    assert!(t.scale.abs_diff_eq(Vec3::splat(0.01), 1e-7));
+    assert!(data.normals.iter().all(|n| *n == Vec3::Z));
+    assert_eq!(data.uvs[2], Vec2::new(1.0, 1.0));
+
+    // A sparse index past the count is a clear error, not a panic.
+    let mut b2 = b.clone();
+    let at = b2.views_offset(sparse_indices);
+    b2.bin[at] = 9;
+    match load_str(&b2.embedded(&rest)) {
+        Err(e) => assert!(e.to_string().contains("past the count"), "{e}"),
+        Ok(_) => panic!("a sparse index of 9 for 4 elements loaded"),
+    }
 }

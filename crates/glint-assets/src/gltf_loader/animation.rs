@@ -11,6 +11,7 @@ use glint_scene::animation::{
 use hecs::Entity;
 
 use super::Loader;
+use super::accessors::read_f32;
 use super::buffers::{AccessorUse, check_accessor, check_use};
 
 /// The node walk's record: each visited node's parent, in visiting order (parents first).
@@ -133,21 +134,17 @@ fn load_channel(
             output.count()
         ));
     }
-    let reader = channel.reader(|b| loader.buffers.get(b.index()).map(Vec::as_slice));
-    let times: Vec<f32> = reader
-        .read_inputs()
-        .ok_or("its key times cannot be read")?
-        .collect();
+    let times = read_f32(loader, &input)?;
     if times.iter().any(|t| !t.is_finite()) || times.windows(2).any(|w| w[1] <= w[0]) {
         return Err("its key times are not finite and increasing".into());
     }
-    use gltf::animation::util::ReadOutputs;
-    let values: Vec<Vec4> = match reader.read_outputs().ok_or("its values cannot be read")? {
-        ReadOutputs::Translations(v) | ReadOutputs::Scales(v) => {
-            v.map(|v| Vec3::from(v).extend(0.0)).collect()
-        }
-        ReadOutputs::Rotations(r) => r.into_f32().map(Vec4::from).collect(),
-        ReadOutputs::MorphTargetWeights(_) => return Ok(None),
+    let raw = read_f32(loader, &output)?;
+    let values: Vec<Vec4> = match property {
+        Property::Rotation => raw.chunks_exact(4).map(Vec4::from_slice).collect(),
+        _ => raw
+            .chunks_exact(3)
+            .map(|v| Vec3::from_slice(v).extend(0.0))
+            .collect(),
     };
     if values.len() != times.len() * per_key || !values.iter().all(|v| v.is_finite()) {
         return Err("its values are not finite".into());

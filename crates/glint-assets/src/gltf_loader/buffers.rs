@@ -56,11 +56,14 @@ pub(super) fn check_accessor(loader: &Loader, accessor: &gltf::Accessor) -> Resu
     if count == 0 {
         return Err(error("has count 0".into()));
     }
-    if accessor.sparse().is_some() {
-        return Err(error("is sparse, which this loader does not read".into()));
-    }
+    // Without a bufferView the elements are zeros (sparse values on top, checked as they are
+    // read).
     let Some(view) = accessor.view() else {
-        return Err(error("has no bufferView".into()));
+        return if accessor.sparse().is_some() {
+            Ok(())
+        } else {
+            Err(error("has no bufferView and is not sparse".into()))
+        };
     };
     let elem = accessor.size();
     let stride = view.stride().unwrap_or(elem);
@@ -111,19 +114,22 @@ pub(super) fn check_use(
         accessor.data_type(),
         accessor.normalized(),
     );
+    // glTF 2.0 with KHR_mesh_quantization's additions (8- and 16-bit positions, normals,
+    // tangents and texture coordinates).
+    let small = matches!(
+        ty,
+        DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
+    );
+    let signed_normalized = matches!(ty, DataType::I8 | DataType::I16) && normalized;
     let ok = match used_as {
-        AccessorUse::Position | AccessorUse::Normal => {
-            dims == Dimensions::Vec3 && ty == DataType::F32
+        AccessorUse::Position => dims == Dimensions::Vec3 && (ty == DataType::F32 || small),
+        AccessorUse::Normal => {
+            dims == Dimensions::Vec3 && (ty == DataType::F32 || signed_normalized)
         }
-        AccessorUse::Tangent => dims == Dimensions::Vec4 && ty == DataType::F32,
-        AccessorUse::TexCoord => {
-            dims == Dimensions::Vec2
-                && match ty {
-                    DataType::F32 => true,
-                    DataType::U8 | DataType::U16 => normalized,
-                    _ => false,
-                }
+        AccessorUse::Tangent => {
+            dims == Dimensions::Vec4 && (ty == DataType::F32 || signed_normalized)
         }
+        AccessorUse::TexCoord => dims == Dimensions::Vec2 && (ty == DataType::F32 || small),
         AccessorUse::Indices => {
             dims == Dimensions::Scalar
                 && !normalized

@@ -4,6 +4,7 @@ use glam::{Vec2, Vec3, Vec4};
 use glint_scene::{Material, Mesh, MeshData};
 
 use super::Loader;
+use super::accessors::{components, read_f32, read_u32};
 use super::buffers::{AccessorUse, check_accessor, check_use};
 use super::materials::material_for;
 use crate::AssetError;
@@ -69,70 +70,46 @@ pub(super) fn load_primitive(
         }
     }
 
-    let buffers = &loader.buffers;
-    let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| d.as_slice()));
-    let bad_type =
-        |what: &str| format!("{what} accessor has an unsupported component type or layout");
-    let positions: Vec<Vec3> = reader
-        .read_positions()
-        .ok_or_else(|| mesh_error(loader, bad_type("POSITION")))?
-        .map(Vec3::from)
-        .collect();
-    let normals: Option<Vec<Vec3>> = match primitive.get(&gltf::Semantic::Normals) {
-        Some(_) => Some(
-            reader
-                .read_normals()
-                .ok_or_else(|| mesh_error(loader, bad_type("NORMAL")))?
-                .map(Vec3::from)
-                .collect(),
-        ),
-        None => None,
-    };
-    let uvs: Option<Vec<Vec2>> = match primitive.get(&gltf::Semantic::TexCoords(0)) {
-        Some(_) => Some(
-            reader
-                .read_tex_coords(0)
-                .ok_or_else(|| mesh_error(loader, bad_type("TEXCOORD_0")))?
-                .into_f32()
-                .map(Vec2::from)
-                .collect(),
-        ),
-        None => None,
-    };
-    let uvs1: Vec<Vec2> = match primitive.get(&gltf::Semantic::TexCoords(1)) {
-        Some(_) => reader
-            .read_tex_coords(1)
-            .ok_or_else(|| mesh_error(loader, bad_type("TEXCOORD_1")))?
-            .into_f32()
-            .map(Vec2::from)
-            .collect(),
-        None => Vec::new(),
-    };
+    // Read by the loader's own reader: any component type (KHR_mesh_quantization), sparse
+    // accessors too; the checks above hold for every offset it reads.
+    let floats =
+        |loader: &Loader, semantic: gltf::Semantic| -> Result<Option<Vec<f32>>, AssetError> {
+            match primitive.get(&semantic) {
+                Some(a) => read_f32(loader, &a)
+                    .map(Some)
+                    .map_err(|e| mesh_error(loader, format!("{semantic:?}: {e}"))),
+                None => Ok(None),
+            }
+        };
+    let vec3 = |v: Vec<f32>| v.chunks_exact(3).map(Vec3::from_slice).collect::<Vec<_>>();
+    let vec2 = |v: Vec<f32>| v.chunks_exact(2).map(Vec2::from_slice).collect::<Vec<_>>();
+    let positions: Vec<Vec3> = floats(loader, gltf::Semantic::Positions)?
+        .map(vec3)
+        .unwrap_or_default();
+    let normals: Option<Vec<Vec3>> = floats(loader, gltf::Semantic::Normals)?.map(vec3);
+    let uvs: Option<Vec<Vec2>> = floats(loader, gltf::Semantic::TexCoords(0))?.map(vec2);
+    let uvs1: Vec<Vec2> = floats(loader, gltf::Semantic::TexCoords(1))?
+        .map(vec2)
+        .unwrap_or_default();
+    // RGB or RGBA, clamped to [0, 1] (alpha 1 where absent).
     let colors: Vec<Vec4> = match primitive.get(&gltf::Semantic::Colors(0)) {
-        Some(_) => reader
-            .read_colors(0)
-            .ok_or_else(|| mesh_error(loader, bad_type("COLOR_0")))?
-            .into_rgba_f32()
-            .map(|c| Vec4::from(c).clamp(Vec4::ZERO, Vec4::ONE))
-            .collect(),
+        Some(a) => {
+            let n = components(a.dimensions());
+            read_f32(loader, &a)
+                .map_err(|e| mesh_error(loader, format!("COLOR_0: {e}")))?
+                .chunks_exact(n)
+                .map(|c| {
+                    let alpha = c.get(3).copied().unwrap_or(1.0);
+                    Vec4::new(c[0], c[1], c[2], alpha).clamp(Vec4::ZERO, Vec4::ONE)
+                })
+                .collect()
+        }
         None => Vec::new(),
     };
-    let tangents: Option<Vec<Vec4>> = match primitive.get(&gltf::Semantic::Tangents) {
-        Some(_) => Some(
-            reader
-                .read_tangents()
-                .ok_or_else(|| mesh_error(loader, bad_type("TANGENT")))?
-                .map(Vec4::from)
-                .collect(),
-        ),
-        None => None,
-    };
+    let tangents: Option<Vec<Vec4>> = floats(loader, gltf::Semantic::Tangents)?
+        .map(|v| v.chunks_exact(4).map(Vec4::from_slice).collect());
     let indices: Vec<u32> = match primitive.indices() {
-        Some(_) => reader
-            .read_indices()
-            .ok_or_else(|| mesh_error(loader, bad_type("indices")))?
-            .into_u32()
-            .collect(),
+        Some(a) => read_u32(loader, &a).map_err(|e| mesh_error(loader, format!("indices: {e}")))?,
         None => (0..n as u32).collect(),
     };
     let indices = match mode {

@@ -43,6 +43,7 @@
 //! * With [`LoadOptions::add_defaults`], a file without lights gets a directional light and a
 //!   file without cameras gets one framing the scene's bounds.
 
+mod accessors;
 mod animation;
 mod buffers;
 mod materials;
@@ -71,6 +72,7 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_specular",
     "KHR_materials_emissive_strength",
     "KHR_materials_unlit",
+    "KHR_mesh_quantization",
 ];
 
 /// The `ambient` factor given to every glTF material (glTF has no ambient term).

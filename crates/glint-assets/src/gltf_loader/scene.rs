@@ -52,7 +52,12 @@ pub(super) fn load(
             extension: ext.to_string(),
         });
     }
-    let root = document.into_json();
+    let mut root = document.into_json();
+    // Every required extension is one this loader implements (checked above); those the
+    // `gltf` crate does not know itself (KHR_mesh_quantization, KHR_materials_specular) would
+    // fail its validation, so it is shown only the ones it knows.
+    root.extensions_required
+        .retain(|e| gltf::json::extensions::ENABLED_EXTENSIONS.contains(&e.as_str()));
     check_references(&root, &label)?;
     // gltf-json's validation indexes some references without checking them; the ones known to
     // panic are checked above, and any other panic becomes an error rather than a crash.
