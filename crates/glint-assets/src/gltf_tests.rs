@@ -930,7 +930,7 @@ fn animations_play_the_files_keys_exactly_and_interpolate_between() {
             got_rotation.dot(turn).abs() > 1.0 - 1e-6,
             "t = {t}: {got_rotation}"
         );
-        let scale = if (t % 4.0).floor() as u32 % 2 == 0 {
+        let scale = if ((t % 4.0).floor() as u32).is_multiple_of(2) {
             0.8
         } else {
             0.4
