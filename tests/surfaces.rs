@@ -56,6 +56,7 @@ fn against_reference(world: &World) -> (u8, usize) {
     let signatures = signatures(&scene);
     let at = |x: u32, y: u32| &signatures[(y * size.x + x) as usize];
     let (mut worst, mut compared) = (0u8, 0usize);
+    let mut worst_at = (0, 0, image::Rgba([0u8; 4]), 0);
     for y in 1..size.y - 1 {
         for x in 1..size.x - 1 {
             let interior = (-1i32..=1).all(|dy| {
@@ -68,9 +69,16 @@ fn against_reference(world: &World) -> (u8, usize) {
             let (o, want) = (output.get_pixel(x, y), reference.get(x, y));
             for c in 0..3 {
                 let w = (linear_to_srgb(want[c] as f64) * 255.0).round() as i32;
-                worst = worst.max((o[c] as i32 - w).unsigned_abs() as u8);
+                let e = (o[c] as i32 - w).unsigned_abs() as u8;
+                if e > worst {
+                    worst_at = (x, y, *o, w);
+                }
+                worst = worst.max(e);
             }
         }
+    }
+    if worst > 1 {
+        println!("worst at {worst_at:?} (x, y, output, wanted channel)");
     }
     (worst, compared)
 }
@@ -437,4 +445,59 @@ fn a_second_uv_set_and_vertex_colours_match_the_reference() {
         .filter(|(a, b)| a != b)
         .count();
     assert!(differ > 1000, "the UV set changes {differ} pixels");
+}
+
+#[test]
+fn a_uv_transform_moves_every_map_as_the_reference_does() {
+    // The gentle ramps again, mirrored at the edges so that the transform's wraps stay smooth,
+    // turned 30°, scaled 1.5× and offset.
+    let mut rgba = Vec::new();
+    for y in 0..8u32 {
+        for x in 0..8u32 {
+            rgba.extend([(40 + x * 28) as u8, 120, (60 + y * 20) as u8, 255]);
+        }
+    }
+    let mut data = TextureData::new(8, 8, rgba, true).unwrap();
+    data.wrap = [WrapMode::MirroredRepeat; 2];
+    let texture = Texture::new(data);
+    let material = |uv_transform| Material {
+        base_color_texture: Some(texture.clone()),
+        uv_transform,
+        ..Material::color(Vec3::ONE)
+    };
+    let turned = glam::Affine2::from_scale_angle_translation(
+        Vec2::splat(1.5),
+        30f32.to_radians(),
+        Vec2::new(0.2, 0.1),
+    );
+    let plane = || Mesh::new(MeshData::plane(2.4, 1));
+    let world = ground_world(vec![(above(0.8, 0.0), plane(), material(turned))]);
+    let (worst, compared) = against_reference(&world);
+    println!("uv transform: {worst} steps over {compared} px");
+    assert!(compared > 3000, "{compared}");
+    assert!(worst <= 4, "{worst} steps off the reference");
+
+    let mut r = renderer();
+    let mut frame = |m: Material| {
+        let w = ground_world(vec![(above(0.8, 0.0), plane(), m)]);
+        let frames = r.render(&extract(&w, &Time::default())).unwrap();
+        (
+            r.read_output(frames[0].camera).unwrap(),
+            frames[0].plan.to_string(),
+        )
+    };
+    let ((moved, plan), (still, plain)) = (
+        frame(material(turned)),
+        frame(material(glam::Affine2::IDENTITY)),
+    );
+    let differ = moved
+        .pixels()
+        .zip(still.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(differ > 1000, "the transform changes {differ} pixels");
+    assert!(
+        plan.contains("+uv transform") && !plain.contains("+uv transform"),
+        "{plan}"
+    );
 }

@@ -1056,3 +1056,36 @@ fn quantized_attributes_and_sparse_accessors_load() {
         Ok(_) => panic!("a sparse index of 9 for 4 elements loaded"),
     }
 }
+
+#[test]
+fn texture_transforms_compose_as_the_extension_says() {
+    let png = encode_png(2, 2, &[255; 16]).unwrap();
+    let (b, rest) = quad_file(
+        r#"{"pbrMetallicRoughness":{"metallicFactor":0,"baseColorTexture":{"index":0,
+            "extensions":{"KHR_texture_transform":{"offset":[0.5,0.25],"rotation":1.5707964,"scale":[2,3],"texCoord":1}}}}}"#,
+    );
+    let uri = format!("data:image/png;base64,{}", base64_encode(&png));
+    let rest = format!(
+        r#"{rest},"extensionsUsed":["KHR_texture_transform"],"images":[{{"uri":"{uri}"}}],"textures":[{{"source":0}}]"#
+    );
+    let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let (_, _, m) = &meshes(&world)[0];
+    // translation × rotation × scale: (u, v) → (0.5 − 3v, 0.25 + 2u) for a quarter turn.
+    let t = m.uv_transform;
+    assert!(
+        t.transform_point2(Vec2::ZERO)
+            .abs_diff_eq(Vec2::new(0.5, 0.25), 1e-6)
+    );
+    assert!(
+        t.transform_point2(Vec2::X)
+            .abs_diff_eq(Vec2::new(0.5, 2.25), 1e-6),
+        "{t}"
+    );
+    assert!(
+        t.transform_point2(Vec2::Y)
+            .abs_diff_eq(Vec2::new(-2.5, 0.25), 1e-6),
+        "{t}"
+    );
+    assert_eq!(m.uv_sets.base_color, 1, "the extension's texCoord wins");
+}

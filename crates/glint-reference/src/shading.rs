@@ -47,9 +47,12 @@ impl<'a> SurfacePoint<'a> {
         }
     }
 
-    /// The coordinates a map of set `set` (0 or 1) reads.
+    /// The coordinates a map of set `set` (0 or 1) reads, after the material's UV transform.
     pub fn uv_of(&self, set: u8) -> DVec2 {
-        if set == 1 { self.uv1 } else { self.uv }
+        let uv = if set == 1 { self.uv1 } else { self.uv };
+        let t = self.material.uv_transform();
+        glam::DMat2::from_cols(t.matrix2.x_axis.as_dvec2(), t.matrix2.y_axis.as_dvec2()) * uv
+            + t.translation.as_dvec2()
     }
 }
 

@@ -189,7 +189,11 @@ impl Renderer {
             .get_downlevel_capabilities()
             .flags
             .contains(wgpu::DownlevelFlags::ANISOTROPIC_FILTERING);
-        let maps = TextureCache::new(device, &ctx.queue, anisotropic);
+        // llvmpipe (Mesa 22.3) ignores mirrored repeat on its anisotropic path: a mirrored
+        // texture is clamped there (measured against the reference: 23 steps off at the
+        // mirror, 1 without anisotropy). Software adapters get trilinear mirrored samplers.
+        let mirror_safe = ctx.adapter.get_info().device_type != wgpu::DeviceType::Cpu;
+        let maps = TextureCache::new(device, &ctx.queue, anisotropic, mirror_safe);
         Self {
             meshes: MeshCache::default(),
             materials: MaterialTable::new(device),

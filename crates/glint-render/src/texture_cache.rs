@@ -57,6 +57,9 @@ pub struct TextureCache {
     /// 1×1 defaults for slots a material does not use (never read by its shader variant).
     fallback: wgpu::TextureView,
     anisotropy: u16,
+    /// Whether mirrored samplers may be anisotropic (not on llvmpipe, whose anisotropic path
+    /// clamps them).
+    mirror_anisotropy: bool,
 }
 
 fn mip_chain(data: &TextureData, kind: Kind) -> Vec<(u32, u32, Vec<u8>)> {
@@ -160,7 +163,12 @@ fn address(mode: WrapMode) -> wgpu::AddressMode {
 }
 
 impl TextureCache {
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, anisotropic: bool) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        anisotropic: bool,
+        mirror_anisotropy: bool,
+    ) -> Self {
         let mut entries = Vec::new();
         for i in 0..MAP_SLOTS as u32 {
             entries.push(wgpu::BindGroupLayoutEntry {
@@ -198,6 +206,7 @@ impl TextureCache {
             layout,
             fallback,
             anisotropy: if anisotropic { 16 } else { 1 },
+            mirror_anisotropy,
         }
     }
 
@@ -248,7 +257,12 @@ impl TextureCache {
     }
 
     fn sampler(&mut self, device: &wgpu::Device, wrap: [WrapMode; 2]) -> wgpu::Sampler {
-        let anisotropy = self.anisotropy;
+        let mirrored = wrap.contains(&WrapMode::MirroredRepeat);
+        let anisotropy = if mirrored && !self.mirror_anisotropy {
+            1
+        } else {
+            self.anisotropy
+        };
         self.samplers
             .entry(wrap)
             .or_insert_with(|| {

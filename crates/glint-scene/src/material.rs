@@ -49,6 +49,10 @@ pub struct Material {
     /// Which texture coordinates each map reads: 0 the mesh's `uvs`, 1 its `uvs1` (where the
     /// mesh has none, `uvs`).
     pub uv_sets: UvSets,
+    /// Applied to the texture coordinates of every map (both sets) before sampling: uv' =
+    /// matrix × uv + translation (glTF `KHR_texture_transform`). A non-finite one counts as
+    /// the identity.
+    pub uv_transform: glam::Affine2,
 }
 
 /// The texture coordinate set (0 or 1) of each of a material's maps.
@@ -127,6 +131,7 @@ impl Default for Material {
             alpha_mode: AlphaMode::Opaque,
             double_sided: false,
             uv_sets: UvSets::default(),
+            uv_transform: glam::Affine2::IDENTITY,
         }
     }
 }
@@ -179,6 +184,15 @@ impl Material {
             1.0
         } else {
             self.occlusion_strength.clamp(0.0, 1.0)
+        }
+    }
+
+    /// The UV transform used: `uv_transform`, or the identity where it is not finite.
+    pub fn uv_transform(&self) -> glam::Affine2 {
+        if self.uv_transform.is_finite() {
+            self.uv_transform
+        } else {
+            glam::Affine2::IDENTITY
         }
     }
 

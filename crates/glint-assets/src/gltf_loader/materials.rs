@@ -91,8 +91,9 @@ pub(super) fn material_from_gltf(
         double_sided: material.double_sided(),
         ..Material::default()
     };
+    m.uv_transform = uv_transform(loader, &name, material);
     let base_texture = pbr.base_color_texture().map(|info| {
-        m.uv_sets.base_color = uv_set(loader, &name, "baseColorTexture", info.tex_coord());
+        m.uv_sets.base_color = uv_set(loader, &name, "baseColorTexture", texcoord(&info));
         texture_for(loader, document, &info.texture(), true)
     });
     if material.unlit() {
@@ -110,7 +111,7 @@ pub(super) fn material_from_gltf(
         return m;
     }
     let metal_rough = pbr.metallic_roughness_texture().and_then(|info| {
-        let set = uv_set(loader, &name, "metallicRoughnessTexture", info.tex_coord());
+        let set = uv_set(loader, &name, "metallicRoughnessTexture", texcoord(&info));
         // Baked together with the base colour, texel by texel: both must read one UV set.
         if base_texture.is_some() && set != m.uv_sets.base_color {
             loader.warn(format!(
@@ -156,10 +157,59 @@ pub(super) fn material_from_gltf(
     if let Some(info) = material.emissive_texture()
         && m.emission() != Vec3::ZERO
     {
-        m.uv_sets.emissive = uv_set(loader, &name, "emissiveTexture", info.tex_coord());
+        m.uv_sets.emissive = uv_set(loader, &name, "emissiveTexture", texcoord(&info));
         m.emissive_texture = Some(texture_for(loader, document, &info.texture(), true));
     }
     m
+}
+
+/// The set a texture reads: its `KHR_texture_transform`'s `texCoord` where it has one.
+fn texcoord(info: &gltf::texture::Info) -> u32 {
+    info.texture_transform()
+        .and_then(|t| t.tex_coord())
+        .unwrap_or(info.tex_coord())
+}
+
+/// The material's UV transform (`KHR_texture_transform`: translation × rotation × scale, as
+/// the extension composes them): Glint has one per material, applied to every map, so it is
+/// the first transform among the base colour, emissive and metallic-roughness textures, with a
+/// warning where another differs. (The `gltf` crate does not read the extension on normal and
+/// occlusion textures; they take the material's.)
+fn uv_transform(loader: &mut Loader, name: &str, material: &gltf::Material) -> glam::Affine2 {
+    let pbr = material.pbr_metallic_roughness();
+    let transforms: Vec<glam::Affine2> = [
+        pbr.base_color_texture(),
+        material.emissive_texture(),
+        pbr.metallic_roughness_texture(),
+    ]
+    .into_iter()
+    .flatten()
+    .map(|info| {
+        info.texture_transform()
+            .map_or(glam::Affine2::IDENTITY, |t| {
+                // The extension's matrix, column by column: (cos, sin), (−sin, cos).
+                let (sin, cos) = t.rotation().sin_cos();
+                let rotation =
+                    glam::Mat2::from_cols(glam::Vec2::new(cos, sin), glam::Vec2::new(-sin, cos));
+                let scale = glam::Mat2::from_diagonal(glam::Vec2::from(t.scale()));
+                glam::Affine2::from_mat2_translation(rotation * scale, glam::Vec2::from(t.offset()))
+            })
+    })
+    .collect();
+    let first = transforms
+        .first()
+        .copied()
+        .unwrap_or(glam::Affine2::IDENTITY);
+    if transforms.iter().any(|t| !t.abs_diff_eq(first, 1e-6)) {
+        loader.warn(format!(
+            "{name}: its textures have different KHR_texture_transforms; the first is used for all"
+        ));
+    }
+    if first.is_finite() {
+        first
+    } else {
+        glam::Affine2::IDENTITY
+    }
 }
 
 /// The UV set a texture reads: 0 or 1; a higher one is read as 0, with a warning.

@@ -73,6 +73,7 @@ pub const SUPPORTED_EXTENSIONS: &[&str] = &[
     "KHR_materials_emissive_strength",
     "KHR_materials_unlit",
     "KHR_mesh_quantization",
+    "KHR_texture_transform",
 ];
 
 /// The `ambient` factor given to every glTF material (glTF has no ambient term).

@@ -70,6 +70,8 @@ pub(crate) struct GpuMaterial {
     /// x: occlusion strength, y: opacity, z: alpha cutoff (a mask's; 0 otherwise), w: the maps
     /// that read the second UV set ([`glint_scene::UvSets::bits`]).
     pub(crate) extra: Vec4,
+    /// The UV transform's rows: uv' = (dot(row0.xyz, (uv, 1)), dot(row1.xyz, (uv, 1))).
+    pub(crate) uv_rows: [Vec4; 2],
 }
 
 impl GpuMaterial {
@@ -93,6 +95,13 @@ impl GpuMaterial {
                 m.alpha_mode.cutoff(),
                 m.uv_sets.bits() as f32,
             ),
+            uv_rows: {
+                let t = m.uv_transform();
+                [
+                    Vec4::new(t.matrix2.x_axis.x, t.matrix2.y_axis.x, t.translation.x, 0.0),
+                    Vec4::new(t.matrix2.x_axis.y, t.matrix2.y_axis.y, t.translation.y, 0.0),
+                ]
+            },
         }
     }
 }

@@ -14,7 +14,8 @@
 //
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
 // (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, EMISSIVE, EMISSIVE_MAP, OCCLUSION_MAP, ALPHA (either
-// ALPHA_MASK or ALPHA_BLEND), DOUBLE_SIDED, VERTEX_EXTRA (a second UV set and vertex colours), VELOCITY, CLOSING, SHADOWS; MATERIAL_PARAMS where the
+// ALPHA_MASK or ALPHA_BLEND), DOUBLE_SIDED, VERTEX_EXTRA (a second UV set and vertex colours),
+// UV_TRANSFORM, VELOCITY, CLOSING, SHADOWS; MATERIAL_PARAMS where the
 // normal map or emission reads the material's third vector, MATERIAL_EXTRA where occlusion or
 // opacity read its fourth): a plain material's shader has no texture code, and a scene without
 // shadows no shadow lookup.
@@ -89,6 +90,9 @@ struct Material {
     // x: occlusion strength, y: opacity, z: a mask's alpha cutoff, w: the maps reading the
     // second UV set (bits: base 1, normal 2, specular 4, emissive 8, occlusion 16).
     extra: vec4<f32>,
+    // The UV transform's rows: uv' = (dot(row0.xyz, (uv, 1)), dot(row1.xyz, (uv, 1))).
+    uv_row0: vec4<f32>,
+    uv_row1: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameUniforms;
@@ -200,12 +204,19 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
     out.clip = frame.view_proj * world;
     out.world_position = world.xyz;
     out.normal = normal_matrix(object.model, mirrored) * in.normal;
+    let material = materials[object.material.x];
     out.uv = in.uv;
 //#if VERTEX_EXTRA
     out.uv1 = in.uv1;
     out.color = in.color;
 //#endif
-    let material = materials[object.material.x];
+//#if UV_TRANSFORM
+    // Affine, so transforming the vertices' coordinates is exact for every fragment.
+    out.uv = vec2<f32>(dot(material.uv_row0.xyz, vec3<f32>(in.uv, 1.0)), dot(material.uv_row1.xyz, vec3<f32>(in.uv, 1.0)));
+//#if VERTEX_EXTRA
+    out.uv1 = vec2<f32>(dot(material.uv_row0.xyz, vec3<f32>(in.uv1, 1.0)), dot(material.uv_row1.xyz, vec3<f32>(in.uv1, 1.0)));
+//#endif
+//#endif
     out.base_ambient = material.base_ambient;
     out.specular_shininess = material.specular_shininess;
 //#if MATERIAL_PARAMS

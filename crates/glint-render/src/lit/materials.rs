@@ -13,7 +13,7 @@ pub struct MaterialTable {
     pub(super) generation: u64,
     /// This frame's table and index, kept between frames so that a frame allocates nothing.
     table: Vec<GpuMaterial>,
-    index: FxHashMap<[u32; 16], u32>,
+    index: FxHashMap<[u32; 24], u32>,
 }
 
 impl MaterialTable {
@@ -46,11 +46,13 @@ impl MaterialTable {
             .iter()
             .map(|d| {
                 let gpu = GpuMaterial::of(&d.material);
-                let key: [u32; 16] = bytemuck::cast([
+                let key: [u32; 24] = bytemuck::cast([
                     gpu.base_ambient,
                     gpu.specular_shininess,
                     gpu.params,
                     gpu.extra,
+                    gpu.uv_rows[0],
+                    gpu.uv_rows[1],
                 ]);
                 *index.entry(key).or_insert_with(|| {
                     table.push(gpu);

@@ -29,12 +29,15 @@ pub struct Shading {
     pub double_sided: bool,
     /// The mesh has a second UV set or vertex colours.
     pub extra_stream: bool,
+    /// The material transforms its texture coordinates.
+    pub uv_transform: bool,
 }
 
 impl Shading {
     pub fn of(m: &Material, mesh: &MeshData) -> Self {
         Self {
             extra_stream: mesh.has_extra_stream(),
+            uv_transform: m.uv_transform() != glam::Affine2::IDENTITY,
             emissive: m.emission() != glam::Vec3::ZERO || m.emissive_texture.is_some(),
             opacity: match m.alpha_mode {
                 AlphaMode::Opaque => Opacity::Opaque,
@@ -69,6 +72,8 @@ pub struct LitVariant {
     pub double_sided: bool,
     /// Reads the mesh's second stream (second UV set, vertex colours).
     pub extra_stream: bool,
+    /// Transforms the texture coordinates in the vertex stage.
+    pub uv_transform: bool,
 }
 
 impl LitVariant {
@@ -85,6 +90,7 @@ impl LitVariant {
             opacity: Opacity::Opaque,
             double_sided: false,
             extra_stream: false,
+            uv_transform: false,
         }
     }
 
@@ -95,6 +101,7 @@ impl LitVariant {
             opacity: batch.shading.opacity,
             double_sided: batch.shading.double_sided,
             extra_stream: batch.shading.extra_stream,
+            uv_transform: batch.shading.uv_transform,
             ..Self::with_maps(batch.mirrored, velocity, &batch.maps)
         }
     }
@@ -140,6 +147,7 @@ impl LitVariant {
                 self.occlusion_map || self.opacity != Opacity::Opaque || self.extra_stream,
             ),
             ("VERTEX_EXTRA", self.extra_stream),
+            ("UV_TRANSFORM", self.uv_transform),
             ("DOUBLE_SIDED", self.double_sided),
             ("VELOCITY", self.velocity),
             ("UNIFORM_LIGHTS", lights.uniform()),
@@ -157,7 +165,7 @@ impl LitVariant {
 
     /// Every variant there is.
     pub fn all() -> impl Iterator<Item = Self> {
-        (0..128u32 * 24).map(|bits| Self {
+        (0..128u32 * 48).map(|bits| Self {
             mirrored: bits & 1 != 0,
             velocity: bits & 2 != 0,
             base_map: bits & 4 != 0,
@@ -168,7 +176,8 @@ impl LitVariant {
             occlusion_map: (bits >> 7) & 1 != 0,
             double_sided: (bits >> 8) & 1 != 0,
             opacity: [Opacity::Opaque, Opacity::Mask, Opacity::Blend][(bits >> 9) as usize % 3],
-            extra_stream: bits / (128 * 12) == 1,
+            extra_stream: (bits / (128 * 12)) % 2 == 1,
+            uv_transform: bits / (128 * 24) == 1,
         })
     }
 }
@@ -197,6 +206,7 @@ impl fmt::Display for LitVariant {
             (self.opacity == Opacity::Blend, "+blend"),
             (self.double_sided, "+double-sided"),
             (self.extra_stream, "+uv1/colours"),
+            (self.uv_transform, "+uv transform"),
             (self.velocity, "+velocity"),
         ] {
             if on {
