@@ -1089,3 +1089,35 @@ fn texture_transforms_compose_as_the_extension_says() {
     );
     assert_eq!(m.uv_sets.base_color, 1, "the extension's texCoord wins");
 }
+
+#[test]
+fn images_the_gltf_crate_would_unwrap_are_errors_or_repaired() {
+    // Found by fuzzing: an image in a bufferView without a mimeType made the `gltf` crate
+    // unwrap `None` (in a decoding thread, then again on the main one).
+    let png = encode_png(2, 2, &[255; 16]).unwrap();
+    for (what, image, ok) in [
+        ("no mimeType", r#"{"bufferView":VIEW}"#, true),
+        ("neither uri nor bufferView", r#"{}"#, false),
+        ("bufferView out of range", r#"{"bufferView":99,"mimeType":"image/png"}"#, false),
+    ] {
+        let (mut b, rest) = quad_file(
+            r#"{"pbrMetallicRoughness":{"metallicFactor":0,"baseColorTexture":{"index":0}}}"#,
+        );
+        let view = b.view(&png);
+        let image = image.replace("VIEW", &view.to_string());
+        let rest = format!(r#"{rest},"images":[{image}],"textures":[{{"source":0}}]"#);
+        match load_str(&b.embedded(&rest)) {
+            Ok((world, scene)) => {
+                assert!(ok, "{what}: loaded");
+                assert!(scene.warnings.is_empty(), "{what}: {:?}", scene.warnings);
+                let (_, _, m) = &meshes(&world)[0];
+                let t = m.base_color_texture.as_ref().unwrap().data();
+                assert_eq!((t.width, t.height), (2, 2), "{what}: the image is decoded");
+            }
+            Err(e) => {
+                assert!(!ok, "{what}: {e}");
+                assert!(e.to_string().contains("image 0"), "{what}: {e}");
+            }
+        }
+    }
+}

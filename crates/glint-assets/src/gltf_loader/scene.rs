@@ -58,7 +58,7 @@ pub(super) fn load(
     // fail its validation, so it is shown only the ones it knows.
     root.extensions_required
         .retain(|e| gltf::json::extensions::ENABLED_EXTENSIONS.contains(&e.as_str()));
-    check_references(&root, &label)?;
+    check_references(&mut root, &label)?;
     // gltf-json's validation indexes some references without checking them; the ones known to
     // panic are checked above, and any other panic becomes an error rather than a crash.
     let validated = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -280,9 +280,39 @@ pub(super) fn load(
     Ok(scene)
 }
 
-/// Checks the accessor references of mesh primitives (gltf-json's validator indexes POSITION's
-/// accessor before checking it exists).
-pub(super) fn check_references(root: &gltf::json::Root, label: &Path) -> Result<(), AssetError> {
+/// Checks the references the `gltf` crate would index without checking (found by fuzzing):
+/// mesh primitives' accessors (its validator indexes POSITION's before checking it exists),
+/// and images, whose source it unwraps: an image needs a URI or a bufferView in range, and one
+/// in a bufferView gets a MIME type where it has none (the decoder reads the format from the
+/// bytes anyway).
+pub(super) fn check_references(
+    root: &mut gltf::json::Root,
+    label: &Path,
+) -> Result<(), AssetError> {
+    let views = root.buffer_views.len();
+    for (i, image) in root.images.iter_mut().enumerate() {
+        let invalid = |message: String| AssetError::Invalid {
+            path: label.to_path_buf(),
+            message,
+        };
+        match (&image.buffer_view, &image.uri) {
+            (Some(view), _) if view.value() >= views => {
+                return Err(invalid(format!(
+                    "image {i} refers to bufferView {}, but there are {views}",
+                    view.value()
+                )));
+            }
+            (Some(_), _) if image.mime_type.is_none() => {
+                image.mime_type = Some(gltf::json::image::MimeType("image/png".into()));
+            }
+            (None, None) => {
+                return Err(invalid(format!(
+                    "image {i} has neither a uri nor a bufferView"
+                )));
+            }
+            _ => {}
+        }
+    }
     let count = root.accessors.len();
     for (mi, mesh) in root.meshes.iter().enumerate() {
         for (pi, primitive) in mesh.primitives.iter().enumerate() {
