@@ -596,3 +596,86 @@ fn point_light_shadows_are_planned_and_stay_finite_at_the_extremes() {
     finite(&world, "infinite range");
     finite(&with_light(Vec3::new(0.0, 3.0, 0.0), 0.0), "no range");
 }
+
+#[test]
+fn masked_casters_cast_only_what_their_mask_keeps() {
+    // A grille: a plane above the ground whose base map is cut by its alpha into 4 bars. Its
+    // shadow must be barred too, as the ray-traced one is (through the same mask); drawn
+    // opaque, the shadow is one block and the comparison says so.
+    let grille = |mode: AlphaMode| {
+        let mut world = World::new();
+        world.spawn((
+            Camera {
+                near: 0.1,
+                far: 100.0,
+                clear_color: Vec3::ZERO,
+                fov_y: 50f32.to_radians(),
+                ..Camera::default().with_size(W, H)
+            },
+            Transform::looking_at(Vec3::new(0.0, 4.5, 3.0), Vec3::ZERO, Vec3::Y),
+        ));
+        world.spawn((
+            Transform::IDENTITY,
+            Mesh::new(MeshData::plane(10.0, 1)),
+            Material::color(Vec3::splat(0.7)),
+        ));
+        let mut rgba = Vec::new();
+        for _ in 0..16u32 {
+            for x in 0..16u32 {
+                rgba.extend([200, 200, 200, if (x / 4) % 2 == 0 { 255 } else { 0 }]);
+            }
+        }
+        let texture = Texture::new(TextureData::new(16, 16, rgba, true).unwrap());
+        world.spawn((
+            Transform::from_translation(Vec3::new(0.5, 0.8, 0.5)),
+            Mesh::new(MeshData::plane(3.0, 1)),
+            Material {
+                base_color_texture: Some(texture),
+                alpha_mode: mode,
+                ..Material::color(Vec3::ONE)
+            },
+        ));
+        world.spawn((DirectionalLight {
+            direction: sun(),
+            intensity: 1.5,
+            shadows: Some(ShadowSettings {
+                resolution: 2048,
+                ..Default::default()
+            }),
+            ..Default::default()
+        },));
+        world
+    };
+    let masked = grille(AlphaMode::Mask { cutoff: 0.5 });
+    let ShadowReport { error, .. } = compare(&masked);
+    println!("masked caster: {error:?}");
+    assert!(error.shadowed > 100, "{error:?}");
+    assert!(
+        error.wrong_fraction() < 0.01,
+        "{} of {} pixels in the wrong state",
+        error.wrong,
+        error.compared
+    );
+    // Opaque, the textured grille is drawn (nearest first) before the plain ground: the
+    // ground's shadows must not suffer for it (they once did: pipelines with and without maps
+    // had different group layouts, and the plain draw after a textured one read a disturbed
+    // shadow group, fully shadowed).
+    let ShadowReport { error, .. } = compare(&grille(AlphaMode::Opaque));
+    println!("opaque grille: {error:?}");
+    assert!(error.wrong_fraction() < 0.01, "{error:?}");
+
+    // The comparison can fail: the same grille casting as an opaque plane.
+    let mut scene = extract(&masked, &Time::default());
+    let opaque = {
+        let mut r = renderer();
+        let frames = r
+            .render(&extract(&grille(AlphaMode::Opaque), &Time::default()))
+            .unwrap();
+        r.read_scene_color(frames[0].camera).unwrap()
+    };
+    // The gaps between the bars are shadowed then: a large share of the shadow is wrong.
+    scene.cameras[0].camera.size = UVec2::new(W, H);
+    let wrong = shadow_error(&scene, &opaque).unwrap();
+    println!("drawn opaque: {wrong:?}");
+    assert!(wrong.wrong * 5 > wrong.shadowed, "{wrong:?}");
+}

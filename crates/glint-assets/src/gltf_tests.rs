@@ -1098,7 +1098,11 @@ fn images_the_gltf_crate_would_unwrap_are_errors_or_repaired() {
     for (what, image, ok) in [
         ("no mimeType", r#"{"bufferView":VIEW}"#, true),
         ("neither uri nor bufferView", r#"{}"#, false),
-        ("bufferView out of range", r#"{"bufferView":99,"mimeType":"image/png"}"#, false),
+        (
+            "bufferView out of range",
+            r#"{"bufferView":99,"mimeType":"image/png"}"#,
+            false,
+        ),
     ] {
         let (mut b, rest) = quad_file(
             r#"{"pbrMetallicRoughness":{"metallicFactor":0,"baseColorTexture":{"index":0}}}"#,

@@ -241,9 +241,27 @@ pub fn occluded(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3, m
         if along < -mesh.radius || oc.length_squared() - along * along > r2 {
             return false;
         }
+        let material = &scene.draws[i].material;
+        // A mask casts where its base map (first UV set, as the GPU's shadow pass reads it)
+        // reaches the cutoff.
+        let masked = matches!(material.alpha_mode, AlphaMode::Mask { .. });
         mesh.indices.chunks_exact(3).any(|tri| {
-            let [a, b, c] = [tri[0], tri[1], tri[2]].map(|k| mesh.positions[k as usize]);
-            intersect_any(o, d, a, b, c).is_some_and(|(t, ..)| t > start && t < max_t)
+            let [ia, ib, ic] = [tri[0], tri[1], tri[2]].map(|k| k as usize);
+            let [a, b, c] = [ia, ib, ic].map(|k| mesh.positions[k]);
+            intersect_any(o, d, a, b, c).is_some_and(|(t, u, v, _)| {
+                if !(t > start && t < max_t) {
+                    return false;
+                }
+                if !masked {
+                    return true;
+                }
+                let w = 1.0 - u - v;
+                let point = SurfacePoint {
+                    uv: mesh.uvs[ia] * w + mesh.uvs[ib] * u + mesh.uvs[ic] * v,
+                    ..SurfacePoint::at_rest(material)
+                };
+                opacity(&point) >= material.alpha_mode.cutoff() as f64
+            })
         })
     })
 }

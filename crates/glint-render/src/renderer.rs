@@ -366,7 +366,15 @@ impl Renderer {
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
             let shadow = match (&mut state.shadows, &self.shadow_pass) {
                 (Some(bindings), Some(pass)) => {
-                    bindings.update(&self.ctx, pass, &list, &self.meshes, view, scene);
+                    bindings.update(
+                        &self.ctx,
+                        pass,
+                        &list,
+                        self.materials.gpu_buffer(),
+                        &self.meshes,
+                        view,
+                        scene,
+                    );
                     let map = &state.targets[&TargetRole::ShadowMap].1.view;
                     Some(ShadowInputs {
                         block: &bindings.lit_block,
@@ -465,7 +473,7 @@ impl Renderer {
         let has_shadows = plan.target(TargetRole::ShadowMap).is_some();
         if has_shadows {
             self.shadow_pass
-                .get_or_insert_with(|| ShadowPass::new(device));
+                .get_or_insert_with(|| ShadowPass::new(device, &self.maps.layout));
         }
         let resolve = plan.passes.iter().find_map(|p| match &p.kind {
             PassKind::Resolve { reads, writes } => Some((reads, writes)),
@@ -552,6 +560,7 @@ impl Renderer {
                         encoder,
                         shadow_pass,
                         &self.meshes.meshes,
+                        &self.maps,
                         &state.target(TargetRole::ShadowMap).view,
                         self.timer.as_mut(),
                     );

@@ -56,6 +56,9 @@ pub struct TextureCache {
     pub(crate) layout: wgpu::BindGroupLayout,
     /// 1×1 defaults for slots a material does not use (never read by its shader variant).
     fallback: wgpu::TextureView,
+    /// The group of a material without maps (fallbacks in every slot), for the draws whose
+    /// shaders read none.
+    empty: Option<wgpu::BindGroup>,
     anisotropy: u16,
     /// Whether mirrored samplers may be anisotropic (not on llvmpipe, whose anisotropic path
     /// clamps them).
@@ -199,15 +202,18 @@ impl TextureCache {
             Kind::Linear,
             "glint fallback map",
         );
-        Self {
+        let mut cache = Self {
             textures: HashMap::new(),
             samplers: HashMap::new(),
             bind_groups: HashMap::new(),
             layout,
             fallback,
+            empty: None,
             anisotropy: if anisotropic { 16 } else { 1 },
             mirror_anisotropy,
-        }
+        };
+        cache.empty = Some(cache.bind_group(device, MaterialMaps::default()));
+        cache
     }
 
     /// Uploads the maps `materials` use for the first time; frees textures and bind groups no
@@ -323,6 +329,9 @@ impl TextureCache {
     }
 
     pub fn get(&self, maps: &MaterialMaps) -> Option<&wgpu::BindGroup> {
+        if maps.is_empty() {
+            return self.empty.as_ref();
+        }
         self.bind_groups.get(maps)
     }
 

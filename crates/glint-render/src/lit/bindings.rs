@@ -375,6 +375,10 @@ impl LitBindings {
         bind_group: &wgpu::BindGroup,
     ) {
         pass.set_bind_group(0, bind_group, &[]);
+        if let Some(empty) = resident.maps.get(&Default::default()) {
+            // For the background draw of a closing frame, should no batch bind one.
+            pass.set_bind_group(1, empty, &[]);
+        }
         let mut current: Option<LitVariant> = None;
         for batch in &visible.batches {
             let Some(mesh) = resident.meshes.get(&batch.mesh) else {
@@ -394,12 +398,11 @@ impl LitBindings {
                 pass.set_pipeline(pipeline);
                 current = Some(variant);
             }
-            if !batch.maps.is_empty() {
-                let Some(group) = resident.maps.get(&batch.maps) else {
-                    continue;
-                };
-                pass.set_bind_group(1, group, &[]);
-            }
+            // Every pipeline has the maps group; plain draws bind the empty one.
+            let Some(group) = resident.maps.get(&batch.maps) else {
+                continue;
+            };
+            pass.set_bind_group(1, group, &[]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             if variant.extra_stream {
                 let Some(extra) = &mesh.extra else {

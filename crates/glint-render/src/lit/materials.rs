@@ -72,6 +72,12 @@ impl MaterialTable {
         indices
     }
 
+    /// The table's buffer and a number that changes whenever the buffer is made anew (bind
+    /// groups holding it are rebuilt then).
+    pub fn gpu_buffer(&self) -> (&wgpu::Buffer, u64) {
+        (self.buffer.buffer(), self.generation)
+    }
+
     /// Number of distinct materials on the GPU now.
     pub fn len(&self) -> usize {
         self.uploaded.len()

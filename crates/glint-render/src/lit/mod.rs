@@ -25,4 +25,4 @@ pub(crate) use gpu_types::GpuObject;
 pub use lights::{LightSlots, MAX_UNIFORM_LIGHTS};
 pub use materials::MaterialTable;
 pub use pipelines::{Closing, LitPass};
-pub use variant::{LitVariant, is_mirrored};
+pub use variant::{LitVariant, Opacity, Shading, is_mirrored};

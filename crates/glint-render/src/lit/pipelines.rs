@@ -105,17 +105,20 @@ impl LitPass {
         &self.layouts[usize::from(lights.uniform())]
     }
 
-    /// The pipeline layout of a shader with maps, closing and shadows as given.
+    /// The pipeline layout of a shader with closing and shadows as given. Every layout has the
+    /// maps group, used or not: layouts that differ in group 1 disturb the groups after it on
+    /// Vulkan, which wgpu does not rebind (measured on lavapipe: a plain draw after a textured
+    /// one read a garbage shadow group and came out fully shadowed). Plain draws bind the
+    /// texture cache's empty group there.
     fn pipeline_layout(
         &self,
         device: &wgpu::Device,
         lights: LightSlots,
-        maps: bool,
         closing: bool,
     ) -> wgpu::PipelineLayout {
         let groups = [
             Some(&self.layouts(lights).group),
-            maps.then_some(&self.maps_group),
+            Some(&self.maps_group),
             closing.then_some(&self.closing_group),
             lights.shadow.is_some().then_some(&self.shadow_group),
         ];
@@ -140,7 +143,7 @@ impl LitPass {
             return;
         }
         let (variant, lights, closing, samples) = &key;
-        let layout = self.pipeline_layout(device, *lights, variant.has_maps(), closing.is_some());
+        let layout = self.pipeline_layout(device, *lights, closing.is_some());
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(&format!("glint lit ({variant})")),
             source: wgpu::ShaderSource::Wgsl(
@@ -228,7 +231,7 @@ impl LitPass {
         if self.backgrounds.contains_key(&key) {
             return;
         }
-        let layout = self.pipeline_layout(device, lights, false, true);
+        let layout = self.pipeline_layout(device, lights, true);
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("glint lit background"),
             source: wgpu::ShaderSource::Wgsl(

@@ -106,7 +106,8 @@ impl LitVariant {
         }
     }
 
-    pub(super) fn has_maps(&self) -> bool {
+    #[cfg(test)]
+    fn has_maps(&self) -> bool {
         self.base_map
             || self.normal_map
             || self.specular_map

@@ -19,8 +19,9 @@ use glint_scene::{CameraView, MAX_POINT_SHADOWS, RenderScene, ShadowFilter, Shad
 
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
-use crate::lit::{DrawList, GpuObject, relative_to};
+use crate::lit::{DrawList, GpuObject, Opacity, relative_to};
 use crate::mesh_cache::{GpuMesh, MeshCache, VERTEX_LAYOUT};
+use crate::texture_cache::{MaterialMaps, TextureCache};
 use cascades::{Cascade, fit};
 
 /// The shadow maps' format (standard depth: 0 nearest the light).
@@ -299,14 +300,18 @@ pub(crate) struct GpuShadows {
     points: [Vec4; MAX_POINT_SHADOWS],
 }
 
-/// The shadow pass's pipeline.
+/// The shadow pass's pipelines: depth only, and for masked casters a fragment stage that
+/// discards what their base map's opacity cuts away.
 pub struct ShadowPass {
     layout: wgpu::BindGroupLayout,
     pipeline: wgpu::RenderPipeline,
+    masked_layout: wgpu::BindGroupLayout,
+    masked: wgpu::RenderPipeline,
 }
 
 impl ShadowPass {
-    pub fn new(device: &wgpu::Device) -> Self {
+    /// `maps`: the material maps' bind group layout (the masked pipeline reads the base map).
+    pub fn new(device: &wgpu::Device, maps: &wgpu::BindGroupLayout) -> Self {
         let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::VERTEX,
@@ -324,51 +329,81 @@ impl ShadowPass {
                 entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
+        let masked_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("glint shadow masked"),
+            entries: &[
+                entry(0, wgpu::BufferBindingType::Uniform),
+                entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
+            ],
+        });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("glint shadow"),
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
+        let masked_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("glint shadow masked"),
+                bind_group_layouts: &[Some(&masked_layout), Some(maps)],
+                immediate_size: 0,
+            });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("glint shadow"),
             source: wgpu::ShaderSource::Wgsl(include_str!("shadow.wgsl").into()),
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("glint shadow"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_shadow"),
-                compilation_options: Default::default(),
-                buffers: &[Some(VERTEX_LAYOUT)],
-            },
-            // Both faces cast: a single-sided plane shadows what is behind it too.
-            primitive: wgpu::PrimitiveState {
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: SHADOW_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                // The receivers' lookup carries the bias (in texels, see `ShadowSettings`).
-                bias: Default::default(),
-            }),
-            multisample: Default::default(),
-            fragment: None,
-            multiview_mask: None,
-            cache: None,
-        });
-        Self { layout, pipeline }
+        let make = |layout: &wgpu::PipelineLayout, vertex: &str, fragment: Option<&str>| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("glint shadow"),
+                layout: Some(layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some(vertex),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(VERTEX_LAYOUT)],
+                },
+                // Both faces cast: a single-sided plane shadows what is behind it too.
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: SHADOW_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    // The receivers' lookup carries the bias (in texels, see `ShadowSettings`).
+                    bias: Default::default(),
+                }),
+                multisample: Default::default(),
+                fragment: fragment.map(|entry| wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    targets: &[],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let pipeline = make(&pipeline_layout, "vs_shadow", None);
+        let masked = make(&masked_pipeline_layout, "vs_masked", Some("fs_masked"));
+        Self {
+            layout,
+            pipeline,
+            masked_layout,
+            masked,
+        }
     }
 }
 
-/// A run of casters sharing a mesh.
+/// A run of casters sharing a mesh (and, for masked casters, their maps).
 struct CasterBatch {
     mesh: u64,
     first: u32,
     count: u32,
+    /// The maps of a masked caster, whose base map decides which fragments cast.
+    mask: Option<MaterialMaps>,
 }
 
 /// One camera's casters (camera-relative, not culled by the camera: a caster behind it can
@@ -379,6 +414,10 @@ pub struct ShadowBindings {
     batches: Vec<CasterBatch>,
     views: Vec<wgpu::Buffer>,
     groups: Vec<wgpu::BindGroup>,
+    /// Per view, the masked pipeline's group 0 (with the material table), where a caster is
+    /// masked; and the material table's generation they hold.
+    masked_groups: Vec<wgpu::BindGroup>,
+    material_generation: u64,
     /// This frame's squares of the map: first texel, side in texels, view-projection.
     squares: Vec<(glam::UVec2, u32, Mat4)>,
     pub(crate) lit_block: wgpu::Buffer,
@@ -407,6 +446,8 @@ impl ShadowBindings {
             batches: Vec::new(),
             views: Vec::new(),
             groups: Vec::new(),
+            masked_groups: Vec::new(),
+            material_generation: u64::MAX,
             squares: Vec::new(),
             lit_block: uniform(
                 "glint lit shadows",
@@ -417,11 +458,13 @@ impl ShadowBindings {
     }
 
     /// Builds this frame's casters, cascades and cube faces for `camera` and writes them.
+    #[allow(clippy::too_many_arguments)]
     pub fn update(
         &mut self,
         ctx: &GpuContext,
         pass: &ShadowPass,
         list: &DrawList,
+        materials: (&wgpu::Buffer, u64),
         meshes: &MeshCache,
         camera: &CameraView,
         scene: &RenderScene,
@@ -442,9 +485,18 @@ impl ShadowBindings {
         for group in &list.groups {
             let first = self.instances.len() as u32;
             let bounds = meshes.bounds(group.mesh);
+            // A mask cuts the shadow where its base map (first UV set) is read; without one
+            // the opacity is uniform, so a caster casts fully or not at all.
+            let masked = group.shading.opacity == Opacity::Mask;
+            let mask = (masked && group.maps.base_color.is_some() && !group.shading.extra_stream)
+                .then_some(group.maps);
             for i in group.first_object..group.first_object + group.count {
                 let draw = list.draws[i as usize];
                 if !draw.casts_shadows {
+                    continue;
+                }
+                let m = &draw.material;
+                if masked && mask.is_none() && m.opacity() < m.alpha_mode.cutoff() {
                     continue;
                 }
                 let model = relative_to(&draw.model, camera.position).as_mat4();
@@ -474,6 +526,7 @@ impl ShadowBindings {
                     mesh: group.mesh,
                     first,
                     count,
+                    mask,
                 });
             }
         }
@@ -528,6 +581,38 @@ impl ShadowBindings {
         } else {
             self.casters.write(device, queue, &self.instances)
         };
+        let any_masked = self.batches.iter().any(|b| b.mask.is_some());
+        if any_masked
+            && (grew
+                || self.masked_groups.len() != self.views.len()
+                || self.material_generation != materials.1)
+        {
+            self.material_generation = materials.1;
+            self.masked_groups = self
+                .views
+                .iter()
+                .map(|view| {
+                    device.create_bind_group(&wgpu::BindGroupDescriptor {
+                        label: Some("glint shadow view, masked"),
+                        layout: &pass.masked_layout,
+                        entries: &[
+                            wgpu::BindGroupEntry {
+                                binding: 0,
+                                resource: view.as_entire_binding(),
+                            },
+                            wgpu::BindGroupEntry {
+                                binding: 1,
+                                resource: self.casters.buffer().as_entire_binding(),
+                            },
+                            wgpu::BindGroupEntry {
+                                binding: 2,
+                                resource: materials.0.as_entire_binding(),
+                            },
+                        ],
+                    })
+                })
+                .collect();
+        }
         if grew || self.groups.len() != self.views.len() {
             self.groups = self
                 .views
@@ -569,6 +654,7 @@ impl ShadowBindings {
         encoder: &mut wgpu::CommandEncoder,
         pass: &ShadowPass,
         meshes: &std::collections::HashMap<u64, GpuMesh>,
+        maps: &TextureCache,
         map: &wgpu::TextureView,
         timer: Option<&mut crate::timing::GpuTimer>,
     ) -> usize {
@@ -589,22 +675,39 @@ impl ShadowBindings {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        rp.set_pipeline(&pass.pipeline);
-        for ((origin, side, _), group) in self.squares.iter().zip(&self.groups) {
+        for (i, ((origin, side, _), group)) in self.squares.iter().zip(&self.groups).enumerate() {
             let (origin, size) = (origin.as_vec2(), *side as f32);
             rp.set_viewport(origin.x, origin.y, size, size, 0.0, 1.0);
+            rp.set_pipeline(&pass.pipeline);
             rp.set_bind_group(0, group, &[]);
-            for batch in &self.batches {
-                let Some(mesh) = meshes.get(&batch.mesh) else {
-                    continue;
-                };
-                rp.set_vertex_buffer(0, mesh.vertices.slice(..));
-                rp.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                rp.draw_indexed(
-                    0..mesh.index_count,
-                    0,
-                    batch.first..batch.first + batch.count,
-                );
+            let mut masked_bound = false;
+            // Opaque casters first, then the masked ones with their maps.
+            for masked in [false, true] {
+                for batch in self.batches.iter().filter(|b| b.mask.is_some() == masked) {
+                    let Some(mesh) = meshes.get(&batch.mesh) else {
+                        continue;
+                    };
+                    if let Some(mask) = &batch.mask {
+                        let (Some(view_group), Some(maps_group)) =
+                            (self.masked_groups.get(i), maps.get(mask))
+                        else {
+                            continue;
+                        };
+                        if !masked_bound {
+                            rp.set_pipeline(&pass.masked);
+                            rp.set_bind_group(0, view_group, &[]);
+                            masked_bound = true;
+                        }
+                        rp.set_bind_group(1, maps_group, &[]);
+                    }
+                    rp.set_vertex_buffer(0, mesh.vertices.slice(..));
+                    rp.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                    rp.draw_indexed(
+                        0..mesh.index_count,
+                        0,
+                        batch.first..batch.first + batch.count,
+                    );
+                }
             }
         }
         timed

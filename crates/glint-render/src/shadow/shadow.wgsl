@@ -17,3 +17,46 @@ fn vs_shadow(@location(0) position: vec3<f32>, @builtin(instance_index) object: 
     let world = vec4<f32>(position, 1.0) * objects[object].model;
     return view_proj * vec4<f32>(world, 1.0);
 }
+
+// Masked casters (alpha-mask materials with a base colour map): the map's opacity decides,
+// as in the lit pass, which fragments cast. The material as lit.wgsl lays it out.
+struct Material {
+    base_ambient: vec4<f32>,
+    specular_shininess: vec4<f32>,
+    params: vec4<f32>,
+    // y: opacity, z: the mask's cutoff.
+    extra: vec4<f32>,
+    uv_row0: vec4<f32>,
+    uv_row1: vec4<f32>,
+}
+
+@group(0) @binding(2) var<storage, read> materials: array<Material>;
+@group(1) @binding(0) var base_map: texture_2d<f32>;
+@group(1) @binding(1) var base_sampler: sampler;
+
+struct MaskedOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) uv: vec2<f32>,
+    @location(1) @interpolate(flat) opacity_cutoff: vec2<f32>,
+}
+
+@vertex
+fn vs_masked(@location(0) position: vec3<f32>, @location(2) uv: vec2<f32>, @builtin(instance_index) object: u32) -> MaskedOut {
+    let o = objects[object];
+    let m = materials[o.material.x];
+    var out: MaskedOut;
+    let world = vec4<f32>(position, 1.0) * o.model;
+    out.clip = view_proj * vec4<f32>(world, 1.0);
+    let p = vec3<f32>(uv, 1.0);
+    out.uv = vec2<f32>(dot(m.uv_row0.xyz, p), dot(m.uv_row1.xyz, p));
+    out.opacity_cutoff = m.extra.yz;
+    return out;
+}
+
+@fragment
+fn fs_masked(in: MaskedOut) {
+    let alpha = textureSample(base_map, base_sampler, in.uv).a * in.opacity_cutoff.x;
+    if alpha < in.opacity_cutoff.y {
+        discard;
+    }
+}
