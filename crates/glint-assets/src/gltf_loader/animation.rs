@@ -41,8 +41,23 @@ pub(super) fn load_rig(loader: &mut Loader, document: &gltf::Document, walk: Wal
             str::to_string,
         );
         let mut channels = Vec::new();
+        let json = &document.as_json().animations[animation.index()];
         for channel in animation.channels() {
             let what = format!("{name} channel {}", channel.index());
+            // gltf-json does not validate a channel's target (found by fuzzing: the `gltf`
+            // crate then unwraps an invalid path, or indexes past the nodes).
+            let target = &json.channels[channel.index()].target;
+            if !matches!(target.path, gltf::json::validation::Checked::Valid(_)) {
+                loader.warn(format!("{what} skipped: its target path is not one glTF has"));
+                continue;
+            }
+            if target.node.value() >= document.nodes().len() {
+                loader.warn(format!(
+                    "{what} skipped: its target node {} does not exist",
+                    target.node.value()
+                ));
+                continue;
+            }
             match load_channel(loader, &channel) {
                 Ok(Some(c)) => channels.push(c),
                 Ok(None) => {
