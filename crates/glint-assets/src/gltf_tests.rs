@@ -978,8 +978,11 @@ fn broken_animation_channels_are_skipped_and_the_model_still_loads() {
             {{"sampler":0,"target":{{"node":0,"path":"translation"}}}},
             {{"sampler":1,"target":{{"node":0,"path":"scale"}}}},
             {{"sampler":2,"target":{{"node":0,"path":"scale"}}}},
-            {{"sampler":3,"target":{{"node":0,"path":"scale"}}}}]}}]"#
+            {{"sampler":3,"target":{{"node":0,"path":"scale"}}}},
+            {{"sampler":0,"target":{{"node":0,"path":"bogus"}}}},
+            {{"sampler":0,"target":{{"node":99,"path":"scale"}}}}]}}]"#
     );
+    // (The last two found by fuzzing: gltf-json leaves a channel's target unvalidated.)
     let (_, scene) = load_str(&b.embedded(&rest)).unwrap();
     assert_eq!(scene.counts.animations, 1);
     let skipped: Vec<_> = scene
@@ -987,7 +990,7 @@ fn broken_animation_channels_are_skipped_and_the_model_still_loads() {
         .iter()
         .filter(|w| w.contains("skipped"))
         .collect();
-    assert_eq!(skipped.len(), 3, "{:?}", scene.warnings);
+    assert_eq!(skipped.len(), 5, "{:?}", scene.warnings);
 }
 
 #[test]

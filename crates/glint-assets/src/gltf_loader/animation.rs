@@ -48,7 +48,9 @@ pub(super) fn load_rig(loader: &mut Loader, document: &gltf::Document, walk: Wal
             // crate then unwraps an invalid path, or indexes past the nodes).
             let target = &json.channels[channel.index()].target;
             if !matches!(target.path, gltf::json::validation::Checked::Valid(_)) {
-                loader.warn(format!("{what} skipped: its target path is not one glTF has"));
+                loader.warn(format!(
+                    "{what} skipped: its target path is not one glTF has"
+                ));
                 continue;
             }
             if target.node.value() >= document.nodes().len() {
