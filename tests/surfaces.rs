@@ -385,11 +385,10 @@ fn blended_surfaces_leave_velocity_and_the_plan_pays_only_for_them() {
     assert!(!closes(&frames[0]), "{}", frames[0].plan);
 }
 
-#[test]
-fn a_second_uv_set_and_vertex_colours_match_the_reference() {
-    // An 8×8 texture of gentle ramps (red along u, blue along v; clamped, so that no wrap
-    // mixes its edges), read through a second UV set that mirrors the first along u, under
-    // vertex colours fading red → white → blue.
+/// An 8×8 sRGB texture of gentle ramps (red along u, blue along v, 28 and 20 steps a texel:
+/// smooth enough that lavapipe's coarse bilinear weights stay within a few steps), wrapping
+/// by `wrap`.
+fn ramps(wrap: WrapMode) -> Texture {
     let mut rgba = Vec::new();
     for y in 0..8u32 {
         for x in 0..8u32 {
@@ -397,8 +396,15 @@ fn a_second_uv_set_and_vertex_colours_match_the_reference() {
         }
     }
     let mut data = TextureData::new(8, 8, rgba, true).unwrap();
-    data.wrap = [WrapMode::ClampToEdge; 2];
-    let texture = Texture::new(data);
+    data.wrap = [wrap; 2];
+    Texture::new(data)
+}
+
+#[test]
+fn a_second_uv_set_and_vertex_colours_match_the_reference() {
+    // Gentle ramps (clamped, so that no wrap mixes their edges), read through a second UV set
+    // that mirrors the first along u, under vertex colours fading red → white → blue.
+    let texture = ramps(WrapMode::ClampToEdge);
     let mut mesh = MeshData::plane(2.4, 1);
     mesh.uvs1 = mesh
         .uvs
@@ -451,15 +457,7 @@ fn a_second_uv_set_and_vertex_colours_match_the_reference() {
 fn a_uv_transform_moves_every_map_as_the_reference_does() {
     // The gentle ramps again, mirrored at the edges so that the transform's wraps stay smooth,
     // turned 30°, scaled 1.5× and offset.
-    let mut rgba = Vec::new();
-    for y in 0..8u32 {
-        for x in 0..8u32 {
-            rgba.extend([(40 + x * 28) as u8, 120, (60 + y * 20) as u8, 255]);
-        }
-    }
-    let mut data = TextureData::new(8, 8, rgba, true).unwrap();
-    data.wrap = [WrapMode::MirroredRepeat; 2];
-    let texture = Texture::new(data);
+    let texture = ramps(WrapMode::MirroredRepeat);
     let material = |uv_transform| Material {
         base_color_texture: Some(texture.clone()),
         uv_transform,

@@ -82,20 +82,19 @@ fn elements<'a>(
     Ok((0..count).map(move |i| &bytes[offset + i * stride..offset + i * stride + elem]))
 }
 
-/// Every component of `accessor` as f32, element after element, sparse values substituted.
-pub(super) fn read_f32(loader: &Loader, accessor: &gltf::Accessor) -> Result<Vec<f32>, String> {
-    let (ty, normalized) = (accessor.data_type(), accessor.normalized());
-    let n = components(accessor.dimensions());
-    let size = component_size(ty);
-    let elem = n * size;
+/// Calls `f(index, bytes)` for each of `accessor`'s `elem`-byte elements: the base view's in
+/// order, then the sparse values over them.
+fn each_element(
+    loader: &Loader,
+    accessor: &gltf::Accessor,
+    elem: usize,
+    mut f: impl FnMut(usize, &[u8]),
+) -> Result<(), String> {
     let count = accessor.count();
-    let mut out = vec![0.0f32; count.checked_mul(n).ok_or("its count overflows")?];
     if let Some(view) = accessor.view() {
         let stride = view.stride().unwrap_or(elem);
         for (i, e) in elements(loader, &view, accessor.offset(), elem, stride, count)?.enumerate() {
-            for c in 0..n {
-                out[i * n + c] = component(&e[c * size..], ty, normalized);
-            }
+            f(i, e);
         }
     }
     if let Some(sparse) = accessor.sparse() {
@@ -110,46 +109,41 @@ pub(super) fn read_f32(loader: &Loader, accessor: &gltf::Accessor) -> Result<Vec
             indices.len(),
         )?;
         for (&i, e) in indices.iter().zip(at) {
-            for c in 0..n {
-                out[i * n + c] = component(&e[c * size..], ty, normalized);
-            }
+            f(i, e);
         }
     }
+    Ok(())
+}
+
+/// Every component of `accessor` as f32, element after element, sparse values substituted.
+pub(super) fn read_f32(loader: &Loader, accessor: &gltf::Accessor) -> Result<Vec<f32>, String> {
+    let (ty, normalized) = (accessor.data_type(), accessor.normalized());
+    let n = components(accessor.dimensions());
+    let size = component_size(ty);
+    let len = accessor
+        .count()
+        .checked_mul(n)
+        .ok_or("its count overflows")?;
+    let mut out = vec![0.0f32; len];
+    each_element(loader, accessor, n * size, |i, e| {
+        for c in 0..n {
+            out[i * n + c] = component(&e[c * size..], ty, normalized);
+        }
+    })?;
     Ok(out)
 }
 
 /// The indices of `accessor` (u8, u16 or u32 scalars), sparse values substituted.
 pub(super) fn read_u32(loader: &Loader, accessor: &gltf::Accessor) -> Result<Vec<u32>, String> {
     let ty = accessor.data_type();
-    let size = component_size(ty);
-    let count = accessor.count();
-    let value = |e: &[u8]| match ty {
-        DataType::U8 => e[0] as u32,
-        DataType::U16 => u16::from_le_bytes([e[0], e[1]]) as u32,
-        _ => u32::from_le_bytes([e[0], e[1], e[2], e[3]]),
-    };
-    let mut out = vec![0u32; count];
-    if let Some(view) = accessor.view() {
-        let stride = view.stride().unwrap_or(size);
-        for (i, e) in elements(loader, &view, accessor.offset(), size, stride, count)?.enumerate() {
-            out[i] = value(e);
-        }
-    }
-    if let Some(sparse) = accessor.sparse() {
-        let indices = sparse_indices(loader, &sparse, count)?;
-        let values = sparse.values();
-        let at = elements(
-            loader,
-            &values.view(),
-            values.offset(),
-            size,
-            size,
-            indices.len(),
-        )?;
-        for (&i, e) in indices.iter().zip(at) {
-            out[i] = value(e);
-        }
-    }
+    let mut out = vec![0u32; accessor.count()];
+    each_element(loader, accessor, component_size(ty), |i, e| {
+        out[i] = match ty {
+            DataType::U8 => e[0] as u32,
+            DataType::U16 => u16::from_le_bytes([e[0], e[1]]) as u32,
+            _ => u32::from_le_bytes([e[0], e[1], e[2], e[3]]),
+        };
+    })?;
     Ok(out)
 }
 
