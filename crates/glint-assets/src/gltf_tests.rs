@@ -1128,3 +1128,114 @@ fn images_the_gltf_crate_would_unwrap_are_errors_or_repaired() {
         }
     }
 }
+
+#[test]
+fn skins_load_and_follow_the_files_joints_at_and_between_keys() {
+    use crate::procedural::elbow_weight;
+    use glint_scene::skin::blend;
+    use glint_scene::{AnimationPlayer, Skin, Time, play_animations};
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/skinned.gltf");
+    let mut world = World::new();
+    let scene = load_gltf(&path, &mut world, &no_defaults()).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    assert_eq!((scene.counts.animations, scene.counts.skins), (1, 1));
+    assert_eq!(world.query::<&AnimationPlayer>().iter().count(), 1);
+    let (arm, mesh) = world
+        .query::<(hecs::Entity, &Mesh, &Skin)>()
+        .iter()
+        .map(|(e, m, _)| (e, m.clone()))
+        .next()
+        .expect("the arm has a Skin");
+    let data = mesh.data();
+    assert!(data.is_skinned());
+    assert_eq!(mesh.joints_needed(), 2);
+    // The weights as the file stores them (unsigned-byte joints, float weights).
+    for (p, (j, w)) in data
+        .positions
+        .iter()
+        .zip(data.joints.iter().zip(&data.weights))
+    {
+        let e = elbow_weight(p.y);
+        let want = if e == 0.0 { [0, 0, 0, 0] } else { [0, 1, 0, 0] };
+        let want = if e == 1.0 { [0, 1, 0, 0] } else { want };
+        assert_eq!(j[1], want[1], "{p}");
+        assert!((w.y - e).abs() < 1e-6 && (w.x + w.y - 1.0).abs() < 1e-6);
+    }
+    // At rest (before any step) the skin is the identity: the bind pose.
+    let rest = Skin::clone(&world.get::<&Skin>(arm).unwrap());
+    for m in &rest.joints {
+        assert!(m.abs_diff_eq(Mat4::IDENTITY, 1e-6), "{m}");
+    }
+    // The file's keys: elbow about Z 0, 70, 0, −70, 0 degrees, shoulder about Y 0, 45, 0, −45,
+    // 0, a key every 0.5 s, linear (slerp of a single-axis rotation is linear in its angle).
+    let angle = |t: f32, peak: f32| {
+        let keys = [0.0, peak, 0.0, -peak, 0.0];
+        let k = ((t / 0.5).floor() as usize).min(3);
+        let s = t / 0.5 - k as f32;
+        (keys[k] + (keys[k + 1] - keys[k]) * s).to_radians()
+    };
+    let time = Time::with_step(0.125);
+    for frame in 0..=16u64 {
+        let t = frame as f32 * 0.125;
+        let mut at = time;
+        at.frame = frame;
+        play_animations(&mut world, &at);
+        let shoulder = Mat4::from_rotation_y(angle(t, 45.0));
+        let elbow = shoulder
+            * Mat4::from_translation(Vec3::Y)
+            * Mat4::from_rotation_z(angle(t, 70.0))
+            * Mat4::from_translation(Vec3::NEG_Y);
+        let skin = Skin::clone(&world.get::<&Skin>(arm).unwrap());
+        assert!(skin.joints[0].abs_diff_eq(shoulder, 1e-5), "t = {t}");
+        assert!(skin.joints[1].abs_diff_eq(elbow, 1e-5), "t = {t}");
+        // The arm's tip follows the elbow alone.
+        let tip = data.positions.iter().position(|p| p.y == 2.0).unwrap();
+        let got = blend(&skin.joints, data.joints[tip], data.weights[tip]);
+        let want = elbow.transform_point3(data.positions[tip]);
+        assert!(
+            got.transform_point3(data.positions[tip].as_dvec3())
+                .as_vec3()
+                .abs_diff_eq(want, 1e-5)
+        );
+    }
+}
+
+#[test]
+fn broken_skins_leave_their_meshes_unskinned_with_a_warning() {
+    use glint_scene::Skin;
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/skinned.gltf");
+    let json = std::fs::read_to_string(&path).unwrap();
+    let dir = path.parent().unwrap();
+    let load = |json: &str| {
+        let mut world = World::new();
+        let options = no_defaults();
+        let scene =
+            crate::load_gltf_slice(json.as_bytes(), Some(dir), &mut world, &options).unwrap();
+        let skinned = world.query::<&Skin>().iter().count();
+        (scene.warnings, skinned)
+    };
+    // Well formed: one skinned mesh.
+    assert_eq!(load(&json), (Vec::new(), 1));
+    // A skin of one joint for a mesh using two.
+    let (warnings, skinned) = load(&json.replace(r#""joints": [2, 3]"#, r#""joints": [2]"#));
+    assert_eq!(skinned, 0);
+    assert!(
+        warnings.iter().any(|w| w.contains("needs 2 joints")),
+        "{warnings:?}"
+    );
+    // Inverse bind matrices of the wrong type (the joints accessor, VEC4 of bytes).
+    let broken = json.replace(
+        r#""inverseBindMatrices": 10"#,
+        r#""inverseBindMatrices": 8"#,
+    );
+    assert_ne!(
+        broken, json,
+        "the test expects accessor 10 to hold the matrices"
+    );
+    let (warnings, skinned) = load(&broken);
+    assert_eq!(skinned, 0);
+    assert!(
+        warnings.iter().any(|w| w.contains("skin 0 is not used")),
+        "{warnings:?}"
+    );
+}

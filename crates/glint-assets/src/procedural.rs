@@ -187,9 +187,8 @@ fn write(path: PathBuf, bytes: &[u8]) -> Result<PathBuf, AssetError> {
     Ok(path)
 }
 
-/// Writes `textures/*.png`, `scenes/bumps.gltf` + `scenes/bumps.bin` and `scenes/animated.gltf` +
-/// `scenes/animated.bin` under `dir` (the
-/// repository's `assets/`), returning the files written.
+/// Writes `textures/*.png` and the scenes `bumps`, `animated` and `skinned` (each a `.gltf` and
+/// its `.bin`) under `dir` (the repository's `assets/`), returning the files written.
 pub fn write_procedural_assets(dir: &Path) -> Result<Vec<PathBuf>, AssetError> {
     let mut written = Vec::new();
     for (name, t) in procedural_textures() {
@@ -202,6 +201,9 @@ pub fn write_procedural_assets(dir: &Path) -> Result<Vec<PathBuf>, AssetError> {
     let (json, bin) = animated_scene();
     written.push(write(dir.join("scenes/animated.bin"), &bin)?);
     written.push(write(dir.join("scenes/animated.gltf"), json.as_bytes())?);
+    let (json, bin) = skinned_scene();
+    written.push(write(dir.join("scenes/skinned.bin"), &bin)?);
+    written.push(write(dir.join("scenes/skinned.gltf"), json.as_bytes())?);
     Ok(written)
 }
 
@@ -427,6 +429,194 @@ pub fn animated_scene() -> (String, Vec<u8>) {
     (json, bin)
 }
 
+/// The skinned arm: a square column `ARM_WIDTH` wide and 2 tall standing on the origin, in
+/// `ARM_SEGMENTS` rings, bound to two joints, a shoulder at the origin and an elbow at y = 1
+/// (inverse binds: identity and a translation by −1 in y). A vertex's elbow weight rises
+/// smoothly from 0 at y = 0.7 to 1 at y = 1.3; the rest is the shoulder's.
+pub const ARM_WIDTH: f32 = 0.4;
+pub const ARM_SEGMENTS: u32 = 12;
+
+/// The elbow weight of a vertex at height `y` of the arm.
+pub fn elbow_weight(y: f32) -> f32 {
+    let s = ((y - 0.7) / 0.6).clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
+}
+
+/// The arm's mesh (its four sides and two caps) with its joints and weights.
+pub fn arm_mesh() -> MeshData {
+    let mut m = MeshData::default();
+    let h = ARM_WIDTH * 0.5;
+    let quad_strip = |m: &mut MeshData, corner: Vec3, across: Vec3, up: Vec3, rows: u32| {
+        let normal = across.cross(up).normalize();
+        let base = m.positions.len() as u32;
+        for r in 0..=rows {
+            for c in 0..2 {
+                let p = corner + across * c as f32 + up * (r as f32 / rows as f32);
+                m.positions.push(p);
+                m.normals.push(normal);
+                m.uvs
+                    .push(glam::Vec2::new(c as f32, 1.0 - r as f32 / rows as f32));
+                m.tangents.push(across.normalize().extend(1.0));
+                let w = elbow_weight(p.y);
+                m.joints.push([0, 1, 0, 0]);
+                m.weights.push(glam::Vec4::new(1.0 - w, w, 0.0, 0.0));
+            }
+        }
+        for r in 0..rows {
+            let (a, b) = (base + r * 2, base + r * 2 + 1);
+            let (c, d) = (a + 2, b + 2);
+            m.indices.extend([a, b, d, a, d, c]);
+        }
+    };
+    let up = Vec3::Y * 2.0;
+    // Sides, counter-clockwise seen from outside: +Z, +X, −Z, −X.
+    quad_strip(
+        &mut m,
+        Vec3::new(-h, 0.0, h),
+        Vec3::X * ARM_WIDTH,
+        up,
+        ARM_SEGMENTS,
+    );
+    quad_strip(
+        &mut m,
+        Vec3::new(h, 0.0, h),
+        Vec3::NEG_Z * ARM_WIDTH,
+        up,
+        ARM_SEGMENTS,
+    );
+    quad_strip(
+        &mut m,
+        Vec3::new(h, 0.0, -h),
+        Vec3::NEG_X * ARM_WIDTH,
+        up,
+        ARM_SEGMENTS,
+    );
+    quad_strip(
+        &mut m,
+        Vec3::new(-h, 0.0, -h),
+        Vec3::Z * ARM_WIDTH,
+        up,
+        ARM_SEGMENTS,
+    );
+    // Caps: the top (+Y) and the bottom (−Y).
+    quad_strip(
+        &mut m,
+        Vec3::new(-h, 2.0, h),
+        Vec3::X * ARM_WIDTH,
+        Vec3::NEG_Z * ARM_WIDTH,
+        1,
+    );
+    quad_strip(
+        &mut m,
+        Vec3::new(-h, 0.0, -h),
+        Vec3::X * ARM_WIDTH,
+        Vec3::Z * ARM_WIDTH,
+        1,
+    );
+    m
+}
+
+/// The `skinned` scene as (glTF JSON, its `skinned.bin`): the arm of [`arm_mesh`] on a ground,
+/// with a sun and a camera. One clip, "wave", 2 s long: the elbow bends about Z by 0°, 70°,
+/// 0°, −70°, 0° at t = 0, 0.5, 1, 1.5, 2 (LINEAR) and the shoulder turns about Y by 0°, 45°,
+/// 0°, −45°, 0° at the same times (LINEAR too). Joints are stored as unsigned
+/// bytes, weights as floats.
+pub fn skinned_scene() -> (String, Vec<u8>) {
+    let mut buffer = GltfBuffer::default();
+    let ground = buffer.primitive(&MeshData::plane(6.0, 1), 0);
+    let arm = arm_mesh();
+    let arm_json = buffer.primitive(&arm, 1);
+    let n = arm.vertex_count();
+    let joints = buffer.add(
+        arm.joints.iter().flatten().map(|&j| j as u8).collect(),
+        5121,
+        "VEC4",
+        n,
+        String::new(),
+    );
+    let weights: Vec<f32> = arm.weights.iter().flat_map(|w| w.to_array()).collect();
+    let weights = buffer.floats(&weights, "VEC4", n, String::new());
+    // The primitive's attributes gain the skin streams.
+    let arm_json = arm_json.replace(
+        r#""TEXCOORD_0""#,
+        &format!(r#""JOINTS_0":{joints},"WEIGHTS_0":{weights},"TEXCOORD_0""#),
+    );
+    let inverse_bind: Vec<f32> = [
+        glam::Mat4::IDENTITY,
+        glam::Mat4::from_translation(Vec3::NEG_Y),
+    ]
+    .iter()
+    .flat_map(|m| m.to_cols_array())
+    .collect();
+    let inverse_bind = buffer.floats(&inverse_bind, "MAT4", 2, String::new());
+    let keys = [0.0, 0.5, 1.0, 1.5, 2.0];
+    let bounds = r#","min":[0],"max":[2]"#.to_string();
+    let times = buffer.floats(&keys, "SCALAR", 5, bounds);
+    let rotations = |axis: Vec3, degrees: f32| -> Vec<f32> {
+        [0.0, degrees, 0.0, -degrees, 0.0]
+            .iter()
+            .flat_map(|d: &f32| Quat::from_axis_angle(axis, d.to_radians()).to_array())
+            .collect()
+    };
+    let elbow = buffer.floats(&rotations(Vec3::Z, 70.0), "VEC4", 5, String::new());
+    let shoulder = buffer.floats(&rotations(Vec3::Y, 45.0), "VEC4", 5, String::new());
+    let GltfBuffer {
+        bin,
+        views,
+        accessors,
+    } = buffer;
+    let q = |q: Quat| format!("[{},{},{},{}]", q.x, q.y, q.z, q.w);
+    let v3 = |v: Vec3| format!("[{},{},{}]", v.x, v.y, v.z);
+    let camera = Transform::looking_at(Vec3::new(0.0, 2.2, 5.0), Vec3::new(0.0, 1.1, 0.0), Vec3::Y);
+    let sun = Transform::looking_at(Vec3::ZERO, Vec3::new(-0.5, -1.0, -0.6), Vec3::Y);
+    let json = format!(
+        r#"{{
+  "asset": {{"version": "2.0", "generator": "glint-assets procedural::skinned_scene"}},
+  "extensionsUsed": ["KHR_lights_punctual"],
+  "extensions": {{"KHR_lights_punctual": {{"lights": [
+    {{"name": "sun", "type": "directional", "color": [1, 0.96, 0.9], "intensity": 1.4}}
+  ]}}}},
+  "scene": 0,
+  "scenes": [{{"name": "skinned", "nodes": [0, 1, 2, 4, 5]}}],
+  "nodes": [
+    {{"name": "ground", "mesh": 0}},
+    {{"name": "arm", "mesh": 1, "skin": 0}},
+    {{"name": "shoulder", "children": [3]}},
+    {{"name": "elbow", "translation": [0, 1, 0]}},
+    {{"name": "sun", "rotation": {sun_r}, "extensions": {{"KHR_lights_punctual": {{"light": 0}}}}}},
+    {{"name": "camera", "camera": 0, "translation": {cam_t}, "rotation": {cam_r}}}
+  ],
+  "skins": [{{"name": "arm", "joints": [2, 3], "skeleton": 2, "inverseBindMatrices": {inverse_bind}}}],
+  "cameras": [{{"type": "perspective", "perspective": {{"yfov": 0.8, "znear": 0.05, "zfar": 100}}}}],
+  "meshes": [{ground}, {arm_json}],
+  "materials": [
+    {{"name": "ground", "pbrMetallicRoughness": {{"baseColorFactor": [0.5, 0.5, 0.55, 1], "metallicFactor": 0, "roughnessFactor": 0.8}}}},
+    {{"name": "arm", "pbrMetallicRoughness": {{"baseColorFactor": [0.2, 0.45, 0.85, 1], "metallicFactor": 0, "roughnessFactor": 0.4}}}}
+  ],
+  "animations": [{{"name": "wave",
+    "samplers": [
+      {{"input": {times}, "output": {elbow}, "interpolation": "LINEAR"}},
+      {{"input": {times}, "output": {shoulder}, "interpolation": "LINEAR"}}
+    ],
+    "channels": [
+      {{"sampler": 0, "target": {{"node": 3, "path": "rotation"}}}},
+      {{"sampler": 1, "target": {{"node": 2, "path": "rotation"}}}}
+    ]}}],
+  "buffers": [{{"uri": "skinned.bin", "byteLength": {len}}}],
+  "bufferViews": [{views}],
+  "accessors": [{accessors}]
+}}
+"#,
+        sun_r = q(sun.rotation),
+        cam_t = v3(camera.translation),
+        cam_r = q(camera.rotation),
+        len = bin.len(),
+        views = views.join(", "),
+        accessors = accessors.join(", "),
+    );
+    (json, bin)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -442,7 +632,7 @@ mod tests {
             write_procedural_assets(Path::new(ASSETS)).unwrap();
         }
         let written = write_procedural_assets(&dir).unwrap();
-        assert_eq!(written.len(), 8);
+        assert_eq!(written.len(), 10);
         for path in written {
             let relative = path.strip_prefix(&dir).unwrap();
             let committed = Path::new(ASSETS).join(relative);

@@ -154,6 +154,17 @@ pub fn generate_tangents(mesh: &mut MeshData) -> TangentReport {
                         mesh.positions.push(mesh.positions[v]);
                         mesh.normals.push(mesh.normals[v]);
                         mesh.uvs.push(mesh.uvs[v]);
+                        // The optional streams, where the mesh has them, split with it.
+                        if let Some(&uv1) = mesh.uvs1.get(v) {
+                            mesh.uvs1.push(uv1);
+                        }
+                        if let Some(&color) = mesh.colors.get(v) {
+                            mesh.colors.push(color);
+                        }
+                        if let Some(&joints) = mesh.joints.get(v) {
+                            mesh.joints.push(joints);
+                            mesh.weights.push(mesh.weights[v]);
+                        }
                         tangents.push(Some(t));
                         copies[v].push((t, index));
                         report.split_vertices += 1;
@@ -258,8 +269,23 @@ mod tests {
         }
         // Vertex 2k = top of column k, 2k+1 = bottom.
         m.indices = vec![0, 1, 3, 0, 3, 2, 2, 3, 5, 2, 5, 4];
+        // The optional streams, each vertex's own value, split with their vertices.
+        m.uvs1 = m.uvs.iter().map(|uv| *uv * 2.0).collect();
+        m.colors = m.positions.iter().map(|p| p.extend(1.0)).collect();
+        m.joints = (0..6).map(|i| [i as u16, 0, 0, 0]).collect();
+        m.weights = vec![glam::Vec4::X; 6];
         let r = generate_tangents(&mut m);
         check_finite_orthonormal(&m);
+        m.validate().unwrap();
+        for (i, p) in m.positions.iter().enumerate() {
+            let original = [0, 1, 2, 3, 4, 5]
+                .into_iter()
+                .find(|&k| m.positions[k] == *p)
+                .unwrap();
+            assert_eq!(m.uvs1[i], m.uvs1[original]);
+            assert_eq!(m.colors[i], p.extend(1.0));
+            assert_eq!(m.joints[i], [original as u16, 0, 0, 0]);
+        }
         assert_eq!(r.fallback_vertices, 0);
         assert!(r.split_vertices >= 2, "the seam vertices are split: {r:?}");
         for (face, tri) in m.indices.chunks(3).enumerate() {

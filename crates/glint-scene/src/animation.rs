@@ -5,14 +5,15 @@
 //! A [`Rig`] is the hierarchy as loaded: each node's parent and rest pose, and the entities
 //! whose transform is a node's world transform. An [`AnimationPlayer`] on any entity plays one
 //! of the rig's clips; the system writes the targets' [`Transform`]s (and a directional light's
-//! direction) each step.
+//! direction) each step, and the [`Skin`]s of its skinned meshes.
 
 use std::sync::Arc;
 
-use glam::{DMat4, Quat, Vec3, Vec4};
+use glam::{DMat4, Mat4, Quat, Vec3, Vec4};
 use hecs::{Entity, World};
 
 use crate::light::DirectionalLight;
+use crate::skin::Skin;
 use crate::time::Time;
 use crate::transform::Transform;
 
@@ -155,6 +156,22 @@ pub enum TargetKind {
     Light,
 }
 
+/// A skin of a [`Rig`]: the nodes that are its joints and their inverse bind matrices (each
+/// takes the mesh's bind-pose space to its joint's space).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigSkin {
+    pub joints: Vec<usize>,
+    pub inverse_bind: Vec<DMat4>,
+}
+
+/// An entity whose [`Skin`] follows skin `skin` of the rig, its mesh placed at node `node`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SkinnedTarget {
+    pub entity: Entity,
+    pub skin: usize,
+    pub node: usize,
+}
+
 /// A node hierarchy, its clips and the entities that follow its nodes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rig {
@@ -163,6 +180,8 @@ pub struct Rig {
     pub order: Vec<usize>,
     pub clips: Vec<AnimationClip>,
     pub targets: Vec<(Entity, usize, TargetKind)>,
+    pub skins: Vec<RigSkin>,
+    pub skinned: Vec<SkinnedTarget>,
 }
 
 impl Rig {
@@ -200,6 +219,25 @@ impl Rig {
             };
         }
         world
+    }
+
+    /// The joint matrices of skin `skin` for a mesh at node `node`, in `pose`:
+    /// node world⁻¹ × joint world × inverse bind, so that the entity's transform (the node's
+    /// world) applies after them. `None` where a joint or the node is missing or the result is
+    /// not finite (a node of zero scale).
+    pub fn skin_matrices(&self, pose: &[DMat4], skin: usize, node: usize) -> Option<Vec<Mat4>> {
+        let skin = self.skins.get(skin)?;
+        let to_mesh = pose.get(node)?.inverse();
+        let matrices: Option<Vec<Mat4>> = skin
+            .joints
+            .iter()
+            .zip(&skin.inverse_bind)
+            .map(|(&j, ibm)| {
+                let m = (to_mesh * *pose.get(j)? * *ibm).as_mat4();
+                m.is_finite().then_some(m)
+            })
+            .collect();
+        matrices.filter(|m| m.len() == skin.joints.len())
     }
 }
 
@@ -256,6 +294,7 @@ impl AnimationPlayer {
 pub fn play_animations(world: &mut World, time: &Time) {
     let seconds = time.seconds();
     let mut writes: Vec<(Entity, DMat4, TargetKind)> = Vec::new();
+    let mut skins: Vec<(Entity, Vec<Mat4>)> = Vec::new();
     for player in world.query_mut::<&AnimationPlayer>() {
         let rig = &player.rig;
         let pose = rig.pose(rig.clips.get(player.clip), player.clip_time(seconds));
@@ -264,6 +303,15 @@ pub fn play_animations(world: &mut World, time: &Time) {
                 .iter()
                 .filter_map(|&(e, node, kind)| pose.get(node).map(|m| (e, *m, kind))),
         );
+        skins.extend(rig.skinned.iter().filter_map(|t| {
+            let joints = rig.skin_matrices(&pose, t.skin, t.node)?;
+            Some((t.entity, joints))
+        }));
+    }
+    for (entity, joints) in skins {
+        if let Ok(skin) = world.query_one_mut::<&mut Skin>(entity) {
+            skin.joints = joints;
+        }
     }
     for (entity, m, kind) in writes {
         if !m.is_finite() {
@@ -411,6 +459,8 @@ mod tests {
                 duration: 2.0,
             }],
             targets: vec![(child, 1, TargetKind::Transform)],
+            skins: Vec::new(),
+            skinned: Vec::new(),
         });
         let player = world.spawn((AnimationPlayer::new(rig),));
         let mut time = Time::with_step(0.25);
@@ -428,5 +478,80 @@ mod tests {
         world.get::<&mut AnimationPlayer>(player).unwrap().speed = f32::NAN;
         play_animations(&mut world, &time);
         assert_eq!(at(&world), Vec3::new(1.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn skins_follow_their_joints_relative_to_the_mesh_node_and_keep_last_frame() {
+        use crate::skin::blend;
+        let mut world = World::new();
+        // The mesh node sits at x = 10; joint 1 (a child of joint 0 at the origin) swings
+        // about Z from 0 to 90 degrees over 1 s. Inverse binds put the bind pose at rest.
+        let mesh_entity = world.spawn((
+            Transform::from_translation(Vec3::X * 10.0),
+            Skin::new(vec![Mat4::IDENTITY; 2]),
+        ));
+        let node = |parent, t: Vec3| RigNode {
+            parent,
+            rest: DMat4::from_translation(t.as_dvec3()),
+            translation: t,
+            rotation: Quat::IDENTITY,
+            scale: Vec3::ONE,
+        };
+        let quarter = Quat::from_rotation_z(std::f32::consts::FRAC_PI_2);
+        let rig = Arc::new(Rig {
+            nodes: vec![
+                node(None, Vec3::ZERO),
+                node(Some(0), Vec3::Y),
+                node(None, Vec3::X * 10.0),
+            ],
+            order: vec![0, 1, 2],
+            clips: vec![AnimationClip {
+                name: "bend".into(),
+                channels: vec![Channel {
+                    node: 1,
+                    property: Property::Rotation,
+                    interpolation: Interpolation::Linear,
+                    times: vec![0.0, 1.0],
+                    values: vec![Vec4::from(Quat::IDENTITY), Vec4::from(quarter)],
+                }],
+                duration: 1.0,
+            }],
+            targets: vec![(mesh_entity, 2, TargetKind::Transform)],
+            skins: vec![RigSkin {
+                joints: vec![0, 1],
+                inverse_bind: vec![DMat4::IDENTITY, DMat4::from_translation(-glam::DVec3::Y)],
+            }],
+            skinned: vec![SkinnedTarget {
+                entity: mesh_entity,
+                skin: 0,
+                node: 2,
+            }],
+        });
+        world.spawn((AnimationPlayer {
+            looping: false,
+            ..AnimationPlayer::new(rig)
+        },));
+        let mut time = Time::with_step(0.5);
+        crate::step(&mut world, &mut time, |w, t| play_animations(w, t));
+        crate::step(&mut world, &mut time, |w, t| play_animations(w, t));
+        let skin = world.get::<&Skin>(mesh_entity).unwrap().clone();
+        // At 1 s a vertex bound 1 above joint 1 (at y = 2) has swung to (-1, 1) about it;
+        // in the mesh node's space (x = 10 subtracted) with the node's transform applied it is
+        // back in world space.
+        let tip = |joints: &[Mat4]| {
+            let m = blend(joints, [1, 0, 0, 0], Vec4::X);
+            let world_m = DMat4::from_translation(glam::DVec3::X * 10.0) * m;
+            world_m.transform_point3(glam::DVec3::new(0.0, 2.0, 0.0))
+        };
+        assert!((tip(&skin.joints) - glam::DVec3::new(-1.0, 1.0, 0.0)).length() < 1e-5);
+        // Last frame (0.5 s): 45 degrees.
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((tip(&skin.previous) - glam::DVec3::new(-h, 1.0 + h, 0.0)).length() < 1e-5);
+        // Joint 0 does not move: its vertices stay put in world space.
+        let root = DMat4::from_translation(glam::DVec3::X * 10.0) * skin.joints[0].as_dmat4();
+        assert!(
+            root.transform_point3(glam::DVec3::Y)
+                .abs_diff_eq(glam::DVec3::Y, 1e-6)
+        );
     }
 }

@@ -10,6 +10,7 @@ pub mod lut;
 pub mod material;
 pub mod mesh;
 pub mod post;
+pub mod skin;
 pub mod snapshot;
 pub mod systems;
 pub mod time;
@@ -26,6 +27,7 @@ pub use lut::Lut3d;
 pub use material::{AlphaMode, Material, Texture, TextureData, UvSets, WrapMode};
 pub use mesh::{Mesh, MeshData, MeshError};
 pub use post::{PostEffect, PostStack};
+pub use skin::Skin;
 pub use snapshot::{
     CameraView, DrawItem, PointLightItem, RenderScene, Skipped, extract, extract_into,
 };

@@ -20,6 +20,12 @@ pub struct MeshData {
     /// Linear RGBA per vertex (glTF `COLOR_0`), multiplying the base colour and opacity;
     /// empty where the mesh has none.
     pub colors: Vec<Vec4>,
+    /// Up to four joints per vertex (glTF `JOINTS_0`), indices into the matrices of the
+    /// entity's [`Skin`](crate::Skin); empty where the mesh is not skinned.
+    pub joints: Vec<[u16; 4]>,
+    /// The joints' weights (glTF `WEIGHTS_0`), non-negative and summing to 1; one per vertex
+    /// with `joints`, empty without.
+    pub weights: Vec<Vec4>,
 }
 
 /// What is wrong with a [`MeshData`] that the renderer refuses to upload.
@@ -36,6 +42,13 @@ pub enum MeshError {
         vertices: usize,
     },
     NonFinitePosition(usize),
+    /// Joints without weights or weights without joints.
+    SkinStreams {
+        joints: usize,
+        weights: usize,
+    },
+    /// A vertex's weights are negative, non-finite or all zero.
+    BadWeights(usize),
 }
 
 impl fmt::Display for MeshError {
@@ -51,6 +64,14 @@ impl fmt::Display for MeshError {
                 write!(f, "index {index} is past the vertex count {vertices}")
             }
             Self::NonFinitePosition(i) => write!(f, "vertex {i} has a non-finite position"),
+            Self::SkinStreams { joints, weights } => write!(
+                f,
+                "{joints} joint sets and {weights} weight sets (a skinned mesh needs both)"
+            ),
+            Self::BadWeights(i) => write!(
+                f,
+                "vertex {i}'s skin weights are negative, non-finite or all zero"
+            ),
         }
     }
 }
@@ -83,7 +104,12 @@ impl MeshData {
             }
         }
         // The optional streams: absent, or one per vertex.
-        for (attribute, len) in [("uvs1", self.uvs1.len()), ("colors", self.colors.len())] {
+        for (attribute, len) in [
+            ("uvs1", self.uvs1.len()),
+            ("colors", self.colors.len()),
+            ("joints", self.joints.len()),
+            ("weights", self.weights.len()),
+        ] {
             if len != 0 && len != vertices {
                 return Err(MeshError::AttributeLength {
                     attribute,
@@ -101,6 +127,16 @@ impl MeshData {
         if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
             return Err(MeshError::NonFinitePosition(i));
         }
+        if self.joints.len() != self.weights.len() {
+            return Err(MeshError::SkinStreams {
+                joints: self.joints.len(),
+                weights: self.weights.len(),
+            });
+        }
+        let bad = |w: &Vec4| !w.is_finite() || w.min_element() < 0.0 || w.element_sum() <= 0.0;
+        if let Some(i) = self.weights.iter().position(bad) {
+            return Err(MeshError::BadWeights(i));
+        }
         Ok(())
     }
 
@@ -108,6 +144,12 @@ impl MeshData {
     /// second vertex stream).
     pub fn has_extra_stream(&self) -> bool {
         !self.uvs1.is_empty() || !self.colors.is_empty()
+    }
+
+    /// Whether the mesh has joints and weights (it follows a [`Skin`](crate::Skin) where its
+    /// entity has one).
+    pub fn is_skinned(&self) -> bool {
+        !self.joints.is_empty()
     }
 
     /// Axis-aligned bounds of the positions, or `None` for an empty mesh.
@@ -235,14 +277,29 @@ static NEXT_MESH_ID: AtomicU64 = AtomicU64::new(1);
 pub struct Mesh {
     id: u64,
     data: Arc<MeshData>,
+    /// One more than the largest joint index (0 for a mesh without joints).
+    joints_needed: usize,
 }
 
 impl Mesh {
     pub fn new(data: MeshData) -> Self {
+        let joints_needed = data
+            .joints
+            .iter()
+            .flatten()
+            .max()
+            .map_or(0, |&j| usize::from(j) + 1);
         Self {
             id: NEXT_MESH_ID.fetch_add(1, Ordering::Relaxed),
             data: Arc::new(data),
+            joints_needed,
         }
+    }
+
+    /// How many joint matrices a [`Skin`](crate::Skin) needs for this mesh: one more than its
+    /// largest joint index (0 for a mesh without joints).
+    pub fn joints_needed(&self) -> usize {
+        self.joints_needed
     }
 
     pub fn id(&self) -> u64 {
@@ -345,5 +402,19 @@ mod tests {
         let mut mesh = MeshData::cube();
         mesh.positions[3].x = f32::NAN;
         assert_eq!(mesh.validate(), Err(MeshError::NonFinitePosition(3)));
+        let mut mesh = MeshData::cube();
+        mesh.joints = vec![[0, 1, 0, 0]; 24];
+        assert!(matches!(
+            mesh.validate(),
+            Err(MeshError::SkinStreams { .. })
+        ));
+        mesh.weights = vec![Vec4::X; 24];
+        assert_eq!(mesh.validate(), Ok(()));
+        mesh.weights[7] = Vec4::new(1.0, -0.5, 0.0, 0.0);
+        assert_eq!(mesh.validate(), Err(MeshError::BadWeights(7)));
+        mesh.weights[7] = Vec4::ZERO;
+        assert_eq!(mesh.validate(), Err(MeshError::BadWeights(7)));
+        mesh.weights[7] = Vec4::X;
+        assert_eq!(Mesh::new(mesh).joints_needed(), 2);
     }
 }

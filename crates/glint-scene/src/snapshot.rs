@@ -10,6 +10,7 @@ use crate::light::{
 };
 use crate::material::Material;
 use crate::mesh::Mesh;
+use crate::skin::Skin;
 use crate::time::Time;
 use crate::transform::{PreviousTransform, Teleported, Transform};
 
@@ -25,6 +26,9 @@ pub struct DrawItem {
     pub casts_shadows: bool,
     /// Shadows fall on it (no [`crate::NotShadowReceiver`]).
     pub receives_shadows: bool,
+    /// The joint matrices of a skinned mesh (its `previous` as long as its `joints`, equal to
+    /// them on a cut); `None` where the mesh has no joints or the entity no [`Skin`].
+    pub skin: Option<Skin>,
 }
 
 /// A point light with its world position.
@@ -151,8 +155,9 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         Option<&Teleported>,
         Option<&NotShadowCaster>,
         Option<&NotShadowReceiver>,
+        Option<&Skin>,
     )>();
-    for (entity, transform, mesh, material, prev, teleported, not_caster, not_receiver) in
+    for (entity, transform, mesh, material, prev, teleported, not_caster, not_receiver, skin) in
         draws.iter()
     {
         if !transform.is_finite() {
@@ -167,6 +172,26 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             (Some(prev), None) if prev.0.is_finite() => prev.0.as_dmat4(),
             _ => model,
         };
+        let skin = match skin {
+            Some(skin) if mesh.data().is_skinned() => {
+                if skin.joints.len() < mesh.joints_needed() || !skin.is_finite() {
+                    scene.skipped.push(Skipped {
+                        entity,
+                        reason: "skin with fewer joint matrices than its mesh's joints, or non-finite ones",
+                    });
+                    continue;
+                }
+                let previous = match teleported {
+                    None => skin.previous_or_current(),
+                    Some(_) => &skin.joints,
+                };
+                Some(Skin {
+                    joints: skin.joints.clone(),
+                    previous: previous.to_vec(),
+                })
+            }
+            _ => None,
+        };
         scene.draws.push(DrawItem {
             entity,
             mesh: mesh.clone(),
@@ -175,6 +200,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             prev_model,
             casts_shadows: not_caster.is_none(),
             receives_shadows: not_receiver.is_none(),
+            skin,
         });
     }
 

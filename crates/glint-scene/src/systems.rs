@@ -3,6 +3,7 @@
 use glam::{Quat, Vec3};
 use hecs::World;
 
+use crate::skin::Skin;
 use crate::time::Time;
 use crate::transform::{PreviousTransform, Teleported, Transform};
 
@@ -83,6 +84,10 @@ pub fn sync_previous_transforms(world: &mut World) {
     {
         prev.0 = transform.matrix();
     }
+    for (skin, _) in world.query_mut::<(&mut Skin, &Teleported)>() {
+        let Skin { joints, previous } = skin;
+        previous.clone_from(joints);
+    }
 }
 
 /// Advances the world by one fixed step: drops last frame's `Teleported` markers, records each
@@ -99,6 +104,10 @@ pub fn step(world: &mut World, time: &mut Time, mut update: impl FnMut(&mut Worl
     }
     for (transform, prev) in world.query_mut::<(&Transform, &mut PreviousTransform)>() {
         prev.0 = transform.matrix();
+    }
+    for skin in world.query_mut::<&mut Skin>() {
+        let Skin { joints, previous } = skin;
+        previous.clone_from(joints);
     }
     time.frame += 1;
     update(world, time);

@@ -6,7 +6,8 @@
 
 use glam::{Quat, Vec3, Vec4};
 use glint_scene::animation::{
-    AnimationClip, Channel, Interpolation, Property, Rig, RigNode, TargetKind,
+    AnimationClip, Channel, Interpolation, Property, Rig, RigNode, RigSkin, SkinnedTarget,
+    TargetKind,
 };
 use hecs::Entity;
 
@@ -19,6 +20,8 @@ pub(super) struct Walk {
     pub order: Vec<usize>,
     pub parents: Vec<Option<usize>>,
     pub targets: Vec<(Entity, usize, TargetKind)>,
+    /// The entities of skinned meshes, spawned with an empty [`glint_scene::Skin`].
+    pub skinned: Vec<SkinnedTarget>,
 }
 
 impl Walk {
@@ -27,11 +30,55 @@ impl Walk {
             order: Vec::new(),
             parents: vec![None; nodes],
             targets: Vec::new(),
+            skinned: Vec::new(),
         }
     }
 }
 
-/// The file's animations over the walked hierarchy, or `None` where it has none that loads.
+/// A skin's joints and inverse bind matrices (identity where the file gives none), checked:
+/// joints that exist, a MAT4 float accessor with a finite matrix for each joint.
+fn load_skin(
+    loader: &Loader,
+    document: &gltf::Document,
+    skin: &gltf::Skin,
+) -> Result<RigSkin, String> {
+    let nodes = document.nodes().len();
+    let joints: Vec<usize> = skin.joints().map(|j| j.index()).collect();
+    if let Some(&bad) = joints.iter().find(|&&j| j >= nodes) {
+        return Err(format!("joint node {bad} does not exist"));
+    }
+    let inverse_bind = match skin.inverse_bind_matrices() {
+        Some(accessor) => {
+            check_accessor(loader, &accessor).map_err(|e| e.to_string())?;
+            check_use(loader, &accessor, AccessorUse::Matrix4).map_err(|e| e.to_string())?;
+            if accessor.count() < joints.len() {
+                return Err(format!(
+                    "{} inverse bind matrices for {} joints",
+                    accessor.count(),
+                    joints.len()
+                ));
+            }
+            let values = read_f32(loader, &accessor)?;
+            let matrices: Vec<glam::DMat4> = values
+                .chunks_exact(16)
+                .take(joints.len())
+                .map(|m| glam::Mat4::from_cols_slice(m).as_dmat4())
+                .collect();
+            if matrices.len() != joints.len() || !matrices.iter().all(|m| m.is_finite()) {
+                return Err("its inverse bind matrices are not finite".into());
+            }
+            matrices
+        }
+        None => vec![glam::DMat4::IDENTITY; joints.len()],
+    };
+    Ok(RigSkin {
+        joints,
+        inverse_bind,
+    })
+}
+
+/// The file's animations and skins over the walked hierarchy, or `None` where it has neither
+/// (no clip that loads, no skinned mesh).
 pub(super) fn load_rig(loader: &mut Loader, document: &gltf::Document, walk: Walk) -> Option<Rig> {
     let mut clips = Vec::new();
     let mut morph_warned = false;
@@ -86,9 +133,24 @@ pub(super) fn load_rig(loader: &mut Loader, document: &gltf::Document, walk: Wal
             duration,
         });
     }
-    if clips.is_empty() {
+    if clips.is_empty() && walk.skinned.is_empty() {
         return None;
     }
+    let skins = document
+        .skins()
+        .map(|skin| {
+            load_skin(loader, document, &skin).unwrap_or_else(|e| {
+                loader.warn(format!(
+                    "skin {} is not used (its meshes keep their bind pose): {e}",
+                    skin.index()
+                ));
+                RigSkin {
+                    joints: Vec::new(),
+                    inverse_bind: Vec::new(),
+                }
+            })
+        })
+        .collect();
     let nodes = document
         .nodes()
         .map(|n| {
@@ -109,6 +171,8 @@ pub(super) fn load_rig(loader: &mut Loader, document: &gltf::Document, walk: Wal
         order: walk.order,
         clips,
         targets: walk.targets,
+        skins,
+        skinned: walk.skinned,
     })
 }
 

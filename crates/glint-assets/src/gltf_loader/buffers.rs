@@ -98,6 +98,12 @@ pub(super) enum AccessorUse {
     Vector3,
     /// An animation's rotations.
     Rotation,
+    /// A skinned vertex's joint indices (`JOINTS_0`).
+    Joints,
+    /// Their weights (`WEIGHTS_0`).
+    Weights,
+    /// A skin's inverse bind matrices.
+    Matrix4,
 }
 
 /// Checks that an accessor has the shape and component type its use allows (glTF 2.0, §3.7.2.1
@@ -145,6 +151,18 @@ pub(super) fn check_use(
         }
         AccessorUse::KeyTimes => dims == Dimensions::Scalar && ty == DataType::F32,
         AccessorUse::Vector3 => dims == Dimensions::Vec3 && ty == DataType::F32,
+        AccessorUse::Joints => {
+            dims == Dimensions::Vec4 && !normalized && matches!(ty, DataType::U8 | DataType::U16)
+        }
+        AccessorUse::Weights => {
+            dims == Dimensions::Vec4
+                && match ty {
+                    DataType::F32 => true,
+                    DataType::U8 | DataType::U16 => normalized,
+                    _ => false,
+                }
+        }
+        AccessorUse::Matrix4 => dims == Dimensions::Mat4 && ty == DataType::F32,
         AccessorUse::Rotation => {
             dims == Dimensions::Vec4
                 && match ty {

@@ -45,6 +45,8 @@ pub(super) fn load_primitive(
         (gltf::Semantic::TexCoords(1), AccessorUse::TexCoord),
         (gltf::Semantic::Colors(0), AccessorUse::Color),
         (gltf::Semantic::Tangents, AccessorUse::Tangent),
+        (gltf::Semantic::Joints(0), AccessorUse::Joints),
+        (gltf::Semantic::Weights(0), AccessorUse::Weights),
     ] {
         used.extend(primitive.get(&semantic).map(|a| (a, used_as)));
     }
@@ -106,6 +108,10 @@ pub(super) fn load_primitive(
         }
         None => Vec::new(),
     };
+    let what = format!("mesh {mi} primitive {pi}");
+    let (joints, weights) = skin_streams(loader, primitive, n, &what)
+        .map_err(|e| mesh_error(loader, e))?
+        .unwrap_or_default();
     let tangents: Option<Vec<Vec4>> = floats(loader, gltf::Semantic::Tangents)?
         .map(|v| v.chunks_exact(4).map(Vec4::from_slice).collect());
     let indices: Vec<u32> = match primitive.indices() {
@@ -162,6 +168,8 @@ pub(super) fn load_primitive(
         indices,
         uvs1,
         colors,
+        joints,
+        weights,
     };
     if normals.is_none() {
         flat_normals(&mut data, tangents.is_some());
@@ -205,6 +213,76 @@ pub(super) fn load_primitive(
     Ok(Some((Mesh::new(data), material)))
 }
 
+/// `JOINTS_0` and `WEIGHTS_0` (both or neither), the weights normalised to sum 1 and the
+/// joints of zero weight set to 0 (so that only real influences count against the skin's
+/// size). A vertex of no usable weight follows its first joint alone.
+#[allow(clippy::type_complexity)]
+fn skin_streams(
+    loader: &mut Loader,
+    primitive: &gltf::Primitive,
+    n: usize,
+    what: &str,
+) -> Result<Option<(Vec<[u16; 4]>, Vec<Vec4>)>, String> {
+    let joints = primitive.get(&gltf::Semantic::Joints(0));
+    let weights = primitive.get(&gltf::Semantic::Weights(0));
+    let (joints, weights) = match (joints, weights) {
+        (Some(j), Some(w)) => (j, w),
+        (None, None) => return Ok(None),
+        _ => return Err("JOINTS_0 without WEIGHTS_0 or the other way round".into()),
+    };
+    if primitive.get(&gltf::Semantic::Joints(1)).is_some() {
+        loader.warn(format!(
+            "{what} has more than four joints per vertex; only JOINTS_0 and WEIGHTS_0 are used"
+        ));
+    }
+    let joint_values = read_f32(loader, &joints).map_err(|e| format!("JOINTS_0: {e}"))?;
+    let weight_values = read_f32(loader, &weights).map_err(|e| format!("WEIGHTS_0: {e}"))?;
+    if joint_values.len() != n * 4 || weight_values.len() != n * 4 {
+        return Err(format!(
+            "read {} joint and {} weight values, expected {} of each",
+            joint_values.len(),
+            weight_values.len(),
+            n * 4
+        ));
+    }
+    let mut repaired = 0;
+    let mut out_joints = Vec::with_capacity(n);
+    let mut out_weights = Vec::with_capacity(n);
+    for (j, w) in joint_values
+        .chunks_exact(4)
+        .zip(weight_values.chunks_exact(4))
+    {
+        // Integers of at most 16 bits: exact in f32.
+        let mut joints = [j[0], j[1], j[2], j[3]].map(|x| x as u16);
+        let mut weights = Vec4::from_slice(w);
+        if !weights.is_finite() || weights.min_element() < 0.0 {
+            weights = weights.max(Vec4::ZERO);
+            weights = Vec4::select(weights.cmplt(Vec4::INFINITY), weights, Vec4::ZERO);
+            repaired += 1;
+        }
+        let sum = weights.element_sum();
+        if sum > 0.0 {
+            weights /= sum;
+        } else {
+            weights = Vec4::X;
+            repaired += 1;
+        }
+        for k in 0..4 {
+            if weights[k] == 0.0 {
+                joints[k] = 0;
+            }
+        }
+        out_joints.push(joints);
+        out_weights.push(weights);
+    }
+    if repaired > 0 {
+        loader.warn(format!(
+            "{what}: {repaired} vertices with negative, non-finite or zero skin weights repaired"
+        ));
+    }
+    Ok(Some((out_joints, out_weights)))
+}
+
 /// A triangle strip's triangles as a list, in the strip's winding: triangle i is
 /// (v_i, v_{i+1+i%2}, v_{i+2-i%2}) (glTF 2.0, 3.7.2.1).
 pub(super) fn strip_to_list(strip: &[u32]) -> Vec<u32> {
@@ -234,6 +312,8 @@ pub(super) fn flat_normals(mesh: &mut MeshData, keep_tangents: bool) {
             mesh.uvs.push(old.uvs[v]);
             mesh.uvs1.extend(old.uvs1.get(v));
             mesh.colors.extend(old.colors.get(v));
+            mesh.joints.extend(old.joints.get(v));
+            mesh.weights.extend(old.weights.get(v));
             if keep_tangents {
                 mesh.tangents.push(old.tangents[v]);
             }

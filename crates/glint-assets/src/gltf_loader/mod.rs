@@ -118,6 +118,8 @@ pub struct SceneCounts {
     pub cameras: usize,
     /// Animation clips loaded (played by one `AnimationPlayer`).
     pub animations: usize,
+    /// Skins that loaded (their meshes follow their joints).
+    pub skins: usize,
 }
 
 /// What [`load_gltf`] put into the world.

@@ -5,8 +5,8 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use glam::{DMat4, DVec3, Mat4, Vec3};
-use glint_scene::animation::TargetKind;
-use glint_scene::{AnimationPlayer, Camera, DirectionalLight, PointLight, Transform};
+use glint_scene::animation::{SkinnedTarget, TargetKind};
+use glint_scene::{AnimationPlayer, Camera, DirectionalLight, PointLight, Skin, Transform};
 use hecs::World;
 
 use super::animation::{Walk, load_rig};
@@ -178,7 +178,17 @@ pub(super) fn load(
                         hi = hi.max(p);
                     }
                 }
+                let skinned = node.skin().filter(|_| m.data().is_skinned());
                 let entity = world.spawn((transform, m, mat));
+                if let Some(skin) = skinned {
+                    // Its matrices once the rig is known (after the walk).
+                    let _ = world.insert_one(entity, Skin::default());
+                    walk.skinned.push(SkinnedTarget {
+                        entity,
+                        skin: skin.index(),
+                        node: node.index(),
+                    });
+                }
                 walk.targets
                     .push((entity, node.index(), TargetKind::Transform));
                 scene.entities.push(entity);
@@ -255,9 +265,34 @@ pub(super) fn load(
     }
 
     if let Some(rig) = load_rig(&mut loader, &document, walk) {
+        // Skins start in the rest pose; one that cannot be posed leaves its mesh in its bind
+        // pose, unskinned.
+        let rest = rig.pose(None, 0.0);
+        for target in &rig.skinned {
+            let needed = world
+                .get::<&glint_scene::Mesh>(target.entity)
+                .map_or(0, |m| m.joints_needed());
+            match rig.skin_matrices(&rest, target.skin, target.node) {
+                Some(joints) if joints.len() >= needed => {
+                    let _ = world.insert_one(target.entity, Skin::new(joints));
+                }
+                found => {
+                    loader.warn(format!(
+                        "the mesh of node {} needs {needed} joints of skin {}, which has {}; drawn unskinned",
+                        target.node,
+                        target.skin,
+                        found.map_or(0, |j| j.len())
+                    ));
+                    let _ = world.remove_one::<Skin>(target.entity);
+                }
+            }
+        }
         scene.counts.animations = rig.clips.len();
-        let player = world.spawn((AnimationPlayer::new(std::sync::Arc::new(rig)),));
-        scene.entities.push(player);
+        scene.counts.skins = rig.skins.iter().filter(|s| !s.joints.is_empty()).count();
+        if !rig.clips.is_empty() {
+            let player = world.spawn((AnimationPlayer::new(std::sync::Arc::new(rig)),));
+            scene.entities.push(player);
+        }
     }
     scene.bounds = (lo.x <= hi.x).then_some((lo, hi));
     scene.counts.meshes = meshes_used.len();
