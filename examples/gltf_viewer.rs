@@ -30,6 +30,10 @@ struct Args {
     /// Exposure in stops, for files whose lights are much brighter or dimmer than 1.
     #[arg(long, default_value_t = 0.0)]
     exposure: f32,
+    /// True motion blur (from each object's and each skinned vertex's motion) before
+    /// tonemapping.
+    #[arg(long)]
+    motion_blur: bool,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -81,7 +85,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for camera in world.query_mut::<&mut Camera>() {
         camera.exposure = args.exposure;
         camera.size = UVec2::new(args.size.0, args.size.1);
-        camera.post = PostStack::new([Tonemap::default().into()]);
+        camera.post = if args.motion_blur {
+            PostStack::new([MotionBlur::default().into(), Tonemap::default().into()])
+        } else {
+            PostStack::new([Tonemap::default().into()])
+        };
     }
     let mut app = Headless::new(world)?;
     let image = app.render_frame(args.frames.saturating_sub(1), animate)?;

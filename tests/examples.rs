@@ -197,6 +197,43 @@ fn gltf_viewer_plays_a_files_animation() {
 }
 
 #[test]
+fn gltf_viewer_plays_a_skinned_animation_with_motion_blur() {
+    // The arm bends (skinning on the GPU); with `--motion-blur` its moving forearm streaks,
+    // so the blurred frame differs from the sharp one only where the arm moves. (At 60 Hz the
+    // forearm moves about 2 pixels a frame at this size: smaller, the streak is sub-pixel.)
+    let args = |frames: &'static str, blur: bool| {
+        let mut a = vec![
+            "assets/scenes/skinned.gltf",
+            "--headless",
+            "--size",
+            "480x360",
+            "--frames",
+            frames,
+        ];
+        if blur {
+            a.push("--motion-blur");
+        }
+        a
+    };
+    let rest = check("gltf_viewer", &args("1", false), (480, 360));
+    let bent = check("gltf_viewer", &args("16", false), (480, 360));
+    let blurred = check("gltf_viewer", &args("16", true), (480, 360));
+    let differ = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count()
+    };
+    assert!(differ(&rest, &bent) > 500, "the arm did not bend");
+    let streaked = differ(&bent, &blurred);
+    println!(
+        "skinned arm: {} pixels moved in 15 frames, {streaked} changed by motion blur",
+        differ(&rest, &bent)
+    );
+    assert!(
+        streaked > 20 && streaked < 4000,
+        "motion blur changed {streaked} pixels"
+    );
+}
+
+#[test]
 fn game_and_split_screen_headless() {
     check(
         "game",

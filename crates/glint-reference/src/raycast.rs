@@ -3,6 +3,7 @@
 //! (perspective-correct barycentrics of the transformed vertex normals).
 
 use glam::{DMat3, DVec3};
+use glint_scene::skin::blend;
 use glint_scene::{AlphaMode, CameraView, HdrImage, RenderScene};
 use hecs::Entity;
 
@@ -44,23 +45,36 @@ pub fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
         .iter()
         .map(|d| {
             let data = d.mesh.data();
-            // The GPU's normal matrix (cofactor, sign- and scale-corrected): directions match.
-            let normal_matrix = glint_scene::normal_matrix(&d.model);
+            // Per vertex: the model, after the vertex's blended joint matrix where skinned
+            // (linear blend skinning, as the GPU does it).
+            let vertex_model = |i: usize| match &d.skin {
+                Some(skin) => d.model * blend(&skin.joints, data.joints[i], data.weights[i]),
+                None => d.model,
+            };
+            let models: Vec<glam::DMat4> = match &d.skin {
+                Some(_) => (0..data.vertex_count()).map(vertex_model).collect(),
+                None => Vec::new(),
+            };
+            let model_of = |i: usize| models.get(i).unwrap_or(&d.model);
             let positions: Vec<DVec3> = data
                 .positions
                 .iter()
-                .map(|p| d.model.transform_point3(p.as_dvec3()))
+                .enumerate()
+                .map(|(i, p)| model_of(i).transform_point3(p.as_dvec3()))
                 .collect();
+            // The GPU's normal matrix (cofactor, sign- and scale-corrected): directions match.
             let normals = data
                 .normals
                 .iter()
-                .map(|n| normal_matrix * n.as_dvec3())
+                .enumerate()
+                .map(|(i, n)| glint_scene::normal_matrix(model_of(i)) * n.as_dvec3())
                 .collect();
-            let model3 = DMat3::from_mat4(d.model);
-            let det_sign = if model3.determinant() < 0.0 {
-                -1.0
-            } else {
-                1.0
+            let det_sign = |i: usize| {
+                if DMat3::from_mat4(*model_of(i)).determinant() < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                }
             };
             let uvs: Vec<glam::DVec2> = data.uvs.iter().map(|uv| uv.as_dvec2()).collect();
             let uvs1 = if data.uvs1.is_empty() {
@@ -76,7 +90,11 @@ pub fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
             let tangents = data
                 .tangents
                 .iter()
-                .map(|t| (model3 * t.truncate().as_dvec3()).extend(t.w as f64 * det_sign))
+                .enumerate()
+                .map(|(i, t)| {
+                    let model3 = DMat3::from_mat4(*model_of(i));
+                    (model3 * t.truncate().as_dvec3()).extend(t.w as f64 * det_sign(i))
+                })
                 .collect();
             let (lo, hi) = positions.iter().fold(
                 (DVec3::splat(f64::MAX), DVec3::splat(f64::MIN)),

@@ -38,10 +38,26 @@ pub const EXTRA_VERTEX_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexB
     attributes: &wgpu::vertex_attr_array![4 => Float32x2, 5 => Float32x4],
 };
 
+/// The skinning stream, only of meshes with joints (only skinned variants read it).
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct SkinVertex {
+    joints: [u16; 4],
+    weights: [f32; 4],
+}
+
+pub const SKIN_VERTEX_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: std::mem::size_of::<SkinVertex>() as u64,
+    step_mode: wgpu::VertexStepMode::Vertex,
+    attributes: &wgpu::vertex_attr_array![6 => Uint16x4, 7 => Float32x4],
+};
+
 pub struct GpuMesh {
     pub vertices: wgpu::Buffer,
     /// [`EXTRA_VERTEX_LAYOUT`]'s stream, where the mesh has one.
     pub extra: Option<wgpu::Buffer>,
+    /// [`SKIN_VERTEX_LAYOUT`]'s stream, where the mesh has joints.
+    pub skin: Option<wgpu::Buffer>,
     pub indices: wgpu::Buffer,
     pub index_count: u32,
     /// Encloses every vertex (for culling).
@@ -132,7 +148,26 @@ fn upload(device: &wgpu::Device, mesh: &Mesh) -> Result<Option<GpuMesh>, glint_s
             })
             .collect()
     });
+    // Normalised as the reference does (the validated weights sum to more than 0).
+    let skin: Option<Vec<SkinVertex>> = data.is_skinned().then(|| {
+        data.joints
+            .iter()
+            .zip(&data.weights)
+            .map(|(&joints, w)| SkinVertex {
+                joints,
+                weights: (*w / w.element_sum()).to_array(),
+            })
+            .collect()
+    });
+    let buffer = |contents: &[u8]| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&label),
+            contents,
+            usage: wgpu::BufferUsages::VERTEX,
+        })
+    };
     Ok(Some(GpuMesh {
+        skin: skin.map(|skin| buffer(bytemuck::cast_slice(&skin))),
         extra: extra.map(|extra| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(&label),

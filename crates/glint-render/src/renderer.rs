@@ -11,7 +11,7 @@ use crate::context::GpuContext;
 use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
 use crate::lit::{
-    CameraDraws, Closing, DrawList, DrawListScratch, LitBindings, LitPass, LitTargets,
+    CameraDraws, Closing, DrawList, DrawListScratch, JointTable, LitBindings, LitPass, LitTargets,
     MaterialTable, Resident, ShadowInputs,
 };
 use crate::mesh_cache::MeshCache;
@@ -156,6 +156,7 @@ pub struct Renderer {
     ctx: GpuContext,
     meshes: MeshCache,
     materials: MaterialTable,
+    joints: JointTable,
     draw_scratch: DrawListScratch,
     /// Each camera's culled, ordered instances in turn (kept to reuse its memory).
     visible: CameraDraws,
@@ -197,6 +198,7 @@ impl Renderer {
         Self {
             meshes: MeshCache::default(),
             materials: MaterialTable::new(device),
+            joints: JointTable::new(device),
             draw_scratch: DrawListScratch::default(),
             visible: CameraDraws::default(),
             lit: LitPass::new(device, &maps.layout),
@@ -322,6 +324,8 @@ impl Renderer {
         let list = DrawList::new(
             scene,
             &mut self.materials,
+            &mut self.joints,
+            &self.meshes,
             &self.ctx,
             &mut self.draw_scratch,
         );
@@ -371,6 +375,7 @@ impl Renderer {
                         pass,
                         &list,
                         self.materials.gpu_buffer(),
+                        &self.joints,
                         &self.meshes,
                         view,
                         scene,
@@ -390,6 +395,7 @@ impl Renderer {
                 &self.ctx,
                 &self.lit,
                 &self.materials,
+                &self.joints,
                 scene,
                 view,
                 &visible,

@@ -117,12 +117,22 @@ pub fn interpolate_matrix(prev: &DMat4, now: &DMat4, t: f64) -> DMat4 {
 }
 
 /// The scene at fraction `t` of the way from last frame to this one: every draw's model matrix
-/// and every camera's placement interpolated.
+/// (and joint matrices) and every camera's placement interpolated.
 pub fn scene_at(scene: &RenderScene, t: f64) -> RenderScene {
     let mut out = scene.clone();
     for d in &mut out.draws {
         d.model = interpolate_matrix(&d.prev_model, &d.model, t);
         d.prev_model = d.model;
+        if let Some(skin) = &mut d.skin {
+            let joints: Vec<glam::Mat4> = skin
+                .previous
+                .iter()
+                .zip(&skin.joints)
+                .map(|(p, n)| interpolate_matrix(&p.as_dmat4(), &n.as_dmat4(), t).as_mat4())
+                .collect();
+            skin.previous.clone_from(&joints);
+            skin.joints = joints;
+        }
     }
     for c in &mut out.cameras {
         c.position = c.prev_position.lerp(c.position, t);

@@ -10,7 +10,7 @@ use rustc_hash::FxHashMap;
 
 use super::gpu_types::GpuObject;
 use super::variant::{Opacity, Shading};
-use super::{MaterialTable, is_mirrored};
+use super::{DrawSkins, JointTable, MaterialTable, is_mirrored};
 use crate::context::GpuContext;
 use crate::mesh_cache::MeshCache;
 use crate::texture_cache::MaterialMaps;
@@ -35,6 +35,8 @@ pub struct DrawList<'a> {
     /// Ranges of `draws` that could share one instanced draw call.
     pub groups: Vec<DrawBatch>,
     pub material_indices: Vec<u32>,
+    /// The draws' joint offsets and skinned bounds.
+    pub skins: DrawSkins,
 }
 
 /// What decides a draw's batch: mirroring, material maps, shading, mesh.
@@ -55,15 +57,27 @@ impl<'a> DrawList<'a> {
     pub fn new(
         scene: &'a RenderScene,
         materials: &mut MaterialTable,
+        joints: &mut JointTable,
+        meshes: &MeshCache,
         ctx: &GpuContext,
         scratch: &mut DrawListScratch,
     ) -> Self {
         let (draws, groups) = batch_draws(scene, scratch);
         let material_indices = materials.sync(&ctx.device, &ctx.queue, &draws);
+        let skins = joints.sync(&ctx.device, &ctx.queue, &draws, meshes);
         Self {
             draws,
             groups,
             material_indices,
+            skins,
+        }
+    }
+
+    /// Draw `i`'s bounding sphere in its model's space: its mesh's, or its posed skin's.
+    pub fn bounds(&self, i: usize, mesh: Option<Sphere>) -> Option<Sphere> {
+        match self.skins.bounds.get(i) {
+            Some(Some(posed)) => Some(*posed),
+            _ => mesh,
         }
     }
 }
@@ -90,7 +104,7 @@ pub fn batch_draws<'a>(
         let key = (
             is_mirrored(d),
             MaterialMaps::of(&d.material),
-            Shading::of(&d.material, d.mesh.data()),
+            Shading::of(&d.material, d.mesh.data(), d.skin.is_some()),
             d.mesh.id(),
         );
         let group = match last {
@@ -232,11 +246,12 @@ impl CameraDraws {
         self.keys.clear();
         self.blended.clear();
         for (g, group) in list.groups.iter().enumerate() {
-            let bounds = meshes.bounds(group.mesh);
+            let mesh_bounds = meshes.bounds(group.mesh);
             let start = self.keys.len();
             let mut nearest = f64::MAX;
             for i in group.first_object..group.first_object + group.count {
                 let draw = list.draws[i as usize];
+                let bounds = list.bounds(i as usize, mesh_bounds);
                 let model = relative_to(&draw.model, camera.position).as_mat4();
                 let (center, radius) = match bounds {
                     Some(s) => world_sphere(&model, s),
@@ -263,7 +278,8 @@ impl CameraDraws {
                         group.mirrored,
                         list.material_indices[i as usize],
                     )
-                    .receiving_shadows(draw.receives_shadows),
+                    .receiving_shadows(draw.receives_shadows)
+                    .with_joints(list.skins.offsets[i as usize]),
                 );
             }
             if group.shading.opacity == Opacity::Blend {

@@ -8,7 +8,7 @@ use glint_scene::{CameraView, RenderScene};
 
 use super::gpu_types::{FrameUniforms, GpuDirectionalLight, GpuPointLight};
 use super::pipelines::Closing;
-use super::{CameraDraws, LightSlots, LitPass, LitVariant, MaterialTable};
+use super::{CameraDraws, JointTable, LightSlots, LitPass, LitVariant, MaterialTable};
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
 use crate::mesh_cache::GpuMesh;
@@ -70,6 +70,7 @@ pub struct LitBindings {
     objects: GrowableBuffer,
     bind_group: Option<wgpu::BindGroup>,
     material_generation: u64,
+    joint_generation: u64,
     /// The light slots the bind group and the pipelines are for.
     lights: LightSlots,
     /// The closing program's uniform block and its bind group (made on first use).
@@ -100,6 +101,7 @@ impl LitBindings {
             objects: storage("glint objects", 128 * 64),
             bind_group: None,
             material_generation: u64::MAX,
+            joint_generation: u64::MAX,
             lights: LightSlots::default(),
             closing: None,
             shadow_generation: None,
@@ -140,6 +142,7 @@ impl LitBindings {
         ctx: &GpuContext,
         lit: &LitPass,
         materials: &MaterialTable,
+        joints: &JointTable,
         scene: &RenderScene,
         camera: &CameraView,
         visible: &CameraDraws,
@@ -220,6 +223,7 @@ impl LitBindings {
         let shadow_generation = shadow.map(|s| s.generation);
         let mut rebind = self.bind_group.is_none()
             || self.material_generation != materials.generation
+            || self.joint_generation != joints.generation
             || self.lights != lights
             || self.shadow_generation != shadow_generation;
         self.shadow_generation = shadow_generation;
@@ -231,6 +235,8 @@ impl LitBindings {
         }
         if rebind {
             self.material_generation = materials.generation;
+            self.joint_generation = joints.generation;
+            let (current_joints, previous_joints) = joints.buffers();
             // Exact sizes: a uniform block binds no more than the shader's array.
             fn lights_binding(buffer: &GrowableBuffer, slots: u32) -> wgpu::BindingResource<'_> {
                 wgpu::BindingResource::Buffer(wgpu::BufferBinding {
@@ -259,6 +265,14 @@ impl LitBindings {
                 wgpu::BindGroupEntry {
                     binding: 4,
                     resource: materials.buffer.buffer().as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: current_joints.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: previous_joints.as_entire_binding(),
                 },
             ];
             self.shadow_group = shadow.map(|s| {
@@ -404,11 +418,19 @@ impl LitBindings {
             };
             pass.set_bind_group(1, group, &[]);
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            let mut slot = 1;
             if variant.extra_stream {
                 let Some(extra) = &mesh.extra else {
                     continue;
                 };
-                pass.set_vertex_buffer(1, extra.slice(..));
+                pass.set_vertex_buffer(slot, extra.slice(..));
+                slot += 1;
+            }
+            if variant.skinned {
+                let Some(skin) = &mesh.skin else {
+                    continue;
+                };
+                pass.set_vertex_buffer(slot, skin.slice(..));
             }
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(

@@ -38,7 +38,8 @@ pub(crate) struct GpuPointLight {
 pub(crate) struct GpuObject {
     pub(crate) model: [Vec4; 3],
     pub(crate) prev_model: [Vec4; 3],
-    /// x: material index, y: 1 where the model mirrors, z: 1 where shadows fall on it.
+    /// x: material index, y: 1 where the model mirrors, z: 1 where shadows fall on it, w: the
+    /// first of its joints in the joint table (skinned objects).
     pub(crate) material: [u32; 4],
 }
 
@@ -51,6 +52,12 @@ impl GpuObject {
             prev_model: rows(prev_model),
             material: [material, u32::from(mirrored), 1, 0],
         }
+    }
+
+    /// This object with its joints starting at `offset` of the joint table.
+    pub(crate) fn with_joints(mut self, offset: u32) -> Self {
+        self.material[3] = offset;
+        self
     }
 
     /// This object with shadows falling on it or not.

@@ -15,7 +15,7 @@
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
 // (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, EMISSIVE, EMISSIVE_MAP, OCCLUSION_MAP, ALPHA (either
 // ALPHA_MASK or ALPHA_BLEND), DOUBLE_SIDED, VERTEX_EXTRA (a second UV set and vertex colours),
-// UV_TRANSFORM, VELOCITY, CLOSING, SHADOWS; MATERIAL_PARAMS where the
+// UV_TRANSFORM, SKINNED, VELOCITY, CLOSING, SHADOWS; MATERIAL_PARAMS where the
 // normal map or emission reads the material's third vector, MATERIAL_EXTRA where occlusion or
 // opacity read its fourth): a plain material's shader has no texture code, and a scene without
 // shadows no shadow lookup.
@@ -57,7 +57,8 @@ struct Object {
     model: mat3x4<f32>,
     // Last frame's model matrix, relative to this frame's camera position, the same way.
     prev_model: mat3x4<f32>,
-    // x: material index, y: 1 where the model mirrors (negative determinant).
+    // x: material index, y: 1 where the model mirrors (negative determinant), z: 1 where
+    // shadows fall on it, w: its first joint in the joint table (skinned objects).
     material: vec4<u32>,
 }
 
@@ -105,6 +106,14 @@ struct Material {
 //#endif
 @group(0) @binding(3) var<storage, read> objects: array<Object>;
 @group(0) @binding(4) var<storage, read> materials: array<Material>;
+//#if SKINNED
+// Joint matrices relative to their object's model, as rows (like `Object.model`): this
+// frame's, and last frame's for velocity.
+@group(0) @binding(5) var<storage, read> joint_matrices: array<mat3x4<f32>>;
+//#if VELOCITY
+@group(0) @binding(6) var<storage, read> previous_joint_matrices: array<mat3x4<f32>>;
+//#endif
+//#endif
 //#if BASE_MAP
 @group(1) @binding(0) var base_map: texture_2d<f32>;
 @group(1) @binding(1) var base_sampler: sampler;
@@ -160,7 +169,24 @@ struct VertexIn {
     @location(4) uv1: vec2<f32>,
     @location(5) color: vec4<f32>,
 //#endif
+//#if SKINNED
+    @location(6) joints: vec4<u32>,
+    @location(7) weights: vec4<f32>,
+//#endif
 }
+
+//#if SKINNED
+// `compose` and `skin` (this frame's joints) come from skinning.wgsl, appended to skinned
+// variants; last frame's blend is the lit pass's alone.
+//#if VELOCITY
+fn previous_skin(first: u32, joints: vec4<u32>, weights: vec4<f32>) -> mat3x4<f32> {
+    return previous_joint_matrices[first + joints.x] * weights.x
+        + previous_joint_matrices[first + joints.y] * weights.y
+        + previous_joint_matrices[first + joints.z] * weights.z
+        + previous_joint_matrices[first + joints.w] * weights.w;
+}
+//#endif
+//#endif
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -198,12 +224,24 @@ struct VertexOut {
 @vertex
 fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOut {
     let object = objects[object_index];
-    let world = vec4<f32>(vec4<f32>(in.position, 1.0) * object.model, 1.0);
-    let mirrored = object.material.y == 1u;
+    var model = object.model;
+    var mirrored = object.material.y == 1u;
+    var prev_model = object.prev_model;
+//#if SKINNED
+    // The vertex's blended joints, then its object's model. A blend can mirror where the
+    // model does not (the winding stays the model's; the normal follows the blend).
+    model = compose(object.model, skin(object.material.w, in.joints, in.weights));
+    let r0 = model[0].xyz;
+    mirrored = dot(r0, cross(model[1].xyz, model[2].xyz)) < 0.0;
+//#if VELOCITY
+    prev_model = compose(object.prev_model, previous_skin(object.material.w, in.joints, in.weights));
+//#endif
+//#endif
+    let world = vec4<f32>(vec4<f32>(in.position, 1.0) * model, 1.0);
     var out: VertexOut;
     out.clip = frame.view_proj * world;
     out.world_position = world.xyz;
-    out.normal = normal_matrix(object.model, mirrored) * in.normal;
+    out.normal = normal_matrix(model, mirrored) * in.normal;
     let material = materials[object.material.x];
     out.uv = in.uv;
 //#if VERTEX_EXTRA
@@ -231,11 +269,11 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
 //#endif
 //#if VELOCITY
     out.clip_now = out.clip;
-    out.clip_prev = frame.prev_view_proj * vec4<f32>(vec4<f32>(in.position, 1.0) * object.prev_model, 1.0);
+    out.clip_prev = frame.prev_view_proj * vec4<f32>(vec4<f32>(in.position, 1.0) * prev_model, 1.0);
 //#endif
 //#if NORMAL_MAP
     out.tangent = vec4<f32>(
-        vec4<f32>(in.tangent.xyz, 0.0) * object.model,
+        vec4<f32>(in.tangent.xyz, 0.0) * model,
         in.tangent.w * select(1.0, -1.0, mirrored),
     );
 //#endif

@@ -4,12 +4,14 @@
 //! - [`variant`]: the shader variant a draw needs (maps, mirroring, velocity) and its WGSL,
 //!   chosen by [`preprocess`]; [`lights`]: the light counts a shader is compiled for;
 //! - [`gpu_types`]: the structs as the shader reads them; [`materials`]: the material table;
+//!   [`joints`]: the skinned draws' joint matrices;
 //! - [`pipelines`]: a pipeline per variant; [`batching`]: draw order and instanced batches;
 //! - [`bindings`]: one camera's buffers and bind groups, and the draws.
 
 mod batching;
 mod bindings;
 mod gpu_types;
+mod joints;
 mod lights;
 mod materials;
 mod pipelines;
@@ -22,6 +24,7 @@ pub use batching::{
 pub use bindings::{LitBindings, LitTargets, Resident, ShadowInputs};
 pub use glint_scene::normal_matrix;
 pub(crate) use gpu_types::GpuObject;
+pub use joints::{DrawSkins, JointTable};
 pub use lights::{LightSlots, MAX_UNIFORM_LIGHTS};
 pub use materials::MaterialTable;
 pub use pipelines::{Closing, LitPass};

@@ -4,7 +4,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use super::{LightSlots, LitVariant};
-use crate::mesh_cache::{EXTRA_VERTEX_LAYOUT, VERTEX_LAYOUT};
+use crate::mesh_cache::{EXTRA_VERTEX_LAYOUT, SKIN_VERTEX_LAYOUT, VERTEX_LAYOUT};
 use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, VELOCITY_FORMAT};
 
 /// The bind group layout of lights in uniform arrays or in storage arrays (group 0).
@@ -60,9 +60,28 @@ fn layouts(device: &wgpu::Device, uniform_lights: bool) -> Layouts {
             buffer(2, lights),
             buffer(3, storage),
             buffer(4, storage),
+            // The joint tables (read by the skinned variants only).
+            buffer(5, storage),
+            buffer(6, storage),
         ],
     });
     Layouts { group }
+}
+
+/// The vertex streams a variant reads, in slot order: the vertices, then the second stream
+/// and the skinning stream where it has them.
+pub(super) fn vertex_buffers(
+    variant: &LitVariant,
+) -> Vec<Option<wgpu::VertexBufferLayout<'static>>> {
+    [
+        Some(VERTEX_LAYOUT),
+        variant.extra_stream.then_some(EXTRA_VERTEX_LAYOUT),
+        variant.skinned.then_some(SKIN_VERTEX_LAYOUT),
+    ]
+    .into_iter()
+    .flatten()
+    .map(Some)
+    .collect()
 }
 
 impl LitPass {
@@ -182,11 +201,7 @@ impl LitPass {
                 module: &module,
                 entry_point: Some("vs_main"),
                 compilation_options: Default::default(),
-                buffers: if variant.extra_stream {
-                    &[Some(VERTEX_LAYOUT), Some(EXTRA_VERTEX_LAYOUT)]
-                } else {
-                    &[Some(VERTEX_LAYOUT)]
-                },
+                buffers: &vertex_buffers(variant),
             },
             primitive: wgpu::PrimitiveState {
                 topology: wgpu::PrimitiveTopology::TriangleList,

@@ -31,11 +31,15 @@ pub struct Shading {
     pub extra_stream: bool,
     /// The material transforms its texture coordinates.
     pub uv_transform: bool,
+    /// The mesh follows its draw's joints.
+    pub skinned: bool,
 }
 
 impl Shading {
-    pub fn of(m: &Material, mesh: &MeshData) -> Self {
+    /// `skinned`: the draw has joint matrices (its mesh has joints and its entity a skin).
+    pub fn of(m: &Material, mesh: &MeshData, skinned: bool) -> Self {
         Self {
+            skinned: skinned && mesh.is_skinned(),
             extra_stream: mesh.has_extra_stream(),
             uv_transform: m.uv_transform() != glam::Affine2::IDENTITY,
             emissive: m.emission() != glam::Vec3::ZERO || m.emissive_texture.is_some(),
@@ -74,6 +78,8 @@ pub struct LitVariant {
     pub extra_stream: bool,
     /// Transforms the texture coordinates in the vertex stage.
     pub uv_transform: bool,
+    /// Blends each vertex's four joint matrices before its model (the mesh's third stream).
+    pub skinned: bool,
 }
 
 impl LitVariant {
@@ -91,6 +97,7 @@ impl LitVariant {
             double_sided: false,
             extra_stream: false,
             uv_transform: false,
+            skinned: false,
         }
     }
 
@@ -102,6 +109,7 @@ impl LitVariant {
             double_sided: batch.shading.double_sided,
             extra_stream: batch.shading.extra_stream,
             uv_transform: batch.shading.uv_transform,
+            skinned: batch.shading.skinned,
             ..Self::with_maps(batch.mirrored, velocity, &batch.maps)
         }
     }
@@ -149,6 +157,7 @@ impl LitVariant {
             ),
             ("VERTEX_EXTRA", self.extra_stream),
             ("UV_TRANSFORM", self.uv_transform),
+            ("SKINNED", self.skinned),
             ("DOUBLE_SIDED", self.double_sided),
             ("VELOCITY", self.velocity),
             ("UNIFORM_LIGHTS", lights.uniform()),
@@ -157,8 +166,13 @@ impl LitVariant {
         ];
         let body = preprocess(include_str!("lit.wgsl"), &features)
             .unwrap_or_else(|e| panic!("lit.wgsl does not preprocess: {e}"));
+        let skinning = if self.skinned {
+            include_str!("skinning.wgsl")
+        } else {
+            ""
+        };
         format!(
-            "{}\n{body}\n{}",
+            "{}\n{body}\n{skinning}\n{}",
             lights.wgsl_constants(),
             closing.unwrap_or_default()
         )
@@ -166,7 +180,7 @@ impl LitVariant {
 
     /// Every variant there is.
     pub fn all() -> impl Iterator<Item = Self> {
-        (0..128u32 * 48).map(|bits| Self {
+        (0..128u32 * 96).map(|bits| Self {
             mirrored: bits & 1 != 0,
             velocity: bits & 2 != 0,
             base_map: bits & 4 != 0,
@@ -178,7 +192,8 @@ impl LitVariant {
             double_sided: (bits >> 8) & 1 != 0,
             opacity: [Opacity::Opaque, Opacity::Mask, Opacity::Blend][(bits >> 9) as usize % 3],
             extra_stream: (bits / (128 * 12)) % 2 == 1,
-            uv_transform: bits / (128 * 24) == 1,
+            uv_transform: (bits / (128 * 24)) % 2 == 1,
+            skinned: bits / (128 * 48) == 1,
         })
     }
 }
@@ -208,6 +223,7 @@ impl fmt::Display for LitVariant {
             (self.double_sided, "+double-sided"),
             (self.extra_stream, "+uv1/colours"),
             (self.uv_transform, "+uv transform"),
+            (self.skinned, "+skinned"),
             (self.velocity, "+velocity"),
         ] {
             if on {
@@ -235,5 +251,67 @@ mod tests {
                 assert!(src.len() > plain.len(), "{v} adds nothing");
             }
         }
+    }
+
+    #[test]
+    fn every_variant_is_valid_wgsl() {
+        use super::super::lights::MAX_UNIFORM_LIGHTS;
+        // Every distinct source of up to three features and of all of them (the blocks nest at
+        // most in pairs, so this meets every combination that can interact), with and without
+        // shadows and for many lights (storage arrays): parsed and validated as wgpu would at
+        // pipeline creation. (All 4608 take over a minute; these a few seconds.)
+        let shadowed = LightSlots {
+            directional: 1,
+            point: 1,
+            shadow: Some(crate::shadow::ShadowShader {
+                cascades: 4,
+                points: 1,
+                filter: glint_scene::ShadowFilter::Pcf3x3,
+            }),
+        };
+        let many = LightSlots {
+            directional: MAX_UNIFORM_LIGHTS + 8,
+            point: MAX_UNIFORM_LIGHTS + 8,
+            shadow: None,
+        };
+        assert!(!many.uniform());
+        let mut seen = std::collections::HashSet::new();
+        let features = |v: &LitVariant| {
+            [
+                v.velocity,
+                v.base_map,
+                v.normal_map,
+                v.specular_map,
+                v.emissive,
+                v.emissive_map,
+                v.occlusion_map,
+                v.double_sided,
+                v.extra_stream,
+                v.uv_transform,
+                v.skinned,
+                v.opacity != Opacity::Opaque,
+            ]
+            .into_iter()
+            .filter(|&on| on)
+            .count()
+        };
+        let chosen = LitVariant::all().filter(|v| features(v) <= 3 || features(v) >= 12);
+        for v in chosen {
+            for lights in [LightSlots::default(), shadowed, many] {
+                let src = v.source(lights);
+                if !seen.insert(src.clone()) {
+                    continue;
+                }
+                let module = naga::front::wgsl::parse_str(&src)
+                    .unwrap_or_else(|e| panic!("{v}: {}", e.emit_to_string(&src)));
+                naga::valid::Validator::new(
+                    naga::valid::ValidationFlags::all(),
+                    naga::valid::Capabilities::default(),
+                )
+                .validate(&module)
+                .unwrap_or_else(|e| panic!("{v}: {e:?}"));
+            }
+        }
+        println!("{} distinct lit sources validated", seen.len());
     }
 }

@@ -19,8 +19,8 @@ use glint_scene::{CameraView, MAX_POINT_SHADOWS, RenderScene, ShadowFilter, Shad
 
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
-use crate::lit::{DrawList, GpuObject, Opacity, relative_to};
-use crate::mesh_cache::{GpuMesh, MeshCache, VERTEX_LAYOUT};
+use crate::lit::{DrawList, GpuObject, JointTable, Opacity, relative_to};
+use crate::mesh_cache::{GpuMesh, MeshCache, SKIN_VERTEX_LAYOUT, VERTEX_LAYOUT};
 use crate::texture_cache::{MaterialMaps, TextureCache};
 use cascades::{Cascade, fit};
 
@@ -301,12 +301,12 @@ pub(crate) struct GpuShadows {
 }
 
 /// The shadow pass's pipelines: depth only, and for masked casters a fragment stage that
-/// discards what their base map's opacity cuts away.
+/// discards what their base map's opacity cuts away; each also skinned.
 pub struct ShadowPass {
     layout: wgpu::BindGroupLayout,
-    pipeline: wgpu::RenderPipeline,
     masked_layout: wgpu::BindGroupLayout,
-    masked: wgpu::RenderPipeline,
+    /// By (masked, skinned).
+    pipelines: [[wgpu::RenderPipeline; 2]; 2],
 }
 
 impl ShadowPass {
@@ -327,6 +327,7 @@ impl ShadowPass {
             entries: &[
                 entry(0, wgpu::BufferBindingType::Uniform),
                 entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
         let masked_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -335,6 +336,7 @@ impl ShadowPass {
                 entry(0, wgpu::BufferBindingType::Uniform),
                 entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
                 entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -350,9 +352,17 @@ impl ShadowPass {
             });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("glint shadow"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("shadow.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(
+                concat!(
+                    include_str!("shadow.wgsl"),
+                    include_str!("../lit/skinning.wgsl")
+                )
+                .into(),
+            ),
         });
         let make = |layout: &wgpu::PipelineLayout, vertex: &str, fragment: Option<&str>| {
+            let skinned = vertex.ends_with("_skinned");
+            let buffers = [Some(VERTEX_LAYOUT), Some(SKIN_VERTEX_LAYOUT)];
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("glint shadow"),
                 layout: Some(layout),
@@ -360,7 +370,7 @@ impl ShadowPass {
                     module: &module,
                     entry_point: Some(vertex),
                     compilation_options: Default::default(),
-                    buffers: &[Some(VERTEX_LAYOUT)],
+                    buffers: &buffers[..1 + usize::from(skinned)],
                 },
                 // Both faces cast: a single-sided plane shadows what is behind it too.
                 primitive: wgpu::PrimitiveState {
@@ -386,13 +396,21 @@ impl ShadowPass {
                 cache: None,
             })
         };
-        let pipeline = make(&pipeline_layout, "vs_shadow", None);
-        let masked = make(&masked_pipeline_layout, "vs_masked", Some("fs_masked"));
+        let masked = Some("fs_masked");
+        let pipelines = [
+            [
+                make(&pipeline_layout, "vs_shadow", None),
+                make(&pipeline_layout, "vs_shadow_skinned", None),
+            ],
+            [
+                make(&masked_pipeline_layout, "vs_masked", masked),
+                make(&masked_pipeline_layout, "vs_masked_skinned", masked),
+            ],
+        ];
         Self {
             layout,
-            pipeline,
             masked_layout,
-            masked,
+            pipelines,
         }
     }
 }
@@ -404,6 +422,7 @@ struct CasterBatch {
     count: u32,
     /// The maps of a masked caster, whose base map decides which fragments cast.
     mask: Option<MaterialMaps>,
+    skinned: bool,
 }
 
 /// One camera's casters (camera-relative, not culled by the camera: a caster behind it can
@@ -418,6 +437,8 @@ pub struct ShadowBindings {
     /// masked; and the material table's generation they hold.
     masked_groups: Vec<wgpu::BindGroup>,
     material_generation: u64,
+    /// The joint table's generation the groups hold.
+    joint_generation: u64,
     /// This frame's squares of the map: first texel, side in texels, view-projection.
     squares: Vec<(glam::UVec2, u32, Mat4)>,
     pub(crate) lit_block: wgpu::Buffer,
@@ -448,6 +469,7 @@ impl ShadowBindings {
             groups: Vec::new(),
             masked_groups: Vec::new(),
             material_generation: u64::MAX,
+            joint_generation: u64::MAX,
             squares: Vec::new(),
             lit_block: uniform(
                 "glint lit shadows",
@@ -465,6 +487,7 @@ impl ShadowBindings {
         pass: &ShadowPass,
         list: &DrawList,
         materials: (&wgpu::Buffer, u64),
+        joints: &JointTable,
         meshes: &MeshCache,
         camera: &CameraView,
         scene: &RenderScene,
@@ -484,7 +507,7 @@ impl ShadowBindings {
         let mut toward_light: Option<f64> = None;
         for group in &list.groups {
             let first = self.instances.len() as u32;
-            let bounds = meshes.bounds(group.mesh);
+            let mesh_bounds = meshes.bounds(group.mesh);
             // A mask cuts the shadow where its base map (first UV set) is read; without one
             // the opacity is uniform, so a caster casts fully or not at all.
             let masked = group.shading.opacity == Opacity::Mask;
@@ -500,6 +523,7 @@ impl ShadowBindings {
                     continue;
                 }
                 let model = relative_to(&draw.model, camera.position).as_mat4();
+                let bounds = list.bounds(i as usize, mesh_bounds);
                 // How far toward the light the caster reaches (its bounding sphere), in f64
                 // world space; a caster of unknown or infinite bounds does not move the range.
                 if let Some(b) = bounds {
@@ -513,12 +537,15 @@ impl ShadowBindings {
                         toward_light = Some(toward_light.map_or(reach, |t| t.min(reach)));
                     }
                 }
-                self.instances.push(GpuObject::new(
-                    &model,
-                    &model,
-                    group.mirrored,
-                    list.material_indices[i as usize],
-                ));
+                self.instances.push(
+                    GpuObject::new(
+                        &model,
+                        &model,
+                        group.mirrored,
+                        list.material_indices[i as usize],
+                    )
+                    .with_joints(list.skins.offsets[i as usize]),
+                );
             }
             let count = self.instances.len() as u32 - first;
             if count > 0 {
@@ -527,6 +554,7 @@ impl ShadowBindings {
                     first,
                     count,
                     mask,
+                    skinned: group.shading.skinned,
                 });
             }
         }
@@ -581,9 +609,13 @@ impl ShadowBindings {
         } else {
             self.casters.write(device, queue, &self.instances)
         };
+        let joints_changed = self.joint_generation != joints.generation;
+        self.joint_generation = joints.generation;
+        let joint_matrices = joints.buffers().0;
         let any_masked = self.batches.iter().any(|b| b.mask.is_some());
         if any_masked
             && (grew
+                || joints_changed
                 || self.masked_groups.len() != self.views.len()
                 || self.material_generation != materials.1)
         {
@@ -608,12 +640,16 @@ impl ShadowBindings {
                                 binding: 2,
                                 resource: materials.0.as_entire_binding(),
                             },
+                            wgpu::BindGroupEntry {
+                                binding: 3,
+                                resource: joint_matrices.as_entire_binding(),
+                            },
                         ],
                     })
                 })
                 .collect();
         }
-        if grew || self.groups.len() != self.views.len() {
+        if grew || joints_changed || self.groups.len() != self.views.len() {
             self.groups = self
                 .views
                 .iter()
@@ -629,6 +665,10 @@ impl ShadowBindings {
                             wgpu::BindGroupEntry {
                                 binding: 1,
                                 resource: self.casters.buffer().as_entire_binding(),
+                            },
+                            wgpu::BindGroupEntry {
+                                binding: 3,
+                                resource: joint_matrices.as_entire_binding(),
                             },
                         ],
                     })
@@ -678,29 +718,49 @@ impl ShadowBindings {
         for (i, ((origin, side, _), group)) in self.squares.iter().zip(&self.groups).enumerate() {
             let (origin, size) = (origin.as_vec2(), *side as f32);
             rp.set_viewport(origin.x, origin.y, size, size, 0.0, 1.0);
-            rp.set_pipeline(&pass.pipeline);
-            rp.set_bind_group(0, group, &[]);
-            let mut masked_bound = false;
-            // Opaque casters first, then the masked ones with their maps.
-            for masked in [false, true] {
-                for batch in self.batches.iter().filter(|b| b.mask.is_some() == masked) {
+            let mut bound: Option<(bool, bool)> = None;
+            // Opaque casters first, then the masked ones with their maps; each unskinned, then
+            // skinned.
+            for kind in [(false, false), (false, true), (true, false), (true, true)] {
+                let (masked, skinned) = kind;
+                let batches = self
+                    .batches
+                    .iter()
+                    .filter(|b| (b.mask.is_some(), b.skinned) == kind);
+                for batch in batches {
                     let Some(mesh) = meshes.get(&batch.mesh) else {
                         continue;
                     };
-                    if let Some(mask) = &batch.mask {
-                        let (Some(view_group), Some(maps_group)) =
-                            (self.masked_groups.get(i), maps.get(mask))
-                        else {
-                            continue;
-                        };
-                        if !masked_bound {
-                            rp.set_pipeline(&pass.masked);
-                            rp.set_bind_group(0, view_group, &[]);
-                            masked_bound = true;
-                        }
-                        rp.set_bind_group(1, maps_group, &[]);
+                    let view_group = if masked {
+                        self.masked_groups.get(i)
+                    } else {
+                        Some(group)
+                    };
+                    let Some(view_group) = view_group else {
+                        continue;
+                    };
+                    let maps_group = match &batch.mask {
+                        Some(mask) => match maps.get(mask) {
+                            Some(g) => Some(g),
+                            None => continue,
+                        },
+                        None => None,
+                    };
+                    if bound != Some(kind) {
+                        rp.set_pipeline(&pass.pipelines[usize::from(masked)][usize::from(skinned)]);
+                        rp.set_bind_group(0, view_group, &[]);
+                        bound = Some(kind);
+                    }
+                    if let Some(g) = maps_group {
+                        rp.set_bind_group(1, g, &[]);
                     }
                     rp.set_vertex_buffer(0, mesh.vertices.slice(..));
+                    if skinned {
+                        let Some(skin) = &mesh.skin else {
+                            continue;
+                        };
+                        rp.set_vertex_buffer(1, skin.slice(..));
+                    }
                     rp.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                     rp.draw_indexed(
                         0..mesh.index_count,

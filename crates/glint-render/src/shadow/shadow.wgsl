@@ -11,10 +11,25 @@ struct Object {
 
 @group(0) @binding(0) var<uniform> view_proj: mat4x4<f32>;
 @group(0) @binding(1) var<storage, read> objects: array<Object>;
+// The joint table of skinned casters (`compose` and `skin` are skinning.wgsl's, appended).
+@group(0) @binding(3) var<storage, read> joint_matrices: array<mat3x4<f32>>;
 
 @vertex
 fn vs_shadow(@location(0) position: vec3<f32>, @builtin(instance_index) object: u32) -> @builtin(position) vec4<f32> {
     let world = vec4<f32>(position, 1.0) * objects[object].model;
+    return view_proj * vec4<f32>(world, 1.0);
+}
+
+// A skinned caster: its vertex's blended joints, then its model, as in the lit pass.
+@vertex
+fn vs_shadow_skinned(
+    @location(0) position: vec3<f32>,
+    @location(6) joints: vec4<u32>,
+    @location(7) weights: vec4<f32>,
+    @builtin(instance_index) object: u32,
+) -> @builtin(position) vec4<f32> {
+    let o = objects[object];
+    let world = vec4<f32>(position, 1.0) * compose(o.model, skin(o.material.w, joints, weights));
     return view_proj * vec4<f32>(world, 1.0);
 }
 
@@ -40,17 +55,33 @@ struct MaskedOut {
     @location(1) @interpolate(flat) opacity_cutoff: vec2<f32>,
 }
 
-@vertex
-fn vs_masked(@location(0) position: vec3<f32>, @location(2) uv: vec2<f32>, @builtin(instance_index) object: u32) -> MaskedOut {
-    let o = objects[object];
+fn masked_out(o: Object, model: mat3x4<f32>, position: vec3<f32>, uv: vec2<f32>) -> MaskedOut {
     let m = materials[o.material.x];
     var out: MaskedOut;
-    let world = vec4<f32>(position, 1.0) * o.model;
+    let world = vec4<f32>(position, 1.0) * model;
     out.clip = view_proj * vec4<f32>(world, 1.0);
     let p = vec3<f32>(uv, 1.0);
     out.uv = vec2<f32>(dot(m.uv_row0.xyz, p), dot(m.uv_row1.xyz, p));
     out.opacity_cutoff = m.extra.yz;
     return out;
+}
+
+@vertex
+fn vs_masked(@location(0) position: vec3<f32>, @location(2) uv: vec2<f32>, @builtin(instance_index) object: u32) -> MaskedOut {
+    let o = objects[object];
+    return masked_out(o, o.model, position, uv);
+}
+
+@vertex
+fn vs_masked_skinned(
+    @location(0) position: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @location(6) joints: vec4<u32>,
+    @location(7) weights: vec4<f32>,
+    @builtin(instance_index) object: u32,
+) -> MaskedOut {
+    let o = objects[object];
+    return masked_out(o, compose(o.model, skin(o.material.w, joints, weights)), position, uv);
 }
 
 @fragment
