@@ -177,9 +177,14 @@ fn glb(json: &[u8], bin: &[u8], lengths: (Option<u32>, Option<u32>, Option<u32>)
 /// The project's `bumps.gltf`, compacted (so the replacements above find their patterns), and
 /// its binary buffer.
 fn bumps() -> (String, Vec<u8>) {
+    scene("bumps")
+}
+
+/// The project's scene `name` (`assets/scenes/{name}.gltf`), compacted, and its buffer.
+fn scene(name: &str) -> (String, Vec<u8>) {
     let dir = assets().join("scenes");
-    let json = std::fs::read_to_string(dir.join("bumps.gltf")).expect("assets/scenes/bumps.gltf");
-    let bin = std::fs::read(dir.join("bumps.bin")).expect("assets/scenes/bumps.bin");
+    let json = std::fs::read_to_string(dir.join(format!("{name}.gltf"))).expect("the scene");
+    let bin = std::fs::read(dir.join(format!("{name}.bin"))).expect("its buffer");
     let compact: String = {
         let mut in_string = false;
         json.chars()
@@ -304,6 +309,81 @@ fn no_mutant_of_a_gltf_or_glb_panics_the_loader() {
     assert!(
         panicked.is_empty(),
         "{} of {} mutants panicked the loader:\n{}",
+        panicked.len(),
+        mutants.len(),
+        panicked.join("\n")
+    );
+}
+
+/// Loads a mutant and, where it loads, plays its animations at a few times and takes the
+/// frame's snapshot: what loads must also animate and extract without a panic.
+fn load_and_play(bytes: &[u8]) -> Result<(), &'static str> {
+    let dir = assets().join("scenes");
+    let mut world = World::new();
+    load_gltf_slice(bytes, Some(&dir), &mut world, &LoadOptions::default()).map_err(|_| "error")?;
+    for frame in [0, 7, 1000] {
+        let mut time = glint_scene::Time::with_step(1.0 / 60.0);
+        time.frame = frame;
+        glint_scene::animate(&mut world, &time);
+        let scene = glint_scene::extract(&world, &time);
+        for d in &scene.draws {
+            d.mesh.data().validate().map_err(|_| "invalid mesh")?;
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn no_mutant_of_an_animated_or_skinned_file_panics_the_loader_or_the_player() {
+    let mut rng = Rng(0x0A41_7A7E_5C1A);
+    let mut mutants = Vec::new();
+    for name in ["animated", "skinned"] {
+        let (json, bin) = scene(name);
+        let uri = format!("\"uri\":\"{name}.bin\",");
+        assert!(json.contains(&uri), "{name}: the buffer is external");
+        mutants.extend(
+            json_lies(&json, 120, &mut rng)
+                .into_iter()
+                .map(|(what, m)| (format!("{name}: {what}"), m)),
+        );
+        let whole = glb(json.replace(&uri, "").as_bytes(), &bin, (None, None, None));
+        mutants.extend(truncations_and_flips(name, &whole, 40, &mut rng));
+        // The skin's and the animation's own fields, broken one at a time.
+        for (from, to) in [
+            ("\"skin\":0", "\"skin\":7"),
+            ("\"joints\":[2,3]", "\"joints\":[]"),
+            ("\"joints\":[2,3]", "\"joints\":[3,99]"),
+            ("\"joints\":[2,3]", "\"joints\":[1,1]"),
+            ("\"type\":\"MAT4\"", "\"type\":\"VEC4\""),
+            (
+                "\"interpolation\":\"LINEAR\"",
+                "\"interpolation\":\"CUBICSPLINE\"",
+            ),
+            ("\"path\":\"rotation\"", "\"path\":\"weights\""),
+            ("\"path\":\"rotation\"", "\"path\":\"scale\""),
+        ] {
+            if json.contains(from) {
+                mutants.push((
+                    format!("{name}: {from} → {to}"),
+                    json.replace(from, to).into_bytes(),
+                ));
+            }
+        }
+    }
+    println!("{} mutants", mutants.len());
+    assert!(mutants.len() >= 400, "{}", mutants.len());
+    let panicked = panics(&mutants, load_and_play);
+    let loaded = mutants
+        .iter()
+        .filter(|(_, b)| {
+            catch_unwind(AssertUnwindSafe(|| load_and_play(b))).is_ok_and(|r| r.is_ok())
+        })
+        .count();
+    println!("{loaded} of them load and play");
+    assert!(loaded >= 50, "few mutants reach the player: {loaded}");
+    assert!(
+        panicked.is_empty(),
+        "{} of {} mutants panicked the loader or the player:\n{}",
         panicked.len(),
         mutants.len(),
         panicked.join("\n")

@@ -1,0 +1,73 @@
+//! One study's plot: RMSE against GPU ms, log-log, each setting labelled, the Pareto front drawn
+//! (for trade-off studies) and the default marked. SVG, drawn by `plotters`.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::Measured;
+
+pub fn write(path: &Path, m: &Measured) -> Result<(), Box<dyn std::error::Error>> {
+    // Log axes need positive values: a zero (no timestamps, an exact result) sits at the floor.
+    let floor = |v: f64, min: f64| if v > min { v } else { min };
+    let points: Vec<(f64, f64)> = m
+        .rows
+        .iter()
+        .map(|r| (floor(r.gpu_ms, 1e-4), floor(r.rmse, 1e-7)))
+        .collect();
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(x, y) in &points {
+        (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+    }
+    // Some room around the points (and a span even where they coincide).
+    let (x0, x1) = (x0 / 1.6, (x1 * 1.6).max(x0 * 3.0));
+    let (y0, y1) = (y0 / 2.0, (y1 * 2.0).max(y0 * 4.0));
+
+    let root = SVGBackend::new(path, (720, 460)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(m.study.name, ("sans-serif", 20))
+        .margin(16)
+        .x_label_area_size(44)
+        .y_label_area_size(72)
+        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc("GPU ms (log)")
+        .y_desc("RMSE against the truth (log)")
+        .x_label_formatter(&|v| format!("{v:.3}"))
+        .y_label_formatter(&|v| format!("{v:.1e}"))
+        .draw()?;
+    if m.study.tradeoff {
+        let front: Vec<(f64, f64)> = m.pareto().iter().map(|&i| points[i]).collect();
+        chart
+            .draw_series(LineSeries::new(front, BLUE.stroke_width(2)))?
+            .label("Pareto front")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], BLUE.stroke_width(2)));
+    }
+    chart
+        .draw_series(points.iter().map(|&p| Circle::new(p, 4, BLACK.filled())))?
+        .label("settings")
+        .legend(|(x, y)| Circle::new((x + 9, y), 4, BLACK.filled()));
+    if let Some(i) = m.rows.iter().position(|r| r.default) {
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new(
+                points[i],
+                9,
+                RED.filled(),
+            )))?
+            .label("default")
+            .legend(|(x, y)| TriangleMarker::new((x + 9, y), 6, RED.filled()));
+    }
+    chart.draw_series(points.iter().zip(&m.rows).map(|(&p, r)| {
+        EmptyElement::at(p) + Text::new(r.setting.clone(), (8, -14), ("sans-serif", 12))
+    }))?;
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}

@@ -1,0 +1,630 @@
+//! The report's studies: one registration each in [`STUDIES`] (a name, what it measures
+//! against, which pixels matter, and the function that measures it), so a new effect adds its
+//! rows without touching the others. Each function returns its settings in order of rising
+//! quality, the default marked.
+
+use glint::ground_truth::{aa_error, motion_blur, shadow_error, supersampled, thin_lens};
+use glint::prelude::*;
+use glint::reference::post::{Image, bloom_ideal, box_blur, gaussian_blur};
+use glint::reference::{image_error, raycast, render_reference};
+use glint::render::Frame;
+use glint::scene::{ShadowFilter, ShadowSettings};
+use glint::scenes::{MotionScene, motion_scene};
+use glint::test_images::{hdr_spots, photo_like};
+
+use super::{Bench, Row};
+
+pub struct Study {
+    pub name: &'static str,
+    /// File name of its plot.
+    pub slug: &'static str,
+    pub about: &'static str,
+    pub truth: &'static str,
+    /// What "RMSE where it matters" is measured over.
+    pub region: &'static str,
+    /// Its settings trade time for error (a front, a default on it, error falling with
+    /// quality); otherwise they are sizes or modes to compare.
+    pub tradeoff: bool,
+    pub run: fn(&mut Bench) -> Vec<Row>,
+}
+
+/// Pixels an effect changes: where the truth differs from the effect's input.
+const CHANGED: &str = "pixels the truth changes by over 0.01 from the effect's input";
+
+pub static STUDIES: &[Study] = &[
+    Study {
+        name: "Gaussian blur",
+        slug: "gaussian",
+        about: "Separable Gaussian, σ = 6 px, its kernel cut at extent × σ (the setting).",
+        truth: "an f64 convolution with taps to 8σ",
+        region: CHANGED,
+        tradeoff: true,
+        run: gaussian,
+    },
+    Study {
+        name: "Box blur",
+        slug: "box_blur",
+        about: "Separable box blur of radius r: exact by construction, so its error is the HDR target's f16 rounding; the radius is a size, not a quality.",
+        truth: "an f64 box average",
+        region: CHANGED,
+        tradeoff: false,
+        run: box_blur_study,
+    },
+    Study {
+        name: "Bloom",
+        slug: "bloom",
+        about: "Threshold, a downsampled chain of `levels` Gaussian levels and an additive composite, on an image of HDR spots.",
+        truth: "the same bloom computed at full resolution in f64 (`bloom_ideal`)",
+        region: CHANGED,
+        tradeoff: true,
+        run: bloom,
+    },
+    Study {
+        name: "Depth of field",
+        slug: "dof",
+        about: "Gather depth of field (focus 8, aperture 0.5, radius ≤ 12 px): samples per pixel, at half or full resolution.",
+        truth: "the average of many thin-lens renders (aperture samples)",
+        region: CHANGED,
+        tradeoff: true,
+        run: dof,
+    },
+    Study {
+        name: "Motion blur: translation",
+        slug: "motion_translation",
+        about: "True motion blur (shutter 1, per-object velocity, tile max 16 px) on a cube crossing 16 px a frame: gather samples per pixel.",
+        truth: "the average of many sub-frame renders over the open shutter",
+        region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
+        tradeoff: true,
+        run: |b| {
+            motion(
+                b,
+                MotionScene::TranslatingCube {
+                    pixels_per_frame: 16,
+                },
+                3,
+            )
+        },
+    },
+    Study {
+        name: "Motion blur: rotation",
+        slug: "motion_rotation",
+        about: "The same on a spinning wheel (velocity varies along each spoke).",
+        truth: "the average of many sub-frame renders over the open shutter",
+        region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
+        tradeoff: true,
+        run: |b| motion(b, MotionScene::SpinningWheel, 3),
+    },
+    Study {
+        name: "Motion blur: toward the camera",
+        slug: "motion_toward",
+        about: "The same on an object moving toward the camera (radial streaks, scale change).",
+        truth: "the average of many sub-frame renders over the open shutter",
+        region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
+        tradeoff: true,
+        run: |b| motion(b, MotionScene::TowardCamera, 5),
+    },
+    Study {
+        name: "Motion blur: thin fast object",
+        slug: "motion_thin",
+        about: "The same on a thin bar moving much farther than its width in a frame.",
+        truth: "the average of many sub-frame renders over the open shutter",
+        region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
+        tradeoff: true,
+        run: |b| motion(b, MotionScene::ThinFastObject, 2),
+    },
+    Study {
+        name: "Motion blur: tile size",
+        slug: "motion_tiles",
+        about: "Tile size of the velocity max passes on the spinning wheel at 16 samples: a streak reaches one tile into its neighbours.",
+        truth: "the average of many sub-frame renders over the open shutter",
+        region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
+        tradeoff: false,
+        run: motion_tiles,
+    },
+    Study {
+        name: "Shadows: resolution",
+        slug: "shadows_resolution",
+        about: "Cascaded shadow maps (3 cascades, 3×3 PCF) of a sphere, a cube and a thin pole over a plane: the map's resolution. Time: shadow pass + lit pass.",
+        truth: "ray-traced shadows in f64 (a shadow ray per pixel)",
+        region: "the fraction of pixels, away from edges, in the wrong lit/shadowed state",
+        tradeoff: true,
+        run: shadows_resolution,
+    },
+    Study {
+        name: "Shadows: filter",
+        slug: "shadows_filter",
+        about: "The same at 2048²: hard, 3×3 PCF and a 16-tap rotated Poisson disc.",
+        truth: "ray-traced shadows in f64 (a shadow ray per pixel)",
+        region: "the fraction of pixels, away from edges, in the wrong lit/shadowed state",
+        tradeoff: false,
+        run: shadows_filter,
+    },
+    Study {
+        name: "Anti-aliasing",
+        slug: "antialiasing",
+        about: "The showcase scene tonemapped, errors in sRGB-encoded units: no AA, FXAA, MSAA 2× and 4×, MSAA 4× + FXAA. Time: the whole frame.",
+        truth: "the output supersampled 16× (4 × 4 per pixel)",
+        region: "the edge pixels (whose samples differ: edges, wires, highlights)",
+        tradeoff: false,
+        run: antialiasing,
+    },
+    Study {
+        name: "Lighting precision",
+        slug: "lighting",
+        about: "The lit pass into its f16 HDR target, per scene (a mode, not a quality: the engine has one HDR format; f32 is not offered, so there is no f16-against-f32 row).",
+        truth: "the f64 ray-cast reference shading",
+        region: "interior pixels (the 3×3 neighbourhood meets one surface: no silhouette)",
+        tradeoff: false,
+        run: lighting,
+    },
+];
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// GPU ms of the passes whose name starts with `prefix` (all passes for "").
+fn pass_ms(frame: &Frame, prefix: &str) -> f64 {
+    frame
+        .timings
+        .iter()
+        .filter(|t| t.pass.starts_with(prefix))
+        .map(|t| t.gpu_ms)
+        .sum()
+}
+
+/// (RMSE, max) of `out` against `truth`, and the RMSE over the pixels where `truth` differs
+/// from `input` by over 0.01 (0 where there are none).
+fn errors(out: &HdrImage, truth: &HdrImage, input: &HdrImage) -> (f64, f64, f64) {
+    let e = image_error(out, truth);
+    let (mut sum, mut n) = (0.0, 0usize);
+    for y in 0..truth.height {
+        for x in 0..truth.width {
+            let (t, i, o) = (truth.get(x, y), input.get(x, y), out.get(x, y));
+            let changed = (0..3).any(|c| (t[c] - i[c]).abs() > 0.01);
+            if changed {
+                for c in 0..3 {
+                    let d = (o[c] - t[c]) as f64;
+                    sum += d * d;
+                }
+                n += 3;
+            }
+        }
+    }
+    (
+        e.rmse,
+        e.max,
+        if n > 0 { (sum / n as f64).sqrt() } else { 0.0 },
+    )
+}
+
+fn camera(size: u32, effects: Vec<PostEffect>) -> Camera {
+    Camera {
+        post: PostStack::new(effects),
+        ..Camera::default().with_size(size, size)
+    }
+}
+
+/// `input` through `camera`'s stack: the median GPU ms of the `prefix` passes and the result.
+fn run_image(b: &mut Bench, camera: &Camera, input: &HdrImage, prefix: &str) -> (f64, HdrImage) {
+    let key = World::new().spawn(());
+    let r = &mut b.renderer;
+    r.render_image(key, camera, input, None, 0).unwrap(); // warm-up: pipelines, upload
+    let mut last = None;
+    let times = (0..b.runs)
+        .map(|_| {
+            let f = r.render_image(key, camera, input, None, 0).unwrap();
+            let ms = pass_ms(&f, prefix);
+            last = Some(f);
+            ms
+        })
+        .collect();
+    let out = r
+        .read_target(key, last.unwrap().plan.final_hdr_target())
+        .unwrap();
+    (median(times), out)
+}
+
+/// `scene` rendered `runs` times: the median GPU ms of the `prefix` passes and the last frame.
+fn run_scene(b: &mut Bench, scene: &RenderScene, prefix: &str) -> (f64, Frame) {
+    let r = &mut b.renderer;
+    r.render(scene).unwrap(); // warm-up
+    let mut last = None;
+    let times = (0..b.runs)
+        .map(|_| {
+            let f = r.render(scene).unwrap().remove(0);
+            let ms = pass_ms(&f, prefix);
+            last = Some(f);
+            ms
+        })
+        .collect();
+    (median(times), last.unwrap())
+}
+
+fn gaussian(b: &mut Bench) -> Vec<Row> {
+    let (size, sigma) = b.pick((256, 6.0), (64, 3.0));
+    let photo = photo_like(size, size);
+    let truth =
+        gaussian_blur(&Image::from_hdr(&photo), sigma as f64, (8.0 * sigma) as u32).to_hdr();
+    let default = GaussianBlur::default().extent;
+    [1.0, 1.5, 2.0, 3.0, 4.0]
+        .into_iter()
+        .map(|extent| {
+            let cam = camera(
+                size,
+                vec![
+                    GaussianBlur {
+                        sigma,
+                        extent,
+                        ..Default::default()
+                    }
+                    .into(),
+                ],
+            );
+            let (gpu_ms, out) = run_image(b, &cam, &photo, "gaussian");
+            let (rmse, max, region_rmse) = errors(&out, &truth, &photo);
+            let taps = 2 * (sigma * extent).ceil() as u32 + 1;
+            Row {
+                setting: format!("extent {extent}σ ({taps} taps)"),
+                gpu_ms,
+                rmse,
+                max,
+                region_rmse,
+                default: extent == default,
+            }
+        })
+        .collect()
+}
+
+fn box_blur_study(b: &mut Bench) -> Vec<Row> {
+    let size = b.pick(256, 64);
+    let photo = photo_like(size, size);
+    [1, 2, 4, 8]
+        .into_iter()
+        .map(|radius| {
+            let truth = box_blur(&Image::from_hdr(&photo), radius).to_hdr();
+            let cam = camera(
+                size,
+                vec![
+                    BoxBlur {
+                        radius,
+                        ..Default::default()
+                    }
+                    .into(),
+                ],
+            );
+            let (gpu_ms, out) = run_image(b, &cam, &photo, "box");
+            let (rmse, max, region_rmse) = errors(&out, &truth, &photo);
+            Row {
+                setting: format!("radius {radius}"),
+                gpu_ms,
+                rmse,
+                max,
+                region_rmse,
+                default: false,
+            }
+        })
+        .collect()
+}
+
+fn bloom(b: &mut Bench) -> Vec<Row> {
+    let size = b.pick(256, 64);
+    let spots = hdr_spots(size, size);
+    let default = Bloom::default().levels;
+    [1, 2, 3, 4, 6]
+        .into_iter()
+        .map(|levels| {
+            let bloom = Bloom {
+                levels,
+                ..Default::default()
+            };
+            let truth = bloom_ideal(&Image::from_hdr(&spots), &bloom).to_hdr();
+            let cam = camera(size, vec![bloom.into()]);
+            let (gpu_ms, out) = run_image(b, &cam, &spots, "bloom");
+            let (rmse, max, region_rmse) = errors(&out, &truth, &spots);
+            Row {
+                setting: format!("{levels} levels"),
+                gpu_ms,
+                rmse,
+                max,
+                region_rmse,
+                default: levels == default,
+            }
+        })
+        .collect()
+}
+
+fn dof(b: &mut Bench) -> Vec<Row> {
+    let dof = DepthOfField {
+        focus_distance: 8.0,
+        aperture: 0.5,
+        max_radius: 12.0,
+        ..Default::default()
+    };
+    let (size, truth_samples) = b.pick((192, 128), (64, 24));
+    let (world, cam) = glint::scenes::dof_test_scene(size);
+    let scene = extract(&world, &Time::default());
+    let truth = thin_lens(&mut b.renderer, &scene, 0, &dof, truth_samples).unwrap();
+    let sharp = {
+        let f = b.renderer.render(&scene).unwrap();
+        b.renderer.read_scene_color(f[0].camera).unwrap()
+    };
+    let default = DepthOfField::default();
+    [(true, 8), (true, 16), (true, 32), (false, 32), (false, 64)]
+        .into_iter()
+        .map(|(half_resolution, samples)| {
+            world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([DepthOfField {
+                samples,
+                half_resolution,
+                ..dof.clone()
+            }
+            .into()]);
+            let scene = extract(&world, &Time::default());
+            let (gpu_ms, frame) = run_scene(b, &scene, "dof");
+            let out = b
+                .renderer
+                .read_target(cam, frame.plan.final_hdr_target())
+                .unwrap();
+            let (rmse, max, region_rmse) = errors(&out, &truth, &sharp);
+            Row {
+                setting: format!(
+                    "{samples} samples, {} resolution",
+                    if half_resolution { "half" } else { "full" }
+                ),
+                gpu_ms,
+                rmse,
+                max,
+                region_rmse,
+                default: samples == default.samples && half_resolution == default.half_resolution,
+            }
+        })
+        .collect()
+}
+
+/// `world` stepped from frame 0 to `frame` on the fixed step, and its clock.
+fn stepped(mut world: World, frame: u64) -> (World, Time) {
+    let mut time = Time::default();
+    while time.frame < frame {
+        step(&mut world, &mut time, animate);
+    }
+    animate(&mut world, &time);
+    (world, time)
+}
+
+fn motion_rows(
+    b: &mut Bench,
+    kind: MotionScene,
+    frame: u64,
+    settings: &[(u32, u32)],
+    label: fn(u32, u32) -> String,
+) -> Vec<Row> {
+    let (w, h) = b.pick((256, 192), (96, 72));
+    let mut world = World::new();
+    let cam = motion_scene(&mut world, kind, w, h);
+    let (world, time) = stepped(world, frame);
+    let scene = extract(&world, &time);
+    let subframes = b.pick(256, 32);
+    let truth = motion_blur(&mut b.renderer, &scene, 0, 1.0, subframes).unwrap();
+    let sharp = {
+        let f = b.renderer.render(&scene).unwrap();
+        b.renderer.read_scene_color(f[0].camera).unwrap()
+    };
+    let default = MotionBlur::default();
+    settings
+        .iter()
+        .map(|&(samples, tile_size)| {
+            world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([MotionBlur {
+                shutter_angle: 1.0,
+                samples,
+                tile_size,
+                max_radius: 48.0,
+                ..Default::default()
+            }
+            .into()]);
+            let scene = extract(&world, &time);
+            let (gpu_ms, frame) = run_scene(b, &scene, "motion");
+            let out = b
+                .renderer
+                .read_target(cam, frame.plan.final_hdr_target())
+                .unwrap();
+            let (rmse, max, region_rmse) = errors(&out, &truth, &sharp);
+            Row {
+                setting: label(samples, tile_size),
+                gpu_ms,
+                rmse,
+                max,
+                region_rmse,
+                default: samples == default.samples && tile_size == default.tile_size,
+            }
+        })
+        .collect()
+}
+
+fn motion(b: &mut Bench, kind: MotionScene, frame: u64) -> Vec<Row> {
+    let settings = [(4, 16), (8, 16), (16, 16), (32, 16)];
+    motion_rows(b, kind, frame, &settings, |s, _| format!("{s} samples"))
+}
+
+fn motion_tiles(b: &mut Bench) -> Vec<Row> {
+    let settings = [(16, 8), (16, 16), (16, 32), (16, 64)];
+    motion_rows(b, MotionScene::SpinningWheel, 3, &settings, |_, t| {
+        format!("tiles of {t} px")
+    })
+}
+
+fn shadow_rows(
+    b: &mut Bench,
+    settings: &[ShadowSettings],
+    label: fn(&ShadowSettings) -> String,
+) -> Vec<Row> {
+    let (w, h) = b.pick((640, 360), (160, 90));
+    b.renderer.set_scene_color_readable(true);
+    let default = ShadowSettings::default();
+    let rows = settings
+        .iter()
+        .map(|settings| {
+            let mut world = World::new();
+            let sun = Vec3::new(-1.0, -0.7, -0.6);
+            glint::scenes::shadow_scene(&mut world, sun, Some(*settings), Vec3::ZERO, w, h);
+            let scene = extract(&world, &Time::default());
+            let (shadow_ms, frame) = run_scene(b, &scene, "shadow");
+            let lit_ms = pass_ms(&frame, "lit");
+            let gpu = b.renderer.read_scene_color(frame.camera).unwrap();
+            let e = shadow_error(&scene, &gpu).unwrap();
+            let truth = render_reference(&scene, &scene.cameras[0]).0;
+            Row {
+                setting: label(settings),
+                gpu_ms: shadow_ms + lit_ms,
+                rmse: e.rmse,
+                max: image_error(&gpu, &truth).max,
+                region_rmse: e.wrong_fraction(),
+                default: settings.resolution == default.resolution
+                    && settings.filter == default.filter,
+            }
+        })
+        .collect();
+    b.renderer.set_scene_color_readable(false);
+    rows
+}
+
+fn shadows_resolution(b: &mut Bench) -> Vec<Row> {
+    let settings: Vec<ShadowSettings> = [512, 1024, 2048, 4096]
+        .into_iter()
+        .map(|resolution| ShadowSettings {
+            resolution,
+            ..Default::default()
+        })
+        .collect();
+    shadow_rows(b, &settings, |s| format!("{0}² PCF 3×3", s.resolution))
+}
+
+fn shadows_filter(b: &mut Bench) -> Vec<Row> {
+    let settings: Vec<ShadowSettings> = [
+        ShadowFilter::Hard,
+        ShadowFilter::Pcf3x3,
+        ShadowFilter::Poisson16,
+    ]
+    .into_iter()
+    .map(|filter| ShadowSettings {
+        resolution: 2048,
+        filter,
+        ..Default::default()
+    })
+    .collect();
+    shadow_rows(b, &settings, |s| format!("2048², {:?}", s.filter))
+}
+
+fn antialiasing(b: &mut Bench) -> Vec<Row> {
+    let (w, h) = b.pick((640, 360), (160, 90));
+    let mut world = World::new();
+    let cam = glint::scenes::showcase(&mut world, w, h);
+    world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([Tonemap::default().into()]);
+    let (world, time) = stepped(world, 30);
+    let scene = extract(&world, &time);
+    let truth = supersampled(&mut b.renderer, &scene, 0, 4).unwrap();
+    let mut rows = Vec::new();
+    for (label, msaa, fxaa) in [
+        ("none", 1, false),
+        ("FXAA", 1, true),
+        ("MSAA 2×", 2, false),
+        ("MSAA 4×", 4, false),
+        ("MSAA 4× + FXAA", 4, true),
+    ] {
+        if b.renderer.context().msaa_samples(msaa) != msaa {
+            continue;
+        }
+        let mut s = scene.clone();
+        s.cameras[0].camera.msaa = msaa;
+        if fxaa {
+            s.cameras[0]
+                .camera
+                .post
+                .effects
+                .push(Fxaa::default().into());
+        }
+        let (gpu_ms, frame) = run_scene(b, &s, "");
+        let out = b.renderer.read_output(frame.camera).unwrap();
+        let e = aa_error(&truth, &out);
+        rows.push(Row {
+            setting: label.into(),
+            gpu_ms,
+            rmse: e.rmse,
+            max: e.max,
+            region_rmse: e.edge_rmse,
+            default: msaa == Camera::default().msaa && !fxaa,
+        });
+    }
+    rows
+}
+
+fn lighting(b: &mut Bench) -> Vec<Row> {
+    let (w, h) = b.pick((320, 180), (96, 54));
+    b.renderer.set_scene_color_readable(true);
+    let mut scenes: Vec<(&str, World)> = Vec::new();
+    let mut showcase = World::new();
+    glint::scenes::showcase(&mut showcase, w, h);
+    scenes.push(("showcase", showcase));
+    let mut scene_a = World::new();
+    glint::scenes::scene_a(&mut scene_a, w, h);
+    scenes.push(("scene A (9 lights)", scene_a));
+    let mut plane = World::new();
+    glint::scenes::shadow_scene(
+        &mut plane,
+        Vec3::new(-1.0, -0.7, -0.6),
+        None,
+        Vec3::ZERO,
+        w,
+        h,
+    );
+    scenes.push(("sphere, cube, pole", plane));
+    let mut far = World::new();
+    glint::scenes::shadow_scene(
+        &mut far,
+        Vec3::new(-1.0, -0.7, -0.6),
+        None,
+        Vec3::splat(1e5),
+        w,
+        h,
+    );
+    scenes.push(("the same at 10⁵", far));
+    let rows = scenes
+        .into_iter()
+        .map(|(name, world)| {
+            let scene = extract(&world, &Time::default());
+            let (gpu_ms, frame) = run_scene(b, &scene, "lit");
+            let gpu = b.renderer.read_scene_color(frame.camera).unwrap();
+            let camera = &scene.cameras[0];
+            let (truth, _) = render_reference(&scene, camera);
+            let e = image_error(&gpu, &truth);
+            let hits = raycast(&scene, camera);
+            let (cw, ch) = (camera.camera.size.x, camera.camera.size.y);
+            let surface = |x: u32, y: u32| hits[(y * cw + x) as usize].map(|h| h.draw);
+            let (mut sum, mut n) = (0.0, 0usize);
+            for y in 1..ch - 1 {
+                for x in 1..cw - 1 {
+                    let here = surface(x, y);
+                    let interior = (0..9).all(|k| surface(x + k % 3 - 1, y + k / 3 - 1) == here);
+                    if interior {
+                        let (g, t) = (gpu.get(x, y), truth.get(x, y));
+                        for c in 0..3 {
+                            let d = (g[c] - t[c]) as f64;
+                            sum += d * d;
+                        }
+                        n += 3;
+                    }
+                }
+            }
+            Row {
+                setting: name.into(),
+                gpu_ms,
+                rmse: e.rmse,
+                max: e.max,
+                region_rmse: (sum / n.max(1) as f64).sqrt(),
+                default: false,
+            }
+        })
+        .collect();
+    b.renderer.set_scene_color_readable(false);
+    rows
+}
