@@ -21,7 +21,7 @@ pub fn write(path: &Path, m: &Measured) -> Result<(), Box<dyn std::error::Error>
     }
     // Some room around the points (and a span even where they coincide).
     let (x0, x1) = (x0 / 1.6, (x1 * 1.6).max(x0 * 3.0));
-    let (y0, y1) = (y0 / 2.0, (y1 * 2.0).max(y0 * 4.0));
+    let (y0, y1) = (y0 / 1.4, (y1 * 1.4).max(y0 * 3.0));
 
     let root = SVGBackend::new(path, (720, 460)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -35,7 +35,11 @@ pub fn write(path: &Path, m: &Measured) -> Result<(), Box<dyn std::error::Error>
         .configure_mesh()
         .x_desc("GPU ms (log)")
         .y_desc("RMSE against the truth (log)")
-        .x_label_formatter(&|v| format!("{v:.3}"))
+        .x_label_formatter(&|v| match *v {
+            v if v >= 10.0 => format!("{v:.0}"),
+            v if v >= 1.0 => format!("{v:.1}"),
+            v => format!("{v:.3}"),
+        })
         .y_label_formatter(&|v| format!("{v:.1e}"))
         .draw()?;
     if m.study.tradeoff {
@@ -59,8 +63,10 @@ pub fn write(path: &Path, m: &Measured) -> Result<(), Box<dyn std::error::Error>
             .label("default")
             .legend(|(x, y)| TriangleMarker::new((x + 9, y), 6, RED.filled()));
     }
-    chart.draw_series(points.iter().zip(&m.rows).map(|(&p, r)| {
-        EmptyElement::at(p) + Text::new(r.setting.clone(), (8, -14), ("sans-serif", 12))
+    // Labels alternate above and below their points, so that neighbours do not overprint.
+    chart.draw_series(points.iter().zip(&m.rows).enumerate().map(|(i, (&p, r))| {
+        let offset = if i % 2 == 0 { (8, -16) } else { (8, 6) };
+        EmptyElement::at(p) + Text::new(r.setting.clone(), offset, ("sans-serif", 12))
     }))?;
     chart
         .configure_series_labels()

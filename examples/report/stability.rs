@@ -331,7 +331,12 @@ pub fn run(b: &mut Bench) -> Vec<Case> {
         Material::default(),
     ));
     let skipped = extract(&w, &t0).skipped.len();
+    // The renderer's log line for the skipped entity is this case's point, not news to the
+    // reader of the report: quiet while it renders.
+    let level = log::max_level();
+    log::set_max_level(log::LevelFilter::Error);
     let (ok, detail) = render_check(b, &w, &t0);
+    log::set_max_level(level);
     cases.push(case(
         "NaN in a transform",
         "the entity skipped with a log line, the rest rendered: finite",

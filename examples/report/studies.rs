@@ -140,13 +140,22 @@ pub static STUDIES: &[Study] = &[
         run: shadows_filter,
     },
     Study {
-        name: "Anti-aliasing",
+        name: "Anti-aliasing: showcase",
         slug: "antialiasing",
-        about: "The showcase scene tonemapped, errors in sRGB-encoded units: no AA, FXAA, MSAA 2× and 4×, MSAA 4× + FXAA. Time: the whole frame.",
+        about: "The showcase scene tonemapped, errors in sRGB-encoded units: no AA, FXAA, MSAA 2× (where the adapter has it) and 4×, MSAA 4× + FXAA. Time: the whole frame. Modes, not one quality axis: FXAA on top of MSAA trades detail for smoother edges.",
         truth: "the output supersampled 16× (4 × 4 per pixel)",
         region: "the edge pixels (whose samples differ: edges, wires, highlights)",
         tradeoff: false,
-        run: antialiasing,
+        run: |b| antialiasing(b, glint::scenes::showcase, 30),
+    },
+    Study {
+        name: "Anti-aliasing: wires",
+        slug: "antialiasing_wires",
+        about: "The same on thin wires and a turning bar, where FXAA smears what MSAA keeps.",
+        truth: "the output supersampled 16× (4 × 4 per pixel)",
+        region: "the edge pixels (whose samples differ: edges, wires, highlights)",
+        tradeoff: false,
+        run: |b| antialiasing(b, glint::scenes::wires, 40),
     },
     Study {
         name: "Lighting precision",
@@ -515,12 +524,12 @@ fn shadows_filter(b: &mut Bench) -> Vec<Row> {
     shadow_rows(b, &settings, |s| format!("2048², {:?}", s.filter))
 }
 
-fn antialiasing(b: &mut Bench) -> Vec<Row> {
+fn antialiasing(b: &mut Bench, build: fn(&mut World, u32, u32) -> Entity, frame: u64) -> Vec<Row> {
     let (w, h) = b.pick((640, 360), (160, 90));
     let mut world = World::new();
-    let cam = glint::scenes::showcase(&mut world, w, h);
+    let cam = build(&mut world, w, h);
     world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([Tonemap::default().into()]);
-    let (world, time) = stepped(world, 30);
+    let (world, time) = stepped(world, frame);
     let scene = extract(&world, &time);
     let truth = supersampled(&mut b.renderer, &scene, 0, 4).unwrap();
     let mut rows = Vec::new();

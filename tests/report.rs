@@ -1,0 +1,106 @@
+//! The error-against-run-time report in quick mode, run as a user runs it (the example binary):
+//! every study measured at its settings with finite figures, each trade-off's default on (or
+//! within 5 % of) its Pareto front with its error falling as the quality rises, every case of
+//! the stability suite passing, and the tables and plots written.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn example(name: &str) -> PathBuf {
+    // tests run from target/<profile>/deps; examples live in target/<profile>/examples.
+    let exe = std::env::current_exe().unwrap();
+    exe.parent()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .join("examples")
+        .join(name)
+}
+
+#[test]
+fn the_quick_report_measures_every_study_and_its_defaults_hold() {
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/report-quick-test");
+    let _ = std::fs::remove_dir_all(&out);
+    let bin = example("report");
+    assert!(bin.exists(), "{} was not built", bin.display());
+    let started = std::time::Instant::now();
+    let output = Command::new(&bin)
+        .args(["--quick", "--out"])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env_remove("RUST_LOG")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        output.status.success(),
+        "report failed:\n{}\n{stderr}",
+        String::from_utf8_lossy(&output.stdout)
+    );
+    println!(
+        "quick report in {:.1} s:\n{}",
+        started.elapsed().as_secs_f64(),
+        String::from_utf8_lossy(&output.stdout)
+    );
+    // A run that goes as planned logs nothing alarming.
+    let alarming: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.contains("WARN") || l.contains("ERROR") || l.contains("panicked"))
+        .collect();
+    assert!(alarming.is_empty(), "{alarming:#?}");
+
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(json["adapter"].as_str().is_some_and(|a| !a.is_empty()));
+    let studies = json["studies"].as_array().unwrap();
+    assert!(studies.len() >= 10, "{} studies", studies.len());
+    for s in studies {
+        let name = s["name"].as_str().unwrap();
+        let rows = s["rows"].as_array().unwrap();
+        let tradeoff = s["tradeoff"].as_bool().unwrap();
+        assert!(
+            rows.len() >= if tradeoff { 4 } else { 3 },
+            "{name}: {} rows",
+            rows.len()
+        );
+        for r in rows {
+            for key in ["gpu_ms", "rmse", "max", "region_rmse", "psnr"] {
+                let v = r[key].as_f64().unwrap_or(f64::NAN);
+                assert!(
+                    v.is_finite() && v >= 0.0,
+                    "{name} {}: {key} = {v}",
+                    r["setting"]
+                );
+            }
+            assert!(r["gpu_ms"].as_f64().unwrap() > 0.0, "{name}: no GPU time");
+        }
+        if tradeoff {
+            assert_eq!(
+                rows.iter().filter(|r| r["default"] == true).count(),
+                1,
+                "{name}"
+            );
+            assert_eq!(
+                s["default_near_front"], true,
+                "{name}: the default is off the front"
+            );
+            assert_eq!(s["error_falls"], true, "{name}: error grows with quality");
+        }
+        assert!(
+            md.contains(&format!("## {name}")),
+            "{name} missing from report.md"
+        );
+        let svg = std::fs::read_to_string(out.join(format!("{}.svg", s["slug"].as_str().unwrap())))
+            .unwrap_or_default();
+        assert!(
+            svg.contains("<svg") && svg.contains(name),
+            "{name}: no plot"
+        );
+    }
+    let stability = json["stability"].as_array().unwrap();
+    assert!(stability.len() >= 12, "{} stability cases", stability.len());
+    for c in stability {
+        assert_eq!(c["passed"], true, "stability case failed: {c}");
+    }
+}
