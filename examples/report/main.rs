@@ -156,7 +156,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut bench = Bench {
         renderer,
         quick: args.quick,
-        runs: if args.quick { 3 } else { 7 },
+        // Lavapipe's timestamps wander by ±20 % from run to run: medians of many runs.
+        runs: if args.quick { 5 } else { 11 },
         progress,
     };
     let mut measured = Vec::new();

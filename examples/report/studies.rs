@@ -53,10 +53,10 @@ pub static STUDIES: &[Study] = &[
     Study {
         name: "Bloom",
         slug: "bloom",
-        about: "Threshold, a downsampled chain of `levels` Gaussian levels and an additive composite, on an image of HDR spots.",
+        about: "Threshold, a downsampled chain of `levels` Gaussian levels and an additive composite, on an image of HDR spots. The levels set the glow's reach, so each setting has its own truth: a look, not a quality. (Measured: the cost hardly grows with the levels, as the full-resolution threshold and composite dominate, and each setting's error against its own ideal falls as the chain gets longer.)",
         truth: "the same bloom computed at full resolution in f64 (`bloom_ideal`)",
         region: CHANGED,
-        tradeoff: true,
+        tradeoff: false,
         run: bloom,
     },
     Study {
@@ -219,7 +219,9 @@ fn camera(size: u32, effects: Vec<PostEffect>) -> Camera {
 fn run_image(b: &mut Bench, camera: &Camera, input: &HdrImage, prefix: &str) -> (f64, HdrImage) {
     let key = World::new().spawn(());
     let r = &mut b.renderer;
-    r.render_image(key, camera, input, None, 0).unwrap(); // warm-up: pipelines, upload
+    for _ in 0..2 {
+        r.render_image(key, camera, input, None, 0).unwrap(); // warm-up: pipelines, upload
+    }
     let mut last = None;
     let times = (0..b.runs)
         .map(|_| {
@@ -238,7 +240,9 @@ fn run_image(b: &mut Bench, camera: &Camera, input: &HdrImage, prefix: &str) -> 
 /// `scene` rendered `runs` times: the median GPU ms of the `prefix` passes and the last frame.
 fn run_scene(b: &mut Bench, scene: &RenderScene, prefix: &str) -> (f64, Frame) {
     let r = &mut b.renderer;
-    r.render(scene).unwrap(); // warm-up
+    for _ in 0..2 {
+        r.render(scene).unwrap(); // warm-up: pipelines, targets
+    }
     let mut last = None;
     let times = (0..b.runs)
         .map(|_| {
