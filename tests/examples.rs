@@ -7,19 +7,8 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::spread;
+use common::{example, spread};
 use std::process::Command;
-
-fn example(name: &str) -> PathBuf {
-    // tests run from target/<profile>/deps; examples live in target/<profile>/examples.
-    let exe = std::env::current_exe().unwrap();
-    exe.parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("examples")
-        .join(name)
-}
 
 fn out_dir() -> PathBuf {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/example-tests");

@@ -3,19 +3,12 @@
 //! within 5 % of) its Pareto front with its error falling as the quality rises, every case of
 //! the stability suite passing, and the tables and plots written.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::Command;
 
-fn example(name: &str) -> PathBuf {
-    // tests run from target/<profile>/deps; examples live in target/<profile>/examples.
-    let exe = std::env::current_exe().unwrap();
-    exe.parent()
-        .unwrap()
-        .parent()
-        .unwrap()
-        .join("examples")
-        .join(name)
-}
+use common::example;
 
 #[test]
 fn the_quick_report_measures_every_study_and_its_defaults_hold() {

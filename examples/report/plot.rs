@@ -19,9 +19,10 @@ pub fn write(path: &Path, m: &Measured) -> Result<(), Box<dyn std::error::Error>
     for &(x, y) in &points {
         (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
     }
-    // Some room around the points (and a span even where they coincide).
-    let (x0, x1) = (x0 / 1.6, (x1 * 1.6).max(x0 * 3.0));
-    let (y0, y1) = (y0 / 1.4, (y1 * 1.4).max(y0 * 3.0));
+    // Some room around the points (and a span even where they coincide), more on the right
+    // for the labels and at the top for the legend.
+    let (x0, x1) = (x0 / 1.4, (x1 * 2.5).max(x0 * 4.0));
+    let (y0, y1) = (y0 / 1.4, (y1 * 2.5).max(y0 * 4.0));
 
     let root = SVGBackend::new(path, (720, 460)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -30,7 +31,8 @@ pub fn write(path: &Path, m: &Measured) -> Result<(), Box<dyn std::error::Error>
         .margin(16)
         .x_label_area_size(44)
         .y_label_area_size(72)
-        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
+        // Base 2 in time: ticks at powers of two, so that a span under a decade still has some.
+        .build_cartesian_2d((x0..x1).log_scale().base(2.0), (y0..y1).log_scale())?;
     chart
         .configure_mesh()
         .x_desc("GPU ms (log)")

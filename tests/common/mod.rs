@@ -9,6 +9,18 @@ use glint::reference::post::run_stack;
 use glint::reference::{Hit, linear_to_srgb, render_reference};
 use image::RgbaImage;
 
+/// An example's binary as cargo builds it before the tests: tests run from
+/// target/<profile>/deps, examples live in target/<profile>/examples.
+pub fn example(name: &str) -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    exe.parent()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .join("examples")
+        .join(name)
+}
+
 /// A headless renderer, or a failure that says how to get one. It keeps the scene colour
 /// readable, for the HDR checks (the lit pass then never closes a frame; tests of that path turn
 /// it off).

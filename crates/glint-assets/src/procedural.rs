@@ -207,6 +207,15 @@ pub fn write_procedural_assets(dir: &Path) -> Result<Vec<PathBuf>, AssetError> {
     Ok(written)
 }
 
+/// A quaternion as a JSON array (x, y, z, w).
+fn json_quat(q: Quat) -> String {
+    format!("[{},{},{},{}]", q.x, q.y, q.z, q.w)
+}
+
+fn json_vec3(v: Vec3) -> String {
+    format!("[{},{},{}]", v.x, v.y, v.z)
+}
+
 /// A glTF binary buffer under construction, with its bufferViews and accessors as JSON.
 #[derive(Default)]
 struct GltfBuffer {
@@ -288,8 +297,7 @@ pub fn bumps_scene() -> (String, Vec<u8>) {
         views,
         accessors,
     } = buffer;
-    let q = |q: Quat| format!("[{},{},{},{}]", q.x, q.y, q.z, q.w);
-    let v3 = |v: Vec3| format!("[{},{},{}]", v.x, v.y, v.z);
+    let (q, v3) = (json_quat, json_vec3);
     let cube_rotation = Quat::from_rotation_y(30f32.to_radians());
     let camera = Transform::looking_at(Vec3::new(0.0, 3.0, 6.0), Vec3::new(0.0, 0.3, 0.0), Vec3::Y);
     let json = format!(
@@ -375,8 +383,7 @@ pub fn animated_scene() -> (String, Vec<u8>) {
         views,
         accessors,
     } = buffer;
-    let q = |q: Quat| format!("[{},{},{},{}]", q.x, q.y, q.z, q.w);
-    let v3 = |v: Vec3| format!("[{},{},{}]", v.x, v.y, v.z);
+    let (q, v3) = (json_quat, json_vec3);
     let camera = Transform::looking_at(Vec3::new(0.0, 3.5, 6.5), Vec3::new(0.0, 0.6, 0.0), Vec3::Y);
     let sun = Transform::looking_at(Vec3::ZERO, Vec3::new(-0.4, -1.0, -0.5), Vec3::Y);
     let json = format!(
@@ -565,8 +572,7 @@ pub fn skinned_scene() -> (String, Vec<u8>) {
         views,
         accessors,
     } = buffer;
-    let q = |q: Quat| format!("[{},{},{},{}]", q.x, q.y, q.z, q.w);
-    let v3 = |v: Vec3| format!("[{},{},{}]", v.x, v.y, v.z);
+    let (q, v3) = (json_quat, json_vec3);
     let camera = Transform::looking_at(Vec3::new(0.0, 2.2, 5.0), Vec3::new(0.0, 1.1, 0.0), Vec3::Y);
     let sun = Transform::looking_at(Vec3::ZERO, Vec3::new(-0.5, -1.0, -0.6), Vec3::Y);
     let json = format!(
