@@ -532,8 +532,8 @@ mod tests {
             ..AnimationPlayer::new(rig)
         },));
         let mut time = Time::with_step(0.5);
-        crate::step(&mut world, &mut time, |w, t| play_animations(w, t));
-        crate::step(&mut world, &mut time, |w, t| play_animations(w, t));
+        crate::step(&mut world, &mut time, play_animations);
+        crate::step(&mut world, &mut time, play_animations);
         let skin = world.get::<&Skin>(mesh_entity).unwrap().clone();
         // At 1 s a vertex bound 1 above joint 1 (at y = 2) has swung to (-1, 1) about it;
         // in the mesh node's space (x = 10 subtracted) with the node's transform applied it is
