@@ -10,20 +10,32 @@ use std::process::Command;
 
 use common::example;
 
-#[test]
-fn the_quick_report_measures_every_study_and_its_defaults_hold() {
-    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/report-quick-test");
-    let _ = std::fs::remove_dir_all(&out);
+/// Runs the report in quick mode into `out` (only the studies whose name contains `only`).
+fn quick_report(out: &Path, only: Option<&str>) -> std::process::Output {
+    let _ = std::fs::remove_dir_all(out);
     let bin = example("report");
     assert!(bin.exists(), "{} was not built", bin.display());
-    let started = std::time::Instant::now();
-    let output = Command::new(&bin)
-        .args(["--quick", "--out"])
-        .arg(&out)
+    let mut command = Command::new(&bin);
+    command.args(["--quick", "--out"]).arg(out);
+    if let Some(only) = only {
+        command.args(["--only", only]);
+    }
+    command
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env_remove("RUST_LOG")
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+fn report_json(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn the_quick_report_measures_every_study_and_its_defaults_hold() {
+    let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/report-quick-test");
+    let started = std::time::Instant::now();
+    let output = quick_report(&out, None);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(
         output.status.success(),
@@ -42,8 +54,7 @@ fn the_quick_report_measures_every_study_and_its_defaults_hold() {
         .collect();
     assert!(alarming.is_empty(), "{alarming:#?}");
 
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let json = report_json(&out);
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(json["adapter"].as_str().is_some_and(|a| !a.is_empty()));
     let studies = json["studies"].as_array().unwrap();

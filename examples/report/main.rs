@@ -157,7 +157,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         renderer,
         quick: args.quick,
         // Lavapipe's timestamps wander by ±20 % from run to run: medians of many runs.
-        runs: if args.quick { 5 } else { 11 },
+        runs: if args.quick { 7 } else { 11 },
         progress,
     };
     let mut measured = Vec::new();

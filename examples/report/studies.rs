@@ -173,12 +173,12 @@ fn median(mut v: Vec<f64>) -> f64 {
     v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
-/// GPU ms of the passes whose name starts with `prefix` (all passes for "").
-fn pass_ms(frame: &Frame, prefix: &str) -> f64 {
+/// GPU ms of the passes whose names start with one of `prefixes` (all passes for none).
+fn prefixes_ms(frame: &Frame, prefixes: &[&str]) -> f64 {
     frame
         .timings
         .iter()
-        .filter(|t| t.pass.starts_with(prefix))
+        .filter(|t| prefixes.is_empty() || prefixes.iter().any(|p| t.pass.starts_with(p)))
         .map(|t| t.gpu_ms)
         .sum()
 }
@@ -215,56 +215,81 @@ fn camera(size: u32, effects: Vec<PostEffect>) -> Camera {
     }
 }
 
-/// `input` through `camera`'s stack: the median GPU ms of the `prefix` passes and the result.
-fn run_image(b: &mut Bench, camera: &Camera, input: &HdrImage, prefix: &str) -> (f64, HdrImage) {
-    let key = World::new().spawn(());
-    let r = &mut b.renderer;
-    for _ in 0..2 {
-        r.render_image(key, camera, input, None, 0).unwrap(); // warm-up: pipelines, upload
-    }
-    let mut last = None;
-    let times = (0..b.runs)
-        .map(|_| {
-            let f = r.render_image(key, camera, input, None, 0).unwrap();
-            let ms = pass_ms(&f, prefix);
-            last = Some(f);
-            ms
-        })
-        .collect();
-    let out = r
-        .read_target(key, last.unwrap().plan.final_hdr_target())
-        .unwrap();
-    (median(times), out)
+/// One setting to time: a stack run on a fixed image, or a scene rendered.
+enum Case<'a> {
+    Image { camera: Camera, input: &'a HdrImage },
+    Scene(RenderScene),
 }
 
-/// `scene` rendered `runs` times: the median GPU ms of the `prefix` passes and the last frame.
-fn run_scene(b: &mut Bench, scene: &RenderScene, prefix: &str) -> (f64, Frame) {
-    let r = &mut b.renderer;
-    for _ in 0..2 {
-        r.render(scene).unwrap(); // warm-up: pipelines, targets
+/// Times every case `b.runs` times, interleaved (run k of every case before run k + 1, after a
+/// warm-up round; each timed frame after an untimed one of the same case), so that a slow phase of the machine weighs on every setting alike: per
+/// case, the median GPU ms of the passes whose names start with one of `prefixes` (all passes
+/// for none), and its last frame. Each case renders as a camera of its own, so its plan stays steady.
+fn time_cases<T>(
+    b: &mut Bench,
+    cases: &mut [Case],
+    prefixes: &[&str],
+    read: impl Fn(&Renderer, &Frame) -> T,
+) -> Vec<(f64, T)> {
+    let mut ids = World::new();
+    let keys: Vec<Entity> = cases.iter().map(|_| ids.spawn(())).collect();
+    for (case, &key) in cases.iter_mut().zip(&keys) {
+        if let Case::Scene(scene) = case {
+            scene.cameras.truncate(1);
+            scene.cameras[0].entity = key;
+        }
     }
-    let mut last = None;
-    let times = (0..b.runs)
-        .map(|_| {
-            let f = r.render(scene).unwrap().remove(0);
-            let ms = pass_ms(&f, prefix);
-            last = Some(f);
-            ms
+    let r = &mut b.renderer;
+    let render = |r: &mut Renderer, case: &Case, key: Entity| match case {
+        Case::Image { camera, input } => r.render_image(key, camera, input, None, 0).unwrap(),
+        Case::Scene(scene) => r.render(scene).unwrap().remove(0),
+    };
+    let mut times = vec![Vec::new(); cases.len()];
+    for run in 0..b.runs + 1 {
+        for (i, case) in cases.iter().enumerate() {
+            // A frame that settles the case (a scene's renderer state follows the cameras of
+            // its last frame, so switching remakes targets), then the timed one.
+            render(r, case, keys[i]);
+            let frame = render(r, case, keys[i]);
+            if run >= 1 {
+                times[i].push(prefixes_ms(&frame, prefixes));
+            }
+        }
+    }
+    // The renderer keeps the targets of the cameras its last frame drew: each case's result is
+    // read right after one more frame of it.
+    let results: Vec<T> = cases
+        .iter()
+        .enumerate()
+        .map(|(i, case)| {
+            let frame = render(r, case, keys[i]);
+            read(r, &frame)
         })
         .collect();
-    (median(times), last.unwrap())
+    times.into_iter().map(median).zip(results).collect()
+}
+
+/// A case's HDR result: its stack's final target.
+fn hdr_result(r: &Renderer, frame: &Frame) -> HdrImage {
+    r.read_target(frame.camera, frame.plan.final_hdr_target())
+        .unwrap()
+}
+
+fn scene_color(r: &Renderer, frame: &Frame) -> HdrImage {
+    r.read_scene_color(frame.camera).unwrap()
 }
 
 fn gaussian(b: &mut Bench) -> Vec<Row> {
-    let (size, sigma) = b.pick((256, 6.0), (64, 3.0));
+    let (size, sigma) = b.pick((256, 6.0), (128, 4.0));
     let photo = photo_like(size, size);
     let truth =
         gaussian_blur(&Image::from_hdr(&photo), sigma as f64, (8.0 * sigma) as u32).to_hdr();
     let default = GaussianBlur::default().extent;
-    [1.0, 1.5, 2.0, 3.0, 4.0]
-        .into_iter()
-        .map(|extent| {
-            let cam = camera(
+    let extents = [1.0, 1.5, 2.0, 3.0, 4.0];
+    let mut cases: Vec<Case> = extents
+        .iter()
+        .map(|&extent| Case::Image {
+            camera: camera(
                 size,
                 vec![
                     GaussianBlur {
@@ -274,13 +299,20 @@ fn gaussian(b: &mut Bench) -> Vec<Row> {
                     }
                     .into(),
                 ],
-            );
-            let (gpu_ms, out) = run_image(b, &cam, &photo, "gaussian");
-            let (rmse, max, region_rmse) = errors(&out, &truth, &photo);
+            ),
+            input: &photo,
+        })
+        .collect();
+    let timed = time_cases(b, &mut cases, &["gaussian"], hdr_result);
+    extents
+        .iter()
+        .zip(&timed)
+        .map(|(&extent, (gpu_ms, out))| {
+            let (rmse, max, region_rmse) = errors(out, &truth, &photo);
             let taps = 2 * (sigma * extent).ceil() as u32 + 1;
             Row {
                 setting: format!("extent {extent}σ ({taps} taps)"),
-                gpu_ms,
+                gpu_ms: *gpu_ms,
                 rmse,
                 max,
                 region_rmse,
@@ -293,11 +325,11 @@ fn gaussian(b: &mut Bench) -> Vec<Row> {
 fn box_blur_study(b: &mut Bench) -> Vec<Row> {
     let size = b.pick(256, 64);
     let photo = photo_like(size, size);
-    [1, 2, 4, 8]
-        .into_iter()
-        .map(|radius| {
-            let truth = box_blur(&Image::from_hdr(&photo), radius).to_hdr();
-            let cam = camera(
+    let radii = [1, 2, 4, 8];
+    let mut cases: Vec<Case> = radii
+        .iter()
+        .map(|&radius| Case::Image {
+            camera: camera(
                 size,
                 vec![
                     BoxBlur {
@@ -306,12 +338,20 @@ fn box_blur_study(b: &mut Bench) -> Vec<Row> {
                     }
                     .into(),
                 ],
-            );
-            let (gpu_ms, out) = run_image(b, &cam, &photo, "box");
-            let (rmse, max, region_rmse) = errors(&out, &truth, &photo);
+            ),
+            input: &photo,
+        })
+        .collect();
+    let timed = time_cases(b, &mut cases, &["box"], hdr_result);
+    radii
+        .iter()
+        .zip(&timed)
+        .map(|(&radius, (gpu_ms, out))| {
+            let truth = box_blur(&Image::from_hdr(&photo), radius).to_hdr();
+            let (rmse, max, region_rmse) = errors(out, &truth, &photo);
             Row {
                 setting: format!("radius {radius}"),
-                gpu_ms,
+                gpu_ms: *gpu_ms,
                 rmse,
                 max,
                 region_rmse,
@@ -325,20 +365,28 @@ fn bloom(b: &mut Bench) -> Vec<Row> {
     let size = b.pick(256, 64);
     let spots = hdr_spots(size, size);
     let default = Bloom::default().levels;
-    [1, 2, 3, 4, 6]
-        .into_iter()
-        .map(|levels| {
-            let bloom = Bloom {
-                levels,
-                ..Default::default()
-            };
-            let truth = bloom_ideal(&Image::from_hdr(&spots), &bloom).to_hdr();
-            let cam = camera(size, vec![bloom.into()]);
-            let (gpu_ms, out) = run_image(b, &cam, &spots, "bloom");
-            let (rmse, max, region_rmse) = errors(&out, &truth, &spots);
+    let levels = [1, 2, 3, 4, 6];
+    let bloom_of = |levels| Bloom {
+        levels,
+        ..Default::default()
+    };
+    let mut cases: Vec<Case> = levels
+        .iter()
+        .map(|&l| Case::Image {
+            camera: camera(size, vec![bloom_of(l).into()]),
+            input: &spots,
+        })
+        .collect();
+    let timed = time_cases(b, &mut cases, &["bloom"], hdr_result);
+    levels
+        .iter()
+        .zip(&timed)
+        .map(|(&levels, (gpu_ms, out))| {
+            let truth = bloom_ideal(&Image::from_hdr(&spots), &bloom_of(levels)).to_hdr();
+            let (rmse, max, region_rmse) = errors(out, &truth, &spots);
             Row {
                 setting: format!("{levels} levels"),
-                gpu_ms,
+                gpu_ms: *gpu_ms,
                 rmse,
                 max,
                 region_rmse,
@@ -355,7 +403,7 @@ fn dof(b: &mut Bench) -> Vec<Row> {
         max_radius: 12.0,
         ..Default::default()
     };
-    let (size, truth_samples) = b.pick((192, 128), (64, 24));
+    let (size, truth_samples) = b.pick((192, 128), (128, 24));
     let (world, cam) = glint::scenes::dof_test_scene(size);
     let scene = extract(&world, &Time::default());
     let truth = thin_lens(&mut b.renderer, &scene, 0, &dof, truth_samples).unwrap();
@@ -364,28 +412,31 @@ fn dof(b: &mut Bench) -> Vec<Row> {
         b.renderer.read_scene_color(f[0].camera).unwrap()
     };
     let default = DepthOfField::default();
-    [(true, 8), (true, 16), (true, 32), (false, 32), (false, 64)]
-        .into_iter()
-        .map(|(half_resolution, samples)| {
+    let settings = [(true, 8), (true, 16), (true, 32), (false, 32), (false, 64)];
+    let mut cases: Vec<Case> = settings
+        .iter()
+        .map(|&(half_resolution, samples)| {
             world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([DepthOfField {
                 samples,
                 half_resolution,
                 ..dof.clone()
             }
             .into()]);
-            let scene = extract(&world, &Time::default());
-            let (gpu_ms, frame) = run_scene(b, &scene, "dof");
-            let out = b
-                .renderer
-                .read_target(cam, frame.plan.final_hdr_target())
-                .unwrap();
-            let (rmse, max, region_rmse) = errors(&out, &truth, &sharp);
+            Case::Scene(extract(&world, &Time::default()))
+        })
+        .collect();
+    let timed = time_cases(b, &mut cases, &["dof"], hdr_result);
+    settings
+        .iter()
+        .zip(&timed)
+        .map(|(&(half_resolution, samples), (gpu_ms, out))| {
+            let (rmse, max, region_rmse) = errors(out, &truth, &sharp);
             Row {
                 setting: format!(
                     "{samples} samples, {} resolution",
                     if half_resolution { "half" } else { "full" }
                 ),
-                gpu_ms,
+                gpu_ms: *gpu_ms,
                 rmse,
                 max,
                 region_rmse,
@@ -424,7 +475,7 @@ fn motion_rows(
         b.renderer.read_scene_color(f[0].camera).unwrap()
     };
     let default = MotionBlur::default();
-    settings
+    let mut cases: Vec<Case> = settings
         .iter()
         .map(|&(samples, tile_size)| {
             world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([MotionBlur {
@@ -435,16 +486,18 @@ fn motion_rows(
                 ..Default::default()
             }
             .into()]);
-            let scene = extract(&world, &time);
-            let (gpu_ms, frame) = run_scene(b, &scene, "motion");
-            let out = b
-                .renderer
-                .read_target(cam, frame.plan.final_hdr_target())
-                .unwrap();
-            let (rmse, max, region_rmse) = errors(&out, &truth, &sharp);
+            Case::Scene(extract(&world, &time))
+        })
+        .collect();
+    let timed = time_cases(b, &mut cases, &["motion"], hdr_result);
+    settings
+        .iter()
+        .zip(&timed)
+        .map(|(&(samples, tile_size), (gpu_ms, out))| {
+            let (rmse, max, region_rmse) = errors(out, &truth, &sharp);
             Row {
                 setting: label(samples, tile_size),
-                gpu_ms,
+                gpu_ms: *gpu_ms,
                 rmse,
                 max,
                 region_rmse,
@@ -474,21 +527,27 @@ fn shadow_rows(
     let (w, h) = b.pick((640, 360), (160, 90));
     b.renderer.set_scene_color_readable(true);
     let default = ShadowSettings::default();
-    let rows = settings
+    let scenes: Vec<RenderScene> = settings
         .iter()
         .map(|settings| {
             let mut world = World::new();
             let sun = Vec3::new(-1.0, -0.7, -0.6);
             glint::scenes::shadow_scene(&mut world, sun, Some(*settings), Vec3::ZERO, w, h);
-            let scene = extract(&world, &Time::default());
-            let (shadow_ms, frame) = run_scene(b, &scene, "shadow");
-            let lit_ms = pass_ms(&frame, "lit");
-            let gpu = b.renderer.read_scene_color(frame.camera).unwrap();
-            let e = shadow_error(&scene, &gpu).unwrap();
-            let truth = render_reference(&scene, &scene.cameras[0]).0;
+            extract(&world, &Time::default())
+        })
+        .collect();
+    let mut cases: Vec<Case> = scenes.iter().cloned().map(Case::Scene).collect();
+    let timed = time_cases(b, &mut cases, &["shadow", "lit"], scene_color);
+    let rows = settings
+        .iter()
+        .zip(scenes.iter().zip(&timed))
+        .map(|(settings, (scene, (gpu_ms, gpu)))| {
+            let gpu_ms = *gpu_ms;
+            let e = shadow_error(scene, &gpu).unwrap();
+            let truth = render_reference(scene, &scene.cameras[0]).0;
             Row {
                 setting: label(settings),
-                gpu_ms: shadow_ms + lit_ms,
+                gpu_ms,
                 rmse: e.rmse,
                 max: image_error(&gpu, &truth).max,
                 region_rmse: e.wrong_fraction(),
@@ -536,39 +595,47 @@ fn antialiasing(b: &mut Bench, build: fn(&mut World, u32, u32) -> Entity, frame:
     let (world, time) = stepped(world, frame);
     let scene = extract(&world, &time);
     let truth = supersampled(&mut b.renderer, &scene, 0, 4).unwrap();
-    let mut rows = Vec::new();
-    for (label, msaa, fxaa) in [
+    let modes: Vec<(&str, u32, bool)> = [
         ("none", 1, false),
         ("FXAA", 1, true),
         ("MSAA 2×", 2, false),
         ("MSAA 4×", 4, false),
         ("MSAA 4× + FXAA", 4, true),
-    ] {
-        if b.renderer.context().msaa_samples(msaa) != msaa {
-            continue;
-        }
-        let mut s = scene.clone();
-        s.cameras[0].camera.msaa = msaa;
-        if fxaa {
-            s.cameras[0]
-                .camera
-                .post
-                .effects
-                .push(Fxaa::default().into());
-        }
-        let (gpu_ms, frame) = run_scene(b, &s, "");
-        let out = b.renderer.read_output(frame.camera).unwrap();
-        let e = aa_error(&truth, &out);
-        rows.push(Row {
-            setting: label.into(),
-            gpu_ms,
-            rmse: e.rmse,
-            max: e.max,
-            region_rmse: e.edge_rmse,
-            default: msaa == Camera::default().msaa && !fxaa,
-        });
-    }
-    rows
+    ]
+    .into_iter()
+    .filter(|&(_, msaa, _)| b.renderer.context().msaa_samples(msaa) == msaa)
+    .collect();
+    let mut cases: Vec<Case> = modes
+        .iter()
+        .map(|&(_, msaa, fxaa)| {
+            let mut s = scene.clone();
+            s.cameras[0].camera.msaa = msaa;
+            if fxaa {
+                s.cameras[0]
+                    .camera
+                    .post
+                    .effects
+                    .push(Fxaa::default().into());
+            }
+            Case::Scene(s)
+        })
+        .collect();
+    let timed = time_cases(b, &mut cases, &[], |r, f| r.read_output(f.camera).unwrap());
+    modes
+        .iter()
+        .zip(&timed)
+        .map(|(&(label, msaa, fxaa), (gpu_ms, out))| {
+            let e = aa_error(&truth, &out);
+            Row {
+                setting: label.into(),
+                gpu_ms: *gpu_ms,
+                rmse: e.rmse,
+                max: e.max,
+                region_rmse: e.edge_rmse,
+                default: msaa == Camera::default().msaa && !fxaa,
+            }
+        })
+        .collect()
 }
 
 fn lighting(b: &mut Bench) -> Vec<Row> {
@@ -601,16 +668,21 @@ fn lighting(b: &mut Bench) -> Vec<Row> {
         h,
     );
     scenes.push(("the same at 10⁵", far));
+    let snapshots: Vec<RenderScene> = scenes
+        .iter()
+        .map(|(_, world)| extract(world, &Time::default()))
+        .collect();
+    let mut cases: Vec<Case> = snapshots.iter().cloned().map(Case::Scene).collect();
+    let timed = time_cases(b, &mut cases, &["lit"], scene_color);
     let rows = scenes
-        .into_iter()
-        .map(|(name, world)| {
-            let scene = extract(&world, &Time::default());
-            let (gpu_ms, frame) = run_scene(b, &scene, "lit");
-            let gpu = b.renderer.read_scene_color(frame.camera).unwrap();
+        .iter()
+        .zip(snapshots.iter().zip(&timed))
+        .map(|((name, _), (scene, (gpu_ms, gpu)))| {
+            let gpu_ms = *gpu_ms;
             let camera = &scene.cameras[0];
-            let (truth, _) = render_reference(&scene, camera);
+            let (truth, _) = render_reference(scene, camera);
             let e = image_error(&gpu, &truth);
-            let hits = raycast(&scene, camera);
+            let hits = raycast(scene, camera);
             let (cw, ch) = (camera.camera.size.x, camera.camera.size.y);
             let surface = |x: u32, y: u32| hits[(y * cw + x) as usize].map(|h| h.draw);
             let (mut sum, mut n) = (0.0, 0usize);
@@ -629,7 +701,7 @@ fn lighting(b: &mut Bench) -> Vec<Row> {
                 }
             }
             Row {
-                setting: name.into(),
+                setting: (*name).into(),
                 gpu_ms,
                 rmse: e.rmse,
                 max: e.max,
