@@ -543,13 +543,13 @@ fn shadow_rows(
         .zip(scenes.iter().zip(&timed))
         .map(|(settings, (scene, (gpu_ms, gpu)))| {
             let gpu_ms = *gpu_ms;
-            let e = shadow_error(scene, &gpu).unwrap();
+            let e = shadow_error(scene, gpu).unwrap();
             let truth = render_reference(scene, &scene.cameras[0]).0;
             Row {
                 setting: label(settings),
                 gpu_ms,
                 rmse: e.rmse,
-                max: image_error(&gpu, &truth).max,
+                max: image_error(gpu, &truth).max,
                 region_rmse: e.wrong_fraction(),
                 default: settings.resolution == default.resolution
                     && settings.filter == default.filter,
@@ -625,7 +625,7 @@ fn antialiasing(b: &mut Bench, build: fn(&mut World, u32, u32) -> Entity, frame:
         .iter()
         .zip(&timed)
         .map(|(&(label, msaa, fxaa), (gpu_ms, out))| {
-            let e = aa_error(&truth, &out);
+            let e = aa_error(&truth, out);
             Row {
                 setting: label.into(),
                 gpu_ms: *gpu_ms,
@@ -681,7 +681,7 @@ fn lighting(b: &mut Bench) -> Vec<Row> {
             let gpu_ms = *gpu_ms;
             let camera = &scene.cameras[0];
             let (truth, _) = render_reference(scene, camera);
-            let e = image_error(&gpu, &truth);
+            let e = image_error(gpu, &truth);
             let hits = raycast(scene, camera);
             let (cw, ch) = (camera.camera.size.x, camera.camera.size.y);
             let surface = |x: u32, y: u32| hits[(y * cw + x) as usize].map(|h| h.draw);
