@@ -68,12 +68,8 @@ impl JointTable {
             };
             out.offsets.push(self.current_rows.len() as u32);
             self.current_rows.extend(skin.joints.iter().map(rows));
-            let previous = if skin.previous.len() == skin.joints.len() {
-                &skin.previous
-            } else {
-                &skin.joints
-            };
-            self.previous_rows.extend(previous.iter().map(rows));
+            self.previous_rows
+                .extend(skin.previous_or_current().iter().map(rows));
             let used = &skin.joints[..d.mesh.joints_needed().min(skin.joints.len())];
             out.bounds
                 .push(meshes.bounds(d.mesh.id()).map(|s| posed_bounds(s, used)));
