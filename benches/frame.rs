@@ -8,6 +8,9 @@
 //! with FXAA), and 100 / 1,000 /
 //! 10,000 moving cubes at 64×64 (CPU ms of step + extract + render submit, and GPU ms). Each
 //! figure is the median over rounds; ratios are to the floor of the same run.
+//!
+//! Every pass is printed with its cost in copy floors, and each row's passes are checked against
+//! their budgets ([`BUDGETS`]): what is over is marked `OVER`.
 
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -120,6 +123,78 @@ impl Case {
 /// A row's name and the world it renders.
 type Row = (&'static str, fn() -> World);
 
+/// What a budget is measured in: copy floors, or 9-light floors (the lit pass).
+#[derive(Clone, Copy, PartialEq)]
+enum Unit {
+    Copies,
+    Lights,
+}
+
+/// A pass budget at 1280×720: the passes whose names start with `prefix`, summed, cost at most
+/// `fixed` + `per_gather` × (the share of tiles whose motion-blur gather runs) of `unit`.
+struct Budget {
+    what: &'static str,
+    prefix: &'static str,
+    unit: Unit,
+    fixed: f64,
+    per_gather: f64,
+}
+
+/// The budgets of issue 23. Motion blur's tile passes and the copy its still tiles make are
+/// allowed half a copy; a tile that gathers may cost up to 8 copies' worth (16 samples, about 16
+/// sampler taps a pixel: 8.9 copies on lavapipe by the floor probe), in proportion to its share.
+const BUDGETS: [Budget; 7] = [
+    Budget {
+        what: "lit pass",
+        prefix: "lit",
+        unit: Unit::Lights,
+        fixed: 1.3,
+        per_gather: 0.0,
+    },
+    Budget {
+        what: "bloom, all passes",
+        prefix: "bloom",
+        unit: Unit::Copies,
+        fixed: 1.5,
+        per_gather: 0.0,
+    },
+    Budget {
+        what: "motion blur, all passes",
+        prefix: "motion",
+        unit: Unit::Copies,
+        fixed: 0.5,
+        per_gather: 8.0,
+    },
+    Budget {
+        what: "depth of field, all passes",
+        prefix: "dof",
+        unit: Unit::Copies,
+        fixed: 2.5,
+        per_gather: 0.0,
+    },
+    Budget {
+        what: "FXAA",
+        prefix: "fxaa",
+        unit: Unit::Copies,
+        fixed: 1.5,
+        per_gather: 0.0,
+    },
+    Budget {
+        what: "MSAA resolve",
+        prefix: "msaa resolve",
+        unit: Unit::Copies,
+        fixed: 1.5,
+        per_gather: 0.0,
+    },
+    Budget {
+        what: "closing pass (fused, alone)",
+        prefix: "fused",
+        unit: Unit::Copies,
+        fixed: 1.0,
+        per_gather: 0.0,
+    },
+];
+
 fn scene_a(full: bool) -> World {
     let mut world = World::new();
     let camera = glint::scenes::scene_a(&mut world, 1280, 720);
@@ -140,6 +215,40 @@ fn showcase(msaa: u32, fxaa: bool) -> World {
         }
     }
     world
+}
+
+/// The CPU floor of a frame of `n` moving objects, in ms: per object a spin (a rotation from
+/// the time), the f64 model and normal matrices, and a 128-byte copy into an instance array,
+/// in one flat loop. The median of `frames` frames.
+fn cpu_floor(n: usize, frames: usize) -> f64 {
+    use glint::scene::normal_matrix;
+    let placed: Vec<(Vec3, f32)> = (0..n)
+        .map(|i| {
+            (
+                Vec3::new(i as f32 % 100.0, 0.5, (i / 100) as f32),
+                1.0 + (i % 7) as f32 * 0.1,
+            )
+        })
+        .collect();
+    let mut instances = vec![[0.0f32; 32]; n];
+    let mut times = Vec::with_capacity(frames);
+    for frame in 0..frames {
+        let t = frame as f64 / 60.0;
+        let start = Instant::now();
+        for ((at, speed), out) in placed.iter().zip(&mut instances) {
+            let rotation = Quat::from_axis_angle(Vec3::Y, (*speed as f64 * t) as f32);
+            let model = Transform::from_translation(*at)
+                .with_scale(Vec3::splat(0.5))
+                .with_rotation(rotation)
+                .matrix_f64();
+            let normal = glam::DMat4::from_mat3(normal_matrix(&model));
+            out[..16].copy_from_slice(&model.as_mat4().to_cols_array());
+            out[16..].copy_from_slice(&normal.as_mat4().to_cols_array());
+        }
+        std::hint::black_box(&instances);
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    median(&mut times)
 }
 
 fn cubes(n: usize) -> World {
@@ -229,6 +338,7 @@ fn main() {
         "| floor: full-screen 9-light pass, lights as constants | {lights:.2} | {:.2} | | |",
         lights / floor_ms
     );
+    let mut cpu_rows = Vec::new();
     for case in &mut cases {
         let gpu = median(&mut case.gpu);
         let cpu = median(&mut case.cpu);
@@ -238,22 +348,25 @@ fn main() {
             case.name,
             gpu / floor_ms
         );
-    }
-    for case in &mut cases {
-        println!(
-            "\n{}: GPU ms per pass (× copy floor, × 9-light floor)",
-            case.name
-        );
-        for pass in &case.order {
-            let ms = median(case.passes.get_mut(pass).expect("timed"));
-            println!(
-                "  {pass:<22} {ms:8.2}   {:6.2} × copy   {:5.2} × lights",
-                ms / copy,
-                ms / lights
-            );
+        if case.name.contains("cubes") {
+            cpu_rows.push((case.name.clone(), case.app.snapshot().draws.len(), cpu));
         }
     }
+    if !cpu_rows.is_empty() {
+        println!(
+            "\nCPU per frame (step + extract + render submit) against a CPU floor in this process \
+             (per object: spin, f64 model + normal matrix, 128-byte copy; goal ≤ 4 × at 10,000):"
+        );
+    }
+    for (name, objects, cpu) in cpu_rows {
+        let floor = cpu_floor(objects, 41);
+        println!(
+            "  {name:<22} {cpu:8.3} ms   floor {floor:7.3} ms   {:6.1} × floor",
+            cpu / floor
+        );
+    }
     println!("\nTiles that run a gather (the others copy their pixels):");
+    let mut motion_shares = Vec::new();
     for case in &cases {
         let camera = case.app.snapshot().cameras[0].entity;
         let renderer = &case.app.renderer;
@@ -261,26 +374,64 @@ fn main() {
             let role = TargetRole::Private { effect, slot };
             renderer.read_target(camera, role).ok().map(|t| {
                 let n = t.pixels.iter().filter(|&&p| costly(p)).count();
-                format!(
-                    "{:.0} % of {}",
-                    100.0 * n as f64 / t.pixels.len() as f64,
-                    t.pixels.len()
-                )
+                (n as f64 / t.pixels.len() as f64, t.pixels.len())
             })
         };
         let motion = share(glint::render::post::motion::TARGETS, 1, &|p| {
             p[0] * p[0] + p[1] * p[1] >= 0.25
         });
         let dof = share(glint::render::post::dof::TARGETS, 2, &|p| p[0] >= 0.5);
+        let show = |s: Option<(f64, usize)>| {
+            s.map_or("-".into(), |(f, n)| format!("{:.0} % of {n}", 100.0 * f))
+        };
         if motion.is_some() || dof.is_some() {
             println!(
                 "  {:<22} motion blur: {:<16} depth of field: {}",
                 case.name,
-                motion.unwrap_or_else(|| "-".into()),
-                dof.unwrap_or_else(|| "-".into())
+                show(motion),
+                show(dof)
+            );
+        }
+        motion_shares.push(motion.map_or(0.0, |m| m.0));
+    }
+    let mut over = 0;
+    for (case, motion_share) in cases.iter_mut().zip(&motion_shares) {
+        println!(
+            "\n{}: GPU ms per pass (× copy floor, × 9-light floor)",
+            case.name
+        );
+        let mut spent = BTreeMap::new();
+        for pass in &case.order {
+            let ms = median(case.passes.get_mut(pass).expect("timed"));
+            println!(
+                "  {pass:<22} {ms:8.2}   {:6.2} × copy   {:5.2} × lights",
+                ms / copy,
+                ms / lights
+            );
+            if let Some(i) = BUDGETS.iter().position(|b| pass.starts_with(b.prefix)) {
+                *spent.entry(i).or_insert(0.0) += ms;
+            }
+        }
+        // Budgets hold at 1280×720; the cube rows are 64×64.
+        if case.name.contains("64×64") {
+            continue;
+        }
+        for (i, ms) in spent {
+            let budget = &BUDGETS[i];
+            let (cost, unit) = match budget.unit {
+                Unit::Copies => (ms / copy, "copies"),
+                Unit::Lights => (ms / lights, "× 9-light floor"),
+            };
+            let allowed = budget.fixed + budget.per_gather * motion_share;
+            let verdict = if cost <= allowed { "ok" } else { "OVER" };
+            over += usize::from(cost > allowed);
+            println!(
+                "    budget: {:<28} {cost:6.2} of {allowed:5.2} {unit:<16} {verdict}",
+                budget.what
             );
         }
     }
+    println!("\n{over} budgets over.");
     println!(
         "\nDepth complexity: lit-pass fragment shader invocations (pipeline statistics) per pixel \
          the frame covers. Lavapipe counts fragments before the depth test (the back-to-front row \

@@ -301,28 +301,47 @@ fn fxaa_matches_its_reference() {
             ..Default::default()
         },
     ] {
-        let camera = common::stack_camera(vec![fxaa.clone().into()], W, H);
-        let key = World::new().spawn(());
-        let f = r.render_image(key, &camera, &input, None, 0).unwrap();
-        let out = r.read_output(f.camera).unwrap();
-        let reference =
-            run_stack(&camera.post, &camera, &f16_round(&input), None, 0, None).unwrap();
-        let (mut off, mut changed) = (0, 0);
-        for (i, p) in out.pixels().enumerate() {
-            let want: Vec<i32> = (0..3)
-                .map(|c| {
-                    (glint::reference::linear_to_srgb(reference.pixels[i][c] as f64) * 255.0)
-                        .round() as i32
-                })
-                .collect();
-            let a = aliased.get_pixel(i as u32 % W, i as u32 / W);
-            changed += usize::from((0..3).any(|c| a[c] as i32 != want[c]));
-            off += usize::from((0..3).any(|c| (p[c] as i32 - want[c]).abs() > 1));
+        // FXAA first works its luma out per load; after a per-pixel effect (an exposure of 0
+        // stops, which changes nothing) it reads the luma that fused pass stored in alpha, f16.
+        for after_exposure in [false, true] {
+            let stack: Vec<PostEffect> = if after_exposure {
+                vec![Exposure::default().into(), fxaa.clone().into()]
+            } else {
+                vec![fxaa.clone().into()]
+            };
+            let camera = common::stack_camera(stack, W, H);
+            let key = World::new().spawn(());
+            let f = r.render_image(key, &camera, &input, None, 0).unwrap();
+            assert_eq!(
+                f.plan.to_string().contains("→ luma"),
+                after_exposure,
+                "{}",
+                f.plan
+            );
+            let out = r.read_output(f.camera).unwrap();
+            let reference =
+                run_stack(&camera.post, &camera, &f16_round(&input), None, 0, None).unwrap();
+            let (mut off, mut changed) = (0, 0);
+            for (i, p) in out.pixels().enumerate() {
+                let want: Vec<i32> = (0..3)
+                    .map(|c| {
+                        (glint::reference::linear_to_srgb(reference.pixels[i][c] as f64) * 255.0)
+                            .round() as i32
+                    })
+                    .collect();
+                let a = aliased.get_pixel(i as u32 % W, i as u32 / W);
+                changed += usize::from((0..3).any(|c| a[c] as i32 != want[c]));
+                off += usize::from((0..3).any(|c| (p[c] as i32 - want[c]).abs() > 1));
+            }
+            println!(
+                "{fxaa:?}, luma stored: {after_exposure}: {changed} pixels changed, {off} differ \
+             from the reference by > 1"
+            );
+            assert!(changed > 300, "FXAA changed only {changed} pixels");
+            // Decisions at a threshold may flip between f32 and f64 (and the luma stored in f16)
+            // on a handful of pixels.
+            assert!(off * 1000 <= (W * H) as usize, "{off} pixels off");
         }
-        println!("{fxaa:?}: {changed} pixels changed, {off} differ from the reference by > 1");
-        assert!(changed > 300, "FXAA changed only {changed} pixels");
-        // Decisions at a threshold may flip between f32 and f64 on a handful of pixels.
-        assert!(off * 1000 <= (W * H) as usize, "{off} pixels off");
     }
 }
 

@@ -123,10 +123,39 @@ fn app_systems_see_one_step_per_headless_frame() {
             seen.set(seen.get() + 1);
             assert_eq!(time.frame, seen.get());
         });
-    app.run_headless(4).unwrap();
+    let last = app.run_headless(4).unwrap();
     assert_eq!(steps.get(), 4);
     assert_eq!(app.time.frame, 4);
+    // Only the written frame is rendered.
+    assert_eq!(app.frames_rendered(), 1);
+
+    // With a sequence every frame is rendered and written, the last as the run returns it.
+    let dir = std::env::temp_dir().join(format!("glint-sequence-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut world = hecs::World::new();
+    split::build(&mut world);
+    let mut options = Options::headless(4, 32, 32);
+    options.sequence = Some(dir.clone());
+    let mut app = App::new(world).with_options(options);
+    let image = app.run_headless(4).unwrap();
     assert_eq!(app.frames_rendered(), 4);
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    files.sort();
+    assert_eq!(
+        files,
+        [
+            "frame_00001.png",
+            "frame_00002.png",
+            "frame_00003.png",
+            "frame_00004.png"
+        ]
+    );
+    let written = image::open(dir.join("frame_00004.png")).unwrap().to_rgba8();
+    assert!(written == image && image == last);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 const CHILD_ENV: &str = "GLINT_WINDOW_TEST_OUT";

@@ -76,3 +76,163 @@ fn same_frame_in_two_processes_is_identical() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Headless runs render only what the written image depends on ([`RenderSchedule`]): the
+/// showcase with its full stack, stepped 24 times and rendered once, writes the bytes a run that
+/// renders all 24 frames writes.
+#[test]
+fn rendering_only_the_written_frame_changes_no_byte() {
+    use glint::app::{Options, RenderSchedule};
+    const STEPS: u64 = 24;
+    let run = |every: bool| {
+        let (mut app, _) = glint::showcase::app(Options::headless(STEPS, 160, 90), false);
+        let mut r = renderer();
+        let image = if every {
+            app.run_schedule(&mut r, RenderSchedule::every(STEPS))
+        } else {
+            app.run_headless_on(&mut r, STEPS)
+        };
+        (image.unwrap(), app.frames_rendered(), app.time.frame)
+    };
+    let (every, every_count, every_clock) = run(true);
+    let (last, last_count, last_clock) = run(false);
+    assert_eq!((every_count, last_count), (STEPS, 1));
+    assert_eq!(every_clock, last_clock);
+    assert!(
+        every.as_raw() == last.as_raw(),
+        "rendering only the last frame changed the picture"
+    );
+}
+
+/// A world whose camera trails a moving cube with an afterimage of `persistence`.
+fn trail_world(persistence: f32) -> World {
+    let mut world = World::new();
+    world.spawn((
+        Transform::default(),
+        Mesh::new(MeshData::cube()),
+        Material::color(Vec3::new(0.9, 0.5, 0.2)),
+        LinearMotion {
+            origin: Vec3::new(-1.5, 0.0, 0.0),
+            velocity: Vec3::new(3.0, 0.0, 0.0),
+        },
+    ));
+    world.spawn((DirectionalLight::default(),));
+    let mut camera = Camera::default().with_size(96, 64);
+    camera.post = PostStack::new([
+        Afterimage {
+            persistence,
+            ..Default::default()
+        }
+        .into(),
+        Tonemap::default().into(),
+    ]);
+    world.spawn((
+        camera,
+        Transform::looking_at(Vec3::new(0.0, 1.0, 4.0), Vec3::ZERO, Vec3::Y),
+    ));
+    world
+}
+
+/// The largest difference of two images in 8-bit steps, and how many channels differ.
+fn difference(a: &image::RgbaImage, b: &image::RgbaImage) -> (u8, usize) {
+    let diffs = a
+        .as_raw()
+        .iter()
+        .zip(b.as_raw())
+        .map(|(x, y)| x.abs_diff(*y));
+    diffs.fold((0, 0), |(max, n), d| (max.max(d), n + usize::from(d > 0)))
+}
+
+/// An afterimage reads earlier frames: both headless paths render its warm-up
+/// (`PostStack::history_frames`: the fewest k with persistence^k < 2^-20) before the written
+/// frame, and the frame is byte-identical to the every-frame render. The warm-up is needed (no
+/// warm-up: the trail is missing) and the shorter one of p^k < 1/255 is not enough (a few
+/// channels a step or two off), so the check can fail.
+#[test]
+fn a_history_effect_renders_its_warm_up_before_the_written_frame() {
+    use glint::app::{App, Options, RenderSchedule};
+    const STEPS: u64 = 40;
+    let run = |schedule: RenderSchedule| {
+        let mut app = App::new(trail_world(0.6))
+            .with_options(Options::headless(STEPS, 96, 64))
+            .add_system(|world, time, _| animate(world, time));
+        let image = app.run_schedule(&mut renderer(), schedule).unwrap();
+        (image, app.frames_rendered())
+    };
+    let (every, _) = run(RenderSchedule::every(STEPS));
+    let (warm, warm_count) = run(RenderSchedule::last_of(&trail_world(0.6), STEPS));
+    assert_eq!(
+        warm_count, 29,
+        "0.6^28 < 2^-20: 28 warm-up frames and the written one"
+    );
+    let (max, channels) = difference(&every, &warm);
+    assert!(
+        max == 0,
+        "the warm-up left {channels} channels up to {max} steps off"
+    );
+    // 0.6^11 < 1/255.
+    let (short_max, short_channels) = difference(&every, &run(RenderSchedule::last(STEPS, 11)).0);
+    eprintln!("a warm-up of 11 frames: {short_channels} channels up to {short_max} steps off");
+    assert!(short_max > 0);
+    let (cold_max, _) = difference(&every, &run(RenderSchedule::last(STEPS, 0)).0);
+    assert!(
+        cold_max > 8,
+        "the trail should need the warm-up ({cold_max})"
+    );
+
+    // The facade's Headless follows the same rule.
+    let mut each = Headless::with_renderer(trail_world(0.6), renderer());
+    let mut camera = None;
+    for _ in 0..STEPS {
+        each.step(animate);
+        camera = Some(each.render().unwrap()[0].camera);
+    }
+    let each = each.renderer.read_output(camera.unwrap()).unwrap();
+    let mut once = Headless::with_renderer(trail_world(0.6), renderer());
+    let once = once.render_frame(STEPS, animate).unwrap();
+    assert!(
+        each.as_raw() == once.as_raw(),
+        "Headless: the warm-up differs from the every-frame render"
+    );
+}
+
+/// Only the cameras whose output is written or shown render: of three full-screen cameras the
+/// app shows the one on top and renders only it, and `Headless::render_frame` renders only the
+/// first camera, whose image it returns.
+#[test]
+fn only_written_cameras_render() {
+    use glint::app::{App, Options};
+    let world = || {
+        let mut world = trail_world(0.0);
+        for (i, x) in [-2.0f32, 2.0].into_iter().enumerate() {
+            let mut camera = Camera::default().with_size(96, 64);
+            camera.order = i as i32 + 1;
+            world.spawn((
+                camera,
+                Transform::looking_at(Vec3::new(x, 1.0, 4.0), Vec3::ZERO, Vec3::Y),
+            ));
+        }
+        world
+    };
+    let mut all = Headless::with_renderer(world(), renderer());
+    all.step(animate);
+    let frames = all.render().unwrap();
+    assert_eq!((frames.len(), all.renderer.stats().cameras), (3, 3));
+    let (first, top) = (frames[0].camera, frames[2].camera);
+    let first_image = all.renderer.read_output(first).unwrap();
+    let top_image = all.renderer.read_output(top).unwrap();
+    assert!(first_image.as_raw() != top_image.as_raw());
+
+    let mut app = App::new(world())
+        .with_options(Options::headless(1, 96, 64))
+        .add_system(|world, time, _| animate(world, time));
+    let mut r = renderer();
+    let shown = app.run_headless_on(&mut r, 1).unwrap();
+    assert_eq!(r.stats().cameras, 1, "the covered cameras rendered");
+    assert!(shown.as_raw() == top_image.as_raw());
+
+    let mut headless = Headless::with_renderer(world(), renderer());
+    let image = headless.render_frame(1, animate).unwrap();
+    assert_eq!(headless.renderer.stats().cameras, 1);
+    assert!(image.as_raw() == first_image.as_raw());
+}

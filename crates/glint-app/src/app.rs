@@ -18,11 +18,12 @@ use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::raw_window_handle::{HasDisplayHandle, RawDisplayHandle};
 use winit::window::{Window, WindowId};
 
+use crate::headless::RenderSchedule;
 use crate::input::Input;
 use crate::inspector::{FrameStats, Inspector};
 use crate::options::Options;
 use crate::overlay::{OffscreenScreen, Overlay, headless_input};
-use crate::screen::{composite, fit_cameras, placements};
+use crate::screen::{composite, fit_cameras, placements, shown_cameras};
 use crate::wall_clock::WallClock;
 
 /// A system: runs once per fixed step with the world, the clock and this step's input.
@@ -45,6 +46,8 @@ pub enum AppError {
     /// The window, event loop or surface failed.
     Window(String),
     Image(image::ImageError),
+    /// A file or folder could not be written.
+    Io(PathBuf, std::io::Error),
 }
 
 impl std::fmt::Display for AppError {
@@ -53,6 +56,7 @@ impl std::fmt::Display for AppError {
             Self::Render(e) => write!(f, "{e}"),
             Self::Window(e) => write!(f, "window: {e}"),
             Self::Image(e) => write!(f, "image: {e}"),
+            Self::Io(path, e) => write!(f, "{}: {e}", path.display()),
         }
     }
 }
@@ -178,15 +182,18 @@ impl App {
     ) -> Result<Vec<Frame>, RenderError> {
         fit_cameras(&mut self.world, screen);
         glint_scene::extract_into(&self.world, &self.time, &mut self.scene);
+        let shown = shown_cameras(&self.world, screen);
+        self.scene.cameras.retain(|c| shown.contains(&c.entity));
         let frames = renderer.render(&self.scene)?;
         self.frames_rendered += 1;
         Ok(frames)
     }
 
-    /// Runs `frames` frames offscreen at `options.size` (exactly one fixed step per frame, every
-    /// frame rendered) and returns the final frame: every camera composited at its screen
-    /// rectangle, after the post stacks, and with the inspector over them when it is visible
-    /// (drawn as the window draws it, see [`crate::overlay`]).
+    /// Runs `frames` fixed steps offscreen at `options.size` and returns the final frame: every
+    /// shown camera composited at its screen rectangle, after the post stacks, and with the
+    /// inspector over them when it is visible (drawn as the window draws it, see
+    /// [`crate::overlay`]). Only the frames the result depends on are rendered (see
+    /// [`crate::headless`]); with `options.sequence`, every frame is rendered and written there.
     pub fn run_headless(&mut self, frames: u64) -> Result<RgbaImage, AppError> {
         let mut renderer = Renderer::headless()?;
         self.run_headless_on(&mut renderer, frames)
@@ -198,22 +205,57 @@ impl App {
         renderer: &mut Renderer,
         frames: u64,
     ) -> Result<RgbaImage, AppError> {
+        let steps = frames.max(1);
+        // The inspector's statistics read every frame, and a sequence writes every frame.
+        let schedule = if self.inspector.visible || self.options.sequence.is_some() {
+            RenderSchedule::every(steps)
+        } else {
+            RenderSchedule::last_of(&self.world, steps)
+        };
+        self.run_schedule(renderer, schedule)
+    }
+
+    /// Runs `schedule` and returns its last frame (see [`App::run_headless`]).
+    pub fn run_schedule(
+        &mut self,
+        renderer: &mut Renderer,
+        schedule: RenderSchedule,
+    ) -> Result<RgbaImage, AppError> {
         let screen = UVec2::new(self.options.size.0, self.options.size.1);
-        let mut last = Vec::new();
-        let mut with_ui = false;
-        for _ in 0..frames.max(1) {
+        let sequence = self.options.sequence.clone();
+        if let Some(dir) = &sequence {
+            std::fs::create_dir_all(dir).map_err(|e| AppError::Io(dir.clone(), e))?;
+        }
+        let mut last = None;
+        schedule.run(|i, render| {
             self.step();
-            last = self.render(renderer, screen)?;
-            self.inspector.record(FrameStats::of(&last, None));
-            with_ui = self.inspector.visible;
-            if with_ui {
-                self.draw_headless_screen(renderer, screen, &last);
+            // Systems see the cameras sized as the window would size them, rendered or not.
+            fit_cameras(&mut self.world, screen);
+            if !render {
+                return Ok(());
             }
-        }
-        if with_ui && let Some(screen) = &self.headless_screen {
-            return Ok(screen.target.read(renderer.context())?);
-        }
-        Ok(composite(renderer, &self.world, &last, screen)?)
+            let frames = self.render(renderer, screen)?;
+            self.inspector.record(FrameStats::of(&frames, None));
+            let with_ui = self.inspector.visible;
+            if with_ui {
+                self.draw_headless_screen(renderer, screen, &frames);
+            }
+            // Only written frames are read back.
+            if sequence.is_none() && i + 1 < schedule.steps {
+                return Ok(());
+            }
+            let image = match &self.headless_screen {
+                Some(drawn) if with_ui => drawn.target.read(renderer.context())?,
+                _ => composite(renderer, &self.world, &frames, screen)?,
+            };
+            if let Some(dir) = &sequence {
+                let path = dir.join(format!("frame_{:05}.png", self.time.frame));
+                image.save(&path)?;
+            }
+            last = Some(image);
+            Ok::<_, AppError>(())
+        })?;
+        last.ok_or(AppError::Render(RenderError::NoCamera))
     }
 
     /// Lays out this frame's inspector (when it is visible) from `input` and applies its edits.

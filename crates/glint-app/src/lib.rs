@@ -2,7 +2,8 @@
 //!
 //! - [`App`]: a world, systems `FnMut(&mut World, &Time, &Input)`, the fixed simulation step and
 //!   the renderer. [`App::run`] opens a winit window (or falls back to headless without a
-//!   display); [`App::run_headless`] renders offscreen, exactly one step per frame.
+//!   display); [`App::run_headless`] renders offscreen, exactly one step per frame, rendering
+//!   only the frames the written image depends on ([`headless`]).
 //! - [`Input`]: keys (pressed / just pressed / just released), mouse position, delta, buttons
 //!   and scroll, passed to every system.
 //! - [`Options`]: the standard example flags (`--headless --frames N --size WxH --out FILE`).
@@ -17,6 +18,7 @@ pub mod app;
 mod blit;
 pub mod controllers;
 pub mod demos;
+pub mod headless;
 pub mod input;
 pub mod inspector;
 pub mod options;
@@ -26,8 +28,9 @@ mod wall_clock;
 
 pub use app::{App, AppError, WindowHook};
 pub use controllers::{FlyController, OrbitController, camera_controllers};
+pub use headless::RenderSchedule;
 pub use input::{Input, MouseButton};
 pub use options::{Options, parse_size};
-pub use screen::{ScreenRect, composite};
+pub use screen::{ScreenRect, composite, shown_cameras};
 pub use winit::keyboard::KeyCode;
 pub use {egui, winit};

@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use clap::Parser;
 
-/// `--headless --frames N --size WxH --out FILE.png` (plus `--no-vsync`, `--inspector`).
+/// `--headless --frames N --size WxH --out FILE.png` (plus `--sequence DIR`, `--no-vsync`,
+/// `--inspector`).
 #[derive(Clone, Debug, Parser)]
 pub struct Options {
     /// Render offscreen (no window) and write the last frame to --out.
@@ -20,6 +21,10 @@ pub struct Options {
     /// Where to write the final frame (headless, or a window run with --frames).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Headless: render every frame and write each to DIR/frame_NNNNN.png (NNNNN: the frame
+    /// index). Without it, only the frames the written one depends on are rendered.
+    #[arg(long, value_name = "DIR")]
+    pub sequence: Option<PathBuf>,
     /// Present without waiting for vertical sync (toggle at run time with F2).
     #[arg(long)]
     pub no_vsync: bool,
@@ -36,6 +41,7 @@ impl Default for Options {
             frames: None,
             size: (1280, 720),
             out: None,
+            sequence: None,
             no_vsync: false,
             inspector: false,
         }

@@ -56,6 +56,30 @@ pub fn fit_cameras(world: &mut World, screen: UVec2) {
     }
 }
 
+/// The cameras whose output shows on a `screen`: all but those that a camera drawn after them
+/// (a higher `order`, as the renderer sorts them) covers whole. Nothing is rendered that
+/// nobody will see: a file with 14 full-screen cameras renders only the one on top.
+pub fn shown_cameras(world: &World, screen: UVec2) -> Vec<hecs::Entity> {
+    let mut cameras: Vec<_> = world
+        .query::<(hecs::Entity, &Camera, Option<&ScreenRect>)>()
+        .iter()
+        .map(|(entity, camera, rect)| {
+            let (origin, size) = rect.copied().unwrap_or(ScreenRect::FULL).pixels(screen);
+            ((camera.order, entity.id()), entity, origin, origin + size)
+        })
+        .collect();
+    cameras.sort_by_key(|c| c.0);
+    let covers = |outer: &(_, _, UVec2, UVec2), inner: &(_, _, UVec2, UVec2)| {
+        outer.2.cmple(inner.2).all() && outer.3.cmpge(inner.3).all()
+    };
+    cameras
+        .iter()
+        .enumerate()
+        .filter(|(i, camera)| !cameras[i + 1..].iter().any(|above| covers(above, camera)))
+        .map(|(_, camera)| camera.1)
+        .collect()
+}
+
 /// Screen placement of each rendered frame, in render order (later cameras draw on top).
 pub fn placements(world: &World, frames: &[Frame], screen: UVec2) -> Vec<(hecs::Entity, UVec2)> {
     frames
@@ -103,5 +127,30 @@ mod tests {
         // Degenerate rectangles stay at least 1×1 inside the screen.
         let r = ScreenRect::new(1.0, 1.0, 0.0, 0.0).pixels(s);
         assert_eq!(r, (UVec2::new(99, 49), UVec2::new(1, 1)));
+    }
+
+    #[test]
+    fn cameras_covered_by_a_later_one_are_not_shown() {
+        let screen = UVec2::new(100, 50);
+        let mut world = World::new();
+        let under = world.spawn((Camera::default(),));
+        let top = world.spawn((Camera::default(),));
+        assert_eq!(shown_cameras(&world, screen), [top]);
+        // A higher order draws on top, whatever the spawn order.
+        world.get::<&mut Camera>(under).unwrap().order = 1;
+        assert_eq!(shown_cameras(&world, screen), [under]);
+        // Side by side, both show; a picture-in-picture over a full camera shows both.
+        world
+            .insert_one(under, ScreenRect::new(0.0, 0.0, 0.5, 1.0))
+            .unwrap();
+        world
+            .insert_one(top, ScreenRect::new(0.5, 0.0, 0.5, 1.0))
+            .unwrap();
+        assert_eq!(shown_cameras(&world, screen).len(), 2);
+        world.insert_one(top, ScreenRect::FULL).unwrap();
+        assert_eq!(shown_cameras(&world, screen).len(), 2);
+        // A rectangle under a larger one on top is hidden.
+        world.get::<&mut Camera>(top).unwrap().order = 2;
+        assert_eq!(shown_cameras(&world, screen), [top]);
     }
 }

@@ -233,6 +233,7 @@ impl FramePlan {
                 size,
                 current: 0,
                 head: None,
+                luma_alpha: None,
             },
         );
         let resolve = (key.msaa > 1).then(|| resolve_pass(&targets));

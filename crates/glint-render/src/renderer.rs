@@ -521,8 +521,11 @@ impl Renderer {
         };
         for pass in &plan.passes {
             if let PassKind::Post(p) = &pass.kind {
-                let inputs: Vec<&wgpu::TextureView> =
-                    p.inputs.iter().map(|&i| state.view(i)).collect();
+                let inputs: Vec<(&wgpu::TextureView, wgpu::TextureFormat)> = p
+                    .inputs
+                    .iter()
+                    .map(|&i| (state.view(i), plan.targets[i].format))
+                    .collect();
                 let out = &plan.targets[p.output];
                 let binding = self
                     .post

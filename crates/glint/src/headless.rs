@@ -1,5 +1,6 @@
 //! Stepping a world at the fixed time step and rendering it without a window.
 
+use glint_app::RenderSchedule;
 use glint_render::{Frame, RenderError, Renderer};
 use glint_scene::{RenderScene, Time, extract, extract_into, step, sync_previous_transforms};
 use hecs::World;
@@ -46,19 +47,38 @@ impl Headless {
         self.renderer.render(&self.scene)
     }
 
-    /// Steps until the clock reaches `frame` (no-op if it is there already), renders, and
-    /// returns the first camera's image.
+    /// Steps until the clock reaches `frame` and returns the first camera's image there. Only
+    /// what that image depends on is rendered: the first camera (by `order`), at `frame` and
+    /// at the warm-up frames before it that a history effect reads ([`RenderSchedule`], the
+    /// rule the app's headless runs follow too). At `frame` already, it renders that frame.
     pub fn render_frame(
         &mut self,
         frame: u64,
         mut update: impl FnMut(&mut World, &Time),
     ) -> Result<image::RgbaImage, RenderError> {
-        while self.time.frame < frame {
-            self.step(&mut update);
+        let steps = frame.saturating_sub(self.time.frame);
+        let mut written = None;
+        if steps == 0 {
+            written = Some(self.render_first_camera()?);
+        } else {
+            RenderSchedule::last_of(&self.world, steps).run(|_, render| {
+                self.step(&mut update);
+                if render {
+                    written = Some(self.render_first_camera()?);
+                }
+                Ok::<_, RenderError>(())
+            })?;
         }
-        let frames = self.render()?;
-        let first = frames.first().ok_or(RenderError::NoCamera)?;
-        self.renderer.read_output(first.camera)
+        let camera = written.ok_or(RenderError::NoCamera)?;
+        self.renderer.read_output(camera)
+    }
+
+    /// Renders the current frame for the first camera only; returns that camera.
+    fn render_first_camera(&mut self) -> Result<hecs::Entity, RenderError> {
+        extract_into(&self.world, &self.time, &mut self.scene);
+        self.scene.cameras.truncate(1);
+        let frames = self.renderer.render(&self.scene)?;
+        Ok(frames.first().ok_or(RenderError::NoCamera)?.camera)
     }
 }
 

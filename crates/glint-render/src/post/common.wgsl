@@ -35,15 +35,29 @@ fn load3(p: vec2<i32>) -> vec4<f32> {
     return textureLoad(t3, clamp_coord(p, textureDimensions(t3)), 0);
 }
 
-// Bilinear sample of t1 at continuous texel coordinate `x` (texel centres at +0.5), clamp to edge.
-// Written out rather than using a sampler, so every driver computes exactly the same thing.
-fn bilinear1(x: vec2<f32>) -> vec4<f32> {
-    let g = x - 0.5;
-    let i = vec2<i32>(floor(g));
-    let f = g - floor(g);
-    let a = mix(load1(i), load1(i + vec2<i32>(1, 0)), f.x);
-    let b = mix(load1(i + vec2<i32>(0, 1)), load1(i + vec2<i32>(1, 1)), f.x);
-    return mix(a, b, f.y);
+// Bilinear filtering in one hardware tap: the sample of t0..t3 at continuous texel coordinate
+// `x` (texel centres at +0.5), clamp to edge, mip 0. Only inputs of a filterable format may be
+// sampled (the runner declares just those filterable). The hardware's sub-texel weights have
+// finite precision (8 bits on many GPUs and on lavapipe): exact at the quarter and half texel
+// offsets the downsamples use, within 1/256 of a texel step elsewhere. A sampled texel must be
+// finite (a NaN weighs into its neighbours), so only targets that sanitising passes wrote are
+// sampled.
+@group(0) @binding(15) var linear_clamp: sampler;
+
+fn sample0(x: vec2<f32>) -> vec4<f32> {
+    return textureSampleLevel(t0, linear_clamp, x / vec2<f32>(textureDimensions(t0)), 0.0);
+}
+
+fn sample1(x: vec2<f32>) -> vec4<f32> {
+    return textureSampleLevel(t1, linear_clamp, x / vec2<f32>(textureDimensions(t1)), 0.0);
+}
+
+fn sample2(x: vec2<f32>) -> vec4<f32> {
+    return textureSampleLevel(t2, linear_clamp, x / vec2<f32>(textureDimensions(t2)), 0.0);
+}
+
+fn sample3(x: vec2<f32>) -> vec4<f32> {
+    return textureSampleLevel(t3, linear_clamp, x / vec2<f32>(textureDimensions(t3)), 0.0);
 }
 
 fn is_nan_or_inf(x: f32) -> bool {

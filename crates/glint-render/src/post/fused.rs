@@ -52,6 +52,10 @@ pub struct FusedProgram {
     pub head: Option<FusedHead>,
     pub steps: Vec<FusedStep>,
     pub to_output: bool,
+    /// Writes FXAA's luma (`fxaa_luma`) to alpha, for the FXAA pass that reads this pass's
+    /// target: FXAA then gathers four lumas in one fetch and takes the mean of two in one
+    /// bilinear tap.
+    pub luma_alpha: bool,
 }
 
 /// A hash of a string, for a structure key (a custom effect's name and source): equal strings
@@ -84,6 +88,7 @@ impl FusedProgram {
                 head,
                 steps,
                 to_output,
+                luma_alpha: false,
             },
             luts,
         )
@@ -191,6 +196,8 @@ impl FusedProgram {
     fn closing(&self) -> &'static str {
         if self.to_output {
             "    c = sanitize(c);\n    c = vec4<f32>(clamp(c.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), 1.0);\n    return c;\n}\n"
+        } else if self.luma_alpha {
+            "    c = sanitize(c);\n    return vec4<f32>(c.rgb, fxaa_luma(c));\n}\n"
         } else {
             "    c = sanitize(c);\n    return c;\n}\n"
         }
@@ -219,11 +226,17 @@ impl fmt::Display for FusedProgram {
             .map(|h| h.name)
             .chain(self.steps.iter().map(|s| s.name))
             .collect();
-        let closing = if self.to_output { "clamp, sRGB" } else { "" };
-        match (names.is_empty(), self.to_output) {
-            (true, _) => write!(f, "{closing}"),
-            (false, true) => write!(f, "{} → {closing}", names.join(" → ")),
-            (false, false) => write!(f, "{}", names.join(" → ")),
+        let closing = if self.to_output {
+            "clamp, sRGB"
+        } else if self.luma_alpha {
+            "luma"
+        } else {
+            ""
+        };
+        match (names.is_empty(), closing.is_empty()) {
+            (_, true) => write!(f, "{}", names.join(" → ")),
+            (true, false) => write!(f, "{closing}"),
+            (false, false) => write!(f, "{} → {closing}", names.join(" → ")),
         }
     }
 }

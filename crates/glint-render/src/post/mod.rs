@@ -159,6 +159,8 @@ pub struct Composer<'a> {
     /// A neighbourhood effect's per-pixel last pass, not yet placed: it leads the next fused
     /// pass (with its inputs).
     pub(crate) head: Option<(FusedHead, Vec<usize>)>,
+    /// The target whose alpha holds FXAA's luma (written by the fused pass before an FXAA).
+    pub luma_alpha: Option<usize>,
 }
 
 impl Composer<'_> {
@@ -374,7 +376,14 @@ pub(crate) fn compose(
                 None => (None, vec![c.current]),
             };
             let name = head.as_ref().map_or("fused", |h| h.name);
-            let (program, luts) = FusedProgram::new(head, run, to_output);
+            let (mut program, luts) = FusedProgram::new(head, run, to_output);
+            // The pass an FXAA reads stores its luma.
+            program.luma_alpha = !to_output
+                && k + 1 == n
+                && matches!(enabled.get(i), Some((_, PostEffect::Fxaa(_))));
+            if program.luma_alpha {
+                c.luma_alpha = Some(output);
+            }
             c.push(
                 name,
                 PostPass {

@@ -16,6 +16,15 @@ fn luminance(c: vec3<f32>) -> f32 {
     return dot(c, vec3<f32>(0.2126, 0.7152, 0.0722));
 }
 
+// FXAA's luma: sqrt of the luminance, close to the sRGB encoding (a perceptual scale, so one
+// threshold means the same visible contrast in the dark and the bright) at a fraction of its
+// cost. NaN counts as 0 and the clamp takes infinities, so a texel needs no sanitising for it.
+// A fused pass right before FXAA stores it in alpha (FusedProgram::luma_alpha).
+fn fxaa_luma(c: vec4<f32>) -> f32 {
+    let l = luminance(c.rgb);
+    return sqrt(clamp(select(l, 0.0, (bitcast<u32>(l) & 0x7fffffffu) > 0x7f800000u), 0.0, 1.0));
+}
+
 // NaN → 0, ±Inf and values past f16 → ±65504: what every pass reads from an HDR target.
 fn sanitize(c: vec4<f32>) -> vec4<f32> {
     var o = c;

@@ -1,6 +1,8 @@
 //! The one executor behind every post pass: a full-screen triangle (or, for a tiled pass, a quad
 //! per tile drawn by one of two pipelines, see `tiles.wgsl`), up to four input textures (t0..t3),
-//! a uniform block and, for fused colour grades, 3D LUTs. Shader modules and pipelines
+//! a uniform block, a bilinear clamp-to-edge sampler (`sample0`..`sample3` in `common.wgsl`:
+//! one hardware tap where filtering is meant) and, for fused colour grades, 3D LUTs. Shader
+//! modules and pipelines
 //! are cached by source and entry point; bind groups are built when a plan is, and a frame only
 //! writes each pass's uniforms.
 
@@ -16,6 +18,25 @@ use super::{PostPass, Program, Tiles};
 
 /// Uniform block size in `vec4`s: the header, then the parameters.
 const UNIFORM_VEC4S: usize = super::HEADER_VEC4S + super::PARAM_VEC4S;
+/// The binding of the bilinear sampler (`linear_clamp` in `common.wgsl`), after t0..t3, the
+/// uniforms and room for the LUTs (5 + i).
+const SAMPLER_BINDING: u32 = 15;
+
+/// Which of t0..t3 (bit i) hold a filterable format: only those are declared filterable, so a
+/// pass may sample them through the bilinear sampler (depth and R32Float are read by loads).
+fn filterable_mask(formats: &[wgpu::TextureFormat]) -> u8 {
+    formats
+        .iter()
+        .take(4)
+        .enumerate()
+        .fold(0, |mask, (i, format)| {
+            let filterable = matches!(
+                format.sample_type(None, None),
+                Some(wgpu::TextureSampleType::Float { filterable: true })
+            );
+            mask | (u8::from(filterable) << i)
+        })
+}
 
 /// A pass's GPU objects for one camera.
 pub struct PassBinding {
@@ -32,7 +53,14 @@ struct PipelineKey {
     vertex: &'static str,
     entry: &'static str,
     format: wgpu::TextureFormat,
+    layout: LayoutKey,
+}
+
+/// What a pass's bind group layout depends on: its LUT count and which inputs are filterable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct LayoutKey {
     luts: usize,
+    filterable: u8,
 }
 
 struct GpuLut {
@@ -41,10 +69,11 @@ struct GpuLut {
 }
 
 pub struct PostRunner {
-    layouts: HashMap<usize, wgpu::BindGroupLayout>,
+    layouts: HashMap<LayoutKey, wgpu::BindGroupLayout>,
     modules: HashMap<String, wgpu::ShaderModule>,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     dummy: wgpu::TextureView,
+    linear_clamp: wgpu::Sampler,
     luts: HashMap<u64, GpuLut>,
 }
 
@@ -66,11 +95,18 @@ impl PostRunner {
                 view_formats: &[],
             })
             .create_view(&Default::default());
+        let linear_clamp = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("glint post bilinear"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
         Self {
             layouts: HashMap::new(),
             modules: HashMap::new(),
             pipelines: HashMap::new(),
             dummy,
+            linear_clamp,
             luts: HashMap::new(),
         }
     }
@@ -80,13 +116,30 @@ impl PostRunner {
         self.pipelines.len()
     }
 
-    fn layout(&mut self, device: &wgpu::Device, luts: usize) -> &wgpu::BindGroupLayout {
-        self.layouts.entry(luts).or_insert_with(|| {
+    fn layout(&mut self, device: &wgpu::Device, key: LayoutKey) -> &wgpu::BindGroupLayout {
+        self.layouts.entry(key).or_insert_with(|| {
+            let input = |i: u32| {
+                let mut entry = texture_entry(i, wgpu::TextureViewDimension::D2);
+                if key.filterable & (1 << i) != 0 {
+                    entry.ty = wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    };
+                }
+                entry
+            };
             let mut entries = vec![
-                texture_entry(0, wgpu::TextureViewDimension::D2),
-                texture_entry(1, wgpu::TextureViewDimension::D2),
-                texture_entry(2, wgpu::TextureViewDimension::D2),
-                texture_entry(3, wgpu::TextureViewDimension::D2),
+                input(0),
+                input(1),
+                input(2),
+                input(3),
+                wgpu::BindGroupLayoutEntry {
+                    binding: SAMPLER_BINDING,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
                 wgpu::BindGroupLayoutEntry {
                     binding: 4,
                     visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
@@ -98,7 +151,7 @@ impl PostRunner {
                     count: None,
                 },
             ];
-            for i in 0..luts {
+            for i in 0..key.luts {
                 entries.push(texture_entry(5 + i as u32, wgpu::TextureViewDimension::D3));
             }
             device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -167,7 +220,7 @@ impl PostRunner {
 
     /// Builds the pipeline of `key` unless it exists.
     fn pipeline(&mut self, device: &wgpu::Device, key: &PipelineKey, label: &'static str) {
-        self.layout(device, key.luts);
+        self.layout(device, key.layout);
         if self.pipelines.contains_key(key) {
             return;
         }
@@ -177,7 +230,7 @@ impl PostRunner {
                 source: wgpu::ShaderSource::Wgsl(key.source.clone().into()),
             })
         });
-        let layout = &self.layouts[&key.luts];
+        let layout = &self.layouts[&key.layout];
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("glint post"),
             bind_group_layouts: &[Some(layout)],
@@ -208,7 +261,8 @@ impl PostRunner {
     }
 
     /// Builds (or finds) the pipelines and creates the bind group and uniform buffer of `pass`,
-    /// which writes a target of `format` and `size`.
+    /// which reads `inputs` (each view with its texture's format) and writes a target of
+    /// `format` and `size`.
     #[allow(clippy::too_many_arguments)]
     pub fn bind(
         &mut self,
@@ -216,7 +270,7 @@ impl PostRunner {
         queue: &wgpu::Queue,
         pass: &PostPass,
         stack: &PostStack,
-        inputs: &[&wgpu::TextureView],
+        inputs: &[(&wgpu::TextureView, wgpu::TextureFormat)],
         format: wgpu::TextureFormat,
         size: glam::UVec2,
     ) -> PassBinding {
@@ -245,7 +299,11 @@ impl PostRunner {
             },
             entry,
             format,
-            luts: pass.luts.len(),
+            layout: LayoutKey {
+                luts: pass.luts.len(),
+                // Unbound inputs get the (filterable) dummy.
+                filterable: filterable_mask(&input_formats(inputs)),
+            },
         };
         self.pipeline(device, &key, label);
         let cheap = pass.tiles.map(|tiles: Tiles| {
@@ -273,10 +331,14 @@ impl PostRunner {
             .map(|i| wgpu::BindGroupEntry {
                 binding: i as u32,
                 resource: wgpu::BindingResource::TextureView(
-                    inputs.get(i).copied().unwrap_or(&self.dummy),
+                    inputs.get(i).map_or(&self.dummy, |input| input.0),
                 ),
             })
             .collect();
+        entries.push(wgpu::BindGroupEntry {
+            binding: SAMPLER_BINDING,
+            resource: wgpu::BindingResource::Sampler(&self.linear_clamp),
+        });
         entries.push(wgpu::BindGroupEntry {
             binding: 4,
             resource: uniforms.as_entire_binding(),
@@ -289,7 +351,7 @@ impl PostRunner {
         }
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("glint post"),
-            layout: &self.layouts[&key.luts],
+            layout: &self.layouts[&key.layout],
             entries: &entries,
         });
         PassBinding {
@@ -336,4 +398,13 @@ impl PostRunner {
             }
         }
     }
+}
+
+/// The formats of t0..t3: the inputs', then the dummy's for unbound slots.
+fn input_formats(inputs: &[(&wgpu::TextureView, wgpu::TextureFormat)]) -> [wgpu::TextureFormat; 4] {
+    std::array::from_fn(|i| {
+        inputs
+            .get(i)
+            .map_or(wgpu::TextureFormat::Rgba16Float, |input| input.1)
+    })
 }

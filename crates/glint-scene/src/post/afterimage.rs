@@ -1,4 +1,4 @@
-use super::EffectSettings;
+use super::{EffectSettings, finite_or};
 
 /// The classic cheap trail: blends the last output with the current frame,
 /// `out = mix(current, history, persistence)`. Its history target exists only while this effect
@@ -20,9 +20,9 @@ impl Default for Afterimage {
 }
 
 impl Afterimage {
-    /// The history's weight, in [0, 0.999].
+    /// The history's weight, in [0, 0.999] (0 where it is not a number).
     pub fn persistence(&self) -> f32 {
-        self.persistence.clamp(0.0, 0.999)
+        finite_or(self.persistence, 0.0).clamp(0.0, 0.999)
     }
 }
 

@@ -186,6 +186,41 @@ impl PostStack {
     pub fn enabled(&self) -> impl Iterator<Item = (usize, &PostEffect)> {
         self.effects.iter().enumerate().filter(|(_, e)| e.enabled())
     }
+
+    /// How many frames before a written frame must be rendered for it to come out as it would
+    /// if every frame were rendered: 0 without a history effect. An [`Afterimage`] of
+    /// persistence p needs the fewest k with p^k < 2^-20: what the frames before the warm-up
+    /// left in its f16 history then weighs less than f16's rounding of any but the darkest
+    /// values, and the f16 rounding of each blend makes the two histories meet. (At p^k < 1/255,
+    /// the old frames' weight under one 8-bit step in linear light, the tonemap's and sRGB's
+    /// slope still left 16 channels up to 2 steps off in `tests/determinism.rs`; at 2^-20, none.)
+    pub fn history_frames(&self) -> u64 {
+        self.enabled()
+            .map(|(_, effect)| match effect {
+                PostEffect::Afterimage(a) => warm_up_frames(a.persistence()),
+                _ => 0,
+            })
+            .max()
+            .unwrap_or(0)
+    }
+}
+
+/// The weight under which the frames before a history effect's warm-up may fall.
+const HISTORY_WEIGHT: f64 = 1.0 / (1u64 << 20) as f64;
+
+/// The fewest k with `persistence`^k < [`HISTORY_WEIGHT`] (0 for no persistence).
+fn warm_up_frames(persistence: f32) -> u64 {
+    let p = f64::from(persistence);
+    if p <= 0.0 {
+        return 0;
+    }
+    let mut k = 1;
+    let mut weight = p;
+    while weight >= HISTORY_WEIGHT {
+        weight *= p;
+        k += 1;
+    }
+    k
 }
 
 /// `x` where it is finite, else `fallback`: settings from a UI or a file may be anything.
@@ -203,6 +238,31 @@ mod tests {
         names.sort();
         names.dedup();
         assert_eq!(names.len(), PostEffect::NAMES.len());
+    }
+
+    #[test]
+    fn history_frames_are_the_afterimage_warm_up() {
+        assert_eq!(PostStack::default().history_frames(), 0);
+        let stack = |persistence: f32| {
+            PostStack::new([
+                Afterimage {
+                    persistence,
+                    ..Default::default()
+                }
+                .into(),
+                Tonemap::default().into(),
+            ])
+        };
+        assert_eq!(stack(0.0).history_frames(), 0);
+        // 0.6^27 = 1.03e-6 ≥ 2^-20 = 9.54e-7; 0.6^28 = 6.1e-7 < 2^-20.
+        assert_eq!(stack(0.6).history_frames(), 28);
+        assert_eq!(stack(0.5).history_frames(), 21);
+        // Clamped to 0.999: 20 ln 2 / −ln 0.999 = 13856.5.
+        assert_eq!(stack(1.0).history_frames(), 13857);
+        assert_eq!(stack(f32::NAN).history_frames(), 0);
+        let mut off = stack(0.6);
+        off.effects[0].set_enabled(false);
+        assert_eq!(off.history_frames(), 0);
     }
 
     #[test]

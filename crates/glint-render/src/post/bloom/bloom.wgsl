@@ -2,9 +2,12 @@
 // 1 / (1 + luminance)) per 2×2 block, so one extreme texel cannot dominate; inputs are sanitised
 // first (NaN → 0, Inf → 65504). fs_quarter: ½ → ¼ size, a tent over 4×4 blocks (the chain's
 // first level; two passes read 4× fewer texels than one pass straight to ¼).
-// fs_down: the 13-tap filter as weights over 6×6 source texels. fs_up: this level (with its
+// fs_down: the classic 13-tap filter over 6×6 source texels. fs_up: this level (with its
 // make-up blur) plus the bilinear upsample of the level below. bloom_composite: the scene and the
 // bloom (sum of levels / level count), additive or energy-preserving.
+// Every read past the prefilter is a bilinear tap through the hardware sampler (`sample0`,
+// `sample1`): the prefilter sanitised what they read, and the downsamples' taps sit at quarter
+// and half texel offsets, where the hardware's weights are exact.
 
 // p0.x: threshold, p0.y: knee (fraction of threshold).
 fn bright_pass(c: vec3<f32>) -> vec3<f32> {
@@ -32,35 +35,39 @@ fn fs_prefilter(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     return vec4<f32>(acc / weight, 1.0);
 }
 
-// ½ → ¼ size: a [1,3,3,1]² tent over the 4×4 blocks around each texel.
+// ½ → ¼ size: a [1,3,3,1]² tent over the 4×4 blocks around each texel, as 2×2 bilinear taps:
+// each pair of tent weights (1/8, 3/8) is one tap of weight 1/2, 3/4 of the way to the heavier
+// texel. The output texel's centre 2p + 1 in input texels sits between the middle pair.
 @fragment
 fn fs_quarter(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    var tent = array<f32, 4>(0.125, 0.375, 0.375, 0.125);
-    let base = vec2<i32>(pos.xy) * 2 - 1;
-    var acc = vec4<f32>(0.0);
-    for (var j = 0; j < 4; j = j + 1) {
-        for (var i = 0; i < 4; i = i + 1) {
-            acc += load0(base + vec2<i32>(i, j)) * (tent[i] * tent[j]);
-        }
-    }
-    return acc;
+    let c = pos.xy * 2.0;
+    var acc = sample0(c + vec2<f32>(-0.75, -0.75));
+    acc += sample0(c + vec2<f32>(0.75, -0.75));
+    acc += sample0(c + vec2<f32>(-0.75, 0.75));
+    acc += sample0(c + vec2<f32>(0.75, 0.75));
+    return acc * 0.25;
 }
 
+// The 13 taps: half a 4×4 box (4 taps between texel pairs, ±1 texel from the centre) plus half
+// the box spread by ±1 texel more ([1, 1, 2, 2, 1, 1] / 8 per axis: 9 taps of weights
+// (1, 2, 1) ⊗ (1, 2, 1) / 16 at 0 and ±2 texels).
 @fragment
 fn fs_down(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    // Half a 4×4 box plus half the box spread by ±1 texel diagonally: the 13 bilinear taps of the
-    // classic filter, written as the texel weights they add up to.
-    var inner = array<f32, 6>(0.0, 0.25, 0.25, 0.25, 0.25, 0.0);
-    var wide = array<f32, 6>(0.125, 0.125, 0.25, 0.25, 0.125, 0.125);
-    let base = vec2<i32>(pos.xy) * 2 - 2;
-    var acc = vec4<f32>(0.0);
-    for (var j = 0; j < 6; j = j + 1) {
-        for (var i = 0; i < 6; i = i + 1) {
-            let w = 0.5 * inner[i] * inner[j] + 0.5 * wide[i] * wide[j];
-            acc += load0(base + vec2<i32>(i, j)) * w;
-        }
-    }
-    return acc;
+    let c = pos.xy * 2.0;
+    var inner = sample0(c + vec2<f32>(-1.0, -1.0));
+    inner += sample0(c + vec2<f32>(1.0, -1.0));
+    inner += sample0(c + vec2<f32>(-1.0, 1.0));
+    inner += sample0(c + vec2<f32>(1.0, 1.0));
+    var corners = sample0(c + vec2<f32>(-2.0, -2.0));
+    corners += sample0(c + vec2<f32>(2.0, -2.0));
+    corners += sample0(c + vec2<f32>(-2.0, 2.0));
+    corners += sample0(c + vec2<f32>(2.0, 2.0));
+    var edges = sample0(c + vec2<f32>(0.0, -2.0));
+    edges += sample0(c + vec2<f32>(-2.0, 0.0));
+    edges += sample0(c + vec2<f32>(2.0, 0.0));
+    edges += sample0(c + vec2<f32>(0.0, 2.0));
+    let centre = sample0(c);
+    return inner * 0.125 + (corners + 2.0 * edges + 4.0 * centre) * (0.5 / 16.0);
 }
 
 // p0.x: a of the separable [a, 1 − 2a, a] make-up blur (0: none), p0.y: its tap spacing in
@@ -82,7 +89,7 @@ fn fs_up(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     }
     if u.p[0].z > 0.5 {
         let scale = vec2<f32>(textureDimensions(t1)) / vec2<f32>(textureDimensions(t0));
-        acc += bilinear1(pos.xy * scale);
+        acc += sample1(pos.xy * scale);
     }
     return acc;
 }
@@ -92,7 +99,7 @@ fn fs_up(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 fn bloom_composite(pos: vec2<f32>) -> vec4<f32> {
     let scene = sanitize(load0(vec2<i32>(pos)));
     let scale = vec2<f32>(textureDimensions(t1)) / vec2<f32>(textureDimensions(t0));
-    let bloom = bilinear1(pos * scale).rgb / u.p[0].z;
+    let bloom = sample1(pos * scale).rgb / u.p[0].z;
     var c = scene.rgb + bloom * u.p[0].x;
     if u.p[0].y > 0.5 {
         c = mix(scene.rgb, bloom, u.p[0].x);

@@ -11,16 +11,23 @@
 // speck, a thin wire) also blends by the sub-pixel amount. `cpu_fxaa` in glint-reference is
 // the same, term for term, in f64.
 
-// sqrt of the luminance: close to the sRGB encoding (a perceptual scale, so one threshold means
-// the same visible contrast in the dark and the bright) at a fraction of its cost. NaN counts as
-// 0 and the clamp takes infinities, so a texel needs no sanitising for its luma.
-fn fxaa_luma(c: vec4<f32>) -> f32 {
-    let l = luminance(c.rgb);
-    return sqrt(clamp(select(l, 0.0, (bitcast<u32>(l) & 0x7fffffffu) > 0x7f800000u), 0.0, 1.0));
+// Luma: `fxaa_luma` (pixel.wgsl) worked out per load, or, where the fused pass before stored it
+// in alpha (`stored`), read from there: four at once by a gather, the mean of two by one
+// bilinear tap halfway between them (the hardware's weights are exact at one half). `stored` is
+// a constant of each entry point, so each compiles to one path.
+fn luma_at(p: vec2<i32>, stored: bool) -> f32 {
+    if stored {
+        return load0(p).a;
+    }
+    return fxaa_luma(load0(p));
 }
 
-fn luma_at(p: vec2<i32>) -> f32 {
-    return fxaa_luma(load0(p));
+// The mean luma of texel q and texel q + beside.
+fn pair_luma(q: vec2<i32>, beside: vec2<i32>, stored: bool) -> f32 {
+    if stored {
+        return sample0(vec2<f32>(q) + 0.5 + 0.5 * vec2<f32>(beside)).a;
+    }
+    return 0.5 * (luma_at(q, false) + luma_at(q + beside, false));
 }
 
 // Pixels the search's step `i` moves (`Fxaa::step_length`): whole pixels, so each sample lies
@@ -31,23 +38,57 @@ fn search_step(i: u32) -> i32 {
 }
 
 fn fxaa_at(pos: vec2<f32>) -> vec4<f32> {
+    return fxaa(pos, false);
+}
+
+fn fxaa_at_stored_luma(pos: vec2<f32>) -> vec4<f32> {
+    return fxaa(pos, true);
+}
+
+fn fxaa(pos: vec2<f32>, stored: bool) -> vec4<f32> {
     let p = vec2<i32>(pos);
     let c = sanitize(load0(p));
-    let m = luma_at(p);
-    let n = luma_at(p + vec2<i32>(0, -1));
-    let s = luma_at(p + vec2<i32>(0, 1));
-    let e = luma_at(p + vec2<i32>(1, 0));
-    let w = luma_at(p + vec2<i32>(-1, 0));
+    var m: f32;
+    var n: f32;
+    var s: f32;
+    var e: f32;
+    var w: f32;
+    var nw: f32;
+    var se: f32;
+    if stored {
+        // The 2×2 blocks up-left and down-right of this pixel: its 3×3 but for NE and SW.
+        // Gather order: x (0, 1), y (1, 1), z (1, 0), w (0, 0) of the block.
+        let size = vec2<f32>(textureDimensions(t0));
+        let up_left = textureGather(3, t0, linear_clamp, (pos - 0.5) / size);
+        let down_right = textureGather(3, t0, linear_clamp, (pos + 0.5) / size);
+        nw = up_left.w;
+        n = up_left.z;
+        w = up_left.x;
+        m = up_left.y;
+        e = down_right.z;
+        s = down_right.x;
+        se = down_right.y;
+    } else {
+        m = luma_at(p, false);
+        n = luma_at(p + vec2<i32>(0, -1), false);
+        s = luma_at(p + vec2<i32>(0, 1), false);
+        e = luma_at(p + vec2<i32>(1, 0), false);
+        w = luma_at(p + vec2<i32>(-1, 0), false);
+    }
+    // Stored, the pass after sees an alpha of 1, not the luma.
+    let alpha = select(c.a, 1.0, stored);
     let lo = min(m, min(min(n, s), min(e, w)));
     let hi = max(m, max(max(n, s), max(e, w)));
     let range = hi - lo;
     if range < max(u.p[0].y, hi * u.p[0].x) {
-        return c;
+        return vec4<f32>(c.rgb, alpha);
     }
-    let nw = luma_at(p + vec2<i32>(-1, -1));
-    let ne = luma_at(p + vec2<i32>(1, -1));
-    let sw = luma_at(p + vec2<i32>(-1, 1));
-    let se = luma_at(p + vec2<i32>(1, 1));
+    if !stored {
+        nw = luma_at(p + vec2<i32>(-1, -1), false);
+        se = luma_at(p + vec2<i32>(1, 1), false);
+    }
+    let ne = luma_at(p + vec2<i32>(1, -1), stored);
+    let sw = luma_at(p + vec2<i32>(-1, 1), stored);
     // Second differences across rows (a horizontal edge) and across columns (a vertical one).
     let across_rows = abs(nw - 2.0 * w + sw) + 2.0 * abs(n - 2.0 * m + s) + abs(ne - 2.0 * e + se);
     let across_cols = abs(nw - 2.0 * n + ne) + 2.0 * abs(w - 2.0 * m + e) + abs(sw - 2.0 * s + se);
@@ -78,8 +119,8 @@ fn fxaa_at(pos: vec2<f32>) -> vec4<f32> {
         let next_pos = d_pos + step;
         let q_neg = p - along * next_neg;
         let q_pos = p + along * next_pos;
-        let l_neg = 0.5 * (luma_at(q_neg) + luma_at(q_neg + beside)) - average;
-        let l_pos = 0.5 * (luma_at(q_pos) + luma_at(q_pos + beside)) - average;
+        let l_neg = pair_luma(q_neg, beside, stored) - average;
+        let l_pos = pair_luma(q_pos, beside, stored) - average;
         d_neg = select(next_neg, d_neg, done_neg);
         d_pos = select(next_pos, d_pos, done_pos);
         end_neg = select(l_neg, end_neg, done_neg);
@@ -104,5 +145,5 @@ fn fxaa_at(pos: vec2<f32>) -> vec4<f32> {
     let smooth_speck = (3.0 - 2.0 * speck) * speck * speck;
     let offset = max(select(0.0, edge_offset, sloped), smooth_speck * smooth_speck * u.p[0].z);
     let other = sanitize(load0(p + beside));
-    return vec4<f32>(mix(c.rgb, other.rgb, offset), c.a);
+    return vec4<f32>(mix(c.rgb, other.rgb, offset), alpha);
 }

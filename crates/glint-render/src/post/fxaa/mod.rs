@@ -14,7 +14,13 @@ const FXAA: Shader = Shader {
 impl PassEffect for Fxaa {
     fn plan(&self, index: usize, c: &mut Composer) {
         let input = c.current;
-        c.per_pixel_tail("fxaa", index, (FXAA, "fxaa_at"), 0, 1, vec![input]);
+        // Where the pass before stored the luma in alpha, gather it; else work it out per load.
+        let function = if c.luma_alpha == Some(input) {
+            "fxaa_at_stored_luma"
+        } else {
+            "fxaa_at"
+        };
+        c.per_pixel_tail("fxaa", index, (FXAA, function), 0, 1, vec![input]);
     }
 
     fn uniforms(&self, _: u8, _: &ParamContext) -> Vec<Vec4> {
