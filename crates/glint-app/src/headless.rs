@@ -174,8 +174,10 @@ mod tests {
         let mut world = World::new();
         world.spawn((Camera::default(),));
         assert_eq!(RenderSchedule::last_of(&world, 60).rendered(), 1);
-        let mut trail = Camera::default();
-        trail.post = PostStack::new([Afterimage::default().into(), Tonemap::default().into()]);
+        let trail = Camera {
+            post: PostStack::new([Afterimage::default().into(), Tonemap::default().into()]),
+            ..Default::default()
+        };
         world.spawn((trail,));
         assert_eq!(history_frames(&world), 28);
         assert_eq!(RenderSchedule::last_of(&world, 60).rendered(), 29);
