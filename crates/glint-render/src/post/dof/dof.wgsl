@@ -193,12 +193,17 @@ fn dof_composite(pos: vec2<f32>) -> vec4<f32> {
     let x = pos * 0.5 - 0.5;
     let i = vec2<i32>(floor(x));
     let f = x - floor(x);
+    // The four half texels' CoCs in one gather of t2's alpha, at the corner they share (the
+    // gather returns texel values, no filtering, so this is exactly four loads' worth).
+    // Gather order: x (0, 1), y (1, 1), z (1, 0), w (0, 0) of the 2×2 block.
+    let cocs = textureGather(3, t2, linear_clamp, vec2<f32>(i + 1) / vec2<f32>(textureDimensions(t2)));
     var acc = vec4<f32>(0.0);
     var wsum = 0.0;
     for (var k = 0; k < 4; k = k + 1) {
         let o = vec2<i32>(k % 2, k / 2);
         let bw = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
-        let sw = bw / (1.0 + abs(load2(i + o).a - full.a));
+        let coc = select(select(cocs.w, cocs.z, o.x == 1), select(cocs.x, cocs.y, o.x == 1), o.y == 1);
+        let sw = bw / (1.0 + abs(coc - full.a));
         acc += load1(i + o) * sw;
         wsum += sw;
     }
