@@ -121,9 +121,10 @@ impl Progress {
         self.bar.inc(1);
     }
 
+    /// Clears the bar: the run's caller says what it wrote.
     fn finish(self) {
         if self.shown {
-            self.bar.finish();
+            self.bar.finish_and_clear();
         }
     }
 }
