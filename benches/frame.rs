@@ -10,7 +10,8 @@
 //! figure is the median over rounds; ratios are to the floor of the same run.
 //!
 //! Every pass is printed with its cost in copy floors, and each row's passes are checked against
-//! their budgets ([`BUDGETS`]): what is over is marked `OVER`.
+//! their budgets ([`BUDGETS`]); the scene rows have goals in F and the 10,000 cubes a CPU goal
+//! (≤ 4 × a CPU floor measured in this process): what is over is marked `OVER`.
 
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -217,6 +218,16 @@ fn showcase(msaa: u32, fxaa: bool) -> World {
     world
 }
 
+/// A row's goal in floors F (issue 23), where it has one.
+fn row_goal(name: &str) -> Option<f64> {
+    match name {
+        "scene A plain" => Some(1.3),
+        "scene A full" => Some(2.3),
+        "showcase" => Some(3.0),
+        _ => None,
+    }
+}
+
 /// The CPU floor of a frame of `n` moving objects, in ms: per object a spin (a rotation from
 /// the time), the f64 model and normal matrices, and a 128-byte copy into an instance array,
 /// in one flat loop. The median of `frames` frames.
@@ -328,14 +339,14 @@ fn main() {
     println!(
         "rounds {rounds} × {FRAMES_PER_ROUND} frames per row; medians; floor F = copy + 9-light = {floor_ms:.2} ms\n"
     );
-    println!("| row | GPU ms | × F | CPU ms | frame ms (to GPU done) |");
-    println!("|---|---:|---:|---:|---:|");
+    println!("| row | GPU ms | × F | goal | CPU ms | frame ms (to GPU done) |");
+    println!("|---|---:|---:|---:|---:|---:|");
     println!(
-        "| floor: full-screen copy (1280×720, Rgba16Float) | {copy:.2} | {:.2} | | |",
+        "| floor: full-screen copy (1280×720, Rgba16Float) | {copy:.2} | {:.2} | | | |",
         copy / floor_ms
     );
     println!(
-        "| floor: full-screen 9-light pass, lights as constants | {lights:.2} | {:.2} | | |",
+        "| floor: full-screen 9-light pass, lights as constants | {lights:.2} | {:.2} | | | |",
         lights / floor_ms
     );
     let mut cpu_rows = Vec::new();
@@ -343,8 +354,12 @@ fn main() {
         let gpu = median(&mut case.gpu);
         let cpu = median(&mut case.cpu);
         let wall = median(&mut case.wall);
+        let goal = row_goal(&case.name).map_or(String::new(), |g| {
+            let verdict = if gpu / floor_ms <= g { "ok" } else { "OVER" };
+            format!("≤ {g} {verdict}")
+        });
         println!(
-            "| {} | {gpu:.2} | {:.2} | {cpu:.2} | {wall:.2} |",
+            "| {} | {gpu:.2} | {:.2} | {goal} | {cpu:.2} | {wall:.2} |",
             case.name,
             gpu / floor_ms
         );
@@ -360,8 +375,13 @@ fn main() {
     }
     for (name, objects, cpu) in cpu_rows {
         let floor = cpu_floor(objects, 41);
+        let goal = if objects >= 10_000 {
+            if cpu <= 4.0 * floor { "  ok" } else { "  OVER" }
+        } else {
+            ""
+        };
         println!(
-            "  {name:<22} {cpu:8.3} ms   floor {floor:7.3} ms   {:6.1} × floor",
+            "  {name:<22} {cpu:8.3} ms   floor {floor:7.3} ms   {:6.1} × floor{goal}",
             cpu / floor
         );
     }
