@@ -248,14 +248,9 @@ fn multisampled_targets_only_with_msaa_and_depth_resolved_only_for_effects_that_
         .map(|&i| motion.targets[i].role)
         .collect();
     roles.sort_by_key(|r| format!("{r:?}"));
-    assert_eq!(
-        roles,
-        [
-            TargetRole::SceneColor,
-            TargetRole::SceneDepth,
-            TargetRole::Velocity
-        ]
-    );
+    // Motion blur reads each pixel's depth from the velocity target (its inverse depth rides
+    // with the motion), so a stack of motion blur alone resolves no depth.
+    assert_eq!(roles, [TargetRole::SceneColor, TargetRole::Velocity]);
 }
 
 #[test]

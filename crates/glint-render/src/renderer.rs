@@ -16,7 +16,7 @@ use crate::lit::{
 };
 use crate::mesh_cache::MeshCache;
 use crate::msaa::{MsaaResolve, ResolveBinding, ResolveKind, ResolveTargets};
-use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole, VELOCITY_FORMAT};
+use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, closing_uniforms, uniforms};
 use crate::readback::{read_texture, upload_2d};
@@ -837,8 +837,9 @@ impl Renderer {
 fn read_hdr(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<HdrImage, RenderError> {
     let bytes = read_texture(&ctx.device, &ctx.queue, texture)?;
     let halves: &[half::f16] = bytemuck::cast_slice(&bytes);
-    // Rgba16Float targets, or the two channels of the velocity target (its others read as 0).
-    let channels = if texture.format() == VELOCITY_FORMAT {
+    // Rgba16Float targets (the velocity target among them); a two-channel target's others
+    // read as 0.
+    let channels = if texture.format() == wgpu::TextureFormat::Rg16Float {
         2
     } else {
         4

@@ -9,7 +9,12 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 /// The output's bytes without the sRGB decode: a view format of every output texture.
 pub const OUTPUT_BYTES_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-pub const VELOCITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg16Float;
+/// The velocity target: screen motion in pixels per frame (x, y) and the inverse view depth
+/// (z, 1 / world units; 0 where nothing was drawn, the background being infinitely far), so that
+/// motion blur's gather fetches a sample's motion and depth together. f16 keeps 1/z to 2^-11
+/// relative within 16,384 units of the camera, and to under 1 % within 10^5 (subnormals), under
+/// the gather's 1–3 % depth tests.
+pub const VELOCITY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
 /// The formats the lit pass renders multisampled with MSAA.
 pub const MSAA_FORMATS: [wgpu::TextureFormat; 3] = [HDR_FORMAT, DEPTH_FORMAT, VELOCITY_FORMAT];
 

@@ -608,8 +608,9 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
 
 struct LitWithVelocity {
     @location(0) color: vec4<f32>,
-    // Screen-space motion from last frame to this one, in pixels (x right, y down).
-    @location(1) velocity: vec2<f32>,
+    // Screen-space motion from last frame to this one, in pixels (x right, y down), and the
+    // inverse view depth (targets.rs, VELOCITY_FORMAT), which motion blur reads with it.
+    @location(1) velocity: vec4<f32>,
 }
 
 //#if VELOCITY
@@ -617,14 +618,15 @@ struct LitWithVelocity {
 fn fs_velocity(in: VertexOut, @builtin(front_facing) front: bool) -> LitWithVelocity {
     var out: LitWithVelocity;
     out.color = shade(in, front);
-    out.velocity = vec2<f32>(0.0);
+    // A drawn fragment lies in front of the camera (clip w = view depth > 0).
+    out.velocity = vec4<f32>(0.0, 0.0, 1.0 / max(in.clip_now.w, 1e-4), 0.0);
     // A vertex behind last frame's camera has no meaningful previous position: no streak.
     if in.clip_prev.w > 1e-6 && in.clip_now.w > 1e-6 {
         let now = in.clip_now.xy / in.clip_now.w;
         let prev = in.clip_prev.xy / in.clip_prev.w;
         let v = (now - prev) * 0.5 * frame.viewport.xy * vec2<f32>(1.0, -1.0);
         if !(is_nan_or_inf(v.x) || is_nan_or_inf(v.y)) {
-            out.velocity = clamp(v, vec2<f32>(-4096.0), vec2<f32>(4096.0));
+            out.velocity = vec4<f32>(clamp(v, vec2<f32>(-4096.0), vec2<f32>(4096.0)), out.velocity.zw);
         }
     }
     return out;

@@ -1,6 +1,7 @@
 //! True motion blur: tile-max and neighbour-max velocity passes, then a depth- and
 //! velocity-aware gather along the dominant velocity. Reads the velocity target the lit pass
-//! writes only while this effect is enabled with an open shutter, and the depth target.
+//! writes only while this effect is enabled with an open shutter (which holds each pixel's
+//! inverse depth too, so the gather needs no depth target).
 
 use glam::{UVec2, Vec4};
 use glint_scene::post::MotionBlur;
@@ -28,7 +29,6 @@ impl PassEffect for MotionBlur {
             return; // a closed shutter is no blur: nothing to run
         }
         let velocity = c.velocity();
-        let depth = c.depth();
         let size = c.size;
         let t = self.tile_size();
         let tiles = UVec2::new(size.x.div_ceil(t), size.y.div_ceil(t));
@@ -52,7 +52,7 @@ impl PassEffect for MotionBlur {
             vec![tile_max],
             neighbour_max,
         );
-        let extra = vec![velocity, neighbour_max, depth];
+        let extra = vec![velocity, neighbour_max];
         c.step("motion gather", index, motion("fs_gather"), 0, extra);
         c.tiled(Tiles {
             size: t,
@@ -68,7 +68,7 @@ impl PassEffect for MotionBlur {
                 self.max_radius(),
                 self.tile_size() as f32,
             ),
-            Vec4::new(cx.camera.near, cx.camera.far, 0.0, 0.0),
+            Vec4::new(cx.camera.near, cx.camera.far.max(cx.camera.near), 0.0, 0.0),
         ]
     }
 }

@@ -53,9 +53,10 @@ fn fs_neighbour_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32>
     return vec4<f32>(best, 0.0, 1.0);
 }
 
-fn view_depth(q: vec2<i32>) -> f32 {
-    let d = load3(q).x;
-    return u.p[1].x * u.p[1].y / (d * (u.p[1].y - u.p[1].x) + u.p[1].x);
+// The view depth of the surface at q, from the inverse depth the lit pass stored beside the
+// velocity (0 where nothing was drawn: the far plane, as the cleared depth target said).
+fn depth_of(velocity: vec4<f32>) -> f32 {
+    return 1.0 / max(velocity.z, 1.0 / u.p[1].y);
 }
 
 // How much of the shutter interval the surface seen at sample q (offset o = q - p, velocity vq)
@@ -87,7 +88,8 @@ fn fs_still(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     return load0(vec2<i32>(pos.xy));
 }
 
-// t0: colour, t1: velocity, t2: neighbour-max velocity (per tile), t3: depth.
+// t0: colour, t1: velocity + inverse depth, t2: neighbour-max velocity (per tile): two fetches
+// a sample, its colour and its motion with its depth.
 // Samples forward (streaks trail, so what covers p during the shutter now lies ahead of it):
 // half along the neighbourhood's dominant velocity vn, half along the pixel's own velocity
 // (after Guertin et al., 2014), or all along vn for a still pixel. Each sample is
@@ -104,9 +106,10 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     if len_n < 0.5 {
         return centre;
     }
-    let vp = blur_velocity(load1(p).xy);
+    let own_sample = load1(p);
+    let vp = blur_velocity(own_sample.xy);
     let len_p = length(vp);
-    let zp = view_depth(p);
+    let zp = depth_of(own_sample);
     // Samples closer than a pixel apart only repeat texels: about two per pixel of streak.
     let n = min(u32(u.p[0].y), 2u * u32(ceil(len_n)) + 2u);
     let own = len_p >= 0.5 && n >= 2u;
@@ -133,8 +136,9 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
             continue;
         }
         let c = load0(q).rgb;
-        let vq = blur_velocity(load1(q).xy);
-        let relative = (view_depth(q) - zp) / max(zp, 1e-4);
+        let sample = load1(q);
+        let vq = blur_velocity(sample.xy);
+        let relative = (depth_of(sample) - zp) / max(zp, 1e-4);
         let front = smoothstep(0.01, 0.03, -relative);
         let behind = smoothstep(0.01, 0.03, relative);
         let cover = reach(o, vq) * spacing;
