@@ -495,3 +495,31 @@ fn depth_of_field_and_motion_blur_stay_correct_at_edges_with_msaa() {
         );
     }
 }
+
+/// FXAA gathers a stored luma only where the pass right before it stored one: after edge
+/// detection writes the ping target that the luma-storing tonemap pass wrote earlier, the second
+/// FXAA works the luma out again (that target's alpha is no luma any more).
+#[test]
+fn fxaa_reads_a_stored_luma_only_from_the_pass_that_stored_it() {
+    use glint::render::post::Program;
+    let stack = PostStack::new([
+        Tonemap::default().into(),
+        Fxaa::default().into(),
+        EdgeDetect::default().into(),
+        Fxaa::default().into(),
+    ]);
+    let plan = plan(common::stack_camera(stack.effects, 64, 48));
+    let heads: Vec<&str> = plan
+        .passes
+        .iter()
+        .filter_map(|p| match &p.kind {
+            PassKind::Post(post) => match &post.program {
+                Program::Fused(f) => f.head.as_ref().map(|h| h.function),
+                Program::Static { .. } => None,
+            },
+            _ => None,
+        })
+        .filter(|f| f.starts_with("fxaa"))
+        .collect();
+    assert_eq!(heads, ["fxaa_at_stored_luma", "fxaa_at"], "{plan}");
+}

@@ -60,7 +60,8 @@ pub fn fit_cameras(world: &mut World, screen: UVec2) {
 /// (a higher `order`, as the renderer sorts them) covers whole. Nothing is rendered that
 /// nobody will see: a file with 14 full-screen cameras renders only the one on top.
 pub fn shown_cameras(world: &World, screen: UVec2) -> Vec<hecs::Entity> {
-    let mut cameras: Vec<_> = world
+    // (draw order, entity, top-left, bottom-right in pixels).
+    let mut cameras: Vec<((i32, u32), hecs::Entity, UVec2, UVec2)> = world
         .query::<(hecs::Entity, &Camera, Option<&ScreenRect>)>()
         .iter()
         .map(|(entity, camera, rect)| {
@@ -69,15 +70,18 @@ pub fn shown_cameras(world: &World, screen: UVec2) -> Vec<hecs::Entity> {
         })
         .collect();
     cameras.sort_by_key(|c| c.0);
-    let covers = |outer: &(_, _, UVec2, UVec2), inner: &(_, _, UVec2, UVec2)| {
-        outer.2.cmple(inner.2).all() && outer.3.cmpge(inner.3).all()
-    };
-    cameras
-        .iter()
-        .enumerate()
-        .filter(|(i, camera)| !cameras[i + 1..].iter().any(|above| covers(above, camera)))
-        .map(|(_, camera)| camera.1)
-        .collect()
+    let mut shown = Vec::with_capacity(cameras.len());
+    for (i, &(_, entity, min, max)) in cameras.iter().enumerate() {
+        let covered = cameras[i + 1..]
+            .iter()
+            .any(|&(_, _, above_min, above_max)| {
+                above_min.cmple(min).all() && above_max.cmpge(max).all()
+            });
+        if !covered {
+            shown.push(entity);
+        }
+    }
+    shown
 }
 
 /// Screen placement of each rendered frame, in render order (later cameras draw on top).

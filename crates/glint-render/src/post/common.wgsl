@@ -35,7 +35,7 @@ fn load3(p: vec2<i32>) -> vec4<f32> {
     return textureLoad(t3, clamp_coord(p, textureDimensions(t3)), 0);
 }
 
-// Bilinear filtering in one hardware tap: the sample of t0..t3 at continuous texel coordinate
+// Bilinear filtering in one hardware tap: the sample of t0 or t1 at continuous texel coordinate
 // `x` (texel centres at +0.5), clamp to edge, mip 0. Only inputs of a filterable format may be
 // sampled (the runner declares just those filterable). The hardware's sub-texel weights have
 // finite precision (8 bits on many GPUs and on lavapipe): exact at the quarter and half texel
@@ -50,14 +50,6 @@ fn sample0(x: vec2<f32>) -> vec4<f32> {
 
 fn sample1(x: vec2<f32>) -> vec4<f32> {
     return textureSampleLevel(t1, linear_clamp, x / vec2<f32>(textureDimensions(t1)), 0.0);
-}
-
-fn sample2(x: vec2<f32>) -> vec4<f32> {
-    return textureSampleLevel(t2, linear_clamp, x / vec2<f32>(textureDimensions(t2)), 0.0);
-}
-
-fn sample3(x: vec2<f32>) -> vec4<f32> {
-    return textureSampleLevel(t3, linear_clamp, x / vec2<f32>(textureDimensions(t3)), 0.0);
 }
 
 fn is_nan_or_inf(x: f32) -> bool {

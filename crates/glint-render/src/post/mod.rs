@@ -250,6 +250,9 @@ impl Composer<'_> {
     }
 
     pub fn push(&mut self, name: &'static str, pass: PostPass) {
+        // Whatever the new pass writes, no target is known to hold FXAA's luma any more (a
+        // ping target is written again and again): the fused pass that stores it marks it anew.
+        self.luma_alpha = None;
         self.passes.push((name, pass));
     }
 
@@ -381,9 +384,7 @@ pub(crate) fn compose(
             program.luma_alpha = !to_output
                 && k + 1 == n
                 && matches!(enabled.get(i), Some((_, PostEffect::Fxaa(_))));
-            if program.luma_alpha {
-                c.luma_alpha = Some(output);
-            }
+            let stores_luma = program.luma_alpha;
             c.push(
                 name,
                 PostPass {
@@ -396,6 +397,9 @@ pub(crate) fn compose(
                     tiles: None,
                 },
             );
+            if stores_luma {
+                c.luma_alpha = Some(output);
+            }
             c.current = output;
         }
         let Some(&(index, effect)) = enabled.get(i) else {

@@ -24,18 +24,18 @@ const SAMPLER_BINDING: u32 = 15;
 
 /// Which of t0..t3 (bit i) hold a filterable format: only those are declared filterable, so a
 /// pass may sample them through the bilinear sampler (depth and R32Float are read by loads).
-fn filterable_mask(formats: &[wgpu::TextureFormat]) -> u8 {
-    formats
-        .iter()
-        .take(4)
-        .enumerate()
-        .fold(0, |mask, (i, format)| {
-            let filterable = matches!(
-                format.sample_type(None, None),
-                Some(wgpu::TextureSampleType::Float { filterable: true })
-            );
-            mask | (u8::from(filterable) << i)
-        })
+fn filterable_mask(inputs: &[(&wgpu::TextureView, wgpu::TextureFormat)]) -> u8 {
+    (0..4).fold(0, |mask, i| {
+        // Unbound inputs get the dummy, which is filterable.
+        let format = inputs
+            .get(i)
+            .map_or(wgpu::TextureFormat::Rgba16Float, |input| input.1);
+        let filterable = matches!(
+            format.sample_type(None, None),
+            Some(wgpu::TextureSampleType::Float { filterable: true })
+        );
+        mask | (u8::from(filterable) << i)
+    })
 }
 
 /// A pass's GPU objects for one camera.
@@ -301,8 +301,7 @@ impl PostRunner {
             format,
             layout: LayoutKey {
                 luts: pass.luts.len(),
-                // Unbound inputs get the (filterable) dummy.
-                filterable: filterable_mask(&input_formats(inputs)),
+                filterable: filterable_mask(inputs),
             },
         };
         self.pipeline(device, &key, label);
@@ -398,13 +397,4 @@ impl PostRunner {
             }
         }
     }
-}
-
-/// The formats of t0..t3: the inputs', then the dummy's for unbound slots.
-fn input_formats(inputs: &[(&wgpu::TextureView, wgpu::TextureFormat)]) -> [wgpu::TextureFormat; 4] {
-    std::array::from_fn(|i| {
-        inputs
-            .get(i)
-            .map_or(wgpu::TextureFormat::Rgba16Float, |input| input.1)
-    })
 }
