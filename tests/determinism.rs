@@ -236,3 +236,72 @@ fn only_written_cameras_render() {
     assert_eq!(headless.renderer.stats().cameras, 1);
     assert!(image.as_raw() == first_image.as_raw());
 }
+
+/// The renderer keeps its draw table (batches, material table) while the draws only move, and
+/// re-derives it when a material or mesh changes or a draw goes: each frame is byte-identical to
+/// the same frame from a renderer that never saw the frames before it.
+#[test]
+fn the_draw_table_is_kept_through_motion_and_rebuilt_on_change() {
+    let world = || {
+        let mut world = World::new();
+        glint::scenes::moving_cubes(&mut world, 36, 96, 96);
+        world
+    };
+    let cubes = |world: &World| -> Vec<Entity> {
+        let mut cubes: Vec<Entity> = world
+            .query::<(Entity, &Spin)>()
+            .iter()
+            .map(|(e, _)| e)
+            .collect();
+        cubes.sort();
+        cubes
+    };
+    let red = Material::color(Vec3::new(1.0, 0.05, 0.05)).with_specular(0.4, 32.0);
+    // The same change, made on a world of the same spawns.
+    let change = |world: &mut World, step: u32| {
+        let cubes = cubes(world);
+        match step {
+            0 => {}
+            1 => *world.get::<&mut Material>(cubes[3]).unwrap() = red.clone(),
+            _ => world.despawn(cubes[5]).unwrap(),
+        }
+    };
+    let mut app = Headless::with_renderer(world(), renderer());
+    let mut frame = 0;
+    let mut kept = Vec::new();
+    for _ in 0..3 {
+        frame += 1;
+        kept.push(app.render_frame(frame, animate).unwrap());
+    }
+    assert_eq!(
+        app.renderer.stats().draw_tables_built,
+        1,
+        "frames where the cubes only moved re-derived the draw table"
+    );
+    for step in 1..3 {
+        change(&mut app.world, step);
+        frame += 1;
+        kept.push(app.render_frame(frame, animate).unwrap());
+        assert_eq!(app.renderer.stats().draw_tables_built, 1 + u64::from(step));
+    }
+    let mut unchanged = Headless::with_renderer(world(), renderer());
+    let unchanged = unchanged.render_frame(4, animate).unwrap();
+    assert!(
+        kept[3].as_raw() != unchanged.as_raw(),
+        "the changed material does not show"
+    );
+    // Motion is a function of absolute time, so a fresh world with the changes made up front
+    // renders the same frame.
+    for (i, image) in kept.iter().enumerate() {
+        let frame = i as u64 + 1;
+        let mut fresh = Headless::with_renderer(world(), renderer());
+        for step in 1..frame.saturating_sub(2) {
+            change(&mut fresh.world, step as u32);
+        }
+        let expected = fresh.render_frame(frame, animate).unwrap();
+        assert!(
+            image.as_raw() == expected.as_raw(),
+            "frame {frame} differs from a fresh renderer's"
+        );
+    }
+}

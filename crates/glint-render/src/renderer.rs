@@ -11,8 +11,8 @@ use crate::context::GpuContext;
 use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
 use crate::lit::{
-    CameraDraws, Closing, DrawList, DrawListScratch, JointTable, LitBindings, LitPass, LitTargets,
-    MaterialTable, Resident, ShadowInputs,
+    CameraDraws, Closing, DrawTable, JointTable, LitBindings, LitPass, LitTargets, MaterialTable,
+    Resident, ShadowInputs,
 };
 use crate::mesh_cache::MeshCache;
 use crate::msaa::{MsaaResolve, ResolveBinding, ResolveKind, ResolveTargets};
@@ -60,6 +60,10 @@ pub struct RendererStats {
     pub plans_built: u64,
     /// Camera targets allocated since the renderer was created.
     pub textures_created: u64,
+    /// Frames that re-derived the draws' batches and material table: once, and again only
+    /// when a draw was added, removed or reordered, or its mesh, material, mirroring or
+    /// skinning changed (motion alone re-derives nothing).
+    pub draw_tables_built: u64,
 }
 
 struct Target {
@@ -157,7 +161,8 @@ pub struct Renderer {
     meshes: MeshCache,
     materials: MaterialTable,
     joints: JointTable,
-    draw_scratch: DrawListScratch,
+    /// The draws' batches and material indices, kept while the draws' makeup is unchanged.
+    draw_table: DrawTable,
     /// Each camera's culled, ordered instances in turn (kept to reuse its memory).
     visible: CameraDraws,
     lit: LitPass,
@@ -199,7 +204,7 @@ impl Renderer {
             meshes: MeshCache::default(),
             materials: MaterialTable::new(device),
             joints: JointTable::new(device),
-            draw_scratch: DrawListScratch::default(),
+            draw_table: DrawTable::default(),
             visible: CameraDraws::default(),
             lit: LitPass::new(device, &maps.layout),
             maps,
@@ -278,6 +283,7 @@ impl Renderer {
             post_pipelines: self.post.pipeline_count(),
             plans_built: self.plans_built,
             textures_created: self.textures_created,
+            draw_tables_built: self.draw_table.rebuilds(),
         }
     }
 
@@ -315,20 +321,20 @@ impl Renderer {
         }
 
         let device = &self.ctx.device;
-        self.meshes.sync(device, scene);
-        self.maps.sync(
-            device,
-            &self.ctx.queue,
-            scene.draws.iter().map(|d| &d.material),
-        );
-        let list = DrawList::new(
-            scene,
-            &mut self.materials,
-            &mut self.joints,
-            &self.meshes,
-            &self.ctx,
-            &mut self.draw_scratch,
-        );
+        // What the draws' batches, materials and resident meshes and maps are derived from
+        // changes rarely: a frame where things only moved skips it all.
+        let mut table = std::mem::take(&mut self.draw_table);
+        let rebuilt = table.changed(scene);
+        if rebuilt {
+            self.meshes.sync(device, scene);
+            self.maps.sync(
+                device,
+                &self.ctx.queue,
+                scene.draws.iter().map(|d| &d.material),
+            );
+            table.rebuild(scene, &mut self.materials, &self.ctx);
+        }
+        let list = table.list(scene, &mut self.joints, &self.meshes, &self.ctx, rebuilt);
 
         // Cameras that left the scene free their targets.
         let live: HashSet<Entity> = scene.cameras.iter().map(|c| c.entity).collect();
@@ -358,7 +364,7 @@ impl Renderer {
             let key = PlanKey::of(
                 view,
                 scene,
-                &list.groups,
+                list.groups,
                 self.fuse_post,
                 self.scene_color_readable,
                 msaa,
@@ -434,6 +440,7 @@ impl Renderer {
             });
             self.visible = visible;
         }
+        self.draw_table = table;
         self.finish(encoder, &mut frames, &timed);
         Ok(frames)
     }

@@ -121,6 +121,13 @@ pub struct RenderScene {
     pub skipped: Vec<Skipped>,
 }
 
+fn new_skin((joints, previous): (&Vec<glam::Mat4>, &[glam::Mat4])) -> Skin {
+    Skin {
+        joints: joints.clone(),
+        previous: previous.to_vec(),
+    }
+}
+
 fn rigid(transform: &Transform) -> (DVec3, DQuat) {
     (
         transform.translation.as_dvec3(),
@@ -135,11 +142,14 @@ pub fn extract(world: &World, time: &Time) -> RenderScene {
     scene
 }
 
-/// [`extract`] into an existing snapshot, reusing its allocations: a loop that keeps one
-/// `RenderScene` allocates nothing per entity from one frame to the next.
+/// [`extract`] into an existing snapshot, reusing it: a loop that keeps one `RenderScene`
+/// allocates nothing per entity from one frame to the next. Its draws are a table kept in
+/// query order and updated in place: a slot that holds the same entity as last frame gets only
+/// what changed (the mesh handle and the material are cloned only when they differ, the joint
+/// matrices copied into last frame's storage); a slot whose entity changed (one was spawned or
+/// despawned before it) is written anew.
 pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
     scene.time = *time;
-    scene.draws.clear();
     scene.directional_lights.clear();
     scene.point_lights.clear();
     scene.ambient = Vec3::ZERO;
@@ -157,6 +167,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         Option<&NotShadowReceiver>,
         Option<&Skin>,
     )>();
+    let mut slot = 0;
     for (entity, transform, mesh, material, prev, teleported, not_caster, not_receiver, skin) in
         draws.iter()
     {
@@ -167,12 +178,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             });
             continue;
         }
-        let model = transform.matrix_f64();
-        let prev_model = match (prev, teleported) {
-            (Some(prev), None) if prev.0.is_finite() => prev.0.as_dmat4(),
-            _ => model,
-        };
-        let skin = match skin {
+        let skinned = match skin {
             Some(skin) if mesh.data().is_skinned() => {
                 if skin.joints.len() < mesh.joints_needed() || !skin.is_finite() {
                     scene.skipped.push(Skipped {
@@ -185,24 +191,57 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
                     None => skin.previous_or_current(),
                     Some(_) => &skin.joints,
                 };
-                Some(Skin {
-                    joints: skin.joints.clone(),
-                    previous: previous.to_vec(),
-                })
+                Some((&skin.joints, previous))
             }
             _ => None,
         };
-        scene.draws.push(DrawItem {
-            entity,
-            mesh: mesh.clone(),
-            material: material.clone(),
-            model,
-            prev_model,
-            casts_shadows: not_caster.is_none(),
-            receives_shadows: not_receiver.is_none(),
-            skin,
-        });
+        let model = transform.matrix_f64();
+        let prev_model = match (prev, teleported) {
+            (Some(prev), None) if prev.0.is_finite() => prev.0.as_dmat4(),
+            _ => model,
+        };
+        let (casts_shadows, receives_shadows) = (not_caster.is_none(), not_receiver.is_none());
+        match scene.draws.get_mut(slot) {
+            Some(draw) if draw.entity == entity => {
+                if draw.mesh.id() != mesh.id() {
+                    draw.mesh = mesh.clone();
+                }
+                if draw.material != *material {
+                    draw.material.clone_from(material);
+                }
+                draw.model = model;
+                draw.prev_model = prev_model;
+                draw.casts_shadows = casts_shadows;
+                draw.receives_shadows = receives_shadows;
+                match (&mut draw.skin, skinned) {
+                    (Some(kept), Some((joints, previous))) => {
+                        kept.joints.clone_from(joints);
+                        kept.previous.clear();
+                        kept.previous.extend_from_slice(previous);
+                    }
+                    (kept, skinned) => *kept = skinned.map(new_skin),
+                }
+            }
+            kept => {
+                let draw = DrawItem {
+                    entity,
+                    mesh: mesh.clone(),
+                    material: material.clone(),
+                    model,
+                    prev_model,
+                    casts_shadows,
+                    receives_shadows,
+                    skin: skinned.map(new_skin),
+                };
+                match kept {
+                    Some(kept) => *kept = draw,
+                    None => scene.draws.push(draw),
+                }
+            }
+        }
+        slot += 1;
     }
+    scene.draws.truncate(slot);
 
     for (entity, light) in world.query::<(Entity, &DirectionalLight)>().iter() {
         let ok = light.direction.is_finite()
@@ -327,6 +366,71 @@ mod tests {
         assert_eq!(scene.cameras.len(), 2);
         assert_eq!(scene.cameras[0].camera.order, 0);
         assert_eq!(scene.skipped.len(), 2);
+    }
+
+    /// A snapshot updated in place, frame after frame, is the snapshot taken afresh: through
+    /// motion, a material or mesh swap, a skin gained and lost, and spawns and despawns that
+    /// shift the table's slots.
+    #[test]
+    fn extract_into_a_kept_snapshot_equals_a_fresh_one() {
+        let mut world = World::new();
+        let cube = Mesh::new(MeshData::cube());
+        let plane = Mesh::new(MeshData::plane(2.0, 1));
+        let mut spawned: Vec<Entity> = (0..6)
+            .map(|i| {
+                world.spawn((
+                    Transform::from_translation(Vec3::X * i as f32),
+                    cube.clone(),
+                    Material::color(Vec3::splat(0.1 * i as f32)),
+                ))
+            })
+            .collect();
+        let mut time = Time::default();
+        let mut kept = RenderScene::default();
+        let check = |world: &World, time: &Time, kept: &mut RenderScene, what: &str| {
+            extract_into(world, time, kept);
+            let fresh = extract(world, time);
+            assert_eq!(format!("{kept:?}"), format!("{fresh:?}"), "after {what}");
+        };
+        check(&world, &time, &mut kept, "the first frame");
+        crate::step(&mut world, &mut time, |world, _| {
+            for transform in world.query_mut::<&mut Transform>() {
+                transform.translation.y += 1.0;
+            }
+        });
+        check(&world, &time, &mut kept, "a move");
+        *world.get::<&mut Material>(spawned[2]).unwrap() = Material::color(Vec3::X);
+        *world.get::<&mut Mesh>(spawned[3]).unwrap() = plane.clone();
+        let _ = world.insert_one(spawned[4], NotShadowCaster);
+        check(
+            &world,
+            &time,
+            &mut kept,
+            "a material, a mesh and a flag changed",
+        );
+        world.despawn(spawned.remove(0)).unwrap();
+        check(&world, &time, &mut kept, "the first draw despawned");
+        spawned.push(world.spawn((Transform::default(), cube.clone(), Material::default())));
+        check(&world, &time, &mut kept, "a draw spawned");
+        let skinned = world.spawn((
+            Transform::default(),
+            Mesh::new(MeshData {
+                joints: vec![[0, 1, 0, 0]; 24],
+                weights: vec![glam::Vec4::new(0.5, 0.5, 0.0, 0.0); 24],
+                ..MeshData::cube()
+            }),
+            Material::default(),
+            Skin::new(vec![glam::Mat4::IDENTITY; 2]),
+        ));
+        check(&world, &time, &mut kept, "a skinned draw spawned");
+        world.get::<&mut Skin>(skinned).unwrap().joints[1] = glam::Mat4::from_translation(Vec3::Y);
+        check(&world, &time, &mut kept, "a joint moved");
+        let _ = world.remove_one::<Skin>(skinned);
+        check(&world, &time, &mut kept, "the skin removed");
+        for e in spawned {
+            world.despawn(e).unwrap();
+        }
+        check(&world, &time, &mut kept, "all but one despawned");
     }
 
     #[test]

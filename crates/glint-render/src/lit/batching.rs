@@ -4,7 +4,8 @@
 //! view depth) so that early depth testing rejects most hidden fragments.
 
 use glam::{DMat4, DVec3, DVec4, Mat4, Vec3};
-use glint_scene::{CameraView, DrawItem, RenderScene};
+use glint_scene::{CameraView, DrawItem, Material, RenderScene};
+use hecs::Entity;
 
 use rustc_hash::FxHashMap;
 
@@ -28,49 +29,24 @@ pub struct DrawBatch {
     pub count: u32,
 }
 
-/// The frame's draws grouped for batching, each group's range, and the draws' material
-/// indices: computed once per frame and shared by every camera.
+/// The frame's draws in batch order, with their groups, material indices and skins: derived
+/// once per frame (by [`DrawTable`], which keeps them) and shared by every camera.
 pub struct DrawList<'a> {
-    pub draws: Vec<&'a DrawItem>,
-    /// Ranges of `draws` that could share one instanced draw call.
-    pub groups: Vec<DrawBatch>,
-    pub material_indices: Vec<u32>,
-    /// The draws' joint offsets and skinned bounds.
-    pub skins: DrawSkins,
-}
-
-/// What decides a draw's batch: mirroring, material maps, shading, mesh.
-type BatchKey = (bool, MaterialMaps, Shading, u64);
-
-/// Per-frame scratch of the draw list, kept so that a frame allocates only the list itself.
-#[derive(Default)]
-pub struct DrawListScratch {
-    /// Each draw's group, in extract order.
-    group_of: Vec<u32>,
-    keys: Vec<BatchKey>,
-    index: FxHashMap<BatchKey, u32>,
-    /// The draws' indices in batch order.
-    order: Vec<u32>,
+    scene: &'a RenderScene,
+    /// The draws' indices in `scene.draws`, in batch order.
+    order: &'a [u32],
+    /// Ranges of the batch order that could share one instanced draw call.
+    pub groups: &'a [DrawBatch],
+    /// Each draw's index in the material table, in batch order.
+    pub material_indices: &'a [u32],
+    /// The draws' joint offsets and skinned bounds, in batch order.
+    pub skins: &'a DrawSkins,
 }
 
 impl<'a> DrawList<'a> {
-    pub fn new(
-        scene: &'a RenderScene,
-        materials: &mut MaterialTable,
-        joints: &mut JointTable,
-        meshes: &MeshCache,
-        ctx: &GpuContext,
-        scratch: &mut DrawListScratch,
-    ) -> Self {
-        let (draws, groups) = batch_draws(scene, scratch);
-        let material_indices = materials.sync(&ctx.device, &ctx.queue, &draws);
-        let skins = joints.sync(&ctx.device, &ctx.queue, &draws, meshes);
-        Self {
-            draws,
-            groups,
-            material_indices,
-            skins,
-        }
+    /// The `i`-th draw in batch order.
+    pub fn draw(&self, i: usize) -> &'a DrawItem {
+        &self.scene.draws[self.order[i] as usize]
     }
 
     /// Draw `i`'s bounding sphere in its model's space: its mesh's, or its posed skin's.
@@ -82,73 +58,190 @@ impl<'a> DrawList<'a> {
     }
 }
 
-/// Groups draws for batching: groups in the order of their keys (mirroring, material maps,
-/// mesh), draws within a group in extract order (which depends only on the world). Linear
-/// time: draws that share their neighbour's key (the usual run of one archetype and mesh) are
-/// not even hashed.
-pub fn batch_draws<'a>(
-    scene: &'a RenderScene,
-    scratch: &mut DrawListScratch,
-) -> (Vec<&'a DrawItem>, Vec<DrawBatch>) {
-    let DrawListScratch {
-        group_of,
-        keys,
-        index,
-        order,
-    } = scratch;
-    group_of.clear();
-    keys.clear();
-    index.clear();
-    let mut last: Option<(BatchKey, u32)> = None;
-    for d in &scene.draws {
-        let key = (
-            is_mirrored(d),
-            MaterialMaps::of(&d.material),
-            Shading::of(&d.material, d.mesh.data(), d.skin.is_some()),
-            d.mesh.id(),
+/// What decides a draw's batch: mirroring, material maps, shading, mesh.
+type BatchKey = (bool, MaterialMaps, Shading, u64);
+
+/// What of a draw its batch and material entry are derived from, besides its material.
+#[derive(Clone, Copy, PartialEq)]
+struct DrawShape {
+    entity: Entity,
+    mesh: u64,
+    mirrored: bool,
+    skinned: bool,
+}
+
+impl DrawShape {
+    fn of(d: &DrawItem) -> Self {
+        Self {
+            entity: d.entity,
+            mesh: d.mesh.id(),
+            mirrored: is_mirrored(d),
+            skinned: d.skin.is_some(),
+        }
+    }
+}
+
+/// The persistent draw table: the batch order, groups and material indices of last frame's
+/// draws, kept with what they were derived from. A frame whose draws have the same entities,
+/// meshes, materials, mirroring and skinning in the same order (the usual frame, where things
+/// only move) reuses them: one comparison per draw, no hashing, no material table rebuilt,
+/// nothing allocated. Any difference re-derives the whole table.
+#[derive(Default)]
+pub struct DrawTable {
+    shapes: Vec<DrawShape>,
+    materials: Vec<Material>,
+    /// Whether `shapes` and `materials` describe what the outputs were derived from.
+    known: bool,
+    any_skinned: bool,
+    /// The outputs: the draws' indices in batch order, the groups, the material indices.
+    order: Vec<u32>,
+    groups: Vec<DrawBatch>,
+    material_indices: Vec<u32>,
+    skins: DrawSkins,
+    /// Scratch of the grouping: each draw's group, the groups' keys and their index.
+    group_of: Vec<u32>,
+    keys: Vec<BatchKey>,
+    index: FxHashMap<BatchKey, u32>,
+    /// How many frames re-derived the table.
+    rebuilds: u64,
+}
+
+impl DrawTable {
+    /// Whether `scene`'s draws differ from those the table was derived from (in anything
+    /// but their matrices, shadow flags and joint matrices, which are read every frame).
+    pub fn changed(&self, scene: &RenderScene) -> bool {
+        !(self.known
+            && self.shapes.len() == scene.draws.len()
+            && scene
+                .draws
+                .iter()
+                .zip(&self.shapes)
+                .zip(&self.materials)
+                .all(|((d, shape), material)| {
+                    DrawShape::of(d) == *shape && d.material == *material
+                }))
+    }
+
+    /// Re-derives the batch order, groups and material indices of `scene`'s draws.
+    pub fn rebuild(
+        &mut self,
+        scene: &RenderScene,
+        materials: &mut MaterialTable,
+        ctx: &GpuContext,
+    ) {
+        self.rebuilds += 1;
+        self.shapes.clear();
+        self.shapes.extend(scene.draws.iter().map(DrawShape::of));
+        self.materials.clear();
+        self.materials
+            .extend(scene.draws.iter().map(|d| d.material.clone()));
+        self.any_skinned = self.shapes.iter().any(|s| s.skinned);
+        self.batch(scene);
+        materials.sync(
+            &ctx.device,
+            &ctx.queue,
+            self.order
+                .iter()
+                .map(|&i| &scene.draws[i as usize].material),
+            &mut self.material_indices,
         );
-        let group = match last {
-            Some((k, g)) if k == key => g,
-            _ => *index.entry(key).or_insert_with(|| {
-                keys.push(key);
-                keys.len() as u32 - 1
-            }),
-        };
-        last = Some((key, group));
-        group_of.push(group);
+        self.known = true;
     }
-    // Groups in key order, and each group's first slot: a counting sort of the draws.
-    let mut groups: Vec<u32> = (0..keys.len() as u32).collect();
-    groups.sort_unstable_by_key(|&g| keys[g as usize]);
-    let mut counts = vec![0u32; keys.len()];
-    for &g in group_of.iter() {
-        counts[g as usize] += 1;
+
+    /// Uploads this frame's joint matrices (where any draw is skinned, or the table was just
+    /// re-derived) and returns the frame's draw list.
+    pub fn list<'a>(
+        &'a mut self,
+        scene: &'a RenderScene,
+        joints: &mut JointTable,
+        meshes: &MeshCache,
+        ctx: &GpuContext,
+        rebuilt: bool,
+    ) -> DrawList<'a> {
+        if self.any_skinned || rebuilt {
+            let draws = self.order.iter().map(|&i| &scene.draws[i as usize]);
+            joints.sync(&ctx.device, &ctx.queue, draws, meshes, &mut self.skins);
+        }
+        DrawList {
+            scene,
+            order: &self.order,
+            groups: &self.groups,
+            material_indices: &self.material_indices,
+            skins: &self.skins,
+        }
     }
-    let mut next = vec![0u32; keys.len()];
-    let mut batches = Vec::with_capacity(keys.len());
-    let mut first = 0;
-    for &g in &groups {
-        let (mirrored, maps, shading, mesh) = keys[g as usize];
-        next[g as usize] = first;
-        batches.push(DrawBatch {
-            mirrored,
-            maps,
-            shading,
-            mesh,
-            first_object: first,
-            count: counts[g as usize],
-        });
-        first += counts[g as usize];
+
+    /// How many frames re-derived the table since it was made.
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
     }
-    order.clear();
-    order.resize(scene.draws.len(), 0);
-    for (i, &g) in group_of.iter().enumerate() {
-        let slot = &mut next[g as usize];
-        order[*slot as usize] = i as u32;
-        *slot += 1;
+
+    /// Groups draws for batching: groups in the order of their keys (mirroring, material maps,
+    /// mesh), draws within a group in extract order (which depends only on the world). Linear
+    /// time: draws that share their neighbour's key (the usual run of one archetype and mesh)
+    /// are not even hashed.
+    fn batch(&mut self, scene: &RenderScene) {
+        let Self {
+            shapes,
+            order,
+            groups: batches,
+            group_of,
+            keys,
+            index,
+            ..
+        } = self;
+        group_of.clear();
+        keys.clear();
+        index.clear();
+        let mut last: Option<(BatchKey, u32)> = None;
+        for (d, shape) in scene.draws.iter().zip(shapes.iter()) {
+            let key = (
+                shape.mirrored,
+                MaterialMaps::of(&d.material),
+                Shading::of(&d.material, d.mesh.data(), shape.skinned),
+                shape.mesh,
+            );
+            let group = match last {
+                Some((k, g)) if k == key => g,
+                _ => *index.entry(key).or_insert_with(|| {
+                    keys.push(key);
+                    keys.len() as u32 - 1
+                }),
+            };
+            last = Some((key, group));
+            group_of.push(group);
+        }
+        // Groups in key order, and each group's first slot: a counting sort of the draws.
+        let mut sorted: Vec<u32> = (0..keys.len() as u32).collect();
+        sorted.sort_unstable_by_key(|&g| keys[g as usize]);
+        let mut counts = vec![0u32; keys.len()];
+        for &g in group_of.iter() {
+            counts[g as usize] += 1;
+        }
+        let mut next = vec![0u32; keys.len()];
+        batches.clear();
+        let mut first = 0;
+        for &g in &sorted {
+            let (mirrored, maps, shading, mesh) = keys[g as usize];
+            next[g as usize] = first;
+            batches.push(DrawBatch {
+                mirrored,
+                maps,
+                shading,
+                mesh,
+                first_object: first,
+                count: counts[g as usize],
+            });
+            first += counts[g as usize];
+        }
+        order.clear();
+        order.resize(scene.draws.len(), 0);
+        for (i, &g) in group_of.iter().enumerate() {
+            let slot = &mut next[g as usize];
+            order[*slot as usize] = i as u32;
+            *slot += 1;
+        }
     }
-    let draws = order.iter().map(|&i| &scene.draws[i as usize]).collect();
-    (draws, batches)
 }
 
 /// `translation(-origin) * model`, without a full product where `model` is affine (the usual
@@ -192,16 +285,16 @@ fn frustum_planes(view_projection: &DMat4) -> [DVec4; 6] {
     })
 }
 
-/// A sort key ordering by view depth (as `f64::total_cmp` does), then by object index: one
-/// integer compare per step of the sort.
-fn depth_key(depth: f64, index: u32) -> u128 {
+/// A sort key ordering by view depth (as `f32::total_cmp` does), then by object index: one
+/// 64-bit integer compare per step of the sort.
+fn depth_key(depth: f32, index: u32) -> u64 {
     let bits = depth.to_bits();
-    let ordered = if bits >> 63 == 1 {
+    let ordered = if bits >> 31 == 1 {
         !bits
     } else {
-        bits | 1 << 63
+        bits | 1 << 31
     };
-    (u128::from(ordered) << 32) | u128::from(index)
+    (u64::from(ordered) << 32) | u64::from(index)
 }
 
 /// One camera's view of the frame's draws: the instances it draws, nearest first, in
@@ -216,10 +309,10 @@ pub struct CameraDraws {
     /// Instances in the order they were built (the draw list's), before the depth sort.
     built: Vec<GpuObject>,
     /// Per batch group: its nearest depth, its index and its keys' range in `keys`.
-    groups: Vec<(f64, usize, std::ops::Range<usize>)>,
-    keys: Vec<u128>,
+    groups: Vec<(f32, usize, std::ops::Range<usize>)>,
+    keys: Vec<u64>,
     /// The blended instances' keys with their group, drawn after the rest, farthest first.
-    blended: Vec<(u128, usize)>,
+    blended: Vec<(u64, usize)>,
 }
 
 impl CameraDraws {
@@ -248,9 +341,9 @@ impl CameraDraws {
         for (g, group) in list.groups.iter().enumerate() {
             let mesh_bounds = meshes.bounds(group.mesh);
             let start = self.keys.len();
-            let mut nearest = f64::MAX;
+            let mut nearest = f32::MAX;
             for i in group.first_object..group.first_object + group.count {
-                let draw = list.draws[i as usize];
+                let draw = list.draw(i as usize);
                 let bounds = list.bounds(i as usize, mesh_bounds);
                 let model = relative_to(&draw.model, camera.position).as_mat4();
                 let (center, radius) = match bounds {
@@ -267,8 +360,8 @@ impl CameraDraws {
                     self.culled += 1;
                     continue;
                 }
-                let depth = f64::from(depth_row.dot(center.extend(1.0)));
-                let depth = if depth.is_finite() { depth } else { f64::MAX };
+                let depth = depth_row.dot(center.extend(1.0));
+                let depth = if depth.is_finite() { depth } else { f32::MAX };
                 nearest = nearest.min(depth);
                 self.keys.push(depth_key(depth, self.built.len() as u32));
                 self.built.push(

@@ -48,18 +48,20 @@ impl JointTable {
         }
     }
 
-    /// Uploads the skinned draws' matrices; each draw's offset (0 for an unskinned one) and
-    /// skinned bounds.
-    pub fn sync(
+    /// Uploads the skinned draws' matrices; writes each draw's offset (0 for an unskinned one)
+    /// and skinned bounds into `out`.
+    pub fn sync<'a>(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        draws: &[&DrawItem],
+        draws: impl Iterator<Item = &'a DrawItem>,
         meshes: &MeshCache,
-    ) -> DrawSkins {
+        out: &mut DrawSkins,
+    ) {
         self.current_rows.clear();
         self.previous_rows.clear();
-        let mut out = DrawSkins::default();
+        out.offsets.clear();
+        out.bounds.clear();
         for d in draws {
             let Some(skin) = &d.skin else {
                 out.offsets.push(0);
@@ -84,7 +86,6 @@ impl JointTable {
         if grew {
             self.generation += 1;
         }
-        out
     }
 
     /// This frame's and last frame's joint buffers.

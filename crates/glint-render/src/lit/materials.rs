@@ -1,6 +1,6 @@
 //! The material table: every material's parameters, deduplicated, in one buffer.
 
-use glint_scene::{DrawItem, Material};
+use glint_scene::Material;
 use rustc_hash::FxHashMap;
 
 use super::gpu_types::GpuMaterial;
@@ -32,34 +32,34 @@ impl MaterialTable {
         }
     }
 
-    /// Returns each draw's material index.
-    pub fn sync(
+    /// Builds the table of `materials` (each draw's, in drawing order) and writes each one's
+    /// index into `indices`; uploads the table where it changed.
+    pub fn sync<'a>(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        draws: &[&DrawItem],
-    ) -> Vec<u32> {
+        materials: impl Iterator<Item = &'a Material>,
+        indices: &mut Vec<u32>,
+    ) {
         let (table, index) = (&mut self.table, &mut self.index);
         table.clear();
         index.clear();
-        let indices = draws
-            .iter()
-            .map(|d| {
-                let gpu = GpuMaterial::of(&d.material);
-                let key: [u32; 24] = bytemuck::cast([
-                    gpu.base_ambient,
-                    gpu.specular_shininess,
-                    gpu.params,
-                    gpu.extra,
-                    gpu.uv_rows[0],
-                    gpu.uv_rows[1],
-                ]);
-                *index.entry(key).or_insert_with(|| {
-                    table.push(gpu);
-                    table.len() as u32 - 1
-                })
+        indices.clear();
+        indices.extend(materials.map(|material| {
+            let gpu = GpuMaterial::of(material);
+            let key: [u32; 24] = bytemuck::cast([
+                gpu.base_ambient,
+                gpu.specular_shininess,
+                gpu.params,
+                gpu.extra,
+                gpu.uv_rows[0],
+                gpu.uv_rows[1],
+            ]);
+            *index.entry(key).or_insert_with(|| {
+                table.push(gpu);
+                table.len() as u32 - 1
             })
-            .collect();
+        }));
         if table.is_empty() {
             table.push(GpuMaterial::of(&Material::default()));
         }
@@ -69,7 +69,6 @@ impl MaterialTable {
             }
             std::mem::swap(table, &mut self.uploaded);
         }
-        indices
     }
 
     /// The table's buffer and a number that changes whenever the buffer is made anew (bind

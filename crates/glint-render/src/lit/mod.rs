@@ -18,9 +18,7 @@ mod pipelines;
 mod preprocess;
 mod variant;
 
-pub use batching::{
-    CameraDraws, DrawBatch, DrawList, DrawListScratch, Sphere, batch_draws, relative_to,
-};
+pub use batching::{CameraDraws, DrawBatch, DrawList, DrawTable, Sphere, relative_to};
 pub use bindings::{LitBindings, LitTargets, Resident, ShadowInputs};
 pub use glint_scene::normal_matrix;
 pub(crate) use gpu_types::GpuObject;

@@ -505,7 +505,7 @@ impl ShadowBindings {
         self.instances.clear();
         self.batches.clear();
         let mut toward_light: Option<f64> = None;
-        for group in &list.groups {
+        for group in list.groups {
             let first = self.instances.len() as u32;
             let mesh_bounds = meshes.bounds(group.mesh);
             // A mask cuts the shadow where its base map (first UV set) is read; without one
@@ -514,7 +514,7 @@ impl ShadowBindings {
             let mask = (masked && group.maps.base_color.is_some() && !group.shading.extra_stream)
                 .then_some(group.maps);
             for i in group.first_object..group.first_object + group.count {
-                let draw = list.draws[i as usize];
+                let draw = list.draw(i as usize);
                 if !draw.casts_shadows {
                     continue;
                 }
