@@ -304,6 +304,17 @@ fn main() {
         case.app.renderer.set_scene_color_readable(true);
         cases.push(case);
     }
+    if wanted("no shadows") {
+        // What the showcase's shadows cost its lit pass: the same frame with no light casting.
+        let mut world = showcase(1, false);
+        for light in world.query_mut::<&mut DirectionalLight>() {
+            light.shadows = None;
+        }
+        for light in world.query_mut::<&mut PointLight>() {
+            light.shadows = None;
+        }
+        cases.push(Case::new("showcase, no shadows", world));
+    }
     for (name, build) in builders {
         if wanted(name) {
             cases.push(Case::new(name, build()));

@@ -329,6 +329,7 @@ impl CameraDraws {
         front_to_back: bool,
     ) {
         let view_projection = camera.relative_view_projection();
+        let velocity = camera.camera.post.needs_velocity();
         // Camera-relative, f32 is exact enough for culling and ordering (and is what the GPU
         // draws with).
         let planes = frustum_planes(&view_projection).map(|p| p.as_vec4());
@@ -364,10 +365,16 @@ impl CameraDraws {
                 let depth = if depth.is_finite() { depth } else { f32::MAX };
                 nearest = nearest.min(depth);
                 self.keys.push(depth_key(depth, self.built.len() as u32));
+                // Last frame's model is read only by the variants that write velocity.
+                let prev_model = if velocity {
+                    relative_to(&draw.prev_model, camera.position).as_mat4()
+                } else {
+                    model
+                };
                 self.built.push(
                     GpuObject::new(
                         &model,
-                        &relative_to(&draw.prev_model, camera.position).as_mat4(),
+                        &prev_model,
                         group.mirrored,
                         list.material_indices[i as usize],
                     )

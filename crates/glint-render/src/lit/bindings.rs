@@ -288,6 +288,10 @@ impl LitBindings {
                             binding: 1,
                             resource: wgpu::BindingResource::TextureView(s.map),
                         },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: wgpu::BindingResource::Sampler(&lit.shadow_sampler),
+                        },
                     ],
                 })
             });

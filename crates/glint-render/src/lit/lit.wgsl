@@ -153,8 +153,11 @@ struct Shadows {
 }
 
 @group(3) @binding(0) var<uniform> shadows: Shadows;
-// The cascades side by side, each `bias.z` texels square.
-@group(3) @binding(1) var shadow_map: texture_2d<f32>;
+// The cascades side by side, each `bias.z` texels square, then a row of cube faces per
+// shadow-casting point light.
+@group(3) @binding(1) var shadow_map: texture_depth_2d;
+// Lit where the receiver is no deeper than the map, bilinear.
+@group(3) @binding(2) var shadow_sampler: sampler_comparison;
 //#endif
 
 const MIN_LIGHT_DISTANCE: f32 = 0.01;
@@ -376,7 +379,14 @@ fn shadow_compare(x: vec2<f32>, origin: vec2<i32>, size: f32, depth: f32) -> f32
 
 // 1 where `depth` is no deeper than the map's at texel `t` of the whole map (inside it).
 fn shadow_texel(t: vec2<i32>, depth: f32) -> f32 {
-    return select(0.0, 1.0, depth <= textureLoad(shadow_map, t, 0).r);
+    return select(0.0, 1.0, depth <= textureLoad(shadow_map, t, 0));
+}
+
+// The bilinear weighted mean of the comparisons of the 2×2 texels around `x` (in texels of
+// the whole map), in one hardware tap.
+fn shadow_bilinear(x: vec2<f32>, depth: f32) -> f32 {
+    let size = vec2<f32>(textureDimensions(shadow_map));
+    return textureSampleCompareLevel(shadow_map, shadow_sampler, x / size, depth);
 }
 
 // Cascade `c`, picked by selects among constant indices: indexing the uniform array with a

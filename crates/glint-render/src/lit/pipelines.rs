@@ -29,8 +29,9 @@ pub struct LitPass {
     maps_group: wgpu::BindGroupLayout,
     /// The closing program's uniform block (group 2).
     pub(super) closing_group: wgpu::BindGroupLayout,
-    /// The shadow block and the shadow map (group 3).
+    /// The shadow block, the shadow map and its comparison sampler (group 3).
     pub(super) shadow_group: wgpu::BindGroupLayout,
+    pub(super) shadow_sampler: wgpu::Sampler,
     pub(super) pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     pub(super) backgrounds: HashMap<(LightSlots, Closing), wgpu::RenderPipeline>,
 }
@@ -100,20 +101,48 @@ impl LitPass {
             label: Some("glint lit closing"),
             entries: &[uniform(0, wgpu::ShaderStages::FRAGMENT)],
         });
-        // The shadow map is read with loads and compared in the shader, so every driver gives
-        // the same result.
+        // The shadow map is a depth texture with a comparison sampler: the PCF filter's 4×4
+        // texels are four bilinear comparisons in hardware (a one-tap filter and the Poisson
+        // disc compare single texels they load).
         let shadow_group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("glint lit shadows"),
             entries: &[
                 uniform(0, wgpu::ShaderStages::FRAGMENT),
-                crate::fullscreen::texture_entry(1, wgpu::TextureViewDimension::D2),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    count: None,
+                },
             ],
+        });
+        // Lit where the receiver is no deeper than the map (`depth <= texel`), filtered
+        // bilinearly; the filter's taps never leave their square, so the edge mode is moot.
+        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("glint shadow comparison"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
         });
         Self {
             layouts: [layouts(device, false), layouts(device, true)],
             maps_group: maps.clone(),
             closing_group,
             shadow_group,
+            shadow_sampler,
             pipelines: HashMap::new(),
             backgrounds: HashMap::new(),
         }

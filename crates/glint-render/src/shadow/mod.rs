@@ -205,25 +205,22 @@ impl ShadowShader {
             }
             ShadowFilter::Pcf3x3 => {
                 // Nine bilinear comparisons one texel apart are the 4×4 texels they cover, with
-                // column weights (1 − f, 1, 1, f), rows the same, over 9. The block is clamped
-                // once, inside the cascade's square, so the taps need no clamp of their own.
+                // column weights (1 − f, 1, 1, f), rows the same, over 9. Each pair of columns
+                // is one bilinear tap: (1 − f, 1) is weight 2 − f at 1/(2 − f) past the first
+                // texel's centre, (1, f) weight 1 + f at f/(1 + f); so four hardware taps. The
+                // block is clamped once, inside the square, and no tap leaves it.
                 f.push_str(
                     "    let t = x - 0.5;\n    let f = t - floor(t);\n    \
-                     let corner = clamp(floor(t) - 1.0, vec2<f32>(0.0), vec2<f32>(size - 4.0));\n    \
-                     let b = vec2<i32>(corner) + origin;\n    \
-                     var lit = 0.0;\n",
+                     let corner = clamp(floor(t) - 1.0, vec2<f32>(0.0), vec2<f32>(size - 4.0)) + vec2<f32>(origin);\n    \
+                     let near = corner + 0.5 + 1.0 / (2.0 - f);\n    \
+                     let far = corner + 2.5 + f / (1.0 + f);\n    \
+                     let wn = 2.0 - f;\n    let wf = 1.0 + f;\n    \
+                     var lit = wn.x * wn.y * shadow_bilinear(near, depth);\n    \
+                     lit += wf.x * wn.y * shadow_bilinear(vec2<f32>(far.x, near.y), depth);\n    \
+                     lit += wn.x * wf.y * shadow_bilinear(vec2<f32>(near.x, far.y), depth);\n    \
+                     lit += wf.x * wf.y * shadow_bilinear(far, depth);\n    \
+                     return lit / 9.0;\n",
                 );
-                let w = ["(1.0 - f.{a})", "1.0", "1.0", "f.{a}"];
-                for dy in 0..4 {
-                    for dx in 0..4 {
-                        f.push_str(&format!(
-                            "    lit += {} * {} * shadow_texel(b + vec2<i32>({dx}, {dy}), depth);\n",
-                            w[dx].replace("{a}", "x"),
-                            w[dy].replace("{a}", "y"),
-                        ));
-                    }
-                }
-                f.push_str("    return lit / 9.0;\n");
             }
             ShadowFilter::Poisson16 => {
                 // The disc turns per pixel by a hash of its position (not of the frame).
