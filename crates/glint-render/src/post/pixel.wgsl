@@ -26,17 +26,10 @@ fn fxaa_luma(c: vec4<f32>) -> f32 {
 }
 
 // NaN → 0, ±Inf and values past f16 → ±65504: what every pass reads from an HDR target.
+// Lane-wise selects, no loop and no branch: a pass runs it on every pixel.
 fn sanitize(c: vec4<f32>) -> vec4<f32> {
-    var o = c;
-    for (var i = 0; i < 4; i = i + 1) {
-        let x = c[i];
-        if (bitcast<u32>(x) & 0x7fffffffu) > 0x7f800000u {
-            o[i] = 0.0;
-        } else {
-            o[i] = clamp(x, -65504.0, 65504.0);
-        }
-    }
-    return o;
+    let nan = (bitcast<vec4<u32>>(c) & vec4<u32>(0x7fffffffu)) > vec4<u32>(0x7f800000u);
+    return select(clamp(c, vec4<f32>(-65504.0), vec4<f32>(65504.0)), vec4<f32>(0.0), nan);
 }
 
 // A 32-bit integer hash (PCG output permutation); the CPU reference uses the same.
