@@ -1,6 +1,6 @@
 //! Every post effect on the CPU in f64, term for term what the WGSL computes, on an image (and a
 //! depth image where the effect reads depth). [`run_stack`] applies a whole stack through each
-//! effect's [`CpuEffect`]; the per-pixel ones are in [`color`], the neighbourhood ones here.
+//! effect's [`CpuEffect`]; the per-pixel ones are in `color`, the neighbourhood ones here.
 
 mod color;
 mod effect;

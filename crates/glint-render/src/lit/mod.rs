@@ -1,12 +1,12 @@
 //! The lit pass: the only pass that knows about lights and materials. It draws every draw item
 //! into the HDR scene colour and depth targets with Blinn-Phong shading.
 //!
-//! - [`variant`]: the shader variant a draw needs (maps, mirroring, velocity) and its WGSL,
-//!   chosen by [`preprocess`]; [`lights`]: the light counts a shader is compiled for;
-//! - [`gpu_types`]: the structs as the shader reads them; [`materials`]: the material table;
-//!   [`joints`]: the skinned draws' joint matrices;
-//! - [`pipelines`]: a pipeline per variant; [`batching`]: draw order and instanced batches;
-//! - [`bindings`]: one camera's buffers and bind groups, and the draws.
+//! - `variant`: the shader variant a draw needs (maps, mirroring, velocity) and its WGSL,
+//!   chosen by `preprocess`; `lights`: the light counts a shader is compiled for;
+//! - `gpu_types`: the structs as the shader reads them; `materials`: the material table;
+//!   `joints`: the skinned draws' joint matrices;
+//! - `pipelines`: a pipeline per variant; `batching`: draw order and instanced batches;
+//! - `bindings`: one camera's buffers and bind groups, and the draws.
 
 mod batching;
 mod bindings;

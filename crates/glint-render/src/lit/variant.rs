@@ -129,7 +129,7 @@ impl LitVariant {
     }
 
     /// `lit.wgsl` compiled for `lights`, with the `//#if FEATURE … //#else … //#endif` blocks
-    /// chosen for this variant (see [`preprocess`]; a test runs every variant through it).
+    /// chosen for this variant (see `preprocess`; a test runs every variant through it).
     pub fn source(&self, lights: LightSlots) -> String {
         self.source_closing(lights, None)
     }

@@ -147,7 +147,7 @@ pub fn structure(stack: &PostStack) -> Vec<(usize, Structure)> {
 }
 
 /// Builds targets and passes as the stack needs them: `FramePlan::build` makes one and wraps
-/// the passes [`compose`] returns; each neighbourhood effect's [`PassEffect::plan`] adds its
+/// the passes `compose` returns; each neighbourhood effect's [`PassEffect::plan`] adds its
 /// passes through it.
 pub struct Composer<'a> {
     pub(crate) targets: &'a mut Vec<TargetDesc>,

@@ -65,7 +65,7 @@ impl Bloom {
         self.intensity.max(0.0)
     }
 
-    /// Variance, in full-resolution pixels², of the prefilter: a 2×2 box, then a [1,3,3,1]²/64 tent
+    /// Variance, in full-resolution pixels², of the prefilter: a 2×2 box, then a \[1,3,3,1\]²/64 tent
     /// over 2×2 blocks.
     pub const PREFILTER_VARIANCE: f64 = 0.25 + 3.0;
     /// Variance, in texels² of the level taken, of one 13-tap downsample (1.75 source texels²).

@@ -2,7 +2,7 @@
 //! public fields and an `enabled` flag. The renderer turns the enabled ones into passes (fusing
 //! consecutive per-pixel effects into one); a disabled effect costs nothing.
 //!
-//! **Effects are listed once**, in [`with_effects!`]: one line per effect gives its variant of
+//! **Effects are listed once**, in [`with_effects!`](crate::with_effects): one line per effect gives its variant of
 //! [`PostEffect`], its settings type, its name and its [`EffectClass`]. The enum, its names,
 //! classes and enabled flags come from that list here; the GPU side (glint-render), the f64 side
 //! (glint-reference) and the inspector (glint-app) each generate their dispatch from the same list,
