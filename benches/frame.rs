@@ -4,8 +4,8 @@
 //!     cargo bench --bench frame            (GLINT_BENCH_ROUNDS=N for more or fewer rounds)
 //!
 //! Rows: the floor (a full-screen copy; a full-screen pass of scene A's 9 lights with the light
-//! data as shader constants), scene A `plain` and `full`, the showcase (without AA, with MSAA 4×,
-//! with FXAA), and 100 / 1,000 /
+//! data as shader constants, and the same with the light data in a uniform array), scene A
+//! `plain` and `full`, the showcase (without AA, with MSAA 4×, with FXAA), and 100 / 1,000 /
 //! 10,000 moving cubes at 64×64 (CPU ms of step + extract + render submit, and GPU ms). Each
 //! figure is the median over rounds; ratios are to the floor of the same run.
 //!
@@ -346,6 +346,12 @@ fn main() {
     eprintln!();
     let copy = median(&mut floors.iter().map(|f| f.copy_ms).collect::<Vec<_>>());
     let lights = median(&mut floors.iter().map(|f| f.lights_ms).collect::<Vec<_>>());
+    let lights_uniform = median(
+        &mut floors
+            .iter()
+            .map(|f| f.lights_uniform_ms)
+            .collect::<Vec<_>>(),
+    );
     let floor_ms = copy + lights;
     println!(
         "rounds {rounds} × {FRAMES_PER_ROUND} frames per row; medians; floor F = copy + 9-light = {floor_ms:.2} ms\n"
@@ -359,6 +365,11 @@ fn main() {
     println!(
         "| floor: full-screen 9-light pass, lights as constants | {lights:.2} | {:.2} | | | |",
         lights / floor_ms
+    );
+    println!(
+        "| (the same, lights from a uniform array in loops: {:.2} × the constants) | {lights_uniform:.2} | {:.2} | | | |",
+        lights_uniform / lights,
+        lights_uniform / floor_ms
     );
     let mut cpu_rows = Vec::new();
     for case in &mut cases {
@@ -460,6 +471,14 @@ fn main() {
                 "    budget: {:<28} {cost:6.2} of {allowed:5.2} {unit:<16} {verdict}",
                 budget.what
             );
+            if budget.unit == Unit::Lights {
+                // The floor a lit pass whose lights move can reach: their data in a buffer.
+                println!(
+                    "            {:<28} {:6.2} × the 9-light floor with lights from uniforms",
+                    "",
+                    ms / lights_uniform
+                );
+            }
         }
     }
     println!("\n{over} budgets over.");

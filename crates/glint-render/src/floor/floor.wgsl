@@ -30,6 +30,30 @@ fn blinn_phong(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, radiance: vec3<f32>) ->
     return radiance * (AMBIENT * ALBEDO + n_dot_l * ALBEDO + specular * SPECULAR);
 }
 
+// The ground point under this pixel and its shading inputs (shared by both light passes).
+struct Ground {
+    p: vec3<f32>,
+    n: vec3<f32>,
+    v: vec3<f32>,
+}
+
+fn ground(pos: vec4<f32>) -> Ground {
+    let ndc = vec2<f32>(pos.x / VIEWPORT.x * 2.0 - 1.0, 1.0 - pos.y / VIEWPORT.y * 2.0);
+    let dir = normalize(RAY_X * ndc.x + RAY_Y * ndc.y + RAY_Z);
+    let t = select(1e3, -EYE.y / dir.y, dir.y < -1e-4);
+    let p = EYE + dir * min(t, 1e3);
+    let n = normalize(vec3<f32>(pos.x * 1e-4, 1.0, pos.y * 1e-4));
+    return Ground(p, n, normalize(EYE - p));
+}
+
+// fs_lights with the lights read from a uniform array in loops, as the lit pass reads them.
+@fragment
+fn fs_lights_uniform(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let g = ground(pos);
+    let color = AMBIENT_LIGHT * AMBIENT * ALBEDO + scene_lights_uniform(g.p, g.n, g.v);
+    return vec4<f32>(min(color, vec3<f32>(65504.0)), 1.0);
+}
+
 @fragment
 fn fs_lights(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     // The ground point under this pixel: a ray from the camera through the pixel onto y = 0.

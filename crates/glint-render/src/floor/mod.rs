@@ -19,11 +19,15 @@ use crate::timing::GpuTimer;
 pub struct FloorTimes {
     pub copy_ms: f64,
     pub lights_ms: f64,
+    /// The light pass with the same lights read from a uniform array in loops of constant
+    /// count, as the lit pass reads them: what constants buy over buffers.
+    pub lights_uniform_ms: f64,
 }
 
 pub struct FloorProbe {
     copy: wgpu::RenderPipeline,
     lights: wgpu::RenderPipeline,
+    lights_uniform: wgpu::RenderPipeline,
     bind_group: wgpu::BindGroup,
     target: wgpu::TextureView,
     timer: GpuTimer,
@@ -86,7 +90,46 @@ pub fn light_constants(scene: &RenderScene, camera: &CameraView, material: &Mate
         .unwrap();
     }
     s.push_str("    return c;\n}\n");
+    // The same lights from a uniform array (two vec4 per light, directional ones first).
+    let (dirs, points) = (scene.directional_lights.len(), scene.point_lights.len());
+    writeln!(
+        s,
+        "const DIRS: u32 = {dirs}u;\nconst POINTS: u32 = {points}u;\n\
+         @group(0) @binding(1) var<uniform> light_data: array<vec4<f32>, {}>;\n\
+         fn scene_lights_uniform(p: vec3<f32>, n: vec3<f32>, v: vec3<f32>) -> vec3<f32> {{\n    \
+         var c = vec3<f32>(0.0);\n    \
+         for (var i = 0u; i < DIRS; i = i + 1u) {{\n        \
+         c += directional(n, v, light_data[2u * i].xyz, light_data[2u * i + 1u].xyz);\n    }}\n    \
+         for (var i = 0u; i < POINTS; i = i + 1u) {{\n        \
+         let k = 2u * (DIRS + i);\n        \
+         c += point(p, n, v, light_data[k], light_data[k + 1u].xyz);\n    }}\n    \
+         return c;\n}}",
+        2 * (dirs + points).max(1)
+    )
+    .unwrap();
     s
+}
+
+/// The uniform array `scene_lights_uniform` reads: per light two vec4 (directional: to the
+/// light, radiance; point: position and range, radiance).
+fn light_data(scene: &RenderScene) -> Vec<[f32; 4]> {
+    let mut data = Vec::new();
+    for l in &scene.directional_lights {
+        data.push(
+            (-l.direction.normalize_or(Vec3::NEG_Y))
+                .extend(0.0)
+                .to_array(),
+        );
+        data.push((l.color * l.intensity).extend(0.0).to_array());
+    }
+    for p in &scene.point_lights {
+        data.push(p.position.as_vec3().extend(p.light.range).to_array());
+        data.push((p.light.color * p.light.intensity).extend(0.0).to_array());
+    }
+    if data.is_empty() {
+        data.resize(2, [0.0; 4]);
+    }
+    data
 }
 
 impl FloorProbe {
@@ -114,7 +157,19 @@ impl FloorProbe {
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("glint floor"),
-            entries: &[texture_entry(0, wgpu::TextureViewDimension::D2)],
+            entries: &[
+                texture_entry(0, wgpu::TextureViewDimension::D2),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+            ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("glint floor"),
@@ -164,17 +219,32 @@ impl FloorProbe {
                 .create_view(&Default::default())
         };
         let source_view = texture("glint floor source");
+        let lights_buffer = wgpu::util::DeviceExt::create_buffer_init(
+            device,
+            &wgpu::util::BufferInitDescriptor {
+                label: Some("glint floor lights"),
+                contents: bytemuck::cast_slice(&light_data(scene)),
+                usage: wgpu::BufferUsages::UNIFORM,
+            },
+        );
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("glint floor"),
             layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::TextureView(&source_view),
-            }],
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&source_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: lights_buffer.as_entire_binding(),
+                },
+            ],
         });
         Some(Self {
             copy: pipeline("fs_copy"),
             lights: pipeline("fs_lights"),
+            lights_uniform: pipeline("fs_lights_uniform"),
             bind_group,
             target: texture("glint floor target"),
             timer: GpuTimer::new(device, &ctx.queue),
@@ -189,7 +259,11 @@ impl FloorProbe {
                 label: Some("glint floor"),
             });
         self.timer.begin_frame();
-        for (name, pipeline) in [("copy", &self.copy), ("lights", &self.lights)] {
+        for (name, pipeline) in [
+            ("copy", &self.copy),
+            ("lights", &self.lights),
+            ("lights uniform", &self.lights_uniform),
+        ] {
             let mut pass = colour_pass(&mut encoder, name, &self.target, self.timer.pass(name));
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
@@ -207,6 +281,7 @@ impl FloorProbe {
         FloorTimes {
             copy_ms: ms("copy"),
             lights_ms: ms("lights"),
+            lights_uniform_ms: ms("lights uniform"),
         }
     }
 }
