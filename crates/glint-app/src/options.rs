@@ -49,6 +49,13 @@ impl Default for Options {
 }
 
 impl Options {
+    /// The options from the command line (`--headless --frames N --size WxH --out FILE.png`
+    /// and the rest; `--help` lists them). Prints the help, or what is wrong, and exits on
+    /// `--help` or a bad flag.
+    pub fn from_args() -> Self {
+        <Self as Parser>::parse()
+    }
+
     /// Headless options for `frames` frames at `width`×`height`.
     pub fn headless(frames: u64, width: u32, height: u32) -> Self {
         Self {

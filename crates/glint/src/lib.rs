@@ -18,6 +18,11 @@ pub use glint_render as render;
 pub use glint_scene as scene;
 
 pub use glint_app::parse_size;
+
+/// The README's Rust blocks, compiled (and, where they need no window, run) as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
 pub use headless::Headless;
 
 pub mod prelude {
