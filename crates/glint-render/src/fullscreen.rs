@@ -3,6 +3,20 @@
 
 /// A sampled, unfilterable float texture at `binding`, visible to both stages (tiled passes
 /// classify their tiles in the vertex stage).
+/// A uniform buffer at `binding`, seen by the `visibility` stages.
+pub fn uniform_entry(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
 pub fn texture_entry(
     binding: u32,
     dimension: wgpu::TextureViewDimension,

@@ -10,7 +10,7 @@ use glam::{UVec2, Vec3};
 use glint_scene::{CameraView, Material, RenderScene};
 
 use crate::context::GpuContext;
-use crate::fullscreen::{colour_pass, texture_entry};
+use crate::fullscreen::{colour_pass, texture_entry, uniform_entry};
 use crate::targets::HDR_FORMAT;
 use crate::timing::GpuTimer;
 
@@ -159,16 +159,7 @@ impl FloorProbe {
             label: Some("glint floor"),
             entries: &[
                 texture_entry(0, wgpu::TextureViewDimension::D2),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
+                uniform_entry(1, wgpu::ShaderStages::FRAGMENT),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

@@ -87,16 +87,7 @@ pub(super) fn vertex_buffers(
 
 impl LitPass {
     pub fn new(device: &wgpu::Device, maps: &wgpu::BindGroupLayout) -> Self {
-        let uniform = |binding, visibility| wgpu::BindGroupLayoutEntry {
-            binding,
-            visibility,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: None,
-            },
-            count: None,
-        };
+        let uniform = crate::fullscreen::uniform_entry;
         let closing_group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("glint lit closing"),
             entries: &[uniform(0, wgpu::ShaderStages::FRAGMENT)],

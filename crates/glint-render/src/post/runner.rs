@@ -12,7 +12,7 @@ use glam::Vec4;
 use glint_scene::PostStack;
 use glint_scene::lut::Lut3d;
 
-use crate::fullscreen::{colour_pass, texture_entry};
+use crate::fullscreen::{colour_pass, texture_entry, uniform_entry};
 
 use super::{PostPass, Program, Tiles};
 
@@ -140,16 +140,7 @@ impl PostRunner {
                     ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
                     count: None,
                 },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 4,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                },
+                uniform_entry(4, wgpu::ShaderStages::VERTEX_FRAGMENT),
             ];
             for i in 0..key.luts {
                 entries.push(texture_entry(5 + i as u32, wgpu::TextureViewDimension::D3));
