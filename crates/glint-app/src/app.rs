@@ -36,15 +36,19 @@ pub type WindowHook = Box<dyn FnMut(&Window, u64)>;
 
 /// Keys the app itself handles in the window.
 pub const INSPECTOR_KEY: KeyCode = KeyCode::F1;
+/// Toggles vsync (the surface's present mode) in the window.
 pub const VSYNC_KEY: KeyCode = KeyCode::F2;
+/// Saves the next frame without the UI to `glint-FRAME.png` (six-digit frame number).
 pub const CAPTURE_KEY: KeyCode = KeyCode::F12;
 
 /// Everything the app reports instead of panicking.
 #[derive(Debug)]
 pub enum AppError {
+    /// The renderer failed.
     Render(RenderError),
     /// The window, event loop or surface failed.
     Window(String),
+    /// An image file could not be written (encoding or I/O).
     Image(image::ImageError),
     /// A file or folder could not be written.
     Io(PathBuf, std::io::Error),
@@ -79,11 +83,17 @@ impl From<image::ImageError> for AppError {
 /// surface: the same systems, the same fixed step ([`Time`]), the same [`Renderer`] and the same
 /// composite of camera outputs ([`crate::ScreenRect`]).
 pub struct App {
+    /// The ECS world the systems update and the renderer draws.
     pub world: World,
+    /// The fixed-step simulation clock.
     pub time: Time,
+    /// Input for the next step, from the window or the input script.
     pub input: Input,
+    /// The options (command-line flags) the app runs with.
     pub options: Options,
+    /// The egui inspector's state (toggled with F1).
     pub inspector: Inspector,
+    /// The window title.
     pub title: String,
     systems: Vec<System>,
     script: Option<InputScript>,
@@ -106,6 +116,8 @@ struct HeadlessScreen {
 }
 
 impl App {
+    /// An app on `world` with default options, the default clock (a 1/60 s step) and no
+    /// systems.
     pub fn new(mut world: World) -> Self {
         sync_previous_transforms(&mut world);
         Self {
@@ -131,6 +143,7 @@ impl App {
         self
     }
 
+    /// Sets the window title (default "Glint").
     pub fn with_title(mut self, title: impl Into<String>) -> Self {
         self.title = title.into();
         self

@@ -10,7 +10,9 @@ use crate::input::{Input, MouseButton};
 /// Orbits `target`: drag with `button` to turn (yaw, pitch), scroll to zoom.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OrbitController {
+    /// The world-space point orbited and looked at.
     pub target: Vec3,
+    /// Distance from `target` to the camera, in world units.
     pub distance: f32,
     /// Radians about +Y; 0 looks from +Z.
     pub yaw: f32,
@@ -20,8 +22,11 @@ pub struct OrbitController {
     pub sensitivity: f32,
     /// Fraction of the distance per scroll line.
     pub zoom_speed: f32,
+    /// Smallest distance scrolling zooms in to, in world units.
     pub min_distance: f32,
+    /// Largest distance scrolling zooms out to, in world units.
     pub max_distance: f32,
+    /// The mouse button held to drag.
     pub button: MouseButton,
 }
 
@@ -49,6 +54,7 @@ impl OrbitController {
         self.target + Vec3::new(sy * cp, sp, cy * cp) * self.distance
     }
 
+    /// The camera transform: at `eye()`, looking at `target`, +Y up.
     pub fn transform(&self) -> Transform {
         Transform::looking_at(self.eye(), self.target, Vec3::Y)
     }
@@ -72,12 +78,15 @@ impl OrbitController {
 /// while `look_button` is held (always, if None). Left Control moves faster.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FlyController {
+    /// Radians about +Y; 0 looks along -Z, positive turns left.
     pub yaw: f32,
+    /// Radians above the horizon; positive looks up.
     pub pitch: f32,
     /// Units per second.
     pub speed: f32,
     /// Radians per pixel.
     pub sensitivity: f32,
+    /// The mouse button held to look around; None looks all the time.
     pub look_button: Option<MouseButton>,
 }
 
@@ -94,6 +103,7 @@ impl Default for FlyController {
 }
 
 impl FlyController {
+    /// The camera rotation for the current yaw and pitch (no roll).
     pub fn rotation(&self) -> Quat {
         Quat::from_euler(EulerRot::YXZ, self.yaw, self.pitch, 0.0)
     }

@@ -27,22 +27,27 @@ pub struct Input {
 }
 
 impl Input {
+    /// Whether `key` is held.
     pub fn pressed(&self, key: KeyCode) -> bool {
         self.keys.contains(&key)
     }
 
+    /// Whether `key` went down since the previous step.
     pub fn just_pressed(&self, key: KeyCode) -> bool {
         self.just_pressed.contains(&key)
     }
 
+    /// Whether `key` went up since the previous step.
     pub fn just_released(&self, key: KeyCode) -> bool {
         self.just_released.contains(&key)
     }
 
+    /// Whether mouse `button` is held.
     pub fn mouse_pressed(&self, button: MouseButton) -> bool {
         self.buttons.contains(&button)
     }
 
+    /// Whether mouse `button` went down since the previous step.
     pub fn mouse_just_pressed(&self, button: MouseButton) -> bool {
         self.buttons_just_pressed.contains(&button)
     }
@@ -59,6 +64,7 @@ impl Input {
         }
     }
 
+    /// Records a key going up.
     pub fn release(&mut self, key: KeyCode) {
         if self.keys.remove(&key) {
             self.just_released.insert(key);
@@ -78,12 +84,14 @@ impl Input {
         }
     }
 
+    /// Records a mouse button going down.
     pub fn press_button(&mut self, button: MouseButton) {
         if self.buttons.insert(button) {
             self.buttons_just_pressed.insert(button);
         }
     }
 
+    /// Records a mouse button going up.
     pub fn release_button(&mut self, button: MouseButton) {
         self.buttons.remove(&button);
     }

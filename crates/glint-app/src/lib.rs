@@ -13,6 +13,7 @@
 //!   headless.
 //! - [`ScreenRect`]: where a camera appears in the window / the captured frame.
 //! - [`demos`]: the arena game and the split-screen scene used by the examples and tests.
+#![warn(missing_docs)]
 
 pub mod app;
 mod blit;

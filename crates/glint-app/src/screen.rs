@@ -12,13 +12,18 @@ use image::RgbaImage;
 /// capturing are 1:1 copies.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ScreenRect {
+    /// Left edge, as a fraction of the window's width from its left.
     pub x: f32,
+    /// Top edge, as a fraction of the window's height from its top.
     pub y: f32,
+    /// Width, as a fraction of the window's width.
     pub w: f32,
+    /// Height, as a fraction of the window's height.
     pub h: f32,
 }
 
 impl ScreenRect {
+    /// The whole window.
     pub const FULL: Self = Self {
         x: 0.0,
         y: 0.0,
@@ -26,6 +31,7 @@ impl ScreenRect {
         h: 1.0,
     };
 
+    /// A rectangle with its top-left at `x, y` and size `w, h`, as fractions of the window.
     pub fn new(x: f32, y: f32, w: f32, h: f32) -> Self {
         Self { x, y, w, h }
     }

@@ -6,6 +6,7 @@
 //! * [`generate_tangents`]: MikkTSpace tangents for any [`glint_scene::MeshData`] (glTF
 //!   convention, see [`tangents`]).
 //! * [`procedural`]: the project's own textures and its `bumps.gltf` scene.
+#![warn(missing_docs)]
 
 mod error;
 pub mod gltf_loader;

@@ -12,41 +12,92 @@ use glint_scene::lut::MAX_SIZE;
 pub enum LutError {
     /// The file could not be read (missing, unreadable, not UTF-8).
     Io {
+        /// The file given to [`load_cube`].
         path: PathBuf,
+        /// The read error (`InvalidData` when the file is not UTF-8).
         error: std::io::Error,
     },
     /// The file was read but its contents are invalid.
-    InFile { path: PathBuf, error: Box<LutError> },
+    InFile {
+        /// The file given to [`load_cube`].
+        path: PathBuf,
+        /// What [`parse_cube`] found wrong with its contents.
+        error: Box<LutError>,
+    },
     /// No `LUT_3D_SIZE` line.
     MissingSize,
     /// `LUT_3D_SIZE` outside `2..=MAX_SIZE`.
-    SizeOutOfRange { line: usize, size: u64 },
+    SizeOutOfRange {
+        /// Line of the `LUT_3D_SIZE` keyword.
+        line: usize,
+        /// The size given there (entries per axis).
+        size: u64,
+    },
     /// A `LUT_1D_*` keyword: 1D (and combined 1D + 3D) tables are not supported.
-    Unsupported1d { line: usize },
+    Unsupported1d {
+        /// Line of the first `LUT_1D_*` keyword.
+        line: usize,
+    },
     /// A keyword that may appear once appeared again (or a domain was given twice).
-    DuplicateKeyword { line: usize, keyword: &'static str },
+    DuplicateKeyword {
+        /// Line of the second occurrence.
+        line: usize,
+        /// `LUT_3D_SIZE`, `DOMAIN_MIN` or `DOMAIN_MAX` (`LUT_3D_INPUT_RANGE` sets both domains).
+        keyword: &'static str,
+    },
     /// A line had the wrong number of values (a table entry needs 3).
     ValueCount {
+        /// Line with the wrong count.
         line: usize,
+        /// How many values that line needs.
         expected: usize,
+        /// How many it has.
         found: usize,
     },
     /// A value that does not parse as a number.
-    NotANumber { line: usize, token: String },
+    NotANumber {
+        /// Line of the token.
+        line: usize,
+        /// The token as written.
+        token: String,
+    },
     /// A value that parses but is NaN or infinite.
-    NonFinite { line: usize, token: String },
+    NonFinite {
+        /// Line of the token.
+        line: usize,
+        /// The token as written (e.g. `nan`, `inf`).
+        token: String,
+    },
     /// A domain whose minimum is not below its maximum on every channel.
-    InvalidDomain { min: [f32; 3], max: [f32; 3] },
+    InvalidDomain {
+        /// Domain minimum per RGB channel (`DOMAIN_MIN`, default 0).
+        min: [f32; 3],
+        /// Domain maximum per RGB channel (`DOMAIN_MAX`, default 1).
+        max: [f32; 3],
+    },
     /// The table does not have `size³` entries.
     EntryCount {
+        /// `LUT_3D_SIZE`: entries per axis.
         size: u32,
+        /// Entries needed: `size³`.
         expected: usize,
+        /// Entries the table has.
         found: usize,
     },
     /// An image that is neither an `(N*N) × N` nor an `N × (N*N)` strip with `2 ≤ N ≤ MAX_SIZE`.
-    StripSize { width: u32, height: u32 },
+    StripSize {
+        /// Image width, in pixels.
+        width: u32,
+        /// Image height, in pixels.
+        height: u32,
+    },
     /// The pixel buffer is not `width × height × 4` bytes.
-    PixelDataLength { expected: usize, found: usize },
+    PixelDataLength {
+        /// `width × height × 4`, in bytes.
+        expected: usize,
+        /// Length of the buffer given, in bytes.
+        found: usize,
+    },
 }
 
 impl fmt::Display for LutError {

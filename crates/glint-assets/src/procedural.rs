@@ -441,6 +441,7 @@ pub fn animated_scene() -> (String, Vec<u8>) {
 /// (inverse binds: identity and a translation by −1 in y). A vertex's elbow weight rises
 /// smoothly from 0 at y = 0.7 to 1 at y = 1.3; the rest is the shoulder's.
 pub const ARM_WIDTH: f32 = 0.4;
+/// Quads along the arm's height on each side (`ARM_SEGMENTS + 1` rows of vertices).
 pub const ARM_SEGMENTS: u32 = 12;
 
 /// The elbow weight of a vertex at height `y` of the arm.

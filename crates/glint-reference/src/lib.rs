@@ -1,5 +1,6 @@
 //! Glint's ground truth: the CPU versions, in f64, of what the GPU computes. They take the same
 //! inputs as the GPU path (a [`RenderScene`](glint_scene::RenderScene)) and return the same types.
+#![warn(missing_docs)]
 
 pub mod lut;
 pub mod metrics;

@@ -6,7 +6,10 @@ use glint_scene::HdrImage;
 /// Error over the RGB channels of two images of one size.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImageError {
+    /// Root-mean-square difference over every RGB channel value, in the images' linear units;
+    /// infinite when the sizes differ.
     pub rmse: f64,
+    /// Largest absolute difference of one channel value; infinite when the sizes differ.
     pub max: f64,
 }
 

@@ -12,15 +12,22 @@ use crate::shading::{LightIndex, SurfacePoint, opacity, shade_visible};
 /// What a ray hit.
 #[derive(Clone, Copy, Debug)]
 pub struct Hit {
+    /// The entity of the draw hit.
     pub entity: Entity,
+    /// Index of the draw hit in `RenderScene::draws`.
     pub draw: usize,
+    /// Distance along the (unit) ray to the hit, in world units.
     pub t: f64,
+    /// World-space hit point.
     pub position: DVec3,
+    /// World-space vertex normal interpolated at the hit, not normalised; negated on a back face.
     pub normal: DVec3,
+    /// First UV set interpolated at the hit.
     pub uv: glam::DVec2,
     /// The second UV set (the first where the mesh has none) and the vertex colour (white
     /// where it has none).
     pub uv1: glam::DVec2,
+    /// Vertex colour (RGBA) interpolated at the hit.
     pub color: glam::DVec4,
     /// World tangent (xyz) and bitangent sign (w, including the model's mirroring).
     pub tangent: glam::DVec4,
@@ -39,6 +46,7 @@ pub struct WorldMesh {
     radius: f64,
 }
 
+/// Every draw of `scene` in world space, in the order of its draws (skinned ones posed).
 pub fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
     scene
         .draws

@@ -9,9 +9,13 @@ use crate::raycast::Hit;
 /// the texture coordinate and tangent frame.
 #[derive(Clone, Debug)]
 pub struct SurfacePoint<'a> {
+    /// World-space position.
     pub position: DVec3,
+    /// World-space normal; shading normalises it.
     pub normal: DVec3,
+    /// The material shaded at this point.
     pub material: &'a Material,
+    /// The first UV set.
     pub uv: DVec2,
     /// The second UV set, for the maps that read it.
     pub uv1: DVec2,
@@ -22,6 +26,7 @@ pub struct SurfacePoint<'a> {
 }
 
 impl<'a> SurfacePoint<'a> {
+    /// The point of a ray [`Hit`], with `material` (that of the draw hit).
     pub fn at_hit(h: &Hit, material: &'a Material) -> Self {
         Self {
             position: h.position,
@@ -161,7 +166,9 @@ pub fn shade(scene: &RenderScene, p: &SurfacePoint, eye: DVec3) -> DVec3 {
 /// One of a scene's lights, by its index among its kind.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LightIndex {
+    /// Index into `RenderScene::directional_lights`.
     Directional(usize),
+    /// Index into `RenderScene::point_lights`.
     Point(usize),
 }
 

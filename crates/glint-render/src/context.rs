@@ -4,10 +4,15 @@ use crate::error::RenderError;
 
 /// The GPU Glint renders with.
 pub struct GpuContext {
+    /// The wgpu instance the adapter was taken from.
     pub instance: wgpu::Instance,
+    /// The adapter the device was opened on.
     pub adapter: wgpu::Adapter,
+    /// The logical device that creates every GPU resource.
     pub device: wgpu::Device,
+    /// The device's queue, which takes buffer writes and command buffers.
     pub queue: wgpu::Queue,
+    /// The adapter's name, backend, device type and driver.
     pub info: wgpu::AdapterInfo,
     /// The device was opened with timestamp queries, so passes can be timed on the GPU.
     pub timestamps: bool,
@@ -43,7 +48,9 @@ pub fn backend_choices() -> Result<Vec<wgpu::Backends>, RenderError> {
 pub enum WindowSystem {
     /// No surfaces: a headless renderer.
     None,
+    /// X11 windows only (Xlib and XCB surfaces).
     X11,
+    /// Wayland windows only.
     Wayland,
     /// Any that wgpu knows (wgpu's own instance).
     Any,

@@ -1,5 +1,6 @@
 //! Glint's wgpu renderer. Data path of one frame: [`RenderScene`](glint_scene::RenderScene) →
 //! [`FramePlan`] per camera → passes (shadow, lit, post stack) → [`Frame`].
+#![warn(missing_docs)]
 
 pub mod context;
 mod depth_writer;

@@ -20,15 +20,19 @@ pub use crate::targets::{
 pub enum PassKind {
     /// Draws the shadow casters into each cascade of the shadow map (`writes`).
     Shadow {
+        /// Where the cascades and cube faces sit in the map.
         layout: crate::shadow::ShadowLayout,
+        /// The shadow map, as an index into [`FramePlan::targets`].
         writes: usize,
     },
     /// Draws the lit geometry with the listed shader variants into `writes` (scene colour,
     /// depth and, for motion blur, velocity; or the output and depth where it closes the frame).
     Lit {
+        /// The shader variants of the camera's draws, sorted.
         variants: Vec<LitVariant>,
         /// The light counts its shaders are compiled for.
         lights: LightSlots,
+        /// The targets it writes, as indices into [`FramePlan::targets`].
         writes: Vec<usize>,
         /// The shadow map, where a light casts shadows.
         reads: Vec<usize>,
@@ -42,7 +46,9 @@ pub enum PassKind {
     /// the camera). `reads`: the multisampled colour, depth and velocity; `writes`: the scene
     /// colour, depth and velocity.
     Resolve {
+        /// Indices of the multisampled targets it reads.
         reads: Vec<usize>,
+        /// Indices of the single-sample targets it writes.
         writes: Vec<usize>,
     },
     /// A post-process pass: a fused run of per-pixel effects, or one step of a neighbourhood
@@ -53,7 +59,9 @@ pub enum PassKind {
 /// One pass of the frame, in order.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PassDesc {
+    /// The pass's name, as the plan's table and the GPU timings show it.
     pub name: &'static str,
+    /// What it does, with the targets it reads and writes.
     pub kind: PassKind,
 }
 
@@ -82,8 +90,11 @@ impl PassDesc {
 /// Everything the plan depends on. The renderer rebuilds the plan only when this changes.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct PlanKey {
+    /// The frame's output size in pixels.
     pub size: UVec2,
+    /// The lit shader variants the camera's draws need.
     pub lit_variants: BTreeSet<LitVariant>,
+    /// The light slots the lit shaders are compiled for.
     pub lights: LightSlots,
     /// The enabled effects' positions and structure (parameters are uniforms, not structure).
     pub post: Vec<(usize, Structure)>,
@@ -157,8 +168,11 @@ impl PlanKey {
 /// The passes and targets of one camera's frame.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FramePlan {
+    /// What it was built from.
     pub key: PlanKey,
+    /// The textures it allocates; passes name them by index.
     pub targets: Vec<TargetDesc>,
+    /// Its passes, in the order they run.
     pub passes: Vec<PassDesc>,
 }
 
@@ -294,14 +308,17 @@ impl FramePlan {
         self.targets[last.reads().first().copied().unwrap_or(0)].role
     }
 
+    /// The frame's size in pixels.
     pub fn size(&self) -> UVec2 {
         self.key.size
     }
 
+    /// The target of `role`, where the plan has one.
     pub fn target(&self, role: TargetRole) -> Option<&TargetDesc> {
         self.targets.iter().find(|t| t.role == role)
     }
 
+    /// The memory of all its targets in bytes (a multisampled target counts every sample).
     pub fn total_bytes(&self) -> u64 {
         self.targets.iter().map(TargetDesc::bytes).sum()
     }

@@ -28,18 +28,24 @@ use crate::timing::{GpuTimer, LitStatistics, PassTiming};
 /// The pixels stay on the GPU until [`Renderer::read_output`] asks for them.
 #[derive(Clone, Debug)]
 pub struct Frame {
+    /// The camera entity.
     pub camera: Entity,
+    /// The frame index it was rendered at (the scene's `time.frame`, or `render_image`'s).
     pub frame_index: u64,
+    /// The plan it was rendered with.
     pub plan: Arc<FramePlan>,
+    /// Each timed pass's GPU time, in pass order (empty while GPU timing is off).
     pub timings: Vec<PassTiming>,
     /// Objects the lit pass drew, and those frustum culling left out.
     pub drawn: u32,
+    /// Objects frustum culling left out.
     pub culled: u32,
     /// Fragment shader invocations of the lit pass, with [`Renderer::set_lit_statistics`] on.
     pub lit_fragments: Option<u64>,
 }
 
 impl Frame {
+    /// The total GPU time of its timed passes, in milliseconds.
     pub fn gpu_ms(&self) -> f64 {
         self.timings.iter().map(|t| t.gpu_ms).sum()
     }
@@ -48,11 +54,15 @@ impl Frame {
 /// Counts of what the renderer holds on the GPU, for tests and the inspector.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RendererStats {
+    /// Meshes resident on the GPU.
     pub meshes: usize,
+    /// Distinct materials in the material table.
     pub materials: usize,
+    /// Lit-pass pipelines built.
     pub lit_pipelines: usize,
     /// Material textures resident on the GPU.
     pub textures: usize,
+    /// Cameras whose GPU state (plan, targets, bindings) is kept.
     pub cameras: usize,
     /// Post-process pipelines built (fused variants and neighbourhood passes).
     pub post_pipelines: usize,
@@ -156,6 +166,8 @@ impl CameraState {
     }
 }
 
+/// Glint's renderer: GPU caches of meshes, materials and textures, and each camera's plan,
+/// targets and bindings, kept from frame to frame.
 pub struct Renderer {
     ctx: GpuContext,
     meshes: MeshCache,
@@ -188,6 +200,7 @@ impl Renderer {
         Ok(Self::new(GpuContext::headless()?))
     }
 
+    /// A renderer on `ctx`, with empty caches and no camera yet.
     pub fn new(ctx: GpuContext) -> Self {
         let device = &ctx.device;
         let anisotropic = ctx
@@ -225,10 +238,12 @@ impl Renderer {
         }
     }
 
+    /// The GPU context it renders with.
     pub fn context(&self) -> &GpuContext {
         &self.ctx
     }
 
+    /// The adapter's name and backend ([`GpuContext::adapter_name`]).
     pub fn adapter_name(&self) -> String {
         self.ctx.adapter_name()
     }
@@ -269,10 +284,13 @@ impl Renderer {
         self.scene_color_readable = on;
     }
 
+    /// Whether frames keep their HDR scene colour readable
+    /// ([`Renderer::set_scene_color_readable`]).
     pub fn scene_color_readable(&self) -> bool {
         self.scene_color_readable
     }
 
+    /// Counts of what it holds on the GPU now.
     pub fn stats(&self) -> RendererStats {
         RendererStats {
             meshes: self.meshes.len(),

@@ -5,7 +5,9 @@ use glam::UVec2;
 
 /// Formats of the scene targets.
 pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+/// The scene depth's format (reverse-Z: 1 at near, 0 at far).
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// The output's format: 8-bit RGBA, sRGB-encoded.
 pub const OUTPUT_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 /// The output's bytes without the sRGB decode: a view format of every output texture.
 pub const OUTPUT_BYTES_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -36,14 +38,18 @@ pub enum TargetRole {
     /// velocity into [`TargetRole::SceneDepth`] and [`TargetRole::Velocity`] by the resolve pass
     /// (only where an effect reads them).
     MultisampledColor,
+    /// The lit pass's multisampled depth, with MSAA.
     MultisampledDepth,
+    /// The lit pass's multisampled velocity, with MSAA where an effect reads velocity.
     MultisampledVelocity,
     /// The composer's ping-pong targets (HDR, full size).
     Ping(u8),
     /// A target of an effect's own (bloom's mip chain, depth of field's CoC, motion blur's
     /// tiles, afterimage's history…), numbered by the effect. Effects of one kind share them.
     Private {
+        /// The effect's name.
         effect: &'static str,
+        /// The target's number among the effect's.
         slot: u8,
     },
 }
@@ -51,9 +57,13 @@ pub enum TargetRole {
 /// One texture the frame allocates.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct TargetDesc {
+    /// What it holds.
     pub role: TargetRole,
+    /// Its name: the texture's label and its row in the plan's table.
     pub name: &'static str,
+    /// Its texel format.
     pub format: wgpu::TextureFormat,
+    /// Its size in texels.
     pub size: UVec2,
     /// Read by a later pass as a texture (the depth target only when an effect reads depth).
     pub sampled: bool,
@@ -64,6 +74,7 @@ pub struct TargetDesc {
 }
 
 impl TargetDesc {
+    /// Its memory in bytes: texels × bytes per texel × samples.
     pub fn bytes(&self) -> u64 {
         let texel = self.format.block_copy_size(None).unwrap_or(4) as u64;
         self.size.x as u64 * self.size.y as u64 * texel * u64::from(self.samples.max(1))

@@ -10,14 +10,20 @@ use glint_scene::{Material, Texture, TextureData, WrapMode};
 /// Which of a material's maps are bound; also the key of its bind group.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct MaterialMaps {
+    /// The base colour map's texture id (`Texture::id`).
     pub base_color: Option<u64>,
+    /// The normal map's texture id.
     pub normal: Option<u64>,
+    /// The specular map's texture id.
     pub specular: Option<u64>,
+    /// The emissive map's texture id.
     pub emissive: Option<u64>,
+    /// The occlusion map's texture id.
     pub occlusion: Option<u64>,
 }
 
 impl MaterialMaps {
+    /// The maps `m` uses.
     pub fn of(m: &Material) -> Self {
         Self {
             base_color: m.base_color_texture.as_ref().map(Texture::id),
@@ -28,6 +34,7 @@ impl MaterialMaps {
         }
     }
 
+    /// Whether it binds no map.
     pub fn is_empty(&self) -> bool {
         *self == Self::default()
     }
@@ -49,6 +56,8 @@ struct GpuTexture {
     wrap: [WrapMode; 2],
 }
 
+/// Material maps on the GPU: textures by id, samplers by wrap modes, bind groups by
+/// [`MaterialMaps`].
 pub struct TextureCache {
     textures: HashMap<u64, GpuTexture>,
     samplers: HashMap<[WrapMode; 2], wgpu::Sampler>,
@@ -166,6 +175,8 @@ fn address(mode: WrapMode) -> wgpu::AddressMode {
 }
 
 impl TextureCache {
+    /// An empty cache. `anisotropic`: samplers filter up to 16× anisotropically;
+    /// `mirror_anisotropy`: mirrored samplers may too.
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -328,6 +339,7 @@ impl TextureCache {
         })
     }
 
+    /// The bind group of `maps` (for no maps, the one of fallbacks), where it is resident.
     pub fn get(&self, maps: &MaterialMaps) -> Option<&wgpu::BindGroup> {
         if maps.is_empty() {
             return self.empty.as_ref();
@@ -340,6 +352,7 @@ impl TextureCache {
         self.textures.len()
     }
 
+    /// Whether no texture is resident.
     pub fn is_empty(&self) -> bool {
         self.textures.is_empty()
     }

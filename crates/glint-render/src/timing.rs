@@ -3,7 +3,9 @@
 /// How long one pass of a frame took on the GPU.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PassTiming {
+    /// The pass's name.
     pub pass: &'static str,
+    /// Its GPU time in milliseconds.
     pub gpu_ms: f64,
 }
 
@@ -20,6 +22,7 @@ pub struct GpuTimer {
 impl GpuTimer {
     const MAX_PASSES: u32 = 64;
 
+    /// A timer for up to 64 passes a frame; `queue` gives the timestamp period.
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue) -> Self {
         let capacity = Self::MAX_PASSES;
         let bytes = capacity as u64 * 2 * 8;
@@ -47,6 +50,7 @@ impl GpuTimer {
         }
     }
 
+    /// Forgets last frame's passes: the next pass is the first.
     pub fn begin_frame(&mut self) {
         self.names.clear();
     }
@@ -113,6 +117,7 @@ pub struct LitStatistics {
 impl LitStatistics {
     const MAX_CAMERAS: u32 = 16;
 
+    /// Queries for up to 16 lit passes (cameras) a frame.
     pub fn new(device: &wgpu::Device) -> Self {
         let bytes = u64::from(Self::MAX_CAMERAS) * 8;
         Self {
@@ -139,6 +144,7 @@ impl LitStatistics {
         }
     }
 
+    /// Starts a frame: the next query is the first.
     pub fn begin_frame(&mut self) {
         self.used = 0;
     }
@@ -151,6 +157,7 @@ impl LitStatistics {
         })
     }
 
+    /// Resolves this frame's queries into the readback buffer.
     pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
         if self.used > 0 {
             encoder.resolve_query_set(&self.query_set, 0..self.used, &self.resolve, 0);

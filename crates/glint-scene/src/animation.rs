@@ -31,9 +31,11 @@ pub enum Interpolation {
 /// What a channel animates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Property {
+    /// Translation (xyz) relative to the parent node.
     Translation,
     /// A unit quaternion (x, y, z, w).
     Rotation,
+    /// Scale factor per local axis (xyz).
     Scale,
 }
 
@@ -42,7 +44,9 @@ pub enum Property {
 pub struct Channel {
     /// Index into [`Rig::nodes`].
     pub node: usize,
+    /// Which of the node's properties the channel drives.
     pub property: Property,
+    /// How values between the keys are found.
     pub interpolation: Interpolation,
     /// Key times in seconds, strictly increasing.
     pub times: Vec<f32>,
@@ -127,7 +131,9 @@ fn slerp(a: Quat, b: Quat, s: f32) -> Quat {
 /// A named set of channels.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnimationClip {
+    /// Name of the clip (the file's, as loaded).
     pub name: String,
+    /// The channels, each driving one property of one node.
     pub channels: Vec<Channel>,
     /// The last key time of any channel.
     pub duration: f32,
@@ -136,12 +142,15 @@ pub struct AnimationClip {
 /// A node of a [`Rig`]: its parent and its pose when no channel moves it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RigNode {
+    /// Index of the parent node in [`Rig::nodes`]; `None` for a root.
     pub parent: Option<usize>,
     /// The rest pose as a matrix (exactly as the file gives it).
     pub rest: DMat4,
     /// The rest pose decomposed, which animated properties replace.
     pub translation: Vec3,
+    /// Rest rotation relative to the parent (unit quaternion).
     pub rotation: Quat,
+    /// Rest scale per local axis.
     pub scale: Vec3,
 }
 
@@ -160,27 +169,38 @@ pub enum TargetKind {
 /// takes the mesh's bind-pose space to its joint's space).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RigSkin {
+    /// The joints as indices into [`Rig::nodes`], in the order the mesh's joint indices use.
     pub joints: Vec<usize>,
+    /// One inverse bind matrix per joint, in the order of `joints`.
     pub inverse_bind: Vec<DMat4>,
 }
 
 /// An entity whose [`Skin`] follows skin `skin` of the rig, its mesh placed at node `node`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SkinnedTarget {
+    /// The entity whose [`Skin`] is written.
     pub entity: Entity,
+    /// Index into [`Rig::skins`].
     pub skin: usize,
+    /// Index into [`Rig::nodes`] of the node the mesh sits at (the joint matrices are
+    /// relative to it).
     pub node: usize,
 }
 
 /// A node hierarchy, its clips and the entities that follow its nodes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rig {
+    /// Every node of the hierarchy; channels, targets and skins index into it.
     pub nodes: Vec<RigNode>,
     /// The nodes, parents before children.
     pub order: Vec<usize>,
+    /// The animation clips; [`AnimationPlayer::clip`] indexes into it.
     pub clips: Vec<AnimationClip>,
+    /// Entities that follow a node: (entity, index into `nodes`, what it takes).
     pub targets: Vec<(Entity, usize, TargetKind)>,
+    /// The skins; [`SkinnedTarget::skin`] indexes into it.
     pub skins: Vec<RigSkin>,
+    /// Entities whose [`Skin`] follows one of `skins`.
     pub skinned: Vec<SkinnedTarget>,
 }
 
@@ -245,9 +265,13 @@ impl Rig {
 /// the clip where `looping`, held at its ends otherwise.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnimationPlayer {
+    /// The rig posed, whose targets are written.
     pub rig: Arc<Rig>,
+    /// Index into the rig's `clips` (past the end: the rest pose).
     pub clip: usize,
+    /// Playback rate: clip seconds per second of the clock (1 is normal; non-finite counts as 0).
     pub speed: f32,
+    /// Wrap the time into the clip; otherwise it holds at either end.
     pub looping: bool,
     /// Seconds into the clip at time 0.
     pub start: f32,

@@ -1,3 +1,5 @@
+//! The perspective [`Camera`] component and the [`Viewport`] size it renders at.
+
 use glam::{DMat4, UVec2, Vec3};
 
 use crate::post::PostStack;
@@ -12,7 +14,9 @@ pub type Viewport = UVec2;
 pub struct Camera {
     /// Vertical field of view in radians.
     pub fov_y: f32,
+    /// Near clip distance in world units (depth 1 in reverse-Z; at least 1e-7 is used).
     pub near: f32,
+    /// Far clip distance in world units (depth 0 in reverse-Z; kept beyond `near`).
     pub far: f32,
     /// Linear RGB the HDR target is cleared to.
     pub clear_color: Vec3,
@@ -47,11 +51,13 @@ impl Default for Camera {
 }
 
 impl Camera {
+    /// This camera with an output of `width × height` pixels.
     pub fn with_size(mut self, width: u32, height: u32) -> Self {
         self.size = UVec2::new(width, height);
         self
     }
 
+    /// This camera asking for `samples` MSAA samples per pixel (see [`Camera::msaa_samples`]).
     pub fn with_msaa(mut self, samples: u32) -> Self {
         self.msaa = samples;
         self
@@ -73,6 +79,7 @@ impl Camera {
         (crate::post::clamp_stops(self.exposure) as f64).exp2()
     }
 
+    /// Output width over height (each side taken as at least 1 pixel).
     pub fn aspect(&self) -> f64 {
         self.size.x.max(1) as f64 / self.size.y.max(1) as f64
     }

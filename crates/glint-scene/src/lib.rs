@@ -1,6 +1,7 @@
 //! Glint's scene model: plain hecs components, fixed-step [`Time`], systems as plain functions
 //! over a `&mut World`, and the per-frame [`RenderScene`] snapshot that the renderer and the CPU
 //! ground truth both consume. Nothing here knows about the GPU.
+#![warn(missing_docs)]
 
 pub mod animation;
 pub mod camera;

@@ -1,10 +1,17 @@
+//! Lights: [`DirectionalLight`], [`PointLight`] and [`AmbientLight`] components, their
+//! [`ShadowSettings`], and the [`NotShadowCaster`] and [`NotShadowReceiver`] markers.
+
 use glam::Vec3;
 
 /// A light infinitely far away, shining along `direction` (from the light towards the scene).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DirectionalLight {
+    /// World-space direction the light travels, from the light towards the scene
+    /// (any non-zero length; normalised where used).
     pub direction: Vec3,
+    /// Linear RGB colour; the light's radiance is `color × intensity`.
     pub color: Vec3,
+    /// Scales `color` (radiance = `color × intensity`).
     pub intensity: f32,
     /// Shadows cast by this light (off by default; a scene without them pays nothing). The
     /// first directional light that asks for them casts them.
@@ -55,6 +62,7 @@ pub struct ShadowSettings {
     pub resolution: u32,
     /// 1 to 4.
     pub cascades: u32,
+    /// How receivers filter their lookups in the map.
     pub filter: ShadowFilter,
     /// How far the receiver's lookup moves toward the light, in texels of its cascade (a
     /// constant depth bias, in world units that follow the map's resolution).
@@ -120,8 +128,12 @@ pub struct NotShadowReceiver;
 /// touches a surface finite.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointLight {
+    /// Linear RGB colour, scaled by `intensity` and the falloff above.
     pub color: Vec3,
+    /// Scales `color` in the falloff formula above.
     pub intensity: f32,
+    /// Distance in world units (metres) at which the light fades to zero; must be
+    /// positive, `f32::INFINITY` for no cut-off.
     pub range: f32,
     /// Shadows cast by this light through a cube shadow map (off by default). The first
     /// [`MAX_POINT_SHADOWS`] point lights that ask cast them; of the settings, `resolution`
@@ -153,7 +165,9 @@ impl Default for PointLight {
 /// `AmbientLight` components in a world add up.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AmbientLight {
+    /// Linear RGB colour; each light adds `color × intensity` to the scene's ambient.
     pub color: Vec3,
+    /// Scales `color`.
     pub intensity: f32,
 }
 

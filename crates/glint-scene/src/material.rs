@@ -1,3 +1,5 @@
+//! Blinn-Phong [`Material`]s, their [`AlphaMode`], and the [`Texture`] handles they sample.
+
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -14,7 +16,9 @@ pub struct Material {
     pub base_color: Vec3,
     /// Fraction of each light's colour that reaches every surface regardless of orientation.
     pub ambient: f32,
+    /// Linear RGB colour of the highlight, scaled by `specular_strength`.
     pub specular_color: Vec3,
+    /// Scales `specular_color` (0: no highlight).
     pub specular_strength: f32,
     /// Blinn-Phong exponent; 0 is a flat specular of 1, very large values a pin-point highlight.
     pub shininess: f32,
@@ -39,10 +43,13 @@ pub struct Material {
     /// Ambient occlusion (linear, red channel; glTF `occlusionTexture`): the ambient term is
     /// scaled by 1 + `occlusion_strength` × (texel − 1), direct light is not.
     pub occlusion_texture: Option<Texture>,
+    /// How much `occlusion_texture` darkens the ambient term, in [0, 1]
+    /// (see [`Material::occlusion`]).
     pub occlusion_strength: f32,
     /// Opacity, multiplied by the base colour texture's alpha; read only where `alpha_mode` is
     /// not [`AlphaMode::Opaque`].
     pub alpha: f32,
+    /// How the opacity is used: ignored, alpha-tested or blended.
     pub alpha_mode: AlphaMode,
     /// Both faces are drawn, back faces lit with their normal turned toward the viewer.
     pub double_sided: bool,
@@ -58,10 +65,15 @@ pub struct Material {
 /// The texture coordinate set (0 or 1) of each of a material's maps.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct UvSets {
+    /// UV set of [`Material::base_color_texture`].
     pub base_color: u8,
+    /// UV set of [`Material::normal_texture`].
     pub normal: u8,
+    /// UV set of [`Material::specular_texture`].
     pub specular: u8,
+    /// UV set of [`Material::emissive_texture`].
     pub emissive: u8,
+    /// UV set of [`Material::occlusion_texture`].
     pub occlusion: u8,
 }
 
@@ -90,7 +102,10 @@ pub enum AlphaMode {
     #[default]
     Opaque,
     /// Fragments whose opacity is below `cutoff` are discarded, the rest drawn opaque.
-    Mask { cutoff: f32 },
+    Mask {
+        /// Opacity below which fragments are discarded (see [`AlphaMode::cutoff`]).
+        cutoff: f32,
+    },
     /// Blended over what lies behind (colour × opacity + behind × (1 − opacity)), drawn after
     /// the opaque surfaces, back to front, without writing depth.
     Blend,
@@ -137,6 +152,7 @@ impl Default for Material {
 }
 
 impl Material {
+    /// The default material with albedo `base_color` (linear RGB).
     pub fn color(base_color: Vec3) -> Self {
         Self {
             base_color,
@@ -201,6 +217,7 @@ impl Material {
         self.alpha_mode == AlphaMode::Blend
     }
 
+    /// This material with `specular_strength` = `strength` and Blinn-Phong exponent `shininess`.
     pub fn with_specular(mut self, strength: f32, shininess: f32) -> Self {
         self.specular_strength = strength;
         self.shininess = shininess;
@@ -211,17 +228,23 @@ impl Material {
 /// How texture coordinates outside [0, 1] wrap.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum WrapMode {
+    /// Tiles the texture: the coordinate's fractional part is used.
     #[default]
     Repeat,
+    /// Holds the edge texel beyond the edge.
     ClampToEdge,
+    /// Tiles the texture, mirrored on every other repeat.
     MirroredRepeat,
 }
 
 /// Texel data of a 2D texture: tightly packed RGBA8 rows, top row first, with how it wraps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TextureData {
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
+    /// RGBA8 texels, 4 bytes each, row by row from the top (`width × height × 4` bytes).
     pub rgba8: Vec<u8>,
     /// True for colour textures stored in sRGB (decoded to linear when sampled).
     pub srgb: bool,
@@ -275,6 +298,7 @@ pub struct Texture {
 }
 
 impl Texture {
+    /// A handle to `data` with a fresh id (clones share the id and the data).
     pub fn new(data: TextureData) -> Self {
         Self {
             id: NEXT_TEXTURE_ID.fetch_add(1, Ordering::Relaxed),
@@ -282,10 +306,12 @@ impl Texture {
         }
     }
 
+    /// The id: unique per [`Texture::new`], shared by clones.
     pub fn id(&self) -> u64 {
         self.id
     }
 
+    /// The texel data behind the handle.
     pub fn data(&self) -> &TextureData {
         &self.data
     }

@@ -1,3 +1,6 @@
+//! Triangle meshes: [`MeshData`] (vertex streams and indices, with a cube, a UV sphere and
+//! a plane built in) and the shared [`Mesh`] handle that drawable entities carry.
+
 use std::f32::consts::PI;
 use std::fmt;
 use std::sync::Arc;
@@ -9,10 +12,15 @@ use glam::{Vec2, Vec3, Vec4};
 /// (bitangent = cross(normal, tangent.xyz) × w, as in glTF and MikkTSpace).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MeshData {
+    /// Vertex positions in model space.
     pub positions: Vec<Vec3>,
+    /// Vertex normals in model space, one per vertex.
     pub normals: Vec<Vec3>,
+    /// Texture coordinates (glTF `TEXCOORD_0`), one per vertex; v = 0 is the image's top row.
     pub uvs: Vec<Vec2>,
+    /// Model-space tangents (xyz) with the bitangent sign in `w`, one per vertex.
     pub tangents: Vec<Vec4>,
+    /// Triangle list: three vertex indices per triangle, counter-clockwise seen from the front.
     pub indices: Vec<u32>,
     /// A second set of texture coordinates (glTF `TEXCOORD_1`), for the maps that ask for it;
     /// empty where the mesh has none.
@@ -31,20 +39,31 @@ pub struct MeshData {
 /// What is wrong with a [`MeshData`] that the renderer refuses to upload.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum MeshError {
+    /// A per-vertex stream whose length is not the vertex count.
     AttributeLength {
+        /// The stream's field name (`"normals"`, `"uvs"`, …).
         attribute: &'static str,
+        /// The stream's length.
         len: usize,
+        /// The vertex count (the length of `positions`).
         vertices: usize,
     },
+    /// The index count, which is not a multiple of 3.
     IndexCount(usize),
+    /// An index at or past the vertex count.
     IndexOutOfRange {
+        /// The first such index.
         index: u32,
+        /// The vertex count.
         vertices: usize,
     },
+    /// The index of the first vertex with a NaN or infinite position.
     NonFinitePosition(usize),
     /// Joints without weights or weights without joints.
     SkinStreams {
+        /// The length of `joints`.
         joints: usize,
+        /// The length of `weights`.
         weights: usize,
     },
     /// A vertex's weights are negative, non-finite or all zero.
@@ -79,10 +98,12 @@ impl fmt::Display for MeshError {
 impl std::error::Error for MeshError {}
 
 impl MeshData {
+    /// Number of vertices (the length of `positions`).
     pub fn vertex_count(&self) -> usize {
         self.positions.len()
     }
 
+    /// Number of triangles: the index count / 3, rounded down.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }
@@ -282,6 +303,7 @@ pub struct Mesh {
 }
 
 impl Mesh {
+    /// A handle to `data` with a fresh id (clones share the id, the data and the GPU upload).
     pub fn new(data: MeshData) -> Self {
         let joints_needed = data
             .joints
@@ -302,10 +324,12 @@ impl Mesh {
         self.joints_needed
     }
 
+    /// The id the renderer keys its cache by: unique per [`Mesh::new`], shared by clones.
     pub fn id(&self) -> u64 {
         self.id
     }
 
+    /// The vertex and index data behind the handle.
     pub fn data(&self) -> &MeshData {
         &self.data
     }

@@ -17,10 +17,15 @@ use crate::transform::{PreviousTransform, Teleported, Transform};
 /// One mesh to draw with its material and its world matrices (this frame and last).
 #[derive(Clone, Debug)]
 pub struct DrawItem {
+    /// The entity drawn.
     pub entity: Entity,
+    /// The mesh to draw.
     pub mesh: Mesh,
+    /// The material it is drawn with.
     pub material: Material,
+    /// This frame's world matrix (model → world).
     pub model: DMat4,
+    /// Last frame's world matrix; equal to `model` on a first frame and on a cut.
     pub prev_model: DMat4,
     /// Casts shadows (no [`crate::NotShadowCaster`]).
     pub casts_shadows: bool,
@@ -34,19 +39,28 @@ pub struct DrawItem {
 /// A point light with its world position.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointLightItem {
+    /// The light's entity.
     pub entity: Entity,
+    /// World position (its `Transform`'s translation).
     pub position: DVec3,
+    /// The light's settings.
     pub light: PointLight,
 }
 
 /// A camera with its rigid world placement (scale is ignored), this frame and last.
 #[derive(Clone, Debug)]
 pub struct CameraView {
+    /// The camera's entity.
     pub entity: Entity,
+    /// The camera's settings.
     pub camera: Camera,
+    /// World position this frame.
     pub position: DVec3,
+    /// World orientation this frame (unit quaternion).
     pub rotation: DQuat,
+    /// World position last frame (this frame's on a first frame or a cut).
     pub prev_position: DVec3,
+    /// World orientation last frame (this frame's on a first frame or a cut).
     pub prev_rotation: DQuat,
     /// Shift of the image in NDC, added after projection (an off-axis frustum). Zero for normal
     /// rendering; thin-lens references shift each aperture sample so the focus plane stays put.
@@ -102,16 +116,22 @@ impl CameraView {
 /// Why `extract` left an entity out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Skipped {
+    /// The entity left out.
     pub entity: Entity,
+    /// Why, as a short phrase for the log.
     pub reason: &'static str,
 }
 
 /// Everything one frame renders, as plain data.
 #[derive(Clone, Debug, Default)]
 pub struct RenderScene {
+    /// The clock at this frame.
     pub time: Time,
+    /// Every entity with a finite `Transform`, a `Mesh` and a `Material`, in query order.
     pub draws: Vec<DrawItem>,
+    /// The directional lights with a usable direction, colour and intensity.
     pub directional_lights: Vec<DirectionalLight>,
+    /// The point lights with a finite position, colour and intensity and a positive range.
     pub point_lights: Vec<PointLightItem>,
     /// Sum of all `AmbientLight`s (colour × intensity).
     pub ambient: Vec3,

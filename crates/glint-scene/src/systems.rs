@@ -11,12 +11,17 @@ use crate::transform::{PreviousTransform, Teleported, Transform};
 /// (`rotation = axis_angle(speed × t) × base`), so frame N is the same however it was reached.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Spin {
+    /// Rotation axis, unit length ([`Spin::new`] normalises it).
     pub axis: Vec3,
+    /// Angular speed in rad/s.
     pub speed: f32,
+    /// Orientation at t = 0, which the spin is applied on top of.
     pub base: Quat,
 }
 
 impl Spin {
+    /// A spin about `axis` (normalised; +Y where it has no direction) at `speed` rad/s,
+    /// from the identity.
     pub fn new(axis: Vec3, speed: f32) -> Self {
         Self {
             axis: axis.normalize_or(Vec3::Y),
@@ -29,7 +34,9 @@ impl Spin {
 /// Moves an entity on a horizontal circle about `center`, a function of absolute time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Orbit {
+    /// Centre of the circle, in world space.
     pub center: Vec3,
+    /// Radius of the circle in world units.
     pub radius: f32,
     /// Angular speed in rad/s.
     pub speed: f32,
@@ -40,6 +47,7 @@ pub struct Orbit {
 /// Moves an entity in a straight line: translation = origin + velocity × t.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinearMotion {
+    /// Position at t = 0, in world space.
     pub origin: Vec3,
     /// Units per second.
     pub velocity: Vec3,

@@ -1,3 +1,5 @@
+//! The fixed-step simulation clock, [`Time`].
+
 /// Simulation time with a fixed step: frame N's time is exactly `N × dt`.
 ///
 /// Nothing in Glint reads the wall clock: a frame depends only on the scene, the frame index and
@@ -41,6 +43,7 @@ impl Time {
         self.dt = Self::with_step(dt).dt;
     }
 
+    /// Whether the step is 0, so the clock stands still.
     pub fn is_paused(&self) -> bool {
         self.dt == 0.0
     }

@@ -1,10 +1,16 @@
+//! Placement of entities: [`Transform`], last frame's [`PreviousTransform`], the
+//! [`Teleported`] marker, and [`normal_matrix`].
+
 use glam::{DMat3, DMat4, Mat4, Quat, Vec3};
 
 /// Position, orientation and scale of an entity in world space.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
+    /// Position in world units.
     pub translation: Vec3,
+    /// Orientation as a unit quaternion.
     pub rotation: Quat,
+    /// Scale factor per local axis.
     pub scale: Vec3,
 }
 
@@ -15,12 +21,14 @@ impl Default for Transform {
 }
 
 impl Transform {
+    /// At the origin, unrotated, at scale 1.
     pub const IDENTITY: Self = Self {
         translation: Vec3::ZERO,
         rotation: Quat::IDENTITY,
         scale: Vec3::ONE,
     };
 
+    /// An unrotated, unscaled transform at `translation`.
     pub fn from_translation(translation: Vec3) -> Self {
         Self {
             translation,
@@ -28,11 +36,13 @@ impl Transform {
         }
     }
 
+    /// This transform with scale `scale`.
     pub fn with_scale(mut self, scale: Vec3) -> Self {
         self.scale = scale;
         self
     }
 
+    /// This transform with rotation `rotation`.
     pub fn with_rotation(mut self, rotation: Quat) -> Self {
         self.rotation = rotation;
         self
@@ -55,6 +65,7 @@ impl Transform {
         }
     }
 
+    /// The world matrix: scale, then rotation, then translation.
     pub fn matrix(&self) -> Mat4 {
         Mat4::from_scale_rotation_translation(self.scale, self.rotation, self.translation)
     }

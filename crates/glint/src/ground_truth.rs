@@ -174,6 +174,7 @@ pub struct ShadowError {
     /// the sun makes a visible difference, at least 2 pixels from a shadow or silhouette edge
     /// (where filtering and rasterisation rightly differ).
     pub wrong: usize,
+    /// Pixels compared (see `wrong`).
     pub compared: usize,
     /// Of the compared pixels, those the rays shadow.
     pub shadowed: usize,
@@ -182,6 +183,7 @@ pub struct ShadowError {
 }
 
 impl ShadowError {
+    /// `wrong` / `compared`, 0 to 1 (0 where nothing was compared).
     pub fn wrong_fraction(&self) -> f64 {
         self.wrong as f64 / self.compared.max(1) as f64
     }
@@ -344,9 +346,11 @@ pub fn supersampled(
 pub struct AaError {
     /// Over the whole frame, every channel.
     pub rmse: f64,
+    /// The largest difference of one channel over the whole frame.
     pub max: f64,
     /// Over the edge pixels only ([`Supersampled::edges`]).
     pub edge_rmse: f64,
+    /// How many edge pixels `edge_rmse` is over.
     pub edge_pixels: usize,
 }
 

@@ -7,9 +7,25 @@ use hecs::World;
 
 /// A world, its clock and a renderer: step, render, read back. Frame N depends only on the
 /// world as built, the update function and N × dt.
+///
+/// ```no_run
+/// use glint::prelude::*;
+///
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let mut world = World::new();
+/// glint::scenes::showcase(&mut world, 640, 360);
+/// let mut app = Headless::new(world)?;
+/// let image = app.render_frame(60, animate)?; // t = 60 × 1/60 s; only frame 60 renders
+/// image.save("showcase.png")?;
+/// # Ok(())
+/// # }
+/// ```
 pub struct Headless {
+    /// The scene; edit it between frames like any hecs world.
     pub world: World,
+    /// The fixed-step clock: frame N is at N × `time.dt` seconds.
     pub time: Time,
+    /// The renderer every frame goes through (its plans and GPU timings are readable).
     pub renderer: Renderer,
     /// The frame's snapshot, kept so that its allocations are reused.
     scene: RenderScene,
@@ -21,6 +37,7 @@ impl Headless {
         Ok(Self::with_renderer(world, Renderer::headless()?))
     }
 
+    /// Wraps `world` with a renderer already made (e.g. one that shares a device), at frame 0.
     pub fn with_renderer(mut world: World, renderer: Renderer) -> Self {
         sync_previous_transforms(&mut world);
         Self {

@@ -3,6 +3,7 @@
 //!
 //! One frame: `World` → [`extract`](glint_scene::extract) → `RenderScene` → `FramePlan` per camera
 //! → passes → `Frame`. The CPU ground truth lives in [`glint_reference`].
+#![warn(missing_docs)]
 
 pub mod ground_truth;
 pub mod headless;
@@ -19,12 +20,32 @@ pub use glint_scene as scene;
 
 pub use glint_app::parse_size;
 
-/// The README's Rust blocks, compiled (and, where they need no window, run) as doctests.
+/// The Rust blocks of the README and of every guide page in `docs/`, compiled (and, where they
+/// need no window, run) as doctests.
 #[cfg(doctest)]
-#[doc = include_str!("../../../README.md")]
-pub struct ReadmeDoctests;
+pub mod guide_doctests {
+    macro_rules! page {
+        ($name:ident, $path:literal) => {
+            #[doc = include_str!(concat!("../../../", $path))]
+            pub struct $name;
+        };
+    }
+    page!(Readme, "README.md");
+    page!(GuideIndex, "docs/README.md");
+    page!(World, "docs/world.md");
+    page!(Materials, "docs/materials.md");
+    page!(Lights, "docs/lights.md");
+    page!(Post, "docs/post.md");
+    page!(MotionBlur, "docs/motion-blur.md");
+    page!(Antialiasing, "docs/antialiasing.md");
+    page!(App, "docs/app.md");
+    page!(Testing, "docs/testing.md");
+    page!(ReadingTheReport, "docs/reading-the-report.md");
+    page!(Performance, "docs/performance.md");
+}
 pub use headless::Headless;
 
+/// Everything a game or a test usually needs: the scene model, the renderer, the effects.
 pub mod prelude {
     pub use crate::headless::Headless;
     pub use glam::{DVec3, Mat4, Quat, UVec2, Vec2, Vec3, Vec4};
@@ -38,8 +59,9 @@ pub mod prelude {
     };
     pub use glint_scene::{
         AlphaMode, AmbientLight, AnimationPlayer, Camera, DirectionalLight, HdrImage, LinearMotion,
-        Material, Mesh, MeshData, Orbit, PointLight, PostStack, PreviousTransform, RenderScene,
-        Spin, Teleported, Texture, TextureData, Time, Transform, WrapMode, animate, extract, step,
+        Material, Mesh, MeshData, NotShadowCaster, NotShadowReceiver, Orbit, PointLight, PostStack,
+        PreviousTransform, RenderScene, ShadowFilter, ShadowSettings, Spin, Teleported, Texture,
+        TextureData, Time, Transform, WrapMode, animate, extract, step,
     };
     pub use hecs::{Entity, World};
 }

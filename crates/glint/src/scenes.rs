@@ -278,8 +278,11 @@ pub fn dof_test_scene(size: u32) -> (World, Entity) {
 /// [`glint_scene::animate`]. Flat-lit (ambient only) so edges and streaks are easy to measure.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MotionScene {
-    /// A cube crossing the view left to right at `speed` pixels per frame.
-    TranslatingCube { pixels_per_frame: u32 },
+    /// A cube crossing the view left to right.
+    TranslatingCube {
+        /// Its speed on screen, in pixels per frame at the size the scene is built at.
+        pixels_per_frame: u32,
+    },
     /// A spoked wheel spinning fast in front of a still backdrop.
     SpinningWheel,
     /// A still scene with the camera panning across it.

@@ -18,10 +18,13 @@ use crate::app::App;
 use crate::input::Input;
 use crate::options::Options;
 
+/// Points that win the game.
 pub const WIN_SCORE: u32 = 50;
+/// Health at the start: the hits the player can take before losing.
 pub const MAX_HEALTH: u32 = 5;
 /// Half the arena's side; the player stays inside, projectiles leaving past `EXIT` score.
 pub const BOUNDS: f32 = 8.0;
+/// Half the side of the square past which projectiles leave and score, in world units.
 pub const EXIT: f32 = 11.0;
 const PLAYER_RADIUS: f32 = 0.5;
 const PROJECTILE_RADIUS: f32 = 0.3;
@@ -32,9 +35,13 @@ const GRADE: usize = 2;
 /// Where the game stands (one entity holds it).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Arena {
+    /// Projectiles that left the arena without touching the player.
     pub score: u32,
+    /// Health points left, from [`MAX_HEALTH`] down; 0 loses.
     pub health: u32,
+    /// Projectiles that hit the player since the (re)start.
     pub hits: u32,
+    /// Playing, won or lost.
     pub state: GameState,
     rng: u64,
     next_spawn: u64,
@@ -42,18 +49,25 @@ pub struct Arena {
     pips: Vec<Entity>,
 }
 
+/// Whether the game goes on or has ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GameState {
+    /// Projectiles spawn and the player moves.
     Playing,
+    /// The score reached [`WIN_SCORE`]; R restarts.
     Won,
+    /// Health ran out; R restarts.
     Lost,
 }
 
+/// Marks the player's cube, moved with WASD or the arrow keys.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Player;
 
+/// A glowing projectile: flies straight until it hits the player or leaves past [`EXIT`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Projectile {
+    /// Velocity in world units per second, horizontal (y is 0).
     pub velocity: Vec3,
 }
 

@@ -27,11 +27,15 @@ use crate::screen::ScreenRect;
 /// CPU and GPU time of one frame, in milliseconds (None where unmeasured).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FrameStats {
+    /// CPU milliseconds of a window frame, from its start through acquiring the surface
+    /// texture; None headless.
     pub cpu_ms: Option<f64>,
+    /// GPU milliseconds, summed over the frame's timed passes; None without GPU timings.
     pub gpu_ms: Option<f64>,
 }
 
 impl FrameStats {
+    /// The stats of one frame from its cameras' `frames` and the measured `cpu_ms`.
     pub fn of(frames: &[Frame], cpu_ms: Option<f64>) -> Self {
         let timed = frames.iter().any(|f| !f.timings.is_empty());
         Self {
@@ -79,8 +83,11 @@ struct PanelRequest {
 /// request from code.
 #[derive(Debug, Default)]
 pub struct Inspector {
+    /// Whether the inspector shows (toggled with F1).
     pub visible: bool,
+    /// Stats of the last 240 frames recorded, oldest first.
     pub history: VecDeque<FrameStats>,
+    /// The camera whose post stack is shown (the first rendered camera when unset or gone).
     pub camera: Option<Entity>,
     /// Hide what differs between runs and machines (the adapter's name, CPU and GPU times and
     /// their graph), so a frame with the inspector open is the same everywhere: goldens.
@@ -89,6 +96,7 @@ pub struct Inspector {
 }
 
 impl Inspector {
+    /// Appends one frame's stats to `history`, dropping the oldest beyond 240.
     pub fn record(&mut self, stats: FrameStats) {
         if self.history.len() == HISTORY {
             self.history.pop_front();
@@ -358,10 +366,15 @@ impl Inspector {
 /// One change the inspector makes to the world: the value a widget left a component with.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Edit {
+    /// Sets the entity's `Transform`.
     Transform(Entity, Transform),
+    /// Sets the entity's `DirectionalLight`.
     DirectionalLight(Entity, DirectionalLight),
+    /// Sets the entity's `PointLight`.
     PointLight(Entity, PointLight),
+    /// Sets the entity's `AmbientLight`.
     AmbientLight(Entity, AmbientLight),
+    /// Sets the entity's `Material`.
     Material(Entity, Box<Material>),
     /// The camera's own settings (its post stack is edited with [`Edit::Stack`]).
     CameraView(Entity, CameraView),
@@ -372,13 +385,18 @@ pub enum Edit {
 /// The settings of a [`Camera`] the inspector edits.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraView {
+    /// Vertical field of view in radians.
     pub fov_y: f32,
+    /// Exposure in stops.
     pub exposure: f32,
+    /// Linear RGB the camera's HDR target is cleared to.
     pub clear_color: Vec3,
+    /// MSAA samples per pixel: 1, 2 or 4.
     pub msaa: u32,
 }
 
 impl CameraView {
+    /// The current settings of `camera`.
     pub fn of(camera: &Camera) -> Self {
         Self {
             fov_y: camera.fov_y,
@@ -392,13 +410,18 @@ impl CameraView {
 /// A change to a post stack, by effect index.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StackEdit {
+    /// Turns the effect at this index on or off.
     SetEnabled(usize, bool),
     /// Moves the effect at `from` to `to` (the effects between shift by one).
     Move {
+        /// Index of the effect to move.
         from: usize,
+        /// Its index afterwards.
         to: usize,
     },
+    /// Removes the effect at this index.
     Remove(usize),
+    /// Appends an effect to the end of the stack.
     Add(PostEffect),
     /// New parameters for the effect at this index.
     Set(usize, PostEffect),

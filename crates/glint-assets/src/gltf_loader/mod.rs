@@ -129,6 +129,8 @@ pub struct LoadedScene {
     pub entities: Vec<Entity>,
     /// World-space bounds of all mesh entities, or `None` when there are none.
     pub bounds: Option<(Vec3, Vec3)>,
+    /// How many meshes, primitives, materials, textures, lights, cameras, animations and skins
+    /// the load created.
     pub counts: SceneCounts,
     /// The default light added (see [`LoadOptions::add_defaults`]).
     pub default_light: Option<Entity>,

@@ -52,9 +52,13 @@ pub fn gloss(shininess: f32) -> f32 {
 
 /// What [`bake`] converts: the material's factors and its two textures (either may be absent).
 pub struct BakeInput<'a> {
+    /// `baseColorFactor` RGB (linear), multiplied into the base texels for the specular colour.
     pub base_factor: Vec3,
+    /// `metallicFactor`, in [0, 1], multiplied by the texture's B channel.
     pub metallic_factor: f32,
+    /// `roughnessFactor`, in [0, 1], multiplied by the texture's G channel.
     pub roughness_factor: f32,
+    /// Dielectric reflectance F0 (linear RGB): 0.04 × `specularColorFactor`, at most 1.
     pub f0: Vec3,
     /// sRGB base colour texels.
     pub base: Option<&'a TextureData>,
@@ -65,7 +69,9 @@ pub struct BakeInput<'a> {
 /// The baked maps: diffuse (sRGB; multiply by the base factor) and specular (linear RGB
 /// colour, alpha gloss).
 pub struct Baked {
+    /// New base colour texture: sRGB diffuse RGB, the base texture's alpha (1 without one).
     pub diffuse: TextureData,
+    /// Specular map: linear specular colour mix(F0, b, m) in RGB, gloss (see [`gloss`]) in alpha.
     pub specular: TextureData,
 }
 

@@ -12,9 +12,11 @@ use super::{
 
 /// What an effect's f64 version may read besides the image.
 pub struct CpuContext<'a> {
+    /// The camera rendered: its near and far planes (and vertical FOV) for depth effects.
     pub camera: &'a Camera,
     /// Reverse-Z depth, where the caller has it.
     pub depth: Option<&'a [f32]>,
+    /// Frame number, the GPU's frame counter: seeds per-frame noise such as film grain.
     pub frame: u64,
     /// The CPU versions of custom effects.
     pub custom: Option<CustomFn<'a>>,
@@ -30,16 +32,22 @@ pub trait CpuEffect {
 /// Where a per-pixel effect is evaluated.
 #[derive(Clone, Copy, Debug)]
 pub struct PixelAt {
+    /// Column of the pixel, from 0 at the left.
     pub x: u32,
+    /// Row of the pixel, from 0 at the top.
     pub y: u32,
+    /// Image width, in pixels.
     pub width: u32,
+    /// Image height, in pixels.
     pub height: u32,
+    /// Frame number, from [`CpuContext::frame`].
     pub frame: u64,
 }
 
 /// A per-pixel effect in f64: one pixel in, one out (its [`CpuEffect`] maps it over the image
 /// and sanitises, as the fused pass does).
 pub trait CpuPixel {
+    /// The effect on pixel `c` (f64 linear RGBA) at `at`.
     fn pixel(&self, c: Px, at: &PixelAt) -> Px;
 }
 

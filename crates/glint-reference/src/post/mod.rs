@@ -24,12 +24,16 @@ pub type CustomFn<'a> = &'a dyn Fn(&CustomEffect, Px, (f64, f64)) -> Px;
 /// A working image in f64.
 #[derive(Clone, Debug)]
 pub struct Image {
+    /// Width, in pixels.
     pub width: u32,
+    /// Height, in pixels.
     pub height: u32,
+    /// `width × height` linear HDR RGBA pixels, row-major, top row first.
     pub pixels: Vec<Px>,
 }
 
 impl Image {
+    /// Widens an f32 [`HdrImage`] to f64.
     pub fn from_hdr(hdr: &HdrImage) -> Self {
         Self {
             width: hdr.width,
@@ -38,6 +42,7 @@ impl Image {
         }
     }
 
+    /// Narrows to an f32 [`HdrImage`].
     pub fn to_hdr(&self) -> HdrImage {
         HdrImage {
             width: self.width,
@@ -84,6 +89,7 @@ impl Image {
     }
 }
 
+/// Rec. 709 luminance of linear RGB.
 pub fn luminance(c: DVec3) -> f64 {
     c.dot(DVec3::new(0.2126, 0.7152, 0.0722))
 }
@@ -119,6 +125,7 @@ pub fn hash_u32(v: u32) -> u32 {
     (word >> 22) ^ word
 }
 
+/// The shaders' 3D hash: [`hash_u32`] nested over `z`, `y`, then `x`.
 pub fn hash3(x: u32, y: u32, z: u32) -> u32 {
     hash_u32(x ^ hash_u32(y ^ hash_u32(z)))
 }
@@ -179,11 +186,15 @@ pub fn gaussian_weights(sigma: f64, radius: u32) -> Vec<f64> {
     w.into_iter().map(|x| x / sum).collect()
 }
 
+/// Separable Gaussian blur (standard deviation `sigma` and `radius` taps each side, both in
+/// pixels), clamp to edge, on sanitized input.
 pub fn gaussian_blur(img: &Image, sigma: f64, radius: u32) -> Image {
     let w = gaussian_weights(sigma, radius);
     separable(&separable(img, &w, true), &w, false)
 }
 
+/// The 4-sample box: four bilinear taps at (±½, ±½) texel, i.e. the 3×3 kernel
+/// `[1 2 1]ᵀ[1 2 1] / 16`, clamp to edge, on sanitized input.
 pub fn box4(img: &Image) -> Image {
     img.map(|x, y, _| {
         let mut acc = [0.0; 4];
@@ -200,6 +211,7 @@ pub fn box4(img: &Image) -> Image {
     })
 }
 
+/// Separable `(2 × radius + 1)`-pixel box blur, clamp to edge, on sanitized input.
 pub fn box_blur(img: &Image, radius: u32) -> Image {
     let w = vec![1.0 / (2 * radius + 1) as f64; (2 * radius + 1) as usize];
     separable(&separable(img, &w, true), &w, false)
@@ -216,6 +228,8 @@ fn sobel(s: &[f64; 9]) -> f64 {
     (gx * gx + gy * gy).sqrt()
 }
 
+/// Sobel edges on luminance, and with `e.use_depth` and a `depth` image (reverse-Z, one value
+/// per pixel) on linear depth relative to the centre's; an edge blends the RGB towards `e.color`.
 pub fn edge_detect(img: &Image, depth: Option<&[f32]>, e: &EdgeDetect, camera: &Camera) -> Image {
     let ramp = |t: f64, g: f64| smoothstep(t, t * 1.25 + 1e-6, g);
     let (w, h) = (img.width as i64, img.height as i64);

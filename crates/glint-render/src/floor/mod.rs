@@ -17,13 +17,16 @@ use crate::timing::GpuTimer;
 /// GPU ms of one run of each floor pass.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FloorTimes {
+    /// The copy pass (one HDR texel read and written per pixel), in milliseconds.
     pub copy_ms: f64,
+    /// The light pass (the scene's lights and the material as shader constants), in milliseconds.
     pub lights_ms: f64,
     /// The light pass with the same lights read from a uniform array in loops of constant
     /// count, as the lit pass reads them: what constants buy over buffers.
     pub lights_uniform_ms: f64,
 }
 
+/// The floor passes' pipelines, their HDR source and target at the camera's size, and a timer.
 pub struct FloorProbe {
     copy: wgpu::RenderPipeline,
     lights: wgpu::RenderPipeline,

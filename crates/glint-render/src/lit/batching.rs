@@ -19,13 +19,19 @@ use crate::texture_cache::MaterialMaps;
 /// A run of consecutive objects drawn with one instanced draw call.
 #[derive(Clone, Copy, Debug)]
 pub struct DrawBatch {
+    /// Its draws' models have a negative determinant (the front faces wind clockwise).
     pub mirrored: bool,
+    /// The material maps its draws bind.
     pub maps: MaterialMaps,
     /// What else of its material picks the shader variant and pipeline (emission, opacity,
     /// double-sidedness).
     pub shading: Shading,
+    /// The id of the mesh all its draws use (`Mesh::id`).
     pub mesh: u64,
+    /// Index of its first object: in batch order for a draw list's groups, in the objects buffer
+    /// for a camera's batches.
     pub first_object: u32,
+    /// How many objects (instances) it draws.
     pub count: u32,
 }
 
@@ -259,7 +265,9 @@ pub fn relative_to(model: &DMat4, origin: DVec3) -> DMat4 {
 /// A bounding sphere in a mesh's own space.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sphere {
+    /// Centre, in the mesh's own space.
     pub center: Vec3,
+    /// Radius, in the mesh's own units.
     pub radius: f32,
 }
 
@@ -304,7 +312,10 @@ fn depth_key(depth: f32, index: u32) -> u64 {
 pub struct CameraDraws {
     /// The objects buffer, in drawing order.
     pub(crate) instances: Vec<GpuObject>,
+    /// Instanced batches over the objects buffer, in drawing order: the opaque ones, then the
+    /// blended ones farthest first.
     pub batches: Vec<DrawBatch>,
+    /// Objects that frustum culling left out this frame.
     pub culled: u32,
     /// Instances in the order they were built (the draw list's), before the depth sort.
     built: Vec<GpuObject>,
@@ -437,6 +448,7 @@ impl CameraDraws {
         }
     }
 
+    /// Objects the camera draws this frame (those culling left).
     pub fn drawn(&self) -> u32 {
         self.instances.len() as u32
     }

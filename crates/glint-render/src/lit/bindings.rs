@@ -17,7 +17,9 @@ use crate::texture_cache::TextureCache;
 /// What is resident on the GPU for drawing: meshes by id and material map bind groups.
 #[derive(Clone, Copy)]
 pub struct Resident<'a> {
+    /// The meshes on the GPU, by mesh id.
     pub meshes: &'a HashMap<u64, GpuMesh>,
+    /// The material maps' textures, samplers and bind groups.
     pub maps: &'a TextureCache,
 }
 
@@ -29,7 +31,9 @@ pub struct LitTargets<'a> {
     pub color: &'a wgpu::TextureView,
     /// Samples per pixel of every attachment.
     pub samples: u32,
+    /// The reverse-Z depth target (`Depth32Float`); with MSAA the multisampled depth.
     pub depth: &'a wgpu::TextureView,
+    /// The velocity target, where the stack reads velocity; with MSAA the multisampled one.
     pub velocity: Option<&'a wgpu::TextureView>,
     /// Linear colour the HDR target is cleared to.
     pub clear: DVec3,
@@ -54,11 +58,16 @@ fn f16_toward_zero(x: f32) -> f32 {
 /// light among the scene's directional lights and those of the casting point lights, and a
 /// number that changes whenever the map was made anew (the bind group is rebuilt then).
 pub struct ShadowInputs<'a> {
+    /// The lit shader's shadow block (`Shadows` in `lit.wgsl`: cascades, biases, point lights).
     pub block: &'a wgpu::Buffer,
+    /// The shadow map (standard depth, `Depth32Float`).
     pub map: &'a wgpu::TextureView,
+    /// The casting directional light's index among the scene's directional lights (0 where none
+    /// casts).
     pub light: usize,
     /// The shadow-casting point lights, by index: they go to the first point slots, in order.
     pub point_lights: Vec<usize>,
+    /// Changes whenever the shadow map is made anew (the shadows' bind group is rebuilt then).
     pub generation: u64,
 }
 
@@ -81,6 +90,8 @@ pub struct LitBindings {
 }
 
 impl LitBindings {
+    /// A camera's buffers at their initial sizes, without bind groups (the first `write` makes
+    /// them).
     pub fn new(device: &wgpu::Device) -> Self {
         let storage =
             |label, size| GrowableBuffer::new(device, label, wgpu::BufferUsages::STORAGE, size);

@@ -17,6 +17,7 @@ fn rows(m: &Mat4) -> Rows {
     [m.row(0), m.row(1), m.row(2)]
 }
 
+/// The skinned draws' joint matrices, this frame's and last frame's, in two storage buffers.
 pub struct JointTable {
     current: GrowableBuffer,
     previous: GrowableBuffer,
@@ -31,11 +32,15 @@ pub struct JointTable {
 /// model's space (those of its mesh in any pose its joints give it).
 #[derive(Default)]
 pub struct DrawSkins {
+    /// Per draw, the index of its first joint matrix in the joint table (0 for an unskinned draw).
     pub offsets: Vec<u32>,
+    /// Per draw, its posed bounding sphere in model space (`None` for an unskinned draw, or where
+    /// its mesh is not resident).
     pub bounds: Vec<Option<Sphere>>,
 }
 
 impl JointTable {
+    /// A table holding no matrices yet, its buffers at their initial size.
     pub fn new(device: &wgpu::Device) -> Self {
         let buffer =
             |label| GrowableBuffer::new(device, label, wgpu::BufferUsages::STORAGE, 48 * 64);

@@ -22,7 +22,9 @@ pub const MAX_UNIFORM_LIGHTS: u32 = 1024;
 /// The light slots of one lit pipeline.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct LightSlots {
+    /// Directional light slots: the scene's count, past 16 rounded up to a multiple of 8.
     pub directional: u32,
+    /// Point light slots, rounded like `directional`.
     pub point: u32,
     /// Shadows: the casting directional light is slot 0 and the casting point lights the first
     /// point slots, looked up like this.
@@ -39,6 +41,7 @@ fn slots(count: usize) -> u32 {
 }
 
 impl LightSlots {
+    /// The slots of `scene`'s lights and shadows.
     pub fn of(scene: &RenderScene) -> Self {
         Self {
             directional: slots(scene.directional_lights.len()),

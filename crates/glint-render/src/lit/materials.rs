@@ -17,6 +17,7 @@ pub struct MaterialTable {
 }
 
 impl MaterialTable {
+    /// An empty table, its buffer sized for one material.
     pub fn new(device: &wgpu::Device) -> Self {
         Self {
             buffer: GrowableBuffer::new(
@@ -82,6 +83,7 @@ impl MaterialTable {
         self.uploaded.len()
     }
 
+    /// Whether no material has been uploaded yet.
     pub fn is_empty(&self) -> bool {
         self.uploaded.is_empty()
     }

@@ -86,6 +86,8 @@ pub(super) fn vertex_buffers(
 }
 
 impl LitPass {
+    /// The bind group layouts and the shadow comparison sampler, no pipeline yet; `maps` is the
+    /// material maps' layout (group 1).
     pub fn new(device: &wgpu::Device, maps: &wgpu::BindGroupLayout) -> Self {
         let uniform = crate::fullscreen::uniform_entry;
         let closing_group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

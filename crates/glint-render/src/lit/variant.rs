@@ -12,6 +12,7 @@ use crate::texture_cache::MaterialMaps;
 /// material parameter).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Opacity {
+    /// Drawn opaque, whatever its alpha.
     #[default]
     Opaque,
     /// Fragments below the cutoff are discarded.
@@ -25,7 +26,9 @@ pub enum Opacity {
 pub struct Shading {
     /// It glows (emission or an emissive map).
     pub emissive: bool,
+    /// How it treats opacity.
     pub opacity: Opacity,
+    /// Drawn without back-face culling.
     pub double_sided: bool,
     /// The mesh has a second UV set or vertex colours.
     pub extra_stream: bool,
@@ -63,14 +66,18 @@ pub struct LitVariant {
     pub velocity: bool,
     /// The material's maps: each adds its shader path only where it is used.
     pub base_map: bool,
+    /// Samples a normal map.
     pub normal_map: bool,
+    /// Samples a specular map.
     pub specular_map: bool,
     /// The material glows: emission is added after lighting (and read from a map where
     /// `emissive_map` is set too).
     pub emissive: bool,
+    /// Reads the emission from an emissive map.
     pub emissive_map: bool,
     /// The ambient term is scaled by an occlusion map.
     pub occlusion_map: bool,
+    /// How it treats opacity (which also sets its pipeline's blending and depth writes).
     pub opacity: Opacity,
     /// Drawn without culling, back faces lit with their normal flipped.
     pub double_sided: bool,
@@ -83,6 +90,8 @@ pub struct LitVariant {
 }
 
 impl LitVariant {
+    /// The opaque, single-sided variant binding `maps`, emissive exactly where it has an emissive
+    /// map.
     pub fn with_maps(mirrored: bool, velocity: bool, maps: &MaterialMaps) -> Self {
         Self {
             mirrored,
@@ -198,6 +207,7 @@ impl LitVariant {
     }
 }
 
+/// Whether `draw`'s model has a negative determinant (it mirrors, so its winding flips).
 pub fn is_mirrored(draw: &DrawItem) -> bool {
     let m = &draw.model;
     // An affine model (the usual case) has the sign of its 3×3 part's determinant.

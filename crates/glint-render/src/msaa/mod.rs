@@ -9,8 +9,11 @@ use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, VELOCITY_FORMAT};
 /// samples per pixel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ResolveKind {
+    /// Also resolves depth into the single-sample scene depth.
     pub depth: bool,
+    /// Also resolves velocity into the single-sample velocity target.
     pub velocity: bool,
+    /// Samples per pixel of the multisampled targets it reads.
     pub samples: u32,
 }
 
@@ -55,12 +58,16 @@ pub struct ResolveBinding {
 
 /// The single-sample targets a resolve writes.
 pub struct ResolveTargets<'a> {
+    /// The HDR scene colour.
     pub color: &'a wgpu::TextureView,
+    /// The scene depth, where an effect reads depth.
     pub depth: Option<&'a wgpu::TextureView>,
+    /// The velocity target, where an effect reads velocity.
     pub velocity: Option<&'a wgpu::TextureView>,
 }
 
 impl MsaaResolve {
+    /// The bind group layouts, no pipeline yet.
     pub fn new(device: &wgpu::Device) -> Self {
         let float = wgpu::TextureSampleType::Float { filterable: false };
         let all = [

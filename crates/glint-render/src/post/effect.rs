@@ -55,7 +55,9 @@ pub trait PassEffect {
 
 /// An effect's GPU side.
 pub enum GpuSide<'a> {
+    /// A per-pixel effect, run as a step of a fused pass.
     Fused(&'a dyn FusedEffect),
+    /// A neighbourhood effect, with passes of its own.
     Passes(&'a dyn PassEffect),
 }
 

@@ -19,6 +19,7 @@ use super::{FusedEffect, GpuSide, ParamContext, RunStep, Shader, gpu};
 
 /// The most `vec4` parameters and LUTs one fused pass holds; longer runs split.
 pub const MAX_PARAMS: usize = super::PARAM_VEC4S;
+/// The most 3D LUTs one fused pass binds.
 pub const MAX_LUTS: usize = 4;
 
 /// One effect of a fused pass (what else shapes its shader is in the plan's key).
@@ -26,6 +27,7 @@ pub const MAX_LUTS: usize = 4;
 pub struct FusedStep {
     /// Index in the camera's stack.
     pub effect: usize,
+    /// The effect's name.
     pub name: &'static str,
 }
 
@@ -36,10 +38,13 @@ pub struct FusedStep {
 pub struct FusedHead {
     /// The pass's name (the fused pass takes it).
     pub name: &'static str,
+    /// The effect's shader, which defines the function.
     pub shader: Shader,
+    /// The name of its WGSL function (`fn FUNCTION(pos: vec2<f32>) -> vec4<f32>`).
     pub function: &'static str,
     /// Index in the camera's stack, and the stage its uniforms are asked for.
     pub effect: usize,
+    /// Which of the effect's passes it is, for its uniforms.
     pub stage: u8,
     /// How many `vec4` uniforms it reads.
     pub params: usize,
@@ -49,8 +54,11 @@ pub struct FusedHead {
 /// and whether it writes the final output (then it closes with the default clamp to [0, 1]).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct FusedProgram {
+    /// The neighbourhood effect's last pass that leads it, if any.
     pub head: Option<FusedHead>,
+    /// The per-pixel effects it applies, in stack order.
     pub steps: Vec<FusedStep>,
+    /// Writes the camera's output, closing with the default clamp to [0, 1].
     pub to_output: bool,
     /// Writes FXAA's luma (`fxaa_luma`) to alpha, for the FXAA pass that reads this pass's
     /// target: FXAA then gathers four lumas in one fetch and takes the mean of two in one
@@ -67,6 +75,7 @@ pub fn source_hash(s: &str) -> u64 {
 }
 
 impl FusedProgram {
+    /// The program of `head` then `run`, and the LUTs its steps sample, in binding order.
     pub fn new(
         head: Option<FusedHead>,
         run: &[RunStep],

@@ -69,15 +69,24 @@ pub(crate) use stages;
 /// A neighbourhood effect's shader module: a `.wgsl` file beside its Rust.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Shader {
+    /// Its name, the label of the pipelines built from it.
     pub name: &'static str,
+    /// Its WGSL, compiled after [`COMMON_WGSL`].
     pub wgsl: &'static str,
 }
 
 /// The shader a post pass runs.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub enum Program {
+    /// A generated shader running per-pixel effects ([`FusedProgram`]).
     Fused(FusedProgram),
-    Static { shader: Shader, entry: &'static str },
+    /// A fixed fragment entry of a neighbourhood effect's shader.
+    Static {
+        /// The effect's shader module.
+        shader: Shader,
+        /// The fragment entry point in it.
+        entry: &'static str,
+    },
 }
 
 /// A pass drawn tile by tile (`tiles.wgsl`): the pass's entry runs on the tiles where the
@@ -101,6 +110,7 @@ impl Tiles {
 /// One post pass of a frame plan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PostPass {
+    /// The shader it runs.
     pub program: Program,
     /// The effect's index in the camera's stack (none for a fused pass, whose steps carry theirs).
     pub effect: Option<usize>,
@@ -109,6 +119,7 @@ pub struct PostPass {
     pub stage: u8,
     /// Textures read, in binding order (t0, t1, t2), as indices into the plan's targets.
     pub inputs: Vec<usize>,
+    /// The target it writes, as an index into the plan's targets.
     pub output: usize,
     /// 3D LUTs the pass reads (fused colour grades), in binding order.
     pub luts: Vec<Arc<Lut3d>>,
@@ -122,7 +133,9 @@ impl Eq for PostPass {}
 /// whatever its GPU side says shapes its passes.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Structure {
+    /// The effect's name.
     pub effect: &'static str,
+    /// What its GPU side says shapes its passes (its `structure()`).
     pub key: Vec<u64>,
 }
 
@@ -164,6 +177,8 @@ pub struct Composer<'a> {
 }
 
 impl Composer<'_> {
+    /// The index of the target of `role`, added (`size` in pixels, the role's format) where there
+    /// is none yet.
     pub fn target(&mut self, role: TargetRole, name: &'static str, size: UVec2) -> usize {
         let format = match role {
             TargetRole::Output => OUTPUT_FORMAT,
@@ -249,6 +264,7 @@ impl Composer<'_> {
         i
     }
 
+    /// Appends pass `pass`, named `name`.
     pub fn push(&mut self, name: &'static str, pass: PostPass) {
         // Whatever the new pass writes, no target is known to hold FXAA's luma any more (a
         // ping target is written again and again): the fused pass that stores it marks it anew.
@@ -313,6 +329,8 @@ impl Composer<'_> {
         self.head = Some((head, inputs));
     }
 
+    /// A pass of `shader`'s `entry` from `current` (plus `extra` inputs) to the next ping target,
+    /// which then becomes current.
     pub fn step(
         &mut self,
         name: &'static str,
@@ -466,11 +484,15 @@ fn split_run<'a, 'b>(
 
 /// What the per-frame parameters of a pass are computed from.
 pub struct ParamContext<'a> {
+    /// The camera's post stack.
     pub stack: &'a PostStack,
+    /// The camera being rendered.
     pub camera: &'a glint_scene::Camera,
+    /// The frame index (the scene's `time.frame`).
     pub frame: u64,
     /// Size of the pass's output and of its first input.
     pub out_size: UVec2,
+    /// Size of the pass's first input, in pixels.
     pub in_size: UVec2,
     /// The afterimage history holds last frame's output (false after a resize or camera cut).
     pub history_valid: bool,

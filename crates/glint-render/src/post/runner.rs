@@ -68,6 +68,8 @@ struct GpuLut {
     view: wgpu::TextureView,
 }
 
+/// Runs every post pass: caches shader modules, pipelines, bind group layouts and LUT
+/// textures.
 pub struct PostRunner {
     layouts: HashMap<LayoutKey, wgpu::BindGroupLayout>,
     modules: HashMap<String, wgpu::ShaderModule>,
@@ -78,6 +80,7 @@ pub struct PostRunner {
 }
 
 impl PostRunner {
+    /// An empty runner with its dummy input texture and bilinear sampler.
     pub fn new(device: &wgpu::Device) -> Self {
         let dummy = device
             .create_texture(&wgpu::TextureDescriptor {

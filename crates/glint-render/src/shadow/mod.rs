@@ -94,7 +94,9 @@ pub fn shadow_layout(scene: &RenderScene) -> Option<ShadowLayout> {
 /// then a row of six cube faces (`point_resolution` texels) per point light.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ShadowLayout {
+    /// Side of each cascade's square, in texels.
     pub resolution: u32,
+    /// Side of each cube face's square, in texels.
     pub point_resolution: u32,
     /// The directional light's cascades (0: none).
     pub cascades: u32,
@@ -167,12 +169,16 @@ fn cube_face_view_proj(light: DVec3, face: usize, near: f64, far: f64) -> Mat4 {
 /// casts none), how many point lights cast, and the filter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ShadowShader {
+    /// The directional light's cascade count (0: it casts none).
     pub cascades: u32,
+    /// How many point lights cast shadows.
     pub points: u32,
+    /// The shadow filter.
     pub filter: ShadowFilter,
 }
 
 impl ShadowShader {
+    /// The shadows of `scene`, or `None` where no light casts any.
     pub fn of(scene: &RenderScene) -> Option<Self> {
         let settings = frame_shadow_settings(scene)?;
         Some(Self {
@@ -444,6 +450,7 @@ pub struct ShadowBindings {
 }
 
 impl ShadowBindings {
+    /// No casters or cascades yet, the lit shader's shadow block allocated.
     pub fn new(device: &wgpu::Device) -> Self {
         let uniform = |label, size| {
             device.create_buffer(&wgpu::BufferDescriptor {

@@ -5,6 +5,7 @@ use super::{EffectSettings, finite_or};
 /// is in the stack, and is reset on resize and on camera cuts.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Afterimage {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
     /// Weight of the history, in [0, 1).
     pub persistence: f32,

@@ -17,16 +17,20 @@ pub enum BloomBlend {
 /// level makes up the variance (see [`Bloom::level_blur`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bloom {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
+    /// Bright-pass threshold on a pixel's brightest channel (linear HDR).
     pub threshold: f32,
     /// Width of the soft knee below the threshold, as a fraction of it.
     pub knee: f32,
+    /// Weight of the bloom in the blend (see `blend`).
     pub intensity: f32,
     /// Mip levels from ¼ size down (1 to 8).
     pub levels: u32,
     /// Level l blurs by a Gaussian of σ·2^(l+1) pixels more than the level above it. The chain's
     /// own filters already blur by about σ = 1.55 per level, so smaller values change nothing.
     pub sigma: f32,
+    /// How the bloom is combined with the scene.
     pub blend: BloomBlend,
 }
 

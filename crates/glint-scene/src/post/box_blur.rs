@@ -5,7 +5,9 @@ use super::{EffectSettings, MAX_BLUR_RADIUS};
 /// (2r+1)² box, run as a horizontal and a vertical pass.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BoxBlur {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
+    /// Box half-width in pixels (taps each side of the centre); 0 is the 4-sample filter.
     pub radius: u32,
 }
 

@@ -6,6 +6,7 @@ use glam::Vec4;
 /// brightness)(c). Negative results are kept (a later effect or the output clamp decides).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ColorCorrection {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
     /// Added to every channel.
     pub brightness: f32,
@@ -15,10 +16,12 @@ pub struct ColorCorrection {
     pub saturation: f32,
     /// Rotation about the grey axis, radians.
     pub hue: f32,
+    /// Applied last: output channel i = row i · (r, g, b, 1).
     pub matrix: [Vec4; 3],
 }
 
 impl ColorCorrection {
+    /// The matrix that leaves the colour unchanged.
     pub const IDENTITY_MATRIX: [Vec4; 3] = [Vec4::X, Vec4::Y, Vec4::Z];
 
     /// A "day for night" grade: darker, desaturated, shifted to blue.

@@ -5,10 +5,15 @@ use glam::Vec3;
 /// over `softness` beyond the tolerance.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ColorReplace {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
+    /// RGB colour to replace.
     pub source: Vec3,
+    /// RGB distance from `source` within which colours are fully replaced.
     pub tolerance: f32,
+    /// RGB distance beyond `tolerance` over which the replacement fades out (smoothstep).
     pub softness: f32,
+    /// RGB colour that replaces them.
     pub replacement: Vec3,
 }
 

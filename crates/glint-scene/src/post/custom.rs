@@ -7,11 +7,13 @@ use glam::Vec4;
 /// of the colour, the UV and four parameters. It fuses with neighbouring per-pixel effects.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CustomEffect {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
     /// The WGSL function's name (a valid identifier, unique in the stack's source).
     pub function: String,
     /// WGSL source defining `function` (and any helpers it needs).
     pub wgsl: Arc<str>,
+    /// The four parameters, passed to the function as `p`.
     pub params: Vec4,
 }
 

@@ -8,6 +8,7 @@ use super::EffectSettings;
 /// ±`max_radius`. Near (d < focus) and far fields gather separately and are composited.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DepthOfField {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
     /// Distance of the plane in focus, scene units.
     pub focus_distance: f32,

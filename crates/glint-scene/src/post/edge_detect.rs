@@ -5,11 +5,16 @@ use glam::Vec3;
 /// `threshold` blend towards `color`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EdgeDetect {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
+    /// Sobel magnitude of luminance where a pixel starts to count as an edge (fully at 1.25 × it).
     pub threshold: f32,
+    /// RGB colour that edge pixels blend towards.
     pub color: Vec3,
     /// Also detect edges in linear depth (gradient relative to depth).
     pub use_depth: bool,
+    /// Sobel magnitude of linear depth, relative to the pixel's depth, where a
+    /// pixel starts to count as an edge (fully at 1.25 × it).
     pub depth_threshold: f32,
 }
 

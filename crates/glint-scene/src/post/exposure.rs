@@ -3,7 +3,9 @@ use super::{EffectSettings, finite_or};
 /// Scales the colour by 2^stops.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Exposure {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
+    /// Exposure change in stops: the colour scales by 2^stops.
     pub stops: f32,
 }
 

@@ -4,8 +4,11 @@ use super::EffectSettings;
 /// `seed`, so frames stay deterministic.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FilmGrain {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
+    /// Peak-to-peak amplitude of the noise, added equally to every channel.
     pub intensity: f32,
+    /// Mixed into the noise hash (XORed with the frame index) to vary the pattern.
     pub seed: u32,
 }
 

@@ -9,6 +9,7 @@ use super::{EffectSettings, finite_or};
 /// shadows and the highlights, at a fraction of the encoding's cost.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Fxaa {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
     /// An edge is where the local luma range exceeds this fraction of the brightest luma…
     pub edge_threshold: f32,
@@ -34,6 +35,7 @@ impl Default for Fxaa {
 }
 
 impl Fxaa {
+    /// The most search steps each way along an edge.
     pub const MAX_SEARCH_STEPS: u32 = 16;
 
     /// The relative threshold used: in [1/64, 1].

@@ -3,10 +3,13 @@ use super::{EffectSettings, MAX_BLUR_RADIUS};
 /// Separable Gaussian: `sigma` in pixels, taps out to `extent` × sigma, run `repeat` times.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GaussianBlur {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
+    /// Standard deviation in pixels; not positive or not finite means no blur.
     pub sigma: f32,
     /// Kernel half-width in sigmas (the quality knob: 3 keeps 99.7 % of the weight).
     pub extent: f32,
+    /// How many times the blur runs (1 to 16).
     pub repeat: u32,
 }
 

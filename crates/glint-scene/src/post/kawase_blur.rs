@@ -7,6 +7,7 @@ use super::{EffectSettings, finite_or};
 /// doubles with each iteration.
 #[derive(Clone, Debug, PartialEq)]
 pub struct KawaseBlur {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
     /// Downsample (and upsample) steps, 1 to 6.
     pub iterations: u32,

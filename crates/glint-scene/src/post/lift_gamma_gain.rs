@@ -8,9 +8,13 @@ use super::EffectSettings;
 /// display-referred colour, after the tonemap; neutral at lift 0, gamma 1, gain 1.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LiftGammaGain {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
+    /// Per channel (RGB): the black level, `x + lift × (1 − x)`; 0 is neutral.
     pub lift: Vec3,
+    /// Per channel (RGB): the result is raised to the power 1 / gamma; 1 is neutral.
     pub gamma: Vec3,
+    /// Per channel (RGB): scales the lifted value; 1 is neutral.
     pub gain: Vec3,
 }
 

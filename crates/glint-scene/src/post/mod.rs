@@ -64,7 +64,9 @@ pub const MAX_BLUR_RADIUS: u32 = 2048;
 /// the stack) or reads other pixels (and so takes passes of its own).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum EffectClass {
+    /// Reads only its own pixel: fuses with neighbouring per-pixel effects into one pass.
     PerPixel,
+    /// Reads other pixels: takes passes of its own.
     Neighbourhood,
 }
 
@@ -114,31 +116,38 @@ macro_rules! define_post_effect {
         /// One effect of a camera's post-process stack.
         #[derive(Clone, Debug, PartialEq)]
         pub enum PostEffect {
-            $($variant($ty),)*
+            $(
+                #[doc = concat!("The ", $name, " effect, with its settings.")]
+                $variant($ty),
+            )*
         }
 
         impl PostEffect {
             /// Every effect's name, in the list's order.
             pub const NAMES: &'static [&'static str] = &[$($name),*];
 
+            /// The effect's name, as in [`PostEffect::NAMES`].
             pub fn name(&self) -> &'static str {
                 match self {
                     $(Self::$variant(_) => $name,)*
                 }
             }
 
+            /// Whether the effect reads only its own pixel or its neighbourhood.
             pub fn class(&self) -> EffectClass {
                 match self {
                     $(Self::$variant(_) => EffectClass::$class,)*
                 }
             }
 
+            /// Whether the effect runs (its settings' `enabled`).
             pub fn enabled(&self) -> bool {
                 match self {
                     $(Self::$variant(e) => e.enabled,)*
                 }
             }
 
+            /// Turns the effect on or off (its settings' `enabled`).
             pub fn set_enabled(&mut self, on: bool) {
                 match self {
                     $(Self::$variant(e) => e.enabled = on,)*
@@ -166,10 +175,12 @@ with_effects!(define_post_effect);
 /// A camera's ordered list of post effects; the order in the list is the order applied.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PostStack {
+    /// The effects, applied first to last; disabled ones are skipped.
     pub effects: Vec<PostEffect>,
 }
 
 impl PostStack {
+    /// A stack of `effects`, in their order.
     pub fn new(effects: impl IntoIterator<Item = PostEffect>) -> Self {
         Self {
             effects: effects.into_iter().collect(),

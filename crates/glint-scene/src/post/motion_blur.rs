@@ -7,6 +7,7 @@ use super::EffectSettings;
 /// The shutter closes at the frame's time, so streaks trail behind.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MotionBlur {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
     /// Fraction of the frame interval the shutter is open (0 = no blur, 1 = the whole frame).
     pub shutter_angle: f32,

@@ -17,7 +17,9 @@ pub enum TonemapOperator {
 /// Maps HDR to [0, 1]. Without one in the stack, [`TonemapOperator::None`] closes it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tonemap {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
+    /// The curve applied.
     pub operator: TonemapOperator,
     /// White point for `ReinhardExtended` (linear radiance that maps to 1).
     pub white: f32,

@@ -4,9 +4,13 @@ use super::EffectSettings;
 /// with r the distance from the centre in units of the half-diagonal.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Vignette {
+    /// Whether the effect runs; a disabled one costs nothing.
     pub enabled: bool,
+    /// Darkening where the ramp is complete: 0 none, 1 black.
     pub intensity: f32,
+    /// Distance from the centre, in half-diagonals, where the darkening begins.
     pub radius: f32,
+    /// Width of the ramp beyond `radius`, in half-diagonals (0: a hard edge).
     pub softness: f32,
 }
 

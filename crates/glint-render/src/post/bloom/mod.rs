@@ -51,7 +51,9 @@ fn half(s: UVec2) -> UVec2 {
 /// The owner name of bloom's private targets: "down" at slot `l`, "up" at `UP_SLOT + l`, the
 /// ½-size bright-pass at `BRIGHT_SLOT`.
 pub const TARGETS: &str = "bloom";
+/// First slot of the "up" targets: level `l` is at `UP_SLOT + l`.
 pub const UP_SLOT: u8 = 8;
+/// Slot of the ½-size bright-pass target.
 pub const BRIGHT_SLOT: u8 = 16;
 
 impl PassEffect for Bloom {

@@ -15,6 +15,7 @@ use glint_scene::post::{
 use super::fused::source_hash;
 use super::{FusedEffect, ParamContext};
 
+/// The operator as the tonemap shader reads it (`p0.x` in `tonemap.wgsl`): 0 to 3.
 pub fn tonemap_code(op: TonemapOperator) -> f32 {
     match op {
         TonemapOperator::None => 0.0,

@@ -29,6 +29,7 @@ const UP_NAMES: [&str; 6] = [
 ];
 /// The owner name of its private targets: "down" at slot `l`, "up" at `UP_SLOT + l`.
 pub const TARGETS: &str = "kawase blur";
+/// First slot of the "up" targets: level `l` is at `UP_SLOT + l`.
 pub const UP_SLOT: u8 = 8;
 
 fn half(s: UVec2) -> UVec2 {
