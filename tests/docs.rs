@@ -62,8 +62,15 @@ fn every_relative_link_resolves() {
             }
         }
     }
-    assert!(broken.is_empty(), "links to nothing:\n{}", broken.join("\n"));
-    assert!(checked > 20, "only {checked} links found: the parser is broken");
+    assert!(
+        broken.is_empty(),
+        "links to nothing:\n{}",
+        broken.join("\n")
+    );
+    assert!(
+        checked > 20,
+        "only {checked} links found: the parser is broken"
+    );
 }
 
 #[test]
@@ -76,7 +83,12 @@ fn the_link_parser_sees_links_and_skips_code() {
 fn every_guide_page_is_a_doctest() {
     let lib = std::fs::read_to_string(Path::new(ROOT).join("crates/glint/src/lib.rs")).unwrap();
     for page in pages() {
-        let relative = page.strip_prefix(ROOT).unwrap().to_str().unwrap().replace('\\', "/");
+        let relative = page
+            .strip_prefix(ROOT)
+            .unwrap()
+            .to_str()
+            .unwrap()
+            .replace('\\', "/");
         assert!(
             lib.contains(&format!("\"{relative}\"")),
             "{relative} is not included in glint::guide_doctests, so its code is not compiled"

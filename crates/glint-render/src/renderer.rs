@@ -168,6 +168,29 @@ impl CameraState {
 
 /// Glint's renderer: GPU caches of meshes, materials and textures, and each camera's plan,
 /// targets and bindings, kept from frame to frame.
+///
+/// It renders a [`RenderScene`] snapshot (see `glint_scene::extract`) for every camera in it;
+/// `glint::Headless` wraps the world, the clock and a renderer for the usual case.
+///
+/// ```no_run
+/// use glint_render::Renderer;
+/// use glint_scene::{Camera, DirectionalLight, Material, Mesh, MeshData, Time, Transform};
+/// use glint_scene::{extract, glam::Vec3, hecs::World};
+///
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let mut world = World::new();
+/// world.spawn((Transform::IDENTITY, Mesh::new(MeshData::cube()), Material::default()));
+/// world.spawn((DirectionalLight::default(),));
+/// let eye = Transform::looking_at(Vec3::new(2.0, 2.0, 3.0), Vec3::ZERO, Vec3::Y);
+/// world.spawn((Camera::default().with_size(320, 180), eye));
+///
+/// let mut renderer = Renderer::headless()?; // the best adapter, no window
+/// let frames = renderer.render(&extract(&world, &Time::default()))?;
+/// println!("{}", frames[0].plan); // passes and targets; GPU times where the adapter has them
+/// renderer.read_output(frames[0].camera)?.save("cube.png")?; // sRGB RGBA8
+/// # Ok(())
+/// # }
+/// ```
 pub struct Renderer {
     ctx: GpuContext,
     meshes: MeshCache,

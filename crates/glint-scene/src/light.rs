@@ -4,6 +4,19 @@
 use glam::Vec3;
 
 /// A light infinitely far away, shining along `direction` (from the light towards the scene).
+///
+/// ```
+/// use glint_scene::{DirectionalLight, ShadowFilter, ShadowSettings, glam::Vec3};
+///
+/// let low_sun = DirectionalLight {
+///     direction: Vec3::new(1.0, -0.3, 0.0), // need not be normalised
+///     color: Vec3::new(1.0, 0.8, 0.6), // linear RGB
+///     intensity: 3.0,
+///     shadows: None,
+/// }
+/// .with_shadows(ShadowSettings { filter: ShadowFilter::Pcf3x3, ..Default::default() });
+/// assert_eq!(low_sun.shadows.unwrap().cascades, ShadowSettings::default().cascades);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DirectionalLight {
     /// World-space direction the light travels, from the light towards the scene
@@ -126,6 +139,15 @@ pub struct NotShadowReceiver;
 /// `window(d) = clamp(1 − (d / range)⁴, 0, 1)²` fades the light smoothly to exactly zero at
 /// `range` (use `f32::INFINITY` for no cut-off). The `MIN_DISTANCE` floor keeps a light that
 /// touches a surface finite.
+///
+/// ```
+/// use glint_scene::{PointLight, Transform, glam::Vec3, hecs::World};
+///
+/// let mut world = World::new();
+/// let warm = Vec3::new(1.0, 0.6, 0.3); // linear RGB
+/// let lamp = PointLight { color: warm, intensity: 20.0, range: 8.0, shadows: None };
+/// world.spawn((Transform::from_translation(Vec3::new(0.0, 2.5, 0.0)), lamp));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointLight {
     /// Linear RGB colour, scaled by `intensity` and the falloff above.

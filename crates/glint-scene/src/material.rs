@@ -10,6 +10,20 @@ use glam::Vec3;
 /// ambient = `ambient` × light × albedo; diffuse = max(n·l, 0) × light × albedo;
 /// specular = clamp(n·h)^`shininess` × light × `specular_color` × `specular_strength`;
 /// emission = `emissive` × `emissive_strength` (× the emissive texture), added after lighting.
+///
+/// ```
+/// use glint_scene::{AlphaMode, Material, glam::Vec3};
+///
+/// let red_plastic = Material::color(Vec3::new(0.8, 0.1, 0.1)).with_specular(0.5, 64.0);
+/// let glass = Material {
+///     alpha: 0.25,
+///     alpha_mode: AlphaMode::Blend,
+///     ..Material::color(Vec3::new(0.7, 0.9, 1.0))
+/// };
+/// let lamp = Material::color(Vec3::ONE).with_emission(Vec3::new(1.0, 0.9, 0.7), 30.0);
+/// assert!(glass.is_blended() && !red_plastic.is_blended());
+/// assert_eq!(lamp.emission(), Vec3::new(30.0, 27.0, 21.0)); // linear HDR, far above 1
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     /// Albedo (linear RGB).
@@ -22,7 +36,7 @@ pub struct Material {
     pub specular_strength: f32,
     /// Blinn-Phong exponent; 0 is a flat specular of 1, very large values a pin-point highlight.
     pub shininess: f32,
-    /// Multiplies `base_color` (sRGB texels, decoded to linear; alpha ignored).
+    /// Multiplies `base_color` (sRGB texels, decoded to linear); its alpha multiplies the opacity.
     pub base_color_texture: Option<Texture>,
     /// Tangent-space normal map (linear, xyz → RGB as in glTF: +X along the tangent, +Y along
     /// the bitangent, +Z out of the surface).

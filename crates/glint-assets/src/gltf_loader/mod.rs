@@ -142,6 +142,19 @@ pub struct LoadedScene {
 
 /// Loads a `.gltf` or `.glb` file into `world`. External buffers and images resolve relative to
 /// the file's folder.
+///
+/// ```
+/// use glint_assets::{LoadOptions, load_gltf};
+/// use glint_scene::hecs::World;
+/// use std::path::Path;
+///
+/// let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenes/bumps.gltf");
+/// let mut world = World::new();
+/// let loaded = load_gltf(&path, &mut world, &LoadOptions::default()).expect("a valid file");
+/// assert!(loaded.counts.primitives > 0);
+/// let (low, high) = loaded.bounds.expect("it has meshes"); // world units, after its nodes
+/// assert!(low.cmplt(high).all());
+/// ```
 pub fn load_gltf(
     path: &Path,
     world: &mut World,

@@ -303,8 +303,6 @@ impl Composer<'_> {
         }
     }
 
-    /// A static pass from `current` (plus `extra` inputs) to the next ping target, which becomes
-    /// current.
     /// Ends an effect with a per-pixel pass: `function(pos)` in `shader` (see [`FusedHead`]),
     /// reading `inputs` and `params` uniforms of `stage`. The per-pixel effects that follow fuse
     /// into it; where a neighbourhood effect follows, it runs alone.

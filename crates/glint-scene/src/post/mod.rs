@@ -173,6 +173,19 @@ macro_rules! define_post_effect {
 with_effects!(define_post_effect);
 
 /// A camera's ordered list of post effects; the order in the list is the order applied.
+///
+/// ```
+/// use glint_scene::post::{Bloom, MotionBlur, PostStack, Tonemap, TonemapOperator};
+///
+/// let mut stack = PostStack::new([
+///     MotionBlur::default().into(), // before the tonemap: it blurs HDR light
+///     Bloom { intensity: 0.3, ..Default::default() }.into(),
+///     Tonemap { operator: TonemapOperator::AcesFilmic, ..Default::default() }.into(),
+/// ]);
+/// assert!(stack.needs_velocity()); // the lit pass will write a velocity target
+/// stack.effects[0].set_enabled(false); // a disabled effect is not in the frame plan
+/// assert!(!stack.needs_velocity());
+/// ```
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PostStack {
     /// The effects, applied first to last; disabled ones are skipped.
