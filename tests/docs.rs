@@ -34,6 +34,12 @@ fn link_targets(markdown: &str) -> Vec<String> {
         if in_code {
             continue;
         }
+        for (i, _) in line.match_indices("src=\"") {
+            let after = &line[i + 5..];
+            if let Some(end) = after.find('"') {
+                targets.push(after[..end].to_string());
+            }
+        }
         let mut rest = line;
         while let Some(i) = rest.find("](") {
             let after = &rest[i + 2..];
@@ -75,8 +81,12 @@ fn every_relative_link_resolves() {
 
 #[test]
 fn the_link_parser_sees_links_and_skips_code() {
-    let md = "see [a](x.md) and ![b](img/y.png#z)\n```\n[c](in_code.md)\n```\n[d](https://e)";
-    assert_eq!(link_targets(md), ["x.md", "img/y.png#z", "https://e"]);
+    let md = "see [a](x.md) and ![b](img/y.png#z)\n```\n[c](in_code.md)\n```\n[d](https://e)\n\
+              <img src=\"f.png\" width=\"9\">";
+    assert_eq!(
+        link_targets(md),
+        ["x.md", "img/y.png#z", "https://e", "f.png"]
+    );
 }
 
 #[test]
