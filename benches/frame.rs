@@ -505,4 +505,110 @@ fn main() {
             println!("\n{}\n{}", case.name, case.plan);
         }
     }
+    if wanted("propagation") {
+        propagation_rows();
+    }
+}
+
+/// A tree of 100,000 entities: 1,000 roots, each with 9 children, each with 10 leaves. Returns
+/// the world and its leaves.
+fn forest() -> (World, Vec<Entity>) {
+    use glint::scene::Parent;
+    let mut world = World::new();
+    let mut leaves = Vec::new();
+    let local = |i: usize| {
+        Transform::from_translation(Vec3::new((i % 10) as f32, 0.5, (i / 10 % 10) as f32))
+            .with_rotation(Quat::from_rotation_y(i as f32 * 0.1))
+    };
+    for r in 0..1_000 {
+        let root = world.spawn((local(r).with_scale(Vec3::splat(0.5)),));
+        for c in 0..9 {
+            let child = world.spawn((local(c), Parent(root)));
+            for l in 0..10 {
+                leaves.push(world.spawn((local(l), Parent(child))));
+            }
+        }
+    }
+    (world, leaves)
+}
+
+/// The floor of propagation: the same 100,000 global matrices built in one flat loop over an
+/// array in tree order (parent × local, f64). The median of `frames` frames, in ms.
+fn propagation_floor(frames: usize) -> f64 {
+    let local = |i: usize| {
+        Transform::from_translation(Vec3::new((i % 10) as f32, 0.5, (i / 10 % 10) as f32))
+            .with_rotation(Quat::from_rotation_y(i as f32 * 0.1))
+    };
+    // (parent index or none, local) in an order where parents come first.
+    let mut nodes: Vec<(Option<usize>, Transform)> = Vec::with_capacity(100_000);
+    for r in 0..1_000 {
+        let root = nodes.len();
+        nodes.push((None, local(r).with_scale(Vec3::splat(0.5))));
+        for c in 0..9 {
+            let child = nodes.len();
+            nodes.push((Some(root), local(c)));
+            for l in 0..10 {
+                nodes.push((Some(child), local(l)));
+            }
+        }
+    }
+    let mut globals = vec![glam::DMat4::IDENTITY; nodes.len()];
+    let mut times = Vec::with_capacity(frames);
+    for _ in 0..frames {
+        let start = Instant::now();
+        for (i, (parent, local)) in nodes.iter().enumerate() {
+            let parent = parent.map_or(glam::DMat4::IDENTITY, |p| globals[p]);
+            globals[i] = parent * local.matrix_f64();
+        }
+        std::hint::black_box(&globals);
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    median(&mut times)
+}
+
+/// Scene-graph propagation of 100,000 entities against its flat floor: a tree that does not
+/// move (only the check), 1 % of the leaves moving each frame, and every root moving (all of it
+/// recomputed).
+fn propagation_rows() {
+    use glint::scene::propagate_transforms;
+    const FRAMES: usize = 31;
+    let floor = propagation_floor(FRAMES);
+    println!(
+        "
+Scene graph: propagating 100,000 entities (1,000 trees of 1 + 9 + 90) against a flat \
+         loop building the same global matrices ({floor:.3} ms):"
+    );
+    let (mut world, leaves) = forest();
+    propagate_transforms(&mut world); // builds the children lists and globals once
+    let roots: Vec<Entity> = world
+        .query::<Entity>()
+        .without::<&glint::scene::Parent>()
+        .iter()
+        .collect();
+    for (name, moving) in [
+        ("static tree", Vec::new()),
+        (
+            "1 % of the entities moving",
+            leaves.iter().step_by(90).copied().collect(),
+        ),
+        ("every root moving", roots),
+    ] {
+        let mut times = Vec::with_capacity(FRAMES);
+        for frame in 0..FRAMES {
+            for &e in &moving {
+                if let Ok(mut t) = world.get::<&mut Transform>(e) {
+                    t.rotation = Quat::from_rotation_y(frame as f32 * 0.01);
+                }
+            }
+            let start = Instant::now();
+            propagate_transforms(&mut world);
+            times.push(start.elapsed().as_secs_f64() * 1e3);
+        }
+        let ms = median(&mut times);
+        println!(
+            "  {name:<28} {ms:8.3} ms   {:6.2} × floor   ({} moved)",
+            ms / floor,
+            moving.len()
+        );
+    }
 }

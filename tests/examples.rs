@@ -223,6 +223,15 @@ fn gltf_viewer_plays_a_skinned_animation_with_motion_blur() {
 }
 
 #[test]
+fn cart_headless() {
+    check(
+        "cart",
+        &["--headless", "--frames", "12", "--size", "96x54"],
+        (96, 54),
+    );
+}
+
+#[test]
 fn game_and_split_screen_headless() {
     check(
         "game",

@@ -150,6 +150,35 @@ fn golden_inspector_entities() {
 }
 
 #[test]
+fn golden_inspector_tree_with_names() {
+    let mut world = World::new();
+    glint::scenes::cart(&mut world, SIZE.0, SIZE.1);
+    let named = |world: &World, name: &str| {
+        world
+            .query::<(Entity, &glint::scene::Name)>()
+            .iter()
+            .find(|(_, n)| n.0 == name)
+            .map(|(e, _)| e)
+            .unwrap()
+    };
+    let cart = named(&world, "cart");
+    let mut app = App::new(world)
+        .with_options(Options::headless(FRAMES, SIZE.0, SIZE.1))
+        .add_system(|world, time, _| animate(world, time));
+    app.inspector.visible = true;
+    app.inspector.hide_measurements = true;
+    // The cart folded open: its local and global transforms, its parent field, and its
+    // children (the body and the four wheels) listed by name below it.
+    app.inspector
+        .show_panels([Panel::Entities, Panel::Entity(cart)]);
+    let img = app
+        .run_headless_on(&mut renderer(), FRAMES)
+        .expect("the cart with the inspector renders headless");
+    assert_text_in_title(&img);
+    assert_golden("inspector_tree", &img, TOLERANCE);
+}
+
+#[test]
 fn golden_inspector_light() {
     let img =
         showcase_with_inspector(|w, _| vec![Panel::Entities, Panel::Entity(first_point_light(w))]);
@@ -588,4 +617,30 @@ fn f1_window_child() {
     });
     app.inspector.hide_measurements = true;
     app.run().expect("windowed run");
+}
+
+#[test]
+fn reparenting_through_the_inspector_moves_the_child_and_refuses_cycles() {
+    use glint::scene::{GlobalTransform, propagate_transforms};
+    let mut world = World::new();
+    let a = world.spawn((Transform::from_translation(Vec3::X * 2.0),));
+    let b = world.spawn((Transform::from_translation(Vec3::Y),));
+    assert!(inspector::apply(&mut world, Edit::Parent(b, Some(a))));
+    propagate_transforms(&mut world);
+    let at = world.get::<&GlobalTransform>(b).unwrap().matrix().w_axis;
+    assert_eq!(
+        (at.x, at.y),
+        (2.0, 1.0),
+        "its transform is now relative to a"
+    );
+    assert!(
+        !inspector::apply(&mut world, Edit::Parent(a, Some(b))),
+        "a cycle is refused"
+    );
+    assert!(world.get::<&glint::scene::Parent>(a).is_err());
+    assert!(inspector::apply(&mut world, Edit::Parent(b, None)));
+    assert!(
+        !inspector::apply(&mut world, Edit::Parent(b, None)),
+        "already a root"
+    );
 }

@@ -5,6 +5,7 @@
 
 pub mod animation;
 pub mod camera;
+pub mod hierarchy;
 pub mod image;
 pub mod light;
 pub mod lut;
@@ -19,6 +20,10 @@ pub mod transform;
 
 pub use animation::{AnimationClip, AnimationPlayer, Rig, play_animations};
 pub use camera::{Camera, Viewport};
+pub use hierarchy::{
+    Children, GlobalTransform, HierarchyError, Name, Parent, despawn_tree, despawn_trees,
+    propagate_transforms, remove_parent, set_parent,
+};
 pub use image::HdrImage;
 pub use light::{
     AmbientLight, DirectionalLight, MAX_POINT_SHADOWS, NotShadowCaster, NotShadowReceiver,

@@ -5,6 +5,7 @@ use glam::{DMat4, DQuat, DVec2, DVec3, Vec3};
 use hecs::{Entity, World};
 
 use crate::camera::Camera;
+use crate::hierarchy::GlobalTransform;
 use crate::light::{
     AmbientLight, DirectionalLight, NotShadowCaster, NotShadowReceiver, PointLight,
 };
@@ -41,7 +42,7 @@ pub struct DrawItem {
 pub struct PointLightItem {
     /// The light's entity.
     pub entity: Entity,
-    /// World position (its `Transform`'s translation).
+    /// World position (its `Transform`'s translation, or its global one in a tree).
     pub position: DVec3,
     /// The light's settings.
     pub light: PointLight,
@@ -155,6 +156,48 @@ fn rigid(transform: &Transform) -> (DVec3, DQuat) {
     )
 }
 
+/// The rigid part (position, unit rotation) of a world matrix; scale and shear are dropped.
+fn rigid_of(matrix: &DMat4) -> (DVec3, DQuat) {
+    let (_, rotation, translation) = matrix.to_scale_rotation_translation();
+    (translation, rotation.normalize())
+}
+
+/// A drawable's world matrix this frame and last: its tree's [`GlobalTransform`] where it is
+/// in one, else its own `Transform` (and `PreviousTransform`). `None` where it cannot be drawn.
+fn placement(
+    transform: &Transform,
+    prev: Option<&PreviousTransform>,
+    teleported: Option<&Teleported>,
+    global: Option<&GlobalTransform>,
+) -> Option<(DMat4, DMat4)> {
+    match global {
+        Some(g) if g.is_visible() => Some((
+            g.matrix(),
+            match teleported {
+                None => g.previous(),
+                Some(_) => g.matrix(),
+            },
+        )),
+        Some(_) => None,
+        None if transform.is_finite() => {
+            let model = transform.matrix_f64();
+            let prev_model = match (prev, teleported) {
+                (Some(prev), None) if prev.0.is_finite() => prev.0.as_dmat4(),
+                _ => model,
+            };
+            Some((model, prev_model))
+        }
+        None => None,
+    }
+}
+
+fn unplaced_reason(global: Option<&GlobalTransform>) -> &'static str {
+    match global {
+        Some(_) => "non-finite transform, or below a parent with a zero or non-finite scale",
+        None => "non-finite transform",
+    }
+}
+
 /// Takes the per-frame snapshot of `world` at `time`.
 pub fn extract(world: &World, time: &Time) -> RenderScene {
     let mut scene = RenderScene::default();
@@ -186,18 +229,29 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         Option<&NotShadowCaster>,
         Option<&NotShadowReceiver>,
         Option<&Skin>,
+        Option<&GlobalTransform>,
     )>();
     let mut slot = 0;
-    for (entity, transform, mesh, material, prev, teleported, not_caster, not_receiver, skin) in
-        draws.iter()
+    for (
+        entity,
+        transform,
+        mesh,
+        material,
+        prev,
+        teleported,
+        not_caster,
+        not_receiver,
+        skin,
+        global,
+    ) in draws.iter()
     {
-        if !transform.is_finite() {
+        let Some((model, prev_model)) = placement(transform, prev, teleported, global) else {
             scene.skipped.push(Skipped {
                 entity,
-                reason: "non-finite transform",
+                reason: unplaced_reason(global),
             });
             continue;
-        }
+        };
         let skinned = match skin {
             Some(skin) if mesh.data().is_skinned() => {
                 if skin.joints.len() < mesh.joints_needed() || !skin.is_finite() {
@@ -214,11 +268,6 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
                 Some((&skin.joints, previous))
             }
             _ => None,
-        };
-        let model = transform.matrix_f64();
-        let prev_model = match (prev, teleported) {
-            (Some(prev), None) if prev.0.is_finite() => prev.0.as_dmat4(),
-            _ => model,
         };
         let (casts_shadows, receives_shadows) = (not_caster.is_none(), not_receiver.is_none());
         match scene.draws.get_mut(slot) {
@@ -278,8 +327,15 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         }
     }
 
-    for (entity, light, transform) in world.query::<(Entity, &PointLight, &Transform)>().iter() {
-        let ok = transform.translation.is_finite()
+    let mut point_lights =
+        world.query::<(Entity, &PointLight, &Transform, Option<&GlobalTransform>)>();
+    for (entity, light, transform, global) in point_lights.iter() {
+        let position = match global {
+            Some(g) if g.is_visible() => g.matrix().w_axis.truncate(),
+            Some(_) => glam::DVec3::NAN,
+            None => transform.translation.as_dvec3(),
+        };
+        let ok = position.is_finite()
             && light.color.is_finite()
             && light.intensity.is_finite()
             && !light.range.is_nan()
@@ -287,7 +343,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         if ok {
             scene.point_lights.push(PointLightItem {
                 entity,
-                position: transform.translation.as_dvec3(),
+                position,
                 light: *light,
             });
         } else {
@@ -310,22 +366,41 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         &Transform,
         Option<&PreviousTransform>,
         Option<&Teleported>,
+        Option<&GlobalTransform>,
     )>();
-    for (entity, camera, transform, prev, teleported) in cameras.iter() {
-        if !transform.is_finite() || transform.rotation.length_squared() < 1e-12 {
+    for (entity, camera, transform, prev, teleported, global) in cameras.iter() {
+        let placed = match global {
+            Some(g) if g.is_visible() => {
+                let now = rigid_of(&g.matrix());
+                let before = match teleported {
+                    None => rigid_of(&g.previous()),
+                    Some(_) => now,
+                };
+                Some((now, before))
+            }
+            Some(_) => None,
+            None if transform.is_finite() && transform.rotation.length_squared() >= 1e-12 => {
+                let now = rigid(transform);
+                let before = match (prev, teleported) {
+                    (Some(prev), None) if prev.0.is_finite() => {
+                        let (_, r, t) = prev.0.to_scale_rotation_translation();
+                        (t.as_dvec3(), r.as_dquat().normalize())
+                    }
+                    _ => now,
+                };
+                Some((now, before))
+            }
+            None => None,
+        };
+        let Some(((position, rotation), (prev_position, prev_rotation))) = placed else {
             scene.skipped.push(Skipped {
                 entity,
-                reason: "camera with a non-finite transform",
+                reason: match global {
+                    Some(_) => "camera below a parent with a zero or non-finite scale or transform",
+                    None => "camera with a non-finite transform",
+                },
             });
             continue;
-        }
-        let (position, rotation) = rigid(transform);
-        let (prev_position, prev_rotation) = match (prev, teleported) {
-            (Some(prev), None) if prev.0.is_finite() => {
-                let (_, r, t) = prev.0.to_scale_rotation_translation();
-                (t.as_dvec3(), r.as_dquat().normalize())
-            }
-            _ => (position, rotation),
         };
         scene.cameras.push(CameraView {
             entity,

@@ -3,6 +3,7 @@
 use glam::{Quat, Vec3};
 use hecs::World;
 
+use crate::hierarchy::{GlobalTransform, propagate_transforms};
 use crate::skin::Skin;
 use crate::time::Time;
 use crate::transform::{PreviousTransform, Teleported, Transform};
@@ -74,10 +75,13 @@ pub fn animate(world: &mut World, time: &Time) {
     }
 }
 
-/// Gives every entity with a [`Transform`] a [`PreviousTransform`]: new entities and
-/// [`Teleported`] ones get previous = current (zero velocity this frame). The marker stays for
-/// the frame it applies to, so the renderer sees the cut; the next [`step`] removes it.
+/// Propagates the hierarchy ([`propagate_transforms`]), then gives every entity with a
+/// [`Transform`] a [`PreviousTransform`]: new entities and [`Teleported`] ones (and, in a tree,
+/// those below a teleported ancestor) get previous = current (zero velocity this frame). The
+/// marker stays for the frame it applies to, so the renderer sees the cut; the next [`step`]
+/// removes it.
 pub fn sync_previous_transforms(world: &mut World) {
+    propagate_transforms(world);
     let fresh: Vec<_> = world
         .query_mut::<hecs::Without<(hecs::Entity, &Transform), &PreviousTransform>>()
         .into_iter()
@@ -112,6 +116,9 @@ pub fn step(world: &mut World, time: &mut Time, mut update: impl FnMut(&mut Worl
     }
     for (transform, prev) in world.query_mut::<(&Transform, &mut PreviousTransform)>() {
         prev.0 = transform.matrix();
+    }
+    for global in world.query_mut::<&mut GlobalTransform>() {
+        global.roll();
     }
     for skin in world.query_mut::<&mut Skin>() {
         let Skin { joints, previous } = skin;

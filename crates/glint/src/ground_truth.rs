@@ -5,7 +5,8 @@ use glam::{DMat4, DVec2, DVec3};
 use glint_reference::{Hit, linear_to_srgb, render_reference, srgb_to_linear};
 use glint_render::{RenderError, Renderer};
 use glint_scene::post::DepthOfField;
-use glint_scene::{HdrImage, PostStack, RenderScene};
+use glint_scene::{HdrImage, PostStack, RenderScene, Time, extract, propagate_transforms};
+use hecs::World;
 
 /// Points on the unit disc (Vogel's golden-angle spiral): an even, deterministic spread.
 pub fn disc_samples(n: u32) -> Vec<DVec2> {
@@ -164,6 +165,42 @@ pub fn motion_blur(
         sub
     });
     average_renders(renderer, subframes)
+}
+
+/// True motion blur's ground truth from the world itself: `update` (a function of absolute
+/// time, as `animate` is) runs at `samples` instants spread over the open shutter before
+/// `time`'s frame, the hierarchy is propagated, and each instant is rendered sharp and averaged
+/// in linear HDR. [`motion_blur`] interpolates each draw's two matrices instead; this is exact
+/// for any motion, a child's on a moving parent included, and independent of the velocities the
+/// engine keeps. The world is left as it was at `time` (its previous transforms untouched).
+pub fn motion_blur_of_world(
+    renderer: &mut Renderer,
+    world: &mut World,
+    time: &Time,
+    mut update: impl FnMut(&mut World, &Time),
+    camera_index: usize,
+    shutter_angle: f64,
+    samples: u32,
+) -> Result<HdrImage, RenderError> {
+    let n = samples.max(1);
+    let mut scenes = Vec::with_capacity(n as usize);
+    for i in 0..n {
+        let fraction = 1.0 - shutter_angle.clamp(0.0, 1.0) * (i as f64 + 0.5) / n as f64;
+        // A clock whose frame 1 is at that instant.
+        let mut instant = Time::with_step(time.seconds_at(fraction - 1.0));
+        instant.frame = 1;
+        update(world, &instant);
+        propagate_transforms(world);
+        let mut scene = extract(world, &instant);
+        if camera_index >= scene.cameras.len() {
+            return Err(RenderError::NoCamera);
+        }
+        scene.cameras = vec![scene.cameras[camera_index].clone()];
+        scenes.push(scene);
+    }
+    update(world, time);
+    propagate_transforms(world);
+    average_renders(renderer, scenes.into_iter())
 }
 
 /// Shadow maps against ray-traced shadows (`glint_reference::render_reference` casts a shadow

@@ -583,3 +583,98 @@ pub fn wires(world: &mut World, width: u32, height: u32) -> Entity {
         Transform::looking_at(Vec3::new(0.0, 0.0, 8.0), Vec3::ZERO, Vec3::Y),
     ))
 }
+
+/// A cart in the scene graph: a root moving along +X (`LinearMotion`), its body, and four
+/// wheels that roll (each spinning about its axle at speed / radius, so its lowest point is
+/// still against the ground and its top moves at twice the cart's speed), each wheel the parent
+/// of three spokes. A camera of `width × height` looks at it from the side; returns the camera.
+/// Nothing but the root moves in world space by itself: the wheels' and spokes' motion is the
+/// sum of their ancestors'.
+pub fn cart(world: &mut World, width: u32, height: u32) -> Entity {
+    use glint_scene::{LinearMotion, Name, set_parent};
+    const SPEED: f32 = 6.0; // world units per second
+    const WHEEL_RADIUS: f32 = 0.4;
+    let paint = |c: Vec3, shine: f32| Material::color(c).with_specular(0.4, shine);
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.0, -WHEEL_RADIUS, 0.0)),
+        Mesh::new(MeshData::plane(40.0, 1)),
+        paint(Vec3::new(0.22, 0.24, 0.2), 8.0),
+    ));
+    world.spawn((DirectionalLight {
+        direction: Vec3::new(-0.3, -1.0, -0.5),
+        intensity: 1.8,
+        ..Default::default()
+    },));
+    world.spawn((AmbientLight {
+        color: Vec3::new(0.6, 0.7, 1.0),
+        intensity: 0.6,
+    },));
+    let origin = Vec3::new(-2.0, 0.0, 0.0);
+    let cart = world.spawn((
+        Name::new("cart"),
+        Transform::from_translation(origin),
+        LinearMotion {
+            origin,
+            velocity: Vec3::new(SPEED, 0.0, 0.0),
+        },
+    ));
+    let body = world.spawn((
+        Name::new("body"),
+        Transform::from_translation(Vec3::new(0.0, 0.55, 0.0)).with_scale(Vec3::new(2.2, 0.6, 1.0)),
+        Mesh::new(MeshData::cube()),
+        paint(Vec3::new(0.75, 0.12, 0.08), 64.0),
+    ));
+    // Each call below links entities this function just spawned, so it cannot fail.
+    let _ = set_parent(world, body, cart);
+    let spoke = Mesh::new({
+        let mut m = MeshData::cube();
+        for p in &mut m.positions {
+            *p = Vec3::new(p.x * 1.9 * WHEEL_RADIUS, p.y * 0.08, p.z * 0.16);
+        }
+        m
+    });
+    let hub = Mesh::new(MeshData::uv_sphere(WHEEL_RADIUS * 0.25, 16, 8));
+    let disc = Mesh::new(MeshData::uv_sphere(WHEEL_RADIUS, 32, 16));
+    for (i, (x, z)) in [(-0.75, 0.55), (0.75, 0.55), (-0.75, -0.55), (0.75, -0.55)]
+        .into_iter()
+        .enumerate()
+    {
+        let wheel = world.spawn((
+            Name::new(format!("wheel {i}")),
+            Transform::from_translation(Vec3::new(x, 0.0, z)),
+            hub.clone(),
+            paint(Vec3::splat(0.15), 16.0),
+            // Rolling to +X turns the wheel clockwise seen from +Z: a negative rate about +Z.
+            Spin::new(Vec3::Z, -SPEED / WHEEL_RADIUS),
+        ));
+        let _ = set_parent(world, wheel, cart);
+        // The tyre: a flattened sphere, round, so only the spokes show the spin.
+        let tyre = world.spawn((
+            Name::new(format!("wheel {i} tyre")),
+            Transform::IDENTITY.with_scale(Vec3::new(1.0, 1.0, 0.15)),
+            disc.clone(),
+            paint(Vec3::splat(0.05), 8.0),
+        ));
+        let _ = set_parent(world, tyre, wheel);
+        for k in 0..3 {
+            let angle = k as f32 * std::f32::consts::PI / 3.0;
+            let spoke = world.spawn((
+                Name::new(format!("wheel {i} spoke {k}")),
+                Transform::IDENTITY.with_rotation(Quat::from_rotation_z(angle)),
+                spoke.clone(),
+                paint(hue_to_rgb(k as f32 / 3.0) * 0.8 + Vec3::splat(0.1), 32.0),
+            ));
+            let _ = set_parent(world, spoke, wheel);
+        }
+    }
+    world.spawn((
+        Name::new("camera"),
+        Camera {
+            near: 0.1,
+            far: 100.0,
+            clear_color: Vec3::new(0.05, 0.06, 0.09),
+            ..Camera::default().with_size(width, height)
+        },
+        Transform::looking_at(Vec3::new(0.0, 0.9, 3.6), Vec3::new(0.0, 0.25, 0.0), Vec3::Y),
+    ))
+}

@@ -8,8 +8,8 @@
 use glam::{Vec3, Vec4};
 use glint_scene::post::{Bloom, ColorCorrection, MotionBlur, Tonemap, Vignette};
 use glint_scene::{
-    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, PostEffect, PostStack,
-    ShadowSettings, Time, Transform,
+    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, Name, PostEffect, PostStack,
+    ShadowSettings, Spin, Time, Transform, animate, set_parent,
 };
 use hecs::{Entity, World};
 use winit::keyboard::KeyCode;
@@ -115,12 +115,38 @@ pub fn build(world: &mut World, width: u32, height: u32) -> Entity {
             Material::color(Vec3::new(0.3, 0.32, 0.4)),
         ));
     }
-    world.spawn((
+    let player = world.spawn((
+        Name::new("player"),
         Transform::from_translation(Vec3::new(0.0, 0.5, 0.0)),
         Mesh::new(MeshData::cube()),
         Material::color(Vec3::new(0.15, 0.45, 1.0)).with_specular(0.6, 48.0),
         Player,
     ));
+    // A turret riding the player (a child: it moves with it) that sweeps round, with a barrel
+    // (the turret's child) pointing out of it.
+    let metal = Material::color(Vec3::new(0.55, 0.6, 0.7)).with_specular(0.8, 96.0);
+    let turret = world.spawn((
+        Name::new("turret"),
+        Transform::from_translation(Vec3::new(0.0, 0.62, 0.0))
+            .with_scale(Vec3::new(0.6, 0.25, 0.6)),
+        Mesh::new(MeshData::uv_sphere(0.5, 24, 12)),
+        metal.clone(),
+        Spin::new(Vec3::Y, 1.5),
+    ));
+    let barrel = world.spawn((
+        Name::new("barrel"),
+        // In the turret's squashed frame: 1 / scale undoes it, so the barrel is round.
+        Transform::from_translation(Vec3::new(0.0, 0.0, -0.7)).with_scale(Vec3::new(
+            0.12 / 0.6,
+            0.12 / 0.25,
+            0.8 / 0.6,
+        )),
+        Mesh::new(MeshData::cube()),
+        metal,
+    ));
+    // Both links join entities spawned just above, so neither can be refused.
+    let _ = set_parent(world, turret, player);
+    let _ = set_parent(world, barrel, turret);
     world.spawn((DirectionalLight {
         direction: Vec3::new(-0.4, -1.0, -0.3).normalize(),
         color: Vec3::ONE,
@@ -364,7 +390,8 @@ pub fn app(options: Options, scripted: bool) -> App {
     let mut app = App::new(world)
         .with_title("Glint arena: dodge! (WASD, R restarts, F1 inspector)")
         .with_options(options)
-        .add_system(system);
+        .add_system(system)
+        .add_system(|world, time, _| animate(world, time)); // the turret's sweep
     if scripted {
         app = app.with_input_script(script);
     }

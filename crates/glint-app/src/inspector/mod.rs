@@ -14,8 +14,9 @@ use egui::{Color32, Ui};
 use glam::Vec3;
 use glint_render::Frame;
 use glint_scene::{
-    AmbientLight, Camera, DirectionalLight, LinearMotion, Material, Mesh, Orbit, PointLight,
-    PostEffect, PreviousTransform, ShadowFilter, ShadowSettings, Spin, Teleported, Time, Transform,
+    AmbientLight, Camera, Children, DirectionalLight, GlobalTransform, LinearMotion, Material,
+    Mesh, Name, Orbit, Parent, PointLight, PostEffect, PreviousTransform, ShadowFilter,
+    ShadowSettings, Spin, Teleported, Time, Transform, remove_parent, set_parent,
 };
 
 pub use effects::{Inspect, effect_catalogue, effect_params};
@@ -68,6 +69,9 @@ pub enum Panel {
     /// The parameters of the effect at this index of the stack (inside [`Panel::PostStack`]).
     Effect(usize),
 }
+
+/// How deep the entity tree folds out; deeper children are counted, not listed.
+const MAX_TREE_DEPTH: usize = 64;
 
 /// Frames a [`Inspector::show_panels`] request holds the panels open: long enough for egui's
 /// open animation to finish and the scroll to settle on the last panel asked for.
@@ -257,21 +261,59 @@ impl Inspector {
         ));
     }
 
+    /// The entities as a tree: roots in world order, each child folded under its parent.
     fn entities(&mut self, ui: &mut Ui, world: &World, edits: &mut Vec<Edit>) {
-        let list: Vec<Entity> = world.iter().map(|e| e.entity()).collect();
-        ui.label(format!("{} entities", list.len()));
-        for entity in list {
-            let names = component_names(world, entity);
-            let panel = Panel::Entity(entity);
-            let response = egui::CollapsingHeader::new(format!("{entity:?}: {}", names.join(", ")))
-                .id_salt(entity)
-                .open(self.wanted(panel))
-                .show(ui, |ui| edit_entity(ui, world, entity, edits));
-            if self.focus(panel) {
-                response
-                    .header_response
-                    .scroll_to_me(Some(egui::Align::Min));
-            }
+        let roots: Vec<Entity> = world
+            .iter()
+            .filter(|e| !e.has::<Parent>())
+            .map(|e| e.entity())
+            .collect();
+        ui.label(format!("{} entities", world.len()));
+        for entity in roots {
+            self.entity_row(ui, world, entity, edits, 0);
+        }
+    }
+
+    /// One entity's header (its name where it has one, else its id) with its components and
+    /// its children folded out below; folded rows cost nothing, so any tree shows.
+    fn entity_row(
+        &mut self,
+        ui: &mut Ui,
+        world: &World,
+        entity: Entity,
+        edits: &mut Vec<Edit>,
+        depth: usize,
+    ) {
+        let names = component_names(world, entity);
+        let label = match world.get::<&Name>(entity) {
+            Ok(name) => format!("{} ({entity:?})", name.0),
+            Err(_) => format!("{entity:?}"),
+        };
+        let children: Vec<Entity> = world
+            .get::<&Children>(entity)
+            .map(|c| c.as_slice().to_vec())
+            .unwrap_or_default();
+        let panel = Panel::Entity(entity);
+        let response = egui::CollapsingHeader::new(format!("{label}: {}", names.join(", ")))
+            .id_salt(entity)
+            .open(self.wanted(panel))
+            .show(ui, |ui| {
+                edit_entity(ui, world, entity, edits);
+                if depth >= MAX_TREE_DEPTH && !children.is_empty() {
+                    ui.label(format!(
+                        "{} children (deeper than {MAX_TREE_DEPTH} levels)",
+                        children.len()
+                    ));
+                    return;
+                }
+                for child in children {
+                    self.entity_row(ui, world, child, edits, depth + 1);
+                }
+            });
+        if self.focus(panel) {
+            response
+                .header_response
+                .scroll_to_me(Some(egui::Align::Min));
         }
     }
 
@@ -380,6 +422,9 @@ pub enum Edit {
     CameraView(Entity, CameraView),
     /// A change to a camera's post stack.
     Stack(Entity, StackEdit),
+    /// Re-parents the entity (`None`: makes it a root); a link that would close a cycle is
+    /// refused.
+    Parent(Entity, Option<Entity>),
 }
 
 /// The settings of a [`Camera`] the inspector edits.
@@ -459,6 +504,18 @@ pub fn apply(world: &mut World, edit: Edit) -> bool {
             Ok(mut c) => apply_to_stack(&mut c.post.effects, edit),
             Err(_) => false,
         },
+        Edit::Parent(e, Some(parent)) => match set_parent(world, e, parent) {
+            Ok(()) => true,
+            Err(err) => {
+                log::warn!("inspector: {err}");
+                false
+            }
+        },
+        Edit::Parent(e, None) => {
+            let had = world.get::<&Parent>(e).is_ok();
+            remove_parent(world, e);
+            had
+        }
     }
 }
 
@@ -537,9 +594,13 @@ pub fn component_names(world: &World, entity: Entity) -> Vec<&'static str> {
     let Ok(e) = world.entity(entity) else {
         return Vec::new();
     };
-    let known: [(&str, bool); 15] = [
+    let known: [(&str, bool); 19] = [
         ("Transform", e.has::<Transform>()),
         ("PreviousTransform", e.has::<PreviousTransform>()),
+        ("GlobalTransform", e.has::<GlobalTransform>()),
+        ("Parent", e.has::<Parent>()),
+        ("Children", e.has::<Children>()),
+        ("Name", e.has::<Name>()),
         ("Mesh", e.has::<Mesh>()),
         ("Material", e.has::<Material>()),
         ("Camera", e.has::<Camera>()),
@@ -556,6 +617,8 @@ pub fn component_names(world: &World, entity: Entity) -> Vec<&'static str> {
     ];
     let mut names: Vec<&str> = known.iter().filter(|k| k.1).map(|k| k.0).collect();
     let other = e.len().saturating_sub(names.len());
+    // The header shows the name itself.
+    names.retain(|n| *n != "Name");
     if other > 0 {
         names.push(if other == 1 { "+1 other" } else { "+others" });
     }
@@ -603,6 +666,28 @@ fn edit_copy<T: hecs::Component + Clone + PartialEq>(
     }
 }
 
+/// The entity's parent, chosen from the entities with a transform (named ones by name).
+fn parent_field(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>) {
+    let label = |e: Entity| match world.get::<&Name>(e) {
+        Ok(name) => format!("{} ({e:?})", name.0),
+        Err(_) => format!("{e:?}"),
+    };
+    let current = world.get::<&Parent>(entity).ok().map(|p| p.0);
+    let mut chosen = current;
+    egui::ComboBox::new(("parent", entity), "parent")
+        .selected_text(current.map_or("none (a root)".to_string(), label))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut chosen, None, "none (a root)");
+            let mut candidates = world.query::<(Entity, &Transform)>();
+            for (e, _) in candidates.iter().filter(|(e, _)| *e != entity) {
+                ui.selectable_value(&mut chosen, Some(e), label(e));
+            }
+        });
+    if chosen != current {
+        edits.push(Edit::Parent(entity, chosen));
+    }
+}
+
 /// A light's shadows: on or off, and their settings while on.
 fn shadow_settings(ui: &mut Ui, shadows: &mut Option<ShadowSettings>) {
     let mut on = shadows.is_some();
@@ -642,6 +727,10 @@ fn shadow_settings(ui: &mut Ui, shadows: &mut Option<ShadowSettings>) {
 }
 
 fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>) {
+    let in_tree = world.get::<&GlobalTransform>(entity).ok().map(|g| *g);
+    if in_tree.is_some() {
+        ui.label("local transform (relative to the parent)");
+    }
     edit_copy(
         world,
         entity,
@@ -652,6 +741,31 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
         },
         |t| Edit::Transform(entity, t),
     );
+    if let Some(global) = in_tree {
+        let (scale, rotation, position) = global.matrix().to_scale_rotation_translation();
+        let (y, x, z) = rotation.to_euler(glam::EulerRot::YXZ);
+        ui.label(format!(
+            "global: position ({:.3}, {:.3}, {:.3}), rotation YXZ ({:.1}°, {:.1}°, {:.1}°), \
+             scale ({:.3}, {:.3}, {:.3}){}",
+            position.x,
+            position.y,
+            position.z,
+            y.to_degrees(),
+            x.to_degrees(),
+            z.to_degrees(),
+            scale.x,
+            scale.y,
+            scale.z,
+            if global.is_visible() {
+                ""
+            } else {
+                ", hidden by an ancestor"
+            }
+        ));
+    }
+    if world.get::<&Transform>(entity).is_ok() {
+        parent_field(ui, world, entity, edits);
+    }
     edit_copy(
         world,
         entity,
