@@ -198,7 +198,7 @@ fn a_parent_with_zero_or_nan_scale_hides_its_subtree_without_nan() {
             .filter(|s| app.world.get::<&Parent>(s.entity).is_ok())
             .count();
         assert_eq!(
-            hidden, 17,
+            hidden, 21,
             "every drawable below the cart is skipped ({bad})"
         );
         app.render().unwrap();

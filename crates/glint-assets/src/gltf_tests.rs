@@ -198,10 +198,27 @@ fn load_str(json: &str) -> Result<(World, crate::LoadedScene), AssetError> {
     Ok((world, scene))
 }
 
+/// Where an entity is in the world: its global transform where it is in the scene graph (every
+/// loaded node is), decomposed; else its own.
+fn placed(world: &World, entity: hecs::Entity) -> Transform {
+    match world.get::<&glint_scene::GlobalTransform>(entity) {
+        Ok(g) => {
+            let (scale, rotation, translation) = g.matrix().to_scale_rotation_translation();
+            Transform {
+                translation: translation.as_vec3(),
+                rotation: rotation.as_quat(),
+                scale: scale.as_vec3(),
+            }
+        }
+        Err(_) => *world.get::<&Transform>(entity).unwrap(),
+    }
+}
+
+/// Every mesh entity with its world placement.
 fn meshes(world: &World) -> Vec<(Transform, Mesh, Material)> {
-    let mut q = world.query::<(&Transform, &Mesh, &Material)>();
+    let mut q = world.query::<(hecs::Entity, &Mesh, &Material)>();
     q.iter()
-        .map(|(t, m, mat)| (*t, m.clone(), mat.clone()))
+        .map(|(e, m, mat)| (placed(world, e), m.clone(), mat.clone()))
         .collect()
 }
 
@@ -353,7 +370,7 @@ fn missing_normals_become_flat_normals() {
 }
 
 #[test]
-fn hierarchy_is_flattened_with_rotated_scaled_parent() {
+fn hierarchy_composes_a_rotated_scaled_parent() {
     let (b, _) = quad_file("");
     let parent_r = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);
     let child_r = Quat::from_rotation_x(0.3);
@@ -374,7 +391,8 @@ fn hierarchy_is_flattened_with_rotated_scaled_parent() {
     assert!(t.translation.abs_diff_eq(Vec3::new(3.0, 0.0, 0.0), 1e-5));
     assert!(t.scale.abs_diff_eq(Vec3::new(2.0, 6.0, 2.0), 1e-5));
 
-    // A non-uniformly scaled parent over a rotated child shears: approximated, warned once.
+    // A non-uniformly scaled parent over a rotated child shears its world matrix: the scene
+    // graph composes the two exactly (no Transform has to hold the shear), silently.
     let rest = r#""meshes":[{"primitives":[{"attributes":{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2},"indices":3}]}],
         "nodes":[{"children":[1,2],"scale":[3,1,1]},
                  {"mesh":0,"rotation":[0,0,0.38268343,0.9238795]},
@@ -383,13 +401,54 @@ fn hierarchy_is_flattened_with_rotated_scaled_parent() {
     let (world, scene) = load_str(&b.embedded(rest)).unwrap();
     assert_eq!(meshes(&world).len(), 2);
     assert_eq!(scene.counts.meshes, 1, "one mesh instanced twice");
-    let shear: Vec<_> = scene
-        .warnings
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let expected = glam::DMat4::from_scale(glam::DVec3::new(3.0, 1.0, 1.0))
+        * glam::DMat4::from_quat(glam::DQuat::from_rotation_z(std::f64::consts::FRAC_PI_4));
+    for (e, _) in world.query::<(hecs::Entity, &Mesh)>().iter() {
+        let got = world
+            .get::<&glint_scene::GlobalTransform>(e)
+            .unwrap()
+            .matrix();
+        assert!(got.abs_diff_eq(expected, 1e-6), "{got} against {expected}");
+    }
+}
+
+#[test]
+fn a_node_matrix_with_shear_survives_loading() {
+    // A node `matrix` no translation, rotation and scale can express: x' = x + 0.5 y.
+    let (b, _) = quad_file("");
+    let sheared = [
+        1.0, 0.0, 0.0, 0.0, 0.5, 1.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 1.0, 2.0, 3.0, 1.0f64,
+    ];
+    let parent = glam::DMat4::from_rotation_y(0.4);
+    let rest = format!(
+        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2}},"indices":3}}]}}],
+        "nodes":[{{"children":[1],"rotation":[0,{},0,{}]}},{{"mesh":0,"matrix":{sheared:?}}}],
+        "scenes":[{{"nodes":[0]}}]"#,
+        (0.2f64).sin(),
+        (0.2f64).cos()
+    );
+    let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let file = parent * glam::DMat4::from_cols_array(&sheared);
+    let draws = glint_scene::extract(&world, &glint_scene::Time::default()).draws;
+    assert_eq!(draws.len(), 1);
+    // Every vertex where the file's matrices put it.
+    for p in &draws[0].mesh.data().positions {
+        let p = p.as_dvec3();
+        let (got, want) = (draws[0].model.transform_point3(p), file.transform_point3(p));
+        assert!((got - want).length() < 1e-6, "{p}: {got} against {want}");
+    }
+    let node = world
+        .query::<(hecs::Entity, &glint_scene::Name)>()
         .iter()
-        .filter(|w| w.contains("shear"))
-        .collect();
-    assert_eq!(shear.len(), 1, "{:?}", scene.warnings);
-    assert!(meshes(&world).iter().all(|(t, ..)| t.is_finite()));
+        .find(|(_, n)| n.0 == "node 1")
+        .map(|(e, _)| e)
+        .unwrap();
+    assert!(
+        world.get::<&glint_scene::LocalMatrix>(node).is_ok(),
+        "kept whole"
+    );
 }
 
 #[test]
@@ -641,9 +700,9 @@ fn lights_and_cameras() {
     );
 
     let mut points: Vec<(Transform, PointLight)> = world
-        .query::<(&Transform, &PointLight)>()
+        .query::<(hecs::Entity, &PointLight)>()
         .iter()
-        .map(|(t, l)| (*t, *l))
+        .map(|(e, l)| (placed(&world, e), *l))
         .collect();
     points.sort_by(|a, b| b.1.intensity.total_cmp(&a.1.intensity));
     assert_eq!(points.len(), 3);
@@ -654,17 +713,14 @@ fn lights_and_cameras() {
         (1.0, f32::INFINITY)
     );
 
-    let cams: Vec<(Camera, Transform)> = world
-        .query::<(&Camera, &Transform)>()
-        .iter()
-        .map(|(c, t)| (c.clone(), *t))
-        .collect();
-    assert_eq!(cams.len(), 1);
-    let (c, t) = &cams[0];
+    // The camera hangs below its (scaled) node; the view takes the rigid part.
+    let views = glint_scene::extract(&world, &glint_scene::Time::default()).cameras;
+    assert_eq!(views.len(), 1);
+    let c = &views[0].camera;
     assert_eq!((c.fov_y, c.near, c.far), (0.8, 0.05, 1000.0));
     assert_eq!(c.size, glam::UVec2::new(320, 200));
-    assert_eq!(t.translation, Vec3::new(0.0, 1.0, 5.0));
-    assert_eq!(t.scale, Vec3::ONE);
+    assert_eq!(views[0].position, glam::DVec3::new(0.0, 1.0, 5.0));
+    assert!(views[0].rotation.abs_diff_eq(glam::DQuat::IDENTITY, 1e-12));
 }
 
 #[test]
@@ -712,7 +768,8 @@ fn defaults_frame_the_scene() {
         "sphere fits vertically"
     );
     assert!(camera.near < distance - radius && camera.far > distance + radius);
-    assert_eq!(scene.entities.len(), 3);
+    // The node, its primitive, the default light and camera.
+    assert_eq!(scene.entities.len(), 4);
 }
 
 #[test]
@@ -887,10 +944,10 @@ fn animations_play_the_files_keys_exactly_and_interpolate_between() {
     // The cubes, by where they rest: the bouncer at x = 1.5, the blinker at x = −1.5.
     let entity_at = |world: &World, x: f32| {
         world
-            .query::<(hecs::Entity, &Transform, &Mesh)>()
+            .query::<(hecs::Entity, &Mesh)>()
             .iter()
-            .find(|(_, t, _)| (t.translation.x - x).abs() < 1e-6)
-            .map(|(e, ..)| e)
+            .map(|(e, _)| e)
+            .find(|&e| (placed(world, e).translation.x - x).abs() < 1e-6)
             .unwrap()
     };
     let (bouncer, blinker) = (entity_at(&world, 1.5), entity_at(&world, -1.5));
@@ -917,15 +974,17 @@ fn animations_play_the_files_keys_exactly_and_interpolate_between() {
         let mut at = time;
         at.frame = frame;
         play_animations(&mut world, &at);
+        // The channels write the nodes' local transforms; the tree places the meshes.
+        glint_scene::propagate_transforms(&mut world);
         let turn = Quat::from_rotation_y(t % 4.0 * std::f32::consts::FRAC_PI_2);
         let local = Vec3::new(1.5, bounce_y(t % 2.0), 0.0);
         let want = turn * local;
-        let got = world.get::<&Transform>(bouncer).unwrap().translation;
+        let got = placed(&world, bouncer).translation;
         assert!(
             got.abs_diff_eq(want, 1e-5),
             "t = {t}: bouncer at {got}, want {want}"
         );
-        let got_rotation = world.get::<&Transform>(bouncer).unwrap().rotation;
+        let got_rotation = placed(&world, bouncer).rotation;
         assert!(
             got_rotation.dot(turn).abs() > 1.0 - 1e-6,
             "t = {t}: {got_rotation}"
@@ -935,7 +994,7 @@ fn animations_play_the_files_keys_exactly_and_interpolate_between() {
         } else {
             0.4
         };
-        let got = world.get::<&Transform>(blinker).unwrap().scale;
+        let got = placed(&world, blinker).scale;
         assert!(
             got.abs_diff_eq(Vec3::splat(scale), 1e-6),
             "t = {t}: blinker scale {got}"

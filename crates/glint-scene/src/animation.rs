@@ -163,6 +163,12 @@ pub enum TargetKind {
     Unscaled,
     /// The position, and the node's −Z as a directional light's direction.
     Light,
+    /// The node's local translation, rotation and scale, relative to its parent: the entity
+    /// stands for the node in a scene graph (its `Parent` is the parent node's entity).
+    Local,
+    /// Only the node's −Z, as a directional light's direction (its position comes from the
+    /// scene graph).
+    Direction,
 }
 
 /// A skin of a [`Rig`]: the nodes that are its joints and their inverse bind matrices (each
@@ -208,6 +214,16 @@ impl Rig {
     /// Every node's world matrix with `clip` at `t` seconds (the rest pose where no channel
     /// moves a property).
     pub fn pose(&self, clip: Option<&AnimationClip>, t: f32) -> Vec<DMat4> {
+        self.world_pose(&self.local_pose(clip, t))
+    }
+
+    /// Every node's local translation, rotation and scale with `clip` at `t` seconds, and
+    /// whether a channel moved it (else the rest pose's, whose exact matrix is `rest`).
+    pub fn local_pose(
+        &self,
+        clip: Option<&AnimationClip>,
+        t: f32,
+    ) -> Vec<(Vec3, Quat, Vec3, bool)> {
         let mut local: Vec<(Vec3, Quat, Vec3, bool)> = self
             .nodes
             .iter()
@@ -225,6 +241,11 @@ impl Rig {
             }
             l.3 = true;
         }
+        local
+    }
+
+    /// Every node's world matrix from a [`Rig::local_pose`].
+    pub fn world_pose(&self, local: &[(Vec3, Quat, Vec3, bool)]) -> Vec<DMat4> {
         let mut world = vec![DMat4::IDENTITY; self.nodes.len()];
         for &i in &self.order {
             let (t, r, s, animated) = local[i];
@@ -318,15 +339,35 @@ impl AnimationPlayer {
 pub fn play_animations(world: &mut World, time: &Time) {
     let seconds = time.seconds();
     let mut writes: Vec<(Entity, DMat4, TargetKind)> = Vec::new();
+    let mut locals: Vec<(Entity, Transform)> = Vec::new();
     let mut skins: Vec<(Entity, Vec<Mat4>)> = Vec::new();
     for player in world.query_mut::<&AnimationPlayer>() {
         let rig = &player.rig;
-        let pose = rig.pose(rig.clips.get(player.clip), player.clip_time(seconds));
-        writes.extend(
-            rig.targets
-                .iter()
-                .filter_map(|&(e, node, kind)| pose.get(node).map(|m| (e, *m, kind))),
-        );
+        let local = rig.local_pose(rig.clips.get(player.clip), player.clip_time(seconds));
+        let pose = rig.world_pose(&local);
+        for &(e, node, kind) in &rig.targets {
+            match (kind, local.get(node)) {
+                // A node no channel moves keeps the Transform (or LocalMatrix) it loaded with.
+                (TargetKind::Local, Some(&(translation, rotation, scale, true))) => {
+                    let rotation = rotation.normalize();
+                    let rotation = if rotation.is_finite() {
+                        rotation
+                    } else {
+                        Quat::IDENTITY
+                    };
+                    locals.push((
+                        e,
+                        Transform {
+                            translation,
+                            rotation,
+                            scale,
+                        },
+                    ));
+                }
+                (TargetKind::Local, _) => {}
+                (kind, _) => writes.extend(pose.get(node).map(|m| (e, *m, kind))),
+            }
+        }
         skins.extend(rig.skinned.iter().filter_map(|t| {
             let joints = rig.skin_matrices(&pose, t.skin, t.node)?;
             Some((t.entity, joints))
@@ -335,6 +376,11 @@ pub fn play_animations(world: &mut World, time: &Time) {
     for (entity, joints) in skins {
         if let Ok(skin) = world.query_one_mut::<&mut Skin>(entity) {
             skin.joints = joints;
+        }
+    }
+    for (entity, local) in locals {
+        if let Ok(t) = world.query_one_mut::<&mut Transform>(entity) {
+            *t = local;
         }
     }
     for (entity, m, kind) in writes {
@@ -348,7 +394,9 @@ pub fn play_animations(world: &mut World, time: &Time) {
         } else {
             Quat::IDENTITY
         };
-        if let Ok(t) = world.query_one_mut::<&mut Transform>(entity) {
+        if kind != TargetKind::Direction
+            && let Ok(t) = world.query_one_mut::<&mut Transform>(entity)
+        {
             t.translation = translation.as_vec3();
             match kind {
                 TargetKind::Transform => {
@@ -357,9 +405,11 @@ pub fn play_animations(world: &mut World, time: &Time) {
                 }
                 TargetKind::Unscaled => t.rotation = rotation,
                 TargetKind::Light => {}
+                // Local targets are written above; Direction moves no Transform.
+                TargetKind::Local | TargetKind::Direction => {}
             }
         }
-        if kind == TargetKind::Light
+        if matches!(kind, TargetKind::Light | TargetKind::Direction)
             && let Ok(light) = world.query_one_mut::<&mut DirectionalLight>(entity)
         {
             let d = m.transform_vector3(glam::DVec3::NEG_Z);

@@ -43,6 +43,13 @@ impl Children {
     }
 }
 
+/// A local transform that `Transform`'s translation, rotation and scale cannot hold (a shear,
+/// as a glTF node's `matrix` may have): where an entity has one, propagation uses it in place
+/// of its `Transform`, which stays as its nearest decomposition (for the inspector). An entity
+/// with one is always given a [`GlobalTransform`], in a tree or not.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalMatrix(pub DMat4);
+
 /// A human-readable name (the inspector shows it; glTF node names load into it).
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Name(pub String);
@@ -65,6 +72,8 @@ pub struct GlobalTransform {
     /// The local transform it was computed from: unchanged, and under an unchanged parent,
     /// the matrix is not recomputed.
     local: Transform,
+    /// The [`LocalMatrix`] it was computed from, where it has one.
+    local_matrix: Option<DMat4>,
     /// False where an ancestor has a zero or non-finite scale or a non-finite transform, or
     /// this entity's own transform is non-finite.
     visible: bool,
@@ -81,6 +90,7 @@ impl GlobalTransform {
             previous: DMat4::IDENTITY,
             parent,
             local: Transform::IDENTITY,
+            local_matrix: None,
             visible: false,
             fresh: true,
             dirty: true,
@@ -212,7 +222,13 @@ fn topology_changed(world: &World) -> bool {
         .without::<&Parent>()
         .iter()
         .any(|g| g.parent.is_some());
-    links || detached
+    let matrices = world
+        .query::<&LocalMatrix>()
+        .without::<&GlobalTransform>()
+        .iter()
+        .next()
+        .is_some();
+    links || detached || matrices
 }
 
 /// Rebuilds `Children` and the set of entities with a `GlobalTransform` from the `Parent`
@@ -276,6 +292,12 @@ fn rebuild(world: &mut World) {
     for e in stale {
         let _ = world.remove_one::<Children>(e);
     }
+    let lone_matrices: Vec<Entity> = world
+        .query::<(Entity, &LocalMatrix)>()
+        .iter()
+        .map(|(e, _)| e)
+        .filter(|e| !parent_of.contains_key(e) && !children.contains_key(e))
+        .collect();
     let mut in_tree: Vec<(Entity, Option<Entity>)> = links
         .iter()
         .map(|&(c, p)| (c, Some(p)))
@@ -285,6 +307,7 @@ fn rebuild(world: &mut World) {
                 .filter(|p| !parent_of.contains_key(p))
                 .map(|&p| (p, None)),
         )
+        .chain(lone_matrices.iter().map(|&e| (e, None)))
         .collect();
     in_tree.sort_by_key(|(e, _)| e.id());
     let leaving: Vec<Entity> = world
@@ -292,6 +315,7 @@ fn rebuild(world: &mut World) {
         .iter()
         .filter(|(e, _)| !parent_of.contains_key(e) && !children.contains_key(e))
         .map(|(e, _)| e)
+        .filter(|e| !lone_matrices.contains(e))
         .collect();
     for e in leaving {
         let _ = world.remove_one::<GlobalTransform>(e);
@@ -365,31 +389,46 @@ fn walk_trees(world: &mut World) -> bool {
         &mut GlobalTransform,
         Option<&Children>,
         Option<&Teleported>,
+        Option<&LocalMatrix>,
     )>();
     while let Some((entity, from)) = stack.pop() {
         // Every node in a tree has a GlobalTransform (rebuild gave it one); one without a
         // Transform is skipped with its subtree (nothing places it).
-        let Some((local, global, children, teleported)) = view.get_mut(entity) else {
+        let Some((local, global, children, teleported, matrix)) = view.get_mut(entity) else {
             unplaced.push(entity);
             continue;
         };
-        let changed = from.changed || global.fresh || global.dirty || *local != global.local;
+        let matrix = matrix.map(|m| m.0);
+        let changed = from.changed
+            || global.fresh
+            || global.dirty
+            || *local != global.local
+            || matrix != global.local_matrix;
         if changed {
-            global.matrix = from.matrix * local.matrix_f64();
+            global.matrix = from.matrix * matrix.unwrap_or_else(|| local.matrix_f64());
             global.local = *local;
+            global.local_matrix = matrix;
         }
         global.dirty = false;
-        global.visible = from.visible && local.is_finite() && global.matrix.is_finite();
+        let own_ok = match matrix {
+            Some(m) => m.is_finite(),
+            None => local.is_finite(),
+        };
+        global.visible = from.visible && own_ok && global.matrix.is_finite();
         let teleported = from.teleported || teleported.is_some();
         if global.fresh || teleported {
             global.previous = global.matrix;
         }
         global.fresh = false;
         if let Some(children) = children {
+            let degenerate = match matrix {
+                Some(m) => m.determinant() == 0.0,
+                None => local.scale.cmpeq(glam::Vec3::ZERO).any(),
+            };
             let passes = Inherited {
                 matrix: global.matrix,
                 changed,
-                visible: global.visible && local.scale.cmpne(glam::Vec3::ZERO).all(),
+                visible: global.visible && !degenerate,
                 teleported,
             };
             stack.extend(children.0.iter().map(|&c| (c, passes)));

@@ -21,8 +21,8 @@ pub mod transform;
 pub use animation::{AnimationClip, AnimationPlayer, Rig, play_animations};
 pub use camera::{Camera, Viewport};
 pub use hierarchy::{
-    Children, GlobalTransform, HierarchyError, Name, Parent, despawn_tree, despawn_trees,
-    propagate_transforms, remove_parent, set_parent,
+    Children, GlobalTransform, HierarchyError, LocalMatrix, Name, Parent, despawn_tree,
+    despawn_trees, propagate_transforms, remove_parent, set_parent,
 };
 pub use image::HdrImage;
 pub use light::{

@@ -2,13 +2,16 @@
 //!
 //! What is read, and how it maps onto Glint's components:
 //!
-//! * **Nodes**: the hierarchy of the default scene (or the first, or every root node when the
-//!   file has no scene) is flattened: world = parent × local, decomposed into a [`Transform`](glint_scene::Transform). A
-//!   matrix with shear cannot be a `Transform`; it is approximated by the decomposition and a
-//!   warning is logged once per file.
+//! * **Nodes**: every node of the default scene (or the first, or every root node when the file
+//!   has no scene) becomes an entity of the scene graph: a `Name` (the node's, else `node N`),
+//!   its local `Transform` and a `Parent` (its parent node's entity). A local `matrix` with
+//!   shear, which no translation, rotation and scale can hold, is kept whole as a `LocalMatrix`
+//!   beside its nearest `Transform`, so it survives exactly. A node's meshes, light and camera
+//!   are entities below it (named after it, at the identity); global transforms are propagated
+//!   before the load returns, and animation channels write the nodes' local transforms.
 //! * **Meshes**: every primitive of mode `TRIANGLES`, `TRIANGLE_STRIP` or `TRIANGLE_FAN` (the
 //!   last two converted to lists, winding kept) becomes one entity with `Transform`, `Mesh` and
-//!   `Material` (points and lines are skipped with a warning). Indices may be u8/u16/u32 or absent
+//!   `Material`, a child of its node's entity (points and lines are skipped with a warning). Indices may be u8/u16/u32 or absent
 //!   (0..n). A primitive without `NORMAL` gets **flat normals**: its vertices are split per
 //!   triangle and each gets its face's normal. Without `TEXCOORD_0` the UVs are zero and the
 //!   tangents any orthonormal frame of the normal (nothing can be mapped). Tangents
@@ -189,7 +192,6 @@ pub(super) struct Loader<'a> {
     pub(super) images: HashMap<usize, Result<glint_scene::TextureData, String>>,
     pub(super) materials: HashMap<Option<usize>, Material>,
     pub(super) primitives: HashMap<(usize, usize), Option<(Mesh, Material)>>,
-    pub(super) shear_warned: bool,
 }
 
 impl Loader<'_> {

@@ -25,28 +25,33 @@ pub fn framing_camera(bounds: Option<(Vec3, Vec3)>, size: UVec2) -> (Camera, Tra
     (camera, Transform::looking_at(eye, centre, Vec3::Y))
 }
 
-pub(super) fn decompose(loader: &mut Loader, m: &DMat4, node: usize) -> Option<Transform> {
-    if !m.is_finite() {
-        loader.warn(format!("node {node} has a non-finite transform; skipped"));
-        return None;
-    }
+/// Whether a matrix's axes are skewed (beyond 1e-4 in the cosine of any pair's angle), so
+/// that no translation, rotation and scale can express it.
+pub(super) fn has_shear(m: &DMat4) -> bool {
     let (c0, c1, c2) = (
         m.x_axis.truncate(),
         m.y_axis.truncate(),
         m.z_axis.truncate(),
     );
     let (l0, l1, l2) = (c0.length(), c1.length(), c2.length());
-    if l0 > 1e-12 && l1 > 1e-12 && l2 > 1e-12 {
-        let skew = (c0.dot(c1) / (l0 * l1))
-            .abs()
-            .max((c0.dot(c2) / (l0 * l2)).abs())
-            .max((c1.dot(c2) / (l1 * l2)).abs());
-        if skew > 1e-4 && !loader.shear_warned {
-            loader.shear_warned = true;
-            loader.warn(format!(
-                "node {node}'s world matrix has shear, which a Transform cannot hold; approximated (further sheared nodes not reported)"
-            ));
-        }
+    if l0 <= 1e-12 || l1 <= 1e-12 || l2 <= 1e-12 {
+        return false;
+    }
+    let skew = (c0.dot(c1) / (l0 * l1))
+        .abs()
+        .max((c0.dot(c2) / (l0 * l2)).abs())
+        .max((c1.dot(c2) / (l1 * l2)).abs());
+    skew > 1e-4
+}
+
+/// A node's local matrix as the nearest `Transform` (a shear is kept whole beside it, as a
+/// `LocalMatrix`); `None`, with a warning, where it is not finite.
+pub(super) fn decompose(loader: &mut Loader, m: &DMat4, node: usize) -> Option<Transform> {
+    if !m.is_finite() {
+        loader.warn(format!(
+            "node {node} has a non-finite transform; skipped with everything below it"
+        ));
+        return None;
     }
     let (scale, rotation, translation) = m.to_scale_rotation_translation();
     let rotation = rotation.as_quat().normalize();

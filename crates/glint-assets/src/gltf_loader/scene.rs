@@ -6,13 +6,16 @@ use std::path::{Path, PathBuf};
 
 use glam::{DMat4, DVec3, Mat4, Vec3};
 use glint_scene::animation::{SkinnedTarget, TargetKind};
-use glint_scene::{AnimationPlayer, Camera, DirectionalLight, PointLight, Skin, Transform};
+use glint_scene::{
+    AnimationPlayer, Camera, DirectionalLight, LocalMatrix, Name, Parent, PointLight, Skin,
+    Transform, propagate_transforms,
+};
 use hecs::World;
 
 use super::animation::{Walk, load_rig};
 use super::buffers::load_buffer;
 use super::meshes::load_primitive;
-use super::nodes::{decompose, framing_camera};
+use super::nodes::{decompose, framing_camera, has_shear};
 use super::{LoadOptions, LoadedScene, Loader, SUPPORTED_EXTENSIONS, map_gltf_error};
 use crate::AssetError;
 
@@ -83,7 +86,6 @@ pub(super) fn load(
         images: HashMap::new(),
         materials: HashMap::new(),
         primitives: HashMap::new(),
-        shear_warned: false,
     };
     let mut blob = blob;
     for buffer in document.buffers() {
@@ -132,6 +134,16 @@ pub(super) fn load(
         .map(|n| (n, DMat4::IDENTITY, None))
         .collect();
     let mut walk = Walk::new(document.nodes().len());
+    // Nodes a channel moves: their entities follow the clip's local transforms.
+    // Read from the JSON: the `gltf` crate's accessors index a broken channel's node unchecked.
+    let animated: HashSet<usize> = document
+        .as_json()
+        .animations
+        .iter()
+        .flat_map(|a| a.channels.iter().map(|c| c.target.node.value()))
+        .filter(|&n| n < document.nodes().len())
+        .collect();
+    let mut node_entities: Vec<Option<hecs::Entity>> = vec![None; document.nodes().len()];
     let mut visited = HashSet::new();
     let mut meshes_used = HashSet::new();
     let mut lo = Vec3::splat(f32::INFINITY);
@@ -148,11 +160,38 @@ pub(super) fn load(
         walk.parents[node.index()] = parent_index;
         let local = Mat4::from_cols_array_2d(&node.transform().matrix()).as_dmat4();
         let world_m = parent * local;
+        // The node's entity: its name, its local transform (a shear, which a Transform cannot
+        // hold, kept whole as a LocalMatrix) and its parent's entity. A node that cannot be
+        // placed is skipped with everything below it.
+        let Some(local_t) = decompose(&mut loader, &local, node.index()) else {
+            continue;
+        };
         for child in node.children().collect::<Vec<_>>().into_iter().rev() {
             stack.push((child, world_m, Some(node.index())));
         }
-        let Some(transform) = decompose(&mut loader, &world_m, node.index()) else {
-            continue;
+        let name = node
+            .name()
+            .map_or_else(|| format!("node {}", node.index()), str::to_owned);
+        let node_entity = world.spawn((Name::new(name.clone()), local_t));
+        if has_shear(&local) {
+            let _ = world.insert_one(node_entity, LocalMatrix(local));
+        }
+        if let Some(p) = parent_index.and_then(|p| node_entities[p]) {
+            let _ = world.insert_one(node_entity, Parent(p));
+        }
+        node_entities[node.index()] = Some(node_entity);
+        scene.entities.push(node_entity);
+        if animated.contains(&node.index()) {
+            walk.targets
+                .push((node_entity, node.index(), TargetKind::Local));
+        }
+        // What the node holds hangs below it, placed by it.
+        let attached = |extra: &str| {
+            (
+                Name::new(format!("{name} {extra}")),
+                Transform::IDENTITY,
+                Parent(node_entity),
+            )
         };
         if let Some(mesh) = node.mesh() {
             meshes_used.insert(mesh.index());
@@ -166,20 +205,20 @@ pub(super) fn load(
                     continue;
                 };
                 if let Some((a, b)) = m.data().bounds() {
-                    let matrix = transform.matrix();
                     for i in 0..8 {
                         let corner = Vec3::new(
                             if i & 1 == 0 { a.x } else { b.x },
                             if i & 2 == 0 { a.y } else { b.y },
                             if i & 4 == 0 { a.z } else { b.z },
                         );
-                        let p = matrix.transform_point3(corner);
+                        let p = world_m.transform_point3(corner.as_dvec3()).as_vec3();
                         lo = lo.min(p);
                         hi = hi.max(p);
                     }
                 }
                 let skinned = node.skin().filter(|_| m.data().is_skinned());
-                let entity = world.spawn((transform, m, mat));
+                let entity = world.spawn(attached(&format!("primitive {}", primitive.index())));
+                let _ = world.insert(entity, (m, mat));
                 if let Some(skin) = skinned {
                     // Its matrices once the rig is known (after the walk).
                     let _ = world.insert_one(entity, Skin::default());
@@ -189,8 +228,6 @@ pub(super) fn load(
                         node: node.index(),
                     });
                 }
-                walk.targets
-                    .push((entity, node.index(), TargetKind::Transform));
                 scene.entities.push(entity);
                 scene.counts.primitives += 1;
             }
@@ -198,21 +235,26 @@ pub(super) fn load(
         if let Some(light) = node.light() {
             let color = Vec3::from(light.color());
             let intensity = light.intensity() * options.light_scale;
-            let entity = match light.kind() {
+            let entity = world.spawn(attached("light"));
+            match light.kind() {
                 gltf::khr_lights_punctual::Kind::Directional => {
                     let direction = world_m
                         .transform_vector3(DVec3::NEG_Z)
                         .normalize_or(DVec3::NEG_Z)
                         .as_vec3();
-                    world.spawn((
-                        Transform::from_translation(transform.translation),
+                    let _ = world.insert_one(
+                        entity,
                         DirectionalLight {
                             direction,
                             color,
                             intensity,
                             shadows: None,
                         },
-                    ))
+                    );
+                    if animated.contains(&node.index()) {
+                        walk.targets
+                            .push((entity, node.index(), TargetKind::Direction));
+                    }
                 }
                 kind => {
                     if matches!(kind, gltf::khr_lights_punctual::Kind::Spot { .. }) {
@@ -221,18 +263,17 @@ pub(super) fn load(
                             light.index()
                         ));
                     }
-                    world.spawn((
-                        Transform::from_translation(transform.translation),
+                    let _ = world.insert_one(
+                        entity,
                         PointLight {
                             color,
                             intensity,
                             range: light.range().filter(|r| *r > 0.0).unwrap_or(f32::INFINITY),
                             shadows: None,
                         },
-                    ))
+                    );
                 }
             };
-            walk.targets.push((entity, node.index(), TargetKind::Light));
             scene.entities.push(entity);
             scene.counts.lights += 1;
         }
@@ -246,13 +287,9 @@ pub(super) fn load(
                         size: options.size,
                         ..Camera::default()
                     };
-                    let t = Transform {
-                        scale: Vec3::ONE,
-                        ..transform
-                    };
-                    let entity = world.spawn((cam, t));
-                    walk.targets
-                        .push((entity, node.index(), TargetKind::Unscaled));
+                    // Its view is the rigid part of the node's world transform (scale dropped).
+                    let entity = world.spawn(attached("camera"));
+                    let _ = world.insert_one(entity, cam);
                     scene.entities.push(entity);
                     scene.counts.cameras += 1;
                 }
@@ -311,6 +348,8 @@ pub(super) fn load(
             scene.entities.push(e);
         }
     }
+    // Global transforms from the first moment, before any step.
+    propagate_transforms(world);
     scene.warnings = loader.warnings;
     Ok(scene)
 }
