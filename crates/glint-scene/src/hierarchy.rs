@@ -77,6 +77,8 @@ pub struct GlobalTransform {
     /// False where an ancestor has a zero or non-finite scale or a non-finite transform, or
     /// this entity's own transform is non-finite.
     visible: bool,
+    /// Its own local transform and its matrix are finite (worked out when they change).
+    finite: bool,
     /// Not computed yet: the first computation sets `previous` too (no motion on arrival).
     fresh: bool,
     /// Its parent changed: recompute even where the local transform did not change.
@@ -92,6 +94,7 @@ impl GlobalTransform {
             local: Transform::IDENTITY,
             local_matrix: None,
             visible: false,
+            finite: false,
             fresh: true,
             dirty: true,
         }
@@ -210,13 +213,13 @@ fn children_map(links: &[(Entity, Entity)]) -> rustc_hash::FxHashMap<Entity, Vec
     map
 }
 
-/// Whether the links changed since the last propagation: a new or changed `Parent`, a removed
-/// one, or a parent that no longer exists.
+/// Whether the links changed since the last propagation: a new or changed `Parent`, or a
+/// removed one. (A parent that no longer exists shows as a tree the walk cannot reach.)
 fn topology_changed(world: &World) -> bool {
     let links = world
         .query::<(&Parent, Option<&GlobalTransform>)>()
         .iter()
-        .any(|(p, g)| g.is_none_or(|g| g.parent != Some(p.0)) || !world.contains(p.0));
+        .any(|(p, g)| g.is_none_or(|g| g.parent != Some(p.0)));
     let detached = world
         .query::<&GlobalTransform>()
         .without::<&Parent>()
@@ -358,15 +361,18 @@ pub fn propagate_transforms(world: &mut World) {
     if topology_changed(world) {
         rebuild(world);
     }
-    if walk_trees(world) {
-        // A child was despawned by itself: its parent's `Children` are out of date.
+    if !walk_trees(world) {
+        // A child was despawned by itself (its parent's `Children` are out of date), or a
+        // parent was (its subtree cannot be reached).
         rebuild(world);
         walk_trees(world);
     }
 }
 
-/// One pass down every tree; true where a listed child no longer exists.
+/// One pass down every tree; false where a listed child no longer exists or some entity of a
+/// tree was not reached.
 fn walk_trees(world: &mut World) -> bool {
+    let in_trees = world.query::<&GlobalTransform>().iter().len();
     let roots: Vec<Entity> = world
         .query::<(Entity, &GlobalTransform)>()
         .iter()
@@ -374,30 +380,37 @@ fn walk_trees(world: &mut World) -> bool {
         .map(|(e, _)| e)
         .collect();
     if roots.is_empty() {
-        return false;
+        return in_trees == 0;
     }
+    let mut reached = 0;
     let root_parent = Inherited {
         matrix: DMat4::IDENTITY,
         changed: false,
         visible: true,
         teleported: false,
     };
-    let mut stack: Vec<(Entity, Inherited)> = roots.into_iter().map(|r| (r, root_parent)).collect();
-    let mut unplaced = Vec::new();
+    // What each parent hands down is kept once, not once per child: the stack holds the child
+    // and the index of its parent's entry.
+    let mut handed: Vec<Inherited> = vec![root_parent];
+    let mut stack: Vec<(Entity, u32)> = roots.into_iter().map(|r| (r, 0)).collect();
+    let mut gone = false;
     let mut view = world.view_mut::<(
-        &Transform,
+        Option<&Transform>,
         &mut GlobalTransform,
         Option<&Children>,
         Option<&Teleported>,
         Option<&LocalMatrix>,
     )>();
     while let Some((entity, from)) = stack.pop() {
+        let from = handed[from as usize];
         // Every node in a tree has a GlobalTransform (rebuild gave it one); one without a
-        // Transform is skipped with its subtree (nothing places it).
+        // Transform sits where its parent is. A listed child that is gone is noted.
         let Some((local, global, children, teleported, matrix)) = view.get_mut(entity) else {
-            unplaced.push(entity);
+            gone = true;
             continue;
         };
+        let local = local.unwrap_or(&Transform::IDENTITY);
+        reached += 1;
         let matrix = matrix.map(|m| m.0);
         let changed = from.changed
             || global.fresh
@@ -408,13 +421,14 @@ fn walk_trees(world: &mut World) -> bool {
             global.matrix = from.matrix * matrix.unwrap_or_else(|| local.matrix_f64());
             global.local = *local;
             global.local_matrix = matrix;
+            let own_ok = match matrix {
+                Some(m) => m.is_finite(),
+                None => local.is_finite(),
+            };
+            global.finite = own_ok && global.matrix.is_finite();
         }
         global.dirty = false;
-        let own_ok = match matrix {
-            Some(m) => m.is_finite(),
-            None => local.is_finite(),
-        };
-        global.visible = from.visible && own_ok && global.matrix.is_finite();
+        global.visible = from.visible && global.finite;
         let teleported = from.teleported || teleported.is_some();
         if global.fresh || teleported {
             global.previous = global.matrix;
@@ -431,11 +445,13 @@ fn walk_trees(world: &mut World) -> bool {
                 visible: global.visible && !degenerate,
                 teleported,
             };
-            stack.extend(children.0.iter().map(|&c| (c, passes)));
+            let at = handed.len() as u32;
+            handed.push(passes);
+            stack.extend(children.0.iter().map(|&c| (c, at)));
         }
     }
     drop(view);
-    unplaced.iter().any(|&e| !world.contains(e))
+    reached == in_trees && !gone
 }
 
 #[cfg(test)]
