@@ -347,8 +347,9 @@ pub fn play_animations(world: &mut World, time: &Time) {
         let pose = rig.world_pose(&local);
         for &(e, node, kind) in &rig.targets {
             match (kind, local.get(node)) {
-                // A node no channel moves keeps the Transform (or LocalMatrix) it loaded with.
-                (TargetKind::Local, Some(&(translation, rotation, scale, true))) => {
+                // A node the current clip does not move takes its rest pose (another clip may
+                // have moved it); a node with a LocalMatrix is never a target.
+                (TargetKind::Local, Some(&(translation, rotation, scale, _))) => {
                     let rotation = rotation.normalize();
                     let rotation = if rotation.is_finite() {
                         rotation

@@ -24,7 +24,7 @@
 use glam::DMat4;
 use hecs::{Entity, World};
 
-use crate::transform::{Teleported, Transform};
+use crate::transform::{PreviousTransform, Teleported, Transform};
 
 /// Makes its entity a child of the given entity: its `Transform` is then relative to the
 /// parent's global transform. Set with [`set_parent`] to have a cycle refused.
@@ -79,6 +79,8 @@ pub struct GlobalTransform {
     visible: bool,
     /// Its own local transform and its matrix are finite (worked out when they change).
     finite: bool,
+    /// It or an ancestor is `Teleported` this frame.
+    teleported: bool,
     /// Not computed yet: the first computation sets `previous` too (no motion on arrival).
     fresh: bool,
     /// Its parent changed: recompute even where the local transform did not change.
@@ -95,6 +97,7 @@ impl GlobalTransform {
             local_matrix: None,
             visible: false,
             finite: false,
+            teleported: false,
             fresh: true,
             dirty: true,
         }
@@ -114,6 +117,12 @@ impl GlobalTransform {
     /// non-finite transform, or its own transform is non-finite.
     pub fn is_visible(&self) -> bool {
         self.visible
+    }
+
+    /// Whether it or an ancestor was `Teleported` this frame (a cut: no motion, and a camera's
+    /// history effects restart).
+    pub fn is_teleported(&self) -> bool {
+        self.teleported
     }
 
     /// Keeps this frame's matrix as last frame's; [`crate::step`] calls it before moving things.
@@ -295,7 +304,7 @@ fn rebuild(world: &mut World) {
     for e in stale {
         let _ = world.remove_one::<Children>(e);
     }
-    let lone_matrices: Vec<Entity> = world
+    let lone_matrices: rustc_hash::FxHashSet<Entity> = world
         .query::<(Entity, &LocalMatrix)>()
         .iter()
         .map(|(e, _)| e)
@@ -313,15 +322,20 @@ fn rebuild(world: &mut World) {
         .chain(lone_matrices.iter().map(|&e| (e, None)))
         .collect();
     in_tree.sort_by_key(|(e, _)| e.id());
-    let leaving: Vec<Entity> = world
+    let leaving: Vec<(Entity, DMat4)> = world
         .query::<(Entity, &GlobalTransform)>()
         .iter()
         .filter(|(e, _)| !parent_of.contains_key(e) && !children.contains_key(e))
-        .map(|(e, _)| e)
-        .filter(|e| !lone_matrices.contains(e))
+        .filter(|(e, _)| !lone_matrices.contains(e))
+        .map(|(e, g)| (e, g.previous))
         .collect();
-    for e in leaving {
+    for (e, previous) in leaving {
         let _ = world.remove_one::<GlobalTransform>(e);
+        // Its `Transform` is world space again: last frame's placement, in world space, keeps
+        // it from streaking from where its local transform would have put it.
+        if let Ok(mut prev) = world.get::<&mut PreviousTransform>(e) {
+            prev.0 = previous.as_mat4();
+        }
     }
     for (e, parent) in in_tree {
         let global = match world.get::<&GlobalTransform>(e) {
@@ -430,6 +444,7 @@ fn walk_trees(world: &mut World) -> bool {
         global.dirty = false;
         global.visible = from.visible && global.finite;
         let teleported = from.teleported || teleported.is_some();
+        global.teleported = teleported;
         if global.fresh || teleported {
             global.previous = global.matrix;
         }
@@ -604,6 +619,39 @@ mod tests {
                 "visible again once repaired"
             );
         }
+    }
+
+    #[test]
+    fn a_detached_child_does_not_streak_and_a_teleported_rig_cuts_its_camera() {
+        use crate::{Camera, Material, Mesh, MeshData, Time, extract, step};
+        let mut world = World::new();
+        let parent = world.spawn((Transform::from_translation(Vec3::X * 1000.0),));
+        let child = world.spawn((
+            Transform::from_translation(Vec3::Y),
+            Mesh::new(MeshData::cube()),
+            Material::default(),
+        ));
+        let camera = world.spawn((Camera::default(), Transform::IDENTITY));
+        set_parent(&mut world, child, parent).unwrap();
+        set_parent(&mut world, camera, parent).unwrap();
+        let mut time = Time::default();
+        step(&mut world, &mut time, |_, _| {});
+        // Out of the tree, placed where it was in world space: no motion.
+        step(&mut world, &mut time, |world, _| {
+            remove_parent(world, child);
+            world.get::<&mut Transform>(child).unwrap().translation = Vec3::new(1000.0, 1.0, 0.0);
+        });
+        let scene = extract(&world, &time);
+        let draw = scene.draws.iter().find(|d| d.entity == child).unwrap();
+        assert_eq!(draw.model, draw.prev_model, "it streaked out of the tree");
+        assert!(!scene.cameras[0].cut);
+        step(&mut world, &mut time, |world, _| {
+            world.insert_one(parent, Teleported).unwrap();
+        });
+        assert!(
+            extract(&world, &time).cameras[0].cut,
+            "the rig's cut is the camera's"
+        );
     }
 
     #[test]

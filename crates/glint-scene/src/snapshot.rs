@@ -5,7 +5,7 @@ use glam::{DMat4, DQuat, DVec2, DVec3, Vec3};
 use hecs::{Entity, World};
 
 use crate::camera::Camera;
-use crate::hierarchy::GlobalTransform;
+use crate::hierarchy::{GlobalTransform, Parent};
 use crate::light::{
     AmbientLight, DirectionalLight, NotShadowCaster, NotShadowReceiver, PointLight,
 };
@@ -191,10 +191,12 @@ fn placement(
     }
 }
 
-fn unplaced_reason(global: Option<&GlobalTransform>) -> &'static str {
-    match global {
-        Some(_) => "non-finite transform, or below a parent with a zero or non-finite scale",
-        None => "non-finite transform",
+fn unplaced_reason(global: Option<&GlobalTransform>, has_parent: bool) -> &'static str {
+    match (global, has_parent) {
+        (Some(_), _) => "non-finite transform, or below a parent with a zero or non-finite scale",
+        // Its Transform is relative to a parent that no propagation has placed it under yet.
+        (None, true) => "a child not propagated yet (it appears after the next step)",
+        (None, false) => "non-finite transform",
     }
 }
 
@@ -230,6 +232,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         Option<&NotShadowReceiver>,
         Option<&Skin>,
         Option<&GlobalTransform>,
+        hecs::Satisfies<&Parent>,
     )>();
     let mut slot = 0;
     for (
@@ -243,12 +246,17 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         not_receiver,
         skin,
         global,
+        has_parent,
     ) in draws.iter()
     {
-        let Some((model, prev_model)) = placement(transform, prev, teleported, global) else {
+        let placed = match has_parent && global.is_none() {
+            true => None,
+            false => placement(transform, prev, teleported, global),
+        };
+        let Some((model, prev_model)) = placed else {
             scene.skipped.push(Skipped {
                 entity,
-                reason: unplaced_reason(global),
+                reason: unplaced_reason(global, has_parent),
             });
             continue;
         };
@@ -376,7 +384,9 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
                     None => rigid_of(&g.previous()),
                     Some(_) => now,
                 };
-                Some((now, before))
+                // A zero scale or a degenerate matrix has no rotation to take.
+                let ok = |(p, r): (DVec3, DQuat)| p.is_finite() && r.is_finite();
+                (ok(now) && ok(before)).then_some((now, before))
             }
             Some(_) => None,
             None if transform.is_finite() && transform.rotation.length_squared() >= 1e-12 => {
@@ -396,7 +406,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             scene.skipped.push(Skipped {
                 entity,
                 reason: match global {
-                    Some(_) => "camera below a parent with a zero or non-finite scale or transform",
+                    Some(_) => "camera with a zero or non-finite scale or transform, or below one",
                     None => "camera with a non-finite transform",
                 },
             });
@@ -410,7 +420,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             prev_position,
             prev_rotation,
             lens_shift: DVec2::ZERO,
-            cut: teleported.is_some(),
+            cut: teleported.is_some() || global.is_some_and(|g| g.is_teleported()),
         });
     }
     scene

@@ -182,6 +182,11 @@ pub fn motion_blur_of_world(
     shutter_angle: f64,
     samples: u32,
 ) -> Result<HdrImage, RenderError> {
+    if camera_index >= extract(world, time).cameras.len() {
+        return Err(RenderError::NoCamera);
+    }
+    // Links made since the last step settle first, so no sample is an entity's first frame.
+    propagate_transforms(world);
     let n = samples.max(1);
     let mut scenes = Vec::with_capacity(n as usize);
     for i in 0..n {
@@ -192,14 +197,17 @@ pub fn motion_blur_of_world(
         update(world, &instant);
         propagate_transforms(world);
         let mut scene = extract(world, &instant);
-        if camera_index >= scene.cameras.len() {
-            return Err(RenderError::NoCamera);
+        match scene.cameras.get(camera_index) {
+            Some(camera) => scene.cameras = vec![camera.clone()],
+            None => break, // the camera left the picture at that instant (checked below)
         }
-        scene.cameras = vec![scene.cameras[camera_index].clone()];
         scenes.push(scene);
     }
     update(world, time);
     propagate_transforms(world);
+    if scenes.len() < n as usize {
+        return Err(RenderError::NoCamera);
+    }
     average_renders(renderer, scenes.into_iter())
 }
 

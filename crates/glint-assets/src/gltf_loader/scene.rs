@@ -128,10 +128,11 @@ pub(super) fn load(
                 .collect()
         }
     };
-    let mut stack: Vec<(gltf::Node, DMat4, Option<usize>)> = roots
+    // (node, its parent's world matrix, its parent's index, whether an ancestor is animated)
+    let mut stack: Vec<(gltf::Node, DMat4, Option<usize>, bool)> = roots
         .into_iter()
         .rev()
-        .map(|n| (n, DMat4::IDENTITY, None))
+        .map(|n| (n, DMat4::IDENTITY, None, false))
         .collect();
     let mut walk = Walk::new(document.nodes().len());
     // Nodes a channel moves: their entities follow the clip's local transforms.
@@ -148,7 +149,7 @@ pub(super) fn load(
     let mut meshes_used = HashSet::new();
     let mut lo = Vec3::splat(f32::INFINITY);
     let mut hi = Vec3::splat(f32::NEG_INFINITY);
-    while let Some((node, parent, parent_index)) = stack.pop() {
+    while let Some((node, parent, parent_index, moving_above)) = stack.pop() {
         if !visited.insert(node.index()) {
             loader.warn(format!(
                 "node {} is reached twice (a cycle?); skipped",
@@ -166,14 +167,17 @@ pub(super) fn load(
         let Some(local_t) = decompose(&mut loader, &local, node.index()) else {
             continue;
         };
+        let moving = moving_above || animated.contains(&node.index());
         for child in node.children().collect::<Vec<_>>().into_iter().rev() {
-            stack.push((child, world_m, Some(node.index())));
+            stack.push((child, world_m, Some(node.index()), moving));
         }
         let name = node
             .name()
             .map_or_else(|| format!("node {}", node.index()), str::to_owned);
         let node_entity = world.spawn((Name::new(name.clone()), local_t));
-        if has_shear(&local) {
+        // An animated node is TRS by the spec (its channels replace T, R and S), so only a still
+        // one keeps a whole matrix.
+        if has_shear(&local) && !animated.contains(&node.index()) {
             let _ = world.insert_one(node_entity, LocalMatrix(local));
         }
         if let Some(p) = parent_index.and_then(|p| node_entities[p]) {
@@ -251,7 +255,8 @@ pub(super) fn load(
                             shadows: None,
                         },
                     );
-                    if animated.contains(&node.index()) {
+                    // Its direction follows the node's world −Z wherever a clip turns it.
+                    if moving {
                         walk.targets
                             .push((entity, node.index(), TargetKind::Direction));
                     }
