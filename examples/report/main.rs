@@ -103,7 +103,7 @@ impl Measured {
     /// timing noise can make one, does not count against it.) `None` where the study's settings
     /// are not a quality trade-off.
     pub fn default_near_front(&self) -> Option<bool> {
-        if !self.study.tradeoff {
+        if !self.study.kind.is_tradeoff() {
             return None;
         }
         let d = self.rows.iter().find(|r| r.default)?;
@@ -117,7 +117,7 @@ impl Measured {
     /// Whether the error does not grow as the quality rises (5 % slack for rounding): `None`
     /// where the settings are not ordered by quality.
     pub fn error_falls(&self) -> Option<bool> {
-        if !self.study.tradeoff {
+        if !self.study.kind.is_tradeoff() {
             return None;
         }
         Some(
@@ -194,7 +194,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let verdict = match m.default_near_front() {
             Some(true) => "default on the front",
             Some(false) => "DEFAULT OFF THE FRONT",
-            None => "no trade-off",
+            None => "not one quality axis",
         };
         println!("{:<32} {} settings, {verdict}", m.study.name, m.rows.len());
     }
@@ -280,7 +280,7 @@ fn markdown(
             if r.default {
                 notes.push("**default**");
             }
-            if s.tradeoff && front.contains(&i) {
+            if s.kind.is_tradeoff() && front.contains(&i) {
                 notes.push("front");
             }
             let _ = writeln!(
@@ -296,11 +296,13 @@ fn markdown(
             );
         }
         let verdict = match m.default_near_front() {
-            Some(true) => "The default lies on (or within 5 % of) the Pareto front.",
-            Some(false) => {
-                "**The default is off the Pareto front**: a cheaper or more accurate setting beats it by over 5 %."
+            Some(true) => {
+                "The default lies on the Pareto front, or within 5 % of it: no setting is both over 5 % faster and over 5 % more accurate."
             }
-            None => "These settings are sizes, not qualities: no front to lie on.",
+            Some(false) => {
+                "**The default is off the Pareto front**: another setting is both over 5 % faster and over 5 % more accurate (ε-dominance)."
+            }
+            None => s.kind.verdict(),
         };
         let _ = writeln!(md, "\n{verdict}\n\n![{}]({}.svg)\n", s.name, s.slug);
     }
@@ -346,7 +348,8 @@ fn json(
             "slug": m.study.slug,
             "truth": m.study.truth,
             "region": m.study.region,
-            "tradeoff": m.study.tradeoff,
+            "tradeoff": m.study.kind.is_tradeoff(),
+            "settings": format!("{:?}", m.study.kind),
             "default_near_front": m.default_near_front(),
             "error_falls": m.error_falls(),
             "pareto": m.pareto(),

@@ -44,7 +44,7 @@ pub fn write(path: &Path, m: &Measured) -> Result<(), Box<dyn std::error::Error>
         })
         .y_label_formatter(&|v| format!("{v:.1e}"))
         .draw()?;
-    if m.study.tradeoff {
+    if m.study.kind.is_tradeoff() {
         let front: Vec<(f64, f64)> = m.pareto().iter().map(|&i| points[i]).collect();
         chart
             .draw_series(LineSeries::new(front, BLUE.stroke_width(2)))?

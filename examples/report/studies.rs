@@ -14,6 +14,47 @@ use glint::test_images::{hdr_spots, photo_like};
 
 use super::{Bench, Row};
 
+/// What a study's settings are, which decides its verdict line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Settings {
+    /// Steps of one quality against one truth: time traded for error.
+    Qualities,
+    /// Sizes of an effect (a blur's radius, a tile size): each its own result.
+    Sizes,
+    /// Looks (bloom's reach): each setting against its own ideal.
+    Looks,
+    /// Different methods against one truth (anti-aliasing modes, shadow filters).
+    Methods,
+    /// One row per scene, not a setting to choose.
+    Scenes,
+}
+
+impl Settings {
+    /// Whether the settings trade time for error along one axis.
+    pub fn is_tradeoff(self) -> bool {
+        self == Settings::Qualities
+    }
+
+    /// The report's line for settings that are not a trade-off.
+    pub fn verdict(self) -> &'static str {
+        match self {
+            Settings::Qualities => "",
+            Settings::Sizes => {
+                "These settings are sizes, not qualities: each is an effect of its own, so there is no front to lie on."
+            }
+            Settings::Looks => {
+                "These settings are looks, not qualities: each is measured against its own ideal, so there is no front to lie on."
+            }
+            Settings::Methods => {
+                "These settings are methods, not steps of one quality: each is measured against the same truth, so compare their rows (time against error) directly; a method off the front still has what the others lack."
+            }
+            Settings::Scenes => {
+                "One row per scene: a measurement of precision, not a setting to choose."
+            }
+        }
+    }
+}
+
 pub struct Study {
     pub name: &'static str,
     /// File name of its plot.
@@ -22,9 +63,9 @@ pub struct Study {
     pub truth: &'static str,
     /// What "RMSE where it matters" is measured over.
     pub region: &'static str,
-    /// Its settings trade time for error (a front, a default on it, error falling with
-    /// quality); otherwise they are sizes or modes to compare.
-    pub tradeoff: bool,
+    /// What its settings are: steps of one quality (a front, a default on it, error falling
+    /// with quality), or sizes, looks, methods or scenes to compare row by row.
+    pub kind: Settings,
     pub run: fn(&mut Bench) -> Vec<Row>,
 }
 
@@ -38,7 +79,7 @@ pub static STUDIES: &[Study] = &[
         about: "Separable Gaussian, σ = 6 px, its kernel cut at extent × σ (the setting).",
         truth: "an f64 convolution with taps to 8σ",
         region: CHANGED,
-        tradeoff: true,
+        kind: Settings::Qualities,
         run: gaussian,
     },
     Study {
@@ -47,7 +88,7 @@ pub static STUDIES: &[Study] = &[
         about: "Separable box blur of radius r: exact by construction, so its error is the HDR target's f16 rounding; the radius is a size, not a quality.",
         truth: "an f64 box average",
         region: CHANGED,
-        tradeoff: false,
+        kind: Settings::Sizes,
         run: box_blur_study,
     },
     Study {
@@ -56,7 +97,7 @@ pub static STUDIES: &[Study] = &[
         about: "Threshold, a downsampled chain of `levels` Gaussian levels and an additive composite, on an image of HDR spots. The levels set the glow's reach, so each setting has its own truth: a look, not a quality. (Measured: the cost hardly grows with the levels, as the full-resolution threshold and composite dominate, and each setting's error against its own ideal falls as the chain gets longer.)",
         truth: "the same bloom computed at full resolution in f64 (`bloom_ideal`)",
         region: CHANGED,
-        tradeoff: false,
+        kind: Settings::Looks,
         run: bloom,
     },
     Study {
@@ -65,7 +106,7 @@ pub static STUDIES: &[Study] = &[
         about: "Gather depth of field (focus 8, aperture 0.5, radius ≤ 12 px): samples per pixel, at half or full resolution.",
         truth: "the average of many thin-lens renders (aperture samples)",
         region: CHANGED,
-        tradeoff: true,
+        kind: Settings::Qualities,
         run: dof,
     },
     Study {
@@ -74,7 +115,7 @@ pub static STUDIES: &[Study] = &[
         about: "True motion blur (shutter 1, per-object velocity, tile max 16 px) on a cube crossing 16 px a frame: gather samples per pixel.",
         truth: "the average of many sub-frame renders over the open shutter",
         region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
-        tradeoff: true,
+        kind: Settings::Qualities,
         run: |b| {
             motion(
                 b,
@@ -91,7 +132,7 @@ pub static STUDIES: &[Study] = &[
         about: "The same on a spinning wheel (velocity varies along each spoke).",
         truth: "the average of many sub-frame renders over the open shutter",
         region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
-        tradeoff: true,
+        kind: Settings::Qualities,
         run: |b| motion(b, MotionScene::SpinningWheel, 3),
     },
     Study {
@@ -100,7 +141,7 @@ pub static STUDIES: &[Study] = &[
         about: "The same on an object moving toward the camera (radial streaks, scale change).",
         truth: "the average of many sub-frame renders over the open shutter",
         region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
-        tradeoff: true,
+        kind: Settings::Qualities,
         run: |b| motion(b, MotionScene::TowardCamera, 5),
     },
     Study {
@@ -109,7 +150,7 @@ pub static STUDIES: &[Study] = &[
         about: "The same on a thin bar moving much farther than its width in a frame.",
         truth: "the average of many sub-frame renders over the open shutter",
         region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
-        tradeoff: true,
+        kind: Settings::Qualities,
         run: |b| motion(b, MotionScene::ThinFastObject, 2),
     },
     Study {
@@ -118,7 +159,7 @@ pub static STUDIES: &[Study] = &[
         about: "Tile size of the velocity max passes on the spinning wheel at 16 samples: a streak reaches one tile into its neighbours.",
         truth: "the average of many sub-frame renders over the open shutter",
         region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
-        tradeoff: false,
+        kind: Settings::Sizes,
         run: motion_tiles,
     },
     Study {
@@ -127,7 +168,7 @@ pub static STUDIES: &[Study] = &[
         about: "Cascaded shadow maps (3 cascades, 3×3 PCF) of a sphere, a cube and a thin pole over a plane: the map's resolution. Time: shadow pass + lit pass.",
         truth: "ray-traced shadows in f64 (a shadow ray per pixel)",
         region: "the fraction of pixels, away from edges, in the wrong lit/shadowed state",
-        tradeoff: true,
+        kind: Settings::Qualities,
         run: shadows_resolution,
     },
     Study {
@@ -136,7 +177,7 @@ pub static STUDIES: &[Study] = &[
         about: "The same at 2048²: hard, 3×3 PCF and a 16-tap rotated Poisson disc.",
         truth: "ray-traced shadows in f64 (a shadow ray per pixel)",
         region: "the fraction of pixels, away from edges, in the wrong lit/shadowed state",
-        tradeoff: false,
+        kind: Settings::Methods,
         run: shadows_filter,
     },
     Study {
@@ -145,7 +186,7 @@ pub static STUDIES: &[Study] = &[
         about: "The showcase scene tonemapped, errors in sRGB-encoded units: no AA, FXAA, MSAA 2× (where the adapter has it) and 4×, MSAA 4× + FXAA. Time: the whole frame. Modes, not one quality axis: FXAA on top of MSAA trades detail for smoother edges.",
         truth: "the output supersampled 16× (4 × 4 per pixel)",
         region: "the edge pixels (whose samples differ: edges, wires, highlights)",
-        tradeoff: false,
+        kind: Settings::Methods,
         run: |b| antialiasing(b, glint::scenes::showcase, 30),
     },
     Study {
@@ -154,7 +195,7 @@ pub static STUDIES: &[Study] = &[
         about: "The same on thin wires and a turning bar, where FXAA smears what MSAA keeps.",
         truth: "the output supersampled 16× (4 × 4 per pixel)",
         region: "the edge pixels (whose samples differ: edges, wires, highlights)",
-        tradeoff: false,
+        kind: Settings::Methods,
         run: |b| antialiasing(b, glint::scenes::wires, 40),
     },
     Study {
@@ -163,7 +204,7 @@ pub static STUDIES: &[Study] = &[
         about: "The lit pass into its f16 HDR target, per scene (a mode, not a quality: the engine has one HDR format; f32 is not offered, so there is no f16-against-f32 row).",
         truth: "the f64 ray-cast reference shading",
         region: "interior pixels (the 3×3 neighbourhood meets one surface: no silhouette)",
-        tradeoff: false,
+        kind: Settings::Scenes,
         run: lighting,
     },
 ];
