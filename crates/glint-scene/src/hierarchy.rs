@@ -655,6 +655,42 @@ mod tests {
     }
 
     #[test]
+    fn a_teleported_parent_zeroes_a_skinned_childs_joint_motion() {
+        use crate::{Material, Mesh, MeshData, Skin, Time, extract, step};
+        let mut world = World::new();
+        let parent = world.spawn((Transform::IDENTITY,));
+        let arm = world.spawn((
+            Transform::IDENTITY,
+            Mesh::new(MeshData {
+                joints: vec![[0, 1, 0, 0]; 24],
+                weights: vec![glam::Vec4::new(0.5, 0.5, 0.0, 0.0); 24],
+                ..MeshData::cube()
+            }),
+            Material::default(),
+            Skin::new(vec![glam::Mat4::IDENTITY; 2]),
+        ));
+        set_parent(&mut world, arm, parent).unwrap();
+        let mut time = Time::default();
+        step(&mut world, &mut time, |_, _| {});
+        let bend = |world: &mut World, y: f32| {
+            world.get::<&mut Skin>(arm).unwrap().joints[1] =
+                glam::Mat4::from_translation(Vec3::Y * y);
+        };
+        step(&mut world, &mut time, |world, _| bend(world, 1.0));
+        let skin = |w: &World| extract(w, &Time::default()).draws[0].skin.clone().unwrap();
+        assert_ne!(
+            skin(&world).previous,
+            skin(&world).joints,
+            "the joint moved"
+        );
+        step(&mut world, &mut time, |world, _| {
+            bend(world, 2.0);
+            world.insert_one(parent, Teleported).unwrap();
+        });
+        assert_eq!(skin(&world).previous, skin(&world).joints, "a cut above it");
+    }
+
+    #[test]
     fn only_what_changed_is_recomputed_and_reparenting_moves_a_child() {
         let mut world = World::new();
         let a = world.spawn((Transform::from_translation(Vec3::X),));

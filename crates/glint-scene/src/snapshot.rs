@@ -269,9 +269,11 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
                     });
                     continue;
                 }
-                let previous = match teleported {
-                    None => skin.previous_or_current(),
-                    Some(_) => &skin.joints,
+                // A cut (its own, or an ancestor's in a tree) zeroes the joints' motion too.
+                let cut = teleported.is_some() || global.is_some_and(|g| g.is_teleported());
+                let previous = match cut {
+                    false => skin.previous_or_current(),
+                    true => &skin.joints,
                 };
                 Some((&skin.joints, previous))
             }
