@@ -611,4 +611,23 @@ Scene graph: propagating 100,000 entities (1,000 trees of 1 + 9 + 90) against a 
             moving.len()
         );
     }
+    // A game's churn: each frame one new leaf joins a tree and the one before it leaves.
+    let mut times = Vec::with_capacity(FRAMES);
+    let mut last: Option<Entity> = None;
+    for frame in 0..FRAMES {
+        let parent = leaves[frame * 997 % leaves.len()];
+        let leaf = world.spawn((Transform::IDENTITY, glint::scene::Parent(parent)));
+        if let Some(old) = last.replace(leaf) {
+            let _ = world.despawn(old);
+        }
+        let start = Instant::now();
+        propagate_transforms(&mut world);
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    let ms = median(&mut times);
+    println!(
+        "  {:<28} {ms:8.3} ms   {:6.2} × floor",
+        "a leaf joins, one leaves",
+        ms / floor
+    );
 }

@@ -222,13 +222,30 @@ fn children_map(links: &[(Entity, Entity)]) -> rustc_hash::FxHashMap<Entity, Vec
     map
 }
 
-/// Whether the links changed since the last propagation: a new or changed `Parent`, or a
-/// removed one. (A parent that no longer exists shows as a tree the walk cannot reach.)
-fn topology_changed(world: &World) -> bool {
-    let links = world
-        .query::<(&Parent, Option<&GlobalTransform>)>()
+/// How the links changed since the last propagation.
+enum Links {
+    /// Not at all.
+    Unchanged,
+    /// Only new children (child, parent) of entities already in a tree: they join without a
+    /// rebuild.
+    Joined(Vec<(Entity, Entity)>),
+    /// Anything else: a changed or removed `Parent`, a new link below a new entity, a new
+    /// `LocalMatrix`. (A parent that no longer exists shows as a tree the walk cannot reach.)
+    Changed,
+}
+
+fn link_changes(world: &World) -> Links {
+    let mut joined = Vec::new();
+    for (child, parent, global) in world
+        .query::<(Entity, &Parent, Option<&GlobalTransform>)>()
         .iter()
-        .any(|(p, g)| g.is_none_or(|g| g.parent != Some(p.0)));
+    {
+        match global {
+            Some(g) if g.parent == Some(parent.0) => {}
+            Some(_) => return Links::Changed,
+            None => joined.push((child, parent.0)),
+        }
+    }
     let detached = world
         .query::<&GlobalTransform>()
         .without::<&Parent>()
@@ -240,7 +257,42 @@ fn topology_changed(world: &World) -> bool {
         .iter()
         .next()
         .is_some();
-    links || detached || matrices
+    if detached || matrices {
+        return Links::Changed;
+    }
+    if joined.is_empty() {
+        return Links::Unchanged;
+    }
+    // A new child cannot close a cycle: it is in no tree, so nothing in one is below it. Its
+    // parent must already be placed in a tree (not another newcomer, not a lone entity).
+    let placed = joined
+        .iter()
+        .all(|&(_, parent)| world.get::<&GlobalTransform>(parent).is_ok());
+    if placed {
+        Links::Joined(joined)
+    } else {
+        Links::Changed
+    }
+}
+
+/// Adds new leaves to their parents' trees: each gets a fresh global transform, and its
+/// parent's `Children` take it in at its place in id order, as a rebuild would.
+fn join(world: &mut World, mut joined: Vec<(Entity, Entity)>) {
+    joined.sort_by_key(|(child, _)| child.id());
+    for (child, parent) in joined {
+        let _ = world.insert_one(child, GlobalTransform::new(Some(parent)));
+        let listed = match world.get::<&mut Children>(parent) {
+            Ok(mut children) => {
+                let at = children.0.partition_point(|e| e.id() < child.id());
+                children.0.insert(at, child);
+                true
+            }
+            Err(_) => false,
+        };
+        if !listed {
+            let _ = world.insert_one(parent, Children(vec![child]));
+        }
+    }
 }
 
 /// Rebuilds `Children` and the set of entities with a `GlobalTransform` from the `Parent`
@@ -322,20 +374,15 @@ fn rebuild(world: &mut World) {
         .chain(lone_matrices.iter().map(|&e| (e, None)))
         .collect();
     in_tree.sort_by_key(|(e, _)| e.id());
-    let leaving: Vec<(Entity, DMat4)> = world
+    let leaving: Vec<Entity> = world
         .query::<(Entity, &GlobalTransform)>()
         .iter()
         .filter(|(e, _)| !parent_of.contains_key(e) && !children.contains_key(e))
         .filter(|(e, _)| !lone_matrices.contains(e))
-        .map(|(e, g)| (e, g.previous))
+        .map(|(e, _)| e)
         .collect();
-    for (e, previous) in leaving {
-        let _ = world.remove_one::<GlobalTransform>(e);
-        // Its `Transform` is world space again: last frame's placement, in world space, keeps
-        // it from streaking from where its local transform would have put it.
-        if let Ok(mut prev) = world.get::<&mut PreviousTransform>(e) {
-            prev.0 = previous.as_mat4();
-        }
+    for e in leaving {
+        leave_tree(world, e);
     }
     for (e, parent) in in_tree {
         let global = match world.get::<&GlobalTransform>(e) {
@@ -359,6 +406,8 @@ fn rebuild(world: &mut World) {
 /// What a node hands its children.
 #[derive(Clone, Copy)]
 struct Inherited {
+    /// The parent (`Entity::DANGLING` above the roots).
+    parent: Entity,
     matrix: DMat4,
     /// The parent's matrix changed this frame.
     changed: bool,
@@ -372,19 +421,20 @@ struct Inherited {
 /// Runs in [`crate::step`] (through [`crate::sync_previous_transforms`]) before extraction; a
 /// node whose local transform and parent did not change costs one comparison.
 pub fn propagate_transforms(world: &mut World) {
-    if topology_changed(world) {
-        rebuild(world);
+    match link_changes(world) {
+        Links::Unchanged => {}
+        Links::Joined(joined) => join(world, joined),
+        Links::Changed => rebuild(world),
     }
     if !walk_trees(world) {
-        // A child was despawned by itself (its parent's `Children` are out of date), or a
-        // parent was (its subtree cannot be reached).
+        // A parent was despawned by itself: its subtree cannot be reached.
         rebuild(world);
         walk_trees(world);
     }
 }
 
-/// One pass down every tree; false where a listed child no longer exists or some entity of a
-/// tree was not reached.
+/// One pass down every tree; false where some entity of a tree was not reached (a parent is
+/// gone). A listed leaf that is gone is let go of by its parent.
 fn walk_trees(world: &mut World) -> bool {
     let in_trees = world.query::<&GlobalTransform>().iter().len();
     let roots: Vec<Entity> = world
@@ -398,6 +448,7 @@ fn walk_trees(world: &mut World) -> bool {
     }
     let mut reached = 0;
     let root_parent = Inherited {
+        parent: Entity::DANGLING,
         matrix: DMat4::IDENTITY,
         changed: false,
         visible: true,
@@ -407,7 +458,7 @@ fn walk_trees(world: &mut World) -> bool {
     // and the index of its parent's entry.
     let mut handed: Vec<Inherited> = vec![root_parent];
     let mut stack: Vec<(Entity, u32)> = roots.into_iter().map(|r| (r, 0)).collect();
-    let mut gone = false;
+    let mut gone: Vec<(Entity, Entity)> = Vec::new();
     let mut view = world.view_mut::<(
         Option<&Transform>,
         &mut GlobalTransform,
@@ -420,7 +471,7 @@ fn walk_trees(world: &mut World) -> bool {
         // Every node in a tree has a GlobalTransform (rebuild gave it one); one without a
         // Transform sits where its parent is. A listed child that is gone is noted.
         let Some((local, global, children, teleported, matrix)) = view.get_mut(entity) else {
-            gone = true;
+            gone.push((from.parent, entity));
             continue;
         };
         let local = local.unwrap_or(&Transform::IDENTITY);
@@ -455,6 +506,7 @@ fn walk_trees(world: &mut World) -> bool {
                 None => local.scale.cmpeq(glam::Vec3::ZERO).any(),
             };
             let passes = Inherited {
+                parent: entity,
                 matrix: global.matrix,
                 changed,
                 visible: global.visible && !degenerate,
@@ -466,7 +518,40 @@ fn walk_trees(world: &mut World) -> bool {
         }
     }
     drop(view);
-    reached == in_trees && !gone
+    if reached != in_trees {
+        return false; // a subtree lost its parent: a rebuild despawns it
+    }
+    // Leaves despawned by themselves: their parents let go of them.
+    for (parent, child) in gone {
+        let emptied = match world.get::<&mut Children>(parent) {
+            Ok(mut children) => {
+                children.0.retain(|&c| c != child);
+                children.0.is_empty()
+            }
+            Err(_) => false,
+        };
+        if emptied {
+            let _ = world.remove_one::<Children>(parent);
+            let alone = world
+                .entity(parent)
+                .is_ok_and(|e| !e.has::<Parent>() && !e.has::<LocalMatrix>());
+            if alone {
+                leave_tree(world, parent);
+            }
+        }
+    }
+    true
+}
+
+/// Takes an entity out of the trees: its `Transform` is world space again, and last frame's
+/// placement, in world space, becomes its previous transform (no streak from where its local
+/// transform would have put it).
+fn leave_tree(world: &mut World, entity: Entity) {
+    if let Ok(global) = world.remove_one::<GlobalTransform>(entity)
+        && let Ok(mut prev) = world.get::<&mut PreviousTransform>(entity)
+    {
+        prev.0 = global.previous.as_mat4();
+    }
 }
 
 #[cfg(test)]
@@ -688,6 +773,70 @@ mod tests {
             world.insert_one(parent, Teleported).unwrap();
         });
         assert_eq!(skin(&world).previous, skin(&world).joints, "a cut above it");
+    }
+
+    #[test]
+    fn new_children_join_a_tree_as_a_rebuild_would_place_them() {
+        let mut world = World::new();
+        let root = world.spawn((Transform::from_translation(Vec3::X),));
+        let spare = world.spawn((Transform::from_translation(Vec3::Z * 3.0),));
+        let a = world.spawn((Transform::from_translation(Vec3::Y), Parent(root)));
+        propagate_transforms(&mut world);
+        let late: Vec<Entity> = (0..3)
+            .map(|i| world.spawn((Transform::from_translation(Vec3::Z * i as f32), Parent(a))))
+            .collect();
+        // A lower id than `a`: it must land before it in the root's children.
+        world.insert_one(spare, Parent(root)).unwrap();
+        assert!(
+            matches!(link_changes(&world), Links::Joined(_)),
+            "no rebuild for joins"
+        );
+        propagate_transforms(&mut world);
+        let kids = |w: &World, e| w.get::<&Children>(e).unwrap().as_slice().to_vec();
+        assert_eq!(kids(&world, root), vec![spare, a]);
+        assert_eq!(kids(&world, a), late);
+        let at = world
+            .get::<&GlobalTransform>(late[2])
+            .unwrap()
+            .matrix()
+            .w_axis;
+        assert_eq!((at.x, at.y, at.z), (1.0, 1.0, 2.0));
+        let at = world
+            .get::<&GlobalTransform>(spare)
+            .unwrap()
+            .matrix()
+            .w_axis;
+        assert_eq!((at.x, at.z), (1.0, 3.0));
+        // A rebuild from the links alone gives the same lists.
+        let before = (kids(&world, root), kids(&world, a));
+        rebuild(&mut world);
+        assert_eq!((kids(&world, root), kids(&world, a)), before);
+        // A child of a newcomer is not a join: the whole is rebuilt (and still right).
+        let newcomer = world.spawn((Transform::IDENTITY,));
+        world.spawn((Transform::IDENTITY, Parent(newcomer)));
+        assert!(matches!(link_changes(&world), Links::Changed));
+    }
+
+    #[test]
+    fn a_despawned_leaf_is_let_go_of_without_a_rebuild() {
+        let mut world = World::new();
+        let root = world.spawn((Transform::IDENTITY,));
+        let kids: Vec<Entity> = (0..3)
+            .map(|_| world.spawn((Transform::IDENTITY, Parent(root))))
+            .collect();
+        propagate_transforms(&mut world);
+        world.despawn(kids[1]).unwrap();
+        assert!(walk_trees(&mut world), "a leaf's despawn needs no rebuild");
+        let listed = world.get::<&Children>(root).unwrap().as_slice().to_vec();
+        assert_eq!(listed, vec![kids[0], kids[2]]);
+        world.despawn(kids[0]).unwrap();
+        world.despawn(kids[2]).unwrap();
+        propagate_transforms(&mut world);
+        assert!(world.get::<&Children>(root).is_err());
+        assert!(
+            world.get::<&GlobalTransform>(root).is_err(),
+            "a lone root leaves the trees"
+        );
     }
 
     #[test]
