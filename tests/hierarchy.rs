@@ -5,10 +5,10 @@
 
 mod common;
 
-use common::{assert_hdr_sane, renderer};
+use common::{assert_hdr_sane, named, renderer};
 use glint::ground_truth::{motion_blur, motion_blur_of_world};
 use glint::prelude::*;
-use glint::scene::{Children, GlobalTransform, Name, Parent};
+use glint::scene::{Children, GlobalTransform, Parent};
 
 const W: u32 = 192;
 const H: u32 = 108;
@@ -17,15 +17,6 @@ fn cart_world() -> (World, Entity) {
     let mut world = World::new();
     let camera = glint::scenes::cart(&mut world, W, H);
     (world, camera)
-}
-
-fn named(world: &World, name: &str) -> Entity {
-    world
-        .query::<(Entity, &Name)>()
-        .iter()
-        .find(|(_, n)| n.0 == name)
-        .map(|(e, _)| e)
-        .unwrap_or_else(|| panic!("no entity named {name}"))
 }
 
 fn rmse(a: &HdrImage, b: &HdrImage) -> f64 {
@@ -72,17 +63,7 @@ fn a_rolling_wheel_blurs_as_the_sum_of_both_motions() {
         .read_target(camera, f[0].plan.final_hdr_target())
         .unwrap();
     if std::env::var("GLINT_DUMP").is_ok() {
-        let mut sheet = image::RgbaImage::new(W * 3, H);
-        for (i, img) in [&truth, &blurred, &sharp].iter().enumerate() {
-            for y in 0..H {
-                for x in 0..W {
-                    let p = img.get(x, y);
-                    let e = |v: f32| (glint::reference::linear_to_srgb(v as f64) * 255.0) as u8;
-                    let px = image::Rgba([e(p[0]), e(p[1]), e(p[2]), 255]);
-                    sheet.put_pixel(x + i as u32 * W, y, px);
-                }
-            }
-        }
+        let sheet = common::hdr_sheet(&[&truth, &blurred, &sharp]);
         sheet.save("/tmp/cart_truth_blur_sharp.png").unwrap();
     }
     let (blur_err, sharp_err) = (rmse(&blurred, &truth), rmse(&sharp, &truth));

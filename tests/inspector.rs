@@ -153,15 +153,7 @@ fn golden_inspector_entities() {
 fn golden_inspector_tree_with_names() {
     let mut world = World::new();
     glint::scenes::cart(&mut world, SIZE.0, SIZE.1);
-    let named = |world: &World, name: &str| {
-        world
-            .query::<(Entity, &glint::scene::Name)>()
-            .iter()
-            .find(|(_, n)| n.0 == name)
-            .map(|(e, _)| e)
-            .unwrap()
-    };
-    let cart = named(&world, "cart");
+    let cart = common::named(&world, "cart");
     let mut app = App::new(world)
         .with_options(Options::headless(FRAMES, SIZE.0, SIZE.1))
         .add_system(|world, time, _| animate(world, time));

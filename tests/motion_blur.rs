@@ -60,21 +60,7 @@ fn against_truth(kind: MotionScene, frame: u64, samples: u32) -> (f64, f64) {
         .read_target(cam, f[0].plan.final_hdr_target())
         .unwrap();
     if std::env::var("GLINT_DUMP").is_ok() {
-        let mut sheet = image::RgbaImage::new(W * 3, H);
-        for (i, img) in [&truth, &ours, &sharp].iter().enumerate() {
-            for y in 0..H {
-                for x in 0..W {
-                    let p = img.get(x, y);
-                    let e =
-                        |v: f32| (glint::reference::linear_to_srgb(v as f64) * 255.0).round() as u8;
-                    sheet.put_pixel(
-                        x + i as u32 * W,
-                        y,
-                        image::Rgba([e(p[0]), e(p[1]), e(p[2]), 255]),
-                    );
-                }
-            }
-        }
+        let sheet = common::hdr_sheet(&[&truth, &ours, &sharp]);
         sheet
             .save(format!("/tmp/mb_{kind:?}_{samples}.png").replace([' ', '{', '}', ':'], ""))
             .unwrap();

@@ -295,3 +295,31 @@ pub fn stack_camera(stack: Vec<PostEffect>, width: u32, height: u32) -> Camera {
         ..Camera::default().with_size(width, height)
     }
 }
+
+/// Linear HDR images side by side as one sRGB-encoded picture (for looking at a test's inputs
+/// and results: `GLINT_DUMP=1`).
+pub fn hdr_sheet(images: &[&HdrImage]) -> RgbaImage {
+    let (w, h) = (images[0].width, images[0].height);
+    let mut sheet = RgbaImage::new(w * images.len() as u32, h);
+    let encode = |v: f32| (linear_to_srgb(v as f64) * 255.0).round() as u8;
+    for (i, img) in images.iter().enumerate() {
+        for y in 0..h {
+            for x in 0..w {
+                let p = img.get(x, y);
+                let px = image::Rgba([encode(p[0]), encode(p[1]), encode(p[2]), 255]);
+                sheet.put_pixel(x + i as u32 * w, y, px);
+            }
+        }
+    }
+    sheet
+}
+
+/// The entity with this `Name` (panics, naming it, where there is none).
+pub fn named(world: &World, name: &str) -> Entity {
+    world
+        .query::<(Entity, &Name)>()
+        .iter()
+        .find(|(_, n)| n.0 == name)
+        .map(|(e, _)| e)
+        .unwrap_or_else(|| panic!("no entity named {name}"))
+}

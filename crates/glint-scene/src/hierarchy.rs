@@ -746,11 +746,7 @@ mod tests {
         let parent = world.spawn((Transform::IDENTITY,));
         let arm = world.spawn((
             Transform::IDENTITY,
-            Mesh::new(MeshData {
-                joints: vec![[0, 1, 0, 0]; 24],
-                weights: vec![glam::Vec4::new(0.5, 0.5, 0.0, 0.0); 24],
-                ..MeshData::cube()
-            }),
+            Mesh::new(MeshData::two_joint_cube()),
             Material::default(),
             Skin::new(vec![glam::Mat4::IDENTITY; 2]),
         ));

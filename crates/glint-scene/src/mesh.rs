@@ -183,6 +183,16 @@ impl MeshData {
         )
     }
 
+    /// The unit cube with every vertex weighted half to joint 0 and half to joint 1 (tests).
+    #[cfg(test)]
+    pub(crate) fn two_joint_cube() -> Self {
+        Self {
+            joints: vec![[0, 1, 0, 0]; 24],
+            weights: vec![glam::Vec4::new(0.5, 0.5, 0.0, 0.0); 24],
+            ..Self::cube()
+        }
+    }
+
     /// A unit cube centred on the origin: 24 vertices (flat normals), 12 triangles, each face's
     /// UVs running from its top-left corner (0,0) to bottom-right (1,1), seen from outside.
     pub fn cube() -> Self {

@@ -189,13 +189,14 @@ pub(super) fn load(
             walk.targets
                 .push((node_entity, node.index(), TargetKind::Local));
         }
-        // What the node holds hangs below it, placed by it.
+        // What the node holds hangs below it, placed by it (built whole, spawned once).
         let attached = |extra: &str| {
-            (
-                Name::new(format!("{name} {extra}")),
-                Transform::IDENTITY,
-                Parent(node_entity),
-            )
+            let mut entity = hecs::EntityBuilder::new();
+            entity
+                .add(Name::new(format!("{name} {extra}")))
+                .add(Transform::IDENTITY)
+                .add(Parent(node_entity));
+            entity
         };
         if let Some(mesh) = node.mesh() {
             meshes_used.insert(mesh.index());
@@ -221,11 +222,14 @@ pub(super) fn load(
                     }
                 }
                 let skinned = node.skin().filter(|_| m.data().is_skinned());
-                let entity = world.spawn(attached(&format!("primitive {}", primitive.index())));
-                let _ = world.insert(entity, (m, mat));
-                if let Some(skin) = skinned {
+                let mut built = attached(&format!("primitive {}", primitive.index()));
+                built.add(m).add(mat);
+                if skinned.is_some() {
                     // Its matrices once the rig is known (after the walk).
-                    let _ = world.insert_one(entity, Skin::default());
+                    built.add(Skin::default());
+                }
+                let entity = world.spawn(built.build());
+                if let Some(skin) = skinned {
                     walk.skinned.push(SkinnedTarget {
                         entity,
                         skin: skin.index(),
@@ -239,27 +243,20 @@ pub(super) fn load(
         if let Some(light) = node.light() {
             let color = Vec3::from(light.color());
             let intensity = light.intensity() * options.light_scale;
-            let entity = world.spawn(attached("light"));
-            match light.kind() {
+            let mut built = attached("light");
+            let directional = match light.kind() {
                 gltf::khr_lights_punctual::Kind::Directional => {
                     let direction = world_m
                         .transform_vector3(DVec3::NEG_Z)
                         .normalize_or(DVec3::NEG_Z)
                         .as_vec3();
-                    let _ = world.insert_one(
-                        entity,
-                        DirectionalLight {
-                            direction,
-                            color,
-                            intensity,
-                            shadows: None,
-                        },
-                    );
-                    // Its direction follows the node's world −Z wherever a clip turns it.
-                    if moving {
-                        walk.targets
-                            .push((entity, node.index(), TargetKind::Direction));
-                    }
+                    built.add(DirectionalLight {
+                        direction,
+                        color,
+                        intensity,
+                        shadows: None,
+                    });
+                    true
                 }
                 kind => {
                     if matches!(kind, gltf::khr_lights_punctual::Kind::Spot { .. }) {
@@ -268,17 +265,22 @@ pub(super) fn load(
                             light.index()
                         ));
                     }
-                    let _ = world.insert_one(
-                        entity,
-                        PointLight {
-                            color,
-                            intensity,
-                            range: light.range().filter(|r| *r > 0.0).unwrap_or(f32::INFINITY),
-                            shadows: None,
-                        },
-                    );
+                    built.add(PointLight {
+                        color,
+                        intensity,
+                        range: light.range().filter(|r| *r > 0.0).unwrap_or(f32::INFINITY),
+                        shadows: None,
+                    });
+                    false
                 }
             };
+            let entity = world.spawn(built.build());
+            // A directional light's direction follows the node's world −Z wherever a clip
+            // turns it.
+            if directional && moving {
+                walk.targets
+                    .push((entity, node.index(), TargetKind::Direction));
+            }
             scene.entities.push(entity);
             scene.counts.lights += 1;
         }
@@ -293,8 +295,9 @@ pub(super) fn load(
                         ..Camera::default()
                     };
                     // Its view is the rigid part of the node's world transform (scale dropped).
-                    let entity = world.spawn(attached("camera"));
-                    let _ = world.insert_one(entity, cam);
+                    let mut built = attached("camera");
+                    built.add(cam);
+                    let entity = world.spawn(built.build());
                     scene.entities.push(entity);
                     scene.counts.cameras += 1;
                 }
