@@ -2,6 +2,7 @@
 //! inputs as the GPU path (a [`RenderScene`](glint_scene::RenderScene)) and return the same types.
 #![warn(missing_docs)]
 
+pub mod environment;
 pub mod lut;
 pub mod metrics;
 pub mod post;

@@ -313,6 +313,19 @@ pub fn raycast(scene: &RenderScene, camera: &CameraView) -> Vec<Option<Hit>> {
     hits
 }
 
+/// What a pixel `i` that no surface covers shows: the environment's sky where it draws one,
+/// else the camera's clear colour.
+fn background(scene: &RenderScene, camera: &CameraView, i: usize) -> DVec3 {
+    match &scene.environment {
+        Some(environment) if environment.skybox => {
+            let width = camera.camera.size.x.max(1) as usize;
+            let (x, y) = ((i % width) as f64 + 0.5, (i / width) as f64 + 0.5);
+            environment.radiance(camera.ray(x, y).1)
+        }
+        _ => camera.camera.clear_color.as_dvec3(),
+    }
+}
+
 /// The scene shaded in f64 through `camera`: linear HDR, clear colour where nothing is hit,
 /// before exposure and output. Also returns the hits, so tests can mask silhouettes. The lights
 /// that cast shadows on the GPU (the first directional light with shadows, the first four point
@@ -336,7 +349,6 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
         .collect();
     let size = camera.camera.size;
     let mut image = HdrImage::new(size.x, size.y);
-    let clear = camera.camera.clear_color;
     let shade_hit = |h: &Hit| {
         let p = SurfacePoint::at_hit(h, &scene.draws[h.draw].material);
         let receives = scene.draws[h.draw].receives_shadows;
@@ -354,7 +366,7 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
     for (i, hit) in hits.iter().enumerate() {
         let mut c = match hit {
             Some(h) => shade_hit(h),
-            None => clear.as_dvec3(),
+            None => background(scene, camera, i),
         };
         if any_blended {
             // Blended surfaces in front, farthest first, each over what is behind it.

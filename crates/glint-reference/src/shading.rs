@@ -136,6 +136,8 @@ struct Surface {
     specular: DVec3,
     ambient: f64,
     shininess: f64,
+    /// The occlusion map's factor (1 without one): it scales `ambient` and the environment.
+    occlusion: f64,
 }
 
 fn blinn_phong(n: DVec3, v: DVec3, l: DVec3, radiance: DVec3, m: &Surface) -> DVec3 {
@@ -194,6 +196,7 @@ pub fn shade_visible(
             .max(DVec3::ZERO),
         ambient: (material.ambient as f64).max(0.0),
         shininess: (material.shininess as f64).max(0.0),
+        occlusion: 1.0,
     };
     let sets = material.uv_sets;
     if let Some(t) = &material.base_color_texture {
@@ -211,7 +214,8 @@ pub fn shade_visible(
     }
     if let Some(t) = &material.occlusion_texture {
         let occlusion = sample_bilinear(t.data(), p.uv_of(sets.occlusion), false).x;
-        surface.ambient *= 1.0 + material.occlusion() as f64 * (occlusion - 1.0);
+        surface.occlusion = 1.0 + material.occlusion() as f64 * (occlusion - 1.0);
+        surface.ambient *= surface.occlusion;
     }
     if let Some(t) = &material.normal_texture {
         let texel = sample_bilinear(t.data(), p.uv_of(sets.normal), false).truncate();
@@ -219,6 +223,17 @@ pub fn shade_visible(
     }
     let m = &surface;
     let mut color = scene.ambient.as_dvec3() * m.ambient * m.albedo;
+    if let Some(environment) = &scene.environment {
+        color += crate::environment::environment_light(
+            environment,
+            n,
+            v,
+            m.albedo,
+            m.specular,
+            m.shininess,
+            m.occlusion,
+        );
+    }
     for (i, light) in scene.directional_lights.iter().enumerate() {
         let l = -light.direction.as_dvec3().normalize();
         let radiance = light.color.as_dvec3() * light.intensity as f64;

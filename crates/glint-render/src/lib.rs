@@ -4,6 +4,7 @@
 
 pub mod context;
 mod depth_writer;
+pub mod environment;
 pub mod error;
 pub mod floor;
 mod fullscreen;

@@ -209,6 +209,8 @@ pub struct Renderer {
     lit_stats: Option<LitStatistics>,
     depth_writer: Option<DepthWriter>,
     shadow_pass: Option<ShadowPass>,
+    /// The environment's prefiltered copy and its samplers (made with the first environment).
+    environment: Option<crate::environment::EnvironmentCache>,
     msaa_resolve: Option<MsaaResolve>,
     fuse_post: bool,
     scene_color_readable: bool,
@@ -251,6 +253,7 @@ impl Renderer {
             lit_stats: None,
             depth_writer: None,
             shadow_pass: None,
+            environment: None,
             msaa_resolve: None,
             fuse_post: true,
             scene_color_readable: false,
@@ -361,6 +364,13 @@ impl Renderer {
             }
         }
 
+        if let Some(environment) = &scene.environment {
+            let cache = self
+                .environment
+                .get_or_insert_with(|| crate::environment::EnvironmentCache::new(&self.ctx.device));
+            cache.prepare(&self.ctx, environment);
+        }
+
         let device = &self.ctx.device;
         // What the draws' batches, materials and resident meshes and maps are derived from
         // changes rarely: a frame where things only moved skips it all.
@@ -412,6 +422,16 @@ impl Renderer {
             );
             let lights = key.lights;
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
+            let environment = match (&scene.environment, &self.environment) {
+                (Some(environment), Some(cache)) if lights.environment.is_some() => {
+                    cache.current().map(|gpu| crate::lit::EnvironmentInputs {
+                        environment,
+                        gpu,
+                        cache,
+                    })
+                }
+                _ => None,
+            };
             let mut visible = std::mem::take(&mut self.visible);
             visible.update(&list, view, &self.meshes, self.front_to_back);
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
@@ -448,6 +468,7 @@ impl Renderer {
                 &visible,
                 lights,
                 shadow.as_ref(),
+                environment,
             );
             if let Some(program) = plan.lit_closing() {
                 let cx = ParamContext {
@@ -631,8 +652,6 @@ impl Renderer {
                     let statistics = self.lit_stats.as_mut().and_then(|s| s.next_query());
                     let closing = state.closing.as_ref();
                     let samples = plan.key.msaa;
-                    self.lit
-                        .prepare(device, variants, *lights, closing, samples);
                     let clear = camera.clear_color.as_dvec3() * camera.exposure_scale();
                     let view = |role| state.targets.get(&role).map(|t| &t.1.view);
                     let targets = if samples > 1 {
@@ -659,6 +678,14 @@ impl Renderer {
                             closing,
                         }
                     };
+                    self.lit.prepare(
+                        device,
+                        variants,
+                        *lights,
+                        closing,
+                        samples,
+                        targets.velocity.is_some(),
+                    );
                     state.lit.encode(
                         encoder,
                         &self.lit,
@@ -712,6 +739,11 @@ impl Renderer {
             }
         }
         timed
+    }
+
+    /// How many times an environment was prefiltered (0 for scenes without one).
+    pub fn environment_prefilters(&self) -> u64 {
+        self.environment.as_ref().map_or(0, |e| e.prefilters())
     }
 
     /// Submits the frame, frees unused LUTs and fills the frames' GPU timings (`timed[i]`

@@ -5,6 +5,7 @@
 
 pub mod animation;
 pub mod camera;
+pub mod environment;
 pub mod hierarchy;
 pub mod image;
 pub mod light;
@@ -20,6 +21,7 @@ pub mod transform;
 
 pub use animation::{AnimationClip, AnimationPlayer, Rig, play_animations};
 pub use camera::{Camera, Viewport};
+pub use environment::{Environment, EnvironmentError, EnvironmentMap, EnvironmentQuality, Sky};
 pub use hierarchy::{
     Children, GlobalTransform, HierarchyError, LocalMatrix, Name, Parent, despawn_tree,
     despawn_trees, propagate_transforms, remove_parent, set_parent,

@@ -5,6 +5,7 @@ use glam::{DMat4, DQuat, DVec2, DVec3, Vec3};
 use hecs::{Entity, World};
 
 use crate::camera::Camera;
+use crate::environment::Environment;
 use crate::hierarchy::{GlobalTransform, Parent};
 use crate::light::{
     AmbientLight, DirectionalLight, NotShadowCaster, NotShadowReceiver, PointLight,
@@ -136,6 +137,8 @@ pub struct RenderScene {
     pub point_lights: Vec<PointLightItem>,
     /// Sum of all `AmbientLight`s (colour × intensity).
     pub ambient: Vec3,
+    /// The world's first usable [`Environment`] (light from the sky, and the skybox).
+    pub environment: Option<Environment>,
     /// Cameras in ascending `order`.
     pub cameras: Vec<CameraView>,
     /// Entities left out of this frame, with the reason; the renderer logs each once.
@@ -219,6 +222,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
     scene.point_lights.clear();
     scene.ambient = Vec3::ZERO;
     scene.cameras.clear();
+    scene.environment = None;
     scene.skipped.clear();
 
     let mut draws = world.query::<(
@@ -368,6 +372,19 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         if (ambient.color * ambient.intensity).is_finite() {
             scene.ambient += ambient.color * ambient.intensity;
         }
+    }
+
+    for (entity, environment) in world.query::<(Entity, &Environment)>().iter() {
+        let reason = if !environment.is_usable() {
+            "environment with a non-finite or negative intensity, or a non-finite rotation"
+        } else if scene.environment.is_some() {
+            "a second Environment (a world has one; the first is used)"
+        } else {
+            // Cloning shares the map's texels.
+            scene.environment = Some(environment.clone());
+            continue;
+        };
+        scene.skipped.push(Skipped { entity, reason });
     }
 
     let mut cameras = world.query::<(

@@ -58,12 +58,12 @@ pub mod prelude {
         Vignette,
     };
     pub use glint_scene::{
-        AlphaMode, AmbientLight, AnimationPlayer, Camera, Children, DirectionalLight,
-        GlobalTransform, HdrImage, LinearMotion, LocalMatrix, Material, Mesh, MeshData, Name,
-        NotShadowCaster, NotShadowReceiver, Orbit, Parent, PointLight, PostStack,
-        PreviousTransform, RenderScene, ShadowFilter, ShadowSettings, Spin, Teleported, Texture,
-        TextureData, Time, Transform, WrapMode, animate, despawn_tree, extract, remove_parent,
-        set_parent, step,
+        AlphaMode, AmbientLight, AnimationPlayer, Camera, Children, DirectionalLight, Environment,
+        EnvironmentMap, EnvironmentQuality, GlobalTransform, HdrImage, LinearMotion, LocalMatrix,
+        Material, Mesh, MeshData, Name, NotShadowCaster, NotShadowReceiver, Orbit, Parent,
+        PointLight, PostStack, PreviousTransform, RenderScene, ShadowFilter, ShadowSettings, Sky,
+        Spin, Teleported, Texture, TextureData, Time, Transform, WrapMode, animate, despawn_tree,
+        extract, remove_parent, set_parent, step,
     };
     pub use hecs::{Entity, World};
 }

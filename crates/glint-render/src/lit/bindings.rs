@@ -71,6 +71,18 @@ pub struct ShadowInputs<'a> {
     pub generation: u64,
 }
 
+/// What the lit pass reads of the scene's environment: the component (intensity, rotation) and
+/// its prefiltered copy on the GPU with the shared samplers and table.
+#[derive(Clone, Copy)]
+pub struct EnvironmentInputs<'a> {
+    /// The scene's environment.
+    pub environment: &'a glint_scene::Environment,
+    /// Its GPU copy.
+    pub gpu: &'a crate::environment::EnvironmentGpu,
+    /// The samplers.
+    pub cache: &'a crate::environment::EnvironmentCache,
+}
+
 /// One camera's lit-pass buffers and bind group.
 pub struct LitBindings {
     frame: wgpu::Buffer,
@@ -86,7 +98,11 @@ pub struct LitBindings {
     closing: Option<(wgpu::Buffer, wgpu::BindGroup)>,
     /// The shadow map generation the bind groups hold, and the shadows' bind group.
     shadow_generation: Option<u64>,
-    shadow_group: Option<wgpu::BindGroup>,
+    /// The environment generation group 3 holds, and the environment block (made on first use).
+    environment_generation: Option<u64>,
+    environment_block: Option<wgpu::Buffer>,
+    /// Group 3: the shadows and the environment, where the scene has either.
+    lighting_group: Option<wgpu::BindGroup>,
 }
 
 impl LitBindings {
@@ -116,7 +132,9 @@ impl LitBindings {
             lights: LightSlots::default(),
             closing: None,
             shadow_generation: None,
-            shadow_group: None,
+            environment_generation: None,
+            environment_block: None,
+            lighting_group: None,
         }
     }
 
@@ -159,8 +177,23 @@ impl LitBindings {
         visible: &CameraDraws,
         lights: LightSlots,
         shadow: Option<&ShadowInputs<'_>>,
+        environment: Option<EnvironmentInputs<'_>>,
     ) {
         let (device, queue) = (&ctx.device, &ctx.queue);
+        if let Some(env) = environment {
+            let block =
+                crate::environment::EnvironmentUniforms::new(env.environment, env.gpu, camera);
+            let buffer = self.environment_block.get_or_insert_with(|| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("glint lit environment"),
+                    size: std::mem::size_of::<crate::environment::EnvironmentUniforms>() as u64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                })
+            });
+            queue.write_buffer(buffer, 0, bytemuck::bytes_of(&block));
+        }
+        let environment_generation = environment.map(|e| e.gpu.generation);
         let origin = camera.position;
         let uniforms = FrameUniforms {
             view_proj: camera.relative_view_projection().as_mat4(),
@@ -236,8 +269,10 @@ impl LitBindings {
             || self.material_generation != materials.generation
             || self.joint_generation != joints.generation
             || self.lights != lights
-            || self.shadow_generation != shadow_generation;
+            || self.shadow_generation != shadow_generation
+            || self.environment_generation != environment_generation;
         self.shadow_generation = shadow_generation;
+        self.environment_generation = environment_generation;
         self.lights = lights;
         rebind |= self.directional.write(device, queue, &directional);
         rebind |= self.points.write(device, queue, &points);
@@ -286,24 +321,52 @@ impl LitBindings {
                     resource: previous_joints.as_entire_binding(),
                 },
             ];
-            self.shadow_group = shadow.map(|s| {
+            let mut lighting = Vec::new();
+            if let Some(s) = shadow {
+                lighting.extend([
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: s.block.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(s.map),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::Sampler(&lit.shadow_sampler),
+                    },
+                ]);
+            }
+            if let (Some(env), Some(block)) = (environment, &self.environment_block) {
+                lighting.extend([
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: block.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 4,
+                        resource: wgpu::BindingResource::TextureView(&env.gpu.cube),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 5,
+                        resource: wgpu::BindingResource::Sampler(&env.cache.sampler),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 7,
+                        resource: wgpu::BindingResource::TextureView(&env.gpu.source),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 8,
+                        resource: wgpu::BindingResource::Sampler(&env.cache.equirect_sampler),
+                    },
+                ]);
+            }
+            self.lighting_group = lit.lighting_group(lights).map(|layout| {
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("glint lit shadows"),
-                    layout: &lit.shadow_group,
-                    entries: &[
-                        wgpu::BindGroupEntry {
-                            binding: 0,
-                            resource: s.block.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: wgpu::BindingResource::TextureView(s.map),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 2,
-                            resource: wgpu::BindingResource::Sampler(&lit.shadow_sampler),
-                        },
-                    ],
+                    label: Some("glint lit lighting"),
+                    layout,
+                    entries: &lighting,
                 })
             });
             self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -376,24 +439,27 @@ impl LitBindings {
             if let Some((_, (_, group))) = closing {
                 pass.set_bind_group(2, group, &[]);
             }
-            if let Some(group) = &self.shadow_group {
+            if let Some(group) = &self.lighting_group {
                 pass.set_bind_group(3, group, &[]);
             }
-            self.draw(&mut pass, lit, resident, visible, targets, bind_group);
-            // After the geometry, so that the depth test leaves the background only the pixels
-            // nothing covers.
-            let background =
-                closing.and_then(|(c, _)| lit.backgrounds.get(&(self.lights, c.clone())));
-            if let Some(pipeline) = background {
-                pass.set_pipeline(pipeline);
-                pass.draw(0..3, 0..1);
-            }
+            // After the opaque geometry, so that the depth test leaves the background only the
+            // pixels nothing covers, and before the blended, which are seen over it.
+            let background = match closing {
+                Some((c, _)) => lit.backgrounds.get(&(self.lights, c.clone())),
+                None => lit
+                    .skies
+                    .get(&(self.lights, targets.samples, targets.velocity.is_some())),
+            };
+            self.draw(
+                &mut pass, lit, resident, visible, targets, bind_group, background,
+            );
         }
         if statistics.is_some() {
             pass.end_pipeline_statistics_query();
         }
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn draw(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
@@ -402,6 +468,7 @@ impl LitBindings {
         visible: &CameraDraws,
         targets: LitTargets<'_>,
         bind_group: &wgpu::BindGroup,
+        background: Option<&wgpu::RenderPipeline>,
     ) {
         pass.set_bind_group(0, bind_group, &[]);
         if let Some(empty) = resident.maps.get(&Default::default()) {
@@ -409,11 +476,22 @@ impl LitBindings {
             pass.set_bind_group(1, empty, &[]);
         }
         let mut current: Option<LitVariant> = None;
+        let mut background = background;
+        let mut draw_background = |pass: &mut wgpu::RenderPass<'_>| {
+            if let Some(pipeline) = background.take() {
+                pass.set_pipeline(pipeline);
+                pass.draw(0..3, 0..1);
+            }
+        };
         for batch in &visible.batches {
             let Some(mesh) = resident.meshes.get(&batch.mesh) else {
                 continue; // Rejected at upload (logged there).
             };
             let variant = LitVariant::of_batch(batch, targets.velocity.is_some());
+            if variant.blends() && current.is_none_or(|c| !c.blends()) {
+                draw_background(pass);
+                current = None;
+            }
             if current != Some(variant) {
                 let key = (
                     variant,
@@ -454,5 +532,6 @@ impl LitBindings {
                 batch.first_object..batch.first_object + batch.count,
             );
         }
+        draw_background(pass);
     }
 }

@@ -29,6 +29,16 @@ pub struct LightSlots {
     /// Shadows: the casting directional light is slot 0 and the casting point lights the first
     /// point slots, looked up like this.
     pub shadow: Option<ShadowShader>,
+    /// Light from the scene's environment (irradiance and the prefiltered cube), and whether its
+    /// map is drawn behind the geometry.
+    pub environment: Option<EnvironmentShader>,
+}
+
+/// How a lit shader reads the scene's environment.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct EnvironmentShader {
+    /// The map is drawn where no geometry covers the background.
+    pub skybox: bool,
 }
 
 fn slots(count: usize) -> u32 {
@@ -47,6 +57,10 @@ impl LightSlots {
             directional: slots(scene.directional_lights.len()),
             point: slots(scene.point_lights.len()),
             shadow: ShadowShader::of(scene),
+            environment: scene
+                .environment
+                .as_ref()
+                .map(|e| EnvironmentShader { skybox: e.skybox }),
         }
     }
 
@@ -79,8 +93,12 @@ impl fmt::Display for LightSlots {
             self.point,
             if self.uniform() { "uniform" } else { "storage" }
         )?;
-        match self.shadow {
-            Some(s) => write!(f, "; shadows: {s}"),
+        if let Some(s) = self.shadow {
+            write!(f, "; shadows: {s}")?;
+        }
+        match self.environment {
+            Some(e) if e.skybox => write!(f, "; environment with a skybox"),
+            Some(_) => write!(f, "; environment"),
             None => Ok(()),
         }
     }
@@ -101,6 +119,7 @@ mod tests {
             directional: 1,
             point: slots(5000),
             shadow: None,
+            environment: None,
         };
         assert!(!many.uniform());
         assert!(LightSlots::default().uniform());

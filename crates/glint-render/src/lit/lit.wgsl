@@ -159,6 +159,29 @@ struct Shadows {
 // Lit where the receiver is no deeper than the map, bilinear.
 @group(3) @binding(2) var shadow_sampler: sampler_comparison;
 //#endif
+//#if ENVIRONMENT
+// Light from the sky (glint_scene::environment): irradiance as spherical harmonics, specular as
+// the sky averaged over the lobe (a cube prefiltered per lobe width, one mip level each).
+struct Environment {
+    // rgb: the irradiance's coefficients × intensity, for `sh_basis`.
+    sh: array<vec4<f32>, 9>,
+    // World → the map's frame, as rows.
+    to_map: array<vec4<f32>, 3>,
+    // Camera-relative clip position → a point on the pixel's ray, in the map's frame.
+    clip_to_map: mat4x4<f32>,
+    // x: intensity × the stored texels' scale, y: the cube's last level, z: its level-0 face
+    // size in texels.
+    params: vec4<f32>,
+}
+
+@group(3) @binding(3) var<uniform> environment: Environment;
+@group(3) @binding(4) var environment_cube: texture_cube<f32>;
+@group(3) @binding(5) var environment_sampler: sampler;
+//#if SKYBOX
+@group(3) @binding(7) var sky_map: texture_2d<f32>;
+@group(3) @binding(8) var sky_sampler: sampler;
+//#endif
+//#endif
 
 const MIN_LIGHT_DISTANCE: f32 = 0.01;
 const F16_MAX: f32 = 65504.0;
@@ -500,6 +523,58 @@ fn point_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
 }
 //#endif
 
+//#if ENVIRONMENT
+const ENV_PI: f32 = 3.14159265358979;
+
+fn to_map(d: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(dot(environment.to_map[0].xyz, d), dot(environment.to_map[1].xyz, d), dot(environment.to_map[2].xyz, d));
+}
+
+// E(n) / π from the nine coefficients (glint_scene::environment::sh_basis), never negative:
+// order 2 rings below zero opposite a bright sun.
+fn environment_irradiance(n: vec3<f32>) -> vec3<f32> {
+    let d = to_map(n);
+    let sh = environment.sh;
+    var e = sh[0].rgb * 0.2820948;
+    e += (sh[1].rgb * d.y + sh[2].rgb * d.z + sh[3].rgb * d.x) * 0.4886025;
+    e += (sh[4].rgb * (d.x * d.y) + sh[5].rgb * (d.y * d.z) + sh[7].rgb * (d.x * d.z)) * 1.0925484;
+    e += sh[6].rgb * (0.3153916 * (3.0 * d.z * d.z - 1.0));
+    e += sh[8].rgb * (0.5462742 * (d.x * d.x - d.y * d.y));
+    return max(e, vec3<f32>(0.0));
+}
+
+// The sky averaged over the Blinn-Phong lobe, ∫ L w dω / ∫ w dω with w = clamp(n·h, 0, 1)^s
+// over n·ω > 0: read about the mirror direction from the cube level prefiltered with a Phong
+// lobe of exponent s/4 (glint_scene::environment::prefilter_level).
+fn environment_specular(n: vec3<f32>, v: vec3<f32>, shininess: f32) -> vec3<f32> {
+    let r = to_map(2.0 * dot(n, v) * n - v);
+    let p = max(min(shininess, 1e6) * 0.25, 1e-6);
+    let level = clamp(log2(environment.params.z / (ENV_PI * sqrt(p))), 0.0, environment.params.y);
+    return textureSampleLevel(environment_cube, environment_sampler, r, level).rgb * environment.params.x;
+}
+
+//#if SKYBOX
+// glint_scene::environment::equirect_uv.
+fn equirect_uv(d: vec3<f32>) -> vec2<f32> {
+    return vec2<f32>(0.5 + atan2(d.x, -d.z) / (2.0 * ENV_PI), acos(clamp(d.y, -1.0, 1.0)) / ENV_PI);
+}
+
+// The sky seen through pixel `pos` (linear HDR, after exposure, in f16's range).
+fn sky_color(pos: vec2<f32>) -> vec3<f32> {
+    let ndc = vec2<f32>(pos.x / frame.viewport.x * 2.0 - 1.0, 1.0 - pos.y / frame.viewport.y * 2.0);
+    // A point on the near plane (reverse-Z: depth 1) along the pixel's ray from the camera.
+    let h = environment.clip_to_map * vec4<f32>(ndc, 1.0, 1.0);
+    let d = safe_normalize(h.xyz / h.w, vec3<f32>(0.0, 0.0, -1.0));
+    let radiance = textureSampleLevel(sky_map, sky_sampler, equirect_uv(d), 0.0).rgb * environment.params.x;
+    var c = clamp(radiance * frame.ambient.a, vec3<f32>(0.0), vec3<f32>(F16_MAX));
+    if is_nan_or_inf(c.r) || is_nan_or_inf(c.g) || is_nan_or_inf(c.b) {
+        c = vec3<f32>(0.0);
+    }
+    return c;
+}
+//#endif
+//#endif
+
 // The texture coordinates of the map whose bit is `map` (see `Material.extra.w`).
 //#if VERTEX_EXTRA
 fn map_uv(in: VertexOut, map: u32) -> vec2<f32> {
@@ -529,9 +604,12 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     let glossy = exp2(log2(1.0 + m.shininess) * specular_texel.a) - 1.0;
     m.shininess = select(max(glossy, 0.0), m.shininess, specular_texel.a >= 1.0);
 //#endif
+    // Occlusion darkens the light from around: the ambient term, and the environment's.
+    var occlusion = 1.0;
 //#if OCCLUSION_MAP
-    let occlusion = textureSample(occlusion_map, occlusion_sampler, map_uv(in, 16u)).r;
-    m.ambient *= 1.0 + in.material_extra.x * (occlusion - 1.0);
+    let occlusion_texel = textureSample(occlusion_map, occlusion_sampler, map_uv(in, 16u)).r;
+    occlusion = 1.0 + in.material_extra.x * (occlusion_texel - 1.0);
+    m.ambient *= occlusion;
 //#endif
     let v = safe_normalize(-in.world_position, vec3<f32>(0.0, 0.0, 1.0));
     var n = safe_normalize(in.normal, v);
@@ -550,6 +628,9 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     n *= facing;
 
     var color = frame.ambient.rgb * m.ambient * m.albedo;
+//#if ENVIRONMENT
+    color += occlusion * (environment_irradiance(n) * m.albedo + environment_specular(n, v, m.shininess) * m.specular);
+//#endif
 //#if SHADOWS
     let to_light = directional_lights[0].to_light.xyz;
     let shadow = shadow_factor(in.world_position, geometric_normal, to_light, in.view_depth, in.clip.xy);
@@ -672,9 +753,35 @@ fn vs_background(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f
     return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
 }
 
-// The clear colour comes rounded as the target would store it.
+// The clear colour comes rounded as the target would store it; the sky is rounded here.
 @fragment
 fn fs_background(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+//#if SKYBOX
+    return close_pixel(as_stored(vec4<f32>(sky_color(pos.xy), 1.0)), pos.xy);
+//#else
     return close_pixel(vec4<f32>(frame.clear.rgb, 1.0), pos.xy);
+//#endif
+}
+//#endif
+
+//#if SKYBOX
+// The sky behind the geometry of a frame the lit pass does not close: a full-screen triangle
+// on the far plane, drawn after the opaque geometry (the depth test keeps only the pixels
+// nothing covers) and before the blended, which are seen over it.
+@vertex
+fn vs_sky(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+    let uv = vec2<f32>(f32((index << 1u) & 2u), f32(index & 2u));
+    return vec4<f32>(uv * 2.0 - 1.0, 0.0, 1.0);
+}
+
+@fragment
+fn fs_sky(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return vec4<f32>(sky_color(pos.xy), 1.0);
+}
+
+// With a velocity target, the sky writes what it was cleared to (no motion, no depth).
+@fragment
+fn fs_sky_velocity(@builtin(position) pos: vec4<f32>) -> LitWithVelocity {
+    return LitWithVelocity(vec4<f32>(sky_color(pos.xy), 1.0), vec4<f32>(0.0));
 }
 //#endif

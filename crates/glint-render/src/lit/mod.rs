@@ -19,11 +19,11 @@ mod preprocess;
 mod variant;
 
 pub use batching::{CameraDraws, DrawBatch, DrawList, DrawTable, Sphere, relative_to};
-pub use bindings::{LitBindings, LitTargets, Resident, ShadowInputs};
+pub use bindings::{EnvironmentInputs, LitBindings, LitTargets, Resident, ShadowInputs};
 pub use glint_scene::normal_matrix;
 pub(crate) use gpu_types::GpuObject;
 pub use joints::{DrawSkins, JointTable};
-pub use lights::{LightSlots, MAX_UNIFORM_LIGHTS};
+pub use lights::{EnvironmentShader, LightSlots, MAX_UNIFORM_LIGHTS};
 pub use materials::MaterialTable;
 pub use pipelines::{Closing, LitPass};
 pub use variant::{LitVariant, Opacity, Shading, is_mirrored};

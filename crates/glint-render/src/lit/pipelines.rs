@@ -29,11 +29,16 @@ pub struct LitPass {
     maps_group: wgpu::BindGroupLayout,
     /// The closing program's uniform block (group 2).
     pub(super) closing_group: wgpu::BindGroupLayout,
-    /// The shadow block, the shadow map and its comparison sampler (group 3).
-    pub(super) shadow_group: wgpu::BindGroupLayout,
+    /// Group 3, by whether it holds the shadows (the shadow block, the map and its comparison
+    /// sampler; bindings 0–2) and the environment (its block, cube, sampler, map and map
+    /// sampler; 3–5, 7, 8): index `shadows + 2 × environment`.
+    pub(super) lighting_groups: [Option<wgpu::BindGroupLayout>; 4],
     pub(super) shadow_sampler: wgpu::Sampler,
     pub(super) pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     pub(super) backgrounds: HashMap<(LightSlots, Closing), wgpu::RenderPipeline>,
+    /// The skybox of frames the pass does not close, by light slots, samples and whether
+    /// the pass writes velocity.
+    pub(super) skies: HashMap<(LightSlots, u32, bool), wgpu::RenderPipeline>,
 }
 
 fn layouts(device: &wgpu::Device, uniform_lights: bool) -> Layouts {
@@ -97,27 +102,52 @@ impl LitPass {
         // The shadow map is a depth texture with a comparison sampler: the PCF filter's 4×4
         // texels are four bilinear comparisons in hardware (a one-tap filter and the Poisson
         // disc compare single texels they load).
-        let shadow_group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("glint lit shadows"),
-            entries: &[
-                uniform(0, wgpu::ShaderStages::FRAGMENT),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
-                    count: None,
-                },
-            ],
+        let texture = |binding, sample_type, view_dimension| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type,
+                view_dimension,
+                multisampled: false,
+            },
+            count: None,
+        };
+        let sampler = |binding, ty| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Sampler(ty),
+            count: None,
+        };
+        let float = wgpu::TextureSampleType::Float { filterable: true };
+        let d2 = wgpu::TextureViewDimension::D2;
+        let shadow_entries = [
+            uniform(0, wgpu::ShaderStages::FRAGMENT),
+            texture(1, wgpu::TextureSampleType::Depth, d2),
+            sampler(2, wgpu::SamplerBindingType::Comparison),
+        ];
+        let environment_entries = [
+            uniform(3, wgpu::ShaderStages::FRAGMENT),
+            texture(4, float, wgpu::TextureViewDimension::Cube),
+            sampler(5, wgpu::SamplerBindingType::Filtering),
+            texture(7, float, d2),
+            sampler(8, wgpu::SamplerBindingType::Filtering),
+        ];
+        let lighting_groups = std::array::from_fn(|i| {
+            let entries: Vec<_> = [
+                (i & 1 != 0).then_some(&shadow_entries[..]),
+                (i & 2 != 0).then_some(&environment_entries[..]),
+            ]
+            .into_iter()
+            .flatten()
+            .flatten()
+            .copied()
+            .collect();
+            (i != 0).then(|| {
+                device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                    label: Some("glint lit lighting"),
+                    entries: &entries,
+                })
+            })
         });
         // Lit where the receiver is no deeper than the map (`depth <= texel`), filtered
         // bilinearly; the filter's taps never leave their square, so the edge mode is moot.
@@ -134,11 +164,19 @@ impl LitPass {
             layouts: [layouts(device, false), layouts(device, true)],
             maps_group: maps.clone(),
             closing_group,
-            shadow_group,
+            lighting_groups,
             shadow_sampler,
             pipelines: HashMap::new(),
             backgrounds: HashMap::new(),
+            skies: HashMap::new(),
         }
+    }
+
+    /// Group 3's layout for `lights`, where it has shadows or an environment.
+    pub(super) fn lighting_group(&self, lights: LightSlots) -> Option<&wgpu::BindGroupLayout> {
+        let i =
+            usize::from(lights.shadow.is_some()) + 2 * usize::from(lights.environment.is_some());
+        self.lighting_groups[i].as_ref()
     }
 
     /// The layouts for `lights`.
@@ -161,7 +199,7 @@ impl LitPass {
             Some(&self.layouts(lights).group),
             Some(&self.maps_group),
             closing.then_some(&self.closing_group),
-            lights.shadow.is_some().then_some(&self.shadow_group),
+            self.lighting_group(lights),
         ];
         let used = groups
             .iter()
@@ -313,6 +351,61 @@ impl LitPass {
         self.backgrounds.insert(key, pipeline);
     }
 
+    /// The skybox pipeline of a frame the pass does not close: like the background, into the
+    /// HDR target (and the velocity target, with what it was cleared to).
+    fn sky(&mut self, device: &wgpu::Device, lights: LightSlots, samples: u32, velocity: bool) {
+        let key = (lights, samples, velocity);
+        if self.skies.contains_key(&key) {
+            return;
+        }
+        let layout = self.pipeline_layout(device, lights, false);
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("glint lit sky"),
+            source: wgpu::ShaderSource::Wgsl(LitVariant::default().source(lights).into()),
+        });
+        let color = Some(wgpu::ColorTargetState::from(HDR_FORMAT));
+        let targets = if velocity {
+            vec![color, Some(VELOCITY_FORMAT.into())]
+        } else {
+            vec![color]
+        };
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("glint lit sky"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_sky"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: Default::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(false),
+                depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState {
+                count: samples,
+                ..Default::default()
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(if velocity {
+                    "fs_sky_velocity"
+                } else {
+                    "fs_sky"
+                }),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        self.skies.insert(key, pipeline);
+    }
+
     /// Builds every pipeline `variants` need for `lights` and `samples` per pixel before the
     /// pass borrows them. With `closing`, the pipelines close the frame and its background
     /// pipeline is built too (a closing frame has one sample).
@@ -323,12 +416,15 @@ impl LitPass {
         lights: LightSlots,
         closing: Option<&Closing>,
         samples: u32,
+        velocity: bool,
     ) {
         for &v in variants {
             self.pipeline(device, (v, lights, closing.cloned(), samples));
         }
         if let Some(closing) = closing {
             self.background(device, lights, closing);
+        } else if lights.environment.is_some_and(|e| e.skybox) {
+            self.sky(device, lights, samples, velocity);
         }
     }
 }

@@ -172,6 +172,8 @@ impl LitVariant {
             ("UNIFORM_LIGHTS", lights.uniform()),
             ("CLOSING", closing.is_some()),
             ("SHADOWS", lights.shadow.is_some()),
+            ("ENVIRONMENT", lights.environment.is_some()),
+            ("SKYBOX", lights.environment.is_some_and(|e| e.skybox)),
         ];
         let body = preprocess(include_str!("lit.wgsl"), &features)
             .unwrap_or_else(|e| panic!("lit.wgsl does not preprocess: {e}"));
@@ -278,11 +280,17 @@ mod tests {
                 points: 1,
                 filter: glint_scene::ShadowFilter::Pcf3x3,
             }),
+            environment: None,
         };
         let many = LightSlots {
             directional: MAX_UNIFORM_LIGHTS + 8,
             point: MAX_UNIFORM_LIGHTS + 8,
             shadow: None,
+            environment: None,
+        };
+        let sky = LightSlots {
+            environment: Some(super::super::lights::EnvironmentShader { skybox: true }),
+            ..shadowed
         };
         assert!(!many.uniform());
         let mut seen = std::collections::HashSet::new();
@@ -307,7 +315,7 @@ mod tests {
         };
         let chosen = LitVariant::all().filter(|v| features(v) <= 3 || features(v) >= 12);
         for v in chosen {
-            for lights in [LightSlots::default(), shadowed, many] {
+            for lights in [LightSlots::default(), shadowed, many, sky] {
                 let src = v.source(lights);
                 if !seen.insert(src.clone()) {
                     continue;
