@@ -3,6 +3,9 @@
 //!
 //!     cargo run --release --example gltf_viewer -- assets/scenes/bumps.gltf --headless --frames 1 --size 800x600 --out bumps.png
 //!
+//! Models are lit by the project's sky (`--environment sky`, the default), by an `.hdr` file
+//! (`--environment FILE.hdr`), or by a constant ambient light (`--environment none`).
+//!
 //! A file's animation plays on the fixed 60 Hz step: `--frames N` renders frame N, which is
 //! exactly 1/60 × (N − 1) s into the clip (`--clip` picks another clip of the file).
 
@@ -34,6 +37,13 @@ struct Args {
     /// tonemapping.
     #[arg(long)]
     motion_blur: bool,
+    /// Light from the sky: `sky` (the project's own, the default), `none` (a constant ambient
+    /// instead), or an equirectangular Radiance `.hdr` file.
+    #[arg(long, default_value = "sky")]
+    environment: String,
+    /// The environment's intensity.
+    #[arg(long, default_value_t = 1.0)]
+    environment_intensity: f32,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -65,10 +75,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for w in &loaded.warnings {
         println!("  warning: {w}");
     }
-    world.spawn((AmbientLight {
-        color: Vec3::ONE,
-        intensity: 0.3,
-    },));
+    match args.environment.as_str() {
+        "none" => {
+            world.spawn((AmbientLight {
+                color: Vec3::ONE,
+                intensity: 0.3,
+            },));
+        }
+        "sky" => {
+            world.spawn((
+                Environment::sky(Sky::default()).with_intensity(args.environment_intensity),
+            ));
+        }
+        file => match glint::assets::load_environment(file) {
+            Ok(map) => {
+                world.spawn((
+                    Environment::from_map(map).with_intensity(args.environment_intensity),
+                ));
+            }
+            Err(e) => {
+                eprintln!("glint: {e}");
+                std::process::exit(1);
+            }
+        },
+    }
     for player in world.query_mut::<&mut AnimationPlayer>() {
         if args.clip >= player.rig.clips.len() {
             eprintln!(

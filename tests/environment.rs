@@ -37,8 +37,9 @@ fn plane(world: &mut World, material: Material) {
     ));
 }
 
-/// Mean and largest |gpu − truth| / max(truth, 0.05) over the pixels where a surface is hit
-/// (and its neighbours are the same surface), and the picture side by side.
+/// Mean, 99th percentile and largest |gpu − truth| / max(truth, 0.05) over the pixels where a
+/// surface is hit (and its neighbours are the same surface); with `GLINT_DUMP` set, the GPU's
+/// picture, the truth's and the error side by side in the temporary folder.
 struct Compared {
     mean: f64,
     p99: f64,
@@ -86,7 +87,19 @@ fn compare(name: &str, world: &World) -> Compared {
         out.mean, out.p99, out.max
     );
     if std::env::var_os("GLINT_DUMP").is_some() {
-        let sheet = common::hdr_sheet(&[&hdr, &truth]);
+        // Third: the relative error, 1 = white.
+        let mut error = hdr.clone();
+        for (e, (g, t)) in error
+            .pixels
+            .iter_mut()
+            .zip(hdr.pixels.iter().zip(&truth.pixels))
+        {
+            let rel = (0..3)
+                .map(|c| (g[c] - t[c]).abs() / t[c].max(0.05))
+                .fold(0.0, f32::max);
+            *e = [rel, rel, rel, 1.0];
+        }
+        let sheet = common::hdr_sheet(&[&hdr, &truth, &error]);
         let path = std::env::temp_dir().join(format!("glint-environment-{name}.png"));
         sheet.save(&path).unwrap();
         println!("  {}", path.display());
@@ -123,8 +136,10 @@ fn sky_lights_a_diffuse_sphere_and_plane_as_the_truth_does() {
     );
     sphere(&mut world, dull());
     plane(&mut world, dull());
+    // Measured on lavapipe: mean 0.0155, 99th percentile 0.025 (order-2 harmonics of a sky
+    // with a sun; the f16 target).
     let c = compare("diffuse", &world);
-    assert!(c.mean < 0.02 && c.p99 < 0.06, "diffuse");
+    assert!(c.mean < 0.02 && c.p99 < 0.035, "diffuse");
 }
 
 #[test]
@@ -136,8 +151,11 @@ fn sky_reflects_in_spheres_of_each_shininess_as_the_truth_does() {
             Vec3::new(0.0, 1.0, 0.0),
         );
         sphere(&mut world, shiny(s));
+        // Measured on lavapipe: mean 0.029, 0.049, 0.020, 0.0068 and 99th percentile 0.09,
+        // 0.28, 0.16, 0.066 for s = 1, 30, 400, 5000: the cube's isotropic Phong lobe for the
+        // Blinn-Phong one, which narrows and clips at the horizon toward the rim.
         let c = compare(&format!("shininess-{s}"), &world);
-        assert!(c.mean < 0.1, "shininess {s}");
+        assert!(c.mean < 0.065 && c.p99 < 0.35, "shininess {s}");
     }
 }
 

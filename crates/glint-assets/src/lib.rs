@@ -8,6 +8,7 @@
 //! * [`procedural`]: the project's own textures and its `bumps.gltf` scene.
 #![warn(missing_docs)]
 
+pub mod environment;
 mod error;
 pub mod gltf_loader;
 pub mod image_loader;
@@ -16,6 +17,7 @@ pub mod procedural;
 pub mod tangents;
 mod util;
 
+pub use environment::{decode_environment, default_sky_map, encode_environment, load_environment};
 pub use error::AssetError;
 pub use gltf_loader::{
     GLTF_AMBIENT, LoadOptions, LoadedScene, SceneCounts, framing_camera, load_gltf,

@@ -224,12 +224,20 @@ pub fn shade_visible(
     let m = &surface;
     let mut color = scene.ambient.as_dvec3() * m.ambient * m.albedo;
     if let Some(environment) = &scene.environment {
+        // Schlick's Fresnel: the specular colour head-on, the strength at grazing views.
+        let grazing = (1.0 - n.dot(v).clamp(0.0, 1.0)).powi(5);
+        let strength = if material.specular_strength.is_finite() {
+            (material.specular_strength as f64).max(0.0)
+        } else {
+            0.0
+        };
+        let reflectance = m.specular + (DVec3::splat(strength) - m.specular) * grazing;
         color += crate::environment::environment_light(
             environment,
             n,
             v,
             m.albedo,
-            m.specular,
+            reflectance,
             m.shininess,
             m.occlusion,
         );

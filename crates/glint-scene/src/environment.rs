@@ -8,7 +8,9 @@
 //! - **diffuse** = albedo × occlusion × E(n), E(n) = (1/π) ∫ L(ω) max(n·ω, 0) dω: a constant
 //!   environment of colour c gives exactly c × albedo. E is kept as spherical harmonics of
 //!   order 2 (nine coefficients per colour, [`EnvironmentMap::irradiance_sh`]);
-//! - **specular** = specular colour × occlusion × ∫ L(ω) w(ω) dω / ∫ w(ω) dω, with the
+//! - **specular** = F × occlusion × ∫ L(ω) w(ω) dω / ∫ w(ω) dω, with Schlick's Fresnel
+//!   F = c + (k − c)(1 − n·v)⁵ (c the specular colour × strength k, after the specular map:
+//!   c head-on, k at grazing views, as glTF's `KHR_materials_specular` has it) and the
 //!   punctual lights' Blinn-Phong lobe w(ω) = clamp(n·h, 0, 1)^s over n·ω > 0: the sky
 //!   averaged over the lobe, so a mirror reflects the specular colour × the sky behind it and a
 //!   white sky gives the specular colour at every shininess. (The punctual lobe is
@@ -432,7 +434,8 @@ pub struct EnvironmentQuality {
     pub irradiance_order: u32,
     /// Texels per side of the prefiltered cube's level 0 (a power of two, 8 to 1024).
     pub specular_size: u32,
-    /// Importance samples per texel of each prefiltered level (1 to 4096).
+    /// Importance samples per texel of the prefiltered cube's level 0 (1 to 4096); each level
+    /// below takes twice as many, up to 4096.
     pub prefilter_samples: u32,
 }
 

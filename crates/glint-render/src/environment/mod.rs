@@ -320,9 +320,12 @@ impl EnvironmentCache {
             let exponent = prefilter_exponent(size) as f32;
             for face in 0..6u32 {
                 let slot = (level as u64 * 6 + face as u64) * stride;
+                // Wider lobes on smaller faces: each level down has a quarter of the texels
+                // and twice the samples (its lobe reaches over four times the sky), to 4096.
+                let samples = (quality.prefilter_samples << level).min(4096);
                 let block: [u32; 8] = [
                     face,
-                    quality.prefilter_samples,
+                    samples,
                     0,
                     0,
                     (size as f32).to_bits(),

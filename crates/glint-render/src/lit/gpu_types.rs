@@ -77,7 +77,8 @@ pub(crate) struct GpuMaterial {
     /// x: occlusion strength, y: opacity, z: alpha cutoff (a mask's; 0 otherwise), w: the maps
     /// that read the second UV set ([`glint_scene::UvSets::bits`]).
     pub(crate) extra: Vec4,
-    /// The UV transform's rows: uv' = (dot(row0.xyz, (uv, 1)), dot(row1.xyz, (uv, 1))).
+    /// The UV transform's rows: uv' = (dot(row0.xyz, (uv, 1)), dot(row1.xyz, (uv, 1))); row0.w:
+    /// the specular strength, the environment's reflectance at grazing views.
     pub(crate) uv_rows: [Vec4; 2],
 }
 
@@ -105,7 +106,12 @@ impl GpuMaterial {
             uv_rows: {
                 let t = m.uv_transform();
                 [
-                    Vec4::new(t.matrix2.x_axis.x, t.matrix2.y_axis.x, t.translation.x, 0.0),
+                    Vec4::new(
+                        t.matrix2.x_axis.x,
+                        t.matrix2.y_axis.x,
+                        t.translation.x,
+                        finite(m.specular_strength, 0.0).max(0.0),
+                    ),
                     Vec4::new(t.matrix2.x_axis.y, t.matrix2.y_axis.y, t.translation.y, 0.0),
                 ]
             },

@@ -91,7 +91,8 @@ struct Material {
     // x: occlusion strength, y: opacity, z: a mask's alpha cutoff, w: the maps reading the
     // second UV set (bits: base 1, normal 2, specular 4, emissive 8, occlusion 16).
     extra: vec4<f32>,
-    // The UV transform's rows: uv' = (dot(row0.xyz, (uv, 1)), dot(row1.xyz, (uv, 1))).
+    // The UV transform's rows: uv' = (dot(row0.xyz, (uv, 1)), dot(row1.xyz, (uv, 1))); row0.w:
+    // the specular strength, which the environment's reflection reaches at grazing views.
     uv_row0: vec4<f32>,
     uv_row1: vec4<f32>,
 }
@@ -232,6 +233,9 @@ struct VertexOut {
     @location(12) uv1: vec2<f32>,
     @location(13) color: vec4<f32>,
 //#endif
+//#if ENVIRONMENT
+    @location(14) @interpolate(flat) grazing_reflectance: f32,
+//#endif
 //#if VELOCITY
     @location(4) clip_now: vec4<f32>,
     @location(5) clip_prev: vec4<f32>,
@@ -282,6 +286,9 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
 //#endif
 //#endif
     out.base_ambient = material.base_ambient;
+//#if ENVIRONMENT
+    out.grazing_reflectance = material.uv_row0.w;
+//#endif
     out.specular_shininess = material.specular_shininess;
 //#if MATERIAL_PARAMS
     out.material_params = material.params;
@@ -547,8 +554,15 @@ fn environment_irradiance(n: vec3<f32>) -> vec3<f32> {
 // over n·ω > 0: read about the mirror direction from the cube level prefiltered with a Phong
 // lobe of exponent s/4 (glint_scene::environment::prefilter_level).
 fn environment_specular(n: vec3<f32>, v: vec3<f32>, shininess: f32) -> vec3<f32> {
-    let r = to_map(2.0 * dot(n, v) * n - v);
-    let p = max(min(shininess, 1e6) * 0.25, 1e-6);
+    let s = min(shininess, 1e6);
+    // A wide lobe gathers about the normal more than about the mirror direction (at s = 0 it is
+    // the hemisphere about n): the lookup leans from r toward n as the lobe widens (Lagarde and
+    // de Rousiers' dominant direction, with their roughness taken as 2 / (s + 2)).
+    let a = 2.0 / (s + 2.0);
+    let lean = (1.0 - a) * (sqrt(1.0 - a) + a);
+    let mirror = 2.0 * dot(n, v) * n - v;
+    let r = to_map(safe_normalize(mix(n, mirror, lean), n));
+    let p = max(s * 0.25, 1e-6);
     let level = clamp(log2(environment.params.z / (ENV_PI * sqrt(p))), 0.0, environment.params.y);
     return textureSampleLevel(environment_cube, environment_sampler, r, level).rgb * environment.params.x;
 }
@@ -629,7 +643,10 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
 
     var color = frame.ambient.rgb * m.ambient * m.albedo;
 //#if ENVIRONMENT
-    color += occlusion * (environment_irradiance(n) * m.albedo + environment_specular(n, v, m.shininess) * m.specular);
+    // Schlick's Fresnel: the specular colour head-on, the strength at grazing views.
+    let grazing = pow(1.0 - clamp(dot(n, v), 0.0, 1.0), 5.0);
+    let reflectance = m.specular + (vec3<f32>(in.grazing_reflectance) - m.specular) * grazing;
+    color += occlusion * (environment_irradiance(n) * m.albedo + environment_specular(n, v, m.shininess) * reflectance);
 //#endif
 //#if SHADOWS
     let to_light = directional_lights[0].to_light.xyz;
