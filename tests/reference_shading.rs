@@ -215,3 +215,91 @@ fn more_lights_than_a_uniform_block_holds_all_count() {
     assert!(!slots.uniform(), "{slots}");
     check("plane / 1,100 point lights (storage)", &world);
 }
+
+fn spot(world: &mut World, light: SpotLight) {
+    // 2.5 m above the plane, aimed at (0.5, 0, 0).
+    world.spawn((
+        light,
+        Transform::looking_at(Vec3::new(-0.3, 2.5, 0.2), Vec3::new(0.5, 0.0, 0.0), Vec3::Z),
+    ));
+}
+
+#[test]
+fn plane_and_sphere_under_a_spot_light() {
+    let mut world = world_with_camera(Vec3::new(0.0, 3.0, 4.0), Vec3::ZERO);
+    plane(&mut world, material().with_specular(0.6, 64.0));
+    spot(
+        &mut world,
+        SpotLight {
+            color: Vec3::new(1.0, 0.9, 0.7),
+            intensity: 6.0,
+            range: 12.0,
+            inner_angle: 0.25,
+            outer_angle: 0.6,
+        },
+    );
+    check("plane / spot", &world);
+    let mut world = world_with_camera(Vec3::new(0.0, 1.5, 3.2), Vec3::new(0.0, 1.0, 0.0));
+    sphere(&mut world, material().with_specular(0.8, 96.0));
+    world.spawn((
+        SpotLight {
+            intensity: 8.0,
+            inner_angle: 0.1,
+            outer_angle: 0.35,
+            ..SpotLight::default()
+        },
+        Transform::looking_at(Vec3::new(1.0, 2.5, 2.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y),
+    ));
+    check("sphere / spot", &world);
+}
+
+#[test]
+fn spot_cones_at_their_extremes_stay_finite_and_bounded() {
+    // Inner = outer (a hard edge), outer 0 (nothing lit), outer 90° (a half space), NaN angles.
+    let lit = |light: SpotLight| {
+        let mut world = world_with_camera(Vec3::new(0.0, 3.0, 4.0), Vec3::ZERO);
+        plane(&mut world, material());
+        spot(&mut world, light);
+        let mut r = renderer();
+        let frames = r.render(&extract(&world, &Time::default())).unwrap();
+        let hdr = common::assert_hdr_sane(&r, frames[0].camera);
+        hdr.pixels.iter().filter(|p| p[0] > 1e-4).count()
+    };
+    let base = SpotLight {
+        intensity: 6.0,
+        ..SpotLight::default()
+    };
+    let none = lit(SpotLight {
+        outer_angle: 0.0,
+        inner_angle: 0.0,
+        ..base
+    });
+    let hard = lit(SpotLight {
+        outer_angle: 0.5,
+        inner_angle: 0.5,
+        ..base
+    });
+    let soft = lit(SpotLight {
+        outer_angle: 0.5,
+        inner_angle: 0.1,
+        ..base
+    });
+    let half = lit(SpotLight {
+        outer_angle: std::f32::consts::FRAC_PI_2,
+        inner_angle: 1.0,
+        ..base
+    });
+    let nan = lit(SpotLight {
+        outer_angle: f32::NAN,
+        inner_angle: f32::NAN,
+        ..base
+    });
+    println!("lit pixels: outer 0 {none}, hard {hard}, soft {soft}, 90° {half}, NaN {nan}");
+    assert_eq!(none, 0, "an outer angle of 0 lights nothing");
+    assert_eq!(nan, 0, "NaN angles count as 0");
+    assert!(hard > 200 && (hard as f64 - soft as f64).abs() < 0.2 * soft as f64);
+    assert!(
+        half > 3 * soft,
+        "a 90° cone lights the whole half space below it"
+    );
+}

@@ -199,6 +199,15 @@ pub static STUDIES: &[Study] = &[
         run: |b| antialiasing(b, glint::scenes::wires, 40),
     },
     Study {
+        name: "Environment lighting",
+        slug: "environment",
+        about: "Five spheres (diffuse; shininess 1, 30, 400, 5000) on a plane lit by the project's sky alone: the irradiance's spherical-harmonic order, the prefiltered cube's size (its levels follow: down to 2² faces) and its prefilter samples per texel. Time: the prefilter, paid once when the environment changes (a frame costs the same at every setting).",
+        truth: "the same terms integrated against the map itself in f64 (cells of the map for the diffuse and wide lobes, 4096 stratified lobe samples for sharp ones)",
+        region: "the spheres' interior pixels",
+        kind: Settings::Qualities,
+        run: environment,
+    },
+    Study {
         name: "Lighting precision",
         slug: "lighting",
         about: "The lit pass into its f16 HDR target, per scene (a mode, not a quality: the engine has one HDR format; f32 is not offered, so there is no f16-against-f32 row).",
@@ -753,4 +762,143 @@ fn lighting(b: &mut Bench) -> Vec<Row> {
         .collect();
     b.renderer.set_scene_color_readable(false);
     rows
+}
+
+/// Five spheres (diffuse, then shininess 1, 30, 400 and 5000) on a plane under the project's
+/// sky, no other light: every pixel is the environment's.
+fn environment_scene(w: u32, h: u32, quality: EnvironmentQuality) -> RenderScene {
+    let mut world = World::new();
+    world.spawn((
+        Camera {
+            clear_color: Vec3::ZERO,
+            ..Camera::default().with_size(w, h)
+        },
+        Transform::looking_at(Vec3::new(0.0, 2.2, 7.5), Vec3::new(0.0, 0.9, 0.0), Vec3::Y),
+    ));
+    let mut sky = Environment::sky(Sky::default());
+    sky.quality = quality;
+    world.spawn((sky,));
+    world.spawn((
+        Transform::IDENTITY,
+        Mesh::new(MeshData::plane(20.0, 4)),
+        Material {
+            base_color: Vec3::new(0.5, 0.45, 0.4),
+            ambient: 0.0,
+            specular_strength: 0.0,
+            ..Material::default()
+        },
+    ));
+    for (i, shininess) in [None, Some(1.0), Some(30.0), Some(400.0), Some(5000.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let material = match shininess {
+            None => Material {
+                base_color: Vec3::new(0.7, 0.5, 0.4),
+                ambient: 0.0,
+                specular_strength: 0.0,
+                ..Material::default()
+            },
+            Some(s) => Material {
+                base_color: Vec3::splat(0.04),
+                ambient: 0.0,
+                specular_color: Vec3::new(0.95, 0.9, 0.8),
+                specular_strength: 1.0,
+                shininess: s,
+                ..Material::default()
+            },
+        };
+        world.spawn((
+            Transform::from_translation(Vec3::new(-4.4 + 2.2 * i as f32, 1.0, 0.0)),
+            Mesh::new(MeshData::uv_sphere(1.0, 64, 32)),
+            material,
+        ));
+    }
+    extract(&world, &Time::default())
+}
+
+fn environment(b: &mut Bench) -> Vec<Row> {
+    let (w, h) = b.pick((480, 160), (150, 50));
+    b.renderer.set_scene_color_readable(true);
+    let default = EnvironmentQuality::default();
+    let qualities = [
+        (0, 16, 16),
+        (1, 32, 16),
+        (2, 64, 32),
+        (2, 128, 64),
+        (2, 256, 128),
+    ]
+    .map(
+        |(irradiance_order, specular_size, prefilter_samples)| EnvironmentQuality {
+            irradiance_order,
+            specular_size,
+            prefilter_samples,
+        },
+    );
+    let scenes: Vec<RenderScene> = qualities
+        .iter()
+        .map(|&q| environment_scene(w, h, q))
+        .collect();
+    // The truth does not depend on the quality: one for all.
+    let (truth, hits) = render_reference(&scenes[0], &scenes[0].cameras[0]);
+    // The time is the prefilter's, paid once per environment change (the frame costs the same
+    // at every setting): a frame that prefilters, less one that does not, each the median of
+    // the runs, interleaved so that every setting prefilters anew each time.
+    let r = &mut b.renderer;
+    let mut times = vec![Vec::new(); scenes.len()];
+    for run in 0..b.runs + 1 {
+        for (i, scene) in scenes.iter().enumerate() {
+            let started = std::time::Instant::now();
+            r.render(scene).unwrap();
+            r.wait_idle();
+            let prefiltering = started.elapsed().as_secs_f64();
+            let started = std::time::Instant::now();
+            r.render(scene).unwrap();
+            r.wait_idle();
+            let steady = started.elapsed().as_secs_f64();
+            if run >= 1 {
+                times[i].push(((prefiltering - steady) * 1e3).max(0.0));
+            }
+        }
+        b.progress.tick();
+    }
+    let (cw, ch) = (w, h);
+    let surface = |x: u32, y: u32| hits[(y * cw + x) as usize].map(|h| h.draw);
+    scenes
+        .iter()
+        .zip(qualities)
+        .zip(times)
+        .map(|((scene, q), t)| {
+            let frame = r.render(scene).unwrap().remove(0);
+            let gpu = r.read_scene_color(frame.camera).unwrap();
+            let e = image_error(&gpu, &truth);
+            // Over the spheres' interior pixels (not the plane, not silhouettes).
+            let (mut sum, mut n) = (0.0, 0usize);
+            for y in 1..ch - 1 {
+                for x in 1..cw - 1 {
+                    let here = surface(x, y);
+                    let sphere = here.is_some_and(|d| d >= 1);
+                    if sphere && (0..9).all(|k| surface(x + k % 3 - 1, y + k / 3 - 1) == here) {
+                        let (g, tr) = (gpu.get(x, y), truth.get(x, y));
+                        for c in 0..3 {
+                            let d = (g[c] - tr[c]) as f64;
+                            sum += d * d;
+                        }
+                        n += 3;
+                    }
+                }
+            }
+            Row {
+                setting: format!(
+                    "SH order {}, {}² cube, {} samples",
+                    q.irradiance_order, q.specular_size, q.prefilter_samples
+                ),
+                gpu_ms: median(t),
+                rmse: e.rmse,
+                max: e.max,
+                region_rmse: (sum / n.max(1) as f64).sqrt(),
+                default: q == default,
+            }
+        })
+        .collect()
 }

@@ -658,7 +658,7 @@ fn lights_and_cameras() {
             {{"type":"directional","color":[1,0.5,0.25],"intensity":3}},
             {{"type":"point","intensity":20,"range":7}},
             {{"type":"point"}},
-            {{"type":"spot","spot":{{}}}}]}}}},
+            {{"type":"spot","intensity":5,"spot":{{"innerConeAngle":0.2,"outerConeAngle":0.6}}}}]}}}},
         "cameras":[{{"type":"perspective","perspective":{{"yfov":0.8,"znear":0.05}}}},
                    {{"type":"orthographic","orthographic":{{"xmag":1,"ymag":1,"znear":0.1,"zfar":10}}}}],
         "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1,"TEXCOORD_0":2}},"indices":3}}]}}],
@@ -666,11 +666,11 @@ fn lights_and_cameras() {
           {{"rotation":[{},{},{},{}],"extensions":{{"KHR_lights_punctual":{{"light":0}}}}}},
           {{"translation":[1,2,3],"extensions":{{"KHR_lights_punctual":{{"light":1}}}}}},
           {{"extensions":{{"KHR_lights_punctual":{{"light":2}}}}}},
-          {{"extensions":{{"KHR_lights_punctual":{{"light":3}}}}}},
+          {{"rotation":[{},{},{},{}],"extensions":{{"KHR_lights_punctual":{{"light":3}}}}}},
           {{"translation":[0,1,5],"scale":[2,2,2],"camera":0}},
           {{"camera":1}}],
         "scenes":[{{"nodes":[0,1,2,3,4,5,6]}}]"#,
-        down.x, down.y, down.z, down.w
+        down.x, down.y, down.z, down.w, down.x, down.y, down.z, down.w
     );
     let mut world = World::new();
     let options = LoadOptions {
@@ -682,8 +682,8 @@ fn lights_and_cameras() {
     assert!(scene.default_light.is_none() && scene.default_camera.is_none());
     assert_eq!(
         scene.warnings.len(),
-        2,
-        "spot + orthographic: {:?}",
+        1,
+        "the orthographic camera: {:?}",
         scene.warnings
     );
 
@@ -705,7 +705,23 @@ fn lights_and_cameras() {
         .map(|(e, l)| (placed(&world, e), *l))
         .collect();
     points.sort_by(|a, b| b.1.intensity.total_cmp(&a.1.intensity));
-    assert_eq!(points.len(), 3);
+    assert_eq!(points.len(), 2);
+    // The spot keeps its cone and shines along its node's −Z (turned down).
+    let spots = glint_scene::extract(&world, &glint_scene::Time::default()).spot_lights;
+    assert_eq!(spots.len(), 1);
+    assert_eq!(
+        (
+            spots[0].light.inner_angle,
+            spots[0].light.outer_angle,
+            spots[0].light.intensity
+        ),
+        (0.2, 0.6, 5.0)
+    );
+    assert!(
+        spots[0].direction.abs_diff_eq(glam::DVec3::NEG_Y, 1e-6),
+        "{:?}",
+        spots[0]
+    );
     assert_eq!(points[0].0.translation, Vec3::new(1.0, 2.0, 3.0));
     assert_eq!((points[0].1.intensity, points[0].1.range), (20.0, 7.0));
     assert_eq!(

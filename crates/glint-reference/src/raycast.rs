@@ -356,6 +356,7 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
             let casts = match light {
                 LightIndex::Directional(i) => Some(i) == shadow_light,
                 LightIndex::Point(i) => point_shadows.contains(&i),
+                LightIndex::Spot(_) => false,
             };
             let shadowed = receives && casts && occluded(scene, &meshes, h.position, l, distance);
             if shadowed { 0.0 } else { 1.0 }

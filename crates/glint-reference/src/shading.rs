@@ -172,6 +172,8 @@ pub enum LightIndex {
     Directional(usize),
     /// Index into `RenderScene::point_lights`.
     Point(usize),
+    /// Index into `RenderScene::spot_lights`.
+    Spot(usize),
 }
 
 /// [`shade`], with each light scaled by `visible(light, l, distance)` (1: unoccluded, 0: in
@@ -264,6 +266,28 @@ pub fn shade_visible(
         let lit = blinn_phong(n, v, l, radiance, m);
         if lit != DVec3::ZERO {
             color += lit * visible(LightIndex::Point(i), l, d2.sqrt());
+        }
+    }
+    for (i, item) in scene.spot_lights.iter().enumerate() {
+        let to_light = item.position - p.position;
+        let d2 = to_light.length_squared();
+        let range = item.light.range as f64;
+        if d2 >= range * range {
+            continue;
+        }
+        let l = to_light.try_normalize().unwrap_or(n);
+        let cos_angle = if d2 > 0.0 {
+            -l.dot(item.direction)
+        } else {
+            1.0
+        };
+        let radiance = item.light.color.as_dvec3()
+            * item.light.intensity as f64
+            * point_attenuation(d2, range)
+            * item.light.cone(cos_angle);
+        let lit = blinn_phong(n, v, l, radiance, m);
+        if lit != DVec3::ZERO {
+            color += lit * visible(LightIndex::Spot(i), l, d2.sqrt());
         }
     }
     let mut emission = material.emission().as_dvec3();

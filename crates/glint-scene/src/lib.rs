@@ -29,7 +29,7 @@ pub use hierarchy::{
 pub use image::HdrImage;
 pub use light::{
     AmbientLight, DirectionalLight, MAX_POINT_SHADOWS, NotShadowCaster, NotShadowReceiver,
-    PointLight, ShadowFilter, ShadowSettings,
+    PointLight, ShadowFilter, ShadowSettings, SpotLight,
 };
 pub use lut::Lut3d;
 pub use material::{AlphaMode, Material, Texture, TextureData, UvSets, WrapMode};
@@ -37,7 +37,8 @@ pub use mesh::{Mesh, MeshData, MeshError};
 pub use post::{PostEffect, PostStack};
 pub use skin::Skin;
 pub use snapshot::{
-    CameraView, DrawItem, PointLightItem, RenderScene, Skipped, extract, extract_into,
+    CameraView, DrawItem, PointLightItem, RenderScene, Skipped, SpotLightItem, extract,
+    extract_into,
 };
 pub use systems::{LinearMotion, Orbit, Spin, animate, step, sync_previous_transforms};
 pub use time::Time;

@@ -1,4 +1,4 @@
-//! Lights: [`DirectionalLight`], [`PointLight`] and [`AmbientLight`] components, their
+//! Lights: [`DirectionalLight`], [`PointLight`], [`SpotLight`] and [`AmbientLight`] components, their
 //! [`ShadowSettings`], and the [`NotShadowCaster`] and [`NotShadowReceiver`] markers.
 
 use glam::Vec3;
@@ -180,6 +180,68 @@ impl Default for PointLight {
             range: 20.0,
             shadows: None,
         }
+    }
+}
+
+/// A spot light at its entity's translation, shining along the entity's forward axis (its
+/// rotation's −Z, as glTF's `KHR_lights_punctual` spots do): a point light inside a cone.
+///
+/// Radiance at distance d and angle θ off the axis: the [`PointLight`] falloff × cone(cos θ),
+/// where cone = t² (3 − 2t), t = clamp((cos θ − cos outer) / (cos inner − cos outer), 0, 1): full
+/// inside `inner_angle`, smooth to exactly zero at `outer_angle`. Inner = outer is a hard edge
+/// (the divisor is kept ≥ 10⁻⁴); an outer angle of 0 lights nothing.
+///
+/// ```
+/// use glint_scene::{SpotLight, Transform, glam::Vec3, hecs::World};
+///
+/// let mut world = World::new();
+/// let lamp = SpotLight { intensity: 40.0, outer_angle: 0.5, ..Default::default() };
+/// // Two metres up, looking straight down.
+/// let place = Transform::looking_at(Vec3::new(0.0, 2.0, 0.0), Vec3::ZERO, Vec3::Z);
+/// world.spawn((place, lamp));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpotLight {
+    /// Linear RGB colour, scaled by `intensity`, the falloff and the cone.
+    pub color: Vec3,
+    /// Scales `color`.
+    pub intensity: f32,
+    /// Distance (world units) at which the light fades to zero, as a point light's.
+    pub range: f32,
+    /// Half-angle (radians) of the fully lit core, at most `outer_angle`.
+    pub inner_angle: f32,
+    /// Half-angle (radians) past which nothing is lit, in [0, π/2].
+    pub outer_angle: f32,
+}
+
+impl Default for SpotLight {
+    fn default() -> Self {
+        Self {
+            color: Vec3::ONE,
+            intensity: 10.0,
+            range: 20.0,
+            inner_angle: 0.3,
+            outer_angle: 0.5,
+        }
+    }
+}
+
+impl SpotLight {
+    /// cos(outer) and 1 / (cos(inner) − cos(outer)) of the sanitised angles: outer in [0, π/2],
+    /// inner in [0, outer], the divisor at least 10⁻⁴ (NaN angles count as 0).
+    pub fn cone_terms(&self) -> (f32, f32) {
+        let clean = |a: f32| if a.is_finite() { a } else { 0.0 };
+        let outer = clean(self.outer_angle).clamp(0.0, std::f32::consts::FRAC_PI_2);
+        let inner = clean(self.inner_angle).clamp(0.0, outer);
+        let (cos_outer, cos_inner) = (outer.cos(), inner.cos());
+        (cos_outer, 1.0 / (cos_inner - cos_outer).max(1e-4))
+    }
+
+    /// The cone's factor at `cos_angle` off the axis (see the type's formula).
+    pub fn cone(&self, cos_angle: f64) -> f64 {
+        let (cos_outer, scale) = self.cone_terms();
+        let t = ((cos_angle - cos_outer as f64) * scale as f64).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
     }
 }
 

@@ -8,7 +8,7 @@ use crate::camera::Camera;
 use crate::environment::Environment;
 use crate::hierarchy::{GlobalTransform, Parent};
 use crate::light::{
-    AmbientLight, DirectionalLight, NotShadowCaster, NotShadowReceiver, PointLight,
+    AmbientLight, DirectionalLight, NotShadowCaster, NotShadowReceiver, PointLight, SpotLight,
 };
 use crate::material::Material;
 use crate::mesh::Mesh;
@@ -47,6 +47,19 @@ pub struct PointLightItem {
     pub position: DVec3,
     /// The light's settings.
     pub light: PointLight,
+}
+
+/// A spot light with its world position and unit direction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpotLightItem {
+    /// The light's entity.
+    pub entity: Entity,
+    /// World position (its `Transform`'s translation, or its global one in a tree).
+    pub position: DVec3,
+    /// Unit world direction the light shines along (its rotation's −Z).
+    pub direction: DVec3,
+    /// The light's settings.
+    pub light: SpotLight,
 }
 
 /// A camera with its rigid world placement (scale is ignored), this frame and last.
@@ -135,6 +148,8 @@ pub struct RenderScene {
     pub directional_lights: Vec<DirectionalLight>,
     /// The point lights with a finite position, colour and intensity and a positive range.
     pub point_lights: Vec<PointLightItem>,
+    /// The spot lights with a finite placement, colour and intensity and a positive range.
+    pub spot_lights: Vec<SpotLightItem>,
     /// Sum of all `AmbientLight`s (colour × intensity).
     pub ambient: Vec3,
     /// The world's first usable [`Environment`] (light from the sky, and the skybox).
@@ -220,6 +235,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
     scene.time = *time;
     scene.directional_lights.clear();
     scene.point_lights.clear();
+    scene.spot_lights.clear();
     scene.ambient = Vec3::ZERO;
     scene.cameras.clear();
     scene.environment = None;
@@ -364,6 +380,42 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             scene.skipped.push(Skipped {
                 entity,
                 reason: "point light with a non-finite position, colour or intensity, or a range ≤ 0",
+            });
+        }
+    }
+
+    let mut spot_lights =
+        world.query::<(Entity, &SpotLight, &Transform, Option<&GlobalTransform>)>();
+    for (entity, light, transform, global) in spot_lights.iter() {
+        let (position, forward) = match global {
+            Some(g) if g.is_visible() => {
+                let m = g.matrix();
+                (m.w_axis.truncate(), -m.z_axis.truncate())
+            }
+            Some(_) => (DVec3::NAN, DVec3::NAN),
+            None => (
+                transform.translation.as_dvec3(),
+                transform.rotation.as_dquat() * DVec3::NEG_Z,
+            ),
+        };
+        let direction = forward.try_normalize().unwrap_or(DVec3::NAN);
+        let ok = position.is_finite()
+            && direction.is_finite()
+            && light.color.is_finite()
+            && light.intensity.is_finite()
+            && !light.range.is_nan()
+            && light.range > 0.0;
+        if ok {
+            scene.spot_lights.push(SpotLightItem {
+                entity,
+                position,
+                direction,
+                light: *light,
+            });
+        } else {
+            scene.skipped.push(Skipped {
+                entity,
+                reason: "spot light with a non-finite placement, colour or intensity, or a range ≤ 0",
             });
         }
     }

@@ -62,8 +62,8 @@ pub mod prelude {
         EnvironmentMap, EnvironmentQuality, GlobalTransform, HdrImage, LinearMotion, LocalMatrix,
         Material, Mesh, MeshData, Name, NotShadowCaster, NotShadowReceiver, Orbit, Parent,
         PointLight, PostStack, PreviousTransform, RenderScene, ShadowFilter, ShadowSettings, Sky,
-        Spin, Teleported, Texture, TextureData, Time, Transform, WrapMode, animate, despawn_tree,
-        extract, remove_parent, set_parent, step,
+        Spin, SpotLight, Teleported, Texture, TextureData, Time, Transform, WrapMode, animate,
+        despawn_tree, extract, remove_parent, set_parent, step,
     };
     pub use hecs::{Entity, World};
 }

@@ -16,7 +16,7 @@ use glint_render::Frame;
 use glint_scene::{
     AmbientLight, Camera, Children, DirectionalLight, GlobalTransform, LinearMotion, Material,
     Mesh, Name, Orbit, Parent, PointLight, PostEffect, PreviousTransform, ShadowFilter,
-    ShadowSettings, Spin, Teleported, Time, Transform, remove_parent, set_parent,
+    ShadowSettings, Spin, SpotLight, Teleported, Time, Transform, remove_parent, set_parent,
 };
 
 pub use effects::{Inspect, effect_catalogue, effect_params};
@@ -414,6 +414,8 @@ pub enum Edit {
     DirectionalLight(Entity, DirectionalLight),
     /// Sets the entity's `PointLight`.
     PointLight(Entity, PointLight),
+    /// Sets the entity's `SpotLight`.
+    SpotLight(Entity, SpotLight),
     /// Sets the entity's `AmbientLight`.
     AmbientLight(Entity, AmbientLight),
     /// Sets the entity's `Material`.
@@ -488,6 +490,7 @@ pub fn apply(world: &mut World, edit: Edit) -> bool {
         Edit::Transform(e, v) => set(world, e, v),
         Edit::DirectionalLight(e, v) => set(world, e, v),
         Edit::PointLight(e, v) => set(world, e, v),
+        Edit::SpotLight(e, v) => set(world, e, v),
         Edit::AmbientLight(e, v) => set(world, e, v),
         Edit::Material(e, v) => set(world, e, *v),
         Edit::CameraView(e, v) => match world.get::<&mut Camera>(e) {
@@ -594,7 +597,7 @@ pub fn component_names(world: &World, entity: Entity) -> Vec<&'static str> {
     let Ok(e) = world.entity(entity) else {
         return Vec::new();
     };
-    let known: [(&str, bool); 19] = [
+    let known: [(&str, bool); 20] = [
         ("Transform", e.has::<Transform>()),
         ("PreviousTransform", e.has::<PreviousTransform>()),
         ("GlobalTransform", e.has::<GlobalTransform>()),
@@ -606,6 +609,7 @@ pub fn component_names(world: &World, entity: Entity) -> Vec<&'static str> {
         ("Camera", e.has::<Camera>()),
         ("DirectionalLight", e.has::<DirectionalLight>()),
         ("PointLight", e.has::<PointLight>()),
+        ("SpotLight", e.has::<SpotLight>()),
         ("AmbientLight", e.has::<AmbientLight>()),
         ("Spin", e.has::<Spin>()),
         ("Orbit", e.has::<Orbit>()),
@@ -809,6 +813,22 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
         world,
         entity,
         edits,
+        |l: &mut SpotLight| {
+            ui.label("spot light (position and aim above: it shines along −Z)");
+            color(ui, "colour", &mut l.color);
+            slider(ui, "intensity", &mut l.intensity, 0.0..=200.0);
+            slider(ui, "range", &mut l.range, 0.1..=100.0);
+            let right = std::f32::consts::FRAC_PI_2;
+            slider(ui, "outer angle (rad)", &mut l.outer_angle, 0.0..=right);
+            let outer = l.outer_angle;
+            slider(ui, "inner angle (rad)", &mut l.inner_angle, 0.0..=outer);
+        },
+        |l| Edit::SpotLight(entity, l),
+    );
+    edit_copy(
+        world,
+        entity,
+        edits,
         |l: &mut AmbientLight| {
             ui.label("ambient light");
             color(ui, "colour", &mut l.color);
@@ -941,6 +961,14 @@ mod tests {
         // The entity has no material, and a despawned entity has nothing.
         let m = Box::new(Material::default());
         assert!(!apply(&mut world, Edit::Material(light, m.clone())));
+        let spot = world.spawn((Transform::IDENTITY, SpotLight::default()));
+        let narrow = SpotLight {
+            outer_angle: 0.2,
+            inner_angle: 0.1,
+            ..SpotLight::default()
+        };
+        assert!(apply(&mut world, Edit::SpotLight(spot, narrow)));
+        assert_eq!(*world.get::<&SpotLight>(spot).unwrap(), narrow);
         world.despawn(light).unwrap();
         assert!(!apply(&mut world, Edit::PointLight(light, red)));
     }
@@ -951,6 +979,7 @@ mod tests {
         let mut world = World::new();
         world.spawn((Transform::IDENTITY, DirectionalLight::default()));
         let light = world.spawn((Transform::IDENTITY, PointLight::default()));
+        world.spawn((Transform::IDENTITY, SpotLight::default()));
         world.spawn((
             Transform::IDENTITY,
             Mesh::new(glint_scene::MeshData::cube()),

@@ -36,7 +36,7 @@
 //! * **Images**: PNG/JPEG, from a bufferView, a `data:` URI or a file next to the glTF. Missing,
 //!   undecodable or oversized images become the magenta/black placeholder with a warning.
 //! * **KHR_lights_punctual**: directional → [`DirectionalLight`](glint_scene::DirectionalLight) (direction = the node's −Z in
-//!   world space), point → [`PointLight`](glint_scene::PointLight), spot → `PointLight` with a warning. Intensities are
+//!   world space), point → [`PointLight`](glint_scene::PointLight), spot → [`SpotLight`](glint_scene::SpotLight) (its cone angles; along the node's −Z). Intensities are
 //!   taken as they are (times [`LoadOptions::light_scale`]): glTF point lights are in candela,
 //!   and a candela at distance d gives I/d² lux, which is exactly Glint's `intensity / d²`
 //!   falloff; directional lights are in lux, which Glint uses directly. So one Glint intensity

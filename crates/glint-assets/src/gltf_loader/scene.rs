@@ -8,7 +8,7 @@ use glam::{DMat4, DVec3, Mat4, Vec3};
 use glint_scene::animation::{SkinnedTarget, TargetKind};
 use glint_scene::{
     AnimationPlayer, Camera, DirectionalLight, LocalMatrix, Name, Parent, PointLight, Skin,
-    Transform, propagate_transforms,
+    SpotLight, Transform, propagate_transforms,
 };
 use hecs::World;
 
@@ -258,13 +258,21 @@ pub(super) fn load(
                     });
                     true
                 }
-                kind => {
-                    if matches!(kind, gltf::khr_lights_punctual::Kind::Spot { .. }) {
-                        loader.warn(format!(
-                            "light {} is a spot light; loaded as a point light (no cone)",
-                            light.index()
-                        ));
-                    }
+                gltf::khr_lights_punctual::Kind::Spot {
+                    inner_cone_angle,
+                    outer_cone_angle,
+                } => {
+                    // Along the node's −Z, which the spot's global transform carries.
+                    built.add(SpotLight {
+                        color,
+                        intensity,
+                        range: light.range().filter(|r| *r > 0.0).unwrap_or(f32::INFINITY),
+                        inner_angle: inner_cone_angle,
+                        outer_angle: outer_cone_angle,
+                    });
+                    false
+                }
+                gltf::khr_lights_punctual::Kind::Point => {
                     built.add(PointLight {
                         color,
                         intensity,

@@ -6,7 +6,7 @@ use bytemuck::Zeroable;
 use glam::DVec3;
 use glint_scene::{CameraView, RenderScene};
 
-use super::gpu_types::{FrameUniforms, GpuDirectionalLight, GpuPointLight};
+use super::gpu_types::{FrameUniforms, GpuDirectionalLight, GpuPointLight, GpuSpotLight};
 use super::pipelines::Closing;
 use super::{CameraDraws, JointTable, LightSlots, LitPass, LitVariant, MaterialTable};
 use crate::context::GpuContext;
@@ -88,6 +88,7 @@ pub struct LitBindings {
     frame: wgpu::Buffer,
     directional: GrowableBuffer,
     points: GrowableBuffer,
+    spots: GrowableBuffer,
     objects: GrowableBuffer,
     bind_group: Option<wgpu::BindGroup>,
     material_generation: u64,
@@ -125,6 +126,7 @@ impl LitBindings {
             }),
             directional: lights("glint directional lights", 32),
             points: lights("glint point lights", 32 * 64),
+            spots: lights("glint spot lights", 48),
             objects: storage("glint objects", 128 * 64),
             bind_group: None,
             material_generation: u64::MAX,
@@ -264,6 +266,38 @@ impl LitBindings {
             GpuDirectionalLight::zeroed(),
         );
         points.resize(lights.point.max(1) as usize, GpuPointLight::zeroed());
+        let mut spots: Vec<GpuSpotLight> = scene
+            .spot_lights
+            .iter()
+            .map(|s| {
+                let range = s.light.range;
+                let reaches = range > 0.0;
+                let (cos_outer, scale) = s.light.cone_terms();
+                let radiance = if reaches {
+                    s.light.color * s.light.intensity
+                } else {
+                    glam::Vec3::ZERO
+                };
+                GpuSpotLight {
+                    position_inv_range2: (s.position - origin).as_vec3().extend(if reaches {
+                        1.0 / (range * range)
+                    } else {
+                        f32::MAX
+                    }),
+                    radiance_cone: radiance.extend(scale),
+                    direction_cos_outer: s.direction.as_vec3().extend(cos_outer),
+                }
+            })
+            .collect();
+        // Padding slots: dark, out of reach, and outside their (zero) cone.
+        spots.resize(
+            lights.spot.max(1) as usize,
+            GpuSpotLight {
+                position_inv_range2: glam::Vec4::new(0.0, 0.0, 0.0, f32::MAX),
+                radiance_cone: glam::Vec4::ZERO,
+                direction_cos_outer: glam::Vec4::new(0.0, 0.0, -1.0, 1.0),
+            },
+        );
         let shadow_generation = shadow.map(|s| s.generation);
         let mut rebind = self.bind_group.is_none()
             || self.material_generation != materials.generation
@@ -276,6 +310,7 @@ impl LitBindings {
         self.lights = lights;
         rebind |= self.directional.write(device, queue, &directional);
         rebind |= self.points.write(device, queue, &points);
+        rebind |= self.spots.write(device, queue, &spots);
         if !visible.instances.is_empty() {
             rebind |= self.objects.write(device, queue, &visible.instances);
         }
@@ -284,11 +319,15 @@ impl LitBindings {
             self.joint_generation = joints.generation;
             let (current_joints, previous_joints) = joints.buffers();
             // Exact sizes: a uniform block binds no more than the shader's array.
-            fn lights_binding(buffer: &GrowableBuffer, slots: u32) -> wgpu::BindingResource<'_> {
+            fn lights_binding(
+                buffer: &GrowableBuffer,
+                slots: u32,
+                stride: u64,
+            ) -> wgpu::BindingResource<'_> {
                 wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                     buffer: buffer.buffer(),
                     offset: 0,
-                    size: std::num::NonZeroU64::new(u64::from(slots.max(1)) * 32),
+                    size: std::num::NonZeroU64::new(u64::from(slots.max(1)) * stride),
                 })
             }
             let entries = [
@@ -298,11 +337,11 @@ impl LitBindings {
                 },
                 wgpu::BindGroupEntry {
                     binding: 1,
-                    resource: lights_binding(&self.directional, lights.directional),
+                    resource: lights_binding(&self.directional, lights.directional, 32),
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: lights_binding(&self.points, lights.point),
+                    resource: lights_binding(&self.points, lights.point, 32),
                 },
                 wgpu::BindGroupEntry {
                     binding: 3,
@@ -319,6 +358,10 @@ impl LitBindings {
                 wgpu::BindGroupEntry {
                     binding: 6,
                     resource: previous_joints.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 7,
+                    resource: lights_binding(&self.spots, lights.spot, 48),
                 },
             ];
             let mut lighting = Vec::new();

@@ -31,6 +31,17 @@ pub(crate) struct GpuPointLight {
     pub(crate) radiance: Vec4,
 }
 
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+pub(crate) struct GpuSpotLight {
+    /// xyz: camera-relative position, w: 1 / range².
+    pub(crate) position_inv_range2: Vec4,
+    /// rgb: colour × intensity, w: 1 / (cos inner − cos outer).
+    pub(crate) radiance_cone: Vec4,
+    /// xyz: unit direction the light shines along, w: cos outer.
+    pub(crate) direction_cos_outer: Vec4,
+}
+
 /// One instance: camera-relative model matrices as the three rows of their affine form (the
 /// shader works out the normal matrix), 112 bytes.
 #[repr(C)]

@@ -26,6 +26,8 @@ pub struct LightSlots {
     pub directional: u32,
     /// Point light slots, rounded like `directional`.
     pub point: u32,
+    /// Spot light slots, rounded like `directional`.
+    pub spot: u32,
     /// Shadows: the casting directional light is slot 0 and the casting point lights the first
     /// point slots, looked up like this.
     pub shadow: Option<ShadowShader>,
@@ -56,6 +58,7 @@ impl LightSlots {
         Self {
             directional: slots(scene.directional_lights.len()),
             point: slots(scene.point_lights.len()),
+            spot: slots(scene.spot_lights.len()),
             shadow: ShadowShader::of(scene),
             environment: scene
                 .environment
@@ -66,7 +69,7 @@ impl LightSlots {
 
     /// Light data in uniform arrays (otherwise storage arrays).
     pub fn uniform(&self) -> bool {
-        self.directional.max(self.point) <= MAX_UNIFORM_LIGHTS
+        self.directional.max(self.point).max(self.spot) <= MAX_UNIFORM_LIGHTS
     }
 
     /// The WGSL constants the lit shader is compiled with. An array needs at least one element,
@@ -75,11 +78,14 @@ impl LightSlots {
         let shadow = self.shadow.map_or(String::new(), |s| s.wgsl_constants());
         format!(
             "const DIRECTIONAL_COUNT: u32 = {}u;\nconst DIRECTIONAL_SLOTS: u32 = {}u;\n\
-             const POINT_COUNT: u32 = {}u;\nconst POINT_SLOTS: u32 = {}u;\n{shadow}",
+             const POINT_COUNT: u32 = {}u;\nconst POINT_SLOTS: u32 = {}u;\n\
+             const SPOT_COUNT: u32 = {}u;\nconst SPOT_SLOTS: u32 = {}u;\n{shadow}",
             self.directional,
             self.directional.max(1),
             self.point,
-            self.point.max(1)
+            self.point.max(1),
+            self.spot,
+            self.spot.max(1)
         )
     }
 }
@@ -88,9 +94,14 @@ impl fmt::Display for LightSlots {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "{} directional + {} point light slots ({})",
+            "{} directional + {} point{} light slots ({})",
             self.directional,
             self.point,
+            if self.spot > 0 {
+                format!(" + {} spot", self.spot)
+            } else {
+                String::new()
+            },
             if self.uniform() { "uniform" } else { "storage" }
         )?;
         if let Some(s) = self.shadow {
@@ -118,6 +129,7 @@ mod tests {
         let many = LightSlots {
             directional: 1,
             point: slots(5000),
+            spot: 0,
             shadow: None,
             environment: None,
         };

@@ -51,6 +51,15 @@ struct PointLight {
     radiance: vec4<f32>,
 }
 
+struct SpotLight {
+    // xyz: camera-relative position, w: 1 / range² (f32::MAX for padding: out of reach).
+    position_inv_range2: vec4<f32>,
+    // rgb: colour × intensity, w: 1 / (cos inner − cos outer).
+    radiance_cone: vec4<f32>,
+    // xyz: unit direction the light shines along, w: cos outer.
+    direction_cos_outer: vec4<f32>,
+}
+
 struct Object {
     // Camera-relative model matrix, affine: its three rows (as the columns of a mat3x4, so
     // that `vec4(p, 1) * model` is the transformed point).
@@ -101,9 +110,11 @@ struct Material {
 //#if UNIFORM_LIGHTS
 @group(0) @binding(1) var<uniform> directional_lights: array<DirectionalLight, DIRECTIONAL_SLOTS>;
 @group(0) @binding(2) var<uniform> point_lights: array<PointLight, POINT_SLOTS>;
+@group(0) @binding(7) var<uniform> spot_lights: array<SpotLight, SPOT_SLOTS>;
 //#else
 @group(0) @binding(1) var<storage, read> directional_lights: array<DirectionalLight>;
 @group(0) @binding(2) var<storage, read> point_lights: array<PointLight>;
+@group(0) @binding(7) var<storage, read> spot_lights: array<SpotLight>;
 //#endif
 @group(0) @binding(3) var<storage, read> objects: array<Object>;
 @group(0) @binding(4) var<storage, read> materials: array<Material>;
@@ -398,6 +409,20 @@ fn point_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> 
     return blinn_phong(n, v, l, light.radiance.rgb * attenuation, m);
 }
 
+// A point light inside a cone: smooth from cos outer to cos inner (t² (3 − 2t)).
+fn spot_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> vec3<f32> {
+    let light = spot_lights[i];
+    let to_light = light.position_inv_range2.xyz - p;
+    let d2 = dot(to_light, to_light);
+    let ratio2 = d2 * light.position_inv_range2.w;
+    let l = select(n, to_light * inverseSqrt(d2), d2 > 1e-30);
+    let attenuation = select(0.0, point_attenuation(d2, ratio2), ratio2 < 1.0);
+    let cos_angle = select(1.0, dot(-l, light.direction_cos_outer.xyz), d2 > 1e-30);
+    let t = clamp((cos_angle - light.direction_cos_outer.w) * light.radiance_cone.w, 0.0, 1.0);
+    let cone = t * t * (3.0 - 2.0 * t);
+    return blinn_phong(n, v, l, light.radiance_cone.rgb * (attenuation * cone), m);
+}
+
 //#if SHADOWS
 // 1 where `depth` is no deeper than the map's at texel `x` (floored, clamped to the square)
 // of the square whose first texel is `origin`. Clamped as a float before the conversion, so
@@ -674,6 +699,10 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         color += point_light(i, in.world_position, n, v, m);
     }
 //#endif
+
+    for (var i = 0u; i < SPOT_COUNT; i = i + 1u) {
+        color += spot_light(i, in.world_position, n, v, m);
+    }
 
 //#if EMISSIVE
     var emission = in.material_params.yzw;

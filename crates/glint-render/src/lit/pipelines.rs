@@ -69,6 +69,7 @@ fn layouts(device: &wgpu::Device, uniform_lights: bool) -> Layouts {
             // The joint tables (read by the skinned variants only).
             buffer(5, storage),
             buffer(6, storage),
+            buffer(7, lights),
         ],
     });
     Layouts { group }

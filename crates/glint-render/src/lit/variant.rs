@@ -275,6 +275,7 @@ mod tests {
         let shadowed = LightSlots {
             directional: 1,
             point: 1,
+            spot: 2,
             shadow: Some(crate::shadow::ShadowShader {
                 cascades: 4,
                 points: 1,
@@ -285,6 +286,7 @@ mod tests {
         let many = LightSlots {
             directional: MAX_UNIFORM_LIGHTS + 8,
             point: MAX_UNIFORM_LIGHTS + 8,
+            spot: MAX_UNIFORM_LIGHTS + 8,
             shadow: None,
             environment: None,
         };
