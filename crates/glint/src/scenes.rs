@@ -5,14 +5,14 @@ use std::f32::consts::TAU;
 use glam::{Quat, Vec3};
 use glint_scene::post::{Bloom, DepthOfField, Tonemap};
 use glint_scene::{
-    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, NotShadowCaster, Orbit,
-    PointLight, ShadowSettings, Spin, Transform,
+    AmbientLight, Camera, DirectionalLight, Environment, Material, Mesh, MeshData, NotShadowCaster,
+    Orbit, PointLight, ShadowSettings, Sky, Spin, SpotLight, Transform,
 };
 use hecs::{Entity, World};
 
 /// The showcase: a ground plane, spheres of rising shininess, a spinning cube and an orbiting
-/// one, a directional light and four coloured point lights (two of them orbiting), each with a
-/// glowing lamp.
+/// one, under a sky (an [`Environment`]) with a directional light for its sun, a spot light and
+/// four coloured point lights (two of them orbiting), each with a glowing lamp.
 /// Returns the camera entity.
 pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
     let plane = Mesh::new(MeshData::plane(20.0, 1));
@@ -23,7 +23,8 @@ pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
     world.spawn((
         Transform::IDENTITY,
         plane,
-        Material::color(Vec3::new(0.35, 0.35, 0.4)).with_specular(0.25, 16.0),
+        // Specular strengths are reflectances under the sky: the floor reflects 10 % of it.
+        Material::color(Vec3::new(0.35, 0.35, 0.4)).with_specular(0.1, 16.0),
     ));
     let colors = [
         Vec3::new(0.8, 0.15, 0.1),
@@ -35,7 +36,7 @@ pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
         world.spawn((
             Transform::from_translation(Vec3::new(-3.6 + 2.4 * i as f32, 0.8, 0.0)),
             sphere.clone(),
-            Material::color(*color).with_specular(0.8, shininess),
+            Material::color(*color).with_specular(0.4, shininess),
         ));
     }
     world.spawn((
@@ -71,10 +72,25 @@ pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
             ..Default::default()
         }),
     },));
-    world.spawn((AmbientLight {
-        color: Vec3::new(0.5, 0.6, 0.8),
-        intensity: 0.5,
-    },));
+    // Light from the sky, whose sun stands where the directional light comes from; it draws
+    // behind the scene and every surface reflects it.
+    world.spawn((Environment::sky(Sky {
+        sun_direction: Vec3::new(0.4, 1.0, 0.5),
+        ..Sky::default()
+    })
+    .with_intensity(0.35),));
+    // A spot light from above and to the right, its pool of light on the floor by the blue
+    // sphere.
+    world.spawn((
+        SpotLight {
+            color: Vec3::new(1.0, 0.9, 0.75),
+            intensity: 60.0,
+            range: 15.0,
+            inner_angle: 0.25,
+            outer_angle: 0.42,
+        },
+        Transform::looking_at(Vec3::new(4.5, 5.5, 3.0), Vec3::new(2.4, 0.0, 0.6), Vec3::Y),
+    ));
     let lights = [
         (Vec3::new(1.0, 0.3, 0.2), Vec3::new(-4.0, 2.0, 3.0), None),
         (Vec3::new(0.2, 0.5, 1.0), Vec3::new(4.0, 2.0, 3.0), None),

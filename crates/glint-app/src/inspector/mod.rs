@@ -14,8 +14,8 @@ use egui::{Color32, Ui};
 use glam::Vec3;
 use glint_render::Frame;
 use glint_scene::{
-    AmbientLight, Camera, Children, DirectionalLight, GlobalTransform, LinearMotion, Material,
-    Mesh, Name, Orbit, Parent, PointLight, PostEffect, PreviousTransform, ShadowFilter,
+    AmbientLight, Camera, Children, DirectionalLight, Environment, GlobalTransform, LinearMotion,
+    Material, Mesh, Name, Orbit, Parent, PointLight, PostEffect, PreviousTransform, ShadowFilter,
     ShadowSettings, Spin, SpotLight, Teleported, Time, Transform, remove_parent, set_parent,
 };
 
@@ -416,6 +416,8 @@ pub enum Edit {
     PointLight(Entity, PointLight),
     /// Sets the entity's `SpotLight`.
     SpotLight(Entity, SpotLight),
+    /// Sets the entity's `Environment` (its intensity, rotation and skybox; the map is kept).
+    Environment(Entity, Box<Environment>),
     /// Sets the entity's `AmbientLight`.
     AmbientLight(Entity, AmbientLight),
     /// Sets the entity's `Material`.
@@ -491,6 +493,7 @@ pub fn apply(world: &mut World, edit: Edit) -> bool {
         Edit::DirectionalLight(e, v) => set(world, e, v),
         Edit::PointLight(e, v) => set(world, e, v),
         Edit::SpotLight(e, v) => set(world, e, v),
+        Edit::Environment(e, v) => set(world, e, *v),
         Edit::AmbientLight(e, v) => set(world, e, v),
         Edit::Material(e, v) => set(world, e, *v),
         Edit::CameraView(e, v) => match world.get::<&mut Camera>(e) {
@@ -597,7 +600,7 @@ pub fn component_names(world: &World, entity: Entity) -> Vec<&'static str> {
     let Ok(e) = world.entity(entity) else {
         return Vec::new();
     };
-    let known: [(&str, bool); 20] = [
+    let known: [(&str, bool); 21] = [
         ("Transform", e.has::<Transform>()),
         ("PreviousTransform", e.has::<PreviousTransform>()),
         ("GlobalTransform", e.has::<GlobalTransform>()),
@@ -610,6 +613,7 @@ pub fn component_names(world: &World, entity: Entity) -> Vec<&'static str> {
         ("DirectionalLight", e.has::<DirectionalLight>()),
         ("PointLight", e.has::<PointLight>()),
         ("SpotLight", e.has::<SpotLight>()),
+        ("Environment", e.has::<Environment>()),
         ("AmbientLight", e.has::<AmbientLight>()),
         ("Spin", e.has::<Spin>()),
         ("Orbit", e.has::<Orbit>()),
@@ -824,6 +828,23 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
             slider(ui, "inner angle (rad)", &mut l.inner_angle, 0.0..=outer);
         },
         |l| Edit::SpotLight(entity, l),
+    );
+    edit_copy(
+        world,
+        entity,
+        edits,
+        |e: &mut Environment| {
+            ui.label(format!(
+                "environment ({}×{} map)",
+                e.map.width(),
+                e.map.height()
+            ));
+            slider(ui, "intensity", &mut e.intensity, 0.0..=4.0);
+            let turn = std::f32::consts::TAU;
+            slider(ui, "rotation (rad)", &mut e.rotation, 0.0..=turn);
+            ui.checkbox(&mut e.skybox, "skybox");
+        },
+        |e| Edit::Environment(entity, Box::new(e)),
     );
     edit_copy(
         world,
