@@ -236,6 +236,7 @@ fn plane_and_sphere_under_a_spot_light() {
             range: 12.0,
             inner_angle: 0.25,
             outer_angle: 0.6,
+            shadows: None,
         },
     );
     check("plane / spot", &world);

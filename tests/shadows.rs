@@ -679,3 +679,176 @@ fn masked_casters_cast_only_what_their_mask_keeps() {
     println!("drawn opaque: {wrong:?}");
     assert!(wrong.wrong * 5 > wrong.shadowed, "{wrong:?}");
 }
+
+/// The cube and sphere on their plane under `count` (1 to 4) shadow-casting spot lights aimed
+/// at them (and ambient), no sun.
+fn spot_lights_scene(settings: Option<ShadowSettings>, count: usize) -> World {
+    let mut world = point_lights_scene(None, 0);
+    for (position, color, outer) in [
+        (Vec3::new(-3.0, 4.0, 2.0), Vec3::new(1.0, 0.8, 0.6), 0.55),
+        (Vec3::new(3.5, 3.5, 1.5), Vec3::new(0.5, 0.7, 1.0), 0.4),
+        (Vec3::new(0.0, 5.0, -3.0), Vec3::new(0.6, 1.0, 0.5), 0.7),
+        (Vec3::new(0.5, 6.0, 3.5), Vec3::new(1.0, 1.0, 1.0), 1.2),
+    ]
+    .into_iter()
+    .take(count)
+    {
+        world.spawn((
+            Transform::looking_at(position, Vec3::new(0.3, 0.0, 0.3), Vec3::Y),
+            SpotLight {
+                color,
+                intensity: 25.0,
+                range: 20.0,
+                inner_angle: outer * 0.6,
+                outer_angle: outer,
+                shadows: settings,
+            },
+        ));
+    }
+    world
+}
+
+#[test]
+fn spot_light_shadows_match_ray_traced_shadows() {
+    for filter in [ShadowFilter::Hard, ShadowFilter::Pcf3x3] {
+        let settings = ShadowSettings {
+            resolution: 1024,
+            filter,
+            ..Default::default()
+        };
+        let ShadowReport { error, gpu_ms } = compare(&spot_lights_scene(Some(settings), 1));
+        println!(
+            "a spot light, {filter:?}: {} of {} wrong ({} ray-shadowed), RMSE {:.4}, {gpu_ms:.2} ms",
+            error.wrong, error.compared, error.shadowed, error.rmse
+        );
+        assert!(error.shadowed > 100, "too few shadowed pixels: {error:?}");
+        assert!(error.wrong_fraction() < 0.005, "{filter:?}: {error:?}");
+    }
+    // Four at once, each in its own square of the map.
+    let ShadowReport { error, .. } =
+        compare(&spot_lights_scene(Some(ShadowSettings::default()), 4));
+    println!(
+        "four spot lights: {} of {} wrong",
+        error.wrong, error.compared
+    );
+    assert!(error.wrong_fraction() < 0.01, "four spots: {error:?}");
+    // The comparison fails a frame without the spot maps.
+    let settings = Some(ShadowSettings::default());
+    let scene = extract(&spot_lights_scene(settings, 1), &Time::default());
+    let without = hdr(&spot_lights_scene(None, 1));
+    let missing = shadow_error(&scene, &without).unwrap();
+    assert!(missing.wrong * 2 > missing.shadowed, "{missing:?}");
+}
+
+#[test]
+fn spot_light_shadows_are_planned_and_stay_finite_at_the_extremes() {
+    let mut r = renderer();
+    let world = spot_lights_scene(
+        Some(ShadowSettings {
+            resolution: 256,
+            ..Default::default()
+        }),
+        4,
+    );
+    let frames = r.render(&extract(&world, &Time::default())).unwrap();
+    let plan = &frames[0].plan;
+    println!("{plan}");
+    let map = plan.target(TargetRole::ShadowMap).expect("a shadow map");
+    assert_eq!(
+        map.size,
+        UVec2::new(4 * 256, 256),
+        "one square per spot light, in a row"
+    );
+    assert!(plan.to_string().contains("4 spot light maps"));
+
+    let finite = |world: &World, what: &str| {
+        let image = hdr(world);
+        assert!(
+            image.pixels.iter().flatten().all(|v| v.is_finite()),
+            "{what}: non-finite pixels"
+        );
+        image
+    };
+    let with_spot = |position: Vec3, light: SpotLight| {
+        let mut world = spot_lights_scene(None, 0);
+        world.spawn((
+            Transform::looking_at(position, Vec3::new(0.3, 0.0, 0.3), Vec3::Y),
+            SpotLight {
+                shadows: Some(ShadowSettings::default()),
+                ..light
+            },
+        ));
+        world
+    };
+    let base = SpotLight {
+        intensity: 25.0,
+        ..SpotLight::default()
+    };
+    // A fifth shadowed spot (it lights, unshadowed), inner = outer, outer 0, outer 90°, one
+    // touching the ground, one of no range.
+    let mut five = spot_lights_scene(Some(ShadowSettings::default()), 4);
+    five.spawn((
+        Transform::looking_at(Vec3::new(0.0, 3.0, 0.0), Vec3::ZERO, Vec3::Z),
+        SpotLight {
+            shadows: Some(ShadowSettings::default()),
+            ..base
+        },
+    ));
+    finite(&five, "a fifth spot");
+    let up = Vec3::new(0.0, 4.0, 1.0);
+    finite(
+        &with_spot(
+            up,
+            SpotLight {
+                inner_angle: 0.5,
+                outer_angle: 0.5,
+                ..base
+            },
+        ),
+        "inner = outer",
+    );
+    finite(
+        &with_spot(
+            up,
+            SpotLight {
+                inner_angle: 0.0,
+                outer_angle: 0.0,
+                ..base
+            },
+        ),
+        "outer 0",
+    );
+    let wide = SpotLight {
+        inner_angle: 1.0,
+        outer_angle: std::f32::consts::FRAC_PI_2,
+        ..base
+    };
+    finite(&with_spot(up, wide), "outer 90°");
+    finite(
+        &with_spot(Vec3::new(0.0, 1e-4, 1.5), base),
+        "touching the ground",
+    );
+    finite(&with_spot(up, SpotLight { range: 0.0, ..base }), "no range");
+    // A spot inside the cube lights nothing outside it: the plane stays as dark as without it.
+    let inside = finite(
+        &with_spot(
+            Vec3::new(1.2, 0.5, 0.5),
+            SpotLight {
+                outer_angle: 1.4,
+                ..base
+            },
+        ),
+        "inside",
+    );
+    let none = finite(&spot_lights_scene(None, 0), "no spot");
+    let brighter = inside
+        .pixels
+        .iter()
+        .zip(&none.pixels)
+        .filter(|(a, b)| a[0] > b[0] * 1.05 + 1e-3)
+        .count();
+    assert!(
+        brighter < 20,
+        "{brighter} pixels lit by a spot shut inside a cube"
+    );
+}

@@ -347,6 +347,14 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
         .map(|(i, _)| i)
         .take(glint_scene::MAX_POINT_SHADOWS)
         .collect();
+    let spot_shadows: Vec<usize> = scene
+        .spot_lights
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.light.shadows.is_some() && s.light.range > 0.0)
+        .map(|(i, _)| i)
+        .take(glint_scene::MAX_SPOT_SHADOWS)
+        .collect();
     let size = camera.camera.size;
     let mut image = HdrImage::new(size.x, size.y);
     let shade_hit = |h: &Hit| {
@@ -356,7 +364,7 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
             let casts = match light {
                 LightIndex::Directional(i) => Some(i) == shadow_light,
                 LightIndex::Point(i) => point_shadows.contains(&i),
-                LightIndex::Spot(_) => false,
+                LightIndex::Spot(i) => spot_shadows.contains(&i),
             };
             let shadowed = receives && casts && occluded(scene, &meshes, h.position, l, distance);
             if shadowed { 0.0 } else { 1.0 }

@@ -443,13 +443,22 @@ impl fmt::Display for FramePlan {
         };
         for (i, p) in self.passes.iter().enumerate() {
             let detail = match &p.kind {
-                PassKind::Shadow { layout, .. } => format!(
-                    "casters' depth: {} cascades of {}², {} cube faces of {}²",
-                    layout.cascades,
-                    layout.resolution,
-                    6 * layout.points,
-                    layout.point_resolution
-                ),
+                PassKind::Shadow { layout, .. } => {
+                    let mut d = format!(
+                        "casters' depth: {} cascades of {}², {} cube faces of {}²",
+                        layout.cascades,
+                        layout.resolution,
+                        6 * layout.points,
+                        layout.point_resolution
+                    );
+                    if layout.spots > 0 {
+                        d += &format!(
+                            ", {} spot maps of {}²",
+                            layout.spots, layout.spot_resolution
+                        );
+                    }
+                    d
+                }
                 PassKind::Lit {
                     variants,
                     lights,

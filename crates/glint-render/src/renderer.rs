@@ -20,7 +20,9 @@ use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, closing_uniforms, uniforms};
 use crate::readback::{read_texture, upload_2d};
-use crate::shadow::{ShadowBindings, ShadowPass, point_shadow_lights, shadow_light};
+use crate::shadow::{
+    ShadowBindings, ShadowPass, point_shadow_lights, shadow_light, spot_shadow_lights,
+};
 use crate::texture_cache::TextureCache;
 use crate::timing::{GpuTimer, LitStatistics, PassTiming};
 
@@ -453,6 +455,7 @@ impl Renderer {
                         map,
                         light: shadow_light(scene).map_or(0, |(i, _)| i),
                         point_lights: point_shadow_lights(scene),
+                        spot_lights: spot_shadow_lights(scene),
                         generation: state.shadow_generation,
                     })
                 }

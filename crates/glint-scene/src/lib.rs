@@ -28,8 +28,8 @@ pub use hierarchy::{
 };
 pub use image::HdrImage;
 pub use light::{
-    AmbientLight, DirectionalLight, MAX_POINT_SHADOWS, NotShadowCaster, NotShadowReceiver,
-    PointLight, ShadowFilter, ShadowSettings, SpotLight,
+    AmbientLight, DirectionalLight, MAX_POINT_SHADOWS, MAX_SPOT_SHADOWS, NotShadowCaster,
+    NotShadowReceiver, PointLight, ShadowFilter, ShadowSettings, SpotLight,
 };
 pub use lut::Lut3d;
 pub use material::{AlphaMode, Material, Texture, TextureData, UvSets, WrapMode};

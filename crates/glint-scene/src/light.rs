@@ -212,7 +212,15 @@ pub struct SpotLight {
     pub inner_angle: f32,
     /// Half-angle (radians) past which nothing is lit, in [0, π/2].
     pub outer_angle: f32,
+    /// Shadows cast through one perspective map in the shadow atlas, covering the cone (off by
+    /// default). The first [`MAX_SPOT_SHADOWS`] spot lights that ask cast them; of the
+    /// settings, `resolution` (of the first shadowed spot), `depth_bias` and `normal_offset`
+    /// apply (the filter is the frame's, as for point lights).
+    pub shadows: Option<ShadowSettings>,
 }
+
+/// The most spot lights that cast shadows in one frame.
+pub const MAX_SPOT_SHADOWS: usize = 4;
 
 impl Default for SpotLight {
     fn default() -> Self {
@@ -222,6 +230,7 @@ impl Default for SpotLight {
             range: 20.0,
             inner_angle: 0.3,
             outer_angle: 0.5,
+            shadows: None,
         }
     }
 }

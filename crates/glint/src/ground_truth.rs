@@ -264,6 +264,9 @@ pub fn shadow_error(scene: &RenderScene, gpu: &HdrImage) -> Result<ShadowError, 
     for p in &mut unshadowed.point_lights {
         p.light.shadows = None;
     }
+    for s in &mut unshadowed.spot_lights {
+        s.light.shadows = None;
+    }
     let (lit, _) = render_reference(&unshadowed, camera);
     // Without the lights that cast shadows: what a fully shadowed pixel shows.
     let mut dark_scene = scene.clone();
@@ -273,6 +276,7 @@ pub fn shadow_error(scene: &RenderScene, gpu: &HdrImage) -> Result<ShadowError, 
     dark_scene
         .point_lights
         .retain(|p| p.light.shadows.is_none());
+    dark_scene.spot_lights.retain(|s| s.light.shadows.is_none());
     let (dark, _) = render_reference(&dark_scene, camera);
     let exposure = camera.camera.exposure_scale();
     let lum = |p: [f32; 4]| 0.2126 * p[0] as f64 + 0.7152 * p[1] as f64 + 0.0722 * p[2] as f64;

@@ -80,7 +80,7 @@ pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
     })
     .with_intensity(0.35),));
     // A spot light from above and to the right, its pool of light on the floor by the blue
-    // sphere.
+    // sphere, the sphere's shadow in it.
     world.spawn((
         SpotLight {
             color: Vec3::new(1.0, 0.9, 0.75),
@@ -88,6 +88,10 @@ pub fn showcase(world: &mut World, width: u32, height: u32) -> Entity {
             range: 15.0,
             inner_angle: 0.25,
             outer_angle: 0.42,
+            shadows: Some(ShadowSettings {
+                resolution: 1024,
+                ..Default::default()
+            }),
         },
         Transform::looking_at(Vec3::new(4.5, 5.5, 3.0), Vec3::new(2.4, 0.0, 0.6), Vec3::Y),
     ));

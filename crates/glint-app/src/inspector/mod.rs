@@ -826,6 +826,7 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
             slider(ui, "outer angle (rad)", &mut l.outer_angle, 0.0..=right);
             let outer = l.outer_angle;
             slider(ui, "inner angle (rad)", &mut l.inner_angle, 0.0..=outer);
+            shadow_settings(ui, &mut l.shadows);
         },
         |l| Edit::SpotLight(entity, l),
     );

@@ -1,9 +1,10 @@
 //! Metallic-roughness onto Blinn-Phong, per factor and per texel.
 //!
-//! Glint shades with Blinn-Phong under its lights only: there is no environment for a metal to
-//! reflect. A metal converted literally (no diffuse, the base colour as specular colour) would
-//! be black wherever no highlight falls, so a metal keeps [`METAL_DIFFUSE_SHARE`] of its base
-//! colour as diffuse, which stands in for the reflected surroundings a PBR renderer would add.
+//! Glint shades with Blinn-Phong. Under an `Environment` a metal reflects the sky with its
+//! specular colour; without one, a metal converted literally (no diffuse, the base colour as
+//! specular colour) would be black wherever no highlight falls, so a metal keeps
+//! [`METAL_DIFFUSE_SHARE`] of its base colour as diffuse, which stands in for the reflected
+//! surroundings (kept in both cases: the loader cannot know whether the scene has a sky).
 //!
 //! | glTF (linear)                       | Glint                                                     |
 //! |-------------------------------------|-----------------------------------------------------------|

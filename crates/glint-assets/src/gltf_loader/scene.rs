@@ -269,6 +269,7 @@ pub(super) fn load(
                         range: light.range().filter(|r| *r > 0.0).unwrap_or(f32::INFINITY),
                         inner_angle: inner_cone_angle,
                         outer_angle: outer_cone_angle,
+                        shadows: None,
                     });
                     false
                 }

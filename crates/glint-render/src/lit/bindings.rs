@@ -67,6 +67,8 @@ pub struct ShadowInputs<'a> {
     pub light: usize,
     /// The shadow-casting point lights, by index: they go to the first point slots, in order.
     pub point_lights: Vec<usize>,
+    /// The shadow-casting spot lights, by index: they go to the first spot slots, in order.
+    pub spot_lights: Vec<usize>,
     /// Changes whenever the shadow map is made anew (the shadows' bind group is rebuilt then).
     pub generation: u64,
 }
@@ -266,9 +268,19 @@ impl LitBindings {
             GpuDirectionalLight::zeroed(),
         );
         points.resize(lights.point.max(1) as usize, GpuPointLight::zeroed());
-        let mut spots: Vec<GpuSpotLight> = scene
-            .spot_lights
+        // The shadow-casting spot lights go first, in order, where the shader looks them up.
+        let casting_spots: &[usize] = shadow.map_or(&[], |s| &s.spot_lights);
+        let mut spots: Vec<GpuSpotLight> = casting_spots
             .iter()
+            .map(|&i| &scene.spot_lights[i])
+            .chain(
+                scene
+                    .spot_lights
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| !casting_spots.contains(i))
+                    .map(|(_, s)| s),
+            )
             .map(|s| {
                 let range = s.light.range;
                 let reaches = range > 0.0;

@@ -162,6 +162,11 @@ struct Shadows {
     // Per shadow-casting point light (the first point slots): x near, y far, z its row's first
     // texel, w its faces' side in texels.
     points: array<vec4<f32>, 4>,
+    // Per shadow-casting spot light (the first spot slots): its frustum, camera-relative world
+    // → the map (standard depth), and x, y its square's first texel, z its side, w the tangent
+    // of the frustum's half-angle.
+    spot_view_proj: array<mat4x4<f32>, 4>,
+    spots: array<vec4<f32>, 4>,
 }
 
 @group(3) @binding(0) var<uniform> shadows: Shadows;
@@ -614,6 +619,34 @@ fn sky_color(pos: vec2<f32>) -> vec3<f32> {
 //#endif
 //#endif
 
+//#if SHADOWS
+// How much of spot light `i` (a shadow-casting slot) reaches camera-relative `p`, `n` its
+// geometric normal: its one perspective map. Straight-line, like `shadow_factor`.
+fn spot_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
+    let light = spot_lights[i].position_inv_range2.xyz;
+    let info = shadows.spots[i];
+    let to_light = light - p;
+    let d = max(length(to_light), 1e-6);
+    let l = to_light / d;
+    let cos_t = clamp(dot(n, l), 0.0, 1.0);
+    let sin_t = sqrt(1.0 - cos_t * cos_t);
+    // A texel's world size at this distance: the frustum spans 2 d tan across its side.
+    let size = info.z;
+    let texel = 2.0 * d * info.w / size;
+    let lift = shadows.bias.y * texel * sin_t * SHADOW_REACH;
+    let q = p + n * lift + l * (shadows.bias.x * texel);
+    let m = shadows.spot_view_proj[i] * vec4<f32>(q, 1.0);
+    let w = max(m.w, 1e-6);
+    let ndc = m.xyz / w;
+    let uv = vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
+    let inside = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0)) && m.w > 1e-6 && ndc.z < 1.0;
+    let x = clamp(uv, vec2<f32>(0.0), vec2<f32>(1.0)) * size;
+    let lit = shadow_filter(x, vec2<i32>(i32(info.x), i32(info.y)), size, clamp(ndc.z, 0.0, 1.0), px);
+    // Outside its frustum (outside its cone too) or past its range: nothing to shadow.
+    return select(1.0, lit, inside);
+}
+//#endif
+
 // The texture coordinates of the map whose bit is `map` (see `Material.extra.w`).
 //#if VERTEX_EXTRA
 fn map_uv(in: VertexOut, map: u32) -> vec2<f32> {
@@ -700,9 +733,19 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     }
 //#endif
 
+//#if SHADOWS
+    for (var i = 0u; i < SPOT_SHADOWS; i = i + 1u) {
+        let s = spot_shadow(i, in.world_position, geometric_normal, in.clip.xy);
+        color += spot_light(i, in.world_position, n, v, m) * select(1.0, s, receives);
+    }
+    for (var i = SPOT_SHADOWS; i < SPOT_COUNT; i = i + 1u) {
+        color += spot_light(i, in.world_position, n, v, m);
+    }
+//#else
     for (var i = 0u; i < SPOT_COUNT; i = i + 1u) {
         color += spot_light(i, in.world_position, n, v, m);
     }
+//#endif
 
 //#if EMISSIVE
     var emission = in.material_params.yzw;

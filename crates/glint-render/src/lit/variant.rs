@@ -279,6 +279,7 @@ mod tests {
             shadow: Some(crate::shadow::ShadowShader {
                 cascades: 4,
                 points: 1,
+                spots: 2,
                 filter: glint_scene::ShadowFilter::Pcf3x3,
             }),
             environment: None,

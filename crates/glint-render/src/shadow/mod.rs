@@ -1,7 +1,8 @@
 //! Shadows: cascaded shadow maps for the first directional light that asks, cube maps for the
-//! first [`MAX_POINT_SHADOWS`] point lights that ask. All of them are squares of one depth
-//! texture: row 0 holds the cascades side by side, then one row of six cube faces per point
-//! light. The plan has a shadow pass only when a light asks for shadows; the lit shader then has
+//! first [`MAX_POINT_SHADOWS`] point lights that ask, one perspective map for each of the first
+//! [`MAX_SPOT_SHADOWS`] spot lights that ask. All of them are squares of one depth texture: row 0
+//! holds the cascades side by side, then one row of six cube faces per point light, then a row
+//! of the spot lights' squares. The plan has a shadow pass only when a light asks for shadows; the lit shader then has
 //! the lookups (a light-slots feature), and no scene without shadows compiles one.
 //!
 //! - [`cascades`]: the cascades' split distances and matrices (f64, snapped to whole texels);
@@ -15,7 +16,9 @@ use std::fmt;
 
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Mat4, Vec4};
-use glint_scene::{CameraView, MAX_POINT_SHADOWS, RenderScene, ShadowFilter, ShadowSettings};
+use glint_scene::{
+    CameraView, MAX_POINT_SHADOWS, MAX_SPOT_SHADOWS, RenderScene, ShadowFilter, ShadowSettings,
+};
 
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
@@ -55,15 +58,36 @@ pub fn point_shadow_lights(scene: &RenderScene) -> Vec<usize> {
         .collect()
 }
 
+/// The spot lights that cast shadows: the first [`MAX_SPOT_SHADOWS`] that ask and reach
+/// anything, by index among the scene's spot lights.
+pub fn spot_shadow_lights(scene: &RenderScene) -> Vec<usize> {
+    scene
+        .spot_lights
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.light.shadows.is_some() && s.light.range > 0.0)
+        .map(|(i, _)| i)
+        .take(MAX_SPOT_SHADOWS)
+        .collect()
+}
+
 /// The settings that hold for all of a frame's shadows (filter, biases): the directional
-/// light's where it casts, else the first shadowed point light's.
+/// light's where it casts, else the first shadowed point light's, else the first spot's.
 pub fn frame_shadow_settings(scene: &RenderScene) -> Option<ShadowSettings> {
-    shadow_light(scene).map(|(_, s)| s).or_else(|| {
-        point_shadow_lights(scene)
-            .first()
-            .and_then(|&i| scene.point_lights[i].light.shadows)
-            .map(|s| s.sanitized())
-    })
+    shadow_light(scene)
+        .map(|(_, s)| s)
+        .or_else(|| {
+            point_shadow_lights(scene)
+                .first()
+                .and_then(|&i| scene.point_lights[i].light.shadows)
+                .map(|s| s.sanitized())
+        })
+        .or_else(|| {
+            spot_shadow_lights(scene)
+                .first()
+                .and_then(|&i| scene.spot_lights[i].light.shadows)
+                .map(|s| s.sanitized())
+        })
 }
 
 /// The map of a frame's shadows: the cascades at the directional light's resolution, the cube
@@ -82,11 +106,25 @@ pub fn shadow_layout(scene: &RenderScene) -> Option<ShadowLayout> {
             let room = (MAX_MAP_WIDTH - resolution) / count.max(1);
             s.sanitized().resolution.min(MAX_MAP_WIDTH / 6).min(room)
         });
-    (cascades > 0 || count > 0).then_some(ShadowLayout {
+    let spots = spot_shadow_lights(scene);
+    let spot_count = spots.len() as u32;
+    let spot_resolution = spots
+        .first()
+        .and_then(|&i| scene.spot_lights[i].light.shadows)
+        .map_or(0, |s| {
+            let height = u32::from(cascades > 0) * resolution + count * point_resolution;
+            s.sanitized()
+                .resolution
+                .min(MAX_MAP_WIDTH / spot_count.max(1))
+                .min(MAX_MAP_WIDTH.saturating_sub(height).max(16))
+        });
+    (cascades > 0 || count > 0 || spot_count > 0).then_some(ShadowLayout {
         resolution,
         point_resolution,
         cascades,
         points: count,
+        spot_resolution,
+        spots: spot_count,
     })
 }
 
@@ -102,6 +140,10 @@ pub struct ShadowLayout {
     pub cascades: u32,
     /// Shadow-casting point lights.
     pub points: u32,
+    /// Side of each spot light's square, in texels.
+    pub spot_resolution: u32,
+    /// Shadow-casting spot lights.
+    pub spots: u32,
 }
 
 impl ShadowLayout {
@@ -109,9 +151,16 @@ impl ShadowLayout {
     pub fn size(&self) -> glam::UVec2 {
         let faces = if self.points > 0 { 6 } else { 0 };
         glam::UVec2::new(
-            (self.cascades * self.resolution).max(faces * self.point_resolution),
-            self.point_row(self.points),
+            (self.cascades * self.resolution)
+                .max(faces * self.point_resolution)
+                .max(self.spots * self.spot_resolution),
+            self.spot_row() + u32::from(self.spots > 0) * self.spot_resolution,
         )
+    }
+
+    /// The first texel row of the spot lights' squares.
+    pub fn spot_row(&self) -> u32 {
+        self.point_row(self.points)
     }
 
     /// The first texel row of point light `k`'s faces.
@@ -165,14 +214,43 @@ fn cube_face_view_proj(light: DVec3, face: usize, near: f64, far: f64) -> Mat4 {
     .as_mat4()
 }
 
+/// A spot light's shadow frustum for a light at camera-relative `light` shining along unit
+/// `direction` with an outer half-angle `outer`: a square perspective map a little wider than
+/// the cone (at most 160°), standard depth from `near` to `far`. Also returns the tangent of its
+/// half-angle (a texel's world size at distance d is 2 d tan / side).
+pub fn spot_view_proj(
+    light: DVec3,
+    direction: DVec3,
+    outer: f32,
+    near: f64,
+    far: f64,
+) -> (Mat4, f64) {
+    let outer = if outer.is_finite() {
+        f64::from(outer)
+    } else {
+        0.0
+    };
+    let half = (outer * 1.05 + 0.01).clamp(0.01, 80f64.to_radians());
+    let up = if direction.y.abs() > 0.99 {
+        DVec3::Z
+    } else {
+        DVec3::Y
+    };
+    let view = glam::DMat4::look_to_rh(light, direction, up);
+    let projection = glam::DMat4::perspective_rh(2.0 * half, 1.0, near, far);
+    ((projection * view).as_mat4(), half.tan())
+}
+
 /// What of the shadows shapes the lit shader: the directional light's cascade count (0: it
-/// casts none), how many point lights cast, and the filter.
+/// casts none), how many point and spot lights cast, and the filter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ShadowShader {
     /// The directional light's cascade count (0: it casts none).
     pub cascades: u32,
     /// How many point lights cast shadows.
     pub points: u32,
+    /// How many spot lights cast shadows.
+    pub spots: u32,
     /// The shadow filter.
     pub filter: ShadowFilter,
 }
@@ -184,6 +262,7 @@ impl ShadowShader {
         Some(Self {
             cascades: shadow_light(scene).map_or(0, |(_, s)| s.cascades),
             points: point_shadow_lights(scene).len() as u32,
+            spots: spot_shadow_lights(scene).len() as u32,
             filter: settings.filter,
         })
     }
@@ -199,11 +278,13 @@ impl ShadowShader {
         };
         let mut f = format!(
             "const SHADOW_CASCADES: u32 = {}u;\nconst DIRECTIONAL_SHADOW: bool = {};\n\
-             const POINT_SHADOWS: u32 = {}u;\nconst SHADOW_REACH: f32 = {reach:?};\n\n\
+             const POINT_SHADOWS: u32 = {}u;\nconst SPOT_SHADOWS: u32 = {}u;\n\
+             const SHADOW_REACH: f32 = {reach:?};\n\n\
              fn shadow_filter(x: vec2<f32>, origin: vec2<i32>, size: f32, depth: f32, px: vec2<f32>) -> f32 {{\n",
             self.cascades.max(1),
             self.cascades > 0,
-            self.points
+            self.points,
+            self.spots
         );
         match self.filter {
             ShadowFilter::Hard => {
@@ -255,11 +336,17 @@ impl fmt::Display for ShadowShader {
             ShadowFilter::Pcf3x3 => "PCF 3×3",
             ShadowFilter::Poisson16 => "Poisson 16",
         };
-        match (self.cascades, self.points) {
-            (0, p) => write!(f, "{p} point light cube maps, {filter}"),
-            (c, 0) => write!(f, "{c} cascades, {filter}"),
-            (c, p) => write!(f, "{c} cascades + {p} point light cube maps, {filter}"),
+        let mut parts = Vec::new();
+        if self.cascades > 0 {
+            parts.push(format!("{} cascades", self.cascades));
         }
+        if self.points > 0 {
+            parts.push(format!("{} point light cube maps", self.points));
+        }
+        if self.spots > 0 {
+            parts.push(format!("{} spot light maps", self.spots));
+        }
+        write!(f, "{}, {filter}", parts.join(" + "))
     }
 }
 
@@ -301,6 +388,11 @@ pub(crate) struct GpuShadows {
     bias: Vec4,
     /// Per shadowed point light: x near, y far, z its row's first texel (y), w its faces' side.
     points: [Vec4; MAX_POINT_SHADOWS],
+    /// Per shadowed spot light: its frustum (camera-relative world → the map).
+    spot_view_proj: [Mat4; MAX_SPOT_SHADOWS],
+    /// Per shadowed spot light: x, y its square's first texel, z its side, w the tangent of its
+    /// frustum's half-angle.
+    spots: [Vec4; MAX_SPOT_SHADOWS],
 }
 
 /// The shadow pass's pipelines: depth only, and for masked casters a fragment stage that
@@ -597,6 +689,18 @@ impl ShadowBindings {
                 self.squares.push((origin, side, view_proj));
             }
             block.points[k] = Vec4::new(near as f32, far as f32, row as f32, side as f32);
+        }
+        for (k, &light) in spot_shadow_lights(scene).iter().enumerate() {
+            let item = &scene.spot_lights[light];
+            let (near, far) = point_depth_range(item.light.range);
+            let position = item.position - camera.position;
+            let (view_proj, tan) =
+                spot_view_proj(position, item.direction, item.light.outer_angle, near, far);
+            let side = layout.spot_resolution;
+            let origin = glam::UVec2::new(k as u32 * side, layout.spot_row());
+            self.squares.push((origin, side, view_proj));
+            block.spot_view_proj[k] = view_proj;
+            block.spots[k] = Vec4::new(origin.x as f32, origin.y as f32, side as f32, tan as f32);
         }
         let (device, queue) = (&ctx.device, &ctx.queue);
         while self.views.len() < self.squares.len() {
