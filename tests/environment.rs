@@ -143,6 +143,23 @@ fn sky_lights_a_diffuse_sphere_and_plane_as_the_truth_does() {
 }
 
 #[test]
+fn irradiance_error_falls_with_the_harmonics_order() {
+    // Why order 2: on the sky with its sun, a diffuse sphere and plane are off the truth by
+    // (measured on lavapipe) 0.21 mean at order 0 (a constant), 0.063 at order 1 and 0.016 at
+    // order 2, for the same nine multiply-adds a pixel and no texture.
+    let mut means = Vec::new();
+    for order in 0..=2 {
+        let mut sky = Environment::sky(Sky::default());
+        sky.quality.irradiance_order = order;
+        let mut world = world_with(sky, Vec3::new(0.0, 2.5, 4.5), Vec3::new(0.0, 0.6, 0.0));
+        sphere(&mut world, dull());
+        plane(&mut world, dull());
+        means.push(compare(&format!("diffuse-order-{order}"), &world).mean);
+    }
+    assert!(means[0] > 1.5 * means[1] && means[1] > 3.0 * means[2], "{means:?}");
+}
+
+#[test]
 fn sky_reflects_in_spheres_of_each_shininess_as_the_truth_does() {
     for s in [1.0, 30.0, 400.0, 5000.0] {
         let mut world = world_with(
