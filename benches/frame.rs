@@ -313,7 +313,35 @@ fn main() {
         for light in world.query_mut::<&mut PointLight>() {
             light.shadows = None;
         }
+        for light in world.query_mut::<&mut SpotLight>() {
+            light.shadows = None;
+        }
         cases.push(Case::new("showcase, no shadows", world));
+    }
+    if wanted("no sky") {
+        // What the showcase's sky and spot light cost: the same frame without either.
+        let mut world = showcase(1, false);
+        let extra: Vec<Entity> = world
+            .query::<(Entity, Option<&Environment>, Option<&SpotLight>)>()
+            .iter()
+            .filter(|(_, e, s)| e.is_some() || s.is_some())
+            .map(|(entity, _, _)| entity)
+            .collect();
+        for entity in extra {
+            world.despawn(entity).unwrap();
+        }
+        cases.push(Case::new("showcase, no sky or spot", world));
+        // The sky alone: without the spot light (and its shadow map).
+        let mut world = showcase(1, false);
+        let spots: Vec<Entity> = world
+            .query::<(Entity, &SpotLight)>()
+            .iter()
+            .map(|(entity, _)| entity)
+            .collect();
+        for entity in spots {
+            world.despawn(entity).unwrap();
+        }
+        cases.push(Case::new("showcase, no spot", world));
     }
     for (name, build) in builders {
         if wanted(name) {

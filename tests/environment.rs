@@ -156,7 +156,10 @@ fn irradiance_error_falls_with_the_harmonics_order() {
         plane(&mut world, dull());
         means.push(compare(&format!("diffuse-order-{order}"), &world).mean);
     }
-    assert!(means[0] > 1.5 * means[1] && means[1] > 3.0 * means[2], "{means:?}");
+    assert!(
+        means[0] > 1.5 * means[1] && means[1] > 3.0 * means[2],
+        "{means:?}"
+    );
 }
 
 #[test]

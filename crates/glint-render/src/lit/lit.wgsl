@@ -702,7 +702,9 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     var color = frame.ambient.rgb * m.ambient * m.albedo;
 //#if ENVIRONMENT
     // Schlick's Fresnel: the specular colour head-on, the strength at grazing views.
-    let grazing = pow(1.0 - clamp(dot(n, v), 0.0, 1.0), 5.0);
+    let rim = 1.0 - clamp(dot(n, v), 0.0, 1.0);
+    let rim2 = rim * rim;
+    let grazing = rim2 * rim2 * rim;
     let reflectance = m.specular + (vec3<f32>(in.grazing_reflectance) - m.specular) * grazing;
     color += occlusion * (environment_irradiance(n) * m.albedo + environment_specular(n, v, m.shininess) * reflectance);
 //#endif
