@@ -55,6 +55,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut world = World::new();
     let options = LoadOptions {
         size: UVec2::new(args.size.0, args.size.1),
+        // Under a sky a metal reflects it: it needs no diffuse share to stand in for that.
+        metal_diffuse_share: if args.environment == "none" {
+            glint::assets::gltf_loader::pbr::METAL_DIFFUSE_SHARE
+        } else {
+            0.0
+        },
         ..Default::default()
     };
     // Wall-clock time is printed, never rendered: frames stay deterministic.

@@ -336,7 +336,8 @@ fn the_environment_is_prefiltered_once_not_per_frame() {
             sun_radius: 0.1,
             ..Sky::default()
         }
-        .to_map(64);
+        // Sides that are not powers of two: its mips round down as the GPU's do.
+        .to_map(100);
     }
     r.render(&extract(&world, &Time::default())).unwrap();
     assert_eq!(r.environment_prefilters(), 2);

@@ -378,3 +378,62 @@ fn alpha_blend_mode_test_loads_its_four_modes() {
         "{plan}"
     );
 }
+
+#[test]
+fn metals_under_the_sky_reflect_it_without_a_diffuse_share() {
+    let Some(dir) = samples_dir() else {
+        eprintln!("../shared/gltf-samples is absent: nothing to check");
+        return;
+    };
+    let path = dir.join("MetalRoughSpheresNoTextures/glTF/MetalRoughSpheresNoTextures.gltf");
+    let mut r = renderer();
+    // Metals keeping none of their base colour as diffuse, under an ambient light or a sky.
+    let mut render = |sky: bool| {
+        let mut world = World::new();
+        let options = LoadOptions {
+            size: UVec2::new(96, 96),
+            metal_diffuse_share: 0.0,
+            ..Default::default()
+        };
+        load_gltf(&path, &mut world, &options).unwrap();
+        if sky {
+            world.spawn((Environment::sky(Sky::default()),));
+        } else {
+            world.spawn((AmbientLight {
+                color: Vec3::ONE,
+                intensity: 0.3,
+            },));
+        }
+        let scene = extract(&world, &Time::default());
+        let frames = r.render(&scene).unwrap();
+        assert_hdr_sane(&r, frames[0].camera);
+        r.read_output(frames[0].camera).unwrap()
+    };
+    let lit = render(false);
+    let sky = render(true);
+    // The object's pixels: those of the render without a sky that differ from its
+    // background (the clear colour in the corner); the same pixels under the sky.
+    let corner = *lit.get_pixel(0, 0);
+    let object: Vec<(u32, u32)> = lit
+        .enumerate_pixels()
+        .filter(|(_, _, p)| **p != corner)
+        .map(|(x, y, _)| (x, y))
+        .collect();
+    assert!(object.len() > 1000, "{} object pixels", object.len());
+    let black = |img: &image::RgbaImage| {
+        let dark = object
+            .iter()
+            .filter(|&&(x, y)| luminance_of(img.get_pixel(x, y)) < 20.0);
+        dark.count() as f64 / object.len() as f64
+    };
+    let (without, with) = (black(&lit), black(&sky));
+    println!("metals with no diffuse share: {without:.3} black without a sky, {with:.3} under it");
+    assert!(
+        without > 0.1,
+        "without a sky such metals are black: {without:.3}"
+    );
+    assert!(
+        with < 0.02,
+        "under the sky {with:.3} of the spheres are black"
+    );
+}

@@ -250,31 +250,23 @@ impl EnvironmentMap {
         }
         c
     }
+}
 
-    /// This map at half size (each texel the mean of four, a single row or column halving
-    /// alone), at least 1×1: the next mip level.
-    pub fn half_size(&self) -> Vec<Vec3> {
-        let (w, h) = (
-            self.width.div_ceil(2).max(1),
-            self.height.div_ceil(2).max(1),
-        );
-        let mut out = Vec::with_capacity((w * h) as usize);
-        for y in 0..h {
-            for x in 0..w {
-                let (x0, y0) = (2 * x as i64, 2 * y as i64);
-                let (x1, y1) = (
-                    (x0 + 1).min(self.width as i64 - 1),
-                    (y0 + 1).min(self.height as i64 - 1),
-                );
-                let sum = self.texel(x0, y0)
-                    + self.texel(x1, y0)
-                    + self.texel(x0, y1)
-                    + self.texel(x1, y1);
-                out.push(sum * 0.25);
-            }
+/// The next mip level of `width × height` texels (row-major): `max(1, side / 2)` each way, as
+/// GPU mip chains are sized (rounding down), each texel the mean of the 2×2 above it (clamped
+/// at the edges; an odd last row or column is left out, as the GPU's own mip sizes leave it).
+pub fn half_size(width: u32, height: u32, texels: &[Vec3]) -> (u32, u32, Vec<Vec3>) {
+    let (w, h) = ((width / 2).max(1), (height / 2).max(1));
+    let at = |x: u32, y: u32| texels[(y.min(height - 1) * width + x.min(width - 1)) as usize];
+    let mut out = Vec::with_capacity((w * h) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let (x0, y0) = (2 * x, 2 * y);
+            let sum = at(x0, y0) + at(x0 + 1, y0) + at(x0, y0 + 1) + at(x0 + 1, y0 + 1);
+            out.push(sum * 0.25);
         }
-        out
     }
+    (w, h, out)
 }
 
 /// Equirectangular coordinates of unit direction `dir`: u = 0.5 + atan2(x, −z) / 2π,
@@ -618,6 +610,22 @@ mod tests {
             EnvironmentMap::new(4, 2, vec![Vec3::ONE; 3]),
             Err(EnvironmentError::WrongLength { got: 3, .. })
         ));
+    }
+
+    #[test]
+    fn mips_round_down_as_the_gpu_sizes_them() {
+        // 100 × 50 → 50 × 25 → 25 × 12 → 12 × 6 → 6 × 3 → 3 × 1 → 1 × 1: seven levels, as
+        // floor(log2(100)) + 1.
+        let mut level = (100, 50, vec![Vec3::ONE; 5000]);
+        let mut sizes = vec![(level.0, level.1)];
+        while (level.0, level.1) != (1, 1) {
+            level = half_size(level.0, level.1, &level.2);
+            assert_eq!(level.2.len(), (level.0 * level.1) as usize);
+            assert!(level.2.iter().all(|t| *t == Vec3::ONE));
+            sizes.push((level.0, level.1));
+        }
+        assert_eq!(sizes.len(), 7, "{sizes:?}");
+        assert_eq!(sizes[2], (25, 12));
     }
 
     #[test]

@@ -212,8 +212,9 @@ pub struct SpotLight {
     pub inner_angle: f32,
     /// Half-angle (radians) past which nothing is lit, in [0, π/2].
     pub outer_angle: f32,
-    /// Shadows cast through one perspective map in the shadow atlas, covering the cone (off by
-    /// default). The first [`MAX_SPOT_SHADOWS`] spot lights that ask cast them; of the
+    /// Shadows cast through one perspective map in the shadow atlas, a little wider than the
+    /// cone and at most 160° across (off by default): a cone whose outer angle is over about
+    /// 76° is unshadowed past the map's edge. The first [`MAX_SPOT_SHADOWS`] spot lights that ask cast them; of the
     /// settings, `resolution` (of the first shadowed spot), `depth_bias` and `normal_offset`
     /// apply (the filter is the frame's, as for point lights).
     pub shadows: Option<ShadowSettings>,

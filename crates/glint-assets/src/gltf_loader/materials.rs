@@ -75,7 +75,7 @@ pub(super) fn material_from_gltf(
     };
     let f0 = (specular_color_factor * 0.04).min(Vec3::ONE);
     let mut m = Material {
-        base_color: base * diffuse_share(metallic),
+        base_color: base * diffuse_share(metallic, loader.metal_share),
         ambient: GLTF_AMBIENT,
         specular_color: specular_color(base, metallic, f0),
         specular_strength: specular_factor,
@@ -130,6 +130,7 @@ pub(super) fn material_from_gltf(
             f0,
             base: base_texture.as_ref().map(Texture::data),
             metal_rough: metal_rough.as_ref().map(Texture::data),
+            metal_share: loader.metal_share,
         };
         if let Some(baked) = bake(&input) {
             m.base_color = base;

@@ -92,6 +92,10 @@ pub struct LoadOptions {
     pub size: UVec2,
     /// Multiplies every light intensity read from the file.
     pub light_scale: f32,
+    /// The part of a full metal's base colour kept as diffuse: it stands in for reflected
+    /// surroundings where the scene has no sky ([`pbr::METAL_DIFFUSE_SHARE`] by default); a
+    /// scene with an `Environment` may use 0, as a metal reflects the sky instead.
+    pub metal_diffuse_share: f32,
 }
 
 impl Default for LoadOptions {
@@ -100,6 +104,7 @@ impl Default for LoadOptions {
             add_defaults: true,
             size: UVec2::new(1280, 720),
             light_scale: 1.0,
+            metal_diffuse_share: pbr::METAL_DIFFUSE_SHARE,
         }
     }
 }
@@ -192,6 +197,8 @@ pub(super) struct Loader<'a> {
     pub(super) images: HashMap<usize, Result<glint_scene::TextureData, String>>,
     pub(super) materials: HashMap<Option<usize>, Material>,
     pub(super) primitives: HashMap<(usize, usize), Option<(Mesh, Material)>>,
+    /// `LoadOptions::metal_diffuse_share`.
+    pub(super) metal_share: f32,
 }
 
 impl Loader<'_> {

@@ -34,9 +34,15 @@ pub fn roughness_to_shininess(roughness: f32) -> f32 {
     (2.0 / a2 - 2.0).clamp(1.0, MAX_SHININESS)
 }
 
-/// The diffuse factor of a base colour at metalness `metallic`.
-pub fn diffuse_share(metallic: f32) -> f32 {
-    1.0 - metallic.clamp(0.0, 1.0) * (1.0 - METAL_DIFFUSE_SHARE)
+/// The diffuse factor of a base colour at metalness `metallic`, a full metal keeping `share`
+/// of it ([`METAL_DIFFUSE_SHARE`] by default, `LoadOptions::metal_diffuse_share`).
+pub fn diffuse_share(metallic: f32, share: f32) -> f32 {
+    let share = if share.is_finite() {
+        share.clamp(0.0, 1.0)
+    } else {
+        METAL_DIFFUSE_SHARE
+    };
+    1.0 - metallic.clamp(0.0, 1.0) * (1.0 - share)
 }
 
 /// The specular colour of base colour `base` (linear) at metalness `metallic` over the
@@ -65,6 +71,8 @@ pub struct BakeInput<'a> {
     pub base: Option<&'a TextureData>,
     /// Linear metallic-roughness texels (G roughness, B metalness, as glTF stores them).
     pub metal_rough: Option<&'a TextureData>,
+    /// The part of a full metal's base colour kept as diffuse ([`diffuse_share`]).
+    pub metal_share: f32,
 }
 
 /// The baked maps: diffuse (sRGB; multiply by the base factor) and specular (linear RGB
@@ -96,7 +104,7 @@ pub fn bake(input: &BakeInput) -> Option<Baked> {
             .map_or(Vec4::ONE, |t| bilinear(t, uv, None));
         let metallic = (input.metallic_factor * mr.z).clamp(0.0, 1.0);
         let roughness = (input.roughness_factor * mr.y).clamp(0.0, 1.0);
-        let diffuse = base_texel.truncate() * diffuse_share(metallic);
+        let diffuse = base_texel.truncate() * diffuse_share(metallic, input.metal_share);
         let specular = specular_color(
             input.base_factor * base_texel.truncate(),
             metallic,
@@ -223,8 +231,14 @@ mod tests {
     #[test]
     fn a_metal_keeps_its_share_and_tints_its_highlight() {
         let base = Vec3::new(1.0, 0.5, 0.2);
-        assert_eq!(diffuse_share(0.0), 1.0);
-        assert!((diffuse_share(1.0) - METAL_DIFFUSE_SHARE).abs() < 1e-6);
+        assert_eq!(diffuse_share(0.0, METAL_DIFFUSE_SHARE), 1.0);
+        assert!((diffuse_share(1.0, METAL_DIFFUSE_SHARE) - METAL_DIFFUSE_SHARE).abs() < 1e-6);
+        // Under a sky a metal may keep none: it reflects instead.
+        assert_eq!(diffuse_share(1.0, 0.0), 0.0);
+        assert_eq!(
+            diffuse_share(0.5, f32::NAN),
+            diffuse_share(0.5, METAL_DIFFUSE_SHARE)
+        );
         assert_eq!(specular_color(base, 1.0, Vec3::splat(0.04)), base);
         assert_eq!(
             specular_color(base, 0.0, Vec3::splat(0.04)),
@@ -255,6 +269,7 @@ mod tests {
             f0: Vec3::splat(0.04),
             base: Some(&base),
             metal_rough: Some(&mr),
+            metal_share: METAL_DIFFUSE_SHARE,
         })
         .unwrap();
         let d = |x: i64| baked.diffuse.texel(x, 0);
@@ -284,6 +299,7 @@ mod tests {
             f0: Vec3::splat(0.04),
             base: Some(&base),
             metal_rough: Some(&mr),
+            metal_share: METAL_DIFFUSE_SHARE,
         };
         let baked = bake(&input).unwrap();
         assert_eq!((baked.diffuse.width, baked.diffuse.height), (4, 8));

@@ -86,6 +86,7 @@ pub(super) fn load(
         images: HashMap::new(),
         materials: HashMap::new(),
         primitives: HashMap::new(),
+        metal_share: options.metal_diffuse_share,
     };
     let mut blob = blob;
     for buffer in document.buffers() {

@@ -237,16 +237,15 @@ impl EnvironmentCache {
         } else {
             1.0
         };
-        // The source and its mips, each the 2×2 mean of the one above, made on the CPU.
+        // The source and its mips, each the 2×2 mean of the one above, made on the CPU, sized
+        // as the GPU sizes mips (halving rounds down).
         let mut mips = vec![(map.width(), map.height(), map.texels().to_vec())];
         while let Some((w, h, texels)) = mips.last() {
-            if *w == 1 && *h == 1 {
+            if (*w, *h) == (1, 1) {
                 break;
             }
-            let level = EnvironmentMap::new(*w, *h, texels.clone())
-                .unwrap_or_else(|e| unreachable!("a mip of a valid map is valid: {e}"));
-            let next = level.half_size();
-            mips.push((w.div_ceil(2).max(1), h.div_ceil(2).max(1), next));
+            let next = glint_scene::environment::half_size(*w, *h, texels);
+            mips.push(next);
         }
         let source = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("glint environment source"),
@@ -314,8 +313,10 @@ impl EnvironmentCache {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let mut encoder = device.create_command_encoder(&Default::default());
         for level in 0..levels {
+            // One submission per level, so no single one runs long (the largest quality is
+            // 6 × 1024² texels × 4096 samples at its widest levels).
+            let mut encoder = device.create_command_encoder(&Default::default());
             let size = (face_size >> level).max(1);
             let exponent = prefilter_exponent(size) as f32;
             for face in 0..6u32 {
@@ -375,8 +376,8 @@ impl EnvironmentCache {
                 pass.set_bind_group(0, &group, &[]);
                 pass.draw(0..3, 0..1);
             }
+            queue.submit([encoder.finish()]);
         }
-        queue.submit([encoder.finish()]);
         self.made += 1;
         let sh = map
             .irradiance_sh(quality.irradiance_order)

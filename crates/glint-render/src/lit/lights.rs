@@ -76,16 +76,22 @@ impl LightSlots {
     /// so an empty kind keeps one (unread) slot.
     pub fn wgsl_constants(&self) -> String {
         let shadow = self.shadow.map_or(String::new(), |s| s.wgsl_constants());
+        // Only a scene with spot lights has their loop (and names their count).
+        let spots = if self.spot > 0 {
+            format!(
+                "const SPOT_COUNT: u32 = {}u;\nconst SPOT_SLOTS: u32 = {}u;\n",
+                self.spot, self.spot
+            )
+        } else {
+            String::new()
+        };
         format!(
             "const DIRECTIONAL_COUNT: u32 = {}u;\nconst DIRECTIONAL_SLOTS: u32 = {}u;\n\
-             const POINT_COUNT: u32 = {}u;\nconst POINT_SLOTS: u32 = {}u;\n\
-             const SPOT_COUNT: u32 = {}u;\nconst SPOT_SLOTS: u32 = {}u;\n{shadow}",
+             const POINT_COUNT: u32 = {}u;\nconst POINT_SLOTS: u32 = {}u;\n{spots}{shadow}",
             self.directional,
             self.directional.max(1),
             self.point,
             self.point.max(1),
-            self.spot,
-            self.spot.max(1)
         )
     }
 }

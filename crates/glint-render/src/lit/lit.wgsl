@@ -15,11 +15,12 @@
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
 // (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, EMISSIVE, EMISSIVE_MAP, OCCLUSION_MAP, ALPHA (either
 // ALPHA_MASK or ALPHA_BLEND), DOUBLE_SIDED, VERTEX_EXTRA (a second UV set and vertex colours),
-// UV_TRANSFORM, SKINNED, VELOCITY, CLOSING, SHADOWS; MATERIAL_PARAMS where the
+// UV_TRANSFORM, SKINNED, VELOCITY, CLOSING, SHADOWS, SPOT_LIGHTS, ENVIRONMENT and SKYBOX (light
+// from the scene's sky, and the sky drawn behind); MATERIAL_PARAMS where the
 // normal map or emission reads the material's third vector, MATERIAL_EXTRA where occlusion or
 // opacity read its fourth): a plain material's shader has no texture code, and a scene without
 // shadows no shadow lookup.
-// The light counts are compiled in (`DIRECTIONAL_COUNT`, `POINT_COUNT` and the array sizes
+// The light counts are compiled in (`DIRECTIONAL_COUNT`, `POINT_COUNT`, `SPOT_COUNT` and the array sizes
 // `*_SLOTS`, prepended by the Rust side): the loops have constant bounds, a kind of light the
 // scene lacks costs nothing, and the light data sits in uniform arrays (UNIFORM_LIGHTS) unless
 // there are too many lights for one uniform block.
@@ -51,6 +52,7 @@ struct PointLight {
     radiance: vec4<f32>,
 }
 
+//#if SPOT_LIGHTS
 struct SpotLight {
     // xyz: camera-relative position, w: 1 / range² (f32::MAX for padding: out of reach).
     position_inv_range2: vec4<f32>,
@@ -59,6 +61,7 @@ struct SpotLight {
     // xyz: unit direction the light shines along, w: cos outer.
     direction_cos_outer: vec4<f32>,
 }
+//#endif
 
 struct Object {
     // Camera-relative model matrix, affine: its three rows (as the columns of a mat3x4, so
@@ -110,11 +113,15 @@ struct Material {
 //#if UNIFORM_LIGHTS
 @group(0) @binding(1) var<uniform> directional_lights: array<DirectionalLight, DIRECTIONAL_SLOTS>;
 @group(0) @binding(2) var<uniform> point_lights: array<PointLight, POINT_SLOTS>;
+//#if SPOT_LIGHTS
 @group(0) @binding(7) var<uniform> spot_lights: array<SpotLight, SPOT_SLOTS>;
+//#endif
 //#else
 @group(0) @binding(1) var<storage, read> directional_lights: array<DirectionalLight>;
 @group(0) @binding(2) var<storage, read> point_lights: array<PointLight>;
+//#if SPOT_LIGHTS
 @group(0) @binding(7) var<storage, read> spot_lights: array<SpotLight>;
+//#endif
 //#endif
 @group(0) @binding(3) var<storage, read> objects: array<Object>;
 @group(0) @binding(4) var<storage, read> materials: array<Material>;
@@ -414,6 +421,7 @@ fn point_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> 
     return blinn_phong(n, v, l, light.radiance.rgb * attenuation, m);
 }
 
+//#if SPOT_LIGHTS
 // A point light inside a cone: smooth from cos outer to cos inner (t² (3 − 2t)).
 fn spot_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> vec3<f32> {
     let light = spot_lights[i];
@@ -427,6 +435,7 @@ fn spot_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> v
     let cone = t * t * (3.0 - 2.0 * t);
     return blinn_phong(n, v, l, light.radiance_cone.rgb * (attenuation * cone), m);
 }
+//#endif
 
 //#if SHADOWS
 // 1 where `depth` is no deeper than the map's at texel `x` (floored, clamped to the square)
@@ -619,6 +628,7 @@ fn sky_color(pos: vec2<f32>) -> vec3<f32> {
 //#endif
 //#endif
 
+//#if SPOT_LIGHTS
 //#if SHADOWS
 // How much of spot light `i` (a shadow-casting slot) reaches camera-relative `p`, `n` its
 // geometric normal: its one perspective map. Straight-line, like `shadow_factor`.
@@ -645,6 +655,7 @@ fn spot_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
     // Outside its frustum (outside its cone too) or past its range: nothing to shadow.
     return select(1.0, lit, inside);
 }
+//#endif
 //#endif
 
 // The texture coordinates of the map whose bit is `map` (see `Material.extra.w`).
@@ -735,6 +746,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     }
 //#endif
 
+//#if SPOT_LIGHTS
 //#if SHADOWS
     for (var i = 0u; i < SPOT_SHADOWS; i = i + 1u) {
         let s = spot_shadow(i, in.world_position, geometric_normal, in.clip.xy);
@@ -747,6 +759,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     for (var i = 0u; i < SPOT_COUNT; i = i + 1u) {
         color += spot_light(i, in.world_position, n, v, m);
     }
+//#endif
 //#endif
 
 //#if EMISSIVE

@@ -172,6 +172,7 @@ impl LitVariant {
             ("UNIFORM_LIGHTS", lights.uniform()),
             ("CLOSING", closing.is_some()),
             ("SHADOWS", lights.shadow.is_some()),
+            ("SPOT_LIGHTS", lights.spot > 0),
             ("ENVIRONMENT", lights.environment.is_some()),
             ("SKYBOX", lights.environment.is_some_and(|e| e.skybox)),
         ];
