@@ -160,6 +160,17 @@ pub fn point_attenuation(d2: f64, range: f64) -> f64 {
     falloff * window * window
 }
 
+/// A point or spot light `to_light` away from a point of normal `n`: the unit direction to it
+/// (the normal where it touches), the squared distance and its falloff; `None` past `range`.
+fn local_light(to_light: DVec3, range: f64, n: DVec3) -> Option<(DVec3, f64, f64)> {
+    let d2 = to_light.length_squared();
+    if d2 >= range * range {
+        return None;
+    }
+    let l = to_light.try_normalize().unwrap_or(n);
+    Some((l, d2, point_attenuation(d2, range)))
+}
+
 /// Linear HDR radiance leaving `p` towards `eye`, under every light of `scene`, unshadowed.
 pub fn shade(scene: &RenderScene, p: &SurfacePoint, eye: DVec3) -> DVec3 {
     shade_visible(scene, p, eye, &|_, _, _| 1.0)
@@ -253,29 +264,21 @@ pub fn shade_visible(
         }
     }
     for (i, item) in scene.point_lights.iter().enumerate() {
-        let to_light = item.position - p.position;
-        let d2 = to_light.length_squared();
         let range = item.light.range as f64;
-        if d2 >= range * range {
+        let Some((l, d2, falloff)) = local_light(item.position - p.position, range, n) else {
             continue;
-        }
-        let l = to_light.try_normalize().unwrap_or(n);
-        let radiance = item.light.color.as_dvec3()
-            * item.light.intensity as f64
-            * point_attenuation(d2, range);
+        };
+        let radiance = item.light.color.as_dvec3() * item.light.intensity as f64 * falloff;
         let lit = blinn_phong(n, v, l, radiance, m);
         if lit != DVec3::ZERO {
             color += lit * visible(LightIndex::Point(i), l, d2.sqrt());
         }
     }
     for (i, item) in scene.spot_lights.iter().enumerate() {
-        let to_light = item.position - p.position;
-        let d2 = to_light.length_squared();
         let range = item.light.range as f64;
-        if d2 >= range * range {
+        let Some((l, d2, falloff)) = local_light(item.position - p.position, range, n) else {
             continue;
-        }
-        let l = to_light.try_normalize().unwrap_or(n);
+        };
         let cos_angle = if d2 > 0.0 {
             -l.dot(item.direction)
         } else {
@@ -283,7 +286,7 @@ pub fn shade_visible(
         };
         let radiance = item.light.color.as_dvec3()
             * item.light.intensity as f64
-            * point_attenuation(d2, range)
+            * falloff
             * item.light.cone(cos_angle);
         let lit = blinn_phong(n, v, l, radiance, m);
         if lit != DVec3::ZERO {

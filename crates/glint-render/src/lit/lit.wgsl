@@ -409,31 +409,41 @@ fn directional_light(i: u32, n: vec3<f32>, v: vec3<f32>, m: Surface) -> vec3<f32
     return blinn_phong(n, v, light.to_light.xyz, light.radiance.rgb, m);
 }
 
-fn point_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> vec3<f32> {
-    let light = point_lights[i];
-    let to_light = light.position_inv_range2.xyz - p;
+// A point or spot light seen from a surface point: the unit direction to it, the squared
+// distance, and the falloff.
+struct LocalLight {
+    l: vec3<f32>,
+    d2: f32,
+    attenuation: f32,
+}
+
+// The light at camera-relative xyz, w = 1 / range², from `p` with normal `n`.
+fn local_light(position_inv_range2: vec4<f32>, p: vec3<f32>, n: vec3<f32>) -> LocalLight {
+    let to_light = position_inv_range2.xyz - p;
     let d2 = dot(to_light, to_light);
-    let ratio2 = d2 * light.position_inv_range2.w;
+    let ratio2 = d2 * position_inv_range2.w;
     // A light touching the surface lights it head-on.
     let l = select(n, to_light * inverseSqrt(d2), d2 > 1e-30);
     // Out of range (padding slots are too): no light, and no branch to take.
     let attenuation = select(0.0, point_attenuation(d2, ratio2), ratio2 < 1.0);
-    return blinn_phong(n, v, l, light.radiance.rgb * attenuation, m);
+    return LocalLight(l, d2, attenuation);
+}
+
+fn point_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> vec3<f32> {
+    let light = point_lights[i];
+    let seen = local_light(light.position_inv_range2, p, n);
+    return blinn_phong(n, v, seen.l, light.radiance.rgb * seen.attenuation, m);
 }
 
 //#if SPOT_LIGHTS
 // A point light inside a cone: smooth from cos outer to cos inner (t² (3 − 2t)).
 fn spot_light(i: u32, p: vec3<f32>, n: vec3<f32>, v: vec3<f32>, m: Surface) -> vec3<f32> {
     let light = spot_lights[i];
-    let to_light = light.position_inv_range2.xyz - p;
-    let d2 = dot(to_light, to_light);
-    let ratio2 = d2 * light.position_inv_range2.w;
-    let l = select(n, to_light * inverseSqrt(d2), d2 > 1e-30);
-    let attenuation = select(0.0, point_attenuation(d2, ratio2), ratio2 < 1.0);
-    let cos_angle = select(1.0, dot(-l, light.direction_cos_outer.xyz), d2 > 1e-30);
+    let seen = local_light(light.position_inv_range2, p, n);
+    let cos_angle = select(1.0, dot(-seen.l, light.direction_cos_outer.xyz), seen.d2 > 1e-30);
     let t = clamp((cos_angle - light.direction_cos_outer.w) * light.radiance_cone.w, 0.0, 1.0);
     let cone = t * t * (3.0 - 2.0 * t);
-    return blinn_phong(n, v, l, light.radiance_cone.rgb * (attenuation * cone), m);
+    return blinn_phong(n, v, seen.l, light.radiance_cone.rgb * (seen.attenuation * cone), m);
 }
 //#endif
 
@@ -479,6 +489,17 @@ fn cascade_at(c: u32) -> ShadowCascade {
     return ShadowCascade(m, pick(a.params, b.params, d.params, e.params, c));
 }
 
+// `p` moved toward the light `l` by the depth bias and along its geometric normal `n` by the
+// normal offset, both in texels of `texel` world size: the surface's depth changes by tan θ
+// per texel the filter reaches sideways, so the normal offset grows with sin θ and with the
+// filter's reach (SHADOW_REACH texels).
+fn biased(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, texel: f32) -> vec3<f32> {
+    let cos_t = clamp(dot(n, l), 0.0, 1.0);
+    let sin_t = sqrt(1.0 - cos_t * cos_t);
+    let lift = shadows.bias.y * texel * sin_t * SHADOW_REACH;
+    return p + n * lift + l * (shadows.bias.x * texel);
+}
+
 // How much of light 0 reaches camera-relative `p` (1: all), `n` its geometric normal, `l` the
 // direction to the light, `view_depth` its depth along the camera's view, `px` its pixel. The
 // filter, `shadow_filter`, is generated for the scene's setting (`ShadowShader::wgsl`).
@@ -493,13 +514,8 @@ fn shadow_factor(p: vec3<f32>, n: vec3<f32>, l: vec3<f32>, view_depth: f32, px: 
     // (Mesa 22.3) while it draws, so every fragment computes it and a select keeps it.
     let cascade = cascade_at(min(c, SHADOW_CASCADES - 1u));
     let texel = cascade.params.y;
-    // Moved toward the light and along the normal by the biases, so a lit surface does not
-    // shadow itself: the surface's depth changes by tan θ per texel the filter reaches sideways,
-    // so the normal offset grows with sin θ and with the filter's reach (SHADOW_REACH texels).
-    let cos_t = clamp(dot(n, l), 0.0, 1.0);
-    let sin_t = sqrt(1.0 - cos_t * cos_t);
-    let lift = shadows.bias.y * texel * sin_t * SHADOW_REACH;
-    let q = p + n * lift + l * (shadows.bias.x * texel);
+    // Moved by the biases, so a lit surface does not shadow itself.
+    let q = biased(p, n, l, texel);
     let m = cascade.view_proj * vec4<f32>(q, 1.0);
     let uv = vec2<f32>(m.x * 0.5 + 0.5, 0.5 - m.y * 0.5);
     let inside = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0)) && m.z < 1.0;
@@ -543,13 +559,10 @@ fn point_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
     let to_light = light - p;
     let d = max(length(to_light), 1e-6);
     let l = to_light / d;
-    let cos_t = clamp(dot(n, l), 0.0, 1.0);
-    let sin_t = sqrt(1.0 - cos_t * cos_t);
     // A texel's world size at this distance (a face spans 90°: 2 d over its side).
     let size = info.w;
     let texel = 2.0 * d / size;
-    let lift = shadows.bias.y * texel * sin_t * SHADOW_REACH;
-    let q = p + n * lift + l * (shadows.bias.x * texel);
+    let q = biased(p, n, l, texel);
     let v = q - light;
     let a = abs(v);
     let on_x = a.x >= a.y & a.x >= a.z;
@@ -638,13 +651,10 @@ fn spot_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
     let to_light = light - p;
     let d = max(length(to_light), 1e-6);
     let l = to_light / d;
-    let cos_t = clamp(dot(n, l), 0.0, 1.0);
-    let sin_t = sqrt(1.0 - cos_t * cos_t);
     // A texel's world size at this distance: the frustum spans 2 d tan across its side.
     let size = info.z;
     let texel = 2.0 * d * info.w / size;
-    let lift = shadows.bias.y * texel * sin_t * SHADOW_REACH;
-    let q = p + n * lift + l * (shadows.bias.x * texel);
+    let q = biased(p, n, l, texel);
     let m = shadows.spot_view_proj[i] * vec4<f32>(q, 1.0);
     let w = max(m.w, 1e-6);
     let ndc = m.xyz / w;

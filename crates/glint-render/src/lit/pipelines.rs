@@ -300,28 +300,30 @@ impl LitPass {
         self.pipelines.insert(key, pipeline);
     }
 
-    /// The pipeline that shades the background of a frame `closing` closes: a full-screen
-    /// triangle on the far plane, kept by the depth test only where no geometry was drawn.
-    fn background(&mut self, device: &wgpu::Device, lights: LightSlots, closing: &Closing) {
-        let key = (lights, closing.clone());
-        if self.backgrounds.contains_key(&key) {
-            return;
-        }
-        let layout = self.pipeline_layout(device, lights, true);
+    /// A full-screen triangle on the far plane through `module`'s `vs_*`/`fs_*` entries, kept by
+    /// the depth test only where no geometry was drawn: the background of a closing frame, or
+    /// the skybox.
+    #[allow(clippy::too_many_arguments)]
+    fn far_plane_pipeline(
+        &self,
+        device: &wgpu::Device,
+        label: &str,
+        layout: &wgpu::PipelineLayout,
+        source: String,
+        (vertex, fragment): (&str, &str),
+        targets: &[Option<wgpu::ColorTargetState>],
+        samples: u32,
+    ) -> wgpu::RenderPipeline {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("glint lit background"),
-            source: wgpu::ShaderSource::Wgsl(
-                LitVariant::default()
-                    .source_closing(lights, Some(closing))
-                    .into(),
-            ),
+            label: Some(label),
+            source: wgpu::ShaderSource::Wgsl(source.into()),
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("glint lit background"),
-            layout: Some(&layout),
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(label),
+            layout: Some(layout),
             vertex: wgpu::VertexState {
                 module: &module,
-                entry_point: Some("vs_background"),
+                entry_point: Some(vertex),
                 compilation_options: Default::default(),
                 buffers: &[],
             },
@@ -335,75 +337,70 @@ impl LitPass {
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_background"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: OUTPUT_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        self.backgrounds.insert(key, pipeline);
-    }
-
-    /// The skybox pipeline of a frame the pass does not close: like the background, into the
-    /// HDR target (and the velocity target, with what it was cleared to).
-    fn sky(&mut self, device: &wgpu::Device, lights: LightSlots, samples: u32, velocity: bool) {
-        let key = (lights, samples, velocity);
-        if self.skies.contains_key(&key) {
-            return;
-        }
-        let layout = self.pipeline_layout(device, lights, false);
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("glint lit sky"),
-            source: wgpu::ShaderSource::Wgsl(LitVariant::default().source(lights).into()),
-        });
-        let color = Some(wgpu::ColorTargetState::from(HDR_FORMAT));
-        let targets = if velocity {
-            vec![color, Some(VELOCITY_FORMAT.into())]
-        } else {
-            vec![color]
-        };
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("glint lit sky"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_sky"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: Default::default(),
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(false),
-                depth_compare: Some(wgpu::CompareFunction::GreaterEqual),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
             multisample: wgpu::MultisampleState {
                 count: samples,
                 ..Default::default()
             },
             fragment: Some(wgpu::FragmentState {
                 module: &module,
-                entry_point: Some(if velocity {
-                    "fs_sky_velocity"
-                } else {
-                    "fs_sky"
-                }),
+                entry_point: Some(fragment),
                 compilation_options: Default::default(),
-                targets: &targets,
+                targets,
             }),
             multiview_mask: None,
             cache: None,
-        });
+        })
+    }
+
+    /// The pipeline that shades the background of a frame `closing` closes (one sample).
+    fn background(&mut self, device: &wgpu::Device, lights: LightSlots, closing: &Closing) {
+        let key = (lights, closing.clone());
+        if self.backgrounds.contains_key(&key) {
+            return;
+        }
+        let layout = self.pipeline_layout(device, lights, true);
+        let source = LitVariant::default().source_closing(lights, Some(closing));
+        let target = wgpu::ColorTargetState::from(OUTPUT_FORMAT);
+        let pipeline = self.far_plane_pipeline(
+            device,
+            "glint lit background",
+            &layout,
+            source,
+            ("vs_background", "fs_background"),
+            &[Some(target)],
+            1,
+        );
+        self.backgrounds.insert(key, pipeline);
+    }
+
+    /// The skybox pipeline of a frame the pass does not close: into the HDR target (and the
+    /// velocity target, with what it was cleared to).
+    fn sky(&mut self, device: &wgpu::Device, lights: LightSlots, samples: u32, velocity: bool) {
+        let key = (lights, samples, velocity);
+        if self.skies.contains_key(&key) {
+            return;
+        }
+        let layout = self.pipeline_layout(device, lights, false);
+        let color = Some(wgpu::ColorTargetState::from(HDR_FORMAT));
+        let targets = if velocity {
+            vec![color, Some(VELOCITY_FORMAT.into())]
+        } else {
+            vec![color]
+        };
+        let fragment = if velocity {
+            "fs_sky_velocity"
+        } else {
+            "fs_sky"
+        };
+        let pipeline = self.far_plane_pipeline(
+            device,
+            "glint lit sky",
+            &layout,
+            LitVariant::default().source(lights),
+            ("vs_sky", fragment),
+            &targets,
+            samples,
+        );
         self.skies.insert(key, pipeline);
     }
 
