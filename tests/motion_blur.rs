@@ -256,8 +256,9 @@ fn streak_length_is_velocity_times_shutter() {
 
 #[test]
 fn hard_cases_against_supersampled_truth() {
-    // Bounds: measured on lavapipe (cube 0.0067, wheel 0.059, pan 0.067, toward 0.013, thin
-    // 0.015) with margin; the no-blur frame is 0.092, 0.094, 0.21, 0.019, 0.047 off.
+    // Bounds: measured on lavapipe (cube 0.0066, wheel 0.035, pan 0.065, toward 0.013, thin
+    // 0.012) with margin; the no-blur frame is 0.092, 0.094, 0.21, 0.019, 0.047 off. (Before
+    // the gather followed a second direction, the wheel was 0.059 and the thin bar 0.015.)
     for (kind, frame, bound) in [
         (
             MotionScene::TranslatingCube {
@@ -266,10 +267,10 @@ fn hard_cases_against_supersampled_truth() {
             3,
             0.012,
         ),
-        (MotionScene::SpinningWheel, 3, 0.07),
+        (MotionScene::SpinningWheel, 3, 0.045),
         (MotionScene::CameraPan, 3, 0.08),
         (MotionScene::TowardCamera, 5, 0.02),
-        (MotionScene::ThinFastObject, 2, 0.025),
+        (MotionScene::ThinFastObject, 2, 0.02),
     ] {
         let (ours, sharp) = against_truth(kind, frame, 32);
         println!("{kind:?}: RMSE vs 128 sub-frames {ours:.4} (no blur: {sharp:.4})");
@@ -279,6 +280,70 @@ fn hard_cases_against_supersampled_truth() {
             "{kind:?}: no better than no blur ({ours} vs {sharp})"
         );
     }
+}
+
+/// RMSE over the pixels where the motion shows: those the truth changes by over 0.01 from the
+/// sharp frame (the report's "where it matters").
+fn rmse_where_it_moves(img: &HdrImage, truth: &HdrImage, sharp: &HdrImage) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for ((o, t), s) in img.pixels.iter().zip(&truth.pixels).zip(&sharp.pixels) {
+        if (0..3).any(|c| (t[c] - s[c]).abs() > 0.01) {
+            sum += (0..3).map(|c| ((o[c] - t[c]) as f64).powi(2)).sum::<f64>();
+            n += 3;
+        }
+    }
+    assert!(n > 300, "only {} pixels move", n / 3);
+    (sum / n as f64).sqrt()
+}
+
+#[test]
+fn limbs_crossing_each_other_blur_toward_their_truth() {
+    // Two skinned legs swinging opposite ways across each other: one tile holds two
+    // directions, which a gather along the tile's one dominant velocity cannot follow (it was
+    // 0.80 × the sharp frame's error; now 0.46 at 256 × 192). Bound: the 0.6.
+    let (w, h) = (256, 192);
+    let mut world = World::new();
+    let cam = motion_scene(&mut world, MotionScene::CrossingLimbs, w, h);
+    let mut app = Headless::with_renderer(world, renderer());
+    while app.time.frame < 3 {
+        app.step(animate);
+    }
+    let time = app.time;
+    let truth = glint::ground_truth::motion_blur_of_world(
+        &mut app.renderer,
+        &mut app.world,
+        &time,
+        animate,
+        0,
+        1.0,
+        64,
+    )
+    .unwrap();
+    let scene = app.snapshot();
+    let sharp = {
+        let f = app.renderer.render(&scene).unwrap();
+        app.renderer.read_scene_color(f[0].camera).unwrap()
+    };
+    with_stack(&mut app.world, cam, vec![blur(16)]);
+    let f = app.render().unwrap();
+    let ours = app
+        .renderer
+        .read_target(cam, f[0].plan.final_hdr_target())
+        .unwrap();
+    let (e_ours, e_sharp) = (
+        rmse_where_it_moves(&ours, &truth, &sharp),
+        rmse_where_it_moves(&sharp, &truth, &sharp),
+    );
+    println!("crossing limbs, RMSE where they move: blurred {e_ours:.4}, sharp {e_sharp:.4}");
+    if std::env::var("GLINT_DUMP").is_ok() {
+        common::hdr_sheet(&[&truth, &ours, &sharp])
+            .save("/tmp/mb_crossing_limbs.png")
+            .unwrap();
+    }
+    assert!(
+        e_ours <= 0.6 * e_sharp,
+        "blurred {e_ours} is over 0.6 × the sharp frame's {e_sharp}"
+    );
 }
 
 #[test]

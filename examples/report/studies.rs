@@ -3,7 +3,9 @@
 //! rows without touching the others. Each function returns its settings in order of rising
 //! quality, the default marked.
 
-use glint::ground_truth::{aa_error, motion_blur, shadow_error, supersampled, thin_lens};
+use glint::ground_truth::{
+    aa_error, motion_blur, motion_blur_of_world, shadow_error, supersampled, thin_lens,
+};
 use glint::prelude::*;
 use glint::reference::post::{Image, bloom_ideal, box_blur, gaussian_blur};
 use glint::reference::{image_error, raycast, render_reference};
@@ -152,6 +154,15 @@ pub static STUDIES: &[Study] = &[
         region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
         kind: Settings::Qualities,
         run: |b| motion(b, MotionScene::ThinFastObject, 2),
+    },
+    Study {
+        name: "Motion blur: crossing limbs",
+        slug: "motion_limbs",
+        about: "The same on two skinned legs running, seen from the side: each swings at the hip and bends at the knee, and they cross each other, moving opposite ways, during the shutter. The first row is the sharp frame, for scale.",
+        truth: "the average of many sub-frame renders of the animated world over the open shutter (the skeleton posed at each instant)",
+        region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
+        kind: Settings::Qualities,
+        run: |b| motion(b, MotionScene::CrossingLimbs, 3),
     },
     Study {
         name: "Motion blur: tile size",
@@ -516,10 +527,25 @@ fn motion_rows(
     let (w, h) = b.pick((256, 192), (96, 72));
     let mut world = World::new();
     let cam = motion_scene(&mut world, kind, w, h);
-    let (world, time) = stepped(world, frame);
+    let (mut world, time) = stepped(world, frame);
     let scene = extract(&world, &time);
     let subframes = b.pick(256, 32);
-    let truth = motion_blur(&mut b.renderer, &scene, 0, 1.0, subframes).unwrap();
+    let truth = if kind == MotionScene::CrossingLimbs {
+        // Limbs turn about joints: pose the skeleton at each instant rather than interpolate
+        // the two frames' joint matrices.
+        motion_blur_of_world(
+            &mut b.renderer,
+            &mut world,
+            &time,
+            animate,
+            0,
+            1.0,
+            subframes,
+        )
+    } else {
+        motion_blur(&mut b.renderer, &scene, 0, 1.0, subframes)
+    }
+    .unwrap();
     let sharp = {
         let f = b.renderer.render(&scene).unwrap();
         b.renderer.read_scene_color(f[0].camera).unwrap()
@@ -540,7 +566,18 @@ fn motion_rows(
         })
         .collect();
     let timed = time_cases(b, &mut cases, &["motion"], hdr_result);
-    settings
+    let sharp_row = (kind == MotionScene::CrossingLimbs).then(|| {
+        let (rmse, max, region_rmse) = errors(&sharp, &truth, &sharp);
+        Row {
+            setting: "the sharp frame (no blur)".into(),
+            gpu_ms: 0.0,
+            rmse,
+            max,
+            region_rmse,
+            default: false,
+        }
+    });
+    let blurred = settings
         .iter()
         .zip(&timed)
         .map(|(&(samples, tile_size), (gpu_ms, out))| {
@@ -553,8 +590,8 @@ fn motion_rows(
                 region_rmse,
                 default: samples == default.samples && tile_size == default.tile_size,
             }
-        })
-        .collect()
+        });
+    sharp_row.into_iter().chain(blurred).collect()
 }
 
 fn motion(b: &mut Bench, kind: MotionScene, frame: u64) -> Vec<Row> {

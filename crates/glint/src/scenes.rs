@@ -311,6 +311,10 @@ pub enum MotionScene {
     TowardCamera,
     /// A thin bar moving fast sideways (where per-pixel blur breaks up).
     ThinFastObject,
+    /// Two skinned legs seen from the side, running: each swings at the hip and bends at the
+    /// knee, half a stride apart, so during frame 3's shutter they cross each other, moving
+    /// opposite ways.
+    CrossingLimbs,
 }
 
 /// Builds a [`MotionScene`] with a camera of `width × height`; returns the camera.
@@ -418,8 +422,189 @@ pub fn motion_scene(world: &mut World, kind: MotionScene, width: u32, height: u3
                 },
             ));
         }
+        MotionScene::CrossingLimbs => {
+            crossing_limbs(world, flat);
+        }
     }
     world.spawn((camera, Transform::IDENTITY))
+}
+
+/// The legs of [`MotionScene::CrossingLimbs`]: one skinned mesh of two limbs (thigh and shin,
+/// 1 unit each, hanging from hips 1 unit above the mesh's origin, one 0.3 nearer the camera
+/// than the other) and a rig whose looping clip swings each hip ±40° about the view axis and
+/// bends each knee as it swings back, the legs half a cycle apart.
+fn crossing_limbs(world: &mut World, flat: impl Fn(Vec3) -> Material) {
+    use glam::{DMat4, Vec4};
+    use glint_scene::Skin;
+    use glint_scene::animation::{
+        AnimationClip, Channel, Interpolation, Property, Rig, RigNode, RigSkin, SkinnedTarget,
+    };
+    // A stride of 0.21 s: the feet cross at up to 25 px a frame at 256 × 192.
+    const RATE: f32 = 30.0; // rad/s
+    const KEYS: usize = 64;
+    let duration = TAU / RATE;
+    let hip_z = [0.15, -0.15];
+    let node = |parent: Option<usize>, translation: Vec3| RigNode {
+        parent,
+        rest: DMat4::from_translation(translation.as_dvec3()),
+        translation,
+        rotation: Quat::IDENTITY,
+        scale: Vec3::ONE,
+    };
+    let mut nodes = vec![node(None, Vec3::ZERO)];
+    let mut channels = Vec::new();
+    let times: Vec<f32> = (0..=KEYS)
+        .map(|k| duration * k as f32 / KEYS as f32)
+        .collect();
+    for (leg, z) in hip_z.into_iter().enumerate() {
+        let hip = nodes.len();
+        nodes.push(node(Some(0), Vec3::new(0.0, 1.0, z)));
+        nodes.push(node(Some(hip), Vec3::new(0.0, -1.0, 0.0)));
+        // The phase puts the crossing (both legs upright, swinging fastest) halfway through
+        // frame 3's shutter at 60 Hz (a crossing at the frame's instant hides the far leg
+        // behind the near one in the frame itself, which no filter of the frame can undo).
+        let phase = |t: f32| RATE * (t - 2.5 / 60.0) + leg as f32 * std::f32::consts::PI;
+        let hip_angle = |t: f32| 0.7 * phase(t).sin();
+        // The knee bends (backwards, about +Z) while the leg swings back.
+        let knee_angle = |t: f32| -0.5 * (1.0 - phase(t).cos()) * 0.5 * (1.0 - phase(t).sin());
+        for (node, angle) in [
+            (hip, &hip_angle as &dyn Fn(f32) -> f32),
+            (hip + 1, &knee_angle),
+        ] {
+            channels.push(Channel {
+                node,
+                property: Property::Rotation,
+                interpolation: Interpolation::Linear,
+                times: times.clone(),
+                values: times
+                    .iter()
+                    .map(|&t| Vec4::from(Quat::from_rotation_z(angle(t))))
+                    .collect(),
+            });
+        }
+    }
+    let inverse_bind = [1, 2, 3, 4]
+        .iter()
+        .map(|&j| {
+            let mut m = DMat4::IDENTITY;
+            let mut at = Some(j);
+            while let Some(n) = at {
+                m = nodes[n].rest * m;
+                at = nodes[n].parent;
+            }
+            m.inverse()
+        })
+        .collect();
+    // One mesh, each leg its own vertex colour: the near one orange, the far one blue.
+    let colors = [
+        Vec4::new(0.95, 0.55, 0.2, 1.0),
+        Vec4::new(0.25, 0.5, 0.95, 1.0),
+    ];
+    let mut mesh = MeshData::default();
+    for (leg, z) in hip_z.into_iter().enumerate() {
+        let joints = [2 * leg as u16, 2 * leg as u16 + 1];
+        limb(&mut mesh, Vec3::new(0.0, 1.0, z), 0.13, joints);
+        mesh.colors.resize(mesh.positions.len(), colors[leg]);
+    }
+    let legs = world.spawn((
+        Transform::from_translation(Vec3::new(0.0, 0.0, -6.0)),
+        Mesh::new(mesh),
+        flat(Vec3::ONE),
+        Skin::new(vec![glam::Mat4::IDENTITY; 4]),
+    ));
+    let rig = Rig {
+        order: (0..nodes.len()).collect(),
+        nodes,
+        clips: vec![AnimationClip {
+            name: "run".into(),
+            channels,
+            duration,
+        }],
+        targets: Vec::new(),
+        skins: vec![RigSkin {
+            joints: vec![1, 2, 3, 4],
+            inverse_bind,
+        }],
+        skinned: vec![SkinnedTarget {
+            entity: legs,
+            skin: 0,
+            node: 0,
+        }],
+    };
+    let _ = world.insert_one(
+        legs,
+        glint_scene::AnimationPlayer::new(std::sync::Arc::new(rig)),
+    );
+}
+
+/// Appends a square limb 2 units long and of half-width `half` hanging from `hip` along −Y, in
+/// 16 rings, each vertex weighted to joint `joints[0]` (hip) above the knee (halfway down) and
+/// `joints[1]` below it, blended over a fifth of the limb's length about the knee.
+fn limb(mesh: &mut MeshData, hip: Vec3, half: f32, joints: [u16; 2]) {
+    use glam::{Vec2, Vec4};
+    const RINGS: u32 = 16;
+    let length = 2.0;
+    let weight = |y: f32| {
+        // y below the hip; the knee at length / 2.
+        let below = ((y - length * 0.4) / (length * 0.2)).clamp(0.0, 1.0);
+        Vec4::new(1.0 - below, below, 0.0, 0.0)
+    };
+    let push = |mesh: &mut MeshData, p: Vec3, n: Vec3, uv: Vec2, down: f32| {
+        mesh.positions.push(hip + p);
+        mesh.normals.push(n);
+        mesh.uvs.push(uv);
+        mesh.tangents.push(n.any_orthonormal_vector().extend(1.0));
+        mesh.joints.push([joints[0], joints[1], 0, 0]);
+        mesh.weights.push(weight(down));
+    };
+    // Four sides: (outward normal, the side's right-hand axis seen from outside).
+    for (normal, right) in [
+        (Vec3::Z, Vec3::X),
+        (Vec3::X, Vec3::NEG_Z),
+        (Vec3::NEG_Z, Vec3::NEG_X),
+        (Vec3::NEG_X, Vec3::Z),
+    ] {
+        let base = mesh.positions.len() as u32;
+        for i in 0..=RINGS {
+            let down = length * i as f32 / RINGS as f32;
+            for side in [-1.0, 1.0] {
+                let p = normal * half + right * (half * side) - Vec3::Y * down;
+                push(
+                    mesh,
+                    p,
+                    normal,
+                    Vec2::new(side * 0.5 + 0.5, i as f32 / RINGS as f32),
+                    down,
+                );
+            }
+        }
+        for i in 0..RINGS {
+            let (a, b) = (base + 2 * i, base + 2 * i + 2);
+            // a, a+1 on this ring (left, right); b, b+1 on the next, lower one.
+            mesh.indices.extend([a, b, b + 1, a, b + 1, a + 1]);
+        }
+    }
+    // The caps: the hip's facing up, the foot's facing down.
+    for (down, normal) in [(0.0, Vec3::Y), (length, Vec3::NEG_Y)] {
+        let base = mesh.positions.len() as u32;
+        for (x, z) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            let p = Vec3::new(x * half, -down, z * half);
+            push(
+                mesh,
+                p,
+                normal,
+                Vec2::new(x * 0.5 + 0.5, z * 0.5 + 0.5),
+                down,
+            );
+        }
+        if normal.y > 0.0 {
+            mesh.indices
+                .extend([base, base + 3, base + 2, base, base + 2, base + 1]);
+        } else {
+            mesh.indices
+                .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        }
+    }
 }
 
 /// One spoke of the wheel: a thin box from the hub outwards along +X.

@@ -2,8 +2,9 @@ use super::EffectSettings;
 
 /// True motion blur from per-object velocity: while it is enabled the lit pass also writes a
 /// screen-space velocity target, and a reconstruction filter (tile-max and neighbour-max
-/// velocity, then a depth- and velocity-aware gather along the dominant velocity; after McGuire et
-/// al., I3D 2012) spreads each moving thing along the path it swept while the shutter was open.
+/// velocity, two directions per tile, then a depth- and velocity-aware gather along two lines;
+/// after McGuire et al., I3D 2012, and Guertin et al., HPG 2014) spreads each moving thing along
+/// the path it swept while the shutter was open.
 /// The shutter closes at the frame's time, so streaks trail behind.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MotionBlur {
@@ -15,8 +16,8 @@ pub struct MotionBlur {
     pub samples: u32,
     /// Longest streak in pixels; longer velocities are clamped to it.
     pub max_radius: f32,
-    /// Tile size in pixels of the velocity max passes (the reach of a streak into its
-    /// neighbours is one tile).
+    /// Tile size in pixels of the velocity max passes (the neighbour pass looks as many tiles
+    /// away as `max_radius` reaches).
     pub tile_size: u32,
 }
 

@@ -1,5 +1,5 @@
-//! True motion blur: tile-max and neighbour-max velocity passes, then a depth- and
-//! velocity-aware gather along the dominant velocity. Reads the velocity target the lit pass
+//! True motion blur: tile-max and neighbour-max velocity passes (each keeping a dominant and a
+//! second direction), then a depth- and velocity-aware gather along two lines. Reads the velocity target the lit pass
 //! writes only while this effect is enabled with an open shutter (which holds each pixel's
 //! inverse depth too, so the gather needs no depth target).
 

@@ -1,13 +1,14 @@
 // Motion blur reconstruction (after McGuire, Hennessy, Bukowski and Osman, "A Reconstruction
-// Filter for Plausible Motion Blur", I3D 2012), with the shutter closing at the frame's time, so
-// each streak trails behind what made it.
+// Filter for Plausible Motion Blur", I3D 2012, and Guertin, McGuire and Nowrouzezahrai, "A Fast
+// and Stable Feature-Aware Motion Blur Filter", HPG 2014), with the shutter closing at the
+// frame's time, so each streak trails behind what made it.
 //
 // Velocities are in pixels per frame; the passes scale them by the shutter angle and clamp their
-// length to the maximum radius. fs_tile_max: per tile, the longest velocity. fs_neighbour_max:
-// the longest among a tile and its 8 neighbours (how far any streak can reach into this tile).
-// fs_gather: samples forward along that dominant velocity, weighing each by whether it is in
-// front of the pixel (then its own streak must reach back to the pixel) or behind it (then the
-// pixel's streak must reach it).
+// length to the maximum radius. fs_tile_max: per tile, the longest velocity and the longest
+// pointing elsewhere. fs_neighbour_max: the same over the neighbour tiles whose streaks reach
+// this one. fs_gather: samples forward along two lines (see there), weighing each sample by
+// whether it is in front of the pixel (then its own streak must reach back to the pixel), on
+// the pixel's surface, or behind it.
 
 // p0: shutter angle, sample count, max radius (px), tile size (px); p1: near, far.
 fn blur_velocity(v: vec2<f32>) -> vec2<f32> {
@@ -19,38 +20,98 @@ fn blur_velocity(v: vec2<f32>) -> vec2<f32> {
     return s;
 }
 
+// Two directions a tile keeps: whether b points more than 45° away from a (either being
+// still counts as no).
+fn differs(a: vec2<f32>, b: vec2<f32>) -> bool {
+    return dot(a, b) < 0.7071 * length(a) * length(b);
+}
+
+// Keeps `best` the longest of the velocities offered and `second` the longest of those more
+// than 45° from `best` (where two things in one neighbourhood move different ways: legs
+// swinging opposite ways, a wheel's spokes).
+struct TwoWays {
+    best: vec2<f32>,
+    second: vec2<f32>,
+}
+
+fn offer(w: TwoWays, v: vec2<f32>) -> TwoWays {
+    var out = w;
+    if dot(v, v) > dot(w.best, w.best) {
+        out.best = v;
+        // The old best becomes the second if it points elsewhere and is the longer one.
+        if differs(v, w.best) && dot(w.best, w.best) > dot(w.second, w.second) {
+            out.second = w.best;
+        }
+        if !differs(v, out.second) {
+            out.second = vec2<f32>(0.0);
+        }
+    } else if differs(w.best, v) && dot(v, v) > dot(w.second, w.second) {
+        out.second = v;
+    }
+    return out;
+}
+
+// Per tile: the longest velocity (xy) and the longest of those pointing elsewhere (zw).
 @fragment
 fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let tile = i32(u.p[0].w);
     let base = vec2<i32>(pos.xy) * tile;
-    var best = vec2<f32>(0.0);
+    var w = TwoWays(vec2<f32>(0.0), vec2<f32>(0.0));
     for (var y = 0; y < tile; y = y + 1) {
         for (var x = 0; x < tile; x = x + 1) {
-            let v = blur_velocity(load0(base + vec2<i32>(x, y)).xy);
-            if dot(v, v) > dot(best, best) {
-                best = v;
-            }
+            w = offer(w, blur_velocity(load0(base + vec2<i32>(x, y)).xy));
         }
     }
-    return vec4<f32>(best, 0.0, 1.0);
+    return vec4<f32>(w.best, w.second);
 }
 
 // Looks as many tiles away as the longest streak can reach (max radius / tile size, at least
-// one), so a tile size smaller than the streaks still catches them.
+// one), so a tile size smaller than the streaks still catches them, and keeps only the streaks
+// that do reach this tile: a neighbour's fastest velocity counts where the neighbour tile, swept
+// back along it, overlaps this one. Without that test the one fastest thing within the reach
+// steers every tile around it, whichever way it moves (a wheel's spokes all gathered along the
+// one fastest tip).
+fn streak_reaches(offset: vec2<f32>, v: vec2<f32>, tile: f32) -> bool {
+    // The segment from the neighbour's centre (offset, in pixels) back along -v, against the
+    // square of half-size `tile` about this tile's centre (the two tiles' Minkowski sum).
+    var t0 = 0.0;
+    var t1 = 1.0;
+    for (var axis = 0; axis < 2; axis = axis + 1) {
+        let start = offset[axis];
+        let dir = -v[axis];
+        if abs(dir) < 1e-6 {
+            if abs(start) > tile {
+                return false;
+            }
+        } else {
+            let a = (-tile - start) / dir;
+            let b = (tile - start) / dir;
+            t0 = max(t0, min(a, b));
+            t1 = min(t1, max(a, b));
+        }
+    }
+    return t0 <= t1;
+}
+
 @fragment
 fn fs_neighbour_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
-    let reach = max(i32(ceil(u.p[0].z / u.p[0].w)), 1);
-    var best = vec2<f32>(0.0);
+    let tile = u.p[0].w;
+    let reach = max(i32(ceil(u.p[0].z / tile)), 1);
+    var w = TwoWays(vec2<f32>(0.0), vec2<f32>(0.0));
     for (var y = -reach; y <= reach; y = y + 1) {
         for (var x = -reach; x <= reach; x = x + 1) {
-            let v = load0(p + vec2<i32>(x, y)).xy;
-            if dot(v, v) > dot(best, best) {
-                best = v;
+            let both = load0(p + vec2<i32>(x, y));
+            let offset = vec2<f32>(f32(x), f32(y)) * tile;
+            if streak_reaches(offset, both.xy, tile) {
+                w = offer(w, both.xy);
+            }
+            if streak_reaches(offset, both.zw, tile) {
+                w = offer(w, both.zw);
             }
         }
     }
-    return vec4<f32>(best, 0.0, 1.0);
+    return vec4<f32>(w.best, w.second);
 }
 
 // The view depth of the surface at q, from the inverse depth the lit pass stored beside the
@@ -88,20 +149,126 @@ fn fs_still(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     return load0(vec2<i32>(pos.xy));
 }
 
+// The colour under p's own moving surface, which the frame does not show: the nearest surface
+// behind it, and not moving with it, on either side of it along its motion (ahead, where it is going, and back, where it
+// came from), blended by nearness. One side only was wrong wherever an edge of the background
+// lies under a moving object: a thin bar on a tile seam took the next tile's colour.
+struct Hidden {
+    ahead: vec3<f32>,
+    ahead_d: f32,
+    back: vec3<f32>,
+    back_d: f32,
+}
+
+// Whether a surface moving at vq does not move with p's (at vp): only such a surface can be
+// what p's surface hides (a face of the same cube farther back moves with it).
+fn apart(vq: vec2<f32>, vp: vec2<f32>) -> bool {
+    let d = vq - vp;
+    return dot(d, d) > 0.0625 * dot(vp, vp) + 0.25;
+}
+
+fn hidden_colour(h: Hidden, fallback: vec3<f32>) -> vec3<f32> {
+    let found_ahead = h.ahead_d < 1e8;
+    let found_back = h.back_d < 1e8;
+    if found_ahead && found_back {
+        return mix(h.ahead, h.back, h.ahead_d / (h.ahead_d + h.back_d));
+    }
+    if found_ahead {
+        return h.ahead;
+    }
+    if found_back {
+        return h.back;
+    }
+    return fallback;
+}
+
+// What the samples along one line found in front of p: coverage and colour, and the velocity of
+// the front surface whose streak passes nearest p (`steer`, zero where none came near).
+struct Front {
+    cover: f32,
+    colour: vec3<f32>,
+    // What the halving for `other` left out (add it back to count every sample in full).
+    halved_cover: f32,
+    halved_colour: vec3<f32>,
+    steer: vec2<f32>,
+    steer_miss: f32,
+}
+
+// Whether a surface moving along vq is one the line along `line` counts too: within 25° of it.
+// A surface is counted by the lines that run along its motion; where both lines do, each
+// counts it half (so two lines one way average, and two ways add up).
+fn shared_with(vq: vec2<f32>, line: vec2<f32>) -> f32 {
+    return select(1.0, 0.5, abs(dot(vq, line)) > 0.9063 * length(vq) * length(line));
+}
+
+// `count` samples forward along v from pos (jittered): each surface in front of p (view depth
+// zp) covers p for the time its streak reaches p. `other` is the other line's direction.
+fn front_along(
+    pos: vec2<f32>,
+    v: vec2<f32>,
+    other: vec2<f32>,
+    count: u32,
+    jitter: f32,
+    zp: f32,
+) -> Front {
+    var f = Front(0.0, vec3<f32>(0.0), 0.0, vec3<f32>(0.0), vec2<f32>(0.0), 1e9);
+    let spacing = length(v) / f32(count);
+    for (var k = 0u; k < count; k = k + 1u) {
+        let t = (f32(k) + jitter) / f32(count);
+        let q = vec2<i32>(round(pos + v * t - 0.5));
+        let o = vec2<f32>(q - vec2<i32>(pos));
+        if dot(o, o) < 0.25 {
+            continue;
+        }
+        let sample = load1(q);
+        let relative = (depth_of(sample) - zp) / max(zp, 1e-4);
+        let front = smoothstep(0.01, 0.03, -relative);
+        if front <= 0.0 {
+            continue;
+        }
+        let vq = blur_velocity(sample.xy);
+        let full = front * reach(o, vq) * spacing;
+        let cover = full * shared_with(vq, other);
+        let c = load0(q).rgb;
+        f.cover += cover;
+        f.colour += cover * c;
+        f.halved_cover += full - cover;
+        f.halved_colour += (full - cover) * c;
+        // How far p lies off q's streak, in pixels (within the streak's length).
+        let len2 = dot(vq, vq);
+        if len2 >= 0.25 {
+            let along = clamp(dot(o, vq) / len2, 0.0, 1.0);
+            let miss = length(o - vq * along) + select(0.0, 1e3, dot(o, vq) < 0.0);
+            if miss < f.steer_miss {
+                f.steer_miss = miss;
+                f.steer = vq;
+            }
+        }
+    }
+    return f;
+}
+
 // t0: colour, t1: velocity + inverse depth, t2: neighbour-max velocity (per tile): two fetches
 // a sample, its colour and its motion with its depth.
-// Samples forward (streaks trail, so what covers p during the shutter now lies ahead of it):
-// half along the neighbourhood's dominant velocity vn, half along the pixel's own velocity
-// (after Guertin et al., 2014), or all along vn for a still pixel. Each sample is
+// Samples forward (streaks trail, so what covers p during the shutter now lies ahead of it).
+// The surfaces that cover p lie on a line through p along their own velocity, which is the
+// neighbourhood's dominant velocity vn only where one thing moves one way; where things turn
+// (a wheel, swinging limbs) a line along vn crosses that line at p alone. So, after Guertin et
+// al. (2014), half the samples go along vn and half along a second direction: a moving pixel's
+// own velocity, or, for a still one, the velocity of the front surface the first half found
+// whose streak passes nearest p, or the neighbourhood's second direction (below). Each sample is
 //   in front of p: it covers p for the time its streak reaches p, occluding the rest;
 //   on p's surface (own-direction samples): p's surface covers p for its share of the time;
-//   behind p (own-direction samples): stands in for what p's surface moved over.
+//   behind p (own-direction samples): the nearest stands in for what p's surface hides.
+// A moving p also looks back along its own path for the nearest surface behind it there.
 @fragment
 fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
     let centre = load0(p);
     let tile = i32(u.p[0].w);
-    let vn = load2(p / tile).xy;
+    let neighbourhood = load2(p / tile);
+    var vn = neighbourhood.xy;
+    let vn2 = neighbourhood.zw;
     let len_n = length(vn);
     if len_n < 0.5 {
         return centre;
@@ -109,56 +276,102 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let own_sample = load1(p);
     let vp = blur_velocity(own_sample.xy);
     let len_p = length(vp);
+    let other_way = dot(vn2, vn2) >= 0.25;
+    // A moving p samples its own direction anyway: its other half goes along whichever of the
+    // neighbourhood's two directions is further from its own.
+    if len_p >= 0.5 && other_way && dot(vn2, vp) * len_n < dot(vn, vp) * length(vn2) {
+        vn = vn2;
+    }
     let zp = depth_of(own_sample);
     // Samples closer than a pixel apart only repeat texels: about two per pixel of streak.
     let n = min(u32(u.p[0].y), 2u * u32(ceil(len_n)) + 2u);
-    let own = len_p >= 0.5 && n >= 2u;
+    let split = n >= 2u;
+    let own = len_p >= 0.5 && split;
     let jitter = f32(hash3(u32(p.x), u32(p.y), u.frame.x) >> 8u) / 16777216.0;
+    let count = select(n, n / 2u, split);
 
-    var front_cover = 0.0;
-    var front_color = vec3<f32>(0.0);
+    // The second line's direction, where it is known before the first runs: p's own, or the
+    // neighbourhood's other one.
+    let second_line = select(select(vec2<f32>(0.0), vn2, other_way), vp, own);
+    // The first half: along vn.
+    let first = front_along(pos.xy, vn, second_line, count, jitter, zp);
+    var front_cover = first.cover;
+    var front_color = first.colour;
     // A still p covers itself the whole time; a moving one for 1/L of it, plus what its own
     // surface ahead contributes.
     var same_cover = select(1.0 / max(len_p, 1.0), 1.0, !own);
     var same_color = centre.rgb * same_cover;
-    var behind_weight = 0.0;
-    var behind_color = vec3<f32>(0.0);
-    let count = select(n, n / 2u, own);
-    for (var i = 0u; i < n; i = i + 1u) {
-        let along_own = own && (i & 1u) == 1u;
-        let v = select(vn, vp, along_own);
-        let k = select(i, i / 2u, own);
-        let spacing = length(v) / f32(count);
-        let t = (f32(k) + jitter) / f32(count);
-        let q = vec2<i32>(round(pos.xy + v * t - 0.5));
-        let o = vec2<f32>(q - p);
-        if dot(o, o) < 0.25 {
-            continue;
-        }
-        let c = load0(q).rgb;
-        let sample = load1(q);
-        let vq = blur_velocity(sample.xy);
-        let relative = (depth_of(sample) - zp) / max(zp, 1e-4);
-        let front = smoothstep(0.01, 0.03, -relative);
-        let behind = smoothstep(0.01, 0.03, relative);
-        let cover = reach(o, vq) * spacing;
-        // Both halves estimate the foreground's coverage: average them.
-        let share = select(1.0, 0.5, own);
-        front_cover += front * cover * share;
-        front_color += front * cover * share * c;
-        if along_own {
+    var hidden = Hidden(vec3<f32>(0.0), 1e9, vec3<f32>(0.0), 1e9);
+    if own {
+        let spacing = len_p / f32(count);
+        var own_front = 0.0;
+        var own_front_color = vec3<f32>(0.0);
+        for (var k = 0u; k < count; k = k + 1u) {
+            let t = (f32(k) + jitter) / f32(count);
+            let q = vec2<i32>(round(pos.xy + vp * t - 0.5));
+            let o = vec2<f32>(q - p);
+            if dot(o, o) < 0.25 {
+                continue;
+            }
+            let c = load0(q).rgb;
+            let sample = load1(q);
+            let vq = blur_velocity(sample.xy);
+            let relative = (depth_of(sample) - zp) / max(zp, 1e-4);
+            let front = smoothstep(0.01, 0.03, -relative);
+            let behind = smoothstep(0.01, 0.03, relative);
+            let cover = reach(o, vq) * spacing;
+            let counted = front * cover * shared_with(vq, vn);
+            own_front += counted;
+            own_front_color += counted * c;
             let same = 1.0 - front - behind;
             same_cover += same * cover;
             same_color += same * cover * c;
-            behind_weight += behind;
-            behind_color += behind * c;
+            let d = length(o);
+            if behind > 0.5 && d < hidden.ahead_d && apart(vq, vp) {
+                hidden.ahead_d = d;
+                hidden.ahead = c;
+            }
+        }
+        front_cover += own_front;
+        front_color += own_front_color;
+        // Back along p's path, nearest first, until something behind p shows.
+        for (var k = 0u; k < count; k = k + 1u) {
+            let t = (f32(k) + jitter) / f32(count);
+            let q = vec2<i32>(round(pos.xy - vp * t - 0.5));
+            let o = vec2<f32>(q - p);
+            let sample = load1(q);
+            let relative = (depth_of(sample) - zp) / max(zp, 1e-4);
+            if dot(o, o) >= 0.25 && relative > 0.02 && apart(blur_velocity(sample.xy), vp) {
+                hidden.back_d = length(o);
+                hidden.back = load0(q).rgb;
+                break;
+            }
+        }
+    } else if split {
+        // A still p: the second half along the front surface's own direction where the first
+        // found one near p that moves another way than vn; else along the neighbourhood's
+        // other direction where it has one (the two lines count different surfaces, so their
+        // coverage adds up); else along the front surface's direction or vn again, between
+        // the first half's samples (both lines then count the same surfaces: average them).
+        let steered = first.steer_miss < 3.0 + 0.25 * length(first.steer);
+        let turned = steered && differs(vn, first.steer);
+        let adds = other_way && !turned;
+        let v = select(select(vn, first.steer, steered), vn2, adds);
+        let second = front_along(pos.xy, v, select(vec2<f32>(0.0), vn, adds), count,
+            fract(jitter + 0.5), zp);
+        if adds {
+            front_cover += second.cover;
+            front_color += second.colour;
+        } else {
+            front_cover = 0.5 * (front_cover + first.halved_cover + second.cover);
+            front_color = 0.5 * (front_color + first.halved_colour + second.colour);
         }
     }
     let alpha_front = min(front_cover, 1.0);
     let c_front = front_color / max(front_cover, 1e-6);
     let s = min(same_cover, 1.0);
     let c_same = same_color / max(same_cover, 1e-6);
-    let c_behind = select(c_same, behind_color / behind_weight, behind_weight > 1e-3);
+    let c_behind = hidden_colour(hidden, c_same);
     let rest = s * c_same + (1.0 - s) * c_behind;
     return vec4<f32>(alpha_front * c_front + (1.0 - alpha_front) * rest, centre.a);
 }
