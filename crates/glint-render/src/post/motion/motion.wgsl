@@ -167,19 +167,16 @@ fn apart(vq: vec2<f32>, vp: vec2<f32>) -> bool {
     return dot(d, d) > 0.0625 * dot(vp, vp) + 0.25;
 }
 
+// Where nothing behind p shows ahead within p's streak, p's surface covers p the whole time
+// (its share falls short of 1 only by sampling), so it hides nothing: `fallback`, p's own.
 fn hidden_colour(h: Hidden, fallback: vec3<f32>) -> vec3<f32> {
-    let found_ahead = h.ahead_d < 1e8;
-    let found_back = h.back_d < 1e8;
-    if found_ahead && found_back {
-        return mix(h.ahead, h.back, h.ahead_d / (h.ahead_d + h.back_d));
+    if h.ahead_d >= 1e8 {
+        return fallback;
     }
-    if found_ahead {
+    if h.back_d >= 1e8 {
         return h.ahead;
     }
-    if found_back {
-        return h.back;
-    }
-    return fallback;
+    return mix(h.ahead, h.back, h.ahead_d / (h.ahead_d + h.back_d));
 }
 
 // What the samples along one line found in front of p: coverage and colour, and the velocity of
@@ -294,7 +291,9 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     // neighbourhood's other one.
     let second_line = select(select(vec2<f32>(0.0), vn2, other_way), vp, own);
     // The first half: along vn.
-    let first = front_along(pos.xy, vn, second_line, count, jitter, zp);
+    // A still pixel's two lines interleave: where both run along vn they sample it as one line
+    // of n samples would.
+    let first = front_along(pos.xy, vn, second_line, count, select(0.5 * jitter, jitter, own), zp);
     var front_cover = first.cover;
     var front_color = first.colour;
     // A still p covers itself the whole time; a moving one for 1/L of it, plus what its own
@@ -351,14 +350,14 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
         // A still p: the second half along the front surface's own direction where the first
         // found one near p that moves another way than vn; else along the neighbourhood's
         // other direction where it has one (the two lines count different surfaces, so their
-        // coverage adds up); else along the front surface's direction or vn again, between
-        // the first half's samples (both lines then count the same surfaces: average them).
+        // coverage adds up); else along the front surface's direction or vn again (both lines
+        // then count the same surfaces: average them).
         let steered = first.steer_miss < 3.0 + 0.25 * length(first.steer);
         let turned = steered && differs(vn, first.steer);
         let adds = other_way && !turned;
         let v = select(select(vn, first.steer, steered), vn2, adds);
         let second = front_along(pos.xy, v, select(vec2<f32>(0.0), vn, adds), count,
-            fract(jitter + 0.5), zp);
+            0.5 * (jitter + 1.0), zp);
         if adds {
             front_cover += second.cover;
             front_color += second.colour;
