@@ -64,18 +64,32 @@ pub fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
                 None => Vec::new(),
             };
             let model_of = |i: usize| models.get(i).unwrap_or(&d.model);
-            let positions: Vec<DVec3> = data
-                .positions
-                .iter()
-                .enumerate()
-                .map(|(i, p)| model_of(i).transform_point3(p.as_dvec3()))
+            // Morph targets first (glTF: targets, then skinning), in the model's space.
+            let morphed: Vec<(DVec3, DVec3, DVec3)> = match &d.morph {
+                Some(m) => (0..data.vertex_count())
+                    .map(|i| glint_scene::morph::morph_vertex(data, &m.weights, i))
+                    .collect(),
+                None => Vec::new(),
+            };
+            let base = |i: usize| {
+                morphed.get(i).copied().unwrap_or_else(|| {
+                    let t = data
+                        .tangents
+                        .get(i)
+                        .map_or(glam::Vec3::ZERO, |t| t.truncate());
+                    (
+                        data.positions[i].as_dvec3(),
+                        data.normals.get(i).map_or(DVec3::ZERO, |n| n.as_dvec3()),
+                        t.as_dvec3(),
+                    )
+                })
+            };
+            let positions: Vec<DVec3> = (0..data.vertex_count())
+                .map(|i| model_of(i).transform_point3(base(i).0))
                 .collect();
             // The GPU's normal matrix (cofactor, sign- and scale-corrected): directions match.
-            let normals = data
-                .normals
-                .iter()
-                .enumerate()
-                .map(|(i, n)| glint_scene::normal_matrix(model_of(i)) * n.as_dvec3())
+            let normals = (0..data.normals.len())
+                .map(|i| glint_scene::normal_matrix(model_of(i)) * base(i).1)
                 .collect();
             let det_sign = |i: usize| {
                 if DMat3::from_mat4(*model_of(i)).determinant() < 0.0 {
@@ -101,7 +115,7 @@ pub fn world_meshes(scene: &RenderScene) -> Vec<WorldMesh> {
                 .enumerate()
                 .map(|(i, t)| {
                     let model3 = DMat3::from_mat4(*model_of(i));
-                    (model3 * t.truncate().as_dvec3()).extend(t.w as f64 * det_sign(i))
+                    (model3 * base(i).2).extend(t.w as f64 * det_sign(i))
                 })
                 .collect();
             let (lo, hi) = positions.iter().fold(

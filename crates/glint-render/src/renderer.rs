@@ -198,6 +198,7 @@ pub struct Renderer {
     meshes: MeshCache,
     materials: MaterialTable,
     joints: JointTable,
+    morphs: crate::lit::MorphTable,
     /// The draws' batches and material indices, kept while the draws' makeup is unchanged.
     draw_table: DrawTable,
     /// Each camera's culled, ordered instances in turn (kept to reuse its memory).
@@ -244,6 +245,7 @@ impl Renderer {
             meshes: MeshCache::default(),
             materials: MaterialTable::new(device),
             joints: JointTable::new(device),
+            morphs: crate::lit::MorphTable::new(device),
             draw_table: DrawTable::default(),
             visible: CameraDraws::default(),
             lit: LitPass::new(device, &maps.layout),
@@ -387,7 +389,8 @@ impl Renderer {
             );
             table.rebuild(scene, &mut self.materials, &self.ctx);
         }
-        let list = table.list(scene, &mut self.joints, &self.meshes, &self.ctx, rebuilt);
+        let tables = (&mut self.joints, &mut self.morphs);
+        let list = table.list(scene, tables, &self.meshes, &self.ctx, rebuilt);
 
         // Cameras that left the scene free their targets.
         let live: HashSet<Entity> = scene.cameras.iter().map(|c| c.entity).collect();
@@ -444,7 +447,7 @@ impl Renderer {
                         pass,
                         &list,
                         self.materials.gpu_buffer(),
-                        &self.joints,
+                        (&self.joints, &self.morphs),
                         &self.meshes,
                         view,
                         scene,
@@ -465,7 +468,7 @@ impl Renderer {
                 &self.ctx,
                 &self.lit,
                 &self.materials,
-                &self.joints,
+                (&self.joints, &self.morphs),
                 scene,
                 view,
                 &visible,

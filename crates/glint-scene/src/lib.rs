@@ -12,6 +12,7 @@ pub mod light;
 pub mod lut;
 pub mod material;
 pub mod mesh;
+pub mod morph;
 pub mod post;
 pub mod skin;
 pub mod snapshot;
@@ -33,7 +34,8 @@ pub use light::{
 };
 pub use lut::Lut3d;
 pub use material::{AlphaMode, Material, Texture, TextureData, UvSets, WrapMode};
-pub use mesh::{Mesh, MeshData, MeshError};
+pub use mesh::{MAX_MORPH_TARGETS, Mesh, MeshData, MeshError, MorphTarget};
+pub use morph::{MORPH_WEIGHT_LIMIT, MorphWeights};
 pub use post::{PostEffect, PostStack};
 pub use skin::Skin;
 pub use snapshot::{

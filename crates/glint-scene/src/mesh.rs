@@ -34,6 +34,37 @@ pub struct MeshData {
     /// The joints' weights (glTF `WEIGHTS_0`), non-negative and summing to 1; one per vertex
     /// with `joints`, empty without.
     pub weights: Vec<Vec4>,
+    /// Morph targets (glTF's): per target, offsets added to the vertices in proportion to the
+    /// entity's [`MorphWeights`](crate::MorphWeights), before skinning. At most
+    /// [`MAX_MORPH_TARGETS`].
+    pub morph_targets: Vec<MorphTarget>,
+}
+
+/// The most morph targets a mesh may have (a mesh with more is refused by
+/// [`MeshData::validate`]; the glTF loader keeps the first ones with a warning).
+pub const MAX_MORPH_TARGETS: usize = 64;
+
+/// One morph target: per-vertex offsets of the position, normal and tangent (glTF `POSITION`,
+/// `NORMAL`, `TANGENT` of a target). Each stream is empty (no offset) or one per vertex.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MorphTarget {
+    /// Position offsets in model space.
+    pub positions: Vec<Vec3>,
+    /// Normal offsets (the blended normal is renormalised).
+    pub normals: Vec<Vec3>,
+    /// Tangent offsets (xyz; the handedness stays the base tangent's).
+    pub tangents: Vec<Vec3>,
+}
+
+impl MorphTarget {
+    /// The longest position offset (0 for none): how far the target can move a vertex at
+    /// weight 1.
+    pub fn reach(&self) -> f32 {
+        self.positions
+            .iter()
+            .map(|d| d.length())
+            .fold(0.0, f32::max)
+    }
 }
 
 /// What is wrong with a [`MeshData`] that the renderer refuses to upload.
@@ -68,6 +99,16 @@ pub enum MeshError {
     },
     /// A vertex's weights are negative, non-finite or all zero.
     BadWeights(usize),
+    /// More morph targets than [`MAX_MORPH_TARGETS`].
+    TooManyMorphTargets(usize),
+    /// A morph target's stream whose length is neither 0 nor the vertex count, or that holds a
+    /// non-finite offset.
+    BadMorphTarget {
+        /// The target's index.
+        target: usize,
+        /// The stream (`"positions"`, `"normals"` or `"tangents"`).
+        attribute: &'static str,
+    },
 }
 
 impl fmt::Display for MeshError {
@@ -90,6 +131,14 @@ impl fmt::Display for MeshError {
             Self::BadWeights(i) => write!(
                 f,
                 "vertex {i}'s skin weights are negative, non-finite or all zero"
+            ),
+            Self::TooManyMorphTargets(n) => write!(
+                f,
+                "{n} morph targets, more than the {MAX_MORPH_TARGETS} a mesh may have"
+            ),
+            Self::BadMorphTarget { target, attribute } => write!(
+                f,
+                "morph target {target}'s {attribute} are not one finite offset per vertex"
             ),
         }
     }
@@ -158,6 +207,21 @@ impl MeshData {
         if let Some(i) = self.weights.iter().position(bad) {
             return Err(MeshError::BadWeights(i));
         }
+        if self.morph_targets.len() > MAX_MORPH_TARGETS {
+            return Err(MeshError::TooManyMorphTargets(self.morph_targets.len()));
+        }
+        for (target, t) in self.morph_targets.iter().enumerate() {
+            for (attribute, stream) in [
+                ("positions", &t.positions),
+                ("normals", &t.normals),
+                ("tangents", &t.tangents),
+            ] {
+                let fits = stream.is_empty() || stream.len() == vertices;
+                if !fits || !stream.iter().all(|d| d.is_finite()) {
+                    return Err(MeshError::BadMorphTarget { target, attribute });
+                }
+            }
+        }
         Ok(())
     }
 
@@ -165,6 +229,12 @@ impl MeshData {
     /// second vertex stream).
     pub fn has_extra_stream(&self) -> bool {
         !self.uvs1.is_empty() || !self.colors.is_empty()
+    }
+
+    /// Whether the mesh has morph targets (it follows its entity's
+    /// [`MorphWeights`](crate::MorphWeights)).
+    pub fn is_morphed(&self) -> bool {
+        !self.morph_targets.is_empty()
     }
 
     /// Whether the mesh has joints and weights (it follows a [`Skin`](crate::Skin) where its

@@ -12,6 +12,7 @@ use crate::light::{
 };
 use crate::material::Material;
 use crate::mesh::Mesh;
+use crate::morph::{MorphWeights, usable_weights};
 use crate::skin::Skin;
 use crate::time::Time;
 use crate::transform::{PreviousTransform, Teleported, Transform};
@@ -36,6 +37,11 @@ pub struct DrawItem {
     /// The joint matrices of a skinned mesh (its `previous` as long as its `joints`, equal to
     /// them on a cut); `None` where the mesh has no joints or the entity no [`Skin`].
     pub skin: Option<Skin>,
+    /// The morph weights of a morphed mesh, one per target (missing ones 0), this frame's and
+    /// last frame's (equal on a cut); `None` where the mesh has no targets. An entity without
+    /// [`MorphWeights`] draws its base mesh (all weights 0); one whose weights are NaN or past
+    /// ±[`MORPH_WEIGHT_LIMIT`](crate::MORPH_WEIGHT_LIMIT) is skipped.
+    pub morph: Option<MorphWeights>,
 }
 
 /// A point light with its world position.
@@ -251,6 +257,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         Option<&NotShadowCaster>,
         Option<&NotShadowReceiver>,
         Option<&Skin>,
+        Option<&MorphWeights>,
         Option<&GlobalTransform>,
         hecs::Satisfies<&Parent>,
     )>();
@@ -265,6 +272,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         not_caster,
         not_receiver,
         skin,
+        morph,
         global,
         has_parent,
     ) in draws.iter()
@@ -300,6 +308,31 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             _ => None,
         };
         let (casts_shadows, receives_shadows) = (not_caster.is_none(), not_receiver.is_none());
+        let targets = mesh.data().morph_targets.len();
+        let morph_cut = teleported.is_some() || global.is_some_and(|g| g.is_teleported());
+        let morphed = (targets > 0).then(|| {
+            let (weights, previous) = match morph {
+                Some(m) if morph_cut => (&m.weights[..], &m.weights[..]),
+                Some(m) => (&m.weights[..], m.previous_or_current()),
+                None => (&[][..], &[][..]),
+            };
+            (weights, previous)
+        });
+        if morphed.is_some() && morph.is_some_and(|m| !m.is_usable()) {
+            scene.skipped.push(Skipped {
+                entity,
+                reason: "morph weights NaN or past ±16",
+            });
+            continue;
+        }
+        let set_morph = |kept: &mut Option<MorphWeights>| match morphed {
+            Some((weights, previous)) => {
+                let m = kept.get_or_insert_with(MorphWeights::default);
+                usable_weights(weights, targets, &mut m.weights);
+                usable_weights(previous, targets, &mut m.previous);
+            }
+            None => *kept = None,
+        };
         match scene.draws.get_mut(slot) {
             Some(draw) if draw.entity == entity => {
                 if draw.mesh.id() != mesh.id() {
@@ -320,6 +353,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
                     }
                     (kept, skinned) => *kept = skinned.map(new_skin),
                 }
+                set_morph(&mut draw.morph);
             }
             kept => {
                 let draw = DrawItem {
@@ -331,7 +365,10 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
                     casts_shadows,
                     receives_shadows,
                     skin: skinned.map(new_skin),
+                    morph: None,
                 };
+                let mut draw = draw;
+                set_morph(&mut draw.morph);
                 match kept {
                     Some(kept) => *kept = draw,
                     None => scene.draws.push(draw),

@@ -100,6 +100,10 @@ pub fn sync_previous_transforms(world: &mut World) {
         let Skin { joints, previous } = skin;
         previous.clone_from(joints);
     }
+    for (morph, _) in world.query_mut::<(&mut crate::MorphWeights, &Teleported)>() {
+        let crate::MorphWeights { weights, previous } = morph;
+        previous.clone_from(weights);
+    }
 }
 
 /// Advances the world by one fixed step: drops last frame's `Teleported` markers, records each
@@ -123,6 +127,10 @@ pub fn step(world: &mut World, time: &mut Time, mut update: impl FnMut(&mut Worl
     for skin in world.query_mut::<&mut Skin>() {
         let Skin { joints, previous } = skin;
         previous.clone_from(joints);
+    }
+    for morph in world.query_mut::<&mut crate::MorphWeights>() {
+        let crate::MorphWeights { weights, previous } = morph;
+        previous.clone_from(weights);
     }
     time.frame += 1;
     update(world, time);

@@ -134,6 +134,13 @@ pub fn scene_at(scene: &RenderScene, t: f64) -> RenderScene {
             skin.previous.clone_from(&joints);
             skin.joints = joints;
         }
+        if let Some(morph) = &mut d.morph {
+            // Weights blend linearly between the two frames, as the vertices they move do.
+            for (w, p) in morph.weights.iter_mut().zip(&morph.previous) {
+                *w = (*p as f64 + (*w - *p) as f64 * t) as f32;
+            }
+            morph.previous.clone_from(&morph.weights);
+        }
     }
     for c in &mut out.cameras {
         c.position = c.prev_position.lerp(c.position, t);

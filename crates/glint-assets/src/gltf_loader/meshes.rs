@@ -170,6 +170,7 @@ pub(super) fn load_primitive(
         colors,
         joints,
         weights,
+        morph_targets: Vec::new(),
     };
     if normals.is_none() {
         flat_normals(&mut data, tangents.is_some());

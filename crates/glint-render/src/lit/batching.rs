@@ -11,7 +11,7 @@ use rustc_hash::FxHashMap;
 
 use super::gpu_types::GpuObject;
 use super::variant::{Opacity, Shading};
-use super::{DrawSkins, JointTable, MaterialTable, is_mirrored};
+use super::{DrawMorphs, DrawSkins, JointTable, MaterialTable, MorphTable, is_mirrored};
 use crate::context::GpuContext;
 use crate::mesh_cache::MeshCache;
 use crate::texture_cache::MaterialMaps;
@@ -47,6 +47,8 @@ pub struct DrawList<'a> {
     pub material_indices: &'a [u32],
     /// The draws' joint offsets and skinned bounds, in batch order.
     pub skins: &'a DrawSkins,
+    /// The draws' morph rows and reaches, in batch order.
+    pub morphs: &'a DrawMorphs,
 }
 
 impl<'a> DrawList<'a> {
@@ -55,12 +57,15 @@ impl<'a> DrawList<'a> {
         &self.scene.draws[self.order[i] as usize]
     }
 
-    /// Draw `i`'s bounding sphere in its model's space: its mesh's, or its posed skin's.
+    /// Draw `i`'s bounding sphere in its model's space: its mesh's, or its posed skin's, grown
+    /// by what its morph targets can add.
     pub fn bounds(&self, i: usize, mesh: Option<Sphere>) -> Option<Sphere> {
-        match self.skins.bounds.get(i) {
+        let sphere = match self.skins.bounds.get(i) {
             Some(Some(posed)) => Some(*posed),
             _ => mesh,
-        }
+        }?;
+        let joints = self.draw(i).skin.as_ref().map(|s| &s.joints[..]);
+        Some(self.morphs.grown(i, sphere, joints))
     }
 }
 
@@ -74,6 +79,7 @@ struct DrawShape {
     mesh: u64,
     mirrored: bool,
     skinned: bool,
+    morphed: bool,
 }
 
 impl DrawShape {
@@ -83,6 +89,7 @@ impl DrawShape {
             mesh: d.mesh.id(),
             mirrored: is_mirrored(d),
             skinned: d.skin.is_some(),
+            morphed: d.morph.is_some(),
         }
     }
 }
@@ -99,11 +106,13 @@ pub struct DrawTable {
     /// Whether `shapes` and `materials` describe what the outputs were derived from.
     known: bool,
     any_skinned: bool,
+    any_morphed: bool,
     /// The outputs: the draws' indices in batch order, the groups, the material indices.
     order: Vec<u32>,
     groups: Vec<DrawBatch>,
     material_indices: Vec<u32>,
     skins: DrawSkins,
+    morphs: DrawMorphs,
     /// Scratch of the grouping: each draw's group, the groups' keys and their index.
     group_of: Vec<u32>,
     keys: Vec<BatchKey>,
@@ -142,6 +151,7 @@ impl DrawTable {
         self.materials
             .extend(scene.draws.iter().map(|d| d.material.clone()));
         self.any_skinned = self.shapes.iter().any(|s| s.skinned);
+        self.any_morphed = self.shapes.iter().any(|s| s.morphed);
         self.batch(scene);
         materials.sync(
             &ctx.device,
@@ -154,12 +164,12 @@ impl DrawTable {
         self.known = true;
     }
 
-    /// Uploads this frame's joint matrices (where any draw is skinned, or the table was just
-    /// re-derived) and returns the frame's draw list.
+    /// Uploads this frame's joint matrices and morph weights (where any draw is skinned or
+    /// morphed, or the table was just re-derived) and returns the frame's draw list.
     pub fn list<'a>(
         &'a mut self,
         scene: &'a RenderScene,
-        joints: &mut JointTable,
+        (joints, morphs): (&mut JointTable, &mut MorphTable),
         meshes: &MeshCache,
         ctx: &GpuContext,
         rebuilt: bool,
@@ -168,12 +178,17 @@ impl DrawTable {
             let draws = self.order.iter().map(|&i| &scene.draws[i as usize]);
             joints.sync(&ctx.device, &ctx.queue, draws, meshes, &mut self.skins);
         }
+        if self.any_morphed || rebuilt {
+            let draws = self.order.iter().map(|&i| &scene.draws[i as usize]);
+            morphs.sync(&ctx.device, &ctx.queue, draws, meshes, &mut self.morphs);
+        }
         DrawList {
             scene,
             order: &self.order,
             groups: &self.groups,
             material_indices: &self.material_indices,
             skins: &self.skins,
+            morphs: &self.morphs,
         }
     }
 
@@ -204,7 +219,7 @@ impl DrawTable {
             let key = (
                 shape.mirrored,
                 MaterialMaps::of(&d.material),
-                Shading::of(&d.material, d.mesh.data(), shape.skinned),
+                Shading::of(&d.material, d.mesh.data(), shape.skinned, shape.morphed),
                 shape.mesh,
             );
             let group = match last {
@@ -390,7 +405,8 @@ impl CameraDraws {
                         list.material_indices[i as usize],
                     )
                     .receiving_shadows(draw.receives_shadows)
-                    .with_joints(list.skins.offsets[i as usize]),
+                    .with_joints(list.skins.offsets[i as usize])
+                    .with_morph(list.morphs.rows[i as usize]),
                 );
             }
             if group.shading.opacity == Opacity::Blend {

@@ -8,7 +8,7 @@ use glint_scene::{CameraView, RenderScene};
 
 use super::gpu_types::{FrameUniforms, GpuDirectionalLight, GpuPointLight, GpuSpotLight};
 use super::pipelines::Closing;
-use super::{CameraDraws, JointTable, LightSlots, LitPass, LitVariant, MaterialTable};
+use super::{CameraDraws, JointTable, LightSlots, LitPass, LitVariant, MaterialTable, MorphTable};
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
 use crate::mesh_cache::GpuMesh;
@@ -95,6 +95,7 @@ pub struct LitBindings {
     bind_group: Option<wgpu::BindGroup>,
     material_generation: u64,
     joint_generation: u64,
+    morph_generation: u64,
     /// The light slots the bind group and the pipelines are for.
     lights: LightSlots,
     /// The closing program's uniform block and its bind group (made on first use).
@@ -133,6 +134,7 @@ impl LitBindings {
             bind_group: None,
             material_generation: u64::MAX,
             joint_generation: u64::MAX,
+            morph_generation: u64::MAX,
             lights: LightSlots::default(),
             closing: None,
             shadow_generation: None,
@@ -175,7 +177,7 @@ impl LitBindings {
         ctx: &GpuContext,
         lit: &LitPass,
         materials: &MaterialTable,
-        joints: &JointTable,
+        (joints, morphs): (&JointTable, &MorphTable),
         scene: &RenderScene,
         camera: &CameraView,
         visible: &CameraDraws,
@@ -314,6 +316,7 @@ impl LitBindings {
         let mut rebind = self.bind_group.is_none()
             || self.material_generation != materials.generation
             || self.joint_generation != joints.generation
+            || self.morph_generation != morphs.generation
             || self.lights != lights
             || self.shadow_generation != shadow_generation
             || self.environment_generation != environment_generation;
@@ -329,7 +332,9 @@ impl LitBindings {
         if rebind {
             self.material_generation = materials.generation;
             self.joint_generation = joints.generation;
+            self.morph_generation = morphs.generation;
             let (current_joints, previous_joints) = joints.buffers();
+            let (morph_deltas, morph_words) = morphs.buffers();
             // Exact sizes: a uniform block binds no more than the shader's array.
             fn lights_binding(
                 buffer: &GrowableBuffer,
@@ -374,6 +379,14 @@ impl LitBindings {
                 wgpu::BindGroupEntry {
                     binding: 7,
                     resource: lights_binding(&self.spots, lights.spot, 48),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 8,
+                    resource: morph_deltas.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 9,
+                    resource: morph_words.as_entire_binding(),
                 },
             ];
             let mut lighting = Vec::new();

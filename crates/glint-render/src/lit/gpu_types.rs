@@ -49,8 +49,9 @@ pub(crate) struct GpuSpotLight {
 pub(crate) struct GpuObject {
     pub(crate) model: [Vec4; 3],
     pub(crate) prev_model: [Vec4; 3],
-    /// x: material index, y: 1 where the model mirrors, z: 1 where shadows fall on it, w: the
-    /// first of its joints in the joint table (skinned objects).
+    /// x: material index, y: bit 0 set where the model mirrors, its morph row + 1 above it
+    /// (morphed objects), z: 1 where shadows fall on it, w: the first of its joints in the
+    /// joint table (skinned objects).
     pub(crate) material: [u32; 4],
 }
 
@@ -63,6 +64,12 @@ impl GpuObject {
             prev_model: rows(prev_model),
             material: [material, u32::from(mirrored), 1, 0],
         }
+    }
+
+    /// This object with its morph row `row_plus_one` (0: none) in the high bits of `y`.
+    pub(crate) fn with_morph(mut self, row_plus_one: u32) -> Self {
+        self.material[1] = (self.material[1] & 1) | (row_plus_one << 1);
+        self
     }
 
     /// This object with its joints starting at `offset` of the joint table.

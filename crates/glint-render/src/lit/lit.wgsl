@@ -15,7 +15,7 @@
 // Lines between `//#if FEATURE` and `//#endif` exist only in the variants that have the feature
 // (BASE_MAP, NORMAL_MAP, SPECULAR_MAP, EMISSIVE, EMISSIVE_MAP, OCCLUSION_MAP, ALPHA (either
 // ALPHA_MASK or ALPHA_BLEND), DOUBLE_SIDED, VERTEX_EXTRA (a second UV set and vertex colours),
-// UV_TRANSFORM, SKINNED, VELOCITY, CLOSING, SHADOWS, SPOT_LIGHTS, ENVIRONMENT and SKYBOX (light
+// UV_TRANSFORM, SKINNED, MORPHED, VELOCITY, CLOSING, SHADOWS, SPOT_LIGHTS, ENVIRONMENT and SKYBOX (light
 // from the scene's sky, and the sky drawn behind); MATERIAL_PARAMS where the
 // normal map or emission reads the material's third vector, MATERIAL_EXTRA where occlusion or
 // opacity read its fourth): a plain material's shader has no texture code, and a scene without
@@ -132,6 +132,11 @@ struct Material {
 //#if VELOCITY
 @group(0) @binding(6) var<storage, read> previous_joint_matrices: array<mat3x4<f32>>;
 //#endif
+//#endif
+//#if MORPHED
+// The morph tables (morphing.wgsl, appended to morphed variants, reads them).
+@group(0) @binding(8) var<storage, read> morph_deltas: array<vec4<f32>>;
+@group(0) @binding(9) var<storage, read> morph_words: array<u32>;
 //#endif
 //#if BASE_MAP
 @group(1) @binding(0) var base_map: texture_2d<f32>;
@@ -275,11 +280,30 @@ struct VertexOut {
 }
 
 @vertex
-fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOut {
+fn vs_main(
+    in: VertexIn,
+    @builtin(instance_index) object_index: u32,
+    @builtin(vertex_index) vertex_index: u32,
+) -> VertexOut {
     let object = objects[object_index];
     var model = object.model;
-    var mirrored = object.material.y == 1u;
+    var mirrored = (object.material.y & 1u) == 1u;
     var prev_model = object.prev_model;
+    var local_position = in.position;
+    var vertex_normal = in.normal;
+    var vertex_tangent = in.tangent.xyz;
+    var prev_vertex = in.position;
+//#if MORPHED
+    // The targets' offsets first, then the joints (glTF's order).
+    let row = morph_row(object.material.y);
+    let morphed = morph(row, vertex_index, Morphed(in.position, in.normal, in.tangent.xyz));
+    local_position = morphed.position;
+    vertex_normal = morphed.normal;
+    vertex_tangent = morphed.tangent;
+//#if VELOCITY
+    prev_vertex = morph_previous_position(row, vertex_index, in.position);
+//#endif
+//#endif
 //#if SKINNED
     // The vertex's blended joints, then its object's model. A blend can mirror where the
     // model does not (the winding stays the model's; the normal follows the blend).
@@ -290,11 +314,11 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
     prev_model = compose(object.prev_model, previous_skin(object.material.w, in.joints, in.weights));
 //#endif
 //#endif
-    let world = vec4<f32>(vec4<f32>(in.position, 1.0) * model, 1.0);
+    let world = vec4<f32>(vec4<f32>(local_position, 1.0) * model, 1.0);
     var out: VertexOut;
     out.clip = frame.view_proj * world;
     out.world_position = world.xyz;
-    out.normal = normal_matrix(model, mirrored) * in.normal;
+    out.normal = normal_matrix(model, mirrored) * vertex_normal;
     let material = materials[object.material.x];
     out.uv = in.uv;
 //#if VERTEX_EXTRA
@@ -325,11 +349,11 @@ fn vs_main(in: VertexIn, @builtin(instance_index) object_index: u32) -> VertexOu
 //#endif
 //#if VELOCITY
     out.clip_now = out.clip;
-    out.clip_prev = frame.prev_view_proj * vec4<f32>(vec4<f32>(in.position, 1.0) * prev_model, 1.0);
+    out.clip_prev = frame.prev_view_proj * vec4<f32>(vec4<f32>(prev_vertex, 1.0) * prev_model, 1.0);
 //#endif
 //#if NORMAL_MAP
     out.tangent = vec4<f32>(
-        vec4<f32>(in.tangent.xyz, 0.0) * model,
+        vec4<f32>(vertex_tangent, 0.0) * model,
         in.tangent.w * select(1.0, -1.0, mirrored),
     );
 //#endif

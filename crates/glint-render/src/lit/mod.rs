@@ -4,7 +4,8 @@
 //! - `variant`: the shader variant a draw needs (maps, mirroring, velocity) and its WGSL,
 //!   chosen by `preprocess`; `lights`: the light counts a shader is compiled for;
 //! - `gpu_types`: the structs as the shader reads them; `materials`: the material table;
-//!   `joints`: the skinned draws' joint matrices;
+//!   `joints`: the skinned draws' joint matrices; `morphs`: the morphed draws' targets and
+//!   weights;
 //! - `pipelines`: a pipeline per variant; `batching`: draw order and instanced batches;
 //! - `bindings`: one camera's buffers and bind groups, and the draws.
 
@@ -14,6 +15,7 @@ mod gpu_types;
 mod joints;
 mod lights;
 mod materials;
+mod morphs;
 mod pipelines;
 mod preprocess;
 mod variant;
@@ -25,5 +27,6 @@ pub(crate) use gpu_types::GpuObject;
 pub use joints::{DrawSkins, JointTable};
 pub use lights::{EnvironmentShader, LightSlots, MAX_UNIFORM_LIGHTS};
 pub use materials::MaterialTable;
+pub use morphs::{DrawMorphs, MorphTable};
 pub use pipelines::{Closing, LitPass};
 pub use variant::{LitVariant, Opacity, Shading, is_mirrored};

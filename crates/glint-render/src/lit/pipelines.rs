@@ -70,6 +70,9 @@ fn layouts(device: &wgpu::Device, uniform_lights: bool) -> Layouts {
             buffer(5, storage),
             buffer(6, storage),
             buffer(7, lights),
+            // The morph tables (read by the morphed variants only).
+            buffer(8, storage),
+            buffer(9, storage),
         ],
     });
     Layouts { group }

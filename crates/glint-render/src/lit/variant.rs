@@ -36,13 +36,17 @@ pub struct Shading {
     pub uv_transform: bool,
     /// The mesh follows its draw's joints.
     pub skinned: bool,
+    /// The mesh follows its draw's morph weights.
+    pub morphed: bool,
 }
 
 impl Shading {
-    /// `skinned`: the draw has joint matrices (its mesh has joints and its entity a skin).
-    pub fn of(m: &Material, mesh: &MeshData, skinned: bool) -> Self {
+    /// `skinned`: the draw has joint matrices (its mesh has joints and its entity a skin);
+    /// `morphed`: it has morph weights (its mesh has targets).
+    pub fn of(m: &Material, mesh: &MeshData, skinned: bool, morphed: bool) -> Self {
         Self {
             skinned: skinned && mesh.is_skinned(),
+            morphed: morphed && mesh.is_morphed(),
             extra_stream: mesh.has_extra_stream(),
             uv_transform: m.uv_transform() != glam::Affine2::IDENTITY,
             emissive: m.emission() != glam::Vec3::ZERO || m.emissive_texture.is_some(),
@@ -87,6 +91,8 @@ pub struct LitVariant {
     pub uv_transform: bool,
     /// Blends each vertex's four joint matrices before its model (the mesh's third stream).
     pub skinned: bool,
+    /// Adds the mesh's morph targets' offsets, weighted, before skinning.
+    pub morphed: bool,
 }
 
 impl LitVariant {
@@ -107,6 +113,7 @@ impl LitVariant {
             extra_stream: false,
             uv_transform: false,
             skinned: false,
+            morphed: false,
         }
     }
 
@@ -119,6 +126,7 @@ impl LitVariant {
             extra_stream: batch.shading.extra_stream,
             uv_transform: batch.shading.uv_transform,
             skinned: batch.shading.skinned,
+            morphed: batch.shading.morphed,
             ..Self::with_maps(batch.mirrored, velocity, &batch.maps)
         }
     }
@@ -167,6 +175,7 @@ impl LitVariant {
             ("VERTEX_EXTRA", self.extra_stream),
             ("UV_TRANSFORM", self.uv_transform),
             ("SKINNED", self.skinned),
+            ("MORPHED", self.morphed),
             ("DOUBLE_SIDED", self.double_sided),
             ("VELOCITY", self.velocity),
             ("UNIFORM_LIGHTS", lights.uniform()),
@@ -183,8 +192,13 @@ impl LitVariant {
         } else {
             ""
         };
+        let morphing = if self.morphed {
+            include_str!("morphing.wgsl")
+        } else {
+            ""
+        };
         format!(
-            "{}\n{body}\n{skinning}\n{}",
+            "{}\n{body}\n{skinning}\n{morphing}\n{}",
             lights.wgsl_constants(),
             closing.unwrap_or_default()
         )
@@ -192,7 +206,7 @@ impl LitVariant {
 
     /// Every variant there is.
     pub fn all() -> impl Iterator<Item = Self> {
-        (0..128u32 * 96).map(|bits| Self {
+        (0..128u32 * 192).map(|bits| Self {
             mirrored: bits & 1 != 0,
             velocity: bits & 2 != 0,
             base_map: bits & 4 != 0,
@@ -205,7 +219,8 @@ impl LitVariant {
             opacity: [Opacity::Opaque, Opacity::Mask, Opacity::Blend][(bits >> 9) as usize % 3],
             extra_stream: (bits / (128 * 12)) % 2 == 1,
             uv_transform: (bits / (128 * 24)) % 2 == 1,
-            skinned: bits / (128 * 48) == 1,
+            skinned: (bits / (128 * 48)) % 2 == 1,
+            morphed: bits / (128 * 96) == 1,
         })
     }
 }
@@ -237,6 +252,7 @@ impl fmt::Display for LitVariant {
             (self.extra_stream, "+uv1/colours"),
             (self.uv_transform, "+uv transform"),
             (self.skinned, "+skinned"),
+            (self.morphed, "+morphed"),
             (self.velocity, "+velocity"),
         ] {
             if on {
@@ -272,7 +288,7 @@ mod tests {
         // Every distinct source of up to three features and of all of them (the blocks nest at
         // most in pairs, so this meets every combination that can interact), with and without
         // shadows and for many lights (storage arrays): parsed and validated as wgpu would at
-        // pipeline creation. (All 4608 take over a minute; these a few seconds.)
+        // pipeline creation. (All 9216 take minutes; these a few seconds.)
         let shadowed = LightSlots {
             directional: 1,
             point: 1,
@@ -311,13 +327,14 @@ mod tests {
                 v.extra_stream,
                 v.uv_transform,
                 v.skinned,
+                v.morphed,
                 v.opacity != Opacity::Opaque,
             ]
             .into_iter()
             .filter(|&on| on)
             .count()
         };
-        let chosen = LitVariant::all().filter(|v| features(v) <= 3 || features(v) >= 12);
+        let chosen = LitVariant::all().filter(|v| features(v) <= 3 || features(v) >= 13);
         for v in chosen {
             for lights in [LightSlots::default(), shadowed, many, sky] {
                 let src = v.source(lights);

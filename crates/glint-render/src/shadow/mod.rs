@@ -22,7 +22,7 @@ use glint_scene::{
 
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
-use crate::lit::{DrawList, GpuObject, JointTable, Opacity, relative_to};
+use crate::lit::{DrawList, GpuObject, JointTable, MorphTable, Opacity, relative_to};
 use crate::mesh_cache::{GpuMesh, MeshCache, SKIN_VERTEX_LAYOUT, VERTEX_LAYOUT};
 use crate::texture_cache::{MaterialMaps, TextureCache};
 use cascades::{Cascade, fit};
@@ -423,6 +423,8 @@ impl ShadowPass {
                 entry(0, wgpu::BufferBindingType::Uniform),
                 entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
                 entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(5, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
         let masked_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -432,6 +434,8 @@ impl ShadowPass {
                 entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
                 entry(2, wgpu::BufferBindingType::Storage { read_only: true }),
                 entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(5, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -450,7 +454,8 @@ impl ShadowPass {
             source: wgpu::ShaderSource::Wgsl(
                 concat!(
                     include_str!("shadow.wgsl"),
-                    include_str!("../lit/skinning.wgsl")
+                    include_str!("../lit/skinning.wgsl"),
+                    include_str!("../lit/morphing.wgsl")
                 )
                 .into(),
             ),
@@ -533,7 +538,7 @@ pub struct ShadowBindings {
     masked_groups: Vec<wgpu::BindGroup>,
     material_generation: u64,
     /// The joint table's generation the groups hold.
-    joint_generation: u64,
+    joint_generation: (u64, u64),
     /// This frame's squares of the map: first texel, side in texels, view-projection.
     squares: Vec<(glam::UVec2, u32, Mat4)>,
     pub(crate) lit_block: wgpu::Buffer,
@@ -565,7 +570,7 @@ impl ShadowBindings {
             groups: Vec::new(),
             masked_groups: Vec::new(),
             material_generation: u64::MAX,
-            joint_generation: u64::MAX,
+            joint_generation: (u64::MAX, u64::MAX),
             squares: Vec::new(),
             lit_block: uniform(
                 "glint lit shadows",
@@ -583,7 +588,7 @@ impl ShadowBindings {
         pass: &ShadowPass,
         list: &DrawList,
         materials: (&wgpu::Buffer, u64),
-        joints: &JointTable,
+        (joints, morphs): (&JointTable, &MorphTable),
         meshes: &MeshCache,
         camera: &CameraView,
         scene: &RenderScene,
@@ -640,7 +645,8 @@ impl ShadowBindings {
                         group.mirrored,
                         list.material_indices[i as usize],
                     )
-                    .with_joints(list.skins.offsets[i as usize]),
+                    .with_joints(list.skins.offsets[i as usize])
+                    .with_morph(list.morphs.rows[i as usize]),
                 );
             }
             let count = self.instances.len() as u32 - first;
@@ -717,9 +723,10 @@ impl ShadowBindings {
         } else {
             self.casters.write(device, queue, &self.instances)
         };
-        let joints_changed = self.joint_generation != joints.generation;
-        self.joint_generation = joints.generation;
+        let joints_changed = self.joint_generation != (joints.generation, morphs.generation);
+        self.joint_generation = (joints.generation, morphs.generation);
         let joint_matrices = joints.buffers().0;
+        let (morph_deltas, morph_words) = morphs.buffers();
         let any_masked = self.batches.iter().any(|b| b.mask.is_some());
         if any_masked
             && (grew
@@ -752,6 +759,14 @@ impl ShadowBindings {
                                 binding: 3,
                                 resource: joint_matrices.as_entire_binding(),
                             },
+                            wgpu::BindGroupEntry {
+                                binding: 4,
+                                resource: morph_deltas.as_entire_binding(),
+                            },
+                            wgpu::BindGroupEntry {
+                                binding: 5,
+                                resource: morph_words.as_entire_binding(),
+                            },
                         ],
                     })
                 })
@@ -777,6 +792,14 @@ impl ShadowBindings {
                             wgpu::BindGroupEntry {
                                 binding: 3,
                                 resource: joint_matrices.as_entire_binding(),
+                            },
+                            wgpu::BindGroupEntry {
+                                binding: 4,
+                                resource: morph_deltas.as_entire_binding(),
+                            },
+                            wgpu::BindGroupEntry {
+                                binding: 5,
+                                resource: morph_words.as_entire_binding(),
                             },
                         ],
                     })

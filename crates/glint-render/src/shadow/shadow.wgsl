@@ -13,10 +13,28 @@ struct Object {
 @group(0) @binding(1) var<storage, read> objects: array<Object>;
 // The joint table of skinned casters (`compose` and `skin` are skinning.wgsl's, appended).
 @group(0) @binding(3) var<storage, read> joint_matrices: array<mat3x4<f32>>;
+// The morph tables of morphed casters (`morph` is morphing.wgsl's, appended).
+@group(0) @binding(4) var<storage, read> morph_deltas: array<vec4<f32>>;
+@group(0) @binding(5) var<storage, read> morph_words: array<u32>;
+
+// The caster's vertex with its morph targets' offsets where it has a row (uniform across a
+// draw: one branch per vertex, no pipeline per case).
+fn caster_position(o: Object, position: vec3<f32>, vertex: u32) -> vec3<f32> {
+    if (o.material.y >> 1u) == 0u {
+        return position;
+    }
+    let base = Morphed(position, vec3<f32>(0.0), vec3<f32>(0.0));
+    return morph(morph_row(o.material.y), vertex, base).position;
+}
 
 @vertex
-fn vs_shadow(@location(0) position: vec3<f32>, @builtin(instance_index) object: u32) -> @builtin(position) vec4<f32> {
-    let world = vec4<f32>(position, 1.0) * objects[object].model;
+fn vs_shadow(
+    @location(0) position: vec3<f32>,
+    @builtin(instance_index) object: u32,
+    @builtin(vertex_index) vertex: u32,
+) -> @builtin(position) vec4<f32> {
+    let o = objects[object];
+    let world = vec4<f32>(caster_position(o, position, vertex), 1.0) * o.model;
     return view_proj * vec4<f32>(world, 1.0);
 }
 
@@ -27,9 +45,11 @@ fn vs_shadow_skinned(
     @location(6) joints: vec4<u32>,
     @location(7) weights: vec4<f32>,
     @builtin(instance_index) object: u32,
+    @builtin(vertex_index) vertex: u32,
 ) -> @builtin(position) vec4<f32> {
     let o = objects[object];
-    let world = vec4<f32>(position, 1.0) * compose(o.model, skin(o.material.w, joints, weights));
+    let p = caster_position(o, position, vertex);
+    let world = vec4<f32>(p, 1.0) * compose(o.model, skin(o.material.w, joints, weights));
     return view_proj * vec4<f32>(world, 1.0);
 }
 
@@ -67,9 +87,14 @@ fn masked_out(o: Object, model: mat3x4<f32>, position: vec3<f32>, uv: vec2<f32>)
 }
 
 @vertex
-fn vs_masked(@location(0) position: vec3<f32>, @location(2) uv: vec2<f32>, @builtin(instance_index) object: u32) -> MaskedOut {
+fn vs_masked(
+    @location(0) position: vec3<f32>,
+    @location(2) uv: vec2<f32>,
+    @builtin(instance_index) object: u32,
+    @builtin(vertex_index) vertex: u32,
+) -> MaskedOut {
     let o = objects[object];
-    return masked_out(o, o.model, position, uv);
+    return masked_out(o, o.model, caster_position(o, position, vertex), uv);
 }
 
 @vertex
@@ -79,9 +104,11 @@ fn vs_masked_skinned(
     @location(6) joints: vec4<u32>,
     @location(7) weights: vec4<f32>,
     @builtin(instance_index) object: u32,
+    @builtin(vertex_index) vertex: u32,
 ) -> MaskedOut {
     let o = objects[object];
-    return masked_out(o, compose(o.model, skin(o.material.w, joints, weights)), position, uv);
+    let model = compose(o.model, skin(o.material.w, joints, weights));
+    return masked_out(o, model, caster_position(o, position, vertex), uv);
 }
 
 @fragment

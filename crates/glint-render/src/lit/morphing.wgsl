@@ -1,0 +1,53 @@
+// Morph targets, shared by the lit and shadow passes' morphed variants. The including shader
+// declares `morph_deltas` (every morphed mesh's offsets: per target, per vertex, three vec4s:
+// position, normal, tangent) and `morph_words` (per morphed draw a row of four words: its
+// first offset, target count, vertex count and where its weights start, this frame's then last
+// frame's, as f32 bits). An object's row is in the high bits of `material.y` (plus one).
+
+struct Morphed {
+    position: vec3<f32>,
+    normal: vec3<f32>,
+    tangent: vec3<f32>,
+}
+
+fn morph_row(object_y: u32) -> u32 {
+    return (object_y >> 1u) - 1u;
+}
+
+// Vertex `vertex` of row `row`'s mesh plus each target's offsets times its weight (glTF: before
+// skinning). A weight of 0 skips its target: the loop is uniform across a draw.
+fn morph(row: u32, vertex: u32, base: Morphed) -> Morphed {
+    let at = row * 4u;
+    let first = morph_words[at];
+    let targets = morph_words[at + 1u];
+    let vertices = morph_words[at + 2u];
+    let weights = morph_words[at + 3u];
+    var out = base;
+    for (var t = 0u; t < targets; t++) {
+        let w = bitcast<f32>(morph_words[weights + t]);
+        if w != 0.0 {
+            let d = first + (t * vertices + vertex) * 3u;
+            out.position += w * morph_deltas[d].xyz;
+            out.normal += w * morph_deltas[d + 1u].xyz;
+            out.tangent += w * morph_deltas[d + 2u].xyz;
+        }
+    }
+    return out;
+}
+
+// The vertex's position with last frame's weights (for velocity).
+fn morph_previous_position(row: u32, vertex: u32, position: vec3<f32>) -> vec3<f32> {
+    let at = row * 4u;
+    let first = morph_words[at];
+    let targets = morph_words[at + 1u];
+    let vertices = morph_words[at + 2u];
+    let weights = morph_words[at + 3u] + targets;
+    var out = position;
+    for (var t = 0u; t < targets; t++) {
+        let w = bitcast<f32>(morph_words[weights + t]);
+        if w != 0.0 {
+            out += w * morph_deltas[first + (t * vertices + vertex) * 3u].xyz;
+        }
+    }
+    return out;
+}
