@@ -186,6 +186,32 @@ fn gltf_viewer_plays_a_files_animation() {
 }
 
 #[test]
+fn gltf_viewer_plays_a_morph_animation() {
+    // assets/scenes/morph.gltf: three blobs whose morph weights one clip animates.
+    let args = |frames: &'static str| {
+        [
+            "assets/scenes/morph.gltf",
+            "--headless",
+            "--size",
+            "128x96",
+            "--frames",
+            frames,
+        ]
+    };
+    let first = check("gltf_viewer", &args("1"), (128, 96));
+    let later = check("gltf_viewer", &args("40"), (128, 96));
+    let moved = first
+        .pixels()
+        .zip(later.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        moved > 300,
+        "only {moved} pixels changed as the blobs morphed"
+    );
+}
+
+#[test]
 fn gltf_viewer_plays_a_skinned_animation_with_motion_blur() {
     // The arm bends (skinning on the GPU); with `--motion-blur` its moving forearm streaks,
     // so the blurred frame differs from the sharp one only where the arm moves. (At 60 Hz the

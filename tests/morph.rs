@@ -6,7 +6,8 @@
 
 mod common;
 
-use common::{assert_hdr_sane, renderer};
+use common::{assert_hdr_sane, named, renderer};
+use glint::assets::{LoadOptions, load_gltf};
 use glint::ground_truth::{motion_blur_of_world, shadow_error};
 use glint::prelude::*;
 use glint::reference::{linear_to_srgb, render_reference};
@@ -107,14 +108,14 @@ fn at_frame(world: World, frame: u64) -> Headless {
 }
 
 /// The worst difference (of 255, sRGB) between the output and the reference over pixels whose
-/// 3×3 neighbourhood is one surface, the number compared, and how many are on the sphere.
+/// 3×3 neighbourhood is one surface, the number compared, and how many are on a morphed draw.
 fn worst_against_reference(app: &mut Headless) -> (i32, usize, usize) {
     let scene = app.snapshot();
     let frames = app.renderer.render(&scene).unwrap();
     assert_hdr_sane(&app.renderer, frames[0].camera);
     let output = app.renderer.read_output(frames[0].camera).unwrap();
     let (reference, hits) = render_reference(&scene, &scene.cameras[0]);
-    let sphere = scene.draws.iter().position(|d| d.morph.is_some()).unwrap();
+    let morphed = |draw: Option<usize>| draw.is_some_and(|d| scene.draws[d].morph.is_some());
     let surface = |x: u32, y: u32| hits[(y * W + x) as usize].map(|h| h.draw);
     let (mut worst, mut compared, mut on_sphere) = (0i32, 0, 0);
     for y in 1..H - 1 {
@@ -128,7 +129,7 @@ fn worst_against_reference(app: &mut Headless) -> (i32, usize, usize) {
                 continue;
             }
             compared += 1;
-            on_sphere += usize::from(here == Some(sphere));
+            on_sphere += usize::from(morphed(here));
             let (o, want) = (output.get_pixel(x, y), reference.get(x, y));
             for c in 0..3 {
                 let w = (linear_to_srgb(want[c] as f64) * 255.0).round() as i32;
@@ -390,4 +391,76 @@ fn morphed_frames_are_byte_identical() {
         app.renderer.read_output(frames[0].camera).unwrap()
     };
     assert!(render() == render());
+}
+
+/// `assets/scenes/morph.gltf` loaded at W × H, with an ambient light.
+fn morph_asset() -> World {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/morph.gltf");
+    let mut world = World::new();
+    let options = LoadOptions {
+        size: UVec2::new(W, H),
+        ..Default::default()
+    };
+    let loaded = load_gltf(std::path::Path::new(path), &mut world, &options).unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    world.spawn((AmbientLight {
+        color: Vec3::ONE,
+        intensity: 0.3,
+    },));
+    world
+}
+
+#[test]
+fn the_morph_asset_loads_its_targets_defaults_and_each_interpolation() {
+    let mut world = morph_asset();
+    let weights = |world: &World, name: &str| {
+        world
+            .get::<&MorphWeights>(named(world, name))
+            .unwrap()
+            .weights
+            .clone()
+    };
+    let blob: Mesh = (*world
+        .get::<&Mesh>(named(&world, "linear primitive 0"))
+        .unwrap())
+    .clone();
+    assert_eq!(blob.data().morph_targets.len(), 2);
+    assert_eq!(blob.data().morph_targets[0].normals.len(), 0);
+    assert_eq!(
+        blob.data().morph_targets[1].normals.len(),
+        blob.data().vertex_count()
+    );
+    // Defaults: the mesh's, and the cubic node's own.
+    assert_eq!(weights(&world, "step primitive 0"), vec![0.25, 0.0]);
+    assert_eq!(weights(&world, "cubic primitive 0"), vec![0.0, 0.5]);
+    // Keys (0, 0) (1, 0) (1, 1) (0, 1) (0, 0) every 0.5 s.
+    let at = |world: &mut World, t: f64| {
+        let mut time = Time::with_step(t);
+        time.frame = 1;
+        animate(world, &time);
+    };
+    at(&mut world, 0.125);
+    let close = |a: Vec<f32>, b: [f32; 2]| (a[0] - b[0]).abs() < 1e-5 && (a[1] - b[1]).abs() < 1e-5;
+    assert!(close(weights(&world, "step primitive 0"), [0.0, 0.0]));
+    assert!(close(weights(&world, "linear primitive 0"), [0.25, 0.0]));
+    // Hermite with zero tangents at a quarter: 3s² − 2s³.
+    assert!(close(weights(&world, "cubic primitive 0"), [0.15625, 0.0]));
+    at(&mut world, 0.75);
+    assert!(close(weights(&world, "step primitive 0"), [1.0, 0.0]));
+    assert!(close(weights(&world, "linear primitive 0"), [1.0, 0.5]));
+    assert!(close(weights(&world, "cubic primitive 0"), [1.0, 0.5]));
+}
+
+#[test]
+fn the_morph_asset_renders_as_the_reference_does() {
+    let mut app = Headless::with_renderer(morph_asset(), renderer());
+    while app.time.frame < 45 {
+        app.step(animate);
+    }
+    let (worst, compared, on_blobs) = worst_against_reference(&mut app);
+    println!(
+        "morph.gltf at frame 45: worst {worst} of 255 over {compared} pixels ({on_blobs} on a blob)"
+    );
+    assert!(on_blobs > 100, "{on_blobs}");
+    assert!(worst <= 2, "the loaded morph is off by {worst}/255");
 }

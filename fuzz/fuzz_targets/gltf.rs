@@ -1,7 +1,8 @@
 //! Any bytes as a .gltf or .glb: the loader must return `Ok` or an error, never panic, hang or
 //! allocate without bound. (libFuzzer's panic hook aborts on any panic, even one the loader
 //! would catch: every panic in a dependency counts.) What loads is then played (animations,
-//! skins) at a few times and snapshotted, so the runtime side of a file is fuzzed too.
+//! skins, morph target weights) at a few times and snapshotted, so the runtime side of a file
+//! is fuzzed too.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -14,7 +15,11 @@ fuzz_target!(|data: &[u8]| {
             let mut time = glint_scene::Time::with_step(1.0 / 60.0);
             time.frame = frame;
             glint_scene::animate(&mut world, &time);
-            let _ = glint_scene::extract(&world, &time);
+            let scene = glint_scene::extract(&world, &time);
+            // Morph weights a channel wrote (any accessor's values) reach a draw only usable.
+            for d in &scene.draws {
+                assert!(d.morph.as_ref().is_none_or(|m| m.is_usable()));
+            }
         }
     }
 });

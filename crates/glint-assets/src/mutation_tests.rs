@@ -316,7 +316,8 @@ fn no_mutant_of_a_gltf_or_glb_panics_the_loader() {
 }
 
 /// Loads a mutant and, where it loads, plays its animations at a few times and takes the
-/// frame's snapshot: what loads must also animate and extract without a panic.
+/// frame's snapshot: what loads must also animate and extract without a panic (morph weights
+/// included: every drawn one usable).
 fn load_and_play(bytes: &[u8]) -> Result<(), &'static str> {
     let dir = assets().join("scenes");
     let mut world = World::new();
@@ -328,16 +329,21 @@ fn load_and_play(bytes: &[u8]) -> Result<(), &'static str> {
         let scene = glint_scene::extract(&world, &time);
         for d in &scene.draws {
             d.mesh.data().validate().map_err(|_| "invalid mesh")?;
+            // A panic here lists the mutant as one that broke the player.
+            assert!(
+                d.morph.as_ref().is_none_or(|m| m.is_usable()),
+                "unusable morph weights drawn"
+            );
         }
     }
     Ok(())
 }
 
 #[test]
-fn no_mutant_of_an_animated_or_skinned_file_panics_the_loader_or_the_player() {
+fn no_mutant_of_an_animated_skinned_or_morphed_file_panics_the_loader_or_the_player() {
     let mut rng = Rng(0x0A41_7A7E_5C1A);
     let mut mutants = Vec::new();
-    for name in ["animated", "skinned"] {
+    for name in ["animated", "skinned", "morph"] {
         let (json, bin) = scene(name);
         let uri = format!("\"uri\":\"{name}.bin\",");
         assert!(json.contains(&uri), "{name}: the buffer is external");
@@ -361,6 +367,20 @@ fn no_mutant_of_an_animated_or_skinned_file_panics_the_loader_or_the_player() {
             ),
             ("\"path\":\"rotation\"", "\"path\":\"weights\""),
             ("\"path\":\"rotation\"", "\"path\":\"scale\""),
+            // The morph targets' and their weights' own fields.
+            ("\"path\":\"weights\"", "\"path\":\"rotation\""),
+            ("\"targets\":[{", "\"targets\":[{},{},{"),
+            ("\"targets\":[", "\"targets\":[{\"POSITION\":0},"),
+            ("\"POSITION\":8}", "\"POSITION\":7}"),
+            ("\"POSITION\":8}", "\"POSITION\":99}"),
+            ("\"NORMAL\":10}", "\"NORMAL\":6}"),
+            ("\"weights\":[0.25,0]", "\"weights\":[1e39,-1e39,7]"),
+            ("\"weights\":[0,0.5]", "\"weights\":[]"),
+            (
+                "\"interpolation\":\"STEP\"",
+                "\"interpolation\":\"CUBICSPLINE\"",
+            ),
+            ("\"output\":12", "\"output\":11"),
         ] {
             if json.contains(from) {
                 mutants.push((

@@ -187,8 +187,8 @@ fn write(path: PathBuf, bytes: &[u8]) -> Result<PathBuf, AssetError> {
     Ok(path)
 }
 
-/// Writes `textures/*.png` and the scenes `bumps`, `animated` and `skinned` (each a `.gltf` and
-/// its `.bin`) under `dir` (the repository's `assets/`), returning the files written.
+/// Writes `textures/*.png` and the scenes `bumps`, `animated`, `skinned` and `morph` (each a
+/// `.gltf` and its `.bin`) under `dir` (the repository's `assets/`), returning the files written.
 pub fn write_procedural_assets(dir: &Path) -> Result<Vec<PathBuf>, AssetError> {
     let mut written = Vec::new();
     for (name, t) in procedural_textures() {
@@ -204,6 +204,9 @@ pub fn write_procedural_assets(dir: &Path) -> Result<Vec<PathBuf>, AssetError> {
     let (json, bin) = skinned_scene();
     written.push(write(dir.join("scenes/skinned.bin"), &bin)?);
     written.push(write(dir.join("scenes/skinned.gltf"), json.as_bytes())?);
+    let (json, bin) = morph_scene();
+    written.push(write(dir.join("scenes/morph.bin"), &bin)?);
+    written.push(write(dir.join("scenes/morph.gltf"), json.as_bytes())?);
     Ok(written)
 }
 
@@ -436,6 +439,147 @@ pub fn animated_scene() -> (String, Vec<u8>) {
     (json, bin)
 }
 
+/// The morphing blob of the `morph` scene: a sphere of radius 0.7 with two targets, 0 pushing
+/// its upper half out along its normals (by up to 0.35) and 1 shearing it (x += 0.5 y, its
+/// normals tilting the other way).
+pub fn morph_blob() -> MeshData {
+    let mut mesh = MeshData::uv_sphere(0.7, 24, 12);
+    let inflate = glint_scene::MorphTarget {
+        positions: mesh
+            .positions
+            .iter()
+            .map(|p| *p * 0.5 * p.y.max(0.0))
+            .collect(),
+        ..Default::default()
+    };
+    let shear = glint_scene::MorphTarget {
+        positions: mesh
+            .positions
+            .iter()
+            .map(|p| Vec3::new(0.5 * p.y, 0.0, 0.0))
+            .collect(),
+        normals: mesh
+            .normals
+            .iter()
+            .map(|n| Vec3::new(0.0, -0.5 * n.x, 0.0))
+            .collect(),
+        tangents: Vec::new(),
+    };
+    mesh.morph_targets = vec![inflate, shear];
+    mesh
+}
+
+/// The `morph` scene as (glTF JSON, its `morph.bin`): three copies of [`morph_blob`] in a row
+/// over a ground, their weights animated by one clip, "morph", 2 s long, with the same keys
+/// (inflate, then shear, then back) under STEP (left), LINEAR (middle) and CUBICSPLINE (right,
+/// zero tangents), the mesh's default weights (0.25, 0) and the right node's own (0, 0.5).
+pub fn morph_scene() -> (String, Vec<u8>) {
+    let mut buffer = GltfBuffer::default();
+    let ground = buffer.primitive(&MeshData::plane(6.0, 1), 0);
+    let blob = morph_blob();
+    let blob_json = buffer.primitive(&blob, 1);
+    let n = blob.vertex_count();
+    let flat3 = |v: &[Vec3]| v.iter().flat_map(|v| v.to_array()).collect::<Vec<_>>();
+    let targets: Vec<String> = blob
+        .morph_targets
+        .iter()
+        .map(|t| {
+            let mut streams = Vec::new();
+            if !t.positions.is_empty() {
+                let (lo, hi) = t.positions.iter().fold(
+                    (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+                    |(lo, hi), &p| (lo.min(p), hi.max(p)),
+                );
+                let bounds = format!(
+                    r#","min":[{},{},{}],"max":[{},{},{}]"#,
+                    lo.x, lo.y, lo.z, hi.x, hi.y, hi.z
+                );
+                let a = buffer.floats(&flat3(&t.positions), "VEC3", n, bounds);
+                streams.push(format!(r#""POSITION":{a}"#));
+            }
+            if !t.normals.is_empty() {
+                let a = buffer.floats(&flat3(&t.normals), "VEC3", n, String::new());
+                streams.push(format!(r#""NORMAL":{a}"#));
+            }
+            format!("{{{}}}", streams.join(","))
+        })
+        .collect();
+    let blob_json = blob_json.replace(
+        r#","material":1}]}"#,
+        &format!(
+            r#","material":1,"targets":[{}]}}],"weights":[0.25,0]}}"#,
+            targets.join(",")
+        ),
+    );
+    let times = [0.0f32, 0.5, 1.0, 1.5, 2.0];
+    let bounds = format!(r#","min":[{}],"max":[{}]"#, times[0], times[4]);
+    let keys = buffer.floats(&times, "SCALAR", 5, bounds);
+    let values: [[f32; 2]; 5] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]];
+    let flat: Vec<f32> = values.iter().flatten().copied().collect();
+    let plain = buffer.floats(&flat, "SCALAR", 10, String::new());
+    // Per key: in-tangents, values, out-tangents (two weights each), the tangents zero.
+    let cubic: Vec<f32> = values
+        .iter()
+        .flat_map(|v| [0.0, 0.0, v[0], v[1], 0.0, 0.0])
+        .collect();
+    let cubic = buffer.floats(&cubic, "SCALAR", 30, String::new());
+    let GltfBuffer {
+        bin,
+        views,
+        accessors,
+    } = buffer;
+    let (q, v3) = (json_quat, json_vec3);
+    let camera = Transform::looking_at(Vec3::new(0.0, 2.2, 5.5), Vec3::new(0.0, 0.7, 0.0), Vec3::Y);
+    let sun = Transform::looking_at(Vec3::ZERO, Vec3::new(-0.5, -1.0, -0.4), Vec3::Y);
+    let json = format!(
+        r#"{{
+  "asset": {{"version": "2.0", "generator": "glint-assets procedural::morph_scene"}},
+  "extensionsUsed": ["KHR_lights_punctual"],
+  "extensions": {{"KHR_lights_punctual": {{"lights": [
+    {{"name": "sun", "type": "directional", "color": [1, 0.96, 0.9], "intensity": 1.4}}
+  ]}}}},
+  "scene": 0,
+  "scenes": [{{"name": "morph", "nodes": [0, 1, 2, 3, 4, 5]}}],
+  "nodes": [
+    {{"name": "ground", "mesh": 0}},
+    {{"name": "step", "mesh": 1, "translation": [-1.8, 0.8, 0]}},
+    {{"name": "linear", "mesh": 1, "translation": [0, 0.8, 0]}},
+    {{"name": "cubic", "mesh": 1, "translation": [1.8, 0.8, 0], "weights": [0, 0.5]}},
+    {{"name": "sun", "rotation": {sun_r}, "extensions": {{"KHR_lights_punctual": {{"light": 0}}}}}},
+    {{"name": "camera", "camera": 0, "translation": {cam_t}, "rotation": {cam_r}}}
+  ],
+  "cameras": [{{"type": "perspective", "perspective": {{"yfov": 0.8, "znear": 0.05, "zfar": 100}}}}],
+  "meshes": [{ground}, {blob_json}],
+  "materials": [
+    {{"name": "ground", "pbrMetallicRoughness": {{"baseColorFactor": [0.5, 0.5, 0.55, 1], "metallicFactor": 0, "roughnessFactor": 0.8}}}},
+    {{"name": "blob", "pbrMetallicRoughness": {{"baseColorFactor": [0.2, 0.6, 0.9, 1], "metallicFactor": 0, "roughnessFactor": 0.4}}}}
+  ],
+  "animations": [{{"name": "morph",
+    "samplers": [
+      {{"input": {keys}, "output": {plain}, "interpolation": "STEP"}},
+      {{"input": {keys}, "output": {plain}, "interpolation": "LINEAR"}},
+      {{"input": {keys}, "output": {cubic}, "interpolation": "CUBICSPLINE"}}
+    ],
+    "channels": [
+      {{"sampler": 0, "target": {{"node": 1, "path": "weights"}}}},
+      {{"sampler": 1, "target": {{"node": 2, "path": "weights"}}}},
+      {{"sampler": 2, "target": {{"node": 3, "path": "weights"}}}}
+    ]}}],
+  "buffers": [{{"uri": "morph.bin", "byteLength": {len}}}],
+  "bufferViews": [{views}],
+  "accessors": [{accessors}]
+}}
+"#,
+        sun_r = q(sun.rotation),
+        cam_t = v3(camera.translation),
+        cam_r = q(camera.rotation),
+        len = bin.len(),
+        views = views.join(", "),
+        accessors = accessors.join(", "),
+    );
+    (json, bin)
+}
+
 /// The skinned arm: a square column `ARM_WIDTH` wide and 2 tall standing on the origin, in
 /// `ARM_SEGMENTS` rings, bound to two joints, a shoulder at the origin and an elbow at y = 1
 /// (inverse binds: identity and a translation by −1 in y). A vertex's elbow weight rises
@@ -639,7 +783,7 @@ mod tests {
             write_procedural_assets(Path::new(ASSETS)).unwrap();
         }
         let written = write_procedural_assets(&dir).unwrap();
-        assert_eq!(written.len(), 10);
+        assert_eq!(written.len(), 12);
         for path in written {
             let relative = path.strip_prefix(&dir).unwrap();
             let committed = Path::new(ASSETS).join(relative);

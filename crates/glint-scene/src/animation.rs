@@ -5,7 +5,8 @@
 //! A [`Rig`] is the hierarchy as loaded: each node's parent and rest pose, and the entities
 //! whose transform is a node's world transform. An [`AnimationPlayer`] on any entity plays one
 //! of the rig's clips; the system writes the targets' [`Transform`]s (and a directional light's
-//! direction) each step, and the [`Skin`]s of its skinned meshes.
+//! direction) each step, the [`Skin`]s of its skinned meshes and the
+//! [`MorphWeights`](crate::MorphWeights) of its morphed ones.
 
 use std::sync::Arc;
 
@@ -37,6 +38,9 @@ pub enum Property {
     Rotation,
     /// Scale factor per local axis (xyz).
     Scale,
+    /// The weights of the morph targets of the node's mesh: `values` holds one per target
+    /// per key (in x), [`Channel::sample_weights`] reads them.
+    Weights,
 }
 
 /// One property of one node over time.
@@ -57,6 +61,53 @@ pub struct Channel {
 }
 
 impl Channel {
+    /// A [`Property::Weights`] channel's weights at `t` seconds (clamped to the first and last
+    /// key): one per target, into `out`.
+    pub fn sample_weights(&self, t: f32, out: &mut Vec<f32>) {
+        out.clear();
+        let n = self.times.len();
+        let per_key = if self.interpolation == Interpolation::CubicSpline {
+            3
+        } else {
+            1
+        };
+        if n == 0 || !self.values.len().is_multiple_of(n * per_key) {
+            return;
+        }
+        let targets = self.values.len() / (n * per_key);
+        // Element `w` of part `part` (0 in-tangent, 1 value, 2 out-tangent) of key `k`.
+        let at = |k: usize, part: usize, w: usize| {
+            let part = if per_key == 3 { part } else { 0 };
+            self.values[(k * per_key + part) * targets + w].x
+        };
+        let key = |k: usize, out: &mut Vec<f32>| out.extend((0..targets).map(|w| at(k, 1, w)));
+        if n == 1 || t.is_nan() || t <= self.times[0] {
+            return key(0, out);
+        }
+        if t >= self.times[n - 1] {
+            return key(n - 1, out);
+        }
+        let k = self.times.partition_point(|&key| key <= t) - 1;
+        let (t0, t1) = (self.times[k], self.times[k + 1]);
+        let dt = t1 - t0;
+        let s = (t - t0) / dt;
+        match self.interpolation {
+            Interpolation::Step => key(k, out),
+            Interpolation::Linear => {
+                out.extend((0..targets).map(|w| at(k, 1, w) + (at(k + 1, 1, w) - at(k, 1, w)) * s))
+            }
+            Interpolation::CubicSpline => {
+                let (s2, s3) = (s * s, s * s * s);
+                out.extend((0..targets).map(|w| {
+                    at(k, 1, w) * (2.0 * s3 - 3.0 * s2 + 1.0)
+                        + at(k, 2, w) * (dt * (s3 - 2.0 * s2 + s))
+                        + at(k + 1, 1, w) * (-2.0 * s3 + 3.0 * s2)
+                        + at(k + 1, 0, w) * (dt * (s3 - s2))
+                }))
+            }
+        }
+    }
+
     /// The value at `t` seconds (clamped to the first and last key).
     pub fn sample(&self, t: f32) -> Vec4 {
         let n = self.times.len();
@@ -208,6 +259,9 @@ pub struct Rig {
     pub skins: Vec<RigSkin>,
     /// Entities whose [`Skin`] follows one of `skins`.
     pub skinned: Vec<SkinnedTarget>,
+    /// Entities whose [`MorphWeights`](crate::MorphWeights) follow a node's `weights`
+    /// channels: (entity, index into `nodes`).
+    pub morphed: Vec<(Entity, usize)>,
 }
 
 impl Rig {
@@ -233,11 +287,15 @@ impl Rig {
             let Some(l) = local.get_mut(c.node) else {
                 continue;
             };
+            if c.property == Property::Weights {
+                continue; // not a pose (play_animations writes the weights)
+            }
             let v = c.sample(t);
             match c.property {
                 Property::Translation => l.0 = v.truncate(),
                 Property::Rotation => l.1 = Quat::from_vec4(v),
                 Property::Scale => l.2 = v.truncate(),
+                Property::Weights => {}
             }
             l.3 = true;
         }
@@ -341,9 +399,22 @@ pub fn play_animations(world: &mut World, time: &Time) {
     let mut writes: Vec<(Entity, DMat4, TargetKind)> = Vec::new();
     let mut locals: Vec<(Entity, Transform)> = Vec::new();
     let mut skins: Vec<(Entity, Vec<Mat4>)> = Vec::new();
+    let mut weights: Vec<(Entity, Vec<f32>)> = Vec::new();
     for player in world.query_mut::<&AnimationPlayer>() {
         let rig = &player.rig;
-        let local = rig.local_pose(rig.clips.get(player.clip), player.clip_time(seconds));
+        let clip = rig.clips.get(player.clip);
+        let clip_time = player.clip_time(seconds);
+        for c in clip.iter().flat_map(|c| &c.channels) {
+            if c.property != Property::Weights {
+                continue;
+            }
+            let mut sampled = Vec::new();
+            c.sample_weights(clip_time, &mut sampled);
+            for &(entity, _) in rig.morphed.iter().filter(|(_, node)| *node == c.node) {
+                weights.push((entity, sampled.clone()));
+            }
+        }
+        let local = rig.local_pose(clip, clip_time);
         let pose = rig.world_pose(&local);
         for &(e, node, kind) in &rig.targets {
             match (kind, local.get(node)) {
@@ -377,6 +448,11 @@ pub fn play_animations(world: &mut World, time: &Time) {
     for (entity, joints) in skins {
         if let Ok(skin) = world.query_one_mut::<&mut Skin>(entity) {
             skin.joints = joints;
+        }
+    }
+    for (entity, sampled) in weights {
+        if let Ok(m) = world.query_one_mut::<&mut crate::MorphWeights>(entity) {
+            m.weights = sampled;
         }
     }
     for (entity, local) in locals {
@@ -536,6 +612,7 @@ mod tests {
             targets: vec![(child, 1, TargetKind::Transform)],
             skins: Vec::new(),
             skinned: Vec::new(),
+            morphed: Vec::new(),
         });
         let player = world.spawn((AnimationPlayer::new(rig),));
         let mut time = Time::with_step(0.25);
@@ -601,6 +678,7 @@ mod tests {
                 skin: 0,
                 node: 2,
             }],
+            morphed: Vec::new(),
         });
         world.spawn((AnimationPlayer {
             looping: false,

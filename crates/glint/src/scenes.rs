@@ -530,6 +530,7 @@ fn crossing_limbs(world: &mut World, flat: impl Fn(Vec3) -> Material) {
             skin: 0,
             node: 0,
         }],
+        morphed: Vec::new(),
     };
     let _ = world.insert_one(
         legs,

@@ -1,8 +1,7 @@
 //! glTF animations → a [`Rig`] and its clips. Every channel's accessors are checked before the
 //! `gltf` crate's reader touches them; a channel that fails (wrong type, sparse, counts that
 //! disagree, times not increasing, non-finite values) is skipped with a warning, and the model
-//! still loads. Morph-target weights are not animated (Glint has no morph targets): skipped
-//! with one warning.
+//! still loads. A `weights` channel drives the morph weights of its node's meshes.
 
 use glam::{Quat, Vec3, Vec4};
 use glint_scene::animation::{
@@ -22,6 +21,8 @@ pub(super) struct Walk {
     pub targets: Vec<(Entity, usize, TargetKind)>,
     /// The entities of skinned meshes, spawned with an empty [`glint_scene::Skin`].
     pub skinned: Vec<SkinnedTarget>,
+    /// The entities of morphed meshes (with [`glint_scene::MorphWeights`]) and their nodes.
+    pub morphed: Vec<(Entity, usize)>,
 }
 
 impl Walk {
@@ -31,6 +32,7 @@ impl Walk {
             parents: vec![None; nodes],
             targets: Vec::new(),
             skinned: Vec::new(),
+            morphed: Vec::new(),
         }
     }
 }
@@ -81,7 +83,6 @@ fn load_skin(
 /// (no clip that loads, no skinned mesh).
 pub(super) fn load_rig(loader: &mut Loader, document: &gltf::Document, walk: Walk) -> Option<Rig> {
     let mut clips = Vec::new();
-    let mut morph_warned = false;
     for animation in document.animations() {
         let name = animation.name().map_or_else(
             || format!("animation {}", animation.index()),
@@ -107,16 +108,8 @@ pub(super) fn load_rig(loader: &mut Loader, document: &gltf::Document, walk: Wal
                 ));
                 continue;
             }
-            match load_channel(loader, &channel) {
-                Ok(Some(c)) => channels.push(c),
-                Ok(None) => {
-                    if !morph_warned {
-                        morph_warned = true;
-                        loader.warn(format!(
-                            "{what}: morph target weights are not animated (Glint has no morph targets)"
-                        ));
-                    }
-                }
+            match load_channel(loader, document, &channel) {
+                Ok(c) => channels.push(c),
                 Err(e) => loader.warn(format!("{what} skipped: {e}")),
             }
         }
@@ -136,6 +129,7 @@ pub(super) fn load_rig(loader: &mut Loader, document: &gltf::Document, walk: Wal
     if clips.is_empty() && walk.skinned.is_empty() {
         return None;
     }
+    let morphed = walk.morphed;
     let skins = document
         .skins()
         .map(|skin| {
@@ -173,20 +167,22 @@ pub(super) fn load_rig(loader: &mut Loader, document: &gltf::Document, walk: Wal
         targets: walk.targets,
         skins,
         skinned: walk.skinned,
+        morphed,
     })
 }
 
-/// One channel, `None` for morph weights.
+/// One channel, checked.
 fn load_channel(
     loader: &Loader,
+    document: &gltf::Document,
     channel: &gltf::animation::Channel,
-) -> Result<Option<Channel>, String> {
+) -> Result<Channel, String> {
     use gltf::animation::{Interpolation as I, Property as P};
     let property = match channel.target().property() {
         P::Translation => Property::Translation,
         P::Rotation => Property::Rotation,
         P::Scale => Property::Scale,
-        P::MorphTargetWeights => return Ok(None),
+        P::MorphTargetWeights => Property::Weights,
     };
     let sampler = channel.sampler();
     let interpolation = match sampler.interpolation() {
@@ -200,6 +196,7 @@ fn load_channel(
     check_accessor(loader, &output).map_err(|e| e.to_string())?;
     let output_use = match property {
         Property::Rotation => AccessorUse::Rotation,
+        Property::Weights => AccessorUse::MorphWeights,
         _ => AccessorUse::Vector3,
     };
     check_use(loader, &output, output_use).map_err(|e| e.to_string())?;
@@ -208,11 +205,29 @@ fn load_channel(
     } else {
         1
     };
-    if output.count() != input.count() * per_key {
+    // A weights channel has one value per morph target of its node's mesh per key.
+    let per_value = match property {
+        Property::Weights => {
+            let node = document.nodes().nth(channel.target().node().index());
+            let targets = node
+                .and_then(|n| n.mesh())
+                .and_then(|m| m.primitives().next())
+                .map_or(0, |p| p.morph_targets().len());
+            if targets == 0 {
+                return Err(
+                    "it animates the weights of a node whose mesh has no morph targets".into(),
+                );
+            }
+            targets
+        }
+        _ => 1,
+    };
+    if output.count() != input.count() * per_key * per_value {
         return Err(format!(
-            "{} key times but {} values ({per_key} a key for {interpolation:?})",
+            "{} key times but {} values ({} a key for {interpolation:?})",
             input.count(),
-            output.count()
+            output.count(),
+            per_key * per_value
         ));
     }
     let times = read_f32(loader, &input)?;
@@ -222,19 +237,20 @@ fn load_channel(
     let raw = read_f32(loader, &output)?;
     let values: Vec<Vec4> = match property {
         Property::Rotation => raw.chunks_exact(4).map(Vec4::from_slice).collect(),
+        Property::Weights => raw.iter().map(|&w| Vec4::new(w, 0.0, 0.0, 0.0)).collect(),
         _ => raw
             .chunks_exact(3)
             .map(|v| Vec3::from_slice(v).extend(0.0))
             .collect(),
     };
-    if values.len() != times.len() * per_key || !values.iter().all(|v| v.is_finite()) {
+    if values.len() != times.len() * per_key * per_value || !values.iter().all(|v| v.is_finite()) {
         return Err("its values are not finite".into());
     }
-    Ok(Some(Channel {
+    Ok(Channel {
         node: channel.target().node().index(),
         property,
         interpolation,
         times,
         values,
-    }))
+    })
 }

@@ -104,6 +104,10 @@ pub(super) enum AccessorUse {
     Weights,
     /// A skin's inverse bind matrices.
     Matrix4,
+    /// A morph target's position, normal or tangent offsets (VEC3).
+    MorphOffset,
+    /// An animation's morph target weights (SCALAR).
+    MorphWeights,
 }
 
 /// Checks that an accessor has the shape and component type its use allows (glTF 2.0, §3.7.2.1
@@ -163,6 +167,16 @@ pub(super) fn check_use(
                 }
         }
         AccessorUse::Matrix4 => dims == Dimensions::Mat4 && ty == DataType::F32,
+        // KHR_mesh_quantization allows normalized and plain small integers for offsets too.
+        AccessorUse::MorphOffset => dims == Dimensions::Vec3 && (ty == DataType::F32 || small),
+        AccessorUse::MorphWeights => {
+            dims == Dimensions::Scalar
+                && match ty {
+                    DataType::F32 => true,
+                    DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16 => normalized,
+                    _ => false,
+                }
+        }
         AccessorUse::Rotation => {
             dims == Dimensions::Vec4
                 && match ty {

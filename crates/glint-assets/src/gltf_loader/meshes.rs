@@ -1,7 +1,7 @@
 //! Mesh primitives: attributes and indices into [`MeshData`], with repaired normals and tangents.
 
 use glam::{Vec2, Vec3, Vec4};
-use glint_scene::{Material, Mesh, MeshData};
+use glint_scene::{MAX_MORPH_TARGETS, Material, Mesh, MeshData, MorphTarget};
 
 use super::Loader;
 use super::accessors::{components, read_f32, read_u32};
@@ -158,6 +158,8 @@ pub(super) fn load_primitive(
         ));
     }
 
+    let morph_targets =
+        morph_targets(loader, primitive, n, &what).map_err(|e| mesh_error(loader, e))?;
     let has_uvs = uvs.is_some();
     let material = material_for(loader, document, primitive.material());
     let mut data = MeshData {
@@ -170,7 +172,7 @@ pub(super) fn load_primitive(
         colors,
         joints,
         weights,
-        morph_targets: Vec::new(),
+        morph_targets,
     };
     if normals.is_none() {
         flat_normals(&mut data, tangents.is_some());
@@ -212,6 +214,58 @@ pub(super) fn load_primitive(
     data.validate()
         .map_err(|e| mesh_error(loader, e.to_string()))?;
     Ok(Some((Mesh::new(data), material)))
+}
+
+/// The primitive's morph targets (at most [`MAX_MORPH_TARGETS`]; the rest are dropped with a
+/// warning): each stream checked (VEC3, one per vertex) before it is read, sparse ones too.
+fn morph_targets(
+    loader: &mut Loader,
+    primitive: &gltf::Primitive,
+    n: usize,
+    what: &str,
+) -> Result<Vec<MorphTarget>, String> {
+    let count = primitive.morph_targets().len();
+    if count > MAX_MORPH_TARGETS {
+        loader.warn(format!(
+            "{what} has {count} morph targets; only the first {MAX_MORPH_TARGETS} are used"
+        ));
+    }
+    let mut targets = Vec::new();
+    for (t, target) in primitive
+        .morph_targets()
+        .take(MAX_MORPH_TARGETS)
+        .enumerate()
+    {
+        let stream = |accessor: Option<gltf::Accessor>, name: &str| -> Result<Vec<Vec3>, String> {
+            let Some(a) = accessor else {
+                return Ok(Vec::new());
+            };
+            check_accessor(loader, &a).map_err(|e| e.to_string())?;
+            check_use(loader, &a, AccessorUse::MorphOffset).map_err(|e| e.to_string())?;
+            if a.count() != n {
+                return Err(format!(
+                    "morph target {t} {name} has {} elements for {n} vertices",
+                    a.count()
+                ));
+            }
+            let values =
+                read_f32(loader, &a).map_err(|e| format!("morph target {t} {name}: {e}"))?;
+            let offsets: Vec<Vec3> = values.chunks_exact(3).map(Vec3::from_slice).collect();
+            if offsets.len() != n || !offsets.iter().all(|d| d.is_finite()) {
+                return Err(format!("morph target {t} {name} is not {n} finite offsets"));
+            }
+            Ok(offsets)
+        };
+        let positions = stream(target.positions(), "POSITION")?;
+        let normals = stream(target.normals(), "NORMAL")?;
+        let tangents = stream(target.tangents(), "TANGENT")?;
+        targets.push(MorphTarget {
+            positions,
+            normals,
+            tangents,
+        });
+    }
+    Ok(targets)
 }
 
 /// `JOINTS_0` and `WEIGHTS_0` (both or neither), the weights normalised to sum 1 and the

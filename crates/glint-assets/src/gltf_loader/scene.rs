@@ -223,13 +223,26 @@ pub(super) fn load(
                     }
                 }
                 let skinned = node.skin().filter(|_| m.data().is_skinned());
+                let targets = m.data().morph_targets.len();
                 let mut built = attached(&format!("primitive {}", primitive.index()));
                 built.add(m).add(mat);
                 if skinned.is_some() {
                     // Its matrices once the rig is known (after the walk).
                     built.add(Skin::default());
                 }
+                if targets > 0 {
+                    // The node's default weights, else the mesh's, else none (glTF §3.7.2.2).
+                    let defaults = node.weights().or(mesh.weights()).unwrap_or(&[]);
+                    let mut weights = vec![0.0; targets];
+                    for (w, &d) in weights.iter_mut().zip(defaults) {
+                        *w = if d.is_finite() { d } else { 0.0 };
+                    }
+                    built.add(glint_scene::MorphWeights::new(weights));
+                }
                 let entity = world.spawn(built.build());
+                if targets > 0 {
+                    walk.morphed.push((entity, node.index()));
+                }
                 if let Some(skin) = skinned {
                     walk.skinned.push(SkinnedTarget {
                         entity,

@@ -23,6 +23,7 @@ pub struct MorphTable {
     /// This frame's words, kept between frames so that a frame allocates nothing.
     frame_words: Vec<u32>,
     delta_scratch: Vec<Vec4>,
+    set_scratch: Vec<u64>,
 }
 
 /// Per draw of a frame: its row in the morph table plus one (0 for a draw without targets),
@@ -73,6 +74,7 @@ impl MorphTable {
             resident: Vec::new(),
             frame_words: Vec::new(),
             delta_scratch: Vec::new(),
+            set_scratch: Vec::new(),
         }
     }
 
@@ -89,13 +91,12 @@ impl MorphTable {
         out.rows.clear();
         out.reach.clear();
         // The morphed meshes, in order of first use; their offsets are rewritten when it changes.
-        let mut set: Vec<u64> = Vec::new();
+        let mut set = std::mem::take(&mut self.set_scratch);
+        set.clear();
         for d in draws.clone() {
-            if d.morph.is_some()
-                && meshes.bounds(d.mesh.id()).is_some()
-                && !set.contains(&d.mesh.id())
-            {
-                set.push(d.mesh.id());
+            let id = d.mesh.id();
+            if d.morph.is_some() && meshes.bounds(id).is_some() && !set.contains(&id) {
+                set.push(id);
             }
         }
         let same = set.len() == self.resident.len()
@@ -126,6 +127,7 @@ impl MorphTable {
             }
             grew |= self.deltas.write(device, queue, &self.delta_scratch);
         }
+        self.set_scratch = set;
         // Rows first (four words per morphed draw), then the weights.
         let morphed = draws.clone().filter(|d| d.morph.is_some()).count();
         self.frame_words.clear();
