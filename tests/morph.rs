@@ -464,3 +464,44 @@ fn the_morph_asset_renders_as_the_reference_does() {
     assert!(on_blobs > 100, "{on_blobs}");
     assert!(worst <= 2, "the loaded morph is off by {worst}/255");
 }
+
+#[test]
+fn a_skinned_and_morphed_mesh_morphs_then_skins_as_the_reference_does() {
+    // The sphere bound to two joints (the upper half follows joint 1, which turns 35° about z
+    // and lifts), its targets weighted: glTF's order, targets before the joints.
+    let mut mesh = morphed_sphere();
+    mesh.joints = vec![[0, 1, 0, 0]; mesh.vertex_count()];
+    mesh.weights = mesh
+        .positions
+        .iter()
+        .map(|p| {
+            let up = ((p.y + 0.3) / 0.6).clamp(0.0, 1.0);
+            Vec4::new(1.0 - up, up, 0.0, 0.0)
+        })
+        .collect();
+    let (mut world, sphere) = world(false);
+    let joint = Mat4::from_translation(Vec3::new(0.0, 0.2, 0.0))
+        * Mat4::from_rotation_z(35f32.to_radians());
+    world
+        .insert(
+            sphere,
+            (
+                Mesh::new(mesh),
+                glint::scene::Skin::new(vec![Mat4::IDENTITY, joint]),
+                MorphWeights::new(vec![0.6, -0.5]),
+            ),
+        )
+        .unwrap();
+    let mut app = Headless::with_renderer(world, renderer());
+    let scene = app.snapshot();
+    let draw = scene.draws.iter().find(|d| d.entity == sphere).unwrap();
+    assert!(draw.skin.is_some() && draw.morph.is_some());
+    let frames = app.renderer.render(&scene).unwrap();
+    assert!(frames[0].plan.to_string().contains("+skinned+morphed"));
+    let (worst, compared, on_sphere) = worst_against_reference(&mut app);
+    println!(
+        "skinned and morphed: worst {worst} of 255 over {compared} pixels ({on_sphere} on it)"
+    );
+    assert!(on_sphere > 400, "{on_sphere}");
+    assert!(worst <= 2, "skinned and morphed shading off by {worst}/255");
+}

@@ -15,8 +15,9 @@ use glam::Vec3;
 use glint_render::Frame;
 use glint_scene::{
     AmbientLight, Camera, Children, DirectionalLight, Environment, GlobalTransform, LinearMotion,
-    Material, Mesh, Name, Orbit, Parent, PointLight, PostEffect, PreviousTransform, ShadowFilter,
-    ShadowSettings, Spin, SpotLight, Teleported, Time, Transform, remove_parent, set_parent,
+    Material, Mesh, MorphWeights, Name, Orbit, Parent, PointLight, PostEffect, PreviousTransform,
+    ShadowFilter, ShadowSettings, Spin, SpotLight, Teleported, Time, Transform, remove_parent,
+    set_parent,
 };
 
 pub use effects::{Inspect, effect_catalogue, effect_params};
@@ -422,6 +423,8 @@ pub enum Edit {
     AmbientLight(Entity, AmbientLight),
     /// Sets the entity's `Material`.
     Material(Entity, Box<Material>),
+    /// Sets the entity's `MorphWeights` (this frame's; last frame's stay, so the change blurs).
+    MorphWeights(Entity, MorphWeights),
     /// The camera's own settings (its post stack is edited with [`Edit::Stack`]).
     CameraView(Entity, CameraView),
     /// A change to a camera's post stack.
@@ -496,6 +499,7 @@ pub fn apply(world: &mut World, edit: Edit) -> bool {
         Edit::Environment(e, v) => set(world, e, *v),
         Edit::AmbientLight(e, v) => set(world, e, v),
         Edit::Material(e, v) => set(world, e, *v),
+        Edit::MorphWeights(e, v) => set(world, e, v),
         Edit::CameraView(e, v) => match world.get::<&mut Camera>(e) {
             Ok(mut c) => {
                 c.fov_y = v.fov_y;
@@ -600,7 +604,7 @@ pub fn component_names(world: &World, entity: Entity) -> Vec<&'static str> {
     let Ok(e) = world.entity(entity) else {
         return Vec::new();
     };
-    let known: [(&str, bool); 21] = [
+    let known: [(&str, bool); 22] = [
         ("Transform", e.has::<Transform>()),
         ("PreviousTransform", e.has::<PreviousTransform>()),
         ("GlobalTransform", e.has::<GlobalTransform>()),
@@ -609,6 +613,7 @@ pub fn component_names(world: &World, entity: Entity) -> Vec<&'static str> {
         ("Name", e.has::<Name>()),
         ("Mesh", e.has::<Mesh>()),
         ("Material", e.has::<Material>()),
+        ("MorphWeights", e.has::<MorphWeights>()),
         ("Camera", e.has::<Camera>()),
         ("DirectionalLight", e.has::<DirectionalLight>()),
         ("PointLight", e.has::<PointLight>()),
@@ -851,6 +856,18 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
         world,
         entity,
         edits,
+        |m: &mut MorphWeights| {
+            ui.label(format!("morph weights ({} targets)", m.weights.len()));
+            for (t, w) in m.weights.iter_mut().enumerate() {
+                slider(ui, &format!("target {t}"), w, -1.0..=2.0);
+            }
+        },
+        |m| Edit::MorphWeights(entity, m),
+    );
+    edit_copy(
+        world,
+        entity,
+        edits,
         |l: &mut AmbientLight| {
             ui.label("ambient light");
             color(ui, "colour", &mut l.color);
@@ -991,6 +1008,13 @@ mod tests {
         };
         assert!(apply(&mut world, Edit::SpotLight(spot, narrow)));
         assert_eq!(*world.get::<&SpotLight>(spot).unwrap(), narrow);
+        let blob = world.spawn((Transform::IDENTITY, MorphWeights::new(vec![0.0, 0.0])));
+        let bent = MorphWeights {
+            weights: vec![0.5, -0.25],
+            previous: vec![0.0, 0.0],
+        };
+        assert!(apply(&mut world, Edit::MorphWeights(blob, bent.clone())));
+        assert_eq!(*world.get::<&MorphWeights>(blob).unwrap(), bent);
         world.despawn(light).unwrap();
         assert!(!apply(&mut world, Edit::PointLight(light, red)));
     }
