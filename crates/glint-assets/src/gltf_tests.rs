@@ -370,6 +370,41 @@ fn missing_normals_become_flat_normals() {
 }
 
 #[test]
+fn morph_targets_survive_flat_normals_and_load_with_their_weights() {
+    // The bent quad without NORMAL again, with a target lifting every vertex by its index and
+    // default weights on the mesh: the split vertices keep their own offsets.
+    let p = [
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(0.0, 0.0, -1.0),
+    ];
+    let lift: Vec<Vec3> = (0..4).map(|i| Vec3::Y * i as f32).collect();
+    let mut b = Builder::default();
+    let pa = b.vec3(&p, true);
+    let ta = b.vec3(&lift, true);
+    let ia = b.indices(&[0, 1, 2, 0, 3, 1], 5123);
+    let rest = format!(
+        r#""meshes":[{{"primitives":[{{"attributes":{{"POSITION":{pa}}},"indices":{ia},"targets":[{{"POSITION":{ta}}}]}}],"weights":[0.75]}}],"nodes":[{{"mesh":0}}]"#
+    );
+    let (world, _) = load_str(&b.embedded(&rest)).unwrap();
+    let (entity, mesh) = {
+        let mut q = world.query::<(hecs::Entity, &Mesh)>();
+        let (e, m) = q.iter().next().unwrap();
+        (e, m.clone())
+    };
+    let data = mesh.data();
+    data.validate().unwrap();
+    assert_eq!(data.morph_targets.len(), 1);
+    for (i, q) in data.positions.iter().enumerate() {
+        let original = p.iter().position(|o| o == q).unwrap();
+        assert_eq!(data.morph_targets[0].positions[i], lift[original], "{i}");
+    }
+    let weights = world.get::<&glint_scene::MorphWeights>(entity).unwrap();
+    assert_eq!(weights.weights, vec![0.75]);
+}
+
+#[test]
 fn hierarchy_composes_a_rotated_scaled_parent() {
     let (b, _) = quad_file("");
     let parent_r = Quat::from_rotation_y(std::f32::consts::FRAC_PI_2);

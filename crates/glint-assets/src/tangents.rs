@@ -165,6 +165,17 @@ pub fn generate_tangents(mesh: &mut MeshData) -> TangentReport {
                             mesh.joints.push(joints);
                             mesh.weights.push(mesh.weights[v]);
                         }
+                        for target in &mut mesh.morph_targets {
+                            for stream in [
+                                &mut target.positions,
+                                &mut target.normals,
+                                &mut target.tangents,
+                            ] {
+                                if let Some(&d) = stream.get(v) {
+                                    stream.push(d);
+                                }
+                            }
+                        }
                         tangents.push(Some(t));
                         copies[v].push((t, index));
                         report.split_vertices += 1;
@@ -274,6 +285,10 @@ mod tests {
         m.colors = m.positions.iter().map(|p| p.extend(1.0)).collect();
         m.joints = (0..6).map(|i| [i as u16, 0, 0, 0]).collect();
         m.weights = vec![glam::Vec4::X; 6];
+        m.morph_targets = vec![glint_scene::MorphTarget {
+            positions: m.positions.iter().map(|p| *p * 0.5).collect(),
+            ..Default::default()
+        }];
         let r = generate_tangents(&mut m);
         check_finite_orthonormal(&m);
         m.validate().unwrap();
@@ -285,6 +300,7 @@ mod tests {
             assert_eq!(m.uvs1[i], m.uvs1[original]);
             assert_eq!(m.colors[i], p.extend(1.0));
             assert_eq!(m.joints[i], [original as u16, 0, 0, 0]);
+            assert_eq!(m.morph_targets[0].positions[i], *p * 0.5);
         }
         assert_eq!(r.fallback_vertices, 0);
         assert!(r.split_vertices >= 2, "the seam vertices are split: {r:?}");

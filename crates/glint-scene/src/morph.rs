@@ -34,7 +34,8 @@ impl MorphWeights {
         }
     }
 
-    /// Whether every weight is finite and within [`MORPH_WEIGHT_LIMIT`].
+    /// Whether every weight (this frame's and last frame's, all of them) is finite and within
+    /// [`MORPH_WEIGHT_LIMIT`]. A draw checks only those it uses.
     pub fn is_usable(&self) -> bool {
         self.weights
             .iter()

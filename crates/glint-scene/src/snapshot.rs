@@ -12,7 +12,7 @@ use crate::light::{
 };
 use crate::material::Material;
 use crate::mesh::Mesh;
-use crate::morph::{MorphWeights, usable_weights};
+use crate::morph::{MORPH_WEIGHT_LIMIT, MorphWeights, usable_weights};
 use crate::skin::Skin;
 use crate::time::Time;
 use crate::transform::{PreviousTransform, Teleported, Transform};
@@ -318,7 +318,14 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             };
             (weights, previous)
         });
-        if morphed.is_some() && morph.is_some_and(|m| !m.is_usable()) {
+        // Only the weights the draw uses count: its targets' of this frame and of the one
+        // it blurs from.
+        let usable = |w: &[f32]| {
+            w.iter()
+                .take(targets)
+                .all(|w| w.abs() <= MORPH_WEIGHT_LIMIT)
+        };
+        if morphed.is_some_and(|(now, before)| !usable(now) || !usable(before)) {
             scene.skipped.push(Skipped {
                 entity,
                 reason: "morph weights NaN or past ±16",

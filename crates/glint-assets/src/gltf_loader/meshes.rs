@@ -354,8 +354,15 @@ pub(super) fn fan_to_list(fan: &[u32]) -> Vec<u32> {
 }
 
 /// Splits the vertices per triangle and gives each its face normal (a zero-area face gets +Z).
+/// Morph targets split with them; their normal offsets are dropped (a face normal of the base
+/// mesh plus an offset is no face normal of the morphed one).
 pub(super) fn flat_normals(mesh: &mut MeshData, keep_tangents: bool) {
     let old = std::mem::take(mesh);
+    mesh.morph_targets = old
+        .morph_targets
+        .iter()
+        .map(|_| glint_scene::MorphTarget::default())
+        .collect();
     for tri in old.indices.chunks_exact(3) {
         let [a, b, c] = [tri[0], tri[1], tri[2]].map(|i| i as usize);
         let (pa, pb, pc) = (old.positions[a], old.positions[b], old.positions[c]);
@@ -371,6 +378,12 @@ pub(super) fn flat_normals(mesh: &mut MeshData, keep_tangents: bool) {
             mesh.weights.extend(old.weights.get(v));
             if keep_tangents {
                 mesh.tangents.push(old.tangents[v]);
+            }
+            for (to, from) in mesh.morph_targets.iter_mut().zip(&old.morph_targets) {
+                to.positions.extend(from.positions.get(v));
+                if keep_tangents {
+                    to.tangents.extend(from.tangents.get(v));
+                }
             }
         }
     }

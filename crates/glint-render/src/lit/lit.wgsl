@@ -295,13 +295,12 @@ fn vs_main(
     var prev_vertex = in.position;
 //#if MORPHED
     // The targets' offsets first, then the joints (glTF's order).
-    let row = morph_row(object.material.y);
-    let morphed = morph(row, vertex_index, Morphed(in.position, in.normal, in.tangent.xyz));
+    let morphed = morph(object.material.y, vertex_index, Morphed(in.position, in.normal, in.tangent.xyz));
     local_position = morphed.position;
     vertex_normal = morphed.normal;
     vertex_tangent = morphed.tangent;
 //#if VELOCITY
-    prev_vertex = morph_previous_position(row, vertex_index, in.position);
+    prev_vertex = morph_previous_position(object.material.y, vertex_index, in.position);
 //#endif
 //#endif
 //#if SKINNED

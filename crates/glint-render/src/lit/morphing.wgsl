@@ -10,14 +10,19 @@ struct Morphed {
     tangent: vec3<f32>,
 }
 
-fn morph_row(object_y: u32) -> u32 {
-    return (object_y >> 1u) - 1u;
+// Where an object's row starts in `morph_words`, or none (a draw the table left out: its mesh
+// did not fit, so it is drawn unmorphed rather than read out of bounds).
+fn morph_row_start(object_y: u32) -> u32 {
+    return ((object_y >> 1u) - 1u) * 4u;
 }
 
-// Vertex `vertex` of row `row`'s mesh plus each target's offsets times its weight (glTF: before
-// skinning). A weight of 0 skips its target: the loop is uniform across a draw.
-fn morph(row: u32, vertex: u32, base: Morphed) -> Morphed {
-    let at = row * 4u;
+// Vertex `vertex` of the object's mesh plus each target's offsets times its weight (glTF:
+// before skinning). A weight of 0 skips its target: the loop is uniform across a draw.
+fn morph(object_y: u32, vertex: u32, base: Morphed) -> Morphed {
+    if (object_y >> 1u) == 0u {
+        return base;
+    }
+    let at = morph_row_start(object_y);
     let first = morph_words[at];
     let targets = morph_words[at + 1u];
     let vertices = morph_words[at + 2u];
@@ -36,8 +41,11 @@ fn morph(row: u32, vertex: u32, base: Morphed) -> Morphed {
 }
 
 // The vertex's position with last frame's weights (for velocity).
-fn morph_previous_position(row: u32, vertex: u32, position: vec3<f32>) -> vec3<f32> {
-    let at = row * 4u;
+fn morph_previous_position(object_y: u32, vertex: u32, position: vec3<f32>) -> vec3<f32> {
+    if (object_y >> 1u) == 0u {
+        return position;
+    }
+    let at = morph_row_start(object_y);
     let first = morph_words[at];
     let targets = morph_words[at + 1u];
     let vertices = morph_words[at + 2u];

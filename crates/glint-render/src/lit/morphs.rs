@@ -18,8 +18,11 @@ pub struct MorphTable {
     words: GrowableBuffer,
     /// Changes whenever a buffer is made anew (bind groups holding them are rebuilt then).
     pub(crate) generation: u64,
-    /// The meshes in `deltas`, in order, with where each starts (in vec4s).
-    resident: Vec<(u64, u32)>,
+    /// The meshes in `deltas`, in order, with where each starts (in vec4s) and each target's
+    /// longest position offset.
+    resident: Vec<(u64, u32, Vec<f32>)>,
+    /// Meshes left out because the table would pass the device's binding limit (said once).
+    too_large: Vec<u64>,
     /// This frame's words, kept between frames so that a frame allocates nothing.
     frame_words: Vec<u32>,
     delta_scratch: Vec<Vec4>,
@@ -75,6 +78,7 @@ impl MorphTable {
             frame_words: Vec::new(),
             delta_scratch: Vec::new(),
             set_scratch: Vec::new(),
+            too_large: Vec::new(),
         }
     }
 
@@ -100,7 +104,7 @@ impl MorphTable {
             }
         }
         let same = set.len() == self.resident.len()
-            && set.iter().zip(&self.resident).all(|(a, (b, _))| a == b);
+            && set.iter().zip(&self.resident).all(|(a, (b, _, _))| a == b);
         let mut grew = false;
         if !same {
             self.resident.clear();
@@ -110,8 +114,23 @@ impl MorphTable {
                     continue;
                 };
                 let data = d.mesh.data();
-                self.resident.push((id, self.delta_scratch.len() as u32));
                 let n = data.vertex_count();
+                // Three vec4s a target a vertex; a table past the binding limit cannot be bound.
+                let bytes = (self.delta_scratch.len() + 3 * n * data.morph_targets.len()) * 16;
+                if bytes as u64 > device.limits().max_storage_buffer_binding_size / 2 {
+                    if !self.too_large.contains(&id) {
+                        self.too_large.push(id);
+                        log::warn!(
+                            "glint: a mesh's {} morph targets of {n} vertices do not fit the \
+                             morph table's binding limit; it is drawn unmorphed",
+                            data.morph_targets.len()
+                        );
+                    }
+                    continue;
+                }
+                let reach = data.morph_targets.iter().map(|t| t.reach()).collect();
+                self.resident
+                    .push((id, self.delta_scratch.len() as u32, reach));
                 for target in &data.morph_targets {
                     let at =
                         |s: &[glam::Vec3], v: usize| s.get(v).map_or(Vec4::ZERO, |d| d.extend(0.0));
@@ -134,9 +153,9 @@ impl MorphTable {
         self.frame_words.resize(morphed * 4, 0);
         let mut row = 0usize;
         for d in draws {
-            let (Some(m), Some(&(_, first))) = (
+            let (Some(m), Some((_, first, reaches))) = (
                 &d.morph,
-                self.resident.iter().find(|(id, _)| *id == d.mesh.id()),
+                self.resident.iter().find(|(id, _, _)| *id == d.mesh.id()),
             ) else {
                 out.rows.push(0);
                 out.reach.push(0.0);
@@ -146,7 +165,7 @@ impl MorphTable {
             let targets = data.morph_targets.len();
             let weights_at = self.frame_words.len() as u32;
             self.frame_words[row * 4..row * 4 + 4].copy_from_slice(&[
-                first,
+                *first,
                 targets as u32,
                 data.vertex_count() as u32,
                 weights_at,
@@ -156,11 +175,10 @@ impl MorphTable {
                 .extend((0..targets).map(|t| weight(&m.weights, t).to_bits()));
             self.frame_words
                 .extend((0..targets).map(|t| weight(&m.previous, t).to_bits()));
-            let reach = data
-                .morph_targets
+            let reach = reaches
                 .iter()
                 .enumerate()
-                .map(|(t, target)| weight(&m.weights, t).abs() * target.reach())
+                .map(|(t, r)| weight(&m.weights, t).abs() * r)
                 .sum();
             out.rows.push(row as u32 + 1);
             out.reach.push(reach);

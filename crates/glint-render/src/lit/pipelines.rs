@@ -44,7 +44,14 @@ pub struct LitPass {
 fn layouts(device: &wgpu::Device, uniform_lights: bool) -> Layouts {
     let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
         binding,
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        // The joint and morph tables are the vertex stage's alone: storage buffers a stage
+        // sees count against its limit (8 on many adapters), and in storage-lights mode the
+        // fragment stage has five of its own.
+        visibility: if matches!(binding, 5 | 6 | 8 | 9) {
+            wgpu::ShaderStages::VERTEX
+        } else {
+            wgpu::ShaderStages::VERTEX_FRAGMENT
+        },
         ty: wgpu::BindingType::Buffer {
             ty,
             has_dynamic_offset: false,

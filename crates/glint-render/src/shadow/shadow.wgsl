@@ -20,11 +20,8 @@ struct Object {
 // The caster's vertex with its morph targets' offsets where it has a row (uniform across a
 // draw: one branch per vertex, no pipeline per case).
 fn caster_position(o: Object, position: vec3<f32>, vertex: u32) -> vec3<f32> {
-    if (o.material.y >> 1u) == 0u {
-        return position;
-    }
     let base = Morphed(position, vec3<f32>(0.0), vec3<f32>(0.0));
-    return morph(morph_row(o.material.y), vertex, base).position;
+    return morph(o.material.y, vertex, base).position;
 }
 
 @vertex

@@ -191,11 +191,22 @@ struct Front {
     steer_miss: f32,
 }
 
-// Whether a surface moving along vq is one the line along `line` counts too: within 25° of it.
-// A surface is counted by the lines that run along its motion; where both lines do, each
-// counts it half (so two lines one way average, and two ways add up).
-fn shared_with(vq: vec2<f32>, line: vec2<f32>) -> f32 {
-    return select(1.0, 0.5, abs(dot(vq, line)) > 0.9063 * length(vq) * length(line));
+// Whether vq runs along `line` (within 25° of it, either way; a zero line runs along nothing).
+fn along_line(vq: vec2<f32>, line: vec2<f32>) -> bool {
+    return abs(dot(vq, line)) > 0.9063 * length(vq) * length(line);
+}
+
+// The share of a surface moving along vq that the line along `line` counts, the other line
+// running along `other`: a surface is counted by the lines that run along its motion, half by
+// each where both do (so two lines one way average, and two ways add up); one that runs along
+// the other line only is that line's; one along neither is counted where it is found.
+fn line_share(vq: vec2<f32>, line: vec2<f32>, other: vec2<f32>) -> f32 {
+    let on_this = along_line(vq, line);
+    let on_other = along_line(vq, other);
+    if on_this && on_other {
+        return 0.5;
+    }
+    return select(1.0, 0.0, on_other);
 }
 
 // `count` samples forward along v from pos (jittered): each surface in front of p (view depth
@@ -225,7 +236,7 @@ fn front_along(
         }
         let vq = blur_velocity(sample.xy);
         let full = front * reach(o, vq) * spacing;
-        let cover = full * shared_with(vq, other);
+        let cover = full * line_share(vq, v, other);
         let c = load0(q).rgb;
         f.cover += cover;
         f.colour += cover * c;
@@ -319,7 +330,7 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
             let front = smoothstep(0.01, 0.03, -relative);
             let behind = smoothstep(0.01, 0.03, relative);
             let cover = reach(o, vq) * spacing;
-            let counted = front * cover * shared_with(vq, vn);
+            let counted = front * cover * line_share(vq, vp, vn);
             own_front += counted;
             own_front_color += counted * c;
             let same = 1.0 - front - behind;
