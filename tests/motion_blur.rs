@@ -256,7 +256,7 @@ fn streak_length_is_velocity_times_shutter() {
 
 #[test]
 fn hard_cases_against_supersampled_truth() {
-    // Bounds: measured on lavapipe (cube 0.0066, wheel 0.035, pan 0.065, toward 0.013, thin
+    // Bounds: measured on lavapipe (cube 0.0067, wheel 0.035, pan 0.061, toward 0.013, thin
     // 0.012) with margin; the no-blur frame is 0.092, 0.094, 0.21, 0.019, 0.047 off. (Before
     // the gather followed a second direction, the wheel was 0.059 and the thin bar 0.015.)
     for (kind, frame, bound) in [
@@ -300,7 +300,7 @@ fn rmse_where_it_moves(img: &HdrImage, truth: &HdrImage, sharp: &HdrImage) -> f6
 fn limbs_crossing_each_other_blur_toward_their_truth() {
     // Two skinned legs swinging opposite ways across each other: one tile holds two
     // directions, which a gather along the tile's one dominant velocity cannot follow (it was
-    // 0.80 × the sharp frame's error; now 0.46 at 256 × 192). Bound: the 0.6.
+    // 0.80 × the sharp frame's error; now 0.48 at 256 × 192). Bound: the 0.6.
     let (w, h) = (256, 192);
     let mut world = World::new();
     let cam = motion_scene(&mut world, MotionScene::CrossingLimbs, w, h);
