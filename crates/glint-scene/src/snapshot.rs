@@ -40,7 +40,7 @@ pub struct DrawItem {
     /// The morph weights of a morphed mesh, one per target (missing ones 0), this frame's and
     /// last frame's (equal on a cut); `None` where the mesh has no targets. An entity without
     /// [`MorphWeights`] draws its base mesh (all weights 0); one whose weights are NaN or past
-    /// ±[`MORPH_WEIGHT_LIMIT`](crate::MORPH_WEIGHT_LIMIT) is skipped.
+    /// ±[`MORPH_WEIGHT_LIMIT`] is skipped.
     pub morph: Option<MorphWeights>,
 }
 
