@@ -77,7 +77,15 @@ fn the_quick_report_measures_every_study_and_its_defaults_hold() {
                     r["setting"]
                 );
             }
-            assert!(r["gpu_ms"].as_f64().unwrap() > 0.0, "{name}: no GPU time");
+            // A study's baseline row without the effect (the sharp frame of the crossing
+            // limbs) runs none of its passes: 0 ms is its true cost.
+            let baseline = r["setting"]
+                .as_str()
+                .is_some_and(|s| s.contains("(no blur)"));
+            assert!(
+                r["gpu_ms"].as_f64().unwrap() > 0.0 || baseline,
+                "{name}: no GPU time"
+            );
         }
         if tradeoff {
             assert_eq!(
