@@ -9,21 +9,21 @@ use glam::Vec4;
 use glint_scene::lut::Lut3d;
 use glint_scene::post::PostEffect;
 
+use super::params::{ParamLayout, PostParams};
 use super::{Composer, ParamContext};
 
-/// A per-pixel effect: a WGSL function the fused pass calls on each pixel.
+/// A per-pixel effect: a WGSL function the fused pass calls on each pixel, with its typed
+/// parameters (`post_params!`).
 pub trait FusedEffect {
+    /// Its parameters: a Rust struct whose WGSL twin the function takes.
+    type Params: PostParams;
     /// WGSL defining the effect's function (included once in each fused pass that uses it).
     fn wgsl(&self) -> &str;
     /// The function's name without its `fx_` prefix (the prefix is the convention for built-in
-    /// effects, `fn fx_NAME(c: vec4<f32>, uv: vec2<f32>, px: vec2<u32>, p0: vec4<f32>, …)`).
+    /// effects, `fn fx_NAME(c: vec4<f32>, uv: vec2<f32>, px: vec2<u32>, p: NameParams)`).
     fn function(&self) -> &str;
-    /// How many `vec4` parameters the function takes.
-    fn param_count(&self) -> usize {
-        1
-    }
-    /// This frame's parameters, `p0, p1, …`; exactly [`FusedEffect::param_count`] of them.
-    fn params(&self, cx: &ParamContext) -> Vec<Vec4>;
+    /// This frame's parameters.
+    fn params(&self, cx: &ParamContext) -> Self::Params;
     /// A 3D LUT the function samples (then it is bound to the pass).
     fn lut(&self) -> Option<&Arc<Lut3d>> {
         None
@@ -33,15 +33,19 @@ pub trait FusedEffect {
     fn structure(&self) -> Vec<u64> {
         Vec::new()
     }
-    /// The call expression, given the WGSL names of its parameters and of its LUT.
-    fn call(&self, params: &[String], _lut: Option<&str>) -> String {
-        format!("fx_{}(c, uv, px, {})", self.function(), params.join(", "))
+    /// The call expression, given the WGSL expression of its parameters (`name_params(slot)`)
+    /// and the name of its LUT.
+    fn call(&self, params: &str, _lut: Option<&str>) -> String {
+        format!("fx_{}(c, uv, px, {params})", self.function())
     }
 }
 
 /// A neighbourhood effect: passes of its own, reading the current image (and the scene's depth
-/// or velocity where it says so), with targets of its own.
+/// or velocity where it says so), with targets of its own. Every pass of the effect reads one
+/// parameter struct (its shader module gets the struct's WGSL and reader).
 pub trait PassEffect {
+    /// Its passes' parameters.
+    type Params: PostParams;
     /// What changes its passes or targets (anything else must be a uniform).
     fn structure(&self) -> Vec<u64> {
         Vec::new()
@@ -50,15 +54,89 @@ pub trait PassEffect {
     /// `c.current` at its result.
     fn plan(&self, index: usize, c: &mut Composer);
     /// The parameters of its pass numbered `stage` this frame.
-    fn uniforms(&self, stage: u8, cx: &ParamContext) -> Vec<Vec4>;
+    fn uniforms(&self, stage: u8, cx: &ParamContext) -> Self::Params;
+}
+
+/// A [`FusedEffect`] as the fused pass sees it, parameters packed: any per-pixel effect.
+pub trait AnyFused {
+    /// [`FusedEffect::wgsl`].
+    fn wgsl(&self) -> &str;
+    /// [`FusedEffect::function`].
+    fn function(&self) -> &str;
+    /// The layout of its parameters.
+    fn layout(&self) -> ParamLayout;
+    /// How many `vec4`s its parameters take.
+    fn param_count(&self) -> usize {
+        self.layout().vec4s()
+    }
+    /// This frame's parameters, packed: exactly [`AnyFused::param_count`] `vec4`s.
+    fn packed_params(&self, cx: &ParamContext) -> Vec<Vec4>;
+    /// [`FusedEffect::lut`].
+    fn lut(&self) -> Option<&Arc<Lut3d>>;
+    /// [`FusedEffect::structure`].
+    fn structure(&self) -> Vec<u64>;
+    /// [`FusedEffect::call`].
+    fn call(&self, params: &str, lut: Option<&str>) -> String;
+}
+
+impl<T: FusedEffect> AnyFused for T {
+    fn wgsl(&self) -> &str {
+        FusedEffect::wgsl(self)
+    }
+    fn function(&self) -> &str {
+        FusedEffect::function(self)
+    }
+    fn layout(&self) -> ParamLayout {
+        T::Params::LAYOUT
+    }
+    fn packed_params(&self, cx: &ParamContext) -> Vec<Vec4> {
+        FusedEffect::params(self, cx).pack()
+    }
+    fn lut(&self) -> Option<&Arc<Lut3d>> {
+        FusedEffect::lut(self)
+    }
+    fn structure(&self) -> Vec<u64> {
+        FusedEffect::structure(self)
+    }
+    fn call(&self, params: &str, lut: Option<&str>) -> String {
+        FusedEffect::call(self, params, lut)
+    }
+}
+
+/// A [`PassEffect`] as the plan and the runner see it, parameters packed: any neighbourhood
+/// effect.
+pub trait AnyPasses {
+    /// [`PassEffect::structure`].
+    fn structure(&self) -> Vec<u64>;
+    /// [`PassEffect::plan`].
+    fn plan(&self, index: usize, c: &mut Composer);
+    /// The layout of its parameters.
+    fn layout(&self) -> ParamLayout;
+    /// The parameters of pass `stage` this frame, packed.
+    fn packed_uniforms(&self, stage: u8, cx: &ParamContext) -> Vec<Vec4>;
+}
+
+impl<T: PassEffect> AnyPasses for T {
+    fn structure(&self) -> Vec<u64> {
+        PassEffect::structure(self)
+    }
+    fn plan(&self, index: usize, c: &mut Composer) {
+        PassEffect::plan(self, index, c)
+    }
+    fn layout(&self) -> ParamLayout {
+        T::Params::LAYOUT
+    }
+    fn packed_uniforms(&self, stage: u8, cx: &ParamContext) -> Vec<Vec4> {
+        PassEffect::uniforms(self, stage, cx).pack()
+    }
 }
 
 /// An effect's GPU side.
 pub enum GpuSide<'a> {
     /// A per-pixel effect, run as a step of a fused pass.
-    Fused(&'a dyn FusedEffect),
+    Fused(&'a dyn AnyFused),
     /// A neighbourhood effect, with passes of its own.
-    Passes(&'a dyn PassEffect),
+    Passes(&'a dyn AnyPasses),
 }
 
 macro_rules! gpu_side {

@@ -15,7 +15,7 @@ use glam::Vec4;
 use glint_scene::PostStack;
 use glint_scene::lut::Lut3d;
 
-use super::{FusedEffect, GpuSide, ParamContext, RunStep, Shader, gpu};
+use super::{AnyFused, GpuSide, ParamContext, RunStep, Shader, gpu};
 
 /// The most `vec4` parameters and LUTs one fused pass holds; longer runs split.
 pub const MAX_PARAMS: usize = super::PARAM_VEC4S;
@@ -33,7 +33,7 @@ pub struct FusedStep {
 
 /// The per-pixel last pass of a neighbourhood effect, at the head of a fused program:
 /// `fn FUNCTION(pos: vec2<f32>) -> vec4<f32>` in the effect's shader, reading the pass's inputs
-/// (t0..t3) and its own uniforms from `u.p[0]` on.
+/// (t0..t3) and its effect's parameter struct at slot 0 (`name_params(0u)`).
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct FusedHead {
     /// The pass's name (the fused pass takes it).
@@ -46,8 +46,21 @@ pub struct FusedHead {
     pub effect: usize,
     /// Which of the effect's passes it is, for its uniforms.
     pub stage: u8,
-    /// How many `vec4` uniforms it reads.
-    pub params: usize,
+}
+
+impl FusedHead {
+    /// Its effect's parameter layout, in `stack` (none if the stack has no such effect).
+    pub fn layout(&self, stack: &PostStack) -> Option<super::params::ParamLayout> {
+        match stack.effects.get(self.effect).map(gpu) {
+            Some(GpuSide::Passes(e)) => Some(e.layout()),
+            _ => None,
+        }
+    }
+
+    /// How many `vec4`s of the uniform block its parameters take (the steps' start after them).
+    pub fn param_count(&self, stack: &PostStack) -> usize {
+        self.layout(stack).map_or(0, |l| l.vec4s())
+    }
 }
 
 /// A fused per-pixel pass: its head (if a neighbourhood effect's last pass leads it), its steps
@@ -104,7 +117,7 @@ impl FusedProgram {
     }
 
     /// The fused effects of this pass in `stack`, in order.
-    fn effects<'a>(&self, stack: &'a PostStack) -> impl Iterator<Item = &'a dyn FusedEffect> {
+    fn effects<'a>(&self, stack: &'a PostStack) -> impl Iterator<Item = &'a dyn AnyFused> {
         self.steps
             .iter()
             .filter_map(|step| match stack.effects.get(step.effect).map(gpu) {
@@ -117,6 +130,9 @@ impl FusedProgram {
     pub fn source(&self, stack: &PostStack) -> String {
         let mut src = String::from(super::COMMON_WGSL);
         if let Some(head) = &self.head {
+            if let Some(layout) = head.layout(stack) {
+                src.push_str(&layout.wgsl());
+            }
             src.push_str(head.shader.wgsl);
             src.push('\n');
         }
@@ -162,8 +178,9 @@ impl FusedProgram {
         src
     }
 
-    /// Appends the effects' functions (each once) and their LUT declarations (`binding(k)`
-    /// places the k-th) to `src`; returns the body that applies them to `c` in order.
+    /// Appends the effects' parameter structs and functions (each once) and their LUT
+    /// declarations (`binding(k)` places the k-th) to `src`; returns the body that applies them
+    /// to `c` in order, each reading its parameters from its slot of `u.p`.
     fn functions(
         &self,
         stack: &PostStack,
@@ -171,13 +188,17 @@ impl FusedProgram {
         binding: impl Fn(usize) -> String,
     ) -> String {
         let mut included: Vec<&str> = Vec::new();
+        let mut structs: Vec<&str> = Vec::new();
         let mut body = String::new();
-        let mut slot = self.head.as_ref().map_or(0, |h| h.params);
+        let mut slot = self.head.as_ref().map_or(0, |h| h.param_count(stack));
         let mut lut = 0;
         for effect in self.effects(stack) {
-            let params: Vec<String> = (0..effect.param_count())
-                .map(|k| format!("u.p[{}]", slot + k))
-                .collect();
+            let layout = effect.layout();
+            if !structs.contains(&layout.name) {
+                structs.push(layout.name);
+                src.push_str(&layout.wgsl());
+            }
+            let params = format!("{}({slot}u)", layout.reader());
             let lut_name = effect.lut().map(|_| {
                 src.push_str(&format!(
                     "{} var lut{lut}: texture_3d<f32>;\n",
@@ -215,14 +236,12 @@ impl FusedProgram {
     /// This frame's parameters: the head's, then the steps' in order.
     pub fn params(&self, cx: &ParamContext) -> Vec<Vec4> {
         let mut params = Vec::new();
-        if let Some(head) = &self.head {
-            if let Some(GpuSide::Passes(e)) = cx.stack.effects.get(head.effect).map(gpu) {
-                params = e.uniforms(head.stage, cx);
-            }
-            // The steps' slots start after the head's, whatever it returned.
-            params.resize(head.params, Vec4::ZERO);
+        if let Some(head) = &self.head
+            && let Some(GpuSide::Passes(e)) = cx.stack.effects.get(head.effect).map(gpu)
+        {
+            params = e.packed_uniforms(head.stage, cx);
         }
-        params.extend(self.effects(cx.stack).flat_map(|f| f.params(cx)));
+        params.extend(self.effects(cx.stack).flat_map(|f| f.packed_params(cx)));
         params
     }
 }

@@ -16,6 +16,7 @@ pub mod fxaa;
 pub mod kawase;
 pub mod lift_gamma_gain;
 pub mod motion;
+pub mod params;
 pub mod runner;
 
 use std::sync::Arc;
@@ -28,7 +29,7 @@ use crate::targets::{
     DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, TargetDesc, TargetRole, VELOCITY_FORMAT,
 };
 
-pub use effect::{FusedEffect, GpuSide, PassEffect, gpu};
+pub use effect::{AnyFused, AnyPasses, FusedEffect, GpuSide, PassEffect, gpu};
 pub use fused::{FusedHead, FusedProgram};
 
 /// The WGSL every post pass starts with: the uniform block and colour helpers (`pixel.wgsl`),
@@ -71,7 +72,7 @@ pub(crate) use stages;
 pub struct Shader {
     /// Its name, the label of the pipelines built from it.
     pub name: &'static str,
-    /// Its WGSL, compiled after [`COMMON_WGSL`].
+    /// Its WGSL, compiled after [`COMMON_WGSL`] and its effect's parameter struct.
     pub wgsl: &'static str,
 }
 
@@ -128,6 +129,30 @@ pub struct PostPass {
 }
 
 impl Eq for PostPass {}
+
+impl PostPass {
+    /// The pipeline label, the WGSL and the fragment entry of this pass in `stack` (the stack its
+    /// plan was built from).
+    pub fn source(&self, stack: &PostStack) -> (&'static str, String, &'static str) {
+        match &self.program {
+            Program::Fused(f) => ("glint fused post", f.source(stack), "fs_main"),
+            Program::Static { shader, entry } => {
+                let tiles = if self.tiles.is_some() {
+                    include_str!("tiles.wgsl")
+                } else {
+                    ""
+                };
+                // The effect's parameter struct and reader, which its shader calls.
+                let params = match self.effect.and_then(|i| stack.effects.get(i)).map(gpu) {
+                    Some(GpuSide::Passes(e)) => e.layout().wgsl(),
+                    _ => String::new(),
+                };
+                let source = format!("{COMMON_WGSL}\n{params}\n{}\n{tiles}", shader.wgsl);
+                (shader.name, source, entry)
+            }
+        }
+    }
+}
 
 /// What about an effect changes the passes or targets (anything else is a uniform): its name and
 /// whatever its GPU side says shapes its passes.
@@ -304,16 +329,14 @@ impl Composer<'_> {
     }
 
     /// Ends an effect with a per-pixel pass: `function(pos)` in `shader` (see [`FusedHead`]),
-    /// reading `inputs` and `params` uniforms of `stage`. The per-pixel effects that follow fuse
+    /// reading `inputs` and the uniforms of `stage`. The per-pixel effects that follow fuse
     /// into it; where a neighbourhood effect follows, it runs alone.
-    #[allow(clippy::too_many_arguments)]
     pub fn per_pixel_tail(
         &mut self,
         name: &'static str,
         effect: usize,
         (shader, function): (Shader, &'static str),
         stage: u8,
-        params: usize,
         inputs: Vec<usize>,
     ) {
         let head = FusedHead {
@@ -322,7 +345,6 @@ impl Composer<'_> {
             function,
             effect,
             stage,
-            params,
         };
         self.head = Some((head, inputs));
     }
@@ -369,7 +391,7 @@ pub(crate) fn compose(
         }
         let last = i == enabled.len();
         let mut head = c.head.take();
-        let head_params = head.as_ref().map_or(0, |(h, _)| h.params);
+        let head_params = head.as_ref().map_or(0, |(h, _)| h.param_count(stack));
         let mut chunks = split_run(&run, fuse, head_params);
         // A pending head leads the first pass; unfused, or with no per-pixel effect after it,
         // it is a pass of its own. Unfused, it never writes the output itself, so its HDR result
@@ -450,7 +472,7 @@ pub fn closes_in_lit(stack: &PostStack) -> Option<FusedProgram> {
 }
 
 /// A per-pixel effect of a run: its index in the stack, the effect and its GPU side.
-pub type RunStep<'a> = (usize, &'a PostEffect, &'a dyn FusedEffect);
+pub type RunStep<'a> = (usize, &'a PostEffect, &'a dyn AnyFused);
 
 /// Splits a per-pixel run into passes: one when fusing (more only past the uniform or LUT
 /// budget of a pass, whose first holds `head_params` of a head already), one per effect when not.
@@ -523,7 +545,7 @@ pub fn uniforms(pass: &PostPass, cx: &ParamContext) -> Vec<Vec4> {
         Program::Static { .. } => {
             let effect = pass.effect.and_then(|i| cx.stack.effects.get(i));
             if let Some(GpuSide::Passes(e)) = effect.map(gpu) {
-                u.extend(e.uniforms(pass.stage, cx));
+                u.extend(e.packed_uniforms(pass.stage, cx));
             }
         }
     }
@@ -533,6 +555,112 @@ pub fn uniforms(pass: &PostPass, cx: &ParamContext) -> Vec<Vec4> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every pass of `stack`'s plan (fused and not), parsed and validated as the runner builds it.
+    fn validate_passes(stack: &PostStack) -> usize {
+        let mut checked = 0;
+        for fuse in [true, false] {
+            let size = UVec2::new(64, 48);
+            let mut targets = vec![TargetDesc::new(
+                TargetRole::SceneColor,
+                "scene colour",
+                HDR_FORMAT,
+                size,
+                false,
+            )];
+            let composer = Composer {
+                targets: &mut targets,
+                passes: Vec::new(),
+                size,
+                current: 0,
+                head: None,
+                luma_alpha: None,
+            };
+            for (name, pass) in compose(stack, fuse, composer) {
+                let (_, src, entry) = pass.source(stack);
+                let module = naga::front::wgsl::parse_str(&src)
+                    .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&src)));
+                naga::valid::Validator::new(
+                    naga::valid::ValidationFlags::all(),
+                    naga::valid::Capabilities::all(),
+                )
+                .validate(&module)
+                .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&src)));
+                assert!(
+                    module.entry_points.iter().any(|e| e.name == entry),
+                    "{name}: no entry {entry}"
+                );
+                checked += 1;
+            }
+        }
+        checked
+    }
+
+    #[test]
+    fn every_effect_s_passes_compile_with_their_parameter_structs() {
+        use glint_scene::post::*;
+        let custom = CustomEffect {
+            enabled: true,
+            function: "tint".into(),
+            wgsl:
+                "fn tint(c: vec4<f32>, uv: vec2<f32>, p: vec4<f32>) -> vec4<f32> { return c * p; }"
+                    .into(),
+            params: Vec4::ONE,
+        };
+        let per_pixel: Vec<PostEffect> = vec![
+            Exposure::default().into(),
+            ColorCorrection::default().into(),
+            ColorGrade::new(Lut3d::identity(4)).into(),
+            Greyscale::default().into(),
+            Sepia::default().into(),
+            ColorReplace::default().into(),
+            Vignette::default().into(),
+            FilmGrain::default().into(),
+            LiftGammaGain::default().into(),
+            custom.into(),
+            Tonemap::default().into(),
+        ];
+        let neighbourhood: Vec<PostEffect> = vec![
+            EdgeDetect::default().into(),
+            EdgeDetect {
+                use_depth: true,
+                ..Default::default()
+            }
+            .into(),
+            BoxBlur::default().into(),
+            BoxBlur {
+                radius: 0,
+                ..Default::default()
+            }
+            .into(),
+            GaussianBlur::default().into(),
+            KawaseBlur::default().into(),
+            Bloom::default().into(),
+            DepthOfField::default().into(),
+            DepthOfField {
+                half_resolution: !DepthOfField::default().half_resolution,
+                ..Default::default()
+            }
+            .into(),
+            MotionBlur::default().into(),
+            Afterimage::default().into(),
+            Fxaa::default().into(),
+        ];
+        let mut checked = 0;
+        // Each neighbourhood effect alone, and with the per-pixel run after it (a fused head),
+        // and before it (FXAA reads a stored luma then).
+        for effect in &neighbourhood {
+            checked += validate_passes(&PostStack::new([effect.clone()]));
+            let mut after = vec![effect.clone()];
+            after.extend(per_pixel.iter().cloned());
+            checked += validate_passes(&PostStack::new(after));
+            let mut before = per_pixel.clone();
+            before.push(effect.clone());
+            checked += validate_passes(&PostStack::new(before));
+        }
+        checked += validate_passes(&PostStack::new(per_pixel.clone()));
+        assert!(checked > 100, "{checked} passes checked");
+    }
 
     #[test]
     fn the_shader_holds_the_parameter_budget() {

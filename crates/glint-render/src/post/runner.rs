@@ -14,7 +14,7 @@ use glint_scene::lut::Lut3d;
 
 use crate::fullscreen::{colour_pass, texture_entry, uniform_entry};
 
-use super::{PostPass, Program, Tiles};
+use super::{PostPass, Tiles};
 
 /// Uniform block size in `vec4`s: the header, then the parameters.
 const UNIFORM_VEC4S: usize = super::HEADER_VEC4S + super::PARAM_VEC4S;
@@ -268,22 +268,7 @@ impl PostRunner {
         format: wgpu::TextureFormat,
         size: glam::UVec2,
     ) -> PassBinding {
-        let (label, source, entry) = match &pass.program {
-            Program::Fused(f) => ("glint fused post", f.source(stack), "fs_main"),
-            Program::Static { shader, entry } => {
-                let tiles = if pass.tiles.is_some() {
-                    include_str!("tiles.wgsl")
-                } else {
-                    ""
-                };
-                let common = super::COMMON_WGSL;
-                (
-                    shader.name,
-                    format!("{common}\n{}\n{tiles}", shader.wgsl),
-                    *entry,
-                )
-            }
-        };
+        let (label, source, entry) = pass.source(stack);
         let key = PipelineKey {
             source,
             vertex: if pass.tiles.is_some() {

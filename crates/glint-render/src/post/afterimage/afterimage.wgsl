@@ -1,15 +1,16 @@
 // Afterimage: out = mix(current, history, persistence); fs_copy stores the result as the next
-// frame's history. p0: persistence, history valid (0 right after a resize or camera cut).
+// frame's history. The history is invalid right after a resize or a camera cut.
 
 @fragment
 fn fs_blend(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
     let current = sanitize(load0(p));
-    if u.p[0].y < 0.5 {
+    let params = afterimage_params(0u);
+    if !params.history_valid {
         return current;
     }
     let history = sanitize(load1(p));
-    return vec4<f32>(mix(current.rgb, history.rgb, clamp(u.p[0].x, 0.0, 0.999)), current.a);
+    return vec4<f32>(mix(current.rgb, history.rgb, clamp(params.persistence, 0.0, 0.999)), current.a);
 }
 
 @fragment

@@ -9,10 +9,11 @@
 // `sample1`): the prefilter sanitised what they read, and the downsamples' taps sit at quarter
 // and half texel offsets, where the hardware's weights are exact.
 
-// p0.x: threshold, p0.y: knee (fraction of threshold).
+// A soft knee (a fraction of the threshold) below the threshold.
 fn bright_pass(c: vec3<f32>) -> vec3<f32> {
-    let threshold = u.p[0].x;
-    let knee = threshold * u.p[0].y;
+    let params = bloom_params(0u);
+    let threshold = params.threshold;
+    let knee = threshold * params.knee;
     let brightness = max(c.r, max(c.g, c.b));
     var soft = clamp(brightness - threshold + knee, 0.0, 2.0 * knee);
     soft = soft * soft / (4.0 * knee + 1e-5);
@@ -70,12 +71,13 @@ fn fs_down(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     return inner * 0.125 + (corners + 2.0 * edges + 4.0 * centre) * (0.5 / 16.0);
 }
 
-// p0.x: a of the separable [a, 1 − 2a, a] make-up blur (0: none), p0.y: its tap spacing in
-// whole texels, p0.z: 1 where a level below is summed in (t1).
+// The separable [a, 1 − 2a, a] make-up blur (a = 0: none), its taps `blur_spacing` whole texels
+// apart, then the level below (t1) where there is one.
 @fragment
 fn fs_up(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    let a = u.p[0].x;
-    let spacing = i32(u.p[0].y);
+    let params = bloom_params(0u);
+    let a = params.blur_weight;
+    let spacing = i32(params.blur_spacing);
     var acc = load0(vec2<i32>(pos.xy));
     if a > 0.0 {
         var w = array<f32, 3>(a, 1.0 - 2.0 * a, a);
@@ -87,22 +89,23 @@ fn fs_up(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
             }
         }
     }
-    if u.p[0].z > 0.5 {
+    if params.has_below {
         let scale = vec2<f32>(textureDimensions(t1)) / vec2<f32>(textureDimensions(t0));
         acc += sample1(pos.xy * scale);
     }
     return acc;
 }
 
-// The head of a fused pass (FusedHead): t0 the scene, t1 the bloom. p0: intensity, blend
-// (0 additive, 1 energy-preserving), level count.
+// The head of a fused pass (FusedHead): t0 the scene, t1 the bloom (the sum of the levels),
+// added or blended in (energy-preserving).
 fn bloom_composite(pos: vec2<f32>) -> vec4<f32> {
+    let params = bloom_params(0u);
     let scene = sanitize(load0(vec2<i32>(pos)));
     let scale = vec2<f32>(textureDimensions(t1)) / vec2<f32>(textureDimensions(t0));
-    let bloom = sample1(pos * scale).rgb / u.p[0].z;
-    var c = scene.rgb + bloom * u.p[0].x;
-    if u.p[0].y > 0.5 {
-        c = mix(scene.rgb, bloom, u.p[0].x);
+    let bloom = sample1(pos * scale).rgb / f32(params.levels);
+    var c = scene.rgb + bloom * params.intensity;
+    if params.energy_preserving {
+        c = mix(scene.rgb, bloom, params.intensity);
     }
     return vec4<f32>(c, scene.a);
 }

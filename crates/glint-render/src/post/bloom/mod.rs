@@ -3,10 +3,11 @@
 //! small make-up blur on the levels whose filters blur less than `sigma` asks), and a blend onto
 //! the scene. Targets: per level a "down" texture and, where a pass writes it, an "up" one.
 
-use glam::{UVec2, Vec4};
+use glam::UVec2;
 use glint_scene::post::{Bloom, BloomBlend, half_extent};
 
-use super::{Composer, ParamContext, PassEffect, Shader, stages};
+use super::params::post_params;
+use super::{Composer, ParamContext, PassEffect, Shader};
 
 const DOWN_NAMES: [&str; 8] = [
     "bloom ¼",
@@ -34,12 +35,14 @@ const BLOOM: Shader = Shader {
     wgsl: include_str!("bloom.wgsl"),
 };
 
-stages!(Stage {
+/// The passes' stage numbers (all but the up passes read the same parameters).
+#[derive(Clone, Copy)]
+enum Stage {
     Prefilter,
     Quarter,
     Down,
     Composite,
-});
+}
 
 /// The up pass into level `l` is stage `UP_STAGE + l`: each level has its own make-up blur.
 const UP_STAGE: u8 = 8;
@@ -56,7 +59,30 @@ pub const UP_SLOT: u8 = 8;
 /// Slot of the ½-size bright-pass target.
 pub const BRIGHT_SLOT: u8 = 16;
 
+post_params! {
+    /// [`Bloom`]'s parameters, one block for all its passes.
+    pub struct BloomParams {
+        /// Brightness where the bright-pass starts.
+        threshold: f32,
+        /// The soft knee below it, as a fraction of it.
+        knee: f32,
+        /// An up pass's make-up blur: a of [a, 1 − 2a, a] (0: none).
+        blur_weight: f32,
+        /// Its taps' spacing, in whole texels.
+        blur_spacing: u32,
+        /// An up pass sums in the level below.
+        has_below: bool,
+        /// The composite's strength.
+        intensity: f32,
+        /// The composite blends (energy-preserving) instead of adding.
+        energy_preserving: bool,
+        /// Levels summed into the bloom.
+        levels: u32,
+    }
+}
+
 impl PassEffect for Bloom {
+    type Params = BloomParams;
     fn structure(&self) -> Vec<u64> {
         // Which levels need a make-up blur decides which up passes exist.
         let blurred = (0..self.levels()).fold(0u64, |bits, l| {
@@ -135,37 +161,27 @@ impl PassEffect for Bloom {
             index,
             bloom("bloom_composite"),
             Stage::Composite as u8,
-            1,
             vec![scene, below.expect("at least one level")],
         );
     }
 
-    fn uniforms(&self, stage: u8, _: &ParamContext) -> Vec<Vec4> {
+    fn uniforms(&self, stage: u8, _: &ParamContext) -> BloomParams {
+        let mut params = BloomParams {
+            threshold: self.threshold(),
+            knee: self.knee(),
+            intensity: self.intensity(),
+            energy_preserving: self.blend == BloomBlend::EnergyPreserving,
+            levels: self.levels(),
+            ..Default::default()
+        };
+        // The up pass into level l is stage UP_STAGE + l, with that level's make-up blur.
         if stage >= UP_STAGE {
             let level = u32::from(stage - UP_STAGE);
             let (a, spacing) = self.level_blur(level);
-            let has_below = level + 1 < self.levels();
-            return vec![Vec4::new(
-                a as f32,
-                spacing as f32,
-                if has_below { 1.0 } else { 0.0 },
-                0.0,
-            )];
+            params.blur_weight = a as f32;
+            params.blur_spacing = spacing;
+            params.has_below = level + 1 < self.levels();
         }
-        match Stage::of(stage) {
-            Some(Stage::Prefilter) => vec![Vec4::new(self.threshold(), self.knee(), 0.0, 0.0)],
-            Some(Stage::Composite) => vec![Vec4::new(
-                self.intensity(),
-                if self.blend == BloomBlend::EnergyPreserving {
-                    1.0
-                } else {
-                    0.0
-                },
-                self.levels() as f32,
-                0.0,
-            )],
-            // The tent and the 13-tap downsample take no parameters; there is no other stage.
-            Some(Stage::Quarter | Stage::Down) | None => Vec::new(),
-        }
+        params
     }
 }

@@ -1,6 +1,5 @@
 // Box blurs. fs_box4: the 4-sample box, i.e. four bilinear taps at (±½, ±½) texel, written out as
-// its equivalent 3×3 kernel [1 2 1]ᵀ[1 2 1] / 16. fs_box: one axis of a (2r+1) box,
-// p0.x = radius, p0.yz = direction.
+// its equivalent 3×3 kernel [1 2 1]ᵀ[1 2 1] / 16. fs_box: one axis of a (2r+1) box.
 
 @fragment
 fn fs_box4(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
@@ -18,8 +17,9 @@ fn fs_box4(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 @fragment
 fn fs_box(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
-    let r = i32(u.p[0].x);
-    let dir = vec2<i32>(u.p[0].yz);
+    let params = box_blur_params(0u);
+    let r = i32(params.radius);
+    let dir = vec2<i32>(params.direction);
     var acc = vec4<f32>(0.0);
     for (var i = -r; i <= r; i = i + 1) {
         acc += sanitize(load0(p + dir * i));

@@ -1,13 +1,14 @@
-// One axis of a separable Gaussian. p0: sigma, radius in taps, 1 / Σ weights; p1.xy: direction.
+// One axis of a separable Gaussian.
 // Weights are computed here, so any radius fits without a weight table.
 
 @fragment
 fn fs_gaussian(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
-    let sigma = u.p[0].x;
-    let r = i32(u.p[0].y);
-    let norm = u.p[0].z;
-    let dir = vec2<i32>(u.p[1].xy);
+    let params = gaussian_params(0u);
+    let sigma = params.sigma;
+    let r = i32(params.radius);
+    let norm = params.norm;
+    let dir = vec2<i32>(params.direction);
     if r == 0 || sigma <= 0.0 {
         return sanitize(load0(p));
     }

@@ -1,8 +1,9 @@
 //! Box and Gaussian blurs: separable horizontal + vertical passes (the 4-sample box is one pass).
 
-use glam::Vec4;
+use glam::Vec2;
 use glint_scene::post::{BoxBlur, GaussianBlur, gaussian_radius};
 
+use super::params::post_params;
 use super::{Composer, ParamContext, PassEffect, Shader, stages};
 
 const BOX: Shader = Shader {
@@ -20,7 +21,18 @@ stages!(Stage {
     Vertical,
 });
 
+post_params! {
+    /// [`BoxBlur`]'s parameters, per axis (the 4-sample box reads none).
+    pub struct BoxBlurParams {
+        /// Taps each side of the centre.
+        radius: u32,
+        /// The axis: (1, 0) or (0, 1).
+        direction: Vec2,
+    }
+}
+
 impl PassEffect for BoxBlur {
+    type Params = BoxBlurParams;
     fn structure(&self) -> Vec<u64> {
         vec![u64::from(self.radius == 0)]
     }
@@ -52,16 +64,30 @@ impl PassEffect for BoxBlur {
         }
     }
 
-    fn uniforms(&self, stage: u8, _: &ParamContext) -> Vec<Vec4> {
-        if self.radius == 0 {
-            return Vec::new();
+    fn uniforms(&self, stage: u8, _: &ParamContext) -> BoxBlurParams {
+        BoxBlurParams {
+            radius: self.radius(),
+            direction: direction(Stage::of(stage) == Some(Stage::Horizontal)),
         }
-        let (dx, dy) = direction(Stage::of(stage) == Some(Stage::Horizontal));
-        vec![Vec4::new(self.radius() as f32, dx, dy, 0.0)]
+    }
+}
+
+post_params! {
+    /// One axis of a separable Gaussian.
+    pub struct GaussianParams {
+        /// σ in pixels (0: no blur).
+        sigma: f32,
+        /// Taps each side of the centre.
+        radius: u32,
+        /// 1 / Σ weights.
+        norm: f32,
+        /// The axis: (1, 0) or (0, 1).
+        direction: Vec2,
     }
 }
 
 impl PassEffect for GaussianBlur {
+    type Params = GaussianParams;
     fn structure(&self) -> Vec<u64> {
         vec![u64::from(self.repeat())]
     }
@@ -74,31 +100,27 @@ impl PassEffect for GaussianBlur {
         }
     }
 
-    fn uniforms(&self, stage: u8, _: &ParamContext) -> Vec<Vec4> {
+    fn uniforms(&self, stage: u8, _: &ParamContext) -> GaussianParams {
         let horizontal = Stage::of(stage) == Some(Stage::Horizontal);
         gaussian_params(self.sigma, self.extent, horizontal)
     }
 }
 
-fn direction(horizontal: bool) -> (f32, f32) {
-    if horizontal { (1.0, 0.0) } else { (0.0, 1.0) }
+fn direction(horizontal: bool) -> Vec2 {
+    if horizontal { Vec2::X } else { Vec2::Y }
 }
 
-/// The Gaussian shader's parameters: σ, radius, 1 / Σ weights, and the direction.
-pub fn gaussian_params(sigma: f32, extent: f32, horizontal: bool) -> Vec<Vec4> {
+/// The Gaussian shader's parameters along one axis, for σ and an extent in σ.
+pub fn gaussian_params(sigma: f32, extent: f32, horizontal: bool) -> GaussianParams {
     let r = gaussian_radius(sigma, extent);
     let k = -0.5 / (sigma as f64 * sigma as f64);
     let sum: f64 = (-(r as i64)..=r as i64)
         .map(|i| (k * (i * i) as f64).exp())
         .sum();
-    let (dx, dy) = direction(horizontal);
-    vec![
-        Vec4::new(
-            if r == 0 { 0.0 } else { sigma },
-            r as f32,
-            (1.0 / sum) as f32,
-            0.0,
-        ),
-        Vec4::new(dx, dy, 0.0, 0.0),
-    ]
+    GaussianParams {
+        sigma: if r == 0 { 0.0 } else { sigma },
+        radius: r,
+        norm: (1.0 / sum) as f32,
+        direction: direction(horizontal),
+    }
 }

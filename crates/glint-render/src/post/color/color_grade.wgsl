@@ -1,4 +1,4 @@
-// p0: strength, LUT size; p1: domain min; p2: domain max. The LUT is an Rgba32Float 3D texture
+// The LUT is an Rgba32Float 3D texture
 // read with textureLoad and interpolated here (trilinear), so every driver gives the same result.
 fn grade_lookup(lut: texture_3d<f32>, x: vec3<f32>, n: f32) -> vec3<f32> {
     let g = clamp(x, vec3<f32>(0.0), vec3<f32>(1.0)) * (n - 1.0);
@@ -19,7 +19,7 @@ fn grade_lookup(lut: texture_3d<f32>, x: vec3<f32>, n: f32) -> vec3<f32> {
     return mix(mix(x00, x10, f.y), mix(x01, x11, f.y), f.z);
 }
 
-fn fx_color_grade(lut: texture_3d<f32>, c: vec4<f32>, p0: vec4<f32>, p1: vec4<f32>, p2: vec4<f32>) -> vec4<f32> {
-    let x = (c.rgb - p1.rgb) / max(p2.rgb - p1.rgb, vec3<f32>(1e-6));
-    return vec4<f32>(mix(c.rgb, grade_lookup(lut, x, p0.y), p0.x), c.a);
+fn fx_color_grade(lut: texture_3d<f32>, c: vec4<f32>, p: ColorGradeParams) -> vec4<f32> {
+    let x = (c.rgb - p.domain_min) / max(p.domain_max - p.domain_min, vec3<f32>(1e-6));
+    return vec4<f32>(mix(c.rgb, grade_lookup(lut, x, p.size), p.strength), c.a);
 }

@@ -1,7 +1,7 @@
 //! The per-pixel colour effects: exposure, tonemap, colour correction, colour grade (3D LUT),
 //! greyscale, sepia, colour replacement, vignette and film grain, and the user's custom effects.
 //! Each built-in is one WGSL function in a file beside this one; its [`FusedEffect`] packs its
-//! settings into the fused pass's uniforms.
+//! settings into its parameter struct.
 
 use std::sync::Arc;
 
@@ -13,15 +13,16 @@ use glint_scene::post::{
 };
 
 use super::fused::source_hash;
+use super::params::post_params;
 use super::{FusedEffect, ParamContext};
 
-/// The operator as the tonemap shader reads it (`p0.x` in `tonemap.wgsl`): 0 to 3.
-pub fn tonemap_code(op: TonemapOperator) -> f32 {
+/// The operator as the tonemap shader reads it (`curve` in `tonemap.wgsl`): 0 to 3.
+pub fn tonemap_code(op: TonemapOperator) -> u32 {
     match op {
-        TonemapOperator::None => 0.0,
-        TonemapOperator::Reinhard => 1.0,
-        TonemapOperator::ReinhardExtended => 2.0,
-        TonemapOperator::AcesFilmic => 3.0,
+        TonemapOperator::None => 0,
+        TonemapOperator::Reinhard => 1,
+        TonemapOperator::ReinhardExtended => 2,
+        TonemapOperator::AcesFilmic => 3,
     }
 }
 
@@ -37,52 +38,106 @@ macro_rules! builtin {
     };
 }
 
+post_params! {
+    /// [`Exposure`]'s parameters.
+    pub struct ExposureParams {
+        /// 2^stops.
+        scale: f32,
+    }
+}
+
 impl FusedEffect for Exposure {
+    type Params = ExposureParams;
     builtin!("exposure");
-    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
-        vec![Vec4::new(self.stops().exp2(), 0.0, 0.0, 0.0)]
+    fn params(&self, _: &ParamContext) -> ExposureParams {
+        ExposureParams {
+            scale: self.stops().exp2(),
+        }
+    }
+}
+
+post_params! {
+    /// [`Tonemap`]'s parameters.
+    pub struct TonemapParams {
+        /// [`tonemap_code`] of the operator.
+        curve: u32,
+        /// The white point of the extended Reinhard.
+        white: f32,
     }
 }
 
 impl FusedEffect for Tonemap {
+    type Params = TonemapParams;
     builtin!("tonemap");
-    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
-        vec![Vec4::new(
-            tonemap_code(self.operator),
-            self.white(),
-            0.0,
-            0.0,
-        )]
+    fn params(&self, _: &ParamContext) -> TonemapParams {
+        TonemapParams {
+            curve: tonemap_code(self.operator),
+            white: self.white(),
+        }
+    }
+}
+
+post_params! {
+    /// [`ColorCorrection`]'s parameters.
+    pub struct ColorCorrectionParams {
+        /// Added to every channel.
+        brightness: f32,
+        /// Scales about mid grey (0.18).
+        contrast: f32,
+        /// Scales about the luminance.
+        saturation: f32,
+        /// A rotation about the grey axis, in radians.
+        hue: f32,
+        /// The rows of the 3×4 matrix applied last.
+        row0: Vec4,
+        /// Second row.
+        row1: Vec4,
+        /// Third row.
+        row2: Vec4,
     }
 }
 
 impl FusedEffect for ColorCorrection {
+    type Params = ColorCorrectionParams;
     builtin!("color_correction");
-    fn param_count(&self) -> usize {
-        4
+    fn params(&self, _: &ParamContext) -> ColorCorrectionParams {
+        ColorCorrectionParams {
+            brightness: self.brightness,
+            contrast: self.contrast,
+            saturation: self.saturation,
+            hue: self.hue,
+            row0: self.matrix[0],
+            row1: self.matrix[1],
+            row2: self.matrix[2],
+        }
     }
-    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
-        vec![
-            Vec4::new(self.brightness, self.contrast, self.saturation, self.hue),
-            self.matrix[0],
-            self.matrix[1],
-            self.matrix[2],
-        ]
+}
+
+post_params! {
+    /// [`ColorGrade`]'s parameters.
+    pub struct ColorGradeParams {
+        /// 0 (none) to 1 (the LUT's colour).
+        strength: f32,
+        /// Texels along each axis of the LUT.
+        size: f32,
+        /// The colour the LUT's first texel stands for.
+        domain_min: Vec3,
+        /// The colour its last texel stands for.
+        domain_max: Vec3,
     }
 }
 
 impl FusedEffect for ColorGrade {
+    type Params = ColorGradeParams;
     builtin!("color_grade");
-    fn param_count(&self) -> usize {
-        3
-    }
-    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
+    fn params(&self, _: &ParamContext) -> ColorGradeParams {
         let (lo, hi) = self.lut.domain();
-        vec![
-            Vec4::new(self.strength(), self.lut.size() as f32, 0.0, 0.0),
-            Vec3::from(lo).extend(0.0),
-            Vec3::from(hi).extend(0.0),
-        ]
+        ColorGradeParams {
+            strength: self.strength(),
+            size: self.lut.size() as f32,
+            domain_min: Vec3::from(lo),
+            domain_max: Vec3::from(hi),
+        }
     }
     fn lut(&self) -> Option<&Arc<Lut3d>> {
         Some(&self.lut)
@@ -90,79 +145,141 @@ impl FusedEffect for ColorGrade {
     fn structure(&self) -> Vec<u64> {
         vec![self.lut.id()]
     }
-    fn call(&self, p: &[String], lut: Option<&str>) -> String {
+    fn call(&self, params: &str, lut: Option<&str>) -> String {
         let lut = lut.unwrap_or("lut0");
-        format!("fx_color_grade({lut}, c, {}, {}, {})", p[0], p[1], p[2])
+        format!("fx_color_grade({lut}, c, {params})")
+    }
+}
+
+post_params! {
+    /// [`Greyscale`]'s and [`Sepia`]'s parameters.
+    pub struct AmountParams {
+        /// 0 (unchanged) to 1 (the full effect).
+        amount: f32,
     }
 }
 
 impl FusedEffect for Greyscale {
+    type Params = AmountParams;
     builtin!("greyscale");
-    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
-        vec![Vec4::new(self.amount, 0.0, 0.0, 0.0)]
+    fn params(&self, _: &ParamContext) -> AmountParams {
+        AmountParams {
+            amount: self.amount,
+        }
     }
 }
 
 impl FusedEffect for Sepia {
+    type Params = AmountParams;
     builtin!("sepia");
-    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
-        vec![Vec4::new(self.amount, 0.0, 0.0, 0.0)]
+    fn params(&self, _: &ParamContext) -> AmountParams {
+        AmountParams {
+            amount: self.amount,
+        }
+    }
+}
+
+post_params! {
+    /// [`ColorReplace`]'s parameters.
+    pub struct ColorReplaceParams {
+        /// The colour replaced.
+        source: Vec3,
+        /// Distance in RGB within which it is replaced fully.
+        tolerance: f32,
+        /// The colour put in its place.
+        replacement: Vec3,
+        /// Width of the blend past the tolerance (0: a hard edge).
+        softness: f32,
     }
 }
 
 impl FusedEffect for ColorReplace {
+    type Params = ColorReplaceParams;
     builtin!("color_replace");
-    fn param_count(&self) -> usize {
-        2
+    fn params(&self, _: &ParamContext) -> ColorReplaceParams {
+        ColorReplaceParams {
+            source: self.source,
+            tolerance: self.tolerance(),
+            replacement: self.replacement,
+            softness: self.softness(),
+        }
     }
-    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
-        vec![
-            self.source.extend(self.tolerance()),
-            self.replacement.extend(self.softness()),
-        ]
+}
+
+post_params! {
+    /// [`Vignette`]'s parameters.
+    pub struct VignetteParams {
+        /// How dark the corners get (0 to 1).
+        intensity: f32,
+        /// Radius where darkening starts, as a share of the half diagonal.
+        radius: f32,
+        /// Width of the fall-off past the radius.
+        softness: f32,
+        /// Output width / height.
+        aspect: f32,
     }
 }
 
 impl FusedEffect for Vignette {
+    type Params = VignetteParams;
     builtin!("vignette");
-    fn params(&self, cx: &ParamContext) -> Vec<Vec4> {
-        let aspect = cx.out_size.x.max(1) as f32 / cx.out_size.y.max(1) as f32;
-        vec![Vec4::new(
-            self.intensity,
-            self.radius,
-            self.softness(),
-            aspect,
-        )]
+    fn params(&self, cx: &ParamContext) -> VignetteParams {
+        VignetteParams {
+            intensity: self.intensity,
+            radius: self.radius,
+            softness: self.softness(),
+            aspect: cx.out_size.x.max(1) as f32 / cx.out_size.y.max(1) as f32,
+        }
+    }
+}
+
+post_params! {
+    /// [`FilmGrain`]'s parameters.
+    pub struct FilmGrainParams {
+        /// Amplitude of the noise.
+        intensity: f32,
+        /// Seed of the noise (with the pixel and the frame).
+        seed: u32,
     }
 }
 
 impl FusedEffect for FilmGrain {
+    type Params = FilmGrainParams;
     builtin!("film_grain");
-    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
-        vec![Vec4::new(
-            self.intensity,
-            f32::from_bits(self.seed),
-            0.0,
-            0.0,
-        )]
+    fn params(&self, _: &ParamContext) -> FilmGrainParams {
+        FilmGrainParams {
+            intensity: self.intensity,
+            seed: self.seed,
+        }
+    }
+}
+
+post_params! {
+    /// A [`CustomEffect`]'s parameters: the user's `vec4`.
+    pub struct CustomParams {
+        /// [`CustomEffect::params`].
+        params: Vec4,
     }
 }
 
 /// A user's WGSL function `fn NAME(c, uv, p) -> vec4<f32>`, fused like a built-in.
 impl FusedEffect for CustomEffect {
+    type Params = CustomParams;
     fn wgsl(&self) -> &str {
         &self.wgsl
     }
     fn function(&self) -> &str {
         &self.function
     }
-    fn params(&self, _: &ParamContext) -> Vec<Vec4> {
-        vec![self.params]
+    fn params(&self, _: &ParamContext) -> CustomParams {
+        CustomParams {
+            params: self.params,
+        }
     }
     fn structure(&self) -> Vec<u64> {
         vec![source_hash(&self.function), source_hash(&self.wgsl)]
     }
-    fn call(&self, p: &[String], _: Option<&str>) -> String {
-        format!("{}(c, uv, {})", self.function, p[0])
+    fn call(&self, params: &str, _: Option<&str>) -> String {
+        format!("{}(c, uv, {params}.params)", self.function)
     }
 }

@@ -1,15 +1,15 @@
-// p0.x: operator (0 none, 1 Reinhard, 2 extended Reinhard on luminance, 3 ACES filmic),
-// p0.y: white point for extended Reinhard. Output in [0, 1].
-fn fx_tonemap(c: vec4<f32>, uv: vec2<f32>, px: vec2<u32>, p0: vec4<f32>) -> vec4<f32> {
+// The curve: 0 none, 1 Reinhard, 2 extended Reinhard on luminance (to the white point),
+// 3 ACES filmic. Output in [0, 1].
+fn fx_tonemap(c: vec4<f32>, uv: vec2<f32>, px: vec2<u32>, p: TonemapParams) -> vec4<f32> {
     let x = max(c.rgb, vec3<f32>(0.0));
     var o = x;
-    let op = u32(p0.x);
+    let op = p.curve;
     if op == 1u {
         o = x / (1.0 + x);
     } else if op == 2u {
         let l = luminance(x);
         if l > 0.0 {
-            let w2 = p0.y * p0.y;
+            let w2 = p.white * p.white;
             let ld = l * (1.0 + l / w2) / (1.0 + l);
             o = x * (ld / l);
         }

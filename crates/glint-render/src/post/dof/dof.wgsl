@@ -8,13 +8,12 @@ fn linear_depth(d: f32, near: f32, far: f32) -> f32 {
     return near * far / (d * (far - near) + near);
 }
 
-// Every stage: p0: near, far, focus distance, CoC radius scale (px); p1: max radius (px),
-// sample count.
-
 // The signed CoC radius (px) of a reverse-Z depth value.
 fn coc_of(depth: f32) -> f32 {
-    let d = linear_depth(depth, u.p[0].x, u.p[0].y);
-    return clamp(u.p[0].w * (d - u.p[0].z) / d, -u.p[1].x, u.p[1].x);
+    let params = dof_params(0u);
+    let d = linear_depth(depth, params.near, params.far);
+    let r = params.max_radius;
+    return clamp(params.coc_scale * (d - params.focus_distance) / d, -r, r);
 }
 
 @fragment
@@ -87,7 +86,7 @@ fn tile_is_costly(tile: vec2<i32>) -> bool {
     for (var i = 0; i < DRAW_TILES * DRAW_TILES; i = i + 1) {
         m = max(m, load1(tile * DRAW_TILES + vec2<i32>(i % DRAW_TILES, i / DRAW_TILES)).x);
     }
-    return min(u.p[1].x, m) >= 0.5;
+    return min(dof_params(0u).max_radius, m) >= 0.5;
 }
 
 @fragment
@@ -101,10 +100,11 @@ fn fs_in_focus(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
     let centre = load0(p);
-    let radius = min(u.p[1].x, load1(p / TILE).x);
+    let params = dof_params(0u);
+    let radius = min(params.max_radius, load1(p / TILE).x);
     // A disc of radius r holds about πr² texels: more samples than that only repeat texels
     // (DepthOfField::samples_for_radius).
-    let n = min(u32(u.p[1].y), max(4u, u32(ceil(3.1415927 * radius * radius))));
+    let n = min(params.samples, max(4u, u32(ceil(3.1415927 * radius * radius))));
     var w = cover(centre.a, 0.0);
     var acc = centre.rgb * w;
     let rotation = f32(hash3(u32(p.x), u32(p.y), 7u) >> 8u) / 16777216.0 * 6.2831853;
@@ -156,8 +156,9 @@ fn fs_gather_half(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let q = vec2<i32>(pos.xy);
     let centre = load0(q);
     let coc = centre.a * 0.5;
-    let radius = min(u.p[1].x, load1(q / (TILE / 2)).x) * 0.5;
-    let n = min(u32(u.p[1].y), max(4u, u32(ceil(3.1415927 * radius * radius))));
+    let params = dof_params(0u);
+    let radius = min(params.max_radius, load1(q / (TILE / 2)).x) * 0.5;
+    let n = min(params.samples, max(4u, u32(ceil(3.1415927 * radius * radius))));
     var w = cover(coc, 0.0);
     var acc = centre.rgb * w;
     var front = 0.0;

@@ -4,9 +4,10 @@
 //! writes colour + CoC first; at half resolution the downsample, the tile max and the composite
 //! take the CoC from depth themselves, so no full-size pass is spent on it.
 
-use glam::{UVec2, Vec4};
+use glam::UVec2;
 use glint_scene::post::DepthOfField;
 
+use super::params::post_params;
 use super::{Composer, ParamContext, PassEffect, Shader, Tiles};
 
 /// The owner name of its private targets: colour + CoC (0), tile max (1), neighbour max (2).
@@ -27,7 +28,27 @@ enum Stage {
     Composite,
 }
 
+post_params! {
+    /// [`DepthOfField`]'s parameters, the same for every pass (several work the CoC out from
+    /// depth).
+    pub struct DofParams {
+        /// The camera's near plane.
+        near: f32,
+        /// The camera's far plane.
+        far: f32,
+        /// The distance in focus.
+        focus_distance: f32,
+        /// CoC radius in pixels per unit of (d − focus) / d ([`DepthOfField::coc_scale`]).
+        coc_scale: f32,
+        /// The largest CoC radius, in pixels.
+        max_radius: f32,
+        /// The most gather samples a pixel takes.
+        samples: u32,
+    }
+}
+
 impl PassEffect for DepthOfField {
+    type Params = DofParams;
     fn structure(&self) -> Vec<u64> {
         vec![u64::from(self.half_resolution)]
     }
@@ -106,7 +127,6 @@ impl PassEffect for DepthOfField {
                 index,
                 dof("dof_composite"),
                 Stage::Composite as u8,
-                2,
                 vec![input, blur, down, depth],
             );
             return;
@@ -126,15 +146,14 @@ impl PassEffect for DepthOfField {
     }
 
     /// Every stage gets the same block: the CoC from depth is worked out in several of them.
-    fn uniforms(&self, _: u8, cx: &ParamContext) -> Vec<Vec4> {
-        vec![
-            Vec4::new(
-                cx.camera.near,
-                cx.camera.far,
-                self.focus_distance(),
-                self.coc_scale(cx.camera.fov_y, cx.camera.size.y),
-            ),
-            Vec4::new(self.max_radius(), self.samples() as f32, 0.0, 0.0),
-        ]
+    fn uniforms(&self, _: u8, cx: &ParamContext) -> DofParams {
+        DofParams {
+            near: cx.camera.near,
+            far: cx.camera.far,
+            focus_distance: self.focus_distance(),
+            coc_scale: self.coc_scale(cx.camera.fov_y, cx.camera.size.y),
+            max_radius: self.max_radius(),
+            samples: self.samples(),
+        }
     }
 }

@@ -1,6 +1,5 @@
-// Sobel edges on luminance, and optionally on linear depth (t1). p0: threshold, use depth,
-// depth threshold; p1.rgb: edge colour; p2: near, far. An edge blends in over the quarter above
-// its threshold, so a tiny change of input never flips a pixel outright.
+// Sobel edges on luminance, and optionally on linear depth (t1). An edge blends in over the
+// quarter above its threshold, so a tiny change of input never flips a pixel outright.
 
 fn linear_depth(d: f32, near: f32, far: f32) -> f32 {
     // Reverse-Z: depth 1 at near, 0 at far.
@@ -20,19 +19,20 @@ fn ramp(threshold: f32, g: f32) -> f32 {
 @fragment
 fn fs_edge(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
+    let params = edge_params(0u);
     var lum: array<f32, 9>;
     var dep: array<f32, 9>;
     for (var i = 0; i < 9; i = i + 1) {
         let q = p + vec2<i32>(i % 3 - 1, i / 3 - 1);
         lum[i] = luminance(sanitize(load0(q)).rgb);
-        if u.p[0].y > 0.5 {
-            dep[i] = linear_depth(load1(q).x, u.p[2].x, u.p[2].y);
+        if params.use_depth {
+            dep[i] = linear_depth(load1(q).x, params.near, params.far);
         }
     }
-    var w = ramp(u.p[0].x, sobel_magnitude(lum));
-    if u.p[0].y > 0.5 {
-        w = max(w, ramp(u.p[0].z, sobel_magnitude(dep) / max(dep[4], 1e-6)));
+    var w = ramp(params.threshold, sobel_magnitude(lum));
+    if params.use_depth {
+        w = max(w, ramp(params.depth_threshold, sobel_magnitude(dep) / max(dep[4], 1e-6)));
     }
     let c = sanitize(load0(p));
-    return vec4<f32>(mix(c.rgb, u.p[1].rgb, w), c.a);
+    return vec4<f32>(mix(c.rgb, params.color, w), c.a);
 }

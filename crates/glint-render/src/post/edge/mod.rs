@@ -1,9 +1,10 @@
 //! Sobel edge detection on luminance, and on linear depth when asked (then it reads the depth
 //! target, which the plan makes sampleable only then).
 
-use glam::Vec4;
+use glam::Vec3;
 use glint_scene::post::EdgeDetect;
 
+use super::params::post_params;
 use super::{Composer, ParamContext, PassEffect, Shader};
 
 const EDGE: Shader = Shader {
@@ -11,7 +12,26 @@ const EDGE: Shader = Shader {
     wgsl: include_str!("edge.wgsl"),
 };
 
+post_params! {
+    /// [`EdgeDetect`]'s parameters.
+    pub struct EdgeParams {
+        /// Sobel magnitude of luminance where an edge starts.
+        threshold: f32,
+        /// Edges of linear depth too (t1 is the depth then).
+        use_depth: bool,
+        /// Sobel magnitude of depth, relative to the pixel's depth, where an edge starts.
+        depth_threshold: f32,
+        /// The edges' colour.
+        color: Vec3,
+        /// The camera's near plane.
+        near: f32,
+        /// The camera's far plane.
+        far: f32,
+    }
+}
+
 impl PassEffect for EdgeDetect {
+    type Params = EdgeParams;
     fn structure(&self) -> Vec<u64> {
         vec![u64::from(self.use_depth)]
     }
@@ -25,16 +45,14 @@ impl PassEffect for EdgeDetect {
         c.step("edge detect", index, (EDGE, "fs_edge"), 0, extra);
     }
 
-    fn uniforms(&self, _: u8, cx: &ParamContext) -> Vec<Vec4> {
-        vec![
-            Vec4::new(
-                self.threshold(),
-                if self.use_depth { 1.0 } else { 0.0 },
-                self.depth_threshold(),
-                0.0,
-            ),
-            self.color.extend(0.0),
-            Vec4::new(cx.camera.near, cx.camera.far, 0.0, 0.0),
-        ]
+    fn uniforms(&self, _: u8, cx: &ParamContext) -> EdgeParams {
+        EdgeParams {
+            threshold: self.threshold(),
+            use_depth: self.use_depth,
+            depth_threshold: self.depth_threshold(),
+            color: self.color,
+            near: cx.camera.near,
+            far: cx.camera.far,
+        }
     }
 }

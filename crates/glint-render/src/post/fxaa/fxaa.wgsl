@@ -1,5 +1,4 @@
 // FXAA on display-referred colour (t0), as the head of the fused pass that follows it.
-// p0: relative edge threshold, absolute edge threshold, sub-pixel amount, search steps.
 //
 // A pixel is an edge pixel where the luma range of it and its four neighbours exceeds both
 // thresholds. The edge runs horizontally or vertically (whichever the second differences say
@@ -46,6 +45,7 @@ fn fxaa_at_stored_luma(pos: vec2<f32>) -> vec4<f32> {
 }
 
 fn fxaa(pos: vec2<f32>, stored: bool) -> vec4<f32> {
+    let params = fxaa_params(0u);
     let p = vec2<i32>(pos);
     let c = sanitize(load0(p));
     var m: f32;
@@ -80,7 +80,7 @@ fn fxaa(pos: vec2<f32>, stored: bool) -> vec4<f32> {
     let lo = min(m, min(min(n, s), min(e, w)));
     let hi = max(m, max(max(n, s), max(e, w)));
     let range = hi - lo;
-    if range < max(u.p[0].y, hi * u.p[0].x) {
+    if range < max(params.edge_threshold_min, hi * params.edge_threshold) {
         return vec4<f32>(c.rgb, alpha);
     }
     if !stored {
@@ -112,7 +112,7 @@ fn fxaa(pos: vec2<f32>, stored: bool) -> vec4<f32> {
     var end_pos = 0.0;
     var done_neg = false;
     var done_pos = false;
-    let steps = u32(u.p[0].w);
+    let steps = params.search_steps;
     for (var i = 0u; i < steps; i = i + 1u) {
         let step = search_step(i);
         let next_neg = d_neg + step;
@@ -143,7 +143,7 @@ fn fxaa(pos: vec2<f32>, stored: bool) -> vec4<f32> {
     let around = (2.0 * (n + s + e + w) + nw + ne + sw + se) / 12.0;
     let speck = clamp(abs(around - m) / range, 0.0, 1.0);
     let smooth_speck = (3.0 - 2.0 * speck) * speck * speck;
-    let offset = max(select(0.0, edge_offset, sloped), smooth_speck * smooth_speck * u.p[0].z);
+    let offset = max(select(0.0, edge_offset, sloped), smooth_speck * smooth_speck * params.subpixel);
     let other = sanitize(load0(p + beside));
     return vec4<f32>(mix(c.rgb, other.rgb, offset), alpha);
 }

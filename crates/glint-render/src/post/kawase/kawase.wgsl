@@ -1,8 +1,8 @@
 // The dual-filter Kawase blur. fs_down: this pass's input at about twice the output's size,
 // 5 bilinear taps (the centre ×4 and four diagonal corners `offset` texels out) / 8. fs_up: the
 // input at about half the output's size, 8 taps (four at 2 × offset along the axes ×1, four
-// on the diagonals ×2) / 12. Taps are sanitised (NaN → 0, Inf → 65504).
-// p0.x: offset, in texels of the input.
+// on the diagonals ×2) / 12, `offset` in texels of the input. Taps are sanitised (NaN → 0,
+// Inf → 65504).
 
 // Bilinear sample of t0 at continuous texel coordinate `x` (texel centres at +0.5), clamp to edge.
 fn bilinear0(x: vec2<f32>) -> vec4<f32> {
@@ -22,7 +22,7 @@ fn source(pos: vec2<f32>) -> vec2<f32> {
 @fragment
 fn fs_down(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let x = source(pos.xy);
-    let o = u.p[0].x;
+    let o = kawase_params(0u).offset;
     var c = bilinear0(x) * 4.0;
     c += bilinear0(x + vec2<f32>(-o, -o));
     c += bilinear0(x + vec2<f32>(o, -o));
@@ -34,7 +34,7 @@ fn fs_down(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 @fragment
 fn fs_up(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let x = source(pos.xy);
-    let o = u.p[0].x;
+    let o = kawase_params(0u).offset;
     var c = bilinear0(x + vec2<f32>(-2.0 * o, 0.0));
     c += bilinear0(x + vec2<f32>(2.0 * o, 0.0));
     c += bilinear0(x + vec2<f32>(0.0, -2.0 * o));

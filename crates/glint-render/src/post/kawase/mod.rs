@@ -1,9 +1,10 @@
 //! The dual-filter Kawase blur: a chain of half-size downsamples, then upsamples back to full
 //! size, in targets of its own ("down" at each level, "up" at each level above the smallest).
 
-use glam::{UVec2, Vec4};
+use glam::UVec2;
 use glint_scene::post::{KawaseBlur, half_extent};
 
+use super::params::post_params;
 use super::{Composer, ParamContext, PassEffect, Shader};
 
 const KAWASE: Shader = Shader {
@@ -36,7 +37,16 @@ fn half(s: UVec2) -> UVec2 {
     UVec2::new(half_extent(s.x), half_extent(s.y))
 }
 
+post_params! {
+    /// [`KawaseBlur`]'s parameters.
+    pub struct KawaseParams {
+        /// The taps' distance from the centre, in texels of the pass's input.
+        offset: f32,
+    }
+}
+
 impl PassEffect for KawaseBlur {
+    type Params = KawaseParams;
     fn structure(&self) -> Vec<u64> {
         vec![u64::from(self.iterations())]
     }
@@ -67,7 +77,9 @@ impl PassEffect for KawaseBlur {
         c.current = output;
     }
 
-    fn uniforms(&self, _: u8, _: &ParamContext) -> Vec<Vec4> {
-        vec![Vec4::new(self.offset(), 0.0, 0.0, 0.0)]
+    fn uniforms(&self, _: u8, _: &ParamContext) -> KawaseParams {
+        KawaseParams {
+            offset: self.offset(),
+        }
     }
 }

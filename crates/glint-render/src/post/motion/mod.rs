@@ -3,9 +3,10 @@
 //! writes only while this effect is enabled with an open shutter (which holds each pixel's
 //! inverse depth too, so the gather needs no depth target).
 
-use glam::{UVec2, Vec4};
+use glam::UVec2;
 use glint_scene::post::MotionBlur;
 
+use super::params::post_params;
 use super::{Composer, ParamContext, PassEffect, Shader, Tiles};
 
 /// The owner name of its private targets: tile max (0), neighbour max (1).
@@ -16,7 +17,24 @@ const MOTION: Shader = Shader {
     wgsl: include_str!("motion.wgsl"),
 };
 
+post_params! {
+    /// [`MotionBlur`]'s parameters, the same for its three passes.
+    pub struct MotionParams {
+        /// The share of the frame the shutter is open (velocities scale by it).
+        shutter: f32,
+        /// The most samples a gathering pixel takes.
+        samples: u32,
+        /// The longest streak, in pixels.
+        max_radius: f32,
+        /// Tile size of the tile and neighbour max, in pixels.
+        tile_size: u32,
+        /// The camera's far plane, the depth of what nothing covers.
+        far: f32,
+    }
+}
+
 impl PassEffect for MotionBlur {
+    type Params = MotionParams;
     fn structure(&self) -> Vec<u64> {
         vec![
             u64::from(self.tile_size()),
@@ -60,15 +78,13 @@ impl PassEffect for MotionBlur {
         });
     }
 
-    fn uniforms(&self, _: u8, cx: &ParamContext) -> Vec<Vec4> {
-        vec![
-            Vec4::new(
-                self.shutter(),
-                self.samples() as f32,
-                self.max_radius(),
-                self.tile_size() as f32,
-            ),
-            Vec4::new(cx.camera.near, cx.camera.far.max(cx.camera.near), 0.0, 0.0),
-        ]
+    fn uniforms(&self, _: u8, cx: &ParamContext) -> MotionParams {
+        MotionParams {
+            shutter: self.shutter(),
+            samples: self.samples(),
+            max_radius: self.max_radius(),
+            tile_size: self.tile_size(),
+            far: cx.camera.far.max(cx.camera.near),
+        }
     }
 }

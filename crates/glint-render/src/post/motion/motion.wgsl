@@ -10,12 +10,13 @@
 // whether it is in front of the pixel (then its own streak must reach back to the pixel), on
 // the pixel's surface, or behind it.
 
-// p0: shutter angle, sample count, max radius (px), tile size (px); p1: near, far.
+// A velocity as the blur takes it: scaled by the shutter, its length clamped to the max radius.
 fn blur_velocity(v: vec2<f32>) -> vec2<f32> {
-    let s = v * u.p[0].x;
+    let params = motion_params(0u);
+    let s = v * params.shutter;
     let len = length(s);
-    if len > u.p[0].z {
-        return s * (u.p[0].z / len);
+    if len > params.max_radius {
+        return s * (params.max_radius / len);
     }
     return s;
 }
@@ -54,7 +55,7 @@ fn offer(w: TwoWays, v: vec2<f32>) -> TwoWays {
 // Per tile: the longest velocity (xy) and the longest of those pointing elsewhere (zw).
 @fragment
 fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    let tile = i32(u.p[0].w);
+    let tile = i32(motion_params(0u).tile_size);
     let base = vec2<i32>(pos.xy) * tile;
     var w = TwoWays(vec2<f32>(0.0), vec2<f32>(0.0));
     for (var y = 0; y < tile; y = y + 1) {
@@ -96,8 +97,9 @@ fn streak_reaches(offset: vec2<f32>, v: vec2<f32>, tile: f32) -> bool {
 @fragment
 fn fs_neighbour_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
-    let tile = u.p[0].w;
-    let reach = max(i32(ceil(u.p[0].z / tile)), 1);
+    let params = motion_params(0u);
+    let tile = f32(params.tile_size);
+    let reach = max(i32(ceil(params.max_radius / tile)), 1);
     var w = TwoWays(vec2<f32>(0.0), vec2<f32>(0.0));
     for (var y = -reach; y <= reach; y = y + 1) {
         for (var x = -reach; x <= reach; x = x + 1) {
@@ -117,7 +119,7 @@ fn fs_neighbour_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32>
 // The view depth of the surface at q, from the inverse depth the lit pass stored beside the
 // velocity (0 where nothing was drawn: the far plane, as the cleared depth target said).
 fn depth_of(velocity: vec4<f32>) -> f32 {
-    return 1.0 / max(velocity.z, 1.0 / u.p[1].y);
+    return 1.0 / max(velocity.z, 1.0 / motion_params(0u).far);
 }
 
 // How much of the shutter interval the surface seen at sample q (offset o = q - p, velocity vq)
@@ -273,7 +275,8 @@ fn front_along(
 fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let p = vec2<i32>(pos.xy);
     let centre = load0(p);
-    let tile = i32(u.p[0].w);
+    let params = motion_params(0u);
+    let tile = i32(params.tile_size);
     let neighbourhood = load2(p / tile);
     var vn = neighbourhood.xy;
     let vn2 = neighbourhood.zw;
@@ -292,7 +295,7 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     }
     let zp = depth_of(own_sample);
     // Samples closer than a pixel apart only repeat texels: about two per pixel of streak.
-    let n = min(u32(u.p[0].y), 2u * u32(ceil(len_n)) + 2u);
+    let n = min(params.samples, 2u * u32(ceil(len_n)) + 2u);
     let split = n >= 2u;
     let own = len_p >= 0.5 && split;
     let jitter = f32(hash3(u32(p.x), u32(p.y), u.frame.x) >> 8u) / 16777216.0;
