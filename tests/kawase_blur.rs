@@ -58,7 +58,10 @@ fn matches_its_f64_version() {
     // Noise in [0, 1], so that every tap's weight and position shows. Bound: the GPU keeps f16
     // between passes: up to a unit in the last place (4.9e-4 just below 1) at each of its 2n
     // passes (measured 7.8e-4 after two passes, more than two half-units). A centre weight of
-    // 3.5 instead of 4 is off by 3.3e-3 after one iteration, against a bound of 1e-3.
+    // 3.5 instead of 4 is off by 3.3e-3 after one iteration, against a bound of 1e-3. Every pass
+    // but the first downsample taps through the hardware sampler, whose sub-texel weights have
+    // 8 bits: exact at the half and quarter texel offsets these taps take on even sizes, and
+    // within the bound on odd ones (the figures are those of four loads and a lerp per tap).
     let mut r = renderer();
     let image = noise(W, H);
     for (iterations, offset) in [(1, 1.0), (2, 0.0), (3, 1.0), (3, 2.5), (6, 1.0), (0, 99.0)] {

@@ -59,10 +59,17 @@ impl PassEffect for KawaseBlur {
             size = half(size);
             down.push(c.private(TARGETS, l as u8, name, size));
         }
-        let (pass_down, pass_up) = ((KAWASE, "fs_down"), (KAWASE, "fs_up"));
+        let pass_up = (KAWASE, "fs_up");
         let mut input = c.current;
-        for &level in &down {
-            c.fixed("kawase down", index, pass_down, 0, vec![input], level);
+        for (l, &level) in down.iter().enumerate() {
+            // The first reads the image so far (loads that sanitise); the rest, levels this blur
+            // wrote (hardware taps).
+            let entry = if l == 0 {
+                "fs_down"
+            } else {
+                "fs_down_filtered"
+            };
+            c.fixed("kawase down", index, (KAWASE, entry), 0, vec![input], level);
             input = level;
         }
         // Up through the levels above the smallest, then to full size in the next ping target.
