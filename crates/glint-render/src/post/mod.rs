@@ -664,7 +664,7 @@ mod tests {
 
     #[test]
     fn the_shader_holds_the_parameter_budget() {
-        let declared = format!("p: array<vec4<f32>, {PARAM_VEC4S}>");
+        let declared = format!("p: array<vec4<u32>, {PARAM_VEC4S}>");
         assert!(include_str!("pixel.wgsl").contains(&declared));
     }
 }

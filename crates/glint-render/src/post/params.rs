@@ -87,9 +87,7 @@ impl ParamLayout {
 
     /// The `vec4`s it takes in the uniform block.
     pub fn vec4s(&self) -> usize {
-        self.places()
-            .last()
-            .map_or(0, |&(vec, lane)| vec + usize::from(lane < 4))
+        self.places().last().map_or(0, |&(vec, _)| vec + 1)
     }
 
     /// The reader's name: the struct's name in snake case (`BloomParams` → `bloom_params`).
@@ -121,11 +119,16 @@ impl ParamLayout {
                 } else {
                     format!("u.p[s + {vec}u]")
                 };
+                // The block holds bits (`vec4<u32>`): integers are read as they are, so no
+                // driver sees a small one as a denormal float it may flush.
                 let swizzle = &"xyzw"[lane..lane + f.kind.lanes()];
                 match f.kind {
-                    ParamKind::U32 => format!("bitcast<u32>({v}.{swizzle})"),
-                    ParamKind::Bool => format!("bitcast<u32>({v}.{swizzle}) != 0u"),
-                    _ => format!("{v}.{swizzle}"),
+                    ParamKind::U32 => format!("{v}.{swizzle}"),
+                    ParamKind::Bool => format!("{v}.{swizzle} != 0u"),
+                    ParamKind::F32 => format!("bitcast<f32>({v}.{swizzle})"),
+                    ParamKind::Vec2 | ParamKind::Vec3 | ParamKind::Vec4 => {
+                        format!("bitcast<{}>({v}.{swizzle})", f.kind.wgsl_type())
+                    }
                 }
             })
             .collect();
@@ -324,8 +327,9 @@ mod tests {
         assert!(wgsl.contains("struct MixedParams {\n    a: f32,\n    flag: bool,\n"));
         assert!(wgsl.contains("fn mixed_params(s: u32) -> MixedParams {"));
         assert!(wgsl.contains(
-            "MixedParams(u.p[s].x, bitcast<u32>(u.p[s].y) != 0u, u.p[s + 1u].xyz, \
-             bitcast<u32>(u.p[s + 1u].w), u.p[s + 2u].xy, u.p[s + 3u].xyzw, u.p[s + 4u].x)"
+            "MixedParams(bitcast<f32>(u.p[s].x), u.p[s].y != 0u, \
+             bitcast<vec3<f32>>(u.p[s + 1u].xyz), u.p[s + 1u].w, bitcast<vec2<f32>>(u.p[s + 2u].xy), \
+             bitcast<vec4<f32>>(u.p[s + 3u].xyzw), bitcast<f32>(u.p[s + 4u].x))"
         ));
     }
 

@@ -9,7 +9,9 @@ struct PostUniforms {
     in_size: vec4<f32>,
     // x: frame index, y: tile size of a tiled pass.
     frame: vec4<u32>,
-    p: array<vec4<f32>, 60>,
+    // The effects' parameters, as bits: each reads its struct through its generated reader
+    // (`post_params!`), which bitcasts the float fields.
+    p: array<vec4<u32>, 60>,
 }
 
 fn luminance(c: vec3<f32>) -> f32 {

@@ -1,8 +1,8 @@
 // The dual-filter Kawase blur. fs_down: this pass's input at about twice the output's size,
 // 5 bilinear taps (the centre ×4 and four diagonal corners `offset` texels out) / 8. fs_up: the
 // input at about half the output's size, 8 taps (four at 2 × offset along the axes ×1, four
-// on the diagonals ×2) / 12, `offset` in texels of the input. Taps are sanitised (NaN → 0,
-// Inf → 65504).
+// on the diagonals ×2) / 12, `offset` in texels of the input. The first downsample sanitises
+// its taps (NaN → 0, Inf → 65504); the passes after it read only levels this blur wrote.
 
 // Bilinear sample of t0 at continuous texel coordinate `x` (texel centres at +0.5), clamp to
 // edge, as four sanitised loads: for the first downsample, whose input may hold NaN or Inf.
