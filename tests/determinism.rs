@@ -305,3 +305,47 @@ fn the_draw_table_is_kept_through_motion_and_rebuilt_on_change() {
         );
     }
 }
+
+/// A snapshot whose draws were edited by hand is not trusted to be the one the draw table was
+/// built from: the renderer compares it, sees the new material and rebuilds; an untouched
+/// snapshot of the same revision is trusted (no rebuild) and renders the same bytes.
+#[test]
+fn edited_draws_are_compared_not_trusted() {
+    let mut world = World::new();
+    glint::scenes::moving_cubes(&mut world, 16, 64, 64);
+    let scene = glint::scene::extract(&world, &Time::default());
+    let mut r = renderer();
+    let image = |r: &mut Renderer, scene: &RenderScene| {
+        let frames = r.render(scene).unwrap();
+        r.read_output(frames[0].camera).unwrap()
+    };
+    let first = image(&mut r, &scene);
+    let again = image(&mut r, &scene.clone());
+    assert_eq!(
+        r.stats().draw_tables_built,
+        1,
+        "the same revision was re-derived"
+    );
+    assert!(first.as_raw() == again.as_raw());
+
+    // The same revision's draws, edited: every cube red.
+    let mut edited = scene.clone();
+    for d in &mut edited.draws {
+        d.material = Material::color(Vec3::new(1.0, 0.0, 0.0));
+    }
+    let red = image(&mut r, &edited);
+    assert_eq!(
+        r.stats().draw_tables_built,
+        2,
+        "the edited draws were trusted"
+    );
+    let fresh = image(&mut renderer(), &edited);
+    assert!(
+        red.as_raw() == fresh.as_raw(),
+        "differs from a fresh renderer's"
+    );
+    assert!(
+        red.as_raw() != first.as_raw(),
+        "the red material does not show"
+    );
+}

@@ -39,7 +39,7 @@ pub use morph::{MORPH_WEIGHT_LIMIT, MorphWeights};
 pub use post::{PostEffect, PostStack};
 pub use skin::Skin;
 pub use snapshot::{
-    CameraView, DrawItem, PointLightItem, RenderScene, Skipped, SpotLightItem, extract,
+    CameraView, DrawItem, Draws, PointLightItem, RenderScene, Skipped, SpotLightItem, extract,
     extract_into,
 };
 pub use systems::{LinearMotion, Orbit, Spin, animate, step, sync_previous_transforms};

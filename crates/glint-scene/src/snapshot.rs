@@ -1,6 +1,9 @@
 //! `extract`: the world → [`RenderScene`] step. The snapshot is plain data; the renderer and the
 //! CPU ground truth both consume it and never query the world themselves.
 
+use std::num::NonZeroU64;
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use glam::{DMat4, DQuat, DVec2, DVec3, Vec3};
 use hecs::{Entity, World};
 
@@ -42,6 +45,23 @@ pub struct DrawItem {
     /// [`MorphWeights`] draws its base mesh (all weights 0); one whose weights are NaN or past
     /// ±[`MORPH_WEIGHT_LIMIT`] is skipped.
     pub morph: Option<MorphWeights>,
+}
+
+impl DrawItem {
+    /// Whether its model has a negative determinant (it mirrors, so its winding flips).
+    pub fn is_mirrored(&self) -> bool {
+        mirrors(&self.model)
+    }
+}
+
+/// Whether `m` has a negative determinant.
+fn mirrors(m: &DMat4) -> bool {
+    // An affine model (the usual case) has the sign of its 3×3 part's determinant.
+    if m.row(3) == glam::DVec4::W {
+        glam::DMat3::from_mat4(*m).determinant() < 0.0
+    } else {
+        m.determinant() < 0.0
+    }
 }
 
 /// A point light with its world position.
@@ -149,7 +169,7 @@ pub struct RenderScene {
     /// The clock at this frame.
     pub time: Time,
     /// Every entity with a finite `Transform`, a `Mesh` and a `Material`, in query order.
-    pub draws: Vec<DrawItem>,
+    pub draws: Draws,
     /// The directional lights with a usable direction, colour and intensity.
     pub directional_lights: Vec<DirectionalLight>,
     /// The point lights with a finite position, colour and intensity and a positive range.
@@ -164,6 +184,81 @@ pub struct RenderScene {
     pub cameras: Vec<CameraView>,
     /// Entities left out of this frame, with the reason; the renderer logs each once.
     pub skipped: Vec<Skipped>,
+}
+
+/// The source of [`Draws::revision`]: unique in the process, so two snapshots share one only
+/// when one is a copy of the other.
+static NEXT_REVISION: AtomicU64 = AtomicU64::new(1);
+
+/// A snapshot's draws: a `Vec<DrawItem>` (it derefs to one) that also carries what
+/// [`extract_into`] vouches for about them, its [`Draws::revision`]. Any mutable access forgets
+/// the revision, so draws edited by hand are never trusted to be unchanged.
+#[derive(Clone, Default)]
+pub struct Draws {
+    items: Vec<DrawItem>,
+    /// Whether each draw's model mirrors, as [`extract_into`] last wrote it.
+    mirrored: Vec<bool>,
+    /// 0: unknown.
+    revision: u64,
+}
+
+impl Draws {
+    /// Two snapshots whose draws have the same revision hold the same entities, meshes,
+    /// materials, mirroring and skin and morph presence, in the same order (their matrices,
+    /// joints, weights and shadow flags may differ): a renderer that derived its batches from
+    /// one may reuse them for the other without a look. `None` where it is unknown: draws made
+    /// or edited other than by [`extract_into`].
+    pub fn revision(&self) -> Option<NonZeroU64> {
+        NonZeroU64::new(self.revision)
+    }
+}
+
+/// As the list of draws (the revision is bookkeeping).
+impl std::fmt::Debug for Draws {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(&self.items).finish()
+    }
+}
+
+impl std::ops::Deref for Draws {
+    type Target = Vec<DrawItem>;
+    fn deref(&self) -> &Vec<DrawItem> {
+        &self.items
+    }
+}
+
+impl std::ops::DerefMut for Draws {
+    /// Edits forget the revision.
+    fn deref_mut(&mut self) -> &mut Vec<DrawItem> {
+        self.revision = 0;
+        &mut self.items
+    }
+}
+
+impl From<Vec<DrawItem>> for Draws {
+    fn from(items: Vec<DrawItem>) -> Self {
+        Self {
+            items,
+            ..Default::default()
+        }
+    }
+}
+
+impl<'a> IntoIterator for &'a Draws {
+    type Item = &'a DrawItem;
+    type IntoIter = std::slice::Iter<'a, DrawItem>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.items.iter()
+    }
+}
+
+impl<'a> IntoIterator for &'a mut Draws {
+    type Item = &'a mut DrawItem;
+    type IntoIter = std::slice::IterMut<'a, DrawItem>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.revision = 0;
+        self.items.iter_mut()
+    }
 }
 
 fn new_skin((joints, previous): (&Vec<glam::Mat4>, &[glam::Mat4])) -> Skin {
@@ -261,6 +356,14 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         Option<&GlobalTransform>,
         hecs::Satisfies<&Parent>,
     )>();
+    // Whether any draw's shape (entity, mesh, material, mirroring, skin or morph presence)
+    // differs from the revision's; an unknown revision counts as a change.
+    let Draws {
+        items,
+        mirrored: mirrors_of,
+        revision,
+    } = &mut scene.draws;
+    let mut reshaped = *revision == 0 || mirrors_of.len() != items.len();
     let mut slot = 0;
     for (
         entity,
@@ -340,14 +443,29 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             }
             None => *kept = None,
         };
-        match scene.draws.get_mut(slot) {
+        let mirrored = mirrors(&model);
+        match mirrors_of.get_mut(slot) {
+            Some(m) => {
+                reshaped |= *m != mirrored;
+                *m = mirrored;
+            }
+            None => {
+                mirrors_of.push(mirrored);
+                reshaped = true;
+            }
+        }
+        match items.get_mut(slot) {
             Some(draw) if draw.entity == entity => {
                 if draw.mesh.id() != mesh.id() {
                     draw.mesh = mesh.clone();
+                    reshaped = true;
                 }
                 if draw.material != *material {
                     draw.material.clone_from(material);
+                    reshaped = true;
                 }
+                reshaped |= draw.skin.is_some() != skinned.is_some();
+                reshaped |= draw.morph.is_some() != morphed.is_some();
                 draw.model = model;
                 draw.prev_model = prev_model;
                 draw.casts_shadows = casts_shadows;
@@ -363,6 +481,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
                 set_morph(&mut draw.morph);
             }
             kept => {
+                reshaped = true;
                 let draw = DrawItem {
                     entity,
                     mesh: mesh.clone(),
@@ -378,13 +497,18 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
                 set_morph(&mut draw.morph);
                 match kept {
                     Some(kept) => *kept = draw,
-                    None => scene.draws.push(draw),
+                    None => items.push(draw),
                 }
             }
         }
         slot += 1;
     }
-    scene.draws.truncate(slot);
+    reshaped |= slot != items.len();
+    items.truncate(slot);
+    mirrors_of.truncate(slot);
+    if reshaped {
+        *revision = NEXT_REVISION.fetch_add(1, Ordering::Relaxed);
+    }
 
     for (entity, light) in world.query::<(Entity, &DirectionalLight)>().iter() {
         let ok = light.direction.is_finite()
@@ -611,6 +735,7 @@ mod tests {
             extract_into(world, time, kept);
             let fresh = extract(world, time);
             assert_eq!(format!("{kept:?}"), format!("{fresh:?}"), "after {what}");
+            assert_eq!(kept.draws.mirrored, fresh.draws.mirrored, "after {what}");
         };
         check(&world, &time, &mut kept, "the first frame");
         crate::step(&mut world, &mut time, |world, _| {
@@ -647,6 +772,94 @@ mod tests {
             world.despawn(e).unwrap();
         }
         check(&world, &time, &mut kept, "all but one despawned");
+    }
+
+    /// The draws' revision stays while things only move and changes with anything that shapes
+    /// the renderer's batches; an edit by hand forgets it.
+    #[test]
+    fn the_draws_revision_changes_exactly_with_their_shapes() {
+        let mut world = World::new();
+        let cube = Mesh::new(MeshData::cube());
+        let spawned: Vec<Entity> = (0..4)
+            .map(|i| {
+                world.spawn((
+                    Transform::from_translation(Vec3::X * i as f32),
+                    cube.clone(),
+                    Material::color(Vec3::splat(0.2)),
+                ))
+            })
+            .collect();
+        let time = Time::default();
+        let mut kept = RenderScene::default();
+        assert_eq!(
+            kept.draws.revision(),
+            None,
+            "a new snapshot vouches for nothing"
+        );
+        extract_into(&world, &time, &mut kept);
+        let mut last = kept
+            .draws
+            .revision()
+            .expect("extract vouches for its draws");
+        let mut next = |world: &World, kept: &mut RenderScene, changes: bool, what: &str| {
+            extract_into(world, &time, kept);
+            let now = kept
+                .draws
+                .revision()
+                .expect("extract vouches for its draws");
+            assert_eq!(now != last, changes, "{what}");
+            last = now;
+        };
+        let moved = |world: &mut World, by: Vec3| {
+            for t in world.query_mut::<&mut Transform>() {
+                t.translation += by;
+                t.rotation *= glam::Quat::from_rotation_y(0.3);
+            }
+        };
+        moved(&mut world, Vec3::Y);
+        next(&world, &mut kept, false, "a move");
+        world.get::<&mut Transform>(spawned[1]).unwrap().scale.x = -1.0;
+        next(&world, &mut kept, true, "a draw mirrored");
+        next(&world, &mut kept, false, "nothing");
+        *world.get::<&mut Material>(spawned[2]).unwrap() = Material::color(Vec3::X);
+        next(&world, &mut kept, true, "a material");
+        *world.get::<&mut Mesh>(spawned[2]).unwrap() = Mesh::new(MeshData::cube());
+        next(
+            &world,
+            &mut kept,
+            true,
+            "a mesh (same data, another handle)",
+        );
+        let _ = world.insert_one(spawned[3], NotShadowCaster);
+        next(&world, &mut kept, false, "a shadow flag (read every frame)");
+        world.despawn(spawned[3]).unwrap();
+        next(&world, &mut kept, true, "the last draw despawned");
+        world.despawn(spawned[0]).unwrap();
+        next(&world, &mut kept, true, "the first draw despawned");
+        world.spawn((Transform::default(), cube.clone(), Material::default()));
+        next(&world, &mut kept, true, "a draw spawned");
+        let skinned = world.spawn((
+            Transform::default(),
+            Mesh::new(MeshData::two_joint_cube()),
+            Material::default(),
+            Skin::new(vec![glam::Mat4::IDENTITY; 2]),
+        ));
+        next(&world, &mut kept, true, "a skinned draw spawned");
+        world.get::<&mut Skin>(skinned).unwrap().joints[1] = glam::Mat4::from_translation(Vec3::Y);
+        next(&world, &mut kept, false, "a joint moved");
+        let _ = world.remove_one::<Skin>(skinned);
+        next(&world, &mut kept, true, "the skin removed");
+
+        // A copy shares the revision; an edit through the draws forgets it.
+        let mut copy = kept.clone();
+        assert_eq!(copy.draws.revision(), kept.draws.revision());
+        copy.draws[0].material = Material::color(Vec3::Z);
+        assert_eq!(copy.draws.revision(), None, "an edited copy is vouched for");
+        for d in &mut kept.draws {
+            d.casts_shadows = false;
+        }
+        assert_eq!(kept.draws.revision(), None, "edited draws are vouched for");
+        next(&world, &mut kept, true, "extracting over edited draws");
     }
 
     #[test]

@@ -97,14 +97,18 @@ impl DrawShape {
 /// The persistent draw table: the batch order, groups and material indices of last frame's
 /// draws, kept with what they were derived from. A frame whose draws have the same entities,
 /// meshes, materials, mirroring and skinning in the same order (the usual frame, where things
-/// only move) reuses them: one comparison per draw, no hashing, no material table rebuilt,
-/// nothing allocated. Any difference re-derives the whole table.
+/// only move) reuses them: no hashing, no material table rebuilt, nothing allocated. A snapshot
+/// of the revision the table knows ([`glint_scene::Draws::revision`], which `extract_into` keeps
+/// while no draw changes shape) is trusted as it is; any other is compared draw by draw. Any
+/// difference re-derives the whole table.
 #[derive(Default)]
 pub struct DrawTable {
     shapes: Vec<DrawShape>,
     materials: Vec<Material>,
     /// Whether `shapes` and `materials` describe what the outputs were derived from.
     known: bool,
+    /// The snapshot revision they describe, where the snapshot had one.
+    revision: Option<std::num::NonZeroU64>,
     any_skinned: bool,
     any_morphed: bool,
     /// The outputs: the draws' indices in batch order, the groups, the material indices.
@@ -124,17 +128,24 @@ pub struct DrawTable {
 impl DrawTable {
     /// Whether `scene`'s draws differ from those the table was derived from (in anything
     /// but their matrices, shadow flags and joint matrices, which are read every frame).
-    pub fn changed(&self, scene: &RenderScene) -> bool {
-        !(self.known
-            && self.shapes.len() == scene.draws.len()
-            && scene
-                .draws
-                .iter()
-                .zip(&self.shapes)
-                .zip(&self.materials)
-                .all(|((d, shape), material)| {
-                    DrawShape::of(d) == *shape && d.material == *material
-                }))
+    /// A snapshot whose draws' revision ([`glint_scene::Draws::revision`]) is the one the table
+    /// was derived from (or last found equal to) is trusted without a look at its draws.
+    pub fn changed(&mut self, scene: &RenderScene) -> bool {
+        let revision = scene.draws.revision();
+        if self.known && revision.is_some() && revision == self.revision {
+            return false;
+        }
+        let draws = &scene.draws;
+        let same =
+            self.known
+                && self.shapes.len() == draws.len()
+                && draws.iter().zip(&self.shapes).zip(&self.materials).all(
+                    |((d, shape), material)| DrawShape::of(d) == *shape && d.material == *material,
+                );
+        if same {
+            self.revision = revision;
+        }
+        !same
     }
 
     /// Re-derives the batch order, groups and material indices of `scene`'s draws.
@@ -145,6 +156,7 @@ impl DrawTable {
         ctx: &GpuContext,
     ) {
         self.rebuilds += 1;
+        self.revision = scene.draws.revision();
         self.shapes.clear();
         self.shapes.extend(scene.draws.iter().map(DrawShape::of));
         self.materials.clear();

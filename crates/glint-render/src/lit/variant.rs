@@ -227,13 +227,7 @@ impl LitVariant {
 
 /// Whether `draw`'s model has a negative determinant (it mirrors, so its winding flips).
 pub fn is_mirrored(draw: &DrawItem) -> bool {
-    let m = &draw.model;
-    // An affine model (the usual case) has the sign of its 3×3 part's determinant.
-    if m.row(3) == glam::DVec4::W {
-        glam::DMat3::from_mat4(*m).determinant() < 0.0
-    } else {
-        m.determinant() < 0.0
-    }
+    draw.is_mirrored()
 }
 
 impl fmt::Display for LitVariant {
