@@ -7,7 +7,7 @@ use glint::ground_truth::{
     aa_error, motion_blur, motion_blur_of_world, shadow_error, supersampled, thin_lens,
 };
 use glint::prelude::*;
-use glint::reference::post::{Image, bloom_ideal, box_blur, gaussian_blur};
+use glint::reference::post::{Image, bloom_ideal, box_blur, gaussian_blur, run_stack};
 use glint::reference::{image_error, raycast, render_reference};
 use glint::render::Frame;
 use glint::scene::{ShadowFilter, ShadowSettings};
@@ -92,6 +92,15 @@ pub static STUDIES: &[Study] = &[
         region: CHANGED,
         kind: Settings::Sizes,
         run: box_blur_study,
+    },
+    Study {
+        name: "Kawase blur",
+        slug: "kawase",
+        about: "The dual-filter Kawase blur (offset 1): a chain of half-size downsamples and upsamples, a cheap stand-in for a wide Gaussian. Each iteration count is a width of its own, measured against the Gaussian of the same spread (its f64 version's second moment), so the error says how Gaussian the look is; compare its time with the Gaussian study's.",
+        truth: "an f64 Gaussian of the same second moment (taps to 8σ)",
+        region: CHANGED,
+        kind: Settings::Looks,
+        run: kawase_study,
     },
     Study {
         name: "Bloom",
@@ -412,6 +421,70 @@ fn box_blur_study(b: &mut Bench) -> Vec<Row> {
             let (rmse, max, region_rmse) = errors(out, &truth, &photo);
             Row {
                 setting: format!("radius {radius}"),
+                gpu_ms: *gpu_ms,
+                rmse,
+                max,
+                region_rmse,
+                default: false,
+            }
+        })
+        .collect()
+}
+
+/// σ per axis of the f64 Kawase blur of `iterations`: half the second moment of a blurred dot.
+fn kawase_sigma(iterations: u32) -> f64 {
+    let n = 256u32;
+    let mut dot = HdrImage::new(n, n);
+    dot.pixels[(n / 2 * n + n / 2) as usize] = [1.0, 1.0, 1.0, 1.0];
+    let stack = PostStack::new([kawase(iterations)]);
+    let cam = camera(n, stack.effects.clone());
+    let out = run_stack(&stack, &cam, &dot, None, 0, None).expect("the f64 Kawase blur");
+    let centre = n as f64 / 2.0 + 0.5;
+    let (mut sum, mut m2) = (0.0, 0.0);
+    for y in 0..n {
+        for x in 0..n {
+            let v = out.pixels[(y * n + x) as usize][1] as f64;
+            sum += v;
+            m2 += v * ((x as f64 + 0.5 - centre).powi(2) + (y as f64 + 0.5 - centre).powi(2));
+        }
+    }
+    (m2 / sum / 2.0).sqrt()
+}
+
+fn kawase(iterations: u32) -> PostEffect {
+    KawaseBlur {
+        iterations,
+        offset: 1.0,
+        ..Default::default()
+    }
+    .into()
+}
+
+fn kawase_study(b: &mut Bench) -> Vec<Row> {
+    let size = b.pick(256, 64);
+    let photo = photo_like(size, size);
+    let counts = [1, 2, 3, 4, 5];
+    let mut cases: Vec<Case> = counts
+        .iter()
+        .map(|&n| Case::Image {
+            camera: camera(size, vec![kawase(n)]),
+            input: &photo,
+        })
+        .collect();
+    let timed = time_cases(b, &mut cases, &["kawase"], hdr_result);
+    counts
+        .iter()
+        .zip(&timed)
+        .map(|(&n, (gpu_ms, out))| {
+            let sigma = kawase_sigma(n);
+            let truth = gaussian_blur(&Image::from_hdr(&photo), sigma, (8.0 * sigma).ceil() as u32)
+                .to_hdr();
+            let (rmse, max, region_rmse) = errors(out, &truth, &photo);
+            Row {
+                setting: match n {
+                    1 => format!("1 iteration (σ {sigma:.1} px)"),
+                    _ => format!("{n} iterations (σ {sigma:.1} px)"),
+                },
                 gpu_ms: *gpu_ms,
                 rmse,
                 max,
