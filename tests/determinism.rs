@@ -326,6 +326,11 @@ fn edited_draws_are_compared_not_trusted() {
         1,
         "the same revision was re-derived"
     );
+    assert_eq!(
+        r.stats().draw_tables_compared,
+        0,
+        "the same revision was compared, not trusted"
+    );
     assert!(first.as_raw() == again.as_raw());
 
     // The same revision's draws, edited: every cube red.
@@ -339,6 +344,7 @@ fn edited_draws_are_compared_not_trusted() {
         2,
         "the edited draws were trusted"
     );
+    assert_eq!(r.stats().draw_tables_compared, 1);
     let fresh = image(&mut renderer(), &edited);
     assert!(
         red.as_raw() == fresh.as_raw(),

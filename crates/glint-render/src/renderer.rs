@@ -76,6 +76,10 @@ pub struct RendererStats {
     /// when a draw was added, removed or reordered, or its mesh, material, mirroring or
     /// skinning changed (motion alone re-derives nothing).
     pub draw_tables_built: u64,
+    /// Frames whose draws the renderer compared with its draw table, one by one, because the
+    /// snapshot's revision was not the one it knows (`glint_scene::Draws::revision`): a
+    /// snapshot `extract_into` kept, whose draws only moved, is trusted without a comparison.
+    pub draw_tables_compared: u64,
 }
 
 struct Target {
@@ -332,6 +336,7 @@ impl Renderer {
             plans_built: self.plans_built,
             textures_created: self.textures_created,
             draw_tables_built: self.draw_table.rebuilds(),
+            draw_tables_compared: self.draw_table.comparisons(),
         }
     }
 

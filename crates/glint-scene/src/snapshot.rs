@@ -364,6 +364,8 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
         revision,
     } = &mut scene.draws;
     let mut reshaped = *revision == 0 || mirrors_of.len() != items.len();
+    // Unknown while the slots are rewritten (a panic half way leaves nothing vouched for).
+    let kept_revision = std::mem::take(revision);
     let mut slot = 0;
     for (
         entity,
@@ -506,9 +508,10 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
     reshaped |= slot != items.len();
     items.truncate(slot);
     mirrors_of.truncate(slot);
-    if reshaped {
-        *revision = NEXT_REVISION.fetch_add(1, Ordering::Relaxed);
-    }
+    *revision = match reshaped {
+        true => NEXT_REVISION.fetch_add(1, Ordering::Relaxed),
+        false => kept_revision,
+    };
 
     for (entity, light) in world.query::<(Entity, &DirectionalLight)>().iter() {
         let ok = light.direction.is_finite()
@@ -830,6 +833,8 @@ mod tests {
             true,
             "a mesh (same data, another handle)",
         );
+        // The flag moves the last entity to an archetype of its own, iterated last: the order
+        // stays, so only the flag, which is read every frame, changed.
         let _ = world.insert_one(spawned[3], NotShadowCaster);
         next(&world, &mut kept, false, "a shadow flag (read every frame)");
         world.despawn(spawned[3]).unwrap();

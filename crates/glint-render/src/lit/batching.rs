@@ -96,7 +96,7 @@ impl DrawShape {
 
 /// The persistent draw table: the batch order, groups and material indices of last frame's
 /// draws, kept with what they were derived from. A frame whose draws have the same entities,
-/// meshes, materials, mirroring and skinning in the same order (the usual frame, where things
+/// meshes, materials, mirroring, skinning and morphing in the same order (the usual frame, where things
 /// only move) reuses them: no hashing, no material table rebuilt, nothing allocated. A snapshot
 /// of the revision the table knows ([`glint_scene::Draws::revision`], which `extract_into` keeps
 /// while no draw changes shape) is trusted as it is; any other is compared draw by draw. Any
@@ -123,11 +123,14 @@ pub struct DrawTable {
     index: FxHashMap<BatchKey, u32>,
     /// How many frames re-derived the table.
     rebuilds: u64,
+    /// How many frames compared the draws with it one by one.
+    comparisons: u64,
 }
 
 impl DrawTable {
     /// Whether `scene`'s draws differ from those the table was derived from (in anything
-    /// but their matrices, shadow flags and joint matrices, which are read every frame).
+    /// but their matrices, shadow flags, joint matrices and morph weights, which are read every
+    /// frame).
     /// A snapshot whose draws' revision ([`glint_scene::Draws::revision`]) is the one the table
     /// was derived from (or last found equal to) is trusted without a look at its draws.
     pub fn changed(&mut self, scene: &RenderScene) -> bool {
@@ -135,6 +138,7 @@ impl DrawTable {
         if self.known && revision.is_some() && revision == self.revision {
             return false;
         }
+        self.comparisons += u64::from(self.known);
         let draws = &scene.draws;
         let same =
             self.known
@@ -207,6 +211,11 @@ impl DrawTable {
     /// How many frames re-derived the table since it was made.
     pub fn rebuilds(&self) -> u64 {
         self.rebuilds
+    }
+
+    /// How many frames compared the draws with the table one by one.
+    pub fn comparisons(&self) -> u64 {
+        self.comparisons
     }
 
     /// Groups draws for batching: groups in the order of their keys (mirroring, material maps,
