@@ -332,16 +332,27 @@ fn main() {
         }
         cases.push(Case::new("showcase, no sky or spot", world));
         // The sky alone: without the spot light (and its shadow map).
+        let spots_of = |world: &World| -> Vec<Entity> {
+            world
+                .query::<(Entity, &SpotLight)>()
+                .iter()
+                .map(|(entity, _)| entity)
+                .collect()
+        };
         let mut world = showcase(1, false);
-        let spots: Vec<Entity> = world
-            .query::<(Entity, &SpotLight)>()
-            .iter()
-            .map(|(entity, _)| entity)
-            .collect();
-        for entity in spots {
+        for entity in spots_of(&world) {
             world.despawn(entity).unwrap();
         }
+        // The sky's light without its skybox: what lighting by it costs the geometry.
+        let mut lit_only = showcase(1, false);
+        for entity in spots_of(&lit_only) {
+            lit_only.despawn(entity).unwrap();
+        }
+        for environment in lit_only.query_mut::<&mut Environment>() {
+            environment.skybox = false;
+        }
         cases.push(Case::new("showcase, no spot", world));
+        cases.push(Case::new("showcase, no spot, sky not drawn", lit_only));
     }
     for (name, build) in builders {
         if wanted(name) {
