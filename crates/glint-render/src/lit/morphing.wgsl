@@ -10,28 +10,38 @@ struct Morphed {
     tangent: vec3<f32>,
 }
 
-// Where an object's row starts in `morph_words`, or none (a draw the table left out: its mesh
-// did not fit, so it is drawn unmorphed rather than read out of bounds).
-fn morph_row_start(object_y: u32) -> u32 {
-    return ((object_y >> 1u) - 1u) * 4u;
+// An object's row of `morph_words`: its first offset, target count, vertex count and where
+// this frame's weights start (last frame's follow them).
+struct MorphRow {
+    first: u32,
+    targets: u32,
+    vertices: u32,
+    weights: u32,
+}
+
+// Whether the object has a row (a draw the table left out has none: its mesh did not fit, so it
+// is drawn unmorphed rather than read out of bounds).
+fn has_morph_row(object_y: u32) -> bool {
+    return (object_y >> 1u) != 0u;
+}
+
+fn morph_row(object_y: u32) -> MorphRow {
+    let at = ((object_y >> 1u) - 1u) * 4u;
+    return MorphRow(morph_words[at], morph_words[at + 1u], morph_words[at + 2u], morph_words[at + 3u]);
 }
 
 // Vertex `vertex` of the object's mesh plus each target's offsets times its weight (glTF:
 // before skinning). A weight of 0 skips its target: the loop is uniform across a draw.
 fn morph(object_y: u32, vertex: u32, base: Morphed) -> Morphed {
-    if (object_y >> 1u) == 0u {
+    if !has_morph_row(object_y) {
         return base;
     }
-    let at = morph_row_start(object_y);
-    let first = morph_words[at];
-    let targets = morph_words[at + 1u];
-    let vertices = morph_words[at + 2u];
-    let weights = morph_words[at + 3u];
+    let row = morph_row(object_y);
     var out = base;
-    for (var t = 0u; t < targets; t++) {
-        let w = bitcast<f32>(morph_words[weights + t]);
+    for (var t = 0u; t < row.targets; t++) {
+        let w = bitcast<f32>(morph_words[row.weights + t]);
         if w != 0.0 {
-            let d = first + (t * vertices + vertex) * 3u;
+            let d = row.first + (t * row.vertices + vertex) * 3u;
             out.position += w * morph_deltas[d].xyz;
             out.normal += w * morph_deltas[d + 1u].xyz;
             out.tangent += w * morph_deltas[d + 2u].xyz;
@@ -42,19 +52,15 @@ fn morph(object_y: u32, vertex: u32, base: Morphed) -> Morphed {
 
 // The vertex's position with last frame's weights (for velocity).
 fn morph_previous_position(object_y: u32, vertex: u32, position: vec3<f32>) -> vec3<f32> {
-    if (object_y >> 1u) == 0u {
+    if !has_morph_row(object_y) {
         return position;
     }
-    let at = morph_row_start(object_y);
-    let first = morph_words[at];
-    let targets = morph_words[at + 1u];
-    let vertices = morph_words[at + 2u];
-    let weights = morph_words[at + 3u] + targets;
+    let row = morph_row(object_y);
     var out = position;
-    for (var t = 0u; t < targets; t++) {
-        let w = bitcast<f32>(morph_words[weights + t]);
+    for (var t = 0u; t < row.targets; t++) {
+        let w = bitcast<f32>(morph_words[row.weights + row.targets + t]);
         if w != 0.0 {
-            out += w * morph_deltas[first + (t * vertices + vertex) * 3u].xyz;
+            out += w * morph_deltas[row.first + (t * row.vertices + vertex) * 3u].xyz;
         }
     }
     return out;

@@ -742,32 +742,14 @@ impl ShadowBindings {
                     device.create_bind_group(&wgpu::BindGroupDescriptor {
                         label: Some("glint shadow view, masked"),
                         layout: &pass.masked_layout,
-                        entries: &[
-                            wgpu::BindGroupEntry {
-                                binding: 0,
-                                resource: view.as_entire_binding(),
-                            },
-                            wgpu::BindGroupEntry {
-                                binding: 1,
-                                resource: self.casters.buffer().as_entire_binding(),
-                            },
-                            wgpu::BindGroupEntry {
-                                binding: 2,
-                                resource: materials.0.as_entire_binding(),
-                            },
-                            wgpu::BindGroupEntry {
-                                binding: 3,
-                                resource: joint_matrices.as_entire_binding(),
-                            },
-                            wgpu::BindGroupEntry {
-                                binding: 4,
-                                resource: morph_deltas.as_entire_binding(),
-                            },
-                            wgpu::BindGroupEntry {
-                                binding: 5,
-                                resource: morph_words.as_entire_binding(),
-                            },
-                        ],
+                        entries: &buffer_entries(&[
+                            Some(view),
+                            Some(self.casters.buffer()),
+                            Some(materials.0),
+                            Some(joint_matrices),
+                            Some(morph_deltas),
+                            Some(morph_words),
+                        ]),
                     })
                 })
                 .collect();
@@ -780,28 +762,15 @@ impl ShadowBindings {
                     device.create_bind_group(&wgpu::BindGroupDescriptor {
                         label: Some("glint shadow view"),
                         layout: &pass.layout,
-                        entries: &[
-                            wgpu::BindGroupEntry {
-                                binding: 0,
-                                resource: view.as_entire_binding(),
-                            },
-                            wgpu::BindGroupEntry {
-                                binding: 1,
-                                resource: self.casters.buffer().as_entire_binding(),
-                            },
-                            wgpu::BindGroupEntry {
-                                binding: 3,
-                                resource: joint_matrices.as_entire_binding(),
-                            },
-                            wgpu::BindGroupEntry {
-                                binding: 4,
-                                resource: morph_deltas.as_entire_binding(),
-                            },
-                            wgpu::BindGroupEntry {
-                                binding: 5,
-                                resource: morph_words.as_entire_binding(),
-                            },
-                        ],
+                        // Unmasked casters read no materials (binding 2).
+                        entries: &buffer_entries(&[
+                            Some(view),
+                            Some(self.casters.buffer()),
+                            None,
+                            Some(joint_matrices),
+                            Some(morph_deltas),
+                            Some(morph_words),
+                        ]),
                     })
                 })
                 .collect();
@@ -903,4 +872,18 @@ impl ShadowBindings {
         }
         timed
     }
+}
+
+/// A bind group's entries: `buffers[k]`, whole, at binding k, where there is one.
+fn buffer_entries<'a>(buffers: &[Option<&'a wgpu::Buffer>]) -> Vec<wgpu::BindGroupEntry<'a>> {
+    buffers
+        .iter()
+        .enumerate()
+        .filter_map(|(binding, buffer)| {
+            buffer.map(|b| wgpu::BindGroupEntry {
+                binding: binding as u32,
+                resource: b.as_entire_binding(),
+            })
+        })
+        .collect()
 }
