@@ -21,6 +21,20 @@ pub mod targets;
 pub mod texture_cache;
 pub mod timing;
 
+/// WGSL parsed and validated by naga, for the tests that check generated shaders without a GPU.
+#[cfg(test)]
+pub(crate) fn validate_wgsl(label: &str, src: &str) -> naga::Module {
+    let module = naga::front::wgsl::parse_str(src)
+        .unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(src)));
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::default(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(src)));
+    module
+}
+
 pub use context::GpuContext;
 pub use error::RenderError;
 pub use lit::{LitVariant, normal_matrix};

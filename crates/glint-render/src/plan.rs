@@ -238,18 +238,7 @@ impl FramePlan {
         };
         let shadow = shadow_pass(&key, &mut targets);
         let lit = lit_pass(&key, writes, shadow.as_ref(), None);
-        let post_passes = post::compose(
-            stack,
-            key.fuse,
-            Composer {
-                targets: &mut targets,
-                passes: Vec::new(),
-                size,
-                current: 0,
-                head: None,
-                luma_alpha: None,
-            },
-        );
+        let post_passes = post::compose(stack, key.fuse, Composer::new(&mut targets, size));
         let resolve = (key.msaa > 1).then(|| resolve_pass(&targets));
         let passes = shadow
             .map(|(p, _)| p)

@@ -335,14 +335,7 @@ mod tests {
                 if !seen.insert(src.clone()) {
                     continue;
                 }
-                let module = naga::front::wgsl::parse_str(&src)
-                    .unwrap_or_else(|e| panic!("{v}: {}", e.emit_to_string(&src)));
-                naga::valid::Validator::new(
-                    naga::valid::ValidationFlags::all(),
-                    naga::valid::Capabilities::default(),
-                )
-                .validate(&module)
-                .unwrap_or_else(|e| panic!("{v}: {e:?}"));
+                crate::validate_wgsl(&v.to_string(), &src);
             }
         }
         println!("{} distinct lit sources validated", seen.len());

@@ -51,10 +51,7 @@ pub struct FusedHead {
 impl FusedHead {
     /// Its effect's parameter layout, in `stack` (none if the stack has no such effect).
     pub fn layout(&self, stack: &PostStack) -> Option<super::params::ParamLayout> {
-        match stack.effects.get(self.effect).map(gpu) {
-            Some(GpuSide::Passes(e)) => Some(e.layout()),
-            _ => None,
-        }
+        super::passes_layout(stack, self.effect)
     }
 
     /// How many `vec4`s of the uniform block its parameters take (the steps' start after them).

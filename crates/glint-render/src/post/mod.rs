@@ -143,10 +143,10 @@ impl PostPass {
                     ""
                 };
                 // The effect's parameter struct and reader, which its shader calls.
-                let params = match self.effect.and_then(|i| stack.effects.get(i)).map(gpu) {
-                    Some(GpuSide::Passes(e)) => e.layout().wgsl(),
-                    _ => String::new(),
-                };
+                let params = self
+                    .effect
+                    .and_then(|i| passes_layout(stack, i))
+                    .map_or(String::new(), |l| l.wgsl());
                 let source = format!("{COMMON_WGSL}\n{params}\n{}\n{tiles}", shader.wgsl);
                 (shader.name, source, entry)
             }
@@ -162,6 +162,14 @@ pub struct Structure {
     pub effect: &'static str,
     /// What its GPU side says shapes its passes (its `structure()`).
     pub key: Vec<u64>,
+}
+
+/// The parameter layout of the neighbourhood effect at `index` of `stack`, if it is one.
+pub fn passes_layout(stack: &PostStack, index: usize) -> Option<params::ParamLayout> {
+    match stack.effects.get(index).map(gpu) {
+        Some(GpuSide::Passes(e)) => Some(e.layout()),
+        _ => None,
+    }
 }
 
 /// The structural key of a stack: enabled effects with their index and structure.
@@ -201,7 +209,19 @@ pub struct Composer<'a> {
     pub luma_alpha: Option<usize>,
 }
 
-impl Composer<'_> {
+impl<'a> Composer<'a> {
+    /// A composer adding to `targets`, whose first is the scene colour the stack starts from.
+    pub(crate) fn new(targets: &'a mut Vec<TargetDesc>, size: UVec2) -> Self {
+        Self {
+            targets,
+            passes: Vec::new(),
+            size,
+            current: 0,
+            head: None,
+            luma_alpha: None,
+        }
+    }
+
     /// The index of the target of `role`, added (`size` in pixels, the role's format) where there
     /// is none yet.
     pub fn target(&mut self, role: TargetRole, name: &'static str, size: UVec2) -> usize {
@@ -568,24 +588,9 @@ mod tests {
                 size,
                 false,
             )];
-            let composer = Composer {
-                targets: &mut targets,
-                passes: Vec::new(),
-                size,
-                current: 0,
-                head: None,
-                luma_alpha: None,
-            };
-            for (name, pass) in compose(stack, fuse, composer) {
+            for (name, pass) in compose(stack, fuse, Composer::new(&mut targets, size)) {
                 let (_, src, entry) = pass.source(stack);
-                let module = naga::front::wgsl::parse_str(&src)
-                    .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&src)));
-                naga::valid::Validator::new(
-                    naga::valid::ValidationFlags::all(),
-                    naga::valid::Capabilities::all(),
-                )
-                .validate(&module)
-                .unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(&src)));
+                let module = crate::validate_wgsl(name, &src);
                 assert!(
                     module.entry_points.iter().any(|e| e.name == entry),
                     "{name}: no entry {entry}"

@@ -342,9 +342,6 @@ mod tests {
             include_str!("pixel.wgsl"),
             MixedParams::LAYOUT.wgsl()
         );
-        let module = naga::front::wgsl::parse_str(&src).expect("parses");
-        naga::valid::Validator::new(Default::default(), naga::valid::Capabilities::all())
-            .validate(&module)
-            .expect("validates");
+        crate::validate_wgsl("the reader", &src);
     }
 }
