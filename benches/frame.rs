@@ -391,6 +391,7 @@ fn main() {
             .map(|f| f.lights_uniform_ms)
             .collect::<Vec<_>>(),
     );
+    let copy_output = median(&mut floors.iter().map(|f| f.copy_output_ms).collect::<Vec<_>>());
     let floor_ms = copy + lights;
     println!(
         "rounds {rounds} × {FRAMES_PER_ROUND} frames per row; medians; floor F = copy + 9-light = {floor_ms:.2} ms\n"
@@ -400,6 +401,11 @@ fn main() {
     println!(
         "| floor: full-screen copy (1280×720, Rgba16Float) | {copy:.2} | {:.2} | | | |",
         copy / floor_ms
+    );
+    println!(
+        "| (the same copy into the 8-bit sRGB output: {:.2} × the HDR copy) | {copy_output:.2} | {:.2} | | | |",
+        copy_output / copy,
+        copy_output / floor_ms
     );
     println!(
         "| floor: full-screen 9-light pass, lights as constants | {lights:.2} | {:.2} | | | |",
@@ -516,6 +522,14 @@ fn main() {
                     "            {:<28} {:6.2} × the 9-light floor with lights from uniforms",
                     "",
                     ms / lights_uniform
+                );
+            }
+            if budget.prefix == "fused" {
+                // A pass that writes the camera's image also pays the target's sRGB encode.
+                println!(
+                    "            {:<28} {:6.2} × the copy into the sRGB output",
+                    "",
+                    ms / copy_output
                 );
             }
         }

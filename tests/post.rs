@@ -624,6 +624,46 @@ fn editing_the_stack_takes_effect_next_frame_without_reallocating() {
 }
 
 #[test]
+fn switching_the_tonemap_curve_rebuilds_the_pass_that_calls_it() {
+    // Each curve is a function of its own, chosen when the pass is built: a change of operator
+    // on one camera must rebuild its plan, and each frame must match its own curve's reference.
+    let mut r = renderer();
+    let key = World::new().spawn(());
+    let input = photo_like(W, H);
+    let mut outputs = Vec::new();
+    for (i, operator) in [
+        TonemapOperator::AcesFilmic,
+        TonemapOperator::Reinhard,
+        TonemapOperator::AcesFilmic,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let cam = camera(vec![
+            Exposure {
+                stops: 2.0,
+                ..Default::default()
+            }
+            .into(),
+            Tonemap {
+                operator,
+                ..Default::default()
+            }
+            .into(),
+        ]);
+        let f = r.render_image(key, &cam, &input, None, 0).unwrap();
+        assert_eq!(r.stats().plans_built, i as u64 + 1, "{operator:?}: no new plan");
+        let out = r.read_output(f.camera).unwrap();
+        let reference = run_stack(&cam.post, &cam, &f16_round(&input), None, 0, None).unwrap();
+        let worst = max_srgb_error(&out, &reference);
+        assert!(worst <= 1, "{operator:?}: off its reference by {worst}/255");
+        outputs.push(out);
+    }
+    assert!(outputs[0] != outputs[1], "Reinhard drew what ACES drew");
+    assert!(outputs[0] == outputs[2]);
+}
+
+#[test]
 fn a_fused_pass_holds_exactly_the_parameter_budget() {
     // Colour correction takes 4 vec4s: 15 of them fill the 60 a pass holds, 16 split into two
     // passes. Both must match the f64 stack, so every parameter reached its shader.

@@ -1,5 +1,6 @@
 // The floor passes: what one full-screen pass costs on this adapter, as a yardstick for the
-// frame's passes. fs_copy reads and writes one HDR texel per pixel. fs_lights shades a ground
+// frame's passes. fs_copy reads and writes one HDR texel per pixel (into an HDR target, or into
+// the 8-bit sRGB output, which encodes it). fs_lights shades a ground
 // plane seen through the camera with the scene's lights compiled in as constants (the cheapest
 // form of the lit pass's maths: no buffers, loop counts known, nothing to branch on but the
 // maths itself). The Rust side prepends the `LIGHTS` constants.

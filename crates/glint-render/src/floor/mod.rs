@@ -2,7 +2,9 @@
 //! as the frame it is compared with (absolute times differ from machine to machine; ratios to
 //! the floor do not). `copy` reads and writes one HDR texel per pixel; `lights` shades a ground
 //! plane with a scene's lights and one material compiled into the shader as constants, the
-//! cheapest form of the lit pass's maths.
+//! cheapest form of the lit pass's maths. `copy output` is the copy into the camera's 8-bit
+//! sRGB image, the floor of a pass that closes a frame (the target encodes sRGB; encoding it in
+//! the shader into the bytes view measured 1.35 × slower on lavapipe).
 
 use std::fmt::Write;
 
@@ -11,7 +13,7 @@ use glint_scene::{CameraView, Material, RenderScene};
 
 use crate::context::GpuContext;
 use crate::fullscreen::{colour_pass, texture_entry, uniform_entry};
-use crate::targets::HDR_FORMAT;
+use crate::targets::{HDR_FORMAT, OUTPUT_FORMAT};
 use crate::timing::GpuTimer;
 
 /// GPU ms of one run of each floor pass.
@@ -24,6 +26,9 @@ pub struct FloorTimes {
     /// The light pass with the same lights read from a uniform array in loops of constant
     /// count, as the lit pass reads them: what constants buy over buffers.
     pub lights_uniform_ms: f64,
+    /// The copy into the 8-bit sRGB output format, encoded by the target as the closing pass's
+    /// write is: the floor of a pass that writes the camera's image.
+    pub copy_output_ms: f64,
 }
 
 /// The floor passes' pipelines, their HDR source and target at the camera's size, and a timer.
@@ -31,8 +36,10 @@ pub struct FloorProbe {
     copy: wgpu::RenderPipeline,
     lights: wgpu::RenderPipeline,
     lights_uniform: wgpu::RenderPipeline,
+    copy_output: wgpu::RenderPipeline,
     bind_group: wgpu::BindGroup,
     target: wgpu::TextureView,
+    output: wgpu::TextureView,
     timer: GpuTimer,
 }
 
@@ -170,7 +177,7 @@ impl FloorProbe {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let pipeline = |entry| {
+        let pipeline_to = |entry, format: wgpu::TextureFormat| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(entry),
                 layout: Some(&pipeline_layout),
@@ -187,15 +194,16 @@ impl FloorProbe {
                     module: &module,
                     entry_point: Some(entry),
                     compilation_options: Default::default(),
-                    targets: &[Some(HDR_FORMAT.into())],
+                    targets: &[Some(format.into())],
                 }),
                 multiview_mask: None,
                 cache: None,
             })
         };
-        let texture = |label| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
+        let pipeline = |entry| pipeline_to(entry, HDR_FORMAT);
+        let texture_of =
+            |label, format: wgpu::TextureFormat, view_formats: &[wgpu::TextureFormat]| {
+                device.create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
                     size: wgpu::Extent3d {
                         width: size.x,
@@ -205,13 +213,14 @@ impl FloorProbe {
                     mip_level_count: 1,
                     sample_count: 1,
                     dimension: wgpu::TextureDimension::D2,
-                    format: HDR_FORMAT,
+                    format,
                     usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                         | wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats: &[],
+                    view_formats,
                 })
-                .create_view(&Default::default())
-        };
+            };
+        let texture = |label| texture_of(label, HDR_FORMAT, &[]).create_view(&Default::default());
+        let output = texture_of("glint floor output", OUTPUT_FORMAT, &[]);
         let source_view = texture("glint floor source");
         let lights_buffer = wgpu::util::DeviceExt::create_buffer_init(
             device,
@@ -239,6 +248,8 @@ impl FloorProbe {
             copy: pipeline("fs_copy"),
             lights: pipeline("fs_lights"),
             lights_uniform: pipeline("fs_lights_uniform"),
+            copy_output: pipeline_to("fs_copy", OUTPUT_FORMAT),
+            output: output.create_view(&Default::default()),
             bind_group,
             target: texture("glint floor target"),
             timer: GpuTimer::new(device, &ctx.queue),
@@ -253,12 +264,13 @@ impl FloorProbe {
                 label: Some("glint floor"),
             });
         self.timer.begin_frame();
-        for (name, pipeline) in [
-            ("copy", &self.copy),
-            ("lights", &self.lights),
-            ("lights uniform", &self.lights_uniform),
+        for (name, pipeline, target) in [
+            ("copy", &self.copy, &self.target),
+            ("lights", &self.lights, &self.target),
+            ("lights uniform", &self.lights_uniform, &self.target),
+            ("copy output", &self.copy_output, &self.output),
         ] {
-            let mut pass = colour_pass(&mut encoder, name, &self.target, self.timer.pass(name));
+            let mut pass = colour_pass(&mut encoder, name, target, self.timer.pass(name));
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             pass.draw(0..3, 0..1);
@@ -276,6 +288,7 @@ impl FloorProbe {
             copy_ms: ms("copy"),
             lights_ms: ms("lights"),
             lights_uniform_ms: ms("lights uniform"),
+            copy_output_ms: ms("copy output"),
         }
     }
 }

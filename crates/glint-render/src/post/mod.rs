@@ -664,6 +664,19 @@ mod tests {
             checked += validate_passes(&PostStack::new(before));
         }
         checked += validate_passes(&PostStack::new(per_pixel.clone()));
+        // Each tonemap operator is a function of its own.
+        for operator in [
+            TonemapOperator::None,
+            TonemapOperator::Reinhard,
+            TonemapOperator::ReinhardExtended,
+            TonemapOperator::AcesFilmic,
+        ] {
+            let tonemap = Tonemap {
+                operator,
+                ..Default::default()
+            };
+            checked += validate_passes(&PostStack::new([tonemap.into()]));
+        }
         assert!(checked > 100, "{checked} passes checked");
     }
 

@@ -16,13 +16,13 @@ use super::fused::source_hash;
 use super::params::post_params;
 use super::{FusedEffect, ParamContext};
 
-/// The operator as the tonemap shader reads it (`curve` in `tonemap.wgsl`): 0 to 3.
-pub fn tonemap_code(op: TonemapOperator) -> u32 {
+/// The name of the tonemap shader's function for `op` (`fx_` + this in `tonemap.wgsl`).
+fn tonemap_function(op: TonemapOperator) -> &'static str {
     match op {
-        TonemapOperator::None => 0,
-        TonemapOperator::Reinhard => 1,
-        TonemapOperator::ReinhardExtended => 2,
-        TonemapOperator::AcesFilmic => 3,
+        TonemapOperator::None => "tonemap_none",
+        TonemapOperator::Reinhard => "tonemap_reinhard",
+        TonemapOperator::ReinhardExtended => "tonemap_reinhard_extended",
+        TonemapOperator::AcesFilmic => "tonemap_aces",
     }
 }
 
@@ -57,10 +57,8 @@ impl FusedEffect for Exposure {
 }
 
 post_params! {
-    /// [`Tonemap`]'s parameters.
+    /// [`Tonemap`]'s parameters (the operator is the function a pass calls, not a parameter).
     pub struct TonemapParams {
-        /// [`tonemap_code`] of the operator.
-        curve: u32,
         /// The white point of the extended Reinhard.
         white: f32,
     }
@@ -68,12 +66,20 @@ post_params! {
 
 impl FusedEffect for Tonemap {
     type Params = TonemapParams;
-    builtin!("tonemap");
+    fn wgsl(&self) -> &str {
+        include_str!("tonemap.wgsl")
+    }
+    fn function(&self) -> &str {
+        tonemap_function(self.operator)
+    }
     fn params(&self, _: &ParamContext) -> TonemapParams {
         TonemapParams {
-            curve: tonemap_code(self.operator),
             white: self.white(),
         }
+    }
+    /// The operator chooses the function, so it shapes the shader (a change rebuilds the pass).
+    fn structure(&self) -> Vec<u64> {
+        vec![self.operator as u64]
     }
 }
 

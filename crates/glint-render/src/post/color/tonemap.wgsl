@@ -1,21 +1,33 @@
-// The curve: 0 none, 1 Reinhard, 2 extended Reinhard on luminance (to the white point),
-// 3 ACES filmic. Output in [0, 1].
-fn fx_tonemap(c: vec4<f32>, uv: vec2<f32>, px: vec2<u32>, p: TonemapParams) -> vec4<f32> {
+// The curves, one function each (`Tonemap::operator` picks which one a pass calls, so a pass
+// compiles only its own: a branch on a uniform costs every side of it on a CPU rasteriser such
+// as lavapipe, which runs both sides of any branch under a mask). Output in [0, 1].
+
+fn tonemap_out(o: vec3<f32>, a: f32) -> vec4<f32> {
+    return vec4<f32>(clamp(o, vec3<f32>(0.0), vec3<f32>(1.0)), a);
+}
+
+fn fx_tonemap_none(c: vec4<f32>, uv: vec2<f32>, px: vec2<u32>, p: TonemapParams) -> vec4<f32> {
+    return tonemap_out(max(c.rgb, vec3<f32>(0.0)), c.a);
+}
+
+fn fx_tonemap_reinhard(c: vec4<f32>, uv: vec2<f32>, px: vec2<u32>, p: TonemapParams) -> vec4<f32> {
     let x = max(c.rgb, vec3<f32>(0.0));
-    var o = x;
-    let op = p.curve;
-    if op == 1u {
-        o = x / (1.0 + x);
-    } else if op == 2u {
-        let l = luminance(x);
-        if l > 0.0 {
-            let w2 = p.white * p.white;
-            let ld = l * (1.0 + l / w2) / (1.0 + l);
-            o = x * (ld / l);
-        }
-    } else if op == 3u {
-        let a = x * 0.6;
-        o = (a * (2.51 * a + 0.03)) / (a * (2.43 * a + 0.59) + 0.14);
+    return tonemap_out(x / (1.0 + x), c.a);
+}
+
+// Extended Reinhard on luminance, to the white point.
+fn fx_tonemap_reinhard_extended(c: vec4<f32>, uv: vec2<f32>, px: vec2<u32>, p: TonemapParams) -> vec4<f32> {
+    let x = max(c.rgb, vec3<f32>(0.0));
+    let l = luminance(x);
+    if l <= 0.0 {
+        return tonemap_out(x, c.a);
     }
-    return vec4<f32>(clamp(o, vec3<f32>(0.0), vec3<f32>(1.0)), c.a);
+    let ld = l * (1.0 + l / (p.white * p.white)) / (1.0 + l);
+    return tonemap_out(x * (ld / l), c.a);
+}
+
+// ACES filmic (Narkowicz's fit).
+fn fx_tonemap_aces(c: vec4<f32>, uv: vec2<f32>, px: vec2<u32>, p: TonemapParams) -> vec4<f32> {
+    let a = max(c.rgb, vec3<f32>(0.0)) * 0.6;
+    return tonemap_out((a * (2.51 * a + 0.03)) / (a * (2.43 * a + 0.59) + 0.14), c.a);
 }
