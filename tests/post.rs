@@ -652,7 +652,11 @@ fn switching_the_tonemap_curve_rebuilds_the_pass_that_calls_it() {
             .into(),
         ]);
         let f = r.render_image(key, &cam, &input, None, 0).unwrap();
-        assert_eq!(r.stats().plans_built, i as u64 + 1, "{operator:?}: no new plan");
+        assert_eq!(
+            r.stats().plans_built,
+            i as u64 + 1,
+            "{operator:?}: no new plan"
+        );
         let out = r.read_output(f.camera).unwrap();
         let reference = run_stack(&cam.post, &cam, &f16_round(&input), None, 0, None).unwrap();
         let worst = max_srgb_error(&out, &reference);

@@ -852,3 +852,56 @@ fn spot_light_shadows_are_planned_and_stay_finite_at_the_extremes() {
         "{brighter} pixels lit by a spot shut inside a cube"
     );
 }
+
+#[test]
+fn each_shadow_square_draws_only_the_casters_its_frustum_reaches() {
+    // A point light at the centre of six cubes, one along each axis: each cube lies in one face's
+    // 90° frustum only, so the six faces draw six cubes, not six each. The ground plane below
+    // goes into every face: the test is by bounding sphere, and the plane's (radius 28, about
+    // the light) reaches into all six.
+    let mut world = World::new();
+    world.spawn((
+        Camera {
+            near: 0.1,
+            far: 100.0,
+            ..Camera::default().with_size(W, H)
+        },
+        Transform::looking_at(Vec3::new(0.0, 9.0, 9.0), Vec3::ZERO, Vec3::Y),
+    ));
+    let light = Vec3::new(0.0, 3.0, 0.0);
+    world.spawn((
+        Transform::from_translation(light),
+        PointLight {
+            intensity: 20.0,
+            range: 20.0,
+            shadows: Some(ShadowSettings::default()),
+            ..Default::default()
+        },
+    ));
+    // The four beside the light hang a little below it, so that their shadows fall on the
+    // ground within view (each still well inside its own face's frustum).
+    for axis in [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z] {
+        let below = if axis.y == 0.0 { -1.2 } else { 0.0 };
+        world.spawn((
+            Transform::from_translation(light + axis * 2.0 + Vec3::Y * below)
+                .with_scale(Vec3::splat(0.5)),
+            Mesh::new(MeshData::cube()),
+            Material::default(),
+        ));
+    }
+    world.spawn((
+        Transform::IDENTITY,
+        Mesh::new(MeshData::plane(40.0, 1)),
+        Material::color(Vec3::splat(0.7)),
+    ));
+    let mut r = renderer();
+    let scene = extract(&world, &Time::default());
+    let frames = r.render(&scene).unwrap();
+    // 7 casters into 6 faces: the cubes once each, the plane six times.
+    assert_eq!(frames[0].shadow_casters, (6 + 6, 7 * 6));
+    // And what they cast is still what a ray tracer sees.
+    let error = shadow_error(&scene, &r.read_scene_color(frames[0].camera).unwrap()).unwrap();
+    println!("{error:?}");
+    assert!(error.shadowed > 100, "too few shadowed pixels: {error:?}");
+    assert!(error.wrong_fraction() < 0.005, "{error:?}");
+}

@@ -42,6 +42,10 @@ pub struct Frame {
     pub drawn: u32,
     /// Objects frustum culling left out.
     pub culled: u32,
+    /// Caster instances the shadow pass drew, summed over the shadow map's squares (each
+    /// caster goes only into the squares whose frustum it reaches), and how many it would
+    /// have drawn into every square; both 0 without shadows.
+    pub shadow_casters: (usize, usize),
     /// Fragment shader invocations of the lit pass, with [`Renderer::set_lit_statistics`] on.
     pub lit_fragments: Option<u64>,
 }
@@ -445,6 +449,7 @@ impl Renderer {
             let mut visible = std::mem::take(&mut self.visible);
             visible.update(&list, view, &self.meshes, self.front_to_back);
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
+            let mut shadow_casters = (0, 0);
             let shadow = match (&mut state.shadows, &self.shadow_pass) {
                 (Some(bindings), Some(pass)) => {
                     bindings.update(
@@ -457,6 +462,7 @@ impl Renderer {
                         view,
                         scene,
                     );
+                    shadow_casters = bindings.casters_drawn();
                     let map = &state.targets[&TargetRole::ShadowMap].1.view;
                     Some(ShadowInputs {
                         block: &bindings.lit_block,
@@ -510,6 +516,7 @@ impl Renderer {
                 lit_fragments: None,
                 drawn: visible.drawn(),
                 culled: visible.culled,
+                shadow_casters,
             });
             self.visible = visible;
         }
@@ -859,6 +866,7 @@ impl Renderer {
             lit_fragments: None,
             drawn: 0,
             culled: 0,
+            shadow_casters: (0, 0),
         }];
         self.finish(encoder, &mut frames, &[timed]);
         let [frame] = frames;

@@ -307,15 +307,16 @@ pub struct Sphere {
     pub radius: f32,
 }
 
-/// The six planes of a view-projection (camera-relative, reverse-Z), each `n·p + d ≥ 0` inside.
-fn frustum_planes(view_projection: &DMat4) -> [DVec4; 6] {
+/// The six planes of a view-projection (camera-relative; reverse-Z or standard depth, both keep
+/// 0 ≤ z ≤ w), each `n·p + d ≥ 0` inside.
+pub(crate) fn frustum_planes(view_projection: &DMat4) -> [DVec4; 6] {
     let r = |i: usize| view_projection.row(i);
     let planes = [
         r(3) + r(0),
         r(3) - r(0),
         r(3) + r(1),
         r(3) - r(1),
-        // Reverse-Z: 0 ≤ z ≤ w, near at z = w.
+        // 0 ≤ z ≤ w (reverse-Z: near at z = w; standard depth: near at z = 0).
         r(2),
         r(3) - r(2),
     ];
@@ -398,13 +399,7 @@ impl CameraDraws {
                     Some(s) => world_sphere(&model, s),
                     None => (model.w_axis.truncate(), f32::INFINITY),
                 };
-                // Outside only when surely outside: a NaN distance keeps the object, and a margin
-                // of f32's rounding at the centre's distance keeps one that only rounding culls.
-                let margin = radius + center.abs().max_element() * 1e-6;
-                let outside = planes
-                    .iter()
-                    .any(|p| p.truncate().dot(center) + p.w < -margin);
-                if outside {
+                if surely_outside(&planes, center, radius) {
                     self.culled += 1;
                     continue;
                 }
@@ -491,9 +486,19 @@ impl CameraDraws {
     }
 }
 
+/// Whether the sphere at `center` of `radius` lies outside one of `planes` (`frustum_planes`):
+/// only when surely outside, so a NaN distance keeps it, and a margin of f32's rounding at the
+/// centre's distance keeps one that only rounding would cull.
+pub(crate) fn surely_outside(planes: &[glam::Vec4; 6], center: Vec3, radius: f32) -> bool {
+    let margin = radius + center.abs().max_element() * 1e-6;
+    planes
+        .iter()
+        .any(|p| p.truncate().dot(center) + p.w < -margin)
+}
+
 /// A mesh's bounding sphere under `model`: the centre transformed, the radius scaled by the
 /// largest axis scale.
-fn world_sphere(model: &Mat4, s: Sphere) -> (Vec3, f32) {
+pub(crate) fn world_sphere(model: &Mat4, s: Sphere) -> (Vec3, f32) {
     let center = model.transform_point3(s.center);
     let scale = model
         .x_axis

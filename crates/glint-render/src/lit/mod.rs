@@ -21,6 +21,7 @@ mod preprocess;
 mod variant;
 
 pub use batching::{CameraDraws, DrawBatch, DrawList, DrawTable, Sphere, relative_to};
+pub(crate) use batching::{frustum_planes, surely_outside, world_sphere};
 pub use bindings::{EnvironmentInputs, LitBindings, LitTargets, Resident, ShadowInputs};
 pub use glint_scene::normal_matrix;
 pub(crate) use gpu_types::GpuObject;

@@ -15,14 +15,17 @@ pub mod cascades;
 use std::fmt;
 
 use bytemuck::{Pod, Zeroable};
-use glam::{DVec3, Mat4, Vec4};
+use glam::{DVec3, Mat4, Vec3, Vec4};
 use glint_scene::{
     CameraView, MAX_POINT_SHADOWS, MAX_SPOT_SHADOWS, RenderScene, ShadowFilter, ShadowSettings,
 };
 
 use crate::context::GpuContext;
 use crate::gpu_buffer::GrowableBuffer;
-use crate::lit::{DrawList, GpuObject, JointTable, MorphTable, Opacity, relative_to};
+use crate::lit::{
+    DrawList, GpuObject, JointTable, MorphTable, Opacity, frustum_planes, relative_to,
+    surely_outside, world_sphere,
+};
 use crate::mesh_cache::{GpuMesh, MeshCache, SKIN_VERTEX_LAYOUT, VERTEX_LAYOUT};
 use crate::texture_cache::{MaterialMaps, TextureCache};
 use cascades::{Cascade, fit};
@@ -515,22 +518,41 @@ impl ShadowPass {
     }
 }
 
-/// A run of casters sharing a mesh (and, for masked casters, their maps).
+/// Casters sharing a mesh (and, for masked casters, their maps).
 struct CasterBatch {
     mesh: u64,
-    first: u32,
-    count: u32,
     /// The maps of a masked caster, whose base map decides which fragments cast.
     mask: Option<MaterialMaps>,
     skinned: bool,
+}
+
+/// One caster of this frame: its batch, its instance, and its camera-relative bounding sphere
+/// (none where its bounds are unknown: it is drawn into every square).
+struct Caster {
+    batch: usize,
+    object: GpuObject,
+    sphere: Option<(Vec3, f32)>,
+}
+
+/// The casters of one batch that reach one square: instances `first..first + count`.
+struct CasterDraw {
+    batch: usize,
+    first: u32,
+    count: u32,
 }
 
 /// One camera's casters (camera-relative, not culled by the camera: a caster behind it can
 /// shadow what it sees), its cascades' matrices and the lit shader's shadow block.
 pub struct ShadowBindings {
     casters: GrowableBuffer,
+    /// This frame's casters, before culling per square.
+    candidates: Vec<Caster>,
+    /// Per square, each batch's casters that reach it, in batch order.
     instances: Vec<GpuObject>,
     batches: Vec<CasterBatch>,
+    draws: Vec<CasterDraw>,
+    /// Per square (as `squares`), its range of `draws`.
+    square_draws: Vec<std::ops::Range<usize>>,
     views: Vec<wgpu::Buffer>,
     groups: Vec<wgpu::BindGroup>,
     /// Per view, the masked pipeline's group 0 (with the material table), where a caster is
@@ -564,8 +586,11 @@ impl ShadowBindings {
                 wgpu::BufferUsages::STORAGE,
                 112 * 64,
             ),
+            candidates: Vec::new(),
             instances: Vec::new(),
             batches: Vec::new(),
+            draws: Vec::new(),
+            square_draws: Vec::new(),
             views: Vec::new(),
             groups: Vec::new(),
             masked_groups: Vec::new(),
@@ -603,11 +628,11 @@ impl ShadowBindings {
             scene.directional_lights[i].direction.as_dvec3()
         });
         let forward = cascades::light_basis(direction).2;
-        self.instances.clear();
+        self.candidates.clear();
         self.batches.clear();
         let mut toward_light: Option<f64> = None;
         for group in list.groups {
-            let first = self.instances.len() as u32;
+            let first = self.candidates.len();
             let mesh_bounds = meshes.bounds(group.mesh);
             // A mask cuts the shadow where its base map (first UV set) is read; without one
             // the opacity is uniform, so a caster casts fully or not at all.
@@ -638,8 +663,9 @@ impl ShadowBindings {
                         toward_light = Some(toward_light.map_or(reach, |t| t.min(reach)));
                     }
                 }
-                self.instances.push(
-                    GpuObject::new(
+                self.candidates.push(Caster {
+                    batch: self.batches.len(),
+                    object: GpuObject::new(
                         &model,
                         &model,
                         group.mirrored,
@@ -647,14 +673,12 @@ impl ShadowBindings {
                     )
                     .with_joints(list.skins.offsets[i as usize])
                     .with_morph(list.morphs.rows[i as usize]),
-                );
+                    sphere: bounds.map(|b| world_sphere(&model, b)),
+                });
             }
-            let count = self.instances.len() as u32 - first;
-            if count > 0 {
+            if self.candidates.len() > first {
                 self.batches.push(CasterBatch {
                     mesh: group.mesh,
-                    first,
-                    count,
                     mask,
                     skinned: group.shading.skinned,
                 });
@@ -708,6 +732,7 @@ impl ShadowBindings {
             block.spot_view_proj[k] = view_proj;
             block.spots[k] = Vec4::new(origin.x as f32, origin.y as f32, side as f32, tan as f32);
         }
+        self.cull_per_square();
         let (device, queue) = (&ctx.device, &ctx.queue);
         while self.views.len() < self.squares.len() {
             self.views
@@ -787,6 +812,48 @@ impl ShadowBindings {
         queue.write_buffer(&self.lit_block, 0, bytemuck::bytes_of(&block));
     }
 
+    /// Each square's casters: those whose bounding sphere reaches its frustum (no clamping of
+    /// depth: what lies outside all six planes is clipped away and draws nothing there). A
+    /// point light's six faces then each draw about a sixth of what is around it, and a
+    /// cascade only what its slice of the view can shadow.
+    fn cull_per_square(&mut self) {
+        self.instances.clear();
+        self.draws.clear();
+        self.square_draws.clear();
+        for (_, _, view_proj) in &self.squares {
+            let planes = frustum_planes(&view_proj.as_dmat4()).map(|p| p.as_vec4());
+            let start = self.draws.len();
+            for caster in &self.candidates {
+                if caster
+                    .sphere
+                    .is_some_and(|(centre, radius)| surely_outside(&planes, centre, radius))
+                {
+                    continue;
+                }
+                let index = self.instances.len() as u32;
+                match self.draws[start..].last_mut() {
+                    Some(d) if d.batch == caster.batch => d.count += 1,
+                    _ => self.draws.push(CasterDraw {
+                        batch: caster.batch,
+                        first: index,
+                        count: 1,
+                    }),
+                }
+                self.instances.push(caster.object);
+            }
+            self.square_draws.push(start..self.draws.len());
+        }
+    }
+
+    /// Caster instances this frame's shadow pass draws, summed over the map's squares, and the
+    /// count the squares would draw without culling (every caster into every square).
+    pub fn casters_drawn(&self) -> (usize, usize) {
+        (
+            self.instances.len(),
+            self.candidates.len() * self.squares.len(),
+        )
+    }
+
     /// Records the shadow pass: the casters into each square of the map (cascades, then cube
     /// faces, `resolution` texels each); returns how many passes were timed.
     pub fn encode(
@@ -815,7 +882,12 @@ impl ShadowBindings {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        for (i, ((origin, side, _), group)) in self.squares.iter().zip(&self.groups).enumerate() {
+        let squares = self
+            .squares
+            .iter()
+            .zip(&self.groups)
+            .zip(&self.square_draws);
+        for (i, (((origin, side, _), group), draws)) in squares.enumerate() {
             let (origin, size) = (origin.as_vec2(), *side as f32);
             rp.set_viewport(origin.x, origin.y, size, size, 0.0, 1.0);
             let mut bound: Option<(bool, bool)> = None;
@@ -823,11 +895,11 @@ impl ShadowBindings {
             // skinned.
             for kind in [(false, false), (false, true), (true, false), (true, true)] {
                 let (masked, skinned) = kind;
-                let batches = self
-                    .batches
-                    .iter()
-                    .filter(|b| (b.mask.is_some(), b.skinned) == kind);
-                for batch in batches {
+                for draw in &self.draws[draws.clone()] {
+                    let batch = &self.batches[draw.batch];
+                    if (batch.mask.is_some(), batch.skinned) != kind {
+                        continue;
+                    }
                     let Some(mesh) = meshes.get(&batch.mesh) else {
                         continue;
                     };
@@ -862,11 +934,7 @@ impl ShadowBindings {
                         rp.set_vertex_buffer(1, skin.slice(..));
                     }
                     rp.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
-                    rp.draw_indexed(
-                        0..mesh.index_count,
-                        0,
-                        batch.first..batch.first + batch.count,
-                    );
+                    rp.draw_indexed(0..mesh.index_count, 0, draw.first..draw.first + draw.count);
                 }
             }
         }
