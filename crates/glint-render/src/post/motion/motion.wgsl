@@ -22,9 +22,13 @@ fn blur_velocity(v: vec2<f32>) -> vec2<f32> {
 }
 
 // Two directions a tile keeps: whether b points more than 45° away from a (either being
-// still counts as no).
+// still counts as no). dot(a, b) < cos 45° |a| |b|, squared where the dot is positive: no
+// square root in the tile max's inner loop (velocities are f16, so the squares stay finite).
 fn differs(a: vec2<f32>, b: vec2<f32>) -> bool {
-    return dot(a, b) < 0.7071 * length(a) * length(b);
+    let d = dot(a, b);
+    let aa = dot(a, a);
+    let bb = dot(b, b);
+    return aa > 0.0 && bb > 0.0 && (d < 0.0 || d * d < 0.5 * aa * bb);
 }
 
 // Keeps `best` the longest of the velocities offered and `second` the longest of those more
@@ -52,7 +56,9 @@ fn offer(w: TwoWays, v: vec2<f32>) -> TwoWays {
     return out;
 }
 
-// Per tile: the longest velocity (xy) and the longest of those pointing elsewhere (zw).
+// Per tile: the longest velocity (xy) and the longest of those pointing elsewhere (zw). The
+// velocities are compared as stored and scaled and clamped once, at the end: the shutter's
+// scale keeps their order and the clamp their directions.
 @fragment
 fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let tile = i32(motion_params(0u).tile_size);
@@ -60,10 +66,10 @@ fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     var w = TwoWays(vec2<f32>(0.0), vec2<f32>(0.0));
     for (var y = 0; y < tile; y = y + 1) {
         for (var x = 0; x < tile; x = x + 1) {
-            w = offer(w, blur_velocity(load0(base + vec2<i32>(x, y)).xy));
+            w = offer(w, load0(base + vec2<i32>(x, y)).xy);
         }
     }
-    return vec4<f32>(w.best, w.second);
+    return vec4<f32>(blur_velocity(w.best), blur_velocity(w.second));
 }
 
 // Looks as many tiles away as the longest streak can reach (max radius / tile size, at least
