@@ -26,28 +26,35 @@ fn fs_coc(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 // Tile size of the CoC max passes (pixels).
 const TILE: i32 = 8;
 
-// The largest |CoC| in each TILE × TILE tile: of t0's alpha (the colour + CoC target), or worked
-// out from t0's depth where there is no CoC target.
-fn tile_max(pos: vec2<f32>, from_depth: bool) -> vec4<f32> {
-    let base = vec2<i32>(pos) * TILE;
+// The largest |CoC| in each TILE × TILE tile of t0's alpha (the colour + CoC target).
+@fragment
+fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let base = vec2<i32>(pos.xy) * TILE;
     var m = 0.0;
     for (var y = 0; y < TILE; y = y + 1) {
         for (var x = 0; x < TILE; x = x + 1) {
-            let s = load0(base + vec2<i32>(x, y));
-            m = max(m, abs(select(s.a, coc_of(s.x), from_depth)));
+            m = max(m, abs(load0(base + vec2<i32>(x, y)).a));
         }
     }
     return vec4<f32>(m, 0.0, 0.0, 1.0);
 }
 
-@fragment
-fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    return tile_max(pos.xy, false);
-}
-
+// The same from t0's depth, where there is no CoC target: the CoC falls as the stored depth
+// rises, so the largest |CoC| is at the tile's nearest or farthest depth, and two CoCs are
+// worked out per tile, not one per pixel.
 @fragment
 fn fs_tile_max_depth(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    return tile_max(pos.xy, true);
+    let base = vec2<i32>(pos.xy) * TILE;
+    var lo = 1.0;
+    var hi = 0.0;
+    for (var y = 0; y < TILE; y = y + 1) {
+        for (var x = 0; x < TILE; x = x + 1) {
+            let d = load0(base + vec2<i32>(x, y)).x;
+            lo = min(lo, d);
+            hi = max(hi, d);
+        }
+    }
+    return vec4<f32>(max(abs(coc_of(lo)), abs(coc_of(hi))), 0.0, 0.0, 1.0);
 }
 
 // The largest tile value among a tile and its 8 neighbours: how far any CoC can reach here.
