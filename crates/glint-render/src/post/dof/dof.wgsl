@@ -205,17 +205,18 @@ fn dof_composite(pos: vec2<f32>) -> vec4<f32> {
     // gather returns texel values, no filtering, so this is exactly four loads' worth).
     // Gather order: x (0, 1), y (1, 1), z (1, 0), w (0, 0) of the 2×2 block.
     let cocs = textureGather(3, t2, linear_clamp, vec2<f32>(i + 1) / vec2<f32>(textureDimensions(t2)));
-    var acc = vec4<f32>(0.0);
-    var wsum = 0.0;
-    for (var k = 0; k < 4; k = k + 1) {
-        let o = vec2<i32>(k % 2, k / 2);
-        let bw = select(1.0 - f.x, f.x, o.x == 1) * select(1.0 - f.y, f.y, o.y == 1);
-        let coc = select(select(cocs.w, cocs.z, o.x == 1), select(cocs.x, cocs.y, o.x == 1), o.y == 1);
-        let sw = bw / (1.0 + abs(coc - full.a));
-        acc += load1(i + o) * sw;
-        wsum += sw;
-    }
-    let blur = acc / max(wsum, 1e-6);
+    let k = vec4<f32>(1.0) / (vec4<f32>(1.0) + abs(cocs - full.a));
+    // The four texels' weights (bilinear × CoC) in two hardware taps, one per row: a tap
+    // between two texels at the offset b / (a + b) is their mean weighted a, b (to the filter's
+    // sub-texel precision: 1/256 of a texel on lavapipe), and the two rows then mix by their
+    // weights' sums. t1 is the half gather's output, finite everywhere: safe to filter.
+    let top = vec2<f32>((1.0 - f.x) * k.w, f.x * k.z);
+    let bottom = vec2<f32>((1.0 - f.x) * k.x, f.x * k.y);
+    let at = vec2<f32>(i) + 0.5;
+    let tap_top = sample1(vec2<f32>(at.x + top.y / (top.x + top.y), at.y));
+    let tap_bottom = sample1(vec2<f32>(at.x + bottom.y / (bottom.x + bottom.y), at.y + 1.0));
+    let rows = vec2<f32>((1.0 - f.y) * (top.x + top.y), f.y * (bottom.x + bottom.y));
+    let blur = (tap_top * rows.x + tap_bottom * rows.y) / max(rows.x + rows.y, 1e-6);
     // The foreground share is a fraction of the gathered weight, where the sharp centre weighs
     // most: a share of 1/8 already means the blurred foreground is visible over the pixel.
     let t = max(smoothstep(0.5, 2.0, abs(full.a)), saturate(blur.a * FOREGROUND_GAIN));
