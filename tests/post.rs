@@ -668,6 +668,52 @@ fn switching_the_tonemap_curve_rebuilds_the_pass_that_calls_it() {
 }
 
 #[test]
+fn switching_the_tonemap_curve_rebuilds_a_lit_pass_that_closes_the_frame() {
+    // Scene A plain: the tonemap is the whole stack, so the lit pass runs it (its shader holds
+    // the curve's function). A change of curve must rebuild that shader: the frame after the
+    // switch has the bytes a renderer given the new curve from the start makes.
+    let scene_a = |operator| {
+        let mut world = World::new();
+        let camera = glint::scenes::scene_a(&mut world, 96, 54);
+        glint::scenes::apply_scene_a_variant(&mut world, camera, false);
+        set_tonemap(&mut world, operator);
+        world
+    };
+    // The tests' renderer keeps the scene colour readable, which keeps the two passes.
+    let closing = || {
+        let mut r = renderer();
+        r.set_scene_color_readable(false);
+        r
+    };
+    let mut app = Headless::with_renderer(scene_a(TonemapOperator::AcesFilmic), closing());
+    let frames = app.render().unwrap();
+    assert!(
+        frames[0].plan.lit_closing().is_some(),
+        "the lit pass does not close"
+    );
+    let aces = app.renderer.read_output(frames[0].camera).unwrap();
+    set_tonemap(&mut app.world, TonemapOperator::Reinhard);
+    let frames = app.render().unwrap();
+    let switched = app.renderer.read_output(frames[0].camera).unwrap();
+    assert_eq!(app.renderer.stats().plans_built, 2);
+    let mut fresh = Headless::with_renderer(scene_a(TonemapOperator::Reinhard), closing());
+    let frames = fresh.render().unwrap();
+    let reinhard = fresh.renderer.read_output(frames[0].camera).unwrap();
+    assert!(switched != aces, "the switched frame is still ACES");
+    assert!(switched == reinhard, "the switched frame is not Reinhard's");
+}
+
+fn set_tonemap(world: &mut World, operator: TonemapOperator) {
+    for camera in world.query_mut::<&mut Camera>() {
+        for effect in &mut camera.post.effects {
+            if let PostEffect::Tonemap(t) = effect {
+                t.operator = operator;
+            }
+        }
+    }
+}
+
+#[test]
 fn a_fused_pass_holds_exactly_the_parameter_budget() {
     // Colour correction takes 4 vec4s: 15 of them fill the 60 a pass holds, 16 split into two
     // passes. Both must match the f64 stack, so every parameter reached its shader.

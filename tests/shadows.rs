@@ -597,55 +597,58 @@ fn point_light_shadows_are_planned_and_stay_finite_at_the_extremes() {
     finite(&with_light(Vec3::new(0.0, 3.0, 0.0), 0.0), "no range");
 }
 
+/// A grille: a plane above the ground whose base map is cut by its alpha (`mode`) into 4 bars,
+/// under a shadow-casting sun.
+fn grille(mode: AlphaMode) -> World {
+    let mut world = World::new();
+    world.spawn((
+        Camera {
+            near: 0.1,
+            far: 100.0,
+            clear_color: Vec3::ZERO,
+            fov_y: 50f32.to_radians(),
+            ..Camera::default().with_size(W, H)
+        },
+        Transform::looking_at(Vec3::new(0.0, 4.5, 3.0), Vec3::ZERO, Vec3::Y),
+    ));
+    world.spawn((
+        Transform::IDENTITY,
+        Mesh::new(MeshData::plane(10.0, 1)),
+        Material::color(Vec3::splat(0.7)),
+    ));
+    let mut rgba = Vec::new();
+    for _ in 0..16u32 {
+        for x in 0..16u32 {
+            rgba.extend([200, 200, 200, if (x / 4) % 2 == 0 { 255 } else { 0 }]);
+        }
+    }
+    let texture = Texture::new(TextureData::new(16, 16, rgba, true).unwrap());
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.5, 0.8, 0.5)),
+        Mesh::new(MeshData::plane(3.0, 1)),
+        Material {
+            base_color_texture: Some(texture),
+            alpha_mode: mode,
+            ..Material::color(Vec3::ONE)
+        },
+    ));
+    world.spawn((DirectionalLight {
+        direction: sun(),
+        intensity: 1.5,
+        shadows: Some(ShadowSettings {
+            resolution: 2048,
+            ..Default::default()
+        }),
+        ..Default::default()
+    },));
+    world
+}
+
 #[test]
 fn masked_casters_cast_only_what_their_mask_keeps() {
     // A grille: a plane above the ground whose base map is cut by its alpha into 4 bars. Its
     // shadow must be barred too, as the ray-traced one is (through the same mask); drawn
     // opaque, the shadow is one block and the comparison says so.
-    let grille = |mode: AlphaMode| {
-        let mut world = World::new();
-        world.spawn((
-            Camera {
-                near: 0.1,
-                far: 100.0,
-                clear_color: Vec3::ZERO,
-                fov_y: 50f32.to_radians(),
-                ..Camera::default().with_size(W, H)
-            },
-            Transform::looking_at(Vec3::new(0.0, 4.5, 3.0), Vec3::ZERO, Vec3::Y),
-        ));
-        world.spawn((
-            Transform::IDENTITY,
-            Mesh::new(MeshData::plane(10.0, 1)),
-            Material::color(Vec3::splat(0.7)),
-        ));
-        let mut rgba = Vec::new();
-        for _ in 0..16u32 {
-            for x in 0..16u32 {
-                rgba.extend([200, 200, 200, if (x / 4) % 2 == 0 { 255 } else { 0 }]);
-            }
-        }
-        let texture = Texture::new(TextureData::new(16, 16, rgba, true).unwrap());
-        world.spawn((
-            Transform::from_translation(Vec3::new(0.5, 0.8, 0.5)),
-            Mesh::new(MeshData::plane(3.0, 1)),
-            Material {
-                base_color_texture: Some(texture),
-                alpha_mode: mode,
-                ..Material::color(Vec3::ONE)
-            },
-        ));
-        world.spawn((DirectionalLight {
-            direction: sun(),
-            intensity: 1.5,
-            shadows: Some(ShadowSettings {
-                resolution: 2048,
-                ..Default::default()
-            }),
-            ..Default::default()
-        },));
-        world
-    };
     let masked = grille(AlphaMode::Mask { cutoff: 0.5 });
     let ShadowReport { error, .. } = compare(&masked);
     println!("masked caster: {error:?}");
@@ -898,10 +901,51 @@ fn each_shadow_square_draws_only_the_casters_its_frustum_reaches() {
     let scene = extract(&world, &Time::default());
     let frames = r.render(&scene).unwrap();
     // 7 casters into 6 faces: the cubes once each, the plane six times.
-    assert_eq!(frames[0].shadow_casters, (6 + 6, 7 * 6));
+    assert_eq!(
+        (frames[0].shadow_casters, frames[0].shadow_casters_unculled),
+        (6 + 6, 7 * 6)
+    );
     // And what they cast is still what a ray tracer sees.
     let error = shadow_error(&scene, &r.read_scene_color(frames[0].camera).unwrap()).unwrap();
     println!("{error:?}");
     assert!(error.shadowed > 100, "too few shadowed pixels: {error:?}");
     assert!(error.wrong_fraction() < 0.005, "{error:?}");
+}
+
+#[test]
+fn masked_casters_stay_right_after_frames_without_them() {
+    // The masked shadow groups bind the casters' buffers. A frame with no masked caster that
+    // grows those buffers must not leave the next masked frame reading the old ones.
+    let mut world = grille(AlphaMode::Mask { cutoff: 0.5 });
+    let mut r = renderer();
+    let set_mode = |world: &mut World, mode: AlphaMode| {
+        for m in world.query_mut::<&mut Material>() {
+            if m.base_color_texture.is_some() {
+                m.alpha_mode = mode;
+            }
+        }
+    };
+    let mut error_of = |world: &World| {
+        let scene = extract(world, &Time::default());
+        let frames = r.render(&scene).unwrap();
+        shadow_error(&scene, &r.read_scene_color(frames[0].camera).unwrap()).unwrap()
+    };
+    let first = error_of(&world);
+    // Opaque, and 200 more casters far off to the side: the buffers grow in a frame without
+    // masked casters.
+    set_mode(&mut world, AlphaMode::Opaque);
+    for i in 0..200 {
+        world.spawn((
+            Transform::from_translation(Vec3::new(-30.0 - (i % 20) as f32, 0.2, (i / 20) as f32))
+                .with_scale(Vec3::splat(0.2)),
+            Mesh::new(MeshData::cube()),
+            Material::default(),
+        ));
+    }
+    error_of(&world);
+    set_mode(&mut world, AlphaMode::Mask { cutoff: 0.5 });
+    let again = error_of(&world);
+    println!("masked: {first:?}, masked again: {again:?}");
+    assert!(again.shadowed > 100, "{again:?}");
+    assert!(again.wrong_fraction() < 0.01, "{again:?}");
 }

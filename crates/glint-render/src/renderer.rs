@@ -43,9 +43,10 @@ pub struct Frame {
     /// Objects frustum culling left out.
     pub culled: u32,
     /// Caster instances the shadow pass drew, summed over the shadow map's squares (each
-    /// caster goes only into the squares whose frustum it reaches), and how many it would
-    /// have drawn into every square; both 0 without shadows.
-    pub shadow_casters: (usize, usize),
+    /// caster goes only into the squares whose frustum it reaches); 0 without shadows.
+    pub shadow_casters: u32,
+    /// The instances it would have drawn with every caster in every square.
+    pub shadow_casters_unculled: u32,
     /// Fragment shader invocations of the lit pass, with [`Renderer::set_lit_statistics`] on.
     pub lit_fragments: Option<u64>,
 }
@@ -516,7 +517,8 @@ impl Renderer {
                 lit_fragments: None,
                 drawn: visible.drawn(),
                 culled: visible.culled,
-                shadow_casters,
+                shadow_casters: shadow_casters.0,
+                shadow_casters_unculled: shadow_casters.1,
             });
             self.visible = visible;
         }
@@ -866,7 +868,8 @@ impl Renderer {
             lit_fragments: None,
             drawn: 0,
             culled: 0,
-            shadow_casters: (0, 0),
+            shadow_casters: 0,
+            shadow_casters_unculled: 0,
         }];
         self.finish(encoder, &mut frames, &[timed]);
         let [frame] = frames;

@@ -257,6 +257,20 @@ impl Inspector {
                 painter.add(egui::Shape::line(points, egui::Stroke::new(1.0, color)));
             }
         }
+        // A headless run times nothing (its frames must be byte-identical from run to run):
+        // say so rather than show an empty graph that looks broken.
+        let measured = history
+            .iter()
+            .any(|s| s.cpu_ms.is_some() || s.gpu_ms.is_some());
+        if !hide && !measured {
+            painter.text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "not timed: a headless run's frames stay byte-identical",
+                egui::FontId::proportional(12.0),
+                Color32::from_gray(150),
+            );
+        }
         ui.label(format!(
             "graph: CPU (blue), GPU (orange), top = {max:.1} ms"
         ));

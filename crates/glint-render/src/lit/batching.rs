@@ -487,13 +487,15 @@ impl CameraDraws {
 }
 
 /// Whether the sphere at `center` of `radius` lies outside one of `planes` (`frustum_planes`):
-/// only when surely outside, so a NaN distance keeps it, and a margin of f32's rounding at the
-/// centre's distance keeps one that only rounding would cull.
+/// only when surely outside, so a NaN distance keeps it, and a margin of f32's rounding (at the
+/// centre's distance, or the plane's, whichever is larger: a shadow map's planes lie far from
+/// the camera) keeps one that only rounding would cull.
 pub(crate) fn surely_outside(planes: &[glam::Vec4; 6], center: Vec3, radius: f32) -> bool {
-    let margin = radius + center.abs().max_element() * 1e-6;
-    planes
-        .iter()
-        .any(|p| p.truncate().dot(center) + p.w < -margin)
+    let reach = center.abs().max_element();
+    planes.iter().any(|p| {
+        let margin = radius + reach.max(p.w.abs()) * 1e-6;
+        p.truncate().dot(center) + p.w < -margin
+    })
 }
 
 /// A mesh's bounding sphere under `model`: the centre transformed, the radius scaled by the

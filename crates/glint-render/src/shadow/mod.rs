@@ -428,6 +428,7 @@ impl ShadowPass {
                 entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
                 entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
                 entry(5, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(6, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
         let masked_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -439,6 +440,7 @@ impl ShadowPass {
                 entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
                 entry(4, wgpu::BufferBindingType::Storage { read_only: true }),
                 entry(5, wgpu::BufferBindingType::Storage { read_only: true }),
+                entry(6, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -526,15 +528,16 @@ struct CasterBatch {
     skinned: bool,
 }
 
-/// One caster of this frame: its batch, its instance, and its camera-relative bounding sphere
-/// (none where its bounds are unknown: it is drawn into every square).
+/// One caster of this frame (its object is `objects[i]` for candidate `i`): its batch and its
+/// camera-relative bounding sphere (none where its bounds are unknown: it is drawn into every
+/// square).
 struct Caster {
     batch: usize,
-    object: GpuObject,
     sphere: Option<(Vec3, f32)>,
 }
 
-/// The casters of one batch that reach one square: instances `first..first + count`.
+/// The casters of one batch that reach one square: instances `first..first + count` of the
+/// order list.
 struct CasterDraw {
     batch: usize,
     first: u32,
@@ -544,11 +547,16 @@ struct CasterDraw {
 /// One camera's casters (camera-relative, not culled by the camera: a caster behind it can
 /// shadow what it sees), its cascades' matrices and the lit shader's shadow block.
 pub struct ShadowBindings {
+    /// Every caster's object, once (`objects`).
     casters: GrowableBuffer,
-    /// This frame's casters, before culling per square.
+    /// The casters each square draws, as indices into `casters` (`order`): an instance reads
+    /// its object through it, so a caster that reaches many squares is stored once.
+    caster_order: GrowableBuffer,
+    /// This frame's casters, before culling per square, and their objects.
     candidates: Vec<Caster>,
+    objects: Vec<GpuObject>,
     /// Per square, each batch's casters that reach it, in batch order.
-    instances: Vec<GpuObject>,
+    order: Vec<u32>,
     batches: Vec<CasterBatch>,
     draws: Vec<CasterDraw>,
     /// Per square (as `squares`), its range of `draws`.
@@ -586,8 +594,15 @@ impl ShadowBindings {
                 wgpu::BufferUsages::STORAGE,
                 112 * 64,
             ),
+            caster_order: GrowableBuffer::new(
+                device,
+                "glint shadow caster order",
+                wgpu::BufferUsages::STORAGE,
+                4 * 256,
+            ),
             candidates: Vec::new(),
-            instances: Vec::new(),
+            objects: Vec::new(),
+            order: Vec::new(),
             batches: Vec::new(),
             draws: Vec::new(),
             square_draws: Vec::new(),
@@ -629,6 +644,7 @@ impl ShadowBindings {
         });
         let forward = cascades::light_basis(direction).2;
         self.candidates.clear();
+        self.objects.clear();
         self.batches.clear();
         let mut toward_light: Option<f64> = None;
         for group in list.groups {
@@ -665,7 +681,10 @@ impl ShadowBindings {
                 }
                 self.candidates.push(Caster {
                     batch: self.batches.len(),
-                    object: GpuObject::new(
+                    sphere: bounds.map(|b| world_sphere(&model, b)),
+                });
+                self.objects.push(
+                    GpuObject::new(
                         &model,
                         &model,
                         group.mirrored,
@@ -673,8 +692,7 @@ impl ShadowBindings {
                     )
                     .with_joints(list.skins.offsets[i as usize])
                     .with_morph(list.morphs.rows[i as usize]),
-                    sphere: bounds.map(|b| world_sphere(&model, b)),
-                });
+                );
             }
             if self.candidates.len() > first {
                 self.batches.push(CasterBatch {
@@ -743,23 +761,24 @@ impl ShadowBindings {
                     mapped_at_creation: false,
                 }));
         }
-        let grew = if self.instances.is_empty() {
+        let grew = if self.order.is_empty() {
             false
         } else {
-            self.casters.write(device, queue, &self.instances)
+            let objects_grew = self.casters.write(device, queue, &self.objects);
+            self.caster_order.write(device, queue, &self.order) | objects_grew
         };
         let joints_changed = self.joint_generation != (joints.generation, morphs.generation);
         self.joint_generation = (joints.generation, morphs.generation);
         let joint_matrices = joints.buffers().0;
         let (morph_deltas, morph_words) = morphs.buffers();
+        // The masked groups are dropped whenever a buffer they bind changes, masked casters this
+        // frame or not, and made again when a frame has masked casters.
+        if grew || joints_changed || self.material_generation != materials.1 {
+            self.masked_groups.clear();
+        }
+        self.material_generation = materials.1;
         let any_masked = self.batches.iter().any(|b| b.mask.is_some());
-        if any_masked
-            && (grew
-                || joints_changed
-                || self.masked_groups.len() != self.views.len()
-                || self.material_generation != materials.1)
-        {
-            self.material_generation = materials.1;
+        if any_masked && self.masked_groups.len() != self.views.len() {
             self.masked_groups = self
                 .views
                 .iter()
@@ -774,6 +793,7 @@ impl ShadowBindings {
                             Some(joint_matrices),
                             Some(morph_deltas),
                             Some(morph_words),
+                            Some(self.caster_order.buffer()),
                         ]),
                     })
                 })
@@ -795,6 +815,7 @@ impl ShadowBindings {
                             Some(joint_matrices),
                             Some(morph_deltas),
                             Some(morph_words),
+                            Some(self.caster_order.buffer()),
                         ]),
                     })
                 })
@@ -813,33 +834,32 @@ impl ShadowBindings {
     }
 
     /// Each square's casters: those whose bounding sphere reaches its frustum (no clamping of
-    /// depth: what lies outside all six planes is clipped away and draws nothing there). A
+    /// depth: what lies outside any of the six planes is clipped away and draws nothing there). A
     /// point light's six faces then each draw about a sixth of what is around it, and a
     /// cascade only what its slice of the view can shadow.
     fn cull_per_square(&mut self) {
-        self.instances.clear();
+        self.order.clear();
         self.draws.clear();
         self.square_draws.clear();
         for (_, _, view_proj) in &self.squares {
             let planes = frustum_planes(&view_proj.as_dmat4()).map(|p| p.as_vec4());
             let start = self.draws.len();
-            for caster in &self.candidates {
+            for (index, caster) in self.candidates.iter().enumerate() {
                 if caster
                     .sphere
                     .is_some_and(|(centre, radius)| surely_outside(&planes, centre, radius))
                 {
                     continue;
                 }
-                let index = self.instances.len() as u32;
                 match self.draws[start..].last_mut() {
                     Some(d) if d.batch == caster.batch => d.count += 1,
                     _ => self.draws.push(CasterDraw {
                         batch: caster.batch,
-                        first: index,
+                        first: self.order.len() as u32,
                         count: 1,
                     }),
                 }
-                self.instances.push(caster.object);
+                self.order.push(index as u32);
             }
             self.square_draws.push(start..self.draws.len());
         }
@@ -847,10 +867,10 @@ impl ShadowBindings {
 
     /// Caster instances this frame's shadow pass draws, summed over the map's squares, and the
     /// count the squares would draw without culling (every caster into every square).
-    pub fn casters_drawn(&self) -> (usize, usize) {
+    pub fn casters_drawn(&self) -> (u32, u32) {
         (
-            self.instances.len(),
-            self.candidates.len() * self.squares.len(),
+            self.order.len() as u32,
+            (self.candidates.len() * self.squares.len()) as u32,
         )
     }
 

@@ -16,6 +16,9 @@ struct Object {
 // The morph tables of morphed casters (`morph` is morphing.wgsl's, appended).
 @group(0) @binding(4) var<storage, read> morph_deltas: array<vec4<f32>>;
 @group(0) @binding(5) var<storage, read> morph_words: array<u32>;
+// The casters this square draws, as indices into `objects` (each square draws only those that
+// reach its frustum; an object is stored once however many squares draw it).
+@group(0) @binding(6) var<storage, read> caster_order: array<u32>;
 
 // The caster's vertex with its morph targets' offsets where it has a row (uniform across a
 // draw: one branch per vertex, no pipeline per case).
@@ -30,7 +33,7 @@ fn vs_shadow(
     @builtin(instance_index) object: u32,
     @builtin(vertex_index) vertex: u32,
 ) -> @builtin(position) vec4<f32> {
-    let o = objects[object];
+    let o = objects[caster_order[object]];
     let world = vec4<f32>(caster_position(o, position, vertex), 1.0) * o.model;
     return view_proj * vec4<f32>(world, 1.0);
 }
@@ -44,7 +47,7 @@ fn vs_shadow_skinned(
     @builtin(instance_index) object: u32,
     @builtin(vertex_index) vertex: u32,
 ) -> @builtin(position) vec4<f32> {
-    let o = objects[object];
+    let o = objects[caster_order[object]];
     let p = caster_position(o, position, vertex);
     let world = vec4<f32>(p, 1.0) * compose(o.model, skin(o.material.w, joints, weights));
     return view_proj * vec4<f32>(world, 1.0);
@@ -90,7 +93,7 @@ fn vs_masked(
     @builtin(instance_index) object: u32,
     @builtin(vertex_index) vertex: u32,
 ) -> MaskedOut {
-    let o = objects[object];
+    let o = objects[caster_order[object]];
     return masked_out(o, o.model, caster_position(o, position, vertex), uv);
 }
 
@@ -103,7 +106,7 @@ fn vs_masked_skinned(
     @builtin(instance_index) object: u32,
     @builtin(vertex_index) vertex: u32,
 ) -> MaskedOut {
-    let o = objects[object];
+    let o = objects[caster_order[object]];
     let model = compose(o.model, skin(o.material.w, joints, weights));
     return masked_out(o, model, caster_position(o, position, vertex), uv);
 }

@@ -23,7 +23,8 @@ fn blur_velocity(v: vec2<f32>) -> vec2<f32> {
 
 // Two directions a tile keeps: whether b points more than 45° away from a (either being
 // still counts as no). dot(a, b) < cos 45° |a| |b|, squared where the dot is positive: no
-// square root in the tile max's inner loop (velocities are f16, so the squares stay finite).
+// square root in the tile max's inner loop (the tile max clamps what it reads to f16's range,
+// so the squares stay finite in f32).
 fn differs(a: vec2<f32>, b: vec2<f32>) -> bool {
     let d = dot(a, b);
     let aa = dot(a, a);
@@ -57,8 +58,10 @@ fn offer(w: TwoWays, v: vec2<f32>) -> TwoWays {
 }
 
 // Per tile: the longest velocity (xy) and the longest of those pointing elsewhere (zw). The
-// velocities are compared as stored and scaled and clamped once, at the end: the shutter's
-// scale keeps their order and the clamp their directions.
+// velocities are compared as stored (an infinite one clamped to f16's largest) and scaled and
+// clamped to the max radius once, at the end: the shutter's scale keeps their order and the
+// clamp their directions. Of two longer than the max radius the longer is kept (compared
+// after the clamp, both would tie).
 @fragment
 fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let tile = i32(motion_params(0u).tile_size);
@@ -66,7 +69,8 @@ fn fs_tile_max(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     var w = TwoWays(vec2<f32>(0.0), vec2<f32>(0.0));
     for (var y = 0; y < tile; y = y + 1) {
         for (var x = 0; x < tile; x = x + 1) {
-            w = offer(w, load0(base + vec2<i32>(x, y)).xy);
+            let v = clamp(load0(base + vec2<i32>(x, y)).xy, vec2<f32>(-65504.0), vec2<f32>(65504.0));
+            w = offer(w, v);
         }
     }
     return vec4<f32>(blur_velocity(w.best), blur_velocity(w.second));
