@@ -537,7 +537,10 @@ fn dof(b: &mut Bench) -> Vec<Row> {
         max_radius: 12.0,
         ..Default::default()
     };
-    let (size, truth_samples) = b.pick((192, 128), (128, 24));
+    // Quick mode keeps the full size: at 128² the half-resolution path's five passes cost
+    // about what the full path's four do (each pass has a fixed cost on lavapipe), so the
+    // default's place on the front would be decided by noise.
+    let (size, truth_samples) = b.pick((192, 128), (192, 24));
     let (world, cam) = glint::scenes::dof_test_scene(size);
     let scene = extract(&world, &Time::default());
     let truth = thin_lens(&mut b.renderer, &scene, 0, &dof, truth_samples).unwrap();

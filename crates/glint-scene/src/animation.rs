@@ -399,19 +399,20 @@ pub fn play_animations(world: &mut World, time: &Time) {
     let mut writes: Vec<(Entity, DMat4, TargetKind)> = Vec::new();
     let mut locals: Vec<(Entity, Transform)> = Vec::new();
     let mut skins: Vec<(Entity, Vec<Mat4>)> = Vec::new();
-    let mut weights: Vec<(Entity, Vec<f32>)> = Vec::new();
-    for player in world.query_mut::<&AnimationPlayer>() {
+    let shared: &World = world;
+    for player in shared.query::<&AnimationPlayer>().iter() {
         let rig = &player.rig;
         let clip = rig.clips.get(player.clip);
         let clip_time = player.clip_time(seconds);
+        // Morph weights are sampled straight into each target's own storage (no copy a frame).
         for c in clip.iter().flat_map(|c| &c.channels) {
             if c.property != Property::Weights {
                 continue;
             }
-            let mut sampled = Vec::new();
-            c.sample_weights(clip_time, &mut sampled);
             for &(entity, _) in rig.morphed.iter().filter(|(_, node)| *node == c.node) {
-                weights.push((entity, sampled.clone()));
+                if let Ok(mut m) = shared.get::<&mut crate::MorphWeights>(entity) {
+                    c.sample_weights(clip_time, &mut m.weights);
+                }
             }
         }
         let local = rig.local_pose(clip, clip_time);
@@ -448,11 +449,6 @@ pub fn play_animations(world: &mut World, time: &Time) {
     for (entity, joints) in skins {
         if let Ok(skin) = world.query_one_mut::<&mut Skin>(entity) {
             skin.joints = joints;
-        }
-    }
-    for (entity, sampled) in weights {
-        if let Ok(m) = world.query_one_mut::<&mut crate::MorphWeights>(entity) {
-            m.weights = sampled;
         }
     }
     for (entity, local) in locals {
