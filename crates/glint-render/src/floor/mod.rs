@@ -201,9 +201,9 @@ impl FloorProbe {
             })
         };
         let pipeline = |entry| pipeline_to(entry, HDR_FORMAT);
-        let texture_of =
-            |label, format: wgpu::TextureFormat, view_formats: &[wgpu::TextureFormat]| {
-                device.create_texture(&wgpu::TextureDescriptor {
+        let texture = |label, format: wgpu::TextureFormat| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
                     size: wgpu::Extent3d {
                         width: size.x,
@@ -216,12 +216,11 @@ impl FloorProbe {
                     format,
                     usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                         | wgpu::TextureUsages::TEXTURE_BINDING,
-                    view_formats,
+                    view_formats: &[],
                 })
-            };
-        let texture = |label| texture_of(label, HDR_FORMAT, &[]).create_view(&Default::default());
-        let output = texture_of("glint floor output", OUTPUT_FORMAT, &[]);
-        let source_view = texture("glint floor source");
+                .create_view(&Default::default())
+        };
+        let source_view = texture("glint floor source", HDR_FORMAT);
         let lights_buffer = wgpu::util::DeviceExt::create_buffer_init(
             device,
             &wgpu::util::BufferInitDescriptor {
@@ -249,9 +248,9 @@ impl FloorProbe {
             lights: pipeline("fs_lights"),
             lights_uniform: pipeline("fs_lights_uniform"),
             copy_output: pipeline_to("fs_copy", OUTPUT_FORMAT),
-            output: output.create_view(&Default::default()),
+            output: texture("glint floor output", OUTPUT_FORMAT),
             bind_group,
-            target: texture("glint floor target"),
+            target: texture("glint floor target", HDR_FORMAT),
             timer: GpuTimer::new(device, &ctx.queue),
         })
     }
