@@ -43,6 +43,9 @@ struct Case {
     wall: Vec<f64>,
     order: Vec<&'static str>,
     plan: String,
+    /// CPU ms of building the light clusters' lists, and the last frame's clusters.
+    cluster_ms: Vec<f64>,
+    clusters: Option<glint::render::lit::ClusterStats>,
 }
 
 impl Case {
@@ -60,6 +63,8 @@ impl Case {
             wall: Vec::new(),
             order: Vec::new(),
             plan: String::new(),
+            cluster_ms: Vec::new(),
+            clusters: None,
         }
     }
 
@@ -86,6 +91,10 @@ impl Case {
             }
             if self.plan.is_empty() {
                 self.plan = frame.plan.to_string();
+            }
+            if let Some(stats) = frame.light_clusters {
+                self.cluster_ms.push(stats.build_ms);
+                self.clusters = Some(stats);
             }
 
             self.app.renderer.set_gpu_timing(false);
@@ -262,6 +271,34 @@ fn cpu_floor(n: usize, frames: usize) -> f64 {
     median(&mut times)
 }
 
+/// The many-lights rows: lamps of range 1.5 over the 40 × 40 floor, then lamps at a fixed
+/// density (about 2 reaching each point of the floor: their range shrinks as their number grows).
+fn lamp_rows() -> Vec<(String, usize, f32)> {
+    let mut rows: Vec<(String, usize, f32)> = [16, 256, 1_024, 4_096]
+        .into_iter()
+        .map(|n| (format!("{n} lamps of range 1.5"), n, 1.5))
+        .collect();
+    let side = glint::scenes::LAMP_FLOOR_SIDE;
+    for n in [256usize, 1_024, 4_096, 16_384, 65_536] {
+        // n π r² / side² = 2 (the lamps hang 0.15 r up: their discs are 0.99 r across).
+        let range = (2.0 * side * side / (std::f32::consts::PI * n as f32)).sqrt() / 0.989;
+        rows.push((format!("{n} lamps at density 2"), n, range));
+    }
+    rows
+}
+
+fn lamps(count: usize, range: f32) -> World {
+    let mut world = World::new();
+    let lamps = glint::scenes::Lamps {
+        count,
+        range,
+        moving: false,
+        bulbs: false,
+    };
+    glint::scenes::lamp_floor(&mut world, lamps, 1280, 720);
+    world
+}
+
 fn cubes(n: usize) -> World {
     let mut world = World::new();
     glint::scenes::moving_cubes(&mut world, n, 64, 64);
@@ -357,6 +394,23 @@ fn main() {
     for (name, build) in builders {
         if wanted(name) {
             cases.push(Case::new(name, build()));
+        }
+    }
+    for (name, count, range) in lamp_rows() {
+        if wanted(&name) {
+            cases.push(Case::new(name, lamps(count, range)));
+        }
+    }
+    // What the clusters buy: the same lamps with every fragment looping over every light (slow:
+    // only when asked for by name).
+    if only
+        .as_ref()
+        .is_some_and(|o| o.iter().any(|w| w == "every light"))
+    {
+        for count in [16, 256, 1_024] {
+            let mut case = Case::new(format!("{count} lamps, every light"), lamps(count, 1.5));
+            case.app.renderer.set_light_clusters(None);
+            cases.push(case);
         }
     }
     let probe_scene = cases[0].app.snapshot();
@@ -481,6 +535,7 @@ fn main() {
         }
         motion_shares.push(motion.map_or(0.0, |m| m.0));
     }
+    lamp_table(&mut cases, lights);
     let mut over = 0;
     for (case, motion_share) in cases.iter_mut().zip(&motion_shares) {
         println!(
@@ -560,6 +615,72 @@ fn main() {
     }
     if wanted("propagation") {
         propagation_rows();
+    }
+}
+
+/// The many-lights rows: the lit pass against the 9-light floor, the CPU cost of the cluster
+/// lists, and the lists' lengths, with the goals of issue 35.
+fn lamp_table(cases: &mut [Case], lights: f64) {
+    let lamp_cases: Vec<&mut Case> = cases
+        .iter_mut()
+        .filter(|c| c.name.contains("lamps"))
+        .collect();
+    if lamp_cases.is_empty() {
+        return;
+    }
+    println!(
+        "\nMany lights: the 40 × 40 m floor from above at 1280×720 (goals: 1,024 lamps of range 1.5 \
+         ≤ 1.5 × the 9-light floor; at density 2 the lit pass grows ≤ 1.5 × from 256 to 65,536 \
+         lamps; building the lists at 65,536 < 1/3 of the frame's GPU time)"
+    );
+    println!(
+        "| row | lit GPU ms | × 9-light floor | frame GPU ms | lists CPU ms | lights per cluster (mean, occupied mean, max) | overflowed |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|");
+    let mut density = Vec::new();
+    for case in lamp_cases {
+        let lit = median(
+            case.passes
+                .get_mut("lit")
+                .map_or(&mut [][..], |v| &mut v[..]),
+        );
+        let gpu = median(&mut case.gpu);
+        let build = median(&mut case.cluster_ms);
+        let (mean, max, overflowed) = case.clusters.map_or(("-".to_owned(), 0, 0), |s| {
+            let occupied = f64::from(s.entries) / f64::from(s.occupied.max(1));
+            (
+                format!("{:.2}, {occupied:.2}", s.mean_lights()),
+                s.max_lights,
+                s.overflowed,
+            )
+        });
+        let mut verdict = String::new();
+        if case.name == "1024 lamps of range 1.5" {
+            verdict = if lit / lights <= 1.5 { " ok" } else { " OVER" }.into();
+        }
+        if case.name == "65536 lamps at density 2" {
+            verdict = if build < gpu / 3.0 {
+                " (lists ok)"
+            } else {
+                " (lists OVER)"
+            }
+            .into();
+        }
+        if case.name.contains("density") {
+            density.push(lit);
+        }
+        println!(
+            "| {}{verdict} | {lit:.2} | {:.2} | {gpu:.2} | {build:.3} | {mean}, {max} | {overflowed} |",
+            case.name,
+            lit / lights
+        );
+    }
+    if let (Some(first), Some(last)) = (density.first(), density.last()) {
+        let growth = last / first;
+        let verdict = if growth <= 1.5 { "ok" } else { "OVER" };
+        println!(
+            "  at density 2 the lit pass grows {growth:.2} × from the fewest lamps to the most: {verdict}"
+        );
     }
 }
 

@@ -42,8 +42,11 @@ fn sphere(world: &mut World, material: Material) {
 }
 
 fn check(name: &str, world: &World) -> ReferenceReport {
-    let mut r = renderer();
-    let report = compare_with_reference(&mut r, world);
+    check_with(&mut renderer(), name, world)
+}
+
+fn check_with(r: &mut Renderer, name: &str, world: &World) -> ReferenceReport {
+    let report = compare_with_reference(r, world);
     println!("{name}: {report:?}");
     assert!(
         report.compared > 2000,
@@ -211,9 +214,13 @@ fn more_lights_than_a_uniform_block_holds_all_count() {
             Transform::from_translation(Vec3::new(3.0 * a.cos(), 0.5, 3.0 * a.sin())),
         ));
     }
-    let slots = glint::render::lit::LightSlots::of(&extract(&world, &Time::default()));
+    let slots = glint::render::lit::LightSlots::of(&extract(&world, &Time::default()), None);
     assert!(!slots.uniform(), "{slots}");
-    check("plane / 1,100 point lights (storage)", &world);
+    // Through the clusters (the default), and with every fragment looping over every light.
+    check("plane / 1,100 point lights (clusters)", &world);
+    let mut every = renderer();
+    every.set_light_clusters(None);
+    check_with(&mut every, "plane / 1,100 point lights (storage)", &world);
 }
 
 fn spot(world: &mut World, light: SpotLight) {

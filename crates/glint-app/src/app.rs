@@ -33,6 +33,8 @@ pub type InputScript = Box<dyn FnMut(u64, &mut Input)>;
 /// A test hook, called in the window after each presented frame (`frames` presented so far)
 /// and, while the window is minimised, about every 50 ms (so it can restore it).
 pub type WindowHook = Box<dyn FnMut(&Window, u64)>;
+/// Settings applied to the renderer once it is opened, in the window or headless.
+pub type RendererSetup = Box<dyn FnMut(&mut Renderer)>;
 
 /// Keys the app itself handles in the window.
 pub const INSPECTOR_KEY: KeyCode = KeyCode::F1;
@@ -98,6 +100,7 @@ pub struct App {
     systems: Vec<System>,
     script: Option<InputScript>,
     window_hook: Option<WindowHook>,
+    renderer_setup: Option<RendererSetup>,
     /// Frames rendered so far.
     frames_rendered: u64,
     /// Where headless frames with the UI are drawn (made on the first such frame).
@@ -130,6 +133,7 @@ impl App {
             systems: Vec::new(),
             script: None,
             window_hook: None,
+            renderer_setup: None,
             frames_rendered: 0,
             headless_screen: None,
             scene: Default::default(),
@@ -164,6 +168,13 @@ impl App {
     /// A hook on the real window (tests: resize, minimise).
     pub fn with_window_hook(mut self, hook: impl FnMut(&Window, u64) + 'static) -> Self {
         self.window_hook = Some(Box::new(hook));
+        self
+    }
+
+    /// Sets the renderer up once it is opened (in the window and headless): e.g. its light
+    /// clusters ([`Renderer::set_light_clusters`]).
+    pub fn with_renderer_setup(mut self, setup: impl FnMut(&mut Renderer) + 'static) -> Self {
+        self.renderer_setup = Some(Box::new(setup));
         self
     }
 
@@ -209,6 +220,9 @@ impl App {
     /// [`crate::headless`]); with `options.sequence`, every frame is rendered and written there.
     pub fn run_headless(&mut self, frames: u64) -> Result<RgbaImage, AppError> {
         let mut renderer = Renderer::headless()?;
+        if let Some(setup) = &mut self.renderer_setup {
+            setup(&mut renderer);
+        }
         self.run_headless_on(&mut renderer, frames)
     }
 
@@ -747,6 +761,9 @@ impl ApplicationHandler for Runner<'_> {
         match Gfx::new(event_loop, self.app) {
             Ok(gfx) => {
                 let mut gfx = gfx;
+                if let Some(setup) = &mut self.app.renderer_setup {
+                    setup(&mut gfx.renderer);
+                }
                 gfx.renderer.set_gpu_timing(self.app.inspector.visible);
                 gfx.window.request_redraw();
                 self.gfx = Some(gfx);

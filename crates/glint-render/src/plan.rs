@@ -134,7 +134,9 @@ impl PlanKey {
     /// The key of `camera`'s frame of `scene`, whose draws are grouped in `batches` (each batch
     /// is of one lit variant). `scene_colour_readable` keeps the HDR scene colour in a target
     /// (the lit pass then never closes the frame); `msaa` is the camera's sample count as the
-    /// adapter supports it (a multisampled frame keeps its scene colour too: it resolves there).
+    /// adapter supports it (a multisampled frame keeps its scene colour too: it resolves there);
+    /// `clusters` the grid its point and spot lights are culled on (`None`: every fragment
+    /// loops over every light).
     pub fn of(
         camera: &CameraView,
         scene: &RenderScene,
@@ -142,6 +144,7 @@ impl PlanKey {
         fuse: bool,
         scene_colour_readable: bool,
         msaa: u32,
+        clusters: Option<crate::lit::ClusterGrid>,
     ) -> Self {
         let velocity = camera.camera.post.needs_velocity();
         let variants: BTreeSet<LitVariant> = batches
@@ -150,7 +153,7 @@ impl PlanKey {
             .collect();
         // Blending mixes HDR colour: the frame cannot be closed (tonemapped) fragment by fragment.
         let blends = variants.iter().any(LitVariant::blends);
-        let lights = LightSlots::of(scene);
+        let lights = LightSlots::of(scene, clusters);
         let stack = &camera.camera.post;
         Self {
             lit_closes: fuse
@@ -463,8 +466,12 @@ impl fmt::Display for FramePlan {
                     } else {
                         String::new()
                     };
+                    let grid = lights.clusters.map_or(String::new(), |g| {
+                        let t = g.tiles(self.key.size);
+                        format!(", a grid of {} × {} × {} clusters", t.x, t.y, g.slices)
+                    });
                     format!(
-                        "variants: {}; {lights}{msaa}{closes}",
+                        "variants: {}; {lights}{grid}{msaa}{closes}",
                         if v.is_empty() {
                             "none".into()
                         } else {

@@ -49,6 +49,9 @@ pub struct Frame {
     pub shadow_casters_unculled: u32,
     /// Fragment shader invocations of the lit pass, with [`Renderer::set_lit_statistics`] on.
     pub lit_fragments: Option<u64>,
+    /// How the point and spot lights fell into the view's clusters, where they were culled
+    /// per cluster ([`Renderer::set_light_clusters`]).
+    pub light_clusters: Option<crate::lit::ClusterStats>,
 }
 
 impl Frame {
@@ -227,6 +230,7 @@ pub struct Renderer {
     fuse_post: bool,
     scene_color_readable: bool,
     front_to_back: bool,
+    light_clusters: Option<crate::lit::ClusterGrid>,
     textures_created: u64,
     plans_built: u64,
 }
@@ -271,6 +275,7 @@ impl Renderer {
             fuse_post: true,
             scene_color_readable: false,
             front_to_back: true,
+            light_clusters: Some(crate::lit::ClusterGrid::default()),
             textures_created: 0,
             plans_built: 0,
             ctx,
@@ -308,6 +313,14 @@ impl Renderer {
     /// fragments before they are shaded. Off, back to front: for measuring what the order buys.
     pub fn set_front_to_back(&mut self, on: bool) {
         self.front_to_back = on;
+    }
+
+    /// The grid point and spot lights are culled on ([`crate::lit::ClusterGrid::default`] by
+    /// default): each fragment shades only the lights whose bounds reach its cluster of the
+    /// view. `None`: every fragment loops over every light, the same sum in the same order
+    /// (for measuring what the clusters buy and for checking that they change nothing).
+    pub fn set_light_clusters(&mut self, grid: Option<crate::lit::ClusterGrid>) {
+        self.light_clusters = grid;
     }
 
     /// Fusion of consecutive per-pixel effects (on by default). Off, each effect runs as its own
@@ -434,6 +447,7 @@ impl Renderer {
                 self.fuse_post,
                 self.scene_color_readable,
                 msaa,
+                self.light_clusters,
             );
             let lights = key.lights;
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
@@ -476,7 +490,7 @@ impl Renderer {
                 }
                 _ => None,
             };
-            state.lit.write(
+            let light_clusters = state.lit.write(
                 &self.ctx,
                 &self.lit,
                 &self.materials,
@@ -488,6 +502,18 @@ impl Renderer {
                 shadow.as_ref(),
                 environment,
             );
+            if let Some(stats) = light_clusters.filter(|s| s.overflowed > 0)
+                && self.warned.insert((view.entity, "clusters"))
+            {
+                log::warn!(
+                    "glint: camera {:?}: {} of {} light clusters are reached by more than {} lights and shade every light instead (slower, not wrong); the most in one cluster is {}",
+                    view.entity,
+                    stats.overflowed,
+                    stats.clusters(),
+                    crate::lit::clusters::MAX_CLUSTER_LIGHTS,
+                    stats.max_lights
+                );
+            }
             if let Some(program) = plan.lit_closing() {
                 let cx = ParamContext {
                     stack: &view.camera.post,
@@ -519,6 +545,7 @@ impl Renderer {
                 culled: visible.culled,
                 shadow_casters: shadow_casters.0,
                 shadow_casters_unculled: shadow_casters.1,
+                light_clusters,
             });
             self.visible = visible;
         }
@@ -870,6 +897,7 @@ impl Renderer {
             culled: 0,
             shadow_casters: 0,
             shadow_casters_unculled: 0,
+            light_clusters: None,
         }];
         self.finish(encoder, &mut frames, &[timed]);
         let [frame] = frames;

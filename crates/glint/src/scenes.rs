@@ -884,3 +884,104 @@ pub fn cart(world: &mut World, width: u32, height: u32) -> Entity {
         Transform::looking_at(Vec3::new(0.0, 0.9, 3.6), Vec3::new(0.0, 0.25, 0.0), Vec3::Y),
     ))
 }
+
+/// What [`lamp_floor`] puts on its floor.
+#[derive(Clone, Copy, Debug)]
+pub struct Lamps {
+    /// How many point lights.
+    pub count: usize,
+    /// Each light's range in metres.
+    pub range: f32,
+    /// Each lamp circles a point of its own (a projectile, a firefly); otherwise it stands still.
+    pub moving: bool,
+    /// A small glowing ball at each lamp.
+    pub bulbs: bool,
+}
+
+/// The side of [`lamp_floor`]'s floor, in metres.
+pub const LAMP_FLOOR_SIDE: f32 = 40.0;
+
+/// The many-lights scene: a 40 × 40 m floor with a few pillars, seen from straight above at
+/// `width × height`, lit by a dim sun and `lamps.count` point lights scattered over it, each
+/// 0.15 × its range above the floor, so that a lamp lights a disc of about its range (1,024
+/// lamps of range 1.5 reach a point of the floor 4.5 times on average). The lamps' brightness
+/// scales with their range², so that the floor is about as bright at any density. Returns the
+/// camera entity.
+pub fn lamp_floor(world: &mut World, lamps: Lamps, width: u32, height: u32) -> Entity {
+    let half = LAMP_FLOOR_SIDE * 0.5;
+    world.spawn((
+        Transform::IDENTITY,
+        Mesh::new(MeshData::plane(LAMP_FLOOR_SIDE, 8)),
+        Material::color(Vec3::new(0.55, 0.55, 0.5)).with_specular(0.3, 24.0),
+    ));
+    let pillar = Mesh::new(MeshData::cube());
+    for i in 0..16 {
+        let (x, z) = ((i % 4) as f32 - 1.5, (i / 4) as f32 - 1.5);
+        world.spawn((
+            Transform::from_translation(Vec3::new(x * 9.0, 1.0, z * 9.0))
+                .with_scale(Vec3::new(1.0, 2.0, 1.0)),
+            pillar.clone(),
+            Material::color(Vec3::new(0.45, 0.4, 0.38)).with_specular(0.2, 16.0),
+        ));
+    }
+    world.spawn((DirectionalLight {
+        direction: Vec3::new(-0.3, -1.0, -0.2),
+        color: Vec3::new(0.6, 0.7, 1.0),
+        intensity: 0.08,
+        shadows: None,
+    },));
+    // A small deterministic generator: the same lamps in every run.
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 40) as f32 / (1u64 << 24) as f32
+    };
+    let bulb = Mesh::new(MeshData::uv_sphere(0.08, 8, 4));
+    for _ in 0..lamps.count {
+        let at = Vec3::new(
+            (next() - 0.5) * LAMP_FLOOR_SIDE,
+            0.15 * lamps.range,
+            (next() - 0.5) * LAMP_FLOOR_SIDE,
+        );
+        let color = hue_to_rgb(next());
+        let light = PointLight {
+            color,
+            intensity: 0.5 * lamps.range * lamps.range,
+            range: lamps.range,
+            shadows: None,
+        };
+        let entity = world.spawn((light, Transform::from_translation(at)));
+        if lamps.bulbs {
+            let _ = world.insert(
+                entity,
+                (
+                    bulb.clone(),
+                    Material::color(Vec3::ZERO).with_emission(color, 4.0),
+                    NotShadowCaster,
+                ),
+            );
+        }
+        if lamps.moving {
+            let _ = world.insert_one(
+                entity,
+                Orbit {
+                    center: at,
+                    radius: 0.5 + 1.5 * next(),
+                    speed: (0.5 + next()) * if next() < 0.5 { -1.0 } else { 1.0 },
+                    phase: next() * TAU,
+                },
+            );
+        }
+    }
+    // High enough that the floor fills the frame's width.
+    let tan = (Camera::default().fov_y * 0.5).tan() * width.max(1) as f32 / height.max(1) as f32;
+    world.spawn((
+        Camera {
+            clear_color: Vec3::new(0.01, 0.01, 0.015),
+            ..Camera::default().with_size(width, height)
+        },
+        Transform::looking_at(Vec3::new(0.0, half / tan, 0.0), Vec3::ZERO, Vec3::NEG_Z),
+    ))
+}

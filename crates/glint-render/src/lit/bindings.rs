@@ -6,6 +6,7 @@ use bytemuck::Zeroable;
 use glam::DVec3;
 use glint_scene::{CameraView, RenderScene};
 
+use super::clusters::{ClusterBuilder, ClusterLights, ClusterStats, point_bound, spot_bound};
 use super::gpu_types::{FrameUniforms, GpuDirectionalLight, GpuPointLight, GpuSpotLight};
 use super::pipelines::Closing;
 use super::{CameraDraws, JointTable, LightSlots, LitPass, LitVariant, MaterialTable, MorphTable};
@@ -92,6 +93,9 @@ pub struct LitBindings {
     points: GrowableBuffer,
     spots: GrowableBuffer,
     objects: GrowableBuffer,
+    /// The cluster lists (with clusters) and what builds them.
+    clusters: GrowableBuffer,
+    cluster_builder: ClusterBuilder,
     bind_group: Option<wgpu::BindGroup>,
     material_generation: u64,
     joint_generation: u64,
@@ -131,6 +135,8 @@ impl LitBindings {
             points: lights("glint point lights", 32 * 64),
             spots: lights("glint spot lights", 48),
             objects: storage("glint objects", 128 * 64),
+            clusters: storage("glint light clusters", 16),
+            cluster_builder: ClusterBuilder::default(),
             bind_group: None,
             material_generation: u64::MAX,
             joint_generation: u64::MAX,
@@ -168,9 +174,10 @@ impl LitBindings {
             .write_buffer(buffer, 0, bytemuck::cast_slice(uniforms));
     }
 
-    /// Writes this frame's uniforms for `camera`, its lights padded to `lights`: per-frame work
-    /// writes buffers and nothing else (the bind group is rebuilt only when a buffer had to grow
-    /// or the light slots changed).
+    /// Writes this frame's uniforms for `camera`, its lights padded to `lights` (or, with
+    /// clusters, its cluster lists): per-frame work writes buffers and nothing else (the bind
+    /// group is rebuilt only when a buffer had to grow or the light slots changed). Returns how
+    /// the clusters came out, where there are clusters.
     #[allow(clippy::too_many_arguments)]
     pub fn write(
         &mut self,
@@ -184,7 +191,7 @@ impl LitBindings {
         lights: LightSlots,
         shadow: Option<&ShadowInputs<'_>>,
         environment: Option<EnvironmentInputs<'_>>,
-    ) {
+    ) -> Option<ClusterStats> {
         let (device, queue) = (&ctx.device, &ctx.queue);
         if let Some(env) = environment {
             let block =
@@ -201,7 +208,7 @@ impl LitBindings {
         }
         let environment_generation = environment.map(|e| e.gpu.generation);
         let origin = camera.position;
-        let uniforms = FrameUniforms {
+        let mut uniforms = FrameUniforms {
             view_proj: camera.relative_view_projection().as_mat4(),
             prev_view_proj: camera.prev_relative_view_projection().as_mat4(),
             viewport: camera.camera.size.as_vec2().extend(0.0).extend(0.0),
@@ -210,8 +217,9 @@ impl LitBindings {
                 .as_vec3()
                 .map(f16_toward_zero)
                 .extend(1.0),
+            cluster_view: glam::Vec4::ZERO,
+            cluster_grid: glam::Vec4::ZERO,
         };
-        queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
 
         // The shadow-casting light goes to slot 0, where the shader looks its shadow up.
         let first = shadow.map_or(0, |s| s.light);
@@ -235,7 +243,7 @@ impl LitBindings {
             .collect();
         // The shadow-casting point lights go first, in order, where the shader looks them up.
         let casting: &[usize] = shadow.map_or(&[], |s| &s.point_lights);
-        let mut points: Vec<GpuPointLight> = casting
+        let point_items: Vec<&glint_scene::PointLightItem> = casting
             .iter()
             .map(|&i| &scene.point_lights[i])
             .chain(
@@ -246,6 +254,9 @@ impl LitBindings {
                     .filter(|(i, _)| !casting.contains(i))
                     .map(|(_, p)| p),
             )
+            .collect();
+        let mut points: Vec<GpuPointLight> = point_items
+            .iter()
             .map(|p| {
                 let range = p.light.range;
                 // A light of no range (or NaN) reaches nothing: it gets no radiance and a
@@ -269,10 +280,18 @@ impl LitBindings {
             lights.directional.max(1) as usize,
             GpuDirectionalLight::zeroed(),
         );
-        points.resize(lights.point.max(1) as usize, GpuPointLight::zeroed());
+        // With clusters the arrays are as long as the scene's lights (at least one slot).
+        let slots = |kind: u32, count: usize| {
+            if lights.clusters.is_some() {
+                count.max(1)
+            } else {
+                kind.max(1) as usize
+            }
+        };
+        points.resize(slots(lights.point, points.len()), GpuPointLight::zeroed());
         // The shadow-casting spot lights go first, in order, where the shader looks them up.
         let casting_spots: &[usize] = shadow.map_or(&[], |s| &s.spot_lights);
-        let mut spots: Vec<GpuSpotLight> = casting_spots
+        let spot_items: Vec<&glint_scene::SpotLightItem> = casting_spots
             .iter()
             .map(|&i| &scene.spot_lights[i])
             .chain(
@@ -283,6 +302,9 @@ impl LitBindings {
                     .filter(|(i, _)| !casting_spots.contains(i))
                     .map(|(_, s)| s),
             )
+            .collect();
+        let mut spots: Vec<GpuSpotLight> = spot_items
+            .iter()
             .map(|s| {
                 let range = s.light.range;
                 let reaches = range > 0.0;
@@ -305,15 +327,39 @@ impl LitBindings {
             .collect();
         // Padding slots: dark, out of reach, and outside their (zero) cone.
         spots.resize(
-            lights.spot.max(1) as usize,
+            slots(lights.spot, spots.len()),
             GpuSpotLight {
                 position_inv_range2: glam::Vec4::new(0.0, 0.0, 0.0, f32::MAX),
                 radiance_cone: glam::Vec4::ZERO,
                 direction_cos_outer: glam::Vec4::new(0.0, 0.0, -1.0, 1.0),
             },
         );
+        let (point_slots, spot_slots) = (points.len() as u32, spots.len() as u32);
+        let mut cluster_stats = None;
+        let mut clusters_grew = false;
+        if let Some(grid) = lights.clusters {
+            let start = std::time::Instant::now();
+            let point_bounds: Vec<_> = point_items.iter().map(|p| point_bound(p, origin)).collect();
+            let spot_bounds: Vec<_> = spot_items.iter().map(|s| spot_bound(s, origin)).collect();
+            let input = ClusterLights {
+                points: &point_bounds,
+                point_casters: casting.len(),
+                spots: &spot_bounds,
+                spot_casters: casting_spots.len(),
+            };
+            let (words, placement, mut stats) =
+                self.cluster_builder
+                    .build(grid, camera, camera.camera.size, &input);
+            clusters_grew = self.clusters.write(device, queue, words);
+            uniforms.cluster_view = placement.view;
+            uniforms.cluster_grid = placement.grid;
+            stats.build_ms = start.elapsed().as_secs_f64() * 1e3;
+            cluster_stats = Some(stats);
+        }
+        queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&uniforms));
         let shadow_generation = shadow.map(|s| s.generation);
-        let mut rebind = self.bind_group.is_none()
+        let mut rebind = clusters_grew
+            || self.bind_group.is_none()
             || self.material_generation != materials.generation
             || self.joint_generation != joints.generation
             || self.morph_generation != morphs.generation
@@ -358,7 +404,7 @@ impl LitBindings {
                 },
                 wgpu::BindGroupEntry {
                     binding: 2,
-                    resource: lights_binding(&self.points, lights.point, 32),
+                    resource: lights_binding(&self.points, point_slots, 32),
                 },
                 wgpu::BindGroupEntry {
                     binding: 3,
@@ -378,7 +424,7 @@ impl LitBindings {
                 },
                 wgpu::BindGroupEntry {
                     binding: 7,
-                    resource: lights_binding(&self.spots, lights.spot, 48),
+                    resource: lights_binding(&self.spots, spot_slots, 48),
                 },
                 wgpu::BindGroupEntry {
                     binding: 8,
@@ -388,7 +434,12 @@ impl LitBindings {
                     binding: 9,
                     resource: morph_words.as_entire_binding(),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 10,
+                    resource: self.clusters.buffer().as_entire_binding(),
+                },
             ];
+            let entries = &entries[..entries.len() - usize::from(lights.clusters.is_none())];
             let mut lighting = Vec::new();
             if let Some(s) = shadow {
                 lighting.extend([
@@ -440,9 +491,10 @@ impl LitBindings {
             self.bind_group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("glint lit"),
                 layout: &lit.layouts(lights).group,
-                entries: &entries,
+                entries,
             }));
         }
+        cluster_stats
     }
 
     /// Records the lit pass.

@@ -14,6 +14,9 @@ pub(crate) struct FrameUniforms {
     pub(crate) clear: Vec4,
     // xy: viewport size in pixels.
     pub(crate) viewport: Vec4,
+    // The light clusters' placement (`clusters::ClusterUniforms`; zero without clusters).
+    pub(crate) cluster_view: Vec4,
+    pub(crate) cluster_grid: Vec4,
 }
 
 #[repr(C)]

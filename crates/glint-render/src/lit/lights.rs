@@ -7,6 +7,7 @@ use std::fmt;
 
 use glint_scene::RenderScene;
 
+use super::clusters::ClusterGrid;
 use crate::shadow::ShadowShader;
 
 /// Light slots past which counts round up to a multiple of [`SLOT_STEP`] (padding slots are
@@ -34,6 +35,11 @@ pub struct LightSlots {
     /// Light from the scene's environment (irradiance and the prefiltered cube), and whether its
     /// map is drawn behind the geometry.
     pub environment: Option<EnvironmentShader>,
+    /// Point and spot lights culled per cluster of the view ([`super::clusters`]): each
+    /// fragment loops over its cluster's lists, the light data sits in storage arrays, and
+    /// `point` and `spot` say only whether the scene has lights of the kind (1), so that a
+    /// changing number of lights compiles nothing.
+    pub clusters: Option<ClusterGrid>,
 }
 
 /// How a lit shader reads the scene's environment.
@@ -53,12 +59,23 @@ fn slots(count: usize) -> u32 {
 }
 
 impl LightSlots {
-    /// The slots of `scene`'s lights and shadows.
-    pub fn of(scene: &RenderScene) -> Self {
+    /// The slots of `scene`'s lights and shadows, its point and spot lights in clusters of
+    /// `grid` where given and the scene has any.
+    pub fn of(scene: &RenderScene, grid: Option<ClusterGrid>) -> Self {
+        let local = !scene.point_lights.is_empty() || !scene.spot_lights.is_empty();
+        let clusters = grid.filter(|_| local);
+        let count = |n: usize| {
+            if clusters.is_some() {
+                u32::from(n > 0)
+            } else {
+                slots(n)
+            }
+        };
         Self {
             directional: slots(scene.directional_lights.len()),
-            point: slots(scene.point_lights.len()),
-            spot: slots(scene.spot_lights.len()),
+            point: count(scene.point_lights.len()),
+            spot: count(scene.spot_lights.len()),
+            clusters,
             shadow: ShadowShader::of(scene),
             environment: scene
                 .environment
@@ -67,9 +84,10 @@ impl LightSlots {
         }
     }
 
-    /// Light data in uniform arrays (otherwise storage arrays).
+    /// Light data in uniform arrays (otherwise storage arrays, as always with clusters).
     pub fn uniform(&self) -> bool {
-        self.directional.max(self.point).max(self.spot) <= MAX_UNIFORM_LIGHTS
+        self.clusters.is_none()
+            && self.directional.max(self.point).max(self.spot) <= MAX_UNIFORM_LIGHTS
     }
 
     /// The WGSL constants the lit shader is compiled with. An array needs at least one element,
@@ -85,9 +103,19 @@ impl LightSlots {
         } else {
             String::new()
         };
+        // With clusters the point and spot loops run over a cluster's lists, after the
+        // shadow-casting slots, which the lists leave out.
+        let clusters = self.clusters.map_or(String::new(), |g| {
+            let casters = self.shadow.map_or((0, 0), |s| (s.points, s.spots));
+            format!(
+                "const CLUSTER_TILE: f32 = {}.0;\nconst CLUSTER_POINT_BASE: u32 = {}u;\n\
+                 const CLUSTER_SPOT_BASE: u32 = {}u;\n",
+                g.tile, casters.0, casters.1
+            )
+        });
         format!(
             "const DIRECTIONAL_COUNT: u32 = {}u;\nconst DIRECTIONAL_SLOTS: u32 = {}u;\n\
-             const POINT_COUNT: u32 = {}u;\nconst POINT_SLOTS: u32 = {}u;\n{spots}{shadow}",
+             const POINT_COUNT: u32 = {}u;\nconst POINT_SLOTS: u32 = {}u;\n{spots}{shadow}{clusters}",
             self.directional,
             self.directional.max(1),
             self.point,
@@ -98,18 +126,31 @@ impl LightSlots {
 
 impl fmt::Display for LightSlots {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} directional + {} point{} light slots ({})",
-            self.directional,
-            self.point,
-            if self.spot > 0 {
-                format!(" + {} spot", self.spot)
-            } else {
-                String::new()
-            },
-            if self.uniform() { "uniform" } else { "storage" }
-        )?;
+        if let Some(g) = self.clusters {
+            let kinds = match (self.point > 0, self.spot > 0) {
+                (true, true) => "point and spot",
+                (true, false) => "point",
+                _ => "spot",
+            };
+            write!(
+                f,
+                "{} directional light slots; {kinds} lights in clusters ({} px tiles × {} depth slices)",
+                self.directional, g.tile, g.slices
+            )?;
+        } else {
+            write!(
+                f,
+                "{} directional + {} point{} light slots ({})",
+                self.directional,
+                self.point,
+                if self.spot > 0 {
+                    format!(" + {} spot", self.spot)
+                } else {
+                    String::new()
+                },
+                if self.uniform() { "uniform" } else { "storage" }
+            )?;
+        }
         if let Some(s) = self.shadow {
             write!(f, "; shadows: {s}")?;
         }
@@ -138,6 +179,7 @@ mod tests {
             spot: 0,
             shadow: None,
             environment: None,
+            clusters: None,
         };
         assert!(!many.uniform());
         assert!(LightSlots::default().uniform());

@@ -36,6 +36,11 @@ struct FrameUniforms {
     clear: vec4<f32>,
     // xy: viewport size in pixels.
     viewport: vec4<f32>,
+    // Where the light clusters sit (CLUSTERED): xyz the camera's unit forward, w the view depth
+    // the first slice starts at; x, y tiles across and down, z slices, w slices per unit of
+    // ln(depth).
+    cluster_view: vec4<f32>,
+    cluster_grid: vec4<f32>,
 }
 
 struct DirectionalLight {
@@ -137,6 +142,14 @@ struct Material {
 // The morph tables (morphing.wgsl, appended to morphed variants, reads them).
 @group(0) @binding(8) var<storage, read> morph_deltas: array<vec4<f32>>;
 @group(0) @binding(9) var<storage, read> morph_words: array<u32>;
+//#endif
+//#if CLUSTERED
+// The light clusters (clusters.rs): per cluster four words (its first entry, its point and spot
+// counts, flags: the shadow-casting point lights that reach it in bits 0–7, the spot lights in
+// 8–15, CLUSTER_EVERY where it lists every light), one empty header past the grid, then the
+// lists of light slots, points first.
+@group(0) @binding(10) var<storage, read> cluster_lists: array<u32>;
+const CLUSTER_EVERY: u32 = 0x80000000u;
 //#endif
 //#if BASE_MAP
 @group(1) @binding(0) var base_map: texture_2d<f32>;
@@ -578,7 +591,7 @@ fn cube_face(face: u32) -> mat3x3<f32> {
 // like `shadow_factor`.
 fn point_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
     let light = point_lights[i].position_inv_range2.xyz;
-    let info = shadows.points[i];
+    let info = pick(shadows.points[0], shadows.points[1], shadows.points[2], shadows.points[3], i);
     let to_light = light - p;
     let d = max(length(to_light), 1e-6);
     let l = to_light / d;
@@ -666,11 +679,26 @@ fn sky_color(pos: vec2<f32>) -> vec3<f32> {
 
 //#if SPOT_LIGHTS
 //#if SHADOWS
+// Spot light `i`'s map frustum, picked by selects like `cascade_at` (never indexed by a value
+// that differs between fragments).
+fn spot_view_proj(i: u32) -> mat4x4<f32> {
+    let a = shadows.spot_view_proj[0];
+    let b = shadows.spot_view_proj[1];
+    let d = shadows.spot_view_proj[2];
+    let e = shadows.spot_view_proj[3];
+    return mat4x4<f32>(
+        pick(a[0], b[0], d[0], e[0], i),
+        pick(a[1], b[1], d[1], e[1], i),
+        pick(a[2], b[2], d[2], e[2], i),
+        pick(a[3], b[3], d[3], e[3], i),
+    );
+}
+
 // How much of spot light `i` (a shadow-casting slot) reaches camera-relative `p`, `n` its
 // geometric normal: its one perspective map. Straight-line, like `shadow_factor`.
 fn spot_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
     let light = spot_lights[i].position_inv_range2.xyz;
-    let info = shadows.spots[i];
+    let info = pick(shadows.spots[0], shadows.spots[1], shadows.spots[2], shadows.spots[3], i);
     let to_light = light - p;
     let d = max(length(to_light), 1e-6);
     let l = to_light / d;
@@ -678,7 +706,7 @@ fn spot_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
     let size = info.z;
     let texel = 2.0 * d * info.w / size;
     let q = biased(p, n, l, texel);
-    let m = shadows.spot_view_proj[i] * vec4<f32>(q, 1.0);
+    let m = spot_view_proj(i) * vec4<f32>(q, 1.0);
     let w = max(m.w, 1e-6);
     let ndc = m.xyz / w;
     let uv = vec2<f32>(0.5 + 0.5 * ndc.x, 0.5 - 0.5 * ndc.y);
@@ -688,6 +716,50 @@ fn spot_shadow(i: u32, p: vec3<f32>, n: vec3<f32>, px: vec2<f32>) -> f32 {
     // Outside its frustum (outside its cone too) or past its range: nothing to shadow.
     return select(1.0, lit, inside);
 }
+//#endif
+//#endif
+
+//#if CLUSTERED
+// The header of the cluster that camera-relative `p`, seen at pixel `px`, lies in: the empty
+// one past the grid where it lies nearer or farther than every light reaches.
+fn cluster_header(p: vec3<f32>, px: vec2<f32>) -> vec4<u32> {
+    let grid = frame.cluster_grid;
+    let depth = dot(p, frame.cluster_view.xyz);
+    let slice = floor(log(max(depth, 1e-30) / frame.cluster_view.w) * grid.w);
+    let tile = min(floor(px / CLUSTER_TILE), grid.xy - 1.0);
+    // False for NaN too.
+    let inside = slice >= 0.0 && slice < grid.z;
+    let c = select(u32(grid.x * grid.y * grid.z), u32((slice * grid.y + tile.y) * grid.x + tile.x), inside);
+    let h = 4u * c;
+    return vec4<u32>(cluster_lists[h], cluster_lists[h + 1u], cluster_lists[h + 2u], cluster_lists[h + 3u]);
+}
+
+//#if SHADOWS
+// The shadow-casting point lights that reach `p` (bit i: slot i), so that a fragment looks up
+// only their shadows: a light that does not reach adds exactly 0, shadowed or not.
+fn reaching_point_casters(p: vec3<f32>, n: vec3<f32>) -> u32 {
+    var bits = 0u;
+    for (var i = 0u; i < POINT_SHADOWS; i = i + 1u) {
+        let seen = local_light(point_lights[i].position_inv_range2, p, n);
+        bits |= select(0u, 1u << i, seen.attenuation > 0.0);
+    }
+    return bits;
+}
+
+//#if SPOT_LIGHTS
+// The shadow-casting spot lights whose range and cone reach `p`.
+fn reaching_spot_casters(p: vec3<f32>, n: vec3<f32>) -> u32 {
+    var bits = 0u;
+    for (var i = 0u; i < SPOT_SHADOWS; i = i + 1u) {
+        let light = spot_lights[i];
+        let seen = local_light(light.position_inv_range2, p, n);
+        let cos_angle = select(1.0, dot(-seen.l, light.direction_cos_outer.xyz), seen.d2 > 1e-30);
+        let cone = (cos_angle - light.direction_cos_outer.w) * light.radiance_cone.w;
+        bits |= select(0u, 1u << i, seen.attenuation > 0.0 && cone > 0.0);
+    }
+    return bits;
+}
+//#endif
 //#endif
 //#endif
 
@@ -764,6 +836,68 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         color += directional_light(i, n, v, m);
 //#endif
     }
+//#if CLUSTERED
+    // Only the lights whose bounds reach this fragment's cluster, in slot order (the sum a loop
+    // over every light makes: the others add exactly 0 here). Loops whose bounds differ between
+    // fragments end when no fragment of a batch is still in them.
+    let cluster = cluster_header(in.world_position, in.clip.xy);
+    let every = (cluster.w & CLUSTER_EVERY) != 0u;
+//#if SHADOWS
+    let receives = in.receives_shadows != 0u;
+    // A shadow is looked up only for a caster that reaches the cluster and the fragment, and
+    // only on a receiver.
+    var point_casters = select(0u, cluster.w & 0xffu & reaching_point_casters(in.world_position, n), receives);
+    var point_lit = select(0u, cluster.w & 0xffu, !receives);
+    loop {
+        if point_lit == 0u {
+            break;
+        }
+        let i = firstTrailingBit(point_lit);
+        point_lit &= point_lit - 1u;
+        color += point_light(i, in.world_position, n, v, m);
+    }
+    loop {
+        if point_casters == 0u {
+            break;
+        }
+        let i = firstTrailingBit(point_casters);
+        point_casters &= point_casters - 1u;
+        let s = point_shadow(i, in.world_position, geometric_normal, in.clip.xy);
+        color += point_light(i, in.world_position, n, v, m) * s;
+    }
+//#endif
+    for (var k = 0u; k < cluster.y; k = k + 1u) {
+        let i = select(cluster_lists[cluster.x + k], CLUSTER_POINT_BASE + k, every);
+        color += point_light(i, in.world_position, n, v, m);
+    }
+//#if SPOT_LIGHTS
+//#if SHADOWS
+    var spot_casters = select(0u, (cluster.w >> 8u) & 0xffu & reaching_spot_casters(in.world_position, n), receives);
+    var spot_lit = select(0u, (cluster.w >> 8u) & 0xffu, !receives);
+    loop {
+        if spot_lit == 0u {
+            break;
+        }
+        let i = firstTrailingBit(spot_lit);
+        spot_lit &= spot_lit - 1u;
+        color += spot_light(i, in.world_position, n, v, m);
+    }
+    loop {
+        if spot_casters == 0u {
+            break;
+        }
+        let i = firstTrailingBit(spot_casters);
+        spot_casters &= spot_casters - 1u;
+        let s = spot_shadow(i, in.world_position, geometric_normal, in.clip.xy);
+        color += spot_light(i, in.world_position, n, v, m) * s;
+    }
+//#endif
+    for (var k = 0u; k < cluster.z; k = k + 1u) {
+        let i = select(cluster_lists[cluster.x + cluster.y + k], CLUSTER_SPOT_BASE + k, every);
+        color += spot_light(i, in.world_position, n, v, m);
+    }
+//#endif
+//#else
 //#if SHADOWS
     let receives = in.receives_shadows != 0u;
     for (var i = 0u; i < POINT_SHADOWS; i = i + 1u) {
@@ -792,6 +926,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     for (var i = 0u; i < SPOT_COUNT; i = i + 1u) {
         color += spot_light(i, in.world_position, n, v, m);
     }
+//#endif
 //#endif
 //#endif
 

@@ -7,10 +7,12 @@
 //!   `joints`: the skinned draws' joint matrices; `morphs`: the morphed draws' targets and
 //!   weights;
 //! - `pipelines`: a pipeline per variant; `batching`: draw order and instanced batches;
-//! - `bindings`: one camera's buffers and bind groups, and the draws.
+//! - `bindings`: one camera's buffers and bind groups, and the draws; `clusters`: the point
+//!   and spot lights that reach each cluster of the view.
 
 mod batching;
 mod bindings;
+pub mod clusters;
 mod gpu_types;
 mod joints;
 mod lights;
@@ -23,6 +25,7 @@ mod variant;
 pub use batching::{CameraDraws, DrawBatch, DrawList, DrawTable, Sphere, relative_to};
 pub(crate) use batching::{frustum_planes, surely_outside, world_sphere};
 pub use bindings::{EnvironmentInputs, LitBindings, LitTargets, Resident, ShadowInputs};
+pub use clusters::{ClusterGrid, ClusterStats};
 pub use glint_scene::normal_matrix;
 pub(crate) use gpu_types::GpuObject;
 pub use joints::{DrawSkins, JointTable};

@@ -7,7 +7,8 @@ use super::{LightSlots, LitVariant};
 use crate::mesh_cache::{EXTRA_VERTEX_LAYOUT, SKIN_VERTEX_LAYOUT, VERTEX_LAYOUT};
 use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, OUTPUT_FORMAT, VELOCITY_FORMAT};
 
-/// The bind group layout of lights in uniform arrays or in storage arrays (group 0).
+/// The bind group layout of lights in uniform arrays, in storage arrays, or in storage arrays
+/// with the cluster lists (group 0).
 pub(super) struct Layouts {
     pub(super) group: wgpu::BindGroupLayout,
 }
@@ -24,8 +25,8 @@ pub type PipelineKey = (LitVariant, LightSlots, Option<Closing>, u32);
 /// lights, objects, materials), 1 the material maps, 2 the closing program's uniforms, 3 the
 /// shadows; a pipeline's layout has the groups its shader uses.
 pub struct LitPass {
-    /// By uniform light arrays or storage.
-    layouts: [Layouts; 2],
+    /// By [`LightData`]: storage light arrays, uniform ones, storage with cluster lists.
+    layouts: [Layouts; 3],
     maps_group: wgpu::BindGroupLayout,
     /// The closing program's uniform block (group 2).
     pub(super) closing_group: wgpu::BindGroupLayout,
@@ -41,7 +42,28 @@ pub struct LitPass {
     pub(super) skies: HashMap<(LightSlots, u32, bool), wgpu::RenderPipeline>,
 }
 
-fn layouts(device: &wgpu::Device, uniform_lights: bool) -> Layouts {
+/// How group 0 holds the lights.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum LightData {
+    Storage = 0,
+    Uniform = 1,
+    /// Storage arrays and, at binding 10, the cluster lists.
+    Clustered = 2,
+}
+
+impl LightData {
+    fn of(lights: LightSlots) -> Self {
+        if lights.clusters.is_some() {
+            Self::Clustered
+        } else if lights.uniform() {
+            Self::Uniform
+        } else {
+            Self::Storage
+        }
+    }
+}
+
+fn layouts(device: &wgpu::Device, data: LightData) -> Layouts {
     let buffer = |binding, ty| wgpu::BindGroupLayoutEntry {
         binding,
         // The joint and morph tables are the vertex stage's alone: storage buffers a stage
@@ -60,27 +82,33 @@ fn layouts(device: &wgpu::Device, uniform_lights: bool) -> Layouts {
         count: None,
     };
     let storage = wgpu::BufferBindingType::Storage { read_only: true };
-    let lights = if uniform_lights {
+    let lights = if data == LightData::Uniform {
         wgpu::BufferBindingType::Uniform
     } else {
         storage
     };
+    let clusters = wgpu::BindGroupLayoutEntry {
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ..buffer(10, storage)
+    };
+    let entries = [
+        buffer(0, wgpu::BufferBindingType::Uniform),
+        buffer(1, lights),
+        buffer(2, lights),
+        buffer(3, storage),
+        buffer(4, storage),
+        // The joint tables (read by the skinned variants only).
+        buffer(5, storage),
+        buffer(6, storage),
+        buffer(7, lights),
+        // The morph tables (read by the morphed variants only).
+        buffer(8, storage),
+        buffer(9, storage),
+        clusters,
+    ];
     let group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("glint lit"),
-        entries: &[
-            buffer(0, wgpu::BufferBindingType::Uniform),
-            buffer(1, lights),
-            buffer(2, lights),
-            buffer(3, storage),
-            buffer(4, storage),
-            // The joint tables (read by the skinned variants only).
-            buffer(5, storage),
-            buffer(6, storage),
-            buffer(7, lights),
-            // The morph tables (read by the morphed variants only).
-            buffer(8, storage),
-            buffer(9, storage),
-        ],
+        entries: &entries[..entries.len() - usize::from(data != LightData::Clustered)],
     });
     Layouts { group }
 }
@@ -172,7 +200,11 @@ impl LitPass {
             ..Default::default()
         });
         Self {
-            layouts: [layouts(device, false), layouts(device, true)],
+            layouts: [
+                layouts(device, LightData::Storage),
+                layouts(device, LightData::Uniform),
+                layouts(device, LightData::Clustered),
+            ],
             maps_group: maps.clone(),
             closing_group,
             lighting_groups,
@@ -192,7 +224,7 @@ impl LitPass {
 
     /// The layouts for `lights`.
     pub(super) fn layouts(&self, lights: LightSlots) -> &Layouts {
-        &self.layouts[usize::from(lights.uniform())]
+        &self.layouts[LightData::of(lights) as usize]
     }
 
     /// The pipeline layout of a shader with closing and shadows as given. Every layout has the

@@ -182,6 +182,7 @@ impl LitVariant {
             ("CLOSING", closing.is_some()),
             ("SHADOWS", lights.shadow.is_some()),
             ("SPOT_LIGHTS", lights.spot > 0),
+            ("CLUSTERED", lights.clusters.is_some()),
             ("ENVIRONMENT", lights.environment.is_some()),
             ("SKYBOX", lights.environment.is_some_and(|e| e.skybox)),
         ];
@@ -294,6 +295,7 @@ mod tests {
                 filter: glint_scene::ShadowFilter::Pcf3x3,
             }),
             environment: None,
+            clusters: None,
         };
         let many = LightSlots {
             directional: MAX_UNIFORM_LIGHTS + 8,
@@ -301,12 +303,27 @@ mod tests {
             spot: MAX_UNIFORM_LIGHTS + 8,
             shadow: None,
             environment: None,
+            clusters: None,
         };
         let sky = LightSlots {
             environment: Some(super::super::lights::EnvironmentShader { skybox: true }),
             ..shadowed
         };
+        // Clustered, with and without shadows and spot lights.
+        let clustered = LightSlots {
+            clusters: Some(super::super::ClusterGrid::default()),
+            ..sky
+        };
+        let clustered_plain = LightSlots {
+            directional: 0,
+            point: 1,
+            spot: 0,
+            shadow: None,
+            environment: None,
+            clusters: Some(super::super::ClusterGrid::default()),
+        };
         assert!(!many.uniform());
+        assert!(!clustered.uniform());
         let mut seen = std::collections::HashSet::new();
         let features = |v: &LitVariant| {
             [
@@ -330,7 +347,14 @@ mod tests {
         };
         let chosen = LitVariant::all().filter(|v| features(v) <= 3 || features(v) >= 13);
         for v in chosen {
-            for lights in [LightSlots::default(), shadowed, many, sky] {
+            for lights in [
+                LightSlots::default(),
+                shadowed,
+                many,
+                sky,
+                clustered,
+                clustered_plain,
+            ] {
                 let src = v.source(lights);
                 if !seen.insert(src.clone()) {
                     continue;
