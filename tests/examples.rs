@@ -272,6 +272,25 @@ fn game_and_split_screen_headless() {
 }
 
 #[test]
+fn lamps_headless() {
+    // Far fewer lamps than the example's 2,048, so that the every-light run stays quick; it
+    // draws the same picture as the clustered one.
+    let args = |every: bool| {
+        let mut a = vec!["--headless", "--frames", "20", "--size", "96x54", "--lamps", "300"];
+        if every {
+            a.push("--every-light");
+        }
+        a
+    };
+    let clustered = check("lamps", &args(false), (96, 54));
+    let every = check("lamps", &args(true), (96, 54));
+    assert!(
+        clustered == every,
+        "the lamps through clusters and through every light differ"
+    );
+}
+
+#[test]
 fn a_broken_gltf_is_a_clear_error() {
     let dir = out_dir();
     let broken = dir.join("broken.gltf");

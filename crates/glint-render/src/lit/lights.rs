@@ -134,7 +134,7 @@ impl fmt::Display for LightSlots {
             };
             write!(
                 f,
-                "{} directional light slots; {kinds} lights in clusters ({} px tiles × {} depth slices)",
+                "{} directional light slots; {kinds} lights culled per cluster ({} px tiles × {} depth slices)",
                 self.directional, g.tile, g.slices
             )?;
         } else {
