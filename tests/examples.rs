@@ -276,7 +276,15 @@ fn lamps_headless() {
     // Far fewer lamps than the example's 2,048, so that the every-light run stays quick; it
     // draws the same picture as the clustered one.
     let args = |every: bool| {
-        let mut a = vec!["--headless", "--frames", "20", "--size", "96x54", "--lamps", "300"];
+        let mut a = vec![
+            "--headless",
+            "--frames",
+            "20",
+            "--size",
+            "96x54",
+            "--lamps",
+            "300",
+        ];
         if every {
             a.push("--every-light");
         }

@@ -214,7 +214,9 @@ fn more_lights_than_a_uniform_block_holds_all_count() {
             Transform::from_translation(Vec3::new(3.0 * a.cos(), 0.5, 3.0 * a.sin())),
         ));
     }
-    let slots = glint::render::lit::LightSlots::of(&extract(&world, &Time::default()), None);
+    let scene = extract(&world, &Time::default());
+    let table = glint::render::FrameLights::of(&scene);
+    let slots = glint::render::lit::LightSlots::of(&scene, &table, None);
     assert!(!slots.uniform(), "{slots}");
     // Through the clusters (the default), and with every fragment looping over every light.
     check("plane / 1,100 point lights (clusters)", &world);

@@ -7,6 +7,7 @@ mod depth_writer;
 pub mod environment;
 pub mod error;
 pub mod floor;
+pub mod frame_lights;
 mod fullscreen;
 mod gpu_buffer;
 pub mod lit;
@@ -37,6 +38,7 @@ pub(crate) fn validate_wgsl(label: &str, src: &str) -> naga::Module {
 
 pub use context::GpuContext;
 pub use error::RenderError;
+pub use frame_lights::FrameLights;
 pub use lit::{LitVariant, normal_matrix};
 pub use plan::{FramePlan, PassDesc, PassKind, PlanKey, TargetDesc, TargetRole};
 pub use renderer::{Frame, Renderer, RendererStats};

@@ -135,8 +135,8 @@ impl PlanKey {
     /// is of one lit variant). `scene_colour_readable` keeps the HDR scene colour in a target
     /// (the lit pass then never closes the frame); `msaa` is the camera's sample count as the
     /// adapter supports it (a multisampled frame keeps its scene colour too: it resolves there);
-    /// `clusters` the grid its point and spot lights are culled on (`None`: every fragment
-    /// loops over every light).
+    /// `lights` the frame's light table and `clusters` the grid its point and spot lights are
+    /// culled on (`None`: every fragment loops over every light).
     pub fn of(
         camera: &CameraView,
         scene: &RenderScene,
@@ -144,7 +144,7 @@ impl PlanKey {
         fuse: bool,
         scene_colour_readable: bool,
         msaa: u32,
-        clusters: Option<crate::lit::ClusterGrid>,
+        (lights, clusters): (&crate::FrameLights, Option<crate::lit::ClusterGrid>),
     ) -> Self {
         let velocity = camera.camera.post.needs_velocity();
         let variants: BTreeSet<LitVariant> = batches
@@ -153,7 +153,8 @@ impl PlanKey {
             .collect();
         // Blending mixes HDR colour: the frame cannot be closed (tonemapped) fragment by fragment.
         let blends = variants.iter().any(LitVariant::blends);
-        let lights = LightSlots::of(scene, clusters);
+        let table = lights;
+        let lights = LightSlots::of(scene, table, clusters);
         let stack = &camera.camera.post;
         Self {
             lit_closes: fuse
@@ -161,7 +162,7 @@ impl PlanKey {
                 && !blends
                 && msaa == 1
                 && post::closes_in_lit(stack).is_some(),
-            shadow_layout: crate::shadow::shadow_layout(scene),
+            shadow_layout: table.shadow_layout,
             msaa,
             ..Self::new(camera.camera.size, variants, lights, stack, fuse)
         }

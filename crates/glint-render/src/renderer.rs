@@ -10,6 +10,7 @@ use hecs::Entity;
 use crate::context::GpuContext;
 use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
+use crate::frame_lights::FrameLights;
 use crate::lit::{
     CameraDraws, Closing, DrawTable, JointTable, LitBindings, LitPass, LitTargets, MaterialTable,
     Resident, ShadowInputs,
@@ -20,9 +21,7 @@ use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
 use crate::post::runner::{PassBinding, PostRunner};
 use crate::post::{ParamContext, closing_uniforms, uniforms};
 use crate::readback::{read_texture, upload_2d};
-use crate::shadow::{
-    ShadowBindings, ShadowPass, point_shadow_lights, shadow_light, spot_shadow_lights,
-};
+use crate::shadow::{ShadowBindings, ShadowPass};
 use crate::texture_cache::TextureCache;
 use crate::timing::{GpuTimer, LitStatistics, PassTiming};
 
@@ -415,6 +414,9 @@ impl Renderer {
         let tables = (&mut self.joints, &mut self.morphs);
         let list = table.list(scene, tables, &self.meshes, &self.ctx, rebuilt);
 
+        // Which lights cast shadows, where their maps sit and the slot order: once per frame.
+        let frame_lights = FrameLights::of(scene);
+
         // Cameras that left the scene free their targets.
         let live: HashSet<Entity> = scene.cameras.iter().map(|c| c.entity).collect();
         self.cameras.retain(|e, _| live.contains(e));
@@ -447,7 +449,7 @@ impl Renderer {
                 self.fuse_post,
                 self.scene_color_readable,
                 msaa,
-                self.light_clusters,
+                (&frame_lights, self.light_clusters),
             );
             let lights = key.lights;
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
@@ -476,15 +478,13 @@ impl Renderer {
                         &self.meshes,
                         view,
                         scene,
+                        &frame_lights,
                     );
                     shadow_casters = bindings.casters_drawn();
                     let map = &state.targets[&TargetRole::ShadowMap].1.view;
                     Some(ShadowInputs {
                         block: &bindings.lit_block,
                         map,
-                        light: shadow_light(scene).map_or(0, |(i, _)| i),
-                        point_lights: point_shadow_lights(scene),
-                        spot_lights: spot_shadow_lights(scene),
                         generation: state.shadow_generation,
                     })
                 }
@@ -498,7 +498,7 @@ impl Renderer {
                 scene,
                 view,
                 &visible,
-                lights,
+                (lights, &frame_lights),
                 shadow.as_ref(),
                 environment,
             );

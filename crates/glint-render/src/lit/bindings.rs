@@ -55,21 +55,14 @@ fn f16_toward_zero(x: f32) -> f32 {
     }
 }
 
-/// What the lit pass reads of the shadows: the shadow block, the map, the index of the casting
-/// light among the scene's directional lights and those of the casting point lights, and a
-/// number that changes whenever the map was made anew (the bind group is rebuilt then).
+/// What the lit pass reads of the shadows: the shadow block, the map, and a number that changes
+/// whenever the map was made anew (the bind group is rebuilt then). Which lights cast is the
+/// frame's light table's ([`crate::FrameLights`]).
 pub struct ShadowInputs<'a> {
     /// The lit shader's shadow block (`Shadows` in `lit.wgsl`: cascades, biases, point lights).
     pub block: &'a wgpu::Buffer,
     /// The shadow map (standard depth, `Depth32Float`).
     pub map: &'a wgpu::TextureView,
-    /// The casting directional light's index among the scene's directional lights (0 where none
-    /// casts).
-    pub light: usize,
-    /// The shadow-casting point lights, by index: they go to the first point slots, in order.
-    pub point_lights: Vec<usize>,
-    /// The shadow-casting spot lights, by index: they go to the first spot slots, in order.
-    pub spot_lights: Vec<usize>,
     /// Changes whenever the shadow map is made anew (the shadows' bind group is rebuilt then).
     pub generation: u64,
 }
@@ -188,7 +181,7 @@ impl LitBindings {
         scene: &RenderScene,
         camera: &CameraView,
         visible: &CameraDraws,
-        lights: LightSlots,
+        (lights, table): (LightSlots, &crate::FrameLights),
         shadow: Option<&ShadowInputs<'_>>,
         environment: Option<EnvironmentInputs<'_>>,
     ) -> Option<ClusterStats> {
@@ -221,39 +214,21 @@ impl LitBindings {
             cluster_grid: glam::Vec4::ZERO,
         };
 
-        // The shadow-casting light goes to slot 0, where the shader looks its shadow up.
-        let first = shadow.map_or(0, |s| s.light);
-        let mut directional: Vec<GpuDirectionalLight> = scene
-            .directional_lights
-            .get(first..=first)
+        // Each kind in slot order, its shadow-casting lights first, where the shader looks
+        // their shadows up (the light table's order).
+        let mut directional: Vec<GpuDirectionalLight> = table
+            .directional_slots(scene.directional_lights.len())
             .into_iter()
-            .flatten()
-            .chain(
-                scene
-                    .directional_lights
-                    .iter()
-                    .enumerate()
-                    .filter(|&(i, _)| i != first)
-                    .map(|(_, l)| l),
-            )
+            .map(|i| &scene.directional_lights[i])
             .map(|l| GpuDirectionalLight {
                 to_light: (-l.direction.normalize()).extend(0.0),
                 radiance: (l.color * l.intensity).extend(0.0),
             })
             .collect();
-        // The shadow-casting point lights go first, in order, where the shader looks them up.
-        let casting: &[usize] = shadow.map_or(&[], |s| &s.point_lights);
-        let point_items: Vec<&glint_scene::PointLightItem> = casting
-            .iter()
-            .map(|&i| &scene.point_lights[i])
-            .chain(
-                scene
-                    .point_lights
-                    .iter()
-                    .enumerate()
-                    .filter(|(i, _)| !casting.contains(i))
-                    .map(|(_, p)| p),
-            )
+        let point_items: Vec<&glint_scene::PointLightItem> = table
+            .point_slots(scene.point_lights.len())
+            .into_iter()
+            .map(|i| &scene.point_lights[i])
             .collect();
         let mut points: Vec<GpuPointLight> = point_items
             .iter()
@@ -289,19 +264,10 @@ impl LitBindings {
             }
         };
         points.resize(slots(lights.point, points.len()), GpuPointLight::zeroed());
-        // The shadow-casting spot lights go first, in order, where the shader looks them up.
-        let casting_spots: &[usize] = shadow.map_or(&[], |s| &s.spot_lights);
-        let spot_items: Vec<&glint_scene::SpotLightItem> = casting_spots
-            .iter()
-            .map(|&i| &scene.spot_lights[i])
-            .chain(
-                scene
-                    .spot_lights
-                    .iter()
-                    .enumerate()
-                    .filter(|(i, _)| !casting_spots.contains(i))
-                    .map(|(_, s)| s),
-            )
+        let spot_items: Vec<&glint_scene::SpotLightItem> = table
+            .spot_slots(scene.spot_lights.len())
+            .into_iter()
+            .map(|i| &scene.spot_lights[i])
             .collect();
         let mut spots: Vec<GpuSpotLight> = spot_items
             .iter()
@@ -343,9 +309,9 @@ impl LitBindings {
             let spot_bounds: Vec<_> = spot_items.iter().map(|s| spot_bound(s, origin)).collect();
             let input = ClusterLights {
                 points: &point_bounds,
-                point_casters: casting.len(),
+                point_casters: table.point_casters.len(),
                 spots: &spot_bounds,
-                spot_casters: casting_spots.len(),
+                spot_casters: table.spot_casters.len(),
             };
             let (words, placement, mut stats) =
                 self.cluster_builder

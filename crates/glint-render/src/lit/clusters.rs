@@ -89,7 +89,8 @@ pub fn point_bound(item: &PointLightItem, origin: DVec3) -> Option<LightBound> {
 /// off at its range, or `None` where it reaches nothing.
 pub fn spot_bound(item: &SpotLightItem, origin: DVec3) -> Option<LightBound> {
     let range = item.light.range as f64;
-    if !(range > 0.0) {
+    // NaN and ≤ 0 reach nothing.
+    if range.is_nan() || range <= 0.0 {
         return None;
     }
     let apex = item.position - origin;
@@ -566,7 +567,7 @@ mod tests {
     #[test]
     fn a_spot_bound_holds_its_cone() {
         use glint_scene::SpotLight;
-        for outer in [0.0f32, 0.1, 0.5, 0.785, 0.8, 1.2, 1.5707] {
+        for outer in [0.0f32, 0.1, 0.5, 0.78, 0.8, 1.2, std::f32::consts::FRAC_PI_2] {
             let item = SpotLightItem {
                 entity: hecs::Entity::DANGLING,
                 position: DVec3::new(1.0, 2.0, 3.0),

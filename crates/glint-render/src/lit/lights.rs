@@ -8,7 +8,7 @@ use std::fmt;
 use glint_scene::RenderScene;
 
 use super::clusters::ClusterGrid;
-use crate::shadow::ShadowShader;
+use crate::frame_lights::{FrameLights, ShadowShader};
 
 /// Light slots past which counts round up to a multiple of [`SLOT_STEP`] (padding slots are
 /// dark and out of range), so a scene whose light count changes now and then does not compile a
@@ -59,9 +59,9 @@ fn slots(count: usize) -> u32 {
 }
 
 impl LightSlots {
-    /// The slots of `scene`'s lights and shadows, its point and spot lights in clusters of
-    /// `grid` where given and the scene has any.
-    pub fn of(scene: &RenderScene, grid: Option<ClusterGrid>) -> Self {
+    /// The slots of `scene`'s lights and shadows (`lights`: its light table), its point and spot
+    /// lights in clusters of `grid` where given and the scene has any.
+    pub fn of(scene: &RenderScene, lights: &FrameLights, grid: Option<ClusterGrid>) -> Self {
         let local = !scene.point_lights.is_empty() || !scene.spot_lights.is_empty();
         let clusters = grid.filter(|_| local);
         let count = |n: usize| {
@@ -76,7 +76,7 @@ impl LightSlots {
             point: count(scene.point_lights.len()),
             spot: count(scene.spot_lights.len()),
             clusters,
-            shadow: ShadowShader::of(scene),
+            shadow: lights.shadow_shader(),
             environment: scene
                 .environment
                 .as_ref()

@@ -193,13 +193,18 @@ impl LitVariant {
         } else {
             ""
         };
+        let shadow_filter = match lights.shadow {
+            Some(s) => preprocess(include_str!("shadow_filter.wgsl"), &s.filter_features())
+                .unwrap_or_else(|e| panic!("shadow_filter.wgsl does not preprocess: {e}")),
+            None => String::new(),
+        };
         let morphing = if self.morphed {
             include_str!("morphing.wgsl")
         } else {
             ""
         };
         format!(
-            "{}\n{body}\n{skinning}\n{morphing}\n{}",
+            "{}\n{body}\n{shadow_filter}\n{skinning}\n{morphing}\n{}",
             lights.wgsl_constants(),
             closing.unwrap_or_default()
         )
@@ -288,7 +293,7 @@ mod tests {
             directional: 1,
             point: 1,
             spot: 2,
-            shadow: Some(crate::shadow::ShadowShader {
+            shadow: Some(crate::frame_lights::ShadowShader {
                 cascades: 4,
                 points: 1,
                 spots: 2,

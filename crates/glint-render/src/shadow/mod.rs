@@ -12,15 +12,14 @@
 
 pub mod cascades;
 
-use std::fmt;
-
 use bytemuck::{Pod, Zeroable};
 use glam::{DVec3, Mat4, Vec3, Vec4};
-use glint_scene::{
-    CameraView, MAX_POINT_SHADOWS, MAX_SPOT_SHADOWS, RenderScene, ShadowFilter, ShadowSettings,
-};
+use glint_scene::{CameraView, MAX_POINT_SHADOWS, MAX_SPOT_SHADOWS, RenderScene, ShadowSettings};
+
+pub use crate::frame_lights::{MAX_MAP_WIDTH, ShadowLayout, ShadowShader};
 
 use crate::context::GpuContext;
+use crate::frame_lights::FrameLights;
 use crate::gpu_buffer::GrowableBuffer;
 use crate::lit::{
     DrawList, GpuObject, JointTable, MorphTable, Opacity, frustum_planes, relative_to,
@@ -34,143 +33,6 @@ use cascades::{Cascade, fit};
 pub const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// The most cascades (the lit shader's uniform array holds this many).
 pub const MAX_CASCADES: usize = 4;
-
-/// The directional light that casts shadows: the first that asks for them, with its index among
-/// the scene's directional lights and its settings as the renderer uses them.
-pub fn shadow_light(scene: &RenderScene) -> Option<(usize, ShadowSettings)> {
-    scene
-        .directional_lights
-        .iter()
-        .enumerate()
-        .find_map(|(i, l)| l.shadows.map(|s| (i, s.sanitized())))
-}
-
-/// The widest and tallest shadow map: WebGPU's guaranteed 2D texture size.
-pub const MAX_MAP_WIDTH: u32 = 8192;
-
-/// The point lights that cast shadows: the first [`MAX_POINT_SHADOWS`] that ask and reach
-/// anything (a range > 0), by index among the scene's point lights.
-pub fn point_shadow_lights(scene: &RenderScene) -> Vec<usize> {
-    scene
-        .point_lights
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| p.light.shadows.is_some() && p.light.range > 0.0)
-        .map(|(i, _)| i)
-        .take(MAX_POINT_SHADOWS)
-        .collect()
-}
-
-/// The spot lights that cast shadows: the first [`MAX_SPOT_SHADOWS`] that ask and reach
-/// anything, by index among the scene's spot lights.
-pub fn spot_shadow_lights(scene: &RenderScene) -> Vec<usize> {
-    scene
-        .spot_lights
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.light.shadows.is_some() && s.light.range > 0.0)
-        .map(|(i, _)| i)
-        .take(MAX_SPOT_SHADOWS)
-        .collect()
-}
-
-/// The settings that hold for all of a frame's shadows (filter, biases): the directional
-/// light's where it casts, else the first shadowed point light's, else the first spot's.
-pub fn frame_shadow_settings(scene: &RenderScene) -> Option<ShadowSettings> {
-    shadow_light(scene)
-        .map(|(_, s)| s)
-        .or_else(|| {
-            point_shadow_lights(scene)
-                .first()
-                .and_then(|&i| scene.point_lights[i].light.shadows)
-                .map(|s| s.sanitized())
-        })
-        .or_else(|| {
-            spot_shadow_lights(scene)
-                .first()
-                .and_then(|&i| scene.spot_lights[i].light.shadows)
-                .map(|s| s.sanitized())
-        })
-}
-
-/// The map of a frame's shadows: the cascades at the directional light's resolution, the cube
-/// faces at the first shadowed point light's, both made small enough for the map to fit
-/// [`MAX_MAP_WIDTH`] each way.
-pub fn shadow_layout(scene: &RenderScene) -> Option<ShadowLayout> {
-    let directional = shadow_light(scene);
-    let points = point_shadow_lights(scene);
-    let cascades = directional.map_or(0, |(_, d)| d.cascades);
-    let resolution = directional.map_or(0, |(_, d)| d.resolution.min(MAX_MAP_WIDTH / cascades));
-    let count = points.len() as u32;
-    let point_resolution = points
-        .first()
-        .and_then(|&i| scene.point_lights[i].light.shadows)
-        .map_or(0, |s| {
-            let room = (MAX_MAP_WIDTH - resolution) / count.max(1);
-            s.sanitized().resolution.min(MAX_MAP_WIDTH / 6).min(room)
-        });
-    let spots = spot_shadow_lights(scene);
-    let spot_count = spots.len() as u32;
-    let spot_resolution = spots
-        .first()
-        .and_then(|&i| scene.spot_lights[i].light.shadows)
-        .map_or(0, |s| {
-            let height = u32::from(cascades > 0) * resolution + count * point_resolution;
-            s.sanitized()
-                .resolution
-                .min(MAX_MAP_WIDTH / spot_count.max(1))
-                .min(MAX_MAP_WIDTH.saturating_sub(height).max(16))
-        });
-    (cascades > 0 || count > 0 || spot_count > 0).then_some(ShadowLayout {
-        resolution,
-        point_resolution,
-        cascades,
-        points: count,
-        spot_resolution,
-        spots: spot_count,
-    })
-}
-
-/// Where each shadow sits in the map: row 0 holds the cascades' squares (`resolution` texels),
-/// then a row of six cube faces (`point_resolution` texels) per point light.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ShadowLayout {
-    /// Side of each cascade's square, in texels.
-    pub resolution: u32,
-    /// Side of each cube face's square, in texels.
-    pub point_resolution: u32,
-    /// The directional light's cascades (0: none).
-    pub cascades: u32,
-    /// Shadow-casting point lights.
-    pub points: u32,
-    /// Side of each spot light's square, in texels.
-    pub spot_resolution: u32,
-    /// Shadow-casting spot lights.
-    pub spots: u32,
-}
-
-impl ShadowLayout {
-    /// The map's size in texels.
-    pub fn size(&self) -> glam::UVec2 {
-        let faces = if self.points > 0 { 6 } else { 0 };
-        glam::UVec2::new(
-            (self.cascades * self.resolution)
-                .max(faces * self.point_resolution)
-                .max(self.spots * self.spot_resolution),
-            self.spot_row() + u32::from(self.spots > 0) * self.spot_resolution,
-        )
-    }
-
-    /// The first texel row of the spot lights' squares.
-    pub fn spot_row(&self) -> u32 {
-        self.point_row(self.points)
-    }
-
-    /// The first texel row of point light `k`'s faces.
-    pub fn point_row(&self, k: u32) -> u32 {
-        u32::from(self.cascades > 0) * self.resolution + k * self.point_resolution
-    }
-}
 
 /// A cube face: the axis it looks along, and its right and up axes (the same table renders the
 /// faces and looks them up, `lit.wgsl`'s `cube_face`).
@@ -243,135 +105,6 @@ pub fn spot_view_proj(
     let projection = glam::DMat4::perspective_rh(2.0 * half, 1.0, near, far);
     ((projection * view).as_mat4(), half.tan())
 }
-
-/// What of the shadows shapes the lit shader: the directional light's cascade count (0: it
-/// casts none), how many point and spot lights cast, and the filter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct ShadowShader {
-    /// The directional light's cascade count (0: it casts none).
-    pub cascades: u32,
-    /// How many point lights cast shadows.
-    pub points: u32,
-    /// How many spot lights cast shadows.
-    pub spots: u32,
-    /// The shadow filter.
-    pub filter: ShadowFilter,
-}
-
-impl ShadowShader {
-    /// The shadows of `scene`, or `None` where no light casts any.
-    pub fn of(scene: &RenderScene) -> Option<Self> {
-        let settings = frame_shadow_settings(scene)?;
-        Some(Self {
-            cascades: shadow_light(scene).map_or(0, |(_, s)| s.cascades),
-            points: point_shadow_lights(scene).len() as u32,
-            spots: spot_shadow_lights(scene).len() as u32,
-            filter: settings.filter,
-        })
-    }
-
-    /// The cascade count and `shadow_filter(x, cascade, depth, px)` (x: the lookup in texels)
-    /// for the lit shader, written out tap by tap: straight-line code, no arrays to index.
-    pub(crate) fn wgsl_constants(&self) -> String {
-        // How far sideways the filter reads, in texels (the normal offset scales with it).
-        let reach = match self.filter {
-            ShadowFilter::Hard => 1.0,
-            ShadowFilter::Pcf3x3 => 2.0,
-            ShadowFilter::Poisson16 => 2.5,
-        };
-        let mut f = format!(
-            "const SHADOW_CASCADES: u32 = {}u;\nconst DIRECTIONAL_SHADOW: bool = {};\n\
-             const POINT_SHADOWS: u32 = {}u;\nconst SPOT_SHADOWS: u32 = {}u;\n\
-             const SHADOW_REACH: f32 = {reach:?};\n\n\
-             fn shadow_filter(x: vec2<f32>, origin: vec2<i32>, size: f32, depth: f32, px: vec2<f32>) -> f32 {{\n",
-            self.cascades.max(1),
-            self.cascades > 0,
-            self.points,
-            self.spots
-        );
-        match self.filter {
-            ShadowFilter::Hard => {
-                f.push_str("    return shadow_compare(x, origin, size, depth);\n");
-            }
-            ShadowFilter::Pcf3x3 => {
-                // Nine bilinear comparisons one texel apart are the 4×4 texels they cover, with
-                // column weights (1 − f, 1, 1, f), rows the same, over 9. Each pair of columns
-                // is one bilinear tap: (1 − f, 1) is weight 2 − f at 1/(2 − f) past the first
-                // texel's centre, (1, f) weight 1 + f at f/(1 + f); so four hardware taps. The
-                // block is clamped once, inside the square, and no tap leaves it.
-                f.push_str(
-                    "    let t = x - 0.5;\n    let f = t - floor(t);\n    \
-                     let corner = clamp(floor(t) - 1.0, vec2<f32>(0.0), vec2<f32>(size - 4.0)) + vec2<f32>(origin);\n    \
-                     let near = corner + 0.5 + 1.0 / (2.0 - f);\n    \
-                     let far = corner + 2.5 + f / (1.0 + f);\n    \
-                     let wn = 2.0 - f;\n    let wf = 1.0 + f;\n    \
-                     var lit = wn.x * wn.y * shadow_bilinear(near, depth);\n    \
-                     lit += wf.x * wn.y * shadow_bilinear(vec2<f32>(far.x, near.y), depth);\n    \
-                     lit += wn.x * wf.y * shadow_bilinear(vec2<f32>(near.x, far.y), depth);\n    \
-                     lit += wf.x * wf.y * shadow_bilinear(far, depth);\n    \
-                     return lit / 9.0;\n",
-                );
-            }
-            ShadowFilter::Poisson16 => {
-                // The disc turns per pixel by a hash of its position (not of the frame).
-                f.push_str(
-                    "    let h = (u32(px.x) * 73856093u) ^ (u32(px.y) * 19349663u);\n    \
-                     let a = f32(h & 1023u) * (6.2831853 / 1024.0);\n    \
-                     let r = 1.5 * vec2<f32>(cos(a), sin(a));\n    var lit = 0.0;\n",
-                );
-                for [u, v] in POISSON {
-                    f.push_str(&format!(
-                        "    lit += shadow_compare(x + vec2<f32>({u:?} * r.x - {v:?} * r.y, {u:?} * r.y + {v:?} * r.x), origin, size, depth);\n"
-                    ));
-                }
-                f.push_str("    return lit / 16.0;\n");
-            }
-        }
-        f.push_str("}\n");
-        f
-    }
-}
-
-impl fmt::Display for ShadowShader {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let filter = match self.filter {
-            ShadowFilter::Hard => "1 tap",
-            ShadowFilter::Pcf3x3 => "PCF 3×3",
-            ShadowFilter::Poisson16 => "Poisson 16",
-        };
-        let mut parts = Vec::new();
-        if self.cascades > 0 {
-            parts.push(format!("{} cascades", self.cascades));
-        }
-        if self.points > 0 {
-            parts.push(format!("{} point light cube maps", self.points));
-        }
-        if self.spots > 0 {
-            parts.push(format!("{} spot light maps", self.spots));
-        }
-        write!(f, "{}, {filter}", parts.join(" + "))
-    }
-}
-
-/// 16 points of a Poisson disc of radius 1.
-const POISSON: [[f32; 2]; 16] = [
-    [-0.942, -0.399],
-    [0.946, -0.769],
-    [-0.094, -0.929],
-    [0.345, 0.294],
-    [-0.916, 0.458],
-    [-0.815, -0.879],
-    [-0.383, 0.277],
-    [0.975, 0.756],
-    [0.443, -0.975],
-    [0.537, -0.474],
-    [-0.265, -0.419],
-    [0.792, 0.191],
-    [-0.242, 0.997],
-    [-0.814, 0.914],
-    [0.2, 0.786],
-    [0.144, -0.141],
-];
 
 /// One cascade as the lit shader reads it.
 #[repr(C)]
@@ -632,13 +365,13 @@ impl ShadowBindings {
         meshes: &MeshCache,
         camera: &CameraView,
         scene: &RenderScene,
+        lights: &FrameLights,
     ) {
-        let (Some(settings), Some(layout)) = (frame_shadow_settings(scene), shadow_layout(scene))
-        else {
+        let (Some(settings), Some(layout)) = (lights.shadow_settings, lights.shadow_layout) else {
             return;
         };
-        let directional = shadow_light(scene);
-        let points = point_shadow_lights(scene);
+        let directional = lights.sun;
+        let points = &lights.point_casters;
         let direction = directional.map_or(DVec3::NEG_Y, |(i, _)| {
             scene.directional_lights[i].direction.as_dvec3()
         });
@@ -738,7 +471,7 @@ impl ShadowBindings {
             }
             block.points[k] = Vec4::new(near as f32, far as f32, row as f32, side as f32);
         }
-        for (k, &light) in spot_shadow_lights(scene).iter().enumerate() {
+        for (k, &light) in lights.spot_casters.iter().enumerate() {
             let item = &scene.spot_lights[light];
             let (near, far) = point_depth_range(item.light.range);
             let position = item.position - camera.position;
