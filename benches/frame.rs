@@ -401,6 +401,19 @@ fn main() {
             cases.push(Case::new(name, lamps(count, range)));
         }
     }
+    // The grid's choice: 1,024 lamps on other tile sizes and slice counts (only when asked for
+    // by name: GLINT_BENCH_ONLY=grid).
+    if only.as_ref().is_some_and(|o| o.iter().any(|w| w == "grid")) {
+        for (tile, slices) in [(32, 16), (64, 8), (64, 32), (128, 16)] {
+            let grid = glint::render::lit::ClusterGrid { tile, slices };
+            for (count, range) in [(1_024, 1.5), (65_536, 0.126)] {
+                let name = format!("{count} lamps, grid {tile} px × {slices}");
+                let mut case = Case::new(name, lamps(count, range));
+                case.app.renderer.set_light_clusters(Some(grid));
+                cases.push(case);
+            }
+        }
+    }
     // What the clusters buy: the same lamps with every fragment looping over every light (slow:
     // only when asked for by name).
     if only

@@ -19,6 +19,7 @@ run() {
 run showcase --headless --frames 60 --size 640x360 --out "$out/showcase.png"
 run game --headless --frames 300 --size 256x144 --out "$out/game.png"
 run cart --headless --frames 10 --size 256x144 --out "$out/cart.png"
+run lamps --headless --frames 60 --size 256x144 --out "$out/lamps.png"
 run split_screen --headless --frames 60 --size 256x144 --out "$out/split_screen.png"
 run gltf_viewer assets/scenes/skinned.gltf --headless --frames 16 --motion-blur --size 256x144 \
     --out "$out/gltf_viewer.png"

@@ -280,7 +280,7 @@ fn clusters_are_exact_at_the_extremes() {
             "a light at a non-finite position is refused with a reason"
         );
     }
-    for tile in [16, 64] {
+    for tile in [4, 64] {
         let stats = check_exact(
             &format!("extremes, {tile} px tiles"),
             &world,

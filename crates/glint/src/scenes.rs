@@ -948,7 +948,7 @@ pub fn lamp_floor(world: &mut World, lamps: Lamps, width: u32, height: u32) -> E
         let color = hue_to_rgb(next());
         let light = PointLight {
             color,
-            intensity: 0.5 * lamps.range * lamps.range,
+            intensity: 0.1 * lamps.range * lamps.range,
             range: lamps.range,
             shadows: None,
         };
@@ -958,7 +958,7 @@ pub fn lamp_floor(world: &mut World, lamps: Lamps, width: u32, height: u32) -> E
                 entity,
                 (
                     bulb.clone(),
-                    Material::color(Vec3::ZERO).with_emission(color, 4.0),
+                    Material::color(Vec3::ZERO).with_emission(color, 3.0),
                     NotShadowCaster,
                 ),
             );

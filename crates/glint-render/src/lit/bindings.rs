@@ -212,6 +212,7 @@ impl LitBindings {
                 .extend(1.0),
             cluster_view: glam::Vec4::ZERO,
             cluster_grid: glam::Vec4::ZERO,
+            cluster_tile: glam::Vec4::ZERO,
         };
 
         // Each kind in slot order, its shadow-casting lights first, where the shader looks
@@ -319,6 +320,7 @@ impl LitBindings {
             clusters_grew = self.clusters.write(device, queue, words);
             uniforms.cluster_view = placement.view;
             uniforms.cluster_grid = placement.grid;
+            uniforms.cluster_tile = placement.tile;
             stats.build_ms = start.elapsed().as_secs_f64() * 1e3;
             cluster_stats = Some(stats);
         }

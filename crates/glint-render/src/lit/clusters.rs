@@ -21,14 +21,19 @@ use glint_scene::{CameraView, PointLightItem, SpotLightItem};
 /// Pixels per side of a screen tile, and depth slices between the nearest and farthest light.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ClusterGrid {
-    /// The side of a screen tile in pixels.
+    /// The side of a screen tile in pixels, at most: a small frame keeps at least
+    /// [`MIN_TILES_ACROSS`] tiles across its longer side.
     pub tile: u32,
     /// Depth slices, spaced evenly in log depth from the nearest light's reach to the farthest.
     pub slices: u32,
 }
 
+/// The fewest tiles across a frame's longer side: a small frame's tiles shrink so that a
+/// cluster still holds a small share of the lights.
+pub const MIN_TILES_ACROSS: u32 = 16;
+
 impl Default for ClusterGrid {
-    /// 64-pixel tiles × 16 slices (chosen by measurement: `docs/lights.md`).
+    /// Tiles of up to 64 pixels × 16 slices (chosen by measurement: `docs/performance.md`).
     fn default() -> Self {
         Self {
             tile: 64,
@@ -38,9 +43,15 @@ impl Default for ClusterGrid {
 }
 
 impl ClusterGrid {
+    /// The side of a tile of a frame of `size`, in pixels.
+    pub fn tile_size(&self, size: UVec2) -> u32 {
+        let longer = size.x.max(size.y).max(1);
+        self.tile.min(longer.div_ceil(MIN_TILES_ACROSS)).max(1)
+    }
+
     /// Tiles across and down a frame of `size`.
     pub fn tiles(&self, size: UVec2) -> UVec2 {
-        let tile = self.tile.max(1);
+        let tile = self.tile_size(size);
         UVec2::new(size.x.max(1).div_ceil(tile), size.y.max(1).div_ceil(tile))
     }
 
@@ -155,6 +166,8 @@ pub struct ClusterUniforms {
     pub view: glam::Vec4,
     /// x, y: tiles across and down, z: slices, w: slices per unit of ln(depth).
     pub grid: glam::Vec4,
+    /// x: a tile's side in pixels.
+    pub tile: glam::Vec4,
 }
 
 /// The lights of one frame in the lit pass's slot order, with their bounds (`None`: reaches
@@ -296,7 +309,7 @@ impl ClusterBuilder {
                     let lo = glam::DVec2::new(c.x - rr, c.y - rr);
                     let hi = glam::DVec2::new(c.x + rr, c.y + rr);
                     let [x0, x1, y0, y1] = frustum.pixels(lo, hi, za, zb.max(za));
-                    let tile = f64::from(grid.tile.max(1));
+                    let tile = f64::from(grid.tile_size(size));
                     let span = |a: f64, b: f64, n: u32| -> Option<(u32, u32)> {
                         let (a, b) = ((a - 1.0) / tile, (b + 1.0) / tile);
                         (b >= 0.0 && a < f64::from(n)).then(|| {
@@ -377,6 +390,7 @@ impl ClusterBuilder {
         let uniforms = ClusterUniforms {
             view: forward.as_vec3().extend(z0 as f32),
             grid: glam::Vec4::new(tiles.x as f32, tiles.y as f32, slices as f32, scale as f32),
+            tile: glam::Vec4::new(grid.tile_size(size) as f32, 0.0, 0.0, 0.0),
         };
         (&self.words, uniforms, stats)
     }
@@ -404,12 +418,7 @@ mod tests {
 
     /// The cluster the shader picks for camera-relative `p` (in f64: the test is of the lists,
     /// the margins cover f32).
-    fn cluster_at(
-        view: &CameraView,
-        u: &ClusterUniforms,
-        grid: ClusterGrid,
-        p: DVec3,
-    ) -> Option<usize> {
+    fn cluster_at(view: &CameraView, u: &ClusterUniforms, p: DVec3) -> Option<usize> {
         let clip = view.relative_view_projection() * p.extend(1.0);
         if clip.w <= 0.0 {
             return None;
@@ -425,7 +434,7 @@ mod tests {
         if !(s >= 0.0 && s < f64::from(u.grid.z)) {
             return None;
         }
-        let t = (px / f64::from(grid.tile))
+        let t = (px / f64::from(u.tile.x))
             .floor()
             .min(u.grid.truncate().truncate().as_dvec2() - 1.0);
         Some(((s * f64::from(u.grid.y) + t.y) * f64::from(u.grid.x) + t.x) as usize)
@@ -486,7 +495,7 @@ mod tests {
                     continue;
                 }
                 let p = view.rotation * (c + d * r);
-                let Some(cluster) = cluster_at(&view, &u, grid, p) else {
+                let Some(cluster) = cluster_at(&view, &u, p) else {
                     continue;
                 };
                 let [first, points, _, mask] = header(words, cluster);
@@ -508,6 +517,16 @@ mod tests {
     }
 
     #[test]
+    fn small_frames_keep_enough_tiles() {
+        let grid = ClusterGrid::default();
+        assert_eq!(grid.tile_size(UVec2::new(1280, 720)), 64);
+        assert_eq!(grid.tiles(UVec2::new(1280, 720)), UVec2::new(20, 12));
+        assert_eq!(grid.tiles(UVec2::new(256, 144)), UVec2::new(16, 9));
+        assert_eq!(grid.tiles(UVec2::new(96, 54)), UVec2::new(16, 9));
+        assert_eq!(grid.tiles(UVec2::new(1, 1)), UVec2::new(1, 1));
+    }
+
+    #[test]
     fn a_crowded_cluster_lists_every_light_and_is_counted() {
         let size = UVec2::new(64, 64);
         let view = view(size);
@@ -525,10 +544,21 @@ mod tests {
         };
         let mut builder = ClusterBuilder::default();
         let (words, _, stats) = builder.build(grid, &view, size, &input);
-        assert_eq!(stats.overflowed, 1);
-        assert_eq!(header(words, 0), [0, MAX_CLUSTER_LIGHTS + 1, 0, IDENTITY]);
+        assert!(stats.overflowed > 0, "{stats:?}");
+        let clusters = grid.clusters(size) as usize;
+        let crowded: Vec<[u32; 4]> = (0..clusters)
+            .map(|c| header(words, c))
+            .filter(|h| h[3] & IDENTITY != 0)
+            .collect();
+        assert_eq!(crowded.len(), stats.overflowed as usize);
+        // Each lists every light.
+        assert!(
+            crowded
+                .iter()
+                .all(|h| *h == [0, MAX_CLUSTER_LIGHTS + 1, 0, IDENTITY])
+        );
         // The empty header after the grid.
-        assert_eq!(header(words, 1), [0; 4]);
+        assert_eq!(header(words, clusters), [0; 4]);
     }
 
     #[test]
@@ -567,7 +597,15 @@ mod tests {
     #[test]
     fn a_spot_bound_holds_its_cone() {
         use glint_scene::SpotLight;
-        for outer in [0.0f32, 0.1, 0.5, 0.78, 0.8, 1.2, std::f32::consts::FRAC_PI_2] {
+        for outer in [
+            0.0f32,
+            0.1,
+            0.5,
+            0.78,
+            0.8,
+            1.2,
+            std::f32::consts::FRAC_PI_2,
+        ] {
             let item = SpotLightItem {
                 entity: hecs::Entity::DANGLING,
                 position: DVec3::new(1.0, 2.0, 3.0),

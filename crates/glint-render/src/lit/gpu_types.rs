@@ -17,6 +17,7 @@ pub(crate) struct FrameUniforms {
     // The light clusters' placement (`clusters::ClusterUniforms`; zero without clusters).
     pub(crate) cluster_view: Vec4,
     pub(crate) cluster_grid: Vec4,
+    pub(crate) cluster_tile: Vec4,
 }
 
 #[repr(C)]

@@ -105,12 +105,11 @@ impl LightSlots {
         };
         // With clusters the point and spot loops run over a cluster's lists, after the
         // shadow-casting slots, which the lists leave out.
-        let clusters = self.clusters.map_or(String::new(), |g| {
+        let clusters = self.clusters.map_or(String::new(), |_| {
             let casters = self.shadow.map_or((0, 0), |s| (s.points, s.spots));
             format!(
-                "const CLUSTER_TILE: f32 = {}.0;\nconst CLUSTER_POINT_BASE: u32 = {}u;\n\
-                 const CLUSTER_SPOT_BASE: u32 = {}u;\n",
-                g.tile, casters.0, casters.1
+                "const CLUSTER_POINT_BASE: u32 = {}u;\nconst CLUSTER_SPOT_BASE: u32 = {}u;\n",
+                casters.0, casters.1
             )
         });
         format!(
@@ -134,7 +133,7 @@ impl fmt::Display for LightSlots {
             };
             write!(
                 f,
-                "{} directional light slots; {kinds} lights culled per cluster ({} px tiles × {} depth slices)",
+                "{} directional light slots; {kinds} lights culled per cluster (tiles of up to {} px × {} depth slices)",
                 self.directional, g.tile, g.slices
             )?;
         } else {

@@ -38,9 +38,10 @@ struct FrameUniforms {
     viewport: vec4<f32>,
     // Where the light clusters sit (CLUSTERED): xyz the camera's unit forward, w the view depth
     // the first slice starts at; x, y tiles across and down, z slices, w slices per unit of
-    // ln(depth).
+    // ln(depth); x a tile's side in pixels.
     cluster_view: vec4<f32>,
     cluster_grid: vec4<f32>,
+    cluster_tile: vec4<f32>,
 }
 
 struct DirectionalLight {
@@ -726,7 +727,7 @@ fn cluster_header(p: vec3<f32>, px: vec2<f32>) -> vec4<u32> {
     let grid = frame.cluster_grid;
     let depth = dot(p, frame.cluster_view.xyz);
     let slice = floor(log(max(depth, 1e-30) / frame.cluster_view.w) * grid.w);
-    let tile = min(floor(px / CLUSTER_TILE), grid.xy - 1.0);
+    let tile = min(floor(px / frame.cluster_tile.x), grid.xy - 1.0);
     // False for NaN too.
     let inside = slice >= 0.0 && slice < grid.z;
     let c = select(u32(grid.x * grid.y * grid.z), u32((slice * grid.y + tile.y) * grid.x + tile.x), inside);
