@@ -396,6 +396,18 @@ fn main() {
             cases.push(Case::new(name, build()));
         }
     }
+    if wanted("every light") {
+        // What the clusters cost or buy a scene of few lights: every fragment looping over
+        // every light, as before the clusters.
+        for (name, world) in [
+            ("scene A plain, every light", scene_a(false)),
+            ("showcase, every light", showcase(1, false)),
+        ] {
+            let mut case = Case::new(name, world);
+            case.app.renderer.set_light_clusters(None);
+            cases.push(case);
+        }
+    }
     for (name, count, range) in lamp_rows() {
         if wanted(&name) {
             cases.push(Case::new(name, lamps(count, range)));

@@ -735,6 +735,8 @@ fn cluster_header(p: vec3<f32>, px: vec2<f32>) -> vec4<u32> {
     return vec4<u32>(cluster_lists[h], cluster_lists[h + 1u], cluster_lists[h + 2u], cluster_lists[h + 3u]);
 }
 
+//#endif
+
 //#if SHADOWS
 // The shadow-casting point lights that reach `p` (bit i: slot i), so that a fragment looks up
 // only their shadows: a light that does not reach adds exactly 0, shadowed or not.
@@ -760,7 +762,6 @@ fn reaching_spot_casters(p: vec3<f32>, n: vec3<f32>) -> u32 {
     }
     return bits;
 }
-//#endif
 //#endif
 //#endif
 
@@ -837,18 +838,24 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         color += directional_light(i, n, v, m);
 //#endif
     }
+    // Point and spot lights in slot order (each kind's shadow-casting lights first): with
+    // clusters only those whose bounds reach this fragment's cluster, the sum a loop over every
+    // light makes (the others add exactly 0 here). Loops whose bounds differ between fragments
+    // end when no fragment of a batch is still in them.
 //#if CLUSTERED
-    // Only the lights whose bounds reach this fragment's cluster, in slot order (the sum a loop
-    // over every light makes: the others add exactly 0 here). Loops whose bounds differ between
-    // fragments end when no fragment of a batch is still in them.
     let cluster = cluster_header(in.world_position, in.clip.xy);
     let every = (cluster.w & CLUSTER_EVERY) != 0u;
+    let cluster_casters = cluster.w;
+//#else
+    let cluster_casters = 0xffffu;
+//#endif
 //#if SHADOWS
+    // A shadow is looked up only for a caster that reaches the fragment (and its cluster), and
+    // only on a receiver; elsewhere a caster is lit unshadowed.
     let receives = in.receives_shadows != 0u;
-    // A shadow is looked up only for a caster that reaches the cluster and the fragment, and
-    // only on a receiver.
-    var point_casters = select(0u, cluster.w & 0xffu & reaching_point_casters(in.world_position, n), receives);
-    var point_lit = select(0u, cluster.w & 0xffu, !receives);
+    let point_casters_here = cluster_casters & ((1u << POINT_SHADOWS) - 1u);
+    var point_casters = select(0u, point_casters_here & reaching_point_casters(in.world_position, n), receives);
+    var point_lit = select(0u, point_casters_here, !receives);
     loop {
         if point_lit == 0u {
             break;
@@ -867,14 +874,26 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         color += point_light(i, in.world_position, n, v, m) * s;
     }
 //#endif
+//#if CLUSTERED
     for (var k = 0u; k < cluster.y; k = k + 1u) {
         let i = select(cluster_lists[cluster.x + k], CLUSTER_POINT_BASE + k, every);
         color += point_light(i, in.world_position, n, v, m);
     }
+//#else
+//#if SHADOWS
+    for (var i = POINT_SHADOWS; i < POINT_COUNT; i = i + 1u) {
+//#else
+    for (var i = 0u; i < POINT_COUNT; i = i + 1u) {
+//#endif
+        color += point_light(i, in.world_position, n, v, m);
+    }
+//#endif
+
 //#if SPOT_LIGHTS
 //#if SHADOWS
-    var spot_casters = select(0u, (cluster.w >> 8u) & 0xffu & reaching_spot_casters(in.world_position, n), receives);
-    var spot_lit = select(0u, (cluster.w >> 8u) & 0xffu, !receives);
+    let spot_casters_here = (cluster_casters >> 8u) & ((1u << SPOT_SHADOWS) - 1u);
+    var spot_casters = select(0u, spot_casters_here & reaching_spot_casters(in.world_position, n), receives);
+    var spot_lit = select(0u, spot_casters_here, !receives);
     loop {
         if spot_lit == 0u {
             break;
@@ -893,41 +912,19 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
         color += spot_light(i, in.world_position, n, v, m) * s;
     }
 //#endif
+//#if CLUSTERED
     for (var k = 0u; k < cluster.z; k = k + 1u) {
         let i = select(cluster_lists[cluster.x + cluster.y + k], CLUSTER_SPOT_BASE + k, every);
         color += spot_light(i, in.world_position, n, v, m);
     }
-//#endif
 //#else
 //#if SHADOWS
-    let receives = in.receives_shadows != 0u;
-    for (var i = 0u; i < POINT_SHADOWS; i = i + 1u) {
-        let s = point_shadow(i, in.world_position, geometric_normal, in.clip.xy);
-        color += point_light(i, in.world_position, n, v, m) * select(1.0, s, receives);
-    }
-    for (var i = POINT_SHADOWS; i < POINT_COUNT; i = i + 1u) {
-        color += point_light(i, in.world_position, n, v, m);
-    }
-//#else
-    for (var i = 0u; i < POINT_COUNT; i = i + 1u) {
-        color += point_light(i, in.world_position, n, v, m);
-    }
-//#endif
-
-//#if SPOT_LIGHTS
-//#if SHADOWS
-    for (var i = 0u; i < SPOT_SHADOWS; i = i + 1u) {
-        let s = spot_shadow(i, in.world_position, geometric_normal, in.clip.xy);
-        color += spot_light(i, in.world_position, n, v, m) * select(1.0, s, receives);
-    }
     for (var i = SPOT_SHADOWS; i < SPOT_COUNT; i = i + 1u) {
-        color += spot_light(i, in.world_position, n, v, m);
-    }
 //#else
     for (var i = 0u; i < SPOT_COUNT; i = i + 1u) {
+//#endif
         color += spot_light(i, in.world_position, n, v, m);
     }
-//#endif
 //#endif
 //#endif
 
