@@ -417,7 +417,11 @@ fn main() {
     // by name: GLINT_BENCH_ONLY=grid).
     if only.as_ref().is_some_and(|o| o.iter().any(|w| w == "grid")) {
         for (tile, slices) in [(32, 16), (64, 8), (64, 32), (128, 16)] {
-            let grid = glint::render::lit::ClusterGrid { tile, slices };
+            let grid = glint::render::lit::ClusterGrid {
+                tile,
+                slices,
+                always: true,
+            };
             for (count, range) in [(1_024, 1.5), (65_536, 0.126)] {
                 let name = format!("{count} lamps, grid {tile} px × {slices}");
                 let mut case = Case::new(name, lamps(count, range));

@@ -148,8 +148,8 @@ fn check_exact(name: &str, world: &World, grid: ClusterGrid) -> glint::render::l
         worst <= 1,
         "{name}: clustered and every-light frames differ by {worst} f16 steps"
     );
-    assert!(plan.contains("clusters"), "{name}: {plan}");
-    assert!(!every.contains("clusters"), "{name}: {every}");
+    assert!(plan.contains("per cluster"), "{name}: {plan}");
+    assert!(!every.contains("per cluster"), "{name}: {every}");
     stats
 }
 
@@ -163,7 +163,11 @@ fn clusters_equal_every_light_from_1_to_4096_lamps() {
     ] {
         let mut world = stage(floor);
         lamps(&mut world, n, floor, 7 + n as u64);
-        let grid = ClusterGrid { tile, slices: 16 };
+        let grid = ClusterGrid {
+            tile,
+            slices: 16,
+            always: true,
+        };
         let stats = check_exact(&format!("{n} lamps"), &world, grid);
         assert!(stats.entries > 0, "{n} lamps: no cluster lists a light");
         assert_eq!(stats.overflowed, 0, "{n} lamps: {stats:?}");
@@ -284,7 +288,11 @@ fn clusters_are_exact_at_the_extremes() {
         let stats = check_exact(
             &format!("extremes, {tile} px tiles"),
             &world,
-            ClusterGrid { tile, slices: 24 },
+            ClusterGrid {
+                tile,
+                slices: 24,
+                always: true,
+            },
         );
         // The light without a range (and the 100 km one) reach every cluster.
         assert!(stats.entries >= 2 * stats.clusters(), "{stats:?}");
@@ -311,7 +319,11 @@ fn a_crowded_cluster_shades_every_light_and_says_so() {
             )),
         ));
     }
-    let stats = check_exact("300 lamps in one place", &world, ClusterGrid::default());
+    let grid = ClusterGrid {
+        always: true,
+        ..ClusterGrid::default()
+    };
+    let stats = check_exact("300 lamps in one place", &world, grid);
     assert!(stats.overflowed > 0, "{stats:?}");
     assert!(stats.max_lights >= 300, "{stats:?}");
 }
@@ -332,4 +344,39 @@ fn a_scene_without_point_or_spot_lights_is_untouched() {
     let (without, without_plan) = render(None);
     assert_eq!(with_plan, without_plan);
     assert!(with == without, "the frames differ");
+}
+
+#[test]
+fn clusters_are_used_where_they_pay() {
+    // Three lamps that each reach the whole frame: a loop over every light costs less.
+    let mut large = stage(10.0);
+    for x in [-2.0f32, 0.0, 2.0] {
+        large.spawn((
+            PointLight {
+                color: Vec3::ONE,
+                intensity: 2.0,
+                range: 40.0,
+                shadows: None,
+            },
+            Transform::from_translation(Vec3::new(x, 2.0, 0.0)),
+        ));
+    }
+    // 256 small lamps: each fragment shades the few of its cluster.
+    let mut small = stage(24.0);
+    lamps(&mut small, 256, 24.0, 5);
+    for (name, world, clustered) in [
+        ("3 large lamps", large, false),
+        ("256 small lamps", small, true),
+    ] {
+        let mut r = renderer();
+        let frames = r
+            .render(&extract(&world, &Time::default()))
+            .expect("a frame");
+        assert_eq!(
+            frames[0].light_clusters.is_some(),
+            clustered,
+            "{name}: {}",
+            frames[0].plan
+        );
+    }
 }

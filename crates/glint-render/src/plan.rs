@@ -154,6 +154,9 @@ impl PlanKey {
         // Blending mixes HDR colour: the frame cannot be closed (tonemapped) fragment by fragment.
         let blends = variants.iter().any(LitVariant::blends);
         let table = lights;
+        // Clusters where they pay for this view (not where a few lamps each reach most of it).
+        let clusters =
+            clusters.filter(|g| g.always || crate::lit::clusters::clusters_pay(scene, camera));
         let lights = LightSlots::of(scene, table, clusters);
         let stack = &camera.camera.post;
         Self {
@@ -468,8 +471,12 @@ impl fmt::Display for FramePlan {
                         String::new()
                     };
                     let grid = lights.clusters.map_or(String::new(), |g| {
-                        let t = g.tiles(self.key.size);
-                        format!(", a grid of {} × {} × {} clusters", t.x, t.y, g.slices)
+                        let most = g.tile_size(self.key.size);
+                        let least = crate::lit::clusters::MIN_TILE.min(most);
+                        format!(
+                            " (tiles of {least}–{most} px, as small as the lights on screen, × {} depth slices)",
+                            g.slices
+                        )
                     });
                     format!(
                         "variants: {}; {lights}{grid}{msaa}{closes}",

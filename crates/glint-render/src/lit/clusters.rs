@@ -16,7 +16,7 @@
 //! crowded cluster is slow, never wrong ([`ClusterStats::overflowed`] counts them).
 
 use glam::{DVec3, UVec2};
-use glint_scene::{CameraView, PointLightItem, SpotLightItem};
+use glint_scene::{CameraView, PointLightItem, RenderScene, SpotLightItem};
 
 /// Pixels per side of a screen tile, and depth slices between the nearest and farthest light.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -26,6 +26,9 @@ pub struct ClusterGrid {
     pub tile: u32,
     /// Depth slices, spaced evenly in log depth from the nearest light's reach to the farthest.
     pub slices: u32,
+    /// Cull per cluster even where it does not pay ([`clusters_pay`]): for tests that compare
+    /// the clusters with the loop over every light.
+    pub always: bool,
 }
 
 /// The fewest tiles across a frame's longer side: a small frame's tiles shrink so that a
@@ -38,6 +41,7 @@ impl Default for ClusterGrid {
         Self {
             tile: 64,
             slices: 16,
+            always: false,
         }
     }
 }
@@ -123,11 +127,52 @@ pub fn spot_bound(item: &SpotLightItem, origin: DVec3) -> Option<LightBound> {
     Some(widened(apex + axis * offset, radius))
 }
 
+/// Whether culling `view`'s point and spot lights per cluster pays. It does not where the lights
+/// reach most of the frame each (a few large lamps): then the loop over every light, from
+/// uniform arrays with its bounds compiled in, costs less than a loop over a cluster's list
+/// (about half as much per light on lavapipe, measured with scene A's eight lamps). The share of
+/// the frame a light reaches is estimated from its bounding sphere on screen; a light outside
+/// the view reaches none of it.
+pub fn clusters_pay(scene: &RenderScene, view: &CameraView) -> bool {
+    let origin = view.position;
+    let bounds = scene
+        .point_lights
+        .iter()
+        .map(|p| point_bound(p, origin))
+        .chain(scene.spot_lights.iter().map(|s| spot_bound(s, origin)));
+    let to_view = view.rotation.inverse();
+    let camera = &view.camera;
+    let tan_y = ((camera.fov_y as f64).clamp(1e-4, std::f64::consts::PI - 1e-4) * 0.5).tan();
+    let tan_x = tan_y * camera.aspect();
+    let near = (camera.near as f64).max(1e-7);
+    let (mut lights, mut reach) = (0usize, 0.0f64);
+    for b in bounds.flatten() {
+        lights += 1;
+        let v = to_view * b.center;
+        let (x, y, z, r) = (v.x, v.y, -v.z, b.radius);
+        let outside = z + r <= near
+            || x.abs() > z * tan_x + r * (1.0 + tan_x * tan_x).sqrt()
+            || y.abs() > z * tan_y + r * (1.0 + tan_y * tan_y).sqrt();
+        reach += if outside {
+            0.0
+        } else if !r.is_finite() || z - r <= near {
+            1.0
+        } else {
+            // The sphere's disc on screen over the screen's area (NDC: 2 × 2).
+            let rho = r / ((z - r) * tan_y);
+            (std::f64::consts::PI * rho * rho / camera.aspect() / 4.0).min(1.0)
+        };
+    }
+    lights > 0 && reach < 0.5 * lights as f64
+}
+
 /// How one frame's clusters came out.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ClusterStats {
-    /// The grid's tiles across and down, and its slices.
+    /// The grid's tiles across and down.
     pub tiles: UVec2,
+    /// A tile's side in pixels (chosen per frame from the lights' size on screen).
+    pub tile: u32,
     /// Depth slices.
     pub slices: u32,
     /// The view depths the slices span (the nearest and farthest reach of any light).
@@ -229,12 +274,39 @@ impl Frustum {
     }
 }
 
+/// The most clusters a frame's grid has (its headers are 16 bytes each: 4 MiB).
+pub const MAX_CLUSTERS: u32 = 1 << 18;
+/// The smallest tile side, in pixels.
+pub const MIN_TILE: u32 = 8;
+
+/// One light placed in view space: x right, y up, z its depth along the view.
+#[derive(Clone, Copy)]
+struct Placed {
+    kind: usize,
+    slot: u32,
+    caster: bool,
+    center: DVec3,
+    radius: f64,
+}
+
+/// Clusters a light reaches: a slice and a rectangle of tiles in it.
+#[derive(Clone, Copy)]
+struct Span {
+    slice: u32,
+    x: (u32, u32),
+    y: (u32, u32),
+}
+
 /// Builds cluster lists frame after frame, keeping its memory.
 #[derive(Default)]
 pub struct ClusterBuilder {
-    /// Per cluster: its point lights, then its spot lights (slot indices), in slot order.
-    points: Vec<Vec<u32>>,
-    spots: Vec<Vec<u32>>,
+    placed: Vec<Placed>,
+    /// Each placed light's spans, in order, and where each light's start.
+    spans: Vec<Span>,
+    starts: Vec<usize>,
+    radii: Vec<f64>,
+    /// Per cluster: its point and spot counts, then the next entry to write of each.
+    counts: [Vec<u32>; 2],
     masks: Vec<u32>,
     /// The buffer as the shader reads it.
     words: Vec<u32>,
@@ -243,6 +315,10 @@ pub struct ClusterBuilder {
 impl ClusterBuilder {
     /// The lists of `lights` for `view`'s frame of `size` on `grid`: the buffer's words, what
     /// the shader reads with them, and the frame's statistics.
+    ///
+    /// The tiles are as small as the lights seen (the median light's radius on screen, at
+    /// least [`MIN_TILE`] pixels, at most the grid's tile), so that a cluster lists about the
+    /// lights that reach its pixels whatever their size.
     pub fn build(
         &mut self,
         grid: ClusterGrid,
@@ -251,94 +327,10 @@ impl ClusterBuilder {
         lights: &ClusterLights<'_>,
     ) -> (&[u32], ClusterUniforms, ClusterStats) {
         let frustum = Frustum::of(view, size);
-        let tiles = grid.tiles(size);
         let slices = grid.slices.max(1);
-        let count = grid.clusters(size) as usize;
-        for lists in [&mut self.points, &mut self.spots] {
-            lists.resize_with(count, Vec::new);
-            lists.iter_mut().for_each(Vec::clear);
-        }
-        self.masks.clear();
-        self.masks.resize(count, 0);
 
-        // Each light in view space: x right, y up, z its depth along the view.
-        let to_view = |b: &LightBound| {
-            let v = frustum.to_view * b.center;
-            (DVec3::new(v.x, v.y, -v.z), b.radius)
-        };
-        let all = lights.points.iter().chain(lights.spots);
-        // The slices span the depths where any light reaches (no light reaches nearer or
-        // farther, so a fragment outside them has no local light).
-        let (mut z0, mut z1) = (f64::INFINITY, 0.0f64);
-        for (c, r) in all.clone().flatten().map(to_view) {
-            if c.z + r > frustum.near && c.z - r < frustum.far {
-                z0 = z0.min(c.z - r);
-                z1 = z1.max(c.z + r);
-            }
-        }
-        let z0 = z0.max(frustum.near) * (1.0 - 1e-4);
-        let z1 = z1.min(frustum.far).max(z0 * (1.0 + 1e-3)) * (1.0 + 1e-4);
-        let scale = f64::from(slices) / (z1 / z0).ln();
-        let slice_of = |z: f64| ((z / z0).ln() * scale).floor();
-        let slice_start = |s: u32| z0 * (f64::from(s) / scale).exp();
-
-        let mut place = |kind: usize, slot: usize, c: DVec3, r: f64, caster: bool| {
-            let (front, back) = (c.z - r, c.z + r);
-            if back <= z0 || front >= z1 {
-                return;
-            }
-            let infinite = !r.is_finite();
-            let (first, last) = if infinite {
-                (0, slices - 1)
-            } else {
-                (
-                    slice_of(front.max(z0)).clamp(0.0, f64::from(slices - 1)) as u32,
-                    slice_of(back.min(z1)).clamp(0.0, f64::from(slices - 1)) as u32,
-                )
-            };
-            for s in first..=last {
-                let (tx, ty) = if infinite {
-                    ((0, tiles.x - 1), (0, tiles.y - 1))
-                } else {
-                    // The sphere within this slice: its widest cross-section there, over the
-                    // slice's depths (a one-pixel margin for the fragment's rounding).
-                    let za = slice_start(s).max(front).max(z0);
-                    let zb = slice_start(s + 1).min(back);
-                    let nearest = (c.z.clamp(za, zb) - c.z).abs();
-                    let rr = (r * r - nearest * nearest).max(0.0).sqrt();
-                    let lo = glam::DVec2::new(c.x - rr, c.y - rr);
-                    let hi = glam::DVec2::new(c.x + rr, c.y + rr);
-                    let [x0, x1, y0, y1] = frustum.pixels(lo, hi, za, zb.max(za));
-                    let tile = f64::from(grid.tile_size(size));
-                    let span = |a: f64, b: f64, n: u32| -> Option<(u32, u32)> {
-                        let (a, b) = ((a - 1.0) / tile, (b + 1.0) / tile);
-                        (b >= 0.0 && a < f64::from(n)).then(|| {
-                            (
-                                a.floor().clamp(0.0, f64::from(n - 1)) as u32,
-                                b.floor().clamp(0.0, f64::from(n - 1)) as u32,
-                            )
-                        })
-                    };
-                    match (span(x0, x1, tiles.x), span(y0, y1, tiles.y)) {
-                        (Some(x), Some(y)) => (x, y),
-                        _ => continue,
-                    }
-                };
-                for y in ty.0..=ty.1 {
-                    let row = ((s * tiles.y + y) * tiles.x) as usize;
-                    for x in tx.0..=tx.1 {
-                        let cluster = row + x as usize;
-                        if caster {
-                            self.masks[cluster] |= 1 << (slot + kind * CASTER_BITS);
-                        } else if kind == 0 {
-                            self.points[cluster].push(slot as u32);
-                        } else {
-                            self.spots[cluster].push(slot as u32);
-                        }
-                    }
-                }
-            }
-        };
+        // Each light in view space, in slot order, points first.
+        self.placed.clear();
         for (kind, (bounds, casters)) in [
             (lights.points, lights.point_casters),
             (lights.spots, lights.spot_casters),
@@ -348,49 +340,187 @@ impl ClusterBuilder {
         {
             for (slot, bound) in bounds.iter().enumerate() {
                 if let Some(b) = bound {
-                    let (c, r) = to_view(b);
-                    place(kind, slot, c, r, slot < casters.min(CASTER_BITS));
+                    let v = frustum.to_view * b.center;
+                    self.placed.push(Placed {
+                        kind,
+                        slot: slot as u32,
+                        caster: slot < casters.min(CASTER_BITS),
+                        center: DVec3::new(v.x, v.y, -v.z),
+                        radius: b.radius,
+                    });
+                }
+            }
+        }
+        // The slices span the depths where any light reaches (no light reaches nearer or
+        // farther, so a fragment outside them has no local light).
+        let (mut z0, mut z1) = (f64::INFINITY, 0.0f64);
+        self.radii.clear();
+        let half_height = 0.5 * frustum.size.y / frustum.tan.y;
+        for p in &self.placed {
+            let (c, r) = (p.center, p.radius);
+            if c.z + r > frustum.near && c.z - r < frustum.far {
+                z0 = z0.min(c.z - r);
+                z1 = z1.max(c.z + r);
+                if r.is_finite() {
+                    self.radii.push(r / c.z.max(frustum.near) * half_height);
+                }
+            }
+        }
+        let z0 = z0.max(frustum.near) * (1.0 - 1e-4);
+        let z1 = z1.min(frustum.far).max(z0 * (1.0 + 1e-3)) * (1.0 + 1e-4);
+        let scale = f64::from(slices) / (z1 / z0).ln();
+        let slice_of = |z: f64| ((z / z0).ln() * scale).floor();
+        let slice_start = |s: u32| z0 * (f64::from(s) / scale).exp();
+
+        // Tiles about the median light's radius on screen, within the grid's bounds.
+        let mut tile = grid.tile_size(size);
+        if !self.radii.is_empty() {
+            let mid = self.radii.len() / 2;
+            let (_, median, _) = self.radii.select_nth_unstable_by(mid, f64::total_cmp);
+            tile = tile.min((*median).max(f64::from(MIN_TILE)) as u32);
+        }
+        let tiles_of = |t: u32| UVec2::new(size.x.max(1).div_ceil(t), size.y.max(1).div_ceil(t));
+        while tile < grid.tile_size(size) && {
+            let t = tiles_of(tile);
+            u64::from(t.x) * u64::from(t.y) * u64::from(slices) > u64::from(MAX_CLUSTERS)
+        } {
+            tile += tile.div_ceil(4);
+        }
+        let tiles = tiles_of(tile);
+        let count = (tiles.x * tiles.y * slices) as usize;
+
+        // Each light's spans: per slice it crosses, its widest cross-section there projected to
+        // a rectangle of tiles (a one-pixel margin for the fragment's rounding).
+        self.spans.clear();
+        self.starts.clear();
+        for p in &self.placed {
+            self.starts.push(self.spans.len());
+            let (c, r) = (p.center, p.radius);
+            let (front, back) = (c.z - r, c.z + r);
+            if back <= z0 || front >= z1 {
+                continue;
+            }
+            if !r.is_finite() {
+                for slice in 0..slices {
+                    self.spans.push(Span {
+                        slice,
+                        x: (0, tiles.x - 1),
+                        y: (0, tiles.y - 1),
+                    });
+                }
+                continue;
+            }
+            let last_slice = f64::from(slices - 1);
+            let first = slice_of(front.max(z0)).clamp(0.0, last_slice) as u32;
+            let last = slice_of(back.min(z1)).clamp(0.0, last_slice) as u32;
+            for slice in first..=last {
+                let za = slice_start(slice).max(front).max(z0);
+                let zb = slice_start(slice + 1).min(back).max(za);
+                let nearest = (c.z.clamp(za, zb) - c.z).abs();
+                let rr = (r * r - nearest * nearest).max(0.0).sqrt();
+                let lo = glam::DVec2::new(c.x - rr, c.y - rr);
+                let hi = glam::DVec2::new(c.x + rr, c.y + rr);
+                let [x0, x1, y0, y1] = frustum.pixels(lo, hi, za, zb);
+                let t = f64::from(tile);
+                let span = |a: f64, b: f64, n: u32| -> Option<(u32, u32)> {
+                    let (a, b) = ((a - 1.0) / t, (b + 1.0) / t);
+                    let last = f64::from(n - 1);
+                    (b >= 0.0 && a < f64::from(n)).then(|| {
+                        (
+                            a.floor().clamp(0.0, last) as u32,
+                            b.floor().clamp(0.0, last) as u32,
+                        )
+                    })
+                };
+                if let (Some(x), Some(y)) = (span(x0, x1, tiles.x), span(y0, y1, tiles.y)) {
+                    self.spans.push(Span { slice, x, y });
+                }
+            }
+        }
+        self.starts.push(self.spans.len());
+
+        // Count each cluster's lights (the casters are bits of its header, not entries).
+        for counts in &mut self.counts {
+            counts.clear();
+            counts.resize(count, 0);
+        }
+        self.masks.clear();
+        self.masks.resize(count, 0);
+        let clusters_of = |s: Span| {
+            (s.y.0..=s.y.1).flat_map(move |y| {
+                let row = ((s.slice * tiles.y + y) * tiles.x) as usize;
+                (s.x.0..=s.x.1).map(move |x| row + x as usize)
+            })
+        };
+        for (i, p) in self.placed.iter().enumerate() {
+            for &s in &self.spans[self.starts[i]..self.starts[i + 1]] {
+                for c in clusters_of(s) {
+                    if p.caster {
+                        self.masks[c] |= 1 << (p.slot as usize + p.kind * CASTER_BITS);
+                    } else {
+                        self.counts[p.kind][c] += 1;
+                    }
                 }
             }
         }
 
-        // Headers, then the empty one, then the lists.
+        // Headers, then the empty one, then the lists; the counts become each list's cursor.
         let mut stats = ClusterStats {
             tiles,
+            tile,
             slices,
             depth_range: (z0 as f32, z1 as f32),
             ..Default::default()
         };
-        self.words.clear();
-        self.words.resize((count + 1) * HEADER_WORDS, 0);
         let unshadowed = |n: usize, casters: usize| (n - casters.min(n)) as u32;
-        let every = (
+        let every = [
             unshadowed(lights.points.len(), lights.point_casters),
             unshadowed(lights.spots.len(), lights.spot_casters),
-        );
+        ];
+        self.words.clear();
+        self.words.resize((count + 1) * HEADER_WORDS, 0);
+        let mut next = self.words.len() as u32;
         for c in 0..count {
-            let (p, s) = (&self.points[c], &self.spots[c]);
-            let n = (p.len() + s.len()) as u32;
+            let (p, s) = (self.counts[0][c], self.counts[1][c]);
+            let n = p + s;
             let header = &mut self.words[c * HEADER_WORDS..][..HEADER_WORDS];
             if n > MAX_CLUSTER_LIGHTS {
                 stats.overflowed += 1;
-                header.copy_from_slice(&[0, every.0, every.1, self.masks[c] | IDENTITY]);
+                header.copy_from_slice(&[0, every[0], every[1], self.masks[c] | IDENTITY]);
+                // Nothing to write: the cursors point nowhere.
+                self.counts[0][c] = u32::MAX;
             } else {
-                let first = u32::try_from(self.words.len()).unwrap_or(u32::MAX);
-                let header = &mut self.words[c * HEADER_WORDS..][..HEADER_WORDS];
-                header.copy_from_slice(&[first, p.len() as u32, s.len() as u32, self.masks[c]]);
-                self.words.extend_from_slice(p);
-                self.words.extend_from_slice(s);
+                header.copy_from_slice(&[next, p, s, self.masks[c]]);
+                self.counts[0][c] = next;
+                self.counts[1][c] = next + p;
+                next += n;
             }
             stats.entries += n;
             stats.occupied += u32::from(n > 0 || self.masks[c] != 0);
             stats.max_lights = stats.max_lights.max(n);
         }
+        self.words.resize(next as usize, 0);
+        // The lists, each in slot order (the lights are walked in it).
+        for (i, p) in self.placed.iter().enumerate() {
+            if p.caster {
+                continue;
+            }
+            for &s in &self.spans[self.starts[i]..self.starts[i + 1]] {
+                for c in clusters_of(s) {
+                    if self.counts[0][c] == u32::MAX {
+                        continue;
+                    }
+                    let cursor = &mut self.counts[p.kind][c];
+                    self.words[*cursor as usize] = p.slot;
+                    *cursor += 1;
+                }
+            }
+        }
         let forward = view.rotation * DVec3::NEG_Z;
         let uniforms = ClusterUniforms {
             view: forward.as_vec3().extend(z0 as f32),
             grid: glam::Vec4::new(tiles.x as f32, tiles.y as f32, slices as f32, scale as f32),
-            tile: glam::Vec4::new(grid.tile_size(size) as f32, 0.0, 0.0, 0.0),
+            tile: glam::Vec4::new(tile as f32, 0.0, 0.0, 0.0),
         };
         (&self.words, uniforms, stats)
     }
@@ -456,6 +586,7 @@ mod tests {
         let grid = ClusterGrid {
             tile: 32,
             slices: 12,
+            ..Default::default()
         };
         let lights = [
             (DVec3::new(0.0, 0.0, 0.0), 1.0),    // at the camera
@@ -533,6 +664,7 @@ mod tests {
         let grid = ClusterGrid {
             tile: 64,
             slices: 1,
+            ..Default::default()
         };
         let ahead = view.rotation * DVec3::new(0.0, 0.0, -5.0);
         let bounds = vec![Some(widened(ahead, 2.0)); MAX_CLUSTER_LIGHTS as usize + 1];
@@ -545,7 +677,7 @@ mod tests {
         let mut builder = ClusterBuilder::default();
         let (words, _, stats) = builder.build(grid, &view, size, &input);
         assert!(stats.overflowed > 0, "{stats:?}");
-        let clusters = grid.clusters(size) as usize;
+        let clusters = stats.clusters() as usize;
         let crowded: Vec<[u32; 4]> = (0..clusters)
             .map(|c| header(words, c))
             .filter(|h| h[3] & IDENTITY != 0)
@@ -568,6 +700,7 @@ mod tests {
         let grid = ClusterGrid {
             tile: 32,
             slices: 4,
+            ..Default::default()
         };
         let item = |range: f32| PointLightItem {
             entity: hecs::Entity::DANGLING,
@@ -590,8 +723,8 @@ mod tests {
         };
         let mut builder = ClusterBuilder::default();
         let (_, _, stats) = builder.build(grid, &view, size, &input);
-        assert_eq!(stats.occupied, grid.clusters(size));
-        assert_eq!(stats.entries, grid.clusters(size));
+        assert_eq!(stats.occupied, stats.clusters());
+        assert_eq!(stats.entries, stats.clusters());
     }
 
     #[test]

@@ -125,7 +125,7 @@ impl LightSlots {
 
 impl fmt::Display for LightSlots {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if let Some(g) = self.clusters {
+        if self.clusters.is_some() {
             let kinds = match (self.point > 0, self.spot > 0) {
                 (true, true) => "point and spot",
                 (true, false) => "point",
@@ -133,8 +133,8 @@ impl fmt::Display for LightSlots {
             };
             write!(
                 f,
-                "{} directional light slots; {kinds} lights culled per cluster (tiles of up to {} px × {} depth slices)",
-                self.directional, g.tile, g.slices
+                "{} directional light slots; {kinds} lights culled per cluster",
+                self.directional
             )?;
         } else {
             write!(
