@@ -474,7 +474,7 @@ impl fmt::Display for FramePlan {
                         let most = g.tile_size(self.key.size);
                         let least = crate::lit::clusters::MIN_TILE.min(most);
                         format!(
-                            " (tiles of {least}–{most} px, as small as the lights on screen, × {} depth slices)",
+                            " (tiles of {least}–{most} px and up to {} depth slices, as small as the lights on screen)",
                             g.slices
                         )
                     });

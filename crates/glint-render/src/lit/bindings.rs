@@ -406,8 +406,12 @@ impl LitBindings {
                     binding: 10,
                     resource: self.clusters.buffer().as_entire_binding(),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 11,
+                    resource: self.clusters.buffer().as_entire_binding(),
+                },
             ];
-            let entries = &entries[..entries.len() - usize::from(lights.clusters.is_none())];
+            let entries = &entries[..entries.len() - 2 * usize::from(lights.clusters.is_none())];
             let mut lighting = Vec::new();
             if let Some(s) = shadow {
                 lighting.extend([

@@ -24,7 +24,8 @@ pub struct ClusterGrid {
     /// The side of a screen tile in pixels, at most: a small frame keeps at least
     /// [`MIN_TILES_ACROSS`] tiles across its longer side.
     pub tile: u32,
-    /// Depth slices, spaced evenly in log depth from the nearest light's reach to the farthest.
+    /// Depth slices at most, spaced evenly in log depth from the nearest light's reach to the
+    /// farthest (fewer where the lights are deep enough to span several).
     pub slices: u32,
     /// Cull per cluster even where it does not pay ([`clusters_pay`]): for tests that compare
     /// the clusters with the loop over every light.
@@ -327,7 +328,6 @@ impl ClusterBuilder {
         lights: &ClusterLights<'_>,
     ) -> (&[u32], ClusterUniforms, ClusterStats) {
         let frustum = Frustum::of(view, size);
-        let slices = grid.slices.max(1);
 
         // Each light in view space, in slot order, points first.
         self.placed.clear();
@@ -354,30 +354,41 @@ impl ClusterBuilder {
         // The slices span the depths where any light reaches (no light reaches nearer or
         // farther, so a fragment outside them has no local light).
         let (mut z0, mut z1) = (f64::INFINITY, 0.0f64);
+        // Each light's radius over its depth: its size on screen.
         self.radii.clear();
-        let half_height = 0.5 * frustum.size.y / frustum.tan.y;
         for p in &self.placed {
             let (c, r) = (p.center, p.radius);
             if c.z + r > frustum.near && c.z - r < frustum.far {
                 z0 = z0.min(c.z - r);
                 z1 = z1.max(c.z + r);
                 if r.is_finite() {
-                    self.radii.push(r / c.z.max(frustum.near) * half_height);
+                    self.radii.push(r / c.z.max(frustum.near));
                 }
             }
         }
         let z0 = z0.max(frustum.near) * (1.0 - 1e-4);
         let z1 = z1.min(frustum.far).max(z0 * (1.0 + 1e-3)) * (1.0 + 1e-4);
+        let median = (!self.radii.is_empty()).then(|| {
+            let mid = self.radii.len() / 2;
+            *self.radii.select_nth_unstable_by(mid, f64::total_cmp).1
+        });
+        // Slices no thinner than the median light is deep (a thinner slice lists the same
+        // lights as its neighbours, at a cost), at most the grid's.
+        let slices = median.map_or(grid.slices, |m| {
+            let needed = ((z1 / z0).ln() / (2.0 * m).ln_1p()).ceil();
+            grid.slices
+                .min(needed.clamp(1.0, f64::from(u32::MAX)) as u32)
+        });
+        let slices = slices.max(1);
         let scale = f64::from(slices) / (z1 / z0).ln();
         let slice_of = |z: f64| ((z / z0).ln() * scale).floor();
         let slice_start = |s: u32| z0 * (f64::from(s) / scale).exp();
 
         // Tiles about the median light's radius on screen, within the grid's bounds.
+        let half_height = 0.5 * frustum.size.y / frustum.tan.y;
         let mut tile = grid.tile_size(size);
-        if !self.radii.is_empty() {
-            let mid = self.radii.len() / 2;
-            let (_, median, _) = self.radii.select_nth_unstable_by(mid, f64::total_cmp);
-            tile = tile.min((*median).max(f64::from(MIN_TILE)) as u32);
+        if let Some(m) = median {
+            tile = tile.min((m * half_height).max(f64::from(MIN_TILE)) as u32);
         }
         let tiles_of = |t: u32| UVec2::new(size.x.max(1).div_ceil(t), size.y.max(1).div_ceil(t));
         while tile < grid.tile_size(size) && {
@@ -499,7 +510,9 @@ impl ClusterBuilder {
             stats.occupied += u32::from(n > 0 || self.masks[c] != 0);
             stats.max_lights = stats.max_lights.max(n);
         }
-        self.words.resize(next as usize, 0);
+        // Whole vec4s: the headers are read as `array<vec4<u32>>` from the same buffer.
+        self.words
+            .resize((next as usize).next_multiple_of(HEADER_WORDS), 0);
         // The lists, each in slot order (the lights are walked in it).
         for (i, p) in self.placed.iter().enumerate() {
             if p.caster {

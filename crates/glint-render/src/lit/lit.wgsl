@@ -145,11 +145,12 @@ struct Material {
 @group(0) @binding(9) var<storage, read> morph_words: array<u32>;
 //#endif
 //#if CLUSTERED
-// The light clusters (clusters.rs): per cluster four words (its first entry, its point and spot
+// The light clusters (clusters.rs), one buffer read two ways: per cluster four words (its first entry, its point and spot
 // counts, flags: the shadow-casting point lights that reach it in bits 0–7, the spot lights in
 // 8–15, CLUSTER_EVERY where it lists every light), one empty header past the grid, then the
 // lists of light slots, points first.
-@group(0) @binding(10) var<storage, read> cluster_lists: array<u32>;
+@group(0) @binding(10) var<storage, read> cluster_headers: array<vec4<u32>>;
+@group(0) @binding(11) var<storage, read> cluster_lists: array<u32>;
 const CLUSTER_EVERY: u32 = 0x80000000u;
 //#endif
 //#if BASE_MAP
@@ -731,8 +732,7 @@ fn cluster_header(p: vec3<f32>, px: vec2<f32>) -> vec4<u32> {
     // False for NaN too.
     let inside = slice >= 0.0 && slice < grid.z;
     let c = select(u32(grid.x * grid.y * grid.z), u32((slice * grid.y + tile.y) * grid.x + tile.x), inside);
-    let h = 4u * c;
-    return vec4<u32>(cluster_lists[h], cluster_lists[h + 1u], cluster_lists[h + 2u], cluster_lists[h + 3u]);
+    return cluster_headers[c];
 }
 
 //#endif

@@ -47,7 +47,7 @@ pub struct LitPass {
 enum LightData {
     Storage = 0,
     Uniform = 1,
-    /// Storage arrays and, at binding 10, the cluster lists.
+    /// Storage arrays and, at bindings 10 and 11, the cluster lists.
     Clustered = 2,
 }
 
@@ -87,9 +87,10 @@ fn layouts(device: &wgpu::Device, data: LightData) -> Layouts {
     } else {
         storage
     };
-    let clusters = wgpu::BindGroupLayoutEntry {
+    // The cluster buffer, bound twice: its headers as vec4s (one load a fragment), its lists.
+    let clusters = |binding| wgpu::BindGroupLayoutEntry {
         visibility: wgpu::ShaderStages::FRAGMENT,
-        ..buffer(10, storage)
+        ..buffer(binding, storage)
     };
     let entries = [
         buffer(0, wgpu::BufferBindingType::Uniform),
@@ -104,11 +105,12 @@ fn layouts(device: &wgpu::Device, data: LightData) -> Layouts {
         // The morph tables (read by the morphed variants only).
         buffer(8, storage),
         buffer(9, storage),
-        clusters,
+        clusters(10),
+        clusters(11),
     ];
     let group = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("glint lit"),
-        entries: &entries[..entries.len() - usize::from(data != LightData::Clustered)],
+        entries: &entries[..entries.len() - 2 * usize::from(data != LightData::Clustered)],
     });
     Layouts { group }
 }
