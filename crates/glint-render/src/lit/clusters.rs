@@ -278,7 +278,7 @@ impl Frustum {
 /// The most clusters a frame's grid has (its headers are 16 bytes each: 4 MiB).
 pub const MAX_CLUSTERS: u32 = 1 << 18;
 /// The smallest tile side, in pixels.
-pub const MIN_TILE: u32 = 8;
+pub const MIN_TILE: u32 = 4;
 
 /// One light placed in view space: x right, y up, z its depth along the view.
 #[derive(Clone, Copy)]
