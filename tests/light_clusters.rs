@@ -380,3 +380,27 @@ fn clusters_are_used_where_they_pay() {
         );
     }
 }
+
+#[test]
+fn lamps_that_come_and_go_are_all_shaded() {
+    // One renderer, frame after frame: 10 lamps, then 15, then 12 and 2 more spots. Each frame
+    // must equal a fresh renderer's (the light arrays are bound at the new length).
+    let mut world = stage(12.0);
+    lamps(&mut world, 10, 12.0, 21);
+    let mut kept = renderer();
+    for (points, seed) in [(0, 0), (5, 22), (2, 23)] {
+        lamps(&mut world, points, 12.0, seed);
+        let scene = extract(&world, &Time::default());
+        let frames = kept.render(&scene).expect("a frame");
+        assert!(frames[0].light_clusters.is_some(), "{}", frames[0].plan);
+        let again = kept.read_scene_color(frames[0].camera).unwrap();
+        let mut fresh = renderer();
+        let fresh_frames = fresh.render(&scene).expect("a frame");
+        let want = fresh.read_scene_color(fresh_frames[0].camera).unwrap();
+        assert!(
+            again.pixels == want.pixels,
+            "{} point and spot lights: the kept renderer's frame differs from a fresh one's",
+            scene.point_lights.len() + scene.spot_lights.len()
+        );
+    }
+}

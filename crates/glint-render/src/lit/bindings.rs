@@ -93,8 +93,10 @@ pub struct LitBindings {
     material_generation: u64,
     joint_generation: u64,
     morph_generation: u64,
-    /// The light slots the bind group and the pipelines are for.
+    /// The light slots the bind group and the pipelines are for, and the point and spot lights
+    /// it binds (with clusters the slots say only whether there are any).
     lights: LightSlots,
+    bound_lights: (u32, u32),
     /// The closing program's uniform block and its bind group (made on first use).
     closing: Option<(wgpu::Buffer, wgpu::BindGroup)>,
     /// The shadow map generation the bind groups hold, and the shadows' bind group.
@@ -135,6 +137,7 @@ impl LitBindings {
             joint_generation: u64::MAX,
             morph_generation: u64::MAX,
             lights: LightSlots::default(),
+            bound_lights: (0, 0),
             closing: None,
             shadow_generation: None,
             environment_generation: None,
@@ -332,11 +335,13 @@ impl LitBindings {
             || self.joint_generation != joints.generation
             || self.morph_generation != morphs.generation
             || self.lights != lights
+            || self.bound_lights != (point_slots, spot_slots)
             || self.shadow_generation != shadow_generation
             || self.environment_generation != environment_generation;
         self.shadow_generation = shadow_generation;
         self.environment_generation = environment_generation;
         self.lights = lights;
+        self.bound_lights = (point_slots, spot_slots);
         rebind |= self.directional.write(device, queue, &directional);
         rebind |= self.points.write(device, queue, &points);
         rebind |= self.spots.write(device, queue, &spots);

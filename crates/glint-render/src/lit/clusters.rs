@@ -184,8 +184,8 @@ pub struct ClusterStats {
     pub occupied: u32,
     /// The longest list.
     pub max_lights: u32,
-    /// Clusters reached by more than [`MAX_CLUSTER_LIGHTS`] lights, which loop over every
-    /// light instead.
+    /// Clusters reached by more than [`MAX_CLUSTER_LIGHTS`] lights (or past the frame's
+    /// [`MAX_ENTRIES`]), which loop over every light instead.
     pub overflowed: u32,
     /// CPU milliseconds spent building the lists (the only figure here that is not the same
     /// from run to run).
@@ -279,6 +279,10 @@ impl Frustum {
 pub const MAX_CLUSTERS: u32 = 1 << 18;
 /// The smallest tile side, in pixels.
 pub const MIN_TILE: u32 = 4;
+/// The most depth slices.
+pub const MAX_SLICES: u32 = 64;
+/// The most list entries of a frame (64 MiB): clusters past it list every light instead.
+pub const MAX_ENTRIES: u32 = 1 << 24;
 
 /// One light placed in view space: x right, y up, z its depth along the view.
 #[derive(Clone, Copy)]
@@ -366,6 +370,10 @@ impl ClusterBuilder {
                 }
             }
         }
+        if z0 > z1 {
+            // No light reaches the view: every cluster stays empty.
+            (z0, z1) = (frustum.near, frustum.far);
+        }
         let z0 = z0.max(frustum.near) * (1.0 - 1e-4);
         let z1 = z1.min(frustum.far).max(z0 * (1.0 + 1e-3)) * (1.0 + 1e-4);
         let median = (!self.radii.is_empty()).then(|| {
@@ -379,7 +387,7 @@ impl ClusterBuilder {
             grid.slices
                 .min(needed.clamp(1.0, f64::from(u32::MAX)) as u32)
         });
-        let slices = slices.max(1);
+        let slices = slices.clamp(1, MAX_SLICES);
         let scale = f64::from(slices) / (z1 / z0).ln();
         let slice_of = |z: f64| ((z / z0).ln() * scale).floor();
         let slice_start = |s: u32| z0 * (f64::from(s) / scale).exp();
@@ -391,7 +399,7 @@ impl ClusterBuilder {
             tile = tile.min((m * half_height).max(f64::from(MIN_TILE)) as u32);
         }
         let tiles_of = |t: u32| UVec2::new(size.x.max(1).div_ceil(t), size.y.max(1).div_ceil(t));
-        while tile < grid.tile_size(size) && {
+        while {
             let t = tiles_of(tile);
             u64::from(t.x) * u64::from(t.y) * u64::from(slices) > u64::from(MAX_CLUSTERS)
         } {
@@ -495,7 +503,7 @@ impl ClusterBuilder {
             let (p, s) = (self.counts[0][c], self.counts[1][c]);
             let n = p + s;
             let header = &mut self.words[c * HEADER_WORDS..][..HEADER_WORDS];
-            if n > MAX_CLUSTER_LIGHTS {
+            if n > MAX_CLUSTER_LIGHTS || next + n > MAX_ENTRIES {
                 stats.overflowed += 1;
                 header.copy_from_slice(&[0, every[0], every[1], self.masks[c] | IDENTITY]);
                 // Nothing to write: the cursors point nowhere.

@@ -68,11 +68,13 @@ fn layouts(device: &wgpu::Device, data: LightData) -> Layouts {
         binding,
         // The joint and morph tables are the vertex stage's alone: storage buffers a stage
         // sees count against its limit (8 on many adapters), and in storage-lights mode the
-        // fragment stage has five of its own.
-        visibility: if matches!(binding, 5 | 6 | 8 | 9) {
-            wgpu::ShaderStages::VERTEX
-        } else {
-            wgpu::ShaderStages::VERTEX_FRAGMENT
+        // fragment stage has five of its own (seven with the cluster lists).
+        visibility: match binding {
+            5 | 6 | 8 | 9 => wgpu::ShaderStages::VERTEX,
+            // The lights are the fragment stage's alone (the vertex stage would see nine
+            // storage buffers with them).
+            1 | 2 | 7 => wgpu::ShaderStages::FRAGMENT,
+            _ => wgpu::ShaderStages::VERTEX_FRAGMENT,
         },
         ty: wgpu::BindingType::Buffer {
             ty,
