@@ -404,3 +404,19 @@ fn lamps_that_come_and_go_are_all_shaded() {
         );
     }
 }
+
+#[test]
+fn clusters_are_exact_with_msaa() {
+    // Four samples per pixel: the fragment still finds its cluster from its pixel.
+    let mut world = stage(16.0);
+    lamps(&mut world, 200, 16.0, 31);
+    for mut camera in world.query_mut::<&mut Camera>() {
+        camera.msaa = 4;
+    }
+    let grid = ClusterGrid {
+        always: true,
+        ..ClusterGrid::default()
+    };
+    let stats = check_exact("200 lamps, MSAA 4×", &world, grid);
+    assert!(stats.entries > 0);
+}
