@@ -410,7 +410,7 @@ fn clusters_are_exact_with_msaa() {
     // Four samples per pixel: the fragment still finds its cluster from its pixel.
     let mut world = stage(16.0);
     lamps(&mut world, 200, 16.0, 31);
-    for mut camera in world.query_mut::<&mut Camera>() {
+    for camera in world.query_mut::<&mut Camera>() {
         camera.msaa = 4;
     }
     let grid = ClusterGrid {
