@@ -2,11 +2,10 @@
 //! equals, on every pixel, the frame whose fragments loop over every light (to the f16 target's
 //! rounding, one step), for 1 to 4,096 lights, lights at the camera, behind it, straddling the
 //! screen's edges, spots pointing away, ranges from 1e-3 to 1e5 and infinite, shadow-casting
-//! lights, and clusters reached by more lights than a list holds.
+//! lights, and clusters reached by more lights than a list holds. A module of the
+//! reference-shading tests (one test binary fewer to link).
 
-mod common;
-
-use common::renderer;
+use crate::common::renderer;
 use glint::prelude::*;
 use glint::render::lit::ClusterGrid;
 
