@@ -437,3 +437,92 @@ fn metals_under_the_sky_reflect_it_without_a_diffuse_share() {
         "under the sky {with:.3} of the spheres are black"
     );
 }
+
+/// The vertex-colour boxes (`assets/scenes/vertex_colors.gltf`): an RGB cube without a material
+/// (glTF's default, a rough full metal; float RGB colours) and one with a white dielectric (u8
+/// RGBA colours), seen corner-on under a sun and an ambient light.
+fn vertex_colour_boxes(size: u32) -> World {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/vertex_colors.gltf");
+    let mut world = World::new();
+    let options = LoadOptions {
+        add_defaults: false,
+        ..Default::default()
+    };
+    let loaded = load_gltf(&path, &mut world, &options).unwrap();
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    world.spawn((
+        Camera {
+            clear_color: Vec3::ZERO,
+            ..Camera::default().with_size(size * 2, size)
+        },
+        Transform::looking_at(Vec3::new(0.9, 1.2, 2.3), Vec3::ZERO, Vec3::Y),
+    ));
+    world.spawn((
+        DirectionalLight {
+            direction: Vec3::new(-0.4, -1.0, -0.6),
+            intensity: 2.0,
+            ..Default::default()
+        },
+        Transform::default(),
+    ));
+    world.spawn((AmbientLight {
+        color: Vec3::ONE,
+        intensity: 0.6,
+    },));
+    world
+}
+
+/// Mean chroma (max − min of the 8-bit channels) and count of the pixels not black.
+fn chroma_of(img: &image::RgbaImage, x0: u32, x1: u32) -> (f64, usize) {
+    let (mut sum, mut n) = (0.0, 0);
+    for y in 0..img.height() {
+        for x in x0..x1 {
+            let p = img.get_pixel(x, y);
+            let (hi, lo) = (p[0].max(p[1]).max(p[2]), p[0].min(p[1]).min(p[2]));
+            if hi > 8 {
+                sum += (hi - lo) as f64;
+                n += 1;
+            }
+        }
+    }
+    (sum / n.max(1) as f64, n)
+}
+
+#[test]
+fn vertex_colours_show_with_and_without_a_material() {
+    // Against the f64 reference, which interpolates the colours as the GPU does (1/255 in the
+    // output, 0.15 % in HDR, as every reference-shading test), then as a golden; and each box
+    // must be visibly coloured, the one without a material too (it rendered plain white).
+    let world = vertex_colour_boxes(96);
+    let mut r = renderer();
+    let report = common::compare_with_reference(&mut r, &world);
+    println!("vertex-colour boxes against the reference: {report:?}");
+    assert!(report.compared > 1500, "{report:?}");
+    assert!(report.max_output_error <= 1, "{report:?}");
+    assert!(report.max_hdr_relative <= 0.0015, "{report:?}");
+    let camera = world
+        .query::<(Entity, &Camera)>()
+        .iter()
+        .map(|(e, _)| e)
+        .next()
+        .unwrap();
+    let image = r.read_output(camera).unwrap();
+    common::assert_golden(
+        "vertex_colors_192x96",
+        &image,
+        common::Tolerance {
+            flip_mean: 0.005,
+            flip_p99: 0.1,
+            max_abs: 24,
+        },
+    );
+    for (name, (x0, x1)) in [("no material", (0, 96)), ("white material", (96, 192))] {
+        let (chroma, pixels) = chroma_of(&image, x0, x1);
+        println!("{name}: mean chroma {chroma:.1} over {pixels} pixels");
+        assert!(pixels > 1000, "{name}: the box is missing");
+        assert!(
+            chroma > 60.0,
+            "{name}: its colours do not show ({chroma:.1})"
+        );
+    }
+}

@@ -204,12 +204,7 @@ fn colour_effects_match_the_reference() {
             .into(),
         ],
     );
-    for op in [
-        TonemapOperator::None,
-        TonemapOperator::Reinhard,
-        TonemapOperator::ReinhardExtended,
-        TonemapOperator::AcesFilmic,
-    ] {
+    for op in TonemapOperator::ALL {
         assert_exact(
             &format!("tonemap {op:?}"),
             vec![
@@ -621,6 +616,54 @@ fn editing_the_stack_takes_effect_next_frame_without_reallocating() {
             ..
         }
     )));
+}
+
+#[test]
+fn every_tonemap_curve_matches_its_reference_at_the_extremes() {
+    // Black, the f16 ceiling, NaN, negatives and infinities (which the stack reads as 0 and
+    // ±65504), a grey card, saturated base colours and highlights: each curve within 1/255 of
+    // its f64 reference on every one, so none of them leaks a NaN or a wrapped value.
+    let nan = f32::NAN;
+    let values: [[f32; 3]; 16] = [
+        [0.0, 0.0, 0.0],
+        [65504.0, 65504.0, 65504.0],
+        [nan, 0.5, 0.2],
+        [-1.0, 0.3, 2.0],
+        [-65504.0, -1.0, 0.0],
+        [f32::INFINITY, 1.0, 1.0],
+        [1e-8, 1e-6, 1e-4],
+        [0.18, 0.18, 0.18],
+        [0.8, 0.1, 0.1],
+        [0.1, 0.6, 0.3],
+        [0.05, 0.02, 0.5],
+        [1.0, 1.0, 1.0],
+        [10.0, 0.5, 0.1],
+        [100.0, 100.0, 100.0],
+        [0.76, 0.5, 0.2],
+        [65504.0, 0.0, 0.0],
+    ];
+    let mut input = HdrImage::new(16, 4);
+    for y in 0..4 {
+        for (x, v) in values.iter().enumerate() {
+            // Rows: as given, then ×0.5, ×4 and ×64, so the curves' knees are crossed.
+            let k = [1.0, 0.5, 4.0, 64.0][y as usize];
+            input.set(x as u32, y, [v[0] * k, v[1] * k, v[2] * k, 1.0]);
+        }
+    }
+    for operator in TonemapOperator::ALL {
+        let mut r = renderer();
+        let cam = Camera {
+            post: PostStack::new([Tonemap {
+                operator,
+                ..Default::default()
+            }
+            .into()]),
+            ..Camera::default().with_size(16, 4)
+        };
+        let worst = gpu_vs_reference(&mut r, &cam, &input, None, 0);
+        println!("{operator:?} at the extremes: max 8-bit error {worst}");
+        assert!(worst <= 1, "{operator:?}: off its reference by {worst}/255");
+    }
 }
 
 #[test]

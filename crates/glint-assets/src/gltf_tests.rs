@@ -1349,3 +1349,110 @@ fn broken_skins_leave_their_meshes_unskinned_with_a_warning() {
         "{warnings:?}"
     );
 }
+
+#[test]
+fn vertex_colours_load_in_every_encoding_with_or_without_a_material() {
+    // RGB and RGBA, float and normalised u8/u16: the same four corner colours each time.
+    let want = [
+        glam::Vec4::new(1.0, 0.0, 0.0, 1.0),
+        glam::Vec4::new(0.0, 1.0, 0.0, 1.0),
+        glam::Vec4::new(0.0, 0.0, 1.0, 0.5),
+        glam::Vec4::new(1.0, 1.0, 1.0, 1.0),
+    ];
+    let floats = |n: usize| -> Vec<u8> {
+        want.iter()
+            .flat_map(|c| c.to_array()[..n].to_vec())
+            .flat_map(f32::to_le_bytes)
+            .collect()
+    };
+    let u8s = |n: usize| -> Vec<u8> {
+        want.iter()
+            .flat_map(|c| c.to_array()[..n].to_vec())
+            .map(|v| (v * 255.0).round() as u8)
+            .collect()
+    };
+    let u16s = |n: usize| -> Vec<u8> {
+        want.iter()
+            .flat_map(|c| c.to_array()[..n].to_vec())
+            .flat_map(|v| ((v * 65535.0).round() as u16).to_le_bytes())
+            .collect()
+    };
+    let cases: [(&str, Vec<u8>, u32, &str, bool); 5] = [
+        ("f32 RGB", floats(3), 5126, "VEC3", false),
+        ("f32 RGBA", floats(4), 5126, "VEC4", true),
+        ("u8 RGBA", u8s(4), 5121, "VEC4", true),
+        ("u8 RGB", u8s(3), 5121, "VEC3", false),
+        ("u16 RGB", u16s(3), 5123, "VEC3", false),
+    ];
+    for (name, bytes, component, ty, has_alpha) in cases {
+        for material in ["", r#"{"pbrMetallicRoughness":{"metallicFactor":0.25}}"#] {
+            let (mut b, rest) = quad_file(material);
+            let normalized = if component == 5126 {
+                ""
+            } else {
+                r#","normalized":true"#
+            };
+            let ca = b.accessor(&bytes, component, ty, 4, normalized);
+            let rest = rest.replace(
+                r#""TEXCOORD_0""#,
+                &format!(r#""COLOR_0":{ca},"TEXCOORD_0""#),
+            );
+            let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+            assert!(scene.warnings.is_empty(), "{name}: {:?}", scene.warnings);
+            let (_, mesh, m) = &meshes(&world)[0];
+            let colors = &mesh.data().colors;
+            assert_eq!(colors.len(), 4, "{name}");
+            for (got, w) in colors.iter().zip(want) {
+                let w = if has_alpha {
+                    w
+                } else {
+                    w.truncate().extend(1.0)
+                };
+                // Within the encoding's step (0.5 → 128/255 in u8).
+                assert!(got.abs_diff_eq(w, 0.51 / 255.0), "{name}: {got} for {w}");
+            }
+            // COLOR_0 multiplies the base colour, which is also a metal's highlight: the
+            // default material (no `material`) is a full metal, glTF says.
+            let metallic = if material.is_empty() { 1.0 } else { 0.25 };
+            assert_eq!(m.vertex_color_specular, metallic, "{name} {material}");
+        }
+    }
+}
+
+#[test]
+fn specular_extension_textures_are_baked_into_the_specular_map() {
+    // specularTexture A = 128 (× specularFactor 1) and specularColorTexture sRGB 188 (0.5029
+    // linear) under specularColorFactor 10: F0 = min(0.04 × 10 × 0.5029, 1) × 128/255.
+    let strength_png = encode_png(2, 2, &[0, 0, 0, 128].repeat(4)).unwrap();
+    let color_png = encode_png(2, 2, &[188, 188, 0, 255].repeat(4)).unwrap();
+    let uri = |png: &[u8]| format!("data:image/png;base64,{}", base64_encode(png));
+    let (b, rest) = quad_file(
+        r#"{"pbrMetallicRoughness":{"metallicFactor":0.0,"roughnessFactor":0.5},
+            "extensions":{"KHR_materials_specular":{"specularColorFactor":[10,10,10],
+            "specularTexture":{"index":0},"specularColorTexture":{"index":1}}}}"#,
+    );
+    let rest = format!(
+        r#"{rest},"images":[{{"uri":"{}"}},{{"uri":"{}"}}],"textures":[{{"source":0}},{{"source":1}}],
+        "extensionsUsed":["KHR_materials_specular"]"#,
+        uri(&strength_png),
+        uri(&color_png)
+    );
+    let (world, scene) = load_str(&b.embedded(&rest)).unwrap();
+    assert!(scene.warnings.is_empty(), "{:?}", scene.warnings);
+    let (_, _, m) = &meshes(&world)[0];
+    let map = m
+        .specular_texture
+        .as_ref()
+        .expect("a baked specular map")
+        .data();
+    let decoded = (188.0f32 / 255.0 + 0.055).powf(2.4) / 1.055f32.powf(2.4);
+    let f0 = (0.4 * decoded).min(1.0) * 128.0 / 255.0;
+    let texel = map.texel(0, 0);
+    assert!((texel[0] - f0).abs() <= 0.5 / 255.0, "{texel:?}, want {f0}");
+    assert!((texel[1] - f0).abs() <= 0.5 / 255.0, "{texel:?}, want {f0}");
+    assert!(
+        texel[2].abs() <= 0.5 / 255.0,
+        "blue is not in the colour: {texel:?}"
+    );
+    assert_eq!(m.specular_color, Vec3::ONE, "the map holds the colour");
+}

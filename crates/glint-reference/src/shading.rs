@@ -217,6 +217,8 @@ pub fn shade_visible(
             sample_bilinear(t.data(), p.uv_of(sets.base_color), t.data().srgb).truncate();
     }
     surface.albedo *= p.color.truncate();
+    surface.specular *=
+        DVec3::ONE.lerp(p.color.truncate(), material.vertex_color_specular() as f64);
     if let Some(t) = &material.specular_texture {
         let texel = sample_bilinear(t.data(), p.uv_of(sets.specular), false);
         surface.specular *= texel.truncate();

@@ -74,6 +74,11 @@ pub struct Material {
     /// matrix × uv + translation (glTF `KHR_texture_transform`). A non-finite one counts as
     /// the identity.
     pub uv_transform: glam::Affine2,
+    /// How far the mesh's vertex colours (RGB) tint the highlight as well as the albedo, in
+    /// [0, 1]: the specular colour is multiplied by mix(1, colour, this). 0 (the default): the
+    /// albedo only. The glTF loader sets the metallic factor: glTF's `COLOR_0` multiplies the
+    /// base colour, which is a metal's highlight (exact for a dielectric and a full metal).
+    pub vertex_color_specular: f32,
 }
 
 /// The texture coordinate set (0 or 1) of each of a material's maps.
@@ -161,11 +166,21 @@ impl Default for Material {
             double_sided: false,
             uv_sets: UvSets::default(),
             uv_transform: glam::Affine2::IDENTITY,
+            vertex_color_specular: 0.0,
         }
     }
 }
 
 impl Material {
+    /// [`Material::vertex_color_specular`], in [0, 1] (0 where it is not finite).
+    pub fn vertex_color_specular(&self) -> f32 {
+        if self.vertex_color_specular.is_finite() {
+            self.vertex_color_specular.clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    }
+
     /// The default material with albedo `base_color` (linear RGB).
     pub fn color(base_color: Vec3) -> Self {
         Self {

@@ -42,12 +42,7 @@ impl Inspect for Tonemap {
         egui::ComboBox::from_label("operator")
             .selected_text(format!("{:?}", self.operator))
             .show_ui(ui, |ui| {
-                for op in [
-                    TonemapOperator::None,
-                    TonemapOperator::Reinhard,
-                    TonemapOperator::ReinhardExtended,
-                    TonemapOperator::AcesFilmic,
-                ] {
+                for op in TonemapOperator::ALL {
                     ui.selectable_value(&mut self.operator, op, format!("{op:?}"));
                 }
             });

@@ -47,7 +47,9 @@ pub(super) fn material_for(
 /// * `ambient` = [`GLTF_AMBIENT`].
 ///
 /// Each texture reads the UV set it names (TEXCOORD_0 or TEXCOORD_1; a higher one is read as
-/// TEXCOORD_0 with a warning). Ignored, with a warning: the specular extension's textures.
+/// TEXCOORD_0 with a warning). `KHR_materials_specular`'s `specularTexture` (A) and
+/// `specularColorTexture` (sRGB RGB) are baked with the factors into the specular map
+/// ([`super::pbr`]).
 pub(super) fn material_from_gltf(
     loader: &mut Loader,
     document: &gltf::Document,
@@ -62,17 +64,10 @@ pub(super) fn material_from_gltf(
     let base = base_rgba.truncate();
     let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
     let roughness = pbr.roughness_factor().clamp(0.0, 1.0);
-    let (specular_factor, specular_color_factor) = match material.specular() {
-        Some(s) => {
-            if s.specular_texture().is_some() || s.specular_color_texture().is_some() {
-                loader.warn(format!(
-                    "{name}: KHR_materials_specular textures are ignored (factors used)"
-                ));
-            }
+    let (specular_factor, specular_color_factor) =
+        material.specular().map_or((1.0, Vec3::ONE), |s| {
             (s.specular_factor(), Vec3::from(s.specular_color_factor()))
-        }
-        None => (1.0, Vec3::ONE),
-    };
+        });
     let f0 = (specular_color_factor * 0.04).min(Vec3::ONE);
     let mut m = Material {
         base_color: base * diffuse_share(metallic, loader.metal_share),
@@ -89,6 +84,8 @@ pub(super) fn material_from_gltf(
             gltf::material::AlphaMode::Blend => AlphaMode::Blend,
         },
         double_sided: material.double_sided(),
+        // COLOR_0 multiplies the base colour, which is also a metal's highlight.
+        vertex_color_specular: metallic,
         ..Material::default()
     };
     m.uv_transform = uv_transform(loader, &name, material);
@@ -122,7 +119,57 @@ pub(super) fn material_from_gltf(
         m.uv_sets.base_color = set;
         Some(texture_for(loader, document, &info.texture(), false))
     });
-    if metal_rough.is_some() || (base_texture.is_some() && metallic > 0.0) {
+    // The specular extension's textures, baked with the rest on the same UV set.
+    let baked_set =
+        (base_texture.is_some() || metal_rough.is_some()).then_some(m.uv_sets.base_color);
+    let mut specular_map = |what: &str, info: Option<gltf::texture::Info>, srgb: bool| {
+        let info = info?;
+        let set = uv_set(loader, &name, what, texcoord(&info));
+        if baked_set.is_some_and(|s| s != set) {
+            loader.warn(format!(
+                "{name}: {what} reads another UV set than the base colour; it is ignored (factors used)"
+            ));
+            return None;
+        }
+        Some((set, texture_for(loader, document, &info.texture(), srgb)))
+    };
+    let extension = material.specular();
+    let specular_texture = specular_map(
+        "specularTexture",
+        extension.as_ref().and_then(|s| s.specular_texture()),
+        false,
+    );
+    let specular_color_texture = specular_map(
+        "specularColorTexture",
+        extension.as_ref().and_then(|s| s.specular_color_texture()),
+        true,
+    );
+    let specular_sets: Vec<u8> = [&specular_texture, &specular_color_texture]
+        .into_iter()
+        .flatten()
+        .map(|(set, _)| *set)
+        .collect();
+    let (specular_texture, specular_color_texture) = match specular_sets[..] {
+        [a, b] if a != b => {
+            loader.warn(format!(
+                "{name}: specularTexture and specularColorTexture read different UV sets; specularColorTexture is ignored"
+            ));
+            (specular_texture, None)
+        }
+        _ => (specular_texture, specular_color_texture),
+    };
+    if let Some(&set) = specular_sets.first()
+        && baked_set.is_none()
+    {
+        m.uv_sets.base_color = set;
+    }
+    let specular_texture = specular_texture.map(|(_, t)| t);
+    let specular_color_texture = specular_color_texture.map(|(_, t)| t);
+    if metal_rough.is_some()
+        || specular_texture.is_some()
+        || specular_color_texture.is_some()
+        || (base_texture.is_some() && metallic > 0.0)
+    {
         let input = BakeInput {
             base_factor: base,
             metallic_factor: metallic,
@@ -131,6 +178,8 @@ pub(super) fn material_from_gltf(
             base: base_texture.as_ref().map(Texture::data),
             metal_rough: metal_rough.as_ref().map(Texture::data),
             metal_share: loader.metal_share,
+            specular: specular_texture.as_ref().map(Texture::data),
+            specular_color: specular_color_texture.as_ref().map(Texture::data),
         };
         if let Some(baked) = bake(&input) {
             m.base_color = base;
@@ -225,8 +274,7 @@ fn uv_set(loader: &mut Loader, name: &str, texture: &str, set: u32) -> u8 {
 }
 
 /// Decodes every image a material reads (base colour, metallic-roughness, normal, occlusion,
-/// emissive) ahead of the
-/// materials, on up to one thread per core (DamagedHelmet, three 2048² JPEGs, loads in 205 ms
+/// emissive, specular) ahead of the materials, on up to one thread per core (DamagedHelmet, three 2048² JPEGs, loads in 205 ms
 /// on two cores against 232 ms pinned to one; the rest is mostly its mesh and tangents). A
 /// thread that fails leaves its images to be decoded when their texture is made.
 pub(super) fn decode_images(loader: &mut Loader, document: &gltf::Document) {
@@ -242,6 +290,12 @@ pub(super) fn decode_images(loader: &mut Loader, document: &gltf::Document) {
             m.normal_texture().map(|t| t.texture()),
             m.occlusion_texture().map(|t| t.texture()),
             m.emissive_texture().map(|t| t.texture()),
+            m.specular()
+                .and_then(|s| s.specular_texture())
+                .map(|t| t.texture()),
+            m.specular()
+                .and_then(|s| s.specular_color_texture())
+                .map(|t| t.texture()),
         ];
         for image in textures.into_iter().flatten().map(|t| t.source()) {
             if !wanted.iter().any(|w| w.index() == image.index()) {

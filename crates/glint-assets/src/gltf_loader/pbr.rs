@@ -16,7 +16,9 @@
 //! made per texel at load time ([`bake`]): a new base colour texture holds the diffuse (sRGB,
 //! the base texture's alpha kept), and a specular map holds mix(F0, b, m) in RGB and the
 //! shininess as gloss in alpha (`Material::specular_texture`: shininess = 4097^a − 1 under a
-//! material shininess of 4096). Nothing is left for the shader to do per frame.
+//! material shininess of 4096). `KHR_materials_specular`'s textures join the same bake: the
+//! dielectric F0 per texel is min(0.04 × specularColorFactor × specularColorTexture.rgb, 1) ×
+//! specularTexture.a. Nothing is left for the shader to do per frame.
 
 use glam::{Vec2, Vec3, Vec4};
 use glint_scene::{TextureData, WrapMode};
@@ -71,6 +73,11 @@ pub struct BakeInput<'a> {
     pub base: Option<&'a TextureData>,
     /// Linear metallic-roughness texels (G roughness, B metalness, as glTF stores them).
     pub metal_rough: Option<&'a TextureData>,
+    /// `KHR_materials_specular`'s `specularTexture` (linear; A scales the dielectric
+    /// reflectance, on top of `specularFactor`, which is the material's specular strength).
+    pub specular: Option<&'a TextureData>,
+    /// `KHR_materials_specular`'s `specularColorTexture` (sRGB RGB multiplies `f0`).
+    pub specular_color: Option<&'a TextureData>,
     /// The part of a full metal's base colour kept as diffuse ([`diffuse_share`]).
     pub metal_share: f32,
 }
@@ -88,11 +95,17 @@ pub struct Baked {
 /// output texel's centre, with its own wrapping), on up to one thread per core. `None` when
 /// neither texture is given.
 pub fn bake(input: &BakeInput) -> Option<Baked> {
-    let (w, h) = match (input.base, input.metal_rough) {
-        (Some(a), Some(b)) => (a.width.max(b.width), a.height.max(b.height)),
-        (Some(t), None) | (None, Some(t)) => (t.width, t.height),
-        (None, None) => return None,
-    };
+    let maps = [
+        input.base,
+        input.metal_rough,
+        input.specular,
+        input.specular_color,
+    ];
+    let (w, h) = maps
+        .iter()
+        .flatten()
+        .map(|t| (t.width, t.height))
+        .reduce(|a, b| (a.0.max(b.0), a.1.max(b.1)))?;
     let srgb = srgb_table();
     let texel = |x: u32, y: u32| -> ([u8; 4], [u8; 4]) {
         let uv = Vec2::new((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
@@ -105,10 +118,15 @@ pub fn bake(input: &BakeInput) -> Option<Baked> {
         let metallic = (input.metallic_factor * mr.z).clamp(0.0, 1.0);
         let roughness = (input.roughness_factor * mr.y).clamp(0.0, 1.0);
         let diffuse = base_texel.truncate() * diffuse_share(metallic, input.metal_share);
+        // The extension's textures scale the dielectric reflectance only: a metal's is its base.
+        let strength = input.specular.map_or(1.0, |t| bilinear(t, uv, None).w);
+        let tint = input
+            .specular_color
+            .map_or(Vec3::ONE, |t| bilinear(t, uv, Some(&srgb)).truncate());
         let specular = specular_color(
             input.base_factor * base_texel.truncate(),
             metallic,
-            input.f0,
+            (input.f0 * tint).min(Vec3::ONE) * strength,
         );
         let to_byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
         (
@@ -152,9 +170,10 @@ pub fn bake(input: &BakeInput) -> Option<Baked> {
             });
         }
     });
-    let wrap = input
-        .base
-        .or(input.metal_rough)
+    let wrap = maps
+        .iter()
+        .flatten()
+        .next()
         .map_or([WrapMode::Repeat; 2], |t| t.wrap);
     let made = |rgba8, srgb| {
         let mut t = TextureData::new(w, h, rgba8, srgb).expect("sized to w × h");
@@ -270,6 +289,8 @@ mod tests {
             base: Some(&base),
             metal_rough: Some(&mr),
             metal_share: METAL_DIFFUSE_SHARE,
+            specular: None,
+            specular_color: None,
         })
         .unwrap();
         let d = |x: i64| baked.diffuse.texel(x, 0);
@@ -300,6 +321,8 @@ mod tests {
             base: Some(&base),
             metal_rough: Some(&mr),
             metal_share: METAL_DIFFUSE_SHARE,
+            specular: None,
+            specular_color: None,
         };
         let baked = bake(&input).unwrap();
         assert_eq!((baked.diffuse.width, baked.diffuse.height), (4, 8));

@@ -149,8 +149,74 @@ pub fn tonemap(op: TonemapOperator, white: f64, c: DVec3) -> DVec3 {
             let a = x * 0.6;
             (a * (a * 2.51 + 0.03)) / (a * (a * 2.43 + 0.59) + 0.14)
         }
+        TonemapOperator::PbrNeutral => pbr_neutral(x),
+        TonemapOperator::AgX => agx(x),
     };
     o.clamp(DVec3::ZERO, DVec3::ONE)
+}
+
+/// Khronos PBR Neutral, from its specification (KhronosGroup/ToneMapping, 2024): the black
+/// offset, then above the compression start 0.8 − 0.04 the peak's rational roll-off to 1 and a
+/// desaturation of 0.15 toward it.
+pub fn pbr_neutral(x: DVec3) -> DVec3 {
+    const START: f64 = 0.8 - 0.04;
+    const DESATURATION: f64 = 0.15;
+    let low = x.min_element();
+    let offset = if low < 0.08 {
+        low - 6.25 * low * low
+    } else {
+        0.04
+    };
+    let c = x - DVec3::splat(offset);
+    let peak = c.max_element();
+    if peak < START {
+        return c;
+    }
+    let d = 1.0 - START;
+    let new_peak = 1.0 - d * d / (peak + d - START);
+    let g = 1.0 - 1.0 / (DESATURATION * (peak - new_peak) + 1.0);
+    (c * (new_peak / peak)).lerp(DVec3::splat(new_peak), g)
+}
+
+/// AgX's base look in linear sRGB (Sobotka's definition, as Blender ships it): the inset matrix,
+/// a log2 encoding over [−12.47393, 4.026069] stops, the contrast sigmoid — here its published
+/// sixth-order polynomial fit (Wrensch 2023), the curve itself being a LUT — and the outset
+/// matrix. The result is a display-encoded value; it is decoded with the sRGB curve so that
+/// the stack's closing sRGB encode writes exactly that value.
+pub fn agx(x: DVec3) -> DVec3 {
+    const MIN_EV: f64 = -12.47393;
+    const MAX_EV: f64 = 4.026069;
+    let inset = glam::DMat3::from_cols(
+        DVec3::new(0.842479062253094, 0.0423282422610123, 0.0423756549057051),
+        DVec3::new(0.0784335999999992, 0.878468636469772, 0.0784336),
+        DVec3::new(0.0792237451477643, 0.0791661274605434, 0.879142973793104),
+    );
+    let outset = glam::DMat3::from_cols(
+        DVec3::new(1.19687900512017, -0.0528968517574562, -0.0529716355144438),
+        DVec3::new(-0.0980208811401368, 1.15190312990417, -0.0980434501171241),
+        DVec3::new(-0.0990297440797205, -0.0989611768448433, 1.15107367264116),
+    );
+    let encode = |v: f64| (v.max(1e-10).log2().clamp(MIN_EV, MAX_EV) - MIN_EV) / (MAX_EV - MIN_EV);
+    let sigmoid = |e: f64| {
+        [15.5, -40.14, 31.96, -6.868, 0.4298, 0.1191, -0.00232]
+            .iter()
+            .fold(0.0, |acc, k| acc * e + k)
+    };
+    let v = inset * x;
+    let s = DVec3::new(
+        sigmoid(encode(v.x)),
+        sigmoid(encode(v.y)),
+        sigmoid(encode(v.z)),
+    );
+    let display = (outset * s).clamp(DVec3::ZERO, DVec3::ONE);
+    let decode = |v: f64| {
+        if v <= 0.04045 {
+            v / 12.92
+        } else {
+            ((v + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    DVec3::new(decode(display.x), decode(display.y), decode(display.z))
 }
 
 fn separable(img: &Image, weights: &[f64], horizontal: bool) -> Image {
@@ -627,4 +693,65 @@ pub fn run_stack(
             ]
         })
         .to_hdr())
+}
+
+#[cfg(test)]
+mod tonemap_tests {
+    use super::*;
+
+    #[test]
+    fn pbr_neutral_keeps_base_colours_and_rolls_highlights_to_white() {
+        // Under the knee a colour loses only the 0.04 black offset (less where it is darker).
+        let c = pbr_neutral(DVec3::new(0.6, 0.3, 0.1));
+        assert!(
+            (c - DVec3::new(0.56, 0.26, 0.06)).abs().max_element() < 1e-12,
+            "{c}"
+        );
+        assert_eq!(pbr_neutral(DVec3::ZERO), DVec3::ZERO);
+        // Above it the peak approaches 1 and the colour goes toward white.
+        let bright = pbr_neutral(DVec3::new(65504.0, 1.0, 0.0));
+        assert!(bright.x <= 1.0 && bright.x > 0.999, "{bright}");
+        assert!(bright.z > 0.99, "not desaturated: {bright}");
+        // Monotonic on grey, and continuous at the knee.
+        let mut last = -1.0;
+        for i in 0..=4000 {
+            let g = pbr_neutral(DVec3::splat(i as f64 * 1e-3)).x;
+            assert!(g >= last, "not monotonic at {i}");
+            assert!(g - last < 2e-3 || i == 0, "a jump at {i}");
+            last = g;
+        }
+    }
+
+    #[test]
+    fn agx_maps_black_grey_and_white_as_its_definition_says() {
+        // Black to (near) black; middle grey 0.18 sits at 0.61 of the log range, which the
+        // sigmoid takes to about half the display's range; the f16 ceiling to white; a bright
+        // saturated red toward white with its hue kept.
+        assert!(agx(DVec3::ZERO).max_element() < 1e-3);
+        let grey = agx(DVec3::splat(0.18));
+        let encoded = linear_to_srgb_f64(grey.x);
+        assert!((encoded - 0.5).abs() < 0.02, "0.18 → {encoded}");
+        assert!(
+            (grey.x - grey.z).abs() < 1e-3,
+            "grey is not neutral: {grey}"
+        );
+        let top = agx(DVec3::splat(65504.0));
+        assert!(top.min_element() > 0.97, "{top}");
+        let red = agx(DVec3::new(20.0, 0.5, 0.5));
+        assert!(red.x > red.y && red.y > 0.2, "{red}");
+        let mut last = -1.0;
+        for i in 0..=2000 {
+            let g = agx(DVec3::splat((i as f64 * 0.01 - 14.0).exp2())).x;
+            assert!(g >= last - 1e-12, "not monotonic at {i}");
+            last = g;
+        }
+    }
+
+    fn linear_to_srgb_f64(v: f64) -> f64 {
+        if v <= 0.0031308 {
+            v * 12.92
+        } else {
+            1.055 * v.powf(1.0 / 2.4) - 0.055
+        }
+    }
 }

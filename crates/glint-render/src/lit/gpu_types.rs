@@ -100,7 +100,8 @@ pub(crate) struct GpuMaterial {
     /// that read the second UV set ([`glint_scene::UvSets::bits`]).
     pub(crate) extra: Vec4,
     /// The UV transform's rows: uv' = (dot(row0.xyz, (uv, 1)), dot(row1.xyz, (uv, 1))); row0.w:
-    /// the specular strength, the environment's reflectance at grazing views.
+    /// the specular strength, the environment's reflectance at grazing views; row1.w: how far
+    /// vertex colours tint the highlight.
     pub(crate) uv_rows: [Vec4; 2],
 }
 
@@ -134,7 +135,12 @@ impl GpuMaterial {
                         t.translation.x,
                         finite(m.specular_strength, 0.0).max(0.0),
                     ),
-                    Vec4::new(t.matrix2.x_axis.y, t.matrix2.y_axis.y, t.translation.y, 0.0),
+                    Vec4::new(
+                        t.matrix2.x_axis.y,
+                        t.matrix2.y_axis.y,
+                        t.translation.y,
+                        m.vertex_color_specular(),
+                    ),
                 ]
             },
         }

@@ -110,7 +110,8 @@ struct Material {
     // second UV set (bits: base 1, normal 2, specular 4, emissive 8, occlusion 16).
     extra: vec4<f32>,
     // The UV transform's rows: uv' = (dot(row0.xyz, (uv, 1)), dot(row1.xyz, (uv, 1))); row0.w:
-    // the specular strength, which the environment's reflection reaches at grazing views.
+    // the specular strength, which the environment's reflection reaches at grazing views;
+    // row1.w: how far vertex colours tint the highlight.
     uv_row0: vec4<f32>,
     uv_row1: vec4<f32>,
 }
@@ -275,6 +276,8 @@ struct VertexOut {
 //#if VERTEX_EXTRA
     @location(12) uv1: vec2<f32>,
     @location(13) color: vec4<f32>,
+    // mix(1, colour, the material's tint): linear in the colour, so interpolating it is exact.
+    @location(15) specular_tint: vec3<f32>,
 //#endif
 //#if ENVIRONMENT
     @location(14) @interpolate(flat) grazing_reflectance: f32,
@@ -338,6 +341,7 @@ fn vs_main(
 //#if VERTEX_EXTRA
     out.uv1 = in.uv1;
     out.color = in.color;
+    out.specular_tint = mix(vec3<f32>(1.0), in.color.rgb, material.uv_row1.w);
 //#endif
 //#if UV_TRANSFORM
     // Affine, so transforming the vertices' coordinates is exact for every fragment.
@@ -786,6 +790,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
 //#endif
 //#if VERTEX_EXTRA
     m.albedo *= in.color.rgb;
+    m.specular *= in.specular_tint;
 //#endif
 //#if SPECULAR_MAP
     let specular_texel = textureSample(specular_map, specular_sampler, map_uv(in, 4u));

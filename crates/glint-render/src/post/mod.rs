@@ -665,12 +665,7 @@ mod tests {
         }
         checked += validate_passes(&PostStack::new(per_pixel.clone()));
         // Each tonemap operator is a function of its own.
-        for operator in [
-            TonemapOperator::None,
-            TonemapOperator::Reinhard,
-            TonemapOperator::ReinhardExtended,
-            TonemapOperator::AcesFilmic,
-        ] {
+        for operator in TonemapOperator::ALL {
             let tonemap = Tonemap {
                 operator,
                 ..Default::default()

@@ -23,6 +23,8 @@ fn tonemap_function(op: TonemapOperator) -> &'static str {
         TonemapOperator::Reinhard => "tonemap_reinhard",
         TonemapOperator::ReinhardExtended => "tonemap_reinhard_extended",
         TonemapOperator::AcesFilmic => "tonemap_aces",
+        TonemapOperator::PbrNeutral => "tonemap_pbr_neutral",
+        TonemapOperator::AgX => "tonemap_agx",
     }
 }
 
