@@ -1,10 +1,14 @@
-//! Loads any .gltf / .glb file into a world and renders it headless (a camera and a light are
-//! added where the file has none).
+//! Loads any .gltf / .glb file into a world and renders it headless, lit as glTF viewers light
+//! a model (a camera is added where the file has none).
 //!
 //!     cargo run --release --example gltf_viewer -- assets/scenes/bumps.gltf --headless --frames 1 --size 800x600 --out bumps.png
 //!
-//! Models are lit by the project's sky (`--environment sky`, the default), by an `.hdr` file
-//! (`--environment FILE.hdr`), or by a constant ambient light (`--environment none`).
+//! Models are lit by a neutral studio (`--environment studio`, the default), the project's sky
+//! (`--environment sky`), an `.hdr` file (`--environment FILE.hdr`), or a sun and a constant
+//! ambient light (`--environment none`). Under an environment nothing else lights the model
+//! unless `--sun` adds the loader's default sun; the environment's intensity makes a white
+//! surface facing up reflect 0.8 (`glint::viewer`), and the curve is PBR Neutral, as in the
+//! Khronos glTF Sample Viewer (`--tonemap` picks another).
 //!
 //! A file's animation plays on the fixed 60 Hz step: `--frames N` renders frame N, which is
 //! exactly 1/60 × (N − 1) s into the clip (`--clip` picks another clip of the file).
@@ -12,6 +16,7 @@
 use clap::Parser;
 use glint::assets::{LoadOptions, load_gltf};
 use glint::prelude::*;
+use glint::viewer::{ViewerEnvironment, ViewerLighting};
 
 #[derive(Parser)]
 #[command(about = "Render a glTF 2.0 file with Glint")]
@@ -37,13 +42,27 @@ struct Args {
     /// tonemapping.
     #[arg(long)]
     motion_blur: bool,
-    /// Light from the sky: `sky` (the project's own, the default), `none` (a constant ambient
-    /// instead), or an equirectangular Radiance `.hdr` file.
-    #[arg(long, default_value = "sky")]
+    /// Light from around: `studio` (a neutral grey studio, the default), `sky` (the project's
+    /// own), `none` (a sun and a constant ambient instead), or an equirectangular Radiance
+    /// `.hdr` file.
+    #[arg(long, default_value = "studio")]
     environment: String,
-    /// The environment's intensity.
-    #[arg(long, default_value_t = 1.0)]
-    environment_intensity: f32,
+    /// The environment's intensity (default: a white surface facing up reflects 0.8).
+    #[arg(long)]
+    environment_intensity: Option<f32>,
+    /// Keep the loader's sun under an environment too (where the file has no light).
+    #[arg(long)]
+    sun: bool,
+    /// The tonemapping curve: none, reinhard, reinhard-extended, aces, pbr-neutral, agx.
+    #[arg(long, default_value = "pbr-neutral", value_parser = tonemap_curve)]
+    tonemap: TonemapOperator,
+}
+
+fn tonemap_curve(name: &str) -> Result<TonemapOperator, String> {
+    TonemapOperator::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = TonemapOperator::ALL.iter().map(|op| op.name()).collect();
+        format!("no curve \"{name}\"; one of {}", names.join(", "))
+    })
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -81,29 +100,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for w in &loaded.warnings {
         println!("  warning: {w}");
     }
-    match args.environment.as_str() {
-        "none" => {
-            world.spawn((AmbientLight {
-                color: Vec3::ONE,
-                intensity: 0.3,
-            },));
-        }
-        "sky" => {
-            world.spawn((
-                Environment::sky(Sky::default()).with_intensity(args.environment_intensity),
-            ));
-        }
+    let environment = match args.environment.as_str() {
+        "none" => ViewerEnvironment::Ambient,
+        "studio" => ViewerEnvironment::Studio,
+        "sky" => ViewerEnvironment::Sky,
         file => match glint::assets::load_environment(file) {
-            Ok(map) => {
-                world.spawn((
-                    Environment::from_map(map).with_intensity(args.environment_intensity),
-                ));
-            }
+            Ok(map) => ViewerEnvironment::Map(map),
             Err(e) => {
                 eprintln!("glint: {e}");
                 std::process::exit(1);
             }
         },
+    };
+    let lighting = ViewerLighting {
+        environment,
+        sun: args.sun,
+        intensity: args.environment_intensity,
+        tonemap: args.tonemap,
+    };
+    if let Some(intensity) = lighting.apply(&mut world, loaded.default_light) {
+        println!(
+            "environment {} at intensity {intensity:.3}",
+            args.environment
+        );
     }
     for player in world.query_mut::<&mut AnimationPlayer>() {
         if args.clip >= player.rig.clips.len() {
@@ -121,11 +140,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for camera in world.query_mut::<&mut Camera>() {
         camera.exposure = args.exposure;
         camera.size = UVec2::new(args.size.0, args.size.1);
-        camera.post = if args.motion_blur {
-            PostStack::new([MotionBlur::default().into(), Tonemap::default().into()])
-        } else {
-            PostStack::new([Tonemap::default().into()])
-        };
+        if args.motion_blur {
+            camera.post.effects.insert(0, MotionBlur::default().into());
+        }
     }
     let mut app = Headless::new(world)?;
     let image = app.render_frame(args.frames.saturating_sub(1), animate)?;

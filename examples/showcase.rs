@@ -1,5 +1,5 @@
 //! The showcase: lit spheres of rising shininess, moving cubes, coloured point lights, and the
-//! full post stack (bloom, motion blur, depth of field, ACES, vignette). In a window: drag to
+//! full post stack (bloom, motion blur, depth of field, PBR Neutral, vignette). In a window: drag to
 //! orbit, scroll to zoom, F1 inspector (lights, materials, camera, the post stack), F2 vsync,
 //! F12 screenshot. Headless with the usual flags (`--inspector` draws the inspector into the frame):
 //!
@@ -16,12 +16,29 @@ struct Args {
     /// Render the scene without its post stack (the lit pass clamped to the output).
     #[arg(long)]
     plain: bool,
+    /// The tonemapping curve: none, reinhard, reinhard-extended, aces, pbr-neutral (the
+    /// default), agx.
+    #[arg(long, value_parser = tonemap_curve)]
+    tonemap: Option<glint::prelude::TonemapOperator>,
+}
+
+fn tonemap_curve(name: &str) -> Result<glint::prelude::TonemapOperator, String> {
+    glint::prelude::TonemapOperator::from_name(name).ok_or_else(|| format!("no curve \"{name}\""))
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let args = Args::parse();
-    let (mut app, _camera) = glint::showcase::app(args.options, args.plain);
+    let (mut app, camera) = glint::showcase::app(args.options, args.plain);
+    if let Some(operator) = args.tonemap
+        && let Ok(mut camera) = app.world.get::<&mut glint::prelude::Camera>(camera)
+    {
+        for effect in &mut camera.post.effects {
+            if let glint::prelude::PostEffect::Tonemap(tonemap) = effect {
+                tonemap.operator = operator;
+            }
+        }
+    }
     if app.options.headless {
         let frames = app.options.frames.unwrap_or(60);
         let image = app.run_headless(frames)?;

@@ -162,6 +162,49 @@ fn gltf_viewer_headless() {
 }
 
 #[test]
+fn gltf_viewer_lights_and_tonemaps_as_asked() {
+    // The defaults (the studio alone, PBR Neutral) against the sky with the loader's sun and
+    // AgX: each runs cleanly and deterministically, and they differ.
+    let boxes = "assets/scenes/vertex_colors.gltf";
+    let studio = check(
+        "gltf_viewer",
+        &[boxes, "--headless", "--size", "96x72"],
+        (96, 72),
+    );
+    let sky = check(
+        "gltf_viewer",
+        &[
+            boxes,
+            "--headless",
+            "--size",
+            "96x72",
+            "--environment",
+            "sky",
+            "--sun",
+            "--tonemap",
+            "agx",
+        ],
+        (96, 72),
+    );
+    assert!(
+        studio != sky,
+        "--environment sky --sun --tonemap agx changed nothing"
+    );
+    // An unknown curve is a clear error that lists the curves.
+    let output = Command::new(example("gltf_viewer"))
+        .args([boxes, "--headless", "--tonemap", "filmic"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(
+        stderr.contains("pbr-neutral") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn gltf_viewer_plays_a_files_animation() {
     // Frame N is the animation at N − 1 steps: deterministic (`check` runs it twice), and a
     // different picture from frame 1 as the cubes move.

@@ -526,3 +526,91 @@ fn vertex_colours_show_with_and_without_a_material() {
         );
     }
 }
+
+/// `path` as `gltf_viewer` renders it by default (`glint::viewer`), and the same without its
+/// meshes: the model's pixels are where the two differ.
+fn viewer_render(r: &mut Renderer, path: &Path, size: UVec2) -> glint::viewer::ColourStats {
+    let mut render = |with_model: bool| {
+        let mut world = World::new();
+        let options = LoadOptions {
+            size,
+            metal_diffuse_share: 0.0,
+            ..Default::default()
+        };
+        let loaded = load_gltf(path, &mut world, &options).unwrap();
+        glint::viewer::ViewerLighting::default().apply(&mut world, loaded.default_light);
+        if !with_model {
+            let meshes: Vec<Entity> = world
+                .query::<(Entity, &Mesh)>()
+                .iter()
+                .map(|(e, _)| e)
+                .collect();
+            meshes.into_iter().for_each(|e| world.despawn(e).unwrap());
+        }
+        let frames = r.render(&extract(&world, &Time::default())).unwrap();
+        assert_hdr_sane(r, frames[0].camera);
+        r.read_output(frames[0].camera).unwrap()
+    };
+    let (with, without) = (render(true), render(false));
+    glint::viewer::ColourStats::of_render(&with, &without)
+}
+
+#[test]
+fn the_viewer_shows_colours_as_authored() {
+    // Mean chroma (max − min of the 8-bit channels) over the model's pixels under the viewer's
+    // defaults: the vertex-colour boxes, and MultiUVTest, whose colours the sky and the extra sun
+    // washed out (its measured values are in docs/materials.md).
+    let mut r = renderer();
+    let size = UVec2::new(160, 120);
+    let boxes = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/vertex_colors.gltf");
+    let stats = viewer_render(&mut r, &boxes, size);
+    println!("vertex-colour boxes in the viewer: {stats:?}");
+    assert!(stats.pixels > 2000 && stats.chroma >= 30.0, "{stats:?}");
+    let Some(dir) = samples_dir() else {
+        eprintln!("../shared/gltf-samples is absent: MultiUVTest not checked");
+        return;
+    };
+    let stats = viewer_render(&mut r, &dir.join("MultiUVTest/glTF/MultiUVTest.gltf"), size);
+    println!("MultiUVTest in the viewer: {stats:?}");
+    assert!(stats.pixels > 1000 && stats.chroma >= 30.0, "{stats:?}");
+}
+
+#[test]
+fn a_white_surface_facing_up_reflects_the_viewers_calibrated_level() {
+    // A white, highlight-free plane seen from above under each viewer environment: its HDR value
+    // is WHITE_FACING_UP (0.8) in luminance, within the f16 target's rounding.
+    use glint::viewer::{ViewerEnvironment, ViewerLighting, WHITE_FACING_UP};
+    let mut r = renderer();
+    for environment in [ViewerEnvironment::Studio, ViewerEnvironment::Sky] {
+        let mut world = World::new();
+        world.spawn((
+            Camera::default().with_size(32, 32),
+            Transform::looking_at(Vec3::new(0.0, 3.0, 0.01), Vec3::ZERO, Vec3::Y),
+        ));
+        world.spawn((
+            Transform::default(),
+            Mesh::new(MeshData::plane(20.0, 1)),
+            Material {
+                base_color: Vec3::ONE,
+                specular_strength: 0.0,
+                ambient: 0.0,
+                ..Material::default()
+            },
+        ));
+        let lighting = ViewerLighting {
+            environment: environment.clone(),
+            tonemap: TonemapOperator::None,
+            ..Default::default()
+        };
+        lighting.apply(&mut world, None);
+        let frames = r.render(&extract(&world, &Time::default())).unwrap();
+        let hdr = r.read_scene_color(frames[0].camera).unwrap();
+        let p = hdr.get(16, 16);
+        let y = 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+        println!("{environment:?}: white facing up reflects {p:?}, luminance {y:.4}");
+        assert!(
+            (y as f64 - WHITE_FACING_UP).abs() < 0.01,
+            "{environment:?}: {y} instead of {WHITE_FACING_UP}"
+        );
+    }
+}

@@ -11,6 +11,7 @@ pub mod label;
 pub mod scenes;
 pub mod showcase;
 pub mod test_images;
+pub mod viewer;
 
 pub use glint_app as app;
 pub use glint_assets as assets;
