@@ -20,6 +20,10 @@ struct Args {
     /// default), agx.
     #[arg(long, value_parser = tonemap_curve)]
     tonemap: Option<glint::prelude::TonemapOperator>,
+    /// Add an afterimage (a history effect: each frame keeps this share of the last) at the
+    /// head of the stack.
+    #[arg(long, value_name = "PERSISTENCE")]
+    afterimage: Option<f32>,
 }
 
 fn tonemap_curve(name: &str) -> Result<glint::prelude::TonemapOperator, String> {
@@ -30,13 +34,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let args = Args::parse();
     let (mut app, camera) = glint::showcase::app(args.options, args.plain);
-    if let Some(operator) = args.tonemap
-        && let Ok(mut camera) = app.world.get::<&mut glint::prelude::Camera>(camera)
-    {
-        for effect in &mut camera.post.effects {
-            if let glint::prelude::PostEffect::Tonemap(tonemap) = effect {
-                tonemap.operator = operator;
+    if let Ok(mut camera) = app.world.get::<&mut glint::prelude::Camera>(camera) {
+        if let Some(operator) = args.tonemap {
+            for effect in &mut camera.post.effects {
+                if let glint::prelude::PostEffect::Tonemap(tonemap) = effect {
+                    tonemap.operator = operator;
+                }
             }
+        }
+        if let Some(persistence) = args.afterimage {
+            let afterimage = glint::prelude::Afterimage {
+                persistence,
+                ..Default::default()
+            };
+            camera.post.effects.insert(0, afterimage.into());
         }
     }
     if app.options.headless {

@@ -44,7 +44,6 @@ pub const VSYNC_KEY: KeyCode = KeyCode::F2;
 pub const CAPTURE_KEY: KeyCode = KeyCode::F12;
 
 /// Everything the app reports instead of panicking.
-#[derive(Debug)]
 pub enum AppError {
     /// The renderer failed.
     Render(RenderError),
@@ -54,6 +53,8 @@ pub enum AppError {
     Image(image::ImageError),
     /// A file or folder could not be written.
     Io(PathBuf, std::io::Error),
+    /// A sequence shard could not be set up or written (see [`crate::shard`]).
+    Shard(String),
 }
 
 impl std::fmt::Display for AppError {
@@ -63,7 +64,15 @@ impl std::fmt::Display for AppError {
             Self::Window(e) => write!(f, "window: {e}"),
             Self::Image(e) => write!(f, "image: {e}"),
             Self::Io(path, e) => write!(f, "{}: {e}", path.display()),
+            Self::Shard(e) => write!(f, "{e}"),
         }
+    }
+}
+
+/// As [`std::fmt::Display`]: a `main` that returns the error prints it as the user reads it.
+impl std::fmt::Debug for AppError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Display::fmt(self, f)
     }
 }
 
@@ -233,13 +242,106 @@ impl App {
         frames: u64,
     ) -> Result<RgbaImage, AppError> {
         let steps = frames.max(1);
-        // The inspector's statistics read every frame, and a sequence writes every frame.
-        let schedule = if self.inspector.visible || self.options.sequence.is_some() {
+        if let Some(dir) = self.options.sequence.clone() {
+            return self.run_sequence(renderer, steps, &dir);
+        }
+        // The inspector's statistics read every frame.
+        let schedule = if self.inspector.visible {
             RenderSchedule::every(steps)
         } else {
             RenderSchedule::last_of(&self.world, steps)
         };
         self.run_schedule(renderer, schedule)
+    }
+
+    /// A sequence of `steps` frames into `dir`, or with `options.shard` its shard's range
+    /// (after the warm-up its first frame needs), then the manifest (see [`crate::shard`]).
+    fn run_sequence(
+        &mut self,
+        renderer: &mut Renderer,
+        steps: u64,
+        dir: &std::path::Path,
+    ) -> Result<RgbaImage, AppError> {
+        let shard = match &self.options.shard {
+            Some(spec) => spec
+                .resolve(|name| std::env::var(name).ok())
+                .map_err(AppError::Shard)?,
+            None => crate::shard::Shard {
+                index: 0,
+                count: 1,
+                source: "a whole run".into(),
+            },
+        };
+        let range = shard.range(steps);
+        let history = crate::headless::history_frames(&self.world);
+        if self.options.shard.is_some() {
+            println!(
+                "shard {}/{} (index from {}): frames {}..={} of {steps}, after {} of warm-up",
+                shard.index,
+                shard.count,
+                shard.source,
+                range.start + 1,
+                range.end,
+                history.min(range.start)
+            );
+        }
+        let schedule = RenderSchedule {
+            steps: range.end,
+            // Every frame of the range, and the warm-up a history effect needs before it.
+            first_rendered: if self.inspector.visible {
+                0
+            } else {
+                range.start.saturating_sub(history)
+            },
+        };
+        std::fs::create_dir_all(dir).map_err(|e| AppError::Io(dir.to_path_buf(), e))?;
+        let mut written = std::collections::BTreeMap::new();
+        let last =
+            self.run_schedule_writing(renderer, schedule, Some((dir, range.start, &mut written)));
+        let last = match last {
+            Err(AppError::Render(RenderError::NoCamera)) if range.is_empty() => {
+                RgbaImage::new(self.options.size.0, self.options.size.1)
+            }
+            other => other?,
+        };
+        let info = renderer.context().adapter.get_info();
+        let mut args: Vec<String> = Vec::new();
+        let mut skip = false;
+        // The settings every shard shares: not where it writes, nor which shard it is.
+        for arg in std::env::args().skip(1) {
+            if std::mem::take(&mut skip) {
+                continue;
+            }
+            let flag = arg.split('=').next().unwrap_or_default();
+            if ["--shard", "--out", "--sequence"].contains(&flag) {
+                skip = !arg.contains('=');
+                continue;
+            }
+            args.push(arg);
+        }
+        let program = std::env::args()
+            .next()
+            .map(|p| {
+                std::path::Path::new(&p)
+                    .file_stem()
+                    .map_or(p.clone(), |s| s.to_string_lossy().to_string())
+            })
+            .unwrap_or_default();
+        let cx = crate::shard::ManifestContext {
+            frames: steps,
+            adapter: renderer.adapter_name(),
+            driver: format!("{} {}", info.driver, info.driver_info),
+            settings: serde_json::json!({
+                "program": program,
+                "args": args,
+                "size": [self.options.size.0, self.options.size.1],
+                "history_frames": history,
+            }),
+            written: &written,
+        };
+        let manifest = crate::shard::write_manifest(dir, &shard, &cx).map_err(AppError::Shard)?;
+        log::info!("wrote {}", manifest.display());
+        Ok(last)
     }
 
     /// Runs `schedule` and returns its last frame (see [`App::run_headless`]).
@@ -248,11 +350,22 @@ impl App {
         renderer: &mut Renderer,
         schedule: RenderSchedule,
     ) -> Result<RgbaImage, AppError> {
+        self.run_schedule_writing(renderer, schedule, None)
+    }
+
+    /// [`App::run_schedule`], writing every frame from step `from` on into `dir` (and
+    /// recording each in `written`: frame number → file, SHA-256).
+    fn run_schedule_writing(
+        &mut self,
+        renderer: &mut Renderer,
+        schedule: RenderSchedule,
+        mut sequence: Option<(
+            &std::path::Path,
+            u64,
+            &mut std::collections::BTreeMap<u64, (String, String)>,
+        )>,
+    ) -> Result<RgbaImage, AppError> {
         let screen = UVec2::new(self.options.size.0, self.options.size.1);
-        let sequence = self.options.sequence.clone();
-        if let Some(dir) = &sequence {
-            std::fs::create_dir_all(dir).map_err(|e| AppError::Io(dir.clone(), e))?;
-        }
         let mut last = None;
         schedule.run(|i, render| {
             self.step();
@@ -268,16 +381,18 @@ impl App {
                 self.draw_headless_screen(renderer, screen, &frames);
             }
             // Only written frames are read back.
-            if sequence.is_none() && i + 1 < schedule.steps {
+            let writes = sequence.as_ref().is_some_and(|(_, from, _)| i >= *from);
+            if !writes && i + 1 < schedule.steps {
                 return Ok(());
             }
             let image = match &self.headless_screen {
                 Some(drawn) if with_ui => drawn.target.read(renderer.context())?,
                 _ => composite(renderer, &self.world, &frames, screen)?,
             };
-            if let Some(dir) = &sequence {
-                let path = dir.join(format!("frame_{:05}.png", self.time.frame));
-                image.save(&path)?;
+            if let Some((dir, _, written)) = sequence.as_mut().filter(|_| writes) {
+                let file = crate::shard::frame_file(self.time.frame);
+                let sha = crate::shard::write_frame(&image, dir, &file).map_err(AppError::Shard)?;
+                written.insert(self.time.frame, (file, sha));
             }
             last = Some(image);
             Ok::<_, AppError>(())

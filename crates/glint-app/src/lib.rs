@@ -25,6 +25,7 @@ pub mod inspector;
 pub mod options;
 pub mod overlay;
 pub mod screen;
+pub mod shard;
 mod wall_clock;
 
 pub use app::{App, AppError, WindowHook};

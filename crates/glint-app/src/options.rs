@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use clap::Parser;
 
-/// `--headless --frames N --size WxH --out FILE.png` (plus `--sequence DIR`, `--no-vsync`,
-/// `--inspector`).
+/// `--headless --frames N --size WxH --out FILE.png` (plus `--sequence DIR`, `--shard I/N`,
+/// `--no-vsync`, `--inspector`).
 #[derive(Clone, Debug, Parser)]
 pub struct Options {
     /// Render offscreen (no window) and write the last frame to --out.
@@ -25,6 +25,12 @@ pub struct Options {
     /// index). Without it, only the frames the written one depends on are rendered.
     #[arg(long, value_name = "DIR")]
     pub sequence: Option<PathBuf>,
+    /// With --sequence: render only shard I of N, a contiguous range of the frames (with the
+    /// warm-up a history effect needs before it), and write a manifest beside them. I may be
+    /// `auto`: read from JOB_COMPLETION_INDEX, SLURM_ARRAY_TASK_ID or
+    /// AWS_BATCH_JOB_ARRAY_INDEX (a job array's task index). `glint-merge DIR` checks the whole.
+    #[arg(long, value_name = "I/N", value_parser = crate::shard::parse_shard, requires = "sequence")]
+    pub shard: Option<crate::shard::ShardSpec>,
     /// Present without waiting for vertical sync (toggle at run time with F2).
     #[arg(long)]
     pub no_vsync: bool,
@@ -42,6 +48,7 @@ impl Default for Options {
             size: (1280, 720),
             out: None,
             sequence: None,
+            shard: None,
             no_vsync: false,
             inspector: false,
         }
