@@ -59,13 +59,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .clone()
             .unwrap_or_else(|| "showcase.png".into());
         image.save(&out)?;
-        println!(
-            "wrote frame {} ({}×{}) to {}",
-            frames.saturating_sub(1),
-            image.width(),
-            image.height(),
-            out.display()
-        );
+        match &app.options.sequence {
+            // A shard's last frame is its range's, not the run's.
+            Some(dir) => println!(
+                "wrote the sequence into {} and its last frame to {}",
+                dir.display(),
+                out.display()
+            ),
+            None => println!(
+                "wrote frame {} ({}×{}) to {}",
+                frames.saturating_sub(1),
+                image.width(),
+                image.height(),
+                out.display()
+            ),
+        }
         return Ok(());
     }
     app.run()?;

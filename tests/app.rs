@@ -150,11 +150,15 @@ fn app_systems_see_one_step_per_headless_frame() {
             "frame_00001.png",
             "frame_00002.png",
             "frame_00003.png",
-            "frame_00004.png"
+            "frame_00004.png",
+            // A whole run is its own one shard: its manifest, which glint-merge checks.
+            "shard-0000-of-0001.json"
         ]
     );
     let written = image::open(dir.join("frame_00004.png")).unwrap().to_rgba8();
     assert!(written == image && image == last);
+    let merged = glint::app::shard::check_manifests(&dir).unwrap();
+    assert_eq!((merged.shards, merged.frames), (1, 4));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -116,3 +116,96 @@ fn the_quick_report_measures_every_study_and_its_defaults_hold() {
         assert_eq!(c["passed"], true, "stability case failed: {c}");
     }
 }
+
+/// `text` with what timings decide blanked: each study table's GPU-ms and notes cells (the
+/// front), and the verdict on the default (which reads the times).
+fn timings_aside_md(text: &str) -> String {
+    text.lines()
+        .map(|line| {
+            let cells: Vec<&str> = line.split('|').collect();
+            if cells.len() == 9 && !line.contains("---") {
+                let mut cells = cells.clone();
+                cells[2] = " ms ";
+                cells[7] = " notes ";
+                cells.join("|")
+            } else if line.starts_with("The default lies")
+                || line.starts_with("**The default is off")
+            {
+                "verdict".to_string()
+            } else {
+                line.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+fn timings_aside_json(mut v: serde_json::Value) -> serde_json::Value {
+    for study in v["studies"].as_array_mut().unwrap() {
+        let study = study.as_object_mut().unwrap();
+        study.remove("pareto");
+        study.remove("default_near_front");
+        for row in study["rows"].as_array_mut().unwrap() {
+            row["gpu_ms"] = serde_json::json!(0);
+        }
+    }
+    v
+}
+
+#[test]
+fn a_sharded_report_merges_into_what_one_run_writes() {
+    // Three studies and the stability suite, as one run and as three shards merged: the same
+    // report, timings aside (each run times its own GPU work), the same plots.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/report-shard-test");
+    let (whole, split) = (root.join("whole"), root.join("split"));
+    let _ = std::fs::remove_dir_all(&root);
+    let only = "Gaussian,Box blur,Kawase";
+    let run = |args: &[&str]| {
+        let out = Command::new(example("report"))
+            .args(args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env_remove("JOB_COMPLETION_INDEX")
+            .output()
+            .unwrap();
+        let said = String::from_utf8_lossy(&out.stderr).to_string();
+        (out.status.success(), said)
+    };
+    let w = whole.display().to_string();
+    let s = split.display().to_string();
+    assert!(run(&["--quick", "--only", only, "--out", &w]).0);
+    for i in 0..3 {
+        let shard = format!("{i}/3");
+        let (ok, said) = run(&["--quick", "--only", only, "--shard", &shard, "--out", &s]);
+        assert!(ok, "shard {shard}: {said}");
+        if i == 1 {
+            // Two of three shards: the merge says which one is missing.
+            let (ok, said) = run(&["--merge", &s]);
+            assert!(
+                !ok && said.contains("shard 2 of 3 has no partial result"),
+                "{said}"
+            );
+        }
+    }
+    let (ok, said) = run(&["--merge", &s]);
+    assert!(ok, "{said}");
+    let read = |dir: &Path, f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    assert_eq!(
+        timings_aside_md(&read(&whole, "report.md")),
+        timings_aside_md(&read(&split, "report.md"))
+    );
+    let json =
+        |dir: &Path| timings_aside_json(serde_json::from_str(&read(dir, "report.json")).unwrap());
+    assert_eq!(json(&whole), json(&split));
+    let svgs = |dir: &Path| {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().to_string())
+            .filter(|n| n.ends_with(".svg"))
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(svgs(&whole), svgs(&split));
+    assert_eq!(svgs(&whole).len(), 3);
+}

@@ -97,28 +97,34 @@ fn assert_merges(dir: &Path, frames: u64) {
 
 #[test]
 fn shards_write_the_bytes_of_one_whole_run() {
-    // 14 frames; with an afterimage of persistence 0.5 (a history effect: 21 frames of warm-up,
-    // so every later shard renders frames before its own) and without.
+    // 24 frames; with an afterimage of persistence 0.2 (a history effect, whose state depends
+    // on every frame before: each shard renders from the first frame) and without (each shard
+    // renders its own frames only).
     for (name, extra) in [
         ("plain", vec![]),
-        ("afterimage", vec!["--afterimage", "0.5"]),
+        ("afterimage", vec!["--afterimage", "0.2"]),
     ] {
         let whole = dir(&format!("{name}-whole"));
-        let args = sequence_args("14", &whole, &extra);
+        let args = sequence_args("24", &whole, &extra);
         showcase(&args.iter().map(String::as_str).collect::<Vec<_>>(), &[]);
         let reference = frames(&whole);
-        assert_eq!(reference.len(), 14, "{name}");
-        assert_merges(&whole, 14);
+        assert_eq!(reference.len(), 24, "{name}");
+        assert_merges(&whole, 24);
         for n in [1u64, 3, 4] {
             let split = dir(&format!("{name}-{n}"));
             for i in 0..n {
                 let spec = format!("{i}/{n}");
-                let mut args = sequence_args("14", &split, &extra);
+                let mut args = sequence_args("24", &split, &extra);
                 args.extend(["--shard".to_string(), spec]);
                 let said = showcase(&args.iter().map(String::as_str).collect::<Vec<_>>(), &[]);
                 assert!(said.contains(&format!("shard {i}/{n}")), "{said}");
+                if n == 4 && i == 3 {
+                    assert!(said.contains("frames 19..=24 of 24"), "{said}");
+                    let before = said.contains("rendering the 18 frames before them too");
+                    assert_eq!(before, name == "afterimage", "{said}");
+                }
             }
-            assert_merges(&split, 14);
+            assert_merges(&split, 24);
             let got = frames(&split);
             assert_eq!(got.len(), reference.len(), "{name}, {n} shards");
             for ((file, bytes), (_, want)) in got.iter().zip(&reference) {

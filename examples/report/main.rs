@@ -10,6 +10,7 @@
 //!
 //! `--quick` measures small sizes with few runs and small truths (the test suite runs it).
 
+mod merge;
 mod plot;
 mod stability;
 mod studies;
@@ -29,9 +30,23 @@ struct Args {
     /// Small sizes, few runs, small ground truths: for tests.
     #[arg(long)]
     quick: bool,
-    /// Only the studies whose name contains this.
+    /// Only the studies whose name contains this (or one of these, comma-separated).
     #[arg(long)]
     only: Option<String>,
+    /// Compute only shard I of N of the work (the studies and the stability suite, dealt out
+    /// in turn) into DIR/partial-IIII-of-NNNN.json; `--merge` writes the report from them. I
+    /// may be `auto` (JOB_COMPLETION_INDEX, SLURM_ARRAY_TASK_ID or AWS_BATCH_JOB_ARRAY_INDEX).
+    #[arg(long, value_name = "I/N", value_parser = glint::app::shard::parse_shard)]
+    shard: Option<glint::app::shard::ShardSpec>,
+    /// Write report.md, report.json and the plots into DIR from the partial results that
+    /// `--shard` runs left there, as one run writes them.
+    #[arg(long, value_name = "DIR", conflicts_with = "shard")]
+    merge: Option<PathBuf>,
+}
+
+/// Whether study `name` is chosen by `--only`.
+fn chosen_by(only: Option<&str>, name: &str) -> bool {
+    only.is_none_or(|o| o.split(',').any(|part| name.contains(part.trim())))
 }
 
 /// One setting of a study, measured.
@@ -131,6 +146,13 @@ impl Measured {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let args = Args::parse();
+    if let Some(dir) = &args.merge {
+        return merge::run(dir);
+    }
+    let shard = match &args.shard {
+        Some(spec) => Some(spec.resolve(|name| std::env::var(name).ok())?),
+        None => None,
+    };
     std::fs::create_dir_all(&args.out)?;
     let mut renderer = Renderer::headless()?;
     if !renderer.set_gpu_timing(true) {
@@ -141,14 +163,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     // Unfused, every effect's HDR result lands in a target the study reads.
     renderer.set_post_fusion(false);
-    let chosen: Vec<&'static studies::Study> = studies::STUDIES
+    let all_chosen: Vec<&'static studies::Study> = studies::STUDIES
         .iter()
-        .filter(|s| {
-            args.only
-                .as_ref()
-                .is_none_or(|o| s.name.contains(o.as_str()))
-        })
+        .filter(|s| chosen_by(args.only.as_deref(), s.name))
         .collect();
+    // A shard takes every N-th unit of work, the stability suite being the last unit.
+    let mine = |unit: usize| {
+        shard
+            .as_ref()
+            .is_none_or(|s| unit as u64 % s.count == s.index)
+    };
+    let chosen: Vec<&'static studies::Study> = all_chosen
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| mine(*i))
+        .map(|(_, s)| *s)
+        .collect();
+    let runs_stability = mine(all_chosen.len());
     let progress = indicatif::ProgressBar::new(chosen.len() as u64 + 1);
     progress.set_style(indicatif::ProgressStyle::with_template(
         "{bar:30} {pos}/{len} {msg} ({elapsed})",
@@ -167,30 +198,69 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         measured.push(Measured { study, rows });
         bench.progress.inc(1);
     }
-    bench.progress.set_message("stability suite");
-    let stability = stability::run(&mut bench);
+    let stability = if runs_stability {
+        bench.progress.set_message("stability suite");
+        Some(stability::run(&mut bench))
+    } else {
+        None
+    };
     bench.progress.inc(1);
     bench.progress.finish_and_clear();
 
     let adapter = bench.renderer.adapter_name();
     let revision = git_revision();
     let date = today();
-    for m in &measured {
-        plot::write(&args.out.join(format!("{}.svg", m.study.slug)), m)?;
+    if let Some(shard) = &shard {
+        let partial = merge::Partial {
+            shard: (shard.index, shard.count),
+            quick: args.quick,
+            only: args.only.clone(),
+            adapter,
+            revision,
+            date,
+            measured,
+            stability,
+        };
+        let path = args.out.join(partial.file_name());
+        std::fs::write(&path, serde_json::to_string_pretty(&partial.to_json())?)?;
+        println!(
+            "shard {}/{} (index from {}): wrote {}",
+            shard.index,
+            shard.count,
+            shard.source,
+            path.display()
+        );
+        return Ok(());
+    }
+    let stability = stability.unwrap_or_default();
+    write_report(
+        &args.out, &measured, &stability, &adapter, &revision, &date, args.quick,
+    )
+}
+
+/// Writes report.md, report.json and one SVG per study into `out`, and says what it found.
+pub fn write_report(
+    out: &std::path::Path,
+    measured: &[Measured],
+    stability: &[stability::Case],
+    adapter: &str,
+    revision: &str,
+    date: &str,
+    quick: bool,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let args_out = out;
+    for m in measured {
+        plot::write(&args_out.join(format!("{}.svg", m.study.slug)), m)?;
     }
     std::fs::write(
-        args.out.join("report.md"),
-        markdown(
-            &measured, &stability, &adapter, &revision, &date, args.quick,
-        ),
+        args_out.join("report.md"),
+        markdown(measured, stability, adapter, revision, date, quick),
     )?;
     std::fs::write(
-        args.out.join("report.json"),
-        serde_json::to_string_pretty(&json(
-            &measured, &stability, &adapter, &revision, &date, args.quick,
-        ))?,
+        args_out.join("report.json"),
+        serde_json::to_string_pretty(&json(measured, stability, adapter, revision, date, quick))?,
     )?;
-    for m in &measured {
+    for m in measured {
         let verdict = match m.default_near_front() {
             Some(true) => "default on the front",
             Some(false) => "DEFAULT OFF THE FRONT",
@@ -205,7 +275,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!(
         "wrote {} on {adapter}",
-        args.out.join("report.md").display()
+        args_out.join("report.md").display()
     );
     Ok(())
 }

@@ -8,8 +8,8 @@ use glint::scene::Teleported;
 use super::Bench;
 
 pub struct Case {
-    pub name: &'static str,
-    pub checked: &'static str,
+    pub name: String,
+    pub checked: String,
     pub passed: bool,
     pub detail: String,
 }
@@ -89,8 +89,8 @@ fn render_check(b: &mut Bench, world: &World, time: &Time) -> (bool, String) {
 
 fn case(name: &'static str, checked: &'static str, (passed, detail): (bool, String)) -> Case {
     Case {
-        name,
-        checked,
+        name: name.to_string(),
+        checked: checked.to_string(),
         passed,
         detail,
     }

@@ -69,6 +69,14 @@ impl std::fmt::Display for AppError {
     }
 }
 
+/// Where a sequence writes: the folder, the first step written, and the frames written so far
+/// (frame number → file, SHA-256).
+type SequenceOut<'a> = (
+    &'a std::path::Path,
+    u64,
+    &'a mut std::collections::BTreeMap<u64, (String, String)>,
+);
+
 /// As [`std::fmt::Display`]: a `main` that returns the error prints it as the user reads it.
 impl std::fmt::Debug for AppError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -276,23 +284,31 @@ impl App {
         let history = crate::headless::history_frames(&self.world);
         if self.options.shard.is_some() {
             println!(
-                "shard {}/{} (index from {}): frames {}..={} of {steps}, after {} of warm-up",
+                "shard {}/{} (index from {}): frames {}..={} of {steps}",
                 shard.index,
                 shard.count,
                 shard.source,
                 range.start + 1,
                 range.end,
-                history.min(range.start)
+            );
+        }
+        // A history effect's state depends on every frame before (its warm-up is near-exact
+        // only, see `PostStack::history_frames`): a shard then renders from the first frame,
+        // and writes exactly the bytes of a whole run. Without one it starts at its range.
+        let first_rendered = if history > 0 || self.inspector.visible {
+            0
+        } else {
+            range.start
+        };
+        if self.options.shard.is_some() && first_rendered < range.start {
+            println!(
+                "  rendering the {} frames before them too (a history effect reads them)",
+                range.start - first_rendered
             );
         }
         let schedule = RenderSchedule {
             steps: range.end,
-            // Every frame of the range, and the warm-up a history effect needs before it.
-            first_rendered: if self.inspector.visible {
-                0
-            } else {
-                range.start.saturating_sub(history)
-            },
+            first_rendered,
         };
         std::fs::create_dir_all(dir).map_err(|e| AppError::Io(dir.to_path_buf(), e))?;
         let mut written = std::collections::BTreeMap::new();
@@ -359,11 +375,7 @@ impl App {
         &mut self,
         renderer: &mut Renderer,
         schedule: RenderSchedule,
-        mut sequence: Option<(
-            &std::path::Path,
-            u64,
-            &mut std::collections::BTreeMap<u64, (String, String)>,
-        )>,
+        mut sequence: Option<SequenceOut<'_>>,
     ) -> Result<RgbaImage, AppError> {
         let screen = UVec2::new(self.options.size.0, self.options.size.1);
         let mut last = None;

@@ -43,6 +43,7 @@ pub mod guide_doctests {
     page!(Testing, "docs/testing.md");
     page!(ReadingTheReport, "docs/reading-the-report.md");
     page!(Performance, "docs/performance.md");
+    page!(ManyMachines, "docs/many-machines.md");
 }
 pub use headless::Headless;
 
