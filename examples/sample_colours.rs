@@ -56,14 +56,7 @@ fn render(
         camera.size = size;
     }
     if !with_model {
-        let meshes: Vec<Entity> = world
-            .query::<(Entity, &Mesh)>()
-            .iter()
-            .map(|(e, _)| e)
-            .collect();
-        for e in meshes {
-            world.despawn(e)?;
-        }
+        glint::viewer::remove_meshes(&mut world);
     }
     let mut app = Headless::new(world)?;
     Ok(app.render_frame(0, animate)?)

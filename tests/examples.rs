@@ -4,6 +4,8 @@
 //! Xvfb where `xvfb-run` exists, saving its last frame through the app's own capture.
 
 mod common;
+#[path = "examples/shards.rs"]
+mod shards;
 
 use std::path::{Path, PathBuf};
 

@@ -540,12 +540,7 @@ fn viewer_render(r: &mut Renderer, path: &Path, size: UVec2) -> glint::viewer::C
         let loaded = load_gltf(path, &mut world, &options).unwrap();
         glint::viewer::ViewerLighting::default().apply(&mut world, loaded.default_light);
         if !with_model {
-            let meshes: Vec<Entity> = world
-                .query::<(Entity, &Mesh)>()
-                .iter()
-                .map(|(e, _)| e)
-                .collect();
-            meshes.into_iter().for_each(|e| world.despawn(e).unwrap());
+            glint::viewer::remove_meshes(&mut world);
         }
         let frames = r.render(&extract(&world, &Time::default())).unwrap();
         assert_hdr_sane(r, frames[0].camera);
@@ -573,6 +568,12 @@ fn the_viewer_shows_colours_as_authored() {
     let stats = viewer_render(&mut r, &dir.join("MultiUVTest/glTF/MultiUVTest.gltf"), size);
     println!("MultiUVTest in the viewer: {stats:?}");
     assert!(stats.pixels > 1000 && stats.chroma >= 30.0, "{stats:?}");
+    // The model the old lighting (the sky and a sun) washed out most: its green bars at mean
+    // chroma 9.3, against 22.2 under the studio alone and 27.5 in its screenshot (320 px wide).
+    let path = dir.join("AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf");
+    let stats = viewer_render(&mut r, &path, size);
+    println!("AlphaBlendModeTest in the viewer: {stats:?}");
+    assert!(stats.pixels > 500 && stats.chroma >= 15.0, "{stats:?}");
 }
 
 #[test]

@@ -4,7 +4,7 @@
 # shard. Submit with `sbatch deploy/slurm/sequence.sbatch`; when every task is done,
 # `glint-merge frames/showcase` checks the whole. A task that failed is rerun with
 # `sbatch --array=I deploy/slurm/sequence.sbatch` and writes the same bytes.
-# tests/shards.rs runs this script locally with the variables Slurm would set.
+# tests/examples/shards.rs runs this script locally with the variables Slurm would set.
 #SBATCH --job-name=glint-showcase
 #SBATCH --array=0-7
 #SBATCH --cpus-per-task=4

@@ -65,6 +65,19 @@ pub struct Row {
 }
 
 impl Row {
+    /// As report.json and the shards' partial results hold it.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "setting": self.setting,
+            "gpu_ms": self.gpu_ms,
+            "rmse": self.rmse,
+            "max": self.max,
+            "region_rmse": self.region_rmse,
+            "psnr": self.psnr(),
+            "default": self.default,
+        })
+    }
+
     pub fn psnr(&self) -> f64 {
         glint::reference::ImageError {
             rmse: self.rmse,
@@ -423,21 +436,8 @@ fn json(
             "default_near_front": m.default_near_front(),
             "error_falls": m.error_falls(),
             "pareto": m.pareto(),
-            "rows": m.rows.iter().map(|r| json!({
-                "setting": r.setting,
-                "gpu_ms": r.gpu_ms,
-                "rmse": r.rmse,
-                "max": r.max,
-                "region_rmse": r.region_rmse,
-                "psnr": r.psnr(),
-                "default": r.default,
-            })).collect::<Vec<_>>(),
+            "rows": m.rows.iter().map(Row::to_json).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
-        "stability": stability.iter().map(|c| json!({
-            "case": c.name,
-            "checked": c.checked,
-            "passed": c.passed,
-            "detail": c.detail,
-        })).collect::<Vec<_>>(),
+        "stability": stability.iter().map(stability::Case::to_json).collect::<Vec<_>>(),
     })
 }

@@ -40,21 +40,10 @@ impl Partial {
             "date": self.date,
             "studies": self.measured.iter().map(|m| json!({
                 "slug": m.study.slug,
-                "rows": m.rows.iter().map(|r| json!({
-                    "setting": r.setting,
-                    "gpu_ms": r.gpu_ms,
-                    "rmse": r.rmse,
-                    "max": r.max,
-                    "region_rmse": r.region_rmse,
-                    "default": r.default,
-                })).collect::<Vec<_>>(),
+                "rows": m.rows.iter().map(Row::to_json).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
-            "stability": self.stability.as_ref().map(|cases| cases.iter().map(|c| json!({
-                "case": c.name,
-                "checked": c.checked,
-                "passed": c.passed,
-                "detail": c.detail,
-            })).collect::<Vec<_>>()),
+            "stability": self.stability.as_ref()
+                .map(|cases| cases.iter().map(Case::to_json).collect::<Vec<_>>()),
         })
     }
 

@@ -14,6 +14,18 @@ pub struct Case {
     pub detail: String,
 }
 
+impl Case {
+    /// As report.json and the shards' partial results hold it.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "case": self.name,
+            "checked": self.checked,
+            "passed": self.passed,
+            "detail": self.detail,
+        })
+    }
+}
+
 const F16_MAX: f32 = 65504.0;
 
 /// Non-finite and out-of-f16 values in `img`.

@@ -145,6 +145,19 @@ impl ViewerLighting {
     }
 }
 
+/// Despawns every mesh of `world`, leaving its camera and light: the backdrop a render of the
+/// model is compared with to find the model's pixels ([`ColourStats::of_render`]).
+pub fn remove_meshes(world: &mut World) {
+    let meshes: Vec<Entity> = world
+        .query::<(Entity, &glint_scene::Mesh)>()
+        .iter()
+        .map(|(e, _)| e)
+        .collect();
+    for e in meshes {
+        let _ = world.despawn(e);
+    }
+}
+
 /// The mean colour of a model's pixels in an 8-bit sRGB picture: chroma is max − min of the
 /// channels (HSV's chroma, 0–255), luminance the Rec. 709 weights of the encoded channels.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

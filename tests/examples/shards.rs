@@ -1,14 +1,12 @@
-//! Sequence shards (`--sequence DIR --shard I/N`): N processes write the bytes one process
+//! Sequence shards (a module of `tests/examples.rs`: one test binary fewer to link) (`--sequence DIR --shard I/N`): N processes write the bytes one process
 //! writes for the whole range, with and without a history effect in the stack; a shard killed
 //! midway leaves no manifest, `glint-merge` says so, and rerun it writes the same bytes; the
 //! deployment files run commands the binary accepts, with the variables their scheduler sets.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::example;
+use crate::common::example;
 
 const SIZE: &str = "64x36";
 
