@@ -153,7 +153,7 @@ struct Budget {
 /// The budgets of issue 23. Motion blur's tile passes and the copy its still tiles make are
 /// allowed half a copy; a tile that gathers may cost up to 8 copies' worth (16 samples, about 16
 /// sampler taps a pixel: 8.9 copies on lavapipe by the floor probe), in proportion to its share.
-const BUDGETS: [Budget; 7] = [
+const BUDGETS: [Budget; 8] = [
     Budget {
         what: "lit pass",
         prefix: "lit",
@@ -194,6 +194,13 @@ const BUDGETS: [Budget; 7] = [
         prefix: "msaa resolve",
         unit: Unit::Copies,
         fixed: 1.5,
+        per_gather: 0.0,
+    },
+    Budget {
+        what: "ambient occlusion, all passes",
+        prefix: "ao ",
+        unit: Unit::Copies,
+        fixed: 3.0,
         per_gather: 0.0,
     },
     Budget {
@@ -329,6 +336,24 @@ fn main() {
         ("10,000 cubes (64×64)", || cubes(10_000)),
     ];
     let mut cases = vec![Case::new("scene A plain", scene_a(false))];
+    if wanted("ambient occlusion") {
+        // Ambient occlusion at its default, and at the report's other settings.
+        for (name, ao) in [
+            ("scene A plain, ambient occlusion", AmbientOcclusion::default()),
+            (
+                "scene A plain, ambient occlusion 4×8 full",
+                AmbientOcclusion::default()
+                    .with_quality(4, 8)
+                    .with_half_resolution(false),
+            ),
+        ] {
+            let mut world = scene_a(false);
+            for camera in world.query_mut::<&mut Camera>() {
+                camera.ambient_occlusion = Some(ao);
+            }
+            cases.push(Case::new(name, world));
+        }
+    }
     if wanted("back to front") {
         // What the front-to-back order buys: the same frame drawn back to front.
         let mut case = Case::new("scene A plain, back to front", scene_a(false));

@@ -8,7 +8,8 @@
 //! ambient light (`--environment none`). Under an environment nothing else lights the model
 //! unless `--sun` adds the loader's default sun; the environment's intensity makes a white
 //! surface facing up reflect 0.8 (`glint::viewer`), and the curve is PBR Neutral, as in the
-//! Khronos glTF Sample Viewer (`--tonemap` picks another).
+//! Khronos glTF Sample Viewer (`--tonemap` picks another). `--ambient-occlusion [R]` adds
+//! screen-space ambient occlusion.
 //!
 //! A file's animation plays on the fixed 60 Hz step: `--frames N` renders frame N, which is
 //! exactly 1/60 × (N − 1) s into the clip (`--clip` picks another clip of the file).
@@ -56,6 +57,10 @@ struct Args {
     /// The tonemapping curve: none, reinhard, reinhard-extended, aces, pbr-neutral, agx.
     #[arg(long, default_value = "pbr-neutral", value_parser = tonemap_curve)]
     tonemap: TonemapOperator,
+    /// Screen-space ambient occlusion (GTAO) of the light from around, of radius R in the
+    /// model's units (without R: a tenth of the model's bounding radius).
+    #[arg(long, value_name = "R", num_args = 0..=1, default_missing_value = "auto")]
+    ambient_occlusion: Option<String>,
 }
 
 fn tonemap_curve(name: &str) -> Result<TonemapOperator, String> {
@@ -137,7 +142,29 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let clip = &player.rig.clips[args.clip];
         println!("playing \"{}\" ({:.2} s)", clip.name, clip.duration);
     }
+    let occlusion = match args.ambient_occlusion.as_deref() {
+        None => None,
+        Some("auto") => {
+            let radius = loaded
+                .bounds
+                .map_or(1.0, |(lo, hi)| 0.05 * (hi - lo).length());
+            Some(AmbientOcclusion::default().with_radius(radius))
+        }
+        Some(r) => match r.parse::<f32>() {
+            Ok(radius) if radius.is_finite() && radius >= 0.0 => {
+                Some(AmbientOcclusion::default().with_radius(radius))
+            }
+            _ => {
+                eprintln!("glint: --ambient-occlusion takes a radius of 0 or more, not {r:?}");
+                std::process::exit(2);
+            }
+        },
+    };
+    if let Some(ao) = occlusion {
+        println!("ambient occlusion of radius {:.3}", ao.radius());
+    }
     for camera in world.query_mut::<&mut Camera>() {
+        camera.ambient_occlusion = occlusion;
         camera.exposure = args.exposure;
         camera.size = UVec2::new(args.size.0, args.size.1);
         if args.motion_blur {

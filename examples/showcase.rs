@@ -1,7 +1,7 @@
-//! The showcase: lit spheres of rising shininess, moving cubes, coloured point lights, and the
-//! full post stack (bloom, motion blur, depth of field, PBR Neutral, vignette). In a window: drag to
-//! orbit, scroll to zoom, F1 inspector (lights, materials, camera, the post stack), F2 vsync,
-//! F12 screenshot. Headless with the usual flags (`--inspector` draws the inspector into the frame):
+//! The showcase: lit spheres of rising shininess, moving cubes, coloured point lights, ambient
+//! occlusion and the full post stack (bloom, motion blur, depth of field, PBR Neutral,
+//! vignette). In a window: drag to orbit, scroll to zoom, F1 inspector (lights, materials,
+//! camera, the post stack), F2 vsync, F12 screenshot. Headless with the usual flags (`--inspector` draws the inspector into the frame):
 //!
 //!     cargo run --release --example showcase -- --headless --frames 60 --size 1280x720 --out showcase.png
 
@@ -24,6 +24,9 @@ struct Args {
     /// head of the stack.
     #[arg(long, value_name = "PERSISTENCE")]
     afterimage: Option<f32>,
+    /// Leave out the ambient occlusion (on by default, with the post stack).
+    #[arg(long)]
+    no_ambient_occlusion: bool,
 }
 
 fn tonemap_curve(name: &str) -> Result<glint::prelude::TonemapOperator, String> {
@@ -41,6 +44,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     tonemap.operator = operator;
                 }
             }
+        }
+        if args.no_ambient_occlusion {
+            camera.ambient_occlusion = None;
         }
         if let Some(persistence) = args.afterimage {
             let afterimage = glint::prelude::Afterimage {

@@ -6,6 +6,8 @@
 //! plus f32 shading) and 1/255 in the output.
 
 mod common;
+#[path = "reference_shading/ambient_occlusion.rs"]
+mod ambient_occlusion;
 #[path = "reference_shading/light_clusters.rs"]
 mod light_clusters;
 

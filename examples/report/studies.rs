@@ -228,6 +228,24 @@ pub static STUDIES: &[Study] = &[
         run: environment,
     },
     Study {
+        name: "Ambient occlusion: quality",
+        slug: "ambient_occlusion",
+        about: "GTAO (radius 1, falloff 0.5) on the corner scene (a crease, a sphere in a corner, a cube on the floor, a thin pole): slices × steps per side, at half or full resolution, each denoised by its 3 × 3 rotation block. Errors are of the occlusion term itself (visibility 0–1, as the lit pass reads it), not of colour. Time: the depth prepass, the search and the denoise.",
+        truth: "f64 ambient occlusion by 144 stratified cosine-weighted rays per pixel against the scene's triangles, with the same radius and falloff",
+        region: "pixels whose true visibility is under 0.95 (where occlusion shows)",
+        kind: Settings::Qualities,
+        run: ambient_occlusion_quality,
+    },
+    Study {
+        name: "Ambient occlusion: what screen space sees",
+        slug: "ambient_occlusion_scenes",
+        about: "Per scene, at the default setting: the exact horizon integral over the GPU's own depth (64 slices, every texel: the best a depth buffer allows, so its error is what screen space cannot see — surfaces behind the first, off screen, and the thickness of what it sees), GTAO as the GPU computes it, and no occlusion. Region: the occlusion term's RMSE; whole frame: the lit image's (HDR) against the reference shaded with the rays' occlusion.",
+        truth: "the f64 reference shading with the ray-traced occlusion (144 rays per pixel)",
+        region: "the occlusion term, on pixels whose true visibility is under 0.95",
+        kind: Settings::Scenes,
+        run: ambient_occlusion_scenes,
+    },
+    Study {
         name: "Lighting precision",
         slug: "lighting",
         about: "The lit pass into its f16 HDR target, per scene (a mode, not a quality: the engine has one HDR format; f32 is not offered, so there is no f16-against-f32 row).",
@@ -1015,3 +1033,129 @@ fn environment(b: &mut Bench) -> Vec<Row> {
         })
         .collect()
 }
+
+/// The corner scene (or another) at `w × h` with `ao` on its camera, as a snapshot.
+fn occlusion_scene(which: usize, ao: AmbientOcclusion, w: u32, h: u32) -> (&'static str, RenderScene) {
+    let mut world = World::new();
+    let (name, camera) = match which {
+        0 => ("corner", glint::scenes::occlusion_corner(&mut world, Some(ao), w, h)),
+        1 => {
+            let sun = Vec3::new(-1.0, -0.7, -0.6);
+            let camera = glint::scenes::shadow_scene(&mut world, sun, None, Vec3::ZERO, w, h);
+            ("sphere, cube and pole on a plane", camera)
+        }
+        _ => ("scene A", glint::scenes::scene_a(&mut world, w, h)),
+    };
+    world.get::<&mut Camera>(camera).unwrap().ambient_occlusion = Some(ao);
+    (name, extract(&world, &Time::default()))
+}
+
+/// RMSE of `values` against `truth` over the pixels `keep` takes (by true visibility), and the
+/// largest difference over every pixel with a surface.
+fn occlusion_errors(values: &[f64], truth: &[Option<f64>], keep: impl Fn(f64) -> bool) -> (f64, f64) {
+    let (mut sum, mut n, mut max) = (0.0, 0usize, 0.0f64);
+    for (v, t) in values.iter().zip(truth) {
+        let Some(t) = *t else { continue };
+        max = max.max((v - t).abs());
+        if keep(t) {
+            sum += (v - t).powi(2);
+            n += 1;
+        }
+    }
+    ((sum / n.max(1) as f64).sqrt(), max)
+}
+
+fn ambient_occlusion_quality(b: &mut Bench) -> Vec<Row> {
+    let (w, h) = b.pick((640, 360), (160, 90));
+    let default = AmbientOcclusion::default();
+    let settings: Vec<AmbientOcclusion> = [
+        (1, 2, true),
+        (2, 4, true),
+        (2, 8, true),
+        (2, 4, false),
+        (4, 8, false),
+        (8, 16, false),
+    ]
+    .into_iter()
+    .map(|(slices, steps, half)| default.with_quality(slices, steps).with_half_resolution(half))
+    .collect();
+    let scenes: Vec<RenderScene> = settings.iter().map(|ao| occlusion_scene(0, *ao, w, h).1).collect();
+    let rays = glint::reference::ambient_occlusion::ray_traced(&scenes[0], &scenes[0].cameras[0], &default, 12);
+    let mut cases: Vec<Case> = scenes.iter().cloned().map(Case::Scene).collect();
+    let timed = time_cases(b, &mut cases, &["ao "], |r, f| {
+        glint::ground_truth::gpu_occlusion(r, f.camera, f.plan.size()).unwrap()
+    });
+    settings
+        .iter()
+        .zip(timed)
+        .map(|(ao, (gpu_ms, gpu))| {
+            let (rmse, max) = occlusion_errors(&gpu, &rays, |_| true);
+            let (region_rmse, _) = occlusion_errors(&gpu, &rays, |t| t < 0.95);
+            Row {
+                setting: format!(
+                    "{} × {}, {} res",
+                    ao.slices,
+                    ao.steps,
+                    if ao.half_resolution { "half" } else { "full" }
+                ),
+                gpu_ms,
+                rmse,
+                max,
+                region_rmse,
+                default: *ao == default,
+            }
+        })
+        .collect()
+}
+
+fn ambient_occlusion_scenes(b: &mut Bench) -> Vec<Row> {
+    use glint::reference::ambient_occlusion::{horizon_integral, ray_traced};
+    use glint::reference::render_reference_occluded;
+    let (w, h) = b.pick((640, 360), (160, 90));
+    b.renderer.set_scene_color_readable(true);
+    let ao = AmbientOcclusion::default();
+    let mut rows = Vec::new();
+    for which in 0..3 {
+        let (name, scene) = occlusion_scene(which, ao, w, h);
+        let mut off = scene.clone();
+        off.cameras[0].camera.ambient_occlusion = None;
+        let mut cases = [Case::Scene(scene.clone()), Case::Scene(off)];
+        let timed = time_cases(b, &mut cases, &[], |r, f| {
+            let gpu = glint::ground_truth::gpu_occlusion(r, f.camera, f.plan.size());
+            let depth = r.read_prepass_depth(f.camera).ok();
+            (gpu, depth, scene_color(r, f))
+        });
+        let camera = &scene.cameras[0];
+        let rays = ray_traced(&scene, camera, &ao, 12);
+        let (truth, _) = render_reference_occluded(&scene, camera, Some(&rays));
+        let [(_, (gpu, depth, lit)), (_, (_, _, lit_off))] = timed.try_into().ok().unwrap();
+        let (gpu, depth) = (gpu.unwrap(), depth.unwrap());
+        let horizon = horizon_integral(&depth, camera.camera.size, &camera.camera, &ao, 64);
+        let horizon_values: Vec<f64> = horizon.iter().map(|v| v.unwrap_or(1.0)).collect();
+        let (horizon_lit, _) = render_reference_occluded(&scene, camera, Some(&horizon));
+        let exposure = camera.camera.exposure_scale() as f32;
+        let scaled = |img: &HdrImage| HdrImage {
+            pixels: img.pixels.iter().map(|p| [p[0] / exposure, p[1] / exposure, p[2] / exposure, p[3]]).collect(),
+            ..img.clone()
+        };
+        let ones = vec![1.0; gpu.len()];
+        for (what, values, lit) in [
+            ("exact horizon integral", &horizon_values, &horizon_lit),
+            ("GTAO, default", &gpu, &scaled(&lit)),
+            ("no occlusion", &ones, &scaled(&lit_off)),
+        ] {
+            let (region_rmse, max) = occlusion_errors(values, &rays, |t| t < 0.95);
+            rows.push(Row {
+                setting: format!("{name}: {what}"),
+                gpu_ms: 0.0,
+                rmse: image_error(lit, &truth).rmse,
+                max,
+                region_rmse,
+                default: what == "GTAO, default",
+            });
+        }
+    }
+    b.renderer.set_scene_color_readable(false);
+    rows
+}
+

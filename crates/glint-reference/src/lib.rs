@@ -2,6 +2,7 @@
 //! inputs as the GPU path (a [`RenderScene`](glint_scene::RenderScene)) and return the same types.
 #![warn(missing_docs)]
 
+pub mod ambient_occlusion;
 pub mod environment;
 pub mod lut;
 pub mod metrics;
@@ -10,7 +11,10 @@ pub mod raycast;
 pub mod shading;
 
 pub use metrics::{ImageError, image_error};
-pub use raycast::{Hit, occluded, raycast, render_reference, world_meshes};
+pub use raycast::{
+    Hit, nearest_surface, occluded, raycast, render_reference, render_reference_occluded,
+    world_meshes,
+};
 pub use shading::{LightIndex, SurfacePoint, shade, shade_visible};
 
 /// Linear → sRGB transfer (IEC 61966-2-1), on one channel in [0, 1].

@@ -31,6 +31,8 @@ pub struct Hit {
     pub color: glam::DVec4,
     /// World tangent (xyz) and bitangent sign (w, including the model's mirroring).
     pub tangent: glam::DVec4,
+    /// The unit normal of the triangle hit, on the side the ray came from.
+    pub geometric_normal: DVec3,
 }
 
 /// A draw's mesh in world space (f64), with its bounding sphere.
@@ -219,7 +221,12 @@ fn hits_on<'a>(
         let normal = mesh.normals[ia] * w + mesh.normals[b] * u + mesh.normals[c] * v;
         let tangent = mesh.tangents[ia] * w + mesh.tangents[b] * u + mesh.tangents[c] * v;
         let facing = if front { 1.0 } else { -1.0 };
+        let face = (mesh.positions[b] - mesh.positions[ia])
+            .cross(mesh.positions[c] - mesh.positions[ia])
+            .normalize_or_zero();
+        let geometric_normal = if face.dot(d) > 0.0 { -face } else { face };
         Some(Hit {
+            geometric_normal,
             entity: draw.entity,
             draw: i,
             t,
@@ -306,6 +313,61 @@ pub fn occluded(scene: &RenderScene, meshes: &[WorldMesh], o: DVec3, d: DVec3, m
     })
 }
 
+/// The distance along unit `d` from `o` to the nearest surface the depth prepass draws (any
+/// face of a draw that is not blended, past a mask's cut-outs) before `max_t`, past a start
+/// offset relative to `o`'s magnitude: what occludes the light from around.
+pub fn nearest_surface(
+    scene: &RenderScene,
+    meshes: &[WorldMesh],
+    o: DVec3,
+    d: DVec3,
+    max_t: f64,
+) -> Option<f64> {
+    let start = 1e-7 * o.abs().max_element().max(1.0);
+    let mut best = max_t;
+    let mut found = false;
+    for (i, mesh) in meshes.iter().enumerate() {
+        let material = &scene.draws[i].material;
+        if material.is_blended() {
+            continue;
+        }
+        let oc = mesh.centre - o;
+        let along = oc.dot(d);
+        let r2 = mesh.radius * mesh.radius * (1.0 + 1e-9) + 1e-12;
+        if along < -mesh.radius
+            || along - mesh.radius > best
+            || oc.length_squared() - along * along > r2
+        {
+            continue;
+        }
+        let masked = matches!(material.alpha_mode, AlphaMode::Mask { .. });
+        for tri in mesh.indices.chunks_exact(3) {
+            let [ia, ib, ic] = [tri[0], tri[1], tri[2]].map(|k| k as usize);
+            let [a, b, c] = [ia, ib, ic].map(|k| mesh.positions[k]);
+            let Some((t, u, v, _)) = intersect_any(o, d, a, b, c) else {
+                continue;
+            };
+            if !(t > start && t < best) {
+                continue;
+            }
+            if masked {
+                let w = 1.0 - u - v;
+                let point = SurfacePoint {
+                    uv: mesh.uvs[ia] * w + mesh.uvs[ib] * u + mesh.uvs[ic] * v,
+                    color: mesh.colors[ia] * w + mesh.colors[ib] * u + mesh.colors[ic] * v,
+                    ..SurfacePoint::at_rest(material)
+                };
+                if opacity(&point) < material.alpha_mode.cutoff() as f64 {
+                    continue;
+                }
+            }
+            best = t;
+            found = true;
+        }
+    }
+    found.then_some(best)
+}
+
 /// Whether the camera's depth range keeps `h`, a hit of a ray from `o`.
 fn in_depth_range(camera: &CameraView, o: DVec3, h: &Hit) -> bool {
     let depth = (h.position - o).dot(camera.rotation * DVec3::NEG_Z);
@@ -347,6 +409,17 @@ fn background(scene: &RenderScene, camera: &CameraView, i: usize) -> DVec3 {
 /// when no caster lies between it and the light (receivers marked `NotShadowReceiver` are
 /// always lit).
 pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, Vec<Option<Hit>>) {
+    render_reference_occluded(scene, camera, None)
+}
+
+/// [`render_reference`] with the camera's ambient occlusion: `occlusion[i]` darkens the light
+/// from around at pixel i's surface (see [`crate::SurfacePoint::ambient_occlusion`]), e.g.
+/// [`crate::ambient_occlusion::ray_traced`]'s truth.
+pub fn render_reference_occluded(
+    scene: &RenderScene,
+    camera: &CameraView,
+    occlusion: Option<&[Option<f64>]>,
+) -> (HdrImage, Vec<Option<Hit>>) {
     let hits = raycast(scene, camera);
     let meshes = world_meshes(scene);
     let shadow_light = scene
@@ -371,8 +444,11 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
         .collect();
     let size = camera.camera.size;
     let mut image = HdrImage::new(size.x, size.y);
-    let shade_hit = |h: &Hit| {
-        let p = SurfacePoint::at_hit(h, &scene.draws[h.draw].material);
+    let shade_hit = |h: &Hit, ao: Option<f64>| {
+        let p = SurfacePoint {
+            ambient_occlusion: ao,
+            ..SurfacePoint::at_hit(h, &scene.draws[h.draw].material)
+        };
         let receives = scene.draws[h.draw].receives_shadows;
         let visible = |light: LightIndex, l: DVec3, distance: f64| {
             let casts = match light {
@@ -388,7 +464,7 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
     let any_blended = scene.draws.iter().any(|d| d.material.is_blended());
     for (i, hit) in hits.iter().enumerate() {
         let mut c = match hit {
-            Some(h) => shade_hit(h),
+            Some(h) => shade_hit(h, occlusion.and_then(|o| o[i])),
             None => background(scene, camera, i),
         };
         if any_blended {
@@ -401,7 +477,7 @@ pub fn render_reference(scene: &RenderScene, camera: &CameraView) -> (HdrImage, 
                     continue;
                 }
                 let a = opacity(&SurfacePoint::at_hit(&b, &scene.draws[b.draw].material));
-                c = shade_hit(&b) * a + c * (1.0 - a);
+                c = shade_hit(&b, None) * a + c * (1.0 - a);
             }
         }
         image.pixels[i] = [c.x as f32, c.y as f32, c.z as f32, 1.0];

@@ -23,6 +23,9 @@ pub struct SurfacePoint<'a> {
     pub color: DVec4,
     /// World tangent and bitangent sign (glTF: B = cross(N, T) × w).
     pub tangent: DVec4,
+    /// The camera's ambient occlusion at this point, where it has one: the light from around
+    /// takes the lesser of it and the occlusion map's factor (as the GPU does).
+    pub ambient_occlusion: Option<f64>,
 }
 
 impl<'a> SurfacePoint<'a> {
@@ -36,6 +39,7 @@ impl<'a> SurfacePoint<'a> {
             uv1: h.uv1,
             color: h.color,
             tangent: h.tangent,
+            ambient_occlusion: None,
         }
     }
 
@@ -49,6 +53,7 @@ impl<'a> SurfacePoint<'a> {
             uv1: DVec2::ZERO,
             color: DVec4::ONE,
             tangent: DVec4::X,
+            ambient_occlusion: None,
         }
     }
 
@@ -230,8 +235,11 @@ pub fn shade_visible(
     if let Some(t) = &material.occlusion_texture {
         let occlusion = sample_bilinear(t.data(), p.uv_of(sets.occlusion), false).x;
         surface.occlusion = 1.0 + material.occlusion() as f64 * (occlusion - 1.0);
-        surface.ambient *= surface.occlusion;
     }
+    if let Some(ao) = p.ambient_occlusion {
+        surface.occlusion = surface.occlusion.min(ao);
+    }
+    surface.ambient *= surface.occlusion;
     if let Some(t) = &material.normal_texture {
         let texel = sample_bilinear(t.data(), p.uv_of(sets.normal), false).truncate();
         n = perturbed_normal(n, p.tangent, texel, material.normal_scale as f64);
@@ -331,6 +339,7 @@ mod tests {
             uv1: DVec2::ZERO,
             color: DVec4::ONE,
             tangent: DVec4::X,
+            ambient_occlusion: None,
         };
         let c = shade(&scene, &p, DVec3::new(0.0, 5.0, 0.0));
         // n·l = 1, n·h = 1: (ambient + 1) × albedo + specular strength.
@@ -353,6 +362,7 @@ mod tests {
             uv1: DVec2::ZERO,
             color: DVec4::ONE,
             tangent: DVec4::X,
+            ambient_occlusion: None,
         };
         let c = shade(&scene, &p, DVec3::new(0.0, 5.0, 0.0));
         let want = m.ambient as f64 * m.base_color.x as f64;

@@ -2,6 +2,7 @@
 //! [`FramePlan`] per camera → passes (shadow, lit, post stack) → [`Frame`].
 #![warn(missing_docs)]
 
+pub mod ambient_occlusion;
 pub mod context;
 mod depth_writer;
 pub mod environment;

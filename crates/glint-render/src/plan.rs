@@ -25,6 +25,23 @@ pub enum PassKind {
         /// The shadow map, as an index into [`FramePlan::targets`].
         writes: usize,
     },
+    /// Draws the depth of the opaque and masked geometry alone, with the lit pass's vertex
+    /// stages (`writes`: the prepass depth), for ambient occlusion.
+    DepthPrepass {
+        /// The prepass depth, as an index into [`FramePlan::targets`].
+        writes: usize,
+    },
+    /// Ambient occlusion: the horizon search over the prepass depth, or its denoise.
+    Occlusion {
+        /// Which of the two passes.
+        stage: crate::ambient_occlusion::OcclusionStage,
+        /// What its shader is compiled for.
+        shader: crate::ambient_occlusion::OcclusionShader,
+        /// The prepass depth (and, denoising, the search's result).
+        reads: Vec<usize>,
+        /// The search's result, or the occlusion target the lit pass reads.
+        writes: usize,
+    },
     /// Draws the lit geometry with the listed shader variants into `writes` (scene colour,
     /// depth and, for motion blur, velocity; or the output and depth where it closes the frame).
     Lit {
@@ -69,7 +86,8 @@ impl PassDesc {
     /// The targets it reads, as indices into [`FramePlan::targets`].
     pub fn reads(&self) -> &[usize] {
         match &self.kind {
-            PassKind::Shadow { .. } => &[],
+            PassKind::Shadow { .. } | PassKind::DepthPrepass { .. } => &[],
+            PassKind::Occlusion { reads, .. } => reads,
             PassKind::Lit { reads, .. } => reads,
             PassKind::Resolve { reads, .. } => reads,
             PassKind::Post(p) => &p.inputs,
@@ -79,7 +97,9 @@ impl PassDesc {
     /// The targets it writes.
     pub fn writes(&self) -> &[usize] {
         match &self.kind {
-            PassKind::Shadow { writes, .. } => std::slice::from_ref(writes),
+            PassKind::Shadow { writes, .. }
+            | PassKind::DepthPrepass { writes }
+            | PassKind::Occlusion { writes, .. } => std::slice::from_ref(writes),
             PassKind::Lit { writes, .. } => writes,
             PassKind::Resolve { writes, .. } => writes,
             PassKind::Post(p) => std::slice::from_ref(&p.output),
@@ -107,6 +127,8 @@ pub struct PlanKey {
     pub shadow_layout: Option<crate::shadow::ShadowLayout>,
     /// Samples per pixel of the lit pass (1: no MSAA), as the adapter supports them.
     pub msaa: u32,
+    /// The camera's ambient occlusion, where it has one that occludes anything.
+    pub ambient_occlusion: Option<crate::ambient_occlusion::OcclusionShader>,
 }
 
 impl PlanKey {
@@ -128,6 +150,7 @@ impl PlanKey {
             lit_closes: false,
             shadow_layout: None,
             msaa: 1,
+            ambient_occlusion: None,
         }
     }
 
@@ -157,7 +180,14 @@ impl PlanKey {
         // Clusters where they pay for this view (not where a few lamps each reach most of it).
         let clusters =
             clusters.filter(|g| g.always || crate::lit::clusters::clusters_pay(scene, camera));
-        let lights = LightSlots::of(scene, table, clusters);
+        let ambient_occlusion = camera
+            .camera
+            .active_ambient_occlusion()
+            .map(|ao| crate::ambient_occlusion::OcclusionShader::of(&ao));
+        let lights = LightSlots {
+            ambient_occlusion: ambient_occlusion.is_some(),
+            ..LightSlots::of(scene, table, clusters)
+        };
         let stack = &camera.camera.post;
         Self {
             lit_closes: fuse
@@ -167,6 +197,7 @@ impl PlanKey {
                 && post::closes_in_lit(stack).is_some(),
             shadow_layout: table.shadow_layout,
             msaa,
+            ambient_occlusion,
             ..Self::new(camera.camera.size, variants, lights, stack, fuse)
         }
     }
@@ -243,13 +274,14 @@ impl FramePlan {
             }
             (0..targets.len()).collect()
         };
+        let (occlusion, occlusion_target) = occlusion_passes(&key, &mut targets);
         let shadow = shadow_pass(&key, &mut targets);
-        let lit = lit_pass(&key, writes, shadow.as_ref(), None);
+        let lit = lit_pass(&key, writes, shadow.as_ref(), occlusion_target, None);
         let post_passes = post::compose(stack, key.fuse, Composer::new(&mut targets, size));
         let resolve = (key.msaa > 1).then(|| resolve_pass(&targets));
-        let passes = shadow
-            .map(|(p, _)| p)
+        let passes = occlusion
             .into_iter()
+            .chain(shadow.map(|(p, _)| p))
             .chain(std::iter::once(lit))
             .chain(resolve)
             .chain(post_passes.into_iter().map(|(name, pass)| PassDesc {
@@ -273,9 +305,20 @@ impl FramePlan {
             target(TargetRole::Output, "output", OUTPUT_FORMAT, true),
             target(TargetRole::SceneDepth, "scene depth", DEPTH_FORMAT, false),
         ];
+        let (occlusion, occlusion_target) = occlusion_passes(&key, &mut targets);
         let shadow = shadow_pass(&key, &mut targets);
-        let lit = lit_pass(&key, vec![0, 1], shadow.as_ref(), Some(closing));
-        let passes = shadow.map(|(p, _)| p).into_iter().chain([lit]).collect();
+        let lit = lit_pass(
+            &key,
+            vec![0, 1],
+            shadow.as_ref(),
+            occlusion_target,
+            Some(closing),
+        );
+        let passes = occlusion
+            .into_iter()
+            .chain(shadow.map(|(p, _)| p))
+            .chain([lit])
+            .collect();
         Self {
             key,
             targets,
@@ -287,7 +330,11 @@ impl FramePlan {
     pub fn lit_closing(&self) -> Option<&post::FusedProgram> {
         self.passes.iter().find_map(|p| match &p.kind {
             PassKind::Lit { closing, .. } => closing.as_ref(),
-            PassKind::Post(_) | PassKind::Shadow { .. } | PassKind::Resolve { .. } => None,
+            PassKind::Post(_)
+            | PassKind::Shadow { .. }
+            | PassKind::DepthPrepass { .. }
+            | PassKind::Occlusion { .. }
+            | PassKind::Resolve { .. } => None,
         })
     }
 
@@ -320,11 +367,13 @@ impl FramePlan {
     }
 }
 
-/// The lit pass of `key`, writing `writes`, reading the shadow map where there is one.
+/// The lit pass of `key`, writing `writes`, reading the shadow map and the ambient occlusion
+/// where there are.
 fn lit_pass(
     key: &PlanKey,
     writes: Vec<usize>,
     shadow: Option<&(PassDesc, usize)>,
+    occlusion: Option<usize>,
     closing: Option<post::FusedProgram>,
 ) -> PassDesc {
     PassDesc {
@@ -333,10 +382,65 @@ fn lit_pass(
             variants: key.lit_variants.iter().copied().collect(),
             lights: key.lights,
             writes,
-            reads: shadow.iter().map(|(_, t)| *t).collect(),
+            reads: shadow.iter().map(|(_, t)| *t).chain(occlusion).collect(),
             closing,
         },
     }
+}
+
+/// With ambient occlusion: the depth prepass, the search and the denoise, and the target the
+/// lit pass reads (their three targets added to `targets`).
+fn occlusion_passes(
+    key: &PlanKey,
+    targets: &mut Vec<TargetDesc>,
+) -> (Vec<PassDesc>, Option<usize>) {
+    use crate::ambient_occlusion::{OCCLUSION_FORMAT, OCCLUSION_RAW_FORMAT, OcclusionStage};
+    let Some(shader) = key.ambient_occlusion else {
+        return (Vec::new(), None);
+    };
+    let mut add = |role, name, format, size| {
+        targets.push(TargetDesc::new(role, name, format, size, true));
+        targets.len() - 1
+    };
+    let depth = add(
+        TargetRole::PrepassDepth,
+        "prepass depth",
+        DEPTH_FORMAT,
+        key.size,
+    );
+    let size = shader.target_size(key.size);
+    let raw = add(
+        TargetRole::OcclusionRaw,
+        "ao search",
+        OCCLUSION_RAW_FORMAT,
+        size,
+    );
+    let result = add(TargetRole::Occlusion, "ao", OCCLUSION_FORMAT, size);
+    let passes = vec![
+        PassDesc {
+            name: "ao prepass",
+            kind: PassKind::DepthPrepass { writes: depth },
+        },
+        PassDesc {
+            name: "ao search",
+            kind: PassKind::Occlusion {
+                stage: OcclusionStage::Search,
+                shader,
+                reads: vec![depth],
+                writes: raw,
+            },
+        },
+        PassDesc {
+            name: "ao denoise",
+            kind: PassKind::Occlusion {
+                stage: OcclusionStage::Denoise,
+                shader,
+                reads: vec![depth, raw],
+                writes: result,
+            },
+        },
+    ];
+    (passes, Some(result))
 }
 
 /// With MSAA, the pass that resolves the colour, and depth and velocity for the effects that
@@ -486,6 +590,17 @@ impl fmt::Display for FramePlan {
                             v.join(", ")
                         }
                     )
+                }
+                PassKind::DepthPrepass { .. } => {
+                    "opaque and masked surfaces' depth, the lit pass's vertex stages".to_string()
+                }
+                PassKind::Occlusion {
+                    stage: crate::ambient_occlusion::OcclusionStage::Search,
+                    shader,
+                    ..
+                } => format!("GTAO horizon search: {shader}"),
+                PassKind::Occlusion { .. } => {
+                    "3×3 mean of the rotation pattern on each texel's surface".to_string()
                 }
                 PassKind::Resolve { writes, .. } => {
                     let more = if writes.len() > 1 {

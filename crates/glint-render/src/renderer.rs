@@ -111,7 +111,7 @@ fn create_target(device: &wgpu::Device, desc: &TargetDesc) -> Target {
         TargetRole::SceneDepth => {
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC
         }
-        TargetRole::ShadowMap => {
+        TargetRole::ShadowMap | TargetRole::PrepassDepth => {
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC
@@ -167,6 +167,8 @@ struct CameraState {
     shadow_generation: u64,
     /// The afterimage history holds a previous output of this camera at this size.
     history_valid: bool,
+    /// The ambient occlusion passes' uniforms and bind groups, where the plan has them.
+    occlusion: Option<crate::ambient_occlusion::OcclusionBindings>,
 }
 
 impl CameraState {
@@ -226,6 +228,8 @@ pub struct Renderer {
     /// The environment's prefiltered copy and its samplers (made with the first environment).
     environment: Option<crate::environment::EnvironmentCache>,
     msaa_resolve: Option<MsaaResolve>,
+    /// The ambient occlusion pipelines (made with the first camera that asks for it).
+    occlusion: Option<crate::ambient_occlusion::OcclusionPass>,
     fuse_post: bool,
     scene_color_readable: bool,
     front_to_back: bool,
@@ -271,6 +275,7 @@ impl Renderer {
             shadow_pass: None,
             environment: None,
             msaa_resolve: None,
+            occlusion: None,
             fuse_post: true,
             scene_color_readable: false,
             front_to_back: true,
@@ -349,7 +354,8 @@ impl Renderer {
             lit_pipelines: self.lit.pipeline_count(),
             textures: self.maps.len(),
             cameras: self.cameras.len(),
-            post_pipelines: self.post.pipeline_count(),
+            post_pipelines: self.post.pipeline_count()
+                + self.occlusion.as_ref().map_or(0, |o| o.pipeline_count()),
             plans_built: self.plans_built,
             textures_created: self.textures_created,
             draw_tables_built: self.draw_table.rebuilds(),
@@ -490,6 +496,13 @@ impl Renderer {
                 }
                 _ => None,
             };
+            let occlusion = state.occlusion.as_ref().map(|o| {
+                o.write(&self.ctx.queue, &view.camera);
+                crate::lit::OcclusionInputs {
+                    target: &state.targets[&TargetRole::Occlusion].1.view,
+                    generation: state.shadow_generation,
+                }
+            });
             let light_clusters = state.lit.write(
                 &self.ctx,
                 &self.lit,
@@ -499,7 +512,7 @@ impl Renderer {
                 view,
                 &visible,
                 (lights, &frame_lights),
-                shadow.as_ref(),
+                (shadow.as_ref(), occlusion.as_ref()),
                 environment,
             );
             if let Some(stats) = light_clusters.filter(|s| s.overflowed > 0)
@@ -624,7 +637,22 @@ impl Renderer {
                     view(TargetRole::MultisampledVelocity),
                 )
         });
+        let occlusion = plan.key.ambient_occlusion.map(|shader| {
+            let pass = self
+                .occlusion
+                .get_or_insert_with(|| crate::ambient_occlusion::OcclusionPass::new(device));
+            pass.prepare(device, shader);
+            let view = |role| &targets[&role].1.view;
+            crate::ambient_occlusion::OcclusionBindings::new(
+                device,
+                pass,
+                shader,
+                view(TargetRole::PrepassDepth),
+                (view(TargetRole::OcclusionRaw), view(TargetRole::Occlusion)),
+            )
+        });
         let mut state = CameraState {
+            occlusion,
             plan: plan.clone(),
             targets,
             lit,
@@ -689,6 +717,51 @@ impl Renderer {
                         &state.target(TargetRole::ShadowMap).view,
                         self.timer.as_mut(),
                     );
+                }
+                PassKind::DepthPrepass { .. } => {
+                    let Some(visible) = visible else { continue };
+                    let PassKind::Lit {
+                        variants, lights, ..
+                    } = &plan
+                        .passes
+                        .iter()
+                        .find(|p| p.name == "lit")
+                        .expect("a lit pass")
+                        .kind
+                    else {
+                        continue;
+                    };
+                    let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
+                    timed += timestamps.is_some() as usize;
+                    let plain: Vec<_> = variants
+                        .iter()
+                        .map(|v| crate::LitVariant {
+                            velocity: false,
+                            ..*v
+                        })
+                        .collect();
+                    self.lit.prepare_prepass(device, &plain, *lights);
+                    state.lit.encode_prepass(
+                        encoder,
+                        &self.lit,
+                        Resident {
+                            meshes: &self.meshes.meshes,
+                            maps: &self.maps,
+                        },
+                        visible,
+                        &state.target(TargetRole::PrepassDepth).view,
+                        timestamps,
+                    );
+                }
+                PassKind::Occlusion { stage, writes, .. } => {
+                    let (Some(_), Some(bindings), Some(pass_gpu)) =
+                        (visible, &state.occlusion, &self.occlusion)
+                    else {
+                        continue;
+                    };
+                    let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
+                    timed += timestamps.is_some() as usize;
+                    bindings.encode(encoder, pass_gpu, *stage, state.view(*writes), timestamps);
                 }
                 PassKind::Lit {
                     variants, lights, ..
@@ -930,6 +1003,26 @@ impl Renderer {
     /// MSAA there is one only where an effect reads depth (the resolve pass writes it).
     pub fn read_depth(&self, camera: Entity) -> Result<Vec<f32>, RenderError> {
         let texture = self.readable(camera, TargetRole::SceneDepth)?;
+        let bytes = read_texture(&self.ctx.device, &self.ctx.queue, texture)?;
+        Ok(bytemuck::cast_slice(&bytes).to_vec())
+    }
+
+    /// Reads the ambient occlusion of the camera's last frame (visibility 0–1 per texel of the
+    /// occlusion target, rows top to bottom) and its size; an error where its plan has none.
+    pub fn read_ambient_occlusion(
+        &self,
+        camera: Entity,
+    ) -> Result<(glam::UVec2, Vec<f32>), RenderError> {
+        let texture = self.readable(camera, TargetRole::Occlusion)?;
+        let bytes = read_texture(&self.ctx.device, &self.ctx.queue, texture)?;
+        let size = glam::UVec2::new(texture.width(), texture.height());
+        Ok((size, bytes.iter().map(|&b| f32::from(b) / 255.0).collect()))
+    }
+
+    /// Reads the depth prepass's depth of the camera's last frame (reverse-Z), where its plan
+    /// has ambient occlusion.
+    pub fn read_prepass_depth(&self, camera: Entity) -> Result<Vec<f32>, RenderError> {
+        let texture = self.readable(camera, TargetRole::PrepassDepth)?;
         let bytes = read_texture(&self.ctx.device, &self.ctx.queue, texture)?;
         Ok(bytemuck::cast_slice(&bytes).to_vec())
     }

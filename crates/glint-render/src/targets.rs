@@ -42,6 +42,13 @@ pub enum TargetRole {
     MultisampledDepth,
     /// The lit pass's multisampled velocity, with MSAA where an effect reads velocity.
     MultisampledVelocity,
+    /// The depth prepass's reverse-Z depth of the opaque and masked surfaces, which ambient
+    /// occlusion reads before the lit pass.
+    PrepassDepth,
+    /// Ambient occlusion's horizon search, before its denoise.
+    OcclusionRaw,
+    /// Ambient occlusion: the visibility of the light from around, which the lit pass reads.
+    Occlusion,
     /// The composer's ping-pong targets (HDR, full size).
     Ping(u8),
     /// A target of an effect's own (bloom's mip chain, depth of field's CoC, motion blur's

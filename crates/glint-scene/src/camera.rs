@@ -2,6 +2,7 @@
 
 use glam::{DMat4, UVec2, Vec3};
 
+use crate::ambient_occlusion::AmbientOcclusion;
 use crate::post::PostStack;
 
 /// Size in pixels of the image a camera renders.
@@ -32,6 +33,9 @@ pub struct Camera {
     /// 4 ([`Camera::msaa_samples`]). The lit pass then renders multisampled colour and depth and
     /// resolves them before the stack; the renderer lowers a count its adapter lacks.
     pub msaa: u32,
+    /// Screen-space ambient occlusion of what it sees (`None`, the default: none, and no pass,
+    /// target or shader code for it).
+    pub ambient_occlusion: Option<AmbientOcclusion>,
 }
 
 impl Default for Camera {
@@ -46,6 +50,7 @@ impl Default for Camera {
             order: 0,
             post: PostStack::default(),
             msaa: 1,
+            ambient_occlusion: None,
         }
     }
 }
@@ -61,6 +66,19 @@ impl Camera {
     pub fn with_msaa(mut self, samples: u32) -> Self {
         self.msaa = samples;
         self
+    }
+
+    /// This camera with ambient occlusion `ao` ([`AmbientOcclusion::default`] is the usual
+    /// setting).
+    pub fn with_ambient_occlusion(mut self, ao: AmbientOcclusion) -> Self {
+        self.ambient_occlusion = Some(ao);
+        self
+    }
+
+    /// The ambient occlusion it renders with: its settings where they occlude anything (a
+    /// radius above 0).
+    pub fn active_ambient_occlusion(&self) -> Option<AmbientOcclusion> {
+        self.ambient_occlusion.filter(AmbientOcclusion::active)
     }
 
     /// The samples per pixel asked for, as a count the lit pass knows: 4 for 4 or more, 2 for 2

@@ -3,6 +3,7 @@
 //! ground truth both consume. Nothing here knows about the GPU.
 #![warn(missing_docs)]
 
+pub mod ambient_occlusion;
 pub mod animation;
 pub mod camera;
 pub mod environment;
@@ -20,6 +21,7 @@ pub mod systems;
 pub mod time;
 pub mod transform;
 
+pub use ambient_occlusion::AmbientOcclusion;
 pub use animation::{AnimationClip, AnimationPlayer, Rig, play_animations};
 pub use camera::{Camera, Viewport};
 pub use environment::{Environment, EnvironmentError, EnvironmentMap, EnvironmentQuality, Sky};

@@ -435,3 +435,106 @@ pub fn aa_error(truth: &Supersampled, output: &image::RgbaImage) -> AaError {
         edge_pixels,
     }
 }
+
+/// How far a camera's ambient occlusion is from its truths (see [`ambient_occlusion_error`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct OcclusionError {
+    /// RMSE of the GPU's occlusion (as the lit pass reads it) against the ray-traced truth,
+    /// over the pixels whose true visibility is under 0.95 (where occlusion matters).
+    pub gpu_rays: f64,
+    /// The same for the exact horizon integral over the GPU's depth: what screen space cannot
+    /// see (surfaces behind the first, off screen, the thickness of what it sees).
+    pub horizon_rays: f64,
+    /// The GPU's occlusion against the exact horizon integral over the same pixels: what its
+    /// sampling, resolution and denoising add.
+    pub gpu_horizon: f64,
+    /// Pixels compared.
+    pub occluded: usize,
+    /// The largest difference of the GPU's from the ray-traced truth over every pixel.
+    pub max_gpu_rays: f64,
+}
+
+/// The GPU's occlusion of the camera's last frame at each of its pixels, read from its
+/// occlusion target as the lit pass reads it (bilinearly at half resolution, a quarter texel up
+/// and left: `occlusion_uv` in `lit.wgsl`); `None` where the plan has no ambient occlusion.
+pub fn gpu_occlusion(renderer: &Renderer, camera: hecs::Entity, size: glam::UVec2) -> Option<Vec<f64>> {
+    let (ao_size, ao) = renderer.read_ambient_occlusion(camera).ok()?;
+    let scale = (size.as_dvec2() / ao_size.as_dvec2()).round().max(DVec2::ONE);
+    let at = |x: i64, y: i64| {
+        let x = x.clamp(0, ao_size.x as i64 - 1) as u32;
+        let y = y.clamp(0, ao_size.y as i64 - 1) as u32;
+        f64::from(ao[(y * ao_size.x + x) as usize])
+    };
+    let mut out = Vec::with_capacity((size.x * size.y) as usize);
+    for y in 0..size.y {
+        for x in 0..size.x {
+            let p = DVec2::new(x as f64 + 0.5, y as f64 + 0.5) / scale + 0.5 - 0.5 / scale - 0.5;
+            let (x0, y0) = (p.x.floor(), p.y.floor());
+            let (fx, fy) = (p.x - x0, p.y - y0);
+            let (x0, y0) = (x0 as i64, y0 as i64);
+            let top = at(x0, y0) * (1.0 - fx) + at(x0 + 1, y0) * fx;
+            let bottom = at(x0, y0 + 1) * (1.0 - fx) + at(x0 + 1, y0 + 1) * fx;
+            out.push(top * (1.0 - fy) + bottom * fy);
+        }
+    }
+    Some(out)
+}
+
+/// The truths of the first camera's ambient occlusion in `scene`, and the GPU's occlusion, as
+/// rendered last by `renderer` (its frame of `scene`): the ray-traced truth by `strata`² rays per
+/// pixel, the exact horizon integral by 64 slices over the GPU's prepass depth.
+pub struct OcclusionTruth {
+    /// The ray-traced visibility per pixel (`None`: no surface).
+    pub rays: Vec<Option<f64>>,
+    /// The exact horizon integral per pixel.
+    pub horizon: Vec<Option<f64>>,
+    /// The GPU's, as the lit pass reads it.
+    pub gpu: Vec<f64>,
+}
+
+impl OcclusionTruth {
+    /// Computes the truths for `scene`'s first camera, which `renderer` rendered last.
+    pub fn of(renderer: &Renderer, scene: &RenderScene, strata: u32) -> Result<Self, RenderError> {
+        let camera = scene.cameras.first().ok_or(RenderError::NoCamera)?;
+        let ao = camera.camera.ambient_occlusion.unwrap_or_default();
+        let size = camera.camera.size;
+        let gpu = gpu_occlusion(renderer, camera.entity, size).ok_or_else(|| {
+            RenderError::Readback("the camera has no ambient occlusion".into())
+        })?;
+        let depth = renderer.read_prepass_depth(camera.entity)?;
+        Ok(Self {
+            rays: glint_reference::ambient_occlusion::ray_traced(scene, camera, &ao, strata),
+            horizon: glint_reference::ambient_occlusion::horizon_integral(
+                &depth,
+                size,
+                &camera.camera,
+                &ao,
+                64,
+            ),
+            gpu,
+        })
+    }
+
+    /// The errors of [`OcclusionError`].
+    pub fn error(&self) -> OcclusionError {
+        let mut e = OcclusionError::default();
+        let (mut gr, mut hr, mut gh) = (0.0, 0.0, 0.0);
+        for ((g, r), h) in self.gpu.iter().zip(&self.rays).zip(&self.horizon) {
+            let Some(r) = *r else { continue };
+            e.max_gpu_rays = e.max_gpu_rays.max((g - r).abs());
+            if r >= 0.95 {
+                continue;
+            }
+            let h = h.unwrap_or(1.0);
+            e.occluded += 1;
+            gr += (g - r).powi(2);
+            hr += (h - r).powi(2);
+            gh += (g - h).powi(2);
+        }
+        let n = e.occluded.max(1) as f64;
+        e.gpu_rays = (gr / n).sqrt();
+        e.horizon_rays = (hr / n).sqrt();
+        e.gpu_horizon = (gh / n).sqrt();
+        e
+    }
+}

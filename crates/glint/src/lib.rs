@@ -60,12 +60,13 @@ pub mod prelude {
         Vignette,
     };
     pub use glint_scene::{
-        AlphaMode, AmbientLight, AnimationPlayer, Camera, Children, DirectionalLight, Environment,
-        EnvironmentMap, EnvironmentQuality, GlobalTransform, HdrImage, LinearMotion, LocalMatrix,
-        Material, Mesh, MeshData, MorphTarget, MorphWeights, Name, NotShadowCaster,
-        NotShadowReceiver, Orbit, Parent, PointLight, PostStack, PreviousTransform, RenderScene,
-        ShadowFilter, ShadowSettings, Sky, Spin, SpotLight, Teleported, Texture, TextureData, Time,
-        Transform, WrapMode, animate, despawn_tree, extract, remove_parent, set_parent, step,
+        AlphaMode, AmbientLight, AmbientOcclusion, AnimationPlayer, Camera, Children,
+        DirectionalLight, Environment, EnvironmentMap, EnvironmentQuality, GlobalTransform,
+        HdrImage, LinearMotion, LocalMatrix, Material, Mesh, MeshData, MorphTarget, MorphWeights,
+        Name, NotShadowCaster, NotShadowReceiver, Orbit, Parent, PointLight, PostStack,
+        PreviousTransform, RenderScene, ShadowFilter, ShadowSettings, Sky, Spin, SpotLight,
+        Teleported, Texture, TextureData, Time, Transform, WrapMode, animate, despawn_tree,
+        extract, remove_parent, set_parent, step,
     };
     pub use hecs::{Entity, World};
 }

@@ -985,3 +985,78 @@ pub fn lamp_floor(world: &mut World, lamps: Lamps, width: u32, height: u32) -> E
         Transform::looking_at(Vec3::new(0.0, half / tan, 0.0), Vec3::ZERO, Vec3::NEG_Z),
     ))
 }
+
+/// Ambient occlusion's test scene: a floor meeting a back wall and a side wall in a corner, a
+/// sphere tucked into the corner, a cube resting on the floor and a thin pole standing 1.5 in
+/// front of the back wall, lit by an ambient light and a dim sun (so that the occlusion shows
+/// where only the light from around reaches). The camera has `ao`. Returns the camera entity.
+pub fn occlusion_corner(
+    world: &mut World,
+    ao: Option<glint_scene::AmbientOcclusion>,
+    width: u32,
+    height: u32,
+) -> Entity {
+    let camera = world.spawn((
+        Camera {
+            near: 0.1,
+            far: 100.0,
+            clear_color: Vec3::ZERO,
+            ambient_occlusion: ao,
+            ..Camera::default().with_size(width, height)
+        },
+        Transform::looking_at(
+            Vec3::new(1.6, 2.6, 4.6),
+            Vec3::new(-0.6, 0.6, -1.0),
+            Vec3::Y,
+        ),
+    ));
+    let matte = |c: f32| Material {
+        specular_strength: 0.0,
+        ambient: 1.0,
+        ..Material::color(Vec3::splat(c))
+    };
+    world.spawn((
+        Transform::IDENTITY,
+        Mesh::new(MeshData::plane(8.0, 1)),
+        matte(0.8),
+    ));
+    // The back wall (its normal +Z) and the side wall (+X), planes stood up.
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.0, 2.0, -2.5))
+            .with_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)),
+        Mesh::new(MeshData::plane(12.0, 1)),
+        matte(0.7),
+    ));
+    world.spawn((
+        Transform::from_translation(Vec3::new(-2.5, 2.0, 0.0))
+            .with_rotation(Quat::from_rotation_z(-std::f32::consts::FRAC_PI_2)),
+        Mesh::new(MeshData::plane(8.0, 1)),
+        matte(0.75),
+    ));
+    world.spawn((
+        Transform::from_translation(Vec3::new(-1.8, 0.7, -1.8)),
+        Mesh::new(MeshData::uv_sphere(0.7, 48, 24)),
+        matte(0.6),
+    ));
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.6, 0.5, 0.2)),
+        Mesh::new(MeshData::cube()),
+        matte(0.65),
+    ));
+    world.spawn((
+        Transform::from_translation(Vec3::new(1.4, 1.0, -1.0))
+            .with_scale(Vec3::new(0.06, 2.0, 0.06)),
+        Mesh::new(MeshData::cube()),
+        matte(0.6),
+    ));
+    world.spawn((DirectionalLight {
+        direction: Vec3::new(-0.4, -1.0, -0.3),
+        intensity: 0.3,
+        ..Default::default()
+    },));
+    world.spawn((AmbientLight {
+        color: Vec3::ONE,
+        intensity: 0.5,
+    },));
+    camera
+}

@@ -56,6 +56,9 @@ pub fn app(options: Options, plain: bool) -> (App, Entity) {
         cam.msaa = MSAA;
         if !plain {
             cam.post = post_stack();
+            // Contact shadows under the spheres and cubes, darkening only the sky's and the
+            // ambient light (the sun and the lamps keep their direct light).
+            cam.ambient_occlusion = Some(glint_scene::AmbientOcclusion::default());
         }
     }
     world

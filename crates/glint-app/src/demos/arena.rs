@@ -8,6 +8,7 @@
 use glam::{Vec3, Vec4};
 use glint_scene::post::{Bloom, ColorCorrection, MotionBlur, Tonemap, Vignette};
 use glint_scene::{
+    AmbientOcclusion,
     AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, Name, PostEffect, PostStack,
     ShadowSettings, Spin, Time, Transform, animate, set_parent,
 };
@@ -183,6 +184,8 @@ pub fn build(world: &mut World, width: u32, height: u32) -> Entity {
             }
             .into(),
         ]),
+        // The arena's walls and pillars ground the ships and pickups near them.
+        ambient_occlusion: Some(AmbientOcclusion::default()),
         ..Camera::default().with_size(width, height)
     };
     let camera = world.spawn((

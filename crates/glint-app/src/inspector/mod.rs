@@ -459,6 +459,8 @@ pub struct CameraView {
     pub clear_color: Vec3,
     /// MSAA samples per pixel: 1, 2 or 4.
     pub msaa: u32,
+    /// Ambient occlusion (`None`: off).
+    pub ambient_occlusion: Option<glint_scene::AmbientOcclusion>,
 }
 
 impl CameraView {
@@ -469,6 +471,7 @@ impl CameraView {
             exposure: camera.exposure,
             clear_color: camera.clear_color,
             msaa: camera.msaa_samples(),
+            ambient_occlusion: camera.ambient_occlusion,
         }
     }
 }
@@ -520,6 +523,7 @@ pub fn apply(world: &mut World, edit: Edit) -> bool {
                 c.exposure = v.exposure;
                 c.clear_color = v.clear_color;
                 c.msaa = v.msaa;
+                c.ambient_occlusion = v.ambient_occlusion;
                 true
             }
             Err(_) => false,
@@ -938,6 +942,7 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
                 ui.selectable_value(&mut view.msaa, n, format!("{n}×"));
             }
         });
+    ambient_occlusion_ui(ui, &mut view.ambient_occlusion);
     ui.label(format!(
         "{} post effects (edit below)",
         camera.post.effects.len()
@@ -945,6 +950,23 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
     if view != before {
         edits.push(Edit::CameraView(entity, view));
     }
+}
+
+/// A camera's ambient occlusion: on or off, and its radius, falloff and quality.
+fn ambient_occlusion_ui(ui: &mut egui::Ui, ao: &mut Option<glint_scene::AmbientOcclusion>) {
+    let mut on = ao.is_some();
+    ui.checkbox(&mut on, "ambient occlusion");
+    if on != ao.is_some() {
+        *ao = on.then(glint_scene::AmbientOcclusion::default);
+    }
+    let Some(ao) = ao else {
+        return;
+    };
+    slider(ui, "AO radius", &mut ao.radius, 0.0..=10.0);
+    slider(ui, "AO falloff", &mut ao.falloff, 0.0..=1.0);
+    ui.add(egui::Slider::new(&mut ao.slices, 1..=8).text("AO slices"));
+    ui.add(egui::Slider::new(&mut ao.steps, 1..=32).text("AO steps per side"));
+    ui.checkbox(&mut ao.half_resolution, "AO at half resolution");
 }
 
 #[cfg(test)]

@@ -104,8 +104,19 @@ pub struct LitBindings {
     /// The environment generation group 3 holds, and the environment block (made on first use).
     environment_generation: Option<u64>,
     environment_block: Option<wgpu::Buffer>,
-    /// Group 3: the shadows and the environment, where the scene has either.
+    /// Group 3: the shadows, the environment and the ambient occlusion, where there are any.
     lighting_group: Option<wgpu::BindGroup>,
+    /// The plan build whose ambient occlusion target group 3 holds.
+    occlusion_generation: Option<u64>,
+}
+
+/// What the lit pass reads of the camera's ambient occlusion: its target, and a number that
+/// changes whenever the target was made anew.
+pub struct OcclusionInputs<'a> {
+    /// The occlusion target ([`crate::ambient_occlusion::OCCLUSION_FORMAT`]).
+    pub target: &'a wgpu::TextureView,
+    /// Changes whenever the target is made anew.
+    pub generation: u64,
 }
 
 impl LitBindings {
@@ -143,6 +154,7 @@ impl LitBindings {
             environment_generation: None,
             environment_block: None,
             lighting_group: None,
+            occlusion_generation: None,
         }
     }
 
@@ -185,7 +197,7 @@ impl LitBindings {
         camera: &CameraView,
         visible: &CameraDraws,
         (lights, table): (LightSlots, &crate::FrameLights),
-        shadow: Option<&ShadowInputs<'_>>,
+        (shadow, occlusion): (Option<&ShadowInputs<'_>>, Option<&OcclusionInputs<'_>>),
         environment: Option<EnvironmentInputs<'_>>,
     ) -> Option<ClusterStats> {
         let (device, queue) = (&ctx.device, &ctx.queue);
@@ -337,7 +349,9 @@ impl LitBindings {
             || self.lights != lights
             || self.bound_lights != (point_slots, spot_slots)
             || self.shadow_generation != shadow_generation
-            || self.environment_generation != environment_generation;
+            || self.environment_generation != environment_generation
+            || self.occlusion_generation != occlusion.map(|o| o.generation);
+        self.occlusion_generation = occlusion.map(|o| o.generation);
         self.shadow_generation = shadow_generation;
         self.environment_generation = environment_generation;
         self.lights = lights;
@@ -458,6 +472,18 @@ impl LitBindings {
                     },
                 ]);
             }
+            if let Some(o) = occlusion {
+                lighting.extend([
+                    wgpu::BindGroupEntry {
+                        binding: 9,
+                        resource: wgpu::BindingResource::TextureView(o.target),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 10,
+                        resource: wgpu::BindingResource::Sampler(&lit.occlusion_sampler),
+                    },
+                ]);
+            }
             self.lighting_group = lit.lighting_group(lights).map(|layout| {
                 device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("glint lit lighting"),
@@ -556,6 +582,69 @@ impl LitBindings {
         }
     }
 
+    /// Records the depth prepass into `depth`: the visible opaque and masked batches with
+    /// their depth-only pipelines ([`LitPass::prepare_prepass`]).
+    pub fn encode_prepass(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        lit: &LitPass,
+        resident: Resident<'_>,
+        visible: &CameraDraws,
+        depth: &wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("glint depth prepass"),
+            color_attachments: &[],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(0.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        let Some(bind_group) = &self.bind_group else {
+            return;
+        };
+        pass.set_bind_group(0, bind_group, &[]);
+        let mut current: Option<LitVariant> = None;
+        for batch in &visible.batches {
+            // The velocity flag changes no vertex position: the prepass takes the variant
+            // without it, shared by every camera.
+            let variant = LitVariant::of_batch(batch, false);
+            if variant.blends() {
+                continue;
+            }
+            let Some(mesh) = resident.meshes.get(&batch.mesh) else {
+                continue;
+            };
+            if current != Some(variant) {
+                let Some(pipeline) = lit.prepass.get(&(variant, self.lights)) else {
+                    continue;
+                };
+                pass.set_pipeline(pipeline);
+                current = Some(variant);
+            }
+            let Some(group) = resident.maps.get(&batch.maps) else {
+                continue;
+            };
+            pass.set_bind_group(1, group, &[]);
+            if !bind_vertex_streams(&mut pass, mesh, variant) {
+                continue;
+            }
+            pass.draw_indexed(
+                0..mesh.index_count,
+                0,
+                batch.first_object..batch.first_object + batch.count,
+            );
+        }
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn draw(
         &self,
@@ -607,22 +696,9 @@ impl LitBindings {
                 continue;
             };
             pass.set_bind_group(1, group, &[]);
-            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
-            let mut slot = 1;
-            if variant.extra_stream {
-                let Some(extra) = &mesh.extra else {
-                    continue;
-                };
-                pass.set_vertex_buffer(slot, extra.slice(..));
-                slot += 1;
+            if !bind_vertex_streams(pass, mesh, variant) {
+                continue;
             }
-            if variant.skinned {
-                let Some(skin) = &mesh.skin else {
-                    continue;
-                };
-                pass.set_vertex_buffer(slot, skin.slice(..));
-            }
-            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(
                 0..mesh.index_count,
                 0,
@@ -631,4 +707,30 @@ impl LitBindings {
         }
         draw_background(pass);
     }
+}
+
+/// Binds `mesh`'s vertex streams that `variant` reads and its indices; false where the mesh
+/// lacks a stream the variant needs (the batch is skipped).
+fn bind_vertex_streams(
+    pass: &mut wgpu::RenderPass<'_>,
+    mesh: &crate::mesh_cache::GpuMesh,
+    variant: LitVariant,
+) -> bool {
+    pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+    let mut slot = 1;
+    if variant.extra_stream {
+        let Some(extra) = &mesh.extra else {
+            return false;
+        };
+        pass.set_vertex_buffer(slot, extra.slice(..));
+        slot += 1;
+    }
+    if variant.skinned {
+        let Some(skin) = &mesh.skin else {
+            return false;
+        };
+        pass.set_vertex_buffer(slot, skin.slice(..));
+    }
+    pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+    true
 }

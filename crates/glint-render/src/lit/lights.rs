@@ -40,6 +40,9 @@ pub struct LightSlots {
     /// `point` and `spot` say only whether the scene has lights of the kind (1), so that a
     /// changing number of lights compiles nothing.
     pub clusters: Option<ClusterGrid>,
+    /// The camera's ambient occlusion darkens the light from around (`AMBIENT_OCCLUSION`): the
+    /// shader reads its target.
+    pub ambient_occlusion: bool,
 }
 
 /// How a lit shader reads the scene's environment.
@@ -81,6 +84,7 @@ impl LightSlots {
                 .environment
                 .as_ref()
                 .map(|e| EnvironmentShader { skybox: e.skybox }),
+            ambient_occlusion: false,
         }
     }
 
@@ -154,10 +158,14 @@ impl fmt::Display for LightSlots {
             write!(f, "; shadows: {s}")?;
         }
         match self.environment {
-            Some(e) if e.skybox => write!(f, "; environment with a skybox"),
-            Some(_) => write!(f, "; environment"),
-            None => Ok(()),
+            Some(e) if e.skybox => write!(f, "; environment with a skybox")?,
+            Some(_) => write!(f, "; environment")?,
+            None => {}
         }
+        if self.ambient_occlusion {
+            write!(f, "; ambient occlusion")?;
+        }
+        Ok(())
     }
 }
 
@@ -179,6 +187,7 @@ mod tests {
             shadow: None,
             environment: None,
             clusters: None,
+            ambient_occlusion: false,
         };
         assert!(!many.uniform());
         assert!(LightSlots::default().uniform());

@@ -227,6 +227,21 @@ struct Environment {
 @group(3) @binding(8) var sky_sampler: sampler;
 //#endif
 //#endif
+//#if AMBIENT_OCCLUSION
+// The camera's ambient occlusion (ambient_occlusion/gtao.wgsl): visibility of the light from
+// around, at the camera's or half its resolution, read bilinearly at the fragment's pixel.
+@group(3) @binding(9) var occlusion_target: texture_2d<f32>;
+@group(3) @binding(10) var occlusion_sampler: sampler;
+
+// Where pixel `pixel` (its centre, in pixels) reads the occlusion target: at half resolution a
+// texel holds the occlusion of the pixel at the top left of its 2 × 2 (gtao.wgsl), whose centre
+// is a quarter texel up and left of the texel's.
+fn occlusion_uv(pixel: vec2<f32>) -> vec2<f32> {
+    let size = vec2<f32>(textureDimensions(occlusion_target));
+    let scale = max(round(frame.viewport.xy / size), vec2<f32>(1.0));
+    return (pixel / scale + 0.5 - 0.5 / scale) / size;
+}
+//#endif
 
 const MIN_LIGHT_DISTANCE: f32 = 0.01;
 const F16_MAX: f32 = 65504.0;
@@ -804,8 +819,14 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
 //#if OCCLUSION_MAP
     let occlusion_texel = textureSample(occlusion_map, occlusion_sampler, map_uv(in, 16u)).r;
     occlusion = 1.0 + in.material_extra.x * (occlusion_texel - 1.0);
-    m.ambient *= occlusion;
 //#endif
+//#if AMBIENT_OCCLUSION
+    // The lesser of the map's and the screen's: a map bakes the occlusion the mesh casts on
+    // itself, which the screen sees too, so a product would count a crease twice. An explicit
+    // level: valid in non-uniform control flow.
+    occlusion = min(occlusion, textureSampleLevel(occlusion_target, occlusion_sampler, occlusion_uv(in.clip.xy), 0.0).r);
+//#endif
+    m.ambient *= occlusion;
     let v = safe_normalize(-in.world_position, vec3<f32>(0.0, 0.0, 1.0));
     var n = safe_normalize(in.normal, v);
 //#if DOUBLE_SIDED
@@ -966,6 +987,24 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
 //#endif
     return vec4<f32>(out, alpha);
 }
+
+//#if ALPHA_MASK
+// The depth prepass of a masked surface: only its cut-out test (the prepass's depth matches
+// the lit pass's, which discards the same fragments).
+@fragment
+fn fs_depth_mask(in: VertexOut) {
+    var opacity = in.material_extra.y;
+//#if BASE_MAP
+    opacity *= textureSample(base_map, base_sampler, map_uv(in, 1u)).a;
+//#endif
+//#if VERTEX_EXTRA
+    opacity *= in.color.a;
+//#endif
+    if opacity < in.material_extra.z {
+        discard;
+    }
+}
+//#endif
 
 @fragment
 fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {

@@ -24,7 +24,9 @@ mod variant;
 
 pub use batching::{CameraDraws, DrawBatch, DrawList, DrawTable, Sphere, relative_to};
 pub(crate) use batching::{frustum_planes, surely_outside, world_sphere};
-pub use bindings::{EnvironmentInputs, LitBindings, LitTargets, Resident, ShadowInputs};
+pub use bindings::{
+    EnvironmentInputs, LitBindings, LitTargets, OcclusionInputs, Resident, ShadowInputs,
+};
 pub use clusters::{ClusterGrid, ClusterStats};
 pub use glint_scene::normal_matrix;
 pub(crate) use gpu_types::GpuObject;

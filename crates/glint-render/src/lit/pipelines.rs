@@ -31,10 +31,16 @@ pub struct LitPass {
     /// The closing program's uniform block (group 2).
     pub(super) closing_group: wgpu::BindGroupLayout,
     /// Group 3, by whether it holds the shadows (the shadow block, the map and its comparison
-    /// sampler; bindings 0–2) and the environment (its block, cube, sampler, map and map
-    /// sampler; 3–5, 7, 8): index `shadows + 2 × environment`.
-    pub(super) lighting_groups: [Option<wgpu::BindGroupLayout>; 4],
+    /// sampler; bindings 0–2), the environment (its block, cube, sampler, map and map
+    /// sampler; 3–5, 7, 8) and the ambient occlusion (its target and a bilinear sampler; 9,
+    /// 10): index `shadows + 2 × environment + 4 × occlusion`.
+    pub(super) lighting_groups: [Option<wgpu::BindGroupLayout>; 8],
     pub(super) shadow_sampler: wgpu::Sampler,
+    /// Reads the ambient occlusion target, bilinear where it has half the resolution.
+    pub(super) occlusion_sampler: wgpu::Sampler,
+    /// Depth-only pipelines of the variants that write depth, for the depth prepass that
+    /// ambient occlusion reads (by variant and light slots: they share group 0's layout).
+    pub(super) prepass: HashMap<(LitVariant, LightSlots), wgpu::RenderPipeline>,
     pub(super) pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     pub(super) backgrounds: HashMap<(LightSlots, Closing), wgpu::RenderPipeline>,
     /// The skybox of frames the pass does not close, by light slots, samples and whether
@@ -133,6 +139,21 @@ pub(super) fn vertex_buffers(
     .collect()
 }
 
+/// A variant's triangles: its winding (a mirrored model's flips) and back-face culling (none
+/// where double-sided).
+fn primitive(variant: &LitVariant) -> wgpu::PrimitiveState {
+    wgpu::PrimitiveState {
+        topology: wgpu::PrimitiveTopology::TriangleList,
+        front_face: if variant.mirrored {
+            wgpu::FrontFace::Cw
+        } else {
+            wgpu::FrontFace::Ccw
+        },
+        cull_mode: (!variant.double_sided).then_some(wgpu::Face::Back),
+        ..Default::default()
+    }
+}
+
 impl LitPass {
     /// The bind group layouts and the shadow comparison sampler, no pipeline yet; `maps` is the
     /// material maps' layout (group 1).
@@ -175,10 +196,15 @@ impl LitPass {
             texture(7, float, d2),
             sampler(8, wgpu::SamplerBindingType::Filtering),
         ];
+        let occlusion_entries = [
+            texture(9, float, d2),
+            sampler(10, wgpu::SamplerBindingType::Filtering),
+        ];
         let lighting_groups = std::array::from_fn(|i| {
             let entries: Vec<_> = [
                 (i & 1 != 0).then_some(&shadow_entries[..]),
                 (i & 2 != 0).then_some(&environment_entries[..]),
+                (i & 4 != 0).then_some(&occlusion_entries[..]),
             ]
             .into_iter()
             .flatten()
@@ -203,7 +229,17 @@ impl LitPass {
             compare: Some(wgpu::CompareFunction::LessEqual),
             ..Default::default()
         });
+        let occlusion_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("glint lit occlusion"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
         Self {
+            occlusion_sampler,
+            prepass: HashMap::new(),
             layouts: [
                 layouts(device, LightData::Storage),
                 layouts(device, LightData::Uniform),
@@ -221,8 +257,9 @@ impl LitPass {
 
     /// Group 3's layout for `lights`, where it has shadows or an environment.
     pub(super) fn lighting_group(&self, lights: LightSlots) -> Option<&wgpu::BindGroupLayout> {
-        let i =
-            usize::from(lights.shadow.is_some()) + 2 * usize::from(lights.environment.is_some());
+        let i = usize::from(lights.shadow.is_some())
+            + 2 * usize::from(lights.environment.is_some())
+            + 4 * usize::from(lights.ambient_occlusion);
         self.lighting_groups[i].as_ref()
     }
 
@@ -310,16 +347,7 @@ impl LitPass {
                 compilation_options: Default::default(),
                 buffers: &vertex_buffers(variant),
             },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: if variant.mirrored {
-                    wgpu::FrontFace::Cw
-                } else {
-                    wgpu::FrontFace::Ccw
-                },
-                cull_mode: (!variant.double_sided).then_some(wgpu::Face::Back),
-                ..Default::default()
-            },
+            primitive: primitive(variant),
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
                 // Blended surfaces are drawn after the opaque ones, tested against their depth
@@ -344,6 +372,67 @@ impl LitPass {
             cache: None,
         });
         self.pipelines.insert(key, pipeline);
+    }
+
+    /// The depth-only pipeline of `variant` for the depth prepass: the lit pass's vertex stage
+    /// (so its depth is the lit pass's, bit for bit), no fragment stage but an alpha mask's
+    /// cut-out test. Blended variants write no depth and have none.
+    fn prepass_pipeline(&mut self, device: &wgpu::Device, variant: LitVariant, lights: LightSlots) {
+        let key = (variant, lights);
+        if variant.blends() || self.prepass.contains_key(&key) {
+            return;
+        }
+        let groups = [Some(&self.layouts(lights).group), Some(&self.maps_group)];
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("glint depth prepass"),
+            bind_group_layouts: &groups,
+            immediate_size: 0,
+        });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some(&format!("glint depth prepass ({variant})")),
+            source: wgpu::ShaderSource::Wgsl(variant.source(lights).into()),
+        });
+        let masked = variant.opacity == super::variant::Opacity::Mask;
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(&format!("glint depth prepass ({variant})")),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &vertex_buffers(&variant),
+            },
+            primitive: primitive(&variant),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Greater),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: masked.then(|| wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_depth_mask"),
+                compilation_options: Default::default(),
+                targets: &[],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        self.prepass.insert(key, pipeline);
+    }
+
+    /// Builds the depth prepass's pipelines for `variants` and `lights`.
+    pub fn prepare_prepass(
+        &mut self,
+        device: &wgpu::Device,
+        variants: &[LitVariant],
+        lights: LightSlots,
+    ) {
+        for &v in variants {
+            self.prepass_pipeline(device, v, lights);
+        }
     }
 
     /// A full-screen triangle on the far plane through `module`'s `vs_*`/`fs_*` entries, kept by

@@ -185,6 +185,7 @@ impl LitVariant {
             ("CLUSTERED", lights.clusters.is_some()),
             ("ENVIRONMENT", lights.environment.is_some()),
             ("SKYBOX", lights.environment.is_some_and(|e| e.skybox)),
+            ("AMBIENT_OCCLUSION", lights.ambient_occlusion),
         ];
         let body = preprocess(include_str!("lit.wgsl"), &features)
             .unwrap_or_else(|e| panic!("lit.wgsl does not preprocess: {e}"));
@@ -301,6 +302,7 @@ mod tests {
             }),
             environment: None,
             clusters: None,
+            ambient_occlusion: false,
         };
         let many = LightSlots {
             directional: MAX_UNIFORM_LIGHTS + 8,
@@ -309,9 +311,12 @@ mod tests {
             shadow: None,
             environment: None,
             clusters: None,
+            ambient_occlusion: false,
         };
+        // With the environment, the ambient occlusion too.
         let sky = LightSlots {
             environment: Some(super::super::lights::EnvironmentShader { skybox: true }),
+            ambient_occlusion: true,
             ..shadowed
         };
         // Clustered, with and without shadows and spot lights.
@@ -326,6 +331,7 @@ mod tests {
             shadow: None,
             environment: None,
             clusters: Some(super::super::ClusterGrid::default()),
+            ambient_occlusion: true,
         };
         assert!(!many.uniform());
         assert!(!clustered.uniform());

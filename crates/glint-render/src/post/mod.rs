@@ -232,8 +232,10 @@ impl<'a> Composer<'a> {
             TargetRole::SceneColor | TargetRole::Ping(_) | TargetRole::Private { .. } => HDR_FORMAT,
             TargetRole::ShadowMap => crate::shadow::SHADOW_FORMAT,
             TargetRole::MultisampledColor => HDR_FORMAT,
-            TargetRole::MultisampledDepth => DEPTH_FORMAT,
+            TargetRole::MultisampledDepth | TargetRole::PrepassDepth => DEPTH_FORMAT,
             TargetRole::MultisampledVelocity => VELOCITY_FORMAT,
+            TargetRole::OcclusionRaw => crate::ambient_occlusion::OCCLUSION_RAW_FORMAT,
+            TargetRole::Occlusion => crate::ambient_occlusion::OCCLUSION_FORMAT,
         };
         self.add_target(role, name, format, size, false)
     }
