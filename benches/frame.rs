@@ -341,6 +341,10 @@ fn main() {
         for (name, ao) in [
             ("scene A plain, ambient occlusion", AmbientOcclusion::default()),
             (
+                "scene A plain, ambient occlusion 2×2 half",
+                AmbientOcclusion::default().with_quality(2, 2),
+            ),
+            (
                 "scene A plain, ambient occlusion 4×8 full",
                 AmbientOcclusion::default()
                     .with_quality(4, 8)

@@ -230,7 +230,7 @@ pub static STUDIES: &[Study] = &[
     Study {
         name: "Ambient occlusion: quality",
         slug: "ambient_occlusion",
-        about: "GTAO (radius 1, falloff 0.5) on the corner scene (a crease, a sphere in a corner, a cube on the floor, a thin pole): slices × steps per side, at half or full resolution, each denoised by its 3 × 3 rotation block. Errors are of the occlusion term itself (visibility 0–1, as the lit pass reads it), not of colour. Time: the depth prepass, the search and the denoise.",
+        about: "GTAO (radius 1, falloff 0.2) on the corner scene (a crease, a sphere in a corner, a cube on the floor, a thin pole): slices × steps per side, at half or full resolution, each denoised by its 3 × 3 rotation block. Errors are of the occlusion term itself (visibility 0–1, as the lit pass reads it), not of colour. Time: the depth prepass, the search and the denoise.",
         truth: "f64 ambient occlusion by 144 stratified cosine-weighted rays per pixel against the scene's triangles, with the same radius and falloff",
         region: "pixels whose true visibility is under 0.95 (where occlusion shows)",
         kind: Settings::Qualities,
@@ -1071,8 +1071,7 @@ fn ambient_occlusion_quality(b: &mut Bench) -> Vec<Row> {
     let settings: Vec<AmbientOcclusion> = [
         (1, 2, true),
         (2, 4, true),
-        (2, 8, true),
-        (2, 4, false),
+        (4, 8, true),
         (4, 8, false),
         (8, 16, false),
     ]

@@ -34,14 +34,16 @@ pub struct AmbientOcclusion {
 
 impl Default for AmbientOcclusion {
     /// The report's pick (`docs/report/report.md`, ambient occlusion): 2 slices of 4 steps at
-    /// half resolution, a radius of 1 and a falloff of half of it.
+    /// half resolution, a radius of 1 and a falloff over its last fifth (a short fade: GTAO fades
+    /// a horizon's height, the rays fade each direction's occlusion, and the two agree best when
+    /// the fade is short).
     fn default() -> Self {
         Self {
             radius: 1.0,
             slices: 2,
             steps: 4,
             half_resolution: true,
-            falloff: 0.5,
+            falloff: 0.2,
         }
     }
 }
@@ -127,7 +129,10 @@ mod tests {
 
     #[test]
     fn fade_is_one_inside_zero_outside_and_linear_between() {
-        let ao = AmbientOcclusion::default().with_radius(2.0);
+        let ao = AmbientOcclusion {
+            falloff: 0.5,
+            ..AmbientOcclusion::default().with_radius(2.0)
+        };
         assert_eq!(ao.fade(0.0), 1.0);
         assert_eq!(ao.fade(1.0), 1.0);
         assert!((ao.fade(1.5) - 0.5).abs() < 1e-12);

@@ -1053,6 +1053,16 @@ mod tests {
         assert_eq!(*world.get::<&MorphWeights>(blob).unwrap(), bent);
         world.despawn(light).unwrap();
         assert!(!apply(&mut world, Edit::PointLight(light, red)));
+        // The camera's ambient occlusion goes through its view, on and off.
+        let camera = world.spawn((Transform::IDENTITY, Camera::default()));
+        let mut view = CameraView::of(&Camera::default());
+        view.ambient_occlusion = Some(glint_scene::AmbientOcclusion::default().with_radius(2.5));
+        assert!(apply(&mut world, Edit::CameraView(camera, view)));
+        let radius = world.get::<&Camera>(camera).unwrap().ambient_occlusion.map(|a| a.radius);
+        assert_eq!(radius, Some(2.5));
+        view.ambient_occlusion = None;
+        assert!(apply(&mut world, Edit::CameraView(camera, view)));
+        assert!(world.get::<&Camera>(camera).unwrap().ambient_occlusion.is_none());
     }
 
     #[test]

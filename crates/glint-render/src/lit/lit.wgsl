@@ -230,14 +230,14 @@ struct Environment {
 //#if AMBIENT_OCCLUSION
 // The camera's ambient occlusion (ambient_occlusion/gtao.wgsl): visibility of the light from
 // around, at the camera's or half its resolution, read bilinearly at the fragment's pixel.
-@group(3) @binding(9) var occlusion_target: texture_2d<f32>;
-@group(3) @binding(10) var occlusion_sampler: sampler;
+@group(3) @binding(9) var ao_target: texture_2d<f32>;
+@group(3) @binding(10) var ao_sampler: sampler;
 
 // Where pixel `pixel` (its centre, in pixels) reads the occlusion target: at half resolution a
 // texel holds the occlusion of the pixel at the top left of its 2 × 2 (gtao.wgsl), whose centre
 // is a quarter texel up and left of the texel's.
 fn occlusion_uv(pixel: vec2<f32>) -> vec2<f32> {
-    let size = vec2<f32>(textureDimensions(occlusion_target));
+    let size = vec2<f32>(textureDimensions(ao_target));
     let scale = max(round(frame.viewport.xy / size), vec2<f32>(1.0));
     return (pixel / scale + 0.5 - 0.5 / scale) / size;
 }
@@ -824,7 +824,7 @@ fn shade(in: VertexOut, front: bool) -> vec4<f32> {
     // The lesser of the map's and the screen's: a map bakes the occlusion the mesh casts on
     // itself, which the screen sees too, so a product would count a crease twice. An explicit
     // level: valid in non-uniform control flow.
-    occlusion = min(occlusion, textureSampleLevel(occlusion_target, occlusion_sampler, occlusion_uv(in.clip.xy), 0.0).r);
+    occlusion = min(occlusion, textureSampleLevel(ao_target, ao_sampler, occlusion_uv(in.clip.xy), 0.0).r);
 //#endif
     m.ambient *= occlusion;
     let v = safe_normalize(-in.world_position, vec3<f32>(0.0, 0.0, 1.0));
