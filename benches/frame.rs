@@ -339,7 +339,10 @@ fn main() {
     if wanted("ambient occlusion") {
         // Ambient occlusion at its default, and at the report's other settings.
         for (name, ao) in [
-            ("scene A plain, ambient occlusion", AmbientOcclusion::default()),
+            (
+                "scene A plain, ambient occlusion",
+                AmbientOcclusion::default(),
+            ),
             (
                 "scene A plain, ambient occlusion 2×2 half",
                 AmbientOcclusion::default().with_quality(2, 2),

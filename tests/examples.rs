@@ -207,6 +207,40 @@ fn gltf_viewer_lights_and_tonemaps_as_asked() {
 }
 
 #[test]
+fn gltf_viewer_adds_ambient_occlusion_when_asked() {
+    // The two boxes stand on nothing: with occlusion each darkens where it faces the other, at
+    // its own radius (a tenth of the model's size) or one given; a bad radius is a clear error.
+    let boxes = "assets/scenes/vertex_colors.gltf";
+    let args = |more: &[&'static str]| {
+        let mut a = vec![boxes, "--headless", "--size", "96x72"];
+        a.extend_from_slice(more);
+        a
+    };
+    let plain = check("gltf_viewer", &args(&[]), (96, 72));
+    let occluded = check("gltf_viewer", &args(&["--ambient-occlusion"]), (96, 72));
+    let wide = check(
+        "gltf_viewer",
+        &args(&["--ambient-occlusion", "5"]),
+        (96, 72),
+    );
+    assert!(
+        plain != occluded && occluded != wide,
+        "--ambient-occlusion changed nothing"
+    );
+    let output = Command::new(example("gltf_viewer"))
+        .args([boxes, "--headless", "--ambient-occlusion", "-1"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(
+        stderr.contains("radius") && !stderr.contains("panicked"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn gltf_viewer_plays_a_files_animation() {
     // Frame N is the animation at N − 1 steps: deterministic (`check` runs it twice), and a
     // different picture from frame 1 as the cubes move.

@@ -5,9 +5,9 @@
 //! HDR target. Measured on lavapipe: at most 0.097% relative (the f16 target's rounding, 2⁻¹¹,
 //! plus f32 shading) and 1/255 in the output.
 
-mod common;
 #[path = "reference_shading/ambient_occlusion.rs"]
 mod ambient_occlusion;
+mod common;
 #[path = "reference_shading/light_clusters.rs"]
 mod light_clusters;
 

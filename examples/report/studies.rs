@@ -1035,10 +1035,18 @@ fn environment(b: &mut Bench) -> Vec<Row> {
 }
 
 /// The corner scene (or another) at `w × h` with `ao` on its camera, as a snapshot.
-fn occlusion_scene(which: usize, ao: AmbientOcclusion, w: u32, h: u32) -> (&'static str, RenderScene) {
+fn occlusion_scene(
+    which: usize,
+    ao: AmbientOcclusion,
+    w: u32,
+    h: u32,
+) -> (&'static str, RenderScene) {
     let mut world = World::new();
     let (name, camera) = match which {
-        0 => ("corner", glint::scenes::occlusion_corner(&mut world, Some(ao), w, h)),
+        0 => (
+            "corner",
+            glint::scenes::occlusion_corner(&mut world, Some(ao), w, h),
+        ),
         1 => {
             let sun = Vec3::new(-1.0, -0.7, -0.6);
             let camera = glint::scenes::shadow_scene(&mut world, sun, None, Vec3::ZERO, w, h);
@@ -1052,7 +1060,11 @@ fn occlusion_scene(which: usize, ao: AmbientOcclusion, w: u32, h: u32) -> (&'sta
 
 /// RMSE of `values` against `truth` over the pixels `keep` takes (by true visibility), and the
 /// largest difference over every pixel with a surface.
-fn occlusion_errors(values: &[f64], truth: &[Option<f64>], keep: impl Fn(f64) -> bool) -> (f64, f64) {
+fn occlusion_errors(
+    values: &[f64],
+    truth: &[Option<f64>],
+    keep: impl Fn(f64) -> bool,
+) -> (f64, f64) {
     let (mut sum, mut n, mut max) = (0.0, 0usize, 0.0f64);
     for (v, t) in values.iter().zip(truth) {
         let Some(t) = *t else { continue };
@@ -1076,10 +1088,22 @@ fn ambient_occlusion_quality(b: &mut Bench) -> Vec<Row> {
         (8, 16, false),
     ]
     .into_iter()
-    .map(|(slices, steps, half)| default.with_quality(slices, steps).with_half_resolution(half))
+    .map(|(slices, steps, half)| {
+        default
+            .with_quality(slices, steps)
+            .with_half_resolution(half)
+    })
     .collect();
-    let scenes: Vec<RenderScene> = settings.iter().map(|ao| occlusion_scene(0, *ao, w, h).1).collect();
-    let rays = glint::reference::ambient_occlusion::ray_traced(&scenes[0], &scenes[0].cameras[0], &default, 12);
+    let scenes: Vec<RenderScene> = settings
+        .iter()
+        .map(|ao| occlusion_scene(0, *ao, w, h).1)
+        .collect();
+    let rays = glint::reference::ambient_occlusion::ray_traced(
+        &scenes[0],
+        &scenes[0].cameras[0],
+        &default,
+        12,
+    );
     let mut cases: Vec<Case> = scenes.iter().cloned().map(Case::Scene).collect();
     let timed = time_cases(b, &mut cases, &["ao "], |r, f| {
         glint::ground_truth::gpu_occlusion(r, f.camera, f.plan.size()).unwrap()
@@ -1134,7 +1158,11 @@ fn ambient_occlusion_scenes(b: &mut Bench) -> Vec<Row> {
         let (horizon_lit, _) = render_reference_occluded(&scene, camera, Some(&horizon));
         let exposure = camera.camera.exposure_scale() as f32;
         let scaled = |img: &HdrImage| HdrImage {
-            pixels: img.pixels.iter().map(|p| [p[0] / exposure, p[1] / exposure, p[2] / exposure, p[3]]).collect(),
+            pixels: img
+                .pixels
+                .iter()
+                .map(|p| [p[0] / exposure, p[1] / exposure, p[2] / exposure, p[3]])
+                .collect(),
             ..img.clone()
         };
         let ones = vec![1.0; gpu.len()];
@@ -1157,4 +1185,3 @@ fn ambient_occlusion_scenes(b: &mut Bench) -> Vec<Row> {
     b.renderer.set_scene_color_readable(false);
     rows
 }
-

@@ -1,8 +1,8 @@
 //! Ambient occlusion (GTAO) against the truth: rays against the scene's triangles, and the
 //! exact horizon integral over the same depth buffer.
 
-use glint::prelude::*;
 use glint::ground_truth::{OcclusionTruth, gpu_occlusion};
+use glint::prelude::*;
 use glint::reference::render_reference_occluded;
 use glint::scenes::occlusion_corner;
 
@@ -55,7 +55,8 @@ fn plane_occlusion(ao: AmbientOcclusion, eye: Vec3, size: UVec2) -> Vec<f64> {
     // The plane's own pixels, away from its far edge (a silhouette against the background).
     let depth = r.read_prepass_depth(camera).unwrap();
     let (w, h) = (size.x as i32, size.y as i32);
-    let covered = |x: i32, y: i32| depth[(y.clamp(0, h - 1) * w + x.clamp(0, w - 1)) as usize] > 0.0;
+    let covered =
+        |x: i32, y: i32| depth[(y.clamp(0, h - 1) * w + x.clamp(0, w - 1)) as usize] > 0.0;
     (0..h)
         .flat_map(|y| (0..w).map(move |x| (x, y)))
         .filter(|&(x, y)| (-2..=2).all(|d| covered(x + d, y) && covered(x, y + d)))
@@ -63,16 +64,25 @@ fn plane_occlusion(ao: AmbientOcclusion, eye: Vec3, size: UVec2) -> Vec<f64> {
         .collect()
 }
 
-
 /// The occlusion images of a failed comparison, in target/golden-failures: the GPU's, the
 /// exact horizon integral's, the rays'.
 fn save_occlusion(name: &str, truth: &OcclusionTruth, size: UVec2) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/golden-failures");
     std::fs::create_dir_all(&dir).unwrap();
-    let f = |v: &[Option<f64>]| v.iter().map(|t| t.unwrap_or(1.0) as f32).collect::<Vec<_>>();
+    let f = |v: &[Option<f64>]| {
+        v.iter()
+            .map(|t| t.unwrap_or(1.0) as f32)
+            .collect::<Vec<_>>()
+    };
     let gpu: Vec<f32> = truth.gpu.iter().map(|&v| v as f32).collect();
-    for (what, v) in [("gpu", gpu), ("horizon", f(&truth.horizon)), ("rays", f(&truth.rays))] {
-        grey(&v, size).save(dir.join(format!("{name}_{what}.png"))).unwrap();
+    for (what, v) in [
+        ("gpu", gpu),
+        ("horizon", f(&truth.horizon)),
+        ("rays", f(&truth.rays)),
+    ] {
+        grey(&v, size)
+            .save(dir.join(format!("{name}_{what}.png")))
+            .unwrap();
     }
 }
 
@@ -146,7 +156,12 @@ fn radius_zero_is_off_and_frames_repeat() {
     let off = render_corner(None, 96, 54);
     let zero = render_corner(Some(AmbientOcclusion::default().with_radius(0.0)), 96, 54);
     assert_eq!(off.2.plan.key, zero.2.plan.key);
-    assert!(off.2.plan.target(glint::render::TargetRole::Occlusion).is_none());
+    assert!(
+        off.2
+            .plan
+            .target(glint::render::TargetRole::Occlusion)
+            .is_none()
+    );
     let bytes = |(r, _, f): &(Renderer, RenderScene, Frame)| r.read_output(f.camera).unwrap();
     assert_eq!(bytes(&off), bytes(&zero));
     let (mut r, scene, frame) = render_corner(Some(AmbientOcclusion::default()), 96, 54);
@@ -167,7 +182,10 @@ fn a_plane_at_grazing_angles_does_not_occlude_itself() {
             let mean = v.iter().sum::<f64>() / v.len() as f64;
             let (least, p1) = (v[0], v[v.len() / 100]);
             // Measured: isolated texels to 0.94 at half resolution, the 1st percentile 0.996 or above.
-            assert!(v.len() > 5000 && least > 0.9 && p1 > 0.99 && mean > 0.998, "half {half}, eye {eye}: least {least}, 1st percentile {p1}, mean {mean}");
+            assert!(
+                v.len() > 5000 && least > 0.9 && p1 > 0.99 && mean > 0.998,
+                "half {half}, eye {eye}: least {least}, 1st percentile {p1}, mean {mean}"
+            );
         }
     }
 }
@@ -204,7 +222,9 @@ fn a_pole_in_front_of_a_wall_leaves_no_wide_halo() {
     let ao = gpu_occlusion(&r, camera, size).unwrap();
     let depth = r.read_prepass_depth(camera).unwrap();
     // The pole's pixels are the nearer ones (reverse-Z: larger).
-    let pole = |x: i32, y: u32| x >= 0 && x < size.x as i32 && depth[(y * size.x + x as u32) as usize] > 0.05;
+    let pole = |x: i32, y: u32| {
+        x >= 0 && x < size.x as i32 && depth[(y * size.x + x as u32) as usize] > 0.05
+    };
     let mut worst = (0.0f64, 0);
     for y in 0..size.y {
         for x in 0..size.x as i32 {
@@ -218,7 +238,12 @@ fn a_pole_in_front_of_a_wall_leaves_no_wide_halo() {
             }
         }
     }
-    assert!(worst.0 < 0.02, "the wall darkens by {} at {} px from the pole", worst.0, worst.1);
+    assert!(
+        worst.0 < 0.02,
+        "the wall darkens by {} at {} px from the pole",
+        worst.0,
+        worst.1
+    );
 }
 
 /// Extremes: a radius of 10⁴, a scene 10⁵ from the origin, geometry at the near plane, a far
@@ -233,7 +258,10 @@ fn occlusion_extremes_stay_finite() {
         let ao = gpu_occlusion(&r, frame.camera, size).unwrap();
         assert!(ao.iter().all(|v| (0.0..=1.0).contains(v)), "{what}: {ao:?}");
         let hdr = r.read_scene_color(frame.camera).unwrap();
-        assert!(hdr.pixels.iter().flatten().all(|v| v.is_finite()), "{what}: a non-finite pixel");
+        assert!(
+            hdr.pixels.iter().flatten().all(|v| v.is_finite()),
+            "{what}: a non-finite pixel"
+        );
         ao
     };
     let corner = |ao: AmbientOcclusion, offset: Vec3, camera: Option<Camera>| {
@@ -249,10 +277,17 @@ fn occlusion_extremes_stay_finite() {
     };
     let base = AmbientOcclusion::default();
     let near = check(&corner(base, Vec3::ZERO, None), "the corner");
-    check(&corner(base.with_radius(1e4), Vec3::ZERO, None), "a radius of 10⁴");
+    check(
+        &corner(base.with_radius(1e4), Vec3::ZERO, None),
+        "a radius of 10⁴",
+    );
     // At 10⁵ the snapshot is camera-relative: the occlusion is the one at the origin.
     let far = check(&corner(base, Vec3::splat(1e5), None), "10⁵ from the origin");
-    let apart = near.iter().zip(&far).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let apart = near
+        .iter()
+        .zip(&far)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     assert!(apart < 0.05, "at 10⁵ the occlusion moves by {apart}");
     let camera = |near: f32, far: f32, size: u32| Camera {
         near,
@@ -260,9 +295,18 @@ fn occlusion_extremes_stay_finite() {
         ambient_occlusion: Some(base),
         ..Camera::default().with_size(size, size)
     };
-    check(&corner(base, Vec3::ZERO, Some(camera(2.0, 100.0, 48))), "geometry cut by the near plane");
-    check(&corner(base, Vec3::ZERO, Some(camera(0.1, f32::MAX, 48))), "a far plane of f32::MAX");
-    check(&corner(base, Vec3::ZERO, Some(camera(0.1, 100.0, 1))), "a 1 × 1 camera");
+    check(
+        &corner(base, Vec3::ZERO, Some(camera(2.0, 100.0, 48))),
+        "geometry cut by the near plane",
+    );
+    check(
+        &corner(base, Vec3::ZERO, Some(camera(0.1, f32::MAX, 48))),
+        "a far plane of f32::MAX",
+    );
+    check(
+        &corner(base, Vec3::ZERO, Some(camera(0.1, 100.0, 1))),
+        "a 1 × 1 camera",
+    );
     let zero = corner(base, Vec3::ZERO, Some(camera(0.1, 100.0, 0)));
     let mut r = renderer();
     assert!(matches!(

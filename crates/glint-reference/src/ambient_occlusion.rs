@@ -116,7 +116,9 @@ fn slice_direction(v: DVec3, b1: DVec3, b2: DVec3, psi: f64) -> (DVec3, DVec2) {
     let u = b1 * psi.cos() + b2 * psi.sin();
     // The slice plane (through v and u) meets the image plane along this direction.
     let line = v.cross(u).cross(DVec3::Z);
-    let d = DVec2::new(line.x, line.y).try_normalize().unwrap_or(DVec2::X);
+    let d = DVec2::new(line.x, line.y)
+        .try_normalize()
+        .unwrap_or(DVec2::X);
     (DVec3::new(d.x, d.y, 0.0), DVec2::new(d.x, -d.y))
 }
 
@@ -183,7 +185,11 @@ impl<'a> DepthView<'a> {
         let major_x = omega.x.abs() >= omega.y.abs();
         let lean = omega.x.abs().max(omega.y.abs());
         let pos = p.as_dvec2() + omega * ((along * lean).round().max(1.0) / lean);
-        let (minor, major) = if major_x { (pos.y, pos.x) } else { (pos.x, pos.y) };
+        let (minor, major) = if major_x {
+            (pos.y, pos.x)
+        } else {
+            (pos.x, pos.y)
+        };
         let below = minor.floor();
         let t = minor - below;
         let (q0, q1) = if major_x {

@@ -457,9 +457,15 @@ pub struct OcclusionError {
 /// The GPU's occlusion of the camera's last frame at each of its pixels, read from its
 /// occlusion target as the lit pass reads it (bilinearly at half resolution, a quarter texel up
 /// and left: `occlusion_uv` in `lit.wgsl`); `None` where the plan has no ambient occlusion.
-pub fn gpu_occlusion(renderer: &Renderer, camera: hecs::Entity, size: glam::UVec2) -> Option<Vec<f64>> {
+pub fn gpu_occlusion(
+    renderer: &Renderer,
+    camera: hecs::Entity,
+    size: glam::UVec2,
+) -> Option<Vec<f64>> {
     let (ao_size, ao) = renderer.read_ambient_occlusion(camera).ok()?;
-    let scale = (size.as_dvec2() / ao_size.as_dvec2()).round().max(DVec2::ONE);
+    let scale = (size.as_dvec2() / ao_size.as_dvec2())
+        .round()
+        .max(DVec2::ONE);
     let at = |x: i64, y: i64| {
         let x = x.clamp(0, ao_size.x as i64 - 1) as u32;
         let y = y.clamp(0, ao_size.y as i64 - 1) as u32;
@@ -498,9 +504,8 @@ impl OcclusionTruth {
         let camera = scene.cameras.first().ok_or(RenderError::NoCamera)?;
         let ao = camera.camera.ambient_occlusion.unwrap_or_default();
         let size = camera.camera.size;
-        let gpu = gpu_occlusion(renderer, camera.entity, size).ok_or_else(|| {
-            RenderError::Readback("the camera has no ambient occlusion".into())
-        })?;
+        let gpu = gpu_occlusion(renderer, camera.entity, size)
+            .ok_or_else(|| RenderError::Readback("the camera has no ambient occlusion".into()))?;
         let depth = renderer.read_prepass_depth(camera.entity)?;
         Ok(Self {
             rays: glint_reference::ambient_occlusion::ray_traced(scene, camera, &ao, strata),

@@ -8,9 +8,8 @@
 use glam::{Vec3, Vec4};
 use glint_scene::post::{Bloom, ColorCorrection, MotionBlur, Tonemap, Vignette};
 use glint_scene::{
-    AmbientOcclusion,
-    AmbientLight, Camera, DirectionalLight, Material, Mesh, MeshData, Name, PostEffect, PostStack,
-    ShadowSettings, Spin, Time, Transform, animate, set_parent,
+    AmbientLight, AmbientOcclusion, Camera, DirectionalLight, Material, Mesh, MeshData, Name,
+    PostEffect, PostStack, ShadowSettings, Spin, Time, Transform, animate, set_parent,
 };
 use hecs::{Entity, World};
 use winit::keyboard::KeyCode;

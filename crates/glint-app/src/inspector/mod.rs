@@ -1058,11 +1058,21 @@ mod tests {
         let mut view = CameraView::of(&Camera::default());
         view.ambient_occlusion = Some(glint_scene::AmbientOcclusion::default().with_radius(2.5));
         assert!(apply(&mut world, Edit::CameraView(camera, view)));
-        let radius = world.get::<&Camera>(camera).unwrap().ambient_occlusion.map(|a| a.radius);
+        let radius = world
+            .get::<&Camera>(camera)
+            .unwrap()
+            .ambient_occlusion
+            .map(|a| a.radius);
         assert_eq!(radius, Some(2.5));
         view.ambient_occlusion = None;
         assert!(apply(&mut world, Edit::CameraView(camera, view)));
-        assert!(world.get::<&Camera>(camera).unwrap().ambient_occlusion.is_none());
+        assert!(
+            world
+                .get::<&Camera>(camera)
+                .unwrap()
+                .ambient_occlusion
+                .is_none()
+        );
     }
 
     #[test]

@@ -201,14 +201,13 @@ impl OcclusionPass {
                 cache: None,
             })
         };
-        self.pipelines
-            .insert(
-                shader,
-                [
-                    make("fs_search", OCCLUSION_RAW_FORMAT),
-                    make("fs_denoise", OCCLUSION_FORMAT),
-                ],
-            );
+        self.pipelines.insert(
+            shader,
+            [
+                make("fs_search", OCCLUSION_RAW_FORMAT),
+                make("fs_denoise", OCCLUSION_FORMAT),
+            ],
+        );
     }
 
     /// Number of pipelines built.
