@@ -17,8 +17,8 @@ run() {
     "target/release/examples/$name" "$@"
 }
 run showcase --headless --frames 60 --size 640x360 --out "$out/showcase.png"
-run showcase --headless --frames 60 --size 320x180 --out "$out/ambient_occlusion_on.png"
-run showcase --headless --frames 60 --size 320x180 --no-ambient-occlusion \
+run showcase --headless --frames 60 --size 256x144 --out "$out/ambient_occlusion_on.png"
+run showcase --headless --frames 60 --size 256x144 --no-ambient-occlusion \
     --out "$out/ambient_occlusion_off.png"
 run game --headless --frames 300 --size 256x144 --out "$out/game.png"
 run cart --headless --frames 10 --size 256x144 --out "$out/cart.png"

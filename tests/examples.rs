@@ -228,7 +228,7 @@ fn gltf_viewer_adds_ambient_occlusion_when_asked() {
         "--ambient-occlusion changed nothing"
     );
     let output = Command::new(example("gltf_viewer"))
-        .args([boxes, "--headless", "--ambient-occlusion", "-1"])
+        .args([boxes, "--headless", "--ambient-occlusion=-1"])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .unwrap();

@@ -78,10 +78,11 @@ fn the_quick_report_measures_every_study_and_its_defaults_hold() {
                 );
             }
             // A study's baseline row without the effect (the sharp frame of the crossing
-            // limbs) runs none of its passes: 0 ms is its true cost.
+            // limbs) runs none of its passes, and a CPU truth's row (ambient occlusion's
+            // horizon integral) none at all: 0 ms is their true cost.
             let baseline = r["setting"]
                 .as_str()
-                .is_some_and(|s| s.contains("(no blur)"));
+                .is_some_and(|s| s.contains("(no blur)") || s.contains("(f64)"));
             assert!(
                 r["gpu_ms"].as_f64().unwrap() > 0.0 || baseline,
                 "{name}: no GPU time"

@@ -239,7 +239,7 @@ pub static STUDIES: &[Study] = &[
     Study {
         name: "Ambient occlusion: what screen space sees",
         slug: "ambient_occlusion_scenes",
-        about: "Per scene, at the default setting: the exact horizon integral over the GPU's own depth (64 slices, every texel: the best a depth buffer allows, so its error is what screen space cannot see — surfaces behind the first, off screen, and the thickness of what it sees), GTAO as the GPU computes it, and no occlusion. Region: the occlusion term's RMSE; whole frame: the lit image's (HDR) against the reference shaded with the rays' occlusion.",
+        about: "Per scene, at the default setting (time: the occlusion passes and the lit pass): the exact horizon integral over the GPU's own depth (64 slices, every texel: the best a depth buffer allows, so its error is what screen space cannot see — surfaces behind the first, off screen, and the thickness of what it sees), GTAO as the GPU computes it, and no occlusion. Region: the occlusion term's RMSE; whole frame: the lit image's (HDR) against the reference shaded with the rays' occlusion.",
         truth: "the f64 reference shading with the ray-traced occlusion (144 rays per pixel)",
         region: "the occlusion term, on pixels whose true visibility is under 0.95",
         kind: Settings::Scenes,
@@ -1143,7 +1143,7 @@ fn ambient_occlusion_scenes(b: &mut Bench) -> Vec<Row> {
         let mut off = scene.clone();
         off.cameras[0].camera.ambient_occlusion = None;
         let mut cases = [Case::Scene(scene.clone()), Case::Scene(off)];
-        let timed = time_cases(b, &mut cases, &[], |r, f| {
+        let timed = time_cases(b, &mut cases, &["ao ", "lit"], |r, f| {
             let gpu = glint::ground_truth::gpu_occlusion(r, f.camera, f.plan.size());
             let depth = r.read_prepass_depth(f.camera).ok();
             (gpu, depth, scene_color(r, f))
@@ -1151,7 +1151,7 @@ fn ambient_occlusion_scenes(b: &mut Bench) -> Vec<Row> {
         let camera = &scene.cameras[0];
         let rays = ray_traced(&scene, camera, &ao, 12);
         let (truth, _) = render_reference_occluded(&scene, camera, Some(&rays));
-        let [(_, (gpu, depth, lit)), (_, (_, _, lit_off))] = timed.try_into().ok().unwrap();
+        let [(ms, (gpu, depth, lit)), (ms_off, (_, _, lit_off))] = timed.try_into().ok().unwrap();
         let (gpu, depth) = (gpu.unwrap(), depth.unwrap());
         let horizon = horizon_integral(&depth, camera.camera.size, &camera.camera, &ao, 64);
         let horizon_values: Vec<f64> = horizon.iter().map(|v| v.unwrap_or(1.0)).collect();
@@ -1166,15 +1166,16 @@ fn ambient_occlusion_scenes(b: &mut Bench) -> Vec<Row> {
             ..img.clone()
         };
         let ones = vec![1.0; gpu.len()];
-        for (what, values, lit) in [
-            ("exact horizon integral", &horizon_values, &horizon_lit),
-            ("GTAO, default", &gpu, &scaled(&lit)),
-            ("no occlusion", &ones, &scaled(&lit_off)),
+        // The horizon integral is a CPU truth over the GPU's depth: it has no GPU time.
+        for (what, ms, values, lit) in [
+            ("exact horizon integral (f64)", 0.0, &horizon_values, &horizon_lit),
+            ("GTAO, default", ms, &gpu, &scaled(&lit)),
+            ("no occlusion", ms_off, &ones, &scaled(&lit_off)),
         ] {
             let (region_rmse, max) = occlusion_errors(values, &rays, |t| t < 0.95);
             rows.push(Row {
                 setting: format!("{name}: {what}"),
-                gpu_ms: 0.0,
+                gpu_ms: ms,
                 rmse: image_error(lit, &truth).rmse,
                 max,
                 region_rmse,

@@ -102,8 +102,8 @@ fn point_at_distance(pos: vec2<f32>, z: f32) -> vec3<f32> {
 // leans to), the depth between the two texels the line crosses there interpolated. Reverse-Z
 // depth is affine on screen over a plane, so a plane's points come out on the plane and on the
 // slice (rounding to the nearest texel would lift them off the slice, and a plane would occlude
-// itself, most at grazing views). Where the two texels are of different surfaces (5 % apart in
-// distance), the nearer of the two to the line. w: whether there is a surface.
+// itself, most at grazing views). Where one of the two holds no surface, the nearer of the two
+// to the line. w: whether there is a surface.
 fn slice_point(p: vec2<i32>, omega: vec2<f32>, along: f32) -> vec4<f32> {
     let edge = vec2<i32>(occlusion.sizes.xy) - vec2<i32>(1);
     let major_x = abs(omega.x) >= abs(omega.y);
