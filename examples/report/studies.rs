@@ -1168,7 +1168,12 @@ fn ambient_occlusion_scenes(b: &mut Bench) -> Vec<Row> {
         let ones = vec![1.0; gpu.len()];
         // The horizon integral is a CPU truth over the GPU's depth: it has no GPU time.
         for (what, ms, values, lit) in [
-            ("exact horizon integral (f64)", 0.0, &horizon_values, &horizon_lit),
+            (
+                "exact horizon integral (f64)",
+                0.0,
+                &horizon_values,
+                &horizon_lit,
+            ),
             ("GTAO, default", ms, &gpu, &scaled(&lit)),
             ("no occlusion", ms_off, &ones, &scaled(&lit_off)),
         ] {

@@ -436,7 +436,7 @@ pub fn aa_error(truth: &Supersampled, output: &image::RgbaImage) -> AaError {
     }
 }
 
-/// How far a camera's ambient occlusion is from its truths (see [`ambient_occlusion_error`]).
+/// How far a camera's ambient occlusion is from its truths (see [`OcclusionTruth::error`]).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct OcclusionError {
     /// RMSE of the GPU's occlusion (as the lit pass reads it) against the ray-traced truth,
