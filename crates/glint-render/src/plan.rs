@@ -28,6 +28,11 @@ pub enum PassKind {
     /// Draws the depth of the opaque and masked geometry alone, with the lit pass's vertex
     /// stages (`writes`: the prepass depth), for ambient occlusion.
     DepthPrepass {
+        /// The shader variants it draws with: the lit pass's that write depth, without velocity
+        /// (which moves no vertex), sorted.
+        variants: Vec<LitVariant>,
+        /// The light slots of the lit pass, whose bind group it shares.
+        lights: LightSlots,
         /// The prepass depth, as an index into [`FramePlan::targets`].
         writes: usize,
     },
@@ -98,7 +103,7 @@ impl PassDesc {
     pub fn writes(&self) -> &[usize] {
         match &self.kind {
             PassKind::Shadow { writes, .. }
-            | PassKind::DepthPrepass { writes }
+            | PassKind::DepthPrepass { writes, .. }
             | PassKind::Occlusion { writes, .. } => std::slice::from_ref(writes),
             PassKind::Lit { writes, .. } => writes,
             PassKind::Resolve { writes, .. } => writes,
@@ -419,7 +424,21 @@ fn occlusion_passes(
     let passes = vec![
         PassDesc {
             name: "ao prepass",
-            kind: PassKind::DepthPrepass { writes: depth },
+            kind: PassKind::DepthPrepass {
+                variants: key
+                    .lit_variants
+                    .iter()
+                    .filter(|v| !v.blends())
+                    .map(|v| LitVariant {
+                        velocity: false,
+                        ..*v
+                    })
+                    .collect::<BTreeSet<_>>()
+                    .into_iter()
+                    .collect(),
+                lights: key.lights,
+                writes: depth,
+            },
         },
         PassDesc {
             name: "ao search",

@@ -163,8 +163,9 @@ struct CameraState {
     shadows: Option<ShadowBindings>,
     /// The MSAA resolve, where the plan has one.
     resolve: Option<ResolveBinding>,
-    /// Which plan build made the shadow map (the lit bind group follows it).
-    shadow_generation: u64,
+    /// Which plan build made the targets (the shadow map, the occlusion): the lit bind group
+    /// follows it.
+    targets_generation: u64,
     /// The afterimage history holds a previous output of this camera at this size.
     history_valid: bool,
     /// The ambient occlusion passes' uniforms and bind groups, where the plan has them.
@@ -491,7 +492,7 @@ impl Renderer {
                     Some(ShadowInputs {
                         block: &bindings.lit_block,
                         map,
-                        generation: state.shadow_generation,
+                        generation: state.targets_generation,
                     })
                 }
                 _ => None,
@@ -500,7 +501,7 @@ impl Renderer {
                 o.write(&self.ctx.queue, &view.camera);
                 crate::lit::OcclusionInputs {
                     target: &state.targets[&TargetRole::Occlusion].1.view,
-                    generation: state.shadow_generation,
+                    generation: state.targets_generation,
                 }
             });
             let light_clusters = state.lit.write(
@@ -660,7 +661,7 @@ impl Renderer {
             resolve,
             closing,
             shadows: has_shadows.then(|| shadows.unwrap_or_else(|| ShadowBindings::new(device))),
-            shadow_generation: self.plans_built,
+            targets_generation: self.plans_built,
             history_valid,
         };
         for pass in &plan.passes {
@@ -718,29 +719,13 @@ impl Renderer {
                         self.timer.as_mut(),
                     );
                 }
-                PassKind::DepthPrepass { .. } => {
+                PassKind::DepthPrepass {
+                    variants, lights, ..
+                } => {
                     let Some(visible) = visible else { continue };
-                    let PassKind::Lit {
-                        variants, lights, ..
-                    } = &plan
-                        .passes
-                        .iter()
-                        .find(|p| p.name == "lit")
-                        .expect("a lit pass")
-                        .kind
-                    else {
-                        continue;
-                    };
                     let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
                     timed += timestamps.is_some() as usize;
-                    let plain: Vec<_> = variants
-                        .iter()
-                        .map(|v| crate::LitVariant {
-                            velocity: false,
-                            ..*v
-                        })
-                        .collect();
-                    self.lit.prepare_prepass(device, &plain, *lights);
+                    self.lit.prepare_prepass(device, variants, *lights);
                     state.lit.encode_prepass(
                         encoder,
                         &self.lit,
