@@ -107,8 +107,8 @@ fn gtao_against_the_horizon_integral_and_the_rays() {
     assert!(ok, "{e:?} (images in target/golden-failures)");
 }
 
-const GPU_HORIZON_BOUND: f64 = 0.10;
-const HORIZON_RAYS_BOUND: f64 = 0.10;
+const GPU_HORIZON_BOUND: f64 = 0.097;
+const HORIZON_RAYS_BOUND: f64 = 0.085;
 const GPU_RAYS_BOUND: f64 = 0.14;
 
 /// The lit pass darkens exactly the light from around by the occlusion it reads: the GPU frame

@@ -17,6 +17,9 @@ struct Occlusion {
     // x: radius (world units), y: the falloff's width (world units), z: pixels per world unit at
     // distance 1, w: depth texels per occlusion texel (1 or 2).
     params: vec4<f32>,
+    // xy: 1 / the depth's size, z: 1 / the falloff's width (multiplications where the samples
+    // would divide).
+    inverse: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> occlusion: Occlusion;
@@ -92,7 +95,7 @@ fn point_at(pos: vec2<f32>, d: f32) -> vec3<f32> {
 
 // The view-space point at texel position `pos` at distance `z` along the view axis.
 fn point_at_distance(pos: vec2<f32>, z: f32) -> vec3<f32> {
-    let uv = (pos + 0.5) / occlusion.sizes.xy;
+    let uv = (pos + 0.5) * occlusion.inverse.xy;
     let ndc = vec2<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0);
     return vec3<f32>(ndc * occlusion.view.xy * z, -z);
 }
@@ -104,17 +107,15 @@ fn point_at_distance(pos: vec2<f32>, z: f32) -> vec3<f32> {
 // slice (rounding to the nearest texel would lift them off the slice, and a plane would occlude
 // itself, most at grazing views). Where one of the two holds no surface, the nearer of the two
 // to the line. w: whether there is a surface.
-fn slice_point(p: vec2<i32>, omega: vec2<f32>, along: f32) -> vec4<f32> {
+fn slice_point(p: vec2<i32>, walk: Walk, steps: f32) -> vec4<f32> {
     let edge = vec2<i32>(occlusion.sizes.xy) - vec2<i32>(1);
-    let major_x = abs(omega.x) >= abs(omega.y);
-    let lean = max(abs(omega.x), abs(omega.y));
-    let pos = vec2<f32>(p) + omega * (max(round(along * lean), 1.0) / lean);
-    let minor = select(pos.x, pos.y, major_x);
+    let pos = vec2<f32>(p) + walk.stride * steps;
+    let minor = select(pos.x, pos.y, walk.major_x);
     let below = floor(minor);
     let t = minor - below;
-    let major = round(select(pos.y, pos.x, major_x));
-    let q0 = vec2<i32>(select(vec2<f32>(below, major), vec2<f32>(major, below), major_x));
-    let q1 = q0 + select(vec2<i32>(1, 0), vec2<i32>(0, 1), major_x);
+    let major = round(select(pos.y, pos.x, walk.major_x));
+    let q0 = vec2<i32>(select(vec2<f32>(below, major), vec2<f32>(major, below), walk.major_x));
+    let q1 = q0 + select(vec2<i32>(1, 0), vec2<i32>(0, 1), walk.major_x);
     let inside = all(q0 >= vec2<i32>(0)) && all(q1 <= edge);
     let d0 = textureLoad(depth, clamp(q0, vec2<i32>(0), edge), 0);
     let d1 = textureLoad(depth, clamp(q1, vec2<i32>(0), edge), 0);
@@ -126,16 +127,31 @@ fn slice_point(p: vec2<i32>, omega: vec2<f32>, along: f32) -> vec4<f32> {
     return vec4<f32>(point_at(pos, d), select(0.0, 1.0, surface));
 }
 
-// The horizon cosine the surface `along` texels from `p` in direction `omega` makes with the
-// view vector `v` seen from `c`, faded toward the side's bound `low` by its distance; `low`
-// where it is off the frame or on no surface.
-fn sample_horizon(c: vec3<f32>, v: vec3<f32>, p: vec2<i32>, omega: vec2<f32>, along: f32, low: f32) -> f32 {
-    let found = slice_point(p, omega, along);
+// A slice's walk on screen: one whole column (or row) a step along the axis it leans to.
+struct Walk {
+    // The screen direction scaled so that its leaning component is ±1.
+    stride: vec2<f32>,
+    // How many steps of the stride a distance in texels is.
+    lean: f32,
+    major_x: bool,
+}
+
+fn walk_along(omega: vec2<f32>) -> Walk {
+    let lean = max(abs(omega.x), abs(omega.y));
+    return Walk(omega / lean, lean, abs(omega.x) >= abs(omega.y));
+}
+
+// The horizon cosine the surface `steps` strides from `p` makes with the view vector `v` seen
+// from `c`, faded toward the side's bound `low` by its distance; `low` where it is off the
+// frame or on no surface.
+fn sample_horizon(c: vec3<f32>, v: vec3<f32>, p: vec2<i32>, walk: Walk, steps: f32, low: f32) -> f32 {
+    let found = slice_point(p, walk, steps);
     let delta = found.xyz - c;
-    let len = length(delta);
-    let cos_h = dot(delta, v) / max(len, 1e-30);
-    let fade = clamp((occlusion.params.x - len) / occlusion.params.y, 0.0, 1.0);
-    let weight = select(0.0, fade, found.w > 0.0 && len > 0.0);
+    let len2 = dot(delta, delta);
+    let inverse_len = inverseSqrt(max(len2, 1e-30));
+    let cos_h = dot(delta, v) * inverse_len;
+    let fade = clamp((occlusion.params.x - len2 * inverse_len) * occlusion.inverse.z, 0.0, 1.0);
+    let weight = select(0.0, fade, found.w > 0.0 && len2 > 0.0);
     return mix(low, cos_h, weight);
 }
 
@@ -189,12 +205,16 @@ fn fs_search(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
         let low1 = sin_n;
         var horizon0 = low0;
         var horizon1 = low1;
+        let ahead = walk_along(omega);
+        let behind = Walk(-ahead.stride, ahead.lean, ahead.major_x);
         for (var k = 0u; k < STEPS; k = k + 1u) {
-            let t = (f32(k) + noise.y) / f32(STEPS);
-            // Denser near the point (t²), at least a texel further per step.
+            let t = (f32(k) + noise.y) * (1.0 / f32(STEPS));
+            // Denser near the point (t²), at least a texel further per step, on a whole column
+            // or row.
             let along = max(t * t * reach, f32(k + 1u));
-            horizon0 = max(horizon0, sample_horizon(c, v, p, omega, along, low0));
-            horizon1 = max(horizon1, sample_horizon(c, v, p, -omega, along, low1));
+            let steps = max(round(along * ahead.lean), 1.0);
+            horizon0 = max(horizon0, sample_horizon(c, v, p, ahead, steps, low0));
+            horizon1 = max(horizon1, sample_horizon(c, v, p, behind, steps, low1));
         }
         let h0 = n_angle + max(-arc(horizon1) - n_angle, -HALF_PI);
         let h1 = n_angle + min(arc(horizon0) - n_angle, HALF_PI);

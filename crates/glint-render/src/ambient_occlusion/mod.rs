@@ -95,6 +95,7 @@ struct OcclusionUniforms {
     sizes: Vec4,
     view: Vec4,
     params: Vec4,
+    inverse: Vec4,
 }
 
 impl OcclusionUniforms {
@@ -108,7 +109,14 @@ impl OcclusionUniforms {
         let size = camera.size.max(UVec2::ONE);
         let target = shader.target_size(size);
         let radius = ao.radius();
+        let width = (ao.falloff() * radius).max(radius * 1e-6);
         Self {
+            inverse: Vec4::new(
+                1.0 / size.x as f32,
+                1.0 / size.y as f32,
+                if width > 0.0 { 1.0 / width } else { 0.0 },
+                0.0,
+            ),
             sizes: Vec4::new(
                 size.x as f32,
                 size.y as f32,
@@ -123,7 +131,7 @@ impl OcclusionUniforms {
             ),
             params: Vec4::new(
                 radius,
-                (ao.falloff() * radius).max(radius * 1e-6),
+                width,
                 (0.5 * size.y as f64 / tan_half.y) as f32,
                 if shader.half_resolution { 2.0 } else { 1.0 },
             ),
