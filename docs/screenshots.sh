@@ -24,7 +24,7 @@ run game --headless --frames 300 --size 256x144 --out "$out/game.png"
 run cart --headless --frames 10 --size 256x144 --out "$out/cart.png"
 run lamps --headless --frames 60 --size 256x144 --out "$out/lamps.png"
 run split_screen --headless --frames 60 --size 256x144 --out "$out/split_screen.png"
-run gltf_viewer assets/scenes/skinned.gltf --headless --frames 16 --motion-blur --size 256x144 \
+run gltf_viewer assets/scenes/skinned.gltf --headless --frames 15 --motion-blur --size 256x144 \
     --out "$out/gltf_viewer.png"
 run scene_a --variant full --warmup 1 --frames 1 --size 256x144 --out "$out/scene_a.png"
 run motion_blur --headless --size 768x144 --out "$out/motion_blur.png"

@@ -1,5 +1,6 @@
-//! Arena: dodge the glowing projectiles (WASD), score by letting them fly past; 50 points wins,
-//! five hits and it is over (R restarts). F1 inspector, F2 vsync, F12 screenshot.
+//! Arena: Enter starts; dodge the glowing projectiles (WASD), score by letting them fly past;
+//! 50 points win, five hits and it is over (R restarts). The HUD shows score and health.
+//! F1 inspector, F2 vsync, F12 screenshot.
 //!
 //!     cargo run --release --example game
 //!     cargo run --release --example game -- --headless --frames 300 --size 640x360 --out game.png

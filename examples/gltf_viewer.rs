@@ -1,7 +1,7 @@
 //! Loads any .gltf / .glb file into a world and renders it headless, lit as glTF viewers light
 //! a model (a camera is added where the file has none).
 //!
-//!     cargo run --release --example gltf_viewer -- assets/scenes/bumps.gltf --headless --frames 1 --size 800x600 --out bumps.png
+//!     cargo run --release --example gltf_viewer -- assets/scenes/bumps.gltf --headless --size 800x600 --out bumps.png
 //!
 //! Models are lit by a neutral studio (`--environment studio`, the default), the project's sky
 //! (`--environment sky`), an `.hdr` file (`--environment FILE.hdr`), or a sun and a constant
@@ -11,8 +11,9 @@
 //! Khronos glTF Sample Viewer (`--tonemap` picks another). `--ambient-occlusion [R]` adds
 //! screen-space ambient occlusion.
 //!
-//! A file's animation plays on the fixed 60 Hz step: `--frames N` renders frame N, which is
-//! exactly 1/60 × (N − 1) s into the clip (`--clip` picks another clip of the file).
+//! A file's animation plays on the fixed 60 Hz step: `--frames N` renders frame N, the world
+//! after N steps, exactly N/60 s into the clip (frame 0, the default: the file as loaded;
+//! `--clip` picks another clip of the file).
 
 use clap::Parser;
 use glint::assets::{LoadOptions, load_gltf};
@@ -26,8 +27,8 @@ struct Args {
     path: std::path::PathBuf,
     #[arg(long)]
     headless: bool,
-    /// Render frame N (1: the first); the file's animation is at (N − 1) / 60 s.
-    #[arg(long, default_value_t = 1)]
+    /// Render frame N, after N fixed steps: the file's animation at N / 60 s (0: as loaded).
+    #[arg(long, default_value_t = 0)]
     frames: u64,
     /// Which of the file's animation clips plays (0: the first).
     #[arg(long, default_value_t = 0)]
@@ -172,10 +173,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     let mut app = Headless::new(world)?;
-    let image = app.render_frame(args.frames.saturating_sub(1), animate)?;
+    let image = app.render_frame(args.frames, animate)?;
     image.save(&args.out)?;
     println!(
-        "wrote {} ({}×{}) on {}",
+        "wrote frame {} to {} ({}×{}) on {}",
+        app.time.frame,
         args.out.display(),
         image.width(),
         image.height(),

@@ -69,7 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // The sharp frame is read as HDR scene colour.
     app.renderer.set_scene_color_readable(true);
     println!("adapter: {}", app.renderer.adapter_name());
-    let last = args.frames.saturating_sub(1).max(1);
+    let last = args.frames.max(1);
     while app.time.frame < last {
         app.step(animate);
     }

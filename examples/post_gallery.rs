@@ -227,7 +227,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let camera = glint::scenes::showcase(&mut world, tile_w, tile_h);
     let mut app = Headless::new(world)?;
     println!("adapter: {}", app.renderer.adapter_name());
-    let last = args.frames.saturating_sub(1);
+    let last = args.frames;
     // The sheet is the size asked for; tiles that do not divide it leave a black margin.
     let mut sheet =
         image::RgbaImage::from_pixel(args.size.0, args.size.1, image::Rgba([0, 0, 0, 255]));

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use clap::Parser;
 use glint::assets::{LoadOptions, load_gltf};
 use glint::prelude::*;
-use glint::viewer::{ColourStats, ViewerEnvironment, ViewerLighting};
+use glint::viewer::{ColorStats, ViewerEnvironment, ViewerLighting};
 
 #[derive(Parser)]
 #[command(about = "Mean chroma and luminance of each sample model: Glint against its screenshot")]
@@ -111,13 +111,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         for lighting in [old_lighting(), ViewerLighting::default()] {
             let with = render(&file, size, &lighting, true)?;
             let without = render(&file, size, &lighting, false)?;
-            let stats = ColourStats::of_render(&with, &without);
+            let stats = ColorStats::of_render(&with, &without);
             cells.push(format!("{:.1} / {:.1}", stats.chroma, stats.luminance));
             pictures.push(with);
         }
         let shot_cell = match &shot {
             Some(s) => {
-                let (stats, spread) = ColourStats::of_screenshot(s);
+                let (stats, spread) = ColorStats::of_screenshot(s);
                 let busy = if spread > 20 { " (busy backdrop)" } else { "" };
                 let small = image::imageops::resize(
                     s,

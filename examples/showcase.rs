@@ -74,7 +74,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ),
             None => println!(
                 "wrote frame {} ({}×{}) to {}",
-                frames.saturating_sub(1),
+                app.time.frame,
                 image.width(),
                 image.height(),
                 out.display()

@@ -3,7 +3,7 @@
 # volume, with a manifest per shard. A failed pod is retried with the same index and writes the
 # same bytes. When the Job completes, check the whole with
 #   kubectl run ... glint-merge /frames/showcase   (see docs/many-machines.md)
-# tests/examples/shards.rs parses this file and runs its command locally with the variable set.
+# tests/it/examples/shards.rs parses this file and runs its command locally with the variable set.
 apiVersion: batch/v1
 kind: Job
 metadata:

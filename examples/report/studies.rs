@@ -912,24 +912,14 @@ fn environment_scene(w: u32, h: u32, quality: EnvironmentQuality) -> RenderScene
     world.spawn((
         Transform::IDENTITY,
         Mesh::new(MeshData::plane(20.0, 4)),
-        Material {
-            base_color: Vec3::new(0.5, 0.45, 0.4),
-            ambient: 0.0,
-            specular_strength: 0.0,
-            ..Material::default()
-        },
+        Material::matte(Vec3::new(0.5, 0.45, 0.4)),
     ));
     for (i, shininess) in [None, Some(1.0), Some(30.0), Some(400.0), Some(5000.0)]
         .into_iter()
         .enumerate()
     {
         let material = match shininess {
-            None => Material {
-                base_color: Vec3::new(0.7, 0.5, 0.4),
-                ambient: 0.0,
-                specular_strength: 0.0,
-                ..Material::default()
-            },
+            None => Material::matte(Vec3::new(0.7, 0.5, 0.4)),
             Some(s) => Material {
                 base_color: Vec3::splat(0.04),
                 ambient: 0.0,

@@ -35,6 +35,10 @@ pub type InputScript = Box<dyn FnMut(u64, &mut Input)>;
 pub type WindowHook = Box<dyn FnMut(&Window, u64)>;
 /// Settings applied to the renderer once it is opened, in the window or headless.
 pub type RendererSetup = Box<dyn FnMut(&mut Renderer)>;
+/// A game's on-screen UI (a HUD): called once per drawn frame, after the steps, with egui's
+/// context, the world and the clock. What it lays out is drawn over the camera outputs, after
+/// their post stacks (tonemapping, anti-aliasing), in the window and in headless frames alike.
+pub type UiSystem = Box<dyn FnMut(&egui::Context, &mut World, &Time)>;
 
 /// Keys the app itself handles in the window.
 pub const INSPECTOR_KEY: KeyCode = KeyCode::F1;
@@ -114,7 +118,11 @@ pub struct App {
     pub inspector: Inspector,
     /// The window title.
     pub title: String,
+    /// Whether the game's UI ([`App::with_ui`]) is drawn (default on). The inspector has its own
+    /// switch; pictures of the scene alone (F12, `--out` of a window run) never show either.
+    pub ui_visible: bool,
     systems: Vec<System>,
+    ui_systems: Vec<UiSystem>,
     script: Option<InputScript>,
     window_hook: Option<WindowHook>,
     renderer_setup: Option<RendererSetup>,
@@ -147,7 +155,9 @@ impl App {
             options: Options::default(),
             inspector: Inspector::default(),
             title: "Glint".into(),
+            ui_visible: true,
             systems: Vec::new(),
+            ui_systems: Vec::new(),
             script: None,
             window_hook: None,
             renderer_setup: None,
@@ -174,6 +184,32 @@ impl App {
     pub fn add_system(mut self, system: impl FnMut(&mut World, &Time, &Input) + 'static) -> Self {
         self.systems.push(Box::new(system));
         self
+    }
+
+    /// Adds a UI system: the game's HUD, menus and messages, laid out with egui each frame the
+    /// app draws (see [`UiSystem`]). UI systems run in the order added, before the inspector.
+    ///
+    /// ```no_run
+    /// # use glint_app::{App, egui};
+    /// # let world = hecs::World::new();
+    /// let app = App::new(world).with_ui(|ctx, world, time| {
+    ///     egui::Area::new(egui::Id::unique("frame"))
+    ///         .anchor(egui::Align2::LEFT_TOP, [16.0, 16.0])
+    ///         .show(ctx, |ui| ui.label(format!("frame {}, {} entities", time.frame, world.len())));
+    /// });
+    /// ```
+    pub fn with_ui(
+        mut self,
+        ui: impl FnMut(&egui::Context, &mut World, &Time) + 'static,
+    ) -> Self {
+        self.ui_systems.push(Box::new(ui));
+        self
+    }
+
+    /// Whether a frame draws any UI: the game's (when it has some and shows it) or the
+    /// inspector.
+    pub fn draws_ui(&self) -> bool {
+        self.inspector.visible || (self.ui_visible && !self.ui_systems.is_empty())
     }
 
     /// Drives input from a script (called before every step, in the window too).
@@ -232,7 +268,7 @@ impl App {
 
     /// Runs `frames` fixed steps offscreen at `options.size` and returns the final frame: every
     /// shown camera composited at its screen rectangle, after the post stacks, and with the
-    /// inspector over them when it is visible (drawn as the window draws it, see
+    /// game's UI ([`App::with_ui`]) and the inspector over them when they are visible (drawn as the window draws it, see
     /// [`crate::overlay`]). Only the frames the result depends on are rendered (see
     /// [`crate::headless`]); with `options.sequence`, every frame is rendered and written there.
     pub fn run_headless(&mut self, frames: u64) -> Result<RgbaImage, AppError> {
@@ -388,7 +424,7 @@ impl App {
             }
             let frames = self.render(renderer, screen)?;
             self.inspector.record(FrameStats::of(&frames, None));
-            let with_ui = self.inspector.visible;
+            let with_ui = self.draws_ui();
             if with_ui {
                 self.draw_headless_screen(renderer, screen, &frames);
             }
@@ -412,20 +448,31 @@ impl App {
         last.ok_or(AppError::Render(RenderError::NoCamera))
     }
 
-    /// Lays out this frame's inspector (when it is visible) from `input` and applies its edits.
-    fn run_inspector(
+    /// Lays out this frame's UI from `input` — the game's UI systems, then the inspector when it
+    /// is visible, whose edits it applies — or none when nothing draws UI.
+    fn run_ui(
         &mut self,
         overlay: &Overlay,
         input: egui::RawInput,
         adapter: &str,
         frames: &[Frame],
     ) -> Option<egui::FullOutput> {
-        if !self.inspector.visible {
+        if !self.draws_ui() {
             return None;
         }
+        let game_ui = self.ui_visible;
         let (inspector, world, time) = (&mut self.inspector, &mut self.world, &mut self.time);
+        let ui_systems = &mut self.ui_systems;
         Some(overlay.run_ui(input, |ui| {
-            inspector.ui(ui.ctx(), world, time, adapter, frames)
+            let ctx = ui.ctx().clone();
+            if game_ui {
+                for system in ui_systems.iter_mut() {
+                    system(&ctx, world, time);
+                }
+            }
+            if inspector.visible {
+                inspector.ui(&ctx, world, time, adapter, frames);
+            }
         }))
     }
 
@@ -456,11 +503,11 @@ impl App {
         // the real pass then draws over it. Headless input has no events, so neither edits.
         for pass in 0..if appeared { 2 } else { 1 } {
             let input = headless_input(screen, self.frames_rendered, max_side);
-            let ui = self.run_inspector(&headless.overlay, input, &adapter, frames);
+            let ui = self.run_ui(&headless.overlay, input, &adapter, frames);
             headless
                 .overlay
                 .draw(gpu, headless.target.view(), screen, &sources, ui);
-            if appeared && pass == 0 {
+            if appeared && pass == 0 && self.inspector.visible {
                 self.inspector.replay_frame();
             }
         }
@@ -847,7 +894,7 @@ impl Gfx {
         })
     }
 
-    /// Draws the screen (cameras, then the inspector when it shows) into `texture` and presents.
+    /// Draws the screen (cameras, then the game's UI and the inspector when they show) into `texture` and presents.
     fn present(
         &mut self,
         app: &mut App,
@@ -858,12 +905,10 @@ impl Gfx {
         let screen = self.screen();
         let view = texture.texture.create_view(&Default::default());
         let input = app
-            .inspector
-            .visible
+            .draws_ui()
             .then(|| self.egui_state.take_egui_input(&self.window));
         let adapter = self.renderer.adapter_name();
-        let mut ui =
-            input.and_then(|input| app.run_inspector(&self.overlay, input, &adapter, frames));
+        let mut ui = input.and_then(|input| app.run_ui(&self.overlay, input, &adapter, frames));
         if let Some(output) = &mut ui {
             let platform = std::mem::take(&mut output.platform_output);
             self.egui_state
@@ -906,7 +951,7 @@ impl ApplicationHandler for Runner<'_> {
         let Some(gfx) = self.gfx.as_mut() else {
             return;
         };
-        let consumed = if self.app.inspector.visible {
+        let consumed = if self.app.draws_ui() {
             gfx.egui_state.on_window_event(&gfx.window, &event).consumed
         } else {
             false

@@ -4,6 +4,8 @@
 //!   the renderer. [`App::run`] opens a winit window (or falls back to headless without a
 //!   display); [`App::run_headless`] renders offscreen, exactly one step per frame, rendering
 //!   only the frames the written image depends on ([`headless`]).
+//! - [`App::with_ui`]: the game's own UI (a HUD, menus, messages) with egui, drawn over the
+//!   camera outputs in the window and in headless frames.
 //! - [`Input`]: keys (pressed / just pressed / just released), mouse position, delta, buttons
 //!   and scroll, passed to every system.
 //! - [`Options`]: the standard example flags (`--headless --frames N --size WxH --out FILE`).
@@ -28,7 +30,7 @@ pub mod screen;
 pub mod shard;
 mod wall_clock;
 
-pub use app::{App, AppError, WindowHook};
+pub use app::{App, AppError, UiSystem, WindowHook};
 pub use controllers::{FlyController, OrbitController, camera_controllers};
 pub use headless::RenderSchedule;
 pub use input::{Input, MouseButton};

@@ -1351,7 +1351,7 @@ fn broken_skins_leave_their_meshes_unskinned_with_a_warning() {
 }
 
 #[test]
-fn vertex_colours_load_in_every_encoding_with_or_without_a_material() {
+fn vertex_colors_load_in_every_encoding_with_or_without_a_material() {
     // RGB and RGBA, float and normalised u8/u16: the same four corner colours each time.
     let want = [
         glam::Vec4::new(1.0, 0.0, 0.0, 1.0),

@@ -9,6 +9,10 @@ use glint_assets::{LoadOptions, LoadedScene, load_gltf};
 use glint_scene::{Material, Mesh, MeshData, Transform, WrapMode};
 use hecs::World;
 
+#[path = "../../../tests/it/common/flags.rs"]
+mod flags;
+use flags::env_flag;
+
 const SAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/gltf-samples");
 
 /// The samples where they exist. With `GLINT_REQUIRE_SAMPLES` set (CI sets it where the folder is
@@ -16,8 +20,8 @@ const SAMPLES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/gltf
 fn samples() -> Option<PathBuf> {
     let dir = Path::new(SAMPLES);
     assert!(
-        dir.is_dir() || std::env::var_os("GLINT_REQUIRE_SAMPLES").is_none(),
-        "{SAMPLES} is absent, and GLINT_REQUIRE_SAMPLES is set"
+        dir.is_dir() || !env_flag("GLINT_REQUIRE_SAMPLES"),
+        "{SAMPLES} is absent, and GLINT_REQUIRE_SAMPLES is on"
     );
     if dir.is_dir() {
         Some(dir.to_path_buf())

@@ -204,7 +204,7 @@ mod tests {
     use glint_scene::{EnvironmentMap, Sky};
 
     #[test]
-    fn a_constant_sky_gives_its_colour_times_albedo_and_times_specular() {
+    fn a_constant_sky_gives_its_color_times_albedo_and_times_specular() {
         let c = Vec3::new(0.5, 1.0, 2.0);
         let env = Environment::from_map(EnvironmentMap::constant(c));
         let n = DVec3::Y;

@@ -34,7 +34,7 @@ pub fn texture_entry(
 }
 
 /// A render pass writing `view` alone, cleared to black first (a full-screen pass covers it).
-pub fn colour_pass<'e>(
+pub fn color_pass<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
     label: &str,
     view: &wgpu::TextureView,

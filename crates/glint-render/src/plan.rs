@@ -160,7 +160,7 @@ impl PlanKey {
     }
 
     /// The key of `camera`'s frame of `scene`, whose draws are grouped in `batches` (each batch
-    /// is of one lit variant). `scene_colour_readable` keeps the HDR scene colour in a target
+    /// is of one lit variant). `scene_color_readable` keeps the HDR scene colour in a target
     /// (the lit pass then never closes the frame); `msaa` is the camera's sample count as the
     /// adapter supports it (a multisampled frame keeps its scene colour too: it resolves there);
     /// `lights` the frame's light table and `clusters` the grid its point and spot lights are
@@ -170,7 +170,7 @@ impl PlanKey {
         scene: &RenderScene,
         batches: &[crate::lit::DrawBatch],
         fuse: bool,
-        scene_colour_readable: bool,
+        scene_color_readable: bool,
         msaa: u32,
         (lights, clusters): (&crate::FrameLights, Option<crate::lit::ClusterGrid>),
     ) -> Self {
@@ -196,7 +196,7 @@ impl PlanKey {
         let stack = &camera.camera.post;
         Self {
             lit_closes: fuse
-                && !scene_colour_readable
+                && !scene_color_readable
                 && !blends
                 && msaa == 1
                 && post::closes_in_lit(stack).is_some(),

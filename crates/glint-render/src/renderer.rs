@@ -1037,7 +1037,21 @@ impl Renderer {
     }
 
     /// Reads the camera's last HDR scene colour (linear, × 2^exposure, before the post stack).
+    /// A frame whose lit pass writes the output itself (a stack it can close, such as a lone
+    /// tonemap) keeps no scene colour unless [`Renderer::set_scene_color_readable`] asked for it
+    /// before the frame; the error then says so.
     pub fn read_scene_color(&self, camera: Entity) -> Result<HdrImage, RenderError> {
+        let planned = self
+            .state(camera)?
+            .targets
+            .contains_key(&TargetRole::SceneColor);
+        if !planned && !self.scene_color_readable {
+            return Err(RenderError::Readback(
+                "this frame kept no HDR scene colour: its lit pass wrote the output directly. \
+                 Call Renderer::set_scene_color_readable(true) before rendering to keep it"
+                    .into(),
+            ));
+        }
         self.read_target(camera, TargetRole::SceneColor)
     }
 }

@@ -508,6 +508,24 @@ impl Environment {
         Self { rotation, ..self }
     }
 
+    /// This environment drawn behind the geometry (`true`, the default) or only lighting it
+    /// (`false`: the camera's clear colour shows where nothing covers it).
+    ///
+    /// ```
+    /// use glint_scene::{Environment, Sky};
+    ///
+    /// let lighting_only = Environment::sky(Sky::default()).with_skybox(false);
+    /// assert!(!lighting_only.skybox);
+    /// ```
+    pub fn with_skybox(self, skybox: bool) -> Self {
+        Self { skybox, ..self }
+    }
+
+    /// This environment kept at `quality` by the renderer.
+    pub fn with_quality(self, quality: EnvironmentQuality) -> Self {
+        Self { quality, ..self }
+    }
+
     /// A world direction in the map's frame (turned back by `rotation`).
     pub fn to_map_frame(&self, dir: DVec3) -> DVec3 {
         glam::DQuat::from_rotation_y(-(self.rotation as f64)) * dir
@@ -553,7 +571,7 @@ mod tests {
     }
 
     #[test]
-    fn constant_map_has_irradiance_equal_to_its_colour() {
+    fn constant_map_has_irradiance_equal_to_its_color() {
         let c = Vec3::new(0.3, 0.5, 2.0);
         for map in [
             EnvironmentMap::new(32, 16, vec![c; 512]).unwrap(),

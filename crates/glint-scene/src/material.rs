@@ -28,7 +28,9 @@ use glam::Vec3;
 pub struct Material {
     /// Albedo (linear RGB).
     pub base_color: Vec3,
-    /// Fraction of each light's colour that reaches every surface regardless of orientation.
+    /// Fraction of each light's colour, and of the [`crate::AmbientLight`], that reaches every
+    /// surface regardless of orientation: a property of the material, not a light (0 leaves a
+    /// surface black where no light faces it; [`Material::matte`] has 0).
     pub ambient: f32,
     /// Linear RGB colour of the highlight, scaled by `specular_strength`.
     pub specular_color: Vec3,
@@ -185,6 +187,25 @@ impl Material {
     pub fn color(base_color: Vec3) -> Self {
         Self {
             base_color,
+            ..Self::default()
+        }
+    }
+
+    /// A diffuse-only (Lambertian) material of albedo `base_color`: no highlight and no ambient
+    /// share, so a light adds exactly max(n·l, 0) × light × albedo, and a sky its irradiance ×
+    /// albedo (no reflection). What a reference scene or a chalk-like surface wants.
+    ///
+    /// ```
+    /// use glint_scene::{Material, glam::Vec3};
+    ///
+    /// let chalk = Material::matte(Vec3::splat(0.8));
+    /// assert_eq!((chalk.specular_strength, chalk.ambient), (0.0, 0.0));
+    /// ```
+    pub fn matte(base_color: Vec3) -> Self {
+        Self {
+            base_color,
+            ambient: 0.0,
+            specular_strength: 0.0,
             ..Self::default()
         }
     }

@@ -7,7 +7,9 @@
 /// time stays continuous (from then on, time = t₀ + (N − N₀) × dt).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Time {
-    /// Index of the current frame (0 for the first rendered frame).
+    /// Index of the current frame: the world after `frame` fixed steps (0: as built, before
+    /// any step). Every frame number Glint prints or writes is this one: `--frames N` runs N
+    /// steps and writes frame N, a sequence names it `frame_0000N.png`.
     pub frame: u64,
     dt: f64,
     base_frame: u64,

@@ -2,7 +2,9 @@
 
 use glint_app::RenderSchedule;
 use glint_render::{Frame, RenderError, Renderer};
-use glint_scene::{RenderScene, Time, extract, extract_into, step, sync_previous_transforms};
+use glint_scene::{
+    RenderScene, Time, extract, extract_into, propagate_transforms, step, sync_previous_transforms,
+};
 use hecs::World;
 
 /// A world, its clock and a renderer: step, render, read back. Frame N depends only on the
@@ -53,13 +55,40 @@ impl Headless {
         step(&mut self.world, &mut self.time, update);
     }
 
-    /// The snapshot of the current frame.
+    /// Poses the world by hand without advancing the clock: runs `pose`, then carries its edits
+    /// down the hierarchy ([`propagate_transforms`]), so that children follow a moved parent in
+    /// the next snapshot. (Rendering propagates too; a step does it as part of the step.)
+    ///
+    /// ```no_run
+    /// use glint::prelude::*;
+    ///
+    /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+    /// let mut world = World::new();
+    /// glint::scenes::showcase(&mut world, 320, 180);
+    /// let mut app = Headless::new(world)?;
+    /// app.pose(|world| {
+    ///     for (t, _) in world.query_mut::<(&mut Transform, &Camera)>() {
+    ///         t.translation.y += 1.0; // the camera's children (if any) go with it
+    ///     }
+    /// });
+    /// let image = app.render_frame(0, |_, _| {})?; // this frame, as posed
+    /// # Ok(())
+    /// # }
+    /// ```
+    pub fn pose(&mut self, pose: impl FnOnce(&mut World)) {
+        pose(&mut self.world);
+        propagate_transforms(&mut self.world);
+    }
+
+    /// The snapshot of the current frame (as last propagated: see [`Headless::pose`]).
     pub fn snapshot(&self) -> RenderScene {
         extract(&self.world, &self.time)
     }
 
-    /// Renders the current frame for every camera.
+    /// Renders the current frame for every camera. Edits made to the world since the last
+    /// step are carried down the hierarchy first: a moved parent moves its children.
     pub fn render(&mut self) -> Result<Vec<Frame>, RenderError> {
+        propagate_transforms(&mut self.world);
         extract_into(&self.world, &self.time, &mut self.scene);
         self.renderer.render(&self.scene)
     }
@@ -92,6 +121,7 @@ impl Headless {
 
     /// Renders the current frame for the first camera only; returns that camera.
     fn render_first_camera(&mut self) -> Result<hecs::Entity, RenderError> {
+        propagate_transforms(&mut self.world);
         extract_into(&self.world, &self.time, &mut self.scene);
         self.scene.cameras.truncate(1);
         let frames = self.renderer.render(&self.scene)?;

@@ -66,7 +66,7 @@ pub mod prelude {
         Name, NotShadowCaster, NotShadowReceiver, Orbit, Parent, PointLight, PostStack,
         PreviousTransform, RenderScene, ShadowFilter, ShadowSettings, Sky, Spin, SpotLight,
         Teleported, Texture, TextureData, Time, Transform, WrapMode, animate, despawn_tree,
-        extract, remove_parent, set_parent, step,
+        extract, propagate_transforms, remove_parent, set_parent, step,
     };
     pub use hecs::{Entity, World};
 }

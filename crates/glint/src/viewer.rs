@@ -146,7 +146,7 @@ impl ViewerLighting {
 }
 
 /// Despawns every mesh of `world`, leaving its camera and light: the backdrop a render of the
-/// model is compared with to find the model's pixels ([`ColourStats::of_render`]).
+/// model is compared with to find the model's pixels ([`ColorStats::of_render`]).
 pub fn remove_meshes(world: &mut World) {
     let meshes: Vec<Entity> = world
         .query::<(Entity, &glint_scene::Mesh)>()
@@ -161,7 +161,7 @@ pub fn remove_meshes(world: &mut World) {
 /// The mean colour of a model's pixels in an 8-bit sRGB picture: chroma is max − min of the
 /// channels (HSV's chroma, 0–255), luminance the Rec. 709 weights of the encoded channels.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ColourStats {
+pub struct ColorStats {
     /// The pixels counted.
     pub pixels: usize,
     /// Mean chroma, 0–255.
@@ -170,10 +170,10 @@ pub struct ColourStats {
     pub luminance: f64,
 }
 
-impl ColourStats {
+impl ColorStats {
     /// Over the pixels of `image` where `is_model(x, y)`.
     pub fn of(image: &image::RgbaImage, is_model: impl Fn(u32, u32) -> bool) -> Self {
-        let mut stats = ColourStats::default();
+        let mut stats = ColorStats::default();
         for (x, y, p) in image.enumerate_pixels() {
             if !is_model(x, y) {
                 continue;

@@ -1,4 +1,4 @@
-//! Small complete programs on the public API, shared by `examples/` and `tests/app.rs`.
+//! Small complete programs on the public API, shared by `examples/` and `tests/it/app.rs`.
 
 pub mod arena;
 pub mod split;

@@ -29,13 +29,13 @@ pub fn build(world: &mut World) -> (Entity, Entity) {
         Mesh::new(MeshData::plane(14.0, 1)),
         Material::color(Vec3::new(0.5, 0.5, 0.55)),
     ));
-    let colours = [
+    let colors = [
         Vec3::new(0.9, 0.15, 0.1),
         Vec3::new(0.1, 0.8, 0.2),
         Vec3::new(0.15, 0.3, 0.95),
         Vec3::new(0.95, 0.8, 0.1),
     ];
-    for (i, c) in colours.iter().enumerate() {
+    for (i, c) in colors.iter().enumerate() {
         let x = -3.0 + 2.0 * i as f32;
         world.spawn((
             Transform::from_translation(Vec3::new(x, 0.7, 0.0)),

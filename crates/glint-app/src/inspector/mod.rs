@@ -98,7 +98,14 @@ pub struct Inspector {
     /// their graph), so a frame with the inspector open is the same everywhere: goldens.
     pub hide_measurements: bool,
     request: Option<PanelRequest>,
+    /// Where each entity's row header was drawn last frame (what a drag can land on).
+    row_headers: Vec<(Entity, egui::Rect)>,
 }
+
+/// What an entity row carries while it is dragged onto another row (its new parent) or onto the
+/// entity list's root zone.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct DraggedEntity(Entity);
 
 impl Inspector {
     /// Appends one frame's stats to `history`, dropping the oldest beyond 240.
@@ -283,7 +290,19 @@ impl Inspector {
             .filter(|e| !e.has::<Parent>())
             .map(|e| e.entity())
             .collect();
-        ui.label(format!("{} entities", world.len()));
+        self.row_headers.clear();
+        ui.label(format!("{} entities", world.len()))
+            .on_hover_text("drag an entity's row onto another to make it its child");
+        // While a row is dragged: a zone that makes it a root. Shown only then, so the list
+        // looks the same at rest.
+        if egui::DragAndDrop::has_payload_of_type::<DraggedEntity>(ui.ctx()) {
+            let (_, dropped) = ui.dnd_drop_zone::<DraggedEntity, _>(egui::Frame::group(ui.style()), |ui| {
+                ui.label("drop here: no parent (a root)");
+            });
+            if let Some(dropped) = dropped {
+                edits.push(Edit::Parent(dropped.0, None));
+            }
+        }
         for entity in roots {
             self.entity_row(ui, world, entity, edits, 0);
         }
@@ -325,11 +344,12 @@ impl Inspector {
                     self.entity_row(ui, world, child, edits, depth + 1);
                 }
             });
+        let header = &response.header_response;
         if self.focus(panel) {
-            response
-                .header_response
-                .scroll_to_me(Some(egui::Align::Min));
+            header.scroll_to_me(Some(egui::Align::Min));
         }
+        self.row_headers.push((entity, header.rect));
+        drag_to_reparent(ui, header, entity, &label, edits);
     }
 
     fn post_section(
@@ -440,7 +460,7 @@ pub enum Edit {
     /// Sets the entity's `MorphWeights` (this frame's; last frame's stay, so the change blurs).
     MorphWeights(Entity, MorphWeights),
     /// The camera's own settings (its post stack is edited with [`Edit::Stack`]).
-    CameraView(Entity, CameraView),
+    Camera(Entity, CameraSettings),
     /// A change to a camera's post stack.
     Stack(Entity, StackEdit),
     /// Re-parents the entity (`None`: makes it a root); a link that would close a cycle is
@@ -450,7 +470,7 @@ pub enum Edit {
 
 /// The settings of a [`Camera`] the inspector edits.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CameraView {
+pub struct CameraSettings {
     /// Vertical field of view in radians.
     pub fov_y: f32,
     /// Exposure in stops.
@@ -463,7 +483,7 @@ pub struct CameraView {
     pub ambient_occlusion: Option<glint_scene::AmbientOcclusion>,
 }
 
-impl CameraView {
+impl CameraSettings {
     /// The current settings of `camera`.
     pub fn of(camera: &Camera) -> Self {
         Self {
@@ -517,7 +537,7 @@ pub fn apply(world: &mut World, edit: Edit) -> bool {
         Edit::AmbientLight(e, v) => set(world, e, v),
         Edit::Material(e, v) => set(world, e, *v),
         Edit::MorphWeights(e, v) => set(world, e, v),
-        Edit::CameraView(e, v) => match world.get::<&mut Camera>(e) {
+        Edit::Camera(e, v) => match world.get::<&mut Camera>(e) {
             Ok(mut c) => {
                 c.fov_y = v.fov_y;
                 c.exposure = v.exposure;
@@ -694,6 +714,53 @@ fn edit_copy<T: hecs::Component + Clone + PartialEq>(
     widgets(&mut after);
     if after != before {
         edits.push(edit(after));
+    }
+}
+
+/// Drag and drop on an entity row's header: dragging it carries the entity, dropping another
+/// entity on it makes this one that entity's parent (a cycle is refused when the edit applies,
+/// as the parent field's is). The drag senses only drags, so a click still opens the row.
+fn drag_to_reparent(
+    ui: &mut Ui,
+    header: &egui::Response,
+    entity: Entity,
+    label: &str,
+    edits: &mut Vec<Edit>,
+) {
+    let drag = ui.interact(
+        header.rect,
+        egui::Id::unique(("drag entity", entity)),
+        egui::Sense::drag(),
+    );
+    if drag.dragged() {
+        egui::DragAndDrop::set_payload(ui.ctx(), DraggedEntity(entity));
+        ui.ctx().set_cursor_icon(egui::CursorIcon::Grabbing);
+        if let Some(pointer) = ui.ctx().pointer_interact_pos() {
+            egui::Area::new(egui::Id::unique("dragged entity"))
+                .order(egui::Order::Tooltip)
+                .fixed_pos(pointer + egui::vec2(12.0, 4.0))
+                .interactable(false)
+                .show(ui.ctx(), |ui| {
+                    egui::Frame::popup(ui.style()).show(ui, |ui| ui.label(label));
+                });
+        }
+    }
+    let offered = header
+        .dnd_hover_payload::<DraggedEntity>()
+        .filter(|d| d.0 != entity);
+    if offered.is_some() {
+        let stroke = ui.visuals().selection.stroke;
+        ui.painter().rect_stroke(
+            header.rect,
+            2.0,
+            stroke,
+            egui::StrokeKind::Inside,
+        );
+    }
+    if let Some(dropped) = header.dnd_release_payload::<DraggedEntity>()
+        && dropped.0 != entity
+    {
+        edits.push(Edit::Parent(dropped.0, Some(entity)));
     }
 }
 
@@ -924,7 +991,7 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
         "camera {}×{}, order {}",
         camera.size.x, camera.size.y, camera.order
     ));
-    let before = CameraView::of(&camera);
+    let before = CameraSettings::of(&camera);
     let mut view = before;
     let mut fov = view.fov_y.to_degrees();
     if ui
@@ -948,7 +1015,7 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
         camera.post.effects.len()
     ));
     if view != before {
-        edits.push(Edit::CameraView(entity, view));
+        edits.push(Edit::Camera(entity, view));
     }
 }
 
@@ -1055,9 +1122,9 @@ mod tests {
         assert!(!apply(&mut world, Edit::PointLight(light, red)));
         // The camera's ambient occlusion goes through its view, on and off.
         let camera = world.spawn((Transform::IDENTITY, Camera::default()));
-        let mut view = CameraView::of(&Camera::default());
+        let mut view = CameraSettings::of(&Camera::default());
         view.ambient_occlusion = Some(glint_scene::AmbientOcclusion::default().with_radius(2.5));
-        assert!(apply(&mut world, Edit::CameraView(camera, view)));
+        assert!(apply(&mut world, Edit::Camera(camera, view)));
         let radius = world
             .get::<&Camera>(camera)
             .unwrap()
@@ -1065,7 +1132,7 @@ mod tests {
             .map(|a| a.radius);
         assert_eq!(radius, Some(2.5));
         view.ambient_occlusion = None;
-        assert!(apply(&mut world, Edit::CameraView(camera, view)));
+        assert!(apply(&mut world, Edit::Camera(camera, view)));
         assert!(
             world
                 .get::<&Camera>(camera)
@@ -1130,6 +1197,118 @@ mod tests {
             }
         }
         shapes.iter().find_map(|c| find(&c.shape, label))
+    }
+
+    /// The inspector over a world, run frame by frame on real egui input.
+    struct UiHarness {
+        ctx: egui::Context,
+        inspector: Inspector,
+        world: World,
+        time: Time,
+        frame: u64,
+    }
+
+    impl UiHarness {
+        fn new(world: World) -> Self {
+            let ctx = egui::Context::default();
+            ctx.set_fonts(crate::overlay::ui_fonts());
+            let inspector = Inspector {
+                visible: true,
+                ..Default::default()
+            };
+            let time = Time::default();
+            Self { ctx, inspector, world, time, frame: 0 }
+        }
+
+        /// One frame with `events`; what it drew.
+        fn run(&mut self, events: Vec<egui::Event>) -> Vec<egui::epaint::ClippedShape> {
+            self.frame += 1;
+            let input = egui::RawInput {
+                events,
+                ..crate::overlay::headless_input(glam::UVec2::new(800, 600), self.frame, 4096)
+            };
+            let (inspector, world, time) = (&mut self.inspector, &mut self.world, &mut self.time);
+            let mut out = self.ctx.run_ui(input, |ui| {
+                inspector.ui(ui.ctx(), world, time, "test", &[]);
+            });
+            out.textures_delta.clear();
+            out.shapes
+        }
+
+        /// The centre of `entity`'s row header, as last drawn.
+        fn header(&self, entity: Entity) -> egui::Pos2 {
+            self.inspector
+                .row_headers
+                .iter()
+                .find(|(row, _)| *row == entity)
+                .map(|(_, rect)| rect.center())
+                .expect("the row is drawn")
+        }
+
+        /// Presses at `from`, moves past egui's drag threshold, then to where `target` says
+        /// (given what the frame held during the drag drew) and releases there.
+        fn drag(
+            &mut self,
+            from: egui::Pos2,
+            target: impl Fn(&[egui::epaint::ClippedShape], &Self) -> egui::Pos2,
+        ) {
+            let button = |pos, pressed| egui::Event::PointerButton {
+                pos,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: egui::Modifiers::NONE,
+            };
+            self.run(vec![egui::Event::PointerMoved(from)]);
+            self.run(vec![button(from, true)]);
+            let mut shapes = Vec::new();
+            for step in 1..=4 {
+                let p = from + egui::vec2(0.0, 3.0 * step as f32);
+                shapes = self.run(vec![egui::Event::PointerMoved(p)]);
+            }
+            let to = target(&shapes, self);
+            self.run(vec![egui::Event::PointerMoved(to)]);
+            self.run(vec![egui::Event::PointerMoved(to)]);
+            self.run(vec![button(to, false)]);
+            self.run(vec![]);
+        }
+
+        fn parent(&self, entity: Entity) -> Option<Entity> {
+            self.world.get::<&Parent>(entity).map(|p| p.0).ok()
+        }
+    }
+
+    #[test]
+    fn dragging_a_row_onto_another_reparents_and_refuses_a_cycle() {
+        // Real pointer events through the real rows: press on one header, move, release on
+        // another; the edit then goes through `apply` as the parent field's does.
+        let mut world = World::new();
+        let a = world.spawn((Name::new("a"), Transform::IDENTITY));
+        let b = world.spawn((Name::new("b"), Transform::IDENTITY));
+        let mut ui = UiHarness::new(world);
+        ui.inspector.show_panels([Panel::Entities]);
+        for _ in 0..3 {
+            ui.run(vec![]);
+        }
+        // a onto b: b is a's parent now.
+        ui.drag(ui.header(a), |_, ui| ui.header(b));
+        assert_eq!(ui.parent(a), Some(b));
+        // b onto a (its child, shown with b's row open): a cycle, refused.
+        ui.inspector.show_panels([Panel::Entities, Panel::Entity(b)]);
+        for _ in 0..3 {
+            ui.run(vec![]);
+        }
+        ui.drag(ui.header(b), |_, ui| ui.header(a));
+        assert_eq!(ui.parent(b), None, "b stays a root");
+        assert_eq!(ui.parent(a), Some(b));
+        // a onto the root zone, which shows only while a row is dragged: a root again.
+        const ROOT_ZONE: &str = "drop here: no parent (a root)";
+        ui.drag(ui.header(a), |shapes, _| {
+            text_rect(shapes, ROOT_ZONE)
+                .expect("the root zone shows during a drag")
+                .center()
+        });
+        assert_eq!(ui.parent(a), None, "a is a root");
+        assert!(text_rect(&ui.run(vec![]), ROOT_ZONE).is_none());
     }
 
     #[test]

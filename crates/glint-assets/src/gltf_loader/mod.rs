@@ -86,7 +86,9 @@ pub const GLTF_AMBIENT: f32 = 0.1;
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadOptions {
     /// Add a directional light when the file has no light, and a camera framing the scene when
-    /// it has no camera.
+    /// it has no camera (on by default, so that any file renders as loaded: a test scene that
+    /// brings its own light and camera turns it off, or reads what was added from
+    /// [`LoadedScene::default_light`] and [`LoadedScene::default_camera`]).
     pub add_defaults: bool,
     /// Output size given to every camera created.
     pub size: UVec2,
@@ -135,17 +137,29 @@ pub struct SceneCounts {
 pub struct LoadedScene {
     /// Every entity spawned, in order (meshes, lights, cameras, then defaults).
     pub entities: Vec<Entity>,
+    /// The entity each glTF node became, by the node's index in the file; `None` for a node
+    /// outside the loaded scene or skipped (see `warnings`). What the node holds (its meshes'
+    /// primitives, its light, its camera) hangs below that entity as children. See
+    /// [`LoadedScene::node`].
+    pub nodes: Vec<Option<Entity>>,
     /// World-space bounds of all mesh entities, or `None` when there are none.
     pub bounds: Option<(Vec3, Vec3)>,
     /// How many meshes, primitives, materials, textures, lights, cameras, animations and skins
     /// the load created.
     pub counts: SceneCounts,
-    /// The default light added (see [`LoadOptions::add_defaults`]).
+    /// The default light added (see [`LoadOptions::add_defaults`]), else `None`.
     pub default_light: Option<Entity>,
     /// The default camera added.
     pub default_camera: Option<Entity>,
     /// Everything that was approximated, skipped or replaced; each was also logged.
     pub warnings: Vec<String>,
+}
+
+impl LoadedScene {
+    /// The entity glTF node `index` became, if it was loaded.
+    pub fn node(&self, index: usize) -> Option<Entity> {
+        self.nodes.get(index).copied().flatten()
+    }
 }
 
 /// Loads a `.gltf` or `.glb` file into `world`. External buffers and images resolve relative to
@@ -162,6 +176,16 @@ pub struct LoadedScene {
 /// assert!(loaded.counts.primitives > 0);
 /// let (low, high) = loaded.bounds.expect("it has meshes"); // world units, after its nodes
 /// assert!(low.cmplt(high).all());
+/// // The file's node 0 is an entity now, named as in the file; the defaults were added.
+/// let node = loaded.node(0).expect("node 0 is in the scene");
+/// assert!(world.get::<&glint_scene::Name>(node).is_ok());
+/// assert!(loaded.default_light.is_some() == (loaded.counts.lights == 0));
+///
+/// // Without the defaults, the world holds only what the file says.
+/// let mut bare = World::new();
+/// let options = LoadOptions { add_defaults: false, ..LoadOptions::default() };
+/// let loaded = load_gltf(&path, &mut bare, &options).expect("a valid file");
+/// assert!(loaded.default_light.is_none() && loaded.default_camera.is_none());
 /// ```
 pub fn load_gltf(
     path: &Path,

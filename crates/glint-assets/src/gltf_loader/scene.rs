@@ -382,6 +382,7 @@ pub(super) fn load(
     // Global transforms from the first moment, before any step.
     propagate_transforms(world);
     scene.warnings = loader.warnings;
+    scene.nodes = node_entities;
     Ok(scene)
 }
 

@@ -700,7 +700,7 @@ mod tonemap_tests {
     use super::*;
 
     #[test]
-    fn pbr_neutral_keeps_base_colours_and_rolls_highlights_to_white() {
+    fn pbr_neutral_keeps_base_colors_and_rolls_highlights_to_white() {
         // Under the knee a colour loses only the 0.04 black offset (less where it is darker).
         let c = pbr_neutral(DVec3::new(0.6, 0.3, 0.1));
         assert!(

@@ -15,7 +15,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{UVec2, Vec4};
 use glint_scene::{AmbientOcclusion, Camera};
 
-use crate::fullscreen::{colour_pass, uniform_entry};
+use crate::fullscreen::{color_pass, uniform_entry};
 
 /// The occlusion target's format: visibility 0–1 in 8 bits (the light from around, darkened by
 /// at most 1/510 of it by the rounding).
@@ -300,7 +300,7 @@ impl OcclusionBindings {
             OcclusionStage::Search => "glint ambient occlusion search",
             OcclusionStage::Denoise => "glint ambient occlusion denoise",
         };
-        let mut rp = colour_pass(encoder, label, target, timestamps);
+        let mut rp = color_pass(encoder, label, target, timestamps);
         rp.set_pipeline(&pipelines[stage as usize]);
         rp.set_bind_group(0, &self.groups[stage as usize], &[]);
         rp.draw(0..3, 0..1);

@@ -366,7 +366,7 @@ impl EnvironmentCache {
                     array_layer_count: Some(1),
                     ..Default::default()
                 });
-                let mut pass = crate::fullscreen::colour_pass(
+                let mut pass = crate::fullscreen::color_pass(
                     &mut encoder,
                     "glint environment prefilter",
                     &target,

@@ -12,7 +12,7 @@ use glam::{UVec2, Vec3};
 use glint_scene::{CameraView, Material, RenderScene};
 
 use crate::context::GpuContext;
-use crate::fullscreen::{colour_pass, texture_entry, uniform_entry};
+use crate::fullscreen::{color_pass, texture_entry, uniform_entry};
 use crate::targets::{HDR_FORMAT, OUTPUT_FORMAT};
 use crate::timing::GpuTimer;
 
@@ -269,7 +269,7 @@ impl FloorProbe {
             ("lights uniform", &self.lights_uniform, &self.target),
             ("copy output", &self.copy_output, &self.output),
         ] {
-            let mut pass = colour_pass(&mut encoder, name, target, self.timer.pass(name));
+            let mut pass = color_pass(&mut encoder, name, target, self.timer.pass(name));
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             pass.draw(0..3, 0..1);

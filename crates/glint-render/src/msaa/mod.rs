@@ -195,11 +195,11 @@ impl MsaaResolve {
                 },
             })
         };
-        let mut colour = vec![attachment(targets.color)];
+        let mut color = vec![attachment(targets.color)];
         if binding.kind.velocity
             && let Some(v) = targets.velocity
         {
-            colour.push(attachment(v));
+            color.push(attachment(v));
         }
         let depth = targets.depth.filter(|_| binding.kind.depth).map(|view| {
             wgpu::RenderPassDepthStencilAttachment {
@@ -213,7 +213,7 @@ impl MsaaResolve {
         });
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("glint msaa resolve"),
-            color_attachments: &colour,
+            color_attachments: &color,
             depth_stencil_attachment: depth,
             timestamp_writes: timestamps,
             occlusion_query_set: None,

@@ -289,7 +289,7 @@ mod tests {
             b: Vec3,
             seed: u32,
             offset: Vec2,
-            colour: Vec4,
+            color: Vec4,
             last: f32,
         }
     }
@@ -310,7 +310,7 @@ mod tests {
             b: Vec3::new(2.0, 3.0, 4.0),
             seed: 0xdead_beef,
             offset: Vec2::new(5.0, 6.0),
-            colour: Vec4::new(7.0, 8.0, 9.0, 10.0),
+            color: Vec4::new(7.0, 8.0, 9.0, 10.0),
             last: 11.0,
         }
         .pack();

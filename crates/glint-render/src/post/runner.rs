@@ -12,7 +12,7 @@ use glam::Vec4;
 use glint_scene::PostStack;
 use glint_scene::lut::Lut3d;
 
-use crate::fullscreen::{colour_pass, texture_entry, uniform_entry};
+use crate::fullscreen::{color_pass, texture_entry, uniform_entry};
 
 use super::{PostPass, Tiles};
 
@@ -364,7 +364,7 @@ impl PostRunner {
             *dst = *src;
         }
         queue.write_buffer(&binding.uniforms, 0, bytemuck::cast_slice(&block));
-        let mut pass = colour_pass(encoder, binding.pipeline.entry, output, timestamps);
+        let mut pass = color_pass(encoder, binding.pipeline.entry, output, timestamps);
         pass.set_bind_group(0, &binding.bind_group, &[]);
         pass.set_pipeline(&self.pipelines[&binding.pipeline]);
         match &binding.cheap {

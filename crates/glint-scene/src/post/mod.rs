@@ -217,7 +217,7 @@ impl PostStack {
     /// left in its f16 history then weighs less than f16's rounding of any but the darkest
     /// values, and the f16 rounding of each blend makes the two histories meet. (At p^k < 1/255,
     /// the old frames' weight under one 8-bit step in linear light, the tonemap's and sRGB's
-    /// slope still left 16 channels up to 2 steps off in `tests/determinism.rs`; at 2^-20, none.)
+    /// slope still left 16 channels up to 2 steps off in `tests/it/determinism.rs`; at 2^-20, none.)
     pub fn history_frames(&self) -> u64 {
         self.enabled()
             .map(|(_, effect)| match effect {

@@ -130,7 +130,7 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 // composite at full size. CoC stays in full-resolution pixels in every target. ----
 
 // Colour (t0) and CoC (from depth, t1) of a full-size pixel.
-fn colour_coc(p: vec2<i32>) -> vec4<f32> {
+fn color_coc(p: vec2<i32>) -> vec4<f32> {
     return vec4<f32>(sanitize(load0(p)).rgb, coc_of(load1(p).x));
 }
 
@@ -140,10 +140,10 @@ fn colour_coc(p: vec2<i32>) -> vec4<f32> {
 @fragment
 fn fs_downsample(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let base = vec2<i32>(pos.xy) * 2;
-    let s0 = colour_coc(base);
-    let s1 = colour_coc(base + vec2<i32>(1, 0));
-    let s2 = colour_coc(base + vec2<i32>(0, 1));
-    let s3 = colour_coc(base + vec2<i32>(1, 1));
+    let s0 = color_coc(base);
+    let s1 = color_coc(base + vec2<i32>(1, 0));
+    let s2 = color_coc(base + vec2<i32>(0, 1));
+    let s3 = color_coc(base + vec2<i32>(1, 1));
     let nearest = min(min(s0.a, s1.a), min(s2.a, s3.a));
     let k = vec4<f32>(
         select(0.0, 1.0, s0.a - nearest <= 1.0),

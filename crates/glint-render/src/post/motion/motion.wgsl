@@ -181,7 +181,7 @@ fn apart(vq: vec2<f32>, vp: vec2<f32>) -> bool {
 
 // Where nothing behind p shows ahead within p's streak, p's surface covers p the whole time
 // (its share falls short of 1 only by sampling), so it hides nothing: `fallback`, p's own.
-fn hidden_colour(h: Hidden, fallback: vec3<f32>) -> vec3<f32> {
+fn hidden_color(h: Hidden, fallback: vec3<f32>) -> vec3<f32> {
     if h.ahead_d >= 1e8 {
         return fallback;
     }
@@ -195,10 +195,10 @@ fn hidden_colour(h: Hidden, fallback: vec3<f32>) -> vec3<f32> {
 // the front surface whose streak passes nearest p (`steer`, zero where none came near).
 struct Front {
     cover: f32,
-    colour: vec3<f32>,
+    color: vec3<f32>,
     // What the halving for `other` left out (add it back to count every sample in full).
     halved_cover: f32,
-    halved_colour: vec3<f32>,
+    halved_color: vec3<f32>,
     steer: vec2<f32>,
     steer_miss: f32,
 }
@@ -251,9 +251,9 @@ fn front_along(
         let cover = full * line_share(vq, v, other);
         let c = load0(q).rgb;
         f.cover += cover;
-        f.colour += cover * c;
+        f.color += cover * c;
         f.halved_cover += full - cover;
-        f.halved_colour += (full - cover) * c;
+        f.halved_color += (full - cover) * c;
         // How far p lies off q's streak, in pixels (within the streak's length).
         let len2 = dot(vq, vq);
         if len2 >= 0.25 {
@@ -319,7 +319,7 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     // of n samples would.
     let first = front_along(pos.xy, vn, second_line, count, select(0.5 * jitter, jitter, own), zp);
     var front_cover = first.cover;
-    var front_color = first.colour;
+    var front_color = first.color;
     // A still p covers itself the whole time; a moving one for 1/L of it, plus what its own
     // surface ahead contributes.
     var same_cover = select(1.0 / max(len_p, 1.0), 1.0, !own);
@@ -384,17 +384,17 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
             0.5 * (jitter + 1.0), zp);
         if adds {
             front_cover += second.cover;
-            front_color += second.colour;
+            front_color += second.color;
         } else {
             front_cover = 0.5 * (front_cover + first.halved_cover + second.cover);
-            front_color = 0.5 * (front_color + first.halved_colour + second.colour);
+            front_color = 0.5 * (front_color + first.halved_color + second.color);
         }
     }
     let alpha_front = min(front_cover, 1.0);
     let c_front = front_color / max(front_cover, 1e-6);
     let s = min(same_cover, 1.0);
     let c_same = same_color / max(same_cover, 1e-6);
-    let c_behind = hidden_colour(hidden, c_same);
+    let c_behind = hidden_color(hidden, c_same);
     let rest = s * c_same + (1.0 - s) * c_behind;
     return vec4<f32>(alpha_front * c_front + (1.0 - alpha_front) * rest, centre.a);
 }
