@@ -36,7 +36,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 state.state
             );
         }
-        println!("wrote {}", out.display());
+        println!("wrote frame {} to {}", app.time.frame, out.display());
         return Ok(());
     }
     app.run()?;

@@ -19,6 +19,11 @@ fn out_dir() -> PathBuf {
 }
 
 fn run(name: &str, args: &[&str], out: &Path) -> image::RgbaImage {
+    run_reading_stdout(name, args, out).0
+}
+
+/// [`run`], with what the example printed.
+fn run_reading_stdout(name: &str, args: &[&str], out: &Path) -> (image::RgbaImage, String) {
     let bin = example(name);
     assert!(bin.exists(), "{} was not built", bin.display());
     // As on a fresh machine: no runtime directory, no display, the default log filter.
@@ -40,9 +45,10 @@ fn run(name: &str, args: &[&str], out: &Path) -> image::RgbaImage {
         String::from_utf8_lossy(&output.stdout),
     );
     assert_clean_log(name, &stderr);
-    image::open(out)
+    let image = image::open(out)
         .unwrap_or_else(|e| panic!("{name} wrote no image: {e}"))
-        .to_rgba8()
+        .to_rgba8();
+    (image, String::from_utf8_lossy(&output.stdout).into_owned())
 }
 
 /// A clean start prints no error or warning: a user reads one as a failure.
@@ -73,6 +79,39 @@ fn check(name: &str, args: &[&str], size: (u32, u32)) -> image::RgbaImage {
     assert!(spread(&a) > 5.0, "{name} wrote a blank picture");
     assert!(a == b, "{name}: two runs wrote different pictures");
     a
+}
+
+#[test]
+fn examples_number_frames_one_way() {
+    // Frame N is the world after N steps, everywhere: `--frames N` writes frame N and says so.
+    let dir = out_dir();
+    for (name, args) in [
+        (
+            "showcase",
+            &["--headless", "--frames", "3", "--size", "32x18"][..],
+        ),
+        (
+            "game",
+            &["--headless", "--frames", "3", "--size", "32x18"][..],
+        ),
+        (
+            "gltf_viewer",
+            &[
+                "assets/scenes/bumps.gltf",
+                "--headless",
+                "--frames",
+                "3",
+                "--size",
+                "32x18",
+            ][..],
+        ),
+    ] {
+        let (_, stdout) = run_reading_stdout(name, args, &dir.join(format!("{name}-frames.png")));
+        assert!(
+            stdout.contains("wrote frame 3 "),
+            "{name} --frames 3 does not say it wrote frame 3:\n{stdout}"
+        );
+    }
 }
 
 #[test]

@@ -327,10 +327,7 @@ fn metals_keep_their_color_and_are_not_black() {
     let spheres = render_file(&mut r, &path("MetalRoughSpheresNoTextures"), false);
     let black = share_of_object(&spheres, |p| luminance_of(p) < 20.0);
     println!("MultiUVTest: {colored:.2} of the cube coloured; spheres: {black:.3} black");
-    assert!(
-        colored > 0.3,
-        "MultiUVTest is grey: {colored:.2} coloured"
-    );
+    assert!(colored > 0.3, "MultiUVTest is grey: {colored:.2} coloured");
     assert!(black < 0.05, "{black:.3} of the spheres are black");
 }
 

@@ -71,7 +71,9 @@ fn arena_with_ui(screen: Screen, size: (u32, u32), ui_visible: bool) -> (App, Rg
         });
     }
     app.ui_visible = ui_visible;
-    let image = app.run_headless(FRAMES).expect("the arena renders headless");
+    let image = app
+        .run_headless(FRAMES)
+        .expect("the arena renders headless");
     (app, image)
 }
 
@@ -81,14 +83,23 @@ fn arena_with_ui(screen: Screen, size: (u32, u32), ui_visible: bool) -> (App, Rg
 fn hud_pixels(with_ui: &RgbaImage, scene: &RgbaImage) -> RgbaImage {
     RgbaImage::from_fn(with_ui.width(), with_ui.height(), |x, y| {
         let (a, b) = (with_ui.get_pixel(x, y), scene.get_pixel(x, y));
-        if a == b { image::Rgba([0, 0, 0, 255]) } else { *a }
+        if a == b {
+            image::Rgba([0, 0, 0, 255])
+        } else {
+            *a
+        }
     })
 }
 
 #[test]
 fn arena_hud_at_each_screen_and_size() {
     for size in [(640, 360), (1280, 720)] {
-        for screen in [Screen::Start, Screen::Playing, Screen::GameOver, Screen::Win] {
+        for screen in [
+            Screen::Start,
+            Screen::Playing,
+            Screen::GameOver,
+            Screen::Win,
+        ] {
             let (app, image) = arena_at(screen, size);
             let state = arena::state(&app.world).unwrap();
             let expected = match screen {
@@ -101,7 +112,11 @@ fn arena_hud_at_each_screen_and_size() {
             let name = format!("arena_hud_{screen:?}_{}x{}", size.0, size.1).to_lowercase();
             if size.0 > 640 {
                 let (_, scene) = arena_with_ui(screen, size, false);
-                assert_golden(&format!("{name}_hud"), &hud_pixels(&image, &scene), TOLERANCE);
+                assert_golden(
+                    &format!("{name}_hud"),
+                    &hud_pixels(&image, &scene),
+                    TOLERANCE,
+                );
             } else {
                 assert_golden(&name, &image, TOLERANCE);
             }
@@ -188,7 +203,12 @@ fn the_hud_shows_in_a_real_window_and_enter_starts_the_game() {
         .arg("xvfb-run")
         .args(["-a", "-s", "-screen 0 800x600x24"])
         .arg(std::env::current_exe().unwrap())
-        .args(["hud::hud_window_child", "--exact", "--ignored", "--nocapture"])
+        .args([
+            "hud::hud_window_child",
+            "--exact",
+            "--ignored",
+            "--nocapture",
+        ])
         .env(WINDOW_ENV, &dir)
         .env("XDG_RUNTIME_DIR", &runtime)
         .env_remove("WAYLAND_DISPLAY")
@@ -204,7 +224,8 @@ fn the_hud_shows_in_a_real_window_and_enter_starts_the_game() {
         log.contains("arena state: Playing"),
         "Enter did not start the game:\n{log}"
     );
-    let crop = |img: RgbaImage| image::imageops::crop_imm(&img, 0, 0, WINDOW.0, WINDOW.1).to_image();
+    let crop =
+        |img: RgbaImage| image::imageops::crop_imm(&img, 0, 0, WINDOW.0, WINDOW.1).to_image();
     let start = crop(crate::common::read_xwd(&dir.join("start.xwd")));
     let playing = crop(crate::common::read_xwd(&dir.join("playing.xwd")));
     start.save(dir.join("start.png")).unwrap();

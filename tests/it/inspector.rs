@@ -462,8 +462,6 @@ const WINDOW: (u32, u32) = (640, 400);
 const BEFORE: u64 = 10;
 const AFTER: u64 = 30;
 
-
-
 fn mean_abs_diff(a: &RgbaImage, b: &RgbaImage, x0: u32, y0: u32, x1: u32, y1: u32) -> f64 {
     let mut sum = 0.0;
     for y in y0..y1 {
@@ -501,7 +499,12 @@ fn f1_opens_the_inspector_in_a_real_window() {
         .arg("xvfb-run")
         .args(["-a", "-s", "-screen 0 800x600x24"])
         .arg(std::env::current_exe().unwrap())
-        .args(["inspector::f1_window_child", "--exact", "--ignored", "--nocapture"])
+        .args([
+            "inspector::f1_window_child",
+            "--exact",
+            "--ignored",
+            "--nocapture",
+        ])
         .env(CHILD_ENV, &dir)
         .env("XDG_RUNTIME_DIR", &runtime)
         .env_remove("WAYLAND_DISPLAY")

@@ -198,10 +198,7 @@ impl App {
     ///         .show(ctx, |ui| ui.label(format!("frame {}, {} entities", time.frame, world.len())));
     /// });
     /// ```
-    pub fn with_ui(
-        mut self,
-        ui: impl FnMut(&egui::Context, &mut World, &Time) + 'static,
-    ) -> Self {
+    pub fn with_ui(mut self, ui: impl FnMut(&egui::Context, &mut World, &Time) + 'static) -> Self {
         self.ui_systems.push(Box::new(ui));
         self
     }

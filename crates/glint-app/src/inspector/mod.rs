@@ -176,8 +176,15 @@ impl Inspector {
                     });
                 });
             });
+        // A new parent's `Children` (which the tree draws from) are kept by propagation: run
+        // it now, so the tree and the transforms are right on the next frame whether or not
+        // the clock steps (a paused or headless world).
+        let reparented = edits.iter().any(|e| matches!(e, Edit::Parent(..)));
         for edit in edits {
             apply(world, edit);
+        }
+        if reparented {
+            glint_scene::propagate_transforms(world);
         }
         if let Some(request) = &mut self.request {
             request.frames_left = request.frames_left.saturating_sub(1);
@@ -296,9 +303,10 @@ impl Inspector {
         // While a row is dragged: a zone that makes it a root. Shown only then, so the list
         // looks the same at rest.
         if egui::DragAndDrop::has_payload_of_type::<DraggedEntity>(ui.ctx()) {
-            let (_, dropped) = ui.dnd_drop_zone::<DraggedEntity, _>(egui::Frame::group(ui.style()), |ui| {
-                ui.label("drop here: no parent (a root)");
-            });
+            let (_, dropped) =
+                ui.dnd_drop_zone::<DraggedEntity, _>(egui::Frame::group(ui.style()), |ui| {
+                    ui.label("drop here: no parent (a root)");
+                });
             if let Some(dropped) = dropped {
                 edits.push(Edit::Parent(dropped.0, None));
             }
@@ -750,12 +758,8 @@ fn drag_to_reparent(
         .filter(|d| d.0 != entity);
     if offered.is_some() {
         let stroke = ui.visuals().selection.stroke;
-        ui.painter().rect_stroke(
-            header.rect,
-            2.0,
-            stroke,
-            egui::StrokeKind::Inside,
-        );
+        ui.painter()
+            .rect_stroke(header.rect, 2.0, stroke, egui::StrokeKind::Inside);
     }
     if let Some(dropped) = header.dnd_release_payload::<DraggedEntity>()
         && dropped.0 != entity
@@ -1217,7 +1221,13 @@ mod tests {
                 ..Default::default()
             };
             let time = Time::default();
-            Self { ctx, inspector, world, time, frame: 0 }
+            Self {
+                ctx,
+                inspector,
+                world,
+                time,
+                frame: 0,
+            }
         }
 
         /// One frame with `events`; what it drew.
@@ -1242,7 +1252,12 @@ mod tests {
                 .iter()
                 .find(|(row, _)| *row == entity)
                 .map(|(_, rect)| rect.center())
-                .expect("the row is drawn")
+                .unwrap_or_else(|| {
+                    panic!(
+                        "{entity:?}'s row is not drawn: {:?}",
+                        self.inspector.row_headers
+                    )
+                })
         }
 
         /// Presses at `from`, moves past egui's drag threshold, then to where `target` says
@@ -1293,7 +1308,8 @@ mod tests {
         ui.drag(ui.header(a), |_, ui| ui.header(b));
         assert_eq!(ui.parent(a), Some(b));
         // b onto a (its child, shown with b's row open): a cycle, refused.
-        ui.inspector.show_panels([Panel::Entities, Panel::Entity(b)]);
+        ui.inspector
+            .show_panels([Panel::Entities, Panel::Entity(b)]);
         for _ in 0..3 {
             ui.run(vec![]);
         }

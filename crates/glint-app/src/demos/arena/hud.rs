@@ -172,7 +172,11 @@ fn pips(ui: &mut egui::Ui, scale: f32, health: u32) {
         );
         if i < health {
             painter.circle_filled(centre, radius, HEALTH);
-            painter.circle_stroke(centre, radius, Stroke::new(1.5, Color32::from_white_alpha(90)));
+            painter.circle_stroke(
+                centre,
+                radius,
+                Stroke::new(1.5, Color32::from_white_alpha(90)),
+            );
         } else {
             painter.circle_stroke(centre, radius - 1.0, Stroke::new(2.0, LOST_HEALTH));
         }

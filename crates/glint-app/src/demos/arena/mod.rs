@@ -246,7 +246,10 @@ pub fn system(world: &mut World, time: &Time, input: &Input) {
     let mut arena: Arena = (*world.get::<&Arena>(arena_entity).unwrap()).clone();
     if arena.state == GameState::Ready {
         if START_KEYS.iter().any(|&key| input.just_pressed(key)) {
-            restart(world, &mut arena, time);
+            // The game as built (a test may have set its health or score): play it.
+            arena.state = GameState::Playing;
+            arena.next_spawn = time.frame + 30;
+            apply_health(world, &arena);
             *world.get::<&mut Arena>(arena_entity).unwrap() = arena;
         }
         return;
@@ -333,7 +336,8 @@ pub fn system(world: &mut World, time: &Time, input: &Input) {
         arena.state = GameState::Won;
         log::info!(
             "arena: you win! {} points, {} hits taken",
-            arena.score, arena.hits
+            arena.score,
+            arena.hits
         );
     }
     apply_health(world, &arena);
