@@ -338,7 +338,7 @@ mod tests {
         let src = format!(
             "{}\n@group(0) @binding(0) var<uniform> u: PostUniforms;\n{}\n\
              fn use_it() -> f32 {{ let p = mixed_params(2u); \
-             return select(0.0, p.a + p.b.y + p.colour.w + p.last + p.offset.x + f32(p.seed), p.flag); }}",
+             return select(0.0, p.a + p.b.y + p.color.w + p.last + p.offset.x + f32(p.seed), p.flag); }}",
             include_str!("pixel.wgsl"),
             MixedParams::LAYOUT.wgsl()
         );
