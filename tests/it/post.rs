@@ -16,17 +16,11 @@ use glint::test_images::{depth_ramp, hdr_spots, photo_like};
 
 /// Bloom's targets: level `l` of its chain and the upsample sum into it.
 fn bloom_down(l: u8) -> TargetRole {
-    TargetRole::Private {
-        effect: bloom::TARGETS,
-        slot: l,
-    }
+    bloom::Target::Down(l).role()
 }
 
 fn bloom_up(l: u8) -> TargetRole {
-    TargetRole::Private {
-        effect: bloom::TARGETS,
-        slot: bloom::UP_SLOT + l,
-    }
+    bloom::Target::Up(l).role()
 }
 
 const W: u32 = 64;

@@ -50,6 +50,12 @@ pub trait PassEffect {
     fn structure(&self) -> Vec<u64> {
         Vec::new()
     }
+    /// Whether it reads its input's luma from the alpha channel: the fused pass right before
+    /// it then stores the luma there (`FusedProgram::luma_alpha`, [`Composer::luma_alpha`]), so
+    /// that the effect gathers one channel instead of working luma out per load (FXAA does).
+    fn reads_luma_in_alpha(&self) -> bool {
+        false
+    }
     /// Adds its passes after `c.current` (the effect is at `index` in the stack) and leaves
     /// `c.current` at its result.
     fn plan(&self, index: usize, c: &mut Composer);
@@ -108,6 +114,8 @@ impl<T: FusedEffect> AnyFused for T {
 pub trait AnyPasses {
     /// [`PassEffect::structure`].
     fn structure(&self) -> Vec<u64>;
+    /// [`PassEffect::reads_luma_in_alpha`].
+    fn reads_luma_in_alpha(&self) -> bool;
     /// [`PassEffect::plan`].
     fn plan(&self, index: usize, c: &mut Composer);
     /// The layout of its parameters.
@@ -119,6 +127,9 @@ pub trait AnyPasses {
 impl<T: PassEffect> AnyPasses for T {
     fn structure(&self) -> Vec<u64> {
         PassEffect::structure(self)
+    }
+    fn reads_luma_in_alpha(&self) -> bool {
+        PassEffect::reads_luma_in_alpha(self)
     }
     fn plan(&self, index: usize, c: &mut Composer) {
         PassEffect::plan(self, index, c)

@@ -205,7 +205,8 @@ pub struct Composer<'a> {
     /// A neighbourhood effect's per-pixel last pass, not yet placed: it leads the next fused
     /// pass (with its inputs).
     pub(crate) head: Option<(FusedHead, Vec<usize>)>,
-    /// The target whose alpha holds FXAA's luma (written by the fused pass before an FXAA).
+    /// The target whose alpha holds its luma (written by the fused pass before an effect that
+    /// [reads it there](PassEffect::reads_luma_in_alpha)).
     pub luma_alpha: Option<usize>,
 }
 
@@ -313,7 +314,7 @@ impl<'a> Composer<'a> {
 
     /// Appends pass `pass`, named `name`.
     pub fn push(&mut self, name: &'static str, pass: PostPass) {
-        // Whatever the new pass writes, no target is known to hold FXAA's luma any more (a
+        // Whatever the new pass writes, no target is known to hold a stored luma any more (a
         // ping target is written again and again): the fused pass that stores it marks it anew.
         self.luma_alpha = None;
         self.passes.push((name, pass));
@@ -440,10 +441,13 @@ pub(crate) fn compose(
             };
             let name = head.as_ref().map_or("fused", |h| h.name);
             let (mut program, luts) = FusedProgram::new(head, run, to_output);
-            // The pass an FXAA reads stores its luma.
+            // The pass right before an effect that reads luma in alpha stores it there.
             program.luma_alpha = !to_output
                 && k + 1 == n
-                && matches!(enabled.get(i), Some((_, PostEffect::Fxaa(_))));
+                && enabled.get(i).is_some_and(|(_, next)| match gpu(next) {
+                    GpuSide::Passes(p) => p.reads_luma_in_alpha(),
+                    GpuSide::Fused(_) => false,
+                });
             let stores_luma = program.luma_alpha;
             c.push(
                 name,

@@ -1,7 +1,8 @@
 //! Bloom: a bright-pass to ½ size (Karis average per 2×2 block), a tent over 8×8 pixels to ¼, a
 //! chain of `levels` mips taken with a 13-tap filter, an upsample chain that sums them (with a
 //! small make-up blur on the levels whose filters blur less than `sigma` asks), and a blend onto
-//! the scene. Targets: per level a "down" texture and, where a pass writes it, an "up" one.
+//! the scene. Targets ([`Target`]): per level a "down" texture and, where a pass writes it, an
+//! "up" one.
 
 use glam::UVec2;
 use glint_scene::post::{Bloom, BloomBlend, half_extent};
@@ -35,29 +36,84 @@ const BLOOM: Shader = Shader {
     wgsl: include_str!("bloom.wgsl"),
 };
 
-/// The passes' stage numbers (all but the up passes read the same parameters).
-#[derive(Clone, Copy)]
+/// Bloom's passes. Each is a stage of its one parameter block ([`PostPass::stage`] holds
+/// [`Stage::number`]); the up passes differ by level (each level has its own make-up blur).
+///
+/// [`PostPass::stage`]: super::PostPass::stage
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Stage {
+    /// The bright-pass to ½ size.
     Prefilter,
+    /// The tent to ¼.
     Quarter,
+    /// A 13-tap step down the chain.
     Down,
+    /// The blend onto the scene.
     Composite,
+    /// The up pass into `level`.
+    Up { level: u8 },
 }
 
-/// The up pass into level `l` is stage `UP_STAGE + l`: each level has its own make-up blur.
-const UP_STAGE: u8 = 8;
+impl Stage {
+    /// The up passes' numbers start here, past the others (a level fits below 8: at most 8).
+    const FIRST_UP: u8 = 8;
+
+    fn number(self) -> u8 {
+        match self {
+            Self::Prefilter => 0,
+            Self::Quarter => 1,
+            Self::Down => 2,
+            Self::Composite => 3,
+            Self::Up { level } => Self::FIRST_UP + level,
+        }
+    }
+
+    fn of(number: u8) -> Option<Self> {
+        [Self::Prefilter, Self::Quarter, Self::Down, Self::Composite]
+            .into_iter()
+            .find(|s| s.number() == number)
+            .or_else(|| {
+                let level = number.checked_sub(Self::FIRST_UP)?;
+                (usize::from(level) < DOWN_NAMES.len()).then_some(Self::Up { level })
+            })
+    }
+}
 
 fn half(s: UVec2) -> UVec2 {
     UVec2::new(half_extent(s.x), half_extent(s.y))
 }
 
-/// The owner name of bloom's private targets: "down" at slot `l`, "up" at `UP_SLOT + l`, the
-/// ½-size bright-pass at `BRIGHT_SLOT`.
+/// The owner name of bloom's private targets (see [`Target`]).
 pub const TARGETS: &str = "bloom";
-/// First slot of the "up" targets: level `l` is at `UP_SLOT + l`.
-pub const UP_SLOT: u8 = 8;
-/// Slot of the ½-size bright-pass target.
-pub const BRIGHT_SLOT: u8 = 16;
+
+/// Bloom's private targets, each at its own slot of [`TARGETS`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Target {
+    /// Level `l` of the chain down (¼ size for 0, halving from there).
+    Down(u8),
+    /// The sum of level `l` and those below it, where a pass writes one.
+    Up(u8),
+    /// The ½-size bright-pass.
+    Bright,
+}
+
+impl Target {
+    /// Its slot among [`TARGETS`]' (`TargetRole::Private`'s `slot`).
+    pub const fn slot(self) -> u8 {
+        match self {
+            Self::Down(l) => l,
+            Self::Up(l) => 8 + l,
+            Self::Bright => 16,
+        }
+    }
+    /// Its role in a frame plan.
+    pub const fn role(self) -> crate::TargetRole {
+        crate::TargetRole::Private {
+            effect: TARGETS,
+            slot: self.slot(),
+        }
+    }
+}
 
 post_params! {
     /// [`Bloom`]'s parameters, one block for all its passes.
@@ -99,16 +155,21 @@ impl PassEffect for Bloom {
             if l > 0 {
                 size = half(size);
             }
-            down.push(c.private(TARGETS, l as u8, name, size));
+            down.push(c.private(TARGETS, Target::Down(l as u8).slot(), name, size));
         }
-        let bright = c.private(TARGETS, BRIGHT_SLOT, "bloom bright ½", half(c.size));
+        let bright = c.private(
+            TARGETS,
+            Target::Bright.slot(),
+            "bloom bright ½",
+            half(c.size),
+        );
         let scene = c.current;
         let bloom = |entry| (BLOOM, entry);
         c.fixed(
             "bloom prefilter",
             index,
             bloom("fs_prefilter"),
-            Stage::Prefilter as u8,
+            Stage::Prefilter.number(),
             vec![scene],
             bright,
         );
@@ -116,7 +177,7 @@ impl PassEffect for Bloom {
             "bloom ¼",
             index,
             bloom("fs_quarter"),
-            Stage::Quarter as u8,
+            Stage::Quarter.number(),
             vec![bright],
             down[0],
         );
@@ -125,7 +186,7 @@ impl PassEffect for Bloom {
                 "bloom down",
                 index,
                 bloom("fs_down"),
-                Stage::Down as u8,
+                Stage::Down.number(),
                 vec![down[l - 1]],
                 down[l],
             );
@@ -140,7 +201,7 @@ impl PassEffect for Bloom {
             }
             let up = c.private(
                 TARGETS,
-                UP_SLOT + l as u8,
+                Target::Up(l as u8).slot(),
                 UP_NAMES[l],
                 c.targets[down[l]].size,
             );
@@ -149,7 +210,7 @@ impl PassEffect for Bloom {
                 "bloom up",
                 index,
                 bloom("fs_up"),
-                UP_STAGE + l as u8,
+                Stage::Up { level: l as u8 }.number(),
                 inputs,
                 up,
             );
@@ -160,7 +221,7 @@ impl PassEffect for Bloom {
             "bloom composite",
             index,
             bloom("bloom_composite"),
-            Stage::Composite as u8,
+            Stage::Composite.number(),
             vec![scene, below.expect("at least one level")],
         );
     }
@@ -174,14 +235,49 @@ impl PassEffect for Bloom {
             levels: self.levels(),
             ..Default::default()
         };
-        // The up pass into level l is stage UP_STAGE + l, with that level's make-up blur.
-        if stage >= UP_STAGE {
-            let level = u32::from(stage - UP_STAGE);
+        // An up pass blurs with its level's make-up blur.
+        if let Some(Stage::Up { level }) = Stage::of(stage) {
+            let level = u32::from(level);
             let (a, spacing) = self.level_blur(level);
             params.blur_weight = a as f32;
             params.blur_spacing = spacing;
             params.has_below = level + 1 < self.levels();
         }
         params
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{DOWN_NAMES, Stage, Target};
+
+    #[test]
+    fn stages_and_targets_have_numbers_of_their_own() {
+        let levels = DOWN_NAMES.len() as u8;
+        let mut stages = vec![
+            Stage::Prefilter,
+            Stage::Quarter,
+            Stage::Down,
+            Stage::Composite,
+        ];
+        stages.extend((0..levels).map(|level| Stage::Up { level }));
+        for stage in &stages {
+            assert_eq!(Stage::of(stage.number()), Some(*stage));
+        }
+        let mut numbers: Vec<u8> = stages.iter().map(|s| s.number()).collect();
+        numbers.dedup();
+        assert_eq!(numbers.len(), stages.len());
+        let mut slots: Vec<u8> = (0..levels)
+            .flat_map(|l| [Target::Down(l), Target::Up(l)])
+            .chain([Target::Bright])
+            .map(Target::slot)
+            .collect();
+        slots.sort();
+        slots.dedup();
+        assert_eq!(
+            slots.len(),
+            2 * levels as usize + 1,
+            "no two targets share a slot"
+        );
     }
 }

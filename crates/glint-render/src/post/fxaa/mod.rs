@@ -27,6 +27,9 @@ post_params! {
 
 impl PassEffect for Fxaa {
     type Params = FxaaParams;
+    fn reads_luma_in_alpha(&self) -> bool {
+        true
+    }
     fn plan(&self, index: usize, c: &mut Composer) {
         let input = c.current;
         // Where the pass before stored the luma in alpha, gather it; else work it out per load.
