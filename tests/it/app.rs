@@ -169,40 +169,16 @@ const CHILD_ENV: &str = "GLINT_WINDOW_TEST_OUT";
 
 #[test]
 fn windowed_under_xvfb() {
-    let have_xvfb = std::process::Command::new("sh")
-        .args(["-c", "command -v xvfb-run"])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !have_xvfb {
-        assert!(
-            !crate::common::env_flag("GLINT_REQUIRE_XVFB"),
-            "xvfb-run is not installed, and GLINT_REQUIRE_XVFB is on"
-        );
-        println!("note: xvfb-run not found; skipping the windowed test");
+    if !crate::common::window::have_window_tools(&["xvfb-run"], "the windowed test") {
         return;
     }
     let out = std::env::temp_dir().join(format!("glint-window-{}.png", std::process::id()));
     let _ = std::fs::remove_file(&out);
-    let runtime = std::env::temp_dir().join("glint-xdg");
-    let _ = std::fs::create_dir_all(&runtime);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700));
-    }
-    let exe = std::env::current_exe().unwrap();
-    let status = std::process::Command::new("timeout")
-        .arg("300")
-        .arg("xvfb-run")
-        .args(["-a", "-s", "-screen 0 640x480x24"])
-        .arg(exe)
-        .args(["app::windowed_child", "--exact", "--ignored", "--nocapture"])
-        .env(CHILD_ENV, &out)
-        .env("XDG_RUNTIME_DIR", &runtime)
-        .env_remove("WAYLAND_DISPLAY")
-        .status()
-        .expect("xvfb-run starts");
-    assert!(status.success(), "windowed child failed: {status}");
+    crate::common::window::run_child_under_xvfb(
+        "app::windowed_child",
+        "640x480",
+        &[(CHILD_ENV, out.as_os_str())],
+    );
     let img = image::open(&out)
         .expect("the window run saved its final frame")
         .to_rgba8();

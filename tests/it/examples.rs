@@ -442,12 +442,7 @@ fn a_broken_gltf_is_a_clear_error() {
 
 #[test]
 fn showcase_in_a_real_window() {
-    if Command::new("xvfb-run").arg("--help").output().is_err() {
-        assert!(
-            !crate::common::env_flag("GLINT_REQUIRE_XVFB"),
-            "xvfb-run is not installed, and GLINT_REQUIRE_XVFB is on"
-        );
-        println!("note: xvfb-run is not installed: the windowed run is not checked here");
+    if !crate::common::window::have_window_tools(&["xvfb-run"], "the windowed showcase") {
         return;
     }
     let out = out_dir().join("showcase-window.png");

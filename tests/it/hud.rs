@@ -10,7 +10,7 @@ use glint::app::demos::arena::{self, Arena, GameState};
 use glint::app::{App, Options};
 use image::RgbaImage;
 
-use crate::common::{Tolerance, assert_golden};
+use crate::common::{Tolerance, assert_golden, window};
 
 const TOLERANCE: Tolerance = Tolerance {
     flip_mean: 0.005,
@@ -165,69 +165,27 @@ const WINDOW: (u32, u32) = (640, 360);
 const AT_START: u64 = 20;
 const PLAYING: u64 = 80;
 
-/// Mean absolute difference of two images over a rectangle, per channel.
-fn mean_abs_diff(a: &RgbaImage, b: &RgbaImage, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> f64 {
-    let mut sum = 0.0;
-    for y in y0..y1 {
-        for x in x0..x1 {
-            let (p, q) = (a.get_pixel(x, y), b.get_pixel(x, y));
-            sum += (0..3).map(|c| p[c].abs_diff(q[c]) as f64).sum::<f64>() / 3.0;
-        }
-    }
-    sum / ((x1 - x0) * (y1 - y0)) as f64
-}
-
 #[test]
 fn the_hud_shows_in_a_real_window_and_enter_starts_the_game() {
-    let tools = ["xvfb-run", "xdotool", "xwd"];
-    if let Some(missing) = tools.iter().find(|t| !crate::common::have_tool(t)) {
-        assert!(
-            !crate::common::env_flag("GLINT_REQUIRE_XVFB"),
-            "{missing} is not installed, and GLINT_REQUIRE_XVFB is on"
-        );
-        println!("note: {missing} not found; the HUD window test is skipped");
+    if !window::have_window_tools(&["xvfb-run", "xdotool", "xwd"], "the HUD window test") {
         return;
     }
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/hud-window-test");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let runtime = std::env::temp_dir().join("glint-xdg");
-    let _ = std::fs::create_dir_all(&runtime);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700));
-    }
-    let output = std::process::Command::new("timeout")
-        .arg("300")
-        .arg("xvfb-run")
-        .args(["-a", "-s", "-screen 0 800x600x24"])
-        .arg(std::env::current_exe().unwrap())
-        .args([
-            "hud::hud_window_child",
-            "--exact",
-            "--ignored",
-            "--nocapture",
-        ])
-        .env(WINDOW_ENV, &dir)
-        .env("XDG_RUNTIME_DIR", &runtime)
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .expect("xvfb-run starts");
-    let log = format!(
-        "{}\n{}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
+    let log = window::run_child_under_xvfb(
+        "hud::hud_window_child",
+        "800x600",
+        &[(WINDOW_ENV, dir.as_os_str())],
     );
-    assert!(output.status.success(), "the windowed child failed:\n{log}");
     assert!(
         log.contains("arena state: Playing"),
         "Enter did not start the game:\n{log}"
     );
     let crop =
         |img: RgbaImage| image::imageops::crop_imm(&img, 0, 0, WINDOW.0, WINDOW.1).to_image();
-    let start = crop(crate::common::read_xwd(&dir.join("start.xwd")));
-    let playing = crop(crate::common::read_xwd(&dir.join("playing.xwd")));
+    let start = crop(window::read_xwd(&dir.join("start.xwd")));
+    let playing = crop(window::read_xwd(&dir.join("playing.xwd")));
     start.save(dir.join("start.png")).unwrap();
     playing.save(dir.join("playing.png")).unwrap();
     // The window's start screen is the headless one of the same frame: one drawing path.
@@ -239,7 +197,7 @@ fn the_hud_shows_in_a_real_window_and_enter_starts_the_game() {
     let headless = arena::app(options, false).run_headless(AT_START).unwrap();
     headless.save(dir.join("start_headless.png")).unwrap();
     let (w, h) = WINDOW;
-    let whole = mean_abs_diff(&start, &headless, (0, 0, w, h));
+    let whole = window::mean_abs_diff(&start, &headless, (0, 0, w, h));
     assert!(
         whole < 1.0,
         "the window's start screen is {whole:.2} off the headless one; pictures in {}",
@@ -249,7 +207,7 @@ fn the_hud_shows_in_a_real_window_and_enter_starts_the_game() {
     let card = (w / 4, h / 3, 3 * w / 4, 2 * h / 3);
     let score = (16, 16, 150, 80);
     for (name, rect) in [("card", card), ("score panel", score)] {
-        let changed = mean_abs_diff(&start, &playing, rect);
+        let changed = window::mean_abs_diff(&start, &playing, rect);
         assert!(
             changed > 10.0,
             "the {name} region changed by only {changed:.1} after Enter; pictures in {}",
@@ -259,8 +217,8 @@ fn the_hud_shows_in_a_real_window_and_enter_starts_the_game() {
 }
 
 /// Runs in the child process under Xvfb: the arena in a real window, unscripted. After frame
-/// [`AT_START`] the root window is dumped and Enter is pressed through XTEST; after
-/// [`PLAYING`] it is dumped again and the game's state printed.
+/// [`AT_START`] the screen is dumped and Enter is pressed through XTEST; after [`PLAYING`] it
+/// is dumped again and the game's state printed.
 #[test]
 #[ignore = "run by the_hud_shows_in_a_real_window_and_enter_starts_the_game in a child process"]
 fn hud_window_child() {
@@ -273,31 +231,13 @@ fn hud_window_child() {
         out: Some(dir.join("last.png")),
         ..Options::default()
     };
-    let shot = move |name: &str| {
-        let status = std::process::Command::new("xwd")
-            .args(["-root", "-silent", "-out"])
-            .arg(dir.join(name))
-            .status()
-            .expect("xwd runs");
-        assert!(status.success(), "xwd failed");
-    };
     let app = arena::app(options, false)
         .with_window_hook(move |_, frames| {
             if frames == AT_START {
-                shot("start.xwd");
-                // No window manager gives the window the focus: give it, then press Enter.
-                for args in [
-                    &["search", "--name", "Glint arena", "windowfocus", "--sync"][..],
-                    &["key", "Return"],
-                ] {
-                    let status = std::process::Command::new("xdotool")
-                        .args(args)
-                        .status()
-                        .expect("xdotool runs");
-                    assert!(status.success(), "xdotool {args:?} failed");
-                }
+                window::dump_screen(&dir.join("start.xwd"));
+                window::press_key_in("Glint arena", "Return");
             } else if frames == PLAYING {
-                shot("playing.xwd");
+                window::dump_screen(&dir.join("playing.xwd"));
             }
         })
         .add_system(|world, time, _| {

@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use common::{Tolerance, assert_golden, renderer};
+use common::{Tolerance, assert_golden, renderer, window};
 use glint::app::inspector::{self, Edit, Panel, StackEdit};
 use glint::app::{App, Options};
 use glint::prelude::*;
@@ -462,69 +462,28 @@ const WINDOW: (u32, u32) = (640, 400);
 const BEFORE: u64 = 10;
 const AFTER: u64 = 30;
 
-fn mean_abs_diff(a: &RgbaImage, b: &RgbaImage, x0: u32, y0: u32, x1: u32, y1: u32) -> f64 {
-    let mut sum = 0.0;
-    for y in y0..y1 {
-        for x in x0..x1 {
-            let (p, q) = (a.get_pixel(x, y), b.get_pixel(x, y));
-            sum += (0..3).map(|c| p[c].abs_diff(q[c]) as f64).sum::<f64>() / 3.0;
-        }
-    }
-    sum / ((x1 - x0) * (y1 - y0)) as f64
-}
-
 #[test]
 fn f1_opens_the_inspector_in_a_real_window() {
-    let tools = ["xvfb-run", "xdotool", "xwd"];
-    if let Some(missing) = tools.iter().find(|t| !crate::common::have_tool(t)) {
-        assert!(
-            !crate::common::env_flag("GLINT_REQUIRE_XVFB"),
-            "{missing} is not installed, and GLINT_REQUIRE_XVFB is on"
-        );
-        println!("note: {missing} not found; the F1 window test is skipped");
+    if !window::have_window_tools(&["xvfb-run", "xdotool", "xwd"], "the F1 window test") {
         return;
     }
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/f1-window-test");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let runtime = std::env::temp_dir().join("glint-xdg");
-    let _ = std::fs::create_dir_all(&runtime);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700));
-    }
-    let output = std::process::Command::new("timeout")
-        .arg("300")
-        .arg("xvfb-run")
-        .args(["-a", "-s", "-screen 0 800x600x24"])
-        .arg(std::env::current_exe().unwrap())
-        .args([
-            "inspector::f1_window_child",
-            "--exact",
-            "--ignored",
-            "--nocapture",
-        ])
-        .env(CHILD_ENV, &dir)
-        .env("XDG_RUNTIME_DIR", &runtime)
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .expect("xvfb-run starts");
-    let log = format!(
-        "{}\n{}",
-        String::from_utf8_lossy(&output.stdout),
-        String::from_utf8_lossy(&output.stderr)
+    let log = window::run_child_under_xvfb(
+        "inspector::f1_window_child",
+        "800x600",
+        &[(CHILD_ENV, dir.as_os_str())],
     );
-    assert!(output.status.success(), "the windowed child failed:\n{log}");
-    let before = crate::common::read_xwd(&dir.join("before.xwd"));
-    let after = crate::common::read_xwd(&dir.join("after.xwd"));
+    let before = window::read_xwd(&dir.join("before.xwd"));
+    let after = window::read_xwd(&dir.join("after.xwd"));
     before.save(dir.join("before.png")).unwrap();
     after.save(dir.join("after.png")).unwrap();
     // Where the inspector opens, and a strip of scene to its right that it does not cover: the
     // scene moves between the two screenshots, the inspector must change far more.
     let [x, y] = inspector::DEFAULT_POS.map(|v| v as u32);
-    let inside = mean_abs_diff(&before, &after, x + 4, y + 4, x + 340, WINDOW.1 - 8);
-    let outside = mean_abs_diff(&before, &after, 420, 8, WINDOW.0 - 8, WINDOW.1 - 8);
+    let inside = window::mean_abs_diff(&before, &after, (x + 4, y + 4, x + 340, WINDOW.1 - 8));
+    let outside = window::mean_abs_diff(&before, &after, (420, 8, WINDOW.0 - 8, WINDOW.1 - 8));
     assert!(
         inside > 15.0 && inside > 3.0 * outside,
         "after F1 the inspector's region changed by {inside:.1} (the scene beside it by \
@@ -550,37 +509,12 @@ fn f1_window_child() {
         ..Options::default()
     };
     let (app, _) = glint::showcase::app(options, false);
-    let shot = move |name: &str| {
-        let status = std::process::Command::new("xwd")
-            .args(["-root", "-silent", "-out"])
-            .arg(dir.join(name))
-            .status()
-            .expect("xwd runs");
-        assert!(status.success(), "xwd failed");
-    };
     let mut app = app.with_window_hook(move |_, frames| {
         if frames == BEFORE {
-            shot("before.xwd");
-            // Without a window manager nothing has the focus: give it to the window, as a
-            // click would, then press F1 on the (virtual) keyboard.
-            for args in [
-                &[
-                    "search",
-                    "--name",
-                    "Glint showcase",
-                    "windowfocus",
-                    "--sync",
-                ][..],
-                &["key", "F1"],
-            ] {
-                let status = std::process::Command::new("xdotool")
-                    .args(args)
-                    .status()
-                    .expect("xdotool runs");
-                assert!(status.success(), "xdotool {args:?} failed");
-            }
+            window::dump_screen(&dir.join("before.xwd"));
+            window::press_key_in("Glint showcase", "F1");
         } else if frames == AFTER {
-            shot("after.xwd");
+            window::dump_screen(&dir.join("after.xwd"));
         }
     });
     app.inspector.hide_measurements = true;

@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 mod flags;
+pub mod window;
 pub use flags::env_flag;
 
 use glint::prelude::*;
@@ -325,34 +326,4 @@ pub fn named(world: &World, name: &str) -> Entity {
         .find(|(_, n)| n.0 == name)
         .map(|(e, _)| e)
         .unwrap_or_else(|| panic!("no entity named {name}"))
-}
-
-/// Whether `tool` is on the PATH.
-pub fn have_tool(tool: &str) -> bool {
-    std::process::Command::new("sh")
-        .args(["-c", &format!("command -v {tool}")])
-        .output()
-        .is_ok_and(|o| o.status.success())
-}
-
-/// Reads an X window dump (xwd, ZPixmap, 24/32 bits per pixel) as RGBA.
-pub fn read_xwd(path: &std::path::Path) -> RgbaImage {
-    let b = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let field = |i: usize| u32::from_be_bytes(b[i * 4..i * 4 + 4].try_into().unwrap());
-    let (header, width, height) = (field(0) as usize, field(4), field(5));
-    let (lsb_first, bits, line) = (field(7) == 0, field(11), field(12) as usize);
-    let masks = [field(14), field(15), field(16)];
-    let start = header + field(19) as usize * 12;
-    assert_eq!(bits, 32, "xwd with {bits} bits per pixel");
-    RgbaImage::from_fn(width, height, |x, y| {
-        let o = start + y as usize * line + x as usize * 4;
-        let raw: [u8; 4] = b[o..o + 4].try_into().unwrap();
-        let v = if lsb_first {
-            u32::from_le_bytes(raw)
-        } else {
-            u32::from_be_bytes(raw)
-        };
-        let c = |m: u32| ((v & m) >> m.trailing_zeros()) as u8;
-        image::Rgba([c(masks[0]), c(masks[1]), c(masks[2]), 255])
-    })
 }
