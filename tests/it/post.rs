@@ -66,7 +66,8 @@ fn roles(plan: &FramePlan) -> Vec<TargetRole> {
 fn plan_of_an_empty_stack_is_one_pass_to_the_output() {
     let plan = plan_for(vec![]);
     println!("{plan}");
-    assert_eq!(plan.passes.len(), 2);
+    // `render_image` gives the scene colour: its plan has no lit pass, only the stack's.
+    assert_eq!(plan.passes.len(), 1);
     assert_eq!(post_pass_count(&plan), 1);
     assert_eq!(
         roles(&plan),

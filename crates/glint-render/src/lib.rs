@@ -3,6 +3,7 @@
 #![warn(missing_docs)]
 
 pub mod ambient_occlusion;
+mod camera_pass;
 pub mod context;
 mod depth_writer;
 pub mod environment;

@@ -125,9 +125,12 @@ pub struct PlanKey {
     pub post: Vec<(usize, Structure)>,
     /// Fuse consecutive per-pixel effects (on unless switched off for measurement).
     pub fuse: bool,
-    /// Let the lit pass close the frame where the stack allows ([`post::closes_in_lit`]); off
-    /// where the scene colour must stay readable.
-    pub lit_closes: bool,
+    /// The stack's per-pixel program, where the lit pass closes the frame with it
+    /// ([`post::closes_in_lit`]); none where the scene colour must stay readable.
+    pub lit_closing: Option<post::FusedProgram>,
+    /// The lit pass draws the scene (false: the scene colour and depth are given, by
+    /// `Renderer::render_image`, and the plan has no pass that draws).
+    pub draws_scene: bool,
     /// The shadow map's layout, where a light casts shadows (the filter is in `lights`).
     pub shadow_layout: Option<crate::shadow::ShadowLayout>,
     /// Samples per pixel of the lit pass (1: no MSAA), as the adapter supports them.
@@ -137,8 +140,8 @@ pub struct PlanKey {
 }
 
 impl PlanKey {
-    /// The key of a frame of `size` drawing with `lit_variants` and `lights`, then running
-    /// `stack`.
+    /// The key of a frame of `size` that runs `stack` on a given scene colour and depth (see
+    /// [`PlanKey::of`] for a frame that draws the scene with `lit_variants` and `lights`).
     pub fn new(
         size: UVec2,
         lit_variants: BTreeSet<LitVariant>,
@@ -152,7 +155,8 @@ impl PlanKey {
             lights,
             post: post::structure(stack),
             fuse,
-            lit_closes: false,
+            lit_closing: None,
+            draws_scene: false,
             shadow_layout: None,
             msaa: 1,
             ambient_occlusion: None,
@@ -194,12 +198,10 @@ impl PlanKey {
             ..LightSlots::of(scene, table, clusters)
         };
         let stack = &camera.camera.post;
+        let may_close = fuse && !scene_color_readable && !blends && msaa == 1;
         Self {
-            lit_closes: fuse
-                && !scene_color_readable
-                && !blends
-                && msaa == 1
-                && post::closes_in_lit(stack).is_some(),
+            lit_closing: may_close.then(|| post::closes_in_lit(stack)).flatten(),
+            draws_scene: true,
             shadow_layout: table.shadow_layout,
             msaa,
             ambient_occlusion,
@@ -222,8 +224,7 @@ pub struct FramePlan {
 impl FramePlan {
     /// The plan for `key`; `stack` is the stack the key was taken from.
     pub fn build(key: PlanKey, stack: &PostStack) -> Self {
-        let closing = key.lit_closes.then(|| post::closes_in_lit(stack)).flatten();
-        if let Some(closing) = closing {
+        if let Some(closing) = key.lit_closing.clone() {
             return Self::closed_in_lit(key, closing);
         }
         let size = key.size;
@@ -281,13 +282,15 @@ impl FramePlan {
         };
         let (occlusion, occlusion_target) = occlusion_passes(&key, &mut targets);
         let shadow = shadow_pass(&key, &mut targets);
-        let lit = lit_pass(&key, writes, shadow.as_ref(), occlusion_target, None);
+        let lit = key
+            .draws_scene
+            .then(|| lit_pass(&key, writes, shadow.as_ref(), occlusion_target, None));
         let post_passes = post::compose(stack, key.fuse, Composer::new(&mut targets, size));
         let resolve = (key.msaa > 1).then(|| resolve_pass(&targets));
         let passes = occlusion
             .into_iter()
             .chain(shadow.map(|(p, _)| p))
-            .chain(std::iter::once(lit))
+            .chain(lit)
             .chain(resolve)
             .chain(post_passes.into_iter().map(|(name, pass)| PassDesc {
                 name,
@@ -354,6 +357,14 @@ impl FramePlan {
         }
         let last = self.passes.last().expect("a plan has passes");
         self.targets[last.reads().first().copied().unwrap_or(0)].role
+    }
+
+    /// The 3D LUTs its post passes sample.
+    pub fn luts(&self) -> impl Iterator<Item = &std::sync::Arc<glint_scene::lut::Lut3d>> {
+        self.passes.iter().flat_map(|p| match &p.kind {
+            PassKind::Post(p) => p.luts.as_slice(),
+            _ => &[],
+        })
     }
 
     /// The frame's size in pixels.

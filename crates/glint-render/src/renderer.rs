@@ -7,21 +7,19 @@ use std::sync::Arc;
 use glint_scene::{HdrImage, RenderScene};
 use hecs::Entity;
 
+use crate::camera_pass::{
+    BindContext, CameraPass, CameraTargets, FrameInputs, PassStats, Recorder, SceneInputs,
+    SharedPipelines, bind_passes, create_target,
+};
 use crate::context::GpuContext;
 use crate::depth_writer::DepthWriter;
 use crate::error::RenderError;
 use crate::frame_lights::FrameLights;
-use crate::lit::{
-    CameraDraws, Closing, DrawTable, JointTable, LitBindings, LitPass, LitTargets, MaterialTable,
-    Resident, ShadowInputs,
-};
+use crate::lit::{CameraDraws, DrawTable, JointTable, LitPass, MaterialTable};
 use crate::mesh_cache::MeshCache;
-use crate::msaa::{MsaaResolve, ResolveBinding, ResolveKind, ResolveTargets};
-use crate::plan::{FramePlan, PassKind, PlanKey, TargetDesc, TargetRole};
-use crate::post::runner::{PassBinding, PostRunner};
-use crate::post::{ParamContext, closing_uniforms, uniforms};
+use crate::plan::{FramePlan, PlanKey, TargetRole};
+use crate::post::runner::PostRunner;
 use crate::readback::{read_texture, upload_2d};
-use crate::shadow::{ShadowBindings, ShadowPass};
 use crate::texture_cache::TextureCache;
 use crate::timing::{GpuTimer, LitStatistics, PassTiming};
 
@@ -89,96 +87,39 @@ pub struct RendererStats {
     pub draw_tables_compared: u64,
 }
 
-struct Target {
-    texture: wgpu::Texture,
-    view: wgpu::TextureView,
-}
-
-fn create_target(device: &wgpu::Device, desc: &TargetDesc) -> Target {
-    let usage = match desc.role {
-        // Read by the resolve pass.
-        TargetRole::MultisampledColor
-        | TargetRole::MultisampledDepth
-        | TargetRole::MultisampledVelocity => {
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING
-        }
-        // Depth is a texture binding only when an effect reads it; copies serve readback.
-        TargetRole::SceneDepth if desc.sampled => {
-            wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC
-        }
-        TargetRole::SceneDepth => {
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC
-        }
-        TargetRole::ShadowMap | TargetRole::PrepassDepth => {
-            wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC
-        }
-        // COPY_DST lets `render_image` feed the stack a given image.
-        _ => {
-            wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC
-                | wgpu::TextureUsages::COPY_DST
-        }
-    };
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: Some(desc.name),
-        size: wgpu::Extent3d {
-            width: desc.size.x,
-            height: desc.size.y,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: desc.samples.max(1),
-        dimension: wgpu::TextureDimension::D2,
-        format: desc.format,
-        usage,
-        // The output can also be viewed without its sRGB decode, so a presenter can copy its
-        // bytes as they are into a plain 8-bit surface.
-        view_formats: if desc.format == crate::targets::OUTPUT_FORMAT {
-            &[crate::targets::OUTPUT_BYTES_FORMAT]
-        } else {
-            &[]
-        },
-    });
-    let view = texture.create_view(&Default::default());
-    Target { texture, view }
-}
-
 /// One camera's GPU state, kept across frames and rebuilt only when its plan changes.
 struct CameraState {
     plan: Arc<FramePlan>,
-    /// Textures by role, with the description they were made from (reused across plans when
-    /// the description is unchanged).
-    targets: HashMap<TargetRole, (TargetDesc, Target)>,
-    lit: LitBindings,
-    /// One per post pass of the plan, in order.
-    post: Vec<PassBinding>,
-    /// The WGSL of the program the lit pass closes the frame with, if it does.
-    closing: Option<Closing>,
-    /// The casters and cascades, where a light casts shadows.
-    shadows: Option<ShadowBindings>,
-    /// The MSAA resolve, where the plan has one.
-    resolve: Option<ResolveBinding>,
-    /// Which plan build made the targets (the shadow map, the occlusion): the lit bind group
-    /// follows it.
-    targets_generation: u64,
-    /// The afterimage history holds a previous output of this camera at this size.
+    /// Textures by role (reused across plans where the description is unchanged).
+    targets: CameraTargets,
+    /// One per pass of the plan, in order, bound to the targets.
+    passes: Vec<Box<dyn CameraPass>>,
+    /// History targets hold a previous output of this camera at this size.
     history_valid: bool,
-    /// The ambient occlusion passes' uniforms and bind groups, where the plan has them.
-    occlusion: Option<crate::ambient_occlusion::OcclusionBindings>,
 }
 
 impl CameraState {
-    fn target(&self, role: TargetRole) -> &Target {
-        &self.targets[&role].1
+    fn target(&self, role: TargetRole) -> &wgpu::Texture {
+        &self
+            .targets
+            .get(role)
+            .expect("a target of the plan")
+            .1
+            .texture
     }
 
-    fn view(&self, index: usize) -> &wgpu::TextureView {
-        &self.target(self.plan.targets[index].role).view
+    /// Writes this frame's buffers of every pass, then records them; returns what the passes
+    /// reported and how many were timed.
+    fn run(&mut self, inputs: &FrameInputs, mut recorder: Recorder) -> (PassStats, usize) {
+        let mut stats = PassStats::default();
+        for pass in &mut self.passes {
+            pass.write(inputs, &mut stats);
+        }
+        for (desc, pass) in self.plan.passes.iter().zip(&self.passes) {
+            recorder.begin(desc.name);
+            pass.encode(inputs, &mut recorder);
+        }
+        (stats, recorder.timed())
     }
 }
 
@@ -217,20 +158,17 @@ pub struct Renderer {
     draw_table: DrawTable,
     /// Each camera's culled, ordered instances in turn (kept to reuse its memory).
     visible: CameraDraws,
-    lit: LitPass,
     maps: TextureCache,
-    post: PostRunner,
+    /// Each pass kind's pipelines, shared by the cameras (made with the first plan that needs
+    /// them).
+    pipelines: SharedPipelines,
     cameras: HashMap<Entity, CameraState>,
     warned: HashSet<(Entity, &'static str)>,
     timer: Option<GpuTimer>,
     lit_stats: Option<LitStatistics>,
     depth_writer: Option<DepthWriter>,
-    shadow_pass: Option<ShadowPass>,
     /// The environment's prefiltered copy and its samplers (made with the first environment).
     environment: Option<crate::environment::EnvironmentCache>,
-    msaa_resolve: Option<MsaaResolve>,
-    /// The ambient occlusion pipelines (made with the first camera that asks for it).
-    occlusion: Option<crate::ambient_occlusion::OcclusionPass>,
     fuse_post: bool,
     scene_color_readable: bool,
     front_to_back: bool,
@@ -265,18 +203,14 @@ impl Renderer {
             morphs: crate::lit::MorphTable::new(device),
             draw_table: DrawTable::default(),
             visible: CameraDraws::default(),
-            lit: LitPass::new(device, &maps.layout),
             maps,
-            post: PostRunner::new(device),
+            pipelines: SharedPipelines::default(),
             cameras: HashMap::new(),
             warned: HashSet::new(),
             timer: None,
             lit_stats: None,
             depth_writer: None,
-            shadow_pass: None,
             environment: None,
-            msaa_resolve: None,
-            occlusion: None,
             fuse_post: true,
             scene_color_readable: false,
             front_to_back: true,
@@ -352,11 +286,20 @@ impl Renderer {
         RendererStats {
             meshes: self.meshes.len(),
             materials: self.materials.len(),
-            lit_pipelines: self.lit.pipeline_count(),
+            lit_pipelines: self
+                .pipelines
+                .get::<LitPass>()
+                .map_or(0, LitPass::pipeline_count),
             textures: self.maps.len(),
             cameras: self.cameras.len(),
-            post_pipelines: self.post.pipeline_count()
-                + self.occlusion.as_ref().map_or(0, |o| o.pipeline_count()),
+            post_pipelines: self
+                .pipelines
+                .get::<PostRunner>()
+                .map_or(0, PostRunner::pipeline_count)
+                + self
+                    .pipelines
+                    .get::<crate::ambient_occlusion::OcclusionPass>()
+                    .map_or(0, |o| o.pipeline_count()),
             plans_built: self.plans_built,
             textures_created: self.textures_created,
             draw_tables_built: self.draw_table.rebuilds(),
@@ -458,64 +401,37 @@ impl Renderer {
                 msaa,
                 (&frame_lights, self.light_clusters),
             );
-            let lights = key.lights;
             let plan = self.prepare_camera(view.entity, key, &view.camera.post);
-            let environment = match (&scene.environment, &self.environment) {
-                (Some(environment), Some(cache)) if lights.environment.is_some() => {
-                    cache.current().map(|gpu| crate::lit::EnvironmentInputs {
-                        environment,
-                        gpu,
-                        cache,
-                    })
-                }
-                _ => None,
-            };
             let mut visible = std::mem::take(&mut self.visible);
             visible.update(&list, view, &self.meshes, self.front_to_back);
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
-            let mut shadow_casters = (0, 0);
-            let shadow = match (&mut state.shadows, &self.shadow_pass) {
-                (Some(bindings), Some(pass)) => {
-                    bindings.update(
-                        &self.ctx,
-                        pass,
-                        &list,
-                        self.materials.gpu_buffer(),
-                        (&self.joints, &self.morphs),
-                        &self.meshes,
-                        view,
-                        scene,
-                        &frame_lights,
-                    );
-                    shadow_casters = bindings.casters_drawn();
-                    let map = &state.targets[&TargetRole::ShadowMap].1.view;
-                    Some(ShadowInputs {
-                        block: &bindings.lit_block,
-                        map,
-                        generation: state.targets_generation,
-                    })
-                }
-                _ => None,
+            let history_valid = state.history_valid && !view.cut;
+            state.history_valid = true;
+            let inputs = FrameInputs {
+                ctx: &self.ctx,
+                shared: &self.pipelines,
+                camera: &view.camera,
+                frame: scene.time.frame,
+                history_valid,
+                scene: Some(SceneInputs {
+                    scene,
+                    view,
+                    list: &list,
+                    visible: &visible,
+                    lights: &frame_lights,
+                    materials: &self.materials,
+                    joints: &self.joints,
+                    morphs: &self.morphs,
+                    meshes: &self.meshes,
+                    maps: &self.maps,
+                    environment: self.environment.as_ref(),
+                }),
             };
-            let occlusion = state.occlusion.as_ref().map(|o| {
-                o.write(&self.ctx.queue, &view.camera);
-                crate::lit::OcclusionInputs {
-                    target: &state.targets[&TargetRole::Occlusion].1.view,
-                    generation: state.targets_generation,
-                }
-            });
-            let light_clusters = state.lit.write(
-                &self.ctx,
-                &self.lit,
-                &self.materials,
-                (&self.joints, &self.morphs),
-                scene,
-                view,
-                &visible,
-                (lights, &frame_lights),
-                (shadow.as_ref(), occlusion.as_ref()),
-                environment,
-            );
+            let recorder =
+                Recorder::new(&mut encoder, self.timer.as_mut(), self.lit_stats.as_mut());
+            let (stats, passes_timed) = state.run(&inputs, recorder);
+            timed.push(passes_timed);
+            let light_clusters = stats.light_clusters;
             if let Some(stats) = light_clusters.filter(|s| s.overflowed > 0)
                 && self.warned.insert((view.entity, "clusters"))
             {
@@ -528,27 +444,6 @@ impl Renderer {
                     stats.max_lights
                 );
             }
-            if let Some(program) = plan.lit_closing() {
-                let cx = ParamContext {
-                    stack: &view.camera.post,
-                    camera: &view.camera,
-                    frame: scene.time.frame,
-                    out_size: plan.size(),
-                    in_size: plan.size(),
-                    history_valid: false,
-                };
-                state
-                    .lit
-                    .write_closing(&self.ctx, &self.lit, &closing_uniforms(program, &cx));
-            }
-            timed.push(self.encode_camera(
-                &mut encoder,
-                view.entity,
-                &view.camera,
-                scene.time.frame,
-                view.cut,
-                Some(&visible),
-            ));
             frames.push(Frame {
                 camera: view.entity,
                 frame_index: scene.time.frame,
@@ -557,8 +452,8 @@ impl Renderer {
                 lit_fragments: None,
                 drawn: visible.drawn(),
                 culled: visible.culled,
-                shadow_casters: shadow_casters.0,
-                shadow_casters_unculled: shadow_casters.1,
+                shadow_casters: stats.shadow_casters.0,
+                shadow_casters_unculled: stats.shadow_casters.1,
                 light_clusters,
             });
             self.visible = visible;
@@ -576,274 +471,49 @@ impl Renderer {
         key: PlanKey,
         stack: &glint_scene::PostStack,
     ) -> Arc<FramePlan> {
-        let device = &self.ctx.device;
-        let queue = &self.ctx.queue;
         if let Some(state) = self.cameras.get(&entity).filter(|s| s.plan.key == key) {
             return state.plan.clone();
         }
         let plan = Arc::new(FramePlan::build(key, stack));
         self.plans_built += 1;
-        let (mut old_targets, lit, shadows, history_valid) = match self.cameras.remove(&entity) {
-            Some(s) => (s.targets, s.lit, s.shadows, s.history_valid),
-            None => (HashMap::new(), LitBindings::new(device), None, false),
+        let (mut old_targets, mut history_valid) = match self.cameras.remove(&entity) {
+            Some(s) => (s.targets, s.history_valid),
+            None => (CameraTargets::default(), false),
         };
-        let mut history_valid = history_valid;
-        let targets: HashMap<_, _> = plan
-            .targets
-            .iter()
-            .map(|desc| {
-                let reused = old_targets.remove(&desc.role).filter(|(d, _)| d == desc);
-                let entry = reused.unwrap_or_else(|| {
-                    self.textures_created += 1;
-                    if desc.persistent {
-                        history_valid = false;
-                    }
-                    (desc.clone(), create_target(device, desc))
-                });
-                (desc.role, entry)
-            })
-            .collect();
-        let closing = plan
-            .lit_closing()
-            .map(|program| Closing::from(program.pixel_function(stack)));
-        let has_shadows = plan.target(TargetRole::ShadowMap).is_some();
-        if has_shadows {
-            self.shadow_pass
-                .get_or_insert_with(|| ShadowPass::new(device, &self.maps.layout));
+        let mut targets = CameraTargets::default();
+        for desc in &plan.targets {
+            let reused = old_targets.0.remove(&desc.role).filter(|(d, _)| d == desc);
+            let entry = reused.unwrap_or_else(|| {
+                self.textures_created += 1;
+                if desc.persistent {
+                    history_valid = false;
+                }
+                (desc.clone(), create_target(&self.ctx.device, desc))
+            });
+            targets.0.insert(desc.role, entry);
         }
-        let resolve = plan.passes.iter().find_map(|p| match &p.kind {
-            PassKind::Resolve { reads, writes } => Some((reads, writes)),
-            _ => None,
-        });
-        let resolve = resolve.map(|(reads, writes)| {
-            let role = |i: &usize| plan.targets[*i].role;
-            let kind = ResolveKind {
-                depth: writes.iter().any(|i| role(i) == TargetRole::SceneDepth),
-                velocity: writes.iter().any(|i| role(i) == TargetRole::Velocity),
-                samples: plan.key.msaa,
-            };
-            let view = |r: TargetRole| {
-                reads
-                    .iter()
-                    .find(|i| role(i) == r)
-                    .map(|i| &targets[&plan.targets[*i].role].1.view)
-            };
-            self.msaa_resolve
-                .get_or_insert_with(|| MsaaResolve::new(device))
-                .bind(
-                    device,
-                    kind,
-                    view(TargetRole::MultisampledColor).expect("a resolve reads the colour"),
-                    view(TargetRole::MultisampledDepth).expect("a resolve reads the depth"),
-                    view(TargetRole::MultisampledVelocity),
-                )
-        });
-        let occlusion = plan.key.ambient_occlusion.map(|shader| {
-            let pass = self
-                .occlusion
-                .get_or_insert_with(|| crate::ambient_occlusion::OcclusionPass::new(device));
-            pass.prepare(device, shader);
-            let view = |role| &targets[&role].1.view;
-            crate::ambient_occlusion::OcclusionBindings::new(
-                device,
-                pass,
-                shader,
-                view(TargetRole::PrepassDepth),
-                (view(TargetRole::OcclusionRaw), view(TargetRole::Occlusion)),
-            )
-        });
-        let mut state = CameraState {
-            occlusion,
-            plan: plan.clone(),
-            targets,
-            lit,
-            post: Vec::new(),
-            resolve,
-            closing,
-            shadows: has_shadows.then(|| shadows.unwrap_or_else(|| ShadowBindings::new(device))),
-            targets_generation: self.plans_built,
-            history_valid,
-        };
-        for pass in &plan.passes {
-            if let PassKind::Post(p) = &pass.kind {
-                let inputs: Vec<(&wgpu::TextureView, wgpu::TextureFormat)> = p
-                    .inputs
-                    .iter()
-                    .map(|&i| (state.view(i), plan.targets[i].format))
-                    .collect();
-                let out = &plan.targets[p.output];
-                let binding = self
-                    .post
-                    .bind(device, queue, p, stack, &inputs, out.format, out.size);
-                state.post.push(binding);
-            }
-        }
-        self.cameras.insert(entity, state);
+        let passes = bind_passes(
+            &plan,
+            &mut BindContext {
+                ctx: &self.ctx,
+                plan: &plan,
+                stack,
+                targets: &targets,
+                maps_layout: &self.maps.layout,
+                shared: &mut self.pipelines,
+                generation: self.plans_built,
+            },
+        );
+        self.cameras.insert(
+            entity,
+            CameraState {
+                plan: plan.clone(),
+                targets,
+                passes,
+                history_valid,
+            },
+        );
         plan
-    }
-
-    /// Records the camera's passes and returns how many were timed. Without a draw list the lit
-    /// pass is skipped (the scene targets were filled by [`Renderer::render_image`]).
-    fn encode_camera(
-        &mut self,
-        encoder: &mut wgpu::CommandEncoder,
-        entity: Entity,
-        camera: &glint_scene::Camera,
-        frame: u64,
-        cut: bool,
-        visible: Option<&CameraDraws>,
-    ) -> usize {
-        let device = &self.ctx.device;
-        let queue = &self.ctx.queue;
-        let state = self.cameras.get_mut(&entity).expect("prepared");
-        let history_valid = state.history_valid && !cut;
-        state.history_valid = true;
-        let state = &self.cameras[&entity];
-        let plan = state.plan.clone();
-        let mut post_index = 0;
-        let mut timed = 0;
-        for pass in &plan.passes {
-            match &pass.kind {
-                PassKind::Shadow { .. } => {
-                    let (Some(_), Some(bindings), Some(shadow_pass)) =
-                        (visible, &state.shadows, &self.shadow_pass)
-                    else {
-                        continue;
-                    };
-                    timed += bindings.encode(
-                        encoder,
-                        shadow_pass,
-                        &self.meshes.meshes,
-                        &self.maps,
-                        &state.target(TargetRole::ShadowMap).view,
-                        self.timer.as_mut(),
-                    );
-                }
-                PassKind::DepthPrepass {
-                    variants, lights, ..
-                } => {
-                    let Some(visible) = visible else { continue };
-                    let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
-                    timed += timestamps.is_some() as usize;
-                    self.lit.prepare_prepass(device, variants, *lights);
-                    state.lit.encode_prepass(
-                        encoder,
-                        &self.lit,
-                        Resident {
-                            meshes: &self.meshes.meshes,
-                            maps: &self.maps,
-                        },
-                        visible,
-                        &state.target(TargetRole::PrepassDepth).view,
-                        timestamps,
-                    );
-                }
-                PassKind::Occlusion { stage, writes, .. } => {
-                    let (Some(_), Some(bindings), Some(pass_gpu)) =
-                        (visible, &state.occlusion, &self.occlusion)
-                    else {
-                        continue;
-                    };
-                    let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
-                    timed += timestamps.is_some() as usize;
-                    bindings.encode(encoder, pass_gpu, *stage, state.view(*writes), timestamps);
-                }
-                PassKind::Lit {
-                    variants, lights, ..
-                } => {
-                    let Some(visible) = visible else { continue };
-                    let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
-                    timed += timestamps.is_some() as usize;
-                    let statistics = self.lit_stats.as_mut().and_then(|s| s.next_query());
-                    let closing = state.closing.as_ref();
-                    let samples = plan.key.msaa;
-                    let clear = camera.clear_color.as_dvec3() * camera.exposure_scale();
-                    let view = |role| state.targets.get(&role).map(|t| &t.1.view);
-                    let targets = if samples > 1 {
-                        LitTargets {
-                            color: &state.target(TargetRole::MultisampledColor).view,
-                            samples,
-                            depth: &state.target(TargetRole::MultisampledDepth).view,
-                            velocity: view(TargetRole::MultisampledVelocity),
-                            clear,
-                            closing: None,
-                        }
-                    } else {
-                        let color = if closing.is_some() {
-                            TargetRole::Output
-                        } else {
-                            TargetRole::SceneColor
-                        };
-                        LitTargets {
-                            color: &state.target(color).view,
-                            samples,
-                            depth: &state.target(TargetRole::SceneDepth).view,
-                            velocity: view(TargetRole::Velocity),
-                            clear,
-                            closing,
-                        }
-                    };
-                    self.lit.prepare(
-                        device,
-                        variants,
-                        *lights,
-                        closing,
-                        samples,
-                        targets.velocity.is_some(),
-                    );
-                    state.lit.encode(
-                        encoder,
-                        &self.lit,
-                        Resident {
-                            meshes: &self.meshes.meshes,
-                            maps: &self.maps,
-                        },
-                        visible,
-                        targets,
-                        timestamps,
-                        statistics,
-                    );
-                }
-                PassKind::Resolve { .. } => {
-                    let (Some(_), Some(binding), Some(resolve)) =
-                        (visible, &state.resolve, &self.msaa_resolve)
-                    else {
-                        continue;
-                    };
-                    let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
-                    timed += timestamps.is_some() as usize;
-                    let view = |role| state.targets.get(&role).map(|t| &t.1.view);
-                    let targets = ResolveTargets {
-                        color: &state.target(TargetRole::SceneColor).view,
-                        depth: view(TargetRole::SceneDepth),
-                        velocity: view(TargetRole::Velocity),
-                    };
-                    resolve.encode(encoder, binding, targets, timestamps);
-                }
-                PassKind::Post(p) => {
-                    let timestamps = self.timer.as_mut().and_then(|t| t.pass(pass.name));
-                    timed += timestamps.is_some() as usize;
-                    let cx = ParamContext {
-                        stack: &camera.post,
-                        camera,
-                        frame,
-                        out_size: plan.targets[p.output].size,
-                        in_size: plan.targets[p.inputs[0]].size,
-                        history_valid,
-                    };
-                    self.post.encode(
-                        queue,
-                        encoder,
-                        &state.post[post_index],
-                        &uniforms(p, &cx),
-                        state.view(p.output),
-                        timestamps,
-                    );
-                    post_index += 1;
-                }
-            }
-        }
-        timed
     }
 
     /// How many times an environment was prefiltered (0 for scenes without one).
@@ -863,14 +533,12 @@ impl Renderer {
         let used_luts: HashSet<u64> = self
             .cameras
             .values()
-            .flat_map(|s| s.plan.passes.iter())
-            .filter_map(|p| match &p.kind {
-                PassKind::Post(p) => Some(p.luts.iter().map(|l| l.id())),
-                _ => None,
-            })
-            .flatten()
+            .flat_map(|s| s.plan.luts())
+            .map(|l| l.id())
             .collect();
-        self.post.retain_luts(&used_luts);
+        if let Some(post) = self.pipelines.get_mut::<PostRunner>() {
+            post.retain_luts(&used_luts);
+        }
         self.ctx.queue.submit([encoder.finish()]);
 
         if let Some(timer) = &self.timer {
@@ -930,13 +598,16 @@ impl Renderer {
             .collect();
         upload_2d(
             &self.ctx.queue,
-            &state.target(TargetRole::SceneColor).texture,
+            state.target(TargetRole::SceneColor),
             bytemuck::cast_slice(&halves),
             8,
         );
         let mut encoder = self.ctx.device.create_command_encoder(&Default::default());
         if let Some(depth) = depth {
-            let target = &state.target(TargetRole::SceneDepth).view;
+            let target = state
+                .targets
+                .view(TargetRole::SceneDepth)
+                .expect("an image's plan has a scene depth");
             self.depth_writer
                 .get_or_insert_with(|| DepthWriter::new(&self.ctx.device))
                 .write(&self.ctx, &mut encoder, target, size, depth);
@@ -944,7 +615,19 @@ impl Renderer {
         if let Some(timer) = &mut self.timer {
             timer.begin_frame();
         }
-        let timed = self.encode_camera(&mut encoder, key, &camera, frame, false, None);
+        let state = self.cameras.get_mut(&key).expect("prepared above");
+        let history_valid = state.history_valid;
+        state.history_valid = true;
+        let inputs = FrameInputs {
+            ctx: &self.ctx,
+            shared: &self.pipelines,
+            camera: &camera,
+            frame,
+            history_valid,
+            scene: None,
+        };
+        let recorder = Recorder::new(&mut encoder, self.timer.as_mut(), None);
+        let (_, timed) = state.run(&inputs, recorder);
         let mut frames = [Frame {
             camera: key,
             frame_index: frame,
@@ -973,7 +656,7 @@ impl Renderer {
         let state = self.state(camera)?;
         let (desc, target) = state
             .targets
-            .get(&role)
+            .get(role)
             .ok_or_else(|| RenderError::Readback(format!("the plan has no {role:?} target")))?;
         if desc.samples > 1 {
             return Err(RenderError::Readback(format!(
@@ -1044,7 +727,8 @@ impl Renderer {
         let planned = self
             .state(camera)?
             .targets
-            .contains_key(&TargetRole::SceneColor);
+            .get(TargetRole::SceneColor)
+            .is_some();
         if !planned && !self.scene_color_readable {
             return Err(RenderError::Readback(
                 "this frame kept no HDR scene colour: its lit pass wrote the output directly. \

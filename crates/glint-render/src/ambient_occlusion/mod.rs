@@ -15,6 +15,8 @@ use bytemuck::{Pod, Zeroable};
 use glam::{UVec2, Vec4};
 use glint_scene::{AmbientOcclusion, Camera};
 
+pub(crate) mod camera;
+
 use crate::fullscreen::{color_pass, uniform_entry};
 
 /// The occlusion target's format: visibility 0–1 in 8 bits (the light from around, darkened by
@@ -224,24 +226,24 @@ impl OcclusionPass {
     }
 }
 
-/// One camera's occlusion uniforms and bind groups.
+/// One camera's uniforms and bind group of one occlusion pass.
 pub struct OcclusionBindings {
     shader: OcclusionShader,
+    stage: OcclusionStage,
     uniforms: wgpu::Buffer,
-    /// By stage: the search's binds the final target where the denoise's binds the search's
-    /// result (a pass never reads the target it writes).
-    groups: [wgpu::BindGroup; 2],
+    group: wgpu::BindGroup,
 }
 
 impl OcclusionBindings {
-    /// Binds the prepass's `depth`, the search's result `raw` and the final target `result`
-    /// for `shader`'s passes.
+    /// Binds `stage` of `shader`'s passes to the prepass's `depth` and `read`: the search's
+    /// result for the denoise, the final target for the search (which reads none; a pass never
+    /// binds the target it writes).
     pub fn new(
         device: &wgpu::Device,
         pass: &OcclusionPass,
-        shader: OcclusionShader,
+        (shader, stage): (OcclusionShader, OcclusionStage),
         depth: &wgpu::TextureView,
-        (raw, result): (&wgpu::TextureView, &wgpu::TextureView),
+        read: &wgpu::TextureView,
     ) -> Self {
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("glint ambient occlusion"),
@@ -249,31 +251,29 @@ impl OcclusionBindings {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let group = |read: &wgpu::TextureView| {
-            device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("glint ambient occlusion"),
-                layout: &pass.layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: uniforms.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::TextureView(depth),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: wgpu::BindingResource::TextureView(read),
-                    },
-                ],
-            })
-        };
-        let groups = [group(result), group(raw)];
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("glint ambient occlusion"),
+            layout: &pass.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(depth),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(read),
+                },
+            ],
+        });
         Self {
             shader,
+            stage,
             uniforms,
-            groups,
+            group,
         }
     }
 
@@ -284,25 +284,24 @@ impl OcclusionBindings {
         queue.write_buffer(&self.uniforms, 0, bytemuck::bytes_of(&uniforms));
     }
 
-    /// Records `stage` into `target`.
+    /// Records the pass into `target`.
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         pass: &OcclusionPass,
-        stage: OcclusionStage,
         target: &wgpu::TextureView,
         timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
         let Some(pipelines) = pass.pipelines.get(&self.shader) else {
             return;
         };
-        let label = match stage {
+        let label = match self.stage {
             OcclusionStage::Search => "glint ambient occlusion search",
             OcclusionStage::Denoise => "glint ambient occlusion denoise",
         };
         let mut rp = color_pass(encoder, label, target, timestamps);
-        rp.set_pipeline(&pipelines[stage as usize]);
-        rp.set_bind_group(0, &self.groups[stage as usize], &[]);
+        rp.set_pipeline(&pipelines[self.stage as usize]);
+        rp.set_bind_group(0, &self.group, &[]);
         rp.draw(0..3, 0..1);
     }
 }

@@ -8,10 +8,13 @@
 //!   weights;
 //! - `pipelines`: a pipeline per variant; `batching`: draw order and instanced batches;
 //! - `bindings`: one camera's buffers and bind groups, and the draws; `clusters`: the point
-//!   and spot lights that reach each cluster of the view.
+//!   and spot lights that reach each cluster of the view;
+//! - `camera`: the lit pass and the depth prepass of one camera's frame, as the renderer runs
+//!   them.
 
 mod batching;
 mod bindings;
+pub(crate) mod camera;
 pub mod clusters;
 mod gpu_types;
 mod joints;

@@ -3,6 +3,8 @@
 //! bright sample does not outweigh the rest) and, where an effect reads them, depth and velocity
 //! into the single-sample targets the effects read (the sample nearest the camera).
 
+pub(crate) mod camera;
+
 use crate::targets::{DEPTH_FORMAT, HDR_FORMAT, VELOCITY_FORMAT};
 
 /// Which single-sample targets a resolve writes besides the scene colour, and from how many

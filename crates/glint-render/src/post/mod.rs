@@ -7,6 +7,7 @@
 pub mod afterimage;
 pub mod bloom;
 pub mod blur;
+pub(crate) mod camera;
 pub mod color;
 pub mod dof;
 pub mod edge;

@@ -340,16 +340,8 @@ impl PostRunner {
         }
     }
 
-    /// Writes this frame's uniforms and records the pass.
-    pub fn encode(
-        &self,
-        queue: &wgpu::Queue,
-        encoder: &mut wgpu::CommandEncoder,
-        binding: &PassBinding,
-        uniforms: &[Vec4],
-        output: &wgpu::TextureView,
-        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
-    ) {
+    /// Writes this frame's uniforms of the pass `binding` binds.
+    pub fn write_uniforms(queue: &wgpu::Queue, binding: &PassBinding, uniforms: &[Vec4]) {
         // Fused runs split at the budget and no other pass comes near it, so this cannot be
         // short; if it ever were, the log says so instead of the picture quietly changing.
         if uniforms.len() > UNIFORM_VEC4S {
@@ -364,6 +356,16 @@ impl PostRunner {
             *dst = *src;
         }
         queue.write_buffer(&binding.uniforms, 0, bytemuck::cast_slice(&block));
+    }
+
+    /// Records the pass `binding` binds into `output`.
+    pub fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        binding: &PassBinding,
+        output: &wgpu::TextureView,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let mut pass = color_pass(encoder, binding.pipeline.entry, output, timestamps);
         pass.set_bind_group(0, &binding.bind_group, &[]);
         pass.set_pipeline(&self.pipelines[&binding.pipeline]);

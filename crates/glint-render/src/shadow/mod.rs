@@ -10,6 +10,7 @@
 //! - [`ShadowPass`] (pipeline, samplers) and [`ShadowBindings`] (one camera's casters and
 //!   cascades), here.
 
+pub(crate) mod camera;
 pub mod cascades;
 
 use bytemuck::{Pod, Zeroable};
@@ -608,7 +609,7 @@ impl ShadowBindings {
     }
 
     /// Records the shadow pass: the casters into each square of the map (cascades, then cube
-    /// faces, `resolution` texels each); returns how many passes were timed.
+    /// faces, `resolution` texels each).
     pub fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
@@ -616,10 +617,8 @@ impl ShadowBindings {
         meshes: &std::collections::HashMap<u64, GpuMesh>,
         maps: &TextureCache,
         map: &wgpu::TextureView,
-        timer: Option<&mut crate::timing::GpuTimer>,
-    ) -> usize {
-        let timestamps = timer.and_then(|t| t.pass("shadow"));
-        let timed = usize::from(timestamps.is_some());
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) {
         let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("glint shadow"),
             color_attachments: &[],
@@ -691,7 +690,6 @@ impl ShadowBindings {
                 }
             }
         }
-        timed
     }
 }
 
