@@ -11,7 +11,7 @@ use std::any::{Any, TypeId};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
-use glint_scene::{Camera, CameraView, PostStack, RenderScene};
+use glint_scene::{Camera, CameraView, RenderScene};
 
 use crate::context::GpuContext;
 use crate::frame_lights::FrameLights;
@@ -92,8 +92,6 @@ pub(crate) struct BindContext<'a> {
     pub ctx: &'a GpuContext,
     /// The plan being bound.
     pub plan: &'a FramePlan,
-    /// The stack the plan was built from.
-    pub stack: &'a PostStack,
     /// The camera's targets, as the plan lists them.
     pub targets: &'a CameraTargets,
     /// The material maps' bind group layout (the scene pipelines' group 1).

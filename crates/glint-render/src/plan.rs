@@ -60,7 +60,7 @@ pub enum PassKind {
         reads: Vec<usize>,
         /// The stack's per-pixel program, where the lit pass runs it and writes the output
         /// ([`post::closes_in_lit`]).
-        closing: Option<post::FusedProgram>,
+        closing: Option<post::LitClosing>,
     },
     /// With MSAA: resolves the lit pass's multisampled colour into the scene colour (each
     /// sample weighted by 1 / (1 + its brightest channel)) and, where an effect reads them, its
@@ -224,8 +224,8 @@ pub struct FramePlan {
 impl FramePlan {
     /// The plan for `key`; `stack` is the stack the key was taken from.
     pub fn build(key: PlanKey, stack: &PostStack) -> Self {
-        if let Some(closing) = key.lit_closing.clone() {
-            return Self::closed_in_lit(key, closing);
+        if let Some(program) = key.lit_closing.clone() {
+            return Self::closed_in_lit(key, post::LitClosing::new(program, stack));
         }
         let size = key.size;
         let velocity = stack.needs_velocity();
@@ -306,7 +306,7 @@ impl FramePlan {
 
     /// One pass: the lit pass draws into the output and depth, running `closing` on each
     /// fragment (and on the background, which it draws after the geometry).
-    fn closed_in_lit(key: PlanKey, closing: post::FusedProgram) -> Self {
+    fn closed_in_lit(key: PlanKey, closing: post::LitClosing) -> Self {
         let target =
             |role, name, format, sampled| TargetDesc::new(role, name, format, key.size, sampled);
         let mut targets = vec![
@@ -337,7 +337,7 @@ impl FramePlan {
     /// The stack's program the lit pass closes the frame with, if it does.
     pub fn lit_closing(&self) -> Option<&post::FusedProgram> {
         self.passes.iter().find_map(|p| match &p.kind {
-            PassKind::Lit { closing, .. } => closing.as_ref(),
+            PassKind::Lit { closing, .. } => closing.as_ref().map(|c| &c.program),
             PassKind::Post(_)
             | PassKind::Shadow { .. }
             | PassKind::DepthPrepass { .. }
@@ -390,7 +390,7 @@ fn lit_pass(
     writes: Vec<usize>,
     shadow: Option<&(PassDesc, usize)>,
     occlusion: Option<usize>,
-    closing: Option<post::FusedProgram>,
+    closing: Option<post::LitClosing>,
 ) -> PassDesc {
     PassDesc {
         name: "lit",
@@ -598,7 +598,7 @@ impl fmt::Display for FramePlan {
                     let v: Vec<_> = variants.iter().map(|v| v.to_string()).collect();
                     let closes = closing
                         .as_ref()
-                        .map_or(String::new(), |c| format!("; then {c}"));
+                        .map_or(String::new(), |c| format!("; then {}", c.program));
                     let msaa = if self.key.msaa > 1 {
                         format!("; {}× MSAA", self.key.msaa)
                     } else {

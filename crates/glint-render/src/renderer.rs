@@ -497,7 +497,6 @@ impl Renderer {
             &mut BindContext {
                 ctx: &self.ctx,
                 plan: &plan,
-                stack,
                 targets: &targets,
                 maps_layout: &self.maps.layout,
                 shared: &mut self.pipelines,

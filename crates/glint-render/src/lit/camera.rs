@@ -9,7 +9,7 @@ use super::{
 };
 use crate::camera_pass::{BindContext, CameraPass, FrameInputs, PassStats, Published, Recorder};
 use crate::plan::TargetRole;
-use crate::post::{FusedProgram, ParamContext, closing_uniforms};
+use crate::post::{FusedProgram, LitClosing, ParamContext, closing_uniforms};
 
 /// The lit pass of one camera: draws the visible batches into the scene colour (or the output,
 /// where it closes the frame), depth and velocity.
@@ -41,15 +41,10 @@ impl LitCameraPass {
         cx: &mut BindContext,
         published: &mut Published,
         (variants, lights): (&[LitVariant], LightSlots),
-        closing: Option<&FusedProgram>,
+        closing: Option<&LitClosing>,
     ) -> Self {
         let device = &cx.ctx.device;
-        let closing = closing.map(|program| {
-            (
-                program.clone(),
-                Closing::from(program.pixel_function(cx.stack)),
-            )
-        });
+        let closing = closing.map(|c| (c.program.clone(), c.wgsl.clone()));
         let samples = cx.plan.key.msaa;
         let (color, depth, velocity) = if samples > 1 {
             (

@@ -31,15 +31,7 @@ impl PostCameraPass {
         let binding = cx
             .shared
             .get_or_insert_with(|| PostRunner::new(&ctx.device))
-            .bind(
-                &ctx.device,
-                &ctx.queue,
-                pass,
-                cx.stack,
-                &inputs,
-                out.format,
-                out.size,
-            );
+            .bind(&ctx.device, &ctx.queue, pass, &inputs, out.format, out.size);
         Self {
             pass: pass.clone(),
             binding,

@@ -127,17 +127,47 @@ pub struct PostPass {
     pub luts: Vec<Arc<Lut3d>>,
     /// Drawn tile by tile rather than as one full-screen triangle.
     pub tiles: Option<Tiles>,
+    /// Its WGSL, generated from the stack when the plan was built ([`compose`] writes it once
+    /// the pass is complete): binding the pass reads nothing of the stack.
+    pub wgsl: Arc<str>,
 }
 
 impl Eq for PostPass {}
 
 impl PostPass {
-    /// The pipeline label, the WGSL and the fragment entry of this pass in `stack` (the stack its
-    /// plan was built from).
-    pub fn source(&self, stack: &PostStack) -> (&'static str, String, &'static str) {
+    /// A pass of `program` from `inputs` to `output`, not tiled, its WGSL not yet generated.
+    fn new(
+        program: Program,
+        effect: Option<usize>,
+        stage: u8,
+        inputs: Vec<usize>,
+        output: usize,
+    ) -> Self {
+        Self {
+            program,
+            effect,
+            stage,
+            inputs,
+            output,
+            luts: Vec::new(),
+            tiles: None,
+            wgsl: Arc::from(""),
+        }
+    }
+
+    /// The pipeline label and the fragment entry of its shader.
+    pub fn entry(&self) -> (&'static str, &'static str) {
         match &self.program {
-            Program::Fused(f) => ("glint fused post", f.source(stack), "fs_main"),
-            Program::Static { shader, entry } => {
+            Program::Fused(_) => ("glint fused post", "fs_main"),
+            Program::Static { shader, entry } => (shader.name, entry),
+        }
+    }
+
+    /// Its WGSL in `stack` (the stack its plan is built from).
+    fn generate(&self, stack: &PostStack) -> String {
+        match &self.program {
+            Program::Fused(f) => f.source(stack),
+            Program::Static { shader, .. } => {
                 let tiles = if self.tiles.is_some() {
                     include_str!("tiles.wgsl")
                 } else {
@@ -148,8 +178,7 @@ impl PostPass {
                     .effect
                     .and_then(|i| passes_layout(stack, i))
                     .map_or(String::new(), |l| l.wgsl());
-                let source = format!("{COMMON_WGSL}\n{params}\n{}\n{tiles}", shader.wgsl);
-                (shader.name, source, entry)
+                format!("{COMMON_WGSL}\n{params}\n{}\n{tiles}", shader.wgsl)
             }
         }
     }
@@ -331,17 +360,10 @@ impl<'a> Composer<'a> {
         inputs: Vec<usize>,
         output: usize,
     ) {
+        let program = Program::Static { shader, entry };
         self.push(
             name,
-            PostPass {
-                program: Program::Static { shader, entry },
-                effect: Some(effect),
-                stage,
-                inputs,
-                output,
-                luts: Vec::new(),
-                tiles: None,
-            },
+            PostPass::new(program, Some(effect), stage, inputs, output),
         );
     }
 
@@ -453,13 +475,8 @@ pub(crate) fn compose(
             c.push(
                 name,
                 PostPass {
-                    program: Program::Fused(program),
-                    effect: None,
-                    stage: 0,
-                    inputs,
-                    output,
                     luts,
-                    tiles: None,
+                    ..PostPass::new(Program::Fused(program), None, 0, inputs, output)
                 },
             );
             if stores_luma {
@@ -475,7 +492,11 @@ pub(crate) fn compose(
         }
         i += 1;
     }
-    std::mem::take(&mut c.passes)
+    let mut passes = std::mem::take(&mut c.passes);
+    for (_, pass) in &mut passes {
+        pass.wgsl = pass.generate(stack).into();
+    }
+    passes
 }
 
 /// The program that closes the frame inside the lit pass, where every enabled effect of the
@@ -496,6 +517,24 @@ pub fn closes_in_lit(stack: &PostStack) -> Option<FusedProgram> {
     }
     let params: usize = run.iter().map(|(_, _, f)| f.param_count()).sum();
     (params <= fused::MAX_PARAMS).then(|| FusedProgram::new(None, &run, true).0)
+}
+
+/// The program a lit pass closes the frame with ([`closes_in_lit`]), and its WGSL as the lit
+/// shader includes it (`close_pixel`), generated when the plan was built.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LitClosing {
+    /// The per-pixel program.
+    pub program: FusedProgram,
+    /// [`FusedProgram::pixel_function`] of the stack the plan was built from.
+    pub wgsl: Arc<str>,
+}
+
+impl LitClosing {
+    /// `program` with its WGSL generated from `stack`.
+    pub fn new(program: FusedProgram, stack: &PostStack) -> Self {
+        let wgsl = program.pixel_function(stack).into();
+        Self { program, wgsl }
+    }
 }
 
 /// A per-pixel effect of a run: its index in the stack, the effect and its GPU side.
@@ -596,8 +635,8 @@ mod tests {
                 false,
             )];
             for (name, pass) in compose(stack, fuse, Composer::new(&mut targets, size)) {
-                let (_, src, entry) = pass.source(stack);
-                let module = crate::validate_wgsl(name, &src);
+                let (_, entry) = pass.entry();
+                let module = crate::validate_wgsl(name, &pass.wgsl);
                 assert!(
                     module.entry_points.iter().any(|e| e.name == entry),
                     "{name}: no entry {entry}"

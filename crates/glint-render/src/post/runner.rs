@@ -7,9 +7,9 @@
 //! writes each pass's uniforms.
 
 use std::collections::{HashMap, HashSet};
+use std::sync::Arc;
 
 use glam::Vec4;
-use glint_scene::PostStack;
 use glint_scene::lut::Lut3d;
 
 use crate::fullscreen::{color_pass, texture_entry, uniform_entry};
@@ -49,7 +49,7 @@ pub struct PassBinding {
 
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 struct PipelineKey {
-    source: String,
+    source: Arc<str>,
     vertex: &'static str,
     entry: &'static str,
     format: wgpu::TextureFormat,
@@ -72,7 +72,7 @@ struct GpuLut {
 /// textures.
 pub struct PostRunner {
     layouts: HashMap<LayoutKey, wgpu::BindGroupLayout>,
-    modules: HashMap<String, wgpu::ShaderModule>,
+    modules: HashMap<Arc<str>, wgpu::ShaderModule>,
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
     dummy: wgpu::TextureView,
     linear_clamp: wgpu::Sampler,
@@ -221,7 +221,7 @@ impl PostRunner {
         let module = self.modules.entry(key.source.clone()).or_insert_with(|| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(label),
-                source: wgpu::ShaderSource::Wgsl(key.source.clone().into()),
+                source: wgpu::ShaderSource::Wgsl(key.source.to_string().into()),
             })
         });
         let layout = &self.layouts[&key.layout];
@@ -263,14 +263,13 @@ impl PostRunner {
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         pass: &PostPass,
-        stack: &PostStack,
         inputs: &[(&wgpu::TextureView, wgpu::TextureFormat)],
         format: wgpu::TextureFormat,
         size: glam::UVec2,
     ) -> PassBinding {
-        let (label, source, entry) = pass.source(stack);
+        let (label, entry) = pass.entry();
         let key = PipelineKey {
-            source,
+            source: pass.wgsl.clone(),
             vertex: if pass.tiles.is_some() {
                 "vs_tile_costly"
             } else {
