@@ -338,11 +338,7 @@ impl FramePlan {
     pub fn lit_closing(&self) -> Option<&post::FusedProgram> {
         self.passes.iter().find_map(|p| match &p.kind {
             PassKind::Lit { closing, .. } => closing.as_ref().map(|c| &c.program),
-            PassKind::Post(_)
-            | PassKind::Shadow { .. }
-            | PassKind::DepthPrepass { .. }
-            | PassKind::Occlusion { .. }
-            | PassKind::Resolve { .. } => None,
+            _ => None,
         })
     }
 
