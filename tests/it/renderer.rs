@@ -346,3 +346,18 @@ fn a_stack_with_a_neighbourhood_effect_or_a_lut_keeps_its_passes() {
         assert!(plan.target(TargetRole::SceneColor).is_some());
     }
 }
+
+#[test]
+fn a_renderer_and_a_headless_run_can_move_to_and_be_shared_between_threads() {
+    fn send_and_sync<T: Send + Sync>() {}
+    send_and_sync::<Renderer>();
+    send_and_sync::<glint::Headless>();
+    // And one renders on another thread than the one that made it.
+    let mut r = renderer();
+    let (world, _, time) = closing_scene(vec![]);
+    let scene = extract(&world, &time);
+    let frames = std::thread::spawn(move || r.render(&scene).map(|f| f.len()))
+        .join()
+        .expect("the render thread does not panic");
+    assert_eq!(frames.unwrap(), 1);
+}

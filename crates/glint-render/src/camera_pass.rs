@@ -25,7 +25,7 @@ use crate::texture_cache::TextureCache;
 use crate::timing::{GpuTimer, LitStatistics};
 
 /// One pass of one camera's frame, bound to the camera's targets when its plan was built.
-pub(crate) trait CameraPass: Send {
+pub(crate) trait CameraPass: Send + Sync {
     /// Writes this frame's buffers (uniforms, light lists, casters) and notes what the frame
     /// reports in `stats`. Every pass of a frame writes before the first is recorded.
     fn write(&mut self, frame: &FrameInputs, stats: &mut PassStats) {
@@ -34,12 +34,36 @@ pub(crate) trait CameraPass: Send {
 
     /// Records the pass.
     fn encode(&self, frame: &FrameInputs, recorder: &mut Recorder);
+
+    /// Gives up what the pass of the next plan can reuse (buffers grown to the scene), when the
+    /// camera's plan is rebuilt.
+    fn recycle(self: Box<Self>, bin: &mut Recycled) {
+        let _ = bin;
+    }
+}
+
+/// What a camera's passes leave for the passes of its next plan: buffers already grown to the
+/// scene, so that a resize or a changed stack reallocates none of them.
+#[derive(Default)]
+pub(crate) struct Recycled {
+    /// The lit pass's bindings.
+    pub lit: Option<LitBindings>,
+    /// The shadow pass's casters and cascades.
+    pub shadows: Option<crate::shadow::ShadowBindings>,
 }
 
 /// The passes of `plan`, bound to `targets`, in plan order (a pass may use what an earlier one
-/// [published](Published) while binding).
-pub(crate) fn bind_passes(plan: &FramePlan, cx: &mut BindContext) -> Vec<Box<dyn CameraPass>> {
-    let mut published = Published::default();
+/// [published](Published) while binding), reusing what the camera's last passes left in
+/// `recycled`.
+pub(crate) fn bind_passes(
+    plan: &FramePlan,
+    cx: &mut BindContext,
+    recycled: Recycled,
+) -> Vec<Box<dyn CameraPass>> {
+    let mut published = Published {
+        recycled,
+        ..Published::default()
+    };
     plan.passes
         .iter()
         .map(|pass| -> Box<dyn CameraPass> {
@@ -126,13 +150,22 @@ pub(crate) struct Published {
     /// The lit pass's buffers and bind groups, which the depth prepass draws with too (it
     /// shares the lit shaders' vertex stages and layouts).
     pub lit_bindings: Option<Arc<Mutex<LitBindings>>>,
+    /// What the camera's last passes left.
+    pub recycled: Recycled,
 }
 
 impl Published {
-    /// The lit bindings the depth prepass and the lit pass share, made by whichever binds first.
+    /// The lit bindings the depth prepass and the lit pass share, made (or taken from the last
+    /// plan's) by whichever binds first.
     pub fn lit_bindings(&mut self, device: &wgpu::Device) -> Arc<Mutex<LitBindings>> {
+        let recycled = &mut self.recycled.lit;
         self.lit_bindings
-            .get_or_insert_with(|| Arc::new(Mutex::new(LitBindings::new(device))))
+            .get_or_insert_with(|| {
+                let bindings = recycled.take();
+                Arc::new(Mutex::new(
+                    bindings.unwrap_or_else(|| LitBindings::new(device)),
+                ))
+            })
             .clone()
     }
 }
@@ -186,7 +219,7 @@ pub(crate) struct SceneInputs<'a> {
     pub lights: &'a FrameLights,
     /// The material table.
     pub materials: &'a MaterialTable,
-    /// The joint and morph tables.
+    /// The joint table.
     pub joints: &'a JointTable,
     /// The morph tables.
     pub morphs: &'a MorphTable,
@@ -273,11 +306,11 @@ impl<'a> Recorder<'a> {
 /// Pipelines and layouts every camera shares, one entry per pass kind that has them (keyed by
 /// their type), made when the first plan that needs them is bound.
 #[derive(Default)]
-pub(crate) struct SharedPipelines(HashMap<TypeId, Box<dyn Any + Send>>);
+pub(crate) struct SharedPipelines(HashMap<TypeId, Box<dyn Any + Send + Sync>>);
 
 impl SharedPipelines {
     /// The entry of type `T`, made by `make` where there is none yet.
-    pub fn get_or_insert_with<T: Any + Send>(&mut self, make: impl FnOnce() -> T) -> &mut T {
+    pub fn get_or_insert_with<T: Any + Send + Sync>(&mut self, make: impl FnOnce() -> T) -> &mut T {
         self.0
             .entry(TypeId::of::<T>())
             .or_insert_with(|| Box::new(make()))

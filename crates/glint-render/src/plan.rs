@@ -280,13 +280,20 @@ impl FramePlan {
             }
             (0..targets.len()).collect()
         };
-        let (occlusion, occlusion_target) = occlusion_passes(&key, &mut targets);
-        let shadow = shadow_pass(&key, &mut targets);
+        // A frame given its scene colour (`render_image`) runs the stack alone.
+        let (occlusion, occlusion_target) = match key.draws_scene {
+            true => occlusion_passes(&key, &mut targets),
+            false => (Vec::new(), None),
+        };
+        let shadow = key
+            .draws_scene
+            .then(|| shadow_pass(&key, &mut targets))
+            .flatten();
         let lit = key
             .draws_scene
             .then(|| lit_pass(&key, writes, shadow.as_ref(), occlusion_target, None));
         let post_passes = post::compose(stack, key.fuse, Composer::new(&mut targets, size));
-        let resolve = (key.msaa > 1).then(|| resolve_pass(&targets));
+        let resolve = (key.draws_scene && key.msaa > 1).then(|| resolve_pass(&targets));
         let passes = occlusion
             .into_iter()
             .chain(shadow.map(|(p, _)| p))

@@ -8,8 +8,8 @@ use glint_scene::{HdrImage, RenderScene};
 use hecs::Entity;
 
 use crate::camera_pass::{
-    BindContext, CameraPass, CameraTargets, FrameInputs, PassStats, Recorder, SceneInputs,
-    SharedPipelines, bind_passes, create_target,
+    BindContext, CameraPass, CameraTargets, FrameInputs, PassStats, Recorder, Recycled,
+    SceneInputs, SharedPipelines, bind_passes, create_target,
 };
 use crate::context::GpuContext;
 use crate::depth_writer::DepthWriter;
@@ -476,8 +476,14 @@ impl Renderer {
         }
         let plan = Arc::new(FramePlan::build(key, stack));
         self.plans_built += 1;
+        let mut recycled = Recycled::default();
         let (mut old_targets, mut history_valid) = match self.cameras.remove(&entity) {
-            Some(s) => (s.targets, s.history_valid),
+            Some(s) => {
+                for pass in s.passes {
+                    pass.recycle(&mut recycled);
+                }
+                (s.targets, s.history_valid)
+            }
             None => (CameraTargets::default(), false),
         };
         let mut targets = CameraTargets::default();
@@ -502,6 +508,7 @@ impl Renderer {
                 shared: &mut self.pipelines,
                 generation: self.plans_built,
             },
+            recycled,
         );
         self.cameras.insert(
             entity,

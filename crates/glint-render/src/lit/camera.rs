@@ -7,7 +7,9 @@ use super::{
     Closing, EnvironmentInputs, LightSlots, LitBindings, LitPass, LitTargets, LitVariant,
     OcclusionInputs, ShadowInputs,
 };
-use crate::camera_pass::{BindContext, CameraPass, FrameInputs, PassStats, Published, Recorder};
+use crate::camera_pass::{
+    BindContext, CameraPass, FrameInputs, PassStats, Published, Recorder, Recycled,
+};
 use crate::plan::TargetRole;
 use crate::post::{FusedProgram, LitClosing, ParamContext, closing_uniforms};
 
@@ -44,7 +46,7 @@ impl LitCameraPass {
         closing: Option<&LitClosing>,
     ) -> Self {
         let device = &cx.ctx.device;
-        let closing = closing.map(|c| (c.program.clone(), c.wgsl.clone()));
+        let closing = closing.map(|c| (c.program.clone(), c.wgsl.0.clone()));
         let samples = cx.plan.key.msaa;
         let (color, depth, velocity) = if samples > 1 {
             (
@@ -171,6 +173,17 @@ impl CameraPass for LitCameraPass {
             timestamps,
             statistics,
         );
+    }
+
+    fn recycle(self: Box<Self>, bin: &mut Recycled) {
+        // The depth prepass, earlier in the plan, has let go of its share by now.
+        if let Ok(bindings) = Arc::try_unwrap(self.bindings) {
+            bin.lit = Some(
+                bindings
+                    .into_inner()
+                    .unwrap_or_else(PoisonError::into_inner),
+            );
+        }
     }
 }
 

@@ -109,6 +109,30 @@ impl Tiles {
     }
 }
 
+/// A shader's WGSL as a plan holds it, generated when the plan was built. Its `Debug` gives its
+/// length, not the text, so that printing a plan or a frame stays readable.
+#[derive(Clone, PartialEq, Eq, Hash)]
+pub struct Wgsl(pub Arc<str>);
+
+impl std::ops::Deref for Wgsl {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.0
+    }
+}
+
+impl std::fmt::Debug for Wgsl {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Wgsl({} bytes)", self.0.len())
+    }
+}
+
+impl From<String> for Wgsl {
+    fn from(s: String) -> Self {
+        Self(s.into())
+    }
+}
+
 /// One post pass of a frame plan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PostPass {
@@ -129,7 +153,7 @@ pub struct PostPass {
     pub tiles: Option<Tiles>,
     /// Its WGSL, generated from the stack when the plan was built ([`compose`] writes it once
     /// the pass is complete): binding the pass reads nothing of the stack.
-    pub wgsl: Arc<str>,
+    pub wgsl: Wgsl,
 }
 
 impl Eq for PostPass {}
@@ -151,7 +175,7 @@ impl PostPass {
             output,
             luts: Vec::new(),
             tiles: None,
-            wgsl: Arc::from(""),
+            wgsl: String::new().into(),
         }
     }
 
@@ -526,7 +550,7 @@ pub struct LitClosing {
     /// The per-pixel program.
     pub program: FusedProgram,
     /// [`FusedProgram::pixel_function`] of the stack the plan was built from.
-    pub wgsl: Arc<str>,
+    pub wgsl: Wgsl,
 }
 
 impl LitClosing {

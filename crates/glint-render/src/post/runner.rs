@@ -269,7 +269,7 @@ impl PostRunner {
     ) -> PassBinding {
         let (label, entry) = pass.entry();
         let key = PipelineKey {
-            source: pass.wgsl.clone(),
+            source: pass.wgsl.0.clone(),
             vertex: if pass.tiles.is_some() {
                 "vs_tile_costly"
             } else {

@@ -2,7 +2,9 @@
 //! into the shadow map the lit pass reads.
 
 use super::{ShadowBindings, ShadowPass};
-use crate::camera_pass::{BindContext, CameraPass, FrameInputs, PassStats, Published, Recorder};
+use crate::camera_pass::{
+    BindContext, CameraPass, FrameInputs, PassStats, Published, Recorder, Recycled,
+};
 use crate::plan::TargetRole;
 
 /// One camera's shadow pass.
@@ -18,7 +20,8 @@ impl ShadowCameraPass {
         let maps = cx.maps_layout;
         cx.shared
             .get_or_insert_with(|| ShadowPass::new(device, maps));
-        let bindings = ShadowBindings::new(device);
+        let recycled = published.recycled.shadows.take();
+        let bindings = recycled.unwrap_or_else(|| ShadowBindings::new(device));
         published.shadow_block = Some(bindings.lit_block.clone());
         Self {
             bindings,
@@ -57,5 +60,9 @@ impl CameraPass for ShadowCameraPass {
             &self.map,
             timestamps,
         );
+    }
+
+    fn recycle(self: Box<Self>, bin: &mut Recycled) {
+        bin.shadows = Some(self.bindings);
     }
 }
