@@ -208,7 +208,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for study in chosen {
         bench.progress.set_message(study.name);
         let rows = (study.run)(&mut bench);
-        measured.push(Measured { study, rows });
+        if rows.is_empty() {
+            // A study of a model by others, where the folder beside the checkout lacks it.
+            eprintln!("report: {} left out: its input is absent", study.name);
+        } else {
+            measured.push(Measured { study, rows });
+        }
         bench.progress.inc(1);
     }
     let stability = if runs_stability {

@@ -174,6 +174,15 @@ pub static STUDIES: &[Study] = &[
         run: |b| motion(b, MotionScene::CrossingLimbs, 3),
     },
     Study {
+        name: "Motion blur: a walking character",
+        slug: "motion_walker",
+        about: "The same on CesiumMan (a glTF sample by others: real skinned limbs on a textured body) walking, seen from the side, pooled over a stretch of its walk (every 8th frame from 8 to 64). Much of what moves moves under a pixel a frame. Left out where `../shared/gltf-samples/CesiumMan` is absent. The first row is the sharp frame, for scale.",
+        truth: "the average of many sub-frame renders of the animated world over the open shutter (the skeleton posed at each instant)",
+        region: "the streaks: pixels the truth changes by over 0.01 from the sharp frame",
+        kind: Settings::Qualities,
+        run: motion_walker,
+    },
+    Study {
         name: "Motion blur: tile size",
         slug: "motion_tiles",
         about: "Tile size of the velocity max passes on the spinning wheel at 16 samples: a streak reaches one tile into its neighbours.",
@@ -686,6 +695,102 @@ fn motion_rows(
             }
         });
     sharp_row.into_iter().chain(blurred).collect()
+}
+
+/// The walking character's rows: at each frame of a stretch of its walk, the truth, the sharp
+/// frame and each setting's blurred frame, stacked into one image apiece so that the errors pool
+/// over every frame (the times are medians over the frames). None without the sample model.
+fn motion_walker(b: &mut Bench) -> Vec<Row> {
+    let Some(path) = glint::scenes::shared_sample("CesiumMan") else {
+        return Vec::new();
+    };
+    let (w, h) = b.pick((256, 192), (96, 72));
+    let frames: Vec<u64> = b.pick((8..=64).step_by(8).collect(), vec![16, 40, 56]);
+    let subframes = b.pick(256, 32);
+    let samples = [4, 8, 16, 32];
+    let mut world = World::new();
+    let cam = glint::scenes::walker_from_side(&mut world, &path, w, h).expect("the sample loads");
+    let mut time = Time::default();
+    let (mut truths, mut sharps) = (Vec::new(), Vec::new());
+    let mut blurred: Vec<Vec<HdrImage>> = vec![Vec::new(); samples.len()];
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); samples.len()];
+    for &frame in &frames {
+        while time.frame < frame {
+            step(&mut world, &mut time, animate);
+        }
+        world.get::<&mut Camera>(cam).unwrap().post = PostStack::default();
+        let truth = motion_blur_of_world(
+            &mut b.renderer,
+            &mut world,
+            &time,
+            animate,
+            0,
+            1.0,
+            subframes,
+        );
+        truths.push(truth.unwrap());
+        let f = b.renderer.render(&extract(&world, &time)).unwrap();
+        sharps.push(b.renderer.read_scene_color(f[0].camera).unwrap());
+        let mut cases: Vec<Case> = samples
+            .iter()
+            .map(|&samples| {
+                world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([MotionBlur {
+                    shutter_angle: 1.0,
+                    samples,
+                    tile_size: 16,
+                    max_radius: 48.0,
+                    ..Default::default()
+                }
+                .into()]);
+                Case::Scene(extract(&world, &time))
+            })
+            .collect();
+        let timed = time_cases(b, &mut cases, &["motion"], hdr_result);
+        for (k, (gpu_ms, out)) in timed.into_iter().enumerate() {
+            times[k].push(gpu_ms);
+            blurred[k].push(out);
+        }
+    }
+    let (truth, sharp) = (stacked(&truths), stacked(&sharps));
+    let (rmse, max, region_rmse) = errors(&sharp, &truth, &sharp);
+    let sharp_row = Row {
+        setting: "the sharp frame (no blur)".into(),
+        gpu_ms: 0.0,
+        rmse,
+        max,
+        region_rmse,
+        default: false,
+    };
+    let default = MotionBlur::default();
+    let rows = samples
+        .iter()
+        .zip(blurred)
+        .zip(times)
+        .map(|((&n, out), mut ms)| {
+            let (rmse, max, region_rmse) = errors(&stacked(&out), &truth, &sharp);
+            ms.sort_by(f64::total_cmp);
+            Row {
+                setting: format!("{n} samples"),
+                gpu_ms: ms[ms.len() / 2],
+                rmse,
+                max,
+                region_rmse,
+                default: n == default.samples && default.tile_size == 16,
+            }
+        });
+    std::iter::once(sharp_row).chain(rows).collect()
+}
+
+/// Images of one size, one above the other.
+fn stacked(images: &[HdrImage]) -> HdrImage {
+    HdrImage {
+        width: images[0].width,
+        height: images.iter().map(|i| i.height).sum(),
+        pixels: images
+            .iter()
+            .flat_map(|i| i.pixels.iter().copied())
+            .collect(),
+    }
 }
 
 fn motion(b: &mut Bench, kind: MotionScene, frame: u64) -> Vec<Row> {

@@ -285,6 +285,14 @@ fn hard_cases_against_supersampled_truth() {
 /// RMSE over the pixels where the motion shows: those the truth changes by over 0.01 from the
 /// sharp frame (the report's "where it matters").
 fn rmse_where_it_moves(img: &HdrImage, truth: &HdrImage, sharp: &HdrImage) -> f64 {
+    let (sum, n) = squares_where_it_moves(img, truth, sharp);
+    assert!(n > 300, "only {} pixels move", n / 3);
+    (sum / n as f64).sqrt()
+}
+
+/// The sum of squared errors against `truth` over the pixels where the motion shows, and how
+/// many channel values it sums.
+fn squares_where_it_moves(img: &HdrImage, truth: &HdrImage, sharp: &HdrImage) -> (f64, usize) {
     let (mut sum, mut n) = (0.0, 0usize);
     for ((o, t), s) in img.pixels.iter().zip(&truth.pixels).zip(&sharp.pixels) {
         if (0..3).any(|c| (t[c] - s[c]).abs() > 0.01) {
@@ -292,8 +300,7 @@ fn rmse_where_it_moves(img: &HdrImage, truth: &HdrImage, sharp: &HdrImage) -> f6
             n += 3;
         }
     }
-    assert!(n > 300, "only {} pixels move", n / 3);
-    (sum / n as f64).sqrt()
+    (sum, n)
 }
 
 #[test]
@@ -485,4 +492,77 @@ fn a_static_object_in_front_of_a_moving_one_stays_sharp_and_frames_repeat() {
     }
     assert!(inside > 100, "only {inside} interior block pixels");
     let _ = front;
+}
+
+#[test]
+fn a_walking_character_blurs_toward_its_truth() {
+    // CesiumMan (a glTF sample by others) walking, seen from the side: real skinned limbs and a
+    // textured body. Over a stretch of its walk (every 4th frame from 4 to 64) the error where it
+    // moves, pooled, is 0.59 × the sharp frame's; single frames range 0.47–0.82 (the slow phases,
+    // where most of what moves moves under half a pixel a frame and the truth's trailing edges
+    // depend on where in its pixel an edge lies, which one frame does not hold). Bounds: the
+    // issue's 0.6 pooled, and 0.85 for any frame.
+    let path = glint::scenes::shared_sample("CesiumMan");
+    assert!(
+        path.is_some() || !common::env_flag("GLINT_REQUIRE_SAMPLES"),
+        "../shared/gltf-samples/CesiumMan is absent, and GLINT_REQUIRE_SAMPLES is on"
+    );
+    let Some(path) = path else { return };
+    let (w, h) = (256, 192);
+    let mut world = World::new();
+    let cam = glint::scenes::walker_from_side(&mut world, &path, w, h).unwrap();
+    let mut app = Headless::with_renderer(world, renderer());
+    let (mut ours_sum, mut sharp_sum, mut values) = (0.0, 0.0, 0);
+    for frame in (4..=64).step_by(4) {
+        while app.time.frame < frame {
+            app.step(animate);
+        }
+        with_stack(&mut app.world, cam, vec![]);
+        let time = app.time;
+        let truth = glint::ground_truth::motion_blur_of_world(
+            &mut app.renderer,
+            &mut app.world,
+            &time,
+            animate,
+            0,
+            1.0,
+            64,
+        )
+        .unwrap();
+        let scene = app.snapshot();
+        let sharp = {
+            let f = app.renderer.render(&scene).unwrap();
+            app.renderer.read_scene_color(f[0].camera).unwrap()
+        };
+        with_stack(&mut app.world, cam, vec![blur(16)]);
+        let f = app.render().unwrap();
+        let ours = app
+            .renderer
+            .read_target(cam, f[0].plan.final_hdr_target())
+            .unwrap();
+        let (o, n) = squares_where_it_moves(&ours, &truth, &sharp);
+        let (s, _) = squares_where_it_moves(&sharp, &truth, &sharp);
+        assert!(n > 300, "frame {frame}: only {} pixels move", n / 3);
+        let ratio = (o / s).sqrt();
+        println!("walker, frame {frame}: blurred {ratio:.3} × the sharp frame's error");
+        if std::env::var("GLINT_DUMP").is_ok() {
+            common::hdr_sheet(&[&truth, &ours, &sharp])
+                .save(format!("/tmp/mb_walker_{frame}.png"))
+                .unwrap();
+        }
+        assert!(
+            ratio <= 0.85,
+            "frame {frame}: blurred {ratio} × the sharp frame's error"
+        );
+        (ours_sum, sharp_sum, values) = (ours_sum + o, sharp_sum + s, values + n);
+    }
+    let pooled = (ours_sum / sharp_sum).sqrt();
+    println!(
+        "walker, pooled over {} moving pixel-frames: blurred {pooled:.3} × the sharp frame's error",
+        values / 3
+    );
+    assert!(
+        pooled <= 0.6,
+        "blurred {pooled} × the sharp frame's error, pooled"
+    );
 }

@@ -1060,3 +1060,50 @@ pub fn occlusion_corner(
     },));
     camera
 }
+
+/// The glTF sample model by others named `name`, at `../shared/gltf-samples/NAME/glTF/NAME.gltf`
+/// beside the checkout, where it is there. Studies and tests that use one skip without it: the
+/// project never needs the folder.
+pub fn shared_sample(name: &str) -> Option<std::path::PathBuf> {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/gltf-samples")
+        .join(name)
+        .join("glTF")
+        .join(format!("{name}.gltf"));
+    path.is_file().then_some(path)
+}
+
+/// A skinned character walking in place (the glTF at `path`, e.g. [`shared_sample`]
+/// `("CesiumMan")`, its clip playing from time 0), seen from its side at `width` × `height` under
+/// a sun and an ambient light: the motion-blur study of real limbs. Returns the camera.
+pub fn walker_from_side(
+    world: &mut World,
+    path: &std::path::Path,
+    width: u32,
+    height: u32,
+) -> Result<Entity, glint_assets::AssetError> {
+    let options = glint_assets::LoadOptions {
+        add_defaults: false,
+        size: glam::UVec2::new(width, height),
+        ..Default::default()
+    };
+    let loaded = glint_assets::load_gltf(path, world, &options)?;
+    // The bind pose's bounds: the clip walks in place about them.
+    let (lo, hi) = loaded.bounds.unwrap_or((Vec3::ZERO, Vec3::Y));
+    let center = (lo + hi) * 0.5;
+    let height_of = (hi.y - lo.y).max(1e-3);
+    world.spawn((
+        DirectionalLight::default(),
+        Transform::looking_at(Vec3::new(1.0, 2.0, 1.5), Vec3::ZERO, Vec3::Y),
+    ));
+    world.spawn((AmbientLight {
+        color: Vec3::ONE,
+        intensity: 0.3,
+    },));
+    // The glTF's forward is +Z: its side faces +X.
+    let eye = center + Vec3::new(height_of * 1.1, 0.0, 0.0);
+    Ok(world.spawn((
+        Camera::default().with_size(width, height),
+        Transform::looking_at(eye, center, Vec3::Y),
+    )))
+}

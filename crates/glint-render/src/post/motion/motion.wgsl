@@ -148,12 +148,48 @@ fn reach(o: vec2<f32>, vq: vec2<f32>) -> f32 {
     return clamp(1.5 - off_line, 0.0, 1.0) / max(sqrt(len2), 1.0);
 }
 
+// Motion below this many pixels a frame is left as it is: its smear is below what 8-bit output
+// shows of a texel step.
+const SUBPIXEL_MIN: f32 = 0.0625;
+
 // The gather is drawn tile by tile (tiles.wgsl, at the velocity tile size): a tile whose
-// neighbourhood moves less than half a pixel is copied (fs_still), as the gather would leave
-// it unchanged.
+// neighbourhood moves less than SUBPIXEL_MIN is copied (fs_still), as the gather would leave it
+// unchanged.
 fn tile_is_costly(tile: vec2<i32>) -> bool {
     let vn = load2(tile).xy;
-    return dot(vn, vn) >= 0.25;
+    return dot(vn, vn) >= SUBPIXEL_MIN * SUBPIXEL_MIN;
+}
+
+// p's own surface as the open shutter saw it, where it moves less than a pixel: the gather's
+// whole-pixel samples cannot shift it, but the shutter's average does (a textured surface
+// moving 0.3 px a frame is smeared over 0.3 px), so its colour is read bilinearly half its
+// motion ahead, where the surface was at the middle of the shutter.
+fn settled(pos: vec2<f32>, centre: vec4<f32>, vp: vec2<f32>) -> vec4<f32> {
+    let len2 = dot(vp, vp);
+    if len2 < SUBPIXEL_MIN * SUBPIXEL_MIN || len2 >= 1.0 {
+        return centre;
+    }
+    return vec4<f32>(sanitize(sample0(pos + 0.5 * vp)).rgb, centre.a);
+}
+
+// A still p beside a surface in front of it that moves less than a pixel a frame: that surface
+// swept over p during the shutter where it moves away from p (its trailing edge), which the
+// gather's streaks, shorter than a pixel, do not reach. Where the texel ahead along the
+// neighbourhood's motion is such a surface, p is read half that surface's motion ahead, as
+// settled() reads a moving p: the share of the front surface it gets is what the shutter saw.
+fn swept(pos: vec2<f32>, centre: vec4<f32>, own: vec4<f32>, vn: vec2<f32>) -> vec4<f32> {
+    let len_n = length(vn);
+    if len_n < SUBPIXEL_MIN {
+        return centre;
+    }
+    let ahead = load1(vec2<i32>(round(pos + vn / len_n - 0.5)));
+    let vq = blur_velocity(ahead.xy);
+    let zp = depth_of(own);
+    let in_front = (depth_of(ahead) - zp) / max(zp, 1e-4) < -0.02;
+    if !in_front || dot(vq, vq) >= 1.0 {
+        return centre;
+    }
+    return settled(pos, centre, vq);
 }
 
 @fragment
@@ -292,11 +328,17 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let vn2 = neighbourhood.zw;
     let len_n = length(vn);
     if len_n < 0.5 {
-        return centre;
+        let own = load1(p);
+        let vp = blur_velocity(own.xy);
+        if dot(vp, vp) < SUBPIXEL_MIN * SUBPIXEL_MIN {
+            return swept(pos.xy, centre, own, vn);
+        }
+        return settled(pos.xy, centre, vp);
     }
     let own_sample = load1(p);
     let vp = blur_velocity(own_sample.xy);
     let len_p = length(vp);
+    let here = settled(pos.xy, centre, vp);
     let other_way = dot(vn2, vn2) >= 0.25;
     // A moving p samples its own direction anyway: its other half goes along whichever of the
     // neighbourhood's two directions is further from its own.
@@ -323,7 +365,7 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     // A still p covers itself the whole time; a moving one for 1/L of it, plus what its own
     // surface ahead contributes.
     var same_cover = select(1.0 / max(len_p, 1.0), 1.0, !own);
-    var same_color = centre.rgb * same_cover;
+    var same_color = here.rgb * same_cover;
     var hidden = Hidden(vec3<f32>(0.0), 1e9, vec3<f32>(0.0), 1e9);
     if own {
         let spacing = len_p / f32(count);
