@@ -151,7 +151,7 @@ pub struct PostPass {
     pub luts: Vec<Arc<Lut3d>>,
     /// Drawn tile by tile rather than as one full-screen triangle.
     pub tiles: Option<Tiles>,
-    /// Its WGSL, generated from the stack when the plan was built ([`compose`] writes it once
+    /// Its WGSL, generated from the stack when the plan was built (the composer writes it once
     /// the pass is complete): binding the pass reads nothing of the stack.
     pub wgsl: Wgsl,
 }
