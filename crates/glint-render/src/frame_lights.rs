@@ -94,30 +94,32 @@ impl FrameLights {
     }
 
     /// The indices of `count` directional lights in slot order (the sun first).
-    pub fn directional_slots(&self, count: usize) -> Vec<usize> {
-        let sun: Vec<usize> = self.sun.map(|(i, _)| i).into_iter().collect();
-        slot_order(count, &sun)
+    pub fn directional_slots(&self, count: usize) -> impl Iterator<Item = usize> + '_ {
+        let sun = self
+            .sun
+            .as_ref()
+            .map_or(&[][..], |(i, _)| std::slice::from_ref(i));
+        slot_order(count, sun)
     }
 
     /// The indices of `count` point lights in slot order (the casters first).
-    pub fn point_slots(&self, count: usize) -> Vec<usize> {
+    pub fn point_slots(&self, count: usize) -> impl Iterator<Item = usize> + '_ {
         slot_order(count, &self.point_casters)
     }
 
     /// The indices of `count` spot lights in slot order (the casters first).
-    pub fn spot_slots(&self, count: usize) -> Vec<usize> {
+    pub fn spot_slots(&self, count: usize) -> impl Iterator<Item = usize> + '_ {
         slot_order(count, &self.spot_casters)
     }
 }
 
 /// `0..count` with `first` (each below `count`) moved to the front, the rest in order.
-fn slot_order(count: usize, first: &[usize]) -> Vec<usize> {
+fn slot_order(count: usize, first: &[usize]) -> impl Iterator<Item = usize> + '_ {
     first
         .iter()
         .copied()
-        .filter(|&i| i < count)
-        .chain((0..count).filter(|i| !first.contains(i)))
-        .collect()
+        .filter(move |&i| i < count)
+        .chain((0..count).filter(move |i| !first.contains(i)))
 }
 
 /// Where each shadow sits in the map: row 0 holds the cascades' squares (`resolution` texels),
@@ -263,8 +265,9 @@ mod tests {
 
     #[test]
     fn casters_come_first_and_the_rest_keep_their_order() {
-        assert_eq!(slot_order(5, &[3, 1]), [3, 1, 0, 2, 4]);
-        assert_eq!(slot_order(3, &[]), [0, 1, 2]);
-        assert_eq!(slot_order(0, &[0]), Vec::<usize>::new());
+        let order = |count, first| slot_order(count, first).collect::<Vec<_>>();
+        assert_eq!(order(5, &[3, 1]), [3, 1, 0, 2, 4]);
+        assert_eq!(order(3, &[]), [0, 1, 2]);
+        assert_eq!(order(0, &[0]), Vec::<usize>::new());
     }
 }

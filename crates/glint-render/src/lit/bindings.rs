@@ -108,6 +108,21 @@ pub struct LitBindings {
     lighting_group: Option<wgpu::BindGroup>,
     /// The plan build whose ambient occlusion target group 3 holds.
     occlusion_generation: Option<u64>,
+    /// This frame's light arrays and cull bounds, kept to reuse their memory.
+    scratch: LightScratch,
+}
+
+/// The lights of a frame as the lit pass uploads them, in slot order, and their cull bounds:
+/// refilled each frame (65,536 lamps are about 5 MB of them).
+#[derive(Default)]
+struct LightScratch {
+    directional: Vec<GpuDirectionalLight>,
+    point_order: Vec<usize>,
+    points: Vec<GpuPointLight>,
+    point_bounds: Vec<Option<super::clusters::LightBound>>,
+    spot_order: Vec<usize>,
+    spots: Vec<GpuSpotLight>,
+    spot_bounds: Vec<Option<super::clusters::LightBound>>,
 }
 
 /// What the lit pass reads of the camera's ambient occlusion: its target, and a number that
@@ -155,6 +170,7 @@ impl LitBindings {
             environment_block: None,
             lighting_group: None,
             occlusion_generation: None,
+            scratch: LightScratch::default(),
         }
     }
 
@@ -232,39 +248,45 @@ impl LitBindings {
 
         // Each kind in slot order, its shadow-casting lights first, where the shader looks
         // their shadows up (the light table's order).
-        let mut directional: Vec<GpuDirectionalLight> = table
-            .directional_slots(scene.directional_lights.len())
-            .into_iter()
-            .map(|i| &scene.directional_lights[i])
-            .map(|l| GpuDirectionalLight {
-                to_light: (-l.direction.normalize()).extend(0.0),
-                radiance: (l.color * l.intensity).extend(0.0),
-            })
-            .collect();
-        let point_items: Vec<&glint_scene::PointLightItem> = table
-            .point_slots(scene.point_lights.len())
-            .into_iter()
-            .map(|i| &scene.point_lights[i])
-            .collect();
-        let mut points: Vec<GpuPointLight> = point_items
-            .iter()
-            .map(|p| {
-                let range = p.light.range;
-                // A light of no range (or NaN) reaches nothing: it gets no radiance and a
-                // 1/range² that puts every surface out of its reach. An infinite range is 0.
-                let reaches = range > 0.0;
-                let inv_range2 = if reaches {
-                    1.0 / (range * range)
-                } else {
-                    f32::MAX
-                };
-                let radiance = p.light.color * p.light.intensity;
-                GpuPointLight {
-                    position_inv_range2: (p.position - origin).as_vec3().extend(inv_range2),
-                    radiance: if reaches { radiance } else { glam::Vec3::ZERO }.extend(0.0),
-                }
-            })
-            .collect();
+        let LightScratch {
+            directional,
+            point_order,
+            points,
+            point_bounds,
+            spot_order,
+            spots,
+            spot_bounds,
+        } = &mut self.scratch;
+        directional.clear();
+        directional.extend(
+            table
+                .directional_slots(scene.directional_lights.len())
+                .map(|i| &scene.directional_lights[i])
+                .map(|l| GpuDirectionalLight {
+                    to_light: (-l.direction.normalize()).extend(0.0),
+                    radiance: (l.color * l.intensity).extend(0.0),
+                }),
+        );
+        point_order.clear();
+        point_order.extend(table.point_slots(scene.point_lights.len()));
+        let point_items = || point_order.iter().map(|&i| &scene.point_lights[i]);
+        points.clear();
+        points.extend(point_items().map(|p| {
+            let range = p.light.range;
+            // A light of no range (or NaN) reaches nothing: it gets no radiance and a
+            // 1/range² that puts every surface out of its reach. An infinite range is 0.
+            let reaches = range > 0.0;
+            let inv_range2 = if reaches {
+                1.0 / (range * range)
+            } else {
+                f32::MAX
+            };
+            let radiance = p.light.color * p.light.intensity;
+            GpuPointLight {
+                position_inv_range2: (p.position - origin).as_vec3().extend(inv_range2),
+                radiance: if reaches { radiance } else { glam::Vec3::ZERO }.extend(0.0),
+            }
+        }));
         // Padding slots are dark (and, for point lights, of range 0: out of reach of every
         // surface); an empty kind keeps one unread slot, as bindings may not be empty.
         directional.resize(
@@ -280,33 +302,29 @@ impl LitBindings {
             }
         };
         points.resize(slots(lights.point, points.len()), GpuPointLight::zeroed());
-        let spot_items: Vec<&glint_scene::SpotLightItem> = table
-            .spot_slots(scene.spot_lights.len())
-            .into_iter()
-            .map(|i| &scene.spot_lights[i])
-            .collect();
-        let mut spots: Vec<GpuSpotLight> = spot_items
-            .iter()
-            .map(|s| {
-                let range = s.light.range;
-                let reaches = range > 0.0;
-                let (cos_outer, scale) = s.light.cone_terms();
-                let radiance = if reaches {
-                    s.light.color * s.light.intensity
+        spot_order.clear();
+        spot_order.extend(table.spot_slots(scene.spot_lights.len()));
+        let spot_items = || spot_order.iter().map(|&i| &scene.spot_lights[i]);
+        spots.clear();
+        spots.extend(spot_items().map(|s| {
+            let range = s.light.range;
+            let reaches = range > 0.0;
+            let (cos_outer, scale) = s.light.cone_terms();
+            let radiance = if reaches {
+                s.light.color * s.light.intensity
+            } else {
+                glam::Vec3::ZERO
+            };
+            GpuSpotLight {
+                position_inv_range2: (s.position - origin).as_vec3().extend(if reaches {
+                    1.0 / (range * range)
                 } else {
-                    glam::Vec3::ZERO
-                };
-                GpuSpotLight {
-                    position_inv_range2: (s.position - origin).as_vec3().extend(if reaches {
-                        1.0 / (range * range)
-                    } else {
-                        f32::MAX
-                    }),
-                    radiance_cone: radiance.extend(scale),
-                    direction_cos_outer: s.direction.as_vec3().extend(cos_outer),
-                }
-            })
-            .collect();
+                    f32::MAX
+                }),
+                radiance_cone: radiance.extend(scale),
+                direction_cos_outer: s.direction.as_vec3().extend(cos_outer),
+            }
+        }));
         // Padding slots: dark, out of reach, and outside their (zero) cone.
         spots.resize(
             slots(lights.spot, spots.len()),
@@ -321,12 +339,14 @@ impl LitBindings {
         let mut clusters_grew = false;
         if let Some(grid) = lights.clusters {
             let start = std::time::Instant::now();
-            let point_bounds: Vec<_> = point_items.iter().map(|p| point_bound(p, origin)).collect();
-            let spot_bounds: Vec<_> = spot_items.iter().map(|s| spot_bound(s, origin)).collect();
+            point_bounds.clear();
+            point_bounds.extend(point_items().map(|p| point_bound(p, origin)));
+            spot_bounds.clear();
+            spot_bounds.extend(spot_items().map(|s| spot_bound(s, origin)));
             let input = ClusterLights {
-                points: &point_bounds,
+                points: point_bounds,
                 point_casters: table.point_casters.len(),
-                spots: &spot_bounds,
+                spots: spot_bounds,
                 spot_casters: table.spot_casters.len(),
             };
             let (words, placement, mut stats) =
@@ -356,9 +376,9 @@ impl LitBindings {
         self.environment_generation = environment_generation;
         self.lights = lights;
         self.bound_lights = (point_slots, spot_slots);
-        rebind |= self.directional.write(device, queue, &directional);
-        rebind |= self.points.write(device, queue, &points);
-        rebind |= self.spots.write(device, queue, &spots);
+        rebind |= self.directional.write(device, queue, directional);
+        rebind |= self.points.write(device, queue, points);
+        rebind |= self.spots.write(device, queue, spots);
         if !visible.instances.is_empty() {
             rebind |= self.objects.write(device, queue, &visible.instances);
         }
