@@ -649,9 +649,13 @@ impl fmt::Display for FramePlan {
                         entry.trim_start_matches("fs_").to_string()
                     }
                     (Program::Static { entry, .. }, Some(tiles)) => format!(
-                        "{} on {} px tiles that need it, {} elsewhere",
+                        "{} on {} px tiles that need it, {}{} elsewhere",
                         entry.trim_start_matches("fs_"),
                         tiles.size,
+                        tiles.middle.map_or(String::new(), |m| format!(
+                            "{} on those that need less, ",
+                            m.trim_start_matches("fs_")
+                        )),
                         tiles.cheap.trim_start_matches("fs_")
                     ),
                 },

@@ -92,14 +92,18 @@ pub enum Program {
 }
 
 /// A pass drawn tile by tile (`tiles.wgsl`): the pass's entry runs on the tiles where the
-/// effect's shader says `tile_is_costly`, `cheap` (a copy of what the effect leaves unchanged)
-/// on the others, so a frame pays for a gather only where it changes pixels.
+/// effect's shader's `tile_class` says 2, `middle` (where there is one) where it says 1, and
+/// `cheap` (a copy of what the effect leaves unchanged) on the others, so a frame pays for a
+/// gather only where it changes pixels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Tiles {
     /// Tile size in pixels.
     pub size: u32,
     /// The fragment entry for the tiles that need no gather.
     pub cheap: &'static str,
+    /// A third class's entry, where the effect's shader has one (`tile_class` 1): tiles that
+    /// need more than the cheap entry and less than the gather.
+    pub middle: Option<&'static str>,
 }
 
 impl Tiles {

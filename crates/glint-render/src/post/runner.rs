@@ -45,6 +45,8 @@ pub struct PassBinding {
     pipeline: PipelineKey,
     /// A tiled pass's pipeline for its cheap tiles, and the tile count.
     cheap: Option<(PipelineKey, u32)>,
+    /// A tiled pass's pipeline for its middle class of tiles, where it has one.
+    middle: Option<PipelineKey>,
 }
 
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -292,6 +294,15 @@ impl PostRunner {
             self.pipeline(device, &cheap, label);
             (cheap, tiles.count(size))
         });
+        let middle = pass.tiles.and_then(|t| t.middle).map(|entry| {
+            let middle = PipelineKey {
+                vertex: "vs_tile_middle",
+                entry,
+                ..key.clone()
+            };
+            self.pipeline(device, &middle, label);
+            middle
+        });
 
         let uniforms = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("glint post uniforms"),
@@ -336,6 +347,7 @@ impl PostRunner {
             bind_group,
             pipeline: key,
             cheap,
+            middle,
         }
     }
 
@@ -372,6 +384,10 @@ impl PostRunner {
             None => pass.draw(0..3, 0..1),
             Some((cheap, tiles)) => {
                 pass.draw(0..6, 0..*tiles);
+                if let Some(middle) = &binding.middle {
+                    pass.set_pipeline(&self.pipelines[middle]);
+                    pass.draw(0..6, 0..*tiles);
+                }
                 pass.set_pipeline(&self.pipelines[cheap]);
                 pass.draw(0..6, 0..*tiles);
             }

@@ -96,6 +96,11 @@ fn tile_is_costly(tile: vec2<i32>) -> bool {
     return min(dof_params(0u).max_radius, m) >= 0.5;
 }
 
+// Two classes of tile (tiles.wgsl): the gather's, and the copy's.
+fn tile_class(tile: vec2<i32>) -> u32 {
+    return select(0u, 2u, tile_is_costly(tile));
+}
+
 @fragment
 fn fs_in_focus(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     return vec4<f32>(load0(vec2<i32>(pos.xy)).rgb, 1.0);

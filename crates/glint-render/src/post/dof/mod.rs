@@ -120,6 +120,7 @@ impl PassEffect for DepthOfField {
             c.tiled(Tiles {
                 size: tile * 2,
                 cheap: "fs_in_focus_half",
+                middle: None,
             });
             // Per pixel given its targets: the colour effects after it fuse into it.
             c.per_pixel_tail(
@@ -142,6 +143,7 @@ impl PassEffect for DepthOfField {
             // DRAW_TILES in dof.wgsl.
             size: tile * 4,
             cheap: "fs_in_focus",
+            middle: None,
         });
     }
 

@@ -75,6 +75,7 @@ impl PassEffect for MotionBlur {
         c.tiled(Tiles {
             size: t,
             cheap: "fs_still",
+            middle: Some("fs_subpixel"),
         });
     }
 

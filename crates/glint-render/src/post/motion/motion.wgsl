@@ -152,12 +152,37 @@ fn reach(o: vec2<f32>, vq: vec2<f32>) -> f32 {
 // shows of a texel step.
 const SUBPIXEL_MIN: f32 = 0.0625;
 
-// The gather is drawn tile by tile (tiles.wgsl, at the velocity tile size): a tile whose
-// neighbourhood moves less than SUBPIXEL_MIN is copied (fs_still), as the gather would leave it
-// unchanged.
-fn tile_is_costly(tile: vec2<i32>) -> bool {
+// The gather is drawn tile by tile (tiles.wgsl, at the velocity tile size), in three classes: a
+// tile whose neighbourhood moves half a pixel a frame or more gathers (fs_gather); one that moves
+// less, but at least SUBPIXEL_MIN, only shifts what moves under a pixel (fs_subpixel); one that
+// moves less than that is copied (fs_still). Each class is its own draw: an entry pays only for
+// its own tiles (on lavapipe an untaken branch costs as much as a taken one).
+fn tile_class(tile: vec2<i32>) -> u32 {
     let vn = load2(tile).xy;
-    return dot(vn, vn) >= SUBPIXEL_MIN * SUBPIXEL_MIN;
+    let len2 = dot(vn, vn);
+    return select(select(0u, 1u, len2 >= SUBPIXEL_MIN * SUBPIXEL_MIN), 2u, len2 >= 0.25);
+}
+
+@fragment
+fn fs_subpixel(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    // settled() and swept() in one read, without branches (which cost their whole body here
+    // whether taken or not): the shift is p's own motion where p moves, else that of the front
+    // surface ahead of it where one sweeps it, else none.
+    let own = load1(vec2<i32>(pos.xy));
+    let vp = blur_velocity(own.xy);
+    let vn = load2(vec2<i32>(pos.xy) / i32(motion_params(0u).tile_size)).xy;
+    let ahead = load1(vec2<i32>(round(pos.xy + vn / max(length(vn), 1e-6) - 0.5)));
+    let vq = blur_velocity(ahead.xy);
+    let zp = depth_of(own);
+    let in_front = (depth_of(ahead) - zp) / max(zp, 1e-4) < -0.02;
+    let moving = dot(vp, vp) >= SUBPIXEL_MIN * SUBPIXEL_MIN;
+    let v = select(select(vec2<f32>(0.0), vq, in_front), vp, moving);
+    let len2 = dot(v, v);
+    let shifts = len2 >= SUBPIXEL_MIN * SUBPIXEL_MIN && len2 < 1.0;
+    // Unshifted, the texel itself: the filter's read at a texel's centre is not always exact.
+    let centre = load0(vec2<i32>(pos.xy));
+    let moved = vec4<f32>(sanitize(sample0(pos.xy + 0.5 * v)).rgb, centre.a);
+    return select(centre, moved, shifts);
 }
 
 // p's own surface as the open shutter saw it, where it moves less than a pixel: the gather's
@@ -328,12 +353,7 @@ fn fs_gather(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     let vn2 = neighbourhood.zw;
     let len_n = length(vn);
     if len_n < 0.5 {
-        let own = load1(p);
-        let vp = blur_velocity(own.xy);
-        if dot(vp, vp) < SUBPIXEL_MIN * SUBPIXEL_MIN {
-            return swept(pos.xy, centre, own, vn);
-        }
-        return settled(pos.xy, centre, vp);
+        return centre;
     }
     let own_sample = load1(p);
     let vp = blur_velocity(own_sample.xy);
