@@ -657,29 +657,12 @@ fn motion_rows(
     let mut cases: Vec<Case> = settings
         .iter()
         .map(|&(samples, tile_size)| {
-            world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([MotionBlur {
-                shutter_angle: 1.0,
-                samples,
-                tile_size,
-                max_radius: 48.0,
-                ..Default::default()
-            }
-            .into()]);
+            world.get::<&mut Camera>(cam).unwrap().post = blur_stack(samples, tile_size);
             Case::Scene(extract(&world, &time))
         })
         .collect();
     let timed = time_cases(b, &mut cases, &["motion"], hdr_result);
-    let sharp_row = (kind == MotionScene::CrossingLimbs).then(|| {
-        let (rmse, max, region_rmse) = errors(&sharp, &truth, &sharp);
-        Row {
-            setting: "the sharp frame (no blur)".into(),
-            gpu_ms: 0.0,
-            rmse,
-            max,
-            region_rmse,
-            default: false,
-        }
-    });
+    let sharp_row = (kind == MotionScene::CrossingLimbs).then(|| sharp_row(&sharp, &truth));
     let blurred = settings
         .iter()
         .zip(&timed)
@@ -734,14 +717,7 @@ fn motion_walker(b: &mut Bench) -> Vec<Row> {
         let mut cases: Vec<Case> = samples
             .iter()
             .map(|&samples| {
-                world.get::<&mut Camera>(cam).unwrap().post = PostStack::new([MotionBlur {
-                    shutter_angle: 1.0,
-                    samples,
-                    tile_size: 16,
-                    max_radius: 48.0,
-                    ..Default::default()
-                }
-                .into()]);
+                world.get::<&mut Camera>(cam).unwrap().post = blur_stack(samples, 16);
                 Case::Scene(extract(&world, &time))
             })
             .collect();
@@ -752,15 +728,7 @@ fn motion_walker(b: &mut Bench) -> Vec<Row> {
         }
     }
     let (truth, sharp) = (stacked(&truths), stacked(&sharps));
-    let (rmse, max, region_rmse) = errors(&sharp, &truth, &sharp);
-    let sharp_row = Row {
-        setting: "the sharp frame (no blur)".into(),
-        gpu_ms: 0.0,
-        rmse,
-        max,
-        region_rmse,
-        default: false,
-    };
+    let sharp_row = sharp_row(&sharp, &truth);
     let default = MotionBlur::default();
     let rows = samples
         .iter()
@@ -779,6 +747,31 @@ fn motion_walker(b: &mut Bench) -> Vec<Row> {
             }
         });
     std::iter::once(sharp_row).chain(rows).collect()
+}
+
+/// The motion-blur studies' stack: an open shutter, `samples` and `tile_size`.
+fn blur_stack(samples: u32, tile_size: u32) -> PostStack {
+    PostStack::new([MotionBlur {
+        shutter_angle: 1.0,
+        samples,
+        tile_size,
+        max_radius: 48.0,
+        ..Default::default()
+    }
+    .into()])
+}
+
+/// The row of the sharp frame against the truth, for scale.
+fn sharp_row(sharp: &HdrImage, truth: &HdrImage) -> Row {
+    let (rmse, max, region_rmse) = errors(sharp, truth, sharp);
+    Row {
+        setting: "the sharp frame (no blur)".into(),
+        gpu_ms: 0.0,
+        rmse,
+        max,
+        region_rmse,
+        default: false,
+    }
 }
 
 /// Images of one size, one above the other.

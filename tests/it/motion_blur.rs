@@ -303,18 +303,10 @@ fn squares_where_it_moves(img: &HdrImage, truth: &HdrImage, sharp: &HdrImage) ->
     (sum, n)
 }
 
-#[test]
-fn limbs_crossing_each_other_blur_toward_their_truth() {
-    // Two skinned legs swinging opposite ways across each other: one tile holds two
-    // directions, which a gather along the tile's one dominant velocity cannot follow (it was
-    // 0.80 × the sharp frame's error; now 0.48 at 256 × 192). Bound: the 0.6.
-    let (w, h) = (256, 192);
-    let mut world = World::new();
-    let cam = motion_scene(&mut world, MotionScene::CrossingLimbs, w, h);
-    let mut app = Headless::with_renderer(world, renderer());
-    while app.time.frame < 3 {
-        app.step(animate);
-    }
+/// At `app`'s frame, with `cam`'s stack emptied: the truth of the animated world (64 posed
+/// sub-frames over an open shutter), the sharp frame, and the frame through `blur(16)`.
+fn posed_truth_sharp_blurred(app: &mut Headless, cam: Entity) -> (HdrImage, HdrImage, HdrImage) {
+    with_stack(&mut app.world, cam, vec![]);
     let time = app.time;
     let truth = glint::ground_truth::motion_blur_of_world(
         &mut app.renderer,
@@ -337,6 +329,22 @@ fn limbs_crossing_each_other_blur_toward_their_truth() {
         .renderer
         .read_target(cam, f[0].plan.final_hdr_target())
         .unwrap();
+    (truth, sharp, ours)
+}
+
+#[test]
+fn limbs_crossing_each_other_blur_toward_their_truth() {
+    // Two skinned legs swinging opposite ways across each other: one tile holds two
+    // directions, which a gather along the tile's one dominant velocity cannot follow (it was
+    // 0.80 × the sharp frame's error; now 0.48 at 256 × 192). Bound: the 0.6.
+    let (w, h) = (256, 192);
+    let mut world = World::new();
+    let cam = motion_scene(&mut world, MotionScene::CrossingLimbs, w, h);
+    let mut app = Headless::with_renderer(world, renderer());
+    while app.time.frame < 3 {
+        app.step(animate);
+    }
+    let (truth, sharp, ours) = posed_truth_sharp_blurred(&mut app, cam);
     let (e_ours, e_sharp) = (
         rmse_where_it_moves(&ours, &truth, &sharp),
         rmse_where_it_moves(&sharp, &truth, &sharp),
@@ -517,29 +525,7 @@ fn a_walking_character_blurs_toward_its_truth() {
         while app.time.frame < frame {
             app.step(animate);
         }
-        with_stack(&mut app.world, cam, vec![]);
-        let time = app.time;
-        let truth = glint::ground_truth::motion_blur_of_world(
-            &mut app.renderer,
-            &mut app.world,
-            &time,
-            animate,
-            0,
-            1.0,
-            64,
-        )
-        .unwrap();
-        let scene = app.snapshot();
-        let sharp = {
-            let f = app.renderer.render(&scene).unwrap();
-            app.renderer.read_scene_color(f[0].camera).unwrap()
-        };
-        with_stack(&mut app.world, cam, vec![blur(16)]);
-        let f = app.render().unwrap();
-        let ours = app
-            .renderer
-            .read_target(cam, f[0].plan.final_hdr_target())
-            .unwrap();
+        let (truth, sharp, ours) = posed_truth_sharp_blurred(&mut app, cam);
         let (o, n) = squares_where_it_moves(&ours, &truth, &sharp);
         let (s, _) = squares_where_it_moves(&sharp, &truth, &sharp);
         assert!(n > 300, "frame {frame}: only {} pixels move", n / 3);
