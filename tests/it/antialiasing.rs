@@ -12,45 +12,66 @@ use glint::render::{PassKind, TargetRole};
 const W: u32 = 320;
 const H: u32 = 180;
 
+/// The stack's anti-aliasing effect, after the tonemap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Filter {
+    None,
+    Fxaa,
+    Smaa,
+}
+
 /// How a camera anti-aliases.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Mode {
     msaa: u32,
-    fxaa: bool,
+    filter: Filter,
 }
 
 const NONE: Mode = Mode {
     msaa: 1,
-    fxaa: false,
+    filter: Filter::None,
 };
 
-const MODES: [Mode; 5] = [
+const MODES: [Mode; 7] = [
     NONE,
     Mode {
         msaa: 1,
-        fxaa: true,
+        filter: Filter::Fxaa,
+    },
+    Mode {
+        msaa: 1,
+        filter: Filter::Smaa,
     },
     Mode {
         msaa: 2,
-        fxaa: false,
+        filter: Filter::None,
     },
     Mode {
         msaa: 4,
-        fxaa: false,
+        filter: Filter::None,
     },
     Mode {
         msaa: 4,
-        fxaa: true,
+        filter: Filter::Fxaa,
+    },
+    Mode {
+        msaa: 4,
+        filter: Filter::Smaa,
     },
 ];
 
 impl std::fmt::Display for Mode {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match (self.msaa, self.fxaa) {
-            (1, false) => f.write_str("none"),
-            (1, true) => f.write_str("FXAA"),
-            (n, false) => write!(f, "MSAA {n}×"),
-            (n, true) => write!(f, "MSAA {n}× + FXAA"),
+        let filter = match self.filter {
+            Filter::None => "",
+            Filter::Fxaa => "FXAA",
+            Filter::Smaa => "SMAA",
+        };
+        match (self.msaa, filter) {
+            (1, "") => f.write_str("none"),
+            (1, filter) => f.write_str(filter),
+            (n, "") => write!(f, "MSAA {n}×"),
+            (n, filter) => write!(f, "MSAA {n}× + {filter}"),
         }
     }
 }
@@ -60,8 +81,10 @@ fn with_mode(scene: &RenderScene, mode: Mode) -> RenderScene {
     let mut s = scene.clone();
     let camera = &mut s.cameras[0].camera;
     camera.msaa = mode.msaa;
-    if mode.fxaa {
-        camera.post.effects.push(Fxaa::default().into());
+    match mode.filter {
+        Filter::None => {}
+        Filter::Fxaa => camera.post.effects.push(Fxaa::default().into()),
+        Filter::Smaa => camera.post.effects.push(Smaa::default().into()),
     }
     s
 }
@@ -142,7 +165,11 @@ fn every_mode_is_nearer_the_supersampled_truth_than_none_on_edges() {
             }
             // Stated margins: MSAA 4× roughly halves the edge error, FXAA takes off a
             // quarter or more (measured in the table printed above).
-            let bound = match (mode.msaa, mode.fxaa) {
+            // SMAA takes off a seventh on the showcase: most of its edge error is the floor's far
+            // edge, straight and exactly horizontal at a sub-pixel offset, which no filter of
+            // the aliased image can place (FXAA's blur across it halves that by chance).
+            let bound = match (mode.msaa, mode.filter) {
+                (1, Filter::Smaa) => 0.88,
                 (1, _) => 0.85,
                 (2, _) => 0.8,
                 _ => 0.65,
@@ -265,10 +292,8 @@ fn msaa_of_any_count_renders_and_asks_nothing_odd_of_the_adapter() {
     }
 }
 
-#[test]
-fn fxaa_matches_its_reference() {
-    // The wires, rendered without AA, tonemapped: hard edges at every angle.
-    let mut r = renderer();
+/// The wires, rendered without AA and tonemapped (hard edges at every angle), as linear input.
+fn aliased_wires(r: &mut Renderer) -> (image::RgbaImage, HdrImage) {
     let scene = wires(20);
     let frames = r.render(&scene).unwrap();
     let aliased = r.read_output(frames[0].camera).unwrap();
@@ -283,26 +308,23 @@ fn fxaa_matches_its_reference() {
             })
             .collect(),
     };
-    for fxaa in [
-        Fxaa::default(),
-        Fxaa {
-            subpixel: 0.0,
-            search_steps: 3,
-            ..Default::default()
-        },
-        Fxaa {
-            edge_threshold: 0.3,
-            search_steps: 16,
-            ..Default::default()
-        },
-    ] {
-        // FXAA first works its luma out per load; after a per-pixel effect (an exposure of 0
-        // stops, which changes nothing) it reads the luma that fused pass stored in alpha, f16.
+    (aliased, input)
+}
+
+/// Each of `effects` alone, and after a per-pixel effect, on the aliased wires against its f64
+/// reference: each must change many pixels, and few may differ from the reference.
+fn matches_its_reference(effects: &[PostEffect]) {
+    let mut r = renderer();
+    let (aliased, input) = aliased_wires(&mut r);
+    for effect in effects {
+        // The effect first works its luma out per load; after a per-pixel effect (an exposure
+        // of 0 stops, which changes nothing) it reads the luma that fused pass stored in alpha,
+        // f16.
         for after_exposure in [false, true] {
             let stack: Vec<PostEffect> = if after_exposure {
-                vec![Exposure::default().into(), fxaa.clone().into()]
+                vec![Exposure::default().into(), effect.clone()]
             } else {
-                vec![fxaa.clone().into()]
+                vec![effect.clone()]
             };
             let camera = common::stack_camera(stack, W, H);
             let key = World::new().spawn(());
@@ -329,10 +351,10 @@ fn fxaa_matches_its_reference() {
                 off += usize::from((0..3).any(|c| (p[c] as i32 - want[c]).abs() > 1));
             }
             println!(
-                "{fxaa:?}, luma stored: {after_exposure}: {changed} pixels changed, {off} differ \
-             from the reference by > 1"
+                "{effect:?}, luma stored: {after_exposure}: {changed} pixels changed, {off} \
+                 differ from the reference by > 1"
             );
-            assert!(changed > 300, "FXAA changed only {changed} pixels");
+            assert!(changed > 300, "{effect:?} changed only {changed} pixels");
             // Decisions at a threshold may flip between f32 and f64 (and the luma stored in f16)
             // on a handful of pixels.
             assert!(off * 1000 <= (W * H) as usize, "{off} pixels off");
@@ -341,7 +363,46 @@ fn fxaa_matches_its_reference() {
 }
 
 #[test]
-fn fxaa_keeps_extreme_texels_finite_and_leaves_flat_images_alone() {
+fn fxaa_matches_its_reference() {
+    matches_its_reference(&[
+        Fxaa::default().into(),
+        Fxaa {
+            subpixel: 0.0,
+            search_steps: 3,
+            ..Default::default()
+        }
+        .into(),
+        Fxaa {
+            edge_threshold: 0.3,
+            search_steps: 16,
+            ..Default::default()
+        }
+        .into(),
+    ]);
+}
+
+#[test]
+fn smaa_matches_its_reference() {
+    matches_its_reference(&[
+        Smaa::default().into(),
+        Smaa {
+            search_steps: 3,
+            local_contrast: 1.0,
+            ..Default::default()
+        }
+        .into(),
+        Smaa {
+            threshold: 0.3,
+            search_steps: 64,
+            ..Default::default()
+        }
+        .into(),
+    ]);
+}
+
+/// `effect` on an image with NaN, infinite and past-f16 texels keeps every output finite, and
+/// leaves a flat image as it is.
+fn keeps_extreme_texels_finite_and_leaves_flat_images_alone(effect: PostEffect) {
     let mut r = renderer();
     let mut img = glint::test_images::photo_like(64, 48);
     let flat = HdrImage {
@@ -355,7 +416,7 @@ fn fxaa_keeps_extreme_texels_finite_and_leaves_flat_images_alone() {
     {
         img.pixels[100 + 500 * i] = [v; 4];
     }
-    let camera = common::stack_camera(vec![Fxaa::default().into()], 64, 48);
+    let camera = common::stack_camera(vec![effect], 64, 48);
     let key = World::new().spawn(());
     r.render_image(key, &camera, &img, None, 0).unwrap();
     let hdr = common::gpu_hdr(&mut r, &camera, &img, None);
@@ -364,6 +425,43 @@ fn fxaa_keeps_extreme_texels_finite_and_leaves_flat_images_alone() {
     let out = r.read_output(f.camera).unwrap();
     let first = *out.get_pixel(0, 0);
     assert!(out.pixels().all(|p| *p == first), "a flat image changed");
+}
+
+#[test]
+fn fxaa_keeps_extreme_texels_finite_and_leaves_flat_images_alone() {
+    keeps_extreme_texels_finite_and_leaves_flat_images_alone(Fxaa::default().into());
+}
+
+#[test]
+fn smaa_keeps_extreme_texels_finite_and_leaves_flat_images_alone() {
+    keeps_extreme_texels_finite_and_leaves_flat_images_alone(Smaa::default().into());
+}
+
+/// SMAA's targets (its edges and weights, 8 bits) and passes exist only while it is in the
+/// stack, and its blend leads the closing pass.
+#[test]
+fn smaa_plans_its_targets_only_when_on() {
+    let mut camera = common::stack_camera(vec![Tonemap::default().into()], W, H);
+    let without = plan(camera.clone());
+    camera.post.effects.push(Smaa::default().into());
+    let with = plan(camera.clone());
+    let names = |p: &FramePlan| p.targets.iter().map(|t| t.name).collect::<Vec<_>>();
+    assert!(!names(&without).contains(&"smaa edges"), "{without}");
+    assert!(names(&with).contains(&"smaa edges"), "{with}");
+    assert!(names(&with).contains(&"smaa weights"), "{with}");
+    // Two bytes of edges and four of weights a pixel.
+    let smaa_bytes: u64 = with
+        .targets
+        .iter()
+        .filter(|t| t.name.starts_with("smaa"))
+        .map(|t| t.bytes())
+        .sum();
+    assert_eq!(smaa_bytes, 6 * u64::from(W * H), "{with}");
+    let shown = with.to_string();
+    println!("{shown}");
+    assert!(shown.contains("smaa blend → clamp, sRGB"), "{shown}");
+    camera.post.effects[1].set_enabled(false);
+    assert_eq!(plan(camera), without);
 }
 
 /// Pixels within a pixel of a contrast edge of `img` (luminance steps over 0.05).

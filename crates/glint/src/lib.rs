@@ -56,7 +56,7 @@ pub mod prelude {
     pub use glint_scene::post::{
         Afterimage, Bloom, BloomBlend, BoxBlur, ColorCorrection, ColorGrade, ColorReplace,
         CustomEffect, DepthOfField, EdgeDetect, Exposure, FilmGrain, Fxaa, GaussianBlur, Greyscale,
-        KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Tonemap, TonemapOperator,
+        KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Smaa, Tonemap, TonemapOperator,
         Vignette,
     };
     pub use glint_scene::{

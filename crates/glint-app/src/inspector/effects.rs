@@ -260,6 +260,22 @@ impl Inspect for Fxaa {
     }
 }
 
+impl Inspect for Smaa {
+    fn inspect(&mut self, ui: &mut Ui) {
+        slider(ui, "threshold", &mut self.threshold, 1.0 / 256.0..=0.5);
+        slider(ui, "local contrast", &mut self.local_contrast, 1.0..=8.0);
+        count(
+            ui,
+            "search steps",
+            &mut self.search_steps,
+            1..=Smaa::MAX_SEARCH_STEPS,
+        );
+    }
+    fn example() -> Self {
+        Self::default()
+    }
+}
+
 macro_rules! inspect_dispatch {
     ($($variant:ident($ty:ty): $name:literal, $class:ident;)*) => {
         /// The widgets of `effect`'s settings.

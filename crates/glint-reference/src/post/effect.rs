@@ -137,6 +137,12 @@ impl CpuEffect for Fxaa {
     }
 }
 
+impl CpuEffect for Smaa {
+    fn apply(&self, img: &Image, _: &CpuContext) -> Result<Image, String> {
+        Ok(super::smaa(img, self))
+    }
+}
+
 macro_rules! cpu_dispatch {
     ($($variant:ident($ty:ty): $name:literal, $class:ident;)*) => {
         /// The f64 side of `effect`.

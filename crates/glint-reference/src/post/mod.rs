@@ -7,6 +7,7 @@ mod effect;
 mod fxaa;
 mod kawase;
 mod lift_gamma_gain;
+mod smaa;
 
 use glam::DVec3;
 use glint_scene::post::*;
@@ -14,6 +15,7 @@ use glint_scene::{Camera, HdrImage};
 
 pub use effect::{CpuContext, CpuEffect, CpuPixel, PixelAt, cpu};
 pub use fxaa::fxaa;
+pub use smaa::smaa;
 
 /// One RGBA pixel in f64.
 pub type Px = [f64; 4];

@@ -19,6 +19,7 @@ pub mod lift_gamma_gain;
 pub mod motion;
 pub mod params;
 pub mod runner;
+pub mod smaa;
 
 use std::sync::Arc;
 
@@ -328,6 +329,20 @@ impl<'a> Composer<'a> {
     ) -> usize {
         let role = TargetRole::Private { effect, slot };
         self.add_target(role, name, HDR_FORMAT, size, false)
+    }
+
+    /// A private target of the effect named `effect` (its `slot`-th) in `format`, for what is
+    /// not a colour (edge flags, blend weights).
+    pub fn private_in(
+        &mut self,
+        effect: &'static str,
+        slot: u8,
+        name: &'static str,
+        format: wgpu::TextureFormat,
+        size: UVec2,
+    ) -> usize {
+        let role = TargetRole::Private { effect, slot };
+        self.add_target(role, name, format, size, false)
     }
 
     /// A private target that keeps its contents from one frame to the next (a history).

@@ -27,6 +27,7 @@ mod kawase_blur;
 mod lift_gamma_gain;
 mod motion_blur;
 mod sepia;
+mod smaa;
 mod tonemap;
 mod vignette;
 
@@ -48,6 +49,7 @@ pub use kawase_blur::KawaseBlur;
 pub use lift_gamma_gain::LiftGammaGain;
 pub use motion_blur::MotionBlur;
 pub use sepia::Sepia;
+pub use smaa::Smaa;
 pub use tonemap::{Tonemap, TonemapOperator};
 pub use vignette::Vignette;
 
@@ -107,6 +109,7 @@ macro_rules! with_effects {
             MotionBlur($crate::post::MotionBlur): "motion blur", Neighbourhood;
             Afterimage($crate::post::Afterimage): "afterimage", Neighbourhood;
             Fxaa($crate::post::Fxaa): "fxaa", Neighbourhood;
+            Smaa($crate::post::Smaa): "smaa", Neighbourhood;
         }
     };
 }

@@ -1,0 +1,211 @@
+// SMAA 1× in three passes (mod.rs). `smaa` in glint-reference is the same, term for term, in f64.
+//
+// Edges (t0 = colour): a pixel has an edge at its left (top) side where its luma and its left
+// (top) neighbour's differ by the threshold or more, unless a step next to it is more than
+// `local_contrast` times as strong (local contrast adaptation: of a double edge only the
+// stronger counts).
+//
+// Weights (t0 = edges): from a pixel with an edge at its top, walk left and right along the
+// edge until it ends or an edge crosses it. At each end the crossing edge says where the
+// aliased step goes: into the pixel's own row (the line there is half a pixel on this side),
+// into the row across (half a pixel on that side), or nowhere (on the edge). The reconstructed
+// line joins the two ends' heights, through the middle of the run at height 0 where both ends
+// step (Z and U shapes), straight to the other end where only one does (L). The area between
+// the line and the edge over this pixel, on each side, is how much colour crosses the edge
+// each way. The same with columns for an edge at the pixel's left.
+//
+// Blend (t0 = colour, t1 = weights): each pixel mixes in its two neighbours along the axis
+// whose edges weigh more, by the weights of the edges between them.
+
+fn smaa_luma(p: vec2<i32>, stored: bool) -> f32 {
+    if stored {
+        return load0(p).a;
+    }
+    return fxaa_luma(load0(p));
+}
+
+fn edges_at(pos: vec2<f32>, stored: bool) -> vec4<f32> {
+    let params = smaa_params(0u);
+    let p = vec2<i32>(pos);
+    let l = smaa_luma(p, stored);
+    let left = smaa_luma(p + vec2<i32>(-1, 0), stored);
+    let top = smaa_luma(p + vec2<i32>(0, -1), stored);
+    let delta = abs(vec2<f32>(l - left, l - top));
+    // Steps beside the two: this pixel's right and bottom, the left neighbour's left, the top
+    // neighbour's top.
+    let right = abs(l - smaa_luma(p + vec2<i32>(1, 0), stored));
+    let bottom = abs(l - smaa_luma(p + vec2<i32>(0, 1), stored));
+    let left_left = abs(left - smaa_luma(p + vec2<i32>(-2, 0), stored));
+    let top_top = abs(top - smaa_luma(p + vec2<i32>(0, -2), stored));
+    let strongest = max(max(max(delta.x, delta.y), max(right, bottom)), max(left_left, top_top));
+    let edge = delta >= vec2<f32>(params.threshold) & delta * params.local_contrast >= vec2<f32>(strongest);
+    return vec4<f32>(select(vec2<f32>(0.0), vec2<f32>(1.0), edge), 0.0, 0.0);
+}
+
+@fragment
+fn fs_edges(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return edges_at(pos.xy, false);
+}
+
+@fragment
+fn fs_edges_stored_luma(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return edges_at(pos.xy, true);
+}
+
+fn inside(q: vec2<i32>) -> bool {
+    return all(q >= vec2<i32>(0)) && all(q < vec2<i32>(textureDimensions(t0)));
+}
+
+// The edge flags at q as (along, crossing): for a run along rows (`rows`) the top flag and the
+// left flag, for a run along columns the left flag and the top flag. Outside the image: none.
+fn flags(q: vec2<i32>, rows: bool) -> vec2<bool> {
+    let e = load0(q).xy > vec2<f32>(0.5);
+    let f = select(e.xy, e.yx, rows);
+    return f & vec2<bool>(inside(q));
+}
+
+// The height of the reconstructed line at an end: -1/2 where the step goes into the pixel's
+// own side of the edge, +1/2 where it goes across, 0 where it goes both ways or neither.
+fn end_height(own: bool, across: bool) -> f32 {
+    return select(0.0, 0.5, across && !own) - select(0.0, 0.5, own && !across);
+}
+
+// Walks from p toward -along over pixels with the edge (`n` points across it, from the row or
+// column across to p's): returns the distance to the run's last pixel that way and the height
+// of the line at that end.
+fn search_back(p: vec2<i32>, along: vec2<i32>, n: vec2<i32>, rows: bool, steps: u32) -> vec2<f32> {
+    var d = 0u;
+    var h = 0.0;
+    for (var i = 0u; i <= steps; i = i + 1u) {
+        let q = p - along * i32(i);
+        let own = flags(q, rows);
+        if !own.x {
+            break;
+        }
+        d = i;
+        // Crossing edges at q's back side: in p's row (or column) and in the one across.
+        let across = flags(q - n, rows).y;
+        if own.y || across {
+            h = end_height(own.y, across);
+            break;
+        }
+    }
+    return vec2<f32>(f32(d), h);
+}
+
+// The same toward +along: the crossing edges at q's far side are stored at q + along.
+fn search_forward(p: vec2<i32>, along: vec2<i32>, n: vec2<i32>, rows: bool, steps: u32) -> vec2<f32> {
+    var d = 0u;
+    var h = 0.0;
+    for (var i = 0u; i <= steps; i = i + 1u) {
+        let q = p + along * i32(i);
+        d = i;
+        let next = flags(q + along, rows);
+        let across = flags(q + along - n, rows).y;
+        if next.y || across {
+            h = end_height(next.y, across);
+            break;
+        }
+        if !next.x {
+            break;
+        }
+    }
+    return vec2<f32>(f32(d), h);
+}
+
+// ∫ max(h, 0) and ∫ max(-h, 0) over a segment of width w along which h runs linearly from a
+// to b.
+fn signed_areas(a: f32, b: f32, w: f32) -> vec2<f32> {
+    if a >= 0.0 && b >= 0.0 {
+        return vec2<f32>(0.5 * (a + b) * w, 0.0);
+    }
+    if a <= 0.0 && b <= 0.0 {
+        return vec2<f32>(0.0, -0.5 * (a + b) * w);
+    }
+    let t = w * a / (a - b);
+    if a > 0.0 {
+        return vec2<f32>(0.5 * a * t, -0.5 * b * (w - t));
+    }
+    return vec2<f32>(0.5 * b * (w - t), -0.5 * a * t);
+}
+
+// The line's height at t along a run of length `len` with end heights h0 and h1.
+fn line_height(t: f32, h0: f32, h1: f32, len: f32) -> f32 {
+    if h0 != 0.0 && h1 != 0.0 {
+        let mid = 0.5 * len;
+        return select(h1 * (t - mid) / mid, h0 * (mid - t) / mid, t <= mid);
+    }
+    return mix(h0, h1, t / len);
+}
+
+// The areas over the pixel [d0, d0 + 1] of a run of length len: (across takes from own, own
+// takes from across).
+fn pixel_areas(d0: f32, h0: f32, h1: f32, len: f32) -> vec2<f32> {
+    let a = d0;
+    let b = d0 + 1.0;
+    let mid = 0.5 * len;
+    let ha = line_height(a, h0, h1, len);
+    let hb = line_height(b, h0, h1, len);
+    // A line that bends at the middle of the run is two segments over the pixel there.
+    if h0 != 0.0 && h1 != 0.0 && a < mid && mid < b {
+        return signed_areas(ha, 0.0, mid - a) + signed_areas(0.0, hb, b - mid);
+    }
+    return signed_areas(ha, hb, 1.0);
+}
+
+// The weights of the edge along `along` at p's side facing -n: (own from across, across from
+// own).
+fn edge_weights(p: vec2<i32>, along: vec2<i32>, n: vec2<i32>, rows: bool, steps: u32) -> vec2<f32> {
+    let back = search_back(p, along, n, rows, steps);
+    let forward = search_forward(p, along, n, rows, steps);
+    if back.y == 0.0 && forward.y == 0.0 {
+        return vec2<f32>(0.0);
+    }
+    return pixel_areas(back.x, back.y, forward.y, back.x + forward.x + 1.0).yx;
+}
+
+@fragment
+fn fs_weights(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let params = smaa_params(0u);
+    let p = vec2<i32>(pos.xy);
+    let e = load0(p).xy > vec2<f32>(0.5);
+    var w = vec4<f32>(0.0);
+    if e.y {
+        w = vec4<f32>(edge_weights(p, vec2<i32>(1, 0), vec2<i32>(0, 1), true, params.search_steps), w.zw);
+    }
+    if e.x {
+        w = vec4<f32>(w.xy, edge_weights(p, vec2<i32>(0, 1), vec2<i32>(1, 0), false, params.search_steps));
+    }
+    return w;
+}
+
+fn smaa_blend(pos: vec2<f32>) -> vec4<f32> {
+    return blend_at(pos, false);
+}
+
+fn smaa_blend_stored_luma(pos: vec2<f32>) -> vec4<f32> {
+    return blend_at(pos, true);
+}
+
+fn blend_at(pos: vec2<f32>, stored: bool) -> vec4<f32> {
+    let p = vec2<i32>(pos);
+    let c = sanitize(load0(p));
+    let here = load1(p);
+    let from_top = here.x;
+    let from_left = here.z;
+    let from_bottom = load1(p + vec2<i32>(0, 1)).y;
+    let from_right = load1(p + vec2<i32>(1, 0)).w;
+    // One axis only, the one whose edges weigh more: a step of a staircase is an edge across
+    // the staircase's run too, and blending both would count its area twice (SMAA's rule).
+    let rows = max(from_top, from_bottom) >= max(from_left, from_right);
+    let w_neg = select(from_left, from_top, rows);
+    let w_pos = select(from_right, from_bottom, rows);
+    let step = select(vec2<i32>(1, 0), vec2<i32>(0, 1), rows);
+    // Weights from both sides can add past 1 on a one-pixel-wide line: then they share it.
+    let k = 1.0 / max(w_neg + w_pos, 1.0);
+    let mixed = c.rgb
+        + k * (w_neg * (sanitize(load0(p - step)).rgb - c.rgb)
+        + w_pos * (sanitize(load0(p + step)).rgb - c.rgb));
+    // Stored, the pass after sees an alpha of 1, not the luma.
+    return vec4<f32>(mixed, select(c.a, 1.0, stored));
+}
