@@ -212,7 +212,7 @@ pub static STUDIES: &[Study] = &[
     Study {
         name: "Anti-aliasing: showcase",
         slug: "antialiasing",
-        about: "The showcase scene tonemapped, errors in sRGB-encoded units: no AA, FXAA, MSAA 2× (where the adapter has it) and 4×, MSAA 4× + FXAA. Time: the whole frame. Modes, not one quality axis: FXAA on top of MSAA trades detail for smoother edges.",
+        about: "The showcase scene tonemapped, errors in sRGB-encoded units: no AA, FXAA, SMAA 1×, MSAA 2× (where the adapter has it) and 4×, MSAA 4× + FXAA or SMAA. Time: the whole frame. Modes, not one quality axis: FXAA on top of MSAA trades detail for smoother edges.",
         truth: "the output supersampled 16× (4 × 4 per pixel)",
         region: "the edge pixels (whose samples differ: edges, wires, highlights)",
         kind: Settings::Methods,
@@ -874,28 +874,25 @@ fn antialiasing(b: &mut Bench, build: fn(&mut World, u32, u32) -> Entity, frame:
     let (world, time) = stepped(world, frame);
     let scene = extract(&world, &time);
     let truth = supersampled(&mut b.renderer, &scene, 0, 4).unwrap();
-    let modes: Vec<(&str, u32, bool)> = [
-        ("none", 1, false),
-        ("FXAA", 1, true),
-        ("MSAA 2×", 2, false),
-        ("MSAA 4×", 4, false),
-        ("MSAA 4× + FXAA", 4, true),
+    // (label, MSAA samples, the filter after the tonemap)
+    let modes: Vec<(&str, u32, Option<PostEffect>)> = [
+        ("none", 1, None),
+        ("FXAA", 1, Some(Fxaa::default().into())),
+        ("SMAA", 1, Some(Smaa::default().into())),
+        ("MSAA 2×", 2, None),
+        ("MSAA 4×", 4, None),
+        ("MSAA 4× + FXAA", 4, Some(Fxaa::default().into())),
+        ("MSAA 4× + SMAA", 4, Some(Smaa::default().into())),
     ]
     .into_iter()
-    .filter(|&(_, msaa, _)| b.renderer.context().msaa_samples(msaa) == msaa)
+    .filter(|(_, msaa, _)| b.renderer.context().msaa_samples(*msaa) == *msaa)
     .collect();
     let mut cases: Vec<Case> = modes
         .iter()
-        .map(|&(_, msaa, fxaa)| {
+        .map(|(_, msaa, filter)| {
             let mut s = scene.clone();
-            s.cameras[0].camera.msaa = msaa;
-            if fxaa {
-                s.cameras[0]
-                    .camera
-                    .post
-                    .effects
-                    .push(Fxaa::default().into());
-            }
+            s.cameras[0].camera.msaa = *msaa;
+            s.cameras[0].camera.post.effects.extend(filter.clone());
             Case::Scene(s)
         })
         .collect();
@@ -903,15 +900,15 @@ fn antialiasing(b: &mut Bench, build: fn(&mut World, u32, u32) -> Entity, frame:
     modes
         .iter()
         .zip(&timed)
-        .map(|(&(label, msaa, fxaa), (gpu_ms, out))| {
+        .map(|((label, msaa, filter), (gpu_ms, out))| {
             let e = aa_error(&truth, out);
             Row {
-                setting: label.into(),
+                setting: (*label).into(),
                 gpu_ms: *gpu_ms,
                 rmse: e.rmse,
                 max: e.max,
                 region_rmse: e.edge_rmse,
-                default: msaa == Camera::default().msaa && !fxaa,
+                default: *msaa == Camera::default().msaa && filter.is_none(),
             }
         })
         .collect()

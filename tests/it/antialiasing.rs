@@ -621,3 +621,75 @@ fn fxaa_reads_a_stored_luma_only_from_the_pass_that_stored_it() {
         .collect();
     assert_eq!(heads, ["fxaa_at_stored_luma", "fxaa_at"], "{plan}");
 }
+
+#[test]
+#[ignore]
+fn smaa_experiment() {
+    let mut r = renderer();
+    for (name, scene, size) in [
+        ("showcase", showcase(30), (W, H)),
+        ("wires", wires(0), (W, H)),
+        ("wires 45", wires(45), (W, H)),
+    ] {
+        let _ = size;
+        let truth = supersampled(&mut r, &scene, 0, 4).unwrap();
+        let frames = r.render(&scene).unwrap();
+        let aliased = r.read_output(frames[0].camera).unwrap();
+        let input = glint::reference::post::Image::from_hdr(&HdrImage {
+            width: W,
+            height: H,
+            pixels: aliased
+                .pixels()
+                .map(|p| {
+                    let l = |c: u8| glint::reference::srgb_to_linear(c as f64 / 255.0) as f32;
+                    [l(p[0]), l(p[1]), l(p[2]), 1.0]
+                })
+                .collect(),
+        });
+        let out = glint::reference::post::smaa(&input, &Smaa::default());
+        let mut img = image::RgbaImage::new(W, H);
+        for (i, p) in out.pixels.iter().enumerate() {
+            let e = |v: f64| {
+                (glint::reference::linear_to_srgb(v.clamp(0.0, 1.0)) * 255.0).round() as u8
+            };
+            img.put_pixel(
+                i as u32 % W,
+                i as u32 / W,
+                image::Rgba([e(p[0]), e(p[1]), e(p[2]), 255]),
+            );
+        }
+        let fx = glint::reference::post::fxaa(&input, &Fxaa::default());
+        let mut fimg = image::RgbaImage::new(W, H);
+        for (i, p) in fx.pixels.iter().enumerate() {
+            let e = |v: f64| {
+                (glint::reference::linear_to_srgb(v.clamp(0.0, 1.0)) * 255.0).round() as u8
+            };
+            fimg.put_pixel(
+                i as u32 % W,
+                i as u32 / W,
+                image::Rgba([e(p[0]), e(p[1]), e(p[2]), 255]),
+            );
+        }
+        let mut sheet = image::RgbaImage::new(W * 4, H);
+        for (i, p) in truth.image.pixels.iter().enumerate() {
+            let e = |v: f32| (glint::reference::linear_to_srgb(v as f64) * 255.0).round() as u8;
+            sheet.put_pixel(
+                i as u32 % W,
+                i as u32 / W,
+                image::Rgba([e(p[0]), e(p[1]), e(p[2]), 255]),
+            );
+        }
+        image::imageops::replace(&mut sheet, &aliased, W as i64, 0);
+        image::imageops::replace(&mut sheet, &fimg, 2 * W as i64, 0);
+        image::imageops::replace(&mut sheet, &img, 3 * W as i64, 0);
+        sheet
+            .save(format!("target/exp-{}.png", name.replace(' ', "")))
+            .unwrap();
+        println!(
+            "EXP {name}: none {:.4} FXAA {:.4} SMAA {:.4}",
+            aa_error(&truth, &aliased).edge_rmse,
+            aa_error(&truth, &fimg).edge_rmse,
+            aa_error(&truth, &img).edge_rmse
+        );
+    }
+}

@@ -111,20 +111,37 @@ fn search(
     (d as f64, h)
 }
 
-/// (∫ max(h, 0), ∫ max(-h, 0)) over a segment of width `w` along which h runs from a to b.
-fn signed_areas(a: f64, b: f64, w: f64) -> (f64, f64) {
-    if a >= 0.0 && b >= 0.0 {
-        return (0.5 * (a + b) * w, 0.0);
-    }
-    if a <= 0.0 && b <= 0.0 {
-        return (0.0, -0.5 * (a + b) * w);
-    }
-    let t = w * a / (a - b);
-    if a > 0.0 {
-        (0.5 * a * t, -0.5 * b * (w - t))
+/// E[max(h + u, 0)] for u uniform in [-s, s] (max(h, 0) for s = 0).
+fn expected_pos(h: f64, s: f64) -> f64 {
+    if h >= s {
+        h
+    } else if h <= -s {
+        0.0
     } else {
-        (0.5 * b * (w - t), -0.5 * a * t)
+        (h + s).powi(2) / (4.0 * s)
     }
+}
+
+/// An antiderivative of [`expected_pos`] in h.
+fn expected_pos_integral(h: f64, s: f64) -> f64 {
+    if h >= s {
+        h * h / 2.0 + s * s / 6.0
+    } else if h <= -s {
+        0.0
+    } else {
+        (h + s).powi(3) / (12.0 * s)
+    }
+}
+
+/// (∫ E max(h, 0), ∫ E max(-h, 0)) over a segment of width `w` along which the line's height
+/// runs linearly from a to b, uncertain by ±s.
+fn expected_areas(a: f64, b: f64, w: f64, s: f64) -> (f64, f64) {
+    if (b - a).abs() < 1e-4 {
+        let m = 0.5 * (a + b);
+        return (expected_pos(m, s) * w, expected_pos(-m, s) * w);
+    }
+    let g = |h: f64| expected_pos_integral(h, s);
+    ((g(b) - g(a)) / (b - a) * w, (g(-b) - g(-a)) / (a - b) * w)
 }
 
 fn line_height(t: f64, h0: f64, h1: f64, len: f64) -> f64 {
@@ -151,20 +168,25 @@ fn edge_weights(
 ) -> (f64, f64) {
     let (d0, h0) = search(e, p, -1, along, n, rows, steps);
     let (d1, h1) = search(e, p, 1, along, n, rows, steps);
-    if h0 == 0.0 && h1 == 0.0 {
-        return (0.0, 0.0);
-    }
     let len = d0 + d1 + 1.0;
+    let s = uncertainty(h0, h1, len);
     let (a, b, mid) = (d0, d0 + 1.0, 0.5 * len);
     let (ha, hb) = (line_height(a, h0, h1, len), line_height(b, h0, h1, len));
     let (across, own) = if h0 != 0.0 && h1 != 0.0 && a < mid && mid < b {
-        let (p0, n0) = signed_areas(ha, 0.0, mid - a);
-        let (p1, n1) = signed_areas(0.0, hb, b - mid);
+        let (p0, n0) = expected_areas(ha, 0.0, mid - a, s);
+        let (p1, n1) = expected_areas(0.0, hb, b - mid, s);
         (p0 + p1, n0 + n1)
     } else {
-        signed_areas(ha, hb, 1.0)
+        expected_areas(ha, hb, 1.0, s)
     };
     (own, across)
+}
+
+/// How far (±) the true line may lie from the reconstructed one: half a pixel where nothing
+/// pins its height (a flat run; the apex of a U), half a pixel over the run's length where its
+/// steps pin it (Z, L: each step is known to half a pixel along the edge).
+fn uncertainty(h0: f64, h1: f64, len: f64) -> f64 {
+    if h0 == h1 { 0.5 } else { 0.5 / len }
 }
 
 /// A weight as the 8-bit unorm weights target holds it.

@@ -113,20 +113,37 @@ fn search_forward(p: vec2<i32>, along: vec2<i32>, n: vec2<i32>, rows: bool, step
     return vec2<f32>(f32(d), h);
 }
 
-// ∫ max(h, 0) and ∫ max(-h, 0) over a segment of width w along which h runs linearly from a
-// to b.
-fn signed_areas(a: f32, b: f32, w: f32) -> vec2<f32> {
-    if a >= 0.0 && b >= 0.0 {
-        return vec2<f32>(0.5 * (a + b) * w, 0.0);
+// E[max(h + u, 0)] for u uniform in [-s, s] (max(h, 0) for s = 0), and an antiderivative in h.
+fn expected_pos(h: f32, s: f32) -> f32 {
+    if h >= s {
+        return h;
     }
-    if a <= 0.0 && b <= 0.0 {
-        return vec2<f32>(0.0, -0.5 * (a + b) * w);
+    if h <= -s {
+        return 0.0;
     }
-    let t = w * a / (a - b);
-    if a > 0.0 {
-        return vec2<f32>(0.5 * a * t, -0.5 * b * (w - t));
+    return (h + s) * (h + s) / (4.0 * s);
+}
+
+fn expected_pos_integral(h: f32, s: f32) -> f32 {
+    if h >= s {
+        return h * h / 2.0 + s * s / 6.0;
     }
-    return vec2<f32>(0.5 * b * (w - t), -0.5 * a * t);
+    if h <= -s {
+        return 0.0;
+    }
+    return (h + s) * (h + s) * (h + s) / (12.0 * s);
+}
+
+// (∫ E max(h, 0), ∫ E max(-h, 0)) over a segment of width w along which the line's height runs
+// linearly from a to b, uncertain by ±s.
+fn expected_areas(a: f32, b: f32, w: f32, s: f32) -> vec2<f32> {
+    if abs(b - a) < 1e-4 {
+        let m = 0.5 * (a + b);
+        return vec2<f32>(expected_pos(m, s), expected_pos(-m, s)) * w;
+    }
+    let pos = (expected_pos_integral(b, s) - expected_pos_integral(a, s)) / (b - a);
+    let neg = (expected_pos_integral(-b, s) - expected_pos_integral(-a, s)) / (a - b);
+    return vec2<f32>(pos, neg) * w;
 }
 
 // The line's height at t along a run of length `len` with end heights h0 and h1.
@@ -138,19 +155,27 @@ fn line_height(t: f32, h0: f32, h1: f32, len: f32) -> f32 {
     return mix(h0, h1, t / len);
 }
 
-// The areas over the pixel [d0, d0 + 1] of a run of length len: (across takes from own, own
-// takes from across).
+// How far (±) the true line may lie from the reconstructed one: half a pixel where nothing pins
+// its height (a flat run, the apex of a U), half a pixel over the run's length where its steps
+// pin it (Z, L: each step is known to half a pixel along the edge).
+fn uncertainty(h0: f32, h1: f32, len: f32) -> f32 {
+    return select(0.5 / len, 0.5, h0 == h1);
+}
+
+// The expected areas over the pixel [d0, d0 + 1] of a run of length len: (across takes from
+// own, own takes from across).
 fn pixel_areas(d0: f32, h0: f32, h1: f32, len: f32) -> vec2<f32> {
     let a = d0;
     let b = d0 + 1.0;
     let mid = 0.5 * len;
+    let s = uncertainty(h0, h1, len);
     let ha = line_height(a, h0, h1, len);
     let hb = line_height(b, h0, h1, len);
     // A line that bends at the middle of the run is two segments over the pixel there.
     if h0 != 0.0 && h1 != 0.0 && a < mid && mid < b {
-        return signed_areas(ha, 0.0, mid - a) + signed_areas(0.0, hb, b - mid);
+        return expected_areas(ha, 0.0, mid - a, s) + expected_areas(0.0, hb, b - mid, s);
     }
-    return signed_areas(ha, hb, 1.0);
+    return expected_areas(ha, hb, 1.0, s);
 }
 
 // The weights of the edge along `along` at p's side facing -n: (own from across, across from
@@ -158,9 +183,6 @@ fn pixel_areas(d0: f32, h0: f32, h1: f32, len: f32) -> vec2<f32> {
 fn edge_weights(p: vec2<i32>, along: vec2<i32>, n: vec2<i32>, rows: bool, steps: u32) -> vec2<f32> {
     let back = search_back(p, along, n, rows, steps);
     let forward = search_forward(p, along, n, rows, steps);
-    if back.y == 0.0 && forward.y == 0.0 {
-        return vec2<f32>(0.0);
-    }
     return pixel_areas(back.x, back.y, forward.y, back.x + forward.x + 1.0).yx;
 }
 
