@@ -5,7 +5,7 @@
 //!
 //! Rows: the floor (a full-screen copy; a full-screen pass of scene A's 9 lights with the light
 //! data as shader constants, and the same with the light data in a uniform array), scene A
-//! `plain` and `full`, the showcase (without AA, with MSAA 4×, with FXAA), and 100 / 1,000 /
+//! `plain` and `full`, the showcase (without AA, with MSAA 4×, with FXAA, with SMAA), and 100 / 1,000 /
 //! 10,000 moving cubes at 64×64 (CPU ms of step + extract + render submit, and GPU ms). Each
 //! figure is the median over rounds; ratios are to the floor of the same run.
 //!
@@ -153,7 +153,7 @@ struct Budget {
 /// The budgets of issue 23. Motion blur's tile passes and the copy its still tiles make are
 /// allowed half a copy; a tile that gathers may cost up to 8 copies' worth (16 samples, about 16
 /// sampler taps a pixel: 8.9 copies on lavapipe by the floor probe), in proportion to its share.
-const BUDGETS: [Budget; 8] = [
+const BUDGETS: [Budget; 9] = [
     Budget {
         what: "lit pass",
         prefix: "lit",
@@ -190,6 +190,13 @@ const BUDGETS: [Budget; 8] = [
         per_gather: 0.0,
     },
     Budget {
+        what: "SMAA, all passes",
+        prefix: "smaa",
+        unit: Unit::Copies,
+        fixed: 2.0,
+        per_gather: 0.0,
+    },
+    Budget {
         what: "MSAA resolve",
         prefix: "msaa resolve",
         unit: Unit::Copies,
@@ -219,17 +226,14 @@ fn scene_a(full: bool) -> World {
     world
 }
 
-fn showcase(msaa: u32, fxaa: bool) -> World {
+/// The showcase with `msaa` samples and `filter` (FXAA, SMAA) at the end of its stack.
+fn showcase(msaa: u32, filter: Option<glint::scene::post::PostEffect>) -> World {
     let mut world = World::new();
     let camera = glint::scenes::showcase(&mut world, 1280, 720);
     if let Ok(mut cam) = world.get::<&mut Camera>(camera) {
         cam.post = glint::showcase::post_stack();
         cam.msaa = msaa;
-        if fxaa {
-            cam.post
-                .effects
-                .push(glint::scene::post::Fxaa::default().into());
-        }
+        cam.post.effects.extend(filter);
     }
     world
 }
@@ -326,11 +330,16 @@ fn main() {
         only.as_ref()
             .is_none_or(|o| o.iter().any(|w| name.contains(w.as_str())))
     };
-    let builders: [Row; 7] = [
+    let builders: [Row; 8] = [
         ("scene A full", || scene_a(true)),
-        ("showcase", || showcase(1, false)),
-        ("showcase, MSAA 4×", || showcase(4, false)),
-        ("showcase, FXAA", || showcase(1, true)),
+        ("showcase", || showcase(1, None)),
+        ("showcase, MSAA 4×", || showcase(4, None)),
+        ("showcase, FXAA", || {
+            showcase(1, Some(glint::scene::post::Fxaa::default().into()))
+        }),
+        ("showcase, SMAA", || {
+            showcase(1, Some(glint::scene::post::Smaa::default().into()))
+        }),
         ("100 cubes (64×64)", || cubes(100)),
         ("1,000 cubes (64×64)", || cubes(1_000)),
         ("10,000 cubes (64×64)", || cubes(10_000)),
@@ -375,7 +384,7 @@ fn main() {
     }
     if wanted("no shadows") {
         // What the showcase's shadows cost its lit pass: the same frame with no light casting.
-        let mut world = showcase(1, false);
+        let mut world = showcase(1, None);
         for light in world.query_mut::<&mut DirectionalLight>() {
             light.shadows = None;
         }
@@ -389,7 +398,7 @@ fn main() {
     }
     if wanted("no sky") {
         // What the showcase's sky and spot light cost: the same frame without either.
-        let mut world = showcase(1, false);
+        let mut world = showcase(1, None);
         let extra: Vec<Entity> = world
             .query::<(Entity, Option<&Environment>, Option<&SpotLight>)>()
             .iter()
@@ -408,12 +417,12 @@ fn main() {
                 .map(|(entity, _)| entity)
                 .collect()
         };
-        let mut world = showcase(1, false);
+        let mut world = showcase(1, None);
         for entity in spots_of(&world) {
             world.despawn(entity).unwrap();
         }
         // The sky's light without its skybox: what lighting by it costs the geometry.
-        let mut lit_only = showcase(1, false);
+        let mut lit_only = showcase(1, None);
         for entity in spots_of(&lit_only) {
             lit_only.despawn(entity).unwrap();
         }
@@ -433,7 +442,7 @@ fn main() {
         // every light, as before the clusters.
         for (name, world) in [
             ("scene A plain, every light", scene_a(false)),
-            ("showcase, every light", showcase(1, false)),
+            ("showcase, every light", showcase(1, None)),
         ] {
             let mut case = Case::new(name, world);
             case.app.renderer.set_light_clusters(None);

@@ -111,26 +111,17 @@ fn search(
     (d as f64, h)
 }
 
-/// E[max(h + u, 0)] for u uniform in [-s, s] (max(h, 0) for s = 0).
+/// E[max(h + u, 0)] for u uniform in [-s, s], s > 0.
 fn expected_pos(h: f64, s: f64) -> f64 {
-    if h >= s {
-        h
-    } else if h <= -s {
-        0.0
-    } else {
-        (h + s).powi(2) / (4.0 * s)
-    }
+    let c = (h + s).clamp(0.0, 2.0 * s);
+    c * c / (4.0 * s) + (h - s).max(0.0)
 }
 
 /// An antiderivative of [`expected_pos`] in h.
 fn expected_pos_integral(h: f64, s: f64) -> f64 {
-    if h >= s {
-        h * h / 2.0 + s * s / 6.0
-    } else if h <= -s {
-        0.0
-    } else {
-        (h + s).powi(3) / (12.0 * s)
-    }
+    let c = (h + s).clamp(0.0, 2.0 * s);
+    let m = h.max(s);
+    c * c * c / (12.0 * s) + 0.5 * (m * m - s * s)
 }
 
 /// (∫ E max(h, 0), ∫ E max(-h, 0)) over a segment of width `w` along which the line's height

@@ -17,27 +17,51 @@
 // Blend (t0 = colour, t1 = weights): each pixel mixes in its two neighbours along the axis
 // whose edges weigh more, by the weights of the edges between them.
 
-fn smaa_luma(p: vec2<i32>, stored: bool) -> f32 {
+// The lumas the edges need: this pixel's, its left and top neighbours', their left and top
+// neighbours', and its right and bottom neighbours'. Stored in alpha, four gathers of 2×2 blocks
+// fetch them (gather order: x (0, 1), y (1, 1), z (1, 0), w (0, 0) of the block).
+struct Lumas {
+    here: f32,
+    left: f32,
+    top: f32,
+    right: f32,
+    bottom: f32,
+    left_left: f32,
+    top_top: f32,
+}
+
+fn lumas(pos: vec2<f32>, stored: bool) -> Lumas {
     if stored {
-        return load0(p).a;
+        let size = vec2<f32>(textureDimensions(t0));
+        let up_left = textureGather(3, t0, linear_clamp, (pos - 0.5) / size);
+        let down_right = textureGather(3, t0, linear_clamp, (pos + 0.5) / size);
+        let left = textureGather(3, t0, linear_clamp, (pos - vec2<f32>(1.5, 0.5)) / size);
+        let top = textureGather(3, t0, linear_clamp, (pos - vec2<f32>(0.5, 1.5)) / size);
+        return Lumas(up_left.y, up_left.x, up_left.z, down_right.z, down_right.x, left.x, top.z);
     }
-    return fxaa_luma(load0(p));
+    let p = vec2<i32>(pos);
+    return Lumas(
+        fxaa_luma(load0(p)),
+        fxaa_luma(load0(p + vec2<i32>(-1, 0))),
+        fxaa_luma(load0(p + vec2<i32>(0, -1))),
+        fxaa_luma(load0(p + vec2<i32>(1, 0))),
+        fxaa_luma(load0(p + vec2<i32>(0, 1))),
+        fxaa_luma(load0(p + vec2<i32>(-2, 0))),
+        fxaa_luma(load0(p + vec2<i32>(0, -2))),
+    );
 }
 
 fn edges_at(pos: vec2<f32>, stored: bool) -> vec4<f32> {
     let params = smaa_params(0u);
-    let p = vec2<i32>(pos);
-    let l = smaa_luma(p, stored);
-    let left = smaa_luma(p + vec2<i32>(-1, 0), stored);
-    let top = smaa_luma(p + vec2<i32>(0, -1), stored);
-    let delta = abs(vec2<f32>(l - left, l - top));
+    let l = lumas(pos, stored);
+    let delta = abs(vec2<f32>(l.here - l.left, l.here - l.top));
     // Steps beside the two: this pixel's right and bottom, the left neighbour's left, the top
     // neighbour's top.
-    let right = abs(l - smaa_luma(p + vec2<i32>(1, 0), stored));
-    let bottom = abs(l - smaa_luma(p + vec2<i32>(0, 1), stored));
-    let left_left = abs(left - smaa_luma(p + vec2<i32>(-2, 0), stored));
-    let top_top = abs(top - smaa_luma(p + vec2<i32>(0, -2), stored));
-    let strongest = max(max(max(delta.x, delta.y), max(right, bottom)), max(left_left, top_top));
+    let beside = max(
+        max(abs(l.here - l.right), abs(l.here - l.bottom)),
+        max(abs(l.left - l.left_left), abs(l.top - l.top_top)),
+    );
+    let strongest = max(max(delta.x, delta.y), beside);
     let edge = delta >= vec2<f32>(params.threshold) & delta * params.local_contrast >= vec2<f32>(strongest);
     return vec4<f32>(select(vec2<f32>(0.0), vec2<f32>(1.0), edge), 0.0, 0.0);
 }
@@ -113,37 +137,28 @@ fn search_forward(p: vec2<i32>, along: vec2<i32>, n: vec2<i32>, rows: bool, step
     return vec2<f32>(f32(d), h);
 }
 
-// E[max(h + u, 0)] for u uniform in [-s, s] (max(h, 0) for s = 0), and an antiderivative in h.
+// E[max(h + u, 0)] for u uniform in [-s, s] (s > 0), and an antiderivative in h, without
+// branches (a branch costs its body on lavapipe whether taken or not): c is h + s clamped to
+// the interval where the expectation is a parabola; past it the line is certainly above 0.
 fn expected_pos(h: f32, s: f32) -> f32 {
-    if h >= s {
-        return h;
-    }
-    if h <= -s {
-        return 0.0;
-    }
-    return (h + s) * (h + s) / (4.0 * s);
+    let c = clamp(h + s, 0.0, 2.0 * s);
+    return c * c / (4.0 * s) + max(h - s, 0.0);
 }
 
 fn expected_pos_integral(h: f32, s: f32) -> f32 {
-    if h >= s {
-        return h * h / 2.0 + s * s / 6.0;
-    }
-    if h <= -s {
-        return 0.0;
-    }
-    return (h + s) * (h + s) * (h + s) / (12.0 * s);
+    let c = clamp(h + s, 0.0, 2.0 * s);
+    let m = max(h, s);
+    return c * c * c / (12.0 * s) + 0.5 * (m * m - s * s);
 }
 
 // (∫ E max(h, 0), ∫ E max(-h, 0)) over a segment of width w along which the line's height runs
 // linearly from a to b, uncertain by ±s.
 fn expected_areas(a: f32, b: f32, w: f32, s: f32) -> vec2<f32> {
-    if abs(b - a) < 1e-4 {
-        let m = 0.5 * (a + b);
-        return vec2<f32>(expected_pos(m, s), expected_pos(-m, s)) * w;
-    }
+    let m = 0.5 * (a + b);
+    let flat = vec2<f32>(expected_pos(m, s), expected_pos(-m, s));
     let pos = (expected_pos_integral(b, s) - expected_pos_integral(a, s)) / (b - a);
     let neg = (expected_pos_integral(-b, s) - expected_pos_integral(-a, s)) / (a - b);
-    return vec2<f32>(pos, neg) * w;
+    return select(vec2<f32>(pos, neg), flat, abs(b - a) < 1e-4) * w;
 }
 
 // The line's height at t along a run of length `len` with end heights h0 and h1.
