@@ -437,7 +437,7 @@ fn smaa_keeps_extreme_texels_finite_and_leaves_flat_images_alone() {
     keeps_extreme_texels_finite_and_leaves_flat_images_alone(Smaa::default().into());
 }
 
-/// SMAA's targets (its edges and weights, 8 bits) and passes exist only while it is in the
+/// SMAA's targets (its edges, weights and edge tiles, 8 bits) and passes exist only while it is in the
 /// stack, and its blend leads the closing pass.
 #[test]
 fn smaa_plans_its_targets_only_when_on() {
@@ -449,14 +449,15 @@ fn smaa_plans_its_targets_only_when_on() {
     assert!(!names(&without).contains(&"smaa edges"), "{without}");
     assert!(names(&with).contains(&"smaa edges"), "{with}");
     assert!(names(&with).contains(&"smaa weights"), "{with}");
-    // Two bytes of edges and four of weights a pixel.
+    // Two bytes of edges and four of weights a pixel, two bytes per 8 × 8 tile.
     let smaa_bytes: u64 = with
         .targets
         .iter()
         .filter(|t| t.name.starts_with("smaa"))
         .map(|t| t.bytes())
         .sum();
-    assert_eq!(smaa_bytes, 6 * u64::from(W * H), "{with}");
+    let tiles = u64::from(W.div_ceil(8) * H.div_ceil(8));
+    assert_eq!(smaa_bytes, 6 * u64::from(W * H) + 2 * tiles, "{with}");
     let shown = with.to_string();
     println!("{shown}");
     assert!(shown.contains("smaa blend → clamp, sRGB"), "{shown}");

@@ -1,6 +1,7 @@
-//! SMAA 1×: three passes. Edge detection writes two flags per pixel (an edge at its left side,
-//! one at its top) into a small target; the blending-weight pass follows each edge from every
-//! pixel on it to the edge's ends and turns the shape found there into the area the
+//! SMAA 1×: four passes. Edge detection writes two flags per pixel (an edge at its left side,
+//! one at its top) into a small target, and a pass at 1/8 size marks the tiles that hold one;
+//! the blending-weight pass, drawn tile by tile, follows each edge from every pixel on it to the
+//! edge's ends and turns the shape found there into the area the
 //! reconstructed line covers; the neighbourhood blend mixes each pixel with the neighbours
 //! those areas name, and leads the fused pass after it (so `…, Tonemap, Smaa` closes the frame
 //! in that pass).
@@ -10,12 +11,14 @@
 //! and on lavapipe a few multiplies cost less than the fetch. `smaa` in glint-reference is the
 //! same, term for term, in f64.
 
+use glam::UVec2;
 use glint_scene::post::Smaa;
 
 use super::params::post_params;
-use super::{Composer, ParamContext, PassEffect, Shader};
+use super::{Composer, ParamContext, PassEffect, Shader, Tiles};
 
-/// The owner name of its private targets: the edges (0) and the blending weights (1).
+/// The owner name of its private targets: the edges (0), the blending weights (1) and the
+/// tiles with edges (2).
 pub const TARGETS: &str = "smaa";
 
 /// The edge flags: r an edge at the pixel's left side, g at its top.
@@ -23,6 +26,10 @@ pub const EDGES_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg8Unorm;
 /// The blending weights, 8 bits each as in SMAA: r how much the pixel takes from the one above
 /// it, g how much the one above takes from it, b and a the same with the pixel to its left.
 pub const WEIGHTS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// The tiles of the weights pass, in pixels: a tile without an edge pixel draws zeros (on
+/// lavapipe only a separate draw skips work; a branch costs its body whether taken or not).
+pub const TILE: u32 = 8;
 
 const SMAA: Shader = Shader {
     name: "smaa",
@@ -38,6 +45,8 @@ post_params! {
         local_contrast: f32,
         /// Pixels searched each way along an edge.
         search_steps: u32,
+        /// The weights pass's tile size, in pixels.
+        tile_size: u32,
     }
 }
 
@@ -69,14 +78,29 @@ impl PassEffect for Smaa {
             vec![input],
             edges,
         );
+        let tiles = UVec2::new(size.x.div_ceil(TILE), size.y.div_ceil(TILE));
+        let edge_tiles = c.private_in(TARGETS, 2, "smaa edge tiles", EDGES_FORMAT, tiles);
+        c.fixed(
+            "smaa edge tiles",
+            index,
+            (SMAA, "fs_edge_tiles"),
+            0,
+            vec![edges],
+            edge_tiles,
+        );
         c.fixed(
             "smaa weights",
             index,
             (SMAA, "fs_weights"),
             0,
-            vec![edges],
+            vec![edges, edge_tiles],
             weights,
         );
+        c.tiled(Tiles {
+            size: TILE,
+            cheap: "fs_no_weights",
+            middle: None,
+        });
         c.per_pixel_tail("smaa blend", index, (SMAA, blend), 0, vec![input, weights]);
     }
 
@@ -86,6 +110,7 @@ impl PassEffect for Smaa {
             threshold: self.threshold(),
             local_contrast: self.local_contrast(),
             search_steps: self.search_steps(),
+            tile_size: TILE,
         }
     }
 }

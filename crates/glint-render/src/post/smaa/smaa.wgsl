@@ -5,7 +5,7 @@
 // `local_contrast` times as strong (local contrast adaptation: of a double edge only the
 // stronger counts).
 //
-// Weights (t0 = edges): from a pixel with an edge at its top, walk left and right along the
+// Weights (t0 = edges, t1 = edge tiles): from a pixel with an edge at its top, walk left and right along the
 // edge until it ends or an edge crosses it. At each end the crossing edge says where the
 // aliased step goes: into the pixel's own row (the line there is half a pixel on this side),
 // into the row across (half a pixel on that side), or nowhere (on the edge). The reconstructed
@@ -74,6 +74,33 @@ fn fs_edges(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 @fragment
 fn fs_edges_stored_luma(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     return edges_at(pos.xy, true);
+}
+
+// Edge tiles (t0 = edges): 1 where a pixel of the tile has an edge. One bilinear tap at the
+// centre of each 2×2 block is the mean of its four flags, non-zero where any is set.
+@fragment
+fn fs_edge_tiles(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    let t = i32(smaa_params(0u).tile_size);
+    let base = vec2<i32>(pos.xy) * t;
+    var any = 0.0;
+    for (var y = 0; y < t; y = y + 2) {
+        for (var x = 0; x < t; x = x + 2) {
+            let e = sample0(vec2<f32>(base + vec2<i32>(x, y)) + 1.0);
+            any = max(any, e.r + e.g);
+        }
+    }
+    return vec4<f32>(select(0.0, 1.0, any > 0.0), 0.0, 0.0, 0.0);
+}
+
+// The weights pass is drawn tile by tile (tiles.wgsl): tiles without an edge take the cheap
+// entry, which writes the zero weights every pixel of theirs would get.
+fn tile_class(tile: vec2<i32>) -> u32 {
+    return select(0u, 2u, load1(tile).x > 0.5);
+}
+
+@fragment
+fn fs_no_weights(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
+    return vec4<f32>(0.0);
 }
 
 fn inside(q: vec2<i32>) -> bool {
