@@ -238,6 +238,17 @@ fn showcase(msaa: u32, filter: Option<glint::scene::post::PostEffect>) -> World 
     world
 }
 
+/// The game's arena as it plays, with `msaa` samples and `filter` at the end of its stack.
+fn arena(msaa: u32, filter: Option<glint::scene::post::PostEffect>) -> World {
+    let mut world = World::new();
+    let camera = glint::app::demos::arena::build(&mut world, 1280, 720);
+    if let Ok(mut cam) = world.get::<&mut Camera>(camera) {
+        cam.msaa = msaa;
+        cam.post.effects.extend(filter);
+    }
+    world
+}
+
 /// A row's goal in floors F (issue 23), where it has one.
 fn row_goal(name: &str) -> Option<f64> {
     match name {
@@ -330,7 +341,7 @@ fn main() {
         only.as_ref()
             .is_none_or(|o| o.iter().any(|w| name.contains(w.as_str())))
     };
-    let builders: [Row; 8] = [
+    let builders: [Row; 11] = [
         ("scene A full", || scene_a(true)),
         ("showcase", || showcase(1, None)),
         ("showcase, MSAA 4×", || showcase(4, None)),
@@ -339,6 +350,11 @@ fn main() {
         }),
         ("showcase, SMAA", || {
             showcase(1, Some(glint::scene::post::Smaa::default().into()))
+        }),
+        ("arena", || arena(1, None)),
+        ("arena, MSAA 4×", || arena(4, None)),
+        ("arena, SMAA", || {
+            arena(1, Some(glint::scene::post::Smaa::default().into()))
         }),
         ("100 cubes (64×64)", || cubes(100)),
         ("1,000 cubes (64×64)", || cubes(1_000)),

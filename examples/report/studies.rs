@@ -228,6 +228,15 @@ pub static STUDIES: &[Study] = &[
         run: |b| antialiasing(b, glint::scenes::wires, 40),
     },
     Study {
+        name: "Anti-aliasing: arena",
+        slug: "antialiasing_arena",
+        about: "The same on the game's arena (its walls, pillars and ship from above): which mode the game uses is chosen here.",
+        truth: "the output supersampled 16× (4 × 4 per pixel)",
+        region: "the edge pixels (whose samples differ: edges, wires, highlights)",
+        kind: Settings::Methods,
+        run: |b| antialiasing(b, glint::app::demos::arena::build, 30),
+    },
+    Study {
         name: "Environment lighting",
         slug: "environment",
         about: "Five spheres (diffuse; shininess 1, 30, 400, 5000) on a plane lit by the project's sky alone: the irradiance's spherical-harmonic order, the prefiltered cube's size (its levels follow: down to 2² faces) and its prefilter samples per texel. Time: the prefilter, paid once when the environment changes (a frame costs the same at every setting).",

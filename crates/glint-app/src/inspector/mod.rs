@@ -504,6 +504,64 @@ impl CameraSettings {
     }
 }
 
+/// The anti-aliasing filter at the end of a camera's stack (beside its MSAA, a camera setting):
+/// the inspector switches between them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AaFilter {
+    /// Neither FXAA nor SMAA is on.
+    None,
+    /// FXAA.
+    Fxaa,
+    /// SMAA 1×.
+    Smaa,
+}
+
+impl AaFilter {
+    /// Its name in the inspector.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::Fxaa => "FXAA",
+            Self::Smaa => "SMAA",
+        }
+    }
+
+    /// The filter `effects` run, and its index: the last enabled FXAA or SMAA.
+    pub fn of(effects: &[PostEffect]) -> (Self, Option<usize>) {
+        effects
+            .iter()
+            .enumerate()
+            .rev()
+            .filter(|(_, e)| e.enabled())
+            .find_map(|(i, e)| match e {
+                PostEffect::Fxaa(_) => Some((Self::Fxaa, Some(i))),
+                PostEffect::Smaa(_) => Some((Self::Smaa, Some(i))),
+                _ => None,
+            })
+            .unwrap_or((Self::None, None))
+    }
+
+    /// The edit that makes `effects` run `to` instead of what they run: the filter replaced in
+    /// place (at its defaults), removed, or added at the end; none where it already runs.
+    pub fn switch(effects: &[PostEffect], to: Self) -> Option<StackEdit> {
+        let (now, at) = Self::of(effects);
+        if now == to {
+            return None;
+        }
+        let effect: Option<PostEffect> = match to {
+            Self::None => None,
+            Self::Fxaa => Some(glint_scene::post::Fxaa::default().into()),
+            Self::Smaa => Some(glint_scene::post::Smaa::default().into()),
+        };
+        Some(match (at, effect) {
+            (Some(i), Some(e)) => StackEdit::Set(i, e),
+            (Some(i), None) => StackEdit::Remove(i),
+            (None, Some(e)) => StackEdit::Add(e),
+            (None, None) => return None,
+        })
+    }
+}
+
 /// A change to a post stack, by effect index.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StackEdit {
@@ -1013,6 +1071,18 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
                 ui.selectable_value(&mut view.msaa, n, format!("{n}×"));
             }
         });
+    let (filter, _) = AaFilter::of(&camera.post.effects);
+    let mut wanted = filter;
+    egui::ComboBox::from_label("anti-aliasing filter")
+        .selected_text(wanted.name())
+        .show_ui(ui, |ui| {
+            for f in [AaFilter::None, AaFilter::Fxaa, AaFilter::Smaa] {
+                ui.selectable_value(&mut wanted, f, f.name());
+            }
+        });
+    if let Some(edit) = AaFilter::switch(&camera.post.effects, wanted) {
+        edits.push(Edit::Stack(entity, edit));
+    }
     ambient_occlusion_ui(ui, &mut view.ambient_occlusion);
     ui.label(format!(
         "{} post effects (edit below)",
@@ -1043,7 +1113,44 @@ fn ambient_occlusion_ui(ui: &mut egui::Ui, ao: &mut Option<glint_scene::AmbientO
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glint_scene::post::{Bloom, Greyscale, Sepia, Vignette};
+    use glint_scene::post::{Bloom, Fxaa, Greyscale, Sepia, Smaa, Tonemap, Vignette};
+
+    #[test]
+    fn the_anti_aliasing_filter_switches_in_place() {
+        let mut effects: Vec<PostEffect> = vec![Tonemap::default().into()];
+        assert_eq!(AaFilter::of(&effects), (AaFilter::None, None));
+        assert_eq!(AaFilter::switch(&effects, AaFilter::None), None);
+        for (to, at) in [
+            (AaFilter::Smaa, 1),
+            (AaFilter::Fxaa, 1),
+            (AaFilter::Smaa, 1),
+        ] {
+            let edit = AaFilter::switch(&effects, to).unwrap();
+            assert!(apply_to_stack(&mut effects, edit));
+            assert_eq!(AaFilter::of(&effects), (to, Some(at)));
+            assert_eq!(effects.len(), 2, "{effects:?}");
+        }
+        effects.push(Greyscale::default().into());
+        let edit = AaFilter::switch(&effects, AaFilter::None).unwrap();
+        assert!(apply_to_stack(&mut effects, edit));
+        assert_eq!(AaFilter::of(&effects), (AaFilter::None, None));
+        assert!(matches!(
+            effects[..],
+            [PostEffect::Tonemap(_), PostEffect::Greyscale(_)]
+        ));
+        // A disabled filter does not count; switching on adds one at the end.
+        effects.insert(
+            1,
+            Fxaa {
+                enabled: false,
+                ..Default::default()
+            }
+            .into(),
+        );
+        assert_eq!(AaFilter::of(&effects).0, AaFilter::None);
+        let edit = AaFilter::switch(&effects, AaFilter::Smaa).unwrap();
+        assert_eq!(edit, StackEdit::Add(Smaa::default().into()));
+    }
 
     #[test]
     fn the_ui_fonts_have_every_symbol_the_inspector_draws() {

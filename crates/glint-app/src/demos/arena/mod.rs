@@ -193,6 +193,11 @@ pub fn build(world: &mut World, width: u32, height: u32) -> Entity {
         ]),
         // The arena's walls and pillars ground the ships and pickups near them.
         ambient_occlusion: Some(AmbientOcclusion::default()),
+        // MSAA 4× by the report's "Anti-aliasing: arena" study and the bench's arena rows: at
+        // 640×360 its edge error is 4.6e-2 against SMAA's 6.9e-2 and FXAA's 8.1e-2, and in the
+        // whole game frame at 1280×720 it costs about what SMAA does (+58 ms and +53 ms on
+        // lavapipe over 142 ms; far less on a GPU, where MSAA is the hardware's).
+        msaa: 4,
         ..Camera::default().with_size(width, height)
     };
     let camera = world.spawn((
