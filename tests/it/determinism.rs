@@ -160,7 +160,11 @@ fn a_history_effect_renders_its_warm_up_before_the_written_frame() {
         (image, app.frames_rendered())
     };
     let (every, _) = run(RenderSchedule::every(STEPS));
-    let (warm, warm_count) = run(RenderSchedule::last_of(&trail_world(0.6), STEPS));
+    let (warm, warm_count) = run(RenderSchedule::last_of(
+        &trail_world(0.6),
+        1.0 / 60.0,
+        STEPS,
+    ));
     assert_eq!(
         warm_count, 29,
         "0.6^28 < 2^-20: 28 warm-up frames and the written one"

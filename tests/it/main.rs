@@ -8,6 +8,7 @@ mod common;
 mod allocations;
 mod antialiasing;
 mod app;
+mod auto_exposure;
 mod bloom_dof;
 mod determinism;
 mod docs;

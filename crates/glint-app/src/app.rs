@@ -290,7 +290,7 @@ impl App {
         let schedule = if self.inspector.visible {
             RenderSchedule::every(steps)
         } else {
-            RenderSchedule::last_of(&self.world, steps)
+            RenderSchedule::last_of(&self.world, self.time.dt(), steps)
         };
         self.run_schedule(renderer, schedule)
     }
@@ -314,7 +314,7 @@ impl App {
             },
         };
         let range = shard.range(steps);
-        let history = crate::headless::history_frames(&self.world);
+        let history = crate::headless::history_frames(&self.world, self.time.dt());
         if self.options.shard.is_some() {
             println!(
                 "shard {}/{} (index from {}): frames {}..={} of {steps}",

@@ -40,9 +40,10 @@ impl RenderSchedule {
         }
     }
 
-    /// [`RenderSchedule::last`] with the longest warm-up any camera of `world` needs.
-    pub fn last_of(world: &World, steps: u64) -> Self {
-        Self::last(steps, history_frames(world))
+    /// [`RenderSchedule::last`] with the longest warm-up any camera of `world` needs at a
+    /// fixed step of `dt` seconds.
+    pub fn last_of(world: &World, dt: f64, steps: u64) -> Self {
+        Self::last(steps, history_frames(world, dt))
     }
 
     /// Whether the frame after step `step` (from 0) is rendered.
@@ -69,12 +70,13 @@ impl RenderSchedule {
     }
 }
 
-/// The longest warm-up any camera's stack needs ([`glint_scene::PostStack::history_frames`]).
-pub fn history_frames(world: &World) -> u64 {
+/// The longest warm-up any camera's stack needs at a fixed step of `dt` seconds
+/// ([`glint_scene::PostStack::history_frames`]).
+pub fn history_frames(world: &World, dt: f64) -> u64 {
     world
         .query::<&Camera>()
         .iter()
-        .map(|camera| camera.post.history_frames())
+        .map(|camera| camera.post.history_frames(dt))
         .max()
         .unwrap_or(0)
 }
@@ -174,13 +176,19 @@ mod tests {
     fn the_warm_up_follows_the_longest_history_in_the_world() {
         let mut world = World::new();
         world.spawn((Camera::default(),));
-        assert_eq!(RenderSchedule::last_of(&world, 60).rendered(), 1);
+        assert_eq!(
+            RenderSchedule::last_of(&world, 1.0 / 60.0, 60).rendered(),
+            1
+        );
         let trail = Camera {
             post: PostStack::new([Afterimage::default().into(), Tonemap::default().into()]),
             ..Default::default()
         };
         world.spawn((trail,));
-        assert_eq!(history_frames(&world), 28);
-        assert_eq!(RenderSchedule::last_of(&world, 60).rendered(), 29);
+        assert_eq!(history_frames(&world, 1.0 / 60.0), 28);
+        assert_eq!(
+            RenderSchedule::last_of(&world, 1.0 / 60.0, 60).rendered(),
+            29
+        );
     }
 }

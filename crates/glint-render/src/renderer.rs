@@ -747,18 +747,32 @@ impl Renderer {
 }
 
 fn read_hdr(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<HdrImage, RenderError> {
+    use wgpu::TextureFormat as F;
     let bytes = read_texture(&ctx.device, &ctx.queue, texture)?;
-    let halves: &[half::f16] = bytemuck::cast_slice(&bytes);
-    // Rgba16Float targets (the velocity target among them); a two-channel target's others
-    // read as 0.
-    let channels = if texture.format() == wgpu::TextureFormat::Rg16Float {
-        2
-    } else {
-        4
+    // Rgba16Float targets (the velocity target among them), two-channel ones and the 32-bit
+    // float targets (auto exposure's); the channels a target lacks read as 0.
+    let texels: Vec<Vec<f32>> = match texture.format() {
+        F::R32Float | F::Rgba32Float => {
+            let channels = if texture.format() == F::R32Float {
+                1
+            } else {
+                4
+            };
+            let floats: &[f32] = bytemuck::cast_slice(&bytes);
+            floats.chunks_exact(channels).map(<[f32]>::to_vec).collect()
+        }
+        format => {
+            let channels = if format == F::Rg16Float { 2 } else { 4 };
+            let halves: &[half::f16] = bytemuck::cast_slice(&bytes);
+            halves
+                .chunks_exact(channels)
+                .map(|c| c.iter().map(|v| v.to_f32()).collect())
+                .collect()
+        }
     };
-    let pixels = halves
-        .chunks_exact(channels)
-        .map(|c| std::array::from_fn(|i| c.get(i).map_or(0.0, |v| v.to_f32())))
+    let pixels = texels
+        .iter()
+        .map(|c| std::array::from_fn(|i| c.get(i).copied().unwrap_or(0.0)))
         .collect();
     Ok(HdrImage {
         width: texture.width(),

@@ -107,7 +107,7 @@ impl Headless {
         if steps == 0 {
             written = Some(self.render_first_camera()?);
         } else {
-            RenderSchedule::last_of(&self.world, steps).run(|_, render| {
+            RenderSchedule::last_of(&self.world, self.time.dt(), steps).run(|_, render| {
                 self.step(&mut update);
                 if render {
                     written = Some(self.render_first_camera()?);

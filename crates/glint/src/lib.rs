@@ -54,10 +54,10 @@ pub mod prelude {
     pub use glint_render::{Frame, FramePlan, RenderError, Renderer};
     pub use glint_scene::lut::Lut3d;
     pub use glint_scene::post::{
-        Afterimage, Bloom, BloomBlend, BoxBlur, ColorCorrection, ColorGrade, ColorReplace,
-        CustomEffect, DepthOfField, EdgeDetect, Exposure, FilmGrain, Fxaa, GaussianBlur, Greyscale,
-        KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Smaa, Tonemap, TonemapOperator,
-        Vignette,
+        Afterimage, AutoExposure, Bloom, BloomBlend, BoxBlur, ColorCorrection, ColorGrade,
+        ColorReplace, CustomEffect, DepthOfField, EdgeDetect, Exposure, FilmGrain, Fxaa,
+        GaussianBlur, Greyscale, KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Smaa,
+        Tonemap, TonemapOperator, Vignette,
     };
     pub use glint_scene::{
         AlphaMode, AmbientLight, AmbientOcclusion, AnimationPlayer, Camera, Children,

@@ -276,6 +276,26 @@ impl Inspect for Smaa {
     }
 }
 
+impl Inspect for AutoExposure {
+    fn inspect(&mut self, ui: &mut Ui) {
+        slider(
+            ui,
+            "compensation (stops)",
+            &mut self.compensation,
+            -4.0..=4.0,
+        );
+        slider(ui, "speed up (/s)", &mut self.speed_up, 0.0..=10.0);
+        slider(ui, "speed down (/s)", &mut self.speed_down, 0.0..=10.0);
+        slider(ui, "low percentile", &mut self.low_percentile, 0.0..=0.98);
+        slider(ui, "high percentile", &mut self.high_percentile, 0.01..=1.0);
+        slider(ui, "darkest (stops)", &mut self.min_stops, -32.0..=0.0);
+        slider(ui, "brightest (stops)", &mut self.max_stops, 0.0..=32.0);
+    }
+    fn example() -> Self {
+        Self::default()
+    }
+}
+
 macro_rules! inspect_dispatch {
     ($($variant:ident($ty:ty): $name:literal, $class:ident;)*) => {
         /// The widgets of `effect`'s settings.

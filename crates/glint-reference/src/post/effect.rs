@@ -143,6 +143,12 @@ impl CpuEffect for Smaa {
     }
 }
 
+impl CpuEffect for AutoExposure {
+    fn apply(&self, img: &Image, _: &CpuContext) -> Result<Image, String> {
+        Ok(super::auto_exposure(img, self))
+    }
+}
+
 macro_rules! cpu_dispatch {
     ($($variant:ident($ty:ty): $name:literal, $class:ident;)*) => {
         /// The f64 side of `effect`.

@@ -2,6 +2,7 @@
 //! depth image where the effect reads depth). [`run_stack`] applies a whole stack through each
 //! effect's [`CpuEffect`]; the per-pixel ones are in `color`, the neighbourhood ones here.
 
+mod auto_exposure;
 mod color;
 mod effect;
 mod fxaa;
@@ -13,6 +14,7 @@ use glam::DVec3;
 use glint_scene::post::*;
 use glint_scene::{Camera, HdrImage};
 
+pub use auto_exposure::{auto_exposure, exposure_histogram, metered_exposure, metered_mean};
 pub use effect::{CpuContext, CpuEffect, CpuPixel, PixelAt, cpu};
 pub use fxaa::fxaa;
 pub use smaa::smaa;

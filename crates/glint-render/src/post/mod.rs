@@ -5,6 +5,7 @@
 //! ([`runner`]); the composer (this module) assigns the ping-pong targets.
 
 pub mod afterimage;
+pub mod auto_exposure;
 pub mod bloom;
 pub mod blur;
 pub(crate) mod camera;
@@ -345,6 +346,20 @@ impl<'a> Composer<'a> {
         self.add_target(role, name, format, size, false)
     }
 
+    /// A private target in `format` that keeps its contents from one frame to the next.
+    pub fn persistent_in(
+        &mut self,
+        effect: &'static str,
+        slot: u8,
+        name: &'static str,
+        format: wgpu::TextureFormat,
+        size: UVec2,
+    ) -> usize {
+        let i = self.private_in(effect, slot, name, format, size);
+        self.targets[i].persistent = true;
+        i
+    }
+
     /// A private target that keeps its contents from one frame to the next (a history).
     pub fn persistent(
         &mut self,
@@ -625,6 +640,8 @@ pub struct ParamContext<'a> {
     pub in_size: UVec2,
     /// The afterimage history holds last frame's output (false after a resize or camera cut).
     pub history_valid: bool,
+    /// The fixed step since the last frame, in seconds (0 for an image given to render).
+    pub dt: f64,
 }
 
 /// The head of a uniform block: out size, in size, frame and a tiled pass's tile size.

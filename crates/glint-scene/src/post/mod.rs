@@ -10,6 +10,7 @@
 //! settings live in a file of their own, with the clamping accessors that every side calls.
 
 mod afterimage;
+mod auto_exposure;
 mod bloom;
 mod box_blur;
 mod color_correction;
@@ -32,6 +33,7 @@ mod tonemap;
 mod vignette;
 
 pub use afterimage::Afterimage;
+pub use auto_exposure::AutoExposure;
 pub use bloom::{Bloom, BloomBlend};
 pub use box_blur::BoxBlur;
 pub use color_correction::ColorCorrection;
@@ -110,6 +112,7 @@ macro_rules! with_effects {
             Afterimage($crate::post::Afterimage): "afterimage", Neighbourhood;
             Fxaa($crate::post::Fxaa): "fxaa", Neighbourhood;
             Smaa($crate::post::Smaa): "smaa", Neighbourhood;
+            AutoExposure($crate::post::AutoExposure): "auto exposure", Neighbourhood;
         }
     };
 }
@@ -215,16 +218,18 @@ impl PostStack {
     }
 
     /// How many frames before a written frame must be rendered for it to come out as it would
-    /// if every frame were rendered: 0 without a history effect. An [`Afterimage`] of
+    /// if every frame were rendered, at a fixed step of `dt` seconds: 0 without a history
+    /// effect. An [`AutoExposure`] needs [`AutoExposure::warm_up_frames`]. An [`Afterimage`] of
     /// persistence p needs the fewest k with p^k < 2^-20: what the frames before the warm-up
     /// left in its f16 history then weighs less than f16's rounding of any but the darkest
     /// values, and the f16 rounding of each blend makes the two histories meet. (At p^k < 1/255,
     /// the old frames' weight under one 8-bit step in linear light, the tonemap's and sRGB's
     /// slope still left 16 channels up to 2 steps off in `tests/it/determinism.rs`; at 2^-20, none.)
-    pub fn history_frames(&self) -> u64 {
+    pub fn history_frames(&self, dt: f64) -> u64 {
         self.enabled()
             .map(|(_, effect)| match effect {
                 PostEffect::Afterimage(a) => warm_up_frames(a.persistence()),
+                PostEffect::AutoExposure(a) => a.warm_up_frames(dt),
                 _ => 0,
             })
             .max()
@@ -269,7 +274,7 @@ mod tests {
 
     #[test]
     fn history_frames_are_the_afterimage_warm_up() {
-        assert_eq!(PostStack::default().history_frames(), 0);
+        assert_eq!(PostStack::default().history_frames(1.0 / 60.0), 0);
         let stack = |persistence: f32| {
             PostStack::new([
                 Afterimage {
@@ -280,16 +285,16 @@ mod tests {
                 Tonemap::default().into(),
             ])
         };
-        assert_eq!(stack(0.0).history_frames(), 0);
+        assert_eq!(stack(0.0).history_frames(1.0 / 60.0), 0);
         // 0.6^27 = 1.03e-6 ≥ 2^-20 = 9.54e-7; 0.6^28 = 6.1e-7 < 2^-20.
-        assert_eq!(stack(0.6).history_frames(), 28);
-        assert_eq!(stack(0.5).history_frames(), 21);
+        assert_eq!(stack(0.6).history_frames(1.0 / 60.0), 28);
+        assert_eq!(stack(0.5).history_frames(1.0 / 60.0), 21);
         // Clamped to 0.999: 20 ln 2 / −ln 0.999 = 13856.5.
-        assert_eq!(stack(1.0).history_frames(), 13857);
-        assert_eq!(stack(f32::NAN).history_frames(), 0);
+        assert_eq!(stack(1.0).history_frames(1.0 / 60.0), 13857);
+        assert_eq!(stack(f32::NAN).history_frames(1.0 / 60.0), 0);
         let mut off = stack(0.6);
         off.effects[0].set_enabled(false);
-        assert_eq!(off.history_frames(), 0);
+        assert_eq!(off.history_frames(1.0 / 60.0), 0);
     }
 
     #[test]
