@@ -66,3 +66,116 @@ fn the_metered_exposure_matches_its_reference_and_its_truth() {
     let ten = gpu_exposure(&mut r, &scaled(&photo, 10.0), &a);
     assert!((one - ten - 10f64.log2()).abs() < 0.05, "{one} and {ten}");
 }
+
+#[test]
+fn the_exposure_follows_a_fade_to_a_dim_room_and_back_as_its_truth() {
+    let mut r = renderer();
+    // Faster than the defaults, so that the test's shorter holds settle.
+    let a = AutoExposure {
+        speed_up: 4.0,
+        speed_down: 8.0,
+        ..Default::default()
+    };
+    let frames = (glint::scenes::EXPOSURE_FADE_SECONDS * 60.0) as u64;
+    let run = glint::ground_truth::exposure_fade_run(&mut r, &a, frames, (96, 54)).unwrap();
+    let worst = run.iter().map(|f| f.error()).fold(0.0, f64::max);
+    let settled: Vec<_> = run.iter().filter(|f| f.settled()).collect();
+    let worst_settled = settled.iter().map(|f| f.error()).fold(0.0, f64::max);
+    println!(
+        "{} frames: worst error {worst:.4} stops, settled ({} frames) {worst_settled:.4}",
+        run.len(),
+        settled.len()
+    );
+    for f in run.iter().step_by(60) {
+        println!("  GPU {:+.3}  truth {:+.3}  target {:+.3}", f.gpu, f.truth, f.target);
+    }
+    // It went dim and came back: eight stops down and up, the exposure following.
+    let (lo, hi) = run
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(lo, hi), f| (lo.min(f.gpu), hi.max(f.gpu)));
+    assert!(hi - lo > 7.0, "the exposure moved {lo}..{hi}");
+    assert!(settled.len() > 120, "{} settled frames", settled.len());
+    assert!(worst_settled < 0.1, "settled: {worst_settled} stops off");
+    assert!(worst < 0.15, "{worst} stops off");
+}
+
+#[test]
+fn extreme_frames_meter_finite_exposures() {
+    let mut r = renderer();
+    let a = AutoExposure::default();
+    let (lo, _) = a.range();
+    let (w, h) = (64, 48);
+    let flat = |v: f32| HdrImage {
+        width: w,
+        height: h,
+        pixels: vec![[v, v, v, 1.0]; (w * h) as usize],
+    };
+    // All black: every pixel in the darkest bin, the exposure that brings its centre to grey.
+    let black = gpu_exposure(&mut r, &flat(0.0), &a);
+    let darkest = f64::from(lo) + 0.5 * f64::from(a.range().1 - lo) / AutoExposure::BINS as f64;
+    assert!((black - a.target(darkest)).abs() < 1e-4, "{black}");
+    // NaN, infinities and 65504 count as black or as the brightest bin; nothing else moves.
+    let mut wild = glint::test_images::photo_like(w, h);
+    let calm = gpu_exposure(&mut r, &wild, &a);
+    for (i, v) in [f32::NAN, f32::INFINITY, 65504.0, -1e9, f32::NEG_INFINITY]
+        .into_iter()
+        .enumerate()
+    {
+        wild.pixels[100 + 300 * i] = [v; 4];
+    }
+    let exposed = gpu_exposure(&mut r, &wild, &a);
+    assert!(exposed.is_finite() && (exposed - calm).abs() < 0.05, "{exposed} against {calm}");
+    // A single bright pixel, a thousand times the rest, lies past the high percentile.
+    let mut spot = glint::test_images::photo_like(w, h);
+    spot.pixels[(h / 2 * w + w / 2) as usize] = [1000.0, 1000.0, 1000.0, 1.0];
+    let with_spot = gpu_exposure(&mut r, &spot, &a);
+    assert!((with_spot - calm).abs() < 0.05, "{with_spot} against {calm}");
+    // The output is the input scaled by 2^exposure, and finite.
+    let camera = common::stack_camera(vec![a.clone().into()], w, h);
+    let hdr = common::gpu_hdr(&mut r, &camera, &wild, None);
+    assert!(hdr.pixels.iter().flatten().all(|v| v.is_finite()));
+}
+
+#[test]
+fn a_step_of_zero_keeps_the_exposure_and_a_cut_meters_anew() {
+    let mut r = renderer();
+    let a = AutoExposure::default();
+    let mut world = World::new();
+    let camera = glint::scenes::exposure_fade(&mut world, 64, 36);
+    let still = Time::with_step(0.0);
+    glint::scenes::exposure_fade_step(&mut world, &still);
+    let frames = r.render(&extract(&world, &still)).unwrap();
+    let first = exposure_of(&r, frames[0].camera);
+    // Dim the room: with no time passing the exposure stays where it was.
+    for l in world.query_mut::<&mut DirectionalLight>() {
+        l.intensity *= 0.01;
+    }
+    for l in world.query_mut::<&mut AmbientLight>() {
+        l.intensity *= 0.01;
+    }
+    r.render(&extract(&world, &still)).unwrap();
+    assert_eq!(exposure_of(&r, camera), first);
+    // A cut forgets it: the next frame is exposed as metered, brighter by about 6.6 stops.
+    world.insert_one(camera, Teleported).unwrap();
+    r.render(&extract(&world, &still)).unwrap();
+    let cut = exposure_of(&r, camera);
+    assert!(cut - first > 5.0, "{first} → {cut}");
+    let _ = a;
+}
+
+#[test]
+fn the_plan_has_auto_exposure_targets_only_while_it_is_on() {
+    let mut r = renderer();
+    let mut world = World::new();
+    let camera = glint::scenes::exposure_fade(&mut world, 64, 36);
+    let frames = r.render(&extract(&world, &Time::default())).unwrap();
+    let plan = frames[0].plan.to_string();
+    println!("{plan}");
+    for name in ["exposure histogram", "exposure history", "exposure adapt", "auto exposure → tonemap"] {
+        assert!(plan.contains(name), "{name}: {plan}");
+    }
+    world.get::<&mut Camera>(camera).unwrap().post.effects[0].set_enabled(false);
+    let frames = r.render(&extract(&world, &Time::default())).unwrap();
+    let plan = frames[0].plan.to_string();
+    assert!(!plan.contains("exposure"), "{plan}");
+}

@@ -543,3 +543,74 @@ impl OcclusionTruth {
         e
     }
 }
+
+/// One frame of an auto-exposure run ([`exposure_fade_run`]).
+#[derive(Clone, Copy, Debug)]
+pub struct ExposureFrame {
+    /// The exposure the GPU applied, in stops.
+    pub gpu: f64,
+    /// The truth: the same adaptation from the exposure metered in f64 over every pixel of each
+    /// frame's HDR scene colour.
+    pub truth: f64,
+    /// What the truth metered this frame (where it is adapting toward).
+    pub target: f64,
+}
+
+impl ExposureFrame {
+    /// The GPU's error, in stops.
+    pub fn error(&self) -> f64 {
+        (self.gpu - self.truth).abs()
+    }
+
+    /// The truth has settled: it is within 0.05 stop of what it meters.
+    pub fn settled(&self) -> bool {
+        (self.truth - self.target).abs() < 0.05
+    }
+}
+
+/// The scene [`crate::scenes::exposure_fade`] at `width` × `height` with `exposure` for its
+/// auto exposure, every frame of `frames` rendered: the GPU's exposure against its truth, frame
+/// by frame.
+pub fn exposure_fade_run(
+    renderer: &mut Renderer,
+    exposure: &glint_scene::post::AutoExposure,
+    frames: u64,
+    (width, height): (u32, u32),
+) -> Result<Vec<ExposureFrame>, RenderError> {
+    use glint_reference::post::{Image, metered_exposure};
+    use glint_render::TargetRole;
+    let mut world = World::new();
+    let camera = crate::scenes::exposure_fade(&mut world, width, height);
+    if let Ok(mut cam) = world.get::<&mut glint_scene::Camera>(camera) {
+        cam.post.effects[0] = exposure.clone().into();
+    }
+    let mut time = Time::default();
+    let role = TargetRole::Private {
+        effect: glint_render::post::auto_exposure::TARGETS,
+        slot: 1,
+    };
+    let mut out = Vec::new();
+    let mut truth: Option<f64> = None;
+    for frame in 0..=frames {
+        if frame > 0 {
+            glint_scene::step(&mut world, &mut time, crate::scenes::exposure_fade_step);
+        } else {
+            crate::scenes::exposure_fade_step(&mut world, &time);
+        }
+        let frames = renderer.render(&extract(&world, &time))?;
+        let gpu = renderer.read_target(frames[0].camera, role)?.pixels[0][0];
+        let scene = Image::from_hdr(&renderer.read_scene_color(frames[0].camera)?);
+        let target = metered_exposure(&scene, exposure, 1);
+        let adapted = match truth {
+            Some(last) => exposure.adapt(last, target, time.dt()),
+            None => target,
+        };
+        truth = Some(adapted);
+        out.push(ExposureFrame {
+            gpu: f64::from(gpu),
+            truth: adapted,
+            target,
+        });
+    }
+    Ok(out)
+}

@@ -1107,3 +1107,86 @@ pub fn walker_from_side(
         Transform::looking_at(eye, center, Vec3::Y),
     )))
 }
+
+/// The light of [`exposure_fade`] at `seconds`, as a factor of daylight: daylight for a second,
+/// down to a dim room (1/256: eight stops) over two, dim for two, back over two, daylight again.
+/// The fades are linear in stops.
+pub fn exposure_fade_light(seconds: f64) -> f64 {
+    let stops = match seconds {
+        t if t < 1.0 => 0.0,
+        t if t < 3.0 => -8.0 * (t - 1.0) / 2.0,
+        t if t < 5.0 => -8.0,
+        t if t < 7.0 => -8.0 * (1.0 - (t - 5.0) / 2.0),
+        _ => 0.0,
+    };
+    stops.exp2()
+}
+
+/// How long [`exposure_fade`] takes to go dim and come back, in seconds (then it stays daylight).
+pub const EXPOSURE_FADE_SECONDS: f64 = 8.0;
+
+/// Auto exposure's scene: cubes and a sphere on a floor under a sun and an ambient light whose
+/// intensities follow [`exposure_fade_light`] (run [`exposure_fade_step`] each step), so that
+/// the frame fades from daylight to a dim room and back. The camera's stack is auto exposure
+/// and a tonemap. Returns the camera.
+pub fn exposure_fade(world: &mut World, width: u32, height: u32) -> Entity {
+    use glint_scene::post::AutoExposure;
+    world.spawn((
+        Transform::IDENTITY,
+        Mesh::new(MeshData::plane(40.0, 1)),
+        Material::color(Vec3::new(0.55, 0.5, 0.45)),
+    ));
+    for (i, color) in [
+        Vec3::new(0.8, 0.2, 0.2),
+        Vec3::new(0.2, 0.7, 0.3),
+        Vec3::new(0.25, 0.35, 0.85),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        world.spawn((
+            Transform::from_translation(Vec3::new(-2.0 + 2.0 * i as f32, 0.5, 0.0)),
+            Mesh::new(MeshData::cube()),
+            Material::color(color).with_specular(0.4, 32.0),
+        ));
+    }
+    world.spawn((
+        Transform::from_translation(Vec3::new(0.0, 0.6, 1.8)),
+        Mesh::new(MeshData::uv_sphere(0.6, 24, 16)),
+        Material::color(Vec3::splat(0.9)).with_specular(1.0, 200.0),
+    ));
+    world.spawn((DirectionalLight {
+        direction: Vec3::new(-0.4, -1.0, -0.3),
+        color: Vec3::new(1.0, 0.95, 0.85),
+        intensity: 3.0,
+        shadows: None,
+    },));
+    world.spawn((AmbientLight {
+        color: Vec3::new(0.6, 0.7, 1.0),
+        intensity: 0.4,
+    },));
+    let camera = Camera {
+        post: glint_scene::PostStack::new([
+            AutoExposure::default().into(),
+            Tonemap::default().into(),
+        ]),
+        ..Camera::default().with_size(width, height)
+    };
+    world.spawn((
+        camera,
+        // Looking down, so the floor fills the frame: every pixel is lit by the fading lights.
+        Transform::looking_at(Vec3::new(0.0, 5.0, 5.0), Vec3::new(0.0, 0.0, 0.0), Vec3::Y),
+    ))
+}
+
+/// Sets [`exposure_fade`]'s sun and ambient light to their daylight intensities (3 and 0.4)
+/// times [`exposure_fade_light`] at the clock's time.
+pub fn exposure_fade_step(world: &mut World, time: &glint_scene::Time) {
+    let k = exposure_fade_light(time.seconds()) as f32;
+    for sun in world.query_mut::<&mut DirectionalLight>() {
+        sun.intensity = 3.0 * k;
+    }
+    for ambient in world.query_mut::<&mut AmbientLight>() {
+        ambient.intensity = 0.4 * k;
+    }
+}
