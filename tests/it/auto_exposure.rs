@@ -87,12 +87,15 @@ fn the_exposure_follows_a_fade_to_a_dim_room_and_back_as_its_truth() {
         settled.len()
     );
     for f in run.iter().step_by(60) {
-        println!("  GPU {:+.3}  truth {:+.3}  target {:+.3}", f.gpu, f.truth, f.target);
+        println!(
+            "  GPU {:+.3}  truth {:+.3}  target {:+.3}",
+            f.gpu, f.truth, f.target
+        );
     }
     // It went dim and came back: eight stops down and up, the exposure following.
-    let (lo, hi) = run
-        .iter()
-        .fold((f64::MAX, f64::MIN), |(lo, hi), f| (lo.min(f.gpu), hi.max(f.gpu)));
+    let (lo, hi) = run.iter().fold((f64::MAX, f64::MIN), |(lo, hi), f| {
+        (lo.min(f.gpu), hi.max(f.gpu))
+    });
     assert!(hi - lo > 7.0, "the exposure moved {lo}..{hi}");
     assert!(settled.len() > 120, "{} settled frames", settled.len());
     assert!(worst_settled < 0.1, "settled: {worst_settled} stops off");
@@ -124,12 +127,18 @@ fn extreme_frames_meter_finite_exposures() {
         wild.pixels[100 + 300 * i] = [v; 4];
     }
     let exposed = gpu_exposure(&mut r, &wild, &a);
-    assert!(exposed.is_finite() && (exposed - calm).abs() < 0.05, "{exposed} against {calm}");
+    assert!(
+        exposed.is_finite() && (exposed - calm).abs() < 0.05,
+        "{exposed} against {calm}"
+    );
     // A single bright pixel, a thousand times the rest, lies past the high percentile.
     let mut spot = glint::test_images::photo_like(w, h);
     spot.pixels[(h / 2 * w + w / 2) as usize] = [1000.0, 1000.0, 1000.0, 1.0];
     let with_spot = gpu_exposure(&mut r, &spot, &a);
-    assert!((with_spot - calm).abs() < 0.05, "{with_spot} against {calm}");
+    assert!(
+        (with_spot - calm).abs() < 0.05,
+        "{with_spot} against {calm}"
+    );
     // The output is the input scaled by 2^exposure, and finite.
     let camera = common::stack_camera(vec![a.clone().into()], w, h);
     let hdr = common::gpu_hdr(&mut r, &camera, &wild, None);
@@ -171,7 +180,12 @@ fn the_plan_has_auto_exposure_targets_only_while_it_is_on() {
     let frames = r.render(&extract(&world, &Time::default())).unwrap();
     let plan = frames[0].plan.to_string();
     println!("{plan}");
-    for name in ["exposure histogram", "exposure history", "exposure adapt", "auto exposure → tonemap"] {
+    for name in [
+        "exposure histogram",
+        "exposure history",
+        "exposure adapt",
+        "auto exposure → tonemap",
+    ] {
         assert!(plan.contains(name), "{name}: {plan}");
     }
     world.get::<&mut Camera>(camera).unwrap().post.effects[0].set_enabled(false);

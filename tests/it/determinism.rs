@@ -359,3 +359,47 @@ fn edited_draws_are_compared_not_trusted() {
         "the red material does not show"
     );
 }
+
+/// Auto exposure adapts from frame to frame: the headless run renders its warm-up
+/// (`AutoExposure::warm_up_frames`: e^(−k · speed · dt) < 2^-20 at the slower speed) before the
+/// written frame, which then equals the every-frame render; without the warm-up it does not.
+#[test]
+fn auto_exposure_renders_its_warm_up_before_the_written_frame() {
+    use glint::app::{App, Options, RenderSchedule};
+    const STEPS: u64 = 200;
+    let exposure = AutoExposure {
+        speed_up: 6.0,
+        speed_down: 9.0,
+        ..Default::default()
+    };
+    let world = || {
+        let mut world = World::new();
+        let camera = glint::scenes::exposure_fade(&mut world, 96, 54);
+        world.get::<&mut Camera>(camera).unwrap().post.effects[0] = exposure.clone().into();
+        world
+    };
+    assert_eq!(exposure.warm_up_frames(1.0 / 60.0), 139);
+    let run = |schedule: RenderSchedule| {
+        let mut app = App::new(world())
+            .with_options(Options::headless(STEPS, 96, 54))
+            .add_system(|world, time, _| glint::scenes::exposure_fade_step(world, time));
+        let image = app.run_schedule(&mut renderer(), schedule).unwrap();
+        (image, app.frames_rendered())
+    };
+    let (every, _) = run(RenderSchedule::every(STEPS));
+    let (warm, warm_count) = run(RenderSchedule::last_of(&world(), 1.0 / 60.0, STEPS));
+    assert_eq!(warm_count, 140, "139 warm-up frames and the written one");
+    let (max, channels) = difference(&every, &warm);
+    assert!(
+        max == 0,
+        "the warm-up left {channels} channels up to {max} steps off"
+    );
+    let (cold_max, cold_channels) = difference(&every, &run(RenderSchedule::last(STEPS, 0)).0);
+    eprintln!("no warm-up: {cold_channels} channels up to {cold_max} steps off");
+    // Frame 200 is in the dim hold, the exposure still catching up with what it meters: cold, it
+    // is exposed as metered (about 15,500 channels up to 4 steps off).
+    assert!(
+        cold_channels > 1000 && cold_max > 1,
+        "the exposure should need the warm-up ({cold_channels} channels, {cold_max} steps)"
+    );
+}
