@@ -5,7 +5,7 @@
 //!
 //! Rows: the floor (a full-screen copy; a full-screen pass of scene A's 9 lights with the light
 //! data as shader constants, and the same with the light data in a uniform array), scene A
-//! `plain` and `full`, the showcase (without AA, with MSAA 4×, with FXAA, with SMAA), and 100 / 1,000 /
+//! `plain` and `full`, the showcase (without AA, with MSAA 4×, with FXAA, with SMAA, with auto exposure), and 100 / 1,000 /
 //! 10,000 moving cubes at 64×64 (CPU ms of step + extract + render submit, and GPU ms). Each
 //! figure is the median over rounds; ratios are to the floor of the same run.
 //!
@@ -153,7 +153,7 @@ struct Budget {
 /// The budgets of issue 23. Motion blur's tile passes and the copy its still tiles make are
 /// allowed half a copy; a tile that gathers may cost up to 8 copies' worth (16 samples, about 16
 /// sampler taps a pixel: 8.9 copies on lavapipe by the floor probe), in proportion to its share.
-const BUDGETS: [Budget; 9] = [
+const BUDGETS: [Budget; 10] = [
     Budget {
         what: "lit pass",
         prefix: "lit",
@@ -197,6 +197,13 @@ const BUDGETS: [Budget; 9] = [
         per_gather: 0.0,
     },
     Budget {
+        what: "auto exposure's histogram",
+        prefix: "exposure histogram",
+        unit: Unit::Copies,
+        fixed: 0.5,
+        per_gather: 0.0,
+    },
+    Budget {
         what: "MSAA resolve",
         prefix: "msaa resolve",
         unit: Unit::Copies,
@@ -235,6 +242,26 @@ fn showcase(msaa: u32, filter: Option<glint::scene::post::PostEffect>) -> World 
         cam.msaa = msaa;
         cam.post.effects.extend(filter);
     }
+    world
+}
+
+/// The showcase with auto exposure before its tonemap (metering what bloom, motion blur and
+/// depth of field leave).
+fn showcase_auto_exposure() -> World {
+    let world = showcase(1, None);
+    let mut cams = world.query::<&mut Camera>();
+    for cam in cams.iter() {
+        let at = cam
+            .post
+            .effects
+            .iter()
+            .position(|e| matches!(e, PostEffect::Tonemap(_)));
+        let at = at.unwrap_or(cam.post.effects.len());
+        cam.post
+            .effects
+            .insert(at, glint::scene::post::AutoExposure::default().into());
+    }
+    drop(cams);
     world
 }
 
@@ -341,7 +368,7 @@ fn main() {
         only.as_ref()
             .is_none_or(|o| o.iter().any(|w| name.contains(w.as_str())))
     };
-    let builders: [Row; 11] = [
+    let builders: [Row; 12] = [
         ("scene A full", || scene_a(true)),
         ("showcase", || showcase(1, None)),
         ("showcase, MSAA 4×", || showcase(4, None)),
@@ -351,6 +378,7 @@ fn main() {
         ("showcase, SMAA", || {
             showcase(1, Some(glint::scene::post::Smaa::default().into()))
         }),
+        ("showcase, auto exposure", showcase_auto_exposure),
         ("arena", || arena(1, None)),
         ("arena, MSAA 4×", || arena(4, None)),
         ("arena, SMAA", || {

@@ -237,6 +237,15 @@ pub static STUDIES: &[Study] = &[
         run: |b| antialiasing(b, glint::app::demos::arena::build, 30),
     },
     Study {
+        name: "Auto exposure",
+        slug: "auto_exposure",
+        about: "A floor and boxes under a sun and an ambient light that fade from daylight to a dim room (eight stops down over two seconds), hold, and come back; every frame rendered (eight seconds at 60 Hz). Errors in stops of the exposure applied: its default speeds (up 1/s, down 3/s), faster and slower ones. Time: the histogram, adapt and store passes at the study's size.",
+        truth: "the exposure metered in f64 over every pixel of each frame's HDR scene colour (the GPU meters at most 16,384 samples, the centre of each s × s cell: every 2nd pixel each way at 320×180, every 8th at 1280×720), adapted by the same closed form",
+        region: "the frames where the truth has settled (within 0.05 stop of what it meters)",
+        kind: Settings::Methods,
+        run: auto_exposure,
+    },
+    Study {
         name: "Environment lighting",
         slug: "environment",
         about: "Five spheres (diffuse; shininess 1, 30, 400, 5000) on a plane lit by the project's sky alone: the irradiance's spherical-harmonic order, the prefiltered cube's size (its levels follow: down to 2² faces) and its prefilter samples per texel. Time: the prefilter, paid once when the environment changes (a frame costs the same at every setting).",
@@ -918,6 +927,63 @@ fn antialiasing(b: &mut Bench, build: fn(&mut World, u32, u32) -> Entity, frame:
                 max: e.max,
                 region_rmse: e.edge_rmse,
                 default: *msaa == Camera::default().msaa && filter.is_none(),
+            }
+        })
+        .collect()
+}
+
+fn auto_exposure(b: &mut Bench) -> Vec<Row> {
+    use glint::ground_truth::exposure_fade_run;
+    use glint::scene::post::AutoExposure;
+    let size = b.pick((320, 180), (64, 36));
+    let frames = (glint::scenes::EXPOSURE_FADE_SECONDS * 60.0) as u64;
+    let settings = [
+        ("up 1/s, down 3/s", AutoExposure::default(), true),
+        (
+            "up 4/s, down 8/s",
+            AutoExposure {
+                speed_up: 4.0,
+                speed_down: 8.0,
+                ..Default::default()
+            },
+            false,
+        ),
+        (
+            "up 0.5/s, down 1/s",
+            AutoExposure {
+                speed_up: 0.5,
+                speed_down: 1.0,
+                ..Default::default()
+            },
+            false,
+        ),
+    ];
+    // The passes' time on one frame of the scene (the same for every speed).
+    let mut world = World::new();
+    glint::scenes::exposure_fade(&mut world, size.0, size.1);
+    let scene = extract(&world, &Time::default());
+    let timed = time_cases(b, &mut [Case::Scene(scene)], &["exposure"], |_, _| ());
+    let gpu_ms = timed[0].0;
+    settings
+        .into_iter()
+        .map(|(label, a, default)| {
+            let run = exposure_fade_run(&mut b.renderer, &a, frames, size).unwrap();
+            let rms = |errors: &[f64]| {
+                (errors.iter().map(|e| e * e).sum::<f64>() / errors.len().max(1) as f64).sqrt()
+            };
+            let all: Vec<f64> = run.iter().map(|f| f.error()).collect();
+            let settled: Vec<f64> = run
+                .iter()
+                .filter(|f| f.settled())
+                .map(|f| f.error())
+                .collect();
+            Row {
+                setting: label.into(),
+                gpu_ms,
+                rmse: rms(&all),
+                max: all.iter().copied().fold(0.0, f64::max),
+                region_rmse: rms(&settled),
+                default,
             }
         })
         .collect()

@@ -46,13 +46,14 @@ fn scaled(img: &HdrImage, k: f32) -> HdrImage {
 #[test]
 fn the_metered_exposure_matches_its_reference_and_its_truth() {
     let mut r = renderer();
-    let photo = glint::test_images::photo_like(160, 90);
+    // At 320 × 180 the GPU meters every second pixel each way.
+    let photo = glint::test_images::photo_like(320, 180);
     let a = AutoExposure::default();
     for k in [1e-3, 0.05, 1.0, 20.0, 500.0] {
         let img = scaled(&photo, k);
         let gpu = gpu_exposure(&mut r, &img, &a);
         let input = Image::from_hdr(&f16_round(&img));
-        let twin = metered_exposure(&input, &a, AutoExposure::STRIDE);
+        let twin = metered_exposure(&input, &a, AutoExposure::stride(img.width, img.height));
         let truth = metered_exposure(&input, &a, 1);
         println!("×{k}: GPU {gpu:.4} stops, f64 of its samples {twin:.4}, every pixel {truth:.4}");
         assert!((gpu - twin).abs() < 1e-3, "×{k}: {gpu} against {twin}");
@@ -61,6 +62,15 @@ fn the_metered_exposure_matches_its_reference_and_its_truth() {
             "×{k}: {gpu} against the truth {truth}"
         );
     }
+    // At 1280 × 720 it meters every 8th pixel each way.
+    let wide = glint::test_images::photo_like(1280, 720);
+    let gpu = gpu_exposure(&mut r, &wide, &a);
+    let truth = metered_exposure(&Image::from_hdr(&f16_round(&wide)), &a, 1);
+    println!("1280×720: GPU {gpu:.4} stops, every pixel {truth:.4}");
+    assert!(
+        (gpu - truth).abs() < 0.1,
+        "1280×720: {gpu} against the truth {truth}"
+    );
     // Ten times the light, 3.32 stops less exposure (while the range holds both).
     let one = gpu_exposure(&mut r, &photo, &a);
     let ten = gpu_exposure(&mut r, &scaled(&photo, 10.0), &a);

@@ -53,14 +53,15 @@ pub fn metered_mean(hist: &[f64], a: &AutoExposure) -> f64 {
 }
 
 /// The exposure in stops that `a` meters for `img` (before adaptation), from the samples the
-/// GPU takes (`stride` [`AutoExposure::STRIDE`]) or every pixel (1).
+/// GPU takes (`stride` [`AutoExposure::stride`] of its size) or every pixel (1).
 pub fn metered_exposure(img: &Image, a: &AutoExposure, stride: u32) -> f64 {
     a.target(metered_mean(&exposure_histogram(img, a, stride), a))
 }
 
 /// A single image has no history: it is exposed as metered, as the GPU's first frame is.
 pub fn auto_exposure(img: &Image, a: &AutoExposure) -> Image {
-    let scale = metered_exposure(img, a, AutoExposure::STRIDE).exp2();
+    let stride = AutoExposure::stride(img.width, img.height);
+    let scale = metered_exposure(img, a, stride).exp2();
     img.map(|_, _, p| {
         let c = sanitize(p);
         [c[0] * scale, c[1] * scale, c[2] * scale, c[3]]

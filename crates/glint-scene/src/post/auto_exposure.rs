@@ -51,11 +51,25 @@ impl Default for AutoExposure {
 impl AutoExposure {
     /// Bins of the histogram.
     pub const BINS: usize = 64;
-    /// The GPU meters every `STRIDE`-th pixel of every `STRIDE`-th row (the centre of each
-    /// STRIDE × STRIDE cell); its f64 twin can meter the same samples or every pixel.
-    pub const STRIDE: u32 = 4;
+    /// The most samples the GPU meters: it takes the centre pixel of each s × s cell, with the
+    /// smallest s that keeps the count within this ([`AutoExposure::stride`]), so the histogram
+    /// costs the same at any resolution. Its f64 twin can meter the same samples or every pixel.
+    pub const MAX_SAMPLES: u32 = 16_384;
     /// The luminance metered to middle grey.
     pub const KEY: f64 = 0.18;
+
+    /// The cell size s of the samples metered in a frame of `width` × `height`: the smallest
+    /// with ⌈width / s⌉ · ⌈height / s⌉ ≤ [`AutoExposure::MAX_SAMPLES`] (1 at 160 × 90, 8 at
+    /// 1280 × 720).
+    pub fn stride(width: u32, height: u32) -> u32 {
+        let mut s = 1;
+        while u64::from(width.div_ceil(s)) * u64::from(height.div_ceil(s))
+            > u64::from(Self::MAX_SAMPLES)
+        {
+            s += 1;
+        }
+        s
+    }
 
     /// The histogram's range in stops, finite, at least one stop wide, within ±64.
     pub fn range(&self) -> (f32, f32) {
@@ -111,3 +125,37 @@ impl AutoExposure {
 }
 
 impl EffectSettings for AutoExposure {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_stride_keeps_the_samples_within_the_most() {
+        assert_eq!(AutoExposure::stride(160, 90), 1);
+        assert_eq!(AutoExposure::stride(1280, 720), 8);
+        assert_eq!(AutoExposure::stride(0, 0), 1);
+        assert_eq!(AutoExposure::stride(1, 1), 1);
+        let s = AutoExposure::stride(3840, 2160);
+        assert!(3840u32.div_ceil(s) * 2160u32.div_ceil(s) <= AutoExposure::MAX_SAMPLES);
+        assert!(3840u32.div_ceil(s - 1) * 2160u32.div_ceil(s - 1) > AutoExposure::MAX_SAMPLES);
+    }
+
+    #[test]
+    fn adaptation_is_exponential_and_still_at_a_step_of_zero() {
+        let a = AutoExposure::default();
+        assert_eq!(a.adapt(1.0, 5.0, 0.0), 1.0);
+        assert_eq!(a.adapt(1.0, 5.0, f64::NAN), 1.0);
+        // Rising at 1/s: after one second 1 − 1/e of the way.
+        let up = a.adapt(1.0, 5.0, 1.0);
+        assert!((up - (1.0 + 4.0 * (1.0 - (-1.0f64).exp()))).abs() < 1e-12);
+        // Falling at 3/s.
+        let down = a.adapt(5.0, 1.0, 1.0 / 3.0);
+        assert!((down - (5.0 - 4.0 * (1.0 - (-1.0f64).exp()))).abs() < 1e-12);
+        // Two half steps are one whole step.
+        let half = a.adapt(a.adapt(1.0, 5.0, 0.5), 5.0, 0.5);
+        assert!((half - up).abs() < 1e-12);
+        assert_eq!(a.warm_up_frames(1.0 / 60.0), 832);
+        assert_eq!(a.warm_up_frames(0.0), 0);
+    }
+}

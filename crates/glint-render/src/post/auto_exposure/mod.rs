@@ -55,7 +55,7 @@ post_params! {
         dt: f32,
         /// The history holds last frame's exposure.
         history_valid: bool,
-        /// Every how many pixels a sample is taken, each way.
+        /// The cell of the samples metered, in pixels each way.
         stride: u32,
     }
 }
@@ -130,7 +130,7 @@ impl PassEffect for AutoExposure {
                 0.0
             },
             history_valid: cx.history_valid,
-            stride: AutoExposure::STRIDE,
+            stride: AutoExposure::stride(cx.in_size.x, cx.in_size.y),
         }
     }
 }
