@@ -177,6 +177,15 @@ fn post_gallery_headless() {
 }
 
 #[test]
+fn auto_exposure_headless() {
+    check(
+        "auto_exposure",
+        &["--headless", "--size", "160x36"],
+        (160, 36),
+    );
+}
+
+#[test]
 fn motion_blur_headless() {
     check(
         "motion_blur",
