@@ -117,7 +117,7 @@ impl AutoExposure {
     pub fn warm_up_frames(&self, dt: f64) -> u64 {
         let (up, down) = self.speeds();
         let rate = f64::from(up.min(down)) * dt;
-        if !(rate > 0.0) || !rate.is_finite() {
+        if rate.is_nan() || rate <= 0.0 || rate.is_infinite() {
             return 0;
         }
         (20.0 * std::f64::consts::LN_2 / rate).floor() as u64 + 1
