@@ -67,7 +67,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             app.step(exposure_fade_step);
         }
     }
-    sheet.save(&args.out)?;
+    glint::save_png(&sheet, &args.out)?;
     println!("wrote {}", args.out.display());
     Ok(())
 }

@@ -243,7 +243,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         image::imageops::replace(&mut sheet, &tile, x as i64, y as i64);
         draw_label(&mut sheet, x as i32 + 4, y as i32 + 4, name, scale);
     }
-    sheet.save(&args.out)?;
+    glint::save_png(&sheet, &args.out)?;
     println!(
         "wrote {} tiles ({}×{} each) to {}",
         COLUMNS * ROWS,

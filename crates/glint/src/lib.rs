@@ -21,6 +21,21 @@ pub use glint_scene as scene;
 
 pub use glint_app::parse_size;
 
+/// Writes `image` as a PNG at the best compression (slower to write, about half the default's
+/// size for rendered sheets): the examples whose sheets are docs pictures use it, so that
+/// `docs/images` stays small.
+pub fn save_png(image: &image::RgbaImage, path: &std::path::Path) -> image::ImageResult<()> {
+    use image::ImageEncoder;
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let file = std::io::BufWriter::new(std::fs::File::create(path)?);
+    PngEncoder::new_with_quality(file, CompressionType::Best, FilterType::Adaptive).write_image(
+        image.as_raw(),
+        image.width(),
+        image.height(),
+        image::ExtendedColorType::Rgba8,
+    )
+}
+
 /// The Rust blocks of the README and of every guide page in `docs/`, compiled (and, where they
 /// need no window, run) as doctests.
 #[cfg(doctest)]
