@@ -328,8 +328,7 @@ impl<'a> Composer<'a> {
         name: &'static str,
         size: UVec2,
     ) -> usize {
-        let role = TargetRole::Private { effect, slot };
-        self.add_target(role, name, HDR_FORMAT, size, false)
+        self.private_in(effect, slot, name, HDR_FORMAT, size)
     }
 
     /// A private target of the effect named `effect` (its `slot`-th) in `format`, for what is
@@ -368,9 +367,7 @@ impl<'a> Composer<'a> {
         name: &'static str,
         size: UVec2,
     ) -> usize {
-        let i = self.private(effect, slot, name, size);
-        self.targets[i].persistent = true;
-        i
+        self.persistent_in(effect, slot, name, HDR_FORMAT, size)
     }
 
     /// The velocity target: the lit pass writes it when an effect reads velocity, or with
