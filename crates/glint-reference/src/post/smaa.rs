@@ -282,19 +282,13 @@ mod tests {
             println!(
                 "{angle:>5}°: RMSE {before:.4} aliased, {after:.4} after SMAA, {fxaa:.4} FXAA"
             );
-            if angle == 10.0 {
-                for y in 20..28u32 {
-                    let row = |img: &Image| {
-                        (8..40u32)
-                            .map(|x| {
-                                format!("{:3.0}", img.pixels[(y * 48 + x) as usize][0] * 100.0)
-                            })
-                            .collect::<Vec<_>>()
-                            .join("")
-                    };
-                    println!("T {}\nA {}\nS {}", row(&truth), row(&aliased), row(&out));
-                }
-            }
+            // Stated margins, from the table this prints: at least half the aliased error
+            // goes at every angle, and more than FXAA takes.
+            assert!(
+                after < 0.5 * before,
+                "{angle}°: {after} against {before} aliased"
+            );
+            assert!(after < fxaa, "{angle}°: {after} against FXAA's {fxaa}");
         }
     }
 }
