@@ -465,6 +465,50 @@ fn smaa_plans_its_targets_only_when_on() {
     assert_eq!(plan(camera), without);
 }
 
+/// SMAA's weights read back (8-bit data targets): in [0, 1], some set on the aliased wires, and
+/// zero on the tiles without an edge.
+#[test]
+fn smaa_weights_read_back_where_edges_are() {
+    let mut r = renderer();
+    let (_, input) = aliased_wires(&mut r);
+    let camera = common::stack_camera(vec![Smaa::default().into()], W, H);
+    let key = World::new().spawn(());
+    r.render_image(key, &camera, &input, None, 0).unwrap();
+    let weights = r
+        .read_target(
+            key,
+            TargetRole::Private {
+                effect: "smaa",
+                slot: 1,
+            },
+        )
+        .unwrap();
+    let edges = r
+        .read_target(
+            key,
+            TargetRole::Private {
+                effect: "smaa",
+                slot: 0,
+            },
+        )
+        .unwrap();
+    assert_eq!((weights.width, weights.height), (W, H));
+    let flat = weights.pixels.iter().flatten();
+    assert!(flat.clone().all(|v| (0.0..=1.0).contains(v)));
+    let set = weights
+        .pixels
+        .iter()
+        .filter(|p| p.iter().any(|v| *v > 0.0))
+        .count();
+    assert!(set > 300, "{set} pixels with weights");
+    // A pixel has weights only where it has an edge flag.
+    for (w, e) in weights.pixels.iter().zip(&edges.pixels) {
+        if w.iter().any(|v| *v > 0.0) {
+            assert!(e[0] > 0.5 || e[1] > 0.5, "weights {w:?} without an edge");
+        }
+    }
+}
+
 /// Pixels within a pixel of a contrast edge of `img` (luminance steps over 0.05).
 fn edge_pixels(img: &HdrImage) -> Vec<usize> {
     let (w, h) = (img.width as i64, img.height as i64);

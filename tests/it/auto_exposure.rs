@@ -5,7 +5,7 @@ use crate::common;
 
 use common::{f16_round, renderer};
 use glint::prelude::*;
-use glint::reference::post::{Image, metered_exposure};
+use glint::reference::post::{Image, metered_exposure, run_stack};
 use glint::render::TargetRole;
 
 /// The exposure target of the camera's last frame, in stops.
@@ -17,16 +17,25 @@ fn exposure_of(r: &Renderer, camera: Entity) -> f64 {
     f64::from(r.read_target(camera, role).unwrap().pixels[0][0])
 }
 
-/// `img` through a stack of auto exposure alone, as a first frame (a camera key of its own: a
-/// key rendered before keeps its history, and an image has no time step to adapt over): the
-/// exposure the GPU metered.
-fn gpu_exposure(r: &mut Renderer, img: &HdrImage, a: &AutoExposure) -> f64 {
+/// A camera key no render of this process used before: a key rendered before keeps its history
+/// (and an image has no time step to adapt over).
+fn fresh_key() -> Entity {
     static KEYS: std::sync::Mutex<Option<World>> = std::sync::Mutex::new(None);
-    let key = KEYS
-        .lock()
-        .unwrap()
-        .get_or_insert_with(World::new)
-        .spawn(());
+    let mut keys = KEYS.lock().unwrap();
+    let world = keys.get_or_insert_with(|| {
+        // Past the ids a fresh World hands out, which other helpers use as keys.
+        let mut w = World::new();
+        for _ in 0..64 {
+            w.spawn(());
+        }
+        w
+    });
+    world.spawn(())
+}
+
+/// `img` through a stack of auto exposure alone, as a first frame: the exposure the GPU metered.
+fn gpu_exposure(r: &mut Renderer, img: &HdrImage, a: &AutoExposure) -> f64 {
+    let key = fresh_key();
     let camera = common::stack_camera(vec![a.clone().into()], img.width, img.height);
     r.render_image(key, &camera, img, None, 0).unwrap();
     exposure_of(r, key)
@@ -149,10 +158,41 @@ fn extreme_frames_meter_finite_exposures() {
         (with_spot - calm).abs() < 0.05,
         "{with_spot} against {calm}"
     );
-    // The output is the input scaled by 2^exposure, and finite.
+    // The output stays finite: a 65504 texel scaled up is clamped, not infinite, where the
+    // scale is stored (fusion off: in an HDR target).
+    let dark = scaled(&wild, 1e-3);
     let camera = common::stack_camera(vec![a.clone().into()], w, h);
-    let hdr = common::gpu_hdr(&mut r, &camera, &wild, None);
+    let key = fresh_key();
+    r.set_post_fusion(false);
+    let f = r.render_image(key, &camera, &dark, None, 0).unwrap();
+    r.set_post_fusion(true);
+    assert!(exposure_of(&r, key) > 5.0);
+    let hdr = r.read_target(key, f.plan.final_hdr_target()).unwrap();
     assert!(hdr.pixels.iter().flatten().all(|v| v.is_finite()));
+}
+
+#[test]
+fn the_exposed_and_tonemapped_output_matches_its_reference() {
+    let mut r = renderer();
+    let img = scaled(&glint::test_images::photo_like(160, 90), 6.0);
+    for a in [
+        AutoExposure::default(),
+        AutoExposure {
+            compensation: 1.5,
+            low_percentile: 0.5,
+            high_percentile: 0.6,
+            ..Default::default()
+        },
+    ] {
+        let camera = common::stack_camera(vec![a.into(), Tonemap::default().into()], 160, 90);
+        let key = fresh_key();
+        let f = r.render_image(key, &camera, &img, None, 0).unwrap();
+        let out = r.read_output(f.camera).unwrap();
+        let reference = run_stack(&camera.post, &camera, &f16_round(&img), None, 0, None).unwrap();
+        let worst = common::max_srgb_error(&out, &reference);
+        assert!(worst <= 1, "{worst} steps off the reference");
+        assert!(common::spread(&out) > 5.0, "a blank frame");
+    }
 }
 
 #[test]
@@ -174,12 +214,42 @@ fn a_step_of_zero_keeps_the_exposure_and_a_cut_meters_anew() {
     }
     r.render(&extract(&world, &still)).unwrap();
     assert_eq!(exposure_of(&r, camera), first);
+    // Time passing adapts it over the steps taken since the last frame, however many.
+    let mut time = Time::default();
+    let mut world2 = World::new();
+    let camera2 = glint::scenes::exposure_fade(&mut world2, 64, 36);
+    glint::scenes::exposure_fade_step(&mut world2, &time);
+    r.render(&extract(&world2, &time)).unwrap();
+    let start = exposure_of(&r, camera2);
+    for l in world2.query_mut::<&mut DirectionalLight>() {
+        l.intensity *= 0.01;
+    }
+    for l in world2.query_mut::<&mut AmbientLight>() {
+        l.intensity *= 0.01;
+    }
+    for _ in 0..3 {
+        step(&mut world2, &mut time, |_, _| {});
+    }
+    let frames = r.render(&extract(&world2, &time)).unwrap();
+    let target = metered_exposure(
+        &Image::from_hdr(&r.read_scene_color(frames[0].camera).unwrap()),
+        &a,
+        1,
+    );
+    let three = exposure_of(&r, camera2);
+    let want = a.adapt(start, target, 3.0 * time.dt());
+    assert!(
+        (three - want).abs() < 1e-4,
+        "three steps: {three} against {want}"
+    );
+    // Rendering the same frame again moves nothing.
+    r.render(&extract(&world2, &time)).unwrap();
+    assert_eq!(exposure_of(&r, camera2), three);
     // A cut forgets it: the next frame is exposed as metered, brighter by about 6.6 stops.
     world.insert_one(camera, Teleported).unwrap();
     r.render(&extract(&world, &still)).unwrap();
     let cut = exposure_of(&r, camera);
     assert!(cut - first > 5.0, "{first} → {cut}");
-    let _ = a;
 }
 
 #[test]

@@ -191,6 +191,9 @@ pub(crate) struct FrameInputs<'a> {
     pub frame: u64,
     /// History targets hold this camera's previous frame (false after a resize or a cut).
     pub history_valid: bool,
+    /// Seconds of fixed steps since this camera's last frame: 0 on its first, for a repeat of
+    /// the same frame and for an image given to render.
+    pub elapsed: f64,
     /// The scene, where the frame draws one (`Renderer::render_image` gives an image instead,
     /// and its plan has no pass that draws).
     pub scene: Option<SceneInputs<'a>>,

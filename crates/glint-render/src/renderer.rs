@@ -96,6 +96,9 @@ struct CameraState {
     passes: Vec<Box<dyn CameraPass>>,
     /// History targets hold a previous output of this camera at this size.
     history_valid: bool,
+    /// The frame index this camera last rendered (from a scene), so that a history effect
+    /// adapts over the fixed steps since then, not once per render.
+    last_frame: Option<u64>,
 }
 
 impl CameraState {
@@ -407,12 +410,19 @@ impl Renderer {
             let state = self.cameras.get_mut(&view.entity).expect("prepared above");
             let history_valid = state.history_valid && !view.cut;
             state.history_valid = true;
+            // The fixed steps since this camera's last frame: none for a repeat of one, many
+            // where a window renders less often than the simulation steps.
+            let steps = state
+                .last_frame
+                .map_or(0, |last| scene.time.frame.saturating_sub(last));
+            state.last_frame = Some(scene.time.frame);
             let inputs = FrameInputs {
                 ctx: &self.ctx,
                 shared: &self.pipelines,
                 camera: &view.camera,
                 frame: scene.time.frame,
                 history_valid,
+                elapsed: steps as f64 * scene.time.dt(),
                 scene: Some(SceneInputs {
                     scene,
                     view,
@@ -477,14 +487,14 @@ impl Renderer {
         let plan = Arc::new(FramePlan::build(key, stack));
         self.plans_built += 1;
         let mut recycled = Recycled::default();
-        let (mut old_targets, mut history_valid) = match self.cameras.remove(&entity) {
+        let (mut old_targets, mut history_valid, last_frame) = match self.cameras.remove(&entity) {
             Some(s) => {
                 for pass in s.passes {
                     pass.recycle(&mut recycled);
                 }
-                (s.targets, s.history_valid)
+                (s.targets, s.history_valid, s.last_frame)
             }
-            None => (CameraTargets::default(), false),
+            None => (CameraTargets::default(), false, None),
         };
         let mut targets = CameraTargets::default();
         for desc in &plan.targets {
@@ -517,6 +527,7 @@ impl Renderer {
                 targets,
                 passes,
                 history_valid,
+                last_frame,
             },
         );
         plan
@@ -630,6 +641,7 @@ impl Renderer {
             camera: &camera,
             frame,
             history_valid,
+            elapsed: 0.0,
             scene: None,
         };
         let recorder = Recorder::new(&mut encoder, self.timer.as_mut(), None);
@@ -651,8 +663,8 @@ impl Renderer {
         Ok(frame)
     }
 
-    /// Reads any HDR target of the camera's last frame (scene colour, a ping target, a bloom
-    /// level…) as linear f32.
+    /// Reads any HDR or data target of the camera's last frame (scene colour, a ping target, a
+    /// bloom level, auto exposure's exposure, SMAA's weights…) as f32.
     pub fn read_target(&self, camera: Entity, role: TargetRole) -> Result<HdrImage, RenderError> {
         read_hdr(&self.ctx, self.readable(camera, role)?)
     }
@@ -749,8 +761,8 @@ impl Renderer {
 fn read_hdr(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<HdrImage, RenderError> {
     use wgpu::TextureFormat as F;
     let bytes = read_texture(&ctx.device, &ctx.queue, texture)?;
-    // Rgba16Float targets (the velocity target among them), two-channel ones and the 32-bit
-    // float targets (auto exposure's); the channels a target lacks read as 0.
+    // Rgba16Float targets (the velocity target among them), two-channel ones, the 32-bit float
+    // targets (auto exposure's) and 8-bit data targets; the channels a target lacks read as 0.
     let texels: Vec<Vec<f32>> = match texture.format() {
         F::R32Float | F::Rgba32Float => {
             let channels = if texture.format() == F::R32Float {
@@ -760,6 +772,19 @@ fn read_hdr(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<HdrImage, Rende
             };
             let floats: &[f32] = bytemuck::cast_slice(&bytes);
             floats.chunks_exact(channels).map(<[f32]>::to_vec).collect()
+        }
+        // 8-bit unorm data targets (SMAA's edges and weights), in [0, 1].
+        F::Rg8Unorm | F::Rgba8Unorm => {
+            let channels = if texture.format() == F::Rg8Unorm {
+                2
+            } else {
+                4
+            };
+            let unorm = |b: &u8| f32::from(*b) / 255.0;
+            bytes
+                .chunks_exact(channels)
+                .map(|c| c.iter().map(unorm).collect())
+                .collect()
         }
         format => {
             let channels = if format == F::Rg16Float { 2 } else { 4 };

@@ -584,6 +584,11 @@ pub fn exposure_fade_run(
     if let Ok(mut cam) = world.get::<&mut glint_scene::Camera>(camera) {
         cam.post.effects[0] = exposure.clone().into();
     }
+    // A cut on the first frame: a renderer that drew this camera entity before (another run's
+    // world) starts afresh, as the truth does.
+    world
+        .insert_one(camera, glint_scene::Teleported)
+        .expect("the camera was just spawned");
     let mut time = Time::default();
     let role = TargetRole::Private {
         effect: glint_render::post::auto_exposure::TARGETS,

@@ -64,6 +64,6 @@ pub fn auto_exposure(img: &Image, a: &AutoExposure) -> Image {
     let scale = metered_exposure(img, a, stride).exp2();
     img.map(|_, _, p| {
         let c = sanitize(p);
-        [c[0] * scale, c[1] * scale, c[2] * scale, c[3]]
+        sanitize([c[0] * scale, c[1] * scale, c[2] * scale, c[3]])
     })
 }

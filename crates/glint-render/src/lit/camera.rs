@@ -147,7 +147,7 @@ impl CameraPass for LitCameraPass {
                 out_size: size,
                 in_size: size,
                 history_valid: false,
-                dt: s.scene.time.dt(),
+                dt: frame.elapsed,
             };
             bindings.write_closing(frame.ctx, lit, &closing_uniforms(program, &cx));
         }

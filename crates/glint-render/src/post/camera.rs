@@ -51,7 +51,7 @@ impl CameraPass for PostCameraPass {
             out_size: self.out_size,
             in_size: self.in_size,
             history_valid: frame.history_valid,
-            dt: frame.scene.as_ref().map_or(0.0, |s| s.scene.time.dt()),
+            dt: frame.elapsed,
         };
         PostRunner::write_uniforms(&frame.ctx.queue, &self.binding, &uniforms(&self.pass, &cx));
     }

@@ -637,7 +637,8 @@ pub struct ParamContext<'a> {
     pub in_size: UVec2,
     /// The afterimage history holds last frame's output (false after a resize or camera cut).
     pub history_valid: bool,
-    /// The fixed step since the last frame, in seconds (0 for an image given to render).
+    /// Seconds of fixed steps since the camera's last frame (0 on its first, for a repeat of a
+    /// frame and for an image given to render): what a history effect adapts over.
     pub dt: f64,
 }
 

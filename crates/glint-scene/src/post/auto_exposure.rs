@@ -8,8 +8,9 @@ use super::{EffectSettings, finite_or};
 /// tonemap: it scales the HDR colour by 2^exposure.
 ///
 /// It meters the frame it is given in the stack (what the effects before it leave) and is
-/// frame-rate independent: each fixed step moves the exposure by `1 − e^(−speed · dt)` of the way.
-/// After a resize or a camera cut, and on the first frame, the exposure is the metered one.
+/// frame-rate independent: each fixed step moves the exposure by `1 − e^(−speed · dt)` of the way,
+/// however many steps a render follows (none for a repeated frame). On a camera's first frame and
+/// after a camera cut (`Teleported`) the exposure is the metered one; a resize keeps it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AutoExposure {
     /// Whether the effect runs; a disabled one costs nothing.

@@ -96,5 +96,6 @@ fn fs_store(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
 fn auto_exposed(pos: vec2<f32>) -> vec4<f32> {
     let c = sanitize(load0(vec2<i32>(pos)));
     let stops = load1(vec2<i32>(0)).x;
-    return vec4<f32>(c.rgb * exp2(stops), c.a);
+    // Sanitised again: a bright texel scaled up must stay within f16 where it is stored.
+    return sanitize(vec4<f32>(c.rgb * exp2(stops), c.a));
 }

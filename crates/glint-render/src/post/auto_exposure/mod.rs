@@ -51,7 +51,7 @@ post_params! {
         speed_down: f32,
         /// Stops added to the metered exposure.
         compensation: f32,
-        /// The fixed step since last frame, in seconds.
+        /// Seconds of fixed steps since the camera's last frame.
         dt: f32,
         /// The history holds last frame's exposure.
         history_valid: bool,

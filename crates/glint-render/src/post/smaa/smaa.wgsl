@@ -1,4 +1,4 @@
-// SMAA 1× in three passes (mod.rs). `smaa` in glint-reference is the same, term for term, in f64.
+// SMAA 1× in four passes (mod.rs). `smaa` in glint-reference is the same, term for term, in f64.
 //
 // Edges (t0 = colour): a pixel has an edge at its left (top) side where its luma and its left
 // (top) neighbour's differ by the threshold or more, unless a step next to it is more than
