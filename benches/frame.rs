@@ -5,8 +5,9 @@
 //!
 //! Rows: the floor (a full-screen copy; a full-screen pass of scene A's 9 lights with the light
 //! data as shader constants, and the same with the light data in a uniform array), scene A
-//! `plain` and `full`, the showcase (without AA, with MSAA 4×, with FXAA, with SMAA, with auto exposure), and 100 / 1,000 /
-//! 10,000 moving cubes at 64×64 (CPU ms of step + extract + render submit, and GPU ms). Each
+//! `plain` and `full`, the showcase (without AA, with MSAA 4×, with FXAA, with SMAA, with auto
+//! exposure), the game's arena (without AA, with MSAA 4×, with SMAA), and 100 / 1,000 / 10,000
+//! moving cubes at 64×64 (CPU ms of step + extract + render submit, and GPU ms). Each
 //! figure is the median over rounds; ratios are to the floor of the same run.
 //!
 //! Every pass is printed with its cost in copy floors, and each row's passes are checked against
