@@ -7,7 +7,6 @@
 use clap::Parser;
 use glint::label::draw_label;
 use glint::prelude::*;
-use glint::render::TargetRole;
 use glint::scenes::{EXPOSURE_FADE_SECONDS, exposure_fade, exposure_fade_step};
 
 #[derive(Parser)]
@@ -51,10 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let image = app.renderer.read_output(frames[0].camera)?;
                 let stops = match auto {
                     true => {
-                        let role = TargetRole::Private {
-                            effect: glint::render::post::auto_exposure::TARGETS,
-                            slot: 1,
-                        };
+                        let role = glint::render::post::auto_exposure::EXPOSURE;
                         app.renderer.read_target(frames[0].camera, role)?.pixels[0][0]
                     }
                     false => 0.0,

@@ -475,22 +475,10 @@ fn smaa_weights_read_back_where_edges_are() {
     let key = World::new().spawn(());
     r.render_image(key, &camera, &input, None, 0).unwrap();
     let weights = r
-        .read_target(
-            key,
-            TargetRole::Private {
-                effect: "smaa",
-                slot: 1,
-            },
-        )
+        .read_target(key, glint::render::post::smaa::WEIGHTS)
         .unwrap();
     let edges = r
-        .read_target(
-            key,
-            TargetRole::Private {
-                effect: "smaa",
-                slot: 0,
-            },
-        )
+        .read_target(key, glint::render::post::smaa::EDGES)
         .unwrap();
     assert_eq!((weights.width, weights.height), (W, H));
     let flat = weights.pixels.iter().flatten();

@@ -6,14 +6,10 @@ use crate::common;
 use common::{f16_round, renderer};
 use glint::prelude::*;
 use glint::reference::post::{Image, metered_exposure, run_stack};
-use glint::render::TargetRole;
 
 /// The exposure target of the camera's last frame, in stops.
 fn exposure_of(r: &Renderer, camera: Entity) -> f64 {
-    let role = TargetRole::Private {
-        effect: glint::render::post::auto_exposure::TARGETS,
-        slot: 1,
-    };
+    let role = glint::render::post::auto_exposure::EXPOSURE;
     f64::from(r.read_target(camera, role).unwrap().pixels[0][0])
 }
 
@@ -195,6 +191,16 @@ fn the_exposed_and_tonemapped_output_matches_its_reference() {
     }
 }
 
+/// Scales the sun's and the ambient light's intensities by `k`.
+fn dim(world: &mut World, k: f32) {
+    for l in world.query_mut::<&mut DirectionalLight>() {
+        l.intensity *= k;
+    }
+    for l in world.query_mut::<&mut AmbientLight>() {
+        l.intensity *= k;
+    }
+}
+
 #[test]
 fn a_step_of_zero_keeps_the_exposure_and_a_cut_meters_anew() {
     let mut r = renderer();
@@ -206,12 +212,7 @@ fn a_step_of_zero_keeps_the_exposure_and_a_cut_meters_anew() {
     let frames = r.render(&extract(&world, &still)).unwrap();
     let first = exposure_of(&r, frames[0].camera);
     // Dim the room: with no time passing the exposure stays where it was.
-    for l in world.query_mut::<&mut DirectionalLight>() {
-        l.intensity *= 0.01;
-    }
-    for l in world.query_mut::<&mut AmbientLight>() {
-        l.intensity *= 0.01;
-    }
+    dim(&mut world, 0.01);
     r.render(&extract(&world, &still)).unwrap();
     assert_eq!(exposure_of(&r, camera), first);
     // Time passing adapts it over the steps taken since the last frame, however many.
@@ -221,12 +222,7 @@ fn a_step_of_zero_keeps_the_exposure_and_a_cut_meters_anew() {
     glint::scenes::exposure_fade_step(&mut world2, &time);
     r.render(&extract(&world2, &time)).unwrap();
     let start = exposure_of(&r, camera2);
-    for l in world2.query_mut::<&mut DirectionalLight>() {
-        l.intensity *= 0.01;
-    }
-    for l in world2.query_mut::<&mut AmbientLight>() {
-        l.intensity *= 0.01;
-    }
+    dim(&mut world2, 0.01);
     for _ in 0..3 {
         step(&mut world2, &mut time, |_, _| {});
     }

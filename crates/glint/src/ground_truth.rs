@@ -578,7 +578,6 @@ pub fn exposure_fade_run(
     (width, height): (u32, u32),
 ) -> Result<Vec<ExposureFrame>, RenderError> {
     use glint_reference::post::{Image, metered_exposure};
-    use glint_render::TargetRole;
     let mut world = World::new();
     let camera = crate::scenes::exposure_fade(&mut world, width, height);
     if let Ok(mut cam) = world.get::<&mut glint_scene::Camera>(camera) {
@@ -590,10 +589,7 @@ pub fn exposure_fade_run(
         .insert_one(camera, glint_scene::Teleported)
         .expect("the camera was just spawned");
     let mut time = Time::default();
-    let role = TargetRole::Private {
-        effect: glint_render::post::auto_exposure::TARGETS,
-        slot: 1,
-    };
+    let role = glint_render::post::auto_exposure::EXPOSURE;
     let mut out = Vec::new();
     let mut truth: Option<f64> = None;
     for frame in 0..=frames {

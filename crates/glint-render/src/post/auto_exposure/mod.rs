@@ -20,6 +20,13 @@ use super::{Composer, ParamContext, PassEffect, Shader};
 /// history (2).
 pub const TARGETS: &str = "auto exposure";
 
+/// The target holding the exposure a frame applied, in stops (one `R32Float` texel): what a
+/// test or a tool reads back with `Renderer::read_target`.
+pub const EXPOSURE: crate::TargetRole = crate::TargetRole::Private {
+    effect: TARGETS,
+    slot: 1,
+};
+
 /// Slices of sample rows the histogram pass splits the frame into (its target's height).
 pub const SLICES: u32 = 32;
 

@@ -21,6 +21,17 @@ use super::{Composer, ParamContext, PassEffect, Shader, Tiles};
 /// tiles with edges (2).
 pub const TARGETS: &str = "smaa";
 
+/// The edges target, as `Renderer::read_target` names it.
+pub const EDGES: crate::TargetRole = crate::TargetRole::Private {
+    effect: TARGETS,
+    slot: 0,
+};
+/// The blending weights target, as `Renderer::read_target` names it.
+pub const WEIGHTS: crate::TargetRole = crate::TargetRole::Private {
+    effect: TARGETS,
+    slot: 1,
+};
+
 /// The edge flags: r an edge at the pixel's left side, g at its top.
 pub const EDGES_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rg8Unorm;
 /// The blending weights, 8 bits each as in SMAA: r how much the pixel takes from the one above
