@@ -33,3 +33,4 @@ mod report;
 mod shadows;
 mod skinning;
 mod surfaces;
+mod taa;

@@ -42,7 +42,7 @@ pub use post::{PostEffect, PostStack};
 pub use skin::Skin;
 pub use snapshot::{
     CameraView, DrawItem, Draws, PointLightItem, RenderScene, Skipped, SpotLightItem, extract,
-    extract_into,
+    extract_into, jitter_shift,
 };
 pub use systems::{LinearMotion, Orbit, Spin, animate, step, sync_previous_transforms};
 pub use time::Time;

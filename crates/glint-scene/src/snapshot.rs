@@ -103,12 +103,21 @@ pub struct CameraView {
     pub prev_position: DVec3,
     /// World orientation last frame (this frame's on a first frame or a cut).
     pub prev_rotation: DQuat,
-    /// Shift of the image in NDC, added after projection (an off-axis frustum). Zero for normal
-    /// rendering; thin-lens references shift each aperture sample so the focus plane stays put.
+    /// Shift of the image in NDC, added after projection (an off-axis frustum): zero for normal
+    /// rendering, TAA's sub-pixel jitter where the stack has one ([`jitter_shift`]), and in
+    /// thin-lens references each aperture sample's shift, so the focus plane stays put. This
+    /// and last frame's projections share it, so velocity leaves it out.
     pub lens_shift: DVec2,
     /// The camera was teleported this frame (a cut): no velocity from its motion, and history
     /// effects restart.
     pub cut: bool,
+}
+
+/// `camera`'s jitter on frame `frame` ([`crate::PostStack::jitter`]) as a shift in NDC (y up).
+pub fn jitter_shift(camera: &Camera, frame: u64) -> DVec2 {
+    let pixels = camera.post.jitter(frame);
+    let size = camera.size.as_dvec2().max(DVec2::ONE);
+    DVec2::new(2.0 * pixels.x / size.x, -2.0 * pixels.y / size.y)
 }
 
 impl CameraView {
@@ -661,7 +670,7 @@ pub fn extract_into(world: &World, time: &Time, scene: &mut RenderScene) {
             rotation,
             prev_position,
             prev_rotation,
-            lens_shift: DVec2::ZERO,
+            lens_shift: jitter_shift(camera, time.frame),
             cut: teleported.is_some() || global.is_some_and(|g| g.is_teleported()),
         });
     }

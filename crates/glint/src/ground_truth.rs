@@ -319,6 +319,31 @@ pub fn shadow_error(scene: &RenderScene, gpu: &HdrImage) -> Result<ShadowError, 
     })
 }
 
+/// `scene` held still and seen on frame `frame`: every draw, skin, morph and camera where it is
+/// now, as it was last frame too (nothing moves), and each camera's jitter that of `frame`. What
+/// TAA converges on, frame after frame, where nothing moves.
+pub fn still_at(scene: &RenderScene, frame: u64) -> RenderScene {
+    let mut out = scene.clone();
+    for d in &mut out.draws {
+        d.prev_model = d.model;
+        if let Some(skin) = &mut d.skin {
+            skin.previous.clone_from(&skin.joints);
+        }
+        if let Some(morph) = &mut d.morph {
+            morph.previous.clone_from(&morph.weights);
+        }
+    }
+    for c in &mut out.cameras {
+        c.lens_shift += glint_scene::jitter_shift(&c.camera, frame)
+            - glint_scene::jitter_shift(&c.camera, scene.time.frame);
+        c.prev_position = c.position;
+        c.prev_rotation = c.rotation;
+        c.cut = false;
+    }
+    out.time.frame = frame;
+    out
+}
+
 /// Anti-aliasing's ground truth: the camera's output with `factor`² samples per pixel.
 #[derive(Clone, Debug)]
 pub struct Supersampled {
@@ -354,10 +379,15 @@ pub fn supersampled(
     let mut view = base.clone();
     view.camera.size = size * factor;
     view.camera.msaa = 1;
-    view.camera
-        .post
-        .effects
-        .retain(|e| !matches!(e, glint_scene::post::PostEffect::Fxaa(_)));
+    // Without its anti-aliasing filters, and without TAA's jitter.
+    use glint_scene::post::PostEffect;
+    view.lens_shift -= glint_scene::jitter_shift(&base.camera, scene.time.frame);
+    view.camera.post.effects.retain(|e| {
+        !matches!(
+            e,
+            PostEffect::Fxaa(_) | PostEffect::Smaa(_) | PostEffect::Taa(_)
+        )
+    });
     let big = RenderScene {
         cameras: vec![view],
         ..scene.clone()

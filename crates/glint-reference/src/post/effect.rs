@@ -131,6 +131,14 @@ impl CpuEffect for Afterimage {
     }
 }
 
+/// A single image has no history: TAA's first frame is the frame itself, as on the GPU. Its
+/// truth over many frames is each frame supersampled (`glint::ground_truth::supersampled`).
+impl CpuEffect for Taa {
+    fn apply(&self, img: &Image, _: &CpuContext) -> Result<Image, String> {
+        Ok(img.clone())
+    }
+}
+
 impl CpuEffect for Fxaa {
     fn apply(&self, img: &Image, _: &CpuContext) -> Result<Image, String> {
         Ok(super::fxaa(img, self))

@@ -148,6 +148,7 @@ impl CameraPass for LitCameraPass {
                 in_size: size,
                 history_valid: false,
                 dt: frame.elapsed,
+                view: Some(s.view),
             };
             bindings.write_closing(frame.ctx, lit, &closing_uniforms(program, &cx));
         }

@@ -52,6 +52,7 @@ impl CameraPass for PostCameraPass {
             in_size: self.in_size,
             history_valid: frame.history_valid,
             dt: frame.elapsed,
+            view: frame.scene.as_ref().map(|s| s.view),
         };
         PostRunner::write_uniforms(&frame.ctx.queue, &self.binding, &uniforms(&self.pass, &cx));
     }

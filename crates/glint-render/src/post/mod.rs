@@ -21,6 +21,7 @@ pub mod motion;
 pub mod params;
 pub mod runner;
 pub mod smaa;
+pub mod taa;
 
 use std::sync::Arc;
 
@@ -640,6 +641,9 @@ pub struct ParamContext<'a> {
     /// Seconds of fixed steps since the camera's last frame (0 on its first, for a repeat of a
     /// frame and for an image given to render): what a history effect adapts over.
     pub dt: f64,
+    /// The camera's placement this frame and last, where the frame draws a scene (none for an
+    /// image given to render): TAA reprojects depth with it.
+    pub view: Option<&'a glint_scene::CameraView>,
 }
 
 /// The head of a uniform block: out size, in size, frame and a tiled pass's tile size.
@@ -754,6 +758,9 @@ mod tests {
             MotionBlur::default().into(),
             Afterimage::default().into(),
             Fxaa::default().into(),
+            Smaa::default().into(),
+            Taa::default().into(),
+            AutoExposure::default().into(),
         ];
         let mut checked = 0;
         // Each neighbourhood effect alone, and with the per-pixel run after it (a fused head),

@@ -29,6 +29,7 @@ mod lift_gamma_gain;
 mod motion_blur;
 mod sepia;
 mod smaa;
+mod taa;
 mod tonemap;
 mod vignette;
 
@@ -52,6 +53,7 @@ pub use lift_gamma_gain::LiftGammaGain;
 pub use motion_blur::MotionBlur;
 pub use sepia::Sepia;
 pub use smaa::Smaa;
+pub use taa::{Taa, TaaClip};
 pub use tonemap::{Tonemap, TonemapOperator};
 pub use vignette::Vignette;
 
@@ -79,6 +81,11 @@ pub enum EffectClass {
 pub trait EffectSettings {
     /// Reads per-pixel velocity (the lit pass then writes the velocity target).
     fn reads_velocity(&self) -> bool {
+        false
+    }
+
+    /// Shifts the camera's projection by a sub-pixel jitter each frame ([`Taa`]).
+    fn jitters(&self) -> bool {
         false
     }
 }
@@ -112,6 +119,7 @@ macro_rules! with_effects {
             Afterimage($crate::post::Afterimage): "afterimage", Neighbourhood;
             Fxaa($crate::post::Fxaa): "fxaa", Neighbourhood;
             Smaa($crate::post::Smaa): "smaa", Neighbourhood;
+            Taa($crate::post::Taa): "taa", Neighbourhood;
             AutoExposure($crate::post::AutoExposure): "auto exposure", Neighbourhood;
         }
     };
@@ -212,6 +220,16 @@ impl PostStack {
         self.enabled().any(|(_, e)| e.settings().reads_velocity())
     }
 
+    /// This frame's sub-pixel jitter of the projection in pixels (x right, y down), where an
+    /// enabled effect jitters ([`Taa::jitter`]); zero otherwise.
+    pub fn jitter(&self, frame: u64) -> glam::DVec2 {
+        if self.enabled().any(|(_, e)| e.settings().jitters()) {
+            Taa::jitter(frame)
+        } else {
+            glam::DVec2::ZERO
+        }
+    }
+
     /// The enabled effects with their index in the stack.
     pub fn enabled(&self) -> impl Iterator<Item = (usize, &PostEffect)> {
         self.effects.iter().enumerate().filter(|(_, e)| e.enabled())
@@ -222,7 +240,8 @@ impl PostStack {
     /// effect. An [`AutoExposure`] needs [`AutoExposure::warm_up_frames`]. An [`Afterimage`] of
     /// persistence p needs the fewest k with p^k < 2^-20: what the frames before the warm-up
     /// left in its f16 history then weighs less than f16's rounding of any but the darkest
-    /// values, and the f16 rounding of each blend makes the two histories meet. (At p^k < 1/255,
+    /// values, and the f16 rounding of each blend makes the two histories meet. A [`Taa`] of blend
+    /// b needs the same for a persistence of 1 − b ([`Taa::warm_up_frames`]). (At p^k < 1/255,
     /// the old frames' weight under one 8-bit step in linear light, the tonemap's and sRGB's
     /// slope still left 16 channels up to 2 steps off in `tests/it/determinism.rs`; at 2^-20, none.)
     pub fn history_frames(&self, dt: f64) -> u64 {
@@ -230,6 +249,7 @@ impl PostStack {
             .map(|(_, effect)| match effect {
                 PostEffect::Afterimage(a) => warm_up_frames(a.persistence()),
                 PostEffect::AutoExposure(a) => a.warm_up_frames(dt),
+                PostEffect::Taa(t) => t.warm_up_frames(),
                 _ => 0,
             })
             .max()
