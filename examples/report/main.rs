@@ -62,6 +62,9 @@ pub struct Row {
     pub region_rmse: f64,
     /// The effect's default setting.
     pub default: bool,
+    /// For a run of frames: how much more or less its output changes from frame to frame than
+    /// the truth does ([`glint::ground_truth::flicker`]), where the study measures it.
+    pub flicker: Option<f64>,
 }
 
 impl Row {
@@ -75,6 +78,7 @@ impl Row {
             "region_rmse": self.region_rmse,
             "psnr": self.psnr(),
             "default": self.default,
+            "flicker": self.flicker,
         })
     }
 
@@ -359,9 +363,12 @@ fn markdown(
             s.truth, s.region
         );
         let front = m.pareto();
+        let flickers = m.rows.iter().any(|r| r.flicker.is_some());
         let _ = writeln!(
             md,
-            "| setting | GPU ms | RMSE | max | RMSE where it matters | PSNR dB | |\n|---|---:|---:|---:|---:|---:|---|"
+            "| setting | GPU ms | RMSE | max | RMSE where it matters | PSNR dB |{} |\n|---|---:|---:|---:|---:|---:|{}---|",
+            if flickers { " flicker |" } else { "" },
+            if flickers { "---:|" } else { "" }
         );
         for (i, r) in m.rows.iter().enumerate() {
             let mut notes = Vec::new();
@@ -371,9 +378,14 @@ fn markdown(
             if s.kind.is_tradeoff() && front.contains(&i) {
                 notes.push("front");
             }
+            let flicker = match (flickers, r.flicker) {
+                (false, _) => String::new(),
+                (true, Some(f)) => format!(" {f:.2e} |"),
+                (true, None) => " |".into(),
+            };
             let _ = writeln!(
                 md,
-                "| {} | {:.3} | {:.2e} | {:.2e} | {:.2e} | {:.1} | {} |",
+                "| {} | {:.3} | {:.2e} | {:.2e} | {:.2e} | {:.1} |{flicker} {} |",
                 r.setting,
                 r.gpu_ms,
                 r.rmse,

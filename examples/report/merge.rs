@@ -67,6 +67,7 @@ impl Partial {
                     max: number(&r["max"], "max")?,
                     region_rmse: number(&r["region_rmse"], "region_rmse")?,
                     default: r["default"].as_bool().ok_or_else(|| bad("default"))?,
+                    flicker: r["flicker"].as_f64(),
                 });
             }
             measured.push(Measured { study, rows });

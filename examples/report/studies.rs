@@ -237,6 +237,15 @@ pub static STUDIES: &[Study] = &[
         run: |b| antialiasing(b, glint::app::demos::arena::build, 30),
     },
     Study {
+        name: "Temporal anti-aliasing",
+        slug: "temporal_antialiasing",
+        about: "TAA (blend 0.1, Halton 2, 3 jitter over 16 frames, a Catmull-Rom history along the nearest surface's velocity, dropped where reprojected depth disagrees) with variance or min/max clipping in YCoCg, against no anti-aliasing, every frame of a run: the showcase held still (only the jitter moves), a cube translating 2 px a frame over black, a wheel turning at 2 rad/s, skinned legs swinging, a bar 3 px wide moving 3 px a frame (76 frames each; the first 16, the history's warm-up, are not counted), a cube that stops (the 9 frames from its stop on) and the background the translating cube uncovered in the last 4 frames. Errors in sRGB-encoded units; flicker is the mean absolute difference between the output's change from one frame to the next and the truth's. Time: the whole frame.",
+        truth: "each frame supersampled 16× (4 × 4 per pixel, no jitter)",
+        region: "the edge pixels of each frame's truth (for the uncovered background: those pixels)",
+        kind: Settings::Methods,
+        run: temporal_antialiasing,
+    },
+    Study {
         name: "Auto exposure",
         slug: "auto_exposure",
         about: "A floor and boxes under a sun and an ambient light that fade from daylight to a dim room (eight stops down over two seconds), hold, and come back; every frame rendered (eight seconds at 60 Hz). Errors in stops of the exposure applied: its default speeds (up 1/s, down 3/s), faster and slower ones. Time: the histogram, adapt and store passes at the study's size.",
@@ -432,6 +441,7 @@ fn gaussian(b: &mut Bench) -> Vec<Row> {
                 max,
                 region_rmse,
                 default: extent == default,
+                flicker: None,
             }
         })
         .collect()
@@ -471,6 +481,7 @@ fn box_blur_study(b: &mut Bench) -> Vec<Row> {
                 max,
                 region_rmse,
                 default: false,
+                flicker: None,
             }
         })
         .collect()
@@ -535,6 +546,7 @@ fn kawase_study(b: &mut Bench) -> Vec<Row> {
                 max,
                 region_rmse,
                 default: false,
+                flicker: None,
             }
         })
         .collect()
@@ -570,6 +582,7 @@ fn bloom(b: &mut Bench) -> Vec<Row> {
                 max,
                 region_rmse,
                 default: levels == default,
+                flicker: None,
             }
         })
         .collect()
@@ -623,6 +636,7 @@ fn dof(b: &mut Bench) -> Vec<Row> {
                 max,
                 region_rmse,
                 default: samples == default.samples && half_resolution == default.half_resolution,
+                flicker: None,
             }
         })
         .collect()
@@ -693,6 +707,7 @@ fn motion_rows(
                 max,
                 region_rmse,
                 default: samples == default.samples && tile_size == default.tile_size,
+                flicker: None,
             }
         });
     sharp_row.into_iter().chain(blurred).collect()
@@ -762,6 +777,7 @@ fn motion_walker(b: &mut Bench) -> Vec<Row> {
                 max,
                 region_rmse,
                 default: n == default.samples && default.tile_size == 16,
+                flicker: None,
             }
         });
     std::iter::once(sharp_row).chain(rows).collect()
@@ -789,6 +805,7 @@ fn sharp_row(sharp: &HdrImage, truth: &HdrImage) -> Row {
         max,
         region_rmse,
         default: false,
+        flicker: None,
     }
 }
 
@@ -850,6 +867,7 @@ fn shadow_rows(
                 region_rmse: e.wrong_fraction(),
                 default: settings.resolution == default.resolution
                     && settings.filter == default.filter,
+                flicker: None,
             }
         })
         .collect();
@@ -914,8 +932,17 @@ fn antialiasing(b: &mut Bench, build: fn(&mut World, u32, u32) -> Entity, frame:
             Case::Scene(s)
         })
         .collect();
+    // TAA leads the stack, on the HDR colour; its row is the frame it converges to where the
+    // scene holds still, after `TAA_FRAMES` jittered frames.
+    let mut taa = scene.clone();
+    taa.cameras[0]
+        .camera
+        .post
+        .effects
+        .insert(0, Taa::default().into());
+    cases.push(Case::Scene(taa.clone()));
     let timed = time_cases(b, &mut cases, &[], |r, f| r.read_output(f.camera).unwrap());
-    modes
+    let mut rows: Vec<Row> = modes
         .iter()
         .zip(&timed)
         .map(|((label, msaa, filter), (gpu_ms, out))| {
@@ -927,9 +954,162 @@ fn antialiasing(b: &mut Bench, build: fn(&mut World, u32, u32) -> Entity, frame:
                 max: e.max,
                 region_rmse: e.edge_rmse,
                 default: *msaa == Camera::default().msaa && filter.is_none(),
+                flicker: None,
             }
         })
-        .collect()
+        .collect();
+    let mut out = None;
+    for k in 0..=TAA_FRAMES {
+        let still = glint::ground_truth::still_at(&taa, frame + k);
+        let frames = b.renderer.render(&still).unwrap();
+        out = Some(b.renderer.read_output(frames[0].camera).unwrap());
+    }
+    let e = aa_error(&truth, &out.unwrap());
+    rows.push(Row {
+        setting: format!("TAA, still, after {TAA_FRAMES} frames"),
+        gpu_ms: timed.last().unwrap().0,
+        rmse: e.rmse,
+        max: e.max,
+        region_rmse: e.edge_rmse,
+        default: false,
+        flicker: None,
+    });
+    rows
+}
+
+/// The frames a still scene's TAA row of the anti-aliasing studies converges over: four
+/// periods of the jitter, past where the error stops falling (the history's weight of its
+/// first frame is then 0.9^64 = 0.1 %).
+const TAA_FRAMES: u64 = 64;
+
+/// TAA on scenes that hold still or move ([`glint::scenes::TaaScene`]), each frame against its
+/// own supersampled truth: the error once the history has settled, and the flicker; on the
+/// cube that stops, the frames after it stops; on the translating cube, also the background it
+/// uncovered in the last four frames.
+fn temporal_antialiasing(b: &mut Bench) -> Vec<Row> {
+    use glint::ground_truth::{flicker, taa_run};
+    use glint::scenes::{TAA_STOP_FRAME, TaaScene, taa_scene, taa_step};
+    let (w, h) = b.pick((320, 180), (96, 54));
+    let frames = b.pick(76, 40) as usize;
+    // The first frames are the history's warm-up, not its settled state.
+    let settle = 16;
+    let settings = [
+        Taa::default(),
+        Taa {
+            clip: TaaClip::MinMax,
+            ..Default::default()
+        },
+    ];
+    let labels = ["none", "TAA, variance clip", "TAA, min/max clip"];
+    let rms = |v: &[f64]| (v.iter().map(|e| e * e).sum::<f64>() / v.len().max(1) as f64).sqrt();
+    let mut rows = Vec::new();
+    for kind in TaaScene::ALL {
+        let mut world = World::new();
+        let camera = taa_scene(&mut world, kind, w, h);
+        let mut time = Time::default();
+        let run = taa_run(
+            &mut b.renderer,
+            (&mut world, &mut time),
+            camera,
+            &settings,
+            frames as u64,
+            taa_step(kind),
+        )
+        .unwrap();
+        // The whole frame's time with each setting and without, on the run's last frame.
+        let scene = extract(&world, &time);
+        let mut cases: Vec<Case> = vec![Case::Scene(glint::scene::RenderScene {
+            cameras: vec![glint::ground_truth::without_antialiasing(
+                &scene.cameras[0],
+                scene.time.frame,
+            )],
+            ..scene.clone()
+        })];
+        for setting in &settings {
+            let mut s = scene.clone();
+            s.cameras[0].camera.post.effects[0] = setting.clone().into();
+            cases.push(Case::Scene(s));
+        }
+        let timed = time_cases(b, &mut cases, &[], |_, _| ());
+        let counted = match kind {
+            TaaScene::Stopping => {
+                let stop = TAA_STOP_FRAME as usize;
+                &run[stop..(stop + 9).min(run.len())]
+            }
+            _ => &run[settle.min(run.len())..],
+        };
+        for (k, label) in labels.iter().enumerate() {
+            let errors: Vec<_> = counted
+                .iter()
+                .map(|f| aa_error(&f.truth, output_of(f, k)))
+                .collect();
+            let outputs = counted.iter().map(|f| output_of(f, k));
+            let rmse: Vec<f64> = errors.iter().map(|e| e.rmse).collect();
+            let edge: Vec<f64> = errors.iter().map(|e| e.edge_rmse).collect();
+            rows.push(Row {
+                setting: format!("{}: {label}", kind.name()),
+                gpu_ms: timed[k].0,
+                rmse: rms(&rmse),
+                max: errors.iter().map(|e| e.max).fold(0.0, f64::max),
+                region_rmse: rms(&edge),
+                default: false,
+                flicker: Some(flicker(outputs.zip(counted.iter().map(|f| &f.truth)))),
+            });
+        }
+        if kind == TaaScene::Translation {
+            for (k, label) in labels.iter().enumerate() {
+                let (sq, n, max) =
+                    uncovered_error(&run[settle.min(run.len())..], &run, |f| output_of(f, k));
+                rows.push(Row {
+                    setting: format!("uncovered background: {label}"),
+                    gpu_ms: timed[k].0,
+                    rmse: (sq / n.max(1) as f64).sqrt(),
+                    max,
+                    region_rmse: (sq / n.max(1) as f64).sqrt(),
+                    default: false,
+                    flicker: None,
+                });
+            }
+        }
+    }
+    rows
+}
+
+/// Output `k` of a TAA run's frame: 0 the aliased one, then each setting's.
+fn output_of(f: &glint::ground_truth::TaaFrame, k: usize) -> &image::RgbaImage {
+    if k == 0 { &f.aliased } else { &f.taa[k - 1] }
+}
+
+/// The squared error summed (sRGB units, per channel), its count and its largest, over the
+/// pixels of `frames` (the tail of `run`) that show the black background now and showed
+/// something else in any of the four frames before, in each frame's truth.
+fn uncovered_error<'a>(
+    frames: &'a [glint::ground_truth::TaaFrame],
+    run: &'a [glint::ground_truth::TaaFrame],
+    pick: impl Fn(&'a glint::ground_truth::TaaFrame) -> &'a image::RgbaImage,
+) -> (f64, usize, f64) {
+    use glint::reference::linear_to_srgb;
+    let first = run.len() - frames.len();
+    let luma = |p: [f32; 4]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+    let (mut sq, mut n, mut max) = (0.0, 0, 0.0f64);
+    for (j, f) in frames.iter().enumerate() {
+        let at = first + j;
+        let out = pick(f);
+        for (i, t) in f.truth.image.pixels.iter().enumerate() {
+            let before = (at.saturating_sub(4)..at).any(|b| luma(run[b].truth.image.pixels[i]) > 0.05);
+            if luma(*t) > 0.002 || !before {
+                continue;
+            }
+            let p = out.as_raw();
+            for c in 0..3 {
+                let e = f64::from(p[4 * i + c]) / 255.0 - linear_to_srgb(f64::from(t[c]));
+                sq += e * e;
+                max = max.max(e.abs());
+                n += 1;
+            }
+        }
+    }
+    (sq, n, max)
 }
 
 fn auto_exposure(b: &mut Bench) -> Vec<Row> {
@@ -984,6 +1164,7 @@ fn auto_exposure(b: &mut Bench) -> Vec<Row> {
                 max: all.iter().copied().fold(0.0, f64::max),
                 region_rmse: rms(&settled),
                 default,
+                flicker: None,
             }
         })
         .collect()
@@ -1058,6 +1239,7 @@ fn lighting(b: &mut Bench) -> Vec<Row> {
                 max: e.max,
                 region_rmse: (sum / n.max(1) as f64).sqrt(),
                 default: false,
+                flicker: None,
             }
         })
         .collect();
@@ -1189,6 +1371,7 @@ fn environment(b: &mut Bench) -> Vec<Row> {
                 max: e.max,
                 region_rmse: (sum / n.max(1) as f64).sqrt(),
                 default: q == default,
+                flicker: None,
             }
         })
         .collect()
@@ -1286,6 +1469,7 @@ fn ambient_occlusion_quality(b: &mut Bench) -> Vec<Row> {
                 max,
                 region_rmse,
                 default: *ao == default,
+                flicker: None,
             }
         })
         .collect()
@@ -1345,6 +1529,7 @@ fn ambient_occlusion_scenes(b: &mut Bench) -> Vec<Row> {
                 max,
                 region_rmse,
                 default: what == "GTAO, default",
+                flicker: None,
             });
         }
     }

@@ -374,26 +374,49 @@ pub fn supersampled(
         .cameras
         .get(camera_index)
         .ok_or(RenderError::NoCamera)?;
-    let factor = factor.max(1);
-    let size = base.camera.size;
-    let mut view = base.clone();
-    view.camera.size = size * factor;
-    view.camera.msaa = 1;
-    // Without its anti-aliasing filters, and without TAA's jitter.
+    let big = RenderScene {
+        cameras: vec![supersampled_view(base, scene.time.frame, factor)],
+        ..scene.clone()
+    };
+    let frames = renderer.render(&big)?;
+    let out = renderer.read_output(frames[0].camera)?;
+    Ok(box_down(&out, base.camera.size, factor.max(1)))
+}
+
+/// `view` rendered `factor` times as wide and high, one sample per pixel: no MSAA, no
+/// anti-aliasing filter (FXAA, SMAA, TAA) and no jitter, the rest of its stack as it is.
+fn supersampled_view(
+    view: &glint_scene::CameraView,
+    frame: u64,
+    factor: u32,
+) -> glint_scene::CameraView {
+    let mut big = without_antialiasing(view, frame);
+    big.camera.size = view.camera.size * factor.max(1);
+    big
+}
+
+/// `view` without anti-aliasing: no MSAA, no FXAA, SMAA or TAA in its stack, and without the
+/// jitter TAA gave it on frame `frame`.
+pub fn without_antialiasing(
+    view: &glint_scene::CameraView,
+    frame: u64,
+) -> glint_scene::CameraView {
     use glint_scene::post::PostEffect;
-    view.lens_shift -= glint_scene::jitter_shift(&base.camera, scene.time.frame);
-    view.camera.post.effects.retain(|e| {
+    let mut out = view.clone();
+    out.camera.msaa = 1;
+    out.lens_shift -= glint_scene::jitter_shift(&view.camera, frame);
+    out.camera.post.effects.retain(|e| {
         !matches!(
             e,
             PostEffect::Fxaa(_) | PostEffect::Smaa(_) | PostEffect::Taa(_)
         )
     });
-    let big = RenderScene {
-        cameras: vec![view],
-        ..scene.clone()
-    };
-    let frames = renderer.render(&big)?;
-    let out = renderer.read_output(frames[0].camera)?;
+    out
+}
+
+/// The truth of a `size` frame from its render at `factor` times the size: each pixel the mean
+/// of its `factor`² samples in linear light, and whether their luma spreads as an edge's does.
+fn box_down(out: &image::RgbaImage, size: glam::UVec2, factor: u32) -> Supersampled {
     let (w, h) = (size.x, size.y);
     let mut image = HdrImage::new(w, h);
     let mut edges = vec![false; (w * h) as usize];
@@ -423,7 +446,123 @@ pub fn supersampled(
             edges[i] = hi - lo > Supersampled::EDGE_SPREAD;
         }
     }
-    Ok(Supersampled { image, edges })
+    Supersampled { image, edges }
+}
+
+/// One frame of a TAA run ([`taa_run`]).
+#[derive(Clone, Debug)]
+pub struct TaaFrame {
+    /// The output with TAA, one per setting run.
+    pub taa: Vec<image::RgbaImage>,
+    /// The output of the same camera with no anti-aliasing (and no jitter).
+    pub aliased: image::RgbaImage,
+    /// The frame supersampled 16×.
+    pub truth: Supersampled,
+}
+
+/// Renders camera `camera` of `world` on `frames` frames from `time` on, the world stepped by
+/// `update` between them: with each of `settings` leading its stack (the histories starting on
+/// the first frame), without anti-aliasing, and supersampled 16× ([`supersampled`]). They are
+/// cameras of one scene, so each frame renders them together and every history lives on from
+/// frame to frame (a renderer keeps the state of the cameras its last frame drew).
+pub fn taa_run(
+    renderer: &mut Renderer,
+    (world, time): (&mut World, &mut Time),
+    camera: hecs::Entity,
+    settings: &[glint_scene::post::Taa],
+    frames: u64,
+    mut update: impl FnMut(&mut World, &Time),
+) -> Result<Vec<TaaFrame>, RenderError> {
+    use glint_scene::post::PostEffect;
+    let first = settings.first().ok_or(RenderError::NoCamera)?;
+    {
+        let mut cam = world
+            .get::<&mut glint_scene::Camera>(camera)
+            .map_err(|_| RenderError::NoCamera)?;
+        cam.post.effects.insert(0, first.clone().into());
+    }
+    // A cut on the first frame: a camera this renderer drew before starts afresh.
+    let _ = world.insert_one(camera, glint_scene::Teleported);
+    // The other cameras, of entities no world hands out: each further setting, the aliased
+    // frame and the supersampled one.
+    let id = |k: usize| hecs::Entity::from_bits(u64::MAX - k as u64).expect("a valid entity");
+    let (plain, big) = (id(0), id(1));
+    let others: Vec<hecs::Entity> = (2..settings.len() + 1).map(id).collect();
+    let mut out = Vec::new();
+    for k in 0..frames {
+        if k > 0 {
+            glint_scene::step(world, time, &mut update);
+        }
+        let mut scene = extract(world, time);
+        let view = scene
+            .cameras
+            .iter()
+            .find(|c| c.entity == camera)
+            .ok_or(RenderError::NoCamera)?
+            .clone();
+        let frame = scene.time.frame;
+        let mut cameras = vec![view.clone()];
+        for (setting, &entity) in settings[1..].iter().zip(&others) {
+            let mut v = view.clone();
+            v.entity = entity;
+            v.camera.post.effects[0] = PostEffect::Taa(setting.clone());
+            cameras.push(v);
+        }
+        let mut aliased = without_antialiasing(&view, frame);
+        aliased.entity = plain;
+        let mut truth = supersampled_view(&view, frame, 4);
+        truth.entity = big;
+        cameras.extend([aliased, truth]);
+        scene.cameras = cameras;
+        renderer.render(&scene)?;
+        let mut taa = vec![renderer.read_output(camera)?];
+        for &e in &others {
+            taa.push(renderer.read_output(e)?);
+        }
+        out.push(TaaFrame {
+            taa,
+            aliased: renderer.read_output(plain)?,
+            truth: box_down(&renderer.read_output(big)?, view.camera.size, 4),
+        });
+    }
+    Ok(out)
+}
+
+/// The flicker of outputs against their truths over a run of frames: the mean absolute
+/// difference, per channel in sRGB-encoded units (0 to 1), between an output's change from one
+/// frame to the next and the truth's change, less one 8-bit step. The truth is rounded to 8
+/// bits as an output is, and a difference of one step is the two roundings disagreeing on
+/// which frame a slowly changing pixel steps: where everything moves a little each frame (a
+/// panning camera), any output not bit-exact with the truth disagrees so on smooth shading,
+/// and that invisible floor (one step, now and then, on every pixel) would hide the flicker
+/// that shows. Aliased edges that crawl as the frames go by flicker; so does a history that
+/// lags and catches up, or jitter that an average does not settle.
+pub fn flicker<'a>(
+    frames: impl IntoIterator<Item = (&'a image::RgbaImage, &'a Supersampled)>,
+) -> f64 {
+    let mut last: Option<(&image::RgbaImage, &Supersampled)> = None;
+    let (mut sum, mut n) = (0.0, 0u64);
+    for (out, truth) in frames {
+        if let Some((last_out, last_truth)) = last {
+            for (i, (now, before)) in out.pixels().zip(last_out.pixels()).enumerate() {
+                for c in 0..3 {
+                    let ours = (f64::from(now.0[c]) - f64::from(before.0[c])) / 255.0;
+                    let want = stored(truth.image.pixels[i][c])
+                        - stored(last_truth.image.pixels[i][c]);
+                    // A step of one is the two roundings disagreeing, not flicker.
+                    sum += ((ours - want).abs() - 1.0 / 255.0).max(0.0);
+                    n += 1;
+                }
+            }
+        }
+        last = Some((out, truth));
+    }
+    sum / n.max(1) as f64
+}
+
+/// Linear `v` as an 8-bit sRGB output stores it, in units of 0 to 1.
+fn stored(v: f32) -> f64 {
+    (linear_to_srgb(f64::from(v)) * 255.0).round() / 255.0
 }
 
 /// An anti-aliased output against [`supersampled`], in sRGB-encoded units (0 to 1, as the

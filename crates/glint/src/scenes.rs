@@ -1190,3 +1190,159 @@ pub fn exposure_fade_step(world: &mut World, time: &glint_scene::Time) {
         ambient.intensity = 0.4 * k;
     }
 }
+
+/// The scenes TAA is measured on, each moving slowly enough to stay in view for a second and
+/// for its history to matter ([`taa_scene`], stepped with [`taa_step`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TaaScene {
+    /// The showcase tonemapped, held still: only the jitter changes from frame to frame.
+    Still,
+    /// The showcase tonemapped, its things still and its camera turning at 0.1 rad/s (a quarter
+    /// of a pixel a frame at 320 × 180): every edge crawls, where aliasing flickers most.
+    Pan,
+    /// [`wires`], its camera turning as [`TaaScene::Pan`]'s does: wires under a pixel wide break
+    /// into dashes that crawl along them.
+    Wires,
+    /// [`MotionScene::TranslatingCube`] at 2 pixels a frame (at the size it is built at), over
+    /// black: the background it uncovers is where a history ghosts.
+    Translation,
+    /// [`MotionScene::SpinningWheel`] at a tenth of its speed (2 rad/s).
+    Rotation,
+    /// [`MotionScene::CrossingLimbs`] at a tenth of its speed: skinned legs swinging.
+    SkinnedLimb,
+    /// [`MotionScene::ThinFastObject`] at 3 pixels a frame: a bar 3 pixels wide at 320 × 180.
+    ThinBar,
+    /// The translating cube, which stops dead on frame [`TAA_STOP_FRAME`].
+    Stopping,
+}
+
+/// The frame [`TaaScene::Stopping`]'s cube stops on.
+pub const TAA_STOP_FRAME: u64 = 24;
+
+impl TaaScene {
+    /// Every scene, in the study's order.
+    pub const ALL: [TaaScene; 8] = [
+        TaaScene::Still,
+        TaaScene::Pan,
+        TaaScene::Wires,
+        TaaScene::Translation,
+        TaaScene::Rotation,
+        TaaScene::SkinnedLimb,
+        TaaScene::ThinBar,
+        TaaScene::Stopping,
+    ];
+
+    /// Its name, as the report's rows give it.
+    pub fn name(self) -> &'static str {
+        match self {
+            TaaScene::Still => "still showcase",
+            TaaScene::Pan => "panning showcase",
+            TaaScene::Wires => "panning wires",
+            TaaScene::Translation => "translation",
+            TaaScene::Rotation => "rotation",
+            TaaScene::SkinnedLimb => "skinned limb",
+            TaaScene::ThinBar => "thin bar",
+            TaaScene::Stopping => "a cube that stops",
+        }
+    }
+}
+
+/// Builds `kind` with a camera of `width × height` (its stack: a tonemap for the showcase,
+/// nothing for the others, as [`motion_scene`] builds them); returns the camera. The motion
+/// scenes' camera is rolled by 4°, so that the backdrop's tiles do not line up with the pixels
+/// (where they do, one sample per pixel is already exact there).
+pub fn taa_scene(world: &mut World, kind: TaaScene, width: u32, height: u32) -> Entity {
+    use glint_scene::{AnimationPlayer, LinearMotion, PostStack};
+    let camera = match kind {
+        TaaScene::Still | TaaScene::Pan => {
+            let camera = showcase(world, width, height);
+            if let Ok(mut c) = world.get::<&mut Camera>(camera) {
+                c.post = PostStack::new([Tonemap::default().into()]);
+            }
+            if kind == TaaScene::Pan {
+                // Its things hold still: only the camera moves.
+                let moving: Vec<Entity> = world
+                    .query_mut::<(Entity, Option<&Spin>, Option<&Orbit>)>()
+                    .into_iter()
+                    .filter(|(_, s, o)| s.is_some() || o.is_some())
+                    .map(|(e, _, _)| e)
+                    .collect();
+                for e in moving {
+                    let _ = world.remove::<(Spin, Orbit)>(e);
+                }
+                pan(world, camera);
+            }
+            return camera;
+        }
+        TaaScene::Wires => {
+            let camera = wires(world, width, height);
+            pan(world, camera);
+            return camera;
+        }
+        TaaScene::Translation | TaaScene::Stopping => {
+            let cube = MotionScene::TranslatingCube {
+                pixels_per_frame: 2,
+            };
+            motion_scene(world, cube, width, height)
+        }
+        TaaScene::Rotation => {
+            let camera = motion_scene(world, MotionScene::SpinningWheel, width, height);
+            for spin in world.query_mut::<&mut Spin>() {
+                spin.speed *= 0.1;
+            }
+            camera
+        }
+        TaaScene::SkinnedLimb => {
+            let camera = motion_scene(world, MotionScene::CrossingLimbs, width, height);
+            for player in world.query_mut::<&mut AnimationPlayer>() {
+                player.speed *= 0.1;
+            }
+            camera
+        }
+        TaaScene::ThinBar => {
+            let camera = motion_scene(world, MotionScene::ThinFastObject, width, height);
+            for motion in world.query_mut::<&mut LinearMotion>() {
+                motion.velocity *= 3.0 / 40.0;
+            }
+            camera
+        }
+    };
+    if let Ok(mut t) = world.get::<&mut Transform>(camera) {
+        t.rotation = Quat::from_rotation_z(4f32.to_radians()) * t.rotation;
+    }
+    camera
+}
+
+/// Turns `camera` about the vertical at 0.1 rad/s from where it looks now.
+fn pan(world: &mut World, camera: Entity) {
+    let base = world
+        .get::<&Transform>(camera)
+        .map_or(Quat::IDENTITY, |t| t.rotation);
+    let _ = world.insert_one(
+        camera,
+        Spin {
+            axis: Vec3::Y,
+            speed: 0.1,
+            base,
+        },
+    );
+}
+
+/// What moves `kind` each step: [`glint_scene::animate`], except that the still showcase holds
+/// still and the stopping cube stops on [`TAA_STOP_FRAME`].
+pub fn taa_step(kind: TaaScene) -> impl FnMut(&mut World, &glint_scene::Time) {
+    move |world, time| match kind {
+        TaaScene::Still => {}
+        TaaScene::Stopping if time.frame >= TAA_STOP_FRAME => {
+            let moving: Vec<Entity> = world
+                .query_mut::<(Entity, &glint_scene::LinearMotion)>()
+                .into_iter()
+                .map(|(e, _)| e)
+                .collect();
+            for e in moving {
+                let _ = world.remove_one::<glint_scene::LinearMotion>(e);
+            }
+        }
+        _ => glint_scene::animate(world, time),
+    }
+}

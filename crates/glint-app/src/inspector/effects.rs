@@ -279,6 +279,7 @@ impl Inspect for Smaa {
 impl Inspect for Taa {
     fn inspect(&mut self, ui: &mut Ui) {
         slider(ui, "blend (this frame)", &mut self.blend, 1.0 / 64.0..=1.0);
+        slider(ui, "blend in motion", &mut self.motion_blend, 1.0 / 64.0..=1.0);
         egui::ComboBox::from_label("clip")
             .selected_text(format!("{:?}", self.clip))
             .show_ui(ui, |ui| {

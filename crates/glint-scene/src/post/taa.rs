@@ -16,9 +16,15 @@ use super::{EffectSettings, finite_or};
 pub struct Taa {
     /// Whether the effect runs; a disabled one costs nothing (and the camera does not jitter).
     pub enabled: bool,
-    /// The current frame's weight in the blend, in [1/64, 1]: smaller converges to a smoother
-    /// image, more slowly, and ghosts longer where clipping lets the history through.
+    /// The current frame's weight in the blend where the history is read at a texel's centre
+    /// (where it holds still), in [1/64, 1]: smaller converges to a smoother image, more
+    /// slowly, and ghosts longer where clipping lets the history through.
     pub blend: f32,
+    /// The current frame's weight where the history is read halfway between texels (where it
+    /// moves by half a pixel), in [`Taa::blend`, 1]; between the two it rises with how far from
+    /// a centre the read is. Each read between texels blurs a little, and a history read so
+    /// frame after frame would blur what moves.
+    pub motion_blend: f32,
     /// How the history is held to this frame's 3×3 neighbourhood.
     pub clip: TaaClip,
     /// Relative difference of view depth past which the history is taken for another surface
@@ -48,6 +54,7 @@ impl Default for Taa {
         Self {
             enabled: true,
             blend: 0.1,
+            motion_blend: 0.2,
             clip: TaaClip::Variance,
             depth_tolerance: 0.05,
         }
@@ -61,6 +68,12 @@ impl Taa {
     /// The current frame's weight used: in [1/64, 1] (0.1 where it is not a number).
     pub fn blend(&self) -> f32 {
         finite_or(self.blend, 0.1).clamp(1.0 / 64.0, 1.0)
+    }
+
+    /// The weight used where the history moves by half a pixel: in [`Taa::blend`, 1] (0.2
+    /// where it is not a number).
+    pub fn motion_blend(&self) -> f32 {
+        finite_or(self.motion_blend, 0.2).clamp(self.blend(), 1.0)
     }
 
     /// The depth tolerance used: in [0.001, 1].

@@ -1,7 +1,8 @@
 //! Temporal anti-aliasing: the resolve blends this frame's jittered sample into the history
-//! reprojected along the velocity, clipped to the pixel's neighbourhood and dropped where depth
-//! says the surface is new; the store keeps the result, with the pixel's inverse view depth in
-//! alpha, as next frame's history (a pass cannot read the target it writes). The jitter itself
+//! reprojected along the velocity of the nearest surface about the pixel, clipped to the
+//! pixel's neighbourhood and dropped where depth says the surface is new; the store keeps the
+//! result, with the pixel's inverse view depth in alpha, as next frame's history (a pass cannot
+//! read the target it writes). The jitter itself
 //! is the camera's lens shift (`glint_scene::jitter_shift`), so the lit pass needs no code of
 //! its own for it and its velocity leaves it out.
 
@@ -30,8 +31,10 @@ const TAA: Shader = Shader {
 post_params! {
     /// [`Taa`]'s parameters (the store reads none).
     pub struct TaaParams {
-        /// The current frame's weight.
+        /// The current frame's weight where the history is read at a texel's centre…
         blend: f32,
+        /// …and where it is read halfway between two.
+        motion_blend: f32,
         /// Relative depth difference that makes a disocclusion.
         depth_tolerance: f32,
         /// 0: variance clipping, 1: min/max.
@@ -72,6 +75,7 @@ impl PassEffect for Taa {
         let (previous_depth_row, ray) = cx.view.map_or((Vec4::ZERO, Vec2::ONE), reprojection);
         TaaParams {
             blend: self.blend(),
+            motion_blend: self.motion_blend(),
             depth_tolerance: self.depth_tolerance(),
             clip: match self.clip {
                 TaaClip::Variance => 0,

@@ -59,16 +59,19 @@ fn clip_to_box(h: vec3<f32>, centre: vec3<f32>, extent: vec3<f32>) -> vec3<f32> 
     return select(h, centre + d / most, most > 1.0);
 }
 
-// Whether the history's surface at texel coordinate `x` is the one this pixel sees: one of the
-// four texels the history is read from holds an inverse depth that is the pixel's, last frame
-// (`expected`, 0 for the background), within the tolerance.
+// Whether the history at texel coordinate `x` is of the surface this pixel follows: the nearest
+// of the history's surfaces about `x` (the largest inverse depth of the seven texels two
+// gathers reach) is that surface as last frame's camera saw it (`expected`, 0 for the
+// background), within the tolerance. Nearest against nearest, because at an edge the jitter
+// puts a pixel's own sample on one side one frame and on the other the next.
 fn taa_same_surface(x: vec2<f32>, expected: f32, tolerance: f32) -> bool {
-    let depths = textureGather(3, t1, linear_clamp, x / vec2<f32>(textureDimensions(t1)));
+    let size = vec2<f32>(textureDimensions(t1));
+    let a = textureGather(3, t1, linear_clamp, (x - 0.5) / size);
+    let b = textureGather(3, t1, linear_clamp, (x + 0.5) / size);
     if expected <= 0.0 {
-        return any(depths <= vec4<f32>(0.0));
+        return any(a <= vec4<f32>(0.0)) || any(b <= vec4<f32>(0.0));
     }
-    // |d / expected − 1| ≤ tolerance, for the inverse depths of the history's texels.
-    return any(abs(depths / expected - 1.0) <= vec4<f32>(tolerance));
+    return any(abs(a / expected - 1.0) <= vec4<f32>(tolerance)) || any(abs(b / expected - 1.0) <= vec4<f32>(tolerance));
 }
 
 @fragment
@@ -94,7 +97,7 @@ fn fs_resolve(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
             hi = max(hi, c);
         }
     }
-    let motion = load2(p + nearest_surface(t2, pos.xy));
+    let motion = load2(p + nearest_surface(pos.xy));
     let moved = select(motion.xy, vec2<f32>(0.0), is_nan_or_inf(motion.x) || is_nan_or_inf(motion.y));
     let previous = pos.xy - moved;
     let size = vec2<f32>(textureDimensions(t0));
@@ -122,40 +125,36 @@ fn fs_resolve(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     }
     let history = clip_to_box(to_ycocg(taa_weighted(taa_history_at(previous))), centre, extent);
     let now = to_ycocg(taa_weighted(current.rgb));
-    let blended = mix(history, now, clamp(params.blend, 0.0, 1.0));
-    let resolved = taa_unweighted(max(from_ycocg(blended), vec3<f32>(0.0)));
-    // Each channel a step of f16 further toward this frame (never past it): the target's f16
-    // would otherwise keep a history whose move is under a step (under 1/blend steps from this
-    // frame, toward zero on lavapipe, which rounds its writes so), and the still image would
-    // settle off its average.
-    let toward = current.rgb - resolved;
-    return vec4<f32>(resolved + sign(toward) * min(abs(toward), f16_step(resolved)), current.a);
+    // This frame weighs more where the history is read between texels: each such read blurs a
+    // little, and a history read so frame after frame would blur what moves.
+    let between = fract(previous - 0.5);
+    let off_centre = 4.0 * max(between.x * (1.0 - between.x), between.y * (1.0 - between.y));
+    let weight = clamp(mix(params.blend, params.motion_blend, off_centre), 0.0, 1.0);
+    let blended = mix(history, now, weight);
+    return vec4<f32>(taa_unweighted(max(from_ycocg(blended), vec3<f32>(0.0))), current.a);
 }
 
-// The spacing of f16 values at `x` (2⁻²⁴ below its smallest normal).
-fn f16_step(x: vec3<f32>) -> vec3<f32> {
-    let exponent = (bitcast<vec3<u32>>(abs(x)) >> vec3<u32>(23u)) & vec3<u32>(0xffu);
-    return bitcast<vec3<f32>>((max(exponent, vec3<u32>(113u)) - 10u) << vec3<u32>(23u));
-}
 
-// The resolve with the inverse view depth of the nearest surface about the pixel, as next
-// frame's history. The nearest, not the pixel's own: at an edge the jitter puts the pixel's
-// sample on one side or the other from frame to frame, the nearest surface about it stays.
+// The resolve with the inverse view depth of the nearest surface about the pixel (the seven
+// texels `nearest_surface` reads), as next frame's history.
 @fragment
 fn fs_store(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
-    let p = vec2<i32>(pos.xy);
-    return vec4<f32>(load0(p).rgb, max(load1(p + nearest_surface(t1, pos.xy)).z, 0.0));
+    let size = vec2<f32>(textureDimensions(t1));
+    let a = textureGather(2, t1, linear_clamp, (pos.xy - 0.5) / size);
+    let b = textureGather(2, t1, linear_clamp, (pos.xy + 0.5) / size);
+    let nearest = max(max(max(a.x, a.y), max(a.z, a.w)), max(max(b.x, b.y), b.z));
+    return vec4<f32>(load0(vec2<i32>(pos.xy)).rgb, max(nearest, 0.0));
 }
 
-// Where, about the pixel at `pixel` (its centre, in pixels), the velocity target `v` holds the
+// Where, about the pixel at `pixel` (its centre, in pixels), the velocity target holds the
 // nearest surface (the largest inverse depth): of the pixel and its neighbours up, left, down,
 // right and on the diagonal through it, the seven texels two gathers reach.
-fn nearest_surface(v: texture_2d<f32>, pixel: vec2<f32>) -> vec2<i32> {
-    let size = vec2<f32>(textureDimensions(v));
+fn nearest_surface(pixel: vec2<f32>) -> vec2<i32> {
+    let size = vec2<f32>(textureDimensions(t2));
     // Gathers at the pixel's top-left and bottom-right corners: x, y, z, w are the texels at
     // (−1, 0), (0, 0), (0, −1), (−1, −1), and (0, 1), (1, 1), (1, 0), (0, 0).
-    let a = textureGather(2, v, linear_clamp, (pixel - 0.5) / size);
-    let b = textureGather(2, v, linear_clamp, (pixel + 0.5) / size);
+    let a = textureGather(2, t2, linear_clamp, (pixel - 0.5) / size);
+    let b = textureGather(2, t2, linear_clamp, (pixel + 0.5) / size);
     var best = vec2<i32>(0);
     var z = a.y;
     let candidates = array<vec4<f32>, 6>(
