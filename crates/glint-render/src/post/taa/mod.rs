@@ -47,6 +47,14 @@ post_params! {
         /// View-space x and y of the ray through NDC (1, 1) at depth 1: tan(fov/2) × aspect,
         /// tan(fov/2).
         ray: Vec2,
+        /// Where the background (at infinity, whose velocity is 0) was last frame: the x, y and
+        /// w rows of last frame's projection × its rotation⁻¹ × this frame's rotation, applied to
+        /// a view-space direction.
+        background_x: Vec4,
+        /// …
+        background_y: Vec4,
+        /// …
+        background_w: Vec4,
     }
 }
 
@@ -73,6 +81,9 @@ impl PassEffect for Taa {
 
     fn uniforms(&self, _: u8, cx: &ParamContext) -> TaaParams {
         let (previous_depth_row, ray) = cx.view.map_or((Vec4::ZERO, Vec2::ONE), reprojection);
+        let [background_x, background_y, background_w] = cx
+            .view
+            .map_or([Vec4::X, Vec4::Y, Vec4::W], background_reprojection);
         TaaParams {
             blend: self.blend(),
             motion_blend: self.motion_blend(),
@@ -85,6 +96,9 @@ impl PassEffect for Taa {
             history_valid: cx.history_valid && cx.view.is_some(),
             previous_depth_row,
             ray,
+            background_x,
+            background_y,
+            background_w,
         }
     }
 }
@@ -101,4 +115,13 @@ fn reprojection(view: &CameraView) -> (Vec4, Vec2) {
     let row = -previous_from_current.row(2);
     let ray = Vec2::new((tan * view.camera.aspect()) as f32, tan as f32);
     (row.as_vec4(), ray)
+}
+
+/// The x, y and w rows that take a direction in this frame's view space to last frame's clip
+/// space ([`TaaParams`]): what the background moved by, where the camera turned.
+fn background_reprojection(view: &CameraView) -> [Vec4; 3] {
+    let m = view.camera.projection()
+        * DMat4::from_quat(view.prev_rotation.inverse())
+        * DMat4::from_quat(view.rotation);
+    [m.row(0), m.row(1), m.row(3)].map(|r| r.as_vec4())
 }

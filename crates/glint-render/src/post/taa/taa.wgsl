@@ -8,8 +8,10 @@ fn taa_weighted(c: vec3<f32>) -> vec3<f32> {
     return c / (1.0 + luminance(c));
 }
 
+// The inverse of `taa_weighted` (exact up to f16's largest value, whose weighted luma is
+// 1 − 1.5e-5), kept within f16's range.
 fn taa_unweighted(c: vec3<f32>) -> vec3<f32> {
-    return c / max(1.0 - luminance(c), 1e-3);
+    return min(c / max(1.0 - luminance(c), 1e-6), vec3<f32>(65504.0));
 }
 
 fn to_ycocg(c: vec3<f32>) -> vec3<f32> {
@@ -98,9 +100,20 @@ fn fs_resolve(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
         }
     }
     let motion = load2(p + nearest_surface(pos.xy));
-    let moved = select(motion.xy, vec2<f32>(0.0), is_nan_or_inf(motion.x) || is_nan_or_inf(motion.y));
-    let previous = pos.xy - moved;
+    var moved = select(motion.xy, vec2<f32>(0.0), is_nan_or_inf(motion.x) || is_nan_or_inf(motion.y));
     let size = vec2<f32>(textureDimensions(t0));
+    let ndc = vec2<f32>(pos.x / size.x * 2.0 - 1.0, 1.0 - pos.y / size.y * 2.0);
+    if motion.z <= 0.0 {
+        // The background writes no motion; where the camera turned, it moved all the same.
+        let d = vec4<f32>(ndc * params.ray, -1.0, 0.0);
+        let w = dot(params.background_w, d);
+        let was = vec2<f32>(dot(params.background_x, d), dot(params.background_y, d)) / w;
+        let at = vec2<f32>(was.x + 1.0, 1.0 - was.y) * 0.5 * size;
+        if w > 1e-6 && all(abs(at) < vec2<f32>(1e6)) {
+            moved = pos.xy - at;
+        }
+    }
+    let previous = pos.xy - moved;
     if any(previous < vec2<f32>(0.0)) || any(previous > size) {
         return current;
     }
@@ -108,7 +121,6 @@ fn fs_resolve(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     // last frame's camera saw it (a moving object's own motion in depth is left to the tolerance).
     var expected = 0.0;
     if motion.z > 0.0 {
-        let ndc = vec2<f32>(pos.x / size.x * 2.0 - 1.0, 1.0 - pos.y / size.y * 2.0);
         let depth = 1.0 / motion.z;
         let point = vec4<f32>(ndc * params.ray * depth, -depth, 1.0);
         expected = 1.0 / max(dot(params.previous_depth_row, point), 1e-6);
