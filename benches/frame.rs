@@ -5,8 +5,8 @@
 //!
 //! Rows: the floor (a full-screen copy; a full-screen pass of scene A's 9 lights with the light
 //! data as shader constants, and the same with the light data in a uniform array), scene A
-//! `plain` and `full`, the showcase (without AA, with MSAA 4×, with FXAA, with SMAA, with auto
-//! exposure), the game's arena (without AA, with MSAA 4×, with SMAA), and 100 / 1,000 / 10,000
+//! `plain` and `full`, the showcase (without AA, with MSAA 4×, with FXAA, with SMAA, with TAA,
+//! with auto exposure), the game's arena (without AA, with MSAA 4×, with SMAA), and 100 / 1,000 / 10,000
 //! moving cubes at 64×64 (CPU ms of step + extract + render submit, and GPU ms). Each
 //! figure is the median over rounds; ratios are to the floor of the same run.
 //!
@@ -154,7 +154,7 @@ struct Budget {
 /// The budgets of issue 23. Motion blur's tile passes and the copy its still tiles make are
 /// allowed half a copy; a tile that gathers may cost up to 8 copies' worth (16 samples, about 16
 /// sampler taps a pixel: 8.9 copies on lavapipe by the floor probe), in proportion to its share.
-const BUDGETS: [Budget; 10] = [
+const BUDGETS: [Budget; 11] = [
     Budget {
         what: "lit pass",
         prefix: "lit",
@@ -195,6 +195,13 @@ const BUDGETS: [Budget; 10] = [
         prefix: "smaa",
         unit: Unit::Copies,
         fixed: 2.0,
+        per_gather: 0.0,
+    },
+    Budget {
+        what: "TAA resolve",
+        prefix: "taa resolve",
+        unit: Unit::Copies,
+        fixed: 1.5,
         per_gather: 0.0,
     },
     Budget {
@@ -242,6 +249,18 @@ fn showcase(msaa: u32, filter: Option<glint::scene::post::PostEffect>) -> World 
         cam.post = glint::showcase::post_stack();
         cam.msaa = msaa;
         cam.post.effects.extend(filter);
+    }
+    world
+}
+
+/// The showcase with TAA leading its stack (on the HDR colour, before motion blur, bloom and
+/// depth of field).
+fn showcase_taa() -> World {
+    let mut world = showcase(1, None);
+    for cam in world.query_mut::<&mut Camera>() {
+        cam.post
+            .effects
+            .insert(0, glint::scene::post::Taa::default().into());
     }
     world
 }
@@ -369,7 +388,7 @@ fn main() {
         only.as_ref()
             .is_none_or(|o| o.iter().any(|w| name.contains(w.as_str())))
     };
-    let builders: [Row; 12] = [
+    let builders: [Row; 13] = [
         ("scene A full", || scene_a(true)),
         ("showcase", || showcase(1, None)),
         ("showcase, MSAA 4×", || showcase(4, None)),
@@ -379,6 +398,7 @@ fn main() {
         ("showcase, SMAA", || {
             showcase(1, Some(glint::scene::post::Smaa::default().into()))
         }),
+        ("showcase, TAA", showcase_taa),
         ("showcase, auto exposure", showcase_auto_exposure),
         ("arena", || arena(1, None)),
         ("arena, MSAA 4×", || arena(4, None)),

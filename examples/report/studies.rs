@@ -239,7 +239,7 @@ pub static STUDIES: &[Study] = &[
     Study {
         name: "Temporal anti-aliasing",
         slug: "temporal_antialiasing",
-        about: "TAA (blend 0.1, Halton 2, 3 jitter over 16 frames, a Catmull-Rom history along the nearest surface's velocity, dropped where reprojected depth disagrees) with variance or min/max clipping in YCoCg, against no anti-aliasing, every frame of a run: the showcase held still (only the jitter moves), a cube translating 2 px a frame over black, a wheel turning at 2 rad/s, skinned legs swinging, a bar 3 px wide moving 3 px a frame (76 frames each; the first 16, the history's warm-up, are not counted), a cube that stops (the 9 frames from its stop on) and the background the translating cube uncovered in the last 4 frames. Errors in sRGB-encoded units; flicker is the mean absolute difference between the output's change from one frame to the next and the truth's. Time: the whole frame.",
+        about: "TAA (blend 0.1, Halton 2, 3 jitter over 16 frames, a Catmull-Rom history along the nearest surface's velocity, dropped where reprojected depth disagrees) with variance or min/max clipping in YCoCg, against no anti-aliasing, every frame of a run: the showcase held still (only the jitter moves), a cube translating 2 px a frame over black, the showcase and the wires with the camera turning at 0.1 rad/s (a quarter pixel a frame) and their things still, a wheel turning at 2 rad/s, skinned legs swinging, a bar 3 px wide moving 3 px a frame (the motion scenes' camera rolled 4° so the backdrop's tiles do not line up with the pixels; 76 frames each; the first 16, the history's warm-up, are not counted), a cube that stops (the 9 frames from its stop on) and the background the translating cube uncovered in the last 4 frames (the aliased frame is exact there: black). Errors in sRGB-encoded units; flicker is the mean absolute difference between the output's change from one frame to the next and the truth's (rounded to 8 bits), less one 8-bit step (two roundings disagreeing on the frame a slow pixel steps on). Time: the whole frame.",
         truth: "each frame supersampled 16× (4 × 4 per pixel, no jitter)",
         region: "the edge pixels of each frame's truth (for the uncovered background: those pixels)",
         kind: Settings::Methods,
@@ -935,11 +935,10 @@ fn antialiasing(b: &mut Bench, build: fn(&mut World, u32, u32) -> Entity, frame:
     // TAA leads the stack, on the HDR colour; its row is the frame it converges to where the
     // scene holds still, after `TAA_FRAMES` jittered frames.
     let mut taa = scene.clone();
-    taa.cameras[0]
-        .camera
-        .post
-        .effects
-        .insert(0, Taa::default().into());
+    let view = &mut taa.cameras[0];
+    view.camera.post.effects.insert(0, Taa::default().into());
+    // The jitter extract would have given this frame.
+    view.lens_shift += glint::scene::jitter_shift(&view.camera, frame);
     cases.push(Case::Scene(taa.clone()));
     let timed = time_cases(b, &mut cases, &[], |r, f| r.read_output(f.camera).unwrap());
     let mut rows: Vec<Row> = modes
@@ -1057,7 +1056,8 @@ fn temporal_antialiasing(b: &mut Bench) -> Vec<Row> {
             });
         }
         if kind == TaaScene::Translation {
-            for (k, label) in labels.iter().enumerate() {
+            // Without a history nothing ghosts there (the aliased frame is exact on black).
+            for (k, label) in labels.iter().enumerate().skip(1) {
                 let (sq, n, max) =
                     uncovered_error(&run[settle.min(run.len())..], &run, |f| output_of(f, k));
                 rows.push(Row {
@@ -1096,7 +1096,8 @@ fn uncovered_error<'a>(
         let at = first + j;
         let out = pick(f);
         for (i, t) in f.truth.image.pixels.iter().enumerate() {
-            let before = (at.saturating_sub(4)..at).any(|b| luma(run[b].truth.image.pixels[i]) > 0.05);
+            let before =
+                (at.saturating_sub(4)..at).any(|b| luma(run[b].truth.image.pixels[i]) > 0.05);
             if luma(*t) > 0.002 || !before {
                 continue;
             }

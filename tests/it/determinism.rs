@@ -403,3 +403,48 @@ fn auto_exposure_renders_its_warm_up_before_the_written_frame() {
         "the exposure should need the warm-up ({cold_channels} channels, {cold_max} steps)"
     );
 }
+
+/// TAA's history holds the frames before: the headless run renders its warm-up
+/// (`Taa::warm_up_frames`: (1 − blend)^k < 2^-20, 132 frames at the default 0.1) before the
+/// written frame, which then equals the every-frame render; without the warm-up it does not. The
+/// scene is the panning wires (every pixel's history moves) with the spinning bar.
+#[test]
+fn taa_renders_its_warm_up_before_the_written_frame() {
+    use glint::app::{App, Options, RenderSchedule};
+    use glint::scenes::{TaaScene, taa_scene, taa_step};
+    const STEPS: u64 = 180;
+    let world = || {
+        let mut world = World::new();
+        let camera = taa_scene(&mut world, TaaScene::Wires, 96, 54);
+        world
+            .get::<&mut Camera>(camera)
+            .unwrap()
+            .post
+            .effects
+            .insert(0, Taa::default().into());
+        world
+    };
+    assert_eq!(Taa::default().warm_up_frames(), 132);
+    let run = |schedule: RenderSchedule| {
+        let mut update = taa_step(TaaScene::Wires);
+        let mut app = App::new(world())
+            .with_options(Options::headless(STEPS, 96, 54))
+            .add_system(move |world, time, _| update(world, time));
+        let image = app.run_schedule(&mut renderer(), schedule).unwrap();
+        (image, app.frames_rendered())
+    };
+    let (every, _) = run(RenderSchedule::every(STEPS));
+    let (warm, warm_count) = run(RenderSchedule::last_of(&world(), 1.0 / 60.0, STEPS));
+    assert_eq!(warm_count, 133, "132 warm-up frames and the written one");
+    let (max, channels) = difference(&every, &warm);
+    assert!(
+        max == 0,
+        "the warm-up left {channels} channels up to {max} steps off"
+    );
+    let (cold_max, cold_channels) = difference(&every, &run(RenderSchedule::last(STEPS, 0)).0);
+    eprintln!("no warm-up: {cold_channels} channels up to {cold_max} steps off");
+    assert!(
+        cold_channels > 100 && cold_max > 1,
+        "TAA should need the warm-up ({cold_channels} channels, {cold_max} steps)"
+    );
+}

@@ -45,7 +45,16 @@ fn taa_converges_on_a_still_scene_to_less_than_msaa_4x_error() {
     msaa.cameras[0].camera.msaa = 4;
     let msaa = aa_error(&truth, &output(&mut r, &msaa)).edge_rmse;
     for clip in TaaClip::ALL {
-        let taa = showcase(30, vec![Taa { clip, ..Default::default() }.into()]);
+        let taa = showcase(
+            30,
+            vec![
+                Taa {
+                    clip,
+                    ..Default::default()
+                }
+                .into(),
+            ],
+        );
         let mut last = None;
         for f in 0..=64 {
             last = Some(output(&mut r, &still_at(&taa, 30 + f)));
@@ -94,7 +103,10 @@ fn taa_owns_its_history_in_the_plan_and_nothing_without_it() {
     assert_eq!(shift(vec![]), glam::DVec2::ZERO);
     assert_eq!(shift(vec![off.into()]), glam::DVec2::ZERO);
     let on = shift(vec![Taa::default().into()]) * glam::DVec2::new(W as f64, H as f64) * 0.5;
-    assert!(on != glam::DVec2::ZERO && on.abs().max_element() < 0.5, "{on}");
+    assert!(
+        on != glam::DVec2::ZERO && on.abs().max_element() < 0.5,
+        "{on}"
+    );
 }
 
 /// A disabled TAA renders the bytes a stack without it does.
@@ -164,7 +176,11 @@ fn taa_keeps_extreme_values_finite() {
         assert!(hdr.pixels.iter().flatten().all(|v| v.is_finite()));
         let history = r.read_target(frames[0].camera, taa::HISTORY).unwrap();
         assert!(
-            history.pixels.iter().flatten().all(|v| v.is_finite() && *v <= 65504.0),
+            history
+                .pixels
+                .iter()
+                .flatten()
+                .all(|v| v.is_finite() && *v <= 65504.0),
             "a history texel out of range"
         );
     }

@@ -397,10 +397,7 @@ fn supersampled_view(
 
 /// `view` without anti-aliasing: no MSAA, no FXAA, SMAA or TAA in its stack, and without the
 /// jitter TAA gave it on frame `frame`.
-pub fn without_antialiasing(
-    view: &glint_scene::CameraView,
-    frame: u64,
-) -> glint_scene::CameraView {
+pub fn without_antialiasing(view: &glint_scene::CameraView, frame: u64) -> glint_scene::CameraView {
     use glint_scene::post::PostEffect;
     let mut out = view.clone();
     out.camera.msaa = 1;
@@ -547,8 +544,8 @@ pub fn flicker<'a>(
             for (i, (now, before)) in out.pixels().zip(last_out.pixels()).enumerate() {
                 for c in 0..3 {
                     let ours = (f64::from(now.0[c]) - f64::from(before.0[c])) / 255.0;
-                    let want = stored(truth.image.pixels[i][c])
-                        - stored(last_truth.image.pixels[i][c]);
+                    let want =
+                        stored(truth.image.pixels[i][c]) - stored(last_truth.image.pixels[i][c]);
                     // A step of one is the two roundings disagreeing, not flicker.
                     sum += ((ours - want).abs() - 1.0 / 255.0).max(0.0);
                     n += 1;

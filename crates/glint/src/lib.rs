@@ -71,8 +71,8 @@ pub mod prelude {
     pub use glint_scene::post::{
         Afterimage, AutoExposure, Bloom, BloomBlend, BoxBlur, ColorCorrection, ColorGrade,
         ColorReplace, CustomEffect, DepthOfField, EdgeDetect, Exposure, FilmGrain, Fxaa,
-        GaussianBlur, Greyscale, KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Smaa, Taa, TaaClip,
-        Tonemap, TonemapOperator, Vignette,
+        GaussianBlur, Greyscale, KawaseBlur, LiftGammaGain, MotionBlur, PostEffect, Sepia, Smaa,
+        Taa, TaaClip, Tonemap, TonemapOperator, Vignette,
     };
     pub use glint_scene::{
         AlphaMode, AmbientLight, AmbientOcclusion, AnimationPlayer, Camera, Children,

@@ -279,7 +279,12 @@ impl Inspect for Smaa {
 impl Inspect for Taa {
     fn inspect(&mut self, ui: &mut Ui) {
         slider(ui, "blend (this frame)", &mut self.blend, 1.0 / 64.0..=1.0);
-        slider(ui, "blend in motion", &mut self.motion_blend, 1.0 / 64.0..=1.0);
+        slider(
+            ui,
+            "blend in motion",
+            &mut self.motion_blend,
+            1.0 / 64.0..=1.0,
+        );
         egui::ComboBox::from_label("clip")
             .selected_text(format!("{:?}", self.clip))
             .show_ui(ui, |ui| {
@@ -287,7 +292,12 @@ impl Inspect for Taa {
                     ui.selectable_value(&mut self.clip, clip, format!("{clip:?}"));
                 }
             });
-        slider(ui, "depth tolerance", &mut self.depth_tolerance, 0.001..=0.5);
+        slider(
+            ui,
+            "depth tolerance",
+            &mut self.depth_tolerance,
+            0.001..=0.5,
+        );
     }
     fn example() -> Self {
         Self::default()

@@ -134,7 +134,10 @@ mod tests {
                 assert!(j > -0.5 && j < 0.5);
                 quarters[((j + 0.5) * 4.0) as usize] += 1;
             }
-            let (lo, hi) = (*quarters.iter().min().unwrap(), *quarters.iter().max().unwrap());
+            let (lo, hi) = (
+                *quarters.iter().min().unwrap(),
+                *quarters.iter().max().unwrap(),
+            );
             assert!(hi - lo <= 1, "axis {axis}: {quarters:?}");
         }
         let mean: DVec2 = (0..Taa::JITTER_PERIOD).map(Taa::jitter).sum::<DVec2>() / 16.0;

@@ -108,9 +108,8 @@ impl PassEffect for Taa {
 /// positions' difference, so it stays precise far from the origin.
 fn reprojection(view: &CameraView) -> (Vec4, Vec2) {
     let shift = DMat4::from_translation(view.position - view.prev_position);
-    let previous_from_current = DMat4::from_quat(view.prev_rotation.inverse())
-        * shift
-        * DMat4::from_quat(view.rotation);
+    let previous_from_current =
+        DMat4::from_quat(view.prev_rotation.inverse()) * shift * DMat4::from_quat(view.rotation);
     let tan = (f64::from(view.camera.fov_y) * 0.5).tan();
     let row = -previous_from_current.row(2);
     let ray = Vec2::new((tan * view.camera.aspect()) as f32, tan as f32);
