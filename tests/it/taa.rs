@@ -93,8 +93,10 @@ fn taa_owns_its_history_in_the_plan_and_nothing_without_it() {
     for name in ["taa history", "taa resolve", "taa store"] {
         assert!(shown.contains(name), "{name} missing:\n{shown}");
     }
-    let mut off = Taa::default();
-    off.enabled = false;
+    let off = Taa {
+        enabled: false,
+        ..Default::default()
+    };
     let off_plan = plan_of(vec![off.clone().into()]);
     assert_eq!(off_plan.targets, without.targets);
     assert_eq!(off_plan.to_string(), without.to_string());

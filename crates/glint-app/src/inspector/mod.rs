@@ -508,25 +508,31 @@ impl CameraSettings {
 /// the inspector switches between them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AaFilter {
-    /// Neither FXAA nor SMAA is on.
+    /// None of FXAA, SMAA or TAA is on.
     None,
     /// FXAA.
     Fxaa,
     /// SMAA 1×.
     Smaa,
+    /// TAA, which leads the stack (on the HDR colour) where FXAA and SMAA end it.
+    Taa,
 }
 
 impl AaFilter {
+    /// Every filter, in the inspector's order.
+    pub const ALL: [AaFilter; 4] = [Self::None, Self::Fxaa, Self::Smaa, Self::Taa];
+
     /// Its name in the inspector.
     pub fn name(self) -> &'static str {
         match self {
             Self::None => "none",
             Self::Fxaa => "FXAA",
             Self::Smaa => "SMAA",
+            Self::Taa => "TAA",
         }
     }
 
-    /// The filter `effects` run, and its index: the last enabled FXAA or SMAA.
+    /// The filter `effects` run, and its index: the last enabled FXAA, SMAA or TAA.
     pub fn of(effects: &[PostEffect]) -> (Self, Option<usize>) {
         effects
             .iter()
@@ -536,29 +542,39 @@ impl AaFilter {
             .find_map(|(i, e)| match e {
                 PostEffect::Fxaa(_) => Some((Self::Fxaa, Some(i))),
                 PostEffect::Smaa(_) => Some((Self::Smaa, Some(i))),
+                PostEffect::Taa(_) => Some((Self::Taa, Some(i))),
                 _ => None,
             })
             .unwrap_or((Self::None, None))
     }
 
-    /// The edit that makes `effects` run `to` instead of what they run: the filter replaced in
-    /// place (at its defaults), removed, or added at the end; none where it already runs.
-    pub fn switch(effects: &[PostEffect], to: Self) -> Option<StackEdit> {
+    /// The edits that make `effects` run `to` instead of what they run: the filter replaced in
+    /// place (at its defaults) where the two sit at the same end of the stack, else removed and
+    /// the new one added where it goes (FXAA and SMAA at the end, TAA at the front); none where
+    /// it already runs.
+    pub fn switch(effects: &[PostEffect], to: Self) -> Vec<StackEdit> {
         let (now, at) = Self::of(effects);
         if now == to {
-            return None;
+            return Vec::new();
         }
         let effect: Option<PostEffect> = match to {
             Self::None => None,
             Self::Fxaa => Some(glint_scene::post::Fxaa::default().into()),
             Self::Smaa => Some(glint_scene::post::Smaa::default().into()),
+            Self::Taa => Some(glint_scene::post::Taa::default().into()),
         };
-        Some(match (at, effect) {
-            (Some(i), Some(e)) => StackEdit::Set(i, e),
-            (Some(i), None) => StackEdit::Remove(i),
-            (None, Some(e)) => StackEdit::Add(e),
-            (None, None) => return None,
-        })
+        let leads = |f: Self| f == Self::Taa;
+        match (at, effect) {
+            (Some(i), Some(e)) if leads(now) == leads(to) => vec![StackEdit::Set(i, e)],
+            (at, e) => at
+                .map(StackEdit::Remove)
+                .into_iter()
+                .chain(e.map(|e| match leads(to) {
+                    true => StackEdit::Insert(0, e),
+                    false => StackEdit::Add(e),
+                }))
+                .collect(),
+        }
     }
 }
 
@@ -578,6 +594,8 @@ pub enum StackEdit {
     Remove(usize),
     /// Appends an effect to the end of the stack.
     Add(PostEffect),
+    /// Inserts an effect at this index (the effects from it on shift by one).
+    Insert(usize, PostEffect),
     /// New parameters for the effect at this index.
     Set(usize, PostEffect),
 }
@@ -655,6 +673,12 @@ pub fn apply_to_stack(effects: &mut Vec<PostEffect>, edit: StackEdit) -> bool {
             effects.remove(i);
         }
         StackEdit::Add(effect) => effects.push(effect),
+        StackEdit::Insert(i, effect) => {
+            if i > n {
+                return false;
+            }
+            effects.insert(i, effect);
+        }
         StackEdit::Set(i, effect) => match effects.get_mut(i) {
             Some(slot) => *slot = effect,
             None => return false,
@@ -1076,11 +1100,11 @@ fn edit_entity(ui: &mut Ui, world: &World, entity: Entity, edits: &mut Vec<Edit>
     egui::ComboBox::from_label("anti-aliasing filter")
         .selected_text(wanted.name())
         .show_ui(ui, |ui| {
-            for f in [AaFilter::None, AaFilter::Fxaa, AaFilter::Smaa] {
+            for f in AaFilter::ALL {
                 ui.selectable_value(&mut wanted, f, f.name());
             }
         });
-    if let Some(edit) = AaFilter::switch(&camera.post.effects, wanted) {
+    for edit in AaFilter::switch(&camera.post.effects, wanted) {
         edits.push(Edit::Stack(entity, edit));
     }
     ambient_occlusion_ui(ui, &mut view.ambient_occlusion);
@@ -1119,26 +1143,32 @@ mod tests {
     fn the_anti_aliasing_filter_switches_in_place() {
         let mut effects: Vec<PostEffect> = vec![Tonemap::default().into()];
         assert_eq!(AaFilter::of(&effects), (AaFilter::None, None));
-        assert_eq!(AaFilter::switch(&effects, AaFilter::None), None);
-        for (to, at) in [
-            (AaFilter::Smaa, 1),
-            (AaFilter::Fxaa, 1),
-            (AaFilter::Smaa, 1),
+        assert!(AaFilter::switch(&effects, AaFilter::None).is_empty());
+        // (filter, where it ends up, edits it takes)
+        for (to, at, edits) in [
+            (AaFilter::Smaa, 1, 1),
+            (AaFilter::Fxaa, 1, 1),
+            (AaFilter::Taa, 0, 2),
+            (AaFilter::Smaa, 1, 2),
         ] {
-            let edit = AaFilter::switch(&effects, to).unwrap();
-            assert!(apply_to_stack(&mut effects, edit));
+            let switch = AaFilter::switch(&effects, to);
+            assert_eq!(switch.len(), edits, "{switch:?}");
+            for edit in switch {
+                assert!(apply_to_stack(&mut effects, edit));
+            }
             assert_eq!(AaFilter::of(&effects), (to, Some(at)));
             assert_eq!(effects.len(), 2, "{effects:?}");
         }
         effects.push(Greyscale::default().into());
-        let edit = AaFilter::switch(&effects, AaFilter::None).unwrap();
-        assert!(apply_to_stack(&mut effects, edit));
+        for edit in AaFilter::switch(&effects, AaFilter::None) {
+            assert!(apply_to_stack(&mut effects, edit));
+        }
         assert_eq!(AaFilter::of(&effects), (AaFilter::None, None));
         assert!(matches!(
             effects[..],
             [PostEffect::Tonemap(_), PostEffect::Greyscale(_)]
         ));
-        // A disabled filter does not count; switching on adds one at the end.
+        // A disabled filter does not count; switching on adds one at the end (TAA at the front).
         effects.insert(
             1,
             Fxaa {
@@ -1148,8 +1178,16 @@ mod tests {
             .into(),
         );
         assert_eq!(AaFilter::of(&effects).0, AaFilter::None);
-        let edit = AaFilter::switch(&effects, AaFilter::Smaa).unwrap();
-        assert_eq!(edit, StackEdit::Add(Smaa::default().into()));
+        let edit = AaFilter::switch(&effects, AaFilter::Smaa);
+        assert_eq!(edit, vec![StackEdit::Add(Smaa::default().into())]);
+        let edit = AaFilter::switch(&effects, AaFilter::Taa);
+        assert_eq!(
+            edit,
+            vec![StackEdit::Insert(
+                0,
+                glint_scene::post::Taa::default().into()
+            )]
+        );
     }
 
     #[test]

@@ -126,19 +126,17 @@ mod tests {
         assert_eq!(Taa::jitter(0), DVec2::new(0.0, 1.0 / 3.0 - 0.5));
         assert_eq!(Taa::jitter(1), DVec2::new(-0.25, 2.0 / 3.0 - 0.5));
         assert_eq!(Taa::jitter(16), Taa::jitter(0));
-        // Each quarter of the pixel (in x and in y) holds a quarter of the period's points.
-        for axis in 0..2 {
-            let mut quarters = [0; 4];
+        // x (base 2) puts four points in each quarter of the pixel, y (base 3) five or six in
+        // each third.
+        for (axis, parts) in [(0, 4), (1, 3)] {
+            let mut counts = vec![0; parts];
             for f in 0..Taa::JITTER_PERIOD {
                 let j = Taa::jitter(f).to_array()[axis];
                 assert!(j > -0.5 && j < 0.5);
-                quarters[((j + 0.5) * 4.0) as usize] += 1;
+                counts[((j + 0.5) * parts as f64) as usize] += 1;
             }
-            let (lo, hi) = (
-                *quarters.iter().min().unwrap(),
-                *quarters.iter().max().unwrap(),
-            );
-            assert!(hi - lo <= 1, "axis {axis}: {quarters:?}");
+            let (lo, hi) = (*counts.iter().min().unwrap(), *counts.iter().max().unwrap());
+            assert!(hi - lo <= 1, "axis {axis}: {counts:?}");
         }
         let mean: DVec2 = (0..Taa::JITTER_PERIOD).map(Taa::jitter).sum::<DVec2>() / 16.0;
         assert!(mean.abs().max_element() < 0.04, "{mean}");
