@@ -360,6 +360,36 @@ fn edited_draws_are_compared_not_trusted() {
     );
 }
 
+/// What a history effect's run of `steps` gives: the written frame rendered every frame
+/// (`every`), after the warm-up `schedule` renders (`warm`, with how many frames it rendered)
+/// and cold (`cold`, the written frame alone), each run on an app from `app`.
+struct WarmUp {
+    every: image::RgbaImage,
+    warm: image::RgbaImage,
+    warm_frames: u64,
+    cold: image::RgbaImage,
+}
+
+fn warm_up_runs(
+    app: impl Fn() -> glint::app::App,
+    steps: u64,
+    schedule: glint::app::RenderSchedule,
+) -> WarmUp {
+    use glint::app::RenderSchedule;
+    let run = |schedule: RenderSchedule| {
+        let mut app = app();
+        let image = app.run_schedule(&mut renderer(), schedule).unwrap();
+        (image, app.frames_rendered())
+    };
+    let (warm, warm_frames) = run(schedule);
+    WarmUp {
+        every: run(RenderSchedule::every(steps)).0,
+        warm,
+        warm_frames,
+        cold: run(RenderSchedule::last(steps, 0)).0,
+    }
+}
+
 /// Auto exposure adapts from frame to frame: the headless run renders its warm-up
 /// (`AutoExposure::warm_up_frames`: e^(−k · speed · dt) < 2^-20 at the slower speed) before the
 /// written frame, which then equals the every-frame render; without the warm-up it does not.
@@ -379,22 +409,26 @@ fn auto_exposure_renders_its_warm_up_before_the_written_frame() {
         world
     };
     assert_eq!(exposure.warm_up_frames(1.0 / 60.0), 139);
-    let run = |schedule: RenderSchedule| {
-        let mut app = App::new(world())
+    let app = || {
+        App::new(world())
             .with_options(Options::headless(STEPS, 96, 54))
-            .add_system(|world, time, _| glint::scenes::exposure_fade_step(world, time));
-        let image = app.run_schedule(&mut renderer(), schedule).unwrap();
-        (image, app.frames_rendered())
+            .add_system(|world, time, _| glint::scenes::exposure_fade_step(world, time))
     };
-    let (every, _) = run(RenderSchedule::every(STEPS));
-    let (warm, warm_count) = run(RenderSchedule::last_of(&world(), 1.0 / 60.0, STEPS));
-    assert_eq!(warm_count, 140, "139 warm-up frames and the written one");
-    let (max, channels) = difference(&every, &warm);
+    let runs = warm_up_runs(
+        app,
+        STEPS,
+        RenderSchedule::last_of(&world(), 1.0 / 60.0, STEPS),
+    );
+    assert_eq!(
+        runs.warm_frames, 140,
+        "139 warm-up frames and the written one"
+    );
+    let (max, channels) = difference(&runs.every, &runs.warm);
     assert!(
         max == 0,
         "the warm-up left {channels} channels up to {max} steps off"
     );
-    let (cold_max, cold_channels) = difference(&every, &run(RenderSchedule::last(STEPS, 0)).0);
+    let (cold_max, cold_channels) = difference(&runs.every, &runs.cold);
     eprintln!("no warm-up: {cold_channels} channels up to {cold_max} steps off");
     // Frame 200 is in the dim hold, the exposure still catching up with what it meters: cold, it
     // is exposed as metered (about 15,500 channels up to 4 steps off).
@@ -425,23 +459,27 @@ fn taa_renders_its_warm_up_before_the_written_frame() {
         world
     };
     assert_eq!(Taa::default().warm_up_frames(), 132);
-    let run = |schedule: RenderSchedule| {
+    let app = || {
         let mut update = taa_step(TaaScene::Wires);
-        let mut app = App::new(world())
+        App::new(world())
             .with_options(Options::headless(STEPS, 96, 54))
-            .add_system(move |world, time, _| update(world, time));
-        let image = app.run_schedule(&mut renderer(), schedule).unwrap();
-        (image, app.frames_rendered())
+            .add_system(move |world, time, _| update(world, time))
     };
-    let (every, _) = run(RenderSchedule::every(STEPS));
-    let (warm, warm_count) = run(RenderSchedule::last_of(&world(), 1.0 / 60.0, STEPS));
-    assert_eq!(warm_count, 133, "132 warm-up frames and the written one");
-    let (max, channels) = difference(&every, &warm);
+    let runs = warm_up_runs(
+        app,
+        STEPS,
+        RenderSchedule::last_of(&world(), 1.0 / 60.0, STEPS),
+    );
+    assert_eq!(
+        runs.warm_frames, 133,
+        "132 warm-up frames and the written one"
+    );
+    let (max, channels) = difference(&runs.every, &runs.warm);
     assert!(
         max == 0,
         "the warm-up left {channels} channels up to {max} steps off"
     );
-    let (cold_max, cold_channels) = difference(&every, &run(RenderSchedule::last(STEPS, 0)).0);
+    let (cold_max, cold_channels) = difference(&runs.every, &runs.cold);
     eprintln!("no warm-up: {cold_channels} channels up to {cold_max} steps off");
     assert!(
         cold_channels > 100 && cold_max > 1,
