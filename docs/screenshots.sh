@@ -29,6 +29,7 @@ run gltf_viewer assets/scenes/skinned.gltf --headless --frames 15 --motion-blur 
 run scene_a --variant full --warmup 1 --frames 1 --size 256x144 --out "$out/scene_a.png"
 run motion_blur --headless --size 768x144 --out "$out/motion_blur.png"
 run auto_exposure --headless --size 960x216 --out "$out/auto_exposure.png"
+run taa --headless --size 960x180 --out "$out/taa.png"
 run post_gallery --headless --frames 60 --size 640x360 --out "$out/post_gallery.png"
 run showcase --headless --inspector --frames 12 --size 640x560 --out "$out/inspector.png"
 ls -l "$out"

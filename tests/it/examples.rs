@@ -186,6 +186,15 @@ fn auto_exposure_headless() {
 }
 
 #[test]
+fn taa_headless() {
+    check(
+        "taa",
+        &["--headless", "--frames", "4", "--size", "192x36"],
+        (192, 36),
+    );
+}
+
+#[test]
 fn motion_blur_headless() {
     check(
         "motion_blur",
