@@ -370,6 +370,25 @@ struct WarmUp {
     cold: image::RgbaImage,
 }
 
+impl WarmUp {
+    /// Asserts that the warm-up run rendered `frames` (warm-up and the written one) and wrote
+    /// the every-frame bytes; returns how far the cold run is off (largest step, channels).
+    fn check(&self, frames: u64) -> (u8, usize) {
+        assert_eq!(
+            self.warm_frames, frames,
+            "warm-up frames and the written one"
+        );
+        let (max, channels) = difference(&self.every, &self.warm);
+        assert!(
+            max == 0,
+            "the warm-up left {channels} channels up to {max} steps off"
+        );
+        let (cold_max, cold_channels) = difference(&self.every, &self.cold);
+        eprintln!("no warm-up: {cold_channels} channels up to {cold_max} steps off");
+        (cold_max, cold_channels)
+    }
+}
+
 fn warm_up_runs(
     app: impl Fn() -> glint::app::App,
     steps: u64,
@@ -419,17 +438,7 @@ fn auto_exposure_renders_its_warm_up_before_the_written_frame() {
         STEPS,
         RenderSchedule::last_of(&world(), 1.0 / 60.0, STEPS),
     );
-    assert_eq!(
-        runs.warm_frames, 140,
-        "139 warm-up frames and the written one"
-    );
-    let (max, channels) = difference(&runs.every, &runs.warm);
-    assert!(
-        max == 0,
-        "the warm-up left {channels} channels up to {max} steps off"
-    );
-    let (cold_max, cold_channels) = difference(&runs.every, &runs.cold);
-    eprintln!("no warm-up: {cold_channels} channels up to {cold_max} steps off");
+    let (cold_max, cold_channels) = runs.check(140);
     // Frame 200 is in the dim hold, the exposure still catching up with what it meters: cold, it
     // is exposed as metered (about 15,500 channels up to 4 steps off).
     assert!(
@@ -470,17 +479,7 @@ fn taa_renders_its_warm_up_before_the_written_frame() {
         STEPS,
         RenderSchedule::last_of(&world(), 1.0 / 60.0, STEPS),
     );
-    assert_eq!(
-        runs.warm_frames, 133,
-        "132 warm-up frames and the written one"
-    );
-    let (max, channels) = difference(&runs.every, &runs.warm);
-    assert!(
-        max == 0,
-        "the warm-up left {channels} channels up to {max} steps off"
-    );
-    let (cold_max, cold_channels) = difference(&runs.every, &runs.cold);
-    eprintln!("no warm-up: {cold_channels} channels up to {cold_max} steps off");
+    let (cold_max, cold_channels) = runs.check(133);
     assert!(
         cold_channels > 100 && cold_max > 1,
         "TAA should need the warm-up ({cold_channels} channels, {cold_max} steps)"
